@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.22)
+project(rsc VERSION 0.1.0 LANGUAGES CXX)
+
+# Manipulation planning among movable obstacles (Stilman et al., ICRA 2007).
+# Dependency rules live here and nowhere else:
+#   geometry <- cache <- preprocess
+#   geometry <- cache <- planner      (the planner never links preprocess)
+#   everything <- tools, tests
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Debian's default Release flags are -O3; the project builds with -O2.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+find_program(RSC_CCACHE ccache)
+if(RSC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RSC_CCACHE})
+endif()
+
+option(RSC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RSC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RSC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (target: benchmarks)" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(RSC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- third-party packages (all from Debian 12) -------------------------------
+# Eigen must be found in config mode before FCL (and before CGAL's modules can shadow it).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+find_package(ompl REQUIRED)
+find_package(Boost REQUIRED COMPONENTS filesystem serialization system)
+find_package(Threads REQUIRED)
+
+set(RSC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(geometry)
+add_subdirectory(cache)
+add_subdirectory(preprocess)
+add_subdirectory(planner)
+add_subdirectory(tools)
+
+if(RSC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# populated as the cache module gets code

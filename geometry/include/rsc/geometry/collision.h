@@ -1,0 +1,87 @@
+#pragma once
+// Collision world over FCL: robot links, static obstacles and movable objects.
+// FCL stays inside collision.cpp. Every query resets its report.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/geometry/pose.h"
+
+namespace rsc {
+
+struct Scene;
+
+// A body in the world.
+struct BodyRef {
+  enum class Kind { RobotLink, Static, Movable };
+  Kind kind = Kind::Static;
+  int index = -1;  // link index, or index into Scene::statics / Scene::movables
+  bool operator==(const BodyRef& o) const { return kind == o.kind && index == o.index; }
+};
+
+struct CollisionReport {
+  std::vector<std::pair<BodyRef, BodyRef>> pairs;  // colliding pairs found
+  void clear() { pairs.clear(); }
+};
+
+// What a robot-configuration query checks.
+struct RobotQuery {
+  bool statics = true;
+  bool self = true;
+  // Movable objects to check at their current poses (indices into Scene::movables).
+  std::vector<int> movables;
+  // A held object (index into Scene::movables, -1 for none) carried rigidly at
+  // X_EO (object in end-effector frame). It is checked against statics, the
+  // listed movables and the robot links except the gripper links. Its current
+  // world pose is ignored.
+  int held = -1;
+  Pose X_EO = Pose::Identity();
+  // Collect every colliding pair rather than stop at the first.
+  bool all_contacts = false;
+};
+
+struct ObjectQuery {
+  bool statics = true;
+  std::vector<int> movables;  // the object itself is always skipped
+  bool all_contacts = false;
+};
+
+class CollisionWorld {
+ public:
+  // Builds collision geometry for every robot link, static and movable of the
+  // scene (which must outlive the world). Movables start at their initial poses.
+  // `padding` (metres): bodies closer than this count as colliding.
+  explicit CollisionWorld(const Scene& scene, double padding = 0.0);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  const Scene& scene() const;
+
+  void setPadding(double padding);
+  double padding() const;
+
+  void setObjectPose(int movable, const Pose& X_WO);
+  const Pose& objectPose(int movable) const;
+  void resetObjectPoses();  // back to the scene's initial poses
+
+  // Robot at planning-joint configuration q.
+  bool robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
+                        CollisionReport* report = nullptr) const;
+
+  // Movable object `movable` at X_WO (its stored pose is not changed).
+  bool objectInCollision(int movable, const Pose& X_WO, const ObjectQuery& query,
+                         CollisionReport* report = nullptr) const;
+
+  // "link 'forearm' (robot) vs static 'bench'" style text for messages.
+  std::string describe(const BodyRef& body) const;
+  std::string describe(const CollisionReport& report) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rsc

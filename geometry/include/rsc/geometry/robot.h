@@ -1,0 +1,123 @@
+#pragma once
+// Robot model from URDF (urdfdom): links with collision geometry, joints,
+// the planning chain from the root to the end effector, forward kinematics
+// of every link and the end effector's geometric Jacobian.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "rsc/geometry/mesh.h"
+#include "rsc/geometry/pose.h"
+
+namespace rsc {
+
+enum class JointType { Revolute, Continuous, Prismatic, Fixed };
+
+// One collision element of a link.
+struct Shape {
+  enum class Kind { Box, Cylinder, Sphere, Mesh };
+  Kind kind = Kind::Box;
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // Box: full extents
+  double radius = 0.0;                                  // Cylinder, Sphere
+  double length = 0.0;                                  // Cylinder (along z)
+  std::shared_ptr<const TriangleMesh> mesh;             // Mesh: scale already applied
+  std::string mesh_file;                                // Mesh: resolved path (for messages)
+  Pose X_LS = Pose::Identity();                         // shape frame in link frame
+
+  // Triangle mesh of the shape in the link frame (primitives tessellated).
+  TriangleMesh toMesh() const;
+};
+
+struct Link {
+  std::string name;
+  std::vector<Shape> collision;
+  int parent_joint = -1;  // -1 for the root
+  std::vector<int> child_joints;
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Pose X_PJ = Pose::Identity();  // joint frame in parent link frame (URDF <origin>)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in joint frame
+  double lower = 0.0, upper = 0.0;  // continuous: -inf, +inf
+  double max_velocity = 0.0;        // 0 when the URDF gives none
+};
+
+struct UrdfLoadOptions {
+  // Extra package roots, searched recursively (in addition to RSC_PACKAGE_PATH,
+  // a ':'-separated list from the environment, and the URDF's ancestors).
+  std::vector<std::filesystem::path> package_path;
+};
+
+class RobotModel {
+ public:
+  // Throws InputError naming the URDF (and the link/joint) on any problem:
+  // unparsable XML, unknown joint type, a mesh that cannot be found or loaded.
+  static RobotModel loadUrdf(const std::filesystem::path& urdf_path,
+                             const UrdfLoadOptions& options = {});
+
+  const std::string& name() const { return name_; }
+  const std::filesystem::path& sourceFile() const { return source_; }
+
+  int numLinks() const { return static_cast<int>(links_.size()); }
+  int numJoints() const { return static_cast<int>(joints_.size()); }
+  const Link& link(int i) const { return links_[i]; }
+  const Joint& joint(int i) const { return joints_[i]; }
+  int rootLink() const { return root_; }
+  // -1 when absent.
+  int linkIndex(const std::string& name) const;
+  int jointIndex(const std::string& name) const;
+
+  // Chooses the end effector; the planning joints become the non-fixed joints
+  // on the chain root -> end effector, in chain order. Throws InputError for an
+  // unknown link. loadUrdf picks the deepest leaf of the first branch until set.
+  void setEndEffector(const std::string& link_name);
+  int endEffector() const { return end_effector_; }
+
+  int dof() const { return static_cast<int>(planning_joints_.size()); }
+  const std::vector<int>& planningJoints() const { return planning_joints_; }
+  std::vector<std::string> planningJointNames() const;
+  Eigen::VectorXd lowerLimits() const;
+  Eigen::VectorXd upperLimits() const;
+  bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+
+  // Pose of the root link in the world.
+  void setBasePose(const Pose& X_WB) { X_WB_ = X_WB; }
+  const Pose& basePose() const { return X_WB_; }
+
+  // World pose of every link for planning-joint values q (size dof()). Joints
+  // off the planning chain stay at 0 clamped into their limits.
+  void forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& X_WL) const;
+  Pose linkPose(const Eigen::VectorXd& q, int link) const;
+  Pose endEffectorPose(const Eigen::VectorXd& q) const { return linkPose(q, end_effector_); }
+
+  // Geometric Jacobian (6 x dof) of the end effector origin in world
+  // coordinates: rows 0-2 linear velocity, rows 3-5 angular velocity.
+  Eigen::MatrixXd jacobian(const Eigen::VectorXd& q) const;
+
+  // Links rigidly attached (a chain of fixed joints) or joined by one joint:
+  // their collisions are never checked.
+  bool adjacent(int link_a, int link_b) const;
+
+ private:
+  std::string name_;
+  std::filesystem::path source_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  int root_ = 0;
+  int end_effector_ = 0;
+  std::vector<int> planning_joints_;
+  std::vector<int> joint_to_q_;  // joint index -> index in q, or -1
+  std::vector<double> default_joint_value_;
+  std::vector<int> rigid_group_;  // link -> id of its fixed-joint group
+  Pose X_WB_ = Pose::Identity();
+};
+
+}  // namespace rsc

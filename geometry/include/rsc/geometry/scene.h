@@ -1,0 +1,97 @@
+#pragma once
+// The scene: scene.yaml (DESIGN.md "Scene directory") with its meshes and
+// robot loaded and validated. Immutable once loaded.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/geometry/mesh.h"
+#include "rsc/geometry/pose.h"
+#include "rsc/geometry/robot.h"
+
+namespace rsc {
+
+// Motion constraint of an articulated object (a door about its hinge, a
+// drawer along its rail): the object frame moves only along the free
+// coordinates (x y z roll pitch yaw) of `frame`, within [lower, upper].
+struct MotionConstraint {
+  Pose X_OF = Pose::Identity();  // constraint frame in the object frame
+  std::array<bool, 6> free{};
+  Eigen::Matrix<double, 6, 1> lower = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> upper = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+struct StaticObject {
+  std::string name;
+  std::filesystem::path mesh_path;  // absolute
+  Pose X_WO = Pose::Identity();
+  TriangleMesh mesh;                // object frame, cleaned
+};
+
+struct MovableObject {
+  std::string name;
+  std::filesystem::path mesh_path;  // absolute
+  Pose X_WO = Pose::Identity();     // initial pose
+  Eigen::Vector3d p_OCog = Eigen::Vector3d::Zero();  // object frame
+  bool cog_given = false;           // false: volume centroid of the mesh
+  std::vector<Pose> grasps;         // X_OG: end-effector frame in the object frame
+  std::optional<MotionConstraint> motion;
+  TriangleMesh mesh;                // object frame, cleaned
+};
+
+struct RobotSpec {
+  std::filesystem::path urdf;       // absolute
+  Pose X_WB = Pose::Identity();     // base_pose
+  Eigen::VectorXd start;            // one value per planning joint
+  std::string end_effector;
+  std::vector<std::string> gripper_links;
+  std::vector<std::pair<std::string, std::string>> disable_collisions;
+  // Grasp approach (extension): the end effector moves along +approach_axis
+  // (end-effector frame) over approach_length to reach a grasp; the gripper's
+  // cross-section across that axis is approach_width x approach_height.
+  Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();
+  double approach_length = 0.08;
+  double approach_width = 0.04;
+  double approach_height = 0.02;
+};
+
+struct GoalSpec {
+  std::string object;
+  int object_index = -1;            // into Scene::movables
+  Pose X_WO = Pose::Identity();
+};
+
+struct Scene {
+  std::string name;
+  std::filesystem::path dir;         // absolute scene directory
+  std::filesystem::path file;        // absolute path of scene.yaml
+  RobotSpec robot;
+  RobotModel robot_model;            // loaded from robot.urdf, base pose and end effector set
+  std::vector<StaticObject> statics;
+  std::vector<MovableObject> movables;
+  GoalSpec goal;
+
+  int movableIndex(const std::string& name) const;  // -1 when absent
+  int staticIndex(const std::string& name) const;   // -1 when absent
+  // Every file the scene depends on (scene.yaml, meshes, URDF, URDF meshes),
+  // absolute, sorted, unique: the cache fingerprint hashes these.
+  std::vector<std::filesystem::path> inputFiles() const;
+};
+
+struct SceneLoadOptions {
+  UrdfLoadOptions urdf;
+};
+
+// `path` is a scene directory (containing scene.yaml) or a YAML file. Throws
+// InputError naming the file, the line and the key for every problem:
+// malformed YAML, a missing key, a wrong type, duplicate names, a movable
+// object without grasps, an unknown goal object, a start configuration outside
+// the joint limits or of the wrong size, a mesh path that does not exist.
+Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
+
+}  // namespace rsc

@@ -1,0 +1,1 @@
+# populated as the planner module gets code

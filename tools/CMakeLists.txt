@@ -1,0 +1,1 @@
+# populated as the tools module gets code
