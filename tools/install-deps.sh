@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libcgal-dev libgmp-dev libmpfr-dev
   libembree-dev
   libeigen3-dev
@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libtbb-dev
+  libxxhash-dev
 )
 
 missing=()

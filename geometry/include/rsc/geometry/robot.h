@@ -36,7 +36,7 @@ struct Link {
   std::string name;
   std::vector<Shape> collision;
   int parent_joint = -1;  // -1 for the root
-  std::vector<int> child_joints;
+  std::vector<int> child_joints;  // in URDF document order
 };
 
 struct Joint {
@@ -46,6 +46,8 @@ struct Joint {
   int child_link = -1;
   Pose X_PJ = Pose::Identity();  // joint frame in parent link frame (URDF <origin>)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in joint frame
+  // Continuous joints have lower = -inf, upper = +inf: samplers and planners
+  // must clamp them to a finite range (or wrap the angle) themselves.
   double lower = 0.0, upper = 0.0;  // continuous: -inf, +inf
   double max_velocity = 0.0;        // 0 when the URDF gives none
 };
@@ -53,9 +55,23 @@ struct Joint {
 struct UrdfLoadOptions {
   // Extra package roots, searched recursively (in addition to RSC_PACKAGE_PATH,
   // a ':'-separated list from the environment, and the URDF's ancestors).
+  //
+  // package://NAME/REST resolves to PKG/REST where PKG is a package folder
+  // called NAME. A folder is package NAME when its package.xml has
+  // <name>NAME</name>; only when no such folder exists anywhere is a folder
+  // whose own name is NAME accepted instead. Search roots, in this order:
+  //   1. each folder of package_path below (itself and sub-folders, 8 deep),
+  //   2. each folder of $RSC_PACKAGE_PATH (same),
+  //   3. the URDF's folder and up to 3 of its ancestors (each itself and its
+  //      sub-folders 2 deep; the filesystem root is never crawled).
+  // Hidden folders are skipped; the first match in sorted breadth-first order
+  // wins; results are cached for the duration of one loadUrdf call.
   std::vector<std::filesystem::path> package_path;
 };
 
+// Links are numbered depth-first from the root (link 0), children in URDF
+// document order; joint i is the parent joint of link i + 1, so iterating
+// joints in index order visits every parent before its child.
 class RobotModel {
  public:
   // Throws InputError naming the URDF (and the link/joint) on any problem:
@@ -71,6 +87,9 @@ class RobotModel {
   const Link& link(int i) const { return links_[i]; }
   const Joint& joint(int i) const { return joints_[i]; }
   int rootLink() const { return root_; }
+  // Links that have <visual> geometry but no <collision>: they get no shapes
+  // and so never collide (a scene may want to warn about them).
+  const std::vector<int>& visualOnlyLinks() const { return visual_only_links_; }
   // -1 when absent.
   int linkIndex(const std::string& name) const;
   int jointIndex(const std::string& name) const;
@@ -103,7 +122,8 @@ class RobotModel {
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& q) const;
 
   // Links rigidly attached (a chain of fixed joints) or joined by one joint:
-  // their collisions are never checked.
+  // their collisions are never checked. Precisely: same fixed-joint group, or
+  // the two groups are joined directly by one non-fixed joint.
   bool adjacent(int link_a, int link_b) const;
 
  private:
@@ -118,6 +138,16 @@ class RobotModel {
   std::vector<double> default_joint_value_;
   std::vector<int> rigid_group_;  // link -> id of its fixed-joint group
   Pose X_WB_ = Pose::Identity();
+  std::vector<int> chain_joints_;       // joints root -> end effector, in order
+  std::vector<int> visual_only_links_;
+  int num_groups_ = 0;
+  std::vector<char> group_adjacent_;    // num_groups_^2, symmetric
+
+  // After links_/joints_ are filled: rigid groups, adjacency, default end effector.
+  void finalizeTopology();
+  // Value of joint j for planning values q (its default when off the chain).
+  double jointValue(int j, const Eigen::VectorXd& q) const;
+  void checkConfiguration(const Eigen::VectorXd& q, const char* caller) const;
 };
 
 }  // namespace rsc

@@ -3,6 +3,7 @@
 // robot loaded and validated. Immutable once loaded.
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -30,6 +31,7 @@ struct StaticObject {
   std::string name;
   std::filesystem::path mesh_path;  // absolute
   Pose X_WO = Pose::Identity();
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // `scale`, already applied to mesh
   TriangleMesh mesh;                // object frame, cleaned
 };
 
@@ -41,6 +43,7 @@ struct MovableObject {
   bool cog_given = false;           // false: volume centroid of the mesh
   std::vector<Pose> grasps;         // X_OG: end-effector frame in the object frame
   std::optional<MotionConstraint> motion;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // `scale`, already applied to mesh
   TriangleMesh mesh;                // object frame, cleaned
 };
 
@@ -75,6 +78,13 @@ struct Scene {
   std::vector<StaticObject> statics;
   std::vector<MovableObject> movables;
   GoalSpec goal;
+  // Numeric settings from the optional `preprocess:` and `planner:` maps,
+  // flattened with dots: {preprocess: {support: {tol: 0.1}}} gives
+  // params["preprocess.support.tol"] = 0.1 (booleans are 0/1). The scene
+  // loader does not interpret them; each stage reads its own prefix.
+  std::map<std::string, double> params;
+  // params[key], or `fallback` when the scene does not set it.
+  double param(const std::string& key, double fallback) const;
 
   int movableIndex(const std::string& name) const;  // -1 when absent
   int staticIndex(const std::string& name) const;   // -1 when absent
@@ -92,6 +102,8 @@ struct SceneLoadOptions {
 // malformed YAML, a missing key, a wrong type, duplicate names, a movable
 // object without grasps, an unknown goal object, a start configuration outside
 // the joint limits or of the wrong size, a mesh path that does not exist.
+// Unknown keys are errors (a typo must not be silently ignored), except keys
+// starting with "x-", which are reserved for user extensions and skipped.
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
 }  // namespace rsc

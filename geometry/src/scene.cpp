@@ -1,0 +1,653 @@
+// scene.yaml reader (DESIGN.md "Scene directory"). yaml-cpp stays in this file.
+//
+// Every problem becomes an InputError carrying the scene file, the 1-based line
+// of the offending node and its key path ("movable[2].grasps[0].xyz"). Values
+// are decoded with YAML::convert<>::decode, which reports failure instead of
+// throwing BadConversion, so no yaml-cpp exception leaves this file.
+#include "rsc/geometry/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <system_error>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rsc/geometry/error.h"
+
+namespace rsc {
+namespace {
+
+namespace fs = std::filesystem;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+constexpr const char* kCoordinateNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+int lineOf(const YAML::Node& node) {
+  // A zombie node (a lookup of an absent key) throws from Mark().
+  if (!node.IsDefined()) return -1;
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? -1 : mark.line + 1;
+}
+
+std::string describeKind(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a sequence";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string indexPath(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// Absolute, normalized; what messages and inputFiles() report.
+fs::path absoluteNormal(const fs::path& p) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec);
+  if (ec) abs = p;
+  return abs.lexically_normal();
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& reason) const {
+    throw InputError(file_, reason, lineOf(node), path);
+  }
+
+ private:
+  std::string file_;
+};
+
+// A YAML map whose keys have been checked: all strings, no duplicates, none
+// outside `allowed` (except the "x-" extension prefix).
+class MapView {
+ public:
+  MapView(const Reader& reader, const YAML::Node& node, std::string path,
+          std::initializer_list<const char*> allowed)
+      : reader_(reader), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) reader.fail(node, path_, "expected a map, got " + describeKind(node));
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) reader.fail(key, path_, "map keys must be strings");
+      const std::string name = key.Scalar();
+      if (find(name)) reader.fail(key, child(name), "duplicate key '" + name + "'");
+      const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                     [&](const char* a) { return name == a; });
+      if (!known && name.rfind("x-", 0) != 0) {
+        std::string expected;
+        for (const char* a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
+        reader.fail(key, path_, "unknown key '" + name + "' (expected one of: " + expected + ")");
+      }
+      entries_.emplace_back(name, it->second);
+    }
+  }
+
+  std::optional<YAML::Node> find(const std::string& key) const {
+    for (const auto& [name, value] : entries_) {
+      if (name == key) return value;
+    }
+    return std::nullopt;
+  }
+
+  YAML::Node require(const std::string& key) const {
+    if (auto value = find(key)) return *value;
+    reader_.fail(node_, child(key), "required key '" + key + "' is missing");
+  }
+
+  std::string child(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const YAML::Node& node() const { return node_; }
+  const std::string& path() const { return path_; }
+  const std::vector<std::pair<std::string, YAML::Node>>& entries() const { return entries_; }
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+// ---- scalars and vectors ----------------------------------------------------
+
+std::string parseString(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (!node.IsScalar()) r.fail(node, path, "expected a string, got " + describeKind(node));
+  return node.Scalar();
+}
+
+std::string parseName(const Reader& r, const YAML::Node& node, const std::string& path) {
+  std::string s = parseString(r, node, path);
+  if (s.empty()) r.fail(node, path, "expected a non-empty name");
+  return s;
+}
+
+double parseNumber(const Reader& r, const YAML::Node& node, const std::string& path) {
+  double v = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) {
+    r.fail(node, path, "expected a number, got " + describeKind(node));
+  }
+  if (!std::isfinite(v)) r.fail(node, path, "expected a finite number, got " + describeKind(node));
+  return v;
+}
+
+double parsePositive(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const double v = parseNumber(r, node, path);
+  if (!(v > 0.0)) r.fail(node, path, "expected a positive number, got " + formatNumber(v));
+  return v;
+}
+
+// true/false or 1/0.
+bool parseFlag(const Reader& r, const YAML::Node& node, const std::string& path) {
+  bool b = false;
+  if (node.IsScalar() && YAML::convert<bool>::decode(node, b)) return b;
+  if (node.IsScalar()) {
+    if (node.Scalar() == "1") return true;
+    if (node.Scalar() == "0") return false;
+  }
+  r.fail(node, path, "expected 0, 1, true or false, got " + describeKind(node));
+}
+
+Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::string& path,
+                            int expected_size = -1) {
+  const std::string what =
+      expected_size >= 0 ? "a sequence of " + std::to_string(expected_size) + " numbers"
+                         : std::string("a sequence of numbers");
+  if (!node.IsSequence()) r.fail(node, path, "expected " + what + ", got " + describeKind(node));
+  if (expected_size >= 0 && static_cast<int>(node.size()) != expected_size) {
+    r.fail(node, path,
+           "expected " + std::to_string(expected_size) + " numbers, got " +
+               std::to_string(node.size()));
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+  std::size_t i = 0;
+  for (const auto& element : node) {
+    v[static_cast<Eigen::Index>(i)] = parseNumber(r, element, indexPath(path, i));
+    ++i;
+  }
+  return v;
+}
+
+Eigen::Vector3d parseVector3(const Reader& r, const YAML::Node& node, const std::string& path) {
+  return parseVector(r, node, path, 3);
+}
+
+Vector6d parseVector6(const Reader& r, const YAML::Node& node, const std::string& path) {
+  return parseVector(r, node, path, 6);
+}
+
+std::vector<std::string> parseStringList(const Reader& r, const YAML::Node& node,
+                                         const std::string& path) {
+  if (!node.IsSequence()) {
+    r.fail(node, path, "expected a sequence of strings, got " + describeKind(node));
+  }
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  for (const auto& element : node) out.push_back(parseName(r, element, indexPath(path, i++)));
+  return out;
+}
+
+// {xyz: [..], rpy: [..]} or {xyz: [..], quat: [x, y, z, w]}; no rotation = identity.
+Pose parsePose(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const MapView map(r, node, path, {"xyz", "rpy", "quat"});
+  const Eigen::Vector3d xyz = parseVector3(r, map.require("xyz"), map.child("xyz"));
+  const auto rpy = map.find("rpy");
+  const auto quat = map.find("quat");
+  if (rpy && quat) r.fail(*quat, path, "give either rpy or quat, not both");
+  if (quat) {
+    const Eigen::Vector4d q = parseVector(r, *quat, map.child("quat"), 4);
+    if (q.norm() < 1e-12) r.fail(*quat, map.child("quat"), "quaternion [x, y, z, w] is zero");
+    return poseFromXyzQuat(xyz, Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
+  }
+  const Eigen::Vector3d angles =
+      rpy ? parseVector3(r, *rpy, map.child("rpy")) : Eigen::Vector3d::Zero();
+  return poseFromXyzRpy(xyz, angles);
+}
+
+// A positive number (uniform) or [sx, sy, sz].
+Eigen::Vector3d parseScale(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (node.IsScalar()) return Eigen::Vector3d::Constant(parsePositive(r, node, path));
+  if (!node.IsSequence()) {
+    r.fail(node, path,
+           "expected a positive number or a sequence of 3 positive numbers, got " +
+               describeKind(node));
+  }
+  const Eigen::Vector3d s = parseVector3(r, node, path);
+  for (int i = 0; i < 3; ++i) {
+    if (!(s[i] > 0.0)) {
+      r.fail(node, indexPath(path, i), "expected a positive number, got " + formatNumber(s[i]));
+    }
+  }
+  return s;
+}
+
+// ---- files --------------------------------------------------------------------
+
+fs::path resolveFile(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                     const std::string& path, const char* what) {
+  const std::string text = parseName(r, node, path);
+  const fs::path resolved = absoluteNormal(fs::path(text).is_absolute() ? fs::path(text)
+                                                                         : dir / text);
+  std::error_code ec;
+  if (!fs::is_regular_file(resolved, ec)) {
+    r.fail(node, path,
+           std::string(what) + " '" + text + "' does not exist (resolved to " +
+               resolved.string() + ")");
+  }
+  return resolved;
+}
+
+TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::string& path,
+                            const fs::path& mesh_path, const Eigen::Vector3d& scale) {
+  MeshLoadOptions options;
+  options.scale = scale;
+  try {
+    return loadMesh(mesh_path, options);
+  } catch (const InputError& e) {
+    // loadMesh names the mesh file; add where the scene asked for it.
+    r.fail(node, path, std::string("cannot load mesh: ") + e.what());
+  }
+}
+
+// ---- sections -----------------------------------------------------------------
+
+void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                const SceneLoadOptions& options, Scene& scene) {
+  const MapView map(r, node, "robot",
+                    {"urdf", "base_pose", "start", "end_effector", "gripper_links",
+                     "disable_collisions", "approach"});
+  RobotSpec& spec = scene.robot;
+
+  const YAML::Node urdf_node = map.require("urdf");
+  spec.urdf = resolveFile(r, dir, urdf_node, map.child("urdf"), "URDF file");
+  try {
+    scene.robot_model = RobotModel::loadUrdf(spec.urdf, options.urdf);
+  } catch (const InputError& e) {
+    r.fail(urdf_node, map.child("urdf"), std::string("cannot load robot: ") + e.what());
+  }
+  RobotModel& model = scene.robot_model;
+  const auto requireLink = [&](const YAML::Node& n, const std::string& path) {
+    std::string link = parseName(r, n, path);
+    if (model.linkIndex(link) < 0) {
+      r.fail(n, path, "link '" + link + "' is not in the URDF " + spec.urdf.string());
+    }
+    return link;
+  };
+
+  const YAML::Node ee_node = map.require("end_effector");
+  spec.end_effector = requireLink(ee_node, map.child("end_effector"));
+  try {
+    model.setEndEffector(spec.end_effector);
+  } catch (const InputError& e) {
+    r.fail(ee_node, map.child("end_effector"), e.what());
+  }
+
+  if (auto n = map.find("base_pose")) spec.X_WB = parsePose(r, *n, map.child("base_pose"));
+  model.setBasePose(spec.X_WB);
+
+  const YAML::Node start_node = map.require("start");
+  const std::string start_path = map.child("start");
+  const std::vector<std::string> joint_names = model.planningJointNames();
+  if (!start_node.IsSequence()) {
+    r.fail(start_node, start_path,
+           "expected a sequence of " + std::to_string(model.dof()) +
+               " numbers (one per planning joint), got " + describeKind(start_node));
+  }
+  if (static_cast<int>(start_node.size()) != model.dof()) {
+    r.fail(start_node, start_path,
+           "expected " + std::to_string(model.dof()) + " values, one per planning joint (" +
+               joinNames(joint_names) + "), got " + std::to_string(start_node.size()));
+  }
+  spec.start = parseVector(r, start_node, start_path, model.dof());
+  const Eigen::VectorXd lower = model.lowerLimits();
+  const Eigen::VectorXd upper = model.upperLimits();
+  constexpr double kLimitTolerance = 1e-9;  // same as RobotModel::withinLimits
+  for (int i = 0; i < model.dof(); ++i) {
+    if (spec.start[i] < lower[i] - kLimitTolerance || spec.start[i] > upper[i] + kLimitTolerance) {
+      r.fail(start_node[static_cast<std::size_t>(i)], indexPath(start_path, i),
+             "joint '" + joint_names[i] + "' value " + formatNumber(spec.start[i]) +
+                 " is outside its limits [" + formatNumber(lower[i]) + ", " +
+                 formatNumber(upper[i]) + "]");
+    }
+  }
+
+  if (auto n = map.find("gripper_links")) {
+    const std::string path = map.child("gripper_links");
+    if (!n->IsSequence()) {
+      r.fail(*n, path, "expected a sequence of link names, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& element : *n) {
+      spec.gripper_links.push_back(requireLink(element, indexPath(path, i++)));
+    }
+  } else {
+    spec.gripper_links = {spec.end_effector};
+  }
+
+  if (auto n = map.find("disable_collisions")) {
+    const std::string path = map.child("disable_collisions");
+    if (!n->IsSequence()) {
+      r.fail(*n, path, "expected a sequence of [link, link] pairs, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& pair : *n) {
+      const std::string pair_path = indexPath(path, i++);
+      if (!pair.IsSequence() || pair.size() != 2) {
+        r.fail(pair, pair_path, "expected a pair [link, link], got " + describeKind(pair));
+      }
+      std::string a = requireLink(pair[0], indexPath(pair_path, 0));
+      std::string b = requireLink(pair[1], indexPath(pair_path, 1));
+      spec.disable_collisions.emplace_back(std::move(a), std::move(b));
+    }
+  }
+
+  if (auto n = map.find("approach")) {
+    const MapView approach(r, *n, map.child("approach"), {"axis", "length", "width", "height"});
+    if (auto axis = approach.find("axis")) {
+      const Eigen::Vector3d a = parseVector3(r, *axis, approach.child("axis"));
+      if (a.norm() < 1e-12) r.fail(*axis, approach.child("axis"), "approach axis is zero");
+      spec.approach_axis = a.normalized();
+    }
+    if (auto v = approach.find("length")) {
+      spec.approach_length = parsePositive(r, *v, approach.child("length"));
+    }
+    if (auto v = approach.find("width")) {
+      spec.approach_width = parsePositive(r, *v, approach.child("width"));
+    }
+    if (auto v = approach.find("height")) {
+      spec.approach_height = parsePositive(r, *v, approach.child("height"));
+    }
+  }
+}
+
+MotionConstraint parseMotion(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const MapView map(r, node, path, {"frame", "free", "lower", "upper"});
+  MotionConstraint motion;
+  if (auto n = map.find("frame")) motion.X_OF = parsePose(r, *n, map.child("frame"));
+
+  const YAML::Node free_node = map.require("free");
+  const std::string free_path = map.child("free");
+  if (!free_node.IsSequence() || free_node.size() != 6) {
+    r.fail(free_node, free_path,
+           "expected a sequence of 6 flags (x y z roll pitch yaw), got " +
+               (free_node.IsSequence() ? std::to_string(free_node.size()) + " values"
+                                       : describeKind(free_node)));
+  }
+  for (std::size_t i = 0; i < 6; ++i) {
+    motion.free[i] = parseFlag(r, free_node[i], indexPath(free_path, i));
+  }
+  if (std::none_of(motion.free.begin(), motion.free.end(), [](bool b) { return b; })) {
+    r.fail(free_node, free_path,
+           "no free coordinate; an object that cannot move belongs in 'static'");
+  }
+
+  const YAML::Node lower_node = map.require("lower");
+  const YAML::Node upper_node = map.require("upper");
+  motion.lower = parseVector6(r, lower_node, map.child("lower"));
+  motion.upper = parseVector6(r, upper_node, map.child("upper"));
+  for (int i = 0; i < 6; ++i) {
+    const std::string coord = kCoordinateNames[i];
+    const double lo = motion.lower[i], hi = motion.upper[i];
+    if (!motion.free[i]) {
+      if (lo != 0.0 || hi != 0.0) {
+        r.fail(lower_node, path,
+               "coordinate '" + coord + "' is not free, so its limits must be 0, got [" +
+                   formatNumber(lo) + ", " + formatNumber(hi) + "]");
+      }
+      continue;
+    }
+    if (lo > hi) {
+      r.fail(lower_node, path,
+             "coordinate '" + coord + "': lower " + formatNumber(lo) + " > upper " +
+                 formatNumber(hi));
+    }
+    // The initial pose is coordinate 0 of the constraint frame; it must be allowed.
+    if (lo > 0.0 || hi < 0.0) {
+      r.fail(lower_node, path,
+             "coordinate '" + coord + "': limits [" + formatNumber(lo) + ", " +
+                 formatNumber(hi) + "] exclude the initial pose (0)");
+    }
+  }
+  return motion;
+}
+
+StaticObject parseStatic(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                         const std::string& path) {
+  const MapView map(r, node, path, {"name", "mesh", "pose", "scale"});
+  StaticObject obj;
+  obj.name = parseName(r, map.require("name"), map.child("name"));
+  const YAML::Node mesh_node = map.require("mesh");
+  obj.mesh_path = resolveFile(r, dir, mesh_node, map.child("mesh"), "mesh file");
+  obj.X_WO = parsePose(r, map.require("pose"), map.child("pose"));
+  if (auto n = map.find("scale")) obj.mesh_scale = parseScale(r, *n, map.child("scale"));
+  obj.mesh = loadObjectMesh(r, mesh_node, map.child("mesh"), obj.mesh_path, obj.mesh_scale);
+  return obj;
+}
+
+MovableObject parseMovable(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                           const std::string& path) {
+  const MapView map(r, node, path, {"name", "mesh", "pose", "cog", "grasps", "motion", "scale"});
+  MovableObject obj;
+  obj.name = parseName(r, map.require("name"), map.child("name"));
+  const YAML::Node mesh_node = map.require("mesh");
+  obj.mesh_path = resolveFile(r, dir, mesh_node, map.child("mesh"), "mesh file");
+  obj.X_WO = parsePose(r, map.require("pose"), map.child("pose"));
+  if (auto n = map.find("scale")) obj.mesh_scale = parseScale(r, *n, map.child("scale"));
+
+  const YAML::Node grasps = map.require("grasps");
+  const std::string grasps_path = map.child("grasps");
+  if (!grasps.IsSequence()) {
+    r.fail(grasps, grasps_path, "expected a sequence of poses, got " + describeKind(grasps));
+  }
+  if (grasps.size() == 0) {
+    r.fail(grasps, grasps_path, "movable object '" + obj.name + "' has no grasps");
+  }
+  std::size_t i = 0;
+  for (const auto& g : grasps) obj.grasps.push_back(parsePose(r, g, indexPath(grasps_path, i++)));
+
+  if (auto n = map.find("motion")) obj.motion = parseMotion(r, *n, map.child("motion"));
+
+  obj.mesh = loadObjectMesh(r, mesh_node, map.child("mesh"), obj.mesh_path, obj.mesh_scale);
+  if (auto n = map.find("cog")) {
+    obj.p_OCog = parseVector3(r, *n, map.child("cog"));
+    obj.cog_given = true;
+  } else {
+    obj.p_OCog = obj.mesh.centroid();
+  }
+  return obj;
+}
+
+// Numbers and booleans, nested maps flattened with dots.
+void parseParams(const Reader& r, const YAML::Node& node, const std::string& path,
+                 std::map<std::string, double>& params) {
+  if (!node.IsMap()) r.fail(node, path, "expected a map, got " + describeKind(node));
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar()) r.fail(key, path, "map keys must be strings");
+    const std::string child = path + "." + key.Scalar();
+    const YAML::Node value = it->second;
+    if (value.IsMap()) {
+      parseParams(r, value, child, params);
+      continue;
+    }
+    if (params.count(child)) r.fail(key, child, "duplicate key '" + key.Scalar() + "'");
+    double v = 0.0;
+    bool b = false;
+    if (value.IsScalar() && YAML::convert<double>::decode(value, v) && std::isfinite(v)) {
+      params[child] = v;
+    } else if (value.IsScalar() && YAML::convert<bool>::decode(value, b)) {
+      params[child] = b ? 1.0 : 0.0;
+    } else {
+      r.fail(value, child, "expected a finite number or a boolean, got " + describeKind(value));
+    }
+  }
+}
+
+Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions& options,
+                 Scene scene) {
+  if (root.IsNull() || !root.IsDefined()) {
+    throw InputError(r.file(), "the scene file is empty", -1);
+  }
+  const MapView top(r, root, "",
+                    {"name", "robot", "static", "movable", "goal", "preprocess", "planner"});
+
+  if (auto n = top.find("name")) scene.name = parseName(r, *n, "name");
+
+  parseRobot(r, scene.dir, top.require("robot"), options, scene);
+
+  // Where each name was declared, for the duplicate message.
+  std::map<std::string, std::pair<std::string, int>> declared;
+  const auto declare = [&](const std::string& name, const YAML::Node& node,
+                           const std::string& path) {
+    auto [it, inserted] = declared.emplace(name, std::make_pair(path, lineOf(node)));
+    if (!inserted) {
+      r.fail(node, path + ".name",
+             "duplicate object name '" + name + "' (first used by " + it->second.first +
+                 ", line " + std::to_string(it->second.second) + ")");
+    }
+  };
+
+  if (auto n = top.find("static")) {
+    if (!n->IsSequence()) {
+      r.fail(*n, "static", "expected a sequence of objects, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& element : *n) {
+      const std::string path = indexPath("static", i++);
+      scene.statics.push_back(parseStatic(r, scene.dir, element, path));
+      declare(scene.statics.back().name, element, path);
+    }
+  }
+
+  const YAML::Node movable = top.require("movable");
+  if (!movable.IsSequence()) {
+    r.fail(movable, "movable", "expected a sequence of objects, got " + describeKind(movable));
+  }
+  std::size_t i = 0;
+  for (const auto& element : movable) {
+    const std::string path = indexPath("movable", i++);
+    scene.movables.push_back(parseMovable(r, scene.dir, element, path));
+    declare(scene.movables.back().name, element, path);
+  }
+
+  const MapView goal(r, top.require("goal"), "goal", {"object", "pose"});
+  const YAML::Node object_node = goal.require("object");
+  scene.goal.object = parseName(r, object_node, goal.child("object"));
+  scene.goal.object_index = scene.movableIndex(scene.goal.object);
+  if (scene.goal.object_index < 0) {
+    if (scene.staticIndex(scene.goal.object) >= 0) {
+      r.fail(object_node, goal.child("object"),
+             "'" + scene.goal.object + "' is a static obstacle; the goal must be a movable object");
+    }
+    std::vector<std::string> names;
+    for (const auto& m : scene.movables) names.push_back(m.name);
+    r.fail(object_node, goal.child("object"),
+           "unknown object '" + scene.goal.object + "' (movable objects: " + joinNames(names) +
+               ")");
+  }
+  scene.goal.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
+
+  for (const char* section : {"preprocess", "planner"}) {
+    if (auto n = top.find(section)) parseParams(r, *n, section, scene.params);
+  }
+  return scene;
+}
+
+}  // namespace
+
+double Scene::param(const std::string& key, double fallback) const {
+  const auto it = params.find(key);
+  return it == params.end() ? fallback : it->second;
+}
+
+int Scene::movableIndex(const std::string& object_name) const {
+  for (std::size_t i = 0; i < movables.size(); ++i) {
+    if (movables[i].name == object_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Scene::staticIndex(const std::string& object_name) const {
+  for (std::size_t i = 0; i < statics.size(); ++i) {
+    if (statics[i].name == object_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<fs::path> Scene::inputFiles() const {
+  std::vector<fs::path> files;
+  const auto add = [&](const fs::path& p) {
+    if (p.empty()) return;
+    // Canonical so that two spellings of one file (../x, symlinks) count once.
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(p, ec);
+    files.push_back(ec ? absoluteNormal(p) : c);
+  };
+  add(file);
+  add(robot.urdf);
+  for (const auto& s : statics) add(s.mesh_path);
+  for (const auto& m : movables) add(m.mesh_path);
+  for (int i = 0; i < robot_model.numLinks(); ++i) {
+    for (const auto& shape : robot_model.link(i).collision) {
+      if (shape.kind == Shape::Kind::Mesh) add(shape.mesh_file);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  return files;
+}
+
+Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
+  Scene scene;
+  std::error_code ec;
+  fs::path file = absoluteNormal(path);
+  if (fs::is_directory(file, ec)) file = (file / "scene.yaml").lexically_normal();
+  scene.file = file;
+  scene.dir = file.parent_path();
+  // A directory's scene.yaml is named after the directory; any other YAML file after itself.
+  scene.name = file.filename() == "scene.yaml" ? scene.dir.filename().string()
+                                              : file.stem().string();
+
+  const Reader reader(file.string());
+  if (!fs::is_regular_file(file, ec)) {
+    throw InputError(file.string(), fs::exists(file, ec) ? "not a regular file"
+                                                         : "scene file does not exist");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "cannot open the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+
+  try {
+    const YAML::Node root = YAML::Load(text.str());
+    return parseScene(reader, root, options, std::move(scene));
+  } catch (const YAML::Exception& e) {
+    // Malformed YAML (ParserException) or anything else yaml-cpp rejects.
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+}
+
+}  // namespace rsc

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh clone: installs dependencies, builds the
+# Release configuration and runs every CTest test, then does the same for the
+# AddressSanitizer + UndefinedBehaviorSanitizer configuration.
+#   tools/run-tests.sh [--no-sanitize] [--only-sanitize]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+release=1
+sanitize=1
+for a in "$@"; do
+  case "$a" in
+    --no-sanitize) sanitize=0 ;;
+    --only-sanitize) release=0 ;;
+    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    *) echo "run-tests.sh: unknown argument '$a'" >&2; exit 2 ;;
+  esac
+done
+
+bash tools/install-deps.sh
+jobs=$(nproc)
+status=0
+if [ "$release" = 1 ]; then
+  bash tools/build.sh --build-dir build
+  ctest --test-dir build --output-on-failure -j "$jobs" || status=1
+fi
+if [ "$sanitize" = 1 ]; then
+  bash tools/build.sh --sanitize --build-dir build-sanitize
+  # Leak checking stays on; halt on the first UBSan report.
+  ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
+  UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+    ctest --test-dir build-sanitize --output-on-failure -j "$jobs" || status=1
+fi
+exit $status

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# From a fresh clone: installs dependencies, builds rsc and runs the main job
+# (the deepest stage that exists) on a shipped scene, printing a short result.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/install-deps.sh
+bash tools/build.sh
+bash tools/main-job.sh "$@"
