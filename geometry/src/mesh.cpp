@@ -420,7 +420,13 @@ MeshCleanReport cleanMesh(TriangleMesh& mesh, const MeshCleanOptions& options) {
       for (int k = 0; k < 3; ++k) {
         const int u = t[k], v = t[(k + 1) % 3];
         const auto& nbrs = edge_faces[edgeKey(u, v)];
-        if (nbrs.size() != 2) closed = false;
+        // A boundary or non-manifold edge (touching parts, e.g. convex pieces
+        // sharing an edge) says nothing about relative orientation: do not
+        // propagate across it, and the component is not closed there.
+        if (nbrs.size() != 2) {
+          closed = false;
+          continue;
+        }
         for (int g : nbrs) {
           if (component[g] >= 0) continue;
           component[g] = id;

@@ -132,15 +132,25 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   Assimp::Importer importer;
   // ROS tools use COLLADA coordinates as they are (Z up); only <unit> applies.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
   const aiScene* scene = nullptr;
+  // Post-processing runs separately: on a file without faces it fails with a
+  // confusing message ("invalid primitive type: empty") instead of ours.
   if (ext == "dae") {
     const std::string xml = stripColladaImages(std::move(bytes));
-    scene = importer.ReadFileFromMemory(xml.data(), xml.size(), flags, "dae");
+    scene = importer.ReadFileFromMemory(xml.data(), xml.size(), 0, "dae");
   } else {
     // From the path, so that side files (glTF buffers, OBJ materials) resolve.
-    scene = importer.ReadFile(file, flags);
+    scene = importer.ReadFile(file, 0);
   }
+  if (scene == nullptr) {
+    throw InputError(file, std::string("cannot load mesh: ") + importer.GetErrorString());
+  }
+  std::size_t num_faces = 0;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    if (scene->mMeshes[i] != nullptr) num_faces += scene->mMeshes[i]->mNumFaces;
+  }
+  if (num_faces == 0) throw InputError(file, "mesh has no triangles");
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
   if (scene == nullptr) {
     throw InputError(file, std::string("cannot load mesh: ") + importer.GetErrorString());
   }

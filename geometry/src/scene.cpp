@@ -198,17 +198,6 @@ Vector6d parseVector6(const Reader& r, const YAML::Node& node, const std::string
   return parseVector(r, node, path, 6);
 }
 
-std::vector<std::string> parseStringList(const Reader& r, const YAML::Node& node,
-                                         const std::string& path) {
-  if (!node.IsSequence()) {
-    r.fail(node, path, "expected a sequence of strings, got " + describeKind(node));
-  }
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  for (const auto& element : node) out.push_back(parseName(r, element, indexPath(path, i++)));
-  return out;
-}
-
 // {xyz: [..], rpy: [..]} or {xyz: [..], quat: [x, y, z, w]}; no rotation = identity.
 Pose parsePose(const Reader& r, const YAML::Node& node, const std::string& path) {
   const MapView map(r, node, path, {"xyz", "rpy", "quat"});
@@ -486,6 +475,7 @@ void parseParams(const Reader& r, const YAML::Node& node, const std::string& pat
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node key = it->first;
     if (!key.IsScalar()) r.fail(key, path, "map keys must be strings");
+    if (key.Scalar().rfind("x-", 0) == 0) continue;
     const std::string child = path + "." + key.Scalar();
     const YAML::Node value = it->second;
     if (value.IsMap()) {

@@ -1,0 +1,101 @@
+#pragma once
+// What rsc-preprocess computes and rsc-plan loads (DESIGN.md, "The offline
+// stage"): support regions, placement candidates with grasp-approach flags,
+// convex hulls of links and movable objects, lever-arm bounds. All poses are
+// in the world frame unless the name says otherwise.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/cache/fingerprint.h"
+#include "rsc/geometry/mesh.h"
+#include "rsc/geometry/pose.h"
+#include "rsc/geometry/support.h"
+
+namespace rsc {
+
+struct Scene;
+
+// Bumped whenever the layout of the artefact sections changes.
+inline constexpr std::uint32_t kArtifactsFormatVersion = 1;
+
+// Every parameter of the offline stage; all of them enter the fingerprint.
+struct PreprocessParams {
+  SupportParams support;
+  int placements_per_object = 200;  // stable placements kept per free object
+  int max_placement_attempts = 20000;
+  std::uint64_t seed = 1;
+  // Draw placement points with the paper's bounding-box rejection sampler
+  // (Eq. 2-3) instead of the exact alias-table sampler.
+  bool rejection_sampler = false;
+  // Rays across the gripper cross-section per side (n x n bundle).
+  int approach_rays = 5;
+  // Constrained objects: samples along their free coordinates.
+  int constrained_samples = 24;
+};
+
+struct PlacementCandidate {
+  Pose X_WO = Pose::Identity();
+  int region = -1;  // index into SceneArtifacts::regions; -1 for constrained objects
+  // Constrained objects: the free-coordinate values of this sample (size 6,
+  // x y z roll pitch yaw of the constraint frame); empty otherwise.
+  Eigen::VectorXd free_values;
+  // Per grasp of the object: 1 when the approach corridor is clear of static
+  // geometry (Embree), 0 when blocked (never try its inverse kinematics).
+  std::vector<std::uint8_t> grasp_clear;
+};
+
+struct ObjectArtifacts {
+  std::string name;
+  TriangleMesh hull;  // object frame, closed and outward
+  // Initial pose: per grasp, approach corridor clear of static geometry.
+  std::vector<std::uint8_t> initial_grasp_clear;
+  std::vector<PlacementCandidate> placements;
+  // Movable objects this one rests on at the start (indices into Scene::movables),
+  // and those resting on it. The planner moves a stacked object before its support.
+  std::vector<int> rests_on;
+  std::vector<int> supports;
+};
+
+struct LinkArtifacts {
+  std::string name;
+  TriangleMesh hull;  // link frame; empty for a link without collision geometry
+  // Per planning joint j (index into RobotModel::planningJoints()): an upper
+  // bound, valid for every configuration, on the distance of any hull point
+  // from joint j's axis (revolute/continuous), or 1 for a prismatic joint (the
+  // point moves exactly as far as the joint); 0 when joint j does not move
+  // this link. A joint-space segment moves every hull point of the link at
+  // most sum_j lever[j] * |dq_j|.
+  std::vector<double> lever;
+};
+
+struct SceneArtifacts {
+  Fingerprint fingerprint;
+  PreprocessParams params;
+  std::vector<SupportRegion> regions;
+  std::vector<ObjectArtifacts> objects;  // one per Scene::movables entry, same order
+  std::vector<LinkArtifacts> links;      // one per robot link, same order
+  std::map<std::string, double> timings; // seconds per preprocessing stage
+};
+
+// Hash over the scene file, every mesh and URDF byte (Scene::inputFiles) and
+// every parameter.
+Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params);
+
+// Default cache location of a scene: SCENE_DIR/.rsc-cache/artifacts.rsccache
+std::filesystem::path defaultCachePath(const Scene& scene);
+
+// Atomic write (CacheWriter::commit).
+void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& artifacts);
+
+// Loads and validates a cache against the current scene: wrong magic or
+// version, truncation, corruption and a stale fingerprint (recomputed from the
+// current inputs and the parameters stored in the cache) each throw CacheError
+// with their own kind and message.
+SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene);
+
+}  // namespace rsc

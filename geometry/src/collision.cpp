@@ -1,0 +1,440 @@
+#include "rsc/geometry/collision.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "rsc/geometry/robot.h"
+#include "rsc/geometry/scene.h"
+
+namespace rsc {
+namespace {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+// An FCL collision object whose world AABB is the rotated local box (tighter
+// than FCL's bounding-sphere AABB for rotated objects) and can be inflated, so
+// that the broadphase tree itself applies the padding prefilter.
+class Body : public fcl::CollisionObjectd {
+ public:
+  explicit Body(const std::shared_ptr<fcl::CollisionGeometryd>& geometry)
+      : fcl::CollisionObjectd(geometry) {}
+
+  void setPose(const Pose& X_WB, double inflate = 0.0) {
+    setTransform(X_WB);
+    const fcl::AABBd& local = collisionGeometry()->aabb_local;
+    const Eigen::Vector3d c = 0.5 * (local.min_ + local.max_);
+    const Eigen::Vector3d h = 0.5 * (local.max_ - local.min_);
+    const Eigen::Vector3d c_W = X_WB * c;
+    const Eigen::Vector3d h_W =
+        X_WB.linear().cwiseAbs() * h + Eigen::Vector3d::Constant(inflate);
+    aabb.min_ = c_W - h_W;
+    aabb.max_ = c_W + h_W;
+  }
+};
+
+// AABBs closer than `gap` along every axis (a necessary condition for the
+// bodies being closer than `gap`).
+bool aabbNear(const fcl::AABBd& a, const fcl::AABBd& b, double gap) {
+  return (a.min_.array() <= b.max_.array() + gap).all() &&
+         (b.min_.array() <= a.max_.array() + gap).all();
+}
+
+std::uint64_t meshHash(const TriangleMesh& mesh) {
+  // FNV-1a over the raw coordinates and indices: equal meshes hash equal.
+  std::uint64_t h = 1469598103934665603ull;
+  auto feed = [&h](const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  };
+  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  feed(&nv, sizeof nv);
+  feed(&nt, sizeof nt);
+  for (const auto& v : mesh.vertices) feed(v.data(), 3 * sizeof(double));
+  for (const auto& t : mesh.triangles) feed(t.data(), 3 * sizeof(int));
+  return h;
+}
+
+bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.vertices == b.vertices && a.triangles == b.triangles;
+}
+
+std::shared_ptr<Bvh> buildBvh(const TriangleMesh& mesh) {
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  auto bvh = std::make_shared<Bvh>();
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+// One BVH per distinct mesh (identical link meshes, movables loaded from the
+// same file): the BVH is the bulk of the memory.
+class BvhCache {
+ public:
+  std::shared_ptr<Bvh> get(const TriangleMesh& mesh) {
+    const std::uint64_t h = meshHash(mesh);
+    for (const auto& e : entries_) {
+      if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.bvh;
+    }
+    auto owned = std::make_unique<TriangleMesh>(mesh);
+    entries_.push_back({h, owned.get(), buildBvh(mesh)});
+    owned_.push_back(std::move(owned));
+    return entries_.back().bvh;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t hash;
+    const TriangleMesh* mesh;
+    std::shared_ptr<Bvh> bvh;
+  };
+  std::vector<Entry> entries_;
+  std::vector<std::unique_ptr<TriangleMesh>> owned_;
+};
+
+void checkMovable(const Scene& scene, int movable, const char* what) {
+  if (movable < 0 || movable >= static_cast<int>(scene.movables.size())) {
+    throw std::out_of_range(std::string("CollisionWorld::") + what + ": movable index " +
+                            std::to_string(movable) + " out of range (scene has " +
+                            std::to_string(scene.movables.size()) + ")");
+  }
+}
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  const Scene* scene = nullptr;
+  double padding = 0.0;
+
+  std::vector<std::unique_ptr<Body>> links;     // per link; null without geometry
+  std::vector<int> link_bodies;                 // links that have geometry
+  std::vector<std::unique_ptr<Body>> statics;   // per static; null for an empty mesh
+  std::vector<std::unique_ptr<Body>> movables;  // per movable, at its stored pose
+  std::vector<std::unique_ptr<Body>> probes;    // per movable, for queried/held poses
+  std::vector<Pose> poses;                      // stored movable poses
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> static_tree;
+
+  std::vector<std::pair<int, int>> self_pairs;  // link pairs checked for self-collision
+  std::vector<int> held_links;                  // links a held object is checked against
+
+  fcl::CollisionRequestd collision_request;  // boolean: one contact, no contact data
+  fcl::DistanceRequestd distance_request;    // no nearest points, unsigned
+
+  // FK scratch: reused so that a query does not allocate.
+  mutable std::vector<Pose> X_WL;
+
+  // State of one query.
+  struct Query {
+    CollisionReport* report = nullptr;
+    bool all_contacts = false;
+    bool hit = false;
+    // Records a colliding pair; true when the query can stop.
+    bool record(const BodyRef& a, const BodyRef& b) {
+      hit = true;
+      if (report) report->pairs.emplace_back(a, b);
+      return !all_contacts;
+    }
+  };
+
+  struct TreeQuery {
+    const Impl* impl;
+    const Body* body;
+    BodyRef ref;
+    Query* query;
+    bool stopped = false;
+  };
+
+  // Narrowphase for two bodies whose AABBs are already known to be near.
+  // Boolean overlap first; with padding, a separation distance that FCL prunes
+  // at `padding` (its result starts there), never a penetration depth.
+  bool pairCollides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
+    // A fresh result per pair: FCL's CollisionResult accumulates (fcl issue 576).
+    fcl::CollisionResultd result;
+    fcl::collide(&a, &b, collision_request, result);
+    if (result.isCollision()) return true;
+    if (padding <= 0.0) return false;
+    fcl::DistanceResultd dist(padding);
+    fcl::distance(&a, &b, distance_request, dist);
+    return dist.min_distance < padding;
+  }
+
+  bool pairNearAndCollides(const Body& a, const Body& b) const {
+    return aabbNear(a.getAABB(), b.getAABB(), padding) && pairCollides(a, b);
+  }
+
+  static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto* tq = static_cast<TreeQuery*>(data);
+    const fcl::CollisionObjectd* other = (o1 == tq->body) ? o2 : o1;
+    if (!tq->impl->pairCollides(*tq->body, *other)) return false;
+    const int s = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
+    tq->stopped = tq->query->record(tq->ref, {BodyRef::Kind::Static, s});
+    return tq->stopped;
+  }
+
+  // `body` vs every static; true when the query can stop.
+  bool againstStatics(const Body& body, const BodyRef& ref, Query& q) const {
+    if (!static_tree || static_tree->empty()) return false;
+    TreeQuery tq{this, &body, ref, &q};
+    static_tree->collide(const_cast<Body*>(&body), &tq, &Impl::treeCallback);
+    return tq.stopped;
+  }
+
+  void rebuildStaticTree() {
+    static_tree = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    std::vector<fcl::CollisionObjectd*> objects;
+    for (std::size_t i = 0; i < statics.size(); ++i) {
+      if (!statics[i]) continue;
+      // The tree's leaf boxes carry the padding, so the broadphase only hands
+      // over pairs whose AABBs come within `padding`.
+      statics[i]->setPose(scene->statics[i].X_WO, padding);
+      objects.push_back(statics[i].get());
+    }
+    static_tree->registerObjects(objects);
+    static_tree->setup();
+  }
+};
+
+CollisionWorld::CollisionWorld(const Scene& scene, double padding)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.scene = &scene;
+  if (!(padding >= 0.0) || !std::isfinite(padding)) {
+    throw std::invalid_argument("CollisionWorld: padding must be finite and >= 0, got " +
+                                std::to_string(padding));
+  }
+  w.padding = padding;
+  w.collision_request = fcl::CollisionRequestd(1, false);
+  w.distance_request = fcl::DistanceRequestd(false, false);
+
+  BvhCache cache;
+  const RobotModel& robot = scene.robot_model;
+
+  // Robot links: every shape tessellated and merged into one BVH per link, so
+  // all narrowphase work is mesh-mesh (exact triangle tests and distances;
+  // FCL 0.7's primitive-mesh paths go through GJK).
+  w.links.resize(robot.numLinks());
+  for (int i = 0; i < robot.numLinks(); ++i) {
+    const Link& link = robot.link(i);
+    TriangleMesh mesh;
+    for (const Shape& shape : link.collision) mesh.append(shape.toMesh());
+    if (mesh.empty()) continue;
+    w.links[i] = std::make_unique<Body>(cache.get(mesh));
+    w.links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    w.link_bodies.push_back(i);
+  }
+
+  w.statics.resize(scene.statics.size());
+  for (std::size_t i = 0; i < scene.statics.size(); ++i) {
+    if (scene.statics[i].mesh.empty()) continue;
+    w.statics[i] = std::make_unique<Body>(cache.get(scene.statics[i].mesh));
+    w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+  }
+  w.rebuildStaticTree();
+
+  w.movables.resize(scene.movables.size());
+  w.probes.resize(scene.movables.size());
+  w.poses.resize(scene.movables.size());
+  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+    w.poses[i] = scene.movables[i].X_WO;
+    if (scene.movables[i].mesh.empty()) continue;
+    auto bvh = cache.get(scene.movables[i].mesh);
+    w.movables[i] = std::make_unique<Body>(bvh);
+    w.probes[i] = std::make_unique<Body>(bvh);
+    w.movables[i]->setPose(w.poses[i]);
+  }
+
+  // Self-collision pairs, fixed once: adjacent links and the scene's
+  // disable_collisions pairs are never checked.
+  std::vector<char> disabled(static_cast<std::size_t>(robot.numLinks()) * robot.numLinks(), 0);
+  for (const auto& [a, b] : scene.robot.disable_collisions) {
+    const int ia = robot.linkIndex(a), ib = robot.linkIndex(b);
+    if (ia < 0 || ib < 0) continue;  // the scene loader reports unknown names
+    disabled[ia * robot.numLinks() + ib] = disabled[ib * robot.numLinks() + ia] = 1;
+  }
+  for (std::size_t x = 0; x < w.link_bodies.size(); ++x) {
+    for (std::size_t y = x + 1; y < w.link_bodies.size(); ++y) {
+      const int a = w.link_bodies[x], b = w.link_bodies[y];
+      if (robot.adjacent(a, b) || disabled[a * robot.numLinks() + b]) continue;
+      w.self_pairs.emplace_back(a, b);
+    }
+  }
+
+  std::vector<char> gripper(robot.numLinks(), 0);
+  for (const auto& name : scene.robot.gripper_links) {
+    const int i = robot.linkIndex(name);
+    if (i >= 0) gripper[i] = 1;
+  }
+  for (int i : w.link_bodies) {
+    if (!gripper[i]) w.held_links.push_back(i);
+  }
+  w.X_WL.reserve(robot.numLinks());
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+const Scene& CollisionWorld::scene() const { return *impl_->scene; }
+
+void CollisionWorld::setPadding(double padding) {
+  if (!(padding >= 0.0) || !std::isfinite(padding)) {
+    throw std::invalid_argument("CollisionWorld::setPadding: padding must be finite and >= 0, got " +
+                                std::to_string(padding));
+  }
+  if (padding == impl_->padding) return;
+  impl_->padding = padding;
+  impl_->rebuildStaticTree();
+}
+
+double CollisionWorld::padding() const { return impl_->padding; }
+
+void CollisionWorld::setObjectPose(int movable, const Pose& X_WO) {
+  checkMovable(*impl_->scene, movable, "setObjectPose");
+  impl_->poses[movable] = X_WO;
+  if (impl_->movables[movable]) impl_->movables[movable]->setPose(X_WO);
+}
+
+const Pose& CollisionWorld::objectPose(int movable) const {
+  checkMovable(*impl_->scene, movable, "objectPose");
+  return impl_->poses[movable];
+}
+
+void CollisionWorld::resetObjectPoses() {
+  for (std::size_t i = 0; i < impl_->poses.size(); ++i) {
+    setObjectPose(static_cast<int>(i), impl_->scene->movables[i].X_WO);
+  }
+}
+
+bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
+                                      CollisionReport* report) const {
+  const Impl& w = *impl_;
+  if (report) report->clear();
+  for (int m : query.movables) checkMovable(*w.scene, m, "robotInCollision");
+  if (query.held >= 0) checkMovable(*w.scene, query.held, "robotInCollision (held)");
+
+  w.scene->robot_model.forwardKinematics(q, w.X_WL);
+  for (int i : w.link_bodies) w.links[i]->setPose(w.X_WL[i]);
+
+  Impl::Query state{report, query.all_contacts};
+  const auto linkRef = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
+  const auto movableRef = [](int i) { return BodyRef{BodyRef::Kind::Movable, i}; };
+
+  if (query.statics) {
+    for (int i : w.link_bodies) {
+      if (w.againstStatics(*w.links[i], linkRef(i), state)) return true;
+    }
+  }
+
+  for (int m : query.movables) {
+    // The held object's stored pose is meaningless while it is carried.
+    if (m == query.held || !w.movables[m]) continue;
+    const Body& obj = *w.movables[m];
+    for (int i : w.link_bodies) {
+      if (w.pairNearAndCollides(*w.links[i], obj) && state.record(linkRef(i), movableRef(m))) {
+        return true;
+      }
+    }
+  }
+
+  if (query.self) {
+    for (const auto& [a, b] : w.self_pairs) {
+      if (w.pairNearAndCollides(*w.links[a], *w.links[b]) &&
+          state.record(linkRef(a), linkRef(b))) {
+        return true;
+      }
+    }
+  }
+
+  if (query.held >= 0 && w.probes[query.held]) {
+    const int h = query.held;
+    Body& held = *w.probes[h];
+    held.setPose(w.X_WL[w.scene->robot_model.endEffector()] * query.X_EO);
+    if (query.statics && w.againstStatics(held, movableRef(h), state)) return true;
+    for (int m : query.movables) {
+      if (m == h || !w.movables[m]) continue;
+      if (w.pairNearAndCollides(held, *w.movables[m]) && state.record(movableRef(h), movableRef(m))) {
+        return true;
+      }
+    }
+    for (int i : w.held_links) {
+      if (w.pairNearAndCollides(*w.links[i], held) && state.record(linkRef(i), movableRef(h))) {
+        return true;
+      }
+    }
+  }
+  return state.hit;
+}
+
+bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const ObjectQuery& query,
+                                       CollisionReport* report) const {
+  const Impl& w = *impl_;
+  if (report) report->clear();
+  checkMovable(*w.scene, movable, "objectInCollision");
+  for (int m : query.movables) checkMovable(*w.scene, m, "objectInCollision");
+  if (!w.probes[movable]) return false;
+
+  Body& probe = *w.probes[movable];
+  probe.setPose(X_WO);
+  const BodyRef self{BodyRef::Kind::Movable, movable};
+  Impl::Query state{report, query.all_contacts};
+  if (query.statics && w.againstStatics(probe, self, state)) return true;
+  for (int m : query.movables) {
+    if (m == movable || !w.movables[m]) continue;
+    if (w.pairNearAndCollides(probe, *w.movables[m]) &&
+        state.record(self, BodyRef{BodyRef::Kind::Movable, m})) {
+      return true;
+    }
+  }
+  return state.hit;
+}
+
+std::string CollisionWorld::describe(const BodyRef& body) const {
+  const Scene& s = *impl_->scene;
+  const int i = body.index;
+  switch (body.kind) {
+    case BodyRef::Kind::RobotLink:
+      if (i >= 0 && i < s.robot_model.numLinks()) return "link '" + s.robot_model.link(i).name + "'";
+      return "link #" + std::to_string(i);
+    case BodyRef::Kind::Static:
+      if (i >= 0 && i < static_cast<int>(s.statics.size())) return "static '" + s.statics[i].name + "'";
+      return "static #" + std::to_string(i);
+    case BodyRef::Kind::Movable:
+      if (i >= 0 && i < static_cast<int>(s.movables.size())) {
+        return "movable '" + s.movables[i].name + "'";
+      }
+      return "movable #" + std::to_string(i);
+  }
+  return "unknown body";
+}
+
+std::string CollisionWorld::describe(const CollisionReport& report) const {
+  if (report.pairs.empty()) return "no collision";
+  std::string out;
+  for (const auto& [a, b] : report.pairs) {
+    if (!out.empty()) out += ", ";
+    out += describe(a) + " vs " + describe(b);
+  }
+  return out;
+}
+
+}  // namespace rsc

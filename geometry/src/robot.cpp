@@ -1,0 +1,230 @@
+// RobotModel kinematics and topology: chain selection, forward kinematics,
+// geometric Jacobian, adjacency. URDF loading lives in robot_urdf.cpp.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/robot.h"
+
+namespace rsc {
+namespace {
+
+// Transform of a joint's child link in its parent link for joint value v.
+Pose jointMotion(const Joint& joint, double v) {
+  Pose X_PC = joint.X_PJ;
+  switch (joint.type) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      X_PC.linear() = joint.X_PJ.linear() * Eigen::AngleAxisd(v, joint.axis).toRotationMatrix();
+      break;
+    case JointType::Prismatic:
+      X_PC.translation() += joint.X_PJ.linear() * (v * joint.axis);
+      break;
+    case JointType::Fixed:
+      break;
+  }
+  return X_PC;
+}
+
+}  // namespace
+
+TriangleMesh Shape::toMesh() const {
+  switch (kind) {
+    case Kind::Box:
+      return makeBox(box_size).transformed(X_LS);
+    case Kind::Cylinder:
+      return makeCylinder(radius, length).transformed(X_LS);
+    case Kind::Sphere:
+      return makeSphere(radius).transformed(X_LS);
+    case Kind::Mesh:
+      return mesh ? mesh->transformed(X_LS) : TriangleMesh{};
+  }
+  return {};
+}
+
+int RobotModel::linkIndex(const std::string& name) const {
+  for (int i = 0; i < numLinks(); ++i) {
+    if (links_[i].name == name) return i;
+  }
+  return -1;
+}
+
+int RobotModel::jointIndex(const std::string& name) const {
+  for (int i = 0; i < numJoints(); ++i) {
+    if (joints_[i].name == name) return i;
+  }
+  return -1;
+}
+
+void RobotModel::finalizeTopology() {
+  const int n = numLinks();
+  // Union links over fixed joints; group ids are numbered in link order.
+  rigid_group_.assign(n, -1);
+  num_groups_ = 0;
+  for (int l = 0; l < n; ++l) {
+    const int pj = links_[l].parent_joint;
+    if (pj >= 0 && joints_[pj].type == JointType::Fixed) {
+      // Depth-first numbering puts the parent before the child.
+      rigid_group_[l] = rigid_group_[joints_[pj].parent_link];
+    } else {
+      rigid_group_[l] = num_groups_++;
+    }
+  }
+  group_adjacent_.assign(static_cast<size_t>(num_groups_) * num_groups_, 0);
+  for (int g = 0; g < num_groups_; ++g) group_adjacent_[g * num_groups_ + g] = 1;
+  for (const Joint& j : joints_) {
+    if (j.type == JointType::Fixed) continue;
+    const int a = rigid_group_[j.parent_link];
+    const int b = rigid_group_[j.child_link];
+    group_adjacent_[a * num_groups_ + b] = 1;
+    group_adjacent_[b * num_groups_ + a] = 1;
+  }
+
+  default_joint_value_.assign(joints_.size(), 0.0);
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    default_joint_value_[j] = std::clamp(0.0, joints_[j].lower, joints_[j].upper);
+  }
+
+  // Default end effector: follow the first child joint down to a leaf.
+  int link = root_;
+  while (!links_[link].child_joints.empty()) {
+    link = joints_[links_[link].child_joints.front()].child_link;
+  }
+  setEndEffector(links_[link].name);
+}
+
+void RobotModel::setEndEffector(const std::string& link_name) {
+  const int ee = linkIndex(link_name);
+  if (ee < 0) {
+    throw InputError(source_.string(), "no link named '" + link_name + "' in robot '" + name_ + "'",
+                     -1, "end effector");
+  }
+  end_effector_ = ee;
+  chain_joints_.clear();
+  for (int l = ee; links_[l].parent_joint >= 0; l = joints_[links_[l].parent_joint].parent_link) {
+    chain_joints_.push_back(links_[l].parent_joint);
+  }
+  std::reverse(chain_joints_.begin(), chain_joints_.end());
+  planning_joints_.clear();
+  joint_to_q_.assign(joints_.size(), -1);
+  for (int j : chain_joints_) {
+    if (joints_[j].type == JointType::Fixed) continue;
+    joint_to_q_[j] = static_cast<int>(planning_joints_.size());
+    planning_joints_.push_back(j);
+  }
+}
+
+std::vector<std::string> RobotModel::planningJointNames() const {
+  std::vector<std::string> names;
+  names.reserve(planning_joints_.size());
+  for (int j : planning_joints_) names.push_back(joints_[j].name);
+  return names;
+}
+
+Eigen::VectorXd RobotModel::lowerLimits() const {
+  Eigen::VectorXd v(dof());
+  for (int i = 0; i < dof(); ++i) v[i] = joints_[planning_joints_[i]].lower;
+  return v;
+}
+
+Eigen::VectorXd RobotModel::upperLimits() const {
+  Eigen::VectorXd v(dof());
+  for (int i = 0; i < dof(); ++i) v[i] = joints_[planning_joints_[i]].upper;
+  return v;
+}
+
+bool RobotModel::withinLimits(const Eigen::VectorXd& q, double tolerance) const {
+  if (q.size() != dof()) return false;
+  for (int i = 0; i < dof(); ++i) {
+    const Joint& j = joints_[planning_joints_[i]];
+    // Written so that NaN fails.
+    if (!std::isfinite(q[i]) || !(q[i] >= j.lower - tolerance && q[i] <= j.upper + tolerance)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void RobotModel::checkConfiguration(const Eigen::VectorXd& q, const char* caller) const {
+  if (q.size() != dof()) {
+    throw std::invalid_argument(std::string("RobotModel::") + caller + ": configuration has " +
+                                std::to_string(q.size()) + " values, robot '" + name_ + "' has " +
+                                std::to_string(dof()) + " planning joints");
+  }
+}
+
+double RobotModel::jointValue(int j, const Eigen::VectorXd& q) const {
+  const int qi = joint_to_q_[j];
+  return qi >= 0 ? q[qi] : default_joint_value_[j];
+}
+
+void RobotModel::forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& X_WL) const {
+  checkConfiguration(q, "forwardKinematics");
+  X_WL.resize(links_.size());
+  X_WL[root_] = X_WB_;
+  // Joint order is topological (see the class comment).
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    const Joint& joint = joints_[j];
+    X_WL[joint.child_link] =
+        X_WL[joint.parent_link] * jointMotion(joint, jointValue(static_cast<int>(j), q));
+  }
+}
+
+Pose RobotModel::linkPose(const Eigen::VectorXd& q, int link) const {
+  checkConfiguration(q, "linkPose");
+  if (link < 0 || link >= numLinks()) {
+    throw std::out_of_range("RobotModel::linkPose: link index " + std::to_string(link) +
+                            " out of range");
+  }
+  // Compose from the link up to the root: X_WL = X_WB * X_1 * ... * X_k.
+  Pose X = Pose::Identity();
+  for (int l = link; links_[l].parent_joint >= 0;) {
+    const int j = links_[l].parent_joint;
+    X = jointMotion(joints_[j], jointValue(j, q)) * X;
+    l = joints_[j].parent_link;
+  }
+  return X_WB_ * X;
+}
+
+Eigen::MatrixXd RobotModel::jacobian(const Eigen::VectorXd& q) const {
+  checkConfiguration(q, "jacobian");
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, dof());
+  // First pass: walk the chain, leaving each planning joint's world axis in
+  // rows 3-5 and its world origin in rows 0-2; the EE origin is known after.
+  Pose X = X_WB_;
+  for (int j : chain_joints_) {
+    const Joint& joint = joints_[j];
+    const int qi = joint_to_q_[j];
+    if (qi >= 0) {
+      const Pose X_WJ = X * joint.X_PJ;
+      J.block<3, 1>(0, qi) = X_WJ.translation();
+      J.block<3, 1>(3, qi) = X_WJ.linear() * joint.axis;
+    }
+    X = X * jointMotion(joint, jointValue(j, q));
+  }
+  const Eigen::Vector3d p_WE = X.translation();
+  for (int i = 0; i < dof(); ++i) {
+    const Eigen::Vector3d axis_W = J.block<3, 1>(3, i);
+    if (joints_[planning_joints_[i]].type == JointType::Prismatic) {
+      J.block<3, 1>(0, i) = axis_W;
+      J.block<3, 1>(3, i).setZero();
+    } else {
+      const Eigen::Vector3d p_WJ = J.block<3, 1>(0, i);
+      J.block<3, 1>(0, i) = axis_W.cross(p_WE - p_WJ);
+    }
+  }
+  return J;
+}
+
+bool RobotModel::adjacent(int link_a, int link_b) const {
+  if (link_a < 0 || link_a >= numLinks() || link_b < 0 || link_b >= numLinks()) {
+    throw std::out_of_range("RobotModel::adjacent: link index out of range");
+  }
+  const int a = rigid_group_[link_a];
+  const int b = rigid_group_[link_b];
+  return group_adjacent_[static_cast<size_t>(a) * num_groups_ + b] != 0;
+}
+
+}  // namespace rsc

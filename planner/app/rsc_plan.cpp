@@ -1,0 +1,139 @@
+// rsc-plan SCENE_DIR: loads a scene and its preprocessed cache, runs RSC and
+// writes the plan (JSON). Exit codes: 0 solved, 2 bad input, 3 no plan within
+// the limits, 1 internal error.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/cache/cache_error.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/plan.h"
+#include "rsc/planner/rsc.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// rsc-preprocess lives beside rsc-plan in the build tree (preprocess/) or in
+// the same folder when installed; the planner never links it.
+fs::path findPreprocessor(const char* argv0) {
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) self = fs::absolute(argv0);
+  const fs::path dir = self.parent_path();
+  for (const fs::path& p : {dir / "rsc-preprocess", dir.parent_path() / "preprocess" / "rsc-preprocess"})
+    if (fs::exists(p)) return p;
+  return "rsc-preprocess";
+}
+
+int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::path& cache) {
+  std::fprintf(stderr, "rsc-plan: rebuilding the cache with %s\n", exe.c_str());
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    const std::string s = scene_dir.string(), c = cache.string();
+    execlp(exe.c_str(), exe.c_str(), s.c_str(), "--out", c.c_str(), "--force",
+           static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Plans manipulation among movable obstacles with ResolveSpatialConstraints (RSC).\n"
+      "Exit codes: 0 solved, 2 bad input or usage, 3 no plan within the limits, 1 internal error."};
+  std::string scene_dir, cache_path, out_path;
+  rsc::RscOptions opt;
+  bool rebuild = false, quiet = false, reproducible = false;
+  app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
+  app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
+      ->capture_default_str();
+  app.add_option("--time-limit", opt.time_limit, "seconds for the whole search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("-o,--output", out_path, "plan file to write (JSON)");
+  app.add_option("--padding", opt.padding, "clearance of robot links from obstacles (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
+  app.add_flag("--reproducible", reproducible,
+               "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : (code == 0 ? 0 : rsc::kExitBadInput);
+  }
+
+  try {
+    const auto t_load0 = std::chrono::steady_clock::now();
+    const rsc::Scene scene = rsc::loadScene(scene_dir);
+    const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
+    rsc::SceneArtifacts artifacts;
+    try {
+      if (!fs::exists(cache))
+        throw rsc::CacheError(rsc::CacheErrorKind::kNotFound, cache.string(),
+                              "no cache: run rsc-preprocess " + scene_dir + " first (or pass --rebuild-cache)");
+      artifacts = rsc::loadArtifacts(cache, scene);
+    } catch (const rsc::CacheError& e) {
+      if (!rebuild) {
+        std::fprintf(stderr, "rsc-plan: %s\n", e.what());
+        return rsc::kExitBadInput;
+      }
+      const int rc = runPreprocessor(findPreprocessor(argv[0]), scene_dir, cache);
+      if (rc != 0) {
+        std::fprintf(stderr, "rsc-plan: rsc-preprocess failed (exit %d)\n", rc);
+        return rc == rsc::kExitBadInput ? rsc::kExitBadInput : rsc::kExitInternal;
+      }
+      artifacts = rsc::loadArtifacts(cache, scene);
+    }
+    const double t_load =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load0).count();
+
+    const rsc::RscResult result = rsc::planRsc(scene, artifacts, opt);
+    const rsc::PlanStats& st = result.plan.stats;
+    if (result.status == rsc::RscStatus::Solved) {
+      if (!out_path.empty()) rsc::writePlan(out_path, result.plan, {reproducible});
+      if (!quiet) {
+        std::printf("%s: solved (seed %llu) in %.3f s, %zu steps\n", scene.name.c_str(),
+                    static_cast<unsigned long long>(st.seed), st.t_total, result.plan.steps.size());
+        std::printf("  objects moved (%zu):", result.plan.objects_moved.size());
+        for (const auto& o : result.plan.objects_moved) std::printf(" %s", o.c_str());
+        std::printf("\n  time [s]: rrt %.4f  sv %.4f  place %.4f  M %.4f  N %.4f  grasp %.4f"
+                    "  (load %.4f)\n",
+                    st.t_rrt, st.t_sv, st.t_place, st.t_M, st.t_N, st.t_grasp, t_load);
+        std::printf("  search: %d round(s), %d node(s), %d RRT call(s), %lld collision checks\n",
+                    st.rounds, st.nodes, st.rrt_calls, st.collision_checks);
+        if (!out_path.empty()) std::printf("  plan written to %s\n", out_path.c_str());
+      }
+      return rsc::kExitOk;
+    }
+    std::fprintf(stderr, "rsc-plan: %s: no plan: %s\n", scene.name.c_str(), result.message.c_str());
+    return rsc::kExitNoPlan;
+  } catch (const rsc::InputError& e) {
+    std::fprintf(stderr, "rsc-plan: %s\n", e.what());
+    return rsc::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsc-plan: internal error: %s\n", e.what());
+    return rsc::kExitInternal;
+  }
+}

@@ -1,0 +1,60 @@
+#pragma once
+// ResolveSpatialConstraints (paper Fig. 4): a reverse-time, depth-first search
+// over orderings of blocking objects. Each node samples the Manipulate path of
+// one object and the Navigate path to the next object's grasp, adds their
+// swept volume to C_V and recurses into the objects that block them. With the
+// additions of DESIGN.md: the first Navigate from the robot's start is checked
+// for blockers too; an object resting on another moves before its support;
+// when every ordering has failed, new path and placement samples are drawn
+// (used goals dropped, placement choice biased away from earlier samples)
+// until the time limit. Deterministic for a seed.
+#include <cstdint>
+#include <string>
+
+#include "rsc/planner/plan.h"
+
+namespace rsc {
+
+struct Scene;
+struct SceneArtifacts;
+
+struct RscOptions {
+  std::uint64_t seed = 1;
+  double time_limit = 30.0;  // seconds, whole search
+  // Robot links are kept this far from obstacles (metres).
+  double padding = 0.01;
+  // The held object is kept this far from obstacles (smaller than the gap
+  // between a resting object and its support).
+  double object_padding = 0.0005;
+  // Largest displacement (metres) of any robot or held-object point between
+  // two collision checks along a path.
+  double check_step = 0.01;
+  // Bounded effort per RRT call (iterations), then backtrack.
+  int rrt_iterations = 3000;
+  // Goal-set sizes for the multi-goal plans.
+  int max_grasp_goals = 8;
+  int max_placement_goals = 6;
+  // IK solutions tried per grasp/placement.
+  int ik_solutions = 2;
+  // Limit on RSC nodes per sampling round (0: none).
+  int max_nodes_per_round = 400;
+  // Swept volumes: the growth budget of a hull before subdividing (metres).
+  double sweep_inflation = 0.01;
+  // Paper-faithful variants (for rsc-bench --mode paper).
+  bool discrete_swept_volume = false;
+};
+
+enum class RscStatus { Solved, TimeLimit, Infeasible };
+
+struct RscResult {
+  RscStatus status = RscStatus::Infeasible;
+  Plan plan;            // steps empty unless solved; stats always filled
+  std::string message;  // what was tried, for a failure
+};
+
+// Throws InputError when the scene and artefacts disagree (a stale cache that
+// slipped through, a goal pose without IK solutions is not an error but a
+// failure result).
+RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+
+}  // namespace rsc

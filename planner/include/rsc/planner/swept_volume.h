@@ -1,0 +1,80 @@
+#pragma once
+// Conservative swept volumes (paper Sec. VII-A, C_V): per joint-space path
+// segment, the convex hull of each link hull (and of the held object's hull)
+// at both ends of the segment, grown by a proven bound on how far the true
+// sweep strays from the chord; segments are subdivided until that bound is
+// within the budget. The set of volumes answers "does this object, at this
+// pose, intersect C_V?" through an FCL broadphase structure (in the .cpp).
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/geometry/mesh.h"
+#include "rsc/geometry/pose.h"
+#include "rsc/geometry/robot.h"
+
+namespace rsc {
+
+struct LinkArtifacts;
+
+struct SweepOptions {
+  // Largest growth (metres) a hull may get; a segment whose deviation bound
+  // exceeds it is subdivided.
+  double max_inflation = 0.01;
+  // Hard cap on subdivisions of one segment.
+  int max_subdivisions = 64;
+};
+
+// One convex volume of C_V, in world coordinates.
+struct SweptHull {
+  TriangleMesh hull;     // closed, convex, outward
+  int link = -1;         // robot link, or -1 for the held object
+};
+
+class SweepBuilder {
+ public:
+  // `links`: per robot link, its hull (link frame) and lever bounds. Both
+  // must outlive the builder.
+  SweepBuilder(const RobotModel& robot, const std::vector<LinkArtifacts>& links,
+               SweepOptions options = {});
+
+  // Appends the conservative swept hulls of every link with geometry (and of
+  // `held_hull_E`, a hull in the end-effector frame, when not null) along the
+  // piecewise-linear joint-space path.
+  void sweepPath(const std::vector<Eigen::VectorXd>& path, const TriangleMesh* held_hull_E,
+                 std::vector<SweptHull>& out) const;
+
+ private:
+  const RobotModel& robot_;
+  const std::vector<LinkArtifacts>& links_;
+  SweepOptions options_;
+};
+
+// C_V: an append-only stack of volumes with truncation for backtracking.
+class SweptVolumeSet {
+ public:
+  SweptVolumeSet();
+  ~SweptVolumeSet();
+  SweptVolumeSet(SweptVolumeSet&&) noexcept;
+  SweptVolumeSet& operator=(SweptVolumeSet&&) noexcept;
+
+  std::size_t size() const;
+  void add(std::vector<SweptHull> hulls);
+  // Drops everything added after the set had `n` volumes.
+  void truncate(std::size_t n);
+  // Registers a query mesh (in its own frame) once, building its BVH; returns
+  // its id. Query meshes survive truncate().
+  int addQueryMesh(const TriangleMesh& mesh);
+  // Whether query mesh `id` placed at X_W intersects any volume (boolean
+  // overlap; touching may count either way).
+  bool intersects(int query_mesh, const Pose& X_W) const;
+  const SweptHull& volume(std::size_t i) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rsc

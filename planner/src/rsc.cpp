@@ -1,0 +1,610 @@
+#include "rsc/planner/rsc.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/ik.h"
+#include "rsc/planner/motion_planner.h"
+#include "rsc/planner/swept_volume.h"
+
+namespace rsc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Config = Eigen::VectorXd;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Adds the elapsed time to an accumulator when it goes out of scope.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& acc) : acc_(acc), t0_(Clock::now()) {}
+  ~ScopedTimer() { acc_ += secondsSince(t0_); }
+
+ private:
+  double& acc_;
+  Clock::time_point t0_;
+};
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+// An object the gripper may touch while the end effector is within the
+// approach length of one grasp pose (DESIGN.md "Validity").
+struct TouchAllowance {
+  int object = -1;
+  Pose X_WO = Pose::Identity();
+  std::vector<Pose> X_WG;  // grasp poses of the end effector near which touching is allowed
+};
+
+struct Counters {
+  int grasp_fail = 0, place_fail = 0, manip_fail = 0, nav_fail = 0, stack_fail = 0;
+  int node_limit = 0;
+};
+
+class Search {
+ public:
+  Search(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options)
+      : scene_(scene),
+        art_(artifacts),
+        opt_(options),
+        robot_(scene.robot_model),
+        world_(scene, options.padding),
+        object_world_(scene, options.object_padding),
+        ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
+        rng_(options.seed),
+        sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
+    if (artifacts.objects.size() != scene.movables.size() ||
+        artifacts.links.size() != static_cast<size_t>(robot_.numLinks()))
+      throw InputError(scene.file.string(), "cache does not match the scene (object or link count)");
+    const int n = robot_.dof();
+    lower_ = robot_.lowerLimits();
+    upper_ = robot_.upperLimits();
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(lower_[i])) lower_[i] = std::min(-M_PI, scene.robot.start[i]);
+      if (!std::isfinite(upper_[i])) upper_[i] = std::max(M_PI, scene.robot.start[i]);
+    }
+    computeWeights();
+    for (const auto& obj : art_.objects) query_mesh_.push_back(cv_.addQueryMesh(obj.hull));
+    penalty_.resize(scene.movables.size());
+    for (size_t i = 0; i < scene.movables.size(); ++i)
+      penalty_[i].assign(art_.objects[i].placements.size(), 0);
+  }
+
+  RscResult run();
+
+ private:
+  static IkOptions ikOptions(const RobotModel& robot) {
+    IkOptions o;
+    o.restarts = 8;
+    return o;
+  }
+
+  void computeWeights();
+  bool timeUp() const { return Clock::now() >= deadline_; }
+
+  // --- validity -----------------------------------------------------------
+  bool touchAllowed(const Config& q, const TouchAllowance& t) const;
+  bool navValid(const Config& q, const std::vector<int>& obstacles,
+                const std::vector<TouchAllowance>& touch);
+  bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
+
+  // --- RSC -----------------------------------------------------------------
+  struct Grasped {
+    Config q;
+    int grasp = -1;
+    std::vector<Config> path;  // from the robot's start (the candidate first Navigate)
+  };
+  std::optional<Grasped> planGrasp(int oc, const std::vector<int>& fut);
+  struct PlacementGoal {
+    Config q;
+    Pose X_WO;
+    int candidate = -1;  // index into the object's placements, -1 for the goal pose
+  };
+  std::vector<PlacementGoal> findPlacements(int oc, int grasp, const Config& r_t,
+                                            const std::vector<int>& fut);
+  std::vector<int> identifyBlocking(const std::vector<Config>& path, int held, const Pose& X_EO,
+                                    const std::vector<int>& exclude);
+  bool node(int oc, const std::vector<int>& past, const std::vector<int>& fut,
+            const std::optional<Config>& r_next, int next_object, int next_grasp,
+            std::vector<PlanStep>& out);
+
+  MotionResult plan(const Config& start, const std::vector<Config>& goals,
+                    const std::function<bool(const Config&)>& valid, bool held, double& t_acc);
+  std::vector<Config> densify(const std::vector<Config>& path, bool held) const;
+
+  const Scene& scene_;
+  const SceneArtifacts& art_;
+  RscOptions opt_;
+  const RobotModel& robot_;
+  CollisionWorld world_;
+  CollisionWorld object_world_;
+  std::unique_ptr<IkSolver> ik_;
+  std::mt19937_64 rng_;
+  SweepBuilder sweeper_;
+  SweptVolumeSet cv_;
+  std::vector<int> query_mesh_;
+  std::vector<std::vector<int>> penalty_;  // per object, per placement candidate
+  Config lower_, upper_;
+  Config weights_, held_weights_;
+  PlanStats stats_;
+  Counters counters_;
+  std::vector<std::string> blockers_seen_;
+  Clock::time_point deadline_;
+  int nodes_this_round_ = 0;
+};
+
+// Per-joint bound on how fast any robot point (weights_) or any point of a held
+// object (held_weights_) moves per unit of that joint, so the weighted metric
+// bounds displacement.
+void Search::computeWeights() {
+  const int n = robot_.dof();
+  weights_ = Config::Constant(n, 1e-3);
+  for (const auto& link : art_.links)
+    for (int j = 0; j < n && j < static_cast<int>(link.lever.size()); ++j)
+      weights_[j] = std::max(weights_[j], link.lever[j]);
+  // Reach from each planning joint to the end effector along the chain, plus
+  // the largest held object.
+  double r_obj = 0.0;
+  for (size_t i = 0; i < art_.objects.size(); ++i)
+    for (const auto& g : scene_.movables[i].grasps)
+      for (const auto& v : art_.objects[i].hull.vertices)
+        r_obj = std::max(r_obj, (g.inverse() * v).norm());
+  held_weights_ = weights_;
+  const auto& pj = robot_.planningJoints();
+  for (int j = 0; j < n; ++j) {
+    const Joint& jt = robot_.joint(pj[j]);
+    if (jt.type == JointType::Prismatic) continue;
+    // Sum of joint-origin offsets from this joint down to the end effector.
+    double reach = 0.0;
+    int link = robot_.endEffector();
+    while (link >= 0 && robot_.link(link).parent_joint >= 0) {
+      const int ji = robot_.link(link).parent_joint;
+      if (ji == pj[j]) break;
+      const Joint& J = robot_.joint(ji);
+      reach += J.X_PJ.translation().norm();
+      if (J.type == JointType::Prismatic) reach += std::max(std::abs(J.lower), std::abs(J.upper));
+      link = J.parent_link;
+    }
+    held_weights_[j] = std::max(held_weights_[j], reach + r_obj);
+  }
+}
+
+bool Search::touchAllowed(const Config& q, const TouchAllowance& t) const {
+  const Eigen::Vector3d p_WE = robot_.endEffectorPose(q).translation();
+  for (const Pose& X_WG : t.X_WG)
+    if ((X_WG.translation() - p_WE).norm() <= scene_.robot.approach_length) return true;
+  return false;
+}
+
+bool Search::navValid(const Config& q, const std::vector<int>& obstacles,
+                      const std::vector<TouchAllowance>& touch) {
+  ++stats_.collision_checks;
+  RobotQuery rq;
+  rq.movables.reserve(obstacles.size());
+  for (int o : obstacles) {
+    bool exempt = false;
+    for (const auto& t : touch) exempt |= t.object == o;
+    if (!exempt) rq.movables.push_back(o);
+  }
+  if (world_.robotInCollision(q, rq)) return false;
+  for (const auto& t : touch) {
+    RobotQuery tq;
+    tq.statics = false;
+    tq.self = false;
+    if (touchAllowed(q, t)) {
+      // Only the non-gripper links must stay clear: check the object as if held.
+      tq.held = t.object;
+      tq.X_EO = robot_.endEffectorPose(q).inverse() * t.X_WO;
+    } else {
+      tq.movables = {t.object};
+    }
+    if (world_.robotInCollision(q, tq)) return false;
+  }
+  return true;
+}
+
+bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
+                        const std::vector<int>& obstacles) {
+  ++stats_.collision_checks;
+  RobotQuery rq;
+  rq.movables = obstacles;
+  if (world_.robotInCollision(q, rq)) return false;
+  RobotQuery hq;
+  hq.self = false;
+  hq.movables = obstacles;
+  hq.held = held;
+  hq.X_EO = X_EO;
+  return !object_world_.robotInCollision(q, hq);
+}
+
+MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
+                          const std::function<bool(const Config&)>& valid, bool held,
+                          double& t_acc) {
+  MotionRequest req;
+  req.start = start;
+  req.goals = goals;
+  req.is_valid = valid;
+  req.lower = lower_;
+  req.upper = upper_;
+  req.joint_weights = held ? held_weights_ : weights_;
+  req.resolution = opt_.check_step / std::sqrt(static_cast<double>(robot_.dof()));
+  req.max_iterations = opt_.rrt_iterations;
+  req.time_limit = std::max(0.05, std::chrono::duration<double>(deadline_ - Clock::now()).count());
+  const auto t0 = Clock::now();
+  MotionResult r = planMotion(req, rng_);
+  const double dt = secondsSince(t0);
+  t_acc += dt;
+  stats_.t_rrt += dt;
+  ++stats_.rrt_calls;
+  stats_.rrt_iterations += r.iterations;
+  return r;
+}
+
+// Waypoints so close that no robot (or held-object) point moves more than
+// check_step between consecutive ones: for exact blocking checks.
+std::vector<Config> Search::densify(const std::vector<Config>& path, bool held) const {
+  const Config& w = held ? held_weights_ : weights_;
+  std::vector<Config> out;
+  if (path.empty()) return out;
+  out.push_back(path.front());
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Config d = path[i] - path[i - 1];
+    const double disp = (w.array() * d.array().abs()).sum();
+    const int n = std::max(1, static_cast<int>(std::ceil(disp / opt_.check_step)));
+    for (int k = 1; k <= n; ++k) out.push_back(path[i - 1] + d * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
+std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>& fut) {
+  ScopedTimer timer(stats_.t_grasp);
+  const MovableObject& obj = scene_.movables[oc];
+  const ObjectArtifacts& oa = art_.objects[oc];
+  // Grasps in a random order so that rounds differ; blocked approaches skipped.
+  std::vector<int> clear;
+  for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g)
+    if (g >= static_cast<int>(oa.initial_grasp_clear.size()) || oa.initial_grasp_clear[g])
+      clear.push_back(g);
+  std::shuffle(clear.begin(), clear.end(), rng_);
+  TouchAllowance touch{oc, obj.X_WO, {}};
+  for (int g : clear) touch.X_WG.push_back(obj.X_WO * obj.grasps[g]);
+  std::vector<Config> goals;
+  std::vector<int> goal_grasp;
+  for (int g : clear) {
+    const Pose X_WG = obj.X_WO * obj.grasps[g];
+    const TouchAllowance single{oc, obj.X_WO, {X_WG}};
+    for (const Config& q : ik_->solveAll(X_WG, scene_.robot.start, rng_, opt_.ik_solutions)) {
+      if (!navValid(q, fut, {single})) continue;
+      goals.push_back(q);
+      goal_grasp.push_back(g);
+      if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
+    }
+    if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
+  }
+  if (goals.empty()) return std::nullopt;
+  auto valid = [&](const Config& q) { return navValid(q, fut, {touch}); };
+  MotionResult r = plan(scene_.robot.start, goals, valid, false, stats_.t_grasp);
+  if (!r.solved) return std::nullopt;
+  const int g = goal_grasp[r.goal_index];
+  // Touching is allowed only near the grasp actually used: re-check with it.
+  const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
+  auto valid_used = [&](const Config& q) { return navValid(q, fut, {used}); };
+  if (firstInvalidSegment(r.path, valid_used,
+                          opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
+                          &weights_) >= 0)
+    return std::nullopt;
+  return Grasped{r.path.back(), g, std::move(r.path)};
+}
+
+std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, const Config& r_t,
+                                                          const std::vector<int>& fut) {
+  ScopedTimer timer(stats_.t_place);
+  const MovableObject& obj = scene_.movables[oc];
+  const ObjectArtifacts& oa = art_.objects[oc];
+  std::vector<PlacementGoal> out;
+  // Every other movable at its initial pose.
+  ObjectQuery oq;
+  oq.statics = false;
+  for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+    if (i != oc) oq.movables.push_back(i);
+
+  auto tryPose = [&](const Pose& X_WO, int candidate) {
+    if (cv_.intersects(query_mesh_[oc], X_WO)) return;
+    if (object_world_.objectInCollision(oc, X_WO, oq)) return;
+    const Pose X_WG = X_WO * obj.grasps[grasp];
+    const TouchAllowance touch{oc, X_WO, {X_WG}};
+    world_.setObjectPose(oc, X_WO);
+    for (const Config& q : ik_->solveAll(X_WG, r_t, rng_, opt_.ik_solutions)) {
+      if (navValid(q, fut, {touch})) {
+        out.push_back({q, X_WO, candidate});
+        break;
+      }
+    }
+    world_.setObjectPose(oc, obj.X_WO);
+  };
+
+  if (oc == scene_.goal.object_index) {
+    tryPose(scene_.goal.X_WO, -1);
+    return out;
+  }
+  // Candidates with a clear approach for this grasp, least used first, then random.
+  std::vector<std::pair<std::pair<int, std::uint64_t>, int>> order;
+  for (size_t c = 0; c < oa.placements.size(); ++c) {
+    const auto& pc = oa.placements[c];
+    if (grasp < static_cast<int>(pc.grasp_clear.size()) && !pc.grasp_clear[grasp]) continue;
+    order.push_back({{penalty_[oc][c], rng_()}, static_cast<int>(c)});
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [key, c] : order) {
+    tryPose(oa.placements[c].X_WO, c);
+    if (static_cast<int>(out.size()) >= opt_.max_placement_goals || timeUp()) break;
+  }
+  return out;
+}
+
+std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int held,
+                                          const Pose& X_EO, const std::vector<int>& exclude) {
+  std::vector<int> candidates;
+  for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+    if (!contains(exclude, i)) candidates.push_back(i);
+  std::vector<int> found;
+  if (candidates.empty() || path.empty()) return found;
+  CollisionReport report;
+  for (const Config& q : densify(path, held >= 0)) {
+    RobotQuery rq;
+    rq.statics = false;
+    rq.self = false;
+    rq.all_contacts = true;
+    for (int c : candidates)
+      if (!contains(found, c)) rq.movables.push_back(c);
+    if (rq.movables.empty()) break;
+    ++stats_.collision_checks;
+    if (world_.robotInCollision(q, rq, &report)) {
+      for (const auto& [a, b] : report.pairs)
+        for (const BodyRef& body : {a, b})
+          if (body.kind == BodyRef::Kind::Movable && !contains(found, body.index) &&
+              contains(rq.movables, body.index))
+            found.push_back(body.index);
+    }
+    if (held >= 0) {
+      rq.held = held;
+      rq.X_EO = X_EO;
+      if (object_world_.robotInCollision(q, rq, &report)) {
+        for (const auto& [a, b] : report.pairs)
+          for (const BodyRef& body : {a, b})
+            if (body.kind == BodyRef::Kind::Movable && body.index != held &&
+                !contains(found, body.index) && contains(candidates, body.index))
+              found.push_back(body.index);
+      }
+    }
+  }
+  return found;
+}
+
+bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& fut,
+                  const std::optional<Config>& r_next, int next_object, int next_grasp,
+                  std::vector<PlanStep>& out) {
+  if (timeUp()) return false;
+  if (opt_.max_nodes_per_round > 0 && nodes_this_round_ >= opt_.max_nodes_per_round) {
+    ++counters_.node_limit;
+    return false;
+  }
+  ++nodes_this_round_;
+  ++stats_.nodes;
+  const MovableObject& obj = scene_.movables[oc];
+  const ObjectArtifacts& oa = art_.objects[oc];
+
+  // An object resting on O_c must move before it (Sec. VII): never after.
+  for (int s : oa.supports)
+    if (contains(fut, s)) {
+      ++counters_.stack_fail;
+      return false;
+    }
+
+  // Fig. 4, line 1: PlanGrasp from the robot's start.
+  const auto grasped = planGrasp(oc, fut);
+  if (!grasped) {
+    ++counters_.grasp_fail;
+    return false;
+  }
+  const Config& r_t = grasped->q;
+  const int grasp = grasped->grasp;
+  const Pose X_EO = obj.grasps[grasp].inverse();
+
+  // Line 2: FindPlacements.
+  const std::vector<PlacementGoal> placements = findPlacements(oc, grasp, r_t, fut);
+  if (placements.empty()) {
+    ++counters_.place_fail;
+    return false;
+  }
+
+  // Line 3: PlanManipulation, multi-goal over the placements.
+  std::vector<Config> goals;
+  for (const auto& p : placements) goals.push_back(p.q);
+  auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, fut); };
+  MotionResult m;
+  {
+    double t_unused = 0;
+    m = plan(r_t, goals, manip_valid, true, t_unused);
+    stats_.t_M += t_unused;
+  }
+  if (!m.solved) {
+    ++counters_.manip_fail;
+    for (const auto& p : placements)
+      if (p.candidate >= 0) ++penalty_[oc][p.candidate];
+    return false;
+  }
+  const PlacementGoal& placed = placements[m.goal_index];
+  const Config& r_t1 = m.path.back();
+
+  // Line 4-5: O_FUT gets O_c; PlanNavigation to the next object's grasp.
+  std::vector<int> fut2 = fut;
+  fut2.push_back(oc);
+  std::vector<Config> nav_path;
+  if (r_next) {
+    world_.setObjectPose(oc, placed.X_WO);
+    std::vector<TouchAllowance> touch = {
+        {oc, placed.X_WO, {placed.X_WO * obj.grasps[grasp]}}};
+    if (next_object >= 0) {
+      const MovableObject& nx = scene_.movables[next_object];
+      touch.push_back({next_object, nx.X_WO, {nx.X_WO * nx.grasps[next_grasp]}});
+    }
+    auto nav_valid = [&](const Config& q) { return navValid(q, fut2, touch); };
+    double t_unused = 0;
+    MotionResult n = plan(r_t1, {*r_next}, nav_valid, false, t_unused);
+    stats_.t_N += t_unused;
+    world_.setObjectPose(oc, obj.X_WO);
+    if (!n.solved) {
+      ++counters_.nav_fail;
+      if (placed.candidate >= 0) ++penalty_[oc][placed.candidate];
+      return false;
+    }
+    nav_path = std::move(n.path);
+  }
+
+  // Line 6: C_V gets the swept volumes of both paths.
+  const std::size_t cv_size = cv_.size();
+  {
+    ScopedTimer timer(stats_.t_sv);
+    std::vector<SweptHull> hulls;
+    const TriangleMesh held_hull_E = oa.hull.transformed(X_EO);
+    sweeper_.sweepPath(m.path, &held_hull_E, hulls);
+    if (!nav_path.empty()) sweeper_.sweepPath(nav_path, nullptr, hulls);
+    cv_.add(std::move(hulls));
+  }
+
+  // Line 7: objects blocking either path, at their initial poses, with exact
+  // geometry; the objects resting on O_c too.
+  std::vector<int> past2 = past;
+  auto addBlockers = [&](const std::vector<int>& b) {
+    for (int x : b)
+      if (!contains(past2, x)) {
+        past2.push_back(x);
+        blockers_seen_.push_back(scene_.movables[x].name);
+      }
+  };
+  addBlockers(identifyBlocking(m.path, oc, X_EO, fut2));
+  if (!nav_path.empty()) addBlockers(identifyBlocking(nav_path, -1, Pose::Identity(), fut2));
+  addBlockers(oa.supports);
+
+  std::vector<PlanStep> mine;
+  {
+    PlanStep s;
+    s.op = PlanStep::Op::Manipulate;
+    s.object = obj.name;
+    s.grasp = grasp;
+    s.path = m.path;
+    s.final_pose = placed.X_WO;
+    mine.push_back(std::move(s));
+    if (!nav_path.empty()) {
+      PlanStep n;
+      n.op = PlanStep::Op::Navigate;
+      n.path = nav_path;
+      mine.push_back(std::move(n));
+    }
+  }
+
+  // Line 8: nothing left to resolve, but the first Navigate from the start
+  // must be clear as well.
+  if (past2.empty()) {
+    const std::vector<int> first = identifyBlocking(grasped->path, -1, Pose::Identity(), fut2);
+    if (first.empty()) {
+      PlanStep n;
+      n.op = PlanStep::Op::Navigate;
+      n.path = grasped->path;
+      out.push_back(std::move(n));
+      for (auto& s : mine) out.push_back(std::move(s));
+      return true;
+    }
+    addBlockers(first);
+  }
+
+  // Lines 10-13: try each blocker as the directly preceding displacement.
+  for (int op : past2) {
+    std::vector<int> rest;
+    for (int x : past2)
+      if (x != op) rest.push_back(x);
+    std::vector<PlanStep> before;
+    if (node(op, rest, fut2, r_t, oc, grasp, before)) {
+      for (auto& s : before) out.push_back(std::move(s));
+      for (auto& s : mine) out.push_back(std::move(s));
+      return true;
+    }
+    if (timeUp()) break;
+  }
+  cv_.truncate(cv_size);
+  if (placed.candidate >= 0) ++penalty_[oc][placed.candidate];
+  return false;
+}
+
+RscResult Search::run() {
+  const auto t0 = Clock::now();
+  deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(
+                       std::chrono::duration<double>(opt_.time_limit));
+  stats_.seed = opt_.seed;
+  RscResult result;
+  result.plan.scene = scene_.name;
+  result.plan.joints = robot_.planningJointNames();
+  const int goal = scene_.goal.object_index;
+  bool solved = false;
+  std::vector<PlanStep> steps;
+  while (!solved && !timeUp()) {
+    ++stats_.rounds;
+    nodes_this_round_ = 0;
+    cv_.truncate(0);
+    steps.clear();
+    solved = node(goal, {}, {}, std::nullopt, -1, -1, steps);
+  }
+  stats_.t_total = secondsSince(t0);
+  result.plan.stats = stats_;
+  if (solved) {
+    result.status = RscStatus::Solved;
+    result.plan.status = "solved";
+    result.plan.steps = std::move(steps);
+    for (const auto& s : result.plan.steps)
+      if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
+    return result;
+  }
+  result.status = RscStatus::TimeLimit;
+  result.plan.status = "failed";
+  std::ostringstream msg;
+  msg << "time limit " << opt_.time_limit << " s reached after " << stats_.rounds
+      << " sampling round(s), " << stats_.nodes << " RSC node(s), " << stats_.rrt_calls
+      << " RRT call(s); failures: grasp " << counters_.grasp_fail << ", placement "
+      << counters_.place_fail << ", manipulate " << counters_.manip_fail << ", navigate "
+      << counters_.nav_fail;
+  if (counters_.stack_fail) msg << ", support order " << counters_.stack_fail;
+  if (counters_.node_limit) msg << ", node limit " << counters_.node_limit;
+  std::vector<std::string> uniq = blockers_seen_;
+  std::sort(uniq.begin(), uniq.end());
+  uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
+  if (!uniq.empty()) {
+    msg << "; blocking objects found:";
+    for (const auto& b : uniq) msg << " " << b;
+  }
+  if (stats_.nodes > 0 && counters_.grasp_fail == stats_.nodes)
+    msg << "; the goal object '" << scene_.movables[goal].name
+        << "' could never be grasped from the start configuration";
+  result.message = msg.str();
+  return result;
+}
+
+}  // namespace
+
+RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options) {
+  Search search(scene, artifacts, options);
+  return search.run();
+}
+
+}  // namespace rsc

@@ -1,0 +1,1 @@
+# an empty scene file: only a comment

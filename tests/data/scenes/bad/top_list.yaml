@@ -1,0 +1,3 @@
+# the top level is a sequence, not a map
+- robot
+- goal
