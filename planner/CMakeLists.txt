@@ -7,7 +7,7 @@ if(RSC_PLANNER_SOURCES)
   target_include_directories(rsc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(rsc_planner
     PUBLIC rsc::geometry
-    PRIVATE fcl ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
+    PRIVATE fcl ccd ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
             nlohmann_json::nlohmann_json spdlog::spdlog)
   if(TARGET rsc_cache)
     target_link_libraries(rsc_planner PUBLIC rsc::cache)

@@ -288,6 +288,7 @@ TEST(CacheRoundTrip, EveryTypedPutGetIsBitExact) {
   rw.getBytes(back, sizeof back);
   EXPECT_EQ(std::memcmp(back, raw, sizeof raw), 0);
   rw.expectEnd();
+  fs::remove_all(dir);
 }
 
 TEST(CacheRoundTrip, RewritingIdenticalCacheGivesIdenticalBytes) {
@@ -495,6 +496,7 @@ TEST(CacheReject, SeededSampleOfByteFlipsInLargeFile) {
                                                                         : CacheErrorKind::kCorruptSection;
     EXPECT_EQ(err->kind(), want_kind) << "seed " << seed << ", byte " << pos;
   }
+  fs::remove_all(dir);
 }
 
 TEST(CacheReject, OtherFilesAndExtraBytes) {
@@ -538,11 +540,11 @@ TEST(CacheReject, InconsistentTableWithValidChecksums) {
     Bytes b = clean;
     std::uint64_t size;
     std::memcpy(&size, &b[72], 8);
-    size += 1;  // overlaps the next section
+    size += 1;  // now overlaps the next section
     std::memcpy(&b[72], &size, 8);
     resealTable(b);
     EXPECT_THROW_MSG(CacheReader::fromBytes(b, "mem", kVersion, fp), CacheError,
-                     "malformed cache: section table: section 'meta'");
+                     "malformed cache: section table: section 'placements' at offset");
   }
   {
     Bytes b = clean;
@@ -550,7 +552,7 @@ TEST(CacheReject, InconsistentTableWithValidChecksums) {
     std::memcpy(&b[72], &huge, 8);  // offset + size would wrap around
     resealTable(b);
     EXPECT_THROW_MSG(CacheReader::fromBytes(b, "mem", kVersion, fp), CacheError,
-                     "malformed cache: section table");
+                     "malformed cache: section table: section 'meta'");
   }
   {
     Bytes b = clean;
@@ -784,21 +786,24 @@ TEST(CacheWriter, KillMidWriteLeavesPreviousCacheIntact) {
   smallWriter(new_fp).commit(path);
   EXPECT_TRUE(tempLeftovers(path).empty());
   expectSmallCache(path, new_fp);
+  fs::remove_all(dir);
 }
 
 TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
   const std::uint32_t seed = 4242;
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> delay_us(0, 60000);
+  // The write takes about 70 ms (64 chunks, 1 ms pause after each), so kills
+  // land before the write starts, during it, and after the rename.
+  std::uniform_int_distribution<int> delay_us(0, 120000);
   const fs::path dir = test::tempDir("cache_kill_random");
   const fs::path path = dir / "scene.rsccache";
   const Fingerprint old_fp = fingerprintOf("old");
   const Fingerprint new_fp = fingerprintOf("new");
-  // Slow the writer down so that kills land in every phase: before, during and after the write.
   CacheWriter w = largeWriter(new_fp, 4);
   w.setChunkHookForTesting([](std::uint64_t, std::uint64_t) { ::usleep(1000); }, std::size_t{64} << 10);
   int saw_old = 0, saw_new = 0;
-  for (int trial = 0; trial < 8; ++trial) {
+  constexpr int kTrials = 12;
+  for (int trial = 0; trial < kTrials; ++trial) {
     smallWriter(old_fp).commit(path);
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
@@ -810,7 +815,8 @@ TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
       }
       ::_exit(0);
     }
-    const int delay = trial == 7 ? 2000000 : delay_us(rng);  // the last trial lets it finish
+    // The first trial kills at once, the last lets the write finish.
+    const int delay = trial == 0 ? 0 : trial == kTrials - 1 ? 2000000 : delay_us(rng);
     ::usleep(static_cast<useconds_t>(delay));
     ::kill(child, SIGKILL);
     int status = 0;
@@ -827,8 +833,10 @@ TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
       EXPECT_EQ(r.section("placements").getF64Vector().size(), 4u << 17);
     }
   }
+  std::printf("killed writers: %d left the old cache, %d the new one\n", saw_old, saw_new);
   EXPECT_GE(saw_old, 1) << "seed " << seed;
   EXPECT_GE(saw_new, 1) << "seed " << seed;
+  fs::remove_all(dir);
 }
 
 TEST(CacheReader, LoadingIsFast) {
@@ -849,6 +857,7 @@ TEST(CacheReader, LoadingIsFast) {
 #if !defined(__SANITIZE_ADDRESS__)
   EXPECT_LT(best_ms, 100.0);
 #endif
+  fs::remove_all(dir);
 }
 
 // --- fingerprint --------------------------------------------------------------

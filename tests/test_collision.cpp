@@ -734,6 +734,8 @@ void randomObjectCases(double padding, unsigned seed, int cases) {
     ASSERT_EQ(reportKeys(s, report), expected.hits) << context << " (all_contacts)";
     (hit ? hits : frees)++;
   }
+  std::printf("  seed %u, padding %g: %d colliding, %d free, %d ambiguous (skipped)\n", seed, padding,
+              hits, frees, skipped);
   // Not a vacuous comparison: both outcomes occur often, few cases are ambiguous.
   EXPECT_GT(hits, cases / 5) << "seed " << seed;
   EXPECT_GT(frees, cases / 5) << "seed " << seed;
@@ -773,6 +775,9 @@ void randomRobotCases(double padding, unsigned seed, int cases, bool held) {
       if (a == "movable block" || b == "movable block") held_hits += held;
     }
   }
+  std::printf("  seed %u, padding %g%s: %d colliding (%d self pairs, %d held pairs), %d free, %d "
+              "ambiguous (skipped)\n",
+              seed, padding, held ? ", holding" : "", hits, self_hits, held_hits, frees, skipped);
   EXPECT_GT(hits, cases / 5) << "seed " << seed;
   EXPECT_GT(frees, cases / 10) << "seed " << seed;
   EXPECT_GT(self_hits, cases / 50) << "seed " << seed;

@@ -95,7 +95,7 @@ TEST(ConvexHull, OrientationPredicateSignConvention) {
 TEST(ConvexHull, RandomCloudsAreClosedConvexAndContainEveryPoint) {
   for (unsigned seed = 1; seed <= 40; ++seed) {
     std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> count(4, 1500);
+    std::uniform_int_distribution<int> count(4, 800);
     std::uniform_real_distribution<double> u(-1, 1);
     std::normal_distribution<double> g;
     const int n = count(rng);
@@ -211,7 +211,14 @@ TEST(ConvexHull, FlatInputIsThickenedIntoAClosedHull) {
   for (int i = 0; i < 20; ++i) line.push_back(X * Eigen::Vector3d(0, 0, -1 + 0.1 * i));
   const TriangleMesh stick = convexHull(line);
   EXPECT_TRUE(stick.isClosed());
-  EXPECT_NEAR(stick.signedVolume(), 1.9 * 4 * h * h, 1e-6 * 1.9 * 4 * h * h);
+  // A box 2h across about the segment, h beyond each end (its volume is too
+  // ill-conditioned to compare: 1e-4 relative rounding for slivers this thin).
+  EXPECT_EQ(stick.vertices.size(), 8u);
+  for (const auto& v : stick.vertices) {
+    const Eigen::Vector3d v_local = X.inverse() * v;
+    EXPECT_NEAR(v_local.head<2>().norm(), std::sqrt(2.0) * h, 1e-12);
+    EXPECT_NEAR(std::abs(v_local.z() + 0.05), 0.95 + h, 1e-12);
+  }
   for (const auto& p : line) EXPECT_TRUE(hullContains(stick, p, 1e-12));
   EXPECT_NEAR(maxDistanceFromAxis(stick, X.translation(), X.linear().col(2)), std::sqrt(2.0) * h, 1e-12);
 

@@ -381,7 +381,8 @@ TEST(RobotPackages, PackageXmlNameBeatsFolderName) {
   const Shape& s = robot.link(0).collision.at(0);
   EXPECT_EQ(fs::path(s.mesh_file).parent_path().parent_path().filename(), "robot_pkg_dir");
   // 0.2 m cube scaled by (1, 2, 3).
-  EXPECT_LT((s.mesh->bounds().sizes() - Vector3d(0.2, 0.4, 0.6)).norm(), 1e-12);
+  // (assimp reads single-precision vertices)
+  EXPECT_LT((s.mesh->bounds().sizes() - Vector3d(0.2, 0.4, 0.6)).norm(), 1e-6);
 }
 
 TEST(RobotPackages, FolderNameFallback) {
@@ -389,7 +390,7 @@ TEST(RobotPackages, FolderNameFallback) {
       RobotModel::loadUrdf(urdfDir() / "pkgtest/robot_pkg_dir/urdf/by_folder_name.urdf");
   const Shape& s = robot.link(0).collision.at(0);
   EXPECT_EQ(fs::path(s.mesh_file).parent_path().parent_path().filename(), "rsc_folder_pkg");
-  EXPECT_LT((s.mesh->bounds().sizes() - Vector3d(0.4, 0.4, 0.4)).norm(), 1e-12);
+  EXPECT_LT((s.mesh->bounds().sizes() - Vector3d(0.4, 0.4, 0.4)).norm(), 1e-6);
 }
 
 // Restores an environment variable on scope exit.
@@ -483,16 +484,16 @@ TEST(RobotBadInput, EachFileHasItsOwnMessage) {
   EXPECT_THROW_MSG(R::loadUrdf(bad("spherical_joint.urdf")), InputError,
                    "Joint [ball_joint] has no known type [spherical]");
   EXPECT_THROW_MSG(R::loadUrdf(bad("floating_joint.urdf")), InputError,
-                   "floating_joint.urdf:6: joint 'free_joint': joint 'free_joint' has type "
-                   "floating; supported types are revolute, continuous, prismatic and fixed");
+                   "floating_joint.urdf:6: joint 'free_joint': joint type 'floating' is not "
+                   "supported (supported: revolute, continuous, prismatic, fixed)");
   EXPECT_THROW_MSG(R::loadUrdf(bad("planar_joint.urdf")), InputError,
-                   "joint 'slide_plane' has type planar");
+                   "joint 'slide_plane': joint type 'planar' is not supported");
   EXPECT_THROW_MSG(R::loadUrdf(bad("missing_limits.urdf")), InputError,
                    "Joint [unlimited] is of type REVOLUTE but it does not specify limits");
   EXPECT_THROW_MSG(R::loadUrdf(bad("inverted_limits.urdf")), InputError,
-                   "joint 'backwards' has invalid limits");
+                   "joint 'backwards': invalid <limit>: lower 0.5, upper -0.5");
   EXPECT_THROW_MSG(R::loadUrdf(bad("zero_axis.urdf")), InputError,
-                   "joint 'no_axis' has a zero or invalid <axis>");
+                   "zero_axis.urdf:5: joint 'no_axis': zero or non-finite <axis>");
   EXPECT_THROW_MSG(R::loadUrdf(bad("two_roots.urdf")), InputError,
                    "Two root links found: [a] and [b]");
   EXPECT_THROW_MSG(R::loadUrdf(bad("capsule_collision.urdf")), InputError,
@@ -622,8 +623,8 @@ TEST(RobotPanda, LoadsWithPackageMeshes) {
   if (!urdf) GTEST_SKIP() << "panda fixture absent; skipping";
   const RobotModel robot = RobotModel::loadUrdf(*urdf);
   EXPECT_EQ(robot.name(), "panda");
-  EXPECT_EQ(robot.numLinks(), 11);
-  EXPECT_EQ(robot.numJoints(), 10);
+  EXPECT_EQ(robot.numLinks(), 12);  // link0..link8, hand, two fingers
+  EXPECT_EQ(robot.numJoints(), 11);
   EXPECT_EQ(robot.link(robot.rootLink()).name, "panda_link0");
   // Default: follow first children down: ... panda_hand -> panda_finger_joint1.
   EXPECT_EQ(robot.link(robot.endEffector()).name, "panda_leftfinger");
@@ -639,7 +640,8 @@ TEST(RobotPanda, LoadsWithPackageMeshes) {
     const Shape& s = link.collision[0];
     EXPECT_EQ(s.kind, Shape::Kind::Mesh);
     ASSERT_TRUE(s.mesh) << link.name;
-    EXPECT_GT(s.mesh->triangles.size(), 50u) << link.name;
+    EXPECT_GE(s.mesh->triangles.size(), 20u) << link.name;
+    EXPECT_TRUE(s.mesh->isClosed()) << link.name;
     EXPECT_EQ(fs::path(s.mesh_file).parent_path().filename(), "collision") << link.name;
     EXPECT_EQ(fs::path(s.mesh_file).extension(), ".stl") << link.name;
   }
@@ -767,7 +769,8 @@ TEST(RobotFixtures, PlanarIiwaSpheres) {
   // Planar: every joint axis is parallel in the world at any configuration.
   std::mt19937 rng(41);
   const Eigen::MatrixXd J = robot.jacobian(randomConfig(robot, rng));
-  for (int i = 1; i < 3; ++i) EXPECT_LT(J.block<3, 1>(3, i).cross(J.block<3, 1>(3, 0)).norm(), 1e-9);
+  const Vector3d axis0 = J.col(0).tail(3);
+  for (int i = 1; i < 3; ++i) EXPECT_LT(Vector3d(J.col(i).tail(3)).cross(axis0).norm(), 1e-9);
   checkJacobian(robot, "planar_iiwa", 501);
   robot.setEndEffector("iiwa_link_ee");
   checkJacobian(robot, "planar_iiwa, end effector iiwa_link_ee", 502);

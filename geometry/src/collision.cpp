@@ -140,8 +140,11 @@ struct CollisionWorld::Impl {
   fcl::CollisionRequestd collision_request;  // boolean: one contact, no contact data
   fcl::DistanceRequestd distance_request;    // no nearest points, unsigned
 
-  // FK scratch: reused so that a query does not allocate.
+  // Scratch reused so that a query does not allocate: FK poses, and a
+  // collision result cleared before every pair (FCL's CollisionResult
+  // accumulates contacts across calls, fcl issue 576; clear() keeps capacity).
   mutable std::vector<Pose> X_WL;
+  mutable fcl::CollisionResultd collision_result;
 
   // State of one query.
   struct Query {
@@ -168,10 +171,9 @@ struct CollisionWorld::Impl {
   // Boolean overlap first; with padding, a separation distance that FCL prunes
   // at `padding` (its result starts there), never a penetration depth.
   bool pairCollides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
-    // A fresh result per pair: FCL's CollisionResult accumulates (fcl issue 576).
-    fcl::CollisionResultd result;
-    fcl::collide(&a, &b, collision_request, result);
-    if (result.isCollision()) return true;
+    collision_result.clear();
+    fcl::collide(&a, &b, collision_request, collision_result);
+    if (collision_result.isCollision()) return true;
     if (padding <= 0.0) return false;
     fcl::DistanceResultd dist(padding);
     fcl::distance(&a, &b, distance_request, dist);

@@ -1,6 +1,8 @@
 #include "rsc/geometry/hull.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -8,6 +10,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
 #include "rsc/geometry/error.h"
@@ -16,6 +19,7 @@ namespace rsc {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point2 = Kernel::Point_2;
 using Point3 = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point3>;
 
@@ -89,57 +93,66 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
   const double h = kFlatHullHalfThickness;
   // Extent of the set in three successive directions: along the farthest
   // point, away from that line, away from that plane. A set within h of a
-  // plane (line, point) would give a sliver hull whose face planes are
-  // rounding noise, so it is thickened instead; offsets of +-h about every
-  // point keep each point inside the result.
+  // point, line or plane would give a sliver hull whose face planes are
+  // rounding noise, so it gets a clean thin box or prism instead, padded by
+  // h beyond its measured spread so that every point stays inside.
   const Eigen::Vector3d& p0 = points[0];
   std::size_t i1 = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if ((points[i] - p0).squaredNorm() > (points[i1] - p0).squaredNorm()) i1 = i;
   }
   const double extent = (points[i1] - p0).norm();
-  std::vector<Eigen::Vector3d> offsets;
   if (extent <= h) {
-    for (double sx : {-h, h}) {
-      for (double sy : {-h, h}) {
-        for (double sz : {-h, h}) offsets.emplace_back(sx, sy, sz);
-      }
+    const double r = h + extent;
+    std::vector<Point3> corners;
+    for (int k = 0; k < 8; ++k) {
+      corners.push_back(toCgal(p0 + r * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1)));
     }
-  } else {
-    const Eigen::Vector3d d = (points[i1] - p0) / extent;
-    std::size_t i2 = 0;
-    double width = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const double w = d.cross(points[i] - p0).norm();
-      if (w > width) width = w, i2 = i;
-    }
-    if (width <= h) {
-      const Eigen::Vector3d n1 = perpendicular(d);
-      const Eigen::Vector3d n2 = d.cross(n1);
-      for (double s1 : {-h, h}) {
-        for (double s2 : {-h, h}) offsets.push_back(s1 * n1 + s2 * n2);
-      }
-    } else {
-      const Eigen::Vector3d n = d.cross(points[i2] - p0).normalized();
-      double thickness = 0;
-      for (const auto& p : points) thickness = std::max(thickness, std::abs(n.dot(p - p0)));
-      if (thickness <= h) {
-        offsets.push_back(h * n);
-        offsets.push_back(-h * n);
-      }
-    }
+    return solidHull(corners);
   }
-
+  const Eigen::Vector3d d = (points[i1] - p0) / extent;
+  std::size_t i2 = 0;
+  double width = 0;
+  double t_lo = 0, t_hi = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double w = d.cross(points[i] - p0).norm();
+    if (w > width) width = w, i2 = i;
+    t_lo = std::min(t_lo, d.dot(points[i] - p0));
+    t_hi = std::max(t_hi, d.dot(points[i] - p0));
+  }
+  if (width <= h) {
+    // A thin box about the line through p0 along d.
+    const Eigen::Vector3d n1 = perpendicular(d);
+    const Eigen::Vector3d n2 = d.cross(n1);
+    const double r = h + width;
+    std::vector<Point3> corners;
+    for (double t : {t_lo - h, t_hi + h}) {
+      for (double s1 : {-r, r}) {
+        for (double s2 : {-r, r}) corners.push_back(toCgal(p0 + t * d + s1 * n1 + s2 * n2));
+      }
+    }
+    return solidHull(corners);
+  }
+  const Eigen::Vector3d n = d.cross(points[i2] - p0).normalized();
+  double thickness = 0;
+  for (const auto& p : points) thickness = std::max(thickness, std::abs(n.dot(p - p0)));
+  if (thickness <= h) {
+    // A prism over the 2D hull of the points projected on the plane (p0, n).
+    const Eigen::Vector3d e2 = n.cross(d);
+    std::vector<Point2> flat, ring;
+    flat.reserve(points.size());
+    for (const auto& p : points) flat.emplace_back(d.dot(p - p0), e2.dot(p - p0));
+    CGAL::convex_hull_2(flat.begin(), flat.end(), std::back_inserter(ring));
+    const double r = h + thickness;
+    std::vector<Point3> prism;
+    for (const auto& q : ring) {
+      for (double z : {-r, r}) prism.push_back(toCgal(p0 + q.x() * d + q.y() * e2 + z * n));
+    }
+    return solidHull(prism);
+  }
   std::vector<Point3> pts;
-  if (offsets.empty()) {
-    pts.reserve(points.size());
-    for (const auto& p : points) pts.push_back(toCgal(p));
-  } else {
-    pts.reserve(points.size() * offsets.size());
-    for (const auto& p : points) {
-      for (const auto& o : offsets) pts.push_back(toCgal(p + o));
-    }
-  }
+  pts.reserve(points.size());
+  for (const auto& p : points) pts.push_back(toCgal(p));
   return solidHull(pts);
 }
 
@@ -166,8 +179,16 @@ TriangleMesh convexHull(const TriangleMesh& mesh) {
 bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol) {
   if (hull.triangles.empty()) return false;
   for (const auto& t : hull.triangles) {
-    const Eigen::Vector3d& a = hull.vertices[t[0]];
-    const Eigen::Vector3d n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a);
+    // The cross product of the two shorter edges is the most accurate normal.
+    int apex = 0;
+    double longest = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double e = (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
+      if (e > longest) longest = e, apex = k;
+    }
+    const Eigen::Vector3d& a = hull.vertices[t[apex]];
+    const Eigen::Vector3d n =
+        (hull.vertices[t[(apex + 1) % 3]] - a).cross(hull.vertices[t[(apex + 2) % 3]] - a);
     const double len = n.norm();
     // A sliver face carries no plane; its neighbours bound the hull there.
     if (!(len > 0)) continue;

@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -46,23 +49,336 @@ bool looksLikeAsciiStl(const std::string& bytes) {
   return true;
 }
 
-// assimp may accept a binary STL whose triangles are cut off; check the
-// header's count against the size ourselves.
-void checkBinaryStl(const std::string& file, const std::string& bytes) {
-  if (looksLikeAsciiStl(bytes)) return;
+// Splits text into whitespace-separated tokens, each with its 1-based line.
+struct Token {
+  std::string_view text;
+  int line;
+};
+std::vector<Token> tokenize(std::string_view text) {
+  std::vector<Token> tokens;
+  int line = 1;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else {
+      const std::size_t start = i;
+      while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      tokens.push_back({text.substr(start, i - start), line});
+    }
+  }
+  return tokens;
+}
+
+// A number the whole token spells (nan and inf included: validateMesh
+// reports those with a clearer message later).
+bool isNumber(std::string_view token, double* value = nullptr) {
+  if (token.empty() || token.size() > 64) return false;
+  const std::string s(token);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return false;
+  if (value != nullptr) *value = v;
+  return true;
+}
+
+bool equalsNoCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// assimp 5.2's ASCII STL reader throws, and leaks, on a bad number; check the
+// syntax it relies on first, and report the line.
+void checkAsciiStl(const std::string& file, const std::string& bytes) {
+  const std::vector<Token> tokens = tokenize(bytes);
+  int in_facet = -1;  // vertices seen in the open facet, or -1 outside one
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    const Token& t = tokens[i];
+    if (equalsNoCase(t.text, "solid")) {
+      // The name runs to the end of its line.
+      while (i + 1 < tokens.size() && tokens[i + 1].line == t.line) ++i;
+    } else if (equalsNoCase(t.text, "facet")) {
+      if (in_facet >= 0) throw InputError(file, "ASCII STL: 'facet' inside a facet", t.line);
+      in_facet = 0;
+    } else if (equalsNoCase(t.text, "normal") || equalsNoCase(t.text, "vertex")) {
+      for (int k = 1; k <= 3; ++k) {
+        if (i + k >= tokens.size() || !isNumber(tokens[i + k].text)) {
+          const int line = i + k < tokens.size() ? tokens[i + k].line : t.line;
+          throw InputError(file,
+                           "ASCII STL: expected three numbers after '" + std::string(t.text) +
+                               "'",
+                           line);
+        }
+      }
+      if (equalsNoCase(t.text, "vertex")) {
+        if (in_facet < 0) throw InputError(file, "ASCII STL: 'vertex' outside a facet", t.line);
+        ++in_facet;
+      }
+      i += 3;
+    } else if (equalsNoCase(t.text, "endfacet")) {
+      if (in_facet != 3) {
+        throw InputError(file,
+                         "ASCII STL: facet with " + std::to_string(std::max(in_facet, 0)) +
+                             " vertices (expected 3)",
+                         t.line);
+      }
+      in_facet = -1;
+    }
+  }
+  if (in_facet >= 0) throw InputError(file, "ASCII STL: file ends inside a facet");
+}
+
+// assimp decides binary first (size == 84 + 50 * count), then ASCII ("solid"
+// and plain text). A binary STL with missing triangles is reported here:
+// assimp would only say it cannot tell the storage format.
+void checkStl(const std::string& file, const std::string& bytes) {
+  std::uint32_t count = 0;
+  if (bytes.size() >= 84) {
+    for (int i = 0; i < 4; ++i) {
+      count |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[80 + i])) << (8 * i);
+    }
+    if (bytes.size() == 84 + 50ULL * count) return;
+  }
+  if (looksLikeAsciiStl(bytes)) {
+    checkAsciiStl(file, bytes);
+    return;
+  }
   if (bytes.size() < 84) {
     throw InputError(file, "truncated binary STL: " + std::to_string(bytes.size()) +
                                " bytes, shorter than the 84-byte header");
-  }
-  std::uint32_t count = 0;
-  for (int i = 0; i < 4; ++i) {
-    count |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[80 + i])) << (8 * i);
   }
   const std::uint64_t needed = 84 + 50ULL * count;
   if (bytes.size() < needed) {
     throw InputError(file, "truncated binary STL: header declares " + std::to_string(count) +
                                " triangles (" + std::to_string(needed) + " bytes), file has " +
                                std::to_string(bytes.size()) + " bytes");
+  }
+  throw InputError(file, "binary STL: header declares " + std::to_string(count) +
+                             " triangles (" + std::to_string(needed) + " bytes), file has " +
+                             std::to_string(bytes.size() - needed) + " bytes more");
+}
+
+// --- PLY -------------------------------------------------------------------
+// assimp 5.2's PLY reader loops forever on a header without end_header,
+// aborts on a face without indices and silently drops data it cannot place.
+// The structure is checked here; assimp still does the reading.
+
+int plyTypeSize(std::string_view type) {
+  static const std::pair<const char*, int> kTypes[] = {
+      {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},
+      {"ushort", 2}, {"int16", 2},  {"uint16", 2},  {"int", 4},     {"uint", 4},
+      {"int32", 4},  {"uint32", 4}, {"float", 4},   {"float32", 4}, {"double", 8},
+      {"float64", 8},
+  };
+  for (const auto& [name, size] : kTypes) {
+    if (type == name) return size;
+  }
+  return 0;
+}
+
+struct PlyProperty {
+  std::string name;
+  std::string type;        // item type
+  std::string count_type;  // list count type; empty for a scalar
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Reads an unsigned list count of `type` at `p`.
+bool readPlyCount(const unsigned char* p, std::string_view type, bool big_endian,
+                  std::uint64_t* out) {
+  const int size = plyTypeSize(type);
+  std::uint64_t u = 0;
+  for (int i = 0; i < size; ++i) {
+    const int b = big_endian ? i : size - 1 - i;
+    u = (u << 8) | p[b];
+  }
+  const bool is_signed = type == "char" || type == "int8" || type == "short" ||
+                         type == "int16" || type == "int" || type == "int32";
+  if (type == "float" || type == "float32" || type == "double" || type == "float64") {
+    return false;  // a list count must be an integer
+  }
+  if (is_signed && (u >> (8 * size - 1)) != 0) return false;  // negative
+  *out = u;
+  return true;
+}
+
+void checkPly(const std::string& file, const std::string& bytes) {
+  // Header lines.
+  std::size_t pos = 0;
+  int line_no = 0;
+  auto nextLine = [&](std::string* line) {
+    if (pos >= bytes.size()) return false;
+    std::size_t nl = bytes.find('\n', pos);
+    if (nl == std::string::npos) nl = bytes.size();
+    *line = bytes.substr(pos, nl - pos);
+    if (!line->empty() && line->back() == '\r') line->pop_back();
+    pos = nl + 1;
+    ++line_no;
+    return true;
+  };
+  std::string line;
+  if (!nextLine(&line) || line != "ply") throw InputError(file, "PLY: missing 'ply' magic", 1);
+  std::string format;
+  std::vector<PlyElement> elements;
+  bool ended = false;
+  while (nextLine(&line)) {
+    const std::vector<Token> tok = tokenize(line);
+    if (tok.empty()) continue;
+    const std::string_view key = tok[0].text;
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      ended = true;
+      break;
+    }
+    if (key == "format") {
+      if (tok.size() < 2) throw InputError(file, "PLY: bad format line", line_no);
+      format = std::string(tok[1].text);
+      if (format != "ascii" && format != "binary_little_endian" &&
+          format != "binary_big_endian") {
+        throw InputError(file, "PLY: unknown format '" + format + "'", line_no);
+      }
+    } else if (key == "element") {
+      double count = -1;
+      if (tok.size() != 3 || !isNumber(tok[2].text, &count) || count < 0 ||
+          count != std::floor(count) || count > 4e9) {
+        throw InputError(file, "PLY: bad element line", line_no);
+      }
+      elements.push_back({std::string(tok[1].text), static_cast<std::uint64_t>(count), {}});
+    } else if (key == "property") {
+      if (elements.empty()) throw InputError(file, "PLY: property before any element", line_no);
+      PlyProperty prop;
+      if (tok.size() == 5 && tok[1].text == "list") {
+        prop.count_type = std::string(tok[2].text);
+        prop.type = std::string(tok[3].text);
+        prop.name = std::string(tok[4].text);
+        if (plyTypeSize(prop.count_type) == 0) {
+          throw InputError(file, "PLY: unknown type '" + prop.count_type + "'", line_no);
+        }
+      } else if (tok.size() == 3) {
+        prop.type = std::string(tok[1].text);
+        prop.name = std::string(tok[2].text);
+      } else {
+        throw InputError(file, "PLY: bad property line", line_no);
+      }
+      if (plyTypeSize(prop.type) == 0) {
+        throw InputError(file, "PLY: unknown type '" + prop.type + "'", line_no);
+      }
+      elements.back().properties.push_back(prop);
+    } else {
+      throw InputError(file, "PLY: unexpected header line '" + line + "'", line_no);
+    }
+  }
+  if (!ended) throw InputError(file, "PLY: header has no end_header line");
+  if (format.empty()) throw InputError(file, "PLY: header has no format line");
+
+  // Body: every declared entry must be there, and faces need indices.
+  if (format == "ascii") {
+    for (const PlyElement& el : elements) {
+      const bool is_face = el.name == "face";
+      for (std::uint64_t e = 0; e < el.count; ++e) {
+        // Each entry on its own line, as assimp reads it.
+        do {
+          if (!nextLine(&line)) {
+            throw InputError(file, "PLY: file ends after " + std::to_string(e) + " of " +
+                                       std::to_string(el.count) + " '" + el.name +
+                                       "' entries");
+          }
+        } while (line.find_first_not_of(" \t") == std::string::npos);
+        const std::vector<Token> tok = tokenize(line);
+        std::size_t k = 0;
+        for (const PlyProperty& prop : el.properties) {
+          std::uint64_t n = 1;
+          if (!prop.count_type.empty()) {
+            double c = -1;
+            if (k >= tok.size() || !isNumber(tok[k].text, &c) || c < 0 ||
+                c != std::floor(c) || c > 1e9) {
+              throw InputError(file, "PLY: bad list count", line_no, el.name + " " +
+                                                                     std::to_string(e));
+            }
+            n = static_cast<std::uint64_t>(c);
+            ++k;
+            if (is_face && n == 0) {
+              throw InputError(file, "PLY: face without vertices", line_no,
+                               "face " + std::to_string(e));
+            }
+          }
+          for (std::uint64_t j = 0; j < n; ++j, ++k) {
+            if (k >= tok.size() || !isNumber(tok[k].text)) {
+              throw InputError(file,
+                               "PLY: expected a number for property '" + prop.name + "'",
+                               line_no, el.name + " " + std::to_string(e));
+            }
+          }
+        }
+        if (k != tok.size()) {
+          throw InputError(file,
+                           "PLY: " + std::to_string(tok.size()) + " values, expected " +
+                               std::to_string(k),
+                           line_no, el.name + " " + std::to_string(e));
+        }
+      }
+    }
+    return;
+  }
+  const bool big_endian = format == "binary_big_endian";
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::uint64_t at = std::min<std::uint64_t>(pos, bytes.size());
+  const std::uint64_t size = bytes.size();
+  for (const PlyElement& el : elements) {
+    const bool is_face = el.name == "face";
+    bool fixed = true;
+    std::uint64_t entry_size = 0;
+    for (const PlyProperty& prop : el.properties) {
+      fixed = fixed && prop.count_type.empty();
+      entry_size += static_cast<std::uint64_t>(plyTypeSize(prop.type));
+    }
+    auto truncated = [&](std::uint64_t e) {
+      return InputError(file, "PLY: file ends after " + std::to_string(e) + " of " +
+                                  std::to_string(el.count) + " '" + el.name + "' entries");
+    };
+    if (fixed) {
+      if (entry_size * el.count > size - at) {
+        throw truncated(entry_size == 0 ? 0 : (size - at) / entry_size);
+      }
+      at += entry_size * el.count;
+      continue;
+    }
+    for (std::uint64_t e = 0; e < el.count; ++e) {
+      for (const PlyProperty& prop : el.properties) {
+        const auto item = static_cast<std::uint64_t>(plyTypeSize(prop.type));
+        if (prop.count_type.empty()) {
+          if (item > size - at) throw truncated(e);
+          at += item;
+          continue;
+        }
+        const auto csize = static_cast<std::uint64_t>(plyTypeSize(prop.count_type));
+        if (csize > size - at) throw truncated(e);
+        std::uint64_t n = 0;
+        if (!readPlyCount(data + at, prop.count_type, big_endian, &n)) {
+          throw InputError(file, "PLY: bad list count", -1, el.name + " " + std::to_string(e));
+        }
+        at += csize;
+        if (is_face && n == 0) {
+          throw InputError(file, "PLY: face without vertices", -1, "face " + std::to_string(e));
+        }
+        if (n > (size - at) / item) throw truncated(e);
+        at += n * item;
+      }
+    }
   }
 }
 
@@ -127,7 +443,8 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   if (bytes.empty()) throw InputError(file, "mesh file is empty");
 
   const std::string ext = lowerExtension(path);
-  if (ext == "stl") checkBinaryStl(file, bytes);
+  if (ext == "stl") checkStl(file, bytes);
+  if (ext == "ply") checkPly(file, bytes);
 
   Assimp::Importer importer;
   // ROS tools use COLLADA coordinates as they are (Z up); only <unit> applies.

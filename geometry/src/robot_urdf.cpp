@@ -555,15 +555,15 @@ class UrdfLoader {
         const std::string type = u.type == urdf::Joint::FLOATING ? "floating"
                                  : u.type == urdf::Joint::PLANAR ? "planar"
                                                                  : "unknown";
-        fail("joint '" + u.name + "' has type " + type +
-                 "; supported types are revolute, continuous, prismatic and fixed",
+        fail("joint type '" + type +
+                 "' is not supported (supported: revolute, continuous, prismatic, fixed)",
              line, element);
       }
     }
     if (j.type != JointType::Fixed) {
       const Eigen::Vector3d axis(u.axis.x, u.axis.y, u.axis.z);
       if (!axis.allFinite() || axis.norm() < 1e-9) {
-        fail("joint '" + u.name + "' has a zero or invalid <axis>", line, element);
+        fail("zero or non-finite <axis>", line, element);
       }
       j.axis = axis.normalized();
     }
@@ -573,13 +573,13 @@ class UrdfLoader {
       j.upper = std::numeric_limits<double>::infinity();
     } else if (j.type != JointType::Fixed) {
       // urdfdom already insists on <limit> for revolute and prismatic joints.
-      if (!u.limits) fail("joint '" + u.name + "' has no <limit>", line, element);
+      if (!u.limits) fail("no <limit>", line, element);
       j.lower = u.limits->lower;
       j.upper = u.limits->upper;
       if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || j.lower > j.upper) {
-        fail("joint '" + u.name + "' has invalid limits: lower " + std::to_string(j.lower) +
-                 " > upper " + std::to_string(j.upper),
-             line, element);
+        std::ostringstream msg;
+        msg << "invalid <limit>: lower " << j.lower << ", upper " << j.upper;
+        fail(msg.str(), line, element);
       }
     }
     return j;

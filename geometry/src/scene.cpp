@@ -35,7 +35,11 @@ int lineOf(const YAML::Node& node) {
 std::string describeKind(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar: {
+      // Keep messages readable when the value is a whole pasted file.
+      const std::string& text = node.Scalar();
+      return "'" + (text.size() > 60 ? text.substr(0, 57) + "..." : text) + "'";
+    }
     case YAML::NodeType::Sequence: return "a sequence";
     case YAML::NodeType::Map: return "a map";
     case YAML::NodeType::Undefined: break;
@@ -468,10 +472,15 @@ MovableObject parseMovable(const Reader& r, const fs::path& dir, const YAML::Nod
   return obj;
 }
 
-// Numbers and booleans, nested maps flattened with dots.
+// Numbers and booleans, nested maps flattened with dots. `ancestors` guards
+// against an alias to an enclosing map (`p: &a {q: *a}`), which would recurse forever.
 void parseParams(const Reader& r, const YAML::Node& node, const std::string& path,
-                 std::map<std::string, double>& params) {
+                 std::map<std::string, double>& params, std::vector<YAML::Node>& ancestors) {
   if (!node.IsMap()) r.fail(node, path, "expected a map, got " + describeKind(node));
+  for (const auto& a : ancestors) {
+    if (a.is(node)) r.fail(node, path, "a map that contains itself (recursive alias)");
+  }
+  ancestors.push_back(node);
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node key = it->first;
     if (!key.IsScalar()) r.fail(key, path, "map keys must be strings");
@@ -479,7 +488,7 @@ void parseParams(const Reader& r, const YAML::Node& node, const std::string& pat
     const std::string child = path + "." + key.Scalar();
     const YAML::Node value = it->second;
     if (value.IsMap()) {
-      parseParams(r, value, child, params);
+      parseParams(r, value, child, params, ancestors);
       continue;
     }
     if (params.count(child)) r.fail(key, child, "duplicate key '" + key.Scalar() + "'");
@@ -493,6 +502,7 @@ void parseParams(const Reader& r, const YAML::Node& node, const std::string& pat
       r.fail(value, child, "expected a finite number or a boolean, got " + describeKind(value));
     }
   }
+  ancestors.pop_back();
 }
 
 Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions& options,
@@ -560,7 +570,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
   scene.goal.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
 
   for (const char* section : {"preprocess", "planner"}) {
-    if (auto n = top.find(section)) parseParams(r, *n, section, scene.params);
+    std::vector<YAML::Node> ancestors;
+    if (auto n = top.find(section)) parseParams(r, *n, section, scene.params, ancestors);
   }
   return scene;
 }

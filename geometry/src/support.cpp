@@ -92,8 +92,11 @@ struct Face {
   bool upward = false;
 };
 
-// Edge-connected set of faces of one obstacle; closed when every edge has
-// exactly two faces (then a vertical ray's crossings tell inside from outside).
+// Edge-connected set of faces of one obstacle. Closed when every edge has an
+// even number of faces: then the faces bound a region (mod 2) and the parity
+// of a vertical ray's crossings tells inside from outside. Solids welded
+// together along an edge (a panel resting on the sides of a shelf) stay
+// closed in this sense.
 struct Component {
   bool closed = false;
   std::vector<int> faces;
@@ -120,7 +123,6 @@ struct Surface {
   double height = 0.0;
   CgalPwh pwh;
   Eigen::AlignedBox2d box;
-  std::vector<int> components;  // components holding the plane group's faces (sorted)
 };
 
 bool overlaps(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b) {
@@ -353,7 +355,7 @@ void collectFaces(const std::vector<TriangleMesh>& statics, const SupportParams&
       faces[first + i].component = it->second;
     }
     for (const auto& [key, fs] : edge_faces) {
-      if (fs.size() != 2) components[faces[fs[0]].component].closed = false;
+      if (fs.size() % 2 != 0) components[faces[fs[0]].component].closed = false;
     }
   }
 }
@@ -501,13 +503,10 @@ void processSurface(const Surface& s, const std::vector<Face>& faces,
     double gap = 0.0;
     if (dmax <= tol) {
       // In the plane or below it. Only the underside of something resting on
-      // the surface covers it: facing down, in the plane, and from a closed
-      // solid of its own or another obstacle (not a double-sided copy of the
-      // surface itself).
+      // the surface covers it: in the plane and facing down, i.e. with
+      // material above it. (A reversed copy of the surface's own faces would
+      // look the same; cleaning drops those as duplicates.)
       if (dmin < -tol || f.n.z() >= 0.0) continue;
-      const Component& c = components[f.component];
-      const bool own = std::binary_search(s.components.begin(), s.components.end(), f.component);
-      if (own || !(c.closed || f.owner != s.owner)) continue;
       if (!clippedProjection(f, s.plane, -kInf, &proj, &gap)) continue;
       removal.push_back(std::move(proj));
       continue;
@@ -626,7 +625,6 @@ std::vector<SupportRegion> extractSupportRegions(const std::vector<TriangleMesh>
   for (const ClusterInfo& info : order) {
     const std::vector<int>& cluster = clusters[info.index];
     std::vector<CgalPolygon> tris;
-    std::vector<int> comps;
     tris.reserve(cluster.size());
     for (int fi : cluster) {
       CgalPolygon proj;
@@ -634,11 +632,8 @@ std::vector<SupportRegion> extractSupportRegions(const std::vector<TriangleMesh>
       if (clippedProjection(faces[fi], planes[info.index], -kInf, &proj, &unused)) {
         tris.push_back(std::move(proj));
       }
-      comps.push_back(faces[fi].component);
     }
     if (tris.empty()) continue;
-    std::sort(comps.begin(), comps.end());
-    comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
     PolygonSet united;
     united.join(tris.begin(), tris.end());
     std::vector<CgalPwh> pwhs;
@@ -656,7 +651,6 @@ std::vector<SupportRegion> extractSupportRegions(const std::vector<TriangleMesh>
       s.box = Eigen::AlignedBox2d(Eigen::Vector2d(bb.xmin(), bb.ymin()),
                                   Eigen::Vector2d(bb.xmax(), bb.ymax()));
       s.pwh = std::move(pwh);
-      s.components = comps;
       surfaces.push_back(std::move(s));
     }
   }

@@ -32,6 +32,7 @@
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsLinear.h>
@@ -176,15 +177,39 @@ class Problem {
   }
 
   // Motion a -> b with `a` assumed valid: b and every interpolated state.
-  bool motionValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  bool motionValid(const double* a, const double* b) const {
     if (!valid(b)) return false;
-    const unsigned int n = segments(a.data(), b.data());
+    const unsigned int n = segments(a, b);
     Eigen::VectorXd x(dim_);
-    return bisectionOrder(n, [&](unsigned int k) {
-      interpolate(a.data(), b.data(), static_cast<double>(k) / static_cast<double>(n), x.data());
-      return valid(x);
-    });
+    if (!constrained()) {
+      return bisectionOrder(n, [&](unsigned int k) {
+        interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), x.data());
+        return valid(x);
+      });
+    }
+    // Retracted states in order: a retraction can jump (to the other side of
+    // a circle, say) while every state on its own is valid; a gap between
+    // consecutive states far above the resolution gives that away.
+    Eigen::VectorXd prev = Eigen::Map<const Eigen::VectorXd>(a, dim_);
+    for (unsigned int k = 1; k <= n; ++k) {
+      if (k < n) {
+        interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), x.data());
+        if (!valid(x)) return false;
+      } else {
+        x = Eigen::Map<const Eigen::VectorXd>(b, dim_);
+      }
+      if (!(distance(prev, x) <= kMaxRetractionGap * resolution_)) return false;
+      prev = x;
+    }
+    return true;
   }
+  bool motionValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return motionValid(a.data(), b.data());
+  }
+
+  // Largest gap between consecutive retracted states of a valid motion, in
+  // resolutions (the retraction stretches the spacing of a chord).
+  static constexpr double kMaxRetractionGap = 2.0;
 
   long long validityChecks() const { return validity_checks_; }
 
@@ -285,6 +310,34 @@ class SeededSampler : public ob::StateSampler {
   std::mt19937_64 gen_;
 };
 
+// For constrained problems: the retracted states in order, with the gap test
+// of Problem::motionValid (OMPL's DiscreteMotionValidator cannot see jumps).
+class RetractionMotionValidator : public ob::MotionValidator {
+ public:
+  RetractionMotionValidator(const ob::SpaceInformationPtr& si, const Problem& p)
+      : ob::MotionValidator(si), p_(p) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = p_.motionValid(values(s1), values(s2));
+    if (ok) ++valid_;
+    else ++invalid_;
+    return ok;
+  }
+  // Not used by RRTConnect; conservative: the last valid state is s1.
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const bool ok = checkMotion(s1, s2);
+    if (!ok) {
+      if (last_valid.first) si_->copyState(last_valid.first, s1);
+      last_valid.second = 0.0;
+    }
+    return ok;
+  }
+
+ private:
+  const Problem& p_;
+};
+
 class ValidityChecker : public ob::StateValidityChecker {
  public:
   ValidityChecker(const ob::SpaceInformationPtr& si, const Problem& p)
@@ -320,12 +373,6 @@ class MultiGoalRRTConnect : public og::RRTConnect {
 // Path post-processing
 
 using Path = std::vector<Eigen::VectorXd>;
-
-double pathLength(const Problem& p, const Path& path) {
-  double L = 0.0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) L += p.distance(path[i], path[i + 1]);
-  return L;
-}
 
 // Drops consecutive exact duplicates, keeping the two ends.
 void removeDuplicates(Path& path) {
@@ -545,6 +592,7 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
   Problem problem(request);
   auto finish = [&](MotionResult& r) -> MotionResult {
     r.seconds = elapsed();
+    r.validity_checks = problem.validityChecks();
     return std::move(r);
   };
 
@@ -619,7 +667,11 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, problem));
-  si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
+  if (problem.constrained()) {
+    si->setMotionValidator(std::make_shared<RetractionMotionValidator>(si, problem));
+  } else {
+    si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
+  }
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);

@@ -153,31 +153,12 @@ void Search::computeWeights() {
   for (const auto& link : art_.links)
     for (int j = 0; j < n && j < static_cast<int>(link.lever.size()); ++j)
       weights_[j] = std::max(weights_[j], link.lever[j]);
-  // Reach from each planning joint to the end effector along the chain, plus
-  // the largest held object.
-  double r_obj = 0.0;
+  // Any point of any object in any of its grasps.
+  held_weights_ = weights_;
   for (size_t i = 0; i < art_.objects.size(); ++i)
     for (const auto& g : scene_.movables[i].grasps)
-      for (const auto& v : art_.objects[i].hull.vertices)
-        r_obj = std::max(r_obj, (g.inverse() * v).norm());
-  held_weights_ = weights_;
-  const auto& pj = robot_.planningJoints();
-  for (int j = 0; j < n; ++j) {
-    const Joint& jt = robot_.joint(pj[j]);
-    if (jt.type == JointType::Prismatic) continue;
-    // Sum of joint-origin offsets from this joint down to the end effector.
-    double reach = 0.0;
-    int link = robot_.endEffector();
-    while (link >= 0 && robot_.link(link).parent_joint >= 0) {
-      const int ji = robot_.link(link).parent_joint;
-      if (ji == pj[j]) break;
-      const Joint& J = robot_.joint(ji);
-      reach += J.X_PJ.translation().norm();
-      if (J.type == JointType::Prismatic) reach += std::max(std::abs(J.lower), std::abs(J.upper));
-      link = J.parent_link;
-    }
-    held_weights_[j] = std::max(held_weights_[j], reach + r_obj);
-  }
+      held_weights_ = held_weights_.cwiseMax(
+          heldObjectLever(robot_, art_.objects[i].hull.transformed(g.inverse())));
 }
 
 bool Search::touchAllowed(const Config& q, const TouchAllowance& t) const {

@@ -4,14 +4,14 @@
 name: planar_cubicle
 robot:
   urdf: robot/planar3.urdf
-  base_pose: {xyz: [0, 0, -0.001], rpy: [0, 0, 0]}
+  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
   start: [1.9, -1.2, -1.0]
   end_effector: tool
   gripper_links: [link3, tool]
   approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
 static:
-  - {name: table, mesh: meshes/table.obj, pose: {xyz: [0, 0, -0.001], rpy: [0, 0, 0]}}
-  - {name: cubicle, mesh: meshes/cubicle.obj, pose: {xyz: [0, 0, -0.001], rpy: [0, 0, 0]}}
+  - {name: table, mesh: meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: cubicle, mesh: meshes/cubicle.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
 movable:
   - name: goal_box
     mesh: meshes/box.obj
@@ -63,4 +63,4 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
 goal:
   object: goal_box
-  pose: {xyz: [-0.35, 0.6, 0.051], rpy: [0, 0, 0]}
+  pose: {xyz: [0.05, 0.75, 0.051], rpy: [0, 0, 1.5708]}

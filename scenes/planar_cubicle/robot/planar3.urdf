@@ -4,8 +4,8 @@
 <robot name="planar3">
   <link name="base_link">
     <collision>
-      <origin xyz="0 0 0.053" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.094"/></geometry>
+      <origin xyz="0 0 0.0575" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.085"/></geometry>
     </collision>
   </link>
   <joint name="j1" type="revolute">

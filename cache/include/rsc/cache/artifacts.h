@@ -36,6 +36,11 @@ struct PreprocessParams {
   int approach_rays = 5;
   // Constrained objects: samples along their free coordinates.
   int constrained_samples = 24;
+  // Placed objects rest this far (metres) above their support surface, so
+  // that resting contact is not a collision.
+  double placement_gap = 0.001;
+  // Two objects touch (one rests on the other) when this close vertically.
+  double resting_tolerance = 0.005;
 };
 
 struct PlacementCandidate {

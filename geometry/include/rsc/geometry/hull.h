@@ -15,18 +15,19 @@ namespace rsc {
 // this distance of a plane, a line or a point (exactly coplanar input, or a
 // flat plate after a rigid transform's rounding) has no usable solid hull: its
 // face planes would be rounding noise. Swept-volume code still needs a closed
-// mesh, so every point is replaced by copies offset by +-kFlatHullHalfThickness
-// in each missing direction: a planar polygon becomes a prism about 2e-6 m
-// thick, a segment a thin box, a point a tiny cube. The result contains every
-// input point (each is the centre of its copies) and is at most
-// 2 * kFlatHullHalfThickness larger across; its vertices are the copies.
+// mesh, so such a set gets a clean conservative one instead: a prism over the
+// 2D hull of its projection on the plane, a box about the line, a cube about
+// the point, each padded by kFlatHullHalfThickness beyond the set's measured
+// spread in the missing directions (so about 2e-6 m thick). It contains every
+// input point (laterally up to rounding, ~1e-16 relative); its vertices are
+// constructed, not input points.
 inline constexpr double kFlatHullHalfThickness = 1e-6;
 
 // Convex hull of `points` (CGAL convex_hull_3, exact predicates): a closed,
 // outward-oriented (positive signed volume), triangulated mesh whose vertices
 // are the extreme input points, exactly (no vertex lies inside a face). Flat
-// input is thickened as described for kFlatHullHalfThickness. Throws InputError for an empty set or
-// a non-finite coordinate.
+// input is thickened as described for kFlatHullHalfThickness. Throws
+// InputError for an empty set or a non-finite coordinate.
 TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points);
 
 // Convex hull of the vertices the mesh's triangles use (unreferenced vertices

@@ -60,14 +60,14 @@ struct Polygon2 {
 //        part above the plane. This is conservative: a sloped cover counts as
 //        if it were flat at its lowest point.
 //      - or lies in the plane facing down: the underside of something resting
-//        on the surface, gap 0. It must belong to a closed solid or to another
-//        obstacle, and not to the mesh component carrying the surface (a
-//        double-sided copy of the surface is not a cover).
+//        on the surface, gap 0. (This trusts orientation: a reversed copy of
+//        the surface would remove it. Cleaning drops exact reversed copies.)
 //     Upward faces in the plane are support, never covers.
 //  3. Removed (CGAL difference): the projections of covers with
 //     gap < min_headroom (under a board too low, under an object resting on
 //     the surface), and the cross-section just above the plane of every closed
-//     mesh component that reaches through it (a post through a board, a box
+//     (every edge on an even number of faces) mesh component that reaches
+//     through it (a post through a board, a box
 //     sunk into a table), found by ray parity: the symmetric difference of the
 //     projections of the component's faces above that level.
 //  4. The rest is split by headroom: covers are sorted by gap and grouped into

@@ -58,9 +58,12 @@ struct MotionRequest {
   // Optional retraction onto a constraint manifold (first-order retraction,
   // paper Eq. 4): when set, every sampled state and every interpolated state
   // (tree extensions, motion checks, shortcuts) is passed through it and is
-  // rejected when it returns false. The returned path is then densified to
-  // `resolution` with projected states, so that its linear segments stay
-  // close to the manifold. Start and goals must already be on the manifold.
+  // rejected when it returns false. A constrained motion a -> b is valid when
+  // its retracted states (spaced as above before retraction) are valid and
+  // consecutive ones are at most 2 * resolution apart (a retraction that
+  // jumps fails). The returned path is densified with those states, so that
+  // its linear segments stay close to the manifold (consecutive waypoints at
+  // most 2 * resolution apart). Start and goals must already be on it.
   std::function<bool(Eigen::VectorXd&)> project;
 };
 
@@ -76,6 +79,8 @@ struct MotionResult {
   // RRT iterations used (0 when the direct connection succeeded).
   int iterations = 0;
   double seconds = 0.0;
+  // Calls of is_valid (the cost that dominates with real collision checks).
+  long long validity_checks = 0;
   // Empty on success, else e.g. "start invalid", "all goals invalid",
   // "iteration limit 5000 reached", "time limit 5 s reached".
   std::string failure;

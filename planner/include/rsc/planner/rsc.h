@@ -28,7 +28,7 @@ struct RscOptions {
   double object_padding = 0.0005;
   // Largest displacement (metres) of any robot or held-object point between
   // two collision checks along a path.
-  double check_step = 0.01;
+  double check_step = 0.02;
   // Bounded effort per RRT call (iterations), then backtrack.
   int rrt_iterations = 3000;
   // Goal-set sizes for the multi-goal plans.

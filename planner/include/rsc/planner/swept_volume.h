@@ -27,11 +27,21 @@ struct SweepOptions {
   int max_subdivisions = 64;
 };
 
-// One convex volume of C_V, in world coordinates.
+// One convex volume of C_V, in world coordinates: the convex hull of `points`
+// grown by `inflation` in every direction (a Minkowski sum with a ball). It is
+// kept implicit: collision tests use the support function of that set (GJK),
+// so no hull is built at plan time; convexHull(points) gives it as a mesh.
 struct SweptHull {
-  TriangleMesh hull;     // closed, convex, outward
-  int link = -1;         // robot link, or -1 for the held object
+  std::vector<Eigen::Vector3d> points;
+  double inflation = 0.0;
+  int link = -1;  // robot link, or -1 for the held object
+  Eigen::AlignedBox3d box;  // of the grown set
 };
+
+// Per planning joint, a bound on the distance from that joint's axis of any
+// point of a body held rigidly by the end effector, whose hull (end-effector
+// frame) is given; 1 for prismatic joints. Valid for every configuration.
+Eigen::VectorXd heldObjectLever(const RobotModel& robot, const TriangleMesh& held_hull_E);
 
 class SweepBuilder {
  public:

@@ -1,0 +1,266 @@
+#include "rsc/cache/artifacts.h"
+
+#include <cstring>
+
+#include "rsc/cache/cache_error.h"
+#include "rsc/cache/cache_reader.h"
+#include "rsc/cache/cache_writer.h"
+#include "rsc/geometry/scene.h"
+
+namespace rsc {
+namespace {
+
+// Every parameter, by name: the same list feeds the fingerprint and the
+// "params" section, so the two cannot drift apart.
+template <class F>
+void forEachParam(PreprocessParams& p, F&& f) {
+  f("support.normal_tolerance_deg", p.support.normal_tolerance_deg);
+  f("support.height_tolerance", p.support.height_tolerance);
+  f("support.min_region_area", p.support.min_region_area);
+  f("support.min_headroom", p.support.min_headroom);
+  f("support.headroom_resolution", p.support.headroom_resolution);
+  f("support.clean_input", p.support.clean_input);
+  f("placements_per_object", p.placements_per_object);
+  f("max_placement_attempts", p.max_placement_attempts);
+  f("seed", p.seed);
+  f("rejection_sampler", p.rejection_sampler);
+  f("approach_rays", p.approach_rays);
+  f("constrained_samples", p.constrained_samples);
+  f("placement_gap", p.placement_gap);
+  f("resting_tolerance", p.resting_tolerance);
+}
+
+void putRegion(CacheWriter& w, const SupportRegion& r) {
+  w.putI32(r.owner);
+  w.putI32(r.surface);
+  w.putF64(r.height);
+  w.putF64(r.area);
+  w.putF64(r.headroom);
+  w.putU64(r.polygons.size());
+  auto putRing = [&](const std::vector<Eigen::Vector2d>& ring) {
+    std::vector<double> xy;
+    xy.reserve(2 * ring.size());
+    for (const auto& p : ring) {
+      xy.push_back(p.x());
+      xy.push_back(p.y());
+    }
+    w.putF64Vector(xy);
+  };
+  for (const auto& poly : r.polygons) {
+    putRing(poly.outer);
+    w.putU64(poly.holes.size());
+    for (const auto& h : poly.holes) putRing(h);
+  }
+  std::vector<double> tri;
+  tri.reserve(6 * r.triangles.size());
+  for (const auto& t : r.triangles)
+    for (const auto& p : t) {
+      tri.push_back(p.x());
+      tri.push_back(p.y());
+    }
+  w.putF64Vector(tri);
+}
+
+SupportRegion getRegion(SectionReader& s) {
+  SupportRegion r;
+  r.owner = s.getI32();
+  r.surface = s.getI32();
+  r.height = s.getF64();
+  r.area = s.getF64();
+  r.headroom = s.getF64();
+  auto getRing = [&]() {
+    const std::vector<double> xy = s.getF64Vector();
+    if (xy.size() % 2) s.fail("odd coordinate count in a polygon ring");
+    std::vector<Eigen::Vector2d> ring;
+    for (size_t i = 0; i < xy.size(); i += 2) ring.emplace_back(xy[i], xy[i + 1]);
+    return ring;
+  };
+  const std::uint64_t np = s.getU64();
+  if (np > s.remaining()) s.fail("polygon count larger than the section");
+  for (std::uint64_t i = 0; i < np; ++i) {
+    Polygon2 poly;
+    poly.outer = getRing();
+    const std::uint64_t nh = s.getU64();
+    if (nh > s.remaining()) s.fail("hole count larger than the section");
+    for (std::uint64_t h = 0; h < nh; ++h) poly.holes.push_back(getRing());
+    r.polygons.push_back(std::move(poly));
+  }
+  const std::vector<double> tri = s.getF64Vector();
+  if (tri.size() % 6) s.fail("triangle coordinate count not a multiple of 6");
+  for (size_t i = 0; i < tri.size(); i += 6)
+    r.triangles.push_back({Eigen::Vector2d(tri[i], tri[i + 1]), Eigen::Vector2d(tri[i + 2], tri[i + 3]),
+                           Eigen::Vector2d(tri[i + 4], tri[i + 5])});
+  return r;
+}
+
+void putInts(CacheWriter& w, const std::vector<int>& v) {
+  w.putI32Vector(std::vector<std::int32_t>(v.begin(), v.end()));
+}
+std::vector<int> getInts(SectionReader& s) {
+  const auto v = s.getI32Vector();
+  return std::vector<int>(v.begin(), v.end());
+}
+
+}  // namespace
+
+Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params) {
+  FingerprintBuilder fb;
+  for (const auto& f : scene.inputFiles()) fb.addFileRelative(f, scene.dir);
+  PreprocessParams p = params;
+  forEachParam(p, [&](const char* key, auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, double>)
+      fb.addDouble(key, v);
+    else
+      fb.addInt(key, static_cast<std::int64_t>(v));
+  });
+  fb.addInt("artifacts_format_version", kArtifactsFormatVersion);
+  return fb.finish();
+}
+
+std::filesystem::path defaultCachePath(const Scene& scene) {
+  return scene.dir / ".rsc-cache" / "artifacts.rsccache";
+}
+
+void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
+  CacheWriter w(a.fingerprint, kArtifactsFormatVersion);
+  w.beginSection("params");
+  PreprocessParams p = a.params;
+  forEachParam(p, [&](const char*, auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, double>)
+      w.putF64(v);
+    else
+      w.putI64(static_cast<std::int64_t>(v));
+  });
+  w.endSection();
+
+  w.beginSection("regions");
+  w.putU64(a.regions.size());
+  for (const auto& r : a.regions) putRegion(w, r);
+  w.endSection();
+
+  w.beginSection("objects");
+  w.putU64(a.objects.size());
+  for (const auto& o : a.objects) {
+    w.putString(o.name);
+    w.putMesh(o.hull);
+    w.putU8Vector(o.initial_grasp_clear);
+    putInts(w, o.rests_on);
+    putInts(w, o.supports);
+    w.putU64(o.placements.size());
+    for (const auto& pc : o.placements) {
+      w.putPose(pc.X_WO);
+      w.putI32(pc.region);
+      w.putVectorX(pc.free_values);
+      w.putU8Vector(pc.grasp_clear);
+    }
+  }
+  w.endSection();
+
+  w.beginSection("links");
+  w.putU64(a.links.size());
+  for (const auto& l : a.links) {
+    w.putString(l.name);
+    w.putMesh(l.hull);
+    w.putF64Vector(l.lever);
+  }
+  w.endSection();
+
+  w.beginSection("timings");
+  w.putU64(a.timings.size());
+  for (const auto& [k, v] : a.timings) {
+    w.putString(k);
+    w.putF64(v);
+  }
+  w.endSection();
+  w.commit(path);
+}
+
+SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene) {
+  if (!std::filesystem::exists(path))
+    throw CacheError(CacheErrorKind::kNotFound, path.string(),
+                     "no cache here: run rsc-preprocess on the scene first");
+  // The fingerprint covers the parameters stored inside, so validate the
+  // container against its own header first, then recompute it from the
+  // current inputs and those parameters.
+  const CacheHeader header = CacheReader::peekHeader(path);
+  const CacheReader reader = CacheReader::open(path, kArtifactsFormatVersion, header.fingerprint);
+  SceneArtifacts a;
+  a.fingerprint = header.fingerprint;
+  {
+    SectionReader s = reader.section("params");
+    forEachParam(a.params, [&](const char*, auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      if constexpr (std::is_same_v<T, double>)
+        v = s.getF64();
+      else
+        v = static_cast<T>(s.getI64());
+    });
+    s.expectEnd();
+  }
+  const Fingerprint current = computeFingerprint(scene, a.params);
+  if (current != header.fingerprint)
+    throw CacheError(CacheErrorKind::kStaleFingerprint, path.string(),
+                     "stale cache: the scene's inputs changed since it was built (fingerprint " +
+                         header.fingerprint.hex() + ", inputs now " + current.hex() +
+                         "): run rsc-preprocess --force, or rsc-plan --rebuild-cache");
+  {
+    SectionReader s = reader.section("regions");
+    const std::uint64_t n = s.getU64();
+    if (n > s.remaining()) s.fail("region count larger than the section");
+    for (std::uint64_t i = 0; i < n; ++i) a.regions.push_back(getRegion(s));
+    s.expectEnd();
+  }
+  {
+    SectionReader s = reader.section("objects");
+    const std::uint64_t n = s.getU64();
+    if (n != scene.movables.size()) s.fail("object count does not match the scene");
+    for (std::uint64_t i = 0; i < n; ++i) {
+      ObjectArtifacts o;
+      o.name = s.getString();
+      o.hull = s.getMesh();
+      o.initial_grasp_clear = s.getU8Vector();
+      o.rests_on = getInts(s);
+      o.supports = getInts(s);
+      const std::uint64_t np = s.getU64();
+      if (np > s.remaining()) s.fail("placement count larger than the section");
+      for (std::uint64_t k = 0; k < np; ++k) {
+        PlacementCandidate pc;
+        pc.X_WO = s.getPose();
+        pc.region = s.getI32();
+        pc.free_values = s.getVectorX();
+        pc.grasp_clear = s.getU8Vector();
+        o.placements.push_back(std::move(pc));
+      }
+      a.objects.push_back(std::move(o));
+    }
+    s.expectEnd();
+  }
+  {
+    SectionReader s = reader.section("links");
+    const std::uint64_t n = s.getU64();
+    if (n > s.remaining()) s.fail("link count larger than the section");
+    for (std::uint64_t i = 0; i < n; ++i) {
+      LinkArtifacts l;
+      l.name = s.getString();
+      l.hull = s.getMesh();
+      l.lever = s.getF64Vector();
+      a.links.push_back(std::move(l));
+    }
+    s.expectEnd();
+  }
+  {
+    SectionReader s = reader.section("timings");
+    const std::uint64_t n = s.getU64();
+    if (n > s.remaining()) s.fail("timing count larger than the section");
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::string k = s.getString();
+      a.timings[k] = s.getF64();
+    }
+    s.expectEnd();
+  }
+  return a;
+}
+
+}  // namespace rsc

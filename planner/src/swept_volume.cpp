@@ -1,0 +1,209 @@
+#include "rsc/planner/swept_volume.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <ccd/ccd.h>
+#include <ccd/vec3.h>
+
+#include "rsc/cache/artifacts.h"
+
+namespace rsc {
+namespace {
+
+// A point set grown by a radius, for libccd's support-function interface.
+struct SupportSet {
+  const Eigen::Vector3d* points;
+  std::size_t count;
+  double radius;
+};
+
+void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* s = static_cast<const SupportSet*>(obj);
+  const Eigen::Vector3d d(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
+  std::size_t best = 0;
+  double best_dot = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s->count; ++i) {
+    const double v = s->points[i].dot(d);
+    if (v > best_dot) {
+      best_dot = v;
+      best = i;
+    }
+  }
+  Eigen::Vector3d p = s->points[best];
+  const double n = d.norm();
+  if (s->radius > 0 && n > 0) p += d * (s->radius / n);
+  ccdVec3Set(out, p.x(), p.y(), p.z());
+}
+
+void center(const void* obj, ccd_vec3_t* out) {
+  const auto* s = static_cast<const SupportSet*>(obj);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < s->count; ++i) c += s->points[i];
+  c /= static_cast<double>(std::max<std::size_t>(1, s->count));
+  ccdVec3Set(out, c.x(), c.y(), c.z());
+}
+
+Eigen::AlignedBox3d boxOf(const std::vector<Eigen::Vector3d>& pts, double grow) {
+  Eigen::AlignedBox3d b;
+  for (const auto& p : pts) b.extend(p);
+  if (!b.isEmpty()) {
+    b.min().array() -= grow;
+    b.max().array() += grow;
+  }
+  return b;
+}
+
+// Per joint, the distance between consecutive joint origins along the chain
+// from each planning joint to the end effector (prismatic travel included):
+// a configuration-independent bound on how far the end effector is from the
+// joint's axis.
+Eigen::VectorXd chainReach(const RobotModel& robot) {
+  const auto& pj = robot.planningJoints();
+  Eigen::VectorXd reach = Eigen::VectorXd::Zero(robot.dof());
+  for (int j = 0; j < robot.dof(); ++j) {
+    double r = 0.0;
+    int link = robot.endEffector();
+    while (link >= 0 && robot.link(link).parent_joint >= 0) {
+      const int ji = robot.link(link).parent_joint;
+      if (ji == pj[j]) break;
+      const Joint& J = robot.joint(ji);
+      r += J.X_PJ.translation().norm();
+      if (J.type == JointType::Prismatic) r += std::max(std::abs(J.lower), std::abs(J.upper));
+      link = J.parent_link;
+    }
+    reach[j] = r;
+  }
+  return reach;
+}
+
+}  // namespace
+
+Eigen::VectorXd heldObjectLever(const RobotModel& robot, const TriangleMesh& held_hull_E) {
+  double r_obj = 0.0;
+  for (const auto& v : held_hull_E.vertices) r_obj = std::max(r_obj, v.norm());
+  Eigen::VectorXd lever = chainReach(robot).array() + r_obj;
+  const auto& pj = robot.planningJoints();
+  for (int j = 0; j < robot.dof(); ++j)
+    if (robot.joint(pj[j]).type == JointType::Prismatic) lever[j] = 1.0;
+  return lever;
+}
+
+SweepBuilder::SweepBuilder(const RobotModel& robot, const std::vector<LinkArtifacts>& links,
+                           SweepOptions options)
+    : robot_(robot), links_(links), options_(options) {}
+
+void SweepBuilder::sweepPath(const std::vector<Eigen::VectorXd>& path,
+                             const TriangleMesh* held_hull_E, std::vector<SweptHull>& out) const {
+  if (path.empty()) return;
+  const int n_links = robot_.numLinks();
+  const Eigen::VectorXd held_lever =
+      held_hull_E ? heldObjectLever(robot_, *held_hull_E) : Eigen::VectorXd();
+  std::vector<Pose> X_a, X_b;
+  auto emit = [&](const std::vector<Eigen::Vector3d>& local, const Pose& A, const Pose& B,
+                  double inflation, int link) {
+    SweptHull h;
+    h.points.reserve(2 * local.size());
+    for (const auto& p : local) h.points.push_back(A * p);
+    for (const auto& p : local) h.points.push_back(B * p);
+    h.inflation = inflation;
+    h.link = link;
+    h.box = boxOf(h.points, inflation);
+    out.push_back(std::move(h));
+  };
+  // A single configuration still occupies space: sweep a zero-length segment.
+  const std::size_t segments = std::max<std::size_t>(1, path.size() - 1);
+  for (std::size_t s = 0; s < segments; ++s) {
+    const Eigen::VectorXd& qa = path[s];
+    const Eigen::VectorXd& qb = path.size() > 1 ? path[s + 1] : path[s];
+    const Eigen::VectorXd dq = (qb - qa).cwiseAbs();
+    // Path length bound of any point of each body over the segment: the sum
+    // over joints of lever * |dq|. A point whose path has length L ends within
+    // L / 2 of one of the segment's ends (both of which the hull contains).
+    double worst = 0.0;
+    std::vector<double> length(n_links + 1, 0.0);
+    for (int i = 0; i < n_links; ++i) {
+      if (links_[i].hull.vertices.empty()) continue;
+      const auto& lever = links_[i].lever;
+      double L = 0.0;
+      for (int j = 0; j < dq.size() && j < static_cast<int>(lever.size()); ++j) L += lever[j] * dq[j];
+      length[i] = L;
+      worst = std::max(worst, L);
+    }
+    if (held_hull_E) {
+      length[n_links] = held_lever.dot(dq);
+      worst = std::max(worst, length[n_links]);
+    }
+    int k = static_cast<int>(std::ceil(0.5 * worst / std::max(1e-9, options_.max_inflation)));
+    k = std::clamp(k, 1, std::max(1, options_.max_subdivisions));
+    robot_.forwardKinematics(qa, X_a);
+    for (int piece = 0; piece < k; ++piece) {
+      const Eigen::VectorXd q1 = qa + (qb - qa) * (static_cast<double>(piece + 1) / k);
+      robot_.forwardKinematics(q1, X_b);
+      for (int i = 0; i < n_links; ++i) {
+        if (links_[i].hull.vertices.empty()) continue;
+        emit(links_[i].hull.vertices, X_a[i], X_b[i], 0.5 * length[i] / k, i);
+      }
+      if (held_hull_E) {
+        const int ee = robot_.endEffector();
+        emit(held_hull_E->vertices, X_a[ee], X_b[ee], 0.5 * length[n_links] / k, -1);
+      }
+      std::swap(X_a, X_b);
+    }
+  }
+}
+
+struct SweptVolumeSet::Impl {
+  std::vector<SweptHull> volumes;
+  std::vector<std::vector<Eigen::Vector3d>> queries;  // hull vertices, own frame
+  mutable std::vector<Eigen::Vector3d> scratch;
+};
+
+SweptVolumeSet::SweptVolumeSet() : impl_(std::make_unique<Impl>()) {}
+SweptVolumeSet::~SweptVolumeSet() = default;
+SweptVolumeSet::SweptVolumeSet(SweptVolumeSet&&) noexcept = default;
+SweptVolumeSet& SweptVolumeSet::operator=(SweptVolumeSet&&) noexcept = default;
+
+std::size_t SweptVolumeSet::size() const { return impl_->volumes.size(); }
+
+void SweptVolumeSet::add(std::vector<SweptHull> hulls) {
+  for (auto& h : hulls) impl_->volumes.push_back(std::move(h));
+}
+
+void SweptVolumeSet::truncate(std::size_t n) {
+  if (n < impl_->volumes.size()) impl_->volumes.resize(n);
+}
+
+int SweptVolumeSet::addQueryMesh(const TriangleMesh& mesh) {
+  impl_->queries.push_back(mesh.vertices);
+  return static_cast<int>(impl_->queries.size()) - 1;
+}
+
+const SweptHull& SweptVolumeSet::volume(std::size_t i) const { return impl_->volumes.at(i); }
+
+bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W) const {
+  const auto& local = impl_->queries.at(query_mesh);
+  auto& pts = impl_->scratch;
+  pts.resize(local.size());
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    pts[i] = X_W * local[i];
+    box.extend(pts[i]);
+  }
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = support;
+  ccd.support2 = support;
+  ccd.center1 = center;
+  ccd.center2 = center;
+  ccd.max_iterations = 100;
+  const SupportSet q{pts.data(), pts.size(), 0.0};
+  for (const SweptHull& v : impl_->volumes) {
+    if (!v.box.intersects(box)) continue;
+    const SupportSet s{v.points.data(), v.points.size(), v.inflation};
+    if (ccdMPRIntersect(&s, &q, &ccd)) return true;
+  }
+  return false;
+}
+
+}  // namespace rsc

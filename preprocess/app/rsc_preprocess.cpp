@@ -1,0 +1,153 @@
+// rsc-preprocess SCENE_DIR: the offline stage. Builds the scene's cache of
+// support regions, placements, hulls and grasp-approach flags.
+// Exit codes: 0 success, 2 bad input or usage, 1 internal error.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/cache/cache_error.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/preprocess/preprocess.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts& a) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene.name;
+  j["fingerprint"] = a.fingerprint.hex();
+  j["regions"] = nlohmann::ordered_json::array();
+  for (const auto& r : a.regions) {
+    j["regions"].push_back({{"owner", scene.statics.at(r.owner).name},
+                            {"height", r.height},
+                            {"area", r.area},
+                            {"headroom", std::isfinite(r.headroom) ? nlohmann::ordered_json(r.headroom)
+                                                                   : nlohmann::ordered_json(nullptr)}});
+  }
+  j["objects"] = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    const auto& o = a.objects[i];
+    int kept = 0, blocked = 0;
+    for (const auto& pc : o.placements)
+      for (auto f : pc.grasp_clear) (f ? kept : blocked)++;
+    for (auto f : o.initial_grasp_clear) (f ? kept : blocked)++;
+    j["objects"].push_back({{"name", o.name},
+                            {"placements", o.placements.size()},
+                            {"grasp_pairs_kept", kept},
+                            {"grasp_pairs_blocked", blocked}});
+  }
+  j["timings"] = a.timings;
+  return j;
+}
+
+void writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw rsc::InputError(path.string(), "cannot open for writing");
+    out << text;
+    out.flush();
+    if (!out) throw rsc::InputError(path.string(), "write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Offline stage of rsc: support surfaces (CGAL), exact area-weighted placements, convex\n"
+      "hulls and grasp-approach ray checks (Embree), written to a versioned cache.\n"
+      "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
+  std::string scene_dir, out_path, report_path;
+  rsc::PreprocessParams params;
+  bool force = false, quiet = false;
+  app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
+  app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
+  app.add_option("--placements", params.placements_per_object, "stable placements per object")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", params.seed, "seed of the placement sampler")->capture_default_str();
+  app.add_flag("--rejection-sampler", params.rejection_sampler,
+               "sample placements with the paper's bounding-box rejection sampler (Eq. 2-3)");
+  app.add_option("--normal-tolerance", params.support.normal_tolerance_deg,
+                 "degrees from +z for a supporting face")
+      ->capture_default_str();
+  app.add_flag("--force", force, "rebuild even when the cache is up to date");
+  app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)");
+  app.add_flag("-q,--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : rsc::kExitBadInput;
+  }
+
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    if (!quiet) std::fprintf(stderr, "[%6.3f s] loading scene %s\n", elapsed(), scene_dir.c_str());
+    const rsc::Scene scene = rsc::loadScene(scene_dir);
+    const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
+
+    if (!force && fs::exists(out)) {
+      try {
+        const rsc::SceneArtifacts existing = rsc::loadArtifacts(out, scene);
+        if (rsc::computeFingerprint(scene, params) == existing.fingerprint) {
+          if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
+          if (!report_path.empty()) writeTextAtomic(report_path, report(scene, existing).dump(2) + "\n");
+          return rsc::kExitOk;
+        }
+      } catch (const rsc::CacheError&) {
+        // Stale or broken: rebuild below.
+      }
+    }
+
+    const rsc::SceneArtifacts a = rsc::preprocessScene(
+        scene, params, [&](const std::string& stage, const std::string& detail) {
+          if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
+        });
+    rsc::saveArtifacts(out, a);
+    if (!quiet) {
+      std::printf("%s: cache written to %s\n", scene.name.c_str(), out.c_str());
+      double area = 0;
+      for (const auto& r : a.regions) area += r.area;
+      std::printf("  support regions: %zu, total area %.4f m^2\n", a.regions.size(), area);
+      for (const auto& r : a.regions)
+        std::printf("    %-16s z=%.4f area=%.4f headroom=%s\n", scene.statics[r.owner].name.c_str(),
+                    r.height, r.area,
+                    std::isfinite(r.headroom) ? std::to_string(r.headroom).c_str() : "open");
+      for (size_t i = 0; i < a.objects.size(); ++i) {
+        int kept = 0, blocked = 0;
+        for (const auto& pc : a.objects[i].placements)
+          for (auto f : pc.grasp_clear) (f ? kept : blocked)++;
+        std::printf("  %-16s %4zu placements, grasp/placement pairs kept %d, blocked %d\n",
+                    a.objects[i].name.c_str(), a.objects[i].placements.size(), kept, blocked);
+      }
+      std::printf("  time [s]:");
+      for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
+      std::printf("  (total %.3f)\n", elapsed());
+    }
+    if (!report_path.empty()) writeTextAtomic(report_path, report(scene, a).dump(2) + "\n");
+    return rsc::kExitOk;
+  } catch (const rsc::InputError& e) {
+    std::fprintf(stderr, "rsc-preprocess: %s\n", e.what());
+    return rsc::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsc-preprocess: internal error: %s\n", e.what());
+    return rsc::kExitInternal;
+  }
+}

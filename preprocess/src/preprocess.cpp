@@ -1,0 +1,248 @@
+#include "rsc/preprocess/preprocess.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/hull.h"
+#include "rsc/geometry/rays.h"
+#include "rsc/geometry/robot.h"
+#include "rsc/geometry/sampler.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/geometry/support.h"
+
+namespace rsc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Rotation about z by yaw, applied in the world frame.
+Eigen::Matrix3d yawRotation(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+Eigen::AlignedBox3d worldBox(const TriangleMesh& mesh, const Pose& X_WO) {
+  Eigen::AlignedBox3d b;
+  for (const auto& v : mesh.vertices) b.extend(X_WO * v);
+  return b;
+}
+
+// Pose of a constrained object for free-coordinate values v (x y z roll pitch
+// yaw of the constraint frame F, relative to its initial pose).
+Pose constrainedPose(const MovableObject& obj, const Eigen::VectorXd& v) {
+  const MotionConstraint& m = *obj.motion;
+  const Pose delta = poseFromXyzRpy(v.head<3>(), v.tail<3>());
+  return obj.X_WO * m.X_OF * delta * m.X_OF.inverse();
+}
+
+ApproachQuery approachQuery(const Scene& scene, const Pose& X_WG, int rays) {
+  ApproachQuery q;
+  q.X_WG = X_WG;
+  q.approach_axis_G = scene.robot.approach_axis.normalized();
+  // A width axis orthogonal to the approach: the EE axis least aligned with it.
+  const Eigen::Vector3d a = q.approach_axis_G;
+  Eigen::Vector3d w = std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  w = (w - a * a.dot(w)).normalized();
+  q.width_axis_G = w;
+  q.length = scene.robot.approach_length;
+  q.width = scene.robot.approach_width;
+  q.height = scene.robot.approach_height;
+  q.rays_across = rays;
+  return q;
+}
+
+std::vector<std::uint8_t> graspFlags(const Scene& scene, const RayScene& rays,
+                                     const MovableObject& obj, const Pose& X_WO, int n_rays) {
+  std::vector<std::uint8_t> flags;
+  for (const Pose& X_OG : obj.grasps)
+    flags.push_back(rays.approachBlocked(approachQuery(scene, X_WO * X_OG, n_rays)) ? 0 : 1);
+  return flags;
+}
+
+}  // namespace
+
+std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot) {
+  const int n = robot.dof();
+  const auto& pj = robot.planningJoints();
+  std::vector<LinkArtifacts> out(robot.numLinks());
+  for (int i = 0; i < robot.numLinks(); ++i) {
+    const Link& link = robot.link(i);
+    LinkArtifacts& la = out[i];
+    la.name = link.name;
+    la.lever.assign(n, 0.0);
+    TriangleMesh all;
+    for (const Shape& s : link.collision) all.append(s.toMesh());
+    if (all.empty()) continue;
+    la.hull = convexHull(all);
+    // Radius of the hull about the link frame's origin.
+    double radius = 0.0;
+    for (const auto& v : la.hull.vertices) radius = std::max(radius, v.norm());
+    // Walk up the chain: `offset` bounds the distance from the current joint's
+    // origin to the link frame origin, over every configuration.
+    double offset = 0.0;
+    int cur = i;
+    while (robot.link(cur).parent_joint >= 0) {
+      const int ji = robot.link(cur).parent_joint;
+      const Joint& J = robot.joint(ji);
+      const auto it = std::find(pj.begin(), pj.end(), ji);
+      if (it != pj.end()) {
+        const int j = static_cast<int>(it - pj.begin());
+        if (J.type == JointType::Prismatic) {
+          la.lever[j] = 1.0;
+        } else if (cur == i) {
+          // The link's own joint: its axis passes through the link frame origin.
+          la.lever[j] = maxDistanceFromAxis(la.hull, Eigen::Vector3d::Zero(), J.axis);
+        } else {
+          la.lever[j] = offset + radius;
+        }
+      }
+      // From the parent link's frame to this joint's frame, then its travel.
+      offset += J.X_PJ.translation().norm();
+      if (J.type == JointType::Prismatic) offset += std::max(std::abs(J.lower), std::abs(J.upper));
+      cur = J.parent_link;
+    }
+  }
+  return out;
+}
+
+SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& params,
+                               const ProgressFn& progress) {
+  auto say = [&](const std::string& stage, const std::string& detail) {
+    if (progress) progress(stage, detail);
+  };
+  if (params.placements_per_object < 0 || params.max_placement_attempts < 0)
+    throw InputError(scene.file.string(), "placement counts must not be negative");
+  SceneArtifacts a;
+  a.params = params;
+  auto t0 = Clock::now();
+  say("fingerprint", std::to_string(scene.inputFiles().size()) + " input files");
+  a.fingerprint = computeFingerprint(scene, params);
+  a.timings["fingerprint"] = since(t0);
+
+  // Static geometry in the world frame.
+  std::vector<TriangleMesh> statics_W;
+  for (const auto& s : scene.statics) statics_W.push_back(s.mesh.transformed(s.X_WO));
+
+  t0 = Clock::now();
+  say("support", std::to_string(statics_W.size()) + " static obstacles");
+  a.regions = extractSupportRegions(statics_W, params.support);
+  a.timings["support"] = since(t0);
+
+  t0 = Clock::now();
+  say("hulls", std::to_string(scene.robot_model.numLinks()) + " links, " +
+                   std::to_string(scene.movables.size()) + " objects");
+  a.links = computeLinkArtifacts(scene.robot_model);
+  a.objects.resize(scene.movables.size());
+  for (size_t i = 0; i < scene.movables.size(); ++i) {
+    a.objects[i].name = scene.movables[i].name;
+    a.objects[i].hull = convexHull(scene.movables[i].mesh);
+  }
+  a.timings["hulls"] = since(t0);
+
+  // Which objects rest on which at the start.
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const auto& m : scene.movables) boxes.push_back(worldBox(m.mesh, m.X_WO));
+  for (size_t i = 0; i < scene.movables.size(); ++i) {
+    const Eigen::Vector3d cog_W = scene.movables[i].X_WO * scene.movables[i].p_OCog;
+    for (size_t j = 0; j < scene.movables.size(); ++j) {
+      if (i == j) continue;
+      const double gap = boxes[i].min().z() - boxes[j].max().z();
+      const bool over = cog_W.x() >= boxes[j].min().x() && cog_W.x() <= boxes[j].max().x() &&
+                        cog_W.y() >= boxes[j].min().y() && cog_W.y() <= boxes[j].max().y();
+      if (over && gap > -params.resting_tolerance && gap < params.resting_tolerance) {
+        a.objects[i].rests_on.push_back(static_cast<int>(j));
+        a.objects[j].supports.push_back(static_cast<int>(i));
+      }
+    }
+  }
+
+  t0 = Clock::now();
+  say("placements", std::to_string(params.placements_per_object) + " per object, " +
+                        (params.rejection_sampler ? "rejection sampler (paper Eq. 2-3)"
+                                                  : "exact area-weighted sampler"));
+  CollisionWorld world(scene, 0.0);
+  std::mt19937_64 rng(params.seed);
+  std::unique_ptr<PlacementSampler> exact;
+  std::unique_ptr<RejectionSampler> rejection;
+  if (params.rejection_sampler)
+    rejection = std::make_unique<RejectionSampler>(a.regions);
+  else
+    exact = std::make_unique<PlacementSampler>(a.regions);
+  const bool no_support = params.rejection_sampler ? rejection->empty() : exact->empty();
+  ObjectQuery statics_only;
+  for (size_t i = 0; i < scene.movables.size(); ++i) {
+    const MovableObject& obj = scene.movables[i];
+    ObjectArtifacts& oa = a.objects[i];
+    if (obj.motion) {
+      // Samples along the free coordinates, limits included.
+      const MotionConstraint& m = *obj.motion;
+      const int n = std::max(2, params.constrained_samples);
+      for (int k = 0; k < n; ++k) {
+        Eigen::VectorXd v = Eigen::VectorXd::Zero(6);
+        const double s = static_cast<double>(k) / (n - 1);
+        for (int d = 0; d < 6; ++d)
+          if (m.free[d]) v[d] = m.lower[d] + s * (m.upper[d] - m.lower[d]);
+        PlacementCandidate pc;
+        pc.X_WO = constrainedPose(obj, v);
+        pc.free_values = v;
+        oa.placements.push_back(std::move(pc));
+      }
+      continue;
+    }
+    if (no_support) continue;
+    // Upright orientation = the initial one up to yaw; lowest point and height
+    // do not depend on the yaw.
+    const Eigen::Matrix3d R0 = obj.X_WO.linear();
+    double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+    for (const auto& v : obj.mesh.vertices) {
+      const double z = (R0 * v).z();
+      z_lo = std::min(z_lo, z);
+      z_hi = std::max(z_hi, z);
+    }
+    const double height = z_hi - z_lo;
+    const Eigen::Vector3d cog_R = R0 * obj.p_OCog;  // COG offset in the rotated frame
+    std::uniform_real_distribution<double> yaw_dist(-M_PI, M_PI);
+    int attempts = 0;
+    while (static_cast<int>(oa.placements.size()) < params.placements_per_object &&
+           attempts < params.max_placement_attempts) {
+      ++attempts;
+      const SupportSample p = params.rejection_sampler ? rejection->sample(rng) : exact->sample(rng);
+      const double yaw = yaw_dist(rng);
+      const SupportRegion& region = a.regions[p.region];
+      if (height + params.placement_gap > region.headroom) continue;
+      Pose X = Pose::Identity();
+      X.linear() = yawRotation(yaw) * R0;
+      // The COG goes over the sampled point; the lowest point rests on the plane.
+      const Eigen::Vector3d cog_W = yawRotation(yaw) * cog_R;
+      X.translation() = Eigen::Vector3d(p.p_W.x() - cog_W.x(), p.p_W.y() - cog_W.y(),
+                                        p.p_W.z() - z_lo + params.placement_gap);
+      if (world.objectInCollision(static_cast<int>(i), X, statics_only)) continue;
+      PlacementCandidate pc;
+      pc.X_WO = X;
+      pc.region = p.region;
+      oa.placements.push_back(std::move(pc));
+    }
+  }
+  a.timings["placements"] = since(t0);
+
+  t0 = Clock::now();
+  say("approach", "ray bundles over grasp approach corridors (Embree)");
+  const RayScene rays(statics_W);
+  for (size_t i = 0; i < scene.movables.size(); ++i) {
+    const MovableObject& obj = scene.movables[i];
+    ObjectArtifacts& oa = a.objects[i];
+    oa.initial_grasp_clear = graspFlags(scene, rays, obj, obj.X_WO, params.approach_rays);
+    for (auto& pc : oa.placements)
+      pc.grasp_clear = graspFlags(scene, rays, obj, pc.X_WO, params.approach_rays);
+  }
+  a.timings["approach"] = since(t0);
+  return a;
+}
+
+}  // namespace rsc
