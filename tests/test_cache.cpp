@@ -278,7 +278,8 @@ TEST(CacheRoundTrip, EveryTypedPutGetIsBitExact) {
     ASSERT_EQ(mesh.vertices.size(), want.vertices.size());
     ASSERT_EQ(mesh.triangles, want.triangles);
     if (!want.vertices.empty()) {
-      EXPECT_TRUE(sameBits(mesh.vertices[0].data(), want.vertices[0].data(), 3 * want.vertices.size()));
+      EXPECT_TRUE(
+          sameBits(mesh.vertices[0].data(), want.vertices[0].data(), 3 * want.vertices.size()));
     }
   }
   m.expectEnd();
@@ -315,8 +316,16 @@ TEST(CacheRoundTrip, LayoutMatchesFormatHeader) {
   const Bytes b = smallWriter(fp).serialize();
   ASSERT_GE(b.size(), cache_format::kPreambleSize);
   EXPECT_EQ(std::memcmp(b.data(), "RSCCACHE", 8), 0);
-  auto u32 = [&](std::size_t at) { std::uint32_t v; std::memcpy(&v, &b[at], 4); return v; };
-  auto u64 = [&](std::size_t at) { std::uint64_t v; std::memcpy(&v, &b[at], 8); return v; };
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, &b[at], 4);
+    return v;
+  };
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, &b[at], 8);
+    return v;
+  };
   EXPECT_EQ(u32(8), cache_format::kLayoutVersion);
   EXPECT_EQ(u32(12), kVersion);
   EXPECT_EQ(u64(16), b.size());
@@ -361,8 +370,9 @@ TEST(CacheReject, VersionMismatch) {
   const fs::path dir = test::tempDir("cache_version");
   const Fingerprint fp = fingerprintOf("v");
   smallWriter(fp, 3).commit(dir / "c");
-  EXPECT_THROW_MSG(CacheReader::open(dir / "c", 4, fp), CacheError,
-                   "cache format version 3, this build reads version 4: rebuild with rsc-preprocess");
+  EXPECT_THROW_MSG(
+      CacheReader::open(dir / "c", 4, fp), CacheError,
+      "cache format version 3, this build reads version 4: rebuild with rsc-preprocess");
   const auto err = catchCacheError([&] { CacheReader::open(dir / "c", 4, fp); });
   ASSERT_TRUE(err);
   EXPECT_EQ(err->kind(), CacheErrorKind::kVersionMismatch);
@@ -380,8 +390,9 @@ TEST(CacheReject, LayoutVersionMismatch) {
   std::memcpy(&b[8], &future, 4);
   const std::uint64_t sum = XXH3_64bits(b.data(), 48);
   std::memcpy(&b[48], &sum, 8);
-  EXPECT_THROW_MSG(CacheReader::fromBytes(b, "mem", kVersion, fingerprintOf("l")), CacheError,
-                   "cache layout version 2, this build reads layout version 1: rebuild with rsc-preprocess");
+  EXPECT_THROW_MSG(
+      CacheReader::fromBytes(b, "mem", kVersion, fingerprintOf("l")), CacheError,
+      "cache layout version 2, this build reads layout version 1: rebuild with rsc-preprocess");
 }
 
 TEST(CacheReject, StaleFingerprint) {
@@ -404,15 +415,16 @@ TEST(CacheReject, EveryTruncationLength) {
   const Bytes full = smallWriter(fp).serialize();
   ASSERT_GT(full.size(), 200u);
   for (std::size_t len = 0; len < full.size(); ++len) {
-    const auto err = catchCacheError(
-        [&] { CacheReader::fromBytes(Bytes(full.begin(), full.begin() + len), "mem", kVersion, fp); });
+    const auto err = catchCacheError([&] {
+      CacheReader::fromBytes(Bytes(full.begin(), full.begin() + len), "mem", kVersion, fp);
+    });
     ASSERT_TRUE(err) << "truncation to " << len << " bytes not detected";
     ASSERT_EQ(err->kind(), CacheErrorKind::kTruncated) << "length " << len << ": " << err->what();
-    const std::string want =
-        len < cache_format::kPreambleSize
-            ? "truncated cache: file is " + std::to_string(len) + " bytes, shorter than the 56-byte header"
-            : "truncated cache: file is " + std::to_string(len) + " bytes, header says " +
-                  std::to_string(full.size());
+    const std::string want = len < cache_format::kPreambleSize
+                                 ? "truncated cache: file is " + std::to_string(len) +
+                                       " bytes, shorter than the 56-byte header"
+                                 : "truncated cache: file is " + std::to_string(len) +
+                                       " bytes, header says " + std::to_string(full.size());
     ASSERT_EQ(err->reason(), want) << "length " << len;
   }
   // Through real files, for a sample of lengths.
@@ -489,11 +501,14 @@ TEST(CacheReject, SeededSampleOfByteFlipsInLargeFile) {
     } else {
       err = catchCacheError([&] { CacheReader::fromBytes(std::move(b), "mem", kVersion, fp); });
     }
-    ASSERT_TRUE(err) << "seed " << seed << ": xor " << int(mask) << " at byte " << pos << " not detected";
-    EXPECT_EQ(err->reason(), expectedFlipMessage(pos, clean)) << "seed " << seed << ", byte " << pos;
+    ASSERT_TRUE(err) << "seed " << seed << ": xor " << int(mask) << " at byte " << pos
+                     << " not detected";
+    EXPECT_EQ(err->reason(), expectedFlipMessage(pos, clean))
+        << "seed " << seed << ", byte " << pos;
     const CacheErrorKind want_kind = pos < 8 ? CacheErrorKind::kBadMagic
-                                     : pos < clean.header().header_size ? CacheErrorKind::kCorruptHeader
-                                                                        : CacheErrorKind::kCorruptSection;
+                                     : pos < clean.header().header_size
+                                         ? CacheErrorKind::kCorruptHeader
+                                         : CacheErrorKind::kCorruptSection;
     EXPECT_EQ(err->kind(), want_kind) << "seed " << seed << ", byte " << pos;
   }
   fs::remove_all(dir);
@@ -559,7 +574,8 @@ TEST(CacheReject, InconsistentTableWithValidChecksums) {
     const std::uint32_t name_len = 100000;
     std::memcpy(&b[56], &name_len, 4);
     resealTable(b);
-    EXPECT_THROW_MSG(CacheReader::fromBytes(b, "mem", kVersion, fp), CacheError, "bad name length 100000");
+    EXPECT_THROW_MSG(CacheReader::fromBytes(b, "mem", kVersion, fp), CacheError,
+                     "bad name length 100000");
   }
   {
     // Section count in the preamble claims far more entries than the table holds.
@@ -618,7 +634,8 @@ TEST(CacheReject, MalformedSectionContentsNeverOverread) {
     EXPECT_THROW_MSG(get(s), CacheError, "malformed cache: section 'placements'");
   }
   SectionReader s = r.section("placements");
-  EXPECT_THROW_MSG(s.getF64Vector(), CacheError, "claims 1152921504606846976 elements of 8 bytes, 4 bytes left");
+  EXPECT_THROW_MSG(s.getF64Vector(), CacheError,
+                   "claims 1152921504606846976 elements of 8 bytes, 4 bytes left");
   SectionReader s2 = r.section("placements");
   s2.getU64();
   EXPECT_EQ(s2.getU32(), 5u);
@@ -645,13 +662,14 @@ TEST(CacheReject, KindsHaveDistinctNames) {
   std::set<std::string> names;
   for (CacheErrorKind k :
        {CacheErrorKind::kNotFound, CacheErrorKind::kIo, CacheErrorKind::kBadMagic,
-        CacheErrorKind::kVersionMismatch, CacheErrorKind::kStaleFingerprint, CacheErrorKind::kTruncated,
-        CacheErrorKind::kCorruptHeader, CacheErrorKind::kCorruptSection, CacheErrorKind::kMalformed,
-        CacheErrorKind::kMissingSection}) {
+        CacheErrorKind::kVersionMismatch, CacheErrorKind::kStaleFingerprint,
+        CacheErrorKind::kTruncated, CacheErrorKind::kCorruptHeader, CacheErrorKind::kCorruptSection,
+        CacheErrorKind::kMalformed, CacheErrorKind::kMissingSection}) {
     names.insert(cacheErrorKindName(k));
   }
   EXPECT_EQ(names.size(), 10u);
-  EXPECT_EQ(std::string(cacheErrorKindName(CacheErrorKind::kStaleFingerprint)), "stale-fingerprint");
+  EXPECT_EQ(std::string(cacheErrorKindName(CacheErrorKind::kStaleFingerprint)),
+            "stale-fingerprint");
 }
 
 // --- writer -------------------------------------------------------------------
@@ -800,7 +818,8 @@ TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
   const Fingerprint old_fp = fingerprintOf("old");
   const Fingerprint new_fp = fingerprintOf("new");
   CacheWriter w = largeWriter(new_fp, 4);
-  w.setChunkHookForTesting([](std::uint64_t, std::uint64_t) { ::usleep(1000); }, std::size_t{64} << 10);
+  w.setChunkHookForTesting([](std::uint64_t, std::uint64_t) { ::usleep(1000); },
+                           std::size_t{64} << 10);
   int saw_old = 0, saw_new = 0;
   constexpr int kTrials = 12;
   for (int trial = 0; trial < kTrials; ++trial) {
@@ -958,8 +977,10 @@ TEST(Fingerprint, ChangesWithParameters) {
   EXPECT_NE(FingerprintBuilder().addDouble("x", 0.0).finish(),
             FingerprintBuilder().addDouble("x", -0.0).finish());
   // Kinds and keys are part of the record.
-  EXPECT_NE(FingerprintBuilder().addInt("x", 1).finish(), FingerprintBuilder().addInt("y", 1).finish());
-  EXPECT_NE(FingerprintBuilder().addString("x", "1").finish(), FingerprintBuilder().addInt("x", 1).finish());
+  EXPECT_NE(FingerprintBuilder().addInt("x", 1).finish(),
+            FingerprintBuilder().addInt("y", 1).finish());
+  EXPECT_NE(FingerprintBuilder().addString("x", "1").finish(),
+            FingerprintBuilder().addInt("x", 1).finish());
   // No ambiguity between key and value boundaries.
   EXPECT_NE(FingerprintBuilder().addString("ab", "c").finish(),
             FingerprintBuilder().addString("a", "bc").finish());

@@ -248,7 +248,8 @@ TEST(ApproachCorridor, AgreesWithFclReferenceOnRandomCases) {
   std::mt19937 rng(kSeed);
   std::uniform_real_distribution<double> pos(-0.6, 0.6);
   std::uniform_real_distribution<double> length(0.03, 0.4), width(0.02, 0.15), height(0.005, 0.08);
-  std::uniform_int_distribution<int> obstacle_count(1, 4), rays(5, 7), coin(0, 3);
+  std::uniform_int_distribution<int> obstacle_count(1, 5), rays(5, 7), coin(0, 3);
+  std::uniform_real_distribution<double> unit(0, 1), offset(-0.02, 0.05);
   std::normal_distribution<double> g;
 
   int cases = 0, blocked = 0, numeric_band = 0, spacing_band = 0, failures = 0;
@@ -265,7 +266,19 @@ TEST(ApproachCorridor, AgreesWithFclReferenceOnRandomCases) {
     for (int k = 0; k < kQueriesPerWorld; ++k, ++cases) {
       ApproachQuery q;
       q.X_WG.linear() = randomRotation(rng);
-      q.X_WG.translation() = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));
+      if (coin(rng) < 2) {
+        q.X_WG.translation() = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));
+      } else {
+        // Near an obstacle's surface, where the answers are hardest.
+        const TriangleMesh& m = meshes[std::uniform_int_distribution<int>(0, n - 1)(rng)];
+        const int f = std::uniform_int_distribution<int>(0, static_cast<int>(m.triangles.size()) - 1)(rng);
+        double b0 = unit(rng), b1 = unit(rng);
+        if (b0 + b1 > 1) b0 = 1 - b0, b1 = 1 - b1;
+        const auto& t = m.triangles[f];
+        const Eigen::Vector3d p_WS = m.vertices[t[0]] + b0 * (m.vertices[t[1]] - m.vertices[t[0]]) +
+                                     b1 * (m.vertices[t[2]] - m.vertices[t[0]]);
+        q.X_WG.translation() = p_WS + offset(rng) * m.faceNormal(f);
+      }
       q.length = length(rng);
       q.width = width(rng);
       q.height = height(rng);

@@ -335,7 +335,8 @@ const BadCase kBadCases[] = {
     {"broken_urdf", 3, "robot.urdf", "cannot load robot: "},
     {"unknown_gripper_link", 6, "robot.gripper_links[1]", "link 'thumb' is not in the URDF"},
     {"motion_no_free", 19, "movable[1].motion.free", "no free coordinate"},
-    {"recursive_alias", 24, "planner.self", "a map that contains itself (recursive alias)"},
+    // An alias is its anchor's node: the line is where the anchored map starts.
+    {"recursive_alias", 22, "planner.self", "a map that contains itself (recursive alias)"},
     {"empty", -1, "", "the scene file is empty"},
     {"top_list", 2, "", "expected a map, got a sequence"},
     {"duplicate_key", 6, "robot.end_effector", "duplicate key 'end_effector'"},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -405,36 +406,89 @@ TEST(SupportSurfaces, BadInputThrowsInputError) {
   EXPECT_TRUE(extractSupportRegions({TriangleMesh{}}).empty());
 }
 
+// The <box> collisions of a Gazebo model.sdf: name -> (pose of the box
+// centre in the model frame, size). Only what these fixtures use.
+struct SdfBox {
+  Pose X_MB = Pose::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+std::map<std::string, SdfBox> sdfCollisionBoxes(const std::filesystem::path& sdf_path) {
+  std::ifstream in(sdf_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string sdf = ss.str();
+  const std::regex collision(
+      R"re(<collision name="([^"]+)">\s*<pose>([^<]*)</pose>\s*<geometry>\s*<box>\s*<size>([^<]*)</size>)re");
+  std::map<std::string, SdfBox> boxes;
+  for (auto it = std::sregex_iterator(sdf.begin(), sdf.end(), collision);
+       it != std::sregex_iterator(); ++it) {
+    std::istringstream pose((*it)[2].str()), size((*it)[3].str());
+    Eigen::Vector3d xyz, rpy;
+    SdfBox b;
+    pose >> xyz.x() >> xyz.y() >> xyz.z() >> rpy.x() >> rpy.y() >> rpy.z();
+    size >> b.size.x() >> b.size.y() >> b.size.z();
+    b.X_MB = poseFromXyzRpy(xyz, rpy);
+    boxes[(*it)[1].str()] = b;
+  }
+  return boxes;
+}
+
 // The Gazebo cafe table's visual mesh: its top must be where model.sdf's
 // "surface" collision box puts it (pose z + half its height).
 TEST(SupportSurfaces, GazeboCafeTableTopIsAtTheSdfHeight) {
   RSC_REQUIRE_FIXTURES(fixtures);
   const auto dir = fixtures / "objects" / "gazebo_models" / "cafe_table";
   if (!std::filesystem::exists(dir / "model.sdf")) GTEST_SKIP() << "no cafe_table in fixtures";
-  std::ifstream in(dir / "model.sdf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string sdf = ss.str();
-  std::smatch m;
-  const std::regex surface(
-      R"re(<collision name="surface">\s*<pose>\s*(\S+)\s+(\S+)\s+(\S+)[^<]*</pose>[\s\S]*?<size>\s*(\S+)\s+(\S+)\s+(\S+)\s*</size>)re");
-  ASSERT_TRUE(std::regex_search(sdf, m, surface)) << "unexpected model.sdf layout";
-  const double top_z = std::stod(m[3]) + std::stod(m[6]) / 2;  // 0.755 + 0.04 / 2
-  const double size_x = std::stod(m[4]), size_y = std::stod(m[5]);
+  const auto boxes = sdfCollisionBoxes(dir / "model.sdf");
+  ASSERT_EQ(boxes.count("surface"), 1u) << "unexpected model.sdf layout";
+  const SdfBox& surface = boxes.at("surface");
+  const double top_z = surface.X_MB.translation().z() + surface.size.z() / 2;  // 0.755 + 0.02
   // The visual has no <pose> or <scale>: the mesh is used as it is.
-  ASSERT_EQ(sdf.find("<scale>"), std::string::npos);
-
   const TriangleMesh mesh = loadMesh(dir / "meshes" / "cafe_table.dae");
   const auto regions = extractSupportRegions({mesh});
-  ASSERT_FALSE(regions.empty());
-  const auto top = std::max_element(regions.begin(), regions.end(), [](const auto& a, const auto& b) {
-    return a.height < b.height;
-  });
-  EXPECT_NEAR(top->height, top_z, 0.005);
-  EXPECT_EQ(top->headroom, kInf);
-  // About the collision box's footprint (the visual top may be rounded).
-  EXPECT_GT(top->area, 0.6 * size_x * size_y);
-  EXPECT_LT(top->area, 1.05 * size_x * size_y);
+  // The top only: the column's top is under it and the base is a sloped frustum.
+  ASSERT_EQ(regions.size(), 1u);
+  EXPECT_NEAR(regions[0].height, top_z, 0.001);
+  EXPECT_EQ(regions[0].headroom, kInf);
+  // The visual top is 0.9144 m (36 in) square, the collision box 0.913 m.
+  EXPECT_NEAR(regions[0].area, surface.size.x() * surface.size.y(), 0.01);
+  const Eigen::AlignedBox3d bounds = mesh.bounds();
+  EXPECT_LT(relErr(regions[0].height, bounds.max().z()), 1e-12);
+  expectConsistent(regions);
+}
+
+// The Gazebo bookshelf (box collisions): bottom, two shelves and a top. The
+// boards reach 5 mm into the back panel, which therefore cuts a strip off
+// each; the top joins the tops of the sides and the back.
+TEST(SupportSurfaces, GazeboBookshelfGivesFourRegionsWithTheGapsAsHeadroom) {
+  RSC_REQUIRE_FIXTURES(fixtures);
+  const auto sdf = fixtures / "objects" / "gazebo_models" / "bookshelf" / "model.sdf";
+  if (!std::filesystem::exists(sdf)) GTEST_SKIP() << "no bookshelf in fixtures";
+  const auto boxes = sdfCollisionBoxes(sdf);
+  ASSERT_EQ(boxes.size(), 7u) << "unexpected model.sdf layout";
+  TriangleMesh shelf;
+  for (const auto& [name, b] : boxes) shelf.append(makeBox(b.size), b.X_MB);
+  const auto regions = extractSupportRegions({shelf});
+  ASSERT_EQ(regions.size(), 4u);
+  auto top = [&](const char* n) {
+    return boxes.at(n).X_MB.translation().z() + boxes.at(n).size.z() / 2;
+  };
+  auto bottom = [&](const char* n) {
+    return boxes.at(n).X_MB.translation().z() - boxes.at(n).size.z() / 2;
+  };
+  const char* boards[] = {"bottom", "low_shelf", "high_shelf", "top"};
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(boards[k]);
+    EXPECT_NEAR(regions[k].height, top(boards[k]), 1e-9);
+    if (k < 3) {
+      EXPECT_NEAR(regions[k].headroom, bottom(boards[k + 1]) - top(boards[k]), 1e-9);
+      EXPECT_NEAR(regions[k].area, 0.88 * 0.395, 1e-9);
+    } else {
+      EXPECT_EQ(regions[k].headroom, kInf);
+      // x in [-0.46, 0.46], y in [-0.395, 0.005], plus the back's 5 mm beyond.
+      EXPECT_NEAR(regions[k].area, 0.92 * 0.4 + 0.9 * 0.005, 1e-9);
+    }
+  }
   expectConsistent(regions);
 }
 

@@ -35,8 +35,11 @@ struct Fd {
 int openForRead(const std::filesystem::path& path) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    if (errno == ENOENT) fail(CacheErrorKind::kNotFound, path.string(), "no cache file (build it with rsc-preprocess)");
-    fail(CacheErrorKind::kIo, path.string(), std::string("cannot read cache: ") + std::strerror(errno));
+    if (errno == ENOENT)
+      fail(CacheErrorKind::kNotFound, path.string(),
+           "no cache file (build it with rsc-preprocess)");
+    fail(CacheErrorKind::kIo, path.string(),
+         std::string("cannot read cache: ") + std::strerror(errno));
   }
   return fd;
 }
@@ -63,7 +66,8 @@ std::uint64_t fileSize(int fd, const std::string& source) {
   if (::fstat(fd, &st) != 0) {
     fail(CacheErrorKind::kIo, source, std::string("cannot read cache: ") + std::strerror(errno));
   }
-  if (!S_ISREG(st.st_mode)) fail(CacheErrorKind::kIo, source, "cannot read cache: not a regular file");
+  if (!S_ISREG(st.st_mode))
+    fail(CacheErrorKind::kIo, source, "cannot read cache: not a regular file");
   return static_cast<std::uint64_t>(st.st_size);
 }
 
@@ -78,7 +82,8 @@ CacheHeader parsePreamble(const std::uint8_t* b, std::size_t n, const std::strin
   using namespace cache_format;
   if (n < sizeof kMagic) {
     // A prefix of the magic is a cut-off cache, anything else is not a cache.
-    if (std::memcmp(b, kMagic, n) == 0) fail(CacheErrorKind::kTruncated, source, truncatedPreamble(n));
+    if (std::memcmp(b, kMagic, n) == 0)
+      fail(CacheErrorKind::kTruncated, source, truncatedPreamble(n));
     fail(CacheErrorKind::kBadMagic, source, "not an rsc cache (bad magic)");
   }
   if (std::memcmp(b, kMagic, sizeof kMagic) != 0) {
@@ -103,7 +108,8 @@ CacheHeader parsePreamble(const std::uint8_t* b, std::size_t n, const std::strin
 // --- SectionReader -----------------------------------------------------------
 
 void SectionReader::fail(const std::string& reason) const {
-  throw CacheError(CacheErrorKind::kMalformed, file_, "malformed cache: section '" + name_ + "': " + reason);
+  throw CacheError(CacheErrorKind::kMalformed, file_,
+                   "malformed cache: section '" + name_ + "': " + reason);
 }
 
 const std::uint8_t* SectionReader::take(std::size_t n, const char* what) {
@@ -234,7 +240,8 @@ TriangleMesh SectionReader::getMesh() {
   const std::size_t at = pos_;
   const std::size_t n = takeCount(12, "mesh triangles");
   mesh.triangles.resize(n);
-  if (n) std::memcpy(static_cast<void*>(mesh.triangles.data()), take(12 * n, "mesh triangles"), 12 * n);
+  if (n)
+    std::memcpy(static_cast<void*>(mesh.triangles.data()), take(12 * n, "mesh triangles"), 12 * n);
   const int num_vertices = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < n; ++f) {
     for (int idx : mesh.triangles[f]) {
@@ -254,7 +261,8 @@ void SectionReader::getBytes(void* out, std::size_t size) {
 
 // --- CacheReader -------------------------------------------------------------
 
-CacheReader CacheReader::open(const std::filesystem::path& path, std::uint32_t expected_format_version,
+CacheReader CacheReader::open(const std::filesystem::path& path,
+                              std::uint32_t expected_format_version,
                               const Fingerprint& expected_fingerprint) {
   Fd file;
   file.fd = openForRead(path);
@@ -264,7 +272,8 @@ CacheReader CacheReader::open(const std::filesystem::path& path, std::uint32_t e
   }
   // One read of the whole file: validation touches every byte anyway (the
   // checksums), and a private copy cannot change under the reader.
-  std::vector<std::uint8_t> bytes = readUpTo(file.fd, path.string(), static_cast<std::size_t>(size));
+  std::vector<std::uint8_t> bytes =
+      readUpTo(file.fd, path.string(), static_cast<std::size_t>(size));
   return fromBytes(std::move(bytes), path.string(), expected_format_version, expected_fingerprint);
 }
 
@@ -282,11 +291,13 @@ CacheHeader CacheReader::peekHeader(const std::filesystem::path& path) {
   Fd file;
   file.fd = openForRead(path);
   fileSize(file.fd, path.string());  // rejects directories and devices
-  const std::vector<std::uint8_t> bytes = readUpTo(file.fd, path.string(), cache_format::kPreambleSize);
+  const std::vector<std::uint8_t> bytes =
+      readUpTo(file.fd, path.string(), cache_format::kPreambleSize);
   return parsePreamble(bytes.data(), bytes.size(), path.string());
 }
 
-void CacheReader::validate(std::uint32_t expected_format_version, const Fingerprint& expected_fingerprint) {
+void CacheReader::validate(std::uint32_t expected_format_version,
+                           const Fingerprint& expected_fingerprint) {
   const std::uint8_t* b = bytes_->data();
   const std::uint64_t n = bytes_->size();
   const std::string& src = source_;
@@ -296,13 +307,15 @@ void CacheReader::validate(std::uint32_t expected_format_version, const Fingerpr
 
   if (h.layout_version != cache_format::kLayoutVersion) {
     fail(CacheErrorKind::kVersionMismatch, src,
-         "cache layout version " + std::to_string(h.layout_version) + ", this build reads layout version " +
-             std::to_string(cache_format::kLayoutVersion) + ": rebuild with rsc-preprocess");
+         "cache layout version " + std::to_string(h.layout_version) +
+             ", this build reads layout version " + std::to_string(cache_format::kLayoutVersion) +
+             ": rebuild with rsc-preprocess");
   }
   if (h.format_version != expected_format_version) {
     fail(CacheErrorKind::kVersionMismatch, src,
-         "cache format version " + std::to_string(h.format_version) + ", this build reads version " +
-             std::to_string(expected_format_version) + ": rebuild with rsc-preprocess");
+         "cache format version " + std::to_string(h.format_version) +
+             ", this build reads version " + std::to_string(expected_format_version) +
+             ": rebuild with rsc-preprocess");
   }
   if (h.fingerprint != expected_fingerprint) {
     fail(CacheErrorKind::kStaleFingerprint, src,
@@ -311,7 +324,8 @@ void CacheReader::validate(std::uint32_t expected_format_version, const Fingerpr
   }
   if (n < h.file_size) {
     fail(CacheErrorKind::kTruncated, src,
-         "truncated cache: file is " + std::to_string(n) + " bytes, header says " + std::to_string(h.file_size));
+         "truncated cache: file is " + std::to_string(n) + " bytes, header says " +
+             std::to_string(h.file_size));
   }
   if (n > h.file_size) {
     fail(CacheErrorKind::kMalformed, src,
@@ -345,8 +359,10 @@ void CacheReader::validate(std::uint32_t expected_format_version, const Fingerpr
     if (table_end - pos < 4) malformed("entry " + std::to_string(i) + " is cut off");
     const std::uint32_t name_len = loadPod<std::uint32_t>(b + pos);
     pos += 4;
-    if (name_len == 0 || name_len > cache_format::kMaxSectionNameLength || table_end - pos < name_len + 24u) {
-      malformed("entry " + std::to_string(i) + " has a bad name length " + std::to_string(name_len));
+    if (name_len == 0 || name_len > cache_format::kMaxSectionNameLength ||
+        table_end - pos < name_len + 24u) {
+      malformed("entry " + std::to_string(i) + " has a bad name length " +
+                std::to_string(name_len));
     }
     CacheSectionInfo info;
     info.name.assign(reinterpret_cast<const char*>(b + pos), name_len);
@@ -365,7 +381,8 @@ void CacheReader::validate(std::uint32_t expected_format_version, const Fingerpr
     expected_offset = info.offset + info.size;
     sections_.push_back(std::move(info));
   }
-  if (pos != table_end) malformed(std::to_string(table_end - pos) + " stray bytes after the last entry");
+  if (pos != table_end)
+    malformed(std::to_string(table_end - pos) + " stray bytes after the last entry");
   if (expected_offset != h.file_size) {
     malformed("sections end at byte " + std::to_string(expected_offset) + ", file size is " +
               std::to_string(h.file_size));
@@ -373,7 +390,8 @@ void CacheReader::validate(std::uint32_t expected_format_version, const Fingerpr
 
   for (const CacheSectionInfo& s : sections_) {
     if (cache_detail::hash64(b + s.offset, static_cast<std::size_t>(s.size)) != s.checksum) {
-      fail(CacheErrorKind::kCorruptSection, src, "section '" + s.name + "' checksum mismatch (corrupt cache)");
+      fail(CacheErrorKind::kCorruptSection, src,
+           "section '" + s.name + "' checksum mismatch (corrupt cache)");
     }
   }
 }
@@ -388,7 +406,8 @@ bool CacheReader::hasSection(const std::string& name) const {
 SectionReader CacheReader::section(const std::string& name) const {
   for (const CacheSectionInfo& s : sections_) {
     if (s.name == name) {
-      return SectionReader(bytes_->data() + s.offset, static_cast<std::size_t>(s.size), s.name, source_);
+      return SectionReader(bytes_->data() + s.offset, static_cast<std::size_t>(s.size), s.name,
+                           source_);
     }
   }
   fail(CacheErrorKind::kMissingSection, source_, "cache has no section '" + name + "'");

@@ -123,7 +123,9 @@ std::vector<std::uint8_t>& CacheWriter::open(const char* what) {
 }
 
 void CacheWriter::putU8(std::uint8_t v) { appendPod(open("putU8"), v); }
-void CacheWriter::putBool(bool v) { appendPod(open("putBool"), static_cast<std::uint8_t>(v ? 1 : 0)); }
+void CacheWriter::putBool(bool v) {
+  appendPod(open("putBool"), static_cast<std::uint8_t>(v ? 1 : 0));
+}
 void CacheWriter::putU32(std::uint32_t v) { appendPod(open("putU32"), v); }
 void CacheWriter::putU64(std::uint64_t v) { appendPod(open("putU64"), v); }
 void CacheWriter::putI32(std::int32_t v) { appendPod(open("putI32"), v); }

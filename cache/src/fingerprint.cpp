@@ -117,12 +117,14 @@ FingerprintBuilder& FingerprintBuilder::addFile(const std::string& name,
 
 FingerprintBuilder& FingerprintBuilder::addFileRelative(const std::filesystem::path& path,
                                                         const std::filesystem::path& base_dir) {
-  std::filesystem::path rel = path.lexically_normal().lexically_relative(base_dir.lexically_normal());
+  std::filesystem::path rel =
+      path.lexically_normal().lexically_relative(base_dir.lexically_normal());
   if (rel.empty()) rel = path.lexically_normal();
   return addFile(rel.generic_string(), path);
 }
 
-FingerprintBuilder& FingerprintBuilder::addString(const std::string& key, const std::string& value) {
+FingerprintBuilder& FingerprintBuilder::addString(const std::string& key,
+                                                  const std::string& value) {
   addRecord(Kind::kString, key, value);
   return *this;
 }

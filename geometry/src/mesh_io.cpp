@@ -1,6 +1,7 @@
 // loadMesh: every format assimp reads, merged into one TriangleMesh in metres.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -421,6 +422,39 @@ std::string stripColladaImages(std::string xml) {
   return xml;
 }
 
+// assimp silently falls back to metres for an unreadable <unit meter>; a
+// mesh 100 times too large is worse than an error.
+void checkColladaUnit(const std::string& file, const std::string& xml) {
+  std::size_t pos = 0;
+  while ((pos = xml.find("<unit", pos)) != std::string::npos) {
+    const std::size_t after = pos + 5;
+    pos = after;
+    if (after >= xml.size() || !(std::isspace(static_cast<unsigned char>(xml[after])) ||
+                                 xml[after] == '/' || xml[after] == '>')) {
+      continue;
+    }
+    const std::size_t gt = xml.find('>', after);
+    const std::string tag = xml.substr(after, gt == std::string::npos ? gt : gt - after);
+    std::size_t m = tag.find("meter");
+    while (m != std::string::npos && m > 0 &&
+           !std::isspace(static_cast<unsigned char>(tag[m - 1]))) {
+      m = tag.find("meter", m + 1);
+    }
+    if (m == std::string::npos) continue;
+    std::size_t q = tag.find_first_of("\"'", m);
+    if (q == std::string::npos) continue;
+    const std::size_t q2 = tag.find(tag[q], q + 1);
+    if (q2 == std::string::npos) continue;
+    std::string value = tag.substr(q + 1, q2 - q - 1);
+    value.erase(0, value.find_first_not_of(" \t\r\n"));
+    value.erase(value.find_last_not_of(" \t\r\n") + 1);
+    double meter = 0;
+    if (!isNumber(value, &meter) || !std::isfinite(meter) || !(meter > 0.0)) {
+      throw InputError(file, "COLLADA <unit meter=\"" + value + "\"> is not a positive number");
+    }
+  }
+}
+
 Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
   Eigen::Matrix4d e;
   e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
@@ -449,10 +483,13 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   Assimp::Importer importer;
   // ROS tools use COLLADA coordinates as they are (Z up); only <unit> applies.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // Without meshes assimp would draw the node skeleton as a stand-in mesh.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
   const aiScene* scene = nullptr;
   // Post-processing runs separately: on a file without faces it fails with a
   // confusing message ("invalid primitive type: empty") instead of ours.
   if (ext == "dae") {
+    checkColladaUnit(file, bytes);
     const std::string xml = stripColladaImages(std::move(bytes));
     scene = importer.ReadFileFromMemory(xml.data(), xml.size(), 0, "dae");
   } else {

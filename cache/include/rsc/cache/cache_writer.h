@@ -34,7 +34,7 @@ class CacheWriter {
   void putU64(std::uint64_t v);
   void putI32(std::int32_t v);
   void putI64(std::int64_t v);
-  void putF64(double v);  // bit pattern as is (NaN payloads, -0.0)
+  void putF64(double v);                 // bit pattern as is (NaN payloads, -0.0)
   void putString(const std::string& s);  // u64 length + bytes
 
   // Vectors: u64 element count + packed elements.

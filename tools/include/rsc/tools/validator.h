@@ -1,0 +1,57 @@
+#pragma once
+// Independent replay of a plan (DESIGN.md "Validity"): exact meshes, no hulls,
+// no padding, at a resolution much finer than the planner's. It shares only
+// the scene loader and the collision world with the planner, never the
+// planner's shortcuts.
+#include <string>
+#include <vector>
+
+#include "rsc/planner/plan.h"
+
+namespace rsc {
+
+struct Scene;
+
+struct ValidateOptions {
+  // Largest joint change (radians or metres) between checked states.
+  double resolution = 0.002;
+  // Two waypoints are the same when no joint differs by more than this.
+  double continuity_tolerance = 1e-6;
+  // A grasp matches a declared one within these.
+  double grasp_position_tolerance = 1e-3;
+  double grasp_rotation_tolerance = 1e-2;
+  // Placement: lowest point this close above an upward static face (metres),
+  // faces within this angle of +z (degrees).
+  double resting_max_gap = 0.005;
+  double resting_max_penetration = 0.001;
+  double support_normal_tolerance_deg = 5.0;
+  // Goal pose match.
+  double goal_position_tolerance = 1e-3;
+  double goal_rotation_tolerance = 1e-2;
+  // Constrained objects: largest deviation from the constraint (m / rad).
+  double constraint_tolerance = 1e-3;
+  // Stop at the first violation.
+  bool stop_at_first = true;
+};
+
+struct Violation {
+  int step = -1;        // index into plan.steps, -1 for the plan as a whole
+  int segment = -1;     // waypoint i -> i + 1 of the step's path, -1 if not on a segment
+  double s = 0.0;       // interpolation parameter within the segment
+  std::string rule;     // "collision", "joint-limit", "self-collision", "grasp", "placement", ...
+  std::string message;  // full sentence with bodies and values
+};
+
+struct ValidationResult {
+  bool valid = true;
+  std::vector<Violation> violations;
+  long long states_checked = 0;
+};
+
+ValidationResult validatePlan(const Scene& scene, const Plan& plan,
+                              const ValidateOptions& options = {});
+
+// "step 3 (manipulate 'box1'), segment 4 at s=0.25: collision: ..." for messages.
+std::string describe(const Violation& v, const Plan& plan);
+
+}  // namespace rsc

@@ -1,0 +1,54 @@
+// rsc-validate SCENE_DIR plan.json: independent replay of a plan. Exit codes:
+// 0 valid, 2 bad input (including an invalid plan: the message names the step,
+// the point on the path and the rule), 1 internal error.
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/plan.h"
+#include "rsc/tools/validator.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Replays a plan independently and checks every validity rule of the plan contract.\n"
+               "Exit codes: 0 valid, 2 bad input or an invalid plan, 1 internal error."};
+  std::string scene_dir, plan_path;
+  rsc::ValidateOptions opt;
+  bool all = false, quiet = false;
+  app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
+  app.add_option("PLAN", plan_path, "plan file (JSON)")->required();
+  app.add_option("--resolution", opt.resolution, "largest joint change between checked states")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--all", all, "report every violation, not only the first");
+  app.add_flag("-q,--quiet", quiet, "print only violations");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : rsc::kExitBadInput;
+  }
+  opt.stop_at_first = !all;
+  try {
+    const rsc::Scene scene = rsc::loadScene(scene_dir);
+    const rsc::Plan plan = rsc::readPlan(plan_path);
+    const rsc::ValidationResult r = rsc::validatePlan(scene, plan, opt);
+    if (r.valid) {
+      if (!quiet)
+        std::printf("%s: valid (%zu steps, %lld states checked)\n", plan_path.c_str(), plan.steps.size(),
+                    r.states_checked);
+      return rsc::kExitOk;
+    }
+    for (const auto& v : r.violations)
+      std::fprintf(stderr, "rsc-validate: %s: %s\n", plan_path.c_str(), rsc::describe(v, plan).c_str());
+    return rsc::kExitBadInput;
+  } catch (const rsc::InputError& e) {
+    std::fprintf(stderr, "rsc-validate: %s\n", e.what());
+    return rsc::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsc-validate: internal error: %s\n", e.what());
+    return rsc::kExitInternal;
+  }
+}

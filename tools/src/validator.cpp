@@ -1,0 +1,351 @@
+#include "rsc/tools/validator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/scene.h"
+
+namespace rsc {
+namespace {
+
+std::string fmtVec(const Eigen::VectorXd& q) {
+  std::ostringstream os;
+  os << "[";
+  for (int i = 0; i < q.size(); ++i) os << (i ? ", " : "") << q[i];
+  os << "]";
+  return os.str();
+}
+
+// Upward-facing static triangles in world coordinates.
+struct UpwardTriangle {
+  Eigen::Vector3d a, b, c;
+};
+
+std::vector<UpwardTriangle> upwardTriangles(const Scene& scene, double tol_deg) {
+  std::vector<UpwardTriangle> out;
+  const double cos_tol = std::cos(tol_deg * M_PI / 180.0);
+  for (const auto& s : scene.statics) {
+    for (const auto& t : s.mesh.triangles) {
+      const Eigen::Vector3d a = s.X_WO * s.mesh.vertices[t[0]];
+      const Eigen::Vector3d b = s.X_WO * s.mesh.vertices[t[1]];
+      const Eigen::Vector3d c = s.X_WO * s.mesh.vertices[t[2]];
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      if (n.norm() < 1e-14 || n.normalized().z() < cos_tol) continue;
+      out.push_back({a, b, c});
+    }
+  }
+  return out;
+}
+
+// Height of the triangle's plane at p_xy if p_xy projects inside it.
+std::optional<double> heightAt(const UpwardTriangle& t, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d a = t.a.head<2>(), b = t.b.head<2>(), c = t.c.head<2>();
+  const double d = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  if (std::abs(d) < 1e-16) return std::nullopt;
+  const double u = ((p - a).x() * (c - a).y() - (p - a).y() * (c - a).x()) / d;
+  const double v = ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x()) / d;
+  const double eps = 1e-9;
+  if (u < -eps || v < -eps || u + v > 1 + eps) return std::nullopt;
+  return t.a.z() + u * (t.b.z() - t.a.z()) + v * (t.c.z() - t.a.z());
+}
+
+struct Touch {
+  int object = -1;
+  Pose X_WG = Pose::Identity();
+};
+
+class Replay {
+ public:
+  Replay(const Scene& scene, const Plan& plan, const ValidateOptions& opt)
+      : scene_(scene), plan_(plan), opt_(opt), robot_(scene.robot_model), world_(scene, 0.0),
+        upward_(upwardTriangles(scene, opt.support_normal_tolerance_deg)) {
+    for (const auto& m : scene.movables) X_WO_.push_back(m.X_WO);
+  }
+
+  ValidationResult run();
+
+ private:
+  // Returns false when the replay should stop.
+  bool violation(int step, int segment, double s, const std::string& rule, const std::string& msg) {
+    result_.valid = false;
+    result_.violations.push_back({step, segment, s, rule, msg});
+    return !opt_.stop_at_first;
+  }
+  bool checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
+                  const Pose& X_EO, const std::vector<Touch>& touch);
+  bool checkPath(int step, const std::vector<Eigen::VectorXd>& path, int held, const Pose& X_EO,
+                 const std::vector<Touch>& touch);
+  bool checkConstraint(int step, int segment, double s, int obj, const Pose& X_WO);
+  bool checkPlacement(int step, int obj, const Pose& X_WO);
+
+  const Scene& scene_;
+  const Plan& plan_;
+  ValidateOptions opt_;
+  const RobotModel& robot_;
+  CollisionWorld world_;
+  std::vector<UpwardTriangle> upward_;
+  std::vector<Pose> X_WO_;  // current object poses
+  ValidationResult result_;
+};
+
+bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
+                        const Pose& X_EO, const std::vector<Touch>& touch) {
+  ++result_.states_checked;
+  if (!robot_.withinLimits(q, 1e-9)) {
+    const Eigen::VectorXd lo = robot_.lowerLimits(), hi = robot_.upperLimits();
+    const auto names = robot_.planningJointNames();
+    for (int i = 0; i < q.size(); ++i)
+      if (q[i] < lo[i] - 1e-9 || q[i] > hi[i] + 1e-9) {
+        std::ostringstream os;
+        os << "joint '" << names[i] << "' = " << q[i] << " is outside its limits [" << lo[i] << ", "
+           << hi[i] << "]";
+        return violation(step, segment, s, "joint-limit", os.str());
+      }
+  }
+  CollisionReport report;
+  RobotQuery rq;
+  rq.all_contacts = true;
+  for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m) {
+    if (m == held) continue;
+    bool touched = false;
+    for (const auto& t : touch) touched |= t.object == m;
+    if (!touched) rq.movables.push_back(m);
+  }
+  // Robot vs statics and movables, without self-collision, to name the rule.
+  rq.self = false;
+  if (held >= 0) {
+    rq.held = held;
+    rq.X_EO = X_EO;
+  }
+  if (world_.robotInCollision(q, rq, &report)) {
+    bool held_involved = false;
+    for (const auto& [a, b] : report.pairs)
+      held_involved |= (a.kind == BodyRef::Kind::Movable && a.index == held) ||
+                       (b.kind == BodyRef::Kind::Movable && b.index == held);
+    return violation(step, segment, s, held_involved ? "held-object-collision" : "collision",
+                     world_.describe(report) + " at q = " + fmtVec(q));
+  }
+  RobotQuery sq;
+  sq.statics = false;
+  sq.self = true;
+  sq.all_contacts = true;
+  if (world_.robotInCollision(q, sq, &report))
+    return violation(step, segment, s, "self-collision", world_.describe(report) + " at q = " + fmtVec(q));
+  const Eigen::Vector3d p_WE = robot_.endEffectorPose(q).translation();
+  for (const auto& t : touch) {
+    RobotQuery tq;
+    tq.statics = false;
+    tq.self = false;
+    tq.all_contacts = true;
+    const bool near = (t.X_WG.translation() - p_WE).norm() <= scene_.robot.approach_length;
+    if (near) {
+      tq.held = t.object;
+      tq.X_EO = robot_.endEffectorPose(q).inverse() * X_WO_[t.object];
+    } else {
+      tq.movables = {t.object};
+    }
+    if (world_.robotInCollision(q, tq, &report))
+      return violation(step, segment, s, "collision",
+                       world_.describe(report) + (near ? " (only gripper links may touch it here)"
+                                                       : " (the gripper is farther than the approach "
+                                                         "length from the grasp)") +
+                           " at q = " + fmtVec(q));
+  }
+  if (held >= 0 && scene_.movables[held].motion)
+    return checkConstraint(step, segment, s, held, robot_.endEffectorPose(q) * X_EO);
+  return true;
+}
+
+bool Replay::checkPath(int step, const std::vector<Eigen::VectorXd>& path, int held,
+                       const Pose& X_EO, const std::vector<Touch>& touch) {
+  if (path.size() == 1) return checkState(step, -1, 0.0, path[0], held, X_EO, touch);
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::VectorXd d = path[i + 1] - path[i];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / opt_.resolution)));
+    for (int k = (i == 0 ? 0 : 1); k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      if (!checkState(step, static_cast<int>(i), s, path[i] + d * s, held, X_EO, touch)) return false;
+    }
+  }
+  return true;
+}
+
+bool Replay::checkConstraint(int step, int segment, double s, int obj, const Pose& X_WO) {
+  const MovableObject& m = scene_.movables[obj];
+  const MotionConstraint& c = *m.motion;
+  const Pose delta = c.X_OF.inverse() * m.X_WO.inverse() * X_WO * c.X_OF;
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = delta.translation();
+  v.tail<3>() = rpyFromRotation(delta.linear());
+  static const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int i = 0; i < 6; ++i) {
+    const double lo = c.free[i] ? c.lower[i] : 0.0, hi = c.free[i] ? c.upper[i] : 0.0;
+    if (v[i] < lo - opt_.constraint_tolerance || v[i] > hi + opt_.constraint_tolerance) {
+      std::ostringstream os;
+      os << "'" << m.name << "' leaves its motion constraint: " << kNames[i] << " = " << v[i]
+         << (c.free[i] ? " outside the limits [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"
+                       : " but that coordinate is not free");
+      return violation(step, segment, s, "motion-constraint", os.str());
+    }
+  }
+  return true;
+}
+
+bool Replay::checkPlacement(int step, int obj, const Pose& X_WO) {
+  const MovableObject& m = scene_.movables[obj];
+  if (m.motion) return checkConstraint(step, -1, 1.0, obj, X_WO);
+  // Orientation may differ from the start only by a yaw.
+  const Eigen::Vector3d z0 = m.X_WO.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z1 = X_WO.linear() * Eigen::Vector3d::UnitZ();
+  const double tilt = std::acos(std::clamp(z0.dot(z1), -1.0, 1.0));
+  if (tilt > opt_.grasp_rotation_tolerance) {
+    std::ostringstream os;
+    os << "'" << m.name << "' is placed tilted by " << tilt * 180.0 / M_PI
+       << " degrees from its initial orientation (only a yaw is stable)";
+    return violation(step, -1, 1.0, "placement", os.str());
+  }
+  double z_lo = std::numeric_limits<double>::infinity();
+  for (const auto& v : m.mesh.vertices) z_lo = std::min(z_lo, (X_WO * v).z());
+  const Eigen::Vector3d cog = X_WO * m.p_OCog;
+  // The support under the centre of gravity closest below the lowest point.
+  double best = std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (const auto& t : upward_) {
+    const auto h = heightAt(t, cog.head<2>());
+    if (!h) continue;
+    const double gap = z_lo - *h;
+    if (gap < -opt_.resting_max_penetration) continue;
+    found = true;
+    best = std::min(best, gap);
+  }
+  if (!found || best > opt_.resting_max_gap) {
+    std::ostringstream os;
+    os << "'" << m.name << "' does not rest on a static upward surface: ";
+    if (!found)
+      os << "no static upward surface lies under its centre of gravity";
+    else
+      os << "its lowest point floats " << best << " m above the surface under its centre of gravity";
+    return violation(step, -1, 1.0, "placement", os.str());
+  }
+  return true;
+}
+
+ValidationResult Replay::run() {
+  const auto names = robot_.planningJointNames();
+  if (plan_.joints != names) {
+    violation(-1, -1, 0, "joints", "plan joints do not match the robot's planning joints");
+    return result_;
+  }
+  if (plan_.status != "solved") {
+    violation(-1, -1, 0, "status", "plan status is '" + plan_.status + "', not 'solved'");
+    return result_;
+  }
+  if (plan_.steps.empty()) {
+    violation(-1, -1, 0, "empty", "plan has no steps");
+    return result_;
+  }
+  Eigen::VectorXd prev_end = scene_.robot.start;
+  for (size_t i = 0; i < plan_.steps.size(); ++i) {
+    const PlanStep& st = plan_.steps[i];
+    const int step = static_cast<int>(i);
+    if ((st.path.front() - prev_end).cwiseAbs().maxCoeff() > opt_.continuity_tolerance) {
+      const std::string what = i == 0 ? "the robot's start configuration " : "the end of the previous step ";
+      if (!violation(step, 0, 0, "gap",
+                     "path starts at " + fmtVec(st.path.front()) + " but " + what + "is " +
+                         fmtVec(prev_end)))
+        return result_;
+    }
+    prev_end = st.path.back();
+    if (st.op == PlanStep::Op::Navigate) {
+      std::vector<Touch> touch;
+      auto addTouch = [&](const PlanStep* m) {
+        if (!m || m->op != PlanStep::Op::Manipulate) return;
+        const int o = scene_.movableIndex(m->object);
+        if (o < 0 || m->grasp < 0 || m->grasp >= static_cast<int>(scene_.movables[o].grasps.size()))
+          return;
+        touch.push_back({o, X_WO_[o] * scene_.movables[o].grasps[m->grasp]});
+      };
+      addTouch(i > 0 ? &plan_.steps[i - 1] : nullptr);
+      addTouch(i + 1 < plan_.steps.size() ? &plan_.steps[i + 1] : nullptr);
+      if (!checkPath(step, st.path, -1, Pose::Identity(), touch)) return result_;
+      continue;
+    }
+    const int obj = scene_.movableIndex(st.object);
+    if (obj < 0) {
+      if (!violation(step, -1, 0, "object", "unknown object '" + st.object + "'")) return result_;
+      continue;
+    }
+    const MovableObject& m = scene_.movables[obj];
+    if (st.grasp < 0 || st.grasp >= static_cast<int>(m.grasps.size())) {
+      if (!violation(step, -1, 0, "grasp",
+                     "grasp " + std::to_string(st.grasp) + " of '" + m.name + "' does not exist (it has " +
+                         std::to_string(m.grasps.size()) + ")"))
+        return result_;
+      continue;
+    }
+    // The grasp at the start must be the declared one.
+    const Pose X_WE0 = robot_.endEffectorPose(st.path.front());
+    const Pose X_OG_actual = X_WO_[obj].inverse() * X_WE0;
+    const Pose& X_OG = m.grasps[st.grasp];
+    const double dp = (X_OG_actual.translation() - X_OG.translation()).norm();
+    const double dr = rotationDistance(X_OG_actual.linear(), X_OG.linear());
+    if (dp > opt_.grasp_position_tolerance || dr > opt_.grasp_rotation_tolerance) {
+      std::ostringstream os;
+      os << "the end effector is " << dp << " m and " << dr << " rad away from grasp " << st.grasp
+         << " of '" << m.name << "' at the start of the step";
+      if (!violation(step, 0, 0, "grasp", os.str())) return result_;
+    }
+    const Pose X_EO = X_OG.inverse();
+    if (!checkPath(step, st.path, obj, X_EO, {})) return result_;
+    const Pose X_end = robot_.endEffectorPose(st.path.back()) * X_EO;
+    const double ep = (X_end.translation() - st.final_pose.translation()).norm();
+    const double er = rotationDistance(X_end.linear(), st.final_pose.linear());
+    if (ep > opt_.grasp_position_tolerance || er > opt_.grasp_rotation_tolerance) {
+      std::ostringstream os;
+      os << "final_pose of '" << m.name << "' is " << ep << " m / " << er
+         << " rad from where the grasp carries it";
+      if (!violation(step, static_cast<int>(st.path.size()) - 1, 1.0, "final-pose", os.str()))
+        return result_;
+    }
+    if (!checkPlacement(step, obj, X_end)) return result_;
+    X_WO_[obj] = X_end;
+    world_.setObjectPose(obj, X_end);
+  }
+  const int g = scene_.goal.object_index;
+  const double gp = (X_WO_[g].translation() - scene_.goal.X_WO.translation()).norm();
+  const double gr = rotationDistance(X_WO_[g].linear(), scene_.goal.X_WO.linear());
+  if (gp > opt_.goal_position_tolerance || gr > opt_.goal_rotation_tolerance) {
+    std::ostringstream os;
+    os << "the goal object '" << scene_.movables[g].name << "' ends " << gp << " m and " << gr
+       << " rad from its goal pose";
+    violation(-1, -1, 0, "goal", os.str());
+  }
+  return result_;
+}
+
+}  // namespace
+
+ValidationResult validatePlan(const Scene& scene, const Plan& plan, const ValidateOptions& options) {
+  Replay replay(scene, plan, options);
+  return replay.run();
+}
+
+std::string describe(const Violation& v, const Plan& plan) {
+  std::ostringstream os;
+  if (v.step >= 0 && v.step < static_cast<int>(plan.steps.size())) {
+    const PlanStep& st = plan.steps[v.step];
+    os << "step " << v.step << " ("
+       << (st.op == PlanStep::Op::Navigate ? std::string("navigate") : "manipulate '" + st.object + "'")
+       << ")";
+    if (v.segment >= 0) os << ", segment " << v.segment << " at s=" << v.s;
+    os << ": ";
+  } else {
+    os << "plan: ";
+  }
+  os << v.rule << ": " << v.message;
+  return os.str();
+}
+
+}  // namespace rsc
