@@ -810,16 +810,23 @@ TEST(CacheWriter, KillMidWriteLeavesPreviousCacheIntact) {
 TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
   const std::uint32_t seed = 4242;
   std::mt19937 rng(seed);
-  // The write takes about 70 ms (64 chunks, 1 ms pause after each), so kills
-  // land before the write starts, during it, and after the rename.
-  std::uniform_int_distribution<int> delay_us(0, 120000);
   const fs::path dir = test::tempDir("cache_kill_random");
   const fs::path path = dir / "scene.rsccache";
   const Fingerprint old_fp = fingerprintOf("old");
   const Fingerprint new_fp = fingerprintOf("new");
   CacheWriter w = largeWriter(new_fp, 4);
+  // 64 chunks with a 1 ms pause after each: the write takes tens of ms.
   w.setChunkHookForTesting([](std::uint64_t, std::uint64_t) { ::usleep(1000); },
                            std::size_t{64} << 10);
+  // Kill delays spread over 1.5 times an undisturbed commit (plus fork), so
+  // kills land before the write, during it, and after the rename.
+  const auto t0 = std::chrono::steady_clock::now();
+  w.commit(dir / "timing");
+  const auto commit_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
+  fs::remove(dir / "timing");
+  std::uniform_int_distribution<int> delay_us(0, static_cast<int>(commit_us * 3 / 2) + 5000);
   int saw_old = 0, saw_new = 0;
   constexpr int kTrials = 12;
   for (int trial = 0; trial < kTrials; ++trial) {

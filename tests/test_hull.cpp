@@ -1,7 +1,8 @@
 // Convex hulls (CGAL convex_hull_3 behind hull.h): containment, closedness and
 // convexity checked with CGAL's exact orientation predicate, known volumes, and
 // the lever-arm bound used for conservative swept volumes.
-#include "rsc/geometry/hull.h"
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <gtest/gtest.h>
-
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -27,7 +26,8 @@ Point3 cg(const Eigen::Vector3d& p) { return Point3(p.x(), p.y(), p.z()); }
 
 // CGAL::orientation(a, b, c, p) is POSITIVE when p lies on the side the normal
 // (b - a) x (c - a) points to: outside an outward face.
-CGAL::Orientation side(const TriangleMesh& m, const std::array<int, 3>& t, const Eigen::Vector3d& p) {
+CGAL::Orientation side(const TriangleMesh& m, const std::array<int, 3>& t,
+                       const Eigen::Vector3d& p) {
   return CGAL::orientation(cg(m.vertices[t[0]]), cg(m.vertices[t[1]]), cg(m.vertices[t[2]]), cg(p));
 }
 
@@ -45,7 +45,8 @@ void expectConvexHullOf(const TriangleMesh& hull, const std::vector<Eigen::Vecto
   int undirected = 0;
   for (const auto& [e, count] : directed) {
     EXPECT_EQ(count, 1) << "edge " << e.first << "-" << e.second << " used twice in one direction";
-    EXPECT_EQ(directed.count({e.second, e.first}), 1u) << "edge " << e.first << "-" << e.second << " is a border";
+    EXPECT_EQ(directed.count({e.second, e.first}), 1u)
+        << "edge " << e.first << "-" << e.second << " is a border";
     if (e.first < e.second) ++undirected;
   }
   EXPECT_TRUE(hull.isClosed());
@@ -55,12 +56,14 @@ void expectConvexHullOf(const TriangleMesh& hull, const std::vector<Eigen::Vecto
   }
   const int v_count = static_cast<int>(std::count(used.begin(), used.end(), 1));
   EXPECT_EQ(v_count, static_cast<int>(hull.vertices.size())) << "hull has unreferenced vertices";
-  EXPECT_EQ(v_count - undirected + static_cast<int>(hull.triangles.size()), 2) << "Euler characteristic";
+  EXPECT_EQ(v_count - undirected + static_cast<int>(hull.triangles.size()), 2)
+      << "Euler characteristic";
   EXPECT_GT(hull.signedVolume(), 0.0);
 
   int convexity_violations = 0, containment_violations = 0, degenerate_faces = 0;
   for (const auto& t : hull.triangles) {
-    if (CGAL::collinear(cg(hull.vertices[t[0]]), cg(hull.vertices[t[1]]), cg(hull.vertices[t[2]]))) {
+    if (CGAL::collinear(cg(hull.vertices[t[0]]), cg(hull.vertices[t[1]]),
+                        cg(hull.vertices[t[2]]))) {
       ++degenerate_faces;
       continue;
     }
@@ -87,7 +90,8 @@ TEST(ConvexHull, OrientationPredicateSignConvention) {
   }
   // A point beyond the slanted face is outside exactly that face.
   int outside = 0;
-  for (const auto& t : hull.triangles) outside += side(hull, t, Eigen::Vector3d(0.5, 0.5, 0.5)) == CGAL::POSITIVE;
+  for (const auto& t : hull.triangles)
+    outside += side(hull, t, Eigen::Vector3d(0.5, 0.5, 0.5)) == CGAL::POSITIVE;
   EXPECT_EQ(outside, 1);
   EXPECT_NEAR(hull.signedVolume(), 1.0 / 6.0, 1e-15);
 }
@@ -116,7 +120,8 @@ TEST(ConvexHull, RandomCloudsAreClosedConvexAndContainEveryPoint) {
         p = Eigen::Vector3d(k(rng), k(rng), k(rng)) * 0.25;
       } else {
         // Far from the origin, so rounding in naive predicates would show.
-        p = Eigen::Vector3d(1000.0, -2000.0, 500.0) + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3;
+        p = Eigen::Vector3d(1000.0, -2000.0, 500.0) +
+            Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3;
       }
       pts.push_back(p);
       if (i % 7 == 0) pts.push_back(p);  // duplicates
@@ -127,7 +132,8 @@ TEST(ConvexHull, RandomCloudsAreClosedConvexAndContainEveryPoint) {
     for (const auto& v : hull.vertices) {
       EXPECT_TRUE(std::find(pts.begin(), pts.end(), v) != pts.end()) << "seed " << seed;
     }
-    for (const auto& p : pts) EXPECT_TRUE(hullContains(hull, p, 1e-9 * (1 + p.norm()))) << "seed " << seed;
+    for (const auto& p : pts)
+      EXPECT_TRUE(hullContains(hull, p, 1e-9 * (1 + p.norm()))) << "seed " << seed;
     if (HasFailure()) FAIL() << "failing seed " << seed;
   }
 }
@@ -138,9 +144,9 @@ TEST(ConvexHull, CubePointsGiveTheCube) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   for (int i = 0; i < 300; ++i) {
-    pts.emplace_back(u(rng), u(rng), u(rng));          // interior
-    pts.emplace_back(u(rng), u(rng), i % 2);           // on a face
-    pts.emplace_back(u(rng), i % 2, (i / 2) % 2);      // on an edge
+    pts.emplace_back(u(rng), u(rng), u(rng));      // interior
+    pts.emplace_back(u(rng), u(rng), i % 2);       // on a face
+    pts.emplace_back(u(rng), i % 2, (i / 2) % 2);  // on an edge
   }
   const TriangleMesh hull = convexHull(pts);
   expectConvexHullOf(hull, pts, "cube");
@@ -167,7 +173,8 @@ TEST(ConvexHull, HullOfMeshEqualsHullOfItsVertices) {
   // An unreferenced vertex is not part of the mesh's geometry.
   mesh.vertices.emplace_back(50, 50, 50);
   const TriangleMesh from_mesh = convexHull(mesh);
-  expectConvexHullOf(from_mesh, std::vector<Eigen::Vector3d>(mesh.vertices.begin(), mesh.vertices.end() - 1),
+  expectConvexHullOf(from_mesh,
+                     std::vector<Eigen::Vector3d>(mesh.vertices.begin(), mesh.vertices.end() - 1),
                      "mesh");
   auto sorted = [](std::vector<Eigen::Vector3d> v) {
     std::sort(v.begin(), v.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -220,7 +227,8 @@ TEST(ConvexHull, FlatInputIsThickenedIntoAClosedHull) {
     EXPECT_NEAR(std::abs(v_local.z() + 0.05), 0.95 + h, 1e-12);
   }
   for (const auto& p : line) EXPECT_TRUE(hullContains(stick, p, 1e-12));
-  EXPECT_NEAR(maxDistanceFromAxis(stick, X.translation(), X.linear().col(2)), std::sqrt(2.0) * h, 1e-12);
+  EXPECT_NEAR(maxDistanceFromAxis(stick, X.translation(), X.linear().col(2)), std::sqrt(2.0) * h,
+              1e-12);
 
   // One point (repeated): a tiny cube.
   const TriangleMesh dot = convexHull({{1, 2, 3}, {1, 2, 3}, {1, 2, 3}});

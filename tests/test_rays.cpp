@@ -2,7 +2,11 @@
 // approach corridor on hand-built cases, and a seeded cross-check of
 // approachBlocked against an independent FCL reference (the corridor as a box,
 // collided with the obstacles as FCL boxes and convex polytopes).
-#include "rsc/geometry/rays.h"
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
@@ -13,13 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/convex.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-#include <gtest/gtest.h>
-
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/rays.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -91,12 +90,12 @@ TEST(RayScene, InsideClosedMeshUsesWindingNumbers) {
   TriangleMesh open = makeBox({1, 1, 1}).transformed(translation(0, -5, 0));
   open.triangles.pop_back();
   const RayScene scene({two, inward, open});
-  EXPECT_TRUE(scene.insideClosedMesh({0.25, 0.1, 0.1}));   // in both parts
-  EXPECT_TRUE(scene.insideClosedMesh({-0.3, 0.1, 0.1}));   // in the first only
-  EXPECT_TRUE(scene.insideClosedMesh({0.9, -0.2, 0.3}));   // in the second only
+  EXPECT_TRUE(scene.insideClosedMesh({0.25, 0.1, 0.1}));  // in both parts
+  EXPECT_TRUE(scene.insideClosedMesh({-0.3, 0.1, 0.1}));  // in the first only
+  EXPECT_TRUE(scene.insideClosedMesh({0.9, -0.2, 0.3}));  // in the second only
   EXPECT_FALSE(scene.insideClosedMesh({1.2, 0, 0}));
-  EXPECT_TRUE(scene.insideClosedMesh({0.1, 5.2, -0.1}));   // orientation does not matter
-  EXPECT_FALSE(scene.insideClosedMesh({0, -5, 0}));        // open meshes contain nothing
+  EXPECT_TRUE(scene.insideClosedMesh({0.1, 5.2, -0.1}));  // orientation does not matter
+  EXPECT_FALSE(scene.insideClosedMesh({0, -5, 0}));       // open meshes contain nothing
   EXPECT_FALSE(scene.insideClosedMesh({0, 2, 0}));
 }
 
@@ -143,9 +142,9 @@ TEST(ApproachCorridor, KnownCases) {
   const TriangleMesh plate = makeBox({1, 1, 0.01});
   EXPECT_FALSE(RayScene({}).approachBlocked(q));
   EXPECT_FALSE(blockedBy(makeBox({1, 1, 1}).transformed(translation(0, 0, 2))));
-  EXPECT_TRUE(blockedBy(plate.transformed(translation(0, 0, -0.1))));     // a wall across it
-  EXPECT_FALSE(blockedBy(plate.transformed(translation(0, 0, 0.01))));    // just past the grasp
-  EXPECT_FALSE(blockedBy(plate.transformed(translation(0, 0, -0.21))));   // just behind the start
+  EXPECT_TRUE(blockedBy(plate.transformed(translation(0, 0, -0.1))));    // a wall across it
+  EXPECT_FALSE(blockedBy(plate.transformed(translation(0, 0, 0.01))));   // just past the grasp
+  EXPECT_FALSE(blockedBy(plate.transformed(translation(0, 0, -0.21))));  // just behind the start
   // The same wall for a gripper travelling along another axis, at another pose.
   {
     ApproachQuery r = q;
@@ -170,7 +169,8 @@ TEST(ApproachCorridor, KnownCases) {
   EXPECT_TRUE(blockedBy(makeBox({0.004, 0.004, 0.004}).transformed(translation(0, 0, -0.1))));
   // The documented blind spot: a 2 mm rod along the approach between the rays
   // (x = 0.0125 is midway between the ray columns at 0 and 0.025).
-  EXPECT_FALSE(blockedBy(makeBox({0.002, 0.002, 0.1}).transformed(translation(0.0125, 0.0075, -0.1))));
+  EXPECT_FALSE(
+      blockedBy(makeBox({0.002, 0.002, 0.1}).transformed(translation(0.0125, 0.0075, -0.1))));
 }
 
 // --- Embree against FCL ------------------------------------------------------
@@ -228,7 +228,8 @@ bool fclCorridorHits(const ApproachQuery& q, double pad, const std::vector<Obsta
   const Eigen::Vector3d safe = size.cwiseMax(1e-9);
   if (pad < 0 && (size.array() <= 0).any()) return false;
   auto box = std::make_shared<fcl::Boxd>(safe);
-  const fcl::CollisionObjectd corridor(box, approachCorridorFrame(q) * translation(0, 0, -0.5 * q.length));
+  const fcl::CollisionObjectd corridor(
+      box, approachCorridorFrame(q) * translation(0, 0, -0.5 * q.length));
   for (const auto& o : obstacles) {
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
@@ -271,7 +272,8 @@ TEST(ApproachCorridor, AgreesWithFclReferenceOnRandomCases) {
       } else {
         // Near an obstacle's surface, where the answers are hardest.
         const TriangleMesh& m = meshes[std::uniform_int_distribution<int>(0, n - 1)(rng)];
-        const int f = std::uniform_int_distribution<int>(0, static_cast<int>(m.triangles.size()) - 1)(rng);
+        const int f =
+            std::uniform_int_distribution<int>(0, static_cast<int>(m.triangles.size()) - 1)(rng);
         double b0 = unit(rng), b1 = unit(rng);
         if (b0 + b1 > 1) b0 = 1 - b0, b1 = 1 - b1;
         const auto& t = m.triangles[f];
@@ -302,16 +304,21 @@ TEST(ApproachCorridor, AgreesWithFclReferenceOnRandomCases) {
       } else {
         ++failures;
         ADD_FAILURE() << "seed " << kSeed << " world " << w << " query " << k << ": rays say "
-                      << (by_rays ? "blocked" : "clear") << ", FCL says " << (by_fcl ? "blocked" : "clear")
-                      << " beyond the band; length " << q.length << " width " << q.width << " height "
-                      << q.height << " rays_across " << q.rays_across << "\nX_WG =\n"
+                      << (by_rays ? "blocked" : "clear") << ", FCL says "
+                      << (by_fcl ? "blocked" : "clear") << " beyond the band; length " << q.length
+                      << " width " << q.width << " height " << q.height << " rays_across "
+                      << q.rays_across << "\nX_WG =\n"
                       << q.X_WG.matrix();
       }
     }
   }
-  std::printf("[ approach ] seed %u: %d cases, %d blocked by FCL; disagreements: %d within %.0e m of contact, "
-              "%d within half the ray spacing, %d outside the band; %.2f us per approachBlocked\n",
-              kSeed, cases, blocked, numeric_band, kNumericBand, spacing_band, failures, 1e6 * ray_seconds / cases);
+  std::printf(
+      "[ approach ] seed %u: %d cases, %d blocked by FCL; disagreements: %d within %.0e m of "
+      "contact, "
+      "%d within half the ray spacing, %d outside the band; %.2f us wall-clock per "
+      "approachBlocked\n",
+      kSeed, cases, blocked, numeric_band, kNumericBand, spacing_band, failures,
+      1e6 * ray_seconds / cases);
   EXPECT_GE(cases, 1000);
   EXPECT_EQ(failures, 0);
   // Both outcomes are well represented, so agreement is not trivial.

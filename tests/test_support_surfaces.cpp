@@ -406,6 +406,85 @@ TEST(SupportSurfaces, BadInputThrowsInputError) {
   EXPECT_TRUE(extractSupportRegions({TriangleMesh{}}).empty());
 }
 
+// Height of the lowest face of `mesh` above (x, y, z), or +inf: a brute-force
+// vertical ray cast, independent of the extraction.
+double freeHeightAbove(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  double best = kInf;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d& b = mesh.vertices[t[1]];
+    const Eigen::Vector3d& c = mesh.vertices[t[2]];
+    const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(det) < 1e-15) continue;
+    const double u = ((p.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (p.y() - a.y())) / det;
+    const double v = ((b.x() - a.x()) * (p.y() - a.y()) - (p.x() - a.x()) * (b.y() - a.y())) / det;
+    if (u < 0 || v < 0 || u + v > 1) continue;
+    const double z = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
+    if (z > p.z()) best = std::min(best, z - p.z());
+  }
+  return best;
+}
+
+TEST(SupportSurfaces, HeadroomUnderACurvedCoverIsNeverTooHigh) {
+  // A faceted ball hanging over a table: the table splits into headroom
+  // levels, at most max_headroom_levels of them plus the open part.
+  const double h = 0.75, radius = 0.3, centre_z = 1.2;
+  Pose X = at(0.1, 0, centre_z);
+  const TriangleMesh ball = makeSphere(radius, 3).transformed(X);
+  const std::vector<TriangleMesh> statics = {table(1.4, 1.0, h), ball};
+  for (int max_levels : {1, 3, 6}) {
+    SCOPED_TRACE("max_headroom_levels " + std::to_string(max_levels));
+    SupportParams params;
+    params.max_headroom_levels = max_levels;
+    const auto regions = extractSupportRegions(statics, params);
+    std::vector<const SupportRegion*> table_regions;
+    double shadow = 0.0;
+    for (const auto& r : regions) {
+      if (r.owner != 0) continue;
+      table_regions.push_back(&r);
+      if (r.headroom < kInf) shadow += r.area;
+    }
+    EXPECT_GE(static_cast<int>(table_regions.size()), 2);
+    EXPECT_LE(static_cast<int>(table_regions.size()), max_levels + 1);
+    // The ball's shadow: a little less than the disc of its radius.
+    EXPECT_GT(shadow, 0.9 * M_PI * radius * radius);
+    EXPECT_LT(shadow, M_PI * radius * radius);
+    expectConsistent(regions);
+    // Every triangle corner and centroid (pulled slightly inwards) has at
+    // least the region's headroom above it; open regions have nothing above.
+    for (const SupportRegion* r : table_regions) {
+      for (const auto& t : r->triangles) {
+        const Eigen::Vector2d c = (t[0] + t[1] + t[2]) / 3.0;
+        for (const Eigen::Vector2d& q : {c, t[0], t[1], t[2]}) {
+          const Eigen::Vector2d p = q + 1e-6 * (c - q);
+          const double free = freeHeightAbove(ball, {p.x(), p.y(), r->height});
+          if (r->headroom == kInf) {
+            EXPECT_EQ(free, kInf) << p.transpose();
+          } else {
+            EXPECT_GE(free, r->headroom - 1e-9) << p.transpose();
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SupportSurfaces, SameInputSameOutput) {
+  Pose X = at(0.1, 0, 1.2);
+  const std::vector<TriangleMesh> statics = {table(1.4, 1.0, 0.75),
+                                             makeSphere(0.3, 2).transformed(X)};
+  const auto a = extractSupportRegions(statics);
+  const auto b = extractSupportRegions(statics);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].area, b[i].area);
+    ASSERT_EQ(a[i].triangles.size(), b[i].triangles.size());
+    for (std::size_t k = 0; k < a[i].triangles.size(); ++k) {
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(a[i].triangles[k][j], b[i].triangles[k][j]);
+    }
+  }
+}
+
 // The <box> collisions of a Gazebo model.sdf: name -> (pose of the box
 // centre in the model frame, size). Only what these fixtures use.
 struct SdfBox {

@@ -1,5 +1,10 @@
 #include "rsc/geometry/hull.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/convex_hull_3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -7,11 +12,6 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_2.h>
-#include <CGAL/convex_hull_3.h>
 
 #include "rsc/geometry/error.h"
 
@@ -25,8 +25,8 @@ using SurfaceMesh = CGAL::Surface_mesh<Point3>;
 
 Point3 toCgal(const Eigen::Vector3d& p) { return Point3(p.x(), p.y(), p.z()); }
 
-// Affine dimension of the set (0..3) by exact predicates, so that "coplanar"
-// means exactly coplanar and nearly flat sets still get a true 3D hull.
+// Affine dimension of the set (0..3) by exact predicates: the last guard
+// before convex_hull_3, which returns a single open polygon for coplanar input.
 int affineDimension(const std::vector<Point3>& pts) {
   const Point3& p0 = pts[0];
   std::size_t i1 = 1;
@@ -59,9 +59,11 @@ TriangleMesh toTriangleMesh(const SurfaceMesh& sm) {
   }
   for (auto f : sm.faces()) {
     std::vector<int> ring;
-    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) ring.push_back(index.at(std::size_t(v)));
+    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+      ring.push_back(index.at(std::size_t(v)));
     // Hull faces are convex, so a fan triangulates any that is not a triangle.
-    for (std::size_t k = 1; k + 1 < ring.size(); ++k) out.triangles.push_back({ring[0], ring[k], ring[k + 1]});
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+      out.triangles.push_back({ring[0], ring[k], ring[k + 1]});
   }
   // CGAL orients hull faces outward; keep the contract even if that ever changes.
   if (out.signedVolume() < 0) {
@@ -87,7 +89,8 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
   if (points.empty()) throw InputError("", "convex hull of an empty point set");
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
-      throw InputError("", "coordinates are not finite", -1, "convex hull input point " + std::to_string(i));
+      throw InputError("", "coordinates are not finite", -1,
+                       "convex hull input point " + std::to_string(i));
     }
   }
   const double h = kFlatHullHalfThickness;
@@ -106,7 +109,8 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
     const double r = h + extent;
     std::vector<Point3> corners;
     for (int k = 0; k < 8; ++k) {
-      corners.push_back(toCgal(p0 + r * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1)));
+      corners.push_back(
+          toCgal(p0 + r * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1)));
     }
     return solidHull(corners);
   }
@@ -183,7 +187,8 @@ bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol
     int apex = 0;
     double longest = -1;
     for (int k = 0; k < 3; ++k) {
-      const double e = (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
+      const double e =
+          (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
       if (e > longest) longest = e, apex = k;
     }
     const Eigen::Vector3d& a = hull.vertices[t[apex]];

@@ -101,31 +101,45 @@ bool equalsNoCase(std::string_view a, std::string_view b) {
 // assimp 5.2's ASCII STL reader throws, and leaks, on a bad number; check the
 // syntax it relies on first, and report the line.
 void checkAsciiStl(const std::string& file, const std::string& bytes) {
-  const std::vector<Token> tokens = tokenize(bytes);
+  // Streamed: a large ASCII STL has tens of millions of tokens.
+  const std::string_view text(bytes);
+  std::size_t pos = 0;
+  int line = 1;
+  auto next = [&](Token* t) {
+    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) {
+      if (text[pos] == '\n') ++line;
+      ++pos;
+    }
+    if (pos >= text.size()) return false;
+    const std::size_t start = pos;
+    while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
+    *t = {text.substr(start, pos - start), line};
+    return true;
+  };
   int in_facet = -1;  // vertices seen in the open facet, or -1 outside one
-  for (std::size_t i = 0; i < tokens.size(); ++i) {
-    const Token& t = tokens[i];
-    if (equalsNoCase(t.text, "solid")) {
+  Token t;
+  while (next(&t)) {
+    if (equalsNoCase(t.text, "solid") || equalsNoCase(t.text, "endsolid")) {
       // The name runs to the end of its line.
-      while (i + 1 < tokens.size() && tokens[i + 1].line == t.line) ++i;
+      while (pos < text.size() && text[pos] != '\n') ++pos;
     } else if (equalsNoCase(t.text, "facet")) {
       if (in_facet >= 0) throw InputError(file, "ASCII STL: 'facet' inside a facet", t.line);
       in_facet = 0;
     } else if (equalsNoCase(t.text, "normal") || equalsNoCase(t.text, "vertex")) {
-      for (int k = 1; k <= 3; ++k) {
-        if (i + k >= tokens.size() || !isNumber(tokens[i + k].text)) {
-          const int line = i + k < tokens.size() ? tokens[i + k].line : t.line;
+      Token number;
+      for (int k = 0; k < 3; ++k) {
+        const bool have = next(&number);
+        if (!have || !isNumber(number.text)) {
           throw InputError(file,
                            "ASCII STL: expected three numbers after '" + std::string(t.text) +
                                "'",
-                           line);
+                           have ? number.line : t.line);
         }
       }
       if (equalsNoCase(t.text, "vertex")) {
         if (in_facet < 0) throw InputError(file, "ASCII STL: 'vertex' outside a facet", t.line);
         ++in_facet;
       }
-      i += 3;
     } else if (equalsNoCase(t.text, "endfacet")) {
       if (in_facet != 3) {
         throw InputError(file,
@@ -524,7 +538,10 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
         const unsigned index = node->mMeshes[mi];
         if (index >= scene->mNumMeshes) continue;
         const aiMesh* am = scene->mMeshes[index];
-        if (am == nullptr || !(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+        if (am == nullptr || am->mVertices == nullptr ||
+            !(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+          continue;
+        }
         const int offset = static_cast<int>(mesh.vertices.size());
         for (unsigned v = 0; v < am->mNumVertices; ++v) {
           const aiVector3D& p = am->mVertices[v];

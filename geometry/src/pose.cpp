@@ -42,9 +42,9 @@ Pose poseFromXyzQuat(const Eigen::Vector3d& xyz, const Eigen::Quaterniond& q) {
 }
 
 double rotationDistance(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
-  const Eigen::Matrix3d R = R_a.transpose() * R_b;
-  const double c = std::clamp((R.trace() - 1.0) * 0.5, -1.0, 1.0);
-  return std::acos(c);
+  // Through the quaternion: acos of the trace loses half the digits near 0.
+  const Eigen::Quaterniond q(R_a.transpose() * R_b);
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
 }
 
 }  // namespace rsc

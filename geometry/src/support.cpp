@@ -281,6 +281,10 @@ void checkParams(const SupportParams& p) {
   if (!(p.headroom_resolution >= 0.0 && std::isfinite(p.headroom_resolution))) {
     bad("headroom_resolution", "must be finite and >= 0");
   }
+  if (!(p.headroom_relative_resolution >= 0.0 && std::isfinite(p.headroom_relative_resolution))) {
+    bad("headroom_relative_resolution", "must be finite and >= 0");
+  }
+  if (p.max_headroom_levels < 1) bad("max_headroom_levels", "must be at least 1");
 }
 
 // Faces and edge-connected components of every obstacle.
@@ -512,6 +516,9 @@ void processSurface(const Surface& s, const std::vector<Face>& faces,
       continue;
     }
     // Rises above the plane: what lies above it covers, at its lowest point.
+    // A closed solid is entered from below through a downward face, so its
+    // upward faces add nothing.
+    if (f.n.z() > 0.0 && components[f.component].closed) continue;
     const double level = dmin < 0.0 ? 0.0 : -kInf;
     if (!clippedProjection(f, s.plane, level, &proj, &gap)) continue;
     gap = std::max(0.0, gap);
@@ -571,16 +578,20 @@ void processSurface(const Surface& s, const std::vector<Face>& faces,
   }
 
   // Headroom levels, lowest first; each keeps the part of what is left under it.
-  std::sort(covers.begin(), covers.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Stable, so that the output does not depend on the sort's tie-breaking.
+  std::stable_sort(covers.begin(), covers.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t i = 0;
+  int levels = 0;
   while (i < covers.size() && !remaining.is_empty()) {
     const double g0 = covers[i].first;
+    const bool last = ++levels == params.max_headroom_levels;
+    const double g1 = last ? kInf
+                           : g0 + std::max(params.headroom_resolution,
+                                           params.headroom_relative_resolution * g0);
     std::vector<CgalPolygon> level;
     std::size_t j = i;
-    for (; j < covers.size() && covers[j].first <= g0 + params.headroom_resolution; ++j) {
-      level.push_back(covers[j].second);
-    }
+    for (; j < covers.size() && covers[j].first <= g1; ++j) level.push_back(covers[j].second);
     i = j;
     PolygonSet u;
     u.join(level.begin(), level.end());

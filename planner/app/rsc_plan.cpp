@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_flag("!--no-simplify", opt.simplify, "do not shortcut RRT paths");
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
                "write 0 for the wall-clock timings so the plan file depends only on scene and seed");

@@ -60,7 +60,6 @@ class Search {
         opt_(options),
         robot_(scene.robot_model),
         world_(scene, options.padding),
-        object_world_(scene, options.object_padding),
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
         rng_(options.seed),
         sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
@@ -75,6 +74,7 @@ class Search {
       if (!std::isfinite(upper_[i])) upper_[i] = std::max(M_PI, scene.robot.start[i]);
     }
     computeWeights();
+    held_lift_ = std::max(0.0, options.padding - 0.5 * artifacts.params.placement_gap);
     for (const auto& obj : art_.objects) query_mesh_.push_back(cv_.addQueryMesh(obj.hull));
     penalty_.resize(scene.movables.size());
     for (size_t i = 0; i < scene.movables.size(); ++i)
@@ -98,6 +98,7 @@ class Search {
   bool navValid(const Config& q, const std::vector<int>& obstacles,
                 const std::vector<TouchAllowance>& touch);
   bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
+  Pose liftedGrasp(const Config& q, const Pose& X_EO) const;
 
   // --- RSC -----------------------------------------------------------------
   struct Grasped {
@@ -128,7 +129,10 @@ class Search {
   RscOptions opt_;
   const RobotModel& robot_;
   CollisionWorld world_;
-  CollisionWorld object_world_;
+  // The held object is checked raised by this much: clear of everything by
+  // the padding sideways and above, and by padding - lift below, so that it
+  // may leave (and reach) a support it rests on a placement gap above.
+  double held_lift_ = 0.0;
   std::unique_ptr<IkSolver> ik_;
   std::mt19937_64 rng_;
   SweepBuilder sweeper_;
@@ -195,6 +199,14 @@ bool Search::navValid(const Config& q, const std::vector<int>& obstacles,
   return true;
 }
 
+Pose Search::liftedGrasp(const Config& q, const Pose& X_EO) const {
+  if (held_lift_ <= 0.0) return X_EO;
+  const Pose X_WE = robot_.endEffectorPose(q);
+  Pose lift = Pose::Identity();
+  lift.translation().z() = held_lift_;
+  return X_WE.inverse() * lift * X_WE * X_EO;
+}
+
 bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
                         const std::vector<int>& obstacles) {
   ++stats_.collision_checks;
@@ -205,8 +217,8 @@ bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
   hq.self = false;
   hq.movables = obstacles;
   hq.held = held;
-  hq.X_EO = X_EO;
-  return !object_world_.robotInCollision(q, hq);
+  hq.X_EO = liftedGrasp(q, X_EO);
+  return !world_.robotInCollision(q, hq);
 }
 
 MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
@@ -221,6 +233,7 @@ MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
   req.joint_weights = held ? held_weights_ : weights_;
   req.resolution = opt_.check_step / std::sqrt(static_cast<double>(robot_.dof()));
   req.max_iterations = opt_.rrt_iterations;
+  req.simplify = opt_.simplify;
   req.time_limit = std::max(0.05, std::chrono::duration<double>(deadline_ - Clock::now()).count());
   const auto t0 = Clock::now();
   MotionResult r = planMotion(req, rng_);
@@ -275,7 +288,8 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
   }
   if (goals.empty()) return std::nullopt;
   auto valid = [&](const Config& q) { return navValid(q, fut, {touch}); };
-  MotionResult r = plan(scene_.robot.start, goals, valid, false, stats_.t_grasp);
+  double t_rrt_grasp = 0.0;  // already inside this function's timer
+  MotionResult r = plan(scene_.robot.start, goals, valid, false, t_rrt_grasp);
   if (!r.solved) return std::nullopt;
   const int g = goal_grasp[r.goal_index];
   // Touching is allowed only near the grasp actually used: re-check with it.
@@ -302,7 +316,7 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
 
   auto tryPose = [&](const Pose& X_WO, int candidate) {
     if (cv_.intersects(query_mesh_[oc], X_WO)) return;
-    if (object_world_.objectInCollision(oc, X_WO, oq)) return;
+    if (world_.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
     const TouchAllowance touch{oc, X_WO, {X_WG}};
     world_.setObjectPose(oc, X_WO);
@@ -360,8 +374,8 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
     }
     if (held >= 0) {
       rq.held = held;
-      rq.X_EO = X_EO;
-      if (object_world_.robotInCollision(q, rq, &report)) {
+      rq.X_EO = liftedGrasp(q, X_EO);
+      if (world_.robotInCollision(q, rq, &report)) {
         for (const auto& [a, b] : report.pairs)
           for (const BodyRef& body : {a, b})
             if (body.kind == BodyRef::Kind::Movable && body.index != held &&

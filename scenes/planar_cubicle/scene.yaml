@@ -1,11 +1,12 @@
 # The paper's Fig. 7: a three-link planar arm must retrieve the goal box from a
-# cubicle that is open towards the robot; five boxes stand in the way.
-# Objects rest 1 mm above the table (z of their lowest point = 0.001).
+# cubicle that is open towards the robot; five boxes stand in the way. Boxes
+# rest 1 mm above the table; the arm moves in their plane (z = 0.03..0.07 m).
+# Meshes: rsc-make-scene-meshes scenes --scene planar_cubicle
 name: planar_cubicle
 robot:
   urdf: robot/planar3.urdf
   base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-  start: [1.9, -1.2, -1.0]
+  start: [-1.2, 0.5, 0.5]
   end_effector: tool
   gripper_links: [link3, tool]
   approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
@@ -23,7 +24,7 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box1
     mesh: meshes/box.obj
-    pose: {xyz: [0.620, 0.000, 0.051], rpy: [0, 0, 0.000]}
+    pose: {xyz: [0.640, 0.000, 0.051], rpy: [0, 0, 0.000]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
       - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
@@ -31,7 +32,7 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box2
     mesh: meshes/box.obj
-    pose: {xyz: [0.470, 0.190, 0.051], rpy: [0, 0, 0.300]}
+    pose: {xyz: [0.450, 0.200, 0.051], rpy: [0, 0, 0.300]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
       - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
@@ -39,7 +40,7 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box3
     mesh: meshes/box.obj
-    pose: {xyz: [0.250, -0.220, 0.051], rpy: [0, 0, 0.000]}
+    pose: {xyz: [0.450, -0.220, 0.051], rpy: [0, 0, -0.200]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
       - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
@@ -47,7 +48,7 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box4
     mesh: meshes/box.obj
-    pose: {xyz: [0.620, -0.170, 0.051], rpy: [0, 0, 0.000]}
+    pose: {xyz: [-0.550, 0.450, 0.051], rpy: [0, 0, 0.500]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
       - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
@@ -55,7 +56,7 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box5
     mesh: meshes/box.obj
-    pose: {xyz: [0.780, 0.270, 0.051], rpy: [0, 0, 0.000]}
+    pose: {xyz: [-0.600, -0.500, 0.051], rpy: [0, 0, 0.200]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
       - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
@@ -63,4 +64,4 @@ movable:
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
 goal:
   object: goal_box
-  pose: {xyz: [0.05, 0.75, 0.051], rpy: [0, 0, 1.5708]}
+  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}

@@ -22,7 +22,9 @@ struct BodyRef {
 };
 
 struct CollisionReport {
-  std::vector<std::pair<BodyRef, BodyRef>> pairs;  // colliding pairs found
+  // Colliding pairs found, each once: (link, static / movable / held object),
+  // (link, link) for self-collision, (held or queried object, static / movable).
+  std::vector<std::pair<BodyRef, BodyRef>> pairs;
   void clear() { pairs.clear(); }
 };
 
@@ -75,7 +77,8 @@ class CollisionWorld {
   bool objectInCollision(int movable, const Pose& X_WO, const ObjectQuery& query,
                          CollisionReport* report = nullptr) const;
 
-  // "link 'forearm' (robot) vs static 'bench'" style text for messages.
+  // Text for messages: "link 'forearm'", "static 'bench'", "movable 'fan'";
+  // a report as "link 'l2' vs static 'cubicle', ..." ("no collision" when empty).
   std::string describe(const BodyRef& body) const;
   std::string describe(const CollisionReport& report) const;
 

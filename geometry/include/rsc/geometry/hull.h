@@ -3,9 +3,8 @@
 // swept volumes conservative (DESIGN.md, offline stage item 2; paper Sec. VII-A:
 // an underestimated swept volume lets the planner build invalid paths).
 // CGAL stays inside hull.cpp.
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "rsc/geometry/mesh.h"
 

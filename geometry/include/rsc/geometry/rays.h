@@ -3,11 +3,10 @@
 // clearance test of the offline stage (DESIGN.md, offline stage item 5): a
 // grasp whose approach corridor is blocked is dropped before any inverse
 // kinematics is tried. Embree stays inside rays.cpp.
+#include <Eigen/Core>
 #include <limits>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
@@ -71,7 +70,8 @@ class RayScene {
   int meshCount() const;
 
   // Nearest hit along origin + t * dir/|dir| with t in [t_near, t_far]
-  // (metres; dir need not be unit). Both sides of every triangle are hit.
+  // (metres; dir need not be unit; a negative t_near counts as 0). Both sides
+  // of every triangle are hit.
   // Throws std::invalid_argument for a zero or non-finite dir.
   RayHit intersect(const Eigen::Vector3d& p_WO, const Eigen::Vector3d& dir_W, double t_near = 0,
                    double t_far = std::numeric_limits<double>::infinity()) const;
@@ -80,9 +80,10 @@ class RayScene {
                  double t_far = std::numeric_limits<double>::infinity()) const;
 
   // True when p_W lies inside a closed mesh of the scene: the winding number
-  // of that mesh about p_W, counted along one ray, is positive. Open meshes
-  // never contain a point. Overlapping closed parts of one mesh are handled;
-  // a point within float precision of a surface can go either way.
+  // of that mesh about p_W, counted along one ray from the face orientations,
+  // is positive (so a closed mesh must be consistently oriented, as cleanMesh
+  // leaves it; inward-facing ones are fine). Open meshes never contain a point. Overlapping closed
+  // parts of one mesh are handled; a point within float precision of a surface can go either way.
   bool insideClosedMesh(const Eigen::Vector3d& p_W) const;
 
   // True when static geometry enters the query's corridor. Rays cast:

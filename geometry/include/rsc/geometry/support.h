@@ -25,9 +25,14 @@ struct SupportParams {
   // Static geometry less than this far above a surface removes the part of the
   // surface under it (nothing can be put there).
   double min_headroom = 0.02;
-  // Covers above a surface are grouped into headroom levels of this width; a
-  // level's headroom is the smallest gap in it (conservative).
+  // Covers above a surface are grouped into headroom levels: a level starting
+  // at gap g takes the covers with gap <= g + max(headroom_resolution,
+  // headroom_relative_resolution * g), and its headroom is g (conservative).
+  // After max_headroom_levels levels the last one takes all remaining covers.
+  // This bounds the regions per surface when something curved hangs above it.
   double headroom_resolution = 0.01;
+  double headroom_relative_resolution = 0.5;
+  int max_headroom_levels = 6;
   // Weld, drop duplicate faces and make orientation consistent and outward
   // (cleanMesh) on a copy of each obstacle first, so that duplicated or flipped
   // faces do not change the answer. Only an open mesh whose faces mostly point
@@ -35,9 +40,10 @@ struct SupportParams {
   bool clean_input = true;
 };
 
-// A simple polygon with holes in the world xy plane. CGAL's convention: the
-// outer boundary is counter-clockwise, holes are clockwise; no repeated
-// closing vertex.
+// A polygon with holes in the world xy plane. CGAL's convention: the outer
+// boundary is counter-clockwise, holes are clockwise, no repeated closing
+// vertex; boundaries may touch at single vertices (as Boolean operations
+// leave them), never cross.
 struct Polygon2 {
   std::vector<Eigen::Vector2d> outer;
   std::vector<std::vector<Eigen::Vector2d>> holes;
@@ -62,7 +68,9 @@ struct Polygon2 {
 //      - or lies in the plane facing down: the underside of something resting
 //        on the surface, gap 0. (This trusts orientation: a reversed copy of
 //        the surface would remove it. Cleaning drops exact reversed copies.)
-//     Upward faces in the plane are support, never covers.
+//     Upward faces in the plane are support, never covers; upward faces of
+//     closed components are skipped too (a downward face of the same solid, or
+//     its cross-section in step 3, is always below them).
 //  3. Removed (CGAL difference): the projections of covers with
 //     gap < min_headroom (under a board too low, under an object resting on
 //     the surface), and the cross-section just above the plane of every closed
@@ -71,11 +79,11 @@ struct Polygon2 {
 //     sunk into a table), found by ray parity: the symmetric difference of the
 //     projections of the component's faces above that level.
 //  4. The rest is split by headroom: covers are sorted by gap and grouped into
-//     levels headroom_resolution wide; level by level, the part of what is left
+//     levels (see SupportParams); level by level, the part of what is left
 //     that lies under the level's covers becomes a region whose headroom is the
 //     level's smallest gap. What no cover overlaps has headroom +inf. So
 //     headroom never exceeds the free height above any point of the region; it
-//     falls short of it by at most headroom_resolution plus the rise of a
+//     falls short of it by at most the level's width plus the rise of a
 //     sloped cover.
 //  5. Pieces below min_region_area are dropped; each region is triangulated
 //     (CGAL constrained Delaunay triangulation, faces marked inside by nesting

@@ -21,16 +21,14 @@ struct SceneArtifacts;
 struct RscOptions {
   std::uint64_t seed = 1;
   double time_limit = 30.0;  // seconds, whole search
-  // Robot links are kept this far from obstacles (metres).
+  // Robot links and held objects are kept this far from obstacles (metres);
+  // a held object may come within the placement gap / 2 of what is under it.
   double padding = 0.01;
-  // The held object is kept this far from obstacles (smaller than the gap
-  // between a resting object and its support).
-  double object_padding = 0.0005;
   // Largest displacement (metres) of any robot or held-object point between
   // two collision checks along a path.
   double check_step = 0.02;
   // Bounded effort per RRT call (iterations), then backtrack.
-  int rrt_iterations = 3000;
+  int rrt_iterations = 1000;
   // Goal-set sizes for the multi-goal plans.
   int max_grasp_goals = 8;
   int max_placement_goals = 6;
@@ -40,6 +38,8 @@ struct RscOptions {
   int max_nodes_per_round = 400;
   // Swept volumes: the growth budget of a hull before subdividing (metres).
   double sweep_inflation = 0.01;
+  // Shortcut RRT paths (smaller swept volumes, fewer blockers).
+  bool simplify = true;
   // Paper-faithful variants (for rsc-bench --mode paper).
   bool discrete_swept_volume = false;
 };
