@@ -183,7 +183,10 @@ PairEval evaluatePair(const RefBody& a, const RefBody& b, double cap) {
   out.distance = cap;
   if (boxDistance(a.box, b.box) >= cap) return out;
   for (const Tri& s : a.tris) {
-    if (boxDistance(s.box, b.box) >= out.distance && out.robust_hit) continue;
+    // A triangle farther from b than the best distance can neither improve it
+    // nor cross b (a crossing needs touching boxes).
+    const double g_s = boxDistance(s.box, b.box);
+    if (g_s > 0.0 && g_s >= out.distance) continue;
     for (const Tri& t : b.tris) {
       const double g = boxDistance(s.box, t.box);
       if (g == 0.0 && !out.robust_hit && trianglesCross(s, t, kRobustMargin)) {
