@@ -82,8 +82,10 @@ CacheHeader parsePreamble(const std::uint8_t* b, std::size_t n, const std::strin
   using namespace cache_format;
   if (n < sizeof kMagic) {
     // A prefix of the magic is a cut-off cache, anything else is not a cache.
-    if (std::memcmp(b, kMagic, n) == 0)
+    // (An empty buffer may have a null data pointer, which memcmp must not see.)
+    if (n == 0 || std::memcmp(b, kMagic, n) == 0) {
       fail(CacheErrorKind::kTruncated, source, truncatedPreamble(n));
+    }
     fail(CacheErrorKind::kBadMagic, source, "not an rsc cache (bad magic)");
   }
   if (std::memcmp(b, kMagic, sizeof kMagic) != 0) {

@@ -1,5 +1,6 @@
 #include "rsc/geometry/collision.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "rsc/geometry/hull.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 
@@ -29,8 +31,12 @@ using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 // that the broadphase tree itself applies the padding prefilter.
 class Body : public fcl::CollisionObjectd {
  public:
-  explicit Body(const std::shared_ptr<fcl::CollisionGeometryd>& geometry)
-      : fcl::CollisionObjectd(geometry) {}
+  explicit Body(const std::shared_ptr<fcl::CollisionGeometryd>& geometry, bool padded = false)
+      : fcl::CollisionObjectd(geometry), padded_(padded) {}
+
+  // The geometry already includes the world's padding: a boolean overlap
+  // test is all a pair with this body needs.
+  bool padded() const { return padded_; }
 
   void setPose(const Pose& X_WB, double inflate = 0.0) {
     setTransform(X_WB);
@@ -43,7 +49,23 @@ class Body : public fcl::CollisionObjectd {
     aabb.min_ = c_W - h_W;
     aabb.max_ = c_W + h_W;
   }
+
+ private:
+  bool padded_ = false;
 };
+
+// A superset of the shape grown by `padding` in every direction: the convex
+// hull of its vertices each offset by the 8 corners of a cube of half-size
+// `padding` (contains the Minkowski sum of the convex shape with a ball).
+TriangleMesh paddedShape(const Shape& shape, double padding) {
+  const TriangleMesh m = shape.toMesh();
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(8 * m.vertices.size());
+  for (const auto& v : m.vertices)
+    for (int c = 0; c < 8; ++c)
+      pts.push_back(v + padding * Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+  return convexHull(pts);
+}
 
 // AABBs closer than `gap` along every axis (a necessary condition for the
 // bodies being closer than `gap`).
@@ -125,6 +147,7 @@ void checkMovable(const Scene& scene, int movable, const char* what) {
 struct CollisionWorld::Impl {
   const Scene* scene = nullptr;
   double padding = 0.0;
+  bool inflate_primitives = false;
 
   std::vector<std::unique_ptr<Body>> links;     // per link; null without geometry
   std::vector<int> link_bodies;                 // links that have geometry
@@ -170,11 +193,11 @@ struct CollisionWorld::Impl {
   // Narrowphase for two bodies whose AABBs are already known to be near.
   // Boolean overlap first; with padding, a separation distance that FCL prunes
   // at `padding` (its result starts there), never a penetration depth.
-  bool pairCollides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
+  bool pairCollides(const Body& a, const Body& b) const {
     collision_result.clear();
     fcl::collide(&a, &b, collision_request, collision_result);
     if (collision_result.isCollision()) return true;
-    if (padding <= 0.0) return false;
+    if (padding <= 0.0 || a.padded() || b.padded()) return false;
     fcl::DistanceResultd dist(padding);
     fcl::distance(&a, &b, distance_request, dist);
     return dist.min_distance < padding;
@@ -186,7 +209,7 @@ struct CollisionWorld::Impl {
 
   static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
     auto* tq = static_cast<TreeQuery*>(data);
-    const fcl::CollisionObjectd* other = (o1 == tq->body) ? o2 : o1;
+    const Body* other = static_cast<const Body*>((o1 == tq->body) ? o2 : o1);
     if (!tq->impl->pairCollides(*tq->body, *other)) return false;
     const int s = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
     tq->stopped = tq->query->record(tq->ref, {BodyRef::Kind::Static, s});
@@ -199,6 +222,30 @@ struct CollisionWorld::Impl {
     TreeQuery tq{this, &body, ref, &q};
     static_tree->collide(const_cast<Body*>(&body), &tq, &Impl::treeCallback);
     return tq.stopped;
+  }
+
+  // Robot links: every shape tessellated and merged into one BVH per link, so
+  // all narrowphase work is mesh-mesh (exact triangle tests and distances;
+  // FCL 0.7's primitive-mesh paths go through GJK). With padding, links made
+  // of primitives only are built padded (see paddedShape).
+  void buildLinks() {
+    const RobotModel& robot = scene->robot_model;
+    BvhCache cache;
+    links.clear();
+    links.resize(robot.numLinks());
+    link_bodies.clear();
+    for (int i = 0; i < robot.numLinks(); ++i) {
+      const Link& link = robot.link(i);
+      bool primitives = inflate_primitives && padding > 0.0;
+      for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
+      TriangleMesh mesh;
+      for (const Shape& shape : link.collision)
+        mesh.append(primitives ? paddedShape(shape, padding) : shape.toMesh());
+      if (mesh.empty()) continue;
+      links[i] = std::make_unique<Body>(cache.get(mesh), primitives);
+      links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+      link_bodies.push_back(i);
+    }
   }
 
   void rebuildStaticTree() {
@@ -216,9 +263,10 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(const Scene& scene, double padding)
+CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_primitives)
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
+  w.inflate_primitives = inflate_primitives;
   w.scene = &scene;
   if (!(padding >= 0.0) || !std::isfinite(padding)) {
     throw std::invalid_argument("CollisionWorld: padding must be finite and >= 0, got " +
@@ -231,19 +279,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding)
   BvhCache cache;
   const RobotModel& robot = scene.robot_model;
 
-  // Robot links: every shape tessellated and merged into one BVH per link, so
-  // all narrowphase work is mesh-mesh (exact triangle tests and distances;
-  // FCL 0.7's primitive-mesh paths go through GJK).
-  w.links.resize(robot.numLinks());
-  for (int i = 0; i < robot.numLinks(); ++i) {
-    const Link& link = robot.link(i);
-    TriangleMesh mesh;
-    for (const Shape& shape : link.collision) mesh.append(shape.toMesh());
-    if (mesh.empty()) continue;
-    w.links[i] = std::make_unique<Body>(cache.get(mesh));
-    w.links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-    w.link_bodies.push_back(i);
-  }
+  w.buildLinks();
 
   w.statics.resize(scene.statics.size());
   for (std::size_t i = 0; i < scene.statics.size(); ++i) {
@@ -305,6 +341,7 @@ void CollisionWorld::setPadding(double padding) {
   }
   if (padding == impl_->padding) return;
   impl_->padding = padding;
+  impl_->buildLinks();
   impl_->rebuildStaticTree();
 }
 
@@ -329,13 +366,19 @@ void CollisionWorld::resetObjectPoses() {
 
 bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
                                       CollisionReport* report) const {
+  impl_->scene->robot_model.forwardKinematics(q, impl_->X_WL);
+  return robotInCollision(impl_->X_WL, query, report);
+}
+
+bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const RobotQuery& query,
+                                      CollisionReport* report) const {
   const Impl& w = *impl_;
   if (report) report->clear();
   for (int m : query.movables) checkMovable(*w.scene, m, "robotInCollision");
   if (query.held >= 0) checkMovable(*w.scene, query.held, "robotInCollision (held)");
-
-  w.scene->robot_model.forwardKinematics(q, w.X_WL);
-  for (int i : w.link_bodies) w.links[i]->setPose(w.X_WL[i]);
+  if (static_cast<int>(X_WL.size()) != w.scene->robot_model.numLinks())
+    throw std::invalid_argument("CollisionWorld::robotInCollision: expected one pose per link");
+  for (int i : w.link_bodies) w.links[i]->setPose(X_WL[i]);
 
   Impl::Query state{report, query.all_contacts};
   const auto linkRef = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
@@ -351,7 +394,9 @@ bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery
     // The held object's stored pose is meaningless while it is carried.
     if (m == query.held || !w.movables[m]) continue;
     const Body& obj = *w.movables[m];
-    for (int i : w.link_bodies) {
+    const bool exempt = std::find(query.gripper_exempt.begin(), query.gripper_exempt.end(), m) !=
+                        query.gripper_exempt.end();
+    for (int i : exempt ? w.held_links : w.link_bodies) {
       if (w.pairNearAndCollides(*w.links[i], obj) && state.record(linkRef(i), movableRef(m))) {
         return true;
       }
@@ -370,7 +415,7 @@ bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery
   if (query.held >= 0 && w.probes[query.held]) {
     const int h = query.held;
     Body& held = *w.probes[h];
-    held.setPose(w.X_WL[w.scene->robot_model.endEffector()] * query.X_EO);
+    held.setPose(X_WL[w.scene->robot_model.endEffector()] * query.X_EO);
     if (query.statics && w.againstStatics(held, movableRef(h), state)) return true;
     for (int m : query.movables) {
       if (m == h || !w.movables[m]) continue;

@@ -59,7 +59,7 @@ class Search {
         art_(artifacts),
         opt_(options),
         robot_(scene.robot_model),
-        world_(scene, options.padding),
+        world_(scene, options.padding, /*inflate_primitives=*/true),
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
         rng_(options.seed),
         sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
@@ -94,11 +94,11 @@ class Search {
   bool timeUp() const { return Clock::now() >= deadline_; }
 
   // --- validity -----------------------------------------------------------
-  bool touchAllowed(const Config& q, const TouchAllowance& t) const;
+  bool touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) const;
   bool navValid(const Config& q, const std::vector<int>& obstacles,
                 const std::vector<TouchAllowance>& touch);
   bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
-  Pose liftedGrasp(const Config& q, const Pose& X_EO) const;
+  Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
 
   // --- RSC -----------------------------------------------------------------
   struct Grasped {
@@ -138,6 +138,8 @@ class Search {
   SweepBuilder sweeper_;
   SweptVolumeSet cv_;
   std::vector<int> query_mesh_;
+  std::vector<Pose> X_WL_;  // forward-kinematics scratch
+  RobotQuery query_;        // query scratch (keeps its vectors' capacity)
   std::vector<std::vector<int>> penalty_;  // per object, per placement candidate
   Config lower_, upper_;
   Config weights_, held_weights_;
@@ -165,8 +167,7 @@ void Search::computeWeights() {
           heldObjectLever(robot_, art_.objects[i].hull.transformed(g.inverse())));
 }
 
-bool Search::touchAllowed(const Config& q, const TouchAllowance& t) const {
-  const Eigen::Vector3d p_WE = robot_.endEffectorPose(q).translation();
+bool Search::touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) const {
   for (const Pose& X_WG : t.X_WG)
     if ((X_WG.translation() - p_WE).norm() <= scene_.robot.approach_length) return true;
   return false;
@@ -175,33 +176,21 @@ bool Search::touchAllowed(const Config& q, const TouchAllowance& t) const {
 bool Search::navValid(const Config& q, const std::vector<int>& obstacles,
                       const std::vector<TouchAllowance>& touch) {
   ++stats_.collision_checks;
-  RobotQuery rq;
-  rq.movables.reserve(obstacles.size());
-  for (int o : obstacles) {
-    bool exempt = false;
-    for (const auto& t : touch) exempt |= t.object == o;
-    if (!exempt) rq.movables.push_back(o);
-  }
-  if (world_.robotInCollision(q, rq)) return false;
+  robot_.forwardKinematics(q, X_WL_);
+  const Eigen::Vector3d p_WE = X_WL_[robot_.endEffector()].translation();
+  RobotQuery& rq = query_;
+  rq = RobotQuery();
+  rq.movables = obstacles;
   for (const auto& t : touch) {
-    RobotQuery tq;
-    tq.statics = false;
-    tq.self = false;
-    if (touchAllowed(q, t)) {
-      // Only the non-gripper links must stay clear: check the object as if held.
-      tq.held = t.object;
-      tq.X_EO = robot_.endEffectorPose(q).inverse() * t.X_WO;
-    } else {
-      tq.movables = {t.object};
-    }
-    if (world_.robotInCollision(q, tq)) return false;
+    if (!contains(rq.movables, t.object)) rq.movables.push_back(t.object);
+    // Near its grasp the gripper may touch the object; the other links may not.
+    if (touchAllowed(p_WE, t)) rq.gripper_exempt.push_back(t.object);
   }
-  return true;
+  return !world_.robotInCollision(X_WL_, rq);
 }
 
-Pose Search::liftedGrasp(const Config& q, const Pose& X_EO) const {
+Pose Search::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
   if (held_lift_ <= 0.0) return X_EO;
-  const Pose X_WE = robot_.endEffectorPose(q);
   Pose lift = Pose::Identity();
   lift.translation().z() = held_lift_;
   return X_WE.inverse() * lift * X_WE * X_EO;
@@ -210,15 +199,13 @@ Pose Search::liftedGrasp(const Config& q, const Pose& X_EO) const {
 bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
                         const std::vector<int>& obstacles) {
   ++stats_.collision_checks;
-  RobotQuery rq;
+  robot_.forwardKinematics(q, X_WL_);
+  RobotQuery& rq = query_;
+  rq = RobotQuery();
   rq.movables = obstacles;
-  if (world_.robotInCollision(q, rq)) return false;
-  RobotQuery hq;
-  hq.self = false;
-  hq.movables = obstacles;
-  hq.held = held;
-  hq.X_EO = liftedGrasp(q, X_EO);
-  return !world_.robotInCollision(q, hq);
+  rq.held = held;
+  rq.X_EO = liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
+  return !world_.robotInCollision(X_WL_, rq);
 }
 
 MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
@@ -365,7 +352,8 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
       if (!contains(found, c)) rq.movables.push_back(c);
     if (rq.movables.empty()) break;
     ++stats_.collision_checks;
-    if (world_.robotInCollision(q, rq, &report)) {
+    robot_.forwardKinematics(q, X_WL_);
+    if (world_.robotInCollision(X_WL_, rq, &report)) {
       for (const auto& [a, b] : report.pairs)
         for (const BodyRef& body : {a, b})
           if (body.kind == BodyRef::Kind::Movable && !contains(found, body.index) &&
@@ -374,8 +362,8 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
     }
     if (held >= 0) {
       rq.held = held;
-      rq.X_EO = liftedGrasp(q, X_EO);
-      if (world_.robotInCollision(q, rq, &report)) {
+      rq.X_EO = liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
+      if (world_.robotInCollision(X_WL_, rq, &report)) {
         for (const auto& [a, b] : report.pairs)
           for (const BodyRef& body : {a, b})
             if (body.kind == BodyRef::Kind::Movable && body.index != held &&

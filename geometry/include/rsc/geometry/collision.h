@@ -40,6 +40,9 @@ struct RobotQuery {
   // world pose is ignored.
   int held = -1;
   Pose X_EO = Pose::Identity();
+  // Movables of `movables` that the gripper links may touch (an object being
+  // grasped or just released): they are checked against the other links only.
+  std::vector<int> gripper_exempt;
   // Collect every colliding pair rather than stop at the first.
   bool all_contacts = false;
 };
@@ -54,8 +57,14 @@ class CollisionWorld {
  public:
   // Builds collision geometry for every robot link, static and movable of the
   // scene (which must outlive the world). Movables start at their initial poses.
-  // `padding` (metres): bodies closer than this count as colliding.
-  explicit CollisionWorld(const Scene& scene, double padding = 0.0);
+  // `padding` (metres): bodies closer than this count as colliding, by a
+  // separation distance. With `inflate_primitives`, robot links made of
+  // primitives are instead padded by inflating them (the hull of each shape
+  // grown by a cube of half-size `padding`: a superset of the padded shape, up
+  // to sqrt(3) * padding at corners) so that their checks stay boolean and
+  // fast; conservative, for planning.
+  explicit CollisionWorld(const Scene& scene, double padding = 0.0,
+                          bool inflate_primitives = false);
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
@@ -71,6 +80,12 @@ class CollisionWorld {
 
   // Robot at planning-joint configuration q.
   bool robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
+                        CollisionReport* report = nullptr) const;
+
+  // The same for link poses already computed (RobotModel::forwardKinematics
+  // with the scene's base pose), so that a caller needing them too computes
+  // forward kinematics once.
+  bool robotInCollision(const std::vector<Pose>& X_WL, const RobotQuery& query,
                         CollisionReport* report = nullptr) const;
 
   // Movable object `movable` at X_WO (its stored pose is not changed).

@@ -1,0 +1,496 @@
+// Swept volumes (paper Sec. VII-A, C_V) against an independent brute-force
+// reference: random serial chains, random joint-space segments, the true
+// motion sampled densely in s and each link's surface sampled densely; every
+// sample must lie in the union of the emitted SweptHull volumes. Membership is
+// decided without the planner's GJK/MPR code: the exact Euclidean distance
+// from the point to convexHull(points), compared with the inflation.
+// SweptVolumeSet::intersects is cross-checked the same way (exact distance
+// between convex polytopes).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/geometry/hull.h"
+#include "rsc/geometry/mesh.h"
+#include "rsc/geometry/pose.h"
+#include "rsc/geometry/robot.h"
+#include "rsc/planner/swept_volume.h"
+#include "rsc/preprocess/preprocess.h"
+#include "test_support.h"
+
+namespace rsc {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------
+// Independent geometry: closest points and distances (Ericson, "Real-Time
+// Collision Detection", 5.1.5 and 5.1.9), convex polytopes from rsc::convexHull.
+
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+double segmentSegmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
+  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  const double eps = 1e-18;
+  if (a <= eps && e <= eps) return r.norm();
+  if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
+}
+
+// Whether the closed segment pq crosses triangle abc (Moeller-Trumbore; a
+// segment in the triangle's plane counts as not crossing: measure zero here).
+bool segmentCrossesTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                            const Vec3& c) {
+  const Vec3 d = q - p, e1 = b - a, e2 = c - a;
+  const Vec3 h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-20) return false;
+  const double inv = 1.0 / det;
+  const Vec3 s = p - a;
+  const double u = inv * s.dot(h);
+  if (u < 0 || u > 1) return false;
+  const Vec3 qv = s.cross(e1);
+  const double v = inv * d.dot(qv);
+  if (v < 0 || u + v > 1) return false;
+  const double t = inv * e2.dot(qv);
+  return t >= 0 && t <= 1;
+}
+
+// A convex polytope: the hull of a point set, with unit face normals and
+// offsets (outward), its edges and its bounding box.
+struct Polytope {
+  TriangleMesh mesh;
+  std::vector<Vec3> normal;
+  std::vector<double> offset;
+  std::vector<std::pair<int, int>> edges;
+  Eigen::AlignedBox3d box;
+};
+
+Polytope makePolytope(const std::vector<Vec3>& points) {
+  Polytope P;
+  P.mesh = convexHull(points);
+  for (const auto& t : P.mesh.triangles) {
+    const Vec3& a = P.mesh.vertices[t[0]];
+    Vec3 n = (P.mesh.vertices[t[1]] - a).cross(P.mesh.vertices[t[2]] - a);
+    const double len = n.norm();
+    n = len > 0 ? Vec3(n / len) : Vec3::Zero();
+    P.normal.push_back(n);
+    P.offset.push_back(n.dot(a));
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[k], j = t[(k + 1) % 3];
+      if (i < j) P.edges.emplace_back(i, j);
+    }
+  }
+  for (const auto& v : P.mesh.vertices) P.box.extend(v);
+  return P;
+}
+
+// Largest signed distance of p to a face plane (<= 0: inside).
+double maxPlaneDistance(const Polytope& P, const Vec3& p) {
+  double m = -kInf;
+  for (size_t f = 0; f < P.normal.size(); ++f) m = std::max(m, P.normal[f].dot(p) - P.offset[f]);
+  return m;
+}
+
+// Exact Euclidean distance from p to the polytope (0 inside). The closest
+// boundary point lies on a face whose plane p is in front of, so only those
+// faces are searched. When the plane bound alone already exceeds `enough`,
+// that lower bound is returned instead (the caller only compares with it).
+double pointPolytopeDistance(const Polytope& P, const Vec3& p, double enough = kInf) {
+  const double plane = maxPlaneDistance(P, p);
+  if (plane <= 0) return 0.0;
+  if (plane > enough) return plane;
+  double best = kInf;
+  for (size_t f = 0; f < P.normal.size(); ++f) {
+    if (P.normal[f].dot(p) - P.offset[f] <= 0) continue;
+    const auto& t = P.mesh.triangles[f];
+    const Vec3 c = closestPointOnTriangle(p, P.mesh.vertices[t[0]], P.mesh.vertices[t[1]],
+                                          P.mesh.vertices[t[2]]);
+    best = std::min(best, (p - c).norm());
+  }
+  return best;
+}
+
+// Exact distance between two convex polytopes (0 when they intersect). Two
+// convex polytopes intersect iff a vertex of one lies in the other or an edge
+// of one crosses a face of the other (every vertex of the intersection is one
+// of these); when disjoint, the closest pair is vertex-face or edge-edge.
+double polytopeDistance(const Polytope& A, const Polytope& B) {
+  for (const auto& v : A.mesh.vertices)
+    if (maxPlaneDistance(B, v) <= 0) return 0.0;
+  for (const auto& v : B.mesh.vertices)
+    if (maxPlaneDistance(A, v) <= 0) return 0.0;
+  auto crosses = [](const Polytope& E, const Polytope& F) {
+    for (const auto& [i, j] : E.edges)
+      for (const auto& t : F.mesh.triangles)
+        if (segmentCrossesTriangle(E.mesh.vertices[i], E.mesh.vertices[j], F.mesh.vertices[t[0]],
+                                   F.mesh.vertices[t[1]], F.mesh.vertices[t[2]]))
+          return true;
+    return false;
+  };
+  if (crosses(A, B) || crosses(B, A)) return 0.0;
+  double best = kInf;
+  for (const auto& v : A.mesh.vertices) best = std::min(best, pointPolytopeDistance(B, v));
+  for (const auto& v : B.mesh.vertices) best = std::min(best, pointPolytopeDistance(A, v));
+  for (const auto& [i, j] : A.edges)
+    for (const auto& [k, l] : B.edges)
+      best = std::min(best, segmentSegmentDistance(A.mesh.vertices[i], A.mesh.vertices[j],
+                                                   B.mesh.vertices[k], B.mesh.vertices[l]));
+  return best;
+}
+
+double boxDistance(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  const Vec3 gap = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0);
+  return gap.norm();
+}
+
+// ---------------------------------------------------------------------------
+// Random serial chains as URDF text.
+
+double uniform(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+int uniformInt(std::mt19937& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
+Vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  Vec3 v;
+  do {
+    v = Vec3(n(rng), n(rng), n(rng));
+  } while (v.norm() < 1e-3);
+  return v.normalized();
+}
+
+std::string vec(const Vec3& v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << v.x() << " " << v.y() << " " << v.z();
+  return os.str();
+}
+
+std::string randomOrigin(std::mt19937& rng, double reach) {
+  const Vec3 xyz(uniform(rng, -reach, reach), uniform(rng, -reach, reach), uniform(rng, -reach, reach));
+  const Vec3 rpy(uniform(rng, -M_PI, M_PI), uniform(rng, -M_PI / 2, M_PI / 2), uniform(rng, -M_PI, M_PI));
+  return "<origin xyz=\"" + vec(xyz) + "\" rpy=\"" + vec(rpy) + "\"/>";
+}
+
+std::string randomCollision(std::mt19937& rng) {
+  std::ostringstream os;
+  os << std::setprecision(17) << "<collision>" << randomOrigin(rng, 0.2) << "<geometry>";
+  switch (uniformInt(rng, 0, 2)) {
+    case 0:
+      os << "<box size=\"" << uniform(rng, 0.02, 0.3) << " " << uniform(rng, 0.02, 0.3) << " "
+         << uniform(rng, 0.02, 0.3) << "\"/>";
+      break;
+    case 1:
+      os << "<cylinder radius=\"" << uniform(rng, 0.01, 0.1) << "\" length=\"" << uniform(rng, 0.02, 0.4)
+         << "\"/>";
+      break;
+    default:
+      os << "<sphere radius=\"" << uniform(rng, 0.01, 0.12) << "\"/>";
+  }
+  os << "</geometry></collision>";
+  return os.str();
+}
+
+// 2-7 moving joints (revolute, prismatic, continuous; sometimes a fixed joint
+// in between), random axes and origins, links with 0-2 primitives each.
+std::string randomChainUrdf(std::mt19937& rng) {
+  const int moving = uniformInt(rng, 2, 7);
+  std::vector<std::string> types;
+  for (int i = 0; i < moving; ++i) {
+    const int t = uniformInt(rng, 0, 9);
+    types.push_back(t < 4 ? "revolute" : t < 7 ? "prismatic" : "continuous");
+    if (uniformInt(rng, 0, 9) == 0) types.push_back("fixed");
+  }
+  std::ostringstream os;
+  os << std::setprecision(17) << "<?xml version=\"1.0\"?>\n<robot name=\"random_chain\">\n";
+  for (size_t l = 0; l <= types.size(); ++l) {
+    os << "<link name=\"l" << l << "\">";
+    const int shapes = l == 0 ? 1 : uniformInt(rng, 0, 9) == 0 ? 0 : uniformInt(rng, 1, 2);
+    for (int s = 0; s < shapes; ++s) os << randomCollision(rng);
+    os << "</link>\n";
+  }
+  for (size_t j = 0; j < types.size(); ++j) {
+    os << "<joint name=\"j" << j + 1 << "\" type=\"" << types[j] << "\"><parent link=\"l" << j
+       << "\"/><child link=\"l" << j + 1 << "\"/>" << randomOrigin(rng, 0.3);
+    if (types[j] != "fixed") os << "<axis xyz=\"" << vec(randomUnit(rng)) << "\"/>";
+    if (types[j] == "revolute")
+      os << "<limit lower=\"" << -uniform(rng, 0.2, 3.1) << "\" upper=\"" << uniform(rng, 0.2, 3.1)
+         << "\" effort=\"1\" velocity=\"1\"/>";
+    if (types[j] == "prismatic")
+      os << "<limit lower=\"" << -uniform(rng, 0.0, 0.4) << "\" upper=\"" << uniform(rng, 0.05, 0.4)
+         << "\" effort=\"1\" velocity=\"1\"/>";
+    os << "</joint>\n";
+  }
+  os << "</robot>\n";
+  return os.str();
+}
+
+Eigen::VectorXd randomConfig(const RobotModel& robot, std::mt19937& rng) {
+  const Eigen::VectorXd lo = robot.lowerLimits(), hi = robot.upperLimits();
+  Eigen::VectorXd q(robot.dof());
+  for (int i = 0; i < q.size(); ++i)
+    q[i] = std::isfinite(lo[i]) ? uniform(rng, lo[i], hi[i]) : uniform(rng, -M_PI, M_PI);
+  return q;
+}
+
+// A random segment end: either anywhere within the limits, or a short step
+// (what RRT-Connect and shortcutting produce).
+Eigen::VectorXd randomNext(const RobotModel& robot, const Eigen::VectorXd& qa, std::mt19937& rng) {
+  if (uniformInt(rng, 0, 1) == 0) {
+    Eigen::VectorXd qb = randomConfig(robot, rng);
+    // Continuous joints may wind past +-pi.
+    const auto& pj = robot.planningJoints();
+    for (int i = 0; i < qb.size(); ++i)
+      if (robot.joint(pj[i]).type == JointType::Continuous) qb[i] = qa[i] + uniform(rng, -4.0, 4.0);
+    return qb;
+  }
+  const Eigen::VectorXd lo = robot.lowerLimits(), hi = robot.upperLimits();
+  std::normal_distribution<double> n(0.0, 0.25);
+  Eigen::VectorXd qb = qa;
+  for (int i = 0; i < qb.size(); ++i) qb[i] = std::clamp(qa[i] + n(rng), lo[i], hi[i]);
+  return qb;
+}
+
+// Points on a mesh surface: every vertex plus `extra` area-weighted random
+// points on its triangles.
+std::vector<Vec3> surfaceSamples(const TriangleMesh& mesh, int extra, std::mt19937& rng) {
+  std::vector<Vec3> pts = mesh.vertices;
+  if (mesh.triangles.empty()) return pts;
+  std::vector<double> area;
+  for (const auto& t : mesh.triangles)
+    area.push_back(0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                             .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                             .norm());
+  std::discrete_distribution<int> pick(area.begin(), area.end());
+  for (int k = 0; k < extra; ++k) {
+    const auto& t = mesh.triangles[pick(rng)];
+    double u = uniform(rng, 0, 1), v = uniform(rng, 0, 1);
+    if (u + v > 1) {
+      u = 1 - u;
+      v = 1 - v;
+    }
+    pts.push_back(mesh.vertices[t[0]] + u * (mesh.vertices[t[1]] - mesh.vertices[t[0]]) +
+                  v * (mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+  }
+  return pts;
+}
+
+std::string fmt(const Eigen::VectorXd& q) {
+  std::ostringstream os;
+  os << std::setprecision(17) << "[";
+  for (int i = 0; i < q.size(); ++i) os << (i ? ", " : "") << q[i];
+  return os.str() + "]";
+}
+
+// A swept volume as the reference sees it: its own hull, built independently.
+struct RefVolume {
+  Polytope hull;
+  double inflation;
+  int link;
+};
+
+struct ChainCase {
+  RobotModel robot;
+  std::vector<LinkArtifacts> links;
+  std::vector<std::vector<Vec3>> samples_L;  // per link, surface samples in the link frame
+};
+
+TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
+  const std::uint32_t seed = 20070410;
+  std::mt19937 rng(seed);
+  const auto dir = test::tempDir("swept_volume_chains");
+  constexpr int kMinCases = 10000;
+  constexpr int kSSteps = 50;       // samples of the motion per segment
+  constexpr int kSurfaceExtra = 24; // random surface points per link, beyond its vertices
+  constexpr double kTol = 1e-9;
+  const double kInflations[] = {0.003, 0.01, 0.03, 0.1};
+  const int kSubdivisions[] = {1, 2, 8, 64};
+
+  int cases = 0, held_cases = 0, chains = 0, failures = 0;
+  long long points_checked = 0;
+  double worst_ratio = 0.0;  // largest distance / inflation seen (how tight the bound is)
+  while (cases < kMinCases && failures < 5) {
+    const int chain = chains++;
+    const std::string urdf = randomChainUrdf(rng);
+    const auto urdf_path = dir / ("chain_" + std::to_string(chain) + ".urdf");
+    {
+      std::ofstream(urdf_path) << urdf;
+    }
+    RobotModel robot = RobotModel::loadUrdf(urdf_path);
+    robot.setBasePose(poseFromXyzRpy(Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)),
+                                     Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1),
+                                          uniform(rng, -M_PI, M_PI))));
+    const std::vector<LinkArtifacts> links = computeLinkArtifacts(robot);
+    ASSERT_EQ(static_cast<int>(links.size()), robot.numLinks());
+    std::vector<std::vector<Vec3>> samples_L(robot.numLinks());
+    for (int i = 0; i < robot.numLinks(); ++i) {
+      TriangleMesh m;
+      for (const Shape& s : robot.link(i).collision) m.append(s.toMesh());
+      samples_L[i] = surfaceSamples(m, kSurfaceExtra, rng);
+      ASSERT_EQ(m.empty(), links[i].hull.vertices.empty()) << "chain " << chain << " link " << i;
+    }
+
+    for (int seg = 0; seg < 4 && failures < 5; ++seg) {
+      SweepOptions sopt;
+      sopt.max_inflation = kInflations[uniformInt(rng, 0, 3)];
+      sopt.max_subdivisions = kSubdivisions[uniformInt(rng, 0, 3)];
+      const SweepBuilder builder(robot, links, sopt);
+      // Paths of 1 (a configuration), 2 or 3 waypoints.
+      const int r = uniformInt(rng, 0, 19);
+      const int waypoints = r == 0 ? 1 : r < 16 ? 2 : 3;
+      std::vector<Eigen::VectorXd> path{randomConfig(robot, rng)};
+      while (static_cast<int>(path.size()) < waypoints) path.push_back(randomNext(robot, path.back(), rng));
+      // Sometimes a held object, rigid in the end-effector frame.
+      TriangleMesh held_E;
+      TriangleMesh held_hull_E;
+      const bool with_held = uniformInt(rng, 0, 9) < 4;
+      if (with_held) {
+        held_E = (uniformInt(rng, 0, 1) ? makeBox(Vec3(uniform(rng, 0.03, 0.3), uniform(rng, 0.03, 0.3),
+                                                       uniform(rng, 0.03, 0.3)))
+                                        : makeCylinder(uniform(rng, 0.02, 0.15), uniform(rng, 0.05, 0.3)))
+                     .transformed(poseFromXyzRpy(
+                         Vec3(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2)),
+                         Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1), uniform(rng, -M_PI, M_PI))));
+        held_hull_E = convexHull(held_E);
+      }
+      std::vector<SweptHull> out;
+      builder.sweepPath(path, with_held ? &held_hull_E : nullptr, out);
+
+      // Reference volumes, grouped by body (link index; the held object last).
+      const int held_slot = robot.numLinks();
+      std::vector<std::vector<RefVolume>> by_body(robot.numLinks() + 1);
+      for (const SweptHull& h : out) {
+        ASSERT_GE(h.inflation, 0.0);
+        ASSERT_TRUE(h.link == -1 || (h.link >= 0 && h.link < robot.numLinks()));
+        const int slot = h.link < 0 ? held_slot : h.link;
+        by_body[slot].push_back({makePolytope(h.points), h.inflation, h.link});
+      }
+      std::vector<const std::vector<Vec3>*> body_samples(robot.numLinks() + 1, nullptr);
+      std::vector<Vec3> held_samples;
+      for (int i = 0; i < robot.numLinks(); ++i)
+        if (!samples_L[i].empty()) body_samples[i] = &samples_L[i];
+      if (with_held) {
+        held_samples = surfaceSamples(held_E, kSurfaceExtra, rng);
+        body_samples[held_slot] = &held_samples;
+      }
+
+      std::vector<Pose> X_WL;
+      const int n_segments = std::max(1, static_cast<int>(path.size()) - 1);
+      for (int ps = 0; ps < n_segments && failures < 5; ++ps) {
+        const Eigen::VectorXd& qa = path[ps];
+        const Eigen::VectorXd& qb = path.size() > 1 ? path[ps + 1] : path[ps];
+        for (int body = 0; body <= robot.numLinks() && failures < 5; ++body) {
+          if (!body_samples[body]) continue;
+          ASSERT_FALSE(by_body[body].empty())
+              << "seed " << seed << " chain " << chain << ": no volume for body " << body;
+          ++cases;
+          held_cases += body == held_slot;
+          size_t hint = 0;
+          for (int k = 0; k < kSSteps && failures < 5; ++k) {
+            const double s = static_cast<double>(k) / (kSSteps - 1);
+            robot.forwardKinematics(qa + (qb - qa) * s, X_WL);
+            const Pose& X = body == held_slot ? X_WL[robot.endEffector()] : X_WL[body];
+            for (const Vec3& p_L : *body_samples[body]) {
+              const Vec3 p = X * p_L;
+              ++points_checked;
+              const auto& vols = by_body[body];
+              bool inside = false;
+              double best_excess = kInf;
+              for (size_t t = 0; t < vols.size() && !inside; ++t) {
+                const size_t v = (hint + t) % vols.size();
+                const RefVolume& rv = vols[v];
+                const double limit = rv.inflation + kTol;
+                if (boxDistance(rv.hull.box, Eigen::AlignedBox3d(p, p)) > limit) continue;
+                const double d = pointPolytopeDistance(rv.hull, p, limit);
+                if (d <= limit) {
+                  inside = true;
+                  hint = v;
+                  if (rv.inflation > 0) worst_ratio = std::max(worst_ratio, d / rv.inflation);
+                }
+                best_excess = std::min(best_excess, d - rv.inflation);
+              }
+              if (!inside) {
+                ++failures;
+                ADD_FAILURE() << "seed " << seed << ", chain " << chain << " (" << urdf_path
+                              << "), sweep " << seg << ", path segment " << ps << ": "
+                              << (body == held_slot ? std::string("held object")
+                                                    : "link " + std::to_string(body))
+                              << " point " << p.transpose() << " at s = " << s << " of q_a = " << fmt(qa)
+                              << " -> q_b = " << fmt(qb) << " is " << best_excess
+                              << " m outside every inflated hull (" << vols.size()
+                              << " volumes; max_inflation " << sopt.max_inflation << ", max_subdivisions "
+                              << sopt.max_subdivisions << ")\nURDF:\n"
+                              << urdf;
+                break;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(cases, kMinCases);
+  EXPECT_GT(held_cases, 1000);
+  std::cout << "[ info ] " << chains << " chains, " << cases << " (segment, body) cases, " << held_cases
+            << " with a held object, " << points_checked << " points; largest distance / inflation "
+            << worst_ratio << "\n";
+  // The bound is conservative but not vacuous: some points do leave the plain
+  // hull of the end poses and need the inflation.
+  EXPECT_GT(worst_ratio, 0.01);
+  if (failures == 0) std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rsc
