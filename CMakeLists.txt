@@ -30,7 +30,10 @@ option(RSC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (target
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(RSC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # vptr is off: CGAL's arrangement iterators (Boolean_set_operations_2) trip
+  # UBSan's dynamic-type check on a downcast that is valid by construction.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -865,24 +865,13 @@ TEST(CacheWriter, KillAtRandomMomentsGivesOldOrNewCache) {
   fs::remove_all(dir);
 }
 
-TEST(CacheReader, LoadingIsFast) {
-  // Loading validates every byte (XXH3 runs at several GB/s), so a few MB take milliseconds.
-  const fs::path dir = test::tempDir("cache_speed");
+TEST(CacheReader, LargeCacheOpensAndReads) {
+  // Load speed is measured in tests/benchmarks (timings do not belong in unit tests).
+  const fs::path dir = test::tempDir("cache_large");
   const Fingerprint fp = fingerprintOf("speed");
   largeWriter(fp, 8).commit(dir / "c");
-  double best_ms = 1e9;
-  for (int i = 0; i < 5; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const CacheReader r = CacheReader::open(dir / "c", kVersion, fp);
-    const std::vector<double> v = r.section("placements").getF64Vector();
-    const auto t1 = std::chrono::steady_clock::now();
-    ASSERT_EQ(v.size(), 8u << 17);
-    best_ms = std::min(best_ms, std::chrono::duration<double, std::milli>(t1 - t0).count());
-  }
-  std::printf("open + read of an 8 MB cache: %.2f ms\n", best_ms);
-#if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(best_ms, 100.0);
-#endif
+  const CacheReader r = CacheReader::open(dir / "c", kVersion, fp);
+  EXPECT_EQ(r.section("placements").getF64Vector().size(), 8u << 17);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,8 @@
 // CollisionWorld (FCL) against an independent brute-force reference: exact
 // triangle-triangle intersection and minimum distance over every triangle pair
 // of the bodies' world meshes (MuJoCo's engine_collision_box_fuzz_test.cc idea).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,8 +12,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/mesh.h"
@@ -162,13 +162,13 @@ double triangleDistance(const Tri& s, const Tri& t) {
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      best = std::min(best, segmentSegmentDistance2(s.v[i], s.v[(i + 1) % 3], t.v[j],
-                                                    t.v[(j + 1) % 3]));
+      best = std::min(best,
+                      segmentSegmentDistance2(s.v[i], s.v[(i + 1) % 3], t.v[j], t.v[(j + 1) % 3]));
     }
-    best = std::min(best, (s.v[i] - closestPointOnTriangle(s.v[i], t.v[0], t.v[1], t.v[2]))
-                              .squaredNorm());
-    best = std::min(best, (t.v[i] - closestPointOnTriangle(t.v[i], s.v[0], s.v[1], s.v[2]))
-                              .squaredNorm());
+    best = std::min(
+        best, (s.v[i] - closestPointOnTriangle(s.v[i], t.v[0], t.v[1], t.v[2])).squaredNorm());
+    best = std::min(
+        best, (t.v[i] - closestPointOnTriangle(t.v[i], s.v[0], s.v[1], s.v[2])).squaredNorm());
   }
   return std::sqrt(best);
 }
@@ -200,6 +200,26 @@ PairEval evaluatePair(const RefBody& a, const RefBody& b, double cap) {
   return out;
 }
 
+// Is `p` inside the closed mesh? Parity of crossings along a fixed oblique ray.
+bool insideClosed(const Vector3d& p, const RefBody& body) {
+  if (!body.box.contains(p)) return false;
+  const Vector3d q = p + 10.0 * Vector3d(0.5773, 0.5779, 0.5768).normalized();
+  int crossings = 0;
+  for (const Tri& t : body.tris) crossings += segmentCrossesTriangle(p, q, t, 0.0);
+  return crossings % 2 == 1;
+}
+
+// A closed part of `a` nested inside one of `b` without the surfaces meeting
+// (tested by one vertex, enough when the surfaces do not cross).
+bool nestedIn(const std::vector<RefBody>& a, const std::vector<RefBody>& b) {
+  for (const RefBody& x : a) {
+    for (const RefBody& y : b) {
+      if (!x.tris.empty() && !y.tris.empty() && insideClosed(x.tris[0].v[0], y)) return true;
+    }
+  }
+  return false;
+}
+
 enum class Expect { Free, Hit, Ambiguous };
 
 // Padding 0: the surfaces intersect. Padding p > 0: closer than p.
@@ -216,9 +236,12 @@ using BodyPair = std::pair<BodyRef, BodyRef>;
 
 std::string refName(const Scene& s, const BodyRef& b) {
   switch (b.kind) {
-    case BodyRef::Kind::RobotLink: return "link " + s.robot_model.link(b.index).name;
-    case BodyRef::Kind::Static: return "static " + s.statics[b.index].name;
-    case BodyRef::Kind::Movable: return "movable " + s.movables[b.index].name;
+    case BodyRef::Kind::RobotLink:
+      return "link " + s.robot_model.link(b.index).name;
+    case BodyRef::Kind::Static:
+      return "static " + s.statics[b.index].name;
+    case BodyRef::Kind::Movable:
+      return "movable " + s.movables[b.index].name;
   }
   return "?";
 }
@@ -256,7 +279,10 @@ class Reference {
 
   void setObjectPose(int m, const Pose& X_WO) { poses_[m] = X_WO; }
 
-  Outcome robot(const Eigen::VectorXd& q, const RobotQuery& query, double padding) const {
+  // Every pair a robot query checks, with its brute-force evaluation
+  // (distances capped at `cap`).
+  std::vector<std::pair<BodyPair, PairEval>> robotPairs(const Eigen::VectorXd& q,
+                                                        const RobotQuery& query, double cap) const {
     const RobotModel& robot = scene_.robot_model;
     std::vector<Pose> X_WL;
     robot.forwardKinematics(q, X_WL);
@@ -265,22 +291,24 @@ class Reference {
     const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
     const auto movable = [](int i) { return BodyRef{BodyRef::Kind::Movable, i}; };
     const auto stat = [](int i) { return BodyRef{BodyRef::Kind::Static, i}; };
+    const auto listed = [](const std::vector<int>& v, int x) {
+      return std::find(v.begin(), v.end(), x) != v.end();
+    };
 
-    Outcome out;
+    std::vector<std::pair<BodyPair, PairEval>> out;
     const auto check = [&](const RefBody& a, const RefBody& b, const BodyPair& pair) {
       if (a.tris.empty() || b.tris.empty()) return;
-      const Expect e = classify(evaluatePair(a, b, padding + 0.01), padding);
-      if (e == Expect::Hit) out.hits.insert(pairKey(scene_, pair));
-      if (e == Expect::Ambiguous) {
-        out.ambiguous.push_back(refName(scene_, pair.first) + " / " + refName(scene_, pair.second));
-      }
+      out.emplace_back(pair, evaluatePair(a, b, cap));
     };
     for (int i = 0; i < robot.numLinks(); ++i) {
       if (query.statics) {
-        for (std::size_t s = 0; s < statics_.size(); ++s) check(links[i], statics_[s], {link(i), stat(s)});
+        for (std::size_t s = 0; s < statics_.size(); ++s)
+          check(links[i], statics_[s], {link(i), stat(s)});
       }
       for (int m : query.movables) {
         if (m == query.held) continue;
+        // A gripper-exempt movable may touch the gripper links.
+        if (gripper_.count(i) && listed(query.gripper_exempt, m)) continue;
         check(links[i], worldBody(scene_.movables[m].mesh, poses_[m]), {link(i), movable(m)});
       }
     }
@@ -297,7 +325,8 @@ class Reference {
       const RefBody held =
           worldBody(scene_.movables[h].mesh, X_WL[robot.endEffector()] * query.X_EO);
       if (query.statics) {
-        for (std::size_t s = 0; s < statics_.size(); ++s) check(held, statics_[s], {movable(h), stat(s)});
+        for (std::size_t s = 0; s < statics_.size(); ++s)
+          check(held, statics_[s], {movable(h), stat(s)});
       }
       for (int m : query.movables) {
         if (m == h) continue;
@@ -305,6 +334,43 @@ class Reference {
       }
       for (int i = 0; i < robot.numLinks(); ++i) {
         if (!gripper_.count(i)) check(links[i], held, {link(i), movable(h)});
+      }
+    }
+    return out;
+  }
+
+  // The closed parts of a body (each collision shape of a link) in the world.
+  std::vector<RefBody> parts(const BodyRef& b, const Eigen::VectorXd& q,
+                             const RobotQuery& query) const {
+    std::vector<RefBody> out;
+    std::vector<Pose> X_WL;
+    scene_.robot_model.forwardKinematics(q, X_WL);
+    switch (b.kind) {
+      case BodyRef::Kind::RobotLink:
+        for (const Shape& shape : scene_.robot_model.link(b.index).collision) {
+          out.push_back(worldBody(shape.toMesh(), X_WL[b.index]));
+        }
+        break;
+      case BodyRef::Kind::Static:
+        out.push_back(statics_[b.index]);
+        break;
+      case BodyRef::Kind::Movable:
+        out.push_back(worldBody(scene_.movables[b.index].mesh,
+                                b.index == query.held
+                                    ? X_WL[scene_.robot_model.endEffector()] * query.X_EO
+                                    : poses_[b.index]));
+        break;
+    }
+    return out;
+  }
+
+  Outcome robot(const Eigen::VectorXd& q, const RobotQuery& query, double padding) const {
+    Outcome out;
+    for (const auto& [pair, eval] : robotPairs(q, query, padding + 0.01)) {
+      const Expect e = classify(eval, padding);
+      if (e == Expect::Hit) out.hits.insert(pairKey(scene_, pair));
+      if (e == Expect::Ambiguous) {
+        out.ambiguous.push_back(refName(scene_, pair.first) + " / " + refName(scene_, pair.second));
       }
     }
     return out;
@@ -361,8 +427,8 @@ std::string poseCode(const Pose& X) {
   std::snprintf(buf, sizeof buf,
                 "poseFromXyzQuat({%.17g, %.17g, %.17g}, Eigen::Quaterniond(%.17g, %.17g, %.17g, "
                 "%.17g))",
-                X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(),
-                q.y(), q.z());
+                X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(),
+                q.z());
   return buf;
 }
 
@@ -375,8 +441,7 @@ std::string qCode(const Eigen::VectorXd& q) {
   return os.str();
 }
 
-std::set<std::pair<std::string, std::string>> reportKeys(const Scene& s,
-                                                         const CollisionReport& r) {
+std::set<std::pair<std::string, std::string>> reportKeys(const Scene& s, const CollisionReport& r) {
   std::set<std::pair<std::string, std::string>> keys;
   for (const auto& p : r.pairs) keys.insert(pairKey(s, p));
   return keys;
@@ -393,8 +458,8 @@ Pose randomPose(std::mt19937& rng, const Eigen::AlignedBox3d& region) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
   q.normalize();
-  const Vector3d p = region.min() + (region.max() - region.min())
-                                        .cwiseProduct(Vector3d(u(rng), u(rng), u(rng)));
+  const Vector3d p =
+      region.min() + (region.max() - region.min()).cwiseProduct(Vector3d(u(rng), u(rng), u(rng)));
   return poseFromXyzQuat(p, q);
 }
 
@@ -440,8 +505,8 @@ bool compareRobot(const CollisionWorld& world, const Reference& ref, const Eigen
   const bool hit_all = world.robotInCollision(q, query, &report);
   EXPECT_EQ(hit_all, hit) << context;
   EXPECT_EQ(reportKeys(s, report), expected.hits)
-      << context << " (all_contacts)\n  " << qCode(q) << "\n  expected: "
-      << keysText(expected.hits) << "\n  got: " << world.describe(report);
+      << context << " (all_contacts)\n  " << qCode(q) << "\n  expected: " << keysText(expected.hits)
+      << "\n  got: " << world.describe(report);
   EXPECT_EQ(report.pairs.size(), reportKeys(s, report).size()) << context << ": duplicate pairs";
   return true;
 }
@@ -458,9 +523,11 @@ TEST(Collision, DescribeNamesBodies) {
   EXPECT_EQ(world.describe(BodyRef{BodyRef::Kind::Movable, 1}), "movable 'wedge'");
   CollisionReport r;
   EXPECT_EQ(world.describe(r), "no collision");
-  r.pairs.push_back({{BodyRef::Kind::RobotLink, linkIdx(s, "upper_arm")}, {BodyRef::Kind::Static, 0}});
+  r.pairs.push_back(
+      {{BodyRef::Kind::RobotLink, linkIdx(s, "upper_arm")}, {BodyRef::Kind::Static, 0}});
   r.pairs.push_back({{BodyRef::Kind::RobotLink, linkIdx(s, "tool")}, {BodyRef::Kind::Movable, 0}});
-  EXPECT_EQ(world.describe(r), "link 'upper_arm' vs static 'bench', link 'tool' vs movable 'block'");
+  EXPECT_EQ(world.describe(r),
+            "link 'upper_arm' vs static 'bench', link 'tool' vs movable 'block'");
 }
 
 TEST(Collision, StartConfigurationIsFree) {
@@ -509,7 +576,8 @@ TEST(Collision, AllContactsReportsEveryPair) {
     return X;
   }();
   const Pose X_block = X_WL[linkIdx(s, "upper_arm")] * poseFromXyzRpy({0.15, 0, 0.03}, {0.3, 0, 0});
-  const Pose X_wedge = X_WL[linkIdx(s, "upper_arm")] * poseFromXyzRpy({0.3, 0, -0.04}, {0, 0.2, 0.5});
+  const Pose X_wedge =
+      X_WL[linkIdx(s, "upper_arm")] * poseFromXyzRpy({0.3, 0, -0.04}, {0, 0.2, 0.5});
   world.setObjectPose(0, X_block);
   world.setObjectPose(1, X_wedge);
   ref.setObjectPose(0, X_block);
@@ -572,7 +640,8 @@ TEST(Collision, DisabledPairIsSkipped) {
     EXPECT_TRUE(strict.robotInCollision(q, query, &report)) << "seed " << seed << " " << qCode(q);
     EXPECT_EQ(reportKeys(s, report).count(disabled_key), 1u) << world.describe(report);
   }
-  EXPECT_EQ(found, 5) << "seed " << seed << ": no configuration with only base_link/forearm touching";
+  EXPECT_EQ(found, 5) << "seed " << seed
+                      << ": no configuration with only base_link/forearm touching";
 }
 
 TEST(Collision, HeldObjectMayTouchGripperOnly) {
@@ -591,8 +660,8 @@ TEST(Collision, HeldObjectMayTouchGripperOnly) {
   query.all_contacts = true;
   const Outcome touching = ref_strict.robot(q, query, 0.0);
   ASSERT_TRUE(touching.ambiguous.empty());
-  const auto finger_key = pairKey(
-      s, {{BodyRef::Kind::RobotLink, linkIdx(s, "finger_l")}, {BodyRef::Kind::Movable, 0}});
+  const auto finger_key =
+      pairKey(s, {{BodyRef::Kind::RobotLink, linkIdx(s, "finger_l")}, {BodyRef::Kind::Movable, 0}});
   ASSERT_TRUE(touching.hits.count(finger_key)) << "fixture changed: " << keysText(touching.hits);
 
   CollisionReport report;
@@ -611,7 +680,8 @@ TEST(Collision, HeldObjectMayTouchGripperOnly) {
 
   // The held object against another movable: the wedge where the block is carried.
   world.resetObjectPoses();
-  world.setObjectPose(1, s.robot_model.endEffectorPose(q) * poseFromXyzRpy({0.1, 0, 0.03}, {0, 0, 0}));
+  world.setObjectPose(1,
+                      s.robot_model.endEffectorPose(q) * poseFromXyzRpy({0.1, 0, 0.03}, {0, 0, 0}));
   EXPECT_TRUE(world.robotInCollision(q, query, &report));
   EXPECT_EQ(reportKeys(s, report),
             (std::set<std::pair<std::string, std::string>>{
@@ -619,6 +689,84 @@ TEST(Collision, HeldObjectMayTouchGripperOnly) {
       << world.describe(report);
   query.movables = {0};  // the wedge is not listed: not checked
   EXPECT_FALSE(world.robotInCollision(q, query, &report)) << world.describe(report);
+}
+
+TEST(Collision, LinkPosesOverloadMatchesConfiguration) {
+  const Scene& s = testScene();
+  const CollisionWorld world(s, 0.01);
+  const unsigned seed = 5;
+  std::mt19937 rng(seed);
+  RobotQuery query = everything();
+  query.all_contacts = true;
+  int hits = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd q = randomQ(rng, s.robot_model);
+    std::vector<Pose> X_WL;
+    s.robot_model.forwardKinematics(q, X_WL);
+    CollisionReport from_q, from_poses;
+    const bool hit = world.robotInCollision(q, query, &from_q);
+    EXPECT_EQ(world.robotInCollision(X_WL, query, &from_poses), hit)
+        << "seed " << seed << " " << qCode(q);
+    EXPECT_EQ(reportKeys(s, from_poses), reportKeys(s, from_q))
+        << "seed " << seed << " " << qCode(q);
+    hits += hit;
+  }
+  EXPECT_GT(hits, 20) << "seed " << seed;
+  EXPECT_THROW(world.robotInCollision(std::vector<Pose>(2), query), std::invalid_argument);
+}
+
+TEST(Collision, GripperExemptMovableMayTouchGripperOnly) {
+  const Scene& s = testScene();
+  CollisionWorld world(s);
+  Reference ref(s);
+  const Eigen::VectorXd q = s.robot.start;
+  // The block between the closing fingers: just grasped, not yet carried.
+  const Pose X_grasped =
+      s.robot_model.endEffectorPose(q) * poseFromXyzRpy({0.075, 0, 0}, {0, 0, 0});
+  world.setObjectPose(0, X_grasped);
+  ref.setObjectPose(0, X_grasped);
+  RobotQuery query;
+  query.movables = {0, 1};
+  query.all_contacts = true;
+  const Outcome touching = ref.robot(q, query, 0.0);
+  ASSERT_TRUE(touching.ambiguous.empty());
+  const auto finger_key =
+      pairKey(s, {{BodyRef::Kind::RobotLink, linkIdx(s, "finger_r")}, {BodyRef::Kind::Movable, 0}});
+  ASSERT_TRUE(touching.hits.count(finger_key)) << "fixture changed: " << keysText(touching.hits);
+  CollisionReport report;
+  EXPECT_TRUE(world.robotInCollision(q, query, &report));
+  EXPECT_EQ(reportKeys(s, report), touching.hits) << world.describe(report);
+
+  query.gripper_exempt = {0};
+  ASSERT_TRUE(ref.robot(q, query, 0.0).hits.empty());
+  EXPECT_FALSE(world.robotInCollision(q, query, &report)) << world.describe(report);
+
+  // The other links are still checked: the block across the forearm, short of the tool.
+  const Pose X_forearm =
+      s.robot_model.linkPose(q, linkIdx(s, "forearm")) * poseFromXyzRpy({0.25, 0, 0}, {0, 0, 0});
+  world.setObjectPose(0, X_forearm);
+  EXPECT_TRUE(world.robotInCollision(q, query, &report));
+  EXPECT_EQ(world.describe(report), "link 'forearm' vs movable 'block'");
+}
+
+TEST(Collision, InflatedLinkSwallowingAnObjectStillCollides) {
+  const Scene& s = testScene();
+  // The block sunk into the base box (top at z = 0.1) up to z = 0.11: inside the
+  // base's inflated hull (top at z = 0.12), so no inflated surface meets it.
+  const Pose X = poseFromXyzRpy({-0.08, -0.08, 0.07}, {0, 0, 0});
+  const auto base_key = pairKey(
+      s, {{BodyRef::Kind::RobotLink, linkIdx(s, "base_link")}, {BodyRef::Kind::Movable, 0}});
+  RobotQuery query;
+  query.movables = {0};
+  query.all_contacts = true;
+  for (const bool inflate : {false, true}) {
+    CollisionWorld world(s, 0.02, inflate);
+    world.setObjectPose(0, X);
+    CollisionReport report;
+    EXPECT_TRUE(world.robotInCollision(s.robot.start, query, &report)) << "inflate " << inflate;
+    EXPECT_EQ(reportKeys(s, report).count(base_key), 1u)
+        << "inflate " << inflate << ": " << world.describe(report);
+  }
 }
 
 TEST(Collision, PaddingOnFaceToFaceGap) {
@@ -729,16 +877,16 @@ void randomObjectCases(double padding, unsigned seed, int cases) {
     CollisionReport report;
     query.all_contacts = false;
     const bool hit = world.objectInCollision(1, X, query, &report);
-    ASSERT_EQ(hit, !expected.hits.empty())
-        << context << "\n  expected: " << keysText(expected.hits) << "\n  got: " << world.describe(report);
+    ASSERT_EQ(hit, !expected.hits.empty()) << context << "\n  expected: " << keysText(expected.hits)
+                                           << "\n  got: " << world.describe(report);
     EXPECT_EQ(report.pairs.size(), hit ? 1u : 0u) << context;
     query.all_contacts = true;
     world.objectInCollision(1, X, query, &report);
     ASSERT_EQ(reportKeys(s, report), expected.hits) << context << " (all_contacts)";
     (hit ? hits : frees)++;
   }
-  std::printf("  seed %u, padding %g: %d colliding, %d free, %d ambiguous (skipped)\n", seed, padding,
-              hits, frees, skipped);
+  std::printf("  seed %u, padding %g: %d colliding, %d free, %d ambiguous (skipped)\n", seed,
+              padding, hits, frees, skipped);
   // Not a vacuous comparison: both outcomes occur often, few cases are ambiguous.
   EXPECT_GT(hits, cases / 5) << "seed " << seed;
   EXPECT_GT(frees, cases / 5) << "seed " << seed;
@@ -778,9 +926,10 @@ void randomRobotCases(double padding, unsigned seed, int cases, bool held) {
       if (a == "movable block" || b == "movable block") held_hits += held;
     }
   }
-  std::printf("  seed %u, padding %g%s: %d colliding (%d self pairs, %d held pairs), %d free, %d "
-              "ambiguous (skipped)\n",
-              seed, padding, held ? ", holding" : "", hits, self_hits, held_hits, frees, skipped);
+  std::printf(
+      "  seed %u, padding %g%s: %d colliding (%d self pairs, %d held pairs), %d free, %d "
+      "ambiguous (skipped)\n",
+      seed, padding, held ? ", holding" : "", hits, self_hits, held_hits, frees, skipped);
   EXPECT_GT(hits, cases / 5) << "seed " << seed;
   EXPECT_GT(frees, cases / 10) << "seed " << seed;
   EXPECT_GT(self_hits, cases / 50) << "seed " << seed;
@@ -795,6 +944,84 @@ TEST(CollisionRandom, RobotMatchesBruteForce) { randomRobotCases(0.0, 99, 600, f
 TEST(CollisionRandom, RobotWithPaddingMatchesBruteForce) { randomRobotCases(0.02, 98, 300, false); }
 
 TEST(CollisionRandom, RobotHoldingObjectMatchesBruteForce) { randomRobotCases(0.0, 97, 500, true); }
+
+}  // namespace
+}  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// With inflate_primitives, links made only of primitives are grown by a cube
+// of half-size `padding` and checked by boolean overlap: every pair closer
+// than the padding is still found (conservative), and nothing is reported
+// beyond sqrt(3) * padding per inflated body (the cube's corners).
+TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
+  const double p = 0.02;
+  const Scene& s = testScene();
+  const CollisionWorld world(s, p, /*inflate_primitives=*/true);
+  const Reference ref(s);
+  std::set<std::string> inflated;
+  for (int i = 0; i < s.robot_model.numLinks(); ++i) {
+    const Link& link = s.robot_model.link(i);
+    bool primitives = !link.collision.empty();
+    for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
+    if (primitives) inflated.insert("link " + link.name);
+  }
+  ASSERT_EQ(inflated.count("link forearm"), 0u);
+  ASSERT_EQ(inflated.size(), 6u);
+  const double corner = std::sqrt(3.0) * p;
+
+  const unsigned seed = 96;
+  std::mt19937 rng(seed);
+  int must_pairs = 0, extra_pairs = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::VectorXd q = randomQ(rng, s.robot_model);
+    RobotQuery query = everything();
+    query.all_contacts = true;
+    if (i % 2) {
+      query.held = 0;
+      query.X_EO = poseFromXyzRpy({0.075, 0, 0}, {0, 0, 0});
+    }
+    CollisionReport report;
+    const bool hit = world.robotInCollision(q, query, &report);
+    const auto got = reportKeys(s, report);
+    EXPECT_EQ(hit, !got.empty());
+    const std::string context = "seed " + std::to_string(seed) + " case " + std::to_string(i) +
+                                (query.held >= 0 ? " held block " : " ") + qCode(q);
+    for (const auto& [pair, eval] : ref.robotPairs(q, query, 2 * corner + 0.01)) {
+      const auto key = pairKey(s, pair);
+      const int n = static_cast<int>(inflated.count(key.first) + inflated.count(key.second));
+      const double bound = n == 0 ? p : n * corner;
+      const bool in1 = inflated.count(refName(s, pair.first)) > 0;
+      const bool in2 = inflated.count(refName(s, pair.second)) > 0;
+      const auto parts1 = ref.parts(pair.first, q, query);
+      const auto parts2 = ref.parts(pair.second, q, query);
+      // Nesting inside an inflated hull is detected; an inflated link nested
+      // inside a mesh body is not (no surface meets; the same holds for every
+      // mesh-surface check, padded or not), so such pairs are not required.
+      const bool unseen =
+          (in1 && !in2 && nestedIn(parts1, parts2)) || (in2 && !in1 && nestedIn(parts2, parts1));
+      const bool must = eval.robust_hit || (eval.distance < p - kBand && !unseen);
+      const bool may = eval.robust_hit || eval.distance < bound + kBand ||
+                       nestedIn(parts1, parts2) || nestedIn(parts2, parts1);
+      if (must) {
+        ++must_pairs;
+        EXPECT_TRUE(got.count(key)) << context << ": " << key.first << " vs " << key.second
+                                    << " at distance " << eval.distance << " not reported";
+      } else if (got.count(key)) {
+        ++extra_pairs;
+      }
+      if (got.count(key)) {
+        EXPECT_TRUE(may) << context << ": " << key.first << " vs " << key.second
+                         << " reported at distance " << eval.distance << " > " << bound;
+      }
+    }
+    if (::testing::Test::HasFailure()) return;
+  }
+  std::printf("  seed %u: %d pairs within padding, %d more reported by the inflated links\n", seed,
+              must_pairs, extra_pairs);
+  EXPECT_GT(must_pairs, 100);
+}
 
 }  // namespace
 }  // namespace rsc

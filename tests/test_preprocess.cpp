@@ -67,8 +67,11 @@ TEST(Preprocess, BoxTableHasOneRegionOfTheTopsArea) {
   ASSERT_EQ(a.regions.size(), 1u);
   const SupportRegion& r = a.regions[0];
   EXPECT_EQ(r.owner, 0);
-  EXPECT_NEAR(r.area, kTableW * kTableD, 1e-9);
-  EXPECT_NEAR(r.height, kTableH, 1e-12);
+  // assimp reads OBJ coordinates as float (0.6 -> 0.6000000238): the exact
+  // area of the loaded top is w * d only to float precision.
+  EXPECT_NEAR(r.area, kTableW * kTableD, 1e-6);
+  EXPECT_EQ(r.height, kTableH);  // 0.75 is exact in float
+  EXPECT_TRUE(r.plane == Eigen::Vector3d(0, 0, kTableH)) << r.plane.transpose();
   EXPECT_TRUE(std::isinf(r.headroom)) << r.headroom;
   ASSERT_EQ(a.objects.size(), 1u);
   EXPECT_EQ(a.objects[0].name, "box");
@@ -203,10 +206,13 @@ TEST(LinkArtifacts, LeverBoundsHoldForRandomConfigurations) {
 
   // upstream[i][j]: planning joint j lies on the path from link i to the root.
   std::vector<std::vector<bool>> upstream(robot.numLinks(), std::vector<bool>(pj.size(), false));
-  for (int i = 0; i < robot.numLinks(); ++i)
-    for (int cur = i; robot.link(cur).parent_joint >= 0; cur = robot.joint(robot.link(cur).parent_joint).parent_link)
+  for (int i = 0; i < robot.numLinks(); ++i) {
+    for (int cur = i; robot.link(cur).parent_joint >= 0;
+         cur = robot.joint(robot.link(cur).parent_joint).parent_link) {
       for (size_t j = 0; j < pj.size(); ++j)
         if (pj[j] == robot.link(cur).parent_joint) upstream[i][j] = true;
+    }
+  }
 
   for (int i = 0; i < robot.numLinks(); ++i) {
     SCOPED_TRACE("link " + robot.link(i).name);
@@ -260,8 +266,9 @@ TEST(LinkArtifacts, LeverBoundsHoldForRandomConfigurations) {
             << "seed " << seed << " trial " << trial << " link " << robot.link(i).name << " joint "
             << J.name << " q = " << q.transpose();
         // About the link's own joint the distance does not depend on q: tight.
-        if (robot.link(i).parent_joint == pj[j])
+        if (robot.link(i).parent_joint == pj[j]) {
           EXPECT_NEAR(worst, links[i].lever[j], 1e-9) << "link " << robot.link(i).name;
+        }
       }
     }
   }
@@ -306,6 +313,7 @@ TEST(PreprocessCache, FingerprintChangesWithEveryParameterAndMeshByte) {
 
   touchByte(dir / "meshes" / "table.obj");
   EXPECT_NE(computeFingerprint(scene, base), fp0) << "a mesh byte changed";
+  fs::remove_all(dir);
 }
 
 void expectSameMesh(const TriangleMesh& a, const TriangleMesh& b) {
@@ -405,6 +413,7 @@ TEST(PreprocessCache, SaveLoadRoundTripsExactly) {
     expectSameArtifacts(built, loaded);
     EXPECT_EQ(built.timings, loaded.timings);
   }
+  fs::remove_all(dir);
 }
 
 // After a mesh byte changes, loading the old cache fails as stale (and names
@@ -428,6 +437,7 @@ TEST(PreprocessCache, StaleCacheIsRejected) {
   // Restoring the byte makes the same cache valid again.
   touchByte(dir / "meshes" / "box.obj");
   EXPECT_NO_THROW(loadArtifacts(path, scene));
+  fs::remove_all(dir);
 }
 
 TEST(Preprocess, NegativeCountsAreInputErrors) {

@@ -112,6 +112,8 @@ struct Polytope {
   TriangleMesh mesh;
   std::vector<Vec3> normal;
   std::vector<double> offset;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> N;  // face normals as rows, for batches of points
+  Eigen::VectorXd d;                          // face offsets
   std::vector<std::pair<int, int>> edges;
   Eigen::AlignedBox3d box;
 };
@@ -132,6 +134,12 @@ Polytope makePolytope(const std::vector<Vec3>& points) {
     }
   }
   for (const auto& v : P.mesh.vertices) P.box.extend(v);
+  P.N.resize(P.normal.size(), 3);
+  P.d.resize(P.normal.size());
+  for (size_t f = 0; f < P.normal.size(); ++f) {
+    P.N.row(f) = P.normal[f].transpose();
+    P.d[f] = P.offset[f];
+  }
   return P;
 }
 
@@ -142,17 +150,20 @@ double maxPlaneDistance(const Polytope& P, const Vec3& p) {
   return m;
 }
 
-// Exact Euclidean distance from p to the polytope (0 inside). The closest
-// boundary point lies on a face whose plane p is in front of, so only those
-// faces are searched. When the plane bound alone already exceeds `enough`,
-// that lower bound is returned instead (the caller only compares with it).
+// Exact Euclidean distance from p to the polytope (0 inside). For a point
+// outside, the distance is the minimum over all boundary triangles, and the
+// closest one is a face whose plane p is in front of; faces that p is more
+// than a rounding margin behind are skipped (a superset of the needed faces
+// keeps the minimum exact, and the margin keeps it so when p lies on the
+// boundary). When the plane bound alone already exceeds `enough`, that lower
+// bound is returned instead (the caller only compares with it).
 double pointPolytopeDistance(const Polytope& P, const Vec3& p, double enough = kInf) {
   const double plane = maxPlaneDistance(P, p);
   if (plane <= 0) return 0.0;
   if (plane > enough) return plane;
   double best = kInf;
   for (size_t f = 0; f < P.normal.size(); ++f) {
-    if (P.normal[f].dot(p) - P.offset[f] <= 0) continue;
+    if (P.normal[f].dot(p) - P.offset[f] < -1e-9) continue;
     const auto& t = P.mesh.triangles[f];
     const Vec3 c = closestPointOnTriangle(p, P.mesh.vertices[t[0]], P.mesh.vertices[t[1]],
                                           P.mesh.vertices[t[2]]);
@@ -433,48 +444,78 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
         const Eigen::VectorXd& qb = path.size() > 1 ? path[ps + 1] : path[ps];
         for (int body = 0; body <= robot.numLinks() && failures < 5; ++body) {
           if (!body_samples[body]) continue;
-          ASSERT_FALSE(by_body[body].empty())
-              << "seed " << seed << " chain " << chain << ": no volume for body " << body;
+          const auto& vols = by_body[body];
+          ASSERT_FALSE(vols.empty()) << "seed " << seed << " chain " << chain << ": no volume for body "
+                                     << body;
           ++cases;
           held_cases += body == held_slot;
+          const std::vector<Vec3>& pts_L = *body_samples[body];
+          const int n = static_cast<int>(pts_L.size());
+          // The volumes come in path order, so the one that held the body at
+          // the previous s is the first to try at the next.
           size_t hint = 0;
           for (int k = 0; k < kSSteps && failures < 5; ++k) {
             const double s = static_cast<double>(k) / (kSSteps - 1);
             robot.forwardKinematics(qa + (qb - qa) * s, X_WL);
             const Pose& X = body == held_slot ? X_WL[robot.endEffector()] : X_WL[body];
-            for (const Vec3& p_L : *body_samples[body]) {
-              const Vec3 p = X * p_L;
-              ++points_checked;
-              const auto& vols = by_body[body];
-              bool inside = false;
-              double best_excess = kInf;
-              for (size_t t = 0; t < vols.size() && !inside; ++t) {
-                const size_t v = (hint + t) % vols.size();
-                const RefVolume& rv = vols[v];
-                const double limit = rv.inflation + kTol;
-                if (boxDistance(rv.hull.box, Eigen::AlignedBox3d(p, p)) > limit) continue;
-                const double d = pointPolytopeDistance(rv.hull, p, limit);
-                if (d <= limit) {
-                  inside = true;
-                  hint = v;
-                  if (rv.inflation > 0) worst_ratio = std::max(worst_ratio, d / rv.inflation);
+            Eigen::Matrix3Xd P(3, n);
+            for (int c = 0; c < n; ++c) P.col(c) = X * pts_L[c];
+            points_checked += n;
+            std::vector<int> pending(n);
+            for (int c = 0; c < n; ++c) pending[c] = c;
+            std::vector<double> excess(n, kInf);  // smallest (distance - inflation) seen
+            size_t best_count = 0, best_volume = hint;
+            for (size_t t = 0; t < vols.size() && !pending.empty(); ++t) {
+              const size_t v = (hint + t) % vols.size();
+              const RefVolume& rv = vols[v];
+              const double limit = rv.inflation + kTol;
+              Eigen::AlignedBox3d grown = rv.hull.box;
+              grown.min().array() -= limit;
+              grown.max().array() += limit;
+              Eigen::Matrix3Xd Q(3, pending.size());
+              Eigen::AlignedBox3d qbox;
+              for (size_t c = 0; c < pending.size(); ++c) {
+                Q.col(c) = P.col(pending[c]);
+                qbox.extend(Vec3(Q.col(c)));
+              }
+              if (!grown.intersects(qbox)) continue;
+              const Eigen::MatrixXd D = (rv.hull.N * Q).colwise() - rv.hull.d;
+              std::vector<int> still;
+              for (size_t c = 0; c < pending.size(); ++c) {
+                const Vec3 p = Q.col(c);
+                const double plane = D.col(c).maxCoeff();
+                // Exact distance only where it decides; else a lower bound.
+                double dist = plane;
+                if (plane > 0 && plane <= limit)
+                  dist = grown.contains(p) ? pointPolytopeDistance(rv.hull, p, limit)
+                                           : boxDistance(rv.hull.box, Eigen::AlignedBox3d(p, p));
+                if (dist <= limit) {
+                  if (rv.inflation > 1e-6) worst_ratio = std::max(worst_ratio, std::max(0.0, dist) / rv.inflation);
+                } else {
+                  excess[pending[c]] = std::min(excess[pending[c]], dist - rv.inflation);
+                  still.push_back(pending[c]);
                 }
-                best_excess = std::min(best_excess, d - rv.inflation);
               }
-              if (!inside) {
-                ++failures;
-                ADD_FAILURE() << "seed " << seed << ", chain " << chain << " (" << urdf_path
-                              << "), sweep " << seg << ", path segment " << ps << ": "
-                              << (body == held_slot ? std::string("held object")
-                                                    : "link " + std::to_string(body))
-                              << " point " << p.transpose() << " at s = " << s << " of q_a = " << fmt(qa)
-                              << " -> q_b = " << fmt(qb) << " is " << best_excess
-                              << " m outside every inflated hull (" << vols.size()
-                              << " volumes; max_inflation " << sopt.max_inflation << ", max_subdivisions "
-                              << sopt.max_subdivisions << ")\nURDF:\n"
-                              << urdf;
-                break;
+              if (pending.size() - still.size() > best_count) {
+                best_count = pending.size() - still.size();
+                best_volume = v;
               }
+              pending.swap(still);
+            }
+            hint = best_volume;
+            if (!pending.empty()) {
+              ++failures;
+              const int c = pending.front();
+              ADD_FAILURE() << "seed " << seed << ", chain " << chain << " (" << urdf_path << "), sweep "
+                            << seg << ", path segment " << ps << ": "
+                            << (body == held_slot ? std::string("held object") : "link " + std::to_string(body))
+                            << " point " << P.col(c).transpose() << " (body frame " << pts_L[c].transpose()
+                            << ") at s = " << s << " of q_a = " << fmt(qa) << " -> q_b = " << fmt(qb)
+                            << " is " << excess[c] << " m outside every inflated hull (" << vols.size()
+                            << " volumes; max_inflation " << sopt.max_inflation << ", max_subdivisions "
+                            << sopt.max_subdivisions << "; " << pending.size() << " of " << n
+                            << " samples outside)\nURDF:\n"
+                            << urdf;
             }
           }
         }

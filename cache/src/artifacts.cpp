@@ -19,6 +19,8 @@ void forEachParam(PreprocessParams& p, F&& f) {
   f("support.min_region_area", p.support.min_region_area);
   f("support.min_headroom", p.support.min_headroom);
   f("support.headroom_resolution", p.support.headroom_resolution);
+  f("support.headroom_relative_resolution", p.support.headroom_relative_resolution);
+  f("support.max_headroom_levels", p.support.max_headroom_levels);
   f("support.clean_input", p.support.clean_input);
   f("placements_per_object", p.placements_per_object);
   f("max_placement_attempts", p.max_placement_attempts);
@@ -36,6 +38,7 @@ void putRegion(CacheWriter& w, const SupportRegion& r) {
   w.putF64(r.height);
   w.putF64(r.area);
   w.putF64(r.headroom);
+  w.putVector3(r.plane);
   w.putU64(r.polygons.size());
   auto putRing = [&](const std::vector<Eigen::Vector2d>& ring) {
     std::vector<double> xy;
@@ -68,6 +71,7 @@ SupportRegion getRegion(SectionReader& s) {
   r.height = s.getF64();
   r.area = s.getF64();
   r.headroom = s.getF64();
+  r.plane = s.getVector3();
   auto getRing = [&]() {
     const std::vector<double> xy = s.getF64Vector();
     if (xy.size() % 2) s.fail("odd coordinate count in a polygon ring");

@@ -1,5 +1,12 @@
 #include "rsc/geometry/collision.h"
 
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,13 +17,6 @@
 #include <utility>
 #include <vector>
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-#include <fcl/narrowphase/distance.h>
-
 #include "rsc/geometry/hull.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
@@ -26,17 +26,77 @@ namespace {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
+// One vertex of every vertex-connected part of the mesh (union-find over its
+// triangles).
+std::vector<Eigen::Vector3d> partRepresentatives(const Bvh& bvh) {
+  std::vector<int> parent(bvh.num_vertices);
+  for (int i = 0; i < bvh.num_vertices; ++i) parent[i] = i;
+  const auto root = [&parent](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (int t = 0; t < bvh.num_tris; ++t) {
+    const fcl::Triangle& tri = bvh.tri_indices[t];
+    for (int k = 1; k < 3; ++k)
+      parent[root(static_cast<int>(tri[k]))] = root(static_cast<int>(tri[0]));
+  }
+  std::vector<char> seen(bvh.num_vertices, 0);
+  std::vector<Eigen::Vector3d> out;
+  for (int t = 0; t < bvh.num_tris; ++t) {
+    const int v = static_cast<int>(bvh.tri_indices[t][0]);
+    const int r = root(v);
+    if (seen[r]) continue;
+    seen[r] = 1;
+    out.push_back(bvh.vertices[v]);
+  }
+  return out;
+}
+
+// Face planes (n, d), n.p <= d inside, of a closed convex mesh.
+std::vector<Eigen::Vector4d> hullPlanes(const TriangleMesh& hull) {
+  std::vector<Eigen::Vector4d> planes;
+  for (int f = 0; f < static_cast<int>(hull.triangles.size()); ++f) {
+    const Eigen::Vector3d n = hull.faceNormal(f);
+    if (n.isZero()) continue;
+    planes.emplace_back(n.x(), n.y(), n.z(), n.dot(hull.vertices[hull.triangles[f][0]]));
+  }
+  return planes;
+}
+
 // An FCL collision object whose world AABB is the rotated local box (tighter
 // than FCL's bounding-sphere AABB for rotated objects) and can be inflated, so
 // that the broadphase tree itself applies the padding prefilter.
 class Body : public fcl::CollisionObjectd {
  public:
-  explicit Body(const std::shared_ptr<fcl::CollisionGeometryd>& geometry, bool padded = false)
-      : fcl::CollisionObjectd(geometry), padded_(padded) {}
+  explicit Body(const std::shared_ptr<Bvh>& geometry, bool padded = false)
+      : fcl::CollisionObjectd(geometry),
+        padded_(padded),
+        representatives_(partRepresentatives(*geometry)) {}
 
   // The geometry already includes the world's padding: a boolean overlap
-  // test is all a pair with this body needs.
+  // test (plus the nesting test below) is all a pair with this body needs.
   bool padded() const { return padded_; }
+
+  // One vertex (body frame) of every connected part of the mesh.
+  const std::vector<Eigen::Vector3d>& representatives() const { return representatives_; }
+
+  // For a padded body: the face planes of each of its convex parts.
+  void setHulls(std::vector<std::vector<Eigen::Vector4d>> hulls) { hulls_ = std::move(hulls); }
+
+  // Is p_B (body frame) inside one of the convex parts?
+  bool insideHull(const Eigen::Vector3d& p_B) const {
+    for (const auto& planes : hulls_) {
+      bool inside = true;
+      for (const auto& pl : planes) {
+        if (pl.head<3>().dot(p_B) > pl[3] + 1e-12) {
+          inside = false;
+          break;
+        }
+      }
+      if (inside) return true;
+    }
+    return false;
+  }
 
   void setPose(const Pose& X_WB, double inflate = 0.0) {
     setTransform(X_WB);
@@ -44,14 +104,15 @@ class Body : public fcl::CollisionObjectd {
     const Eigen::Vector3d c = 0.5 * (local.min_ + local.max_);
     const Eigen::Vector3d h = 0.5 * (local.max_ - local.min_);
     const Eigen::Vector3d c_W = X_WB * c;
-    const Eigen::Vector3d h_W =
-        X_WB.linear().cwiseAbs() * h + Eigen::Vector3d::Constant(inflate);
+    const Eigen::Vector3d h_W = X_WB.linear().cwiseAbs() * h + Eigen::Vector3d::Constant(inflate);
     aabb.min_ = c_W - h_W;
     aabb.max_ = c_W + h_W;
   }
 
  private:
   bool padded_ = false;
+  std::vector<Eigen::Vector3d> representatives_;
+  std::vector<std::vector<Eigen::Vector4d>> hulls_;
 };
 
 // A superset of the shape grown by `padding` in every direction: the convex
@@ -197,10 +258,24 @@ struct CollisionWorld::Impl {
     collision_result.clear();
     fcl::collide(&a, &b, collision_request, collision_result);
     if (collision_result.isCollision()) return true;
-    if (padding <= 0.0 || a.padded() || b.padded()) return false;
+    // An inflated convex part can swallow the other body whole: volumes
+    // overlap, surfaces do not cross. With no crossing, every connected part
+    // of the other body is entirely inside or outside each hull, so one vertex
+    // per part decides.
+    if (a.padded() || b.padded()) return nestedInHull(a, b) || nestedInHull(b, a);
+    if (padding <= 0.0) return false;
     fcl::DistanceResultd dist(padding);
     fcl::distance(&a, &b, distance_request, dist);
     return dist.min_distance < padding;
+  }
+
+  static bool nestedInHull(const Body& hull, const Body& other) {
+    if (!hull.padded()) return false;
+    const Pose X_HO = hull.getTransform().inverse() * other.getTransform();
+    for (const auto& p_O : other.representatives()) {
+      if (hull.insideHull(X_HO * p_O)) return true;
+    }
+    return false;
   }
 
   bool pairNearAndCollides(const Body& a, const Body& b) const {
@@ -239,10 +314,19 @@ struct CollisionWorld::Impl {
       bool primitives = inflate_primitives && padding > 0.0;
       for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
       TriangleMesh mesh;
-      for (const Shape& shape : link.collision)
-        mesh.append(primitives ? paddedShape(shape, padding) : shape.toMesh());
+      std::vector<std::vector<Eigen::Vector4d>> hulls;
+      for (const Shape& shape : link.collision) {
+        if (primitives) {
+          const TriangleMesh hull = paddedShape(shape, padding);
+          hulls.push_back(hullPlanes(hull));
+          mesh.append(hull);
+        } else {
+          mesh.append(shape.toMesh());
+        }
+      }
       if (mesh.empty()) continue;
       links[i] = std::make_unique<Body>(cache.get(mesh), primitives);
+      if (primitives) links[i]->setHulls(std::move(hulls));
       links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
       link_bodies.push_back(i);
     }
@@ -336,8 +420,9 @@ const Scene& CollisionWorld::scene() const { return *impl_->scene; }
 
 void CollisionWorld::setPadding(double padding) {
   if (!(padding >= 0.0) || !std::isfinite(padding)) {
-    throw std::invalid_argument("CollisionWorld::setPadding: padding must be finite and >= 0, got " +
-                                std::to_string(padding));
+    throw std::invalid_argument(
+        "CollisionWorld::setPadding: padding must be finite and >= 0, got " +
+        std::to_string(padding));
   }
   if (padding == impl_->padding) return;
   impl_->padding = padding;
@@ -405,8 +490,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
 
   if (query.self) {
     for (const auto& [a, b] : w.self_pairs) {
-      if (w.pairNearAndCollides(*w.links[a], *w.links[b]) &&
-          state.record(linkRef(a), linkRef(b))) {
+      if (w.pairNearAndCollides(*w.links[a], *w.links[b]) && state.record(linkRef(a), linkRef(b))) {
         return true;
       }
     }
@@ -419,7 +503,8 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
     if (query.statics && w.againstStatics(held, movableRef(h), state)) return true;
     for (int m : query.movables) {
       if (m == h || !w.movables[m]) continue;
-      if (w.pairNearAndCollides(held, *w.movables[m]) && state.record(movableRef(h), movableRef(m))) {
+      if (w.pairNearAndCollides(held, *w.movables[m]) &&
+          state.record(movableRef(h), movableRef(m))) {
         return true;
       }
     }
@@ -460,10 +545,12 @@ std::string CollisionWorld::describe(const BodyRef& body) const {
   const int i = body.index;
   switch (body.kind) {
     case BodyRef::Kind::RobotLink:
-      if (i >= 0 && i < s.robot_model.numLinks()) return "link '" + s.robot_model.link(i).name + "'";
+      if (i >= 0 && i < s.robot_model.numLinks())
+        return "link '" + s.robot_model.link(i).name + "'";
       return "link #" + std::to_string(i);
     case BodyRef::Kind::Static:
-      if (i >= 0 && i < static_cast<int>(s.statics.size())) return "static '" + s.statics[i].name + "'";
+      if (i >= 0 && i < static_cast<int>(s.statics.size()))
+        return "static '" + s.statics[i].name + "'";
       return "static #" + std::to_string(i);
     case BodyRef::Kind::Movable:
       if (i >= 0 && i < static_cast<int>(s.movables.size())) {

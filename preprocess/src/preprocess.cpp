@@ -207,13 +207,13 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
     }
     const double height = z_hi - z_lo;
     const Eigen::Vector3d cog_R = R0 * obj.p_OCog;  // COG offset in the rotated frame
-    std::uniform_real_distribution<double> yaw_dist(-M_PI, M_PI);
     int attempts = 0;
     while (static_cast<int>(oa.placements.size()) < params.placements_per_object &&
            attempts < params.max_placement_attempts) {
       ++attempts;
       const SupportSample p = params.rejection_sampler ? rejection->sample(rng) : exact->sample(rng);
-      const double yaw = yaw_dist(rng);
+      // Uniform in [-pi, pi) from 53 random bits: the same on every standard library.
+      const double yaw = -M_PI + 2.0 * M_PI * static_cast<double>(rng() >> 11) * 0x1.0p-53;
       const SupportRegion& region = a.regions[p.region];
       if (height + params.placement_gap > region.headroom) continue;
       Pose X = Pose::Identity();

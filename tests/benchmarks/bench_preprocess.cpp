@@ -155,6 +155,14 @@ void BM_LoadArtifacts(benchmark::State& state, std::string name) {
   std::filesystem::remove(path);
 }
 
+// computeFingerprint alone (hashes every input file): the part of
+// loadArtifacts that does not depend on the cache's size.
+void BM_Fingerprint(benchmark::State& state, std::string name) {
+  const Scene& s = scene(name);
+  for (auto _ : state) benchmark::DoNotOptimize(computeFingerprint(s, PreprocessParams{}));
+  state.counters["input_files"] = static_cast<double>(s.inputFiles().size());
+}
+
 // loadScene (YAML, meshes, URDF), which rsc-plan pays before the cache load.
 void BM_LoadScene(benchmark::State& state, std::string name) {
   for (auto _ : state) {
@@ -176,12 +184,17 @@ void registerSceneBenchmarks() {
                                  BM_PlacementAttempt, name, true);
     benchmark::RegisterBenchmark(("BM_PreprocessScene/" + name).c_str(), BM_PreprocessScene, name)
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_LoadArtifacts/" + name).c_str(), BM_LoadArtifacts, name)
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Fingerprint/" + name).c_str(), BM_Fingerprint, name)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_LoadScene/" + name).c_str(), BM_LoadScene, name)
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
   }
 }

@@ -21,7 +21,7 @@ namespace rsc {
 struct Scene;
 
 // Bumped whenever the layout of the artefact sections changes.
-inline constexpr std::uint32_t kArtifactsFormatVersion = 1;
+inline constexpr std::uint32_t kArtifactsFormatVersion = 2;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {
