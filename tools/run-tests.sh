@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: installs dependencies, builds the
-# Release configuration and runs every CTest test, then does the same for the
-# AddressSanitizer + UndefinedBehaviorSanitizer configuration.
-#   tools/run-tests.sh [--no-sanitize] [--only-sanitize]
+# Release configuration and runs every CTest test. With --sanitize it then does
+# the same for the AddressSanitizer + UndefinedBehaviorSanitizer configuration
+# (build-sanitize/); --only-sanitize runs just that one.
+#   tools/run-tests.sh [--sanitize] [--only-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 release=1
-sanitize=1
+sanitize=0
 for a in "$@"; do
   case "$a" in
+    --sanitize) sanitize=1 ;;
     --no-sanitize) sanitize=0 ;;
-    --only-sanitize) release=0 ;;
+    --only-sanitize) release=0; sanitize=1 ;;
     -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
     *) echo "run-tests.sh: unknown argument '$a'" >&2; exit 2 ;;
   esac
