@@ -17,6 +17,13 @@
 #include "rsc/geometry/support.h"
 #include "test_support.h"
 
+// Under -DRSC_SANITIZE=ON, UBSan's vptr check rejects downcasts inside CGAL's
+// arrangements, which the support-surface code uses (a known false positive;
+// tests/data/support/ubsan.supp). The runtime reads this hook; otherwise unused.
+extern "C" const char* __ubsan_default_options() {
+  return "suppressions=" RSC_TEST_DATA_DIR "/support/ubsan.supp";
+}
+
 namespace rsc {
 namespace {
 

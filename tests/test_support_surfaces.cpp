@@ -5,7 +5,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -15,6 +14,13 @@
 #include "rsc/geometry/pose.h"
 #include "rsc/geometry/support.h"
 #include "test_support.h"
+
+// Under -DRSC_SANITIZE=ON, UBSan's vptr check rejects downcasts inside CGAL's
+// arrangements, which the support-surface code uses (a known false positive;
+// tests/data/support/ubsan.supp). The runtime reads this hook; otherwise unused.
+extern "C" const char* __ubsan_default_options() {
+  return "suppressions=" RSC_TEST_DATA_DIR "/support/ubsan.supp";
+}
 
 namespace rsc {
 namespace {
@@ -496,18 +502,32 @@ std::map<std::string, SdfBox> sdfCollisionBoxes(const std::filesystem::path& sdf
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string sdf = ss.str();
-  const std::regex collision(
-      R"re(<collision name="([^"]+)">\s*<pose>([^<]*)</pose>\s*<geometry>\s*<box>\s*<size>([^<]*)</size>)re");
+  // Text between `open` and `close` inside [from, to), or "" if absent.
+  auto between = [&](const std::string& open, const std::string& close, std::size_t from,
+                     std::size_t to) {
+    const std::size_t a = sdf.find(open, from);
+    if (a == std::string::npos || a >= to) return std::string();
+    const std::size_t b = sdf.find(close, a + open.size());
+    if (b == std::string::npos || b > to) return std::string();
+    return sdf.substr(a + open.size(), b - a - open.size());
+  };
   std::map<std::string, SdfBox> boxes;
-  for (auto it = std::sregex_iterator(sdf.begin(), sdf.end(), collision);
-       it != std::sregex_iterator(); ++it) {
-    std::istringstream pose((*it)[2].str()), size((*it)[3].str());
+  const std::string tag = "<collision name=\"";
+  for (std::size_t at = sdf.find(tag); at != std::string::npos; at = sdf.find(tag, at + 1)) {
+    const std::size_t end = sdf.find("</collision>", at);
+    if (end == std::string::npos) break;
+    const std::string name = between(tag, "\"", at, end);
+    const std::string pose_text = between("<pose>", "</pose>", at, end);
+    const std::string box_text = between("<box>", "</box>", at, end);
+    const std::string size_text = between("<size>", "</size>", at, end);
+    if (name.empty() || box_text.empty() || size_text.empty()) continue;  // boxes only
+    std::istringstream pose(pose_text.empty() ? "0 0 0 0 0 0" : pose_text), size(size_text);
     Eigen::Vector3d xyz, rpy;
     SdfBox b;
     pose >> xyz.x() >> xyz.y() >> xyz.z() >> rpy.x() >> rpy.y() >> rpy.z();
     size >> b.size.x() >> b.size.y() >> b.size.z();
     b.X_MB = poseFromXyzRpy(xyz, rpy);
-    boxes[(*it)[1].str()] = b;
+    boxes[name] = b;
   }
   return boxes;
 }
