@@ -1,17 +1,16 @@
 // TriangleMesh: measures, primitives, cleaning, validation, writers and
 // loadMesh over every format, the bad-input corpus and the third-party fixtures.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/mesh.h"
@@ -56,6 +55,15 @@ TriangleMesh unwelded(const TriangleMesh& m) {
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Text of the first <tag>...</tag> at or after `from`.
+std::string textOf(const std::string& xml, const std::string& tag, std::size_t from) {
+  const std::size_t open = xml.find("<" + tag + ">", from);
+  if (open == std::string::npos) return {};
+  const std::size_t start = open + tag.size() + 2;
+  const std::size_t close = xml.find("</" + tag + ">", start);
+  return close == std::string::npos ? std::string() : xml.substr(start, close - start);
 }
 
 Eigen::Vector3d parseVector3(const std::string& s) {
@@ -185,11 +193,11 @@ TEST(MeshClean, DropsDegenerateAndDuplicateFaces) {
   TriangleMesh m = makeBox({1, 1, 1});
   // Vertex 8: midpoint of edge 0-1, so face (0, 8, 1) has zero area.
   m.vertices.push_back(0.5 * (m.vertices[0] + m.vertices[1]));
-  m.triangles.push_back({0, 0, 1});                    // repeated index
-  m.triangles.push_back({0, 8, 1});                    // zero area
+  m.triangles.push_back({0, 0, 1});  // repeated index
+  m.triangles.push_back({0, 8, 1});  // zero area
   const auto t3 = m.triangles[3], t5 = m.triangles[5];
-  m.triangles.push_back({t3[1], t3[2], t3[0]});        // same face, rotated
-  m.triangles.push_back({t5[0], t5[2], t5[1]});        // same face, reversed
+  m.triangles.push_back({t3[1], t3[2], t3[0]});  // same face, rotated
+  m.triangles.push_back({t5[0], t5[2], t5[1]});  // same face, reversed
   const MeshCleanReport r = cleanMesh(m);
   EXPECT_EQ(r.degenerate_faces, 2);
   EXPECT_EQ(r.duplicate_faces, 2);
@@ -278,7 +286,8 @@ TEST(MeshClean, HashGridWeldMatchesBruteForce) {
   TriangleMesh m;
   for (int c = 0; c < 300; ++c) {
     const Eigen::Vector3d p(centre(rng), centre(rng), centre(rng));
-    for (int k = 0; k < 4; ++k) m.vertices.push_back(p + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)));
+    for (int k = 0; k < 4; ++k)
+      m.vertices.push_back(p + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)));
   }
   std::shuffle(m.vertices.begin(), m.vertices.end(), rng);
   const int n = static_cast<int>(m.vertices.size());
@@ -289,8 +298,10 @@ TEST(MeshClean, HashGridWeldMatchesBruteForce) {
   for (int i = 0; i < n; ++i) {
     bool near = false;
     for (int j : kept) near = near || (m.vertices[i] - m.vertices[j]).norm() <= tol;
-    if (near) ++expected_welds;
-    else kept.push_back(i);
+    if (near)
+      ++expected_welds;
+    else
+      kept.push_back(i);
   }
   MeshCleanOptions opt;
   opt.weld_tolerance = tol;
@@ -325,7 +336,8 @@ TEST(MeshValidate, RejectsUnusableMeshes) {
                    "empty.obj: mesh has no triangles");
   TriangleMesh bad_index = makeBox({1, 1, 1});
   bad_index.triangles[4][2] = 8;
-  EXPECT_THROW_MSG(validateMesh(bad_index, "idx.obj"), InputError, "idx.obj: face 4: vertex index 8 out of range");
+  EXPECT_THROW_MSG(validateMesh(bad_index, "idx.obj"), InputError,
+                   "idx.obj: face 4: vertex index 8 out of range");
   TriangleMesh negative = makeBox({1, 1, 1});
   negative.triangles[0][0] = -1;
   EXPECT_THROW_MSG(validateMesh(negative, "neg.obj"), InputError, "out of range");
@@ -374,7 +386,8 @@ TEST(MeshIo, ObjRoundTripKeepsGeometry) {
 
 TEST(MeshIo, BinaryStlRoundTripWeldsBack) {
   const fs::path dir = test::tempDir("mesh_stl");
-  const TriangleMesh box = makeBox({0.1, 0.2, 0.3}).transformed(poseFromXyzRpy({1, 0, 0}, {0, 0, 0.5}));
+  const TriangleMesh box =
+      makeBox({0.1, 0.2, 0.3}).transformed(poseFromXyzRpy({1, 0, 0}, {0, 0, 0.5}));
   writeBinaryStl(dir / "b.stl", box);
   EXPECT_EQ(fs::file_size(dir / "b.stl"), 84u + 50u * 12u);
   MeshCleanReport r;
@@ -402,8 +415,7 @@ TEST(MeshIo, BinaryStlRoundTripWeldsBack) {
 TEST(MeshIo, WritersReportFailure) {
   const fs::path missing_dir = test::tempDir("mesh_wfail") / "no" / "such" / "dir";
   EXPECT_THROW_MSG(writeObj(missing_dir / "x.obj", makeBox({1, 1, 1})), InputError, "x.obj");
-  EXPECT_THROW_MSG(writeBinaryStl(missing_dir / "x.stl", makeBox({1, 1, 1})), InputError,
-                   "x.stl");
+  EXPECT_THROW_MSG(writeBinaryStl(missing_dir / "x.stl", makeBox({1, 1, 1})), InputError, "x.stl");
   fs::remove_all(test::tempDir("mesh_wfail"));
 }
 
@@ -451,7 +463,8 @@ TEST(MeshIo, GltfWithEmbeddedBufferAppliesNodeTransform) {
 
 TEST(MeshIo, ColladaUnitAppliedUpAxisIgnored) {
   // 10 x 20 x 30 cm box at x = 5 cm, declared Y_UP: ROS keeps z as it is.
-  for (const char* name : {"box_cm_yup.dae", "box_missing_texture.dae", "box_image_no_source.dae"}) {
+  for (const char* name :
+       {"box_cm_yup.dae", "box_missing_texture.dae", "box_image_no_source.dae"}) {
     SCOPED_TRACE(name);
     MeshCleanReport r;
     const TriangleMesh m = loadMesh(meshData(name), {}, &r);
@@ -465,8 +478,7 @@ TEST(MeshIo, ColladaUnitAppliedUpAxisIgnored) {
   // options.scale comes after the unit.
   MeshLoadOptions opt;
   opt.scale = {10, 10, 10};
-  expectBoxNear(loadMesh(meshData("box_cm_yup.dae"), opt).bounds(), {0.5, 0, 0}, {1.5, 2, 3},
-                1e-6);
+  expectBoxNear(loadMesh(meshData("box_cm_yup.dae"), opt).bounds(), {0.5, 0, 0}, {1.5, 2, 3}, 1e-6);
 }
 
 TEST(MeshIo, ObjWithMissingMaterialLoads) {
@@ -563,16 +575,11 @@ TEST(MeshFixtures, CafeTableTopMatchesItsSdf) {
   const fs::path model = fixtures / "objects/gazebo_models/cafe_table";
   const std::string sdf = readText(model / "model.sdf");
   // The collision box "surface": its pose z plus half its height is the top.
-  const std::smatch m = [&] {
-    std::smatch out;
-    const std::regex re(
-        "<collision name=\"surface\">\\s*<pose>([^<]*)</pose>[\\s\\S]*?<size>([^<]*)</size>");
-    EXPECT_TRUE(std::regex_search(sdf, out, re));
-    return out;
-  }();
-  ASSERT_EQ(m.size(), 3u);
-  const Eigen::Vector3d pose_xyz = parseVector3(m[1].str());
-  const Eigen::Vector3d size = parseVector3(m[2].str());
+  const std::size_t surface = sdf.find("<collision name=\"surface\">");
+  ASSERT_NE(surface, std::string::npos);
+  const Eigen::Vector3d pose_xyz = parseVector3(textOf(sdf, "pose", surface));
+  const Eigen::Vector3d size = parseVector3(textOf(sdf, "size", surface));
+  ASSERT_GT(size.z(), 0.0);
   const double top = pose_xyz.z() + 0.5 * size.z();
   // The visual mesh is used unscaled and without a pose.
   const std::size_t visual = sdf.find("<visual");
@@ -615,11 +622,18 @@ TEST(MeshFixtures, PumaStlInInchesScalesToMetres) {
   RSC_REQUIRE_FIXTURES(fixtures);
   const fs::path root = fixtures / "robots/puma560_description";
   const std::string urdf = readText(root / "urdf/puma560_robot.urdf");
-  const std::regex re("meshes/(puma_link[0-9]\\.stl)\"\\s+scale=\"([^\"]*)\"");
   int checked = 0;
-  for (std::sregex_iterator it(urdf.begin(), urdf.end(), re), end; it != end; ++it) {
-    const std::string file = (*it)[1].str();
-    const Eigen::Vector3d scale = parseVector3((*it)[2].str());
+  // Each visual: <mesh filename=".../meshes/puma_linkN.stl" scale="sx sy sz"/>.
+  for (std::size_t at = urdf.find("meshes/puma_link"); at != std::string::npos;
+       at = urdf.find("meshes/puma_link", at + 1)) {
+    const std::size_t name_end = urdf.find('"', at);
+    const std::size_t tag_end = urdf.find("/>", at);
+    const std::size_t scale_at = urdf.find("scale=\"", at);
+    ASSERT_TRUE(name_end != std::string::npos && scale_at != std::string::npos &&
+                scale_at < tag_end);
+    const std::string file = urdf.substr(at + 7, name_end - at - 7);
+    const std::size_t scale_end = urdf.find('"', scale_at + 7);
+    const Eigen::Vector3d scale = parseVector3(urdf.substr(scale_at + 7, scale_end - scale_at - 7));
     SCOPED_TRACE(file);
     EXPECT_NEAR(scale.x(), 0.0254, 1e-12);
     const TriangleMesh raw = loadMesh(root / "meshes" / file);

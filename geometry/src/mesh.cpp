@@ -19,6 +19,7 @@
 #include <unordered_set>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 
 namespace rsc {
 namespace {
@@ -75,31 +76,6 @@ std::int64_t cellCoord(double v, double h) {
   if (!(c > -kLimit)) return static_cast<std::int64_t>(-kLimit);
   if (!(c < kLimit)) return static_cast<std::int64_t>(kLimit);
   return static_cast<std::int64_t>(c);
-}
-
-// Writes `bytes` to a temp file beside `path`, then renames it into place, so a
-// reader never sees a half-written file.
-void writeAtomically(const std::filesystem::path& path, const std::string& bytes) {
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string(), "cannot open temporary file for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string(), "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw InputError(path.string(), "cannot rename temporary file into place: " + ec.message());
-  }
 }
 
 void putU32(std::string& s, std::uint32_t v) {
@@ -159,8 +135,7 @@ Eigen::Vector3d TriangleMesh::centroid() const {
     double six_v = 0.0;
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
     for (const auto& t : triangles) {
-      const Eigen::Vector3d a = vertices[t[0]] - o, b = vertices[t[1]] - o,
-                            c = vertices[t[2]] - o;
+      const Eigen::Vector3d a = vertices[t[0]] - o, b = vertices[t[1]] - o, c = vertices[t[2]] - o;
       const double w = a.dot(b.cross(c));
       six_v += w;
       moment += w * (a + b + c) / 4.0;
@@ -372,8 +347,10 @@ MeshCleanReport cleanMesh(TriangleMesh& mesh, const MeshCleanOptions& options) {
     if (!in_range) {
       // Out-of-range indices are pushed past the end so validateMesh still sees them.
       for (int& v : t) {
-        if (v >= 0 && v < n) v = new_index[v];
-        else v = v < 0 ? v : static_cast<int>(verts.size()) + (v - n);
+        if (v >= 0 && v < n)
+          v = new_index[v];
+        else
+          v = v < 0 ? v : static_cast<int>(verts.size()) + (v - n);
       }
       any_out_of_range = true;
       continue;
@@ -474,8 +451,8 @@ void validateMesh(const TriangleMesh& mesh, const std::string& source) {
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!mesh.vertices[i].allFinite()) {
       std::ostringstream os;
-      os << "non-finite vertex coordinate (" << mesh.vertices[i].x() << ", "
-         << mesh.vertices[i].y() << ", " << mesh.vertices[i].z() << ")";
+      os << "non-finite vertex coordinate (" << mesh.vertices[i].x() << ", " << mesh.vertices[i].y()
+         << ", " << mesh.vertices[i].z() << ")";
       throw InputError(source, os.str(), -1, "vertex " + std::to_string(i));
     }
   }
@@ -497,7 +474,7 @@ void writeObj(const std::filesystem::path& path, const TriangleMesh& mesh) {
     std::snprintf(buf, sizeof buf, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
     out += buf;
   }
-  writeAtomically(path, out);
+  writeFileAtomically(path, out);
 }
 
 void writeBinaryStl(const std::filesystem::path& path, const TriangleMesh& mesh) {
@@ -524,7 +501,7 @@ void writeBinaryStl(const std::filesystem::path& path, const TriangleMesh& mesh)
     }
     putU16(out, 0);
   }
-  writeAtomically(path, out);
+  writeFileAtomically(path, out);
 }
 
 // ---------------------------------------------------------------------------
@@ -580,15 +557,14 @@ TriangleMesh makeSphere(double radius, int subdivisions) {
   subdivisions = std::clamp(subdivisions, 0, 7);
   const double p = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> v = {
-      {-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-      {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1},
+      {-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+      {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1},
   };
   for (auto& x : v) x.normalize();
   std::vector<std::array<int, 3>> f = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-      {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-      {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-      {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1},
   };
   for (int s = 0; s < subdivisions; ++s) {
     std::unordered_map<std::uint64_t, int> midpoint;

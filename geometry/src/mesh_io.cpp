@@ -1,5 +1,10 @@
 // loadMesh: every format assimp reads, merged into one TriangleMesh in metres.
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -11,11 +16,6 @@
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <assimp/Importer.hpp>
-#include <assimp/config.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/mesh.h"
@@ -131,8 +131,7 @@ void checkAsciiStl(const std::string& file, const std::string& bytes) {
         const bool have = next(&number);
         if (!have || !isNumber(number.text)) {
           throw InputError(file,
-                           "ASCII STL: expected three numbers after '" + std::string(t.text) +
-                               "'",
+                           "ASCII STL: expected three numbers after '" + std::string(t.text) + "'",
                            have ? number.line : t.line);
         }
       }
@@ -178,8 +177,8 @@ void checkStl(const std::string& file, const std::string& bytes) {
                                " triangles (" + std::to_string(needed) + " bytes), file has " +
                                std::to_string(bytes.size()) + " bytes");
   }
-  throw InputError(file, "binary STL: header declares " + std::to_string(count) +
-                             " triangles (" + std::to_string(needed) + " bytes), file has " +
+  throw InputError(file, "binary STL: header declares " + std::to_string(count) + " triangles (" +
+                             std::to_string(needed) + " bytes), file has " +
                              std::to_string(bytes.size() - needed) + " bytes more");
 }
 
@@ -190,10 +189,9 @@ void checkStl(const std::string& file, const std::string& bytes) {
 
 int plyTypeSize(std::string_view type) {
   static const std::pair<const char*, int> kTypes[] = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},
-      {"ushort", 2}, {"int16", 2},  {"uint16", 2},  {"int", 4},     {"uint", 4},
-      {"int32", 4},  {"uint32", 4}, {"float", 4},   {"float32", 4}, {"double", 8},
-      {"float64", 8},
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},   {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},    {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8},
   };
   for (const auto& [name, size] : kTypes) {
     if (type == name) return size;
@@ -221,8 +219,8 @@ bool readPlyCount(const unsigned char* p, std::string_view type, bool big_endian
     const int b = big_endian ? i : size - 1 - i;
     u = (u << 8) | p[b];
   }
-  const bool is_signed = type == "char" || type == "int8" || type == "short" ||
-                         type == "int16" || type == "int" || type == "int32";
+  const bool is_signed = type == "char" || type == "int8" || type == "short" || type == "int16" ||
+                         type == "int" || type == "int32";
   if (type == "float" || type == "float32" || type == "double" || type == "float64") {
     return false;  // a list count must be an integer
   }
@@ -262,8 +260,7 @@ void checkPly(const std::string& file, const std::string& bytes) {
     if (key == "format") {
       if (tok.size() < 2) throw InputError(file, "PLY: bad format line", line_no);
       format = std::string(tok[1].text);
-      if (format != "ascii" && format != "binary_little_endian" &&
-          format != "binary_big_endian") {
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
         throw InputError(file, "PLY: unknown format '" + format + "'", line_no);
       }
     } else if (key == "element") {
@@ -309,8 +306,7 @@ void checkPly(const std::string& file, const std::string& bytes) {
         do {
           if (!nextLine(&line)) {
             throw InputError(file, "PLY: file ends after " + std::to_string(e) + " of " +
-                                       std::to_string(el.count) + " '" + el.name +
-                                       "' entries");
+                                       std::to_string(el.count) + " '" + el.name + "' entries");
           }
         } while (line.find_first_not_of(" \t") == std::string::npos);
         const std::vector<Token> tok = tokenize(line);
@@ -319,10 +315,10 @@ void checkPly(const std::string& file, const std::string& bytes) {
           std::uint64_t n = 1;
           if (!prop.count_type.empty()) {
             double c = -1;
-            if (k >= tok.size() || !isNumber(tok[k].text, &c) || c < 0 ||
-                c != std::floor(c) || c > 1e9) {
-              throw InputError(file, "PLY: bad list count", line_no, el.name + " " +
-                                                                     std::to_string(e));
+            if (k >= tok.size() || !isNumber(tok[k].text, &c) || c < 0 || c != std::floor(c) ||
+                c > 1e9) {
+              throw InputError(file, "PLY: bad list count", line_no,
+                               el.name + " " + std::to_string(e));
             }
             n = static_cast<std::uint64_t>(c);
             ++k;
@@ -333,17 +329,15 @@ void checkPly(const std::string& file, const std::string& bytes) {
           }
           for (std::uint64_t j = 0; j < n; ++j, ++k) {
             if (k >= tok.size() || !isNumber(tok[k].text)) {
-              throw InputError(file,
-                               "PLY: expected a number for property '" + prop.name + "'",
+              throw InputError(file, "PLY: expected a number for property '" + prop.name + "'",
                                line_no, el.name + " " + std::to_string(e));
             }
           }
         }
         if (k != tok.size()) {
-          throw InputError(file,
-                           "PLY: " + std::to_string(tok.size()) + " values, expected " +
-                               std::to_string(k),
-                           line_no, el.name + " " + std::to_string(e));
+          throw InputError(
+              file, "PLY: " + std::to_string(tok.size()) + " values, expected " + std::to_string(k),
+              line_no, el.name + " " + std::to_string(e));
         }
       }
     }
@@ -557,9 +551,8 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
             tri[k] = idx < am->mNumVertices ? offset + static_cast<int>(idx) : -1;
           }
           if (tri[0] < 0 || tri[1] < 0 || tri[2] < 0) {
-            throw InputError(file,
-                             "vertex index out of range in mesh " + std::to_string(index),
-                             -1, "face " + std::to_string(f));
+            throw InputError(file, "vertex index out of range in mesh " + std::to_string(index), -1,
+                             "face " + std::to_string(f));
           }
           if (mirror) std::swap(tri[1], tri[2]);
           mesh.triangles.push_back(tri);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 
 namespace rsc {
 namespace {
@@ -177,25 +178,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
 
 void writePlan(const std::filesystem::path& path, const Plan& plan,
                const PlanWriteOptions& options) {
-  const std::string text = planToJson(plan, options);
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string(), "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string(), "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string(), "cannot rename temporary file into place");
-  }
+  writeFileAtomically(path, planToJson(plan, options));
 }
 
 Plan readPlan(const std::filesystem::path& path) {

@@ -16,6 +16,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/preprocess/preprocess.h"
 
@@ -49,18 +50,6 @@ nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts
   }
   j["timings"] = a.timings;
   return j;
-}
-
-void writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw rsc::InputError(path.string(), "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) throw rsc::InputError(path.string(), "write failed");
-  }
-  fs::rename(tmp, path);
 }
 
 }  // namespace
@@ -108,7 +97,7 @@ int main(int argc, char** argv) {
         const rsc::SceneArtifacts existing = rsc::loadArtifacts(out, scene);
         if (rsc::computeFingerprint(scene, params) == existing.fingerprint) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
-          if (!report_path.empty()) writeTextAtomic(report_path, report(scene, existing).dump(2) + "\n");
+          if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, existing).dump(2) + "\n");
           return rsc::kExitOk;
         }
       } catch (const rsc::CacheError&) {
@@ -141,7 +130,7 @@ int main(int argc, char** argv) {
       for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
       std::printf("  (total %.3f)\n", elapsed());
     }
-    if (!report_path.empty()) writeTextAtomic(report_path, report(scene, a).dump(2) + "\n");
+    if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, a).dump(2) + "\n");
     return rsc::kExitOk;
   } catch (const rsc::InputError& e) {
     std::fprintf(stderr, "rsc-preprocess: %s\n", e.what());
