@@ -7,6 +7,7 @@
 // SweptVolumeSet::intersects is cross-checked the same way (exact distance
 // between convex polytopes).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <chrono>
 #include <iostream>
@@ -252,11 +253,11 @@ std::string randomOrigin(std::mt19937& rng, double reach) {
   return "<origin xyz=\"" + vec(xyz) + "\" rpy=\"" + vec(rpy) + "\"/>";
 }
 
-std::string randomCollision(std::mt19937& rng) {
+std::string randomCollision(std::mt19937& rng, bool boxes_only) {
   std::ostringstream os;
   os << std::setprecision(17) << "<collision>" << randomOrigin(rng, 0.2) << "<geometry>";
   // Mostly boxes: tessellated spheres and cylinders have many hull vertices.
-  switch (std::discrete_distribution<int>({7, 2, 1})(rng)) {
+  switch (boxes_only ? 0 : std::discrete_distribution<int>({7, 2, 1})(rng)) {
     case 0:
       os << "<box size=\"" << uniform(rng, 0.02, 0.3) << " " << uniform(rng, 0.02, 0.3) << " "
          << uniform(rng, 0.02, 0.3) << "\"/>";
@@ -274,7 +275,7 @@ std::string randomCollision(std::mt19937& rng) {
 
 // 2-7 moving joints (revolute, prismatic, continuous; sometimes a fixed joint
 // in between), random axes and origins, links with 0-2 primitives each.
-std::string randomChainUrdf(std::mt19937& rng) {
+std::string randomChainUrdf(std::mt19937& rng, bool boxes_only = false) {
   const int moving = uniformInt(rng, 2, 7);
   std::vector<std::string> types;
   for (int i = 0; i < moving; ++i) {
@@ -287,7 +288,7 @@ std::string randomChainUrdf(std::mt19937& rng) {
   for (size_t l = 0; l <= types.size(); ++l) {
     os << "<link name=\"l" << l << "\">";
     const int shapes = l == 0 ? 1 : uniformInt(rng, 0, 9) == 0 ? 0 : uniformInt(rng, 1, 2);
-    for (int s = 0; s < shapes; ++s) os << randomCollision(rng);
+    for (int s = 0; s < shapes; ++s) os << randomCollision(rng, boxes_only);
     os << "</link>\n";
   }
   for (size_t j = 0; j < types.size(); ++j) {
@@ -509,8 +510,7 @@ class UnionCheck {
   Eigen::MatrixXd D_;
 };
 
-// Disabled for now: its 10^4 cases take longer than the CI budget; see the issue note.
-TEST(SweptVolume, DISABLED_DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
+TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
   const std::uint32_t seed = 20070410;
   std::mt19937 rng(seed);
   const auto dir = test::tempDir("swept_volume_chains");
@@ -640,8 +640,334 @@ TEST(SweptVolume, DISABLED_DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) 
   // the inflation.
   EXPECT_GT(check.by_chord, 0);
   EXPECT_GT(check.by_hull, 10000);
-  EXPECT_GT(check.worst_ratio, 0.05);
+  EXPECT_GT(check.worst_ratio, 0.5);
   if (failures == 0) std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------
+// SweptVolumeSet against the exact polytope distance.
+
+// Loads a random chain (boxes only, so that hulls stay small) from `dir`.
+RobotModel loadRandomChain(std::mt19937& rng, const std::filesystem::path& dir, int index) {
+  const auto path = dir / ("set_chain_" + std::to_string(index) + ".urdf");
+  std::ofstream(path) << randomChainUrdf(rng, true);
+  return RobotModel::loadUrdf(path);
+}
+
+Pose randomPose(std::mt19937& rng, const Vec3& p) {
+  return poseFromXyzRpy(p, Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -M_PI / 2, M_PI / 2),
+                                uniform(rng, -M_PI, M_PI)));
+}
+
+std::vector<Vec3> placed(const TriangleMesh& mesh, const Pose& X) {
+  std::vector<Vec3> out;
+  for (const auto& v : mesh.vertices) out.push_back(X * v);
+  return out;
+}
+
+// Smallest (exact distance - inflation) of the placed query over every volume,
+// and whether every volume's value is farther than `band` from 0.
+struct Margin {
+  double min = kInf;
+  bool decided = true;
+};
+
+Margin exactMargin(const std::vector<Polytope>& hulls, const std::vector<SweptHull>& vols,
+                   const Polytope& query, double band) {
+  Margin m;
+  for (size_t i = 0; i < vols.size(); ++i) {
+    const double infl = vols[i].inflation;
+    // Far apart boxes decide without the polytope distance.
+    if (boxDistance(query.box, hulls[i].box) > infl + 1e-3) continue;
+    const double margin = polytopeDistance(query, hulls[i]) - infl;
+    m.min = std::min(m.min, margin);
+    if (std::abs(margin) <= band) m.decided = false;
+  }
+  return m;
+}
+
+TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
+  const std::uint32_t seed = 4072007;
+  std::mt19937 rng(seed);
+  const auto dir = test::tempDir("swept_volume_set");
+  constexpr double kBand = 1e-6;
+  int decided = 0, hits = 0, misses = 0, near = 0, failures = 0, placements = 0;
+  for (int chain = 0; chain < 12 && failures < 10; ++chain) {
+    RobotModel robot = loadRandomChain(rng, dir, chain);
+    const std::vector<LinkArtifacts> links = computeLinkArtifacts(robot);
+    SweepOptions sopt;
+    sopt.max_inflation = std::uniform_real_distribution<double>(0.005, 0.05)(rng);
+    sopt.max_subdivisions = 8;
+    const SweepBuilder builder(robot, links, sopt);
+    std::vector<Eigen::VectorXd> path{randomConfig(robot, rng)};
+    path.push_back(randomNext(robot, path.back(), rng));
+    const TriangleMesh held = makeBox(Vec3(0.1, 0.06, 0.04)).transformed(randomPose(rng, Vec3(0, 0, 0.1)));
+    std::vector<SweptHull> vols;
+    builder.sweepPath(path, chain % 2 ? &held : nullptr, vols);
+    ASSERT_FALSE(vols.empty());
+    std::vector<Polytope> hulls;
+    for (const auto& v : vols) hulls.push_back(makePolytope(v.points));
+
+    SweptVolumeSet set;
+    set.add(vols);
+    ASSERT_EQ(set.size(), vols.size());
+    // Convex query meshes; the set uses the convex hull of their vertices.
+    const std::vector<TriangleMesh> queries = {makeBox(Vec3(0.02, 0.02, 0.02)), makeBox(Vec3(0.2, 0.05, 0.1)),
+                                               convexHull(makeCylinder(0.04, 0.15, 12))};
+    std::vector<int> ids;
+    for (const auto& q : queries) ids.push_back(set.addQueryMesh(q));
+
+    for (int k = 0; k < 150 && failures < 10; ++k) {
+      const int qi = k % 3;
+      // Around a random point of a random volume, at distances from deep
+      // inside to clearly outside.
+      const SweptHull& target = vols[uniformInt(rng, 0, static_cast<int>(vols.size()) - 1)];
+      const Vec3 anchor = target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
+      const double spread = std::array<double, 5>{0.005, 0.03, 0.1, 0.3, 0.6}[uniformInt(rng, 0, 4)];
+      const Pose X = randomPose(rng, anchor + spread * randomUnit(rng) * uniform(rng, 0, 2));
+      const Polytope Q = makePolytope(placed(queries[qi], X));
+      const Margin m = exactMargin(hulls, vols, Q, kBand);
+      ++placements;
+      if (!m.decided) {
+        ++near;
+        continue;
+      }
+      ++decided;
+      const bool expected = m.min < 0;
+      (expected ? hits : misses) += 1;
+      const bool got = set.intersects(ids[qi], X);
+      if (got != expected) {
+        ++failures;
+        ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", placement " << k << ", query " << qi
+                      << ": intersects() = " << got << " but the exact distance is "
+                      << (m.min < 0 ? "inside" : "outside") << " the inflation by " << std::abs(m.min)
+                      << " m\nX_W translation " << X.translation().transpose() << "\nX_W rotation\n"
+                      << X.linear();
+      }
+    }
+  }
+  std::cout << "[ info ] seed " << seed << ": " << placements << " placements, " << decided << " decided ("
+            << hits << " intersecting, " << misses << " apart), " << near << " within " << kBand
+            << " m of an inflated boundary\n";
+  EXPECT_GE(decided, 1000);
+  EXPECT_GE(hits, 200);
+  EXPECT_GE(misses, 200);
+  if (failures == 0) std::filesystem::remove_all(dir);
+}
+
+// Near the boundary: the query is slid along a line until its exact margin
+// to the nearest inflated hull is a chosen value, from 1e-5 to 5e-3 m either
+// side. intersects() must say "overlap" for every negative margin and "apart"
+// for every positive one.
+TEST(SweptVolumeSet, IntersectsResolvesOverlapsNearTheInflatedBoundary) {
+  const std::uint32_t seed = 1807;
+  std::mt19937 rng(seed);
+  const auto dir = test::tempDir("swept_volume_set_near");
+  int checked = 0, failures = 0;
+  double worst_missed_overlap = 0.0, worst_false_overlap = 0.0;
+  for (int chain = 0; chain < 6; ++chain) {
+    RobotModel robot = loadRandomChain(rng, dir, chain);
+    const std::vector<LinkArtifacts> links = computeLinkArtifacts(robot);
+    const SweepBuilder builder(robot, links, SweepOptions{0.02, 4});
+    std::vector<Eigen::VectorXd> path{randomConfig(robot, rng)};
+    path.push_back(randomNext(robot, path.back(), rng));
+    std::vector<SweptHull> vols;
+    builder.sweepPath(path, nullptr, vols);
+    std::vector<Polytope> hulls;
+    for (const auto& v : vols) hulls.push_back(makePolytope(v.points));
+    SweptVolumeSet set;
+    set.add(vols);
+    const TriangleMesh query = makeBox(Vec3(0.03, 0.02, 0.01));
+    const int id = set.addQueryMesh(query);
+    for (int k = 0; k < 40; ++k) {
+      // From far outside towards a point of a volume.
+      const SweptHull& target = vols[uniformInt(rng, 0, static_cast<int>(vols.size()) - 1)];
+      const Vec3 goal = target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
+      const Vec3 dir_out = randomUnit(rng);
+      const Pose R = randomPose(rng, Vec3::Zero());
+      auto poseAt = [&](double t) {
+        Pose X = R;
+        X.translation() = goal + t * dir_out;
+        return X;
+      };
+      auto marginAt = [&](double t) {
+        return exactMargin(hulls, vols, makePolytope(placed(query, poseAt(t))), 0.0).min;
+      };
+      double lo = 0.0, hi = 3.0;  // margin(lo) < 0 < margin(hi)
+      if (!(marginAt(lo) < 0) || !(marginAt(hi) > 0)) continue;
+      for (int it = 0; it < 48; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (marginAt(mid) < 0 ? lo : hi) = mid;
+      }
+      // The margin grows at most one-for-one with t (|dir_out| = 1), so a
+      // step of delta beyond the boundary moves the margin by at most delta;
+      // the exact margin is recomputed and is what decides.
+      for (double delta : {1e-5, 1e-4, 1e-3, 5e-3}) {
+        for (double sign : {-1.0, 1.0}) {
+          double t = sign < 0 ? lo - delta : hi + delta;
+          if (t < 0) continue;
+          const double margin = marginAt(t);
+          if (std::abs(margin) < 1e-6) continue;
+          ++checked;
+          const bool got = set.intersects(id, poseAt(t));
+          if (got != (margin < 0)) {
+            if (margin < 0) worst_missed_overlap = std::max(worst_missed_overlap, -margin);
+            else worst_false_overlap = std::max(worst_false_overlap, margin);
+            if (++failures <= 5)
+              ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", line " << k << ": intersects() = "
+                            << got << " for a query whose exact margin to the inflated hulls is " << margin
+                            << " m (negative: overlapping); translation " << poseAt(t).translation().transpose();
+          }
+        }
+      }
+    }
+  }
+  std::cout << "[ info ] seed " << seed << ": " << checked << " near-boundary placements, " << failures
+            << " wrong; largest overlap reported apart " << worst_missed_overlap
+            << " m, largest gap reported overlapping " << worst_false_overlap << " m\n";
+  EXPECT_GE(checked, 500);
+  if (failures == 0) std::filesystem::remove_all(dir);
+}
+
+// The planar arm of the paper's Fig. 7 sweeping two paths on opposite sides.
+class PlanarSweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    robot_ = RobotModel::loadUrdf(test::scenesDir() / "planar_cubicle" / "robot" / "planar3.urdf");
+    links_ = computeLinkArtifacts(robot_);
+    const SweepBuilder builder(robot_, links_, SweepOptions{0.02, 16});
+    Eigen::VectorXd a(3), b(3), c(3), d(3);
+    a << -0.2, 0.3, 0.3;
+    b << 0.2, 0.1, -0.2;
+    c << M_PI - 0.2, 0.3, 0.3;
+    d << M_PI - 0.1, -0.2, 0.4;
+    builder.sweepPath({a, b}, nullptr, path_a_);
+    builder.sweepPath({c, d}, nullptr, path_b_);
+    ASSERT_FALSE(path_a_.empty());
+    ASSERT_FALSE(path_b_.empty());
+    for (const auto& v : path_a_) hulls_a_.push_back(makePolytope(v.points));
+    for (const auto& v : path_b_) hulls_b_.push_back(makePolytope(v.points));
+  }
+
+  // The volume of `vols` with the largest inflation.
+  static size_t mostInflated(const std::vector<SweptHull>& vols) {
+    size_t best = 0;
+    for (size_t i = 0; i < vols.size(); ++i)
+      if (vols[i].inflation > vols[best].inflation) best = i;
+    return best;
+  }
+
+  // A pose for the query (a small cube) centred `dist` outside the plain
+  // hull of volume i of `vols`, straight out from the middle of its largest face.
+  static Pose outsideFace(const Polytope& P, double dist) {
+    size_t best = 0;
+    double best_area = -1;
+    for (size_t f = 0; f < P.mesh.triangles.size(); ++f) {
+      const auto& t = P.mesh.triangles[f];
+      const double area = (P.mesh.vertices[t[1]] - P.mesh.vertices[t[0]])
+                              .cross(P.mesh.vertices[t[2]] - P.mesh.vertices[t[0]])
+                              .norm();
+      if (area > best_area) best_area = area, best = f;
+    }
+    const auto& t = P.mesh.triangles[best];
+    const Vec3 c = (P.mesh.vertices[t[0]] + P.mesh.vertices[t[1]] + P.mesh.vertices[t[2]]) / 3.0;
+    Pose X = Pose::Identity();
+    X.translation() = c + P.normal[best] * dist;
+    return X;
+  }
+
+  RobotModel robot_;
+  std::vector<LinkArtifacts> links_;
+  std::vector<SweptHull> path_a_, path_b_;
+  std::vector<Polytope> hulls_a_, hulls_b_;
+};
+
+TEST_F(PlanarSweep, QueryInsideAVolumeIntersectsAndFarAwayDoesNot) {
+  SweptVolumeSet set;
+  EXPECT_EQ(set.size(), 0u);
+  const double h = 0.004;  // query cube half size
+  const TriangleMesh cube = makeBox(Vec3::Constant(2 * h));
+  const int id = set.addQueryMesh(cube);
+  // Nothing to intersect yet.
+  EXPECT_FALSE(set.intersects(id, Pose::Identity()));
+  set.add(path_a_);
+  ASSERT_EQ(set.size(), path_a_.size());
+  for (size_t i = 0; i < path_a_.size(); ++i) {
+    EXPECT_EQ(set.volume(i).points, path_a_[i].points);
+    EXPECT_EQ(set.volume(i).inflation, path_a_[i].inflation);
+    EXPECT_EQ(set.volume(i).link, path_a_[i].link);
+    // At the centroid of a volume's points: inside.
+    Vec3 c = Vec3::Zero();
+    for (const auto& p : path_a_[i].points) c += p;
+    c /= static_cast<double>(path_a_[i].points.size());
+    Pose X = Pose::Identity();
+    X.translation() = c;
+    EXPECT_TRUE(set.intersects(id, X)) << "volume " << i;
+  }
+  // 5 m away from everything the arm (reach 1.2 m) can sweep.
+  Pose far = Pose::Identity();
+  far.translation() = Vec3(5, 5, 0.05);
+  EXPECT_FALSE(set.intersects(id, far));
+
+  // Just outside the plain hull but within the inflation: intersects; beyond
+  // the inflation by a clear margin (checked exactly): apart.
+  const size_t i = mostInflated(path_a_);
+  const double infl = path_a_[i].inflation;
+  ASSERT_GT(infl, 0.004) << "the test needs a volume grown by more than a few millimetres";
+  const Pose in_band = outsideFace(hulls_a_[i], h + 0.5 * infl);
+  EXPECT_LE(pointPolytopeDistance(hulls_a_[i], in_band.translation()), h + 0.5 * infl + 1e-9);
+  EXPECT_TRUE(set.intersects(id, in_band)) << "inflation " << infl << " is not used";
+  const Pose beyond = outsideFace(hulls_a_[i], h + infl + 0.003);
+  const Polytope Q = makePolytope(placed(cube, beyond));
+  const Margin m = exactMargin(hulls_a_, path_a_, Q, 1e-6);
+  ASSERT_GT(m.min, 0.001) << "the placement must be clear of every inflated hull";
+  EXPECT_FALSE(set.intersects(id, beyond));
+}
+
+TEST_F(PlanarSweep, TruncateDropsLaterVolumesAndKeepsQueryMeshes) {
+  SweptVolumeSet set;
+  const int id = set.addQueryMesh(makeBox(Vec3::Constant(0.01)));
+  set.add(path_a_);
+  const size_t n_a = set.size();
+  set.add(path_b_);
+  ASSERT_EQ(set.size(), n_a + path_b_.size());
+
+  auto centreOf = [](const SweptHull& v) {
+    Vec3 c = Vec3::Zero();
+    for (const auto& p : v.points) c += p;
+    Pose X = Pose::Identity();
+    X.translation() = c / static_cast<double>(v.points.size());
+    return X;
+  };
+  // A point of path B's outermost link is far from all of path A (opposite sides).
+  const size_t b_last = path_b_.size() - 1;
+  const Pose in_b = centreOf(path_b_[b_last]);
+  const Polytope Qb = makePolytope(placed(makeBox(Vec3::Constant(0.01)), in_b));
+  ASSERT_GT(exactMargin(hulls_a_, path_a_, Qb, 1e-6).min, 0.01);
+  const Pose in_a = centreOf(path_a_.back());
+  EXPECT_TRUE(set.intersects(id, in_b));
+  EXPECT_TRUE(set.intersects(id, in_a));
+
+  set.truncate(n_a + 10 * path_b_.size());  // beyond the end: no change
+  EXPECT_EQ(set.size(), n_a + path_b_.size());
+  set.truncate(n_a);
+  EXPECT_EQ(set.size(), n_a);
+  EXPECT_FALSE(set.intersects(id, in_b)) << "a truncated volume still counts";
+  EXPECT_TRUE(set.intersects(id, in_a)) << "query mesh or earlier volumes lost by truncate()";
+  EXPECT_EQ(set.volume(n_a - 1).points, path_a_.back().points);
+
+  // Backtracking and re-adding gives the same answers.
+  set.add(path_b_);
+  EXPECT_TRUE(set.intersects(id, in_b));
+  set.truncate(0);
+  EXPECT_EQ(set.size(), 0u);
+  EXPECT_FALSE(set.intersects(id, in_a));
+  // A query mesh added after truncation still works.
+  const int id2 = set.addQueryMesh(makeBox(Vec3::Constant(0.02)));
+  EXPECT_NE(id2, id);
+  set.add(path_a_);
+  EXPECT_TRUE(set.intersects(id2, in_a));
+  EXPECT_TRUE(set.intersects(id, in_a));
 }
 
 }  // namespace

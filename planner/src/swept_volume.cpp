@@ -196,7 +196,9 @@ bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W) const {
   ccd.support2 = support;
   ccd.center1 = center;
   ccd.center2 = center;
-  ccd.max_iterations = 100;
+  ccd.max_iterations = 200;
+  // MPR stops within this of the boundary; the default (1e-4) misses shallow overlaps.
+  ccd.mpr_tolerance = 1e-10;
   const SupportSet q{pts.data(), pts.size(), 0.0};
   for (const SweptHull& v : impl_->volumes) {
     if (!v.box.intersects(box)) continue;
