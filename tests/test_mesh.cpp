@@ -475,6 +475,11 @@ TEST(MeshIo, ColladaUnitAppliedUpAxisIgnored) {
     EXPECT_NEAR(m.signedVolume(), 0.1 * 0.2 * 0.3, 1e-9);
     EXPECT_TRUE(m.isClosed());
   }
+  // assimp 5.2 by default rotates Z_UP files (not Y_UP ones) to Y up; the
+  // rotation must not happen here either.
+  const TriangleMesh mm = loadMesh(meshData("box_mm_zup.dae"));
+  expectBoxNear(mm.bounds(), {0.005, 0, 0}, {0.015, 0.02, 0.03}, 1e-8);
+  EXPECT_NEAR(mm.signedVolume(), 0.01 * 0.02 * 0.03, 1e-12);
   // options.scale comes after the unit.
   MeshLoadOptions opt;
   opt.scale = {10, 10, 10};
