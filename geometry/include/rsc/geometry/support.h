@@ -16,8 +16,9 @@ namespace rsc {
 struct SupportParams {
   // A face supports when the angle between its normal and +z is at most this.
   double normal_tolerance_deg = 3.0;
-  // Upward faces whose heights differ by at most this (single linkage) form one
-  // plane; also the slack for "at the same height" in the cover test below.
+  // Level upward faces whose heights differ by at most this (single linkage),
+  // and upward edge neighbours within this of each other's plane, form one
+  // plane; also the slack for "in the plane" in the cover tests below.
   double height_tolerance = 1e-4;
   // Polygons (connected pieces) smaller than this (m^2) are dropped, and a
   // region left without polygons with them.
