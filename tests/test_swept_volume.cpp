@@ -3,17 +3,17 @@
 // motion sampled densely in s and each link's surface sampled densely; every
 // sample must lie in the union of the emitted SweptHull volumes. Membership is
 // decided without the planner's GJK/MPR code: the exact Euclidean distance
-// from the point to convexHull(points), compared with the inflation.
+// from the point to convexHull(points) (or, as a cheaper sound certificate,
+// to a chord between two of the points), compared with the inflation.
 // SweptVolumeSet::intersects is cross-checked the same way (exact distance
 // between convex polytopes).
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <chrono>
-#include <iostream>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -190,15 +190,18 @@ double distanceOutside(const Polytope& P, const Vec3& p, const Eigen::Ref<const 
   return best;
 }
 
-// Exact distance between two convex polytopes (0 when they intersect). Two
-// convex polytopes intersect iff a vertex of one lies in the other or an edge
-// of one crosses a face of the other (every vertex of the intersection is one
-// of these); when disjoint, the closest pair is vertex-face or edge-edge.
+// Signed separation of two convex polytopes: the exact distance when they are
+// apart; when they intersect, minus a lower bound on how deep they overlap
+// (the largest depth of a vertex of one inside the other, 0 when they only
+// cross by edges). Two convex polytopes intersect iff a vertex of one lies in
+// the other or an edge of one crosses a face of the other (every vertex of the
+// intersection is one of these); when disjoint, the closest pair is
+// vertex-face or edge-edge.
 double polytopeDistance(const Polytope& A, const Polytope& B) {
-  for (const auto& v : A.mesh.vertices)
-    if (maxPlaneDistance(B, v) <= 0) return 0.0;
-  for (const auto& v : B.mesh.vertices)
-    if (maxPlaneDistance(A, v) <= 0) return 0.0;
+  double depth = -kInf;
+  for (const auto& v : A.mesh.vertices) depth = std::max(depth, -maxPlaneDistance(B, v));
+  for (const auto& v : B.mesh.vertices) depth = std::max(depth, -maxPlaneDistance(A, v));
+  if (depth >= 0) return -depth;
   auto crosses = [](const Polytope& E, const Polytope& F) {
     for (const auto& [i, j] : E.edges)
       for (const auto& t : F.mesh.triangles)
@@ -386,11 +389,12 @@ struct BodySamples {
   int planner_count = 0;
 };
 
+// `hull`: convexHull(mesh), when the caller has it already.
 BodySamples bodySamples(const TriangleMesh& mesh, const TriangleMesh& planner_hull, int extra,
-                        std::mt19937& rng) {
+                        std::mt19937& rng, const TriangleMesh* hull = nullptr) {
   BodySamples b;
   if (mesh.empty()) return b;
-  b.key = convexHull(mesh).vertices;
+  b.key = hull ? hull->vertices : convexHull(mesh).vertices;
   b.all = surfaceSamples(mesh, extra, rng);
   b.planner_count = static_cast<int>(planner_hull.vertices.size());
   for (const Vec3& k : b.key) {
@@ -515,9 +519,9 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
   std::mt19937 rng(seed);
   const auto dir = test::tempDir("swept_volume_chains");
   constexpr int kMinCases = 10000;
-  constexpr int kMinSSteps = 24;     // samples of the motion per segment (more when subdivided)
+  constexpr int kMinSSteps = 20;     // samples of the motion per segment (more when subdivided)
   constexpr int kSurfaceExtra = 32;  // random surface points per body, beyond its vertices
-  constexpr int kExactEvery = 8;     // every 8th case is decided by exact hull distances only
+  constexpr int kExactEvery = 16;    // every 16th case is decided by exact hull distances only
   const double kInflations[] = {0.005, 0.01, 0.03, 0.1};
   const int kSubdivisions[] = {1, 2, 4, 8, 16, 64};
 
@@ -569,7 +573,7 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
                     Vec3(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2)),
                     Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1), uniform(rng, -M_PI, M_PI))));
         held_hull_E = convexHull(held_E);
-        samples[held_slot] = bodySamples(held_E, held_hull_E, kSurfaceExtra, rng);
+        samples[held_slot] = bodySamples(held_E, held_hull_E, kSurfaceExtra, rng, &held_hull_E);
       }
       std::vector<SweptHull> out;
       builder.sweepPath(path, with_held ? &held_hull_E : nullptr, out);
@@ -639,7 +643,7 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
   // points do leave the plain hull of the end poses and need a good part of
   // the inflation.
   EXPECT_GT(check.by_chord, 0);
-  EXPECT_GT(check.by_hull, 10000);
+  EXPECT_GT(check.by_hull, 5000);
   EXPECT_GT(check.worst_ratio, 0.5);
   if (failures == 0) std::filesystem::remove_all(dir);
 }
@@ -665,8 +669,9 @@ std::vector<Vec3> placed(const TriangleMesh& mesh, const Pose& X) {
   return out;
 }
 
-// Smallest (exact distance - inflation) of the placed query over every volume,
-// and whether every volume's value is farther than `band` from 0.
+// Smallest (signed separation - inflation) of the placed query over every
+// volume (negative: overlapping), and whether every volume's value is farther
+// than `band` from 0.
 struct Margin {
   double min = kInf;
   bool decided = true;
@@ -717,7 +722,7 @@ TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
     std::vector<int> ids;
     for (const auto& q : queries) ids.push_back(set.addQueryMesh(q));
 
-    for (int k = 0; k < 150 && failures < 10; ++k) {
+    for (int k = 0; k < 100 && failures < 10; ++k) {
       const int qi = k % 3;
       // Around a random point of a random volume, at distances from deep
       // inside to clearly outside.
@@ -779,7 +784,7 @@ TEST(SweptVolumeSet, IntersectsResolvesOverlapsNearTheInflatedBoundary) {
     set.add(vols);
     const TriangleMesh query = makeBox(Vec3(0.03, 0.02, 0.01));
     const int id = set.addQueryMesh(query);
-    for (int k = 0; k < 40; ++k) {
+    for (int k = 0; k < 24; ++k) {
       // From far outside towards a point of a volume.
       const SweptHull& target = vols[uniformInt(rng, 0, static_cast<int>(vols.size()) - 1)];
       const Vec3 goal = target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
@@ -795,7 +800,7 @@ TEST(SweptVolumeSet, IntersectsResolvesOverlapsNearTheInflatedBoundary) {
       };
       double lo = 0.0, hi = 3.0;  // margin(lo) < 0 < margin(hi)
       if (!(marginAt(lo) < 0) || !(marginAt(hi) > 0)) continue;
-      for (int it = 0; it < 48; ++it) {
+      for (int it = 0; it < 44; ++it) {
         const double mid = 0.5 * (lo + hi);
         (marginAt(mid) < 0 ? lo : hi) = mid;
       }

@@ -1,0 +1,292 @@
+// The command lines (DESIGN.md "Exit codes"): rsc-preprocess, rsc-plan and
+// rsc-validate run as separate processes on copies of the shipped scenes in a
+// temporary directory, so that no cache lands in the source tree.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace rsc {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kPlan = RSC_BINARY_DIR "/planner/rsc-plan";
+const std::string kPreprocess = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
+const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
+
+std::string quoted(const fs::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct RunResult {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `command` through the shell with stdout and stderr captured in a file.
+RunResult run(const std::string& command, const fs::path& scratch) {
+  static int counter = 0;
+  const fs::path out = scratch / ("out_" + std::to_string(counter++) + ".txt");
+  const int status = std::system((command + " > " + quoted(out) + " 2>&1").c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = readFile(out);
+  return r;
+}
+
+// Copies a folder, leaving out hidden entries (a cache from an earlier run).
+void copyTree(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to);
+  for (const auto& e : fs::directory_iterator(from)) {
+    const std::string name = e.path().filename().string();
+    if (!name.empty() && name[0] == '.') continue;
+    if (e.is_directory()) copyTree(e.path(), to / name);
+    else fs::copy_file(e.path(), to / name);
+  }
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+class Cli : public ::testing::Test {
+ protected:
+  // root/scenes/planar_cubicle and root/tests/data/rsc/{direct,walled}: the toy
+  // scenes reach the cubicle's meshes through ../../../../scenes/planar_cubicle,
+  // which resolves inside root too.
+  static void SetUpTestSuite() {
+    root_ = new fs::path(test::tempDir("cli"));
+    copyTree(test::scenesDir() / "planar_cubicle", cubicle());
+    for (const char* s : {"direct", "walled"}) copyTree(test::dataDir() / "rsc" / s, toy(s));
+    for (const fs::path& scene : {cubicle(), toy("direct")}) {
+      const RunResult r = run(kPreprocess + " -q " + quoted(scene), *root_);
+      if (r.code != 0) ADD_FAILURE() << "rsc-preprocess " << scene << " exited " << r.code << ":\n" << r.output;
+    }
+  }
+  static void TearDownTestSuite() {
+    const auto* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    if (suite && suite->Passed()) fs::remove_all(*root_);  // kept for inspection otherwise
+    delete root_;
+  }
+
+  static fs::path cubicle() { return *root_ / "scenes" / "planar_cubicle"; }
+  static fs::path toy(const std::string& name) { return *root_ / "tests" / "data" / "rsc" / name; }
+  static fs::path scratch() { return *root_; }
+  // A fresh copy of the cubicle scene, without a cache.
+  static fs::path freshCubicle(const std::string& name) {
+    const fs::path dir = *root_ / name / "planar_cubicle";
+    copyTree(test::scenesDir() / "planar_cubicle", dir);
+    return dir;
+  }
+
+  static fs::path* root_;
+};
+fs::path* Cli::root_ = nullptr;
+
+TEST_F(Cli, BadArgumentsExitWithTwo) {
+  const std::string scene = quoted(cubicle());
+  struct Case {
+    std::string command;
+    std::string says;  // part of the message
+  };
+  const Case cases[] = {
+      {kPlan, "SCENE_DIR"},
+      {kPlan + " " + scene + " --no-such-flag", "--no-such-flag"},
+      {kPlan + " " + scene + " --seed abc", "--seed"},
+      {kPlan + " " + scene + " --time-limit -1", "--time-limit"},
+      {kPlan + " " + quoted(scratch() / "no_such_scene"), "no_such_scene"},
+      {kPreprocess + " --no-such-flag " + scene, "--no-such-flag"},
+      {kPreprocess + " " + scene + " --seed x1", "--seed"},
+      {kPreprocess + " " + quoted(scratch() / "no_such_scene"), "no_such_scene"},
+      {kValidate + " " + scene, "PLAN"},
+      {kValidate + " --no-such-flag " + scene + " plan.json", "--no-such-flag"},
+      {kValidate + " " + scene + " " + quoted(scratch() / "no_such_plan.json"), "no_such_plan.json"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run(c.command, scratch());
+    EXPECT_EQ(r.code, 2) << c.command << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, c.says)) << c.command << "\n" << r.output;
+  }
+  // --help is not an error.
+  for (const std::string& exe : {kPlan, kPreprocess, kValidate}) {
+    const RunResult r = run(exe + " --help", scratch());
+    EXPECT_EQ(r.code, 0) << exe << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "Exit codes")) << r.output;
+  }
+}
+
+TEST_F(Cli, PlanWithoutACacheNamesItAndSaysToPreprocess) {
+  const fs::path scene = freshCubicle("nocache");
+  const fs::path plan = scratch() / "nocache.json";
+  const RunResult r = run(kPlan + " " + quoted(scene) + " -o " + quoted(plan), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, (scene / ".rsc-cache" / "artifacts.rsccache").string())) << r.output;
+  EXPECT_TRUE(contains(r.output, "run rsc-preprocess")) << r.output;
+  EXPECT_FALSE(fs::exists(plan));
+}
+
+TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
+  const fs::path scene = freshCubicle("stale");
+  RunResult r = run(kPreprocess + " -q " + quoted(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  // One byte of a comment: the scene means the same, but the cache was made
+  // from other bytes.
+  std::string yaml = readFile(scene / "scene.yaml");
+  ASSERT_EQ(yaml.rfind("# The paper's", 0), 0u) << "the scene no longer starts with its comment";
+  yaml[2] = 't';
+  std::ofstream(scene / "scene.yaml", std::ios::binary) << yaml;
+
+  const fs::path plan = scratch() / "stale.json";
+  r = run(kPlan + " " + quoted(scene) + " -q -o " + quoted(plan), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "stale")) << r.output;
+  EXPECT_FALSE(fs::exists(plan));
+
+  r = run(kPlan + " " + quoted(scene) + " -q --rebuild-cache -o " + quoted(plan), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(plan));
+  // The rebuilt cache is current: no flag needed any more.
+  r = run(kPlan + " " + quoted(scene) + " -q", scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
+  const fs::path report = scratch() / "report.json";
+  const RunResult r = run(kPreprocess + " -q " + quoted(cubicle()) + " --report " + quoted(report), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(readFile(report));
+
+  ASSERT_TRUE(j.at("regions").is_array());
+  ASSERT_FALSE(j["regions"].empty());
+  bool table = false;
+  for (const auto& reg : j["regions"]) {
+    ASSERT_TRUE(reg.at("height").is_number()) << reg;
+    ASSERT_TRUE(reg.at("area").is_number()) << reg;
+    EXPECT_GT(reg["area"].get<double>(), 0.0) << reg;
+    ASSERT_TRUE(reg.at("headroom").is_number() || reg["headroom"].is_null()) << reg;
+    const std::string owner = reg.at("owner").get<std::string>();
+    EXPECT_TRUE(owner == "table" || owner == "cubicle") << owner;
+    if (owner == "table" && std::abs(reg["height"].get<double>()) < 1e-6) {
+      table = true;
+      // The 2.4 m x 2.4 m top less what the cubicle covers.
+      EXPECT_GT(reg["area"].get<double>(), 5.5) << reg;
+      EXPECT_LT(reg["area"].get<double>(), 5.76) << reg;
+    }
+  }
+  EXPECT_TRUE(table) << "no region for the table top at z = 0";
+
+  ASSERT_TRUE(j.at("objects").is_array());
+  const std::vector<std::string> names = {"goal_box", "box1", "box2", "box3", "box4", "box5"};
+  ASSERT_EQ(j["objects"].size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto& o = j["objects"][i];
+    EXPECT_EQ(o.at("name").get<std::string>(), names[i]);
+    const int placements = o.at("placements").get<int>();
+    const int kept = o.at("grasp_pairs_kept").get<int>(), blocked = o.at("grasp_pairs_blocked").get<int>();
+    EXPECT_GT(placements, 0) << o;
+    EXPECT_GE(kept, 0) << o;
+    EXPECT_GE(blocked, 0) << o;
+    // Four grasps per box, at every placement (and at the start pose).
+    EXPECT_GE(kept + blocked, 4 * placements) << o;
+    EXPECT_LE(kept + blocked, 4 * (placements + 1)) << o;
+    EXPECT_GT(kept, blocked) << o;
+  }
+
+  ASSERT_TRUE(j.at("timings").is_object());
+  EXPECT_FALSE(j["timings"].empty());
+  for (const auto& [stage, seconds] : j["timings"].items()) {
+    EXPECT_TRUE(seconds.is_number()) << stage;
+    EXPECT_GE(seconds.get<double>(), 0.0) << stage;
+  }
+}
+
+json withoutTimings(json plan) {
+  for (auto it = plan["stats"].begin(); it != plan["stats"].end();) {
+    if (it.key().rfind("t_", 0) == 0) it = plan["stats"].erase(it);
+    else ++it;
+  }
+  return plan;
+}
+
+TEST_F(Cli, SameSeedGivesTheSamePlanFile) {
+  const fs::path scene = toy("direct");
+  auto plan = [&](const std::string& name, bool reproducible) {
+    const fs::path out = scratch() / name;
+    const RunResult r = run(kPlan + " " + quoted(scene) + " -q --seed 5" + (reproducible ? " --reproducible" : "") +
+                          " -o " + quoted(out),
+                      scratch());
+    EXPECT_EQ(r.code, 0) << r.output;
+    return readFile(out);
+  };
+  const std::string a = plan("a.json", true), b = plan("b.json", true);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b) << "--reproducible plan files differ";
+  const std::string c = plan("c.json", false), d = plan("d.json", false);
+  const json ja = json::parse(a), jc = json::parse(c), jd = json::parse(d);
+  EXPECT_EQ(withoutTimings(jc), withoutTimings(jd)) << "plans differ beyond stats.t_*";
+  EXPECT_EQ(withoutTimings(ja), withoutTimings(jc));
+  EXPECT_EQ(ja["stats"]["t_total"].get<double>(), 0.0);
+  EXPECT_GT(jc["stats"]["t_total"].get<double>(), 0.0);
+  EXPECT_EQ(ja["stats"]["seed"].get<int>(), 5);
+  EXPECT_EQ(ja["status"], "solved");
+}
+
+TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
+  const fs::path scene = toy("walled");
+  RunResult r = run(kPreprocess + " -q " + quoted(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path plan = scratch() / "walled.json";
+  r = run(kPlan + " " + quoted(scene) + " --time-limit 1 -o " + quoted(plan), scratch());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "time limit")) << r.output;
+  EXPECT_TRUE(contains(r.output, "no plan")) << r.output;
+  EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
+}
+
+TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
+  const fs::path plan = scratch() / "cubicle.json";
+  RunResult r = run(kPlan + " " + quoted(cubicle()) + " -q --seed 2 -o " + quoted(plan), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(plan), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "valid")) << r.output;
+
+  // Step 1 no longer starts where step 0 ends.
+  json j = json::parse(readFile(plan));
+  ASSERT_GE(j["steps"].size(), 2u);
+  j["steps"][1]["path"][0][0] = j["steps"][1]["path"][0][0].get<double>() + 0.05;
+  const fs::path broken = scratch() / "broken.json";
+  std::ofstream(broken) << j.dump(1);
+  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(broken), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "step 1 (manipulate '")) << r.output;
+  EXPECT_TRUE(contains(r.output, "gap")) << r.output;
+
+  // A plan file without its steps names the key.
+  j.erase("steps");
+  std::ofstream(broken) << j.dump(1);
+  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(broken), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "steps")) << r.output;
+  EXPECT_TRUE(contains(r.output, "missing key")) << r.output;
+}
+
+}  // namespace
+}  // namespace rsc
