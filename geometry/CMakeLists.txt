@@ -7,5 +7,5 @@ target_include_directories(rsc_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(rsc_geometry
   PUBLIC Eigen3::Eigen
   PRIVATE fcl assimp::assimp ${urdfdom_LIBRARIES} yaml-cpp spdlog::spdlog
-          CGAL::CGAL embree TBB::tbb)
+          CGAL::CGAL embree TBB::tbb ccd)
 target_include_directories(rsc_geometry PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rsc/geometry/collision.h"
+#include "rsc/geometry/hull.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
 #include "rsc/geometry/robot.h"
@@ -954,7 +955,8 @@ namespace {
 // With inflate_primitives, links made only of primitives are grown by a cube
 // of half-size `padding` and checked by boolean overlap: every pair closer
 // than the padding is still found (conservative), and nothing is reported
-// beyond sqrt(3) * padding per inflated body (the cube's corners).
+// beyond sqrt(3) * padding per inflated body (the cube's corners). A convex
+// movable is inflated the same way where it is carried.
 TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
   const double p = 0.02;
   const Scene& s = testScene();
@@ -969,6 +971,10 @@ TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
   }
   ASSERT_EQ(inflated.count("link forearm"), 0u);
   ASSERT_EQ(inflated.size(), 6u);
+  const std::string held_name = "movable " + s.movables[0].name;
+  const TriangleMesh held_hull = convexHull(s.movables[0].mesh);
+  ASSERT_NEAR(held_hull.signedVolume(), s.movables[0].mesh.signedVolume(), 1e-12)
+      << "the held object of this test is convex";
   const double corner = std::sqrt(3.0) * p;
 
   const unsigned seed = 96;
@@ -988,12 +994,14 @@ TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
     EXPECT_EQ(hit, !got.empty());
     const std::string context = "seed " + std::to_string(seed) + " case " + std::to_string(i) +
                                 (query.held >= 0 ? " held block " : " ") + qCode(q);
+    std::set<std::string> inflated_now = inflated;
+    if (query.held >= 0) inflated_now.insert(held_name);
     for (const auto& [pair, eval] : ref.robotPairs(q, query, 2 * corner + 0.01)) {
       const auto key = pairKey(s, pair);
-      const int n = static_cast<int>(inflated.count(key.first) + inflated.count(key.second));
+      const int n = static_cast<int>(inflated_now.count(key.first) + inflated_now.count(key.second));
       const double bound = n == 0 ? p : n * corner;
-      const bool in1 = inflated.count(refName(s, pair.first)) > 0;
-      const bool in2 = inflated.count(refName(s, pair.second)) > 0;
+      const bool in1 = inflated_now.count(refName(s, pair.first)) > 0;
+      const bool in2 = inflated_now.count(refName(s, pair.second)) > 0;
       const auto parts1 = ref.parts(pair.first, q, query);
       const auto parts2 = ref.parts(pair.second, q, query);
       // Nesting inside an inflated hull is detected; an inflated link nested

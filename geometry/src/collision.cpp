@@ -7,6 +7,9 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <ccd/ccd.h>
+#include <ccd/vec3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -52,6 +55,83 @@ std::vector<Eigen::Vector3d> partRepresentatives(const Bvh& bvh) {
   return out;
 }
 
+// A convex piece of a body (body frame): its vertices and box.
+struct ConvexPart {
+  std::vector<Eigen::Vector3d> vertices;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // vertex mean (inside)
+  Eigen::Vector3d box_c = Eigen::Vector3d::Zero(), box_h = Eigen::Vector3d::Zero();
+};
+
+ConvexPart makePart(std::vector<Eigen::Vector3d> vertices) {
+  ConvexPart part;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : vertices) {
+    box.extend(v);
+    part.center += v;
+  }
+  part.center /= static_cast<double>(std::max<std::size_t>(1, vertices.size()));
+  part.box_c = box.center();
+  part.box_h = 0.5 * box.sizes();
+  part.vertices = std::move(vertices);
+  return part;
+}
+
+// A convex part at a pose, for libccd's support-function interface: the
+// support point is found in the part frame (direction rotated in).
+struct PlacedPart {
+  const ConvexPart* part;
+  const Pose* X;
+};
+
+void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* p = static_cast<const PlacedPart*>(obj);
+  const Eigen::Vector3d d_W(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
+  const Eigen::Vector3d d = p->X->linear().transpose() * d_W;
+  const auto& v = p->part->vertices;
+  std::size_t best = 0;
+  double best_dot = v[0].dot(d);
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const double x = v[i].dot(d);
+    if (x > best_dot) {
+      best_dot = x;
+      best = i;
+    }
+  }
+  const Eigen::Vector3d s = *p->X * v[best];
+  ccdVec3Set(out, s.x(), s.y(), s.z());
+}
+
+void partCenter(const void* obj, ccd_vec3_t* out) {
+  const auto* p = static_cast<const PlacedPart*>(obj);
+  const Eigen::Vector3d c = *p->X * p->part->center;
+  ccdVec3Set(out, c.x(), c.y(), c.z());
+}
+
+// Volumes of two convex parts overlap (MPR; touching may count either way).
+// The tolerance is far below libccd's default, which misses overlaps of
+// 1e-5 m (see swept_volume.cpp).
+bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+  // Boxes first (each part's box rotated into the world).
+  const Eigen::Vector3d ca = X_A * a.box_c, cb = X_B * b.box_c;
+  const Eigen::Vector3d ha = X_A.linear().cwiseAbs() * a.box_h;
+  const Eigen::Vector3d hb = X_B.linear().cwiseAbs() * b.box_h;
+  if (((ca - cb).cwiseAbs() - ha - hb).maxCoeff() > 0.0) return false;
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = partSupport;
+  ccd.support2 = partSupport;
+  ccd.center1 = partCenter;
+  ccd.center2 = partCenter;
+  ccd.mpr_tolerance = 1e-10;
+  ccd.max_iterations = 200;
+  const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
+  return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
+}
+
+// The vertex-connected parts of a mesh, if every part is convex (a closed
+// mesh with its hull's volume); empty otherwise.
+std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
+
 // Face planes (n, d), n.p <= d inside, of a closed convex mesh.
 std::vector<Eigen::Vector4d> hullPlanes(const TriangleMesh& hull) {
   std::vector<Eigen::Vector4d> planes;
@@ -83,6 +163,17 @@ class Body : public fcl::CollisionObjectd {
   // For a padded body: the face planes of each of its convex parts.
   void setHulls(std::vector<std::vector<Eigen::Vector4d>> hulls) { hulls_ = std::move(hulls); }
 
+  // The body as a union of convex parts (empty when it is not one): then a
+  // boolean test against another such body is a few MPR queries.
+  // `surface`: the parts are the mesh's triangles (a small non-convex mesh),
+  // so they stand for its surface, not its volume, as FCL's mesh test does.
+  void setParts(std::vector<ConvexPart> parts, bool surface = false) {
+    parts_ = std::move(parts);
+    surface_ = surface;
+  }
+  const std::vector<ConvexPart>& parts() const { return parts_; }
+  bool surfaceParts() const { return surface_; }
+
   // Is p_B (body frame) inside one of the convex parts?
   bool insideHull(const Eigen::Vector3d& p_B) const {
     for (const auto& planes : hulls_) {
@@ -113,19 +204,89 @@ class Body : public fcl::CollisionObjectd {
   bool padded_ = false;
   std::vector<Eigen::Vector3d> representatives_;
   std::vector<std::vector<Eigen::Vector4d>> hulls_;
+  std::vector<ConvexPart> parts_;
+  bool surface_ = false;
 };
 
 // A superset of the shape grown by `padding` in every direction: the convex
 // hull of its vertices each offset by the 8 corners of a cube of half-size
 // `padding` (contains the Minkowski sum of the convex shape with a ball).
+TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding);
 TriangleMesh paddedShape(const Shape& shape, double padding) {
-  const TriangleMesh m = shape.toMesh();
+  return paddedPoints(shape.toMesh().vertices, padding);
+}
+
+// The same for a convex mesh given by its vertices.
+TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding) {
   std::vector<Eigen::Vector3d> pts;
-  pts.reserve(8 * m.vertices.size());
-  for (const auto& v : m.vertices)
+  pts.reserve(8 * vertices.size());
+  for (const auto& v : vertices)
     for (int c = 0; c < 8; ++c)
       pts.push_back(v + padding * Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
   return convexHull(pts);
+}
+
+// A closed mesh whose volume equals its hull's (to rounding) is convex.
+bool isConvex(const TriangleMesh& mesh, const TriangleMesh& hull) {
+  const double v = mesh.signedVolume(), h = hull.signedVolume();
+  return v > 0.0 && std::fabs(h - v) <= 1e-9 * h;
+}
+
+std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<int> parent(nv);
+  for (int i = 0; i < nv; ++i) parent[i] = i;
+  const auto root = [&parent](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) parent[root(t[k])] = root(t[0]);
+  std::vector<int> component(nv, -1);
+  std::vector<TriangleMesh> pieces;
+  std::vector<std::vector<int>> remap;
+  for (const auto& t : mesh.triangles) {
+    const int r = root(t[0]);
+    if (component[r] < 0) {
+      component[r] = static_cast<int>(pieces.size());
+      pieces.emplace_back();
+      remap.emplace_back(nv, -1);
+    }
+    const int c = component[r];
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      int& m = remap[c][t[k]];
+      if (m < 0) {
+        m = static_cast<int>(pieces[c].vertices.size());
+        pieces[c].vertices.push_back(mesh.vertices[t[k]]);
+      }
+      tri[k] = m;
+    }
+    pieces[c].triangles.push_back(tri);
+  }
+  std::vector<ConvexPart> parts;
+  for (const TriangleMesh& piece : pieces) {
+    const TriangleMesh hull = convexHull(piece);
+    if (hull.empty() || !isConvex(piece, hull)) return {};
+    parts.push_back(makePart(hull.vertices));
+  }
+  return parts;
+}
+
+// Up to this many triangles, a mesh that is not a union of convex parts is
+// tested triangle by triangle (box prefilter, MPR); above, FCL's BVH pays off.
+constexpr std::size_t kMaxSurfaceParts = 256;
+
+void setBodyParts(Body& body, const TriangleMesh& mesh) {
+  std::vector<ConvexPart> parts = convexParts(mesh);
+  if (!parts.empty()) {
+    body.setParts(std::move(parts));
+    return;
+  }
+  if (mesh.triangles.size() > kMaxSurfaceParts) return;
+  for (const auto& t : mesh.triangles)
+    parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  body.setParts(std::move(parts), /*surface=*/true);
 }
 
 // AABBs closer than `gap` along every axis (a necessary condition for the
@@ -217,6 +378,9 @@ struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<Body>> probes;    // per movable, for queried/held poses
   std::vector<Pose> poses;                      // stored movable poses
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> static_tree;
+  // After cullUnreachableStatics(): per link, the statics it can reach.
+  bool culled = false;
+  std::vector<std::vector<int>> link_statics;
 
   std::vector<std::pair<int, int>> self_pairs;  // link pairs checked for self-collision
   std::vector<int> held_links;                  // links a held object is checked against
@@ -255,6 +419,18 @@ struct CollisionWorld::Impl {
   // Boolean overlap first; with padding, a separation distance that FCL prunes
   // at `padding` (its result starts there), never a penetration depth.
   bool pairCollides(const Body& a, const Body& b) const {
+    // A padded pair is a boolean volume test; for convex parts, MPR decides
+    // it exactly (nesting included) without the BVH traversal.
+    if ((a.padded() || b.padded()) && !a.parts().empty() && !b.parts().empty()) {
+      const Pose X_A = a.getTransform(), X_B = b.getTransform();
+      for (const auto& pa : a.parts())
+        for (const auto& pb : b.parts())
+          if (partsIntersect(pa, X_A, pb, X_B)) return true;
+      // Triangles stand for a surface: a body inside the other's padded hull
+      // crosses none (as in the FCL path below).
+      if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
+      return false;
+    }
     collision_result.clear();
     fcl::collide(&a, &b, collision_request, collision_result);
     if (collision_result.isCollision()) return true;
@@ -315,10 +491,12 @@ struct CollisionWorld::Impl {
       for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
       TriangleMesh mesh;
       std::vector<std::vector<Eigen::Vector4d>> hulls;
+      std::vector<ConvexPart> parts;
       for (const Shape& shape : link.collision) {
         if (primitives) {
           const TriangleMesh hull = paddedShape(shape, padding);
           hulls.push_back(hullPlanes(hull));
+          parts.push_back(makePart(hull.vertices));
           mesh.append(hull);
         } else {
           mesh.append(shape.toMesh());
@@ -326,9 +504,75 @@ struct CollisionWorld::Impl {
       }
       if (mesh.empty()) continue;
       links[i] = std::make_unique<Body>(cache.get(mesh), primitives);
-      if (primitives) links[i]->setHulls(std::move(hulls));
+      if (primitives) {
+        links[i]->setHulls(std::move(hulls));
+        links[i]->setParts(std::move(parts));
+      } else if (inflate_primitives) {
+        setBodyParts(*links[i], mesh);
+      }
       links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
       link_bodies.push_back(i);
+    }
+  }
+
+  // Statics whose (padded) box meets the link's reachable box, per link.
+  void cull() {
+    const RobotModel& robot = scene->robot_model;
+    std::vector<std::vector<Eigen::Vector3d>> points(robot.numLinks());
+    for (int i : link_bodies) {
+      const Bvh& bvh = static_cast<const Bvh&>(*links[i]->collisionGeometry());
+      points[i].assign(bvh.vertices, bvh.vertices + bvh.num_vertices);
+    }
+    const std::vector<Eigen::AlignedBox3d> reach = reachableBoxes(robot, points);
+    link_statics.assign(robot.numLinks(), {});
+    for (int i : link_bodies) {
+      for (std::size_t s = 0; s < statics.size(); ++s) {
+        if (!statics[s]) continue;
+        const fcl::AABBd& b = statics[s]->getAABB();
+        // The static's box already carries the padding (rebuildStaticTree), and
+        // a padded link's hull its own: overlap of the two is necessary for a
+        // collision (the margin only absorbs rounding).
+        const Eigen::Vector3d lo = reach[i].min().array() - 1e-9;
+        const Eigen::Vector3d hi = reach[i].max().array() + 1e-9;
+        if ((b.min_.array() <= hi.array()).all() && (lo.array() <= b.max_.array()).all())
+          link_statics[i].push_back(static_cast<int>(s));
+      }
+    }
+    culled = true;
+  }
+
+  // Link i vs the statics it can reach; true when the query can stop.
+  bool linkAgainstStatics(int i, const BodyRef& ref, Query& q) const {
+    if (!culled) return againstStatics(*links[i], ref, q);
+    for (int s : link_statics[i]) {
+      if (pairNearAndCollides(*links[i], *statics[s]) &&
+          q.record(ref, {BodyRef::Kind::Static, s}))
+        return true;
+    }
+    return false;
+  }
+
+  // Bodies for movables at queried or carried poses. With inflated
+  // primitives a convex object is inflated there too (boolean checks, no
+  // distances); the copy at its stored pose stays exact.
+  void buildProbes() {
+    BvhCache cache;
+    for (std::size_t i = 0; i < movables.size(); ++i) {
+      probes[i].reset();
+      if (!movables[i]) continue;
+      const TriangleMesh& mesh = scene->movables[i].mesh;
+      const TriangleMesh hull =
+          inflate_primitives && padding > 0.0 ? convexHull(mesh) : TriangleMesh();
+      if (!hull.empty() && isConvex(mesh, hull)) {
+        const TriangleMesh padded = paddedPoints(hull.vertices, padding);
+        probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
+        probes[i]->setHulls({hullPlanes(padded)});
+        probes[i]->setParts({makePart(padded.vertices)});
+      } else {
+        probes[i] = std::make_unique<Body>(std::const_pointer_cast<Bvh>(
+            std::static_pointer_cast<const Bvh>(movables[i]->collisionGeometry())));
+        probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
+      }
     }
   }
 
@@ -369,6 +613,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (std::size_t i = 0; i < scene.statics.size(); ++i) {
     if (scene.statics[i].mesh.empty()) continue;
     w.statics[i] = std::make_unique<Body>(cache.get(scene.statics[i].mesh));
+    if (inflate_primitives) setBodyParts(*w.statics[i], scene.statics[i].mesh);
     w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
   w.rebuildStaticTree();
@@ -381,9 +626,10 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
     if (scene.movables[i].mesh.empty()) continue;
     auto bvh = cache.get(scene.movables[i].mesh);
     w.movables[i] = std::make_unique<Body>(bvh);
-    w.probes[i] = std::make_unique<Body>(bvh);
+    if (inflate_primitives) setBodyParts(*w.movables[i], scene.movables[i].mesh);
     w.movables[i]->setPose(w.poses[i]);
   }
+  w.buildProbes();
 
   // Self-collision pairs, fixed once: adjacent links and the scene's
   // disable_collisions pairs are never checked.
@@ -427,8 +673,12 @@ void CollisionWorld::setPadding(double padding) {
   if (padding == impl_->padding) return;
   impl_->padding = padding;
   impl_->buildLinks();
+  impl_->buildProbes();
   impl_->rebuildStaticTree();
+  if (impl_->culled) impl_->cull();
 }
+
+void CollisionWorld::cullUnreachableStatics() { impl_->cull(); }
 
 double CollisionWorld::padding() const { return impl_->padding; }
 
@@ -471,7 +721,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
 
   if (query.statics) {
     for (int i : w.link_bodies) {
-      if (w.againstStatics(*w.links[i], linkRef(i), state)) return true;
+      if (w.linkAgainstStatics(i, linkRef(i), state)) return true;
     }
   }
 

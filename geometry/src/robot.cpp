@@ -164,11 +164,37 @@ void RobotModel::forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& 
   checkConfiguration(q, "forwardKinematics");
   X_WL.resize(links_.size());
   X_WL[root_] = X_WB_;
-  // Joint order is topological (see the class comment).
+  // Joint order is topological (see the class comment). Written out in 3x3
+  // blocks (the hot path of every collision check): X_WC = X_WP * X_PJ * M(v).
   for (size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
-    X_WL[joint.child_link] =
-        X_WL[joint.parent_link] * jointMotion(joint, jointValue(static_cast<int>(j), q));
+    const Pose& P = X_WL[joint.parent_link];
+    Pose& C = X_WL[joint.child_link];
+    Eigen::Matrix3d R = P.linear() * joint.X_PJ.linear();
+    Eigen::Vector3d t = P.linear() * joint.X_PJ.translation() + P.translation();
+    const double v = jointValue(static_cast<int>(j), q);
+    switch (joint.type) {
+      case JointType::Revolute:
+      case JointType::Continuous: {
+        // Rodrigues: M = I + sin(v) K + (1 - cos(v)) K^2 for the unit axis.
+        const double s = std::sin(v), c = std::cos(v), k = 1.0 - c;
+        const Eigen::Vector3d& a = joint.axis;
+        Eigen::Matrix3d M;
+        M << c + k * a.x() * a.x(), k * a.x() * a.y() - s * a.z(), k * a.x() * a.z() + s * a.y(),
+            k * a.y() * a.x() + s * a.z(), c + k * a.y() * a.y(), k * a.y() * a.z() - s * a.x(),
+            k * a.z() * a.x() - s * a.y(), k * a.z() * a.y() + s * a.x(), c + k * a.z() * a.z();
+        R = R * M;
+        break;
+      }
+      case JointType::Prismatic:
+        t += R * (v * joint.axis);
+        break;
+      case JointType::Fixed:
+        break;
+    }
+    C.linear() = R;
+    C.translation() = t;
+    C.makeAffine();
   }
 }
 

@@ -120,6 +120,7 @@ class Problem {
         upper_(r.upper),
         weights_(r.joint_weights ? *r.joint_weights : Eigen::VectorXd::Ones(dim_)),
         resolution_(r.resolution),
+        l1_spacing_(r.l1_spacing),
         user_valid_(r.is_valid),
         project_(r.project),
         scratch_(dim_) {}
@@ -173,7 +174,12 @@ class Problem {
   }
 
   unsigned int segments(const double* a, const double* b) const {
-    return segmentCount(distance(a, b), resolution_);
+    return segmentCount(l1_spacing_ ? l1Distance(a, b) : distance(a, b), resolution_);
+  }
+  double l1Distance(const double* a, const double* b) const {
+    double s = 0.0;
+    for (int i = 0; i < dim_; ++i) s += std::abs(a[i] - b[i]) * weights_[i];
+    return s;
   }
 
   // Motion a -> b with `a` assumed valid: b and every interpolated state.
@@ -220,6 +226,7 @@ class Problem {
   int dim_;
   Eigen::VectorXd lower_, upper_, weights_;
   double resolution_;
+  bool l1_spacing_ = false;
   const StateValidityFn& user_valid_;
   const std::function<bool(Eigen::VectorXd&)>& project_;
   mutable Eigen::VectorXd scratch_;
@@ -393,8 +400,11 @@ void removeDuplicates(Path& path) {
 // segment passes the same motion check as the planner's.
 void shortcut(const Problem& p, Path& path, std::mt19937_64& gen) {
   if (path.size() < 3) return;
-  const int max_steps = std::min<int>(200, 4 * static_cast<int>(path.size()) + 20);
-  const int max_empty = std::min<int>(60, static_cast<int>(path.size()) + 10);
+  // Effort: most of the gain comes in the first few successful cuts (paths
+  // here have a handful of vertices); 2n + 10 attempts, at most 15 in a row
+  // without improvement, halve the cost of the old 4n + 20 / n + 10.
+  const int max_steps = std::min<int>(40, 2 * static_cast<int>(path.size()) + 10);
+  const int max_empty = std::min<int>(15, static_cast<int>(path.size()) + 5);
   const double snap = p.resolution();
   int empty = 0;
   for (int step = 0; step < max_steps && empty < max_empty && path.size() >= 3; ++step) {
@@ -624,8 +634,10 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
     path.back() = request.goals[goal];
     removeDuplicates(path);
     if (problem.constrained()) path = densify(problem, path);
-    const StateValidityFn recheck = [&](const Eigen::VectorXd& x) { return problem.valid(x); };
-    const int bad = firstInvalidSegment(path, recheck, problem.resolution(), &problem.weights());
+    // The same spacing as the planner's own motion checks.
+    int bad = problem.valid(path.front()) ? -1 : 0;
+    for (size_t i = 0; bad < 0 && i + 1 < path.size(); ++i)
+      if (!problem.motionValid(path[i], path[i + 1])) bad = static_cast<int>(i);
     if (bad >= 0) {
       result.failure = "path re-check failed at segment " + std::to_string(bad);
       return finish(result);

@@ -47,6 +47,14 @@ struct TouchAllowance {
   std::vector<Pose> X_WG;  // grasp poses of the end effector near which touching is allowed
 };
 
+// The planner's world: primitives inflated by the padding (boolean checks),
+// each link tested only against the statics it can reach.
+CollisionWorld makeWorld(const Scene& scene, double padding) {
+  CollisionWorld world(scene, padding, /*inflate_primitives=*/true);
+  world.cullUnreachableStatics();
+  return world;
+}
+
 struct Counters {
   int grasp_fail = 0, place_fail = 0, manip_fail = 0, nav_fail = 0, stack_fail = 0;
   int node_limit = 0;
@@ -59,7 +67,7 @@ class Search {
         art_(artifacts),
         opt_(options),
         robot_(scene.robot_model),
-        world_(scene, options.padding, /*inflate_primitives=*/true),
+        world_(makeWorld(scene, options.padding)),
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
         rng_(options.seed),
         sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
@@ -218,7 +226,10 @@ MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
   req.lower = lower_;
   req.upper = upper_;
   req.joint_weights = held ? held_weights_ : weights_;
-  req.resolution = opt_.check_step / std::sqrt(static_cast<double>(robot_.dof()));
+  // Lever-arm weights: the weighted L1 length of a segment bounds how far any
+  // robot (or held-object) point moves along it.
+  req.resolution = opt_.check_step;
+  req.l1_spacing = true;
   req.max_iterations = opt_.rrt_iterations;
   req.simplify = opt_.simplify;
   req.time_limit = std::max(0.05, std::chrono::duration<double>(deadline_ - Clock::now()).count());

@@ -72,6 +72,13 @@ class CollisionWorld {
   const Scene& scene() const;
 
   void setPadding(double padding);
+
+  // From now on, each robot link is checked only against the statics it can
+  // reach for some configuration within the joint limits (reachableBoxes in
+  // robot.h): a planar arm never tests the table it moves over. Sound for
+  // configurations within the limits; an independent checker should not
+  // call this.
+  void cullUnreachableStatics();
   double padding() const;
 
   void setObjectPose(int movable, const Pose& X_WO);

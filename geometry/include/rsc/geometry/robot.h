@@ -150,4 +150,13 @@ class RobotModel {
   void checkConfiguration(const Eigen::VectorXd& q, const char* caller) const;
 };
 
+// A conservative world-frame box around every point of each link (points_L[l]:
+// points of link l in its frame, e.g. its collision mesh vertices) over all
+// configurations within the joint limits (continuous joints: any angle), by
+// interval forward kinematics at the robot's base pose. Null (empty) boxes for
+// links without points; unbounded where a prismatic joint is. Loose in general,
+// exact in what the chain never changes (a planar arm's heights).
+std::vector<Eigen::AlignedBox3d> reachableBoxes(
+    const RobotModel& robot, const std::vector<std::vector<Eigen::Vector3d>>& points_L);
+
 }  // namespace rsc

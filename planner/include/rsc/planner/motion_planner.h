@@ -36,6 +36,11 @@ struct MotionRequest {
   StateValidityFn is_valid;
   // Max step between checked states, in the weighted metric above.
   double resolution = 0.02;
+  // Space checked states by the weighted L1 distance sum_i w_i |a_i - b_i|
+  // instead (RRT distances stay Euclidean). With lever-arm weights this is
+  // the bound on how far any point moves, so `resolution` can be that
+  // displacement directly rather than displacement / sqrt(dof).
+  bool l1_spacing = false;
   // Bounded effort: the call fails after this many RRT iterations (one random
   // sample and extension each).
   int max_iterations = 5000;
