@@ -199,7 +199,9 @@ TEST(AnalyticPlanarIk, NotChosenForSpatialArm) {
   RobotModel robot = loadPlannerRobot("arm6r.urdf");
   robot.setEndEffector("tool");
   EXPECT_EQ(AnalyticPlanarIkSolver::tryCreate(robot), nullptr);
-  EXPECT_STREQ(makeIkSolver(robot)->name(), "dls");
+  // Its wrist axes meet in a point: the closed-form spherical-wrist solver
+  // (ik_puma.cpp) takes it, never the planar one.
+  EXPECT_STRNE(makeIkSolver(robot)->name(), "analytic_planar");
 }
 
 TEST(AnalyticPlanarIk, PlanarIiwaFixture) {

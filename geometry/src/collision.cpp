@@ -378,6 +378,7 @@ struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<Body>> probes;    // per movable, for queried/held poses
   std::vector<Pose> poses;                      // stored movable poses
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> static_tree;
+  bool convex_fast_path = true;
   // After cullUnreachableStatics(): per link, the statics it can reach.
   bool culled = false;
   std::vector<std::vector<int>> link_statics;
@@ -421,7 +422,8 @@ struct CollisionWorld::Impl {
   bool pairCollides(const Body& a, const Body& b) const {
     // A padded pair is a boolean volume test; for convex parts, MPR decides
     // it exactly (nesting included) without the BVH traversal.
-    if ((a.padded() || b.padded()) && !a.parts().empty() && !b.parts().empty()) {
+    if (convex_fast_path && (a.padded() || b.padded()) && !a.parts().empty() &&
+        !b.parts().empty()) {
       const Pose X_A = a.getTransform(), X_B = b.getTransform();
       for (const auto& pa : a.parts())
         for (const auto& pb : b.parts())
@@ -679,6 +681,8 @@ void CollisionWorld::setPadding(double padding) {
 }
 
 void CollisionWorld::cullUnreachableStatics() { impl_->cull(); }
+
+void CollisionWorld::setConvexFastPath(bool on) { impl_->convex_fast_path = on; }
 
 double CollisionWorld::padding() const { return impl_->padding; }
 

@@ -74,6 +74,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_flag("!--no-simplify", opt.simplify, "do not shortcut RRT paths");
+  app.add_flag("--discrete-swept-volume", opt.discrete_swept_volume,
+               "paper mode: C_V as link hulls at poses along each path (no conservative sweep hulls)");
+  app.add_flag("!--no-approach-prefilter", opt.approach_prefilter,
+               "try IK for every grasp, ignoring the approach corridors found blocked by rsc-preprocess");
+  app.add_flag("--fcl-only", opt.fcl_only,
+               "collision checks through FCL BVHs only (no convex MPR fast path, no culling)");
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
                "write 0 for the wall-clock timings so the plan file depends only on scene and seed");

@@ -408,6 +408,7 @@ std::vector<Eigen::VectorXd> AnalyticPlanarIkSolver::solveAll(const Pose& X_WE_t
 }
 
 std::unique_ptr<IkSolver> makeIkSolver(const RobotModel& robot, const IkOptions& options) {
+  if (auto s = MobileSphericalWristIkSolver::tryCreate(robot, options)) return s;
   if (auto s = AnalyticPlanarIkSolver::tryCreate(robot, options)) return s;
   return std::make_unique<DlsIkSolver>(robot, options);
 }

@@ -49,9 +49,13 @@ struct TouchAllowance {
 
 // The planner's world: primitives inflated by the padding (boolean checks),
 // each link tested only against the statics it can reach.
-CollisionWorld makeWorld(const Scene& scene, double padding) {
-  CollisionWorld world(scene, padding, /*inflate_primitives=*/true);
-  world.cullUnreachableStatics();
+CollisionWorld makeWorld(const Scene& scene, const RscOptions& options) {
+  CollisionWorld world(scene, options.padding, /*inflate_primitives=*/true);
+  if (options.fcl_only) {
+    world.setConvexFastPath(false);
+  } else {
+    world.cullUnreachableStatics();
+  }
   return world;
 }
 
@@ -67,7 +71,7 @@ class Search {
         art_(artifacts),
         opt_(options),
         robot_(scene.robot_model),
-        world_(makeWorld(scene, options.padding)),
+        world_(makeWorld(scene, options)),
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
         rng_(options.seed),
         sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
@@ -266,7 +270,8 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
   // Grasps in a random order so that rounds differ; blocked approaches skipped.
   std::vector<int> clear;
   for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g)
-    if (g >= static_cast<int>(oa.initial_grasp_clear.size()) || oa.initial_grasp_clear[g])
+    if (!opt_.approach_prefilter || g >= static_cast<int>(oa.initial_grasp_clear.size()) ||
+        oa.initial_grasp_clear[g])
       clear.push_back(g);
   std::shuffle(clear.begin(), clear.end(), rng_);
   TouchAllowance touch{oc, obj.X_WO, {}};
@@ -335,7 +340,9 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
   std::vector<std::pair<std::pair<int, std::uint64_t>, int>> order;
   for (size_t c = 0; c < oa.placements.size(); ++c) {
     const auto& pc = oa.placements[c];
-    if (grasp < static_cast<int>(pc.grasp_clear.size()) && !pc.grasp_clear[grasp]) continue;
+    if (opt_.approach_prefilter && grasp < static_cast<int>(pc.grasp_clear.size()) &&
+        !pc.grasp_clear[grasp])
+      continue;
     order.push_back({{penalty_[oc][c], rng_()}, static_cast<int>(c)});
   }
   std::sort(order.begin(), order.end());
@@ -473,8 +480,14 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     ScopedTimer timer(stats_.t_sv);
     std::vector<SweptHull> hulls;
     const TriangleMesh held_hull_E = oa.hull.transformed(X_EO);
-    sweeper_.sweepPath(m.path, &held_hull_E, hulls);
-    if (!nav_path.empty()) sweeper_.sweepPath(nav_path, nullptr, hulls);
+    if (opt_.discrete_swept_volume) {
+      // The paper's C_V: the models at poses along the path (one pose each).
+      for (const Config& q : densify(m.path, true)) sweeper_.sweepPath({q}, &held_hull_E, hulls);
+      for (const Config& q : densify(nav_path, false)) sweeper_.sweepPath({q}, nullptr, hulls);
+    } else {
+      sweeper_.sweepPath(m.path, &held_hull_E, hulls);
+      if (!nav_path.empty()) sweeper_.sweepPath(nav_path, nullptr, hulls);
+    }
     cv_.add(std::move(hulls));
   }
 

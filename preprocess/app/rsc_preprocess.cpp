@@ -19,6 +19,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/preprocess/preview_frames.h"
 
 namespace fs = std::filesystem;
 
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
       "Offline stage of rsc: support surfaces (CGAL), exact area-weighted placements, convex\n"
       "hulls and grasp-approach ray checks (Embree), written to a versioned cache.\n"
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
-  std::string scene_dir, out_path, report_path;
+  std::string scene_dir, out_path, report_path, frames_dir;
   rsc::PreprocessParams params;
   bool force = false, quiet = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
   app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)");
+  app.add_option("--frames", frames_dir,
+                 "draw the support regions, placements and blocked grasp approaches (PNG, from above "
+                 "and in perspective) into this folder");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -91,6 +95,14 @@ int main(int argc, char** argv) {
     if (!quiet) std::fprintf(stderr, "[%6.3f s] loading scene %s\n", elapsed(), scene_dir.c_str());
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
+    auto drawFrames = [&](const rsc::SceneArtifacts& a) {
+      if (frames_dir.empty()) return;
+      const double t = elapsed();
+      const auto files = rsc::writePreprocessFrames(scene, a, frames_dir);
+      if (!quiet) {
+        std::printf("  frames: %zu pictures in %s (%.2f s)\n", files.size(), frames_dir.c_str(), elapsed() - t);
+      }
+    };
 
     if (!force && fs::exists(out)) {
       try {
@@ -98,6 +110,7 @@ int main(int argc, char** argv) {
         if (rsc::computeFingerprint(scene, params) == existing.fingerprint) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
           if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, existing).dump(2) + "\n");
+          drawFrames(existing);
           return rsc::kExitOk;
         }
       } catch (const rsc::CacheError&) {
@@ -131,6 +144,7 @@ int main(int argc, char** argv) {
       std::printf("  (total %.3f)\n", elapsed());
     }
     if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, a).dump(2) + "\n");
+    drawFrames(a);
     return rsc::kExitOk;
   } catch (const rsc::InputError& e) {
     std::fprintf(stderr, "rsc-preprocess: %s\n", e.what());

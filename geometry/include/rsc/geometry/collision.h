@@ -79,6 +79,13 @@ class CollisionWorld {
   // configurations within the limits; an independent checker should not
   // call this.
   void cullUnreachableStatics();
+
+  // With inflated primitives, bodies that are unions of convex parts (or
+  // small meshes, as triangles) are tested against padded bodies with MPR
+  // instead of FCL's BVH traversal: the same answers for surfaces, and a
+  // body nested in another counts as colliding. On by default; off for
+  // measuring what it buys (FCL only).
+  void setConvexFastPath(bool on);
   double padding() const;
 
   void setObjectPose(int movable, const Pose& X_WO);

@@ -40,8 +40,18 @@ struct RscOptions {
   double sweep_inflation = 0.01;
   // Shortcut RRT paths (smaller swept volumes, fewer blockers).
   bool simplify = true;
-  // Paper-faithful variants (for rsc-bench --mode paper).
+  // Paper-faithful variants (for rsc-bench --mode paper), each switching one
+  // of our improvements off:
+  // C_V as the link (and held-object) hulls at every check_step along each
+  // path (Sec. VII-A's discrete sequence of models) instead of conservative
+  // hulls of consecutive poses.
   bool discrete_swept_volume = false;
+  // Skip grasp/placement pairs whose approach corridor the preprocessing
+  // found blocked (Embree prefilter); off: every pair gets its IK tried.
+  bool approach_prefilter = true;
+  // Collision checks through FCL's BVHs for every pair and every static
+  // (no convex-part MPR fast path, no reachability culling of statics).
+  bool fcl_only = false;
 };
 
 enum class RscStatus { Solved, TimeLimit, Infeasible };

@@ -1,0 +1,640 @@
+#include "rsc/tools/view.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/hull.h"
+#include "rsc/geometry/render.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/plan.h"
+
+namespace rsc {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+std::string base64(const void* data, std::size_t n) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const unsigned v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < n) {
+    const unsigned v = (p[i] << 16) | (i + 1 < n ? p[i + 1] << 8 : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+template <typename T>
+std::string base64(const std::vector<T>& v) {
+  return base64(v.data(), v.size() * sizeof(T));
+}
+
+Json poseJson(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Vector3d p = X.translation();
+  return Json::array({p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()});
+}
+
+// FNV-1a over the mesh's bytes: the key that de-duplicates identical meshes
+// (six boxes from one file are embedded once).
+std::uint64_t meshHash(const TriangleMesh& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* d, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(d);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  mix(m.vertices.data(), m.vertices.size() * sizeof(Eigen::Vector3d));
+  mix(m.triangles.data(), m.triangles.size() * sizeof(std::array<int, 3>));
+  return h;
+}
+
+bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.vertices.size() == b.vertices.size() && a.triangles.size() == b.triangles.size() &&
+         std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin()) &&
+         std::equal(a.triangles.begin(), a.triangles.end(), b.triangles.begin());
+}
+
+// Meshes embedded once each: positions quantised to uint16 over the mesh's
+// bounding box (1/65535 of its size: 15 um on a metre), indices as uint16 when
+// they fit.
+class MeshTable {
+ public:
+  int add(const TriangleMesh& m) {
+    const std::uint64_t h = meshHash(m);
+    auto range = index_.equal_range(h);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (sameMesh(*meshes_[it->second], m)) return it->second;
+    }
+    const int id = static_cast<int>(meshes_.size());
+    meshes_.push_back(&m);
+    index_.emplace(h, id);
+    return id;
+  }
+  int size() const { return static_cast<int>(meshes_.size()); }
+
+  Json toJson() const {
+    Json out = Json::array();
+    for (const TriangleMesh* m : meshes_) {
+      const Eigen::AlignedBox3d b = m->bounds();
+      const Eigen::Vector3d lo = b.min(), span = b.max() - b.min();
+      std::vector<std::uint16_t> q;
+      q.reserve(m->vertices.size() * 3);
+      for (const auto& v : m->vertices) {
+        for (int k = 0; k < 3; ++k) {
+          const double t = span[k] > 0 ? (v[k] - lo[k]) / span[k] : 0.0;
+          q.push_back(static_cast<std::uint16_t>(std::lround(std::clamp(t, 0.0, 1.0) * 65535.0)));
+        }
+      }
+      Json j;
+      j["min"] = {lo.x(), lo.y(), lo.z()};
+      j["max"] = {b.max().x(), b.max().y(), b.max().z()};
+      j["q"] = base64(q);
+      const bool wide = m->vertices.size() > 65535;
+      j["i32"] = wide;
+      if (wide) {
+        std::vector<std::uint32_t> idx;
+        for (const auto& t : m->triangles)
+          for (int v : t) idx.push_back(static_cast<std::uint32_t>(v));
+        j["i"] = base64(idx);
+      } else {
+        std::vector<std::uint16_t> idx;
+        for (const auto& t : m->triangles)
+          for (int v : t) idx.push_back(static_cast<std::uint16_t>(v));
+        j["i"] = base64(idx);
+      }
+      out.push_back(std::move(j));
+    }
+    return out;
+  }
+
+ private:
+  std::vector<const TriangleMesh*> meshes_;
+  std::multimap<std::uint64_t, int> index_;
+};
+
+std::string hullPointsBase64(const TriangleMesh& mesh) {
+  const TriangleMesh hull = convexHull(mesh);
+  std::vector<float> f;
+  for (const auto& v : hull.vertices)
+    for (int k = 0; k < 3; ++k) f.push_back(static_cast<float>(v[k]));
+  return base64(f);
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return {};
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Text inside <script> must not close the element early: "</script" (any
+// case) becomes "<\/script", which means the same in JSON strings and in
+// JavaScript strings, templates and regular expressions.
+std::string escapeForScript(const std::string& s) {
+  static const std::string kTag = "script";
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    out += s[i];
+    if (s[i] != '<' || i + 1 + kTag.size() >= s.size() || s[i + 1] != '/') continue;
+    bool tag = true;
+    for (std::size_t k = 0; k < kTag.size() && tag; ++k) {
+      tag = std::tolower(static_cast<unsigned char>(s[i + 2 + k])) == kTag[k];
+    }
+    if (tag) out += '\\';
+  }
+  return out;
+}
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::vector<int> trackedLinks(const RobotModel& robot, const std::vector<TriangleMesh>& meshes) {
+  std::vector<int> out;
+  for (int l = 0; l < robot.numLinks(); ++l) {
+    if (!meshes[l].empty() || l == robot.endEffector()) out.push_back(l);
+  }
+  return out;
+}
+
+const char* kPageHead = R"HTML(<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<meta name="generator" content="rsc-view">
+)HTML";
+
+const char* kPageStyle = R"HTML(<style>
+html, body { margin: 0; height: 100%; font: 14px/1.35 system-ui, sans-serif; color: #1d2330; background: #eef0f4; }
+body { display: flex; flex-direction: column; }
+header { display: flex; flex-wrap: wrap; gap: 10px; align-items: center; padding: 6px 10px; background: #fff; border-bottom: 1px solid #d5d9e0; }
+header h1 { font-size: 15px; margin: 0 8px 0 0; }
+#time { flex: 1 1 260px; }
+#clock { font-variant-numeric: tabular-nums; min-width: 9em; }
+main { flex: 1; display: flex; min-height: 0; }
+#view { flex: 1; position: relative; min-width: 0; }
+#view canvas { display: block; }
+#step-label { position: absolute; left: 10px; top: 8px; padding: 4px 8px; background: rgba(255,255,255,.85); border-radius: 4px; font-weight: 600; pointer-events: none; }
+aside { width: 290px; overflow: auto; background: #fff; border-left: 1px solid #d5d9e0; }
+aside h2 { font-size: 13px; margin: 8px 10px 4px; color: #56677d; }
+ol { margin: 0; padding: 0 6px 8px 30px; }
+li { padding: 2px 4px; cursor: pointer; border-radius: 3px; }
+li.current { background: #dce8f7; font-weight: 600; }
+.swatch { display: inline-block; width: 10px; height: 10px; margin-right: 6px; border: 1px solid #0003; vertical-align: -1px; }
+#legend div { padding: 1px 10px; }
+#rsc-errors { display: none; margin: 0; padding: 6px 10px; background: #fde2e2; color: #8a1010; white-space: pre-wrap; }
+</style>
+)HTML";
+
+// Installed before anything else runs: collects errors into the DOM
+// (data-rsc-errors on <html>, and a visible box) so that a headless test
+// and a person both see them.
+const char* kErrorHook = R"JS(
+(function () {
+  var root = document.documentElement, errors = [];
+  root.setAttribute('data-rsc-errors', '0');
+  function report(msg) {
+    errors.push(String(msg));
+    root.setAttribute('data-rsc-errors', String(errors.length));
+    var box = document.getElementById('rsc-errors');
+    if (box) { box.textContent = errors.join('\n'); box.style.display = 'block'; }
+  }
+  window.rscReportError = report;
+  window.addEventListener('error', function (e) {
+    report('error: ' + (e.message || e) + (e.filename ? ' (' + e.filename + ':' + e.lineno + ')' : ''));
+  });
+  window.addEventListener('unhandledrejection', function (e) {
+    report('unhandled rejection: ' + ((e.reason && e.reason.stack) || e.reason));
+  });
+  var consoleError = console.error;
+  console.error = function () {
+    report('console.error: ' + Array.prototype.join.call(arguments, ' '));
+    return consoleError.apply(console, arguments);
+  };
+})();
+)JS";
+
+// Edges between faces that meet at an angle (and boundary edges): the outline
+// of a body without its triangulation's diagonals.
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> featureEdges(const TriangleMesh& m) {
+  std::map<std::pair<int, int>, std::vector<int>> faces_of_edge;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    for (int e = 0; e < 3; ++e) {
+      const int a = t[e], b = t[(e + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(f));
+    }
+  }
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
+  for (const auto& [edge, faces] : faces_of_edge) {
+    bool sharp = faces.size() != 2;
+    if (!sharp) sharp = m.faceNormal(faces[0]).dot(m.faceNormal(faces[1])) < std::cos(20 * M_PI / 180);
+    if (sharp) out.emplace_back(m.vertices[edge.first], m.vertices[edge.second]);
+  }
+  return out;
+}
+
+}  // namespace
+
+fs::path defaultViewerScript() {
+  if (const char* env = std::getenv("RSC_VIEWER_JS")) {
+    if (*env) return fs::path(env);
+  }
+#ifdef RSC_VIEWER_JS_DEFAULT
+  return fs::path(RSC_VIEWER_JS_DEFAULT);
+#else
+  return fs::path("rsc-viewer.js");
+#endif
+}
+
+void checkPlanFitsScene(const Scene& scene, const Plan& plan, const std::string& plan_file) {
+  const RobotModel& robot = scene.robot_model;
+  const std::vector<std::string> names = robot.planningJointNames();
+  if (!plan.joints.empty() && plan.joints != names) {
+    std::string want;
+    for (const auto& n : names) want += (want.empty() ? "" : ", ") + n;
+    throw InputError(plan_file, "joint names do not match the robot's planning joints (" + want + ")",
+                     -1, "joints");
+  }
+  for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+    const PlanStep& s = plan.steps[k];
+    const std::string el = "steps[" + std::to_string(k) + "]";
+    if (s.path.empty()) throw InputError(plan_file, "empty path", -1, el + ".path");
+    for (std::size_t w = 0; w < s.path.size(); ++w) {
+      if (s.path[w].size() != robot.dof()) {
+        throw InputError(plan_file,
+                         "waypoint has " + std::to_string(s.path[w].size()) + " values, the robot has " +
+                             std::to_string(robot.dof()) + " planning joints",
+                         -1, el + ".path[" + std::to_string(w) + "]");
+      }
+      if (!s.path[w].allFinite()) {
+        throw InputError(plan_file, "non-finite joint value", -1, el + ".path[" + std::to_string(w) + "]");
+      }
+    }
+    if (s.op == PlanStep::Op::Manipulate) {
+      const int m = scene.movableIndex(s.object);
+      if (m < 0) throw InputError(plan_file, "unknown object '" + s.object + "'", -1, el + ".object");
+      if (s.grasp < 0 || s.grasp >= static_cast<int>(scene.movables[m].grasps.size())) {
+        throw InputError(plan_file,
+                         "grasp " + std::to_string(s.grasp) + " out of range (object '" + s.object +
+                             "' has " + std::to_string(scene.movables[m].grasps.size()) + ")",
+                         -1, el + ".grasp");
+      }
+      if (!s.final_pose.matrix().allFinite()) {
+        throw InputError(plan_file, "non-finite final_pose", -1, el + ".final_pose");
+      }
+    }
+  }
+}
+
+PlanState planStateAt(const Scene& scene, const Plan& plan, int step, bool at_end) {
+  PlanState st;
+  for (const auto& m : scene.movables) st.X_WO.push_back(m.X_WO);
+  if (plan.steps.empty()) {
+    st.q = scene.robot.start;
+    return st;
+  }
+  step = std::clamp(step, 0, static_cast<int>(plan.steps.size()) - 1);
+  const int done = at_end ? step + 1 : step;
+  for (int k = 0; k < done; ++k) {
+    const PlanStep& s = plan.steps[k];
+    if (s.op == PlanStep::Op::Manipulate) {
+      const int m = scene.movableIndex(s.object);
+      if (m >= 0) st.X_WO[m] = s.final_pose;
+    }
+  }
+  const PlanStep& s = plan.steps[step];
+  st.q = at_end ? s.path.back() : s.path.front();
+  return st;
+}
+
+std::string stepLabel(const Scene& scene, const Plan& plan, int step) {
+  const PlanStep& s = plan.steps.at(step);
+  char buf[256];
+  if (s.op == PlanStep::Op::Manipulate) {
+    const Eigen::Vector3d p = s.final_pose.translation();
+    std::snprintf(buf, sizeof buf, "manipulate %s (grasp %d) to (%.2f, %.2f)", s.object.c_str(),
+                  s.grasp, p.x(), p.y());
+    return buf;
+  }
+  // A Navigate step leads to the next Manipulate step's object, if any.
+  if (step + 1 < static_cast<int>(plan.steps.size()) &&
+      plan.steps[step + 1].op == PlanStep::Op::Manipulate) {
+    return "navigate to " + plan.steps[step + 1].object;
+  }
+  return "navigate";
+}
+
+std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& plan_file,
+                       const ReplayOptions& opt, ReplayStats* stats) {
+  if (!(opt.linear_speed > 0) || !(opt.angular_speed > 0)) {
+    throw std::invalid_argument("replayHtml: speeds must be > 0");
+  }
+  checkPlanFitsScene(scene, plan, plan_file);
+  fs::path script_path = opt.viewer_script;
+  std::string script;
+  if (!script_path.empty()) {
+    script = readText(script_path);
+    if (script.empty()) throw InputError(script_path.string(), "cannot read the viewer script");
+  } else {
+    script_path = defaultViewerScript();
+    script = readText(script_path);
+    if (script.empty()) {
+      throw std::runtime_error("viewer script " + script_path.string() +
+                               " is missing: run tools/install-deps.sh (installs three.js) and "
+                               "rebuild, or set RSC_VIEWER_JS");
+    }
+  }
+
+  const RobotModel& robot = scene.robot_model;
+  const ScenePalette pal = scenePalette(scene);
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(robot);
+  // Links whose motion sets the pace: those with geometry, and the end
+  // effector (the held object follows it).
+  const std::vector<int> tracked = trackedLinks(robot, link_meshes);
+  MeshTable meshes;
+  Json data;
+  data["format"] = "rsc-replay";
+  data["version"] = 1;
+  data["scene"] = scene.name;
+  data["status"] = plan.status;
+  int bodies = 0;
+
+  Json statics = Json::array();
+  for (std::size_t i = 0; i < scene.statics.size(); ++i) {
+    const auto& s = scene.statics[i];
+    statics.push_back({{"name", s.name}, {"mesh", meshes.add(s.mesh)},
+                       {"colour", colourToHex(pal.statics[i])}, {"pose", poseJson(s.X_WO)}});
+    ++bodies;
+  }
+  data["statics"] = std::move(statics);
+  Json movables = Json::array();
+  std::map<int, std::string> hull_of_mesh;  // one hull per distinct mesh
+  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+    const auto& m = scene.movables[i];
+    const int id = meshes.add(m.mesh);
+    if (!hull_of_mesh.count(id)) hull_of_mesh[id] = hullPointsBase64(m.mesh);
+    movables.push_back({{"name", m.name}, {"mesh", id},
+                        {"colour", colourToHex(pal.movables[i])}, {"pose", poseJson(m.X_WO)},
+                        {"hull", hull_of_mesh[id]}});
+    ++bodies;
+  }
+  data["movables"] = std::move(movables);
+
+  // The robot as a kinematic tree: the page computes forward kinematics from
+  // the joint values (the same recursion as RobotModel::forwardKinematics),
+  // so the file holds one short vector per waypoint instead of link poses.
+  Json links = Json::array();
+  for (int l = 0; l < robot.numLinks(); ++l) {
+    Json j{{"name", robot.link(l).name}, {"colour", colourToHex(pal.links[l])}};
+    if (link_meshes[l].empty()) {
+      j["mesh"] = -1;
+    } else {
+      j["mesh"] = meshes.add(link_meshes[l]);
+      j["hull"] = hullPointsBase64(link_meshes[l]);
+      ++bodies;
+    }
+    links.push_back(std::move(j));
+  }
+  std::vector<int> q_index(robot.numJoints(), -1);
+  for (int i = 0; i < robot.dof(); ++i) q_index[robot.planningJoints()[i]] = i;
+  Json joints = Json::array();
+  for (int jn = 0; jn < robot.numJoints(); ++jn) {
+    const Joint& jt = robot.joint(jn);
+    const char* type = jt.type == JointType::Prismatic ? "prismatic"
+                       : jt.type == JointType::Fixed   ? "fixed"
+                                                       : "revolute";
+    // Off the planning chain a joint stays at 0 clamped into its limits.
+    const double value = jt.lower <= jt.upper ? std::clamp(0.0, jt.lower, jt.upper) : 0.0;
+    joints.push_back({{"type", type}, {"parent", jt.parent_link}, {"child", jt.child_link},
+                      {"origin", poseJson(jt.X_PJ)}, {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
+                      {"q", q_index[jn]}, {"value", value}});
+  }
+  data["robot"] = {{"links", std::move(links)}, {"joints", std::move(joints)},
+                   {"root", robot.rootLink()}, {"ee", robot.endEffector()},
+                   {"base", poseJson(robot.basePose())}, {"dof", robot.dof()}};
+
+  // The time line: one time per waypoint; a segment lasts as long as its
+  // fastest link takes (see ReplayOptions).
+  std::vector<float> times, qs;
+  std::vector<Pose> X_a, X_b;
+  double t = 0;
+  auto addWaypoint = [&](const Eigen::VectorXd& q) {
+    times.push_back(static_cast<float>(t));
+    for (int i = 0; i < q.size(); ++i) qs.push_back(static_cast<float>(q[i]));
+  };
+  Json steps = Json::array();
+  if (plan.steps.empty()) addWaypoint(scene.robot.start);
+  for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+    const PlanStep& s = plan.steps[k];
+    Json j;
+    j["op"] = s.op == PlanStep::Op::Manipulate ? "manipulate" : "navigate";
+    j["label"] = stepLabel(scene, plan, static_cast<int>(k));
+    j["t0"] = t;
+    j["w0"] = times.size();
+    robot.forwardKinematics(s.path.front(), X_a);
+    addWaypoint(s.path.front());
+    for (std::size_t w = 0; w + 1 < s.path.size(); ++w) {
+      robot.forwardKinematics(s.path[w + 1], X_b);
+      double dp = 0, da = 0;
+      for (int l : tracked) {
+        dp = std::max(dp, (X_b[l].translation() - X_a[l].translation()).norm());
+        da = std::max(da, rotationDistance(X_a[l].linear(), X_b[l].linear()));
+      }
+      t += std::max({dp / opt.linear_speed, da / opt.angular_speed, 0.02});
+      addWaypoint(s.path[w + 1]);
+      std::swap(X_a, X_b);
+    }
+    j["w1"] = times.size() - 1;
+    j["t1"] = t;
+    if (s.op == PlanStep::Op::Manipulate) {
+      const int m = scene.movableIndex(s.object);
+      j["object"] = m;
+      j["grasp"] = s.grasp;
+      j["X_EO"] = poseJson(scene.movables[m].grasps[s.grasp].inverse());
+      j["final"] = poseJson(s.final_pose);
+    }
+    steps.push_back(std::move(j));
+  }
+  data["steps"] = std::move(steps);
+  data["duration"] = t;
+  data["timeline"] = {{"count", times.size()}, {"t", base64(times)}, {"q", base64(qs)}};
+  if (scene.goal.object_index >= 0) {
+    data["goal"] = {{"object", scene.goal.object_index}, {"pose", poseJson(scene.goal.X_WO)}};
+  }
+  data["meshes"] = meshes.toJson();
+
+  std::string html = kPageHead;
+  html += "<title>" + htmlEscape(scene.name) + " — rsc plan replay</title>\n";
+  html += kPageStyle;
+  html += "</head>\n<body>\n<pre id=\"rsc-errors\"></pre>\n<header>\n<h1 id=\"title\"></h1>\n";
+  html += "<button id=\"play\">Pause</button>\n<input id=\"time\" type=\"range\" min=\"0\" value=\"0\">\n";
+  html += "<span id=\"clock\"></span>\n<label>speed <select id=\"speed\"><option>0.25</option>"
+          "<option>0.5</option><option selected>1</option><option>2</option><option>4</option>"
+          "</select></label>\n";
+  html += "<label><input id=\"sweep\" type=\"checkbox\"> swept volume</label>\n";
+  html += "<label><input id=\"placements\" type=\"checkbox\" checked> placements</label>\n";
+  html += "</header>\n<main>\n<div id=\"view\"><div id=\"step-label\"></div></div>\n<aside>\n";
+  html += "<h2>Steps</h2>\n<ol id=\"steps\"></ol>\n<h2>Objects</h2>\n<div id=\"legend\">\n";
+  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+    html += "<div><span class=\"swatch\" style=\"background:" + colourToHex(pal.movables[i]) +
+            "\"></span>" + htmlEscape(scene.movables[i].name) +
+            (static_cast<int>(i) == scene.goal.object_index ? " (goal)" : "") + "</div>\n";
+  }
+  html += "</div>\n<h2>Keys</h2>\n<div id=\"legend-keys\" style=\"padding:0 10px 10px\">space: "
+          "play/pause; arrows: previous/next step; drag: orbit; wheel: zoom. Ghosts: placements "
+          "(gold: goal pose).</div>\n";
+  html += "</aside>\n</main>\n";
+  html += std::string("<script>") + kErrorHook + "</script>\n";
+  html += "<script type=\"application/json\" id=\"rsc-data\">" + escapeForScript(data.dump()) +
+          "</script>\n";
+  html += "<script>\n" + escapeForScript(script) + "\n</script>\n</body>\n</html>\n";
+
+  if (stats) {
+    stats->html_bytes = html.size();
+    stats->meshes = meshes.size();
+    stats->bodies = bodies;
+    stats->waypoints = static_cast<int>(times.size());
+    stats->duration = t;
+  }
+  return html;
+}
+
+std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, const std::string& plan_file,
+                                      const fs::path& dir, const FrameOptions& options) {
+  checkPlanFitsScene(scene, plan, plan_file);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the frames folder");
+
+  const RobotModel& robot = scene.robot_model;
+  const ScenePalette pal = scenePalette(scene);
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(robot);
+
+  // One fixed camera for every frame (frames compare at a glance): it sees
+  // the statics, every object pose of the plan and the robot at every waypoint.
+  Eigen::AlignedBox3d box;
+  auto addMesh = [&box](const TriangleMesh& m, const Pose& X) {
+    for (const auto& v : m.vertices) box.extend(X * v);
+  };
+  for (const auto& s : scene.statics) addMesh(s.mesh, s.X_WO);
+  for (const auto& m : scene.movables) addMesh(m.mesh, m.X_WO);
+  std::vector<Pose> X_WL;
+  std::vector<Eigen::VectorXd> configs{scene.robot.start};
+  for (const auto& s : plan.steps) {
+    configs.insert(configs.end(), s.path.begin(), s.path.end());
+    if (s.op == PlanStep::Op::Manipulate) {
+      const int m = scene.movableIndex(s.object);
+      addMesh(scene.movables[m].mesh, s.final_pose);
+    }
+  }
+  for (const auto& q : configs) {
+    robot.forwardKinematics(q, X_WL);
+    for (int l = 0; l < robot.numLinks(); ++l) addMesh(link_meshes[l], X_WL[l]);
+  }
+  const Camera cam = framingCamera(box, defaultViewDirection(), options.width, options.height, 40.0, 0.02);
+  RenderOptions ro;
+  ro.supersample = options.supersample;
+  ro.text_scale = options.width >= 800 ? 2 : 1;
+
+  std::vector<std::pair<Colour, std::string>> legend;
+  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+    legend.emplace_back(pal.movables[i], scene.movables[i].name +
+                                             (static_cast<int>(i) == scene.goal.object_index ? " (goal)" : ""));
+  }
+
+  std::vector<fs::path> files;
+  const int n = static_cast<int>(plan.steps.size());
+  for (int k = 0; k < std::max(1, n); ++k) {
+    for (bool at_end : {false, true}) {
+      if (n == 0 && at_end) continue;
+      const PlanState st = planStateAt(scene, plan, k, at_end);
+      RenderScene rs;
+      rs.items = sceneItems(scene, link_meshes, st.X_WO, st.q);
+      rs.legend = legend;
+      if (n == 0) {
+        rs.caption = {scene.name + ": plan " + plan.status + ", no steps"};
+      } else {
+        const PlanStep& s = plan.steps[k];
+        char head[128];
+        std::snprintf(head, sizeof head, "%s  step %d/%d %s", scene.name.c_str(), k + 1, n,
+                      at_end ? "end" : "start");
+        rs.caption = {head, stepLabel(scene, plan, k)};
+        // The placement this step is heading for, as a ghost in the object's
+        // colour (the replay highlights it the same way).
+        if (s.op == PlanStep::Op::Manipulate && !at_end) {
+          const int m = scene.movableIndex(s.object);
+          RenderItem ghost;
+          ghost.mesh = &scene.movables[m].mesh;
+          ghost.X_WM = s.final_pose;
+          ghost.colour = pal.movables[m];
+          ghost.opacity = 0.35f;
+          rs.items.push_back(ghost);
+        }
+      }
+      // The goal pose, outlined in the goal object's colour.
+      if (scene.goal.object_index >= 0) {
+        const MovableObject& g = scene.movables[scene.goal.object_index];
+        for (const auto& [a, b] : featureEdges(g.mesh)) {
+          OverlayLine line;
+          line.a = scene.goal.X_WO * a;
+          line.b = scene.goal.X_WO * b;
+          line.colour = pal.movables[scene.goal.object_index] * 0.8f;
+          line.width_px = 2.0f;
+          line.depth_test = true;
+          rs.lines.push_back(line);
+        }
+      }
+      char name[64];
+      if (n == 0) {
+        std::snprintf(name, sizeof name, "scene.png");
+      } else {
+        std::snprintf(name, sizeof name, "step_%02d_%s.png", k + 1, at_end ? "end" : "start");
+      }
+      const fs::path file = dir / name;
+      writePng(file, renderScene(rs, cam, ro));
+      files.push_back(file);
+    }
+  }
+  return files;
+}
+
+}  // namespace rsc
