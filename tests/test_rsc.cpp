@@ -79,6 +79,44 @@ TEST(Rsc, SameSeedGivesTheSamePlan) {
   EXPECT_EQ(planToJson(a.plan, {true}), planToJson(b.plan, {true}));
 }
 
+// The door closes the cubicle: it must be swung open first, on its hinge.
+// Its Manipulate path is planned on the constraint (retraction, Eq. 4):
+// everywhere along it (waypoints and between them) the door only turns about
+// the hinge, within its limits; the validator agrees.
+TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
+  const Problem p = load("door");
+  int door_index = -1;
+  for (size_t i = 0; i < p.scene.movables.size(); ++i)
+    if (p.scene.movables[i].name == "door") door_index = static_cast<int>(i);
+  ASSERT_GE(door_index, 0);
+  const MovableObject& door = p.scene.movables[door_index];
+  ASSERT_TRUE(door.motion.has_value());
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RscResult r = solve(p, seed);
+    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"})) << "seed " << seed;
+    double max_off = 0.0, min_yaw = 1e9, max_yaw = -1e9;
+    for (const PlanStep& step : r.plan.steps) {
+      if (step.op != PlanStep::Op::Manipulate || step.object != "door") continue;
+      const Pose X_EO = door.grasps[step.grasp].inverse();
+      for (size_t i = 0; i + 1 < step.path.size(); ++i)
+        for (int k = 0; k <= 10; ++k) {
+          const Eigen::VectorXd q = step.path[i] + (step.path[i + 1] - step.path[i]) * (k / 10.0);
+          const auto v = constraintCoordinates(door, p.scene.robot_model.endEffectorPose(q) * X_EO);
+          for (int c = 0; c < 5; ++c) max_off = std::max(max_off, std::abs(v[c]));
+          min_yaw = std::min(min_yaw, v[5]);
+          max_yaw = std::max(max_yaw, v[5]);
+        }
+      const auto v_end = constraintCoordinates(door, step.final_pose);
+      EXPECT_GT(v_end[5], 0.3) << "seed " << seed << ": the door is opened";
+    }
+    EXPECT_LT(max_off, 1e-3) << "seed " << seed << ": the door leaves its hinge";
+    EXPECT_GE(min_yaw, door.motion->lower[5] - 1e-3) << "seed " << seed;
+    EXPECT_LE(max_yaw, door.motion->upper[5] + 1e-3) << "seed " << seed;
+    expectValid(p, r.plan, seed);
+  }
+}
+
 TEST(Rsc, WalledInGoalFailsWithinTheTimeLimitSayingWhatWasTried) {
   const Problem p = load("walled");
   const RscResult r = solve(p, 1, 1.0);

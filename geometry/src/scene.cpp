@@ -651,4 +651,24 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
   }
 }
 
+Eigen::Matrix<double, 6, 1> constraintCoordinates(const MovableObject& obj, const Pose& X_WO) {
+  const Pose X_OF = obj.motion ? obj.motion->X_OF : Pose::Identity();
+  const Pose delta = X_OF.inverse() * obj.X_WO.inverse() * X_WO * X_OF;
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = delta.translation();
+  v.tail<3>() = rpyFromRotation(delta.linear());
+  return v;
+}
+
+Pose constrainedPose(const MovableObject& obj, const Eigen::Matrix<double, 6, 1>& v) {
+  const Pose X_OF = obj.motion ? obj.motion->X_OF : Pose::Identity();
+  return obj.X_WO * X_OF * poseFromXyzRpy(v.head<3>(), v.tail<3>()) * X_OF.inverse();
+}
+
+Eigen::Matrix<double, 6, 1> clampToConstraint(const MotionConstraint& c,
+                                              Eigen::Matrix<double, 6, 1> v) {
+  for (int i = 0; i < 6; ++i) v[i] = c.free[i] ? std::clamp(v[i], c.lower[i], c.upper[i]) : 0.0;
+  return v;
+}
+
 }  // namespace rsc

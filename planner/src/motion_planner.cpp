@@ -262,6 +262,14 @@ class PlanningSpace : public ob::RealVectorStateSpace {
   void interpolate(const ob::State* from, const ob::State* to, double t,
                    ob::State* state) const override {
     p_.interpolate(values(from), values(to), t, values(state));
+    if (!p_.constrained()) return;
+    // RRTConnect's connect loop extends while it "advances", without its
+    // termination condition: a retraction that pulls every step back would
+    // keep it there forever. An extension must close at least half the
+    // intended distance, or it makes none (the planner then sees TRAPPED).
+    const double d = p_.distance(values(from), values(to));
+    const double left = p_.distance(values(state), values(to));
+    if (!(left <= (1.0 - 0.5 * t) * d)) copyState(state, from);
   }
 
  private:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -73,6 +75,7 @@ class Search {
         robot_(scene.robot_model),
         world_(makeWorld(scene, options)),
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
+        retraction_solver_(scene.robot_model, retractionOptions()),
         rng_(options.seed),
         sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
     if (artifacts.objects.size() != scene.movables.size() ||
@@ -96,6 +99,12 @@ class Search {
   RscResult run();
 
  private:
+  static IkOptions retractionOptions() {
+    IkOptions o;
+    o.max_iterations = 50;
+    o.restarts = 0;
+    return o;
+  }
   static IkOptions ikOptions(const RobotModel& robot) {
     IkOptions o;
     o.restarts = 8;
@@ -133,7 +142,13 @@ class Search {
             std::vector<PlanStep>& out);
 
   MotionResult plan(const Config& start, const std::vector<Config>& goals,
-                    const std::function<bool(const Config&)>& valid, bool held, double& t_acc);
+                    const std::function<bool(const Config&)>& valid, bool held, double& t_acc,
+                    std::function<bool(Eigen::VectorXd&)> project = {});
+  // For an object with a motion constraint carried at X_EO: the first-order
+  // retraction (paper Eq. 4) of a configuration onto the configurations that
+  // keep the object on its constraint: the object's coordinates at q clamped
+  // to the constraint, then damped-least-squares steps to that pose.
+  std::function<bool(Eigen::VectorXd&)> constraintRetraction(int object, const Pose& X_EO) const;
   std::vector<Config> densify(const std::vector<Config>& path, bool held) const;
 
   const Scene& scene_;
@@ -146,6 +161,7 @@ class Search {
   // may leave (and reach) a support it rests on a placement gap above.
   double held_lift_ = 0.0;
   std::unique_ptr<IkSolver> ik_;
+  DlsIkSolver retraction_solver_;
   std::mt19937_64 rng_;
   SweepBuilder sweeper_;
   SweptVolumeSet cv_;
@@ -216,14 +232,30 @@ bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
   rq = RobotQuery();
   rq.movables = obstacles;
   rq.held = held;
-  rq.X_EO = liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
+  // A constrained object does not rest on a support: checked where it is.
+  rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
   return !world_.robotInCollision(X_WL_, rq);
+}
+
+std::function<bool(Eigen::VectorXd&)> Search::constraintRetraction(int object,
+                                                                   const Pose& X_EO) const {
+  const MovableObject& obj = scene_.movables[object];
+  const Pose X_OE = X_EO.inverse();
+  return [this, &obj, X_EO, X_OE](Eigen::VectorXd& q) {
+    const Pose X_WO = robot_.endEffectorPose(q) * X_EO;
+    const auto v = clampToConstraint(*obj.motion, constraintCoordinates(obj, X_WO));
+    const auto r = retraction_solver_.descend(constrainedPose(obj, v) * X_OE, q);
+    if (!r) return false;
+    q = *r;
+    return true;
+  };
 }
 
 MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
                           const std::function<bool(const Config&)>& valid, bool held,
-                          double& t_acc) {
+                          double& t_acc, std::function<bool(Eigen::VectorXd&)> project) {
   MotionRequest req;
+  req.project = std::move(project);
   req.start = start;
   req.goals = goals;
   req.is_valid = valid;
@@ -244,6 +276,12 @@ MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
   stats_.t_rrt += dt;
   ++stats_.rrt_calls;
   stats_.rrt_iterations += r.iterations;
+  // RSC_DEBUG_RRT=1: one line per RRT call on stderr (for developers).
+  static const bool debug = std::getenv("RSC_DEBUG_RRT") != nullptr;
+  if (debug)
+    std::fprintf(stderr, "rrt held=%d proj=%d goals=%zu solved=%d it=%d checks=%lld len=%zu %s\n",
+                 held, req.project ? 1 : 0, goals.size(), r.solved, r.iterations,
+                 r.validity_checks, r.path.size(), r.failure.c_str());
   return r;
 }
 
@@ -380,7 +418,7 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
     }
     if (held >= 0) {
       rq.held = held;
-      rq.X_EO = liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
+      rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
       if (world_.robotInCollision(X_WL_, rq, &report)) {
         for (const auto& [a, b] : report.pairs)
           for (const BodyRef& body : {a, b})
@@ -437,7 +475,8 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   MotionResult m;
   {
     double t_unused = 0;
-    m = plan(r_t, goals, manip_valid, true, t_unused);
+    m = plan(r_t, goals, manip_valid, true, t_unused,
+             obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>());
     stats_.t_M += t_unused;
   }
   if (!m.solved) {

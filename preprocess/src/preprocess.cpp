@@ -33,14 +33,6 @@ Eigen::AlignedBox3d worldBox(const TriangleMesh& mesh, const Pose& X_WO) {
   return b;
 }
 
-// Pose of a constrained object for free-coordinate values v (x y z roll pitch
-// yaw of the constraint frame F, relative to its initial pose).
-Pose constrainedPose(const MovableObject& obj, const Eigen::VectorXd& v) {
-  const MotionConstraint& m = *obj.motion;
-  const Pose delta = poseFromXyzRpy(v.head<3>(), v.tail<3>());
-  return obj.X_WO * m.X_OF * delta * m.X_OF.inverse();
-}
-
 ApproachQuery approachQuery(const Scene& scene, const Pose& X_WG, int rays) {
   ApproachQuery q;
   q.X_WG = X_WG;
@@ -184,7 +176,7 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
       const MotionConstraint& m = *obj.motion;
       const int n = std::max(2, params.constrained_samples);
       for (int k = 0; k < n; ++k) {
-        Eigen::VectorXd v = Eigen::VectorXd::Zero(6);
+        Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
         const double s = static_cast<double>(k) / (n - 1);
         for (int d = 0; d < 6; ++d)
           if (m.free[d]) v[d] = m.lower[d] + s * (m.upper[d] - m.lower[d]);

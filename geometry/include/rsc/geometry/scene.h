@@ -27,6 +27,18 @@ struct MotionConstraint {
   Eigen::Matrix<double, 6, 1> upper = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
+// Coordinates (x y z roll pitch yaw) of a pose of a constrained object: the
+// motion of its constraint frame F from the initial pose, in F (URDF's
+// fixed-axis rpy).
+struct MovableObject;
+Eigen::Matrix<double, 6, 1> constraintCoordinates(const MovableObject& obj, const Pose& X_WO);
+// The object's pose at coordinates v (inverse of constraintCoordinates).
+Pose constrainedPose(const MovableObject& obj, const Eigen::Matrix<double, 6, 1>& v);
+// v with every fixed coordinate zeroed and every free one clamped to its
+// limits: the nearest admissible coordinates, coordinate by coordinate.
+Eigen::Matrix<double, 6, 1> clampToConstraint(const MotionConstraint& c,
+                                              Eigen::Matrix<double, 6, 1> v);
+
 struct StaticObject {
   std::string name;
   std::filesystem::path mesh_path;  // absolute

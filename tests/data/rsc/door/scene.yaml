@@ -1,0 +1,36 @@
+# A hinged door closes the cubicle: the goal box can only come out after the
+# door has been swung open about its hinge (a vertical axis at the door's back
+# edge, y = -0.16), which the planar arm does holding the door by its free edge.
+# The door hangs 2 cm above the table (it is held by its hinge, not resting).
+name: door
+robot:
+  urdf: ../../../../scenes/planar_cubicle/robot/planar3.urdf
+  start: [-1.2, 0.5, 0.5]
+  end_effector: tool
+  gripper_links: [link3, tool]
+  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
+static:
+  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: cubicle, mesh: ../../../../scenes/planar_cubicle/meshes/cubicle.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+movable:
+  - name: goal_box
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.obj
+    pose: {xyz: [0.950, 0.000, 0.051], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
+      - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
+      - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
+      - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
+  - name: door
+    mesh: door.obj
+    pose: {xyz: [0.700, 0.000, 0.061], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [0.0000, 0.1700, -0.011], rpy: [0, 0, -1.570796]}
+    motion:
+      frame: {xyz: [0.01, -0.16, 0], rpy: [0, 0, 0]}
+      free: [0, 0, 0, 0, 0, 1]
+      lower: [0, 0, 0, 0, 0, 0]
+      upper: [0, 0, 0, 0, 0, 1.5]
+goal:
+  object: goal_box
+  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}
