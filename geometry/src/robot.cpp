@@ -116,6 +116,34 @@ void RobotModel::setEndEffector(const std::string& link_name) {
   }
 }
 
+int RobotModel::addFixedFrame(const std::string& name, const std::string& parent_link,
+                              const Pose& X_PC) {
+  const int parent = linkIndex(parent_link);
+  if (parent < 0)
+    throw InputError(source_.string(), "no link named '" + parent_link + "' in robot '" + name_ + "'",
+                     -1, "tool frame parent");
+  if (linkIndex(name) >= 0)
+    throw InputError(source_.string(), "robot '" + name_ + "' already has a link named '" + name + "'",
+                     -1, "tool frame");
+  Joint joint;
+  joint.name = name + "_joint";
+  joint.type = JointType::Fixed;
+  joint.parent_link = parent;
+  joint.child_link = numLinks();
+  joint.X_PJ = X_PC;
+  Link link;
+  link.name = name;
+  link.parent_joint = numJoints();
+  links_[parent].child_joints.push_back(numJoints());
+  // Appended after its parent: joint order stays topological.
+  joints_.push_back(joint);
+  links_.push_back(link);
+  const std::string ee = links_[end_effector_].name;
+  finalizeTopology();
+  setEndEffector(ee);
+  return numLinks() - 1;
+}
+
 std::vector<std::string> RobotModel::planningJointNames() const {
   std::vector<std::string> names;
   names.reserve(planning_joints_.size());

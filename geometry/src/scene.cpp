@@ -269,7 +269,7 @@ TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::
 void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
                 const SceneLoadOptions& options, Scene& scene) {
   const MapView map(r, node, "robot",
-                    {"urdf", "base_pose", "start", "end_effector", "gripper_links",
+                    {"urdf", "base_pose", "start", "end_effector", "tool_frame", "gripper_links",
                      "disable_collisions", "approach"});
   RobotSpec& spec = scene.robot;
 
@@ -295,6 +295,15 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
     model.setEndEffector(spec.end_effector);
   } catch (const InputError& e) {
     r.fail(ee_node, map.child("end_effector"), e.what());
+  }
+  if (auto n = map.find("tool_frame")) {
+    spec.tool_frame = parsePose(r, *n, map.child("tool_frame"));
+    try {
+      model.addFixedFrame(kToolFrameLink, spec.end_effector, *spec.tool_frame);
+      model.setEndEffector(kToolFrameLink);
+    } catch (const InputError& e) {
+      r.fail(*n, map.child("tool_frame"), e.what());
+    }
   }
 
   if (auto n = map.find("base_pose")) spec.X_WB = parsePose(r, *n, map.child("base_pose"));

@@ -98,6 +98,10 @@ class RobotModel {
   // on the chain root -> end effector, in chain order. Throws InputError for an
   // unknown link. loadUrdf picks the deepest leaf of the first branch until set.
   void setEndEffector(const std::string& link_name);
+  // Adds a link without geometry, rigidly attached to `parent_link` at X_PC
+  // (a tool centre point, say), and returns its index. The end effector is
+  // kept. Throws InputError for an unknown parent or a name in use.
+  int addFixedFrame(const std::string& name, const std::string& parent_link, const Pose& X_PC);
   int endEffector() const { return end_effector_; }
 
   int dof() const { return static_cast<int>(planning_joints_.size()); }

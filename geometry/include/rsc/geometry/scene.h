@@ -59,11 +59,20 @@ struct MovableObject {
   TriangleMesh mesh;                // object frame, cleaned
 };
 
+// Name of the link added for RobotSpec::tool_frame.
+inline constexpr const char* kToolFrameLink = "rsc_tool_frame";
+
 struct RobotSpec {
   std::filesystem::path urdf;       // absolute
   Pose X_WB = Pose::Identity();     // base_pose
   Eigen::VectorXd start;            // one value per planning joint
   std::string end_effector;
+  // Optional `tool_frame` (extension): the frame grasps and the approach are
+  // given in, as a pose in the end_effector link (a tool centre point). When
+  // present, the robot model gets a geometry-free link kToolFrameLink there
+  // and that link is the model's end effector, so a scene's grasps can stay
+  // the same when the arm is swapped.
+  std::optional<Pose> tool_frame;
   std::vector<std::string> gripper_links;
   std::vector<std::pair<std::string, std::string>> disable_collisions;
   // Grasp approach (extension): the end effector moves along +approach_axis
