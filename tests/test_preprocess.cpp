@@ -188,6 +188,39 @@ TEST(Preprocess, StackedBoxRestsOnItsSupportAndNothingElseDoes) {
   }
 }
 
+// A hinged door's samples are spread over its range, limits included, and
+// those where it meets a static obstacle are dropped: with the range widened
+// to swing the door back into the cubicle's side wall, the kept samples are
+// exactly the collision-free ones of the evenly spaced angles.
+TEST(Preprocess, DoorSamplesClearTheStatics) {
+  Scene scene = loadScene(test::dataDir() / "rsc" / "door");
+  const int door = scene.movableIndex("door");
+  ASSERT_GE(door, 0);
+  ASSERT_TRUE(scene.movables[door].motion.has_value());
+  MotionConstraint& m = *scene.movables[door].motion;
+  m.lower[5] = -3.0;
+  m.upper[5] = 3.0;
+  PreprocessParams params = smallParams();
+  params.constrained_samples = 61;
+  const SceneArtifacts a = preprocessScene(scene, params);
+  const CollisionWorld exact(scene, 0.0);
+  int free = 0;
+  for (int k = 0; k < params.constrained_samples; ++k) {
+    Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+    v[5] = -3.0 + 6.0 * k / (params.constrained_samples - 1);
+    free += exact.objectInCollision(door, constrainedPose(scene.movables[door], v), ObjectQuery()) ? 0 : 1;
+  }
+  ASSERT_GT(free, 0);
+  ASSERT_LT(free, params.constrained_samples) << "no angle of the widened range meets a static";
+  const auto& kept = a.objects[door].placements;
+  EXPECT_EQ(static_cast<int>(kept.size()), free);
+  for (const auto& pc : kept) {
+    EXPECT_FALSE(exact.objectInCollision(door, pc.X_WO, ObjectQuery())) << "angle " << pc.free_values[5];
+    EXPECT_GE(pc.free_values[5], -3.0);
+    EXPECT_LE(pc.free_values[5], 3.0);
+  }
+}
+
 // --- lever-arm bounds -------------------------------------------------------------
 
 // For random configurations (continuous joints well beyond one turn), the

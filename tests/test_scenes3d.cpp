@@ -152,6 +152,68 @@ void expectStartFree(const Scene& scene) {
   EXPECT_FALSE(world.robotInCollision(scene.robot.start, rq, &report)) << world.describe(report);
 }
 
+// The planner's collision shortcuts (MPR on convex parts, triangles of small
+// meshes, the hull test before a BVH traversal of a large non-convex mesh such
+// as the gear) find every pair that FCL finds on the same padded geometry, for
+// configurations next to every object (grasps with the base and arm
+// perturbed), with and without the gear carried. They may find more: MPR tests
+// volumes, so a finger buried inside a box (no surfaces cross) collides there
+// and not in FCL's surface test.
+TEST(WorkshopScene, PlannerShortcutsAgreeWithFcl) {
+  const Scene scene = loadShipped("workshop");
+  CollisionWorld fast(scene, kPadding, /*inflate_primitives=*/true);
+  CollisionWorld fcl_only(scene, kPadding, /*inflate_primitives=*/true);
+  fcl_only.setConvexFastPath(false);
+  const int gear = scene.movableIndex("gear");
+  ASSERT_GE(gear, 0);
+  ASSERT_GT(scene.movables[gear].mesh.triangles.size(), 256u) << "the test needs a large non-convex mesh";
+  SceneProbe probe(scene);
+  const unsigned seed = 2024;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  int cases = 0, hits = 0, pairs = 0, extra = 0;
+  for (int object = 0; object < static_cast<int>(scene.movables.size()); ++object) {
+    for (const auto& gc : probe.graspConfigs(object, scene.movables[object].X_WO, 4, seed + object)) {
+      for (int k = 0; k < 6; ++k) {
+        Eigen::VectorXd q = gc.q;
+        for (int i = 0; i < q.size(); ++i) q[i] += (k == 0 ? 0.0 : noise(rng));
+        q = q.cwiseMax(scene.robot_model.lowerLimits()).cwiseMin(scene.robot_model.upperLimits());
+        RobotQuery query;
+        query.all_contacts = true;
+        for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) query.movables.push_back(m);
+        if (k % 2 == 1) {
+          query.held = gear;
+          query.X_EO = scene.movables[gear].grasps.front().inverse();
+        }
+        CollisionReport a, b;
+        const bool hit_a = fast.robotInCollision(q, query, &a);
+        const bool hit_b = fcl_only.robotInCollision(q, query, &b);
+        auto keys = [](const CollisionReport& r) {
+          std::set<std::pair<std::pair<int, int>, std::pair<int, int>>> out;
+          for (const auto& [x, y] : r.pairs)
+            out.insert({{static_cast<int>(x.kind), x.index}, {static_cast<int>(y.kind), y.index}});
+          return out;
+        };
+        ++cases;
+        hits += hit_b ? 1 : 0;
+        const auto ka = keys(a), kb = keys(b);
+        EXPECT_TRUE(hit_a || !hit_b) << "seed " << seed << ", near " << scene.movables[object].name;
+        EXPECT_TRUE(std::includes(ka.begin(), ka.end(), kb.begin(), kb.end()))
+            << "seed " << seed << ", near " << scene.movables[object].name << ": fast "
+            << fast.describe(a) << "; FCL " << fcl_only.describe(b);
+        extra += static_cast<int>(ka.size() - kb.size());
+        pairs += static_cast<int>(kb.size());
+        if (::testing::Test::HasFailure()) return;
+      }
+    }
+  }
+  std::printf("  %d configurations, %d in collision; %d colliding pairs, %d more by volume (nesting)\n",
+              cases, hits, pairs, extra);
+  EXPECT_GT(cases, 200);
+  EXPECT_GT(hits, cases / 10);
+  EXPECT_LT(extra, pairs / 10 + 1);
+}
+
 TEST(ToolsScene, LoadsWithTheMobilePuma) {
   const Scene scene = loadShipped("tools");
   EXPECT_EQ(scene.robot_model.dof(), 8);

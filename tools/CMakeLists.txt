@@ -43,3 +43,21 @@ add_library(rsc_shapes STATIC src/shapes.cpp)
 add_library(rsc::shapes ALIAS rsc_shapes)
 target_include_directories(rsc_shapes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_shapes PUBLIC rsc::geometry PRIVATE CGAL::CGAL)
+
+# rsc-bench (issue 6): trials as independent rsc-plan / rsc-validate processes,
+# the paper's Tables I and II beside ours, ablations and the scaling plot.
+add_library(rsc_bench STATIC src/bench.cpp)
+add_library(rsc::bench ALIAS rsc_bench)
+target_include_directories(rsc_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rsc_bench PUBLIC rsc::geometry rsc::planner PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+
+add_executable(rsc-bench src/rsc_bench.cpp)
+target_link_libraries(rsc-bench PRIVATE rsc::bench CLI11::CLI11)
+# The trials run these; build them with rsc-bench.
+add_dependencies(rsc-bench rsc-plan rsc-preprocess rsc-validate)
+
+# Seeded clutter scenes for the scaling study (planar arm of scenes/planar_cubicle).
+add_executable(rsc-make-clutter src/make_clutter.cpp)
+target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry CLI11::CLI11)
+target_compile_definitions(rsc-make-clutter PRIVATE
+  RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf")

@@ -24,6 +24,8 @@
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 
+#include "kernels.h"
+
 namespace rsc {
 namespace {
 
@@ -86,7 +88,7 @@ struct PlacedPart {
 void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   const auto* p = static_cast<const PlacedPart*>(obj);
   const Eigen::Vector3d d_W(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
-  const Eigen::Vector3d d = p->X->linear().transpose() * d_W;
+  const Eigen::Vector3d d = kernels::rotateInverse(*p->X, d_W);
   const auto& v = p->part->vertices;
   std::size_t best = 0;
   double best_dot = v[0].dot(d);
@@ -97,13 +99,13 @@ void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
       best = i;
     }
   }
-  const Eigen::Vector3d s = *p->X * v[best];
+  const Eigen::Vector3d s = kernels::apply(*p->X, v[best]);
   ccdVec3Set(out, s.x(), s.y(), s.z());
 }
 
 void partCenter(const void* obj, ccd_vec3_t* out) {
   const auto* p = static_cast<const PlacedPart*>(obj);
-  const Eigen::Vector3d c = *p->X * p->part->center;
+  const Eigen::Vector3d c = kernels::apply(*p->X, p->part->center);
   ccdVec3Set(out, c.x(), c.y(), c.z());
 }
 
@@ -112,9 +114,9 @@ void partCenter(const void* obj, ccd_vec3_t* out) {
 // 1e-5 m (see swept_volume.cpp).
 bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
   // Boxes first (each part's box rotated into the world).
-  const Eigen::Vector3d ca = X_A * a.box_c, cb = X_B * b.box_c;
-  const Eigen::Vector3d ha = X_A.linear().cwiseAbs() * a.box_h;
-  const Eigen::Vector3d hb = X_B.linear().cwiseAbs() * b.box_h;
+  const Eigen::Vector3d ca = kernels::apply(X_A, a.box_c), cb = kernels::apply(X_B, b.box_c);
+  const Eigen::Vector3d ha = kernels::rotateAbs(X_A, a.box_h);
+  const Eigen::Vector3d hb = kernels::rotateAbs(X_B, b.box_h);
   if (((ca - cb).cwiseAbs() - ha - hb).maxCoeff() > 0.0) return false;
   ccd_t ccd;
   CCD_INIT(&ccd);
@@ -174,6 +176,11 @@ class Body : public fcl::CollisionObjectd {
   const std::vector<ConvexPart>& parts() const { return parts_; }
   bool surfaceParts() const { return surface_; }
 
+  // For a body without parts: its convex hull (body frame), a cheap first
+  // test before the BVH traversal. Null when not set.
+  void setBound(std::shared_ptr<const ConvexPart> bound) { bound_ = std::move(bound); }
+  const std::shared_ptr<const ConvexPart>& bound() const { return bound_; }
+
   // Is p_B (body frame) inside one of the convex parts?
   bool insideHull(const Eigen::Vector3d& p_B) const {
     for (const auto& planes : hulls_) {
@@ -189,13 +196,17 @@ class Body : public fcl::CollisionObjectd {
     return false;
   }
 
+  // The world box, as getAABB() (an out-of-line call in FCL 0.7); setPose
+  // keeps it current.
+  const fcl::AABBd& box() const { return aabb; }
+
   void setPose(const Pose& X_WB, double inflate = 0.0) {
     setTransform(X_WB);
     const fcl::AABBd& local = collisionGeometry()->aabb_local;
     const Eigen::Vector3d c = 0.5 * (local.min_ + local.max_);
     const Eigen::Vector3d h = 0.5 * (local.max_ - local.min_);
-    const Eigen::Vector3d c_W = X_WB * c;
-    const Eigen::Vector3d h_W = X_WB.linear().cwiseAbs() * h + Eigen::Vector3d::Constant(inflate);
+    const Eigen::Vector3d c_W = kernels::apply(X_WB, c);
+    const Eigen::Vector3d h_W = kernels::rotateAbs(X_WB, h) + Eigen::Vector3d::Constant(inflate);
     aabb.min_ = c_W - h_W;
     aabb.max_ = c_W + h_W;
   }
@@ -206,6 +217,7 @@ class Body : public fcl::CollisionObjectd {
   std::vector<std::vector<Eigen::Vector4d>> hulls_;
   std::vector<ConvexPart> parts_;
   bool surface_ = false;
+  std::shared_ptr<const ConvexPart> bound_;
 };
 
 // A superset of the shape grown by `padding` in every direction: the convex
@@ -283,7 +295,10 @@ void setBodyParts(Body& body, const TriangleMesh& mesh) {
     body.setParts(std::move(parts));
     return;
   }
-  if (mesh.triangles.size() > kMaxSurfaceParts) return;
+  if (mesh.triangles.size() > kMaxSurfaceParts) {
+    body.setBound(std::make_shared<const ConvexPart>(makePart(convexHull(mesh).vertices)));
+    return;
+  }
   for (const auto& t : mesh.triangles)
     parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
   body.setParts(std::move(parts), /*surface=*/true);
@@ -433,6 +448,8 @@ struct CollisionWorld::Impl {
       if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
       return false;
     }
+    // A padded convex body clear of the other's hull is clear of it.
+    if (convex_fast_path && (separatedFromBound(a, b) || separatedFromBound(b, a))) return false;
     collision_result.clear();
     fcl::collide(&a, &b, collision_request, collision_result);
     if (collision_result.isCollision()) return true;
@@ -447,6 +464,16 @@ struct CollisionWorld::Impl {
     return dist.min_distance < padding;
   }
 
+  // `a` padded and made of convex parts, none of which meets b's hull.
+  static bool separatedFromBound(const Body& a, const Body& b) {
+    if (!a.padded() || a.parts().empty() || a.surfaceParts() || !b.bound()) return false;
+    const Pose& X_A = a.getTransform();
+    const Pose& X_B = b.getTransform();
+    for (const auto& pa : a.parts())
+      if (partsIntersect(pa, X_A, *b.bound(), X_B)) return false;
+    return true;
+  }
+
   static bool nestedInHull(const Body& hull, const Body& other) {
     if (!hull.padded()) return false;
     const Pose X_HO = hull.getTransform().inverse() * other.getTransform();
@@ -457,7 +484,7 @@ struct CollisionWorld::Impl {
   }
 
   bool pairNearAndCollides(const Body& a, const Body& b) const {
-    return aabbNear(a.getAABB(), b.getAABB(), padding) && pairCollides(a, b);
+    return aabbNear(a.box(), b.box(), padding) && pairCollides(a, b);
   }
 
   static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
@@ -574,6 +601,7 @@ struct CollisionWorld::Impl {
         probes[i] = std::make_unique<Body>(std::const_pointer_cast<Bvh>(
             std::static_pointer_cast<const Bvh>(movables[i]->collisionGeometry())));
         probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
+        probes[i]->setBound(movables[i]->bound());
       }
     }
   }
@@ -713,11 +741,23 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
                                       CollisionReport* report) const {
   const Impl& w = *impl_;
   if (report) report->clear();
-  for (int m : query.movables) checkMovable(*w.scene, m, "robotInCollision");
+  const int num_movables = static_cast<int>(w.movables.size());
+  for (int m : query.movables)
+    if (m < 0 || m >= num_movables) checkMovable(*w.scene, m, "robotInCollision");
   if (query.held >= 0) checkMovable(*w.scene, query.held, "robotInCollision (held)");
   if (static_cast<int>(X_WL.size()) != w.scene->robot_model.numLinks())
     throw std::invalid_argument("CollisionWorld::robotInCollision: expected one pose per link");
-  for (int i : w.link_bodies) w.links[i]->setPose(X_WL[i]);
+  // The links' boxes and their union: a movable far from the union is far
+  // from every link.
+  fcl::AABBd robot_box;
+  bool first = true;
+  for (int i : w.link_bodies) {
+    Body& link = *w.links[i];
+    link.setPose(X_WL[i]);
+    if (first) robot_box = link.box();
+    else robot_box += link.box();
+    first = false;
+  }
 
   Impl::Query state{report, query.all_contacts};
   const auto linkRef = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
@@ -733,6 +773,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
     // The held object's stored pose is meaningless while it is carried.
     if (m == query.held || !w.movables[m]) continue;
     const Body& obj = *w.movables[m];
+    if (!aabbNear(robot_box, obj.box(), w.padding)) continue;
     const bool exempt = std::find(query.gripper_exempt.begin(), query.gripper_exempt.end(), m) !=
                         query.gripper_exempt.end();
     for (int i : exempt ? w.held_links : w.link_bodies) {

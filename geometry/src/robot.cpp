@@ -8,6 +8,8 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/robot.h"
 
+#include "kernels.h"
+
 namespace rsc {
 namespace {
 
@@ -60,6 +62,13 @@ int RobotModel::jointIndex(const std::string& name) const {
 
 void RobotModel::finalizeTopology() {
   const int n = numLinks();
+  fk_hints_.assign(joints_.size(), FkHint{});
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const Joint& joint = joints_[j];
+    for (int a = 0; a < 3; ++a)
+      if (joint.axis == Eigen::Vector3d::Unit(a)) fk_hints_[j].unit_axis = static_cast<signed char>(a);
+    fk_hints_[j].no_rotation = joint.X_PJ.linear() == Eigen::Matrix3d::Identity();
+  }
   // Union links over fixed joints; group ids are numbered in link order.
   rigid_group_.assign(n, -1);
   num_groups_ = 0;
@@ -192,37 +201,48 @@ void RobotModel::forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& 
   checkConfiguration(q, "forwardKinematics");
   X_WL.resize(links_.size());
   X_WL[root_] = X_WB_;
-  // Joint order is topological (see the class comment). Written out in 3x3
-  // blocks (the hot path of every collision check): X_WC = X_WP * X_PJ * M(v).
+  // Joint order is topological (see the class comment). Written on the raw
+  // 4x4 storage (the hot path of every collision check; see kernels.h):
+  // X_WC = X_WP * X_PJ * M(v).
   for (size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
-    const Pose& P = X_WL[joint.parent_link];
+    const FkHint hint = fk_hints_[j];
     Pose& C = X_WL[joint.child_link];
-    Eigen::Matrix3d R = P.linear() * joint.X_PJ.linear();
-    Eigen::Vector3d t = P.linear() * joint.X_PJ.translation() + P.translation();
-    const double v = jointValue(static_cast<int>(j), q);
+    const Pose& P = X_WL[joint.parent_link];
+    if (hint.no_rotation) {
+      C.matrix() = P.matrix();
+      C.translation() = kernels::apply(P, joint.X_PJ.translation());
+    } else {
+      kernels::compose(P, joint.X_PJ, C);
+    }
     switch (joint.type) {
       case JointType::Revolute:
       case JointType::Continuous: {
+        const double v = jointValue(static_cast<int>(j), q);
+        const double s = std::sin(v), c = std::cos(v);
+        if (hint.unit_axis >= 0) {
+          kernels::rotateAboutUnitAxis(C, hint.unit_axis, c, s);
+          break;
+        }
         // Rodrigues: M = I + sin(v) K + (1 - cos(v)) K^2 for the unit axis.
-        const double s = std::sin(v), c = std::cos(v), k = 1.0 - c;
+        const double k = 1.0 - c;
         const Eigen::Vector3d& a = joint.axis;
-        Eigen::Matrix3d M;
-        M << c + k * a.x() * a.x(), k * a.x() * a.y() - s * a.z(), k * a.x() * a.z() + s * a.y(),
-            k * a.y() * a.x() + s * a.z(), c + k * a.y() * a.y(), k * a.y() * a.z() - s * a.x(),
-            k * a.z() * a.x() - s * a.y(), k * a.z() * a.y() + s * a.x(), c + k * a.z() * a.z();
-        R = R * M;
+        const double M[9] = {c + k * a.x() * a.x(),         k * a.x() * a.y() - s * a.z(),
+                             k * a.x() * a.z() + s * a.y(), k * a.y() * a.x() + s * a.z(),
+                             c + k * a.y() * a.y(),         k * a.y() * a.z() - s * a.x(),
+                             k * a.z() * a.x() - s * a.y(), k * a.z() * a.y() + s * a.x(),
+                             c + k * a.z() * a.z()};
+        kernels::rotateRight(C, M);
         break;
       }
-      case JointType::Prismatic:
-        t += R * (v * joint.axis);
+      case JointType::Prismatic: {
+        const double v = jointValue(static_cast<int>(j), q);
+        C.translation() += kernels::rotate(C, v * joint.axis);
         break;
+      }
       case JointType::Fixed:
         break;
     }
-    C.linear() = R;
-    C.translation() = t;
-    C.makeAffine();
   }
 }
 

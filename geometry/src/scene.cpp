@@ -7,11 +7,14 @@
 #include "rsc/geometry/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -81,8 +84,15 @@ class Reader {
     throw InputError(file_, reason, lineOf(node), path);
   }
 
+  // Meshes loaded so far, by file and scale: a scene that uses one mesh for
+  // many objects reads (and cleans) it once.
+  std::map<std::pair<std::string, std::array<double, 3>>, TriangleMesh>& meshMemo() const {
+    return mesh_memo_;
+  }
+
  private:
   std::string file_;
+  mutable std::map<std::pair<std::string, std::array<double, 3>>, TriangleMesh> mesh_memo_;
 };
 
 // A YAML map whose keys have been checked: all strings, no duplicates, none
@@ -256,8 +266,12 @@ TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::
                             const fs::path& mesh_path, const Eigen::Vector3d& scale) {
   MeshLoadOptions options;
   options.scale = scale;
+  auto& memo = r.meshMemo();
+  const auto key = std::make_pair(mesh_path.lexically_normal().string(),
+                                  std::array<double, 3>{scale.x(), scale.y(), scale.z()});
+  if (const auto it = memo.find(key); it != memo.end()) return it->second;
   try {
-    return loadMesh(mesh_path, options);
+    return memo.emplace(key, loadMesh(mesh_path, options)).first->second;
   } catch (const InputError& e) {
     // loadMesh names the mesh file; add where the scene asked for it.
     r.fail(node, path, std::string("cannot load mesh: ") + e.what());

@@ -642,9 +642,13 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
     path.back() = request.goals[goal];
     removeDuplicates(path);
     if (problem.constrained()) path = densify(problem, path);
-    // The same spacing as the planner's own motion checks.
+    // Densified states are new: re-checked with the spacing of the planner's
+    // own motion checks. Unconstrained, every segment has passed exactly this
+    // check already (RRT-Connect's edges through DiscreteMotionValidator with
+    // the same segment count and interpolation, shortcuts and the direct
+    // line through motionValid), and it is not repeated.
     int bad = problem.valid(path.front()) ? -1 : 0;
-    for (size_t i = 0; bad < 0 && i + 1 < path.size(); ++i)
+    for (size_t i = 0; problem.constrained() && bad < 0 && i + 1 < path.size(); ++i)
       if (!problem.motionValid(path[i], path[i + 1])) bad = static_cast<int>(i);
     if (bad >= 0) {
       result.failure = "path re-check failed at segment " + std::to_string(bad);

@@ -117,7 +117,16 @@ class Search {
   // --- validity -----------------------------------------------------------
   bool touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) const;
   bool navValid(const Config& q, const std::vector<int>& obstacles,
-                const std::vector<TouchAllowance>& touch);
+                const std::vector<TouchAllowance>& touch) {
+    return navValid(q, obstacles, touch.data(), touch.size());
+  }
+  bool navValid(const Config& q, const std::vector<int>& obstacles, const TouchAllowance& touch) {
+    return navValid(q, obstacles, &touch, 1);
+  }
+  bool navValid(const Config& q, const std::vector<int>& obstacles, const TouchAllowance* touch,
+                std::size_t num_touch);
+  // query_ reset for a new check, keeping the capacity of its vectors.
+  RobotQuery& freshQuery(const std::vector<int>& obstacles);
   bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
   Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
 
@@ -201,15 +210,25 @@ bool Search::touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) 
   return false;
 }
 
+RobotQuery& Search::freshQuery(const std::vector<int>& obstacles) {
+  RobotQuery& rq = query_;
+  rq.statics = rq.self = true;
+  rq.all_contacts = false;
+  rq.held = -1;
+  rq.X_EO = Pose::Identity();
+  rq.movables.assign(obstacles.begin(), obstacles.end());
+  rq.gripper_exempt.clear();
+  return rq;
+}
+
 bool Search::navValid(const Config& q, const std::vector<int>& obstacles,
-                      const std::vector<TouchAllowance>& touch) {
+                      const TouchAllowance* touch, std::size_t num_touch) {
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
   const Eigen::Vector3d p_WE = X_WL_[robot_.endEffector()].translation();
-  RobotQuery& rq = query_;
-  rq = RobotQuery();
-  rq.movables = obstacles;
-  for (const auto& t : touch) {
+  RobotQuery& rq = freshQuery(obstacles);
+  for (std::size_t i = 0; i < num_touch; ++i) {
+    const TouchAllowance& t = touch[i];
     if (!contains(rq.movables, t.object)) rq.movables.push_back(t.object);
     // Near its grasp the gripper may touch the object; the other links may not.
     if (touchAllowed(p_WE, t)) rq.gripper_exempt.push_back(t.object);
@@ -228,9 +247,7 @@ bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
                         const std::vector<int>& obstacles) {
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
-  RobotQuery& rq = query_;
-  rq = RobotQuery();
-  rq.movables = obstacles;
+  RobotQuery& rq = freshQuery(obstacles);
   rq.held = held;
   // A constrained object does not rest on a support: checked where it is.
   rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
@@ -320,7 +337,7 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     const Pose X_WG = obj.X_WO * obj.grasps[g];
     const TouchAllowance single{oc, obj.X_WO, {X_WG}};
     for (const Config& q : ik_->solveAll(X_WG, scene_.robot.start, rng_, opt_.ik_solutions)) {
-      if (!navValid(q, fut, {single})) continue;
+      if (!navValid(q, fut, single)) continue;
       goals.push_back(q);
       goal_grasp.push_back(g);
       if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
@@ -328,14 +345,14 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
   }
   if (goals.empty()) return std::nullopt;
-  auto valid = [&](const Config& q) { return navValid(q, fut, {touch}); };
+  auto valid = [&](const Config& q) { return navValid(q, fut, touch); };
   double t_rrt_grasp = 0.0;  // already inside this function's timer
   MotionResult r = plan(scene_.robot.start, goals, valid, false, t_rrt_grasp);
   if (!r.solved) return std::nullopt;
   const int g = goal_grasp[r.goal_index];
   // Touching is allowed only near the grasp actually used: re-check with it.
   const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
-  auto valid_used = [&](const Config& q) { return navValid(q, fut, {used}); };
+  auto valid_used = [&](const Config& q) { return navValid(q, fut, used); };
   if (firstInvalidSegment(r.path, valid_used,
                           opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
                           &weights_) >= 0)
@@ -362,7 +379,7 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
     const TouchAllowance touch{oc, X_WO, {X_WG}};
     world_.setObjectPose(oc, X_WO);
     for (const Config& q : ik_->solveAll(X_WG, r_t, rng_, opt_.ik_solutions)) {
-      if (navValid(q, fut, {touch})) {
+      if (navValid(q, fut, touch)) {
         out.push_back({q, X_WO, candidate});
         break;
       }

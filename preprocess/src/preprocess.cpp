@@ -172,7 +172,8 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
     const MovableObject& obj = scene.movables[i];
     ObjectArtifacts& oa = a.objects[i];
     if (obj.motion) {
-      // Samples along the free coordinates, limits included.
+      // Samples along the free coordinates, limits included; those where the
+      // object meets a static obstacle (a door swung into a wall) are dropped.
       const MotionConstraint& m = *obj.motion;
       const int n = std::max(2, params.constrained_samples);
       for (int k = 0; k < n; ++k) {
@@ -183,6 +184,7 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
         PlacementCandidate pc;
         pc.X_WO = constrainedPose(obj, v);
         pc.free_values = v;
+        if (world.objectInCollision(static_cast<int>(i), pc.X_WO, statics_only)) continue;
         oa.placements.push_back(std::move(pc));
       }
       continue;

@@ -146,6 +146,13 @@ class RobotModel {
   std::vector<int> visual_only_links_;
   int num_groups_ = 0;
   std::vector<char> group_adjacent_;    // num_groups_^2, symmetric
+  // Per joint, for forwardKinematics' special cases: the axis when it is +x,
+  // +y or +z exactly (0, 1, 2; else -1), and whether X_PJ has no rotation.
+  struct FkHint {
+    signed char unit_axis = -1;
+    bool no_rotation = false;
+  };
+  std::vector<FkHint> fk_hints_;
 
   // After links_/joints_ are filled: rigid groups, adjacency, default end effector.
   void finalizeTopology();

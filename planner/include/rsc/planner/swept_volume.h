@@ -7,6 +7,7 @@
 // pose, intersect C_V?" through an FCL broadphase structure (in the .cpp).
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +37,21 @@ struct SweptHull {
   double inflation = 0.0;
   int link = -1;  // robot link, or -1 for the held object
   Eigen::AlignedBox3d box;  // of the grown set
+
+  SweptHull() = default;
+  SweptHull(const SweptHull&) = default;
+  SweptHull& operator=(const SweptHull&) = default;
+  // noexcept, so that growing a std::vector<SweptHull> moves rather than
+  // copies its points (Eigen::AlignedBox declares no noexcept move).
+  SweptHull(SweptHull&& o) noexcept
+      : points(std::move(o.points)), inflation(o.inflation), link(o.link), box(o.box) {}
+  SweptHull& operator=(SweptHull&& o) noexcept {
+    points = std::move(o.points);
+    inflation = o.inflation;
+    link = o.link;
+    box = o.box;
+    return *this;
+  }
 };
 
 // Per planning joint, a bound on the distance from that joint's axis of any

@@ -1,0 +1,366 @@
+// rsc-bench and rsc-make-clutter as separate processes (issue 6): a small run
+// on the shipped planar cubicle in both modes, the structure of its JSON and
+// Markdown, that every reported solved plan was validated (and replays), seeds
+// 1..N, exit codes for bad arguments, and generated clutter scenes that load
+// with the counts asked for.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "rsc/geometry/scene.h"
+#include "test_support.h"
+
+namespace rsc {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kBench = RSC_BINARY_DIR "/tools/rsc-bench";
+const std::string kClutter = RSC_BINARY_DIR "/tools/rsc-make-clutter";
+const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
+
+std::string quoted(const fs::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct RunResult {
+  int code = -1;
+  std::string output;
+};
+
+RunResult run(const std::string& command, const fs::path& scratch) {
+  static int counter = 0;
+  const fs::path out = scratch / ("out_" + std::to_string(counter++) + ".txt");
+  const int status = std::system((command + " > " + quoted(out) + " 2>&1").c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = readFile(out);
+  return r;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Every line of each Markdown table has as many cells as its header.
+void expectWellFormedTables(const std::string& md) {
+  std::istringstream in(md);
+  std::string line;
+  int header_cells = -1, line_no = 0;
+  auto cells = [](const std::string& l) { return static_cast<int>(std::count(l.begin(), l.end(), '|')); };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] != '|') {
+      header_cells = -1;
+      continue;
+    }
+    if (header_cells < 0) header_cells = cells(line);
+    else EXPECT_EQ(cells(line), header_cells) << "Markdown line " << line_no << ": " << line;
+  }
+}
+
+class Bench : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(test::tempDir("bench"));
+    // Both modes, 3 trials on 2 processes; the caches, plans and logs go to
+    // the output folder, never into the scene.
+    const RunResult r = run(kBench + " " + quoted(test::scenesDir() / "planar_cubicle") +
+                                " --trials 3 --jobs 2 --mode fast,paper --time-limit 20 --out " +
+                                quoted(*root_ / "out") + " --json " + quoted(*root_ / "bench.json") +
+                                " --markdown " + quoted(*root_ / "bench.md"),
+                            *root_);
+    code_ = r.code;
+    output_ = new std::string(r.output);
+  }
+  static void TearDownTestSuite() {
+    const auto* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    if (suite && suite->Passed()) fs::remove_all(*root_);
+    delete root_;
+    delete output_;
+  }
+  static json results() { return json::parse(readFile(*root_ / "bench.json")); }
+
+  static fs::path* root_;
+  static int code_;
+  static std::string* output_;
+};
+fs::path* Bench::root_ = nullptr;
+int Bench::code_ = -1;
+std::string* Bench::output_ = nullptr;
+
+TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
+  ASSERT_EQ(code_, 0) << *output_;
+  const json j = results();
+  EXPECT_EQ(j["format"], "rsc-bench/1");
+  EXPECT_EQ(j["trials"], 3);
+  EXPECT_EQ(j["jobs"], 2);
+  ASSERT_EQ(j["modes"].size(), 2u);
+  EXPECT_EQ(j["modes"][0]["name"], "fast");
+  EXPECT_EQ(j["modes"][1]["name"], "paper");
+  EXPECT_TRUE(j["modes"][0]["plan_args"].empty());
+  EXPECT_EQ(j["modes"][1]["preprocess_args"], json({"--rejection-sampler"}));
+  EXPECT_EQ(j["modes"][1]["plan_args"],
+            json({"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only", "--no-simplify"}));
+  EXPECT_GE(j["machine"]["cores"].get<int>(), 1);
+  EXPECT_GT(j["wall_seconds"].get<double>(), 0.0);
+
+  ASSERT_EQ(j["scenes"].size(), 1u);
+  const json& s = j["scenes"][0];
+  EXPECT_EQ(s["name"], "planar_cubicle");
+  EXPECT_EQ(s["movables"], 6);
+  EXPECT_EQ(s["paper"]["figure"], "Fig. 7");
+  EXPECT_DOUBLE_EQ(s["paper"]["t_total"].get<double>(), 7.15);
+  EXPECT_TRUE(s["preprocess_seconds"].contains("exact"));
+  EXPECT_TRUE(s["preprocess_seconds"].contains("rejection"));
+  for (const std::string mode : {"fast", "paper"}) {
+    SCOPED_TRACE(mode);
+    const json& c = s["modes"][mode];
+    EXPECT_EQ(c["trials"], 3);
+    EXPECT_EQ(c["seeds"], json({1, 2, 3}));
+    const int solved = c["solved"];
+    EXPECT_EQ(solved + c["no_plan"].get<int>() + c["timeouts"].get<int>() + c["errors"].get<int>(), 3);
+    EXPECT_EQ(c["errors"], 0);
+    EXPECT_DOUBLE_EQ(c["success_rate"].get<double>(), solved / 3.0);
+    // Every solved plan was replayed and accepted.
+    EXPECT_EQ(c["validated"], solved);
+    if (solved > 0) {
+      EXPECT_DOUBLE_EQ(c["valid_rate"].get<double>(), 1.0);
+      const json& t = c["t_total"];
+      EXPECT_EQ(t["n"], solved);
+      EXPECT_LE(t["min"].get<double>(), t["median"].get<double>());
+      EXPECT_LE(t["median"].get<double>(), t["p95"].get<double>());
+      EXPECT_LE(t["p95"].get<double>(), t["max"].get<double>());
+      EXPECT_LE(t["min"].get<double>(), t["mean"].get<double>());
+      EXPECT_LE(t["mean"].get<double>(), t["max"].get<double>());
+      // The goal object and at least one blocker move in the cubicle.
+      EXPECT_GE(c["objects_moved_mean"].get<double>(), 2.0);
+      for (const std::string comp : {"t_rrt", "t_sv", "t_place", "t_M", "t_N", "t_grasp"}) {
+        EXPECT_GE(c["components_mean"][comp].get<double>(), 0.0) << comp;
+        EXPECT_LE(c["components_mean"][comp].get<double>(), t["mean"].get<double>() * 1.0001) << comp;
+        const double p = c["proportions"][comp];
+        EXPECT_GE(p, 0.0) << comp;
+        EXPECT_LE(p, 1.0001) << comp;
+      }
+    } else {
+      EXPECT_TRUE(c["valid_rate"].is_null());
+    }
+  }
+  EXPECT_TRUE(s["modes"]["paper"].contains("ratio_vs_fast"));
+  EXPECT_FALSE(s["modes"]["fast"].contains("ratio_vs_fast"));
+
+  // One record per scene, mode and seed; the stats are those of the plan file,
+  // and the plan file replays.
+  ASSERT_EQ(j["trials_detail"].size(), 6u);
+  std::map<std::string, std::set<int>> seeds;
+  bool replayed = false;
+  for (const json& t : j["trials_detail"]) {
+    seeds[t["mode"]].insert(t["seed"].get<int>());
+    if (t["status"] != "solved") {
+      EXPECT_FALSE(t["validated"].get<bool>());
+      continue;
+    }
+    EXPECT_TRUE(t["validated"].get<bool>()) << t.dump();
+    EXPECT_EQ(t["validate_exit"], 0);
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "seed-%04d.plan.json", t["seed"].get<int>());
+    const fs::path plan = *root_ / "out" / "planar_cubicle" / t["mode"].get<std::string>() / stem;
+    ASSERT_TRUE(fs::exists(plan)) << plan;
+    const json pj = json::parse(readFile(plan));
+    EXPECT_EQ(pj["stats"]["seed"], t["seed"]);
+    EXPECT_DOUBLE_EQ(pj["stats"]["t_total"].get<double>(), t["t_total"].get<double>());
+    EXPECT_EQ(pj["objects_moved"].size(), t["objects_moved"].get<size_t>());
+    if (!replayed) {
+      const RunResult v = run(kValidate + " -q " + quoted(test::scenesDir() / "planar_cubicle") + " " + quoted(plan), *root_);
+      EXPECT_EQ(v.code, 0) << v.output;
+      replayed = true;
+    }
+  }
+  EXPECT_EQ(seeds["fast"], (std::set<int>{1, 2, 3}));
+  EXPECT_EQ(seeds["paper"], (std::set<int>{1, 2, 3}));
+  EXPECT_TRUE(j["table2"].contains("fast"));
+  EXPECT_DOUBLE_EQ(j["paper_table2"]["t_rrt"].get<double>(), 0.467);
+  // One cache per preprocessing configuration, in the output folder.
+  EXPECT_TRUE(fs::exists(*root_ / "out" / "planar_cubicle" / "cache-exact.rsccache"));
+  EXPECT_TRUE(fs::exists(*root_ / "out" / "planar_cubicle" / "cache-rejection.rsccache"));
+}
+
+TEST_F(Bench, MarkdownMirrorsTablesOneAndTwoWithThePapersFigures) {
+  ASSERT_EQ(code_, 0) << *output_;
+  const std::string md = readFile(*root_ / "bench.md");
+  EXPECT_TRUE(contains(md, "## Table I")) << md;
+  EXPECT_TRUE(contains(md, "## Table II")) << md;
+  EXPECT_TRUE(contains(md, "### planar_cubicle (paper Fig. 7)")) << md;
+  EXPECT_TRUE(contains(md, "| | paper (2007) | fast | paper | paper / fast |")) << md;
+  // The paper's Fig. 7 row of Table I and its Table II, beside ours.
+  for (const char* v : {"| m̄ | 4.6 |", "| t_total | 7.15 |", "| t_rrt | 2.63 |", "| t_grasp | 0.71 |",
+                        "| RRT | 46.7% |", "| SV | 22.9% |", "| Grasp | 12.5% |", "| Total | 100% |"})
+    EXPECT_TRUE(contains(md, v)) << v << "\n" << md;
+  EXPECT_TRUE(contains(md, "| planar_cubicle | fast | 3 |")) << md;
+  EXPECT_TRUE(contains(md, "| planar_cubicle | paper | 3 |")) << md;
+  const json j = results();
+  const int invalid = j["scenes"][0]["modes"]["fast"]["solved"].get<int>() -
+                      j["scenes"][0]["modes"]["fast"]["validated"].get<int>();
+  if (invalid == 0) {
+    EXPECT_TRUE(contains(md, "Every solved plan passed rsc-validate.")) << md;
+  }
+  expectWellFormedTables(md);
+}
+
+TEST_F(Bench, MergeOfOneRunGivesTheSameSummary) {
+  ASSERT_EQ(code_, 0) << *output_;
+  const RunResult r = run(kBench + " --merge " + quoted(*root_ / "bench.json") + " -q --out " +
+                              quoted(*root_ / "merged") + " --json " + quoted(*root_ / "merged.json"),
+                          *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json a = results(), b = json::parse(readFile(*root_ / "merged.json"));
+  EXPECT_EQ(a["scenes"][0]["modes"], b["scenes"][0]["modes"]);
+  EXPECT_EQ(a["trials_detail"], b["trials_detail"]);
+  EXPECT_TRUE(fs::exists(*root_ / "merged" / "bench.md"));
+}
+
+TEST_F(Bench, BadArgumentsExitWithTwo) {
+  const std::string scene = quoted(test::scenesDir() / "planar_cubicle");
+  const std::string out = " --out " + quoted(*root_ / "bad");
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"", "SCENE_DIR"},
+      {scene + " --trials 0" + out, "--trials"},
+      {scene + " --jobs x" + out, "--jobs"},
+      {scene + " --mode bogus" + out, "bogus"},
+      {scene + " --ablate no-such-flag" + out, "no-such-flag"},
+      {quoted(*root_ / "no_such_scene") + out, "no_such_scene"},
+      {scene + " --bin-dir " + quoted(*root_ / "no_bin") + out, "rsc-plan"},
+      {"--merge " + quoted(*root_ / "no_such.json") + out, "no_such.json"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run(kBench + " " + c.args, *root_);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, c.says)) << c.args << "\n" << r.output;
+  }
+  const RunResult help = run(kBench + " --help", *root_);
+  EXPECT_EQ(help.code, 0);
+  EXPECT_TRUE(contains(help.output, "Exit codes")) << help.output;
+}
+
+struct Counts {
+  int goal = 0, direct = 0, indirect = 0, clutter = 0;
+};
+Counts countRoles(const Scene& s) {
+  Counts c;
+  for (const auto& o : s.movables) {
+    if (o.name == "goal_box") ++c.goal;
+    else if (o.name.rfind("direct_", 0) == 0) ++c.direct;
+    else if (o.name.rfind("indirect_", 0) == 0) ++c.indirect;
+    else if (o.name.rfind("clutter_", 0) == 0) ++c.clutter;
+  }
+  return c;
+}
+
+TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
+  const fs::path root = test::tempDir("make_clutter");
+  RunResult r = run(kClutter + " " + quoted(root / "a") + " --m 4,12,32 --k 1,4,8 --seed 5", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "skipped m = 4, k = 4")) << r.output;
+  EXPECT_FALSE(fs::exists(root / "a" / "clutter_m04_k8"));
+  struct Expect {
+    int m, k, direct, indirect;
+  };
+  for (const Expect e : {Expect{4, 1, 1, 0}, Expect{12, 4, 2, 2}, Expect{12, 8, 4, 4}, Expect{32, 8, 4, 4}}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "clutter_m%02d_k%d", e.m, e.k);
+    SCOPED_TRACE(name);
+    const Scene s = loadScene(root / "a" / name);
+    EXPECT_EQ(s.name, name);
+    EXPECT_EQ(static_cast<int>(s.movables.size()), e.m);
+    const Counts c = countRoles(s);
+    EXPECT_EQ(c.goal, 1);
+    EXPECT_EQ(c.direct, e.direct);
+    EXPECT_EQ(c.indirect, e.indirect);
+    EXPECT_EQ(c.clutter, e.m - 1 - e.k);
+    EXPECT_EQ(s.goal.object, "goal_box");
+    EXPECT_EQ(s.robot.start.size(), 3);
+    // No two boxes overlap (centres at least a box diagonal apart), and clutter
+    // stays out of the working area.
+    for (size_t i = 0; i < s.movables.size(); ++i) {
+      const Eigen::Vector3d p = s.movables[i].X_WO.translation();
+      EXPECT_NEAR(p.z(), 0.051, 1e-9);
+      if (s.movables[i].name.rfind("clutter_", 0) == 0) {
+        EXPECT_TRUE(p.x() <= -0.5 || std::hypot(p.x(), p.y()) >= 1.3) << s.movables[i].name << " at " << p.transpose();
+      }
+      for (size_t j = i + 1; j < s.movables.size(); ++j) {
+        // Two 10 cm boxes are apart when their centres are a diagonal apart,
+        // or, both unrotated, 10 cm apart along x or y.
+        const Eigen::Vector3d d = p - s.movables[j].X_WO.translation();
+        const bool unrotated = s.movables[i].X_WO.linear().isIdentity(1e-9) &&
+                               s.movables[j].X_WO.linear().isIdentity(1e-9);
+        EXPECT_TRUE(d.norm() >= 0.1 * std::sqrt(2.0) ||
+                    (unrotated && std::max(std::abs(d.x()), std::abs(d.y())) >= 0.1 + 1e-3))
+            << s.movables[i].name << " / " << s.movables[j].name << ": " << d.transpose();
+      }
+    }
+  }
+  // The same seed gives the same scene; another seed moves the clutter.
+  r = run(kClutter + " " + quoted(root / "b") + " --m 32 --k 8 --seed 5 -q", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run(kClutter + " " + quoted(root / "c") + " --m 32 --k 8 --seed 6 -q", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string a = readFile(root / "a" / "clutter_m32_k8" / "scene.yaml");
+  EXPECT_EQ(a, readFile(root / "b" / "clutter_m32_k8" / "scene.yaml"));
+  EXPECT_NE(a, readFile(root / "c" / "clutter_m32_k8" / "scene.yaml"));
+  // Nothing to write, or a bad value: exit 2.
+  EXPECT_EQ(run(kClutter + " " + quoted(root / "d") + " --m 4 --k 8", root).code, 2);
+  EXPECT_EQ(run(kClutter + " " + quoted(root / "d") + " --k 11", root).code, 2);
+  EXPECT_EQ(run(kClutter, root).code, 2);
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+TEST(MakeClutter, BenchOnGeneratedScenesWritesTheScalingPlot) {
+  const fs::path root = test::tempDir("bench_scaling");
+  RunResult r = run(kClutter + " " + quoted(root / "scenes") + " --m 3,6 --k 1 -q", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run(kBench + " " + quoted(root / "scenes" / "clutter_m03_k1") + " " + quoted(root / "scenes" / "clutter_m06_k1") +
+              " --trials 2 --jobs 2 --mode fast --time-limit 20 -q --out " + quoted(root / "out") + " --plot " +
+              quoted(root / "scaling.svg") + " --markdown " + quoted(root / "scaling.md"),
+          root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(readFile(root / "out" / "bench.json"));
+  ASSERT_EQ(j["scenes"].size(), 2u);
+  EXPECT_EQ(j["scenes"][0]["clutter"]["m"], 3);
+  EXPECT_EQ(j["scenes"][1]["clutter"]["m"], 6);
+  EXPECT_EQ(j["scenes"][1]["clutter"]["k"], 1);
+  const std::string svg = readFile(root / "scaling.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u) << svg.substr(0, 200);
+  EXPECT_TRUE(contains(svg, "</svg>"));
+  EXPECT_TRUE(contains(svg, "k = 1"));
+  const std::string md = readFile(root / "scaling.md");
+  EXPECT_TRUE(contains(md, "## Scaling with clutter")) << md;
+  EXPECT_TRUE(contains(md, "![t_total against m](scaling.svg)")) << md;
+  expectWellFormedTables(md);
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace rsc

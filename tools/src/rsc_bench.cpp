@@ -1,0 +1,170 @@
+// rsc-bench SCENE_DIR...: seeded trials of rsc-plan as independent processes,
+// every solved plan checked by rsc-validate, summarised as the paper's Tables
+// I and II beside our figures (JSON, Markdown, and an SVG plot for generated
+// clutter scenes). `--merge` summarises the JSON of earlier runs instead.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
+#include "rsc/tools/bench.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw rsc::bench::BenchInputError(p.string() + ": cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs N seeded trials (seeds 1..N) of rsc-plan per scene and mode, each an independent\n"
+      "process, spread over J processes; replays every solved plan with rsc-validate; writes\n"
+      "the paper's Tables I and II beside ours (Markdown), every trial and summary (JSON) and,\n"
+      "for scenes from rsc-make-clutter, a plot of t_total against m and k (SVG).\n"
+      "Modes: fast (defaults), paper (paper-faithful: rejection-sampled placements, discrete\n"
+      "swept volumes, no approach prefilter, FCL only, no shortcutting), ablate:FLAG (fast with\n"
+      "one improvement off), ablations (all of those), all (fast, paper, ablations).\n"
+      "Exit codes: 0 done, 2 bad input or usage, 1 internal error, a trial that crashed or a\n"
+      "solved plan that rsc-validate rejected (the outputs are written all the same)."};
+  std::vector<std::string> inputs, mode_names, ablate, plan_args;
+  rsc::bench::BenchConfig cfg;
+  std::string out_dir = "rsc-bench-out", bin_dir, json_path, md_path, plot_path;
+  bool merge = false;
+  cfg.jobs = std::max(1u, std::thread::hardware_concurrency());
+  app.add_option("SCENE_DIR", inputs, "scene directories (with --merge: rsc-bench JSON files)")->required();
+  app.add_option("--trials", cfg.trials, "trials per scene and mode (seeds 1..N)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("-j,--jobs", cfg.jobs, "processes at a time (default: the number of cores)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--mode", mode_names, "fast, paper, ablations, all or ablate:FLAG; repeat or separate by commas "
+                                       "(default: fast,paper)")
+      ->delimiter(',');
+  app.add_option("--ablate", ablate,
+                 "switch one improvement off in an extra mode: rejection-sampler, discrete-swept-volume, "
+                 "no-approach-prefilter, fcl-only, no-simplify (repeatable)")
+      ->delimiter(',');
+  app.add_option("--time-limit", cfg.time_limit, "rsc-plan --time-limit per trial (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--trial-timeout", cfg.trial_timeout,
+                 "kill a trial's process after this many seconds (default 2 x time limit + 30)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", out_dir, "folder for caches, plans and logs")->capture_default_str();
+  app.add_option("--bin-dir", bin_dir,
+                 "where rsc-plan, rsc-preprocess and rsc-validate are (a build tree or an install folder; "
+                 "default: beside rsc-bench)");
+  app.add_option("--json", json_path, "JSON output (default: OUT/bench.json)");
+  app.add_option("--markdown", md_path, "Markdown output (default: OUT/bench.md)");
+  app.add_option("--plot", plot_path, "SVG scaling plot, for rsc-make-clutter scenes (default: OUT/scaling.svg)");
+  app.add_option("--plan-arg", plan_args, "extra argument for every rsc-plan run (repeatable)")->allow_extra_args(false);
+  app.add_flag("!--no-snapshot", cfg.snapshot,
+               "run from the scene folders themselves instead of a copy of their input files");
+  app.add_flag("--merge", merge, "summarise the JSON outputs of earlier runs instead of running trials");
+  app.add_flag("-q,--quiet", cfg.quiet, "no progress on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : rsc::kExitBadInput;
+  }
+
+  std::string command = "rsc-bench";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+
+  try {
+    rsc::bench::BenchResults results;
+    if (merge) {
+      std::vector<rsc::bench::BenchResults> runs;
+      for (const auto& f : inputs) runs.push_back(rsc::bench::fromJson(readText(f), f));
+      results = rsc::bench::merge(runs);
+    } else {
+      if (mode_names.empty() && ablate.empty()) mode_names = {"fast", "paper"};
+      for (const auto& a : ablate) {
+        std::string flag = a;
+        if (flag.rfind("--", 0) == 0) flag = flag.substr(2);
+        mode_names.push_back("ablate:" + flag);
+      }
+      try {
+        cfg.modes = rsc::bench::expandModes(mode_names);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "rsc-bench: --mode/--ablate: %s\n", e.what());
+        return rsc::kExitBadInput;
+      }
+      for (const auto& s : inputs) cfg.scenes.emplace_back(s);
+      cfg.out_dir = out_dir;
+      cfg.extra_plan_args = plan_args;
+      cfg.plan_exe = rsc::bench::findBinary("rsc-plan", bin_dir);
+      cfg.preprocess_exe = rsc::bench::findBinary("rsc-preprocess", bin_dir);
+      cfg.validate_exe = rsc::bench::findBinary("rsc-validate", bin_dir);
+      const std::vector<std::pair<std::string, fs::path>> binaries = {
+          {"rsc-plan", cfg.plan_exe}, {"rsc-preprocess", cfg.preprocess_exe}, {"rsc-validate", cfg.validate_exe}};
+      for (const auto& [name, path] : binaries) {
+        if (path.empty()) {
+          std::fprintf(stderr, "rsc-bench: cannot find %s %s (pass --bin-dir)\n", name.c_str(),
+                       bin_dir.empty() ? "beside rsc-bench or in the build tree" : ("in " + bin_dir).c_str());
+          return rsc::kExitBadInput;
+        }
+      }
+      results = rsc::bench::runBench(cfg);
+      results.command = command;
+    }
+
+    const fs::path out = out_dir;
+    const fs::path json = json_path.empty() ? out / "bench.json" : fs::path(json_path);
+    const fs::path md = md_path.empty() ? out / "bench.md" : fs::path(md_path);
+    fs::path plot = plot_path.empty() ? out / "scaling.svg" : fs::path(plot_path);
+    for (const fs::path& p : {json, md, plot})
+      if (p.has_parent_path()) fs::create_directories(p.parent_path());
+    const std::string svg = rsc::bench::scalingSvg(results);
+    std::string plot_link;
+    if (!svg.empty()) {
+      rsc::writeFileAtomically(plot, svg);
+      std::error_code ec;
+      const fs::path rel = fs::relative(fs::absolute(plot), fs::absolute(md).parent_path(), ec);
+      plot_link = ec || rel.empty() ? plot.string() : rel.string();
+    } else if (!plot_path.empty()) {
+      std::fprintf(stderr, "rsc-bench: --plot: no scene from rsc-make-clutter in this run, no plot written\n");
+    }
+    rsc::writeFileAtomically(json, rsc::bench::toJson(results));
+    rsc::writeFileAtomically(md, rsc::bench::toMarkdown(results, plot_link));
+    std::fprintf(stderr, "rsc-bench: wrote %s and %s%s%s (%.1f s)\n", json.c_str(), md.c_str(),
+                 svg.empty() ? "" : " and ", svg.empty() ? "" : plot.c_str(), results.wall_seconds);
+
+    int invalid = 0, errors = 0;
+    for (const auto& t : results.records) {
+      if (t.status == rsc::bench::TrialStatus::Solved && !t.validated) ++invalid;
+      if (t.status == rsc::bench::TrialStatus::Error) ++errors;
+    }
+    if (invalid || errors) {
+      std::fprintf(stderr, "rsc-bench: %d solved plan(s) rejected by rsc-validate, %d trial(s) ended in an error\n",
+                   invalid, errors);
+      return rsc::kExitInternal;
+    }
+    return rsc::kExitOk;
+  } catch (const rsc::bench::BenchInputError& e) {
+    std::fprintf(stderr, "rsc-bench: %s\n", e.what());
+    return rsc::kExitBadInput;
+  } catch (const rsc::InputError& e) {
+    std::fprintf(stderr, "rsc-bench: %s\n", e.what());
+    return rsc::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsc-bench: internal error: %s\n", e.what());
+    return rsc::kExitInternal;
+  }
+}
