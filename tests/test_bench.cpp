@@ -20,45 +20,22 @@
 #include <nlohmann/json.hpp>
 
 #include "rsc/geometry/scene.h"
+#include "test_process.h"
 #include "test_support.h"
 
 namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::shellQuote;
+using test::readFile;
+using test::run;
+using test::RunResult;
 using nlohmann::json;
 
 const std::string kBench = RSC_BINARY_DIR "/tools/rsc-bench";
 const std::string kClutter = RSC_BINARY_DIR "/tools/rsc-make-clutter";
 const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
-
-std::string quoted(const fs::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct RunResult {
-  int code = -1;
-  std::string output;
-};
-
-RunResult run(const std::string& command, const fs::path& scratch) {
-  static int counter = 0;
-  const fs::path out = scratch / ("out_" + std::to_string(counter++) + ".txt");
-  const int status = std::system((command + " > " + quoted(out) + " 2>&1").c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = readFile(out);
-  return r;
-}
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -85,10 +62,10 @@ class Bench : public ::testing::Test {
     root_ = new fs::path(test::tempDir("bench"));
     // Both modes, 3 trials on 2 processes; the caches, plans and logs go to
     // the output folder, never into the scene.
-    const RunResult r = run(kBench + " " + quoted(test::scenesDir() / "planar_cubicle") +
+    const RunResult r = run(kBench + " " + shellQuote(test::scenesDir() / "planar_cubicle") +
                                 " --trials 3 --jobs 2 --mode fast,paper --time-limit 20 --out " +
-                                quoted(*root_ / "out") + " --json " + quoted(*root_ / "bench.json") +
-                                " --markdown " + quoted(*root_ / "bench.md"),
+                                shellQuote(*root_ / "out") + " --json " + shellQuote(*root_ / "bench.json") +
+                                " --markdown " + shellQuote(*root_ / "bench.md"),
                             *root_);
     code_ = r.code;
     output_ = new std::string(r.output);
@@ -191,7 +168,7 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
     EXPECT_DOUBLE_EQ(pj["stats"]["t_total"].get<double>(), t["t_total"].get<double>());
     EXPECT_EQ(pj["objects_moved"].size(), t["objects_moved"].get<size_t>());
     if (!replayed) {
-      const RunResult v = run(kValidate + " -q " + quoted(test::scenesDir() / "planar_cubicle") + " " + quoted(plan), *root_);
+      const RunResult v = run(kValidate + " -q " + shellQuote(test::scenesDir() / "planar_cubicle") + " " + shellQuote(plan), *root_);
       EXPECT_EQ(v.code, 0) << v.output;
       replayed = true;
     }
@@ -229,8 +206,8 @@ TEST_F(Bench, MarkdownMirrorsTablesOneAndTwoWithThePapersFigures) {
 
 TEST_F(Bench, MergeOfOneRunGivesTheSameSummary) {
   ASSERT_EQ(code_, 0) << *output_;
-  const RunResult r = run(kBench + " --merge " + quoted(*root_ / "bench.json") + " -q --out " +
-                              quoted(*root_ / "merged") + " --json " + quoted(*root_ / "merged.json"),
+  const RunResult r = run(kBench + " --merge " + shellQuote(*root_ / "bench.json") + " -q --out " +
+                              shellQuote(*root_ / "merged") + " --json " + shellQuote(*root_ / "merged.json"),
                           *root_);
   ASSERT_EQ(r.code, 0) << r.output;
   const json a = results(), b = json::parse(readFile(*root_ / "merged.json"));
@@ -240,8 +217,8 @@ TEST_F(Bench, MergeOfOneRunGivesTheSameSummary) {
 }
 
 TEST_F(Bench, BadArgumentsExitWithTwo) {
-  const std::string scene = quoted(test::scenesDir() / "planar_cubicle");
-  const std::string out = " --out " + quoted(*root_ / "bad");
+  const std::string scene = shellQuote(test::scenesDir() / "planar_cubicle");
+  const std::string out = " --out " + shellQuote(*root_ / "bad");
   struct Case {
     std::string args, says;
   };
@@ -251,9 +228,9 @@ TEST_F(Bench, BadArgumentsExitWithTwo) {
       {scene + " --jobs x" + out, "--jobs"},
       {scene + " --mode bogus" + out, "bogus"},
       {scene + " --ablate no-such-flag" + out, "no-such-flag"},
-      {quoted(*root_ / "no_such_scene") + out, "no_such_scene"},
-      {scene + " --bin-dir " + quoted(*root_ / "no_bin") + out, "rsc-plan"},
-      {"--merge " + quoted(*root_ / "no_such.json") + out, "no_such.json"},
+      {shellQuote(*root_ / "no_such_scene") + out, "no_such_scene"},
+      {scene + " --bin-dir " + shellQuote(*root_ / "no_bin") + out, "rsc-plan"},
+      {"--merge " + shellQuote(*root_ / "no_such.json") + out, "no_such.json"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(kBench + " " + c.args, *root_);
@@ -281,7 +258,7 @@ Counts countRoles(const Scene& s) {
 
 TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
   const fs::path root = test::tempDir("make_clutter");
-  RunResult r = run(kClutter + " " + quoted(root / "a") + " --m 4,12,32 --k 1,4,8 --seed 5", root);
+  RunResult r = run(kClutter + " " + shellQuote(root / "a") + " --m 4,12,32 --k 1,4,8 --seed 5", root);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "skipped m = 4, k = 4")) << r.output;
   EXPECT_FALSE(fs::exists(root / "a" / "clutter_m04_k8"));
@@ -323,27 +300,27 @@ TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
     }
   }
   // The same seed gives the same scene; another seed moves the clutter.
-  r = run(kClutter + " " + quoted(root / "b") + " --m 32 --k 8 --seed 5 -q", root);
+  r = run(kClutter + " " + shellQuote(root / "b") + " --m 32 --k 8 --seed 5 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
-  r = run(kClutter + " " + quoted(root / "c") + " --m 32 --k 8 --seed 6 -q", root);
+  r = run(kClutter + " " + shellQuote(root / "c") + " --m 32 --k 8 --seed 6 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string a = readFile(root / "a" / "clutter_m32_k8" / "scene.yaml");
   EXPECT_EQ(a, readFile(root / "b" / "clutter_m32_k8" / "scene.yaml"));
   EXPECT_NE(a, readFile(root / "c" / "clutter_m32_k8" / "scene.yaml"));
   // Nothing to write, or a bad value: exit 2.
-  EXPECT_EQ(run(kClutter + " " + quoted(root / "d") + " --m 4 --k 8", root).code, 2);
-  EXPECT_EQ(run(kClutter + " " + quoted(root / "d") + " --k 11", root).code, 2);
+  EXPECT_EQ(run(kClutter + " " + shellQuote(root / "d") + " --m 4 --k 8", root).code, 2);
+  EXPECT_EQ(run(kClutter + " " + shellQuote(root / "d") + " --k 11", root).code, 2);
   EXPECT_EQ(run(kClutter, root).code, 2);
   if (!HasFailure()) fs::remove_all(root);
 }
 
 TEST(MakeClutter, BenchOnGeneratedScenesWritesTheScalingPlot) {
   const fs::path root = test::tempDir("bench_scaling");
-  RunResult r = run(kClutter + " " + quoted(root / "scenes") + " --m 3,6 --k 1 -q", root);
+  RunResult r = run(kClutter + " " + shellQuote(root / "scenes") + " --m 3,6 --k 1 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
-  r = run(kBench + " " + quoted(root / "scenes" / "clutter_m03_k1") + " " + quoted(root / "scenes" / "clutter_m06_k1") +
-              " --trials 2 --jobs 2 --mode fast --time-limit 20 -q --out " + quoted(root / "out") + " --plot " +
-              quoted(root / "scaling.svg") + " --markdown " + quoted(root / "scaling.md"),
+  r = run(kBench + " " + shellQuote(root / "scenes" / "clutter_m03_k1") + " " + shellQuote(root / "scenes" / "clutter_m06_k1") +
+              " --trials 2 --jobs 2 --mode fast --time-limit 20 -q --out " + shellQuote(root / "out") + " --plot " +
+              shellQuote(root / "scaling.svg") + " --markdown " + shellQuote(root / "scaling.md"),
           root);
   ASSERT_EQ(r.code, 0) << r.output;
   const json j = json::parse(readFile(root / "out" / "bench.json"));

@@ -12,46 +12,22 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "test_process.h"
 #include "test_support.h"
 
 namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::shellQuote;
+using test::readFile;
+using test::run;
+using test::RunResult;
 using nlohmann::json;
 
 const std::string kPlan = RSC_BINARY_DIR "/planner/rsc-plan";
 const std::string kPreprocess = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
 const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
-
-std::string quoted(const fs::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs `command` through the shell with stdout and stderr captured in a file.
-RunResult run(const std::string& command, const fs::path& scratch) {
-  static int counter = 0;
-  const fs::path out = scratch / ("out_" + std::to_string(counter++) + ".txt");
-  const int status = std::system((command + " > " + quoted(out) + " 2>&1").c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = readFile(out);
-  return r;
-}
 
 // Copies a folder, leaving out hidden entries (a cache from an earlier run).
 void copyTree(const fs::path& from, const fs::path& to) {
@@ -76,7 +52,7 @@ class Cli : public ::testing::Test {
     copyTree(test::scenesDir() / "planar_cubicle", cubicle());
     for (const char* s : {"direct", "walled"}) copyTree(test::dataDir() / "rsc" / s, toy(s));
     for (const fs::path& scene : {cubicle(), toy("direct")}) {
-      const RunResult r = run(kPreprocess + " -q " + quoted(scene), *root_);
+      const RunResult r = run(kPreprocess + " -q " + shellQuote(scene), *root_);
       if (r.code != 0) ADD_FAILURE() << "rsc-preprocess " << scene << " exited " << r.code << ":\n" << r.output;
     }
   }
@@ -101,7 +77,7 @@ class Cli : public ::testing::Test {
 fs::path* Cli::root_ = nullptr;
 
 TEST_F(Cli, BadArgumentsExitWithTwo) {
-  const std::string scene = quoted(cubicle());
+  const std::string scene = shellQuote(cubicle());
   struct Case {
     std::string command;
     std::string says;  // part of the message
@@ -111,13 +87,13 @@ TEST_F(Cli, BadArgumentsExitWithTwo) {
       {kPlan + " " + scene + " --no-such-flag", "--no-such-flag"},
       {kPlan + " " + scene + " --seed abc", "--seed"},
       {kPlan + " " + scene + " --time-limit -1", "--time-limit"},
-      {kPlan + " " + quoted(scratch() / "no_such_scene"), "no_such_scene"},
+      {kPlan + " " + shellQuote(scratch() / "no_such_scene"), "no_such_scene"},
       {kPreprocess + " --no-such-flag " + scene, "--no-such-flag"},
       {kPreprocess + " " + scene + " --seed x1", "--seed"},
-      {kPreprocess + " " + quoted(scratch() / "no_such_scene"), "no_such_scene"},
+      {kPreprocess + " " + shellQuote(scratch() / "no_such_scene"), "no_such_scene"},
       {kValidate + " " + scene, "PLAN"},
       {kValidate + " --no-such-flag " + scene + " plan.json", "--no-such-flag"},
-      {kValidate + " " + scene + " " + quoted(scratch() / "no_such_plan.json"), "no_such_plan.json"},
+      {kValidate + " " + scene + " " + shellQuote(scratch() / "no_such_plan.json"), "no_such_plan.json"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(c.command, scratch());
@@ -135,7 +111,7 @@ TEST_F(Cli, BadArgumentsExitWithTwo) {
 TEST_F(Cli, PlanWithoutACacheNamesItAndSaysToPreprocess) {
   const fs::path scene = freshCubicle("nocache");
   const fs::path plan = scratch() / "nocache.json";
-  const RunResult r = run(kPlan + " " + quoted(scene) + " -o " + quoted(plan), scratch());
+  const RunResult r = run(kPlan + " " + shellQuote(scene) + " -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, (scene / ".rsc-cache" / "artifacts.rsccache").string())) << r.output;
   EXPECT_TRUE(contains(r.output, "run rsc-preprocess")) << r.output;
@@ -144,7 +120,7 @@ TEST_F(Cli, PlanWithoutACacheNamesItAndSaysToPreprocess) {
 
 TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
   const fs::path scene = freshCubicle("stale");
-  RunResult r = run(kPreprocess + " -q " + quoted(scene), scratch());
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   // One byte of a comment: the scene means the same, but the cache was made
   // from other bytes.
@@ -154,22 +130,22 @@ TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
   std::ofstream(scene / "scene.yaml", std::ios::binary) << yaml;
 
   const fs::path plan = scratch() / "stale.json";
-  r = run(kPlan + " " + quoted(scene) + " -q -o " + quoted(plan), scratch());
+  r = run(kPlan + " " + shellQuote(scene) + " -q -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "stale")) << r.output;
   EXPECT_FALSE(fs::exists(plan));
 
-  r = run(kPlan + " " + quoted(scene) + " -q --rebuild-cache -o " + quoted(plan), scratch());
+  r = run(kPlan + " " + shellQuote(scene) + " -q --rebuild-cache -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(plan));
   // The rebuilt cache is current: no flag needed any more.
-  r = run(kPlan + " " + quoted(scene) + " -q", scratch());
+  r = run(kPlan + " " + shellQuote(scene) + " -q", scratch());
   EXPECT_EQ(r.code, 0) << r.output;
 }
 
 TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
   const fs::path report = scratch() / "report.json";
-  const RunResult r = run(kPreprocess + " -q " + quoted(cubicle()) + " --report " + quoted(report), scratch());
+  const RunResult r = run(kPreprocess + " -q " + shellQuote(cubicle()) + " --report " + shellQuote(report), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const json j = json::parse(readFile(report));
 
@@ -229,8 +205,8 @@ TEST_F(Cli, SameSeedGivesTheSamePlanFile) {
   const fs::path scene = toy("direct");
   auto plan = [&](const std::string& name, bool reproducible) {
     const fs::path out = scratch() / name;
-    const RunResult r = run(kPlan + " " + quoted(scene) + " -q --seed 5" + (reproducible ? " --reproducible" : "") +
-                          " -o " + quoted(out),
+    const RunResult r = run(kPlan + " " + shellQuote(scene) + " -q --seed 5" + (reproducible ? " --reproducible" : "") +
+                          " -o " + shellQuote(out),
                       scratch());
     EXPECT_EQ(r.code, 0) << r.output;
     return readFile(out);
@@ -250,10 +226,10 @@ TEST_F(Cli, SameSeedGivesTheSamePlanFile) {
 
 TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
   const fs::path scene = toy("walled");
-  RunResult r = run(kPreprocess + " -q " + quoted(scene), scratch());
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path plan = scratch() / "walled.json";
-  r = run(kPlan + " " + quoted(scene) + " --time-limit 1 -o " + quoted(plan), scratch());
+  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 1 -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_TRUE(contains(r.output, "time limit")) << r.output;
   EXPECT_TRUE(contains(r.output, "no plan")) << r.output;
@@ -262,9 +238,9 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
 
 TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
   const fs::path plan = scratch() / "cubicle.json";
-  RunResult r = run(kPlan + " " + quoted(cubicle()) + " -q --seed 2 -o " + quoted(plan), scratch());
+  RunResult r = run(kPlan + " " + shellQuote(cubicle()) + " -q --seed 2 -o " + shellQuote(plan), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
-  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(plan), scratch());
+  r = run(kValidate + " " + shellQuote(cubicle()) + " " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "valid")) << r.output;
 
@@ -274,7 +250,7 @@ TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
   j["steps"][1]["path"][0][0] = j["steps"][1]["path"][0][0].get<double>() + 0.05;
   const fs::path broken = scratch() / "broken.json";
   std::ofstream(broken) << j.dump(1);
-  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(broken), scratch());
+  r = run(kValidate + " " + shellQuote(cubicle()) + " " + shellQuote(broken), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "step 1 (manipulate '")) << r.output;
   EXPECT_TRUE(contains(r.output, "gap")) << r.output;
@@ -282,7 +258,7 @@ TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
   // A plan file without its steps names the key.
   j.erase("steps");
   std::ofstream(broken) << j.dump(1);
-  r = run(kValidate + " " + quoted(cubicle()) + " " + quoted(broken), scratch());
+  r = run(kValidate + " " + shellQuote(cubicle()) + " " + shellQuote(broken), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "steps")) << r.output;
   EXPECT_TRUE(contains(r.output, "missing key")) << r.output;

@@ -23,44 +23,21 @@
 
 #include "rsc/geometry/render.h"
 #include "rsc/geometry/scene.h"
+#include "test_process.h"
 #include "test_support.h"
 
 namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::shellQuote;
+using test::readFile;
+using test::run;
+using test::RunResult;
 
 const std::string kPlanBin = RSC_BINARY_DIR "/planner/rsc-plan";
 const std::string kPreprocessBin = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
 const std::string kViewBin = RSC_BINARY_DIR "/tools/rsc-view";
-
-std::string shellQuote(const fs::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct RunResult {
-  int code = -1;
-  std::string output;
-};
-
-RunResult run(const std::string& command, const fs::path& scratch) {
-  static int counter = 0;
-  const fs::path out = scratch / ("out_" + std::to_string(counter++) + ".txt");
-  const int status = std::system((command + " > " + shellQuote(out) + " 2>&1").c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = readFile(out);
-  return r;
-}
 
 void copyTree(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);
