@@ -7,9 +7,10 @@
 # and writes BENCHMARKS.md from their Markdown outputs (the scaling plot goes to
 # tests/benchmarks/scaling.svg). Every run's JSON (every trial) stays in OUT.
 #   tools/run-benchmarks.sh [--trials N] [--ablation-trials N] [--scaling-trials N]
-#                           [--jobs J] [--out DIR] [--output FILE]
+#                           [--jobs J] [--out DIR] [--output FILE] [--assemble-only]
 # Defaults: 100, 30 and 10 trials, J = number of cores, OUT = build/bench-run,
-# FILE = BENCHMARKS.md. Takes about 45 minutes on 2 cores with the defaults.
+# FILE = BENCHMARKS.md. Takes about 25 minutes on 2 cores with the defaults.
+# --assemble-only writes FILE again from the outputs of an earlier run in OUT.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,7 @@ scaling_trials=10
 jobs=$(nproc)
 out=build/bench-run
 output=BENCHMARKS.md
+assemble_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --trials) trials=$2; shift ;;
@@ -27,22 +29,25 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=$2; shift ;;
     --out) out=$2; shift ;;
     --output) output=$2; shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    --assemble-only) assemble_only=1 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "run-benchmarks.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
   shift
 done
 
-bash tools/build.sh --build-dir build >/dev/null
 bench=build/tools/rsc-bench
 scenes=(scenes/planar_cubicle scenes/tools scenes/workshop)
 plot=tests/benchmarks/scaling.svg
 start=$(date +%s)
 mkdir -p "$out"
+status=0
+
+if [ "$assemble_only" = 0 ]; then
+bash tools/build.sh --build-dir build >/dev/null
 
 # rsc-bench writes its outputs even when a plan fails validation (exit 1):
 # the run goes on, and this script exits 1 at the end.
-status=0
 echo "== 1/4 shipped scenes, fast vs paper ($trials trials)" >&2
 "$bench" "${scenes[@]}" --trials "$trials" --jobs "$jobs" --mode fast,paper --out "$out/main" || status=1
 
@@ -58,10 +63,14 @@ build/tools/rsc-make-clutter "$out/clutter-scenes" --m 4,8,16,32,64 --k 1,2,4,8 
 
 echo "== 4/4 micro-benchmarks" >&2
 build/tests/benchmarks/rsc-benchmarks --benchmark_min_time=0.2 > "$out/micro.txt" 2>/dev/null
+echo $(( ($(date +%s) - start) / 60 )) > "$out/minutes.txt"
+git rev-parse --short HEAD > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
+fi
 
-# Each run's Markdown, its headings one level down, under one title.
+# Each run's Markdown without its title, its headings one level down.
 section() {
-  sed -e 's/^#/##/' -e "s|([^()]*$(basename "$plot"))|($plot)|g" "$1"
+  sed -e '/^# rsc-bench results$/d' -e 's/^##/###/' \
+      -e "s|([^()]*$(basename "$plot"))|($plot)|g" "$1"
 }
 tmp=$(mktemp "${output}.XXXXXX")
 {
@@ -69,8 +78,8 @@ tmp=$(mktemp "${output}.XXXXXX")
   echo
   echo "Measured on $(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'))," \
        "$(free -g | awk '/Mem:/ {print $2}') GiB, $(. /etc/os-release && echo "$PRETTY_NAME"), commit" \
-       "$(git rev-parse --short HEAD 2>/dev/null || echo unknown), $(date -u +%Y-%m-%d)." \
-       "All of it took $(( ($(date +%s) - start) / 60 )) min."
+       "$(cat "$out/commit.txt"), $(date -u -r "$out/minutes.txt" +%Y-%m-%d)." \
+       "All of it took $(cat "$out/minutes.txt") min."
   echo
   echo "Reproduce with one command: \`bash tools/run-benchmarks.sh\` (defaults: $trials trials per scene and" \
        "mode for fast vs paper, $ablation_trials for the ablations, $scaling_trials for the scaling study)." \
@@ -79,19 +88,19 @@ tmp=$(mktemp "${output}.XXXXXX")
   echo "Contents: 1. fast vs paper-faithful mode on the shipped scenes (the paper's Tables I and II);" \
        "2. what each improvement buys (ablations); 3. scaling with clutter; 4. micro-benchmarks."
   echo
-  echo "# 1. Shipped scenes: fast vs paper-faithful mode"
+  echo "## 1. Shipped scenes: fast vs paper-faithful mode"
   echo
   section "$out/main/bench.md"
   echo
-  echo "# 2. Ablations: each improvement switched off in turn"
+  echo "## 2. Ablations: each improvement switched off in turn"
   echo
   section "$out/ablations/bench.md"
   echo
-  echo "# 3. Scaling with clutter"
+  echo "## 3. Scaling with clutter"
   echo
   section "$out/scaling/bench.md"
   echo
-  echo "# 4. Micro-benchmarks (Google Benchmark)"
+  echo "## 4. Micro-benchmarks (Google Benchmark)"
   echo
   echo '```'
   cat "$out/micro.txt"
