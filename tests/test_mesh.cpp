@@ -665,3 +665,27 @@ TEST(MeshFixtures, PumaStlInInchesScalesToMetres) {
 
 }  // namespace
 }  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// A valid binary PLY (double coordinates; the workshop's vise, 48 triangles)
+// that assimp 5.2 turns into faces without indices, which crashed its
+// post-processing: the loader validates the importer's output first, so the
+// file either loads as the closed mesh it is or fails with an InputError that
+// names the file; never a crash.
+TEST(MeshIo, BinaryPlyThatAssimpMisreadsFailsCleanly) {
+  const fs::path p = test::dataDir() / "meshes" / "vise_binary_double.ply";
+  try {
+    const TriangleMesh m = loadMesh(p);
+    EXPECT_EQ(m.triangles.size(), 48u);
+    EXPECT_GT(m.signedVolume(), 0.0);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Validation failed"), std::string::npos) << e.what();
+    std::printf("  assimp cannot read it: %s\n", e.what());
+  }
+}
+
+}  // namespace
+}  // namespace rsc

@@ -512,7 +512,10 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
     if (scene->mMeshes[i] != nullptr) num_faces += scene->mMeshes[i]->mNumFaces;
   }
   if (num_faces == 0) throw InputError(file, "mesh has no triangles");
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+  // The importer's output is validated first (bad indices, counts): some
+  // importers hand over broken data that would crash the later steps.
+  scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                       aiProcess_SortByPType);
   if (scene == nullptr) {
     throw InputError(file, std::string("cannot load mesh: ") + importer.GetErrorString());
   }
