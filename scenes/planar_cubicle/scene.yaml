@@ -11,11 +11,11 @@ robot:
   gripper_links: [link3, tool]
   approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
 static:
-  - {name: table, mesh: meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
-  - {name: cubicle, mesh: meshes/cubicle.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: table, mesh: meshes/table.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: cubicle, mesh: meshes/cubicle.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
 movable:
   - name: goal_box
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [0.950, 0.000, 0.051], rpy: [0, 0, 0.000]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -23,7 +23,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box1
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [0.640, 0.000, 0.051], rpy: [0, 0, 0.000]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -31,7 +31,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box2
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [0.450, 0.200, 0.051], rpy: [0, 0, 0.300]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -39,7 +39,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box3
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [0.450, -0.220, 0.051], rpy: [0, 0, -0.200]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -47,7 +47,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box4
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [-0.550, 0.450, 0.051], rpy: [0, 0, 0.500]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -55,7 +55,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: box5
-    mesh: meshes/box.obj
+    mesh: meshes/box.stl
     pose: {xyz: [-0.600, -0.500, 0.051], rpy: [0, 0, 0.200]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}

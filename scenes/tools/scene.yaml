@@ -14,15 +14,15 @@ robot:
   gripper_links: [gripper, tool0, finger_l, finger_r]
   approach: {axis: [0, 0, 1], length: 0.12, width: 0.12, height: 0.04}
 static:
-  - {name: bench_bay, mesh: meshes/bench_bay.obj, pose: {xyz: [0.0000, 0.9500, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: shelf_left, mesh: meshes/shelf.obj, pose: {xyz: [-0.5550, 1.0400, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
-  - {name: shelf_right, mesh: meshes/shelf.obj, pose: {xyz: [0.5550, 1.0400, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
-  - {name: wall, mesh: meshes/wall.obj, pose: {xyz: [0.0000, 1.2600, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: bench_left, mesh: meshes/bench.obj, pose: {xyz: [-1.2500, -0.2000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: bench_bay, mesh: meshes/bench_bay.stl, pose: {xyz: [0.0000, 0.9500, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: shelf_left, mesh: meshes/shelf.stl, pose: {xyz: [-0.5550, 1.0400, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: shelf_right, mesh: meshes/shelf.stl, pose: {xyz: [0.5550, 1.0400, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: wall, mesh: meshes/wall.stl, pose: {xyz: [0.0000, 1.2600, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: bench_left, mesh: meshes/bench.stl, pose: {xyz: [-1.2500, -0.2000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
 movable:
   # the goal object
   - name: hammer
-    mesh: meshes/hammer.obj
+    mesh: meshes/hammer.stl
     pose: {xyz: [0.0000, 1.0800, 0.7510], rpy: [0.000000, 0.000000, 0.000000]}
     grasps:
       - {xyz: [-0.01750, -0.02500, 0.05000], rpy: [3.141593, 0.000000, 1.570796]}
@@ -45,7 +45,7 @@ movable:
       - {xyz: [-0.09425, -0.02500, 0.05614], rpy: [-2.617994, 0.000000, -1.570796]}
   # blocks every grasp of the hammer
   - name: fan
-    mesh: meshes/fan.obj
+    mesh: meshes/fan.stl
     pose: {xyz: [0.0000, 0.9400, 0.7510], rpy: [0.000000, 0.000000, -1.570796]}
     grasps:
       - {xyz: [0.00500, 0.00000, 0.07175], rpy: [-1.570796, 0.000000, 1.570796]}
@@ -62,7 +62,7 @@ movable:
       - {xyz: [0.00000, 0.00000, 0.12275], rpy: [-1.570796, 0.000000, -1.570796]}
   # blocks the fan's grasps (an indirect blocker of the hammer)
   - name: gear
-    mesh: meshes/gear.obj
+    mesh: meshes/gear.stl
     pose: {xyz: [0.0000, 0.7475, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.07000], rpy: [3.141593, 0.000000, 0.000000]}
@@ -96,7 +96,7 @@ movable:
       - {xyz: [0.01637, 0.00532, 0.07207], rpy: [2.530727, 0.000000, -1.256637]}
       - {xyz: [0.01637, 0.00532, 0.07207], rpy: [-2.530727, 0.000000, 1.884956]}
   - name: pulley
-    mesh: meshes/pulley.obj
+    mesh: meshes/pulley.stl
     pose: {xyz: [-0.6550, 0.9500, 0.6510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.07000], rpy: [3.141593, 0.000000, 0.000000]}
@@ -124,7 +124,7 @@ movable:
       - {xyz: [0.01147, 0.00000, 0.07138], rpy: [2.530727, 0.000000, -1.570796]}
       - {xyz: [0.01147, 0.00000, 0.07138], rpy: [-2.530727, 0.000000, 1.570796]}
   - name: drill
-    mesh: meshes/drill.obj
+    mesh: meshes/drill.stl
     pose: {xyz: [0.6550, 0.9500, 0.6510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [-0.09801, 0.00000, 0.07827], rpy: [1.570796, 0.000000, 1.570796]}

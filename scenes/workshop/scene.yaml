@@ -15,22 +15,22 @@ robot:
   gripper_links: [gripper, tool0, finger_l, finger_r]
   approach: {axis: [0, 0, 1], length: 0.12, width: 0.12, height: 0.04}
 static:
-  - {name: wall_back, mesh: meshes/wall_back.obj, pose: {xyz: [0.0000, 1.7000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: wall_left, mesh: meshes/wall_left.obj, pose: {xyz: [-2.5000, 0.0000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: bench_cabinet, mesh: meshes/bench_cabinet.obj, pose: {xyz: [-0.5000, 1.3900, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: cabinet, mesh: meshes/cabinet.obj, pose: {xyz: [-0.8300, 1.4150, 0.7510], rpy: [0.000000, 0.000000, -1.570796]}}
-  - {name: bench_goal, mesh: meshes/bench_long.obj, pose: {xyz: [1.9000, 0.1000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: bench_left, mesh: meshes/bench.obj, pose: {xyz: [-2.1900, -1.0000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: vise, mesh: meshes/vise.obj, pose: {xyz: [-2.2900, -0.6500, 0.7500], rpy: [0.000000, 0.000000, 0.000000]}}
-  - {name: shelf_a, mesh: meshes/shelf.obj, pose: {xyz: [0.6000, 1.4900, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
-  - {name: shelf_b, mesh: meshes/shelf.obj, pose: {xyz: [1.4000, 1.4900, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
-  - {name: pegboard, mesh: meshes/pegboard.obj, pose: {xyz: [1.0000, 1.7000, 1.3500], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: tool_chest, mesh: meshes/tool_chest.obj, pose: {xyz: [1.5000, -1.5000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
-  - {name: drill_press, mesh: meshes/drill_press.obj, pose: {xyz: [-1.4000, -1.6500, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: wall_back, mesh: meshes/wall_back.stl, pose: {xyz: [0.0000, 1.7000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: wall_left, mesh: meshes/wall_left.stl, pose: {xyz: [-2.5000, 0.0000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: bench_cabinet, mesh: meshes/bench_cabinet.stl, pose: {xyz: [-0.5000, 1.3900, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: cabinet, mesh: meshes/cabinet.stl, pose: {xyz: [-0.8300, 1.4150, 0.7510], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: bench_goal, mesh: meshes/bench_long.stl, pose: {xyz: [1.9000, 0.1000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: bench_left, mesh: meshes/bench.stl, pose: {xyz: [-2.1900, -1.0000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: vise, mesh: meshes/vise.stl, pose: {xyz: [-2.2900, -0.6500, 0.7500], rpy: [0.000000, 0.000000, 0.000000]}}
+  - {name: shelf_a, mesh: meshes/shelf.stl, pose: {xyz: [0.6000, 1.4900, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: shelf_b, mesh: meshes/shelf.stl, pose: {xyz: [1.4000, 1.4900, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
+  - {name: pegboard, mesh: meshes/pegboard.stl, pose: {xyz: [1.0000, 1.7000, 1.3500], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: tool_chest, mesh: meshes/tool_chest.stl, pose: {xyz: [1.5000, -1.5000, 0.0000], rpy: [0.000000, 0.000000, 1.570796]}}
+  - {name: drill_press, mesh: meshes/drill_press.stl, pose: {xyz: [-1.4000, -1.6500, 0.0000], rpy: [0.000000, 0.000000, -1.570796]}}
 movable:
   # the goal object, in the cabinet
   - name: drill
-    mesh: meshes/drill.obj
+    mesh: meshes/drill.stl
     pose: {xyz: [-0.8300, 1.4856, 0.7720], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [-0.08801, 0.00000, 0.07827], rpy: [1.570796, 0.000000, 1.570796]}
@@ -43,7 +43,7 @@ movable:
       - {xyz: [-0.08025, 0.00000, 0.10724], rpy: [-1.570796, 0.000000, -1.570796]}
   # in front of the drill, under the pulley
   - name: crate
-    mesh: meshes/crate.obj
+    mesh: meshes/crate.stl
     pose: {xyz: [-0.8300, 1.2500, 0.7720], rpy: [0.000000, 0.000000, -1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.08750], rpy: [3.141593, 0.000000, 1.570796]}
@@ -64,7 +64,7 @@ movable:
       - {xyz: [0.05499, 0.00000, 0.06750], rpy: [2.094395, 0.000000, -1.570796]}
   # rests on the crate
   - name: pulley
-    mesh: meshes/pulley.obj
+    mesh: meshes/pulley.stl
     pose: {xyz: [-0.8300, 1.2500, 0.8930], rpy: [0.000000, 0.000000, -1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.07000], rpy: [3.141593, 0.000000, 0.000000]}
@@ -93,7 +93,7 @@ movable:
       - {xyz: [0.01147, 0.00000, 0.07138], rpy: [-2.530727, 0.000000, 1.570796]}
   # the cabinet door: turns about its hinge only (frame: the hinge)
   - name: door
-    mesh: meshes/door.obj
+    mesh: meshes/door.stl
     pose: {xyz: [-0.8300, 1.1050, 0.7760], rpy: [0.000000, 0.000000, -1.570796]}
     grasps:
       - {xyz: [0.07000, 0.29000, 0.28750], rpy: [-1.570796, 0.000000, 1.570796]}
@@ -120,7 +120,7 @@ movable:
       lower: [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000]
       upper: [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 1.6000]
   - name: hammer
-    mesh: meshes/hammer.obj
+    mesh: meshes/hammer.stl
     pose: {xyz: [-2.3100, -1.1000, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [-0.01750, -0.02500, 0.05000], rpy: [3.141593, 0.000000, 1.570796]}
@@ -142,7 +142,7 @@ movable:
       - {xyz: [-0.09425, -0.02500, 0.05614], rpy: [2.617994, 0.000000, 1.570796]}
       - {xyz: [-0.09425, -0.02500, 0.05614], rpy: [-2.617994, 0.000000, -1.570796]}
   - name: mallet
-    mesh: meshes/mallet.obj
+    mesh: meshes/mallet.stl
     pose: {xyz: [-2.0400, -0.9500, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [-0.02500, 0.00000, 0.05000], rpy: [3.141593, 0.000000, 1.570796]}
@@ -164,7 +164,7 @@ movable:
       - {xyz: [-0.09225, 0.00000, 0.05431], rpy: [2.617994, 0.000000, 1.570796]}
       - {xyz: [-0.09225, 0.00000, 0.05431], rpy: [-2.617994, 0.000000, -1.570796]}
   - name: pinion
-    mesh: meshes/pinion.obj
+    mesh: meshes/pinion.stl
     pose: {xyz: [-2.2900, -1.4000, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.06000], rpy: [3.141593, 0.000000, 0.000000]}
@@ -192,7 +192,7 @@ movable:
       - {xyz: [0.01864, 0.00000, 0.06162], rpy: [2.530727, 0.000000, -1.570796]}
       - {xyz: [0.01864, 0.00000, 0.06162], rpy: [-2.530727, 0.000000, 1.570796]}
   - name: fan
-    mesh: meshes/fan.obj
+    mesh: meshes/fan.stl
     pose: {xyz: [1.9500, -0.5500, 0.7510], rpy: [0.000000, 0.000000, 3.141593]}
     grasps:
       - {xyz: [0.02000, 0.00000, 0.07725], rpy: [-1.570796, 0.000000, 1.570796]}
@@ -210,7 +210,7 @@ movable:
       - {xyz: [0.00000, 0.00000, 0.13425], rpy: [1.570796, 0.000000, 1.570796]}
       - {xyz: [0.00000, 0.00000, 0.13425], rpy: [-1.570796, 0.000000, -1.570796]}
   - name: parts_bin
-    mesh: meshes/parts_bin.obj
+    mesh: meshes/parts_bin.stl
     pose: {xyz: [2.1200, -0.5500, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.05000], rpy: [3.141593, 0.000000, 1.570796]}
@@ -232,7 +232,7 @@ movable:
       - {xyz: [-0.06375, 0.00000, 0.06382], rpy: [2.617994, 0.000000, 1.570796]}
       - {xyz: [-0.06375, 0.00000, 0.06382], rpy: [-2.617994, 0.000000, -1.570796]}
   - name: drill_spare
-    mesh: meshes/drill.obj
+    mesh: meshes/drill.stl
     pose: {xyz: [0.4500, 1.4400, 0.6210], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [-0.08801, 0.00000, 0.07827], rpy: [1.570796, 0.000000, 1.570796]}
@@ -244,7 +244,7 @@ movable:
       - {xyz: [-0.08025, 0.00000, 0.10724], rpy: [1.570796, 0.000000, 1.570796]}
       - {xyz: [-0.08025, 0.00000, 0.10724], rpy: [-1.570796, 0.000000, -1.570796]}
   - name: sheave
-    mesh: meshes/sheave.obj
+    mesh: meshes/sheave.stl
     pose: {xyz: [0.6500, 1.4100, 0.6210], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.06500], rpy: [3.141593, 0.000000, 0.000000]}
@@ -272,7 +272,7 @@ movable:
       - {xyz: [0.01291, 0.00000, 0.06593], rpy: [2.530727, 0.000000, -1.570796]}
       - {xyz: [0.01291, 0.00000, 0.06593], rpy: [-2.530727, 0.000000, 1.570796]}
   - name: gear
-    mesh: meshes/gear.obj
+    mesh: meshes/gear.stl
     pose: {xyz: [0.8200, 1.4400, 0.6210], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.06500], rpy: [3.141593, 0.000000, 0.000000]}
@@ -306,7 +306,7 @@ movable:
       - {xyz: [0.01773, 0.00576, 0.06662], rpy: [2.530727, 0.000000, -1.256637]}
       - {xyz: [0.01773, 0.00576, 0.06662], rpy: [-2.530727, 0.000000, 1.884956]}
   - name: pulley_spare
-    mesh: meshes/pulley.obj
+    mesh: meshes/pulley.stl
     pose: {xyz: [1.2500, 1.4100, 0.6210], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.07000], rpy: [3.141593, 0.000000, 0.000000]}
@@ -334,7 +334,7 @@ movable:
       - {xyz: [0.01147, 0.00000, 0.07138], rpy: [2.530727, 0.000000, -1.570796]}
       - {xyz: [0.01147, 0.00000, 0.07138], rpy: [-2.530727, 0.000000, 1.570796]}
   - name: hammer_spare
-    mesh: meshes/hammer.obj
+    mesh: meshes/hammer.stl
     pose: {xyz: [1.5200, 1.3900, 0.6210], rpy: [0.000000, 0.000000, 3.141593]}
     grasps:
       - {xyz: [-0.01750, -0.02500, 0.05000], rpy: [3.141593, 0.000000, 1.570796]}
@@ -356,7 +356,7 @@ movable:
       - {xyz: [-0.09425, -0.02500, 0.05614], rpy: [2.617994, 0.000000, 1.570796]}
       - {xyz: [-0.09425, -0.02500, 0.05614], rpy: [-2.617994, 0.000000, -1.570796]}
   - name: fan_spare
-    mesh: meshes/fan.obj
+    mesh: meshes/fan.stl
     pose: {xyz: [1.5000, -1.5000, 0.9010], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.02000, 0.00000, 0.07725], rpy: [-1.570796, 0.000000, 1.570796]}
@@ -374,7 +374,7 @@ movable:
       - {xyz: [0.00000, 0.00000, 0.13425], rpy: [1.570796, 0.000000, 1.570796]}
       - {xyz: [0.00000, 0.00000, 0.13425], rpy: [-1.570796, 0.000000, -1.570796]}
   - name: gear_spare
-    mesh: meshes/gear.obj
+    mesh: meshes/gear.stl
     pose: {xyz: [-2.0200, -1.3000, 0.7510], rpy: [0.000000, 0.000000, 1.570796]}
     grasps:
       - {xyz: [0.00000, 0.00000, 0.06500], rpy: [3.141593, 0.000000, 0.000000]}

@@ -214,7 +214,7 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
   fs::create_directories(dir / "meshes");
   fs::create_directories(dir / "robot");
   // Table top at z = 0.
-  writeObj(dir / "meshes" / "table.obj",
+  writeBinaryStl(dir / "meshes" / "table.stl",
            boxFromCorners({-kTableHalf, -kTableHalf, -0.05}, {kTableHalf, kTableHalf, 0.0}));
   // Two cubicles open towards the base, 15 cm walls, the size of the shipped
   // Fig. 7 cubicle: the goal's along +x and the goal pose's along +y.
@@ -225,8 +225,8 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
   walls.append(boxFromCorners({-0.16, 1.05, 0.0}, {0.16, 1.10, 0.15}));
   walls.append(boxFromCorners({0.11, 0.76, 0.0}, {0.16, 1.05, 0.15}));
   walls.append(boxFromCorners({-0.16, 0.76, 0.0}, {-0.11, 1.05, 0.15}));
-  writeObj(dir / "meshes" / "walls.obj", walls);
-  writeObj(dir / "meshes" / "box.obj", makeBox({kBox, kBox, kBox}));
+  writeBinaryStl(dir / "meshes" / "walls.stl", walls);
+  writeBinaryStl(dir / "meshes" / "box.stl", makeBox({kBox, kBox, kBox}));
   writeFileAtomically(dir / "robot" / "planar3.urdf", urdf_text);
 
   std::ostringstream y;
@@ -244,13 +244,13 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
        "  gripper_links: [link3, tool]\n"
        "  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}\n";
   y << "static:\n"
-       "  - {name: table, mesh: meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}\n"
-       "  - {name: walls, mesh: meshes/walls.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}\n";
+       "  - {name: table, mesh: meshes/table.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}\n"
+       "  - {name: walls, mesh: meshes/walls.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}\n";
   y << "movable:\n";
   char buf[160];
   for (const Box& b : L.boxes) {
     y << "  - name: " << b.name << "   # " << b.role << "\n";
-    y << "    mesh: meshes/box.obj\n";
+    y << "    mesh: meshes/box.stl\n";
     std::snprintf(buf, sizeof buf, "    pose: {xyz: [%.4f, %.4f, %.3f], rpy: [0, 0, %.4f]}\n", b.x, b.y, kRestZ, b.yaw);
     y << buf;
     y << "    grasps:\n";

@@ -50,9 +50,12 @@ TriangleMesh boxFromCorners(const Vector3d& lo, const Vector3d& hi) {
 
 bool g_verbose = false;
 
+// Binary STL: assimp reads it in one buffer, while its OBJ importer fills two
+// 16 MB stream buffers per file (a third of a second for the workshop's 22
+// meshes). Coordinates are float32 either way (assimp's ai_real).
 void write(const fs::path& dir, const std::string& name, const TriangleMesh& mesh) {
   fs::create_directories(dir);
-  writeObj(dir / name, mesh);
+  writeBinaryStl(dir / name, mesh);
   std::printf("  %s (%zu triangles)\n", (dir / name).string().c_str(), mesh.triangles.size());
 }
 
@@ -60,14 +63,14 @@ void write(const fs::path& dir, const std::string& name, const TriangleMesh& mes
 void planarCubicle(const fs::path& scene_dir) {
   const fs::path dir = scene_dir / "meshes";
   // Table slab: top at z = 0.
-  write(dir, "table.obj", boxFromCorners({-1.0, -1.2, -0.05}, {1.4, 1.2, 0.0}));
+  write(dir, "table.stl", boxFromCorners({-1.0, -1.2, -0.05}, {1.4, 1.2, 0.0}));
   // Cubicle walls standing on the table: back wall and two side walls, 15 cm tall.
   TriangleMesh cubicle;
   cubicle.append(boxFromCorners({1.05, -0.16, 0.0}, {1.10, 0.16, 0.15}));
   cubicle.append(boxFromCorners({0.76, 0.11, 0.0}, {1.05, 0.16, 0.15}));
   cubicle.append(boxFromCorners({0.76, -0.16, 0.0}, {1.05, -0.11, 0.15}));
-  write(dir, "cubicle.obj", cubicle);
-  write(dir, "box.obj", makeBox({0.1, 0.1, 0.1}));
+  write(dir, "cubicle.stl", cubicle);
+  write(dir, "box.stl", makeBox({0.1, 0.1, 0.1}));
 }
 
 // ---------------------------------------------------------------------------
@@ -535,7 +538,7 @@ void toolsScene(const fs::path& scene_dir) {
   bench_a.length = depth;
   bench_a.width = bay;
   bench_a.height = 0.75;
-  const std::string bench_a_mesh = meshes.add("bench_bay.obj", shapes::workbench(bench_a));
+  const std::string bench_a_mesh = meshes.add("bench_bay.stl", shapes::workbench(bench_a));
   spec.statics.push_back({"bench_bay", bench_a_mesh, pose({x_front + 0.5 * depth, 0.0, 0.0})});
 
   // The shelf units flanking the bay stand back from its front edge, leaving
@@ -547,7 +550,7 @@ void toolsScene(const fs::path& scene_dir) {
   shelf.depth = depth - setback;
   shelf.height = 1.2;
   shelf.boards = 3;
-  const std::string shelf_mesh = meshes.add("shelf.obj", shapes::shelfUnit(shelf));
+  const std::string shelf_mesh = meshes.add("shelf.stl", shapes::shelfUnit(shelf));
   const double y_shelf = 0.5 * bay + 0.005 + 0.5 * shelf.width;
   // Open side towards the robot (-x).
   const double x_shelf = x_front + setback + 0.5 * shelf.depth;
@@ -556,7 +559,7 @@ void toolsScene(const fs::path& scene_dir) {
 
   // Back wall, taller than the arm reaches (nothing is put on it).
   const double x_wall = x_front + depth + 0.01;
-  spec.statics.push_back({"wall", meshes.add("wall.obj", boxFromCorners({0, -1.0, 0}, {0.1, 1.0, 2.2})),
+  spec.statics.push_back({"wall", meshes.add("wall.stl", boxFromCorners({0, -1.0, 0}, {0.1, 1.0, 2.2})),
                           pose({x_wall, 0.0, 0.0})});
 
   // Goal bench along the left side, 0.65 m of aisle from the start.
@@ -565,7 +568,7 @@ void toolsScene(const fs::path& scene_dir) {
   bench_b.width = 0.6;
   bench_b.height = 0.75;
   spec.statics.push_back(
-      {"bench_left", meshes.add("bench.obj", shapes::workbench(bench_b)), pose({-0.2, 1.25, 0.0})});
+      {"bench_left", meshes.add("bench.stl", shapes::workbench(bench_b)), pose({-0.2, 1.25, 0.0})});
 
   const double top = bench_a.height;
   // Fan facing the robot, its base 1.5 cm behind the gear (its stand 0.29 m
@@ -586,7 +589,7 @@ void toolsScene(const fs::path& scene_dir) {
   const double gear_r = shapes::gearTipRadius(gear);
   const double x_gear = x_front + gear_r;
   const double x_fan = x_gear + gear_r + fan.base_radius + 0.015;
-  MovableItem fan_item{"fan", meshes.add("fan.obj", fan_mesh), restingOn(top, x_fan, 0.0, M_PI),
+  MovableItem fan_item{"fan", meshes.add("fan.stl", fan_mesh), restingOn(top, x_fan, 0.0, M_PI),
                        makeGrasps("fan", fan_mesh, shapes::fanGraspSites(fan), standGrasps()),
                        std::nullopt, "blocks every grasp of the hammer"};
 
@@ -596,7 +599,7 @@ void toolsScene(const fs::path& scene_dir) {
   gear_spec.symmetry = gear.spokes;
   std::vector<Pose> gear_grasps =
       makeGrasps("gear", gear_mesh, shapes::gearGraspSites(gear), gear_spec);
-  MovableItem gear_item{"gear", meshes.add("gear.obj", gear_mesh),
+  MovableItem gear_item{"gear", meshes.add("gear.stl", gear_mesh),
                         restingOn(top, x_gear, 0.0, 0.0), gear_grasps, std::nullopt,
                         "blocks the fan's grasps (an indirect blocker of the hammer)"};
 
@@ -605,7 +608,7 @@ void toolsScene(const fs::path& scene_dir) {
   const TriangleMesh hammer_mesh = shapes::hammer(hammer);
   const double x_handle = x_fan + 0.115;
   MovableItem hammer_item{
-      "hammer", meshes.add("hammer.obj", hammer_mesh),
+      "hammer", meshes.add("hammer.stl", hammer_mesh),
       restingOn(top, x_handle + 0.5 * hammer.claw_length, 0.0, -M_PI / 2),
       makeGrasps("hammer", hammer_mesh, shapes::hammerGraspSites(hammer), hammerGrasps()),
       std::nullopt, "the goal object"};
@@ -615,7 +618,7 @@ void toolsScene(const fs::path& scene_dir) {
   shapes::PulleyParams pulley;
   pulley.segments = kTurnedSegments;
   const TriangleMesh pulley_mesh = shapes::pulley(pulley);
-  MovableItem pulley_item{"pulley", meshes.add("pulley.obj", pulley_mesh),
+  MovableItem pulley_item{"pulley", meshes.add("pulley.stl", pulley_mesh),
                           restingOn(board, x_front + setback + 0.12, y_shelf + 0.1, 0.0),
                           makeGrasps("pulley", pulley_mesh, shapes::pulleyGraspSites(pulley),
                                      hubGrasps()),
@@ -623,7 +626,7 @@ void toolsScene(const fs::path& scene_dir) {
   shapes::DrillParams drill;
   drill.segments = kSmallTurnedSegments;
   const TriangleMesh drill_mesh = shapes::drill(drill);
-  MovableItem drill_item{"drill", meshes.add("drill.obj", drill_mesh),
+  MovableItem drill_item{"drill", meshes.add("drill.stl", drill_mesh),
                          restingOn(board, x_front + setback + 0.12, -y_shelf - 0.1, 0.0),
                          makeGrasps("drill", drill_mesh, shapes::drillGraspSites(drill),
                                     standGrasps()),
@@ -711,11 +714,11 @@ void workshopScene(const fs::path& scene_dir) {
   // of their unreachable tops counts as support.
   const double x_back = 1.7, y_left = 2.5, wall_h = 2.2, wall_t = 0.04;
   spec.statics.push_back({"wall_back",
-                          meshes.add("wall_back.obj",
+                          meshes.add("wall_back.stl",
                                      boxFromCorners({0, -2.3, 0}, {wall_t, y_left, wall_h})),
                           pose({x_back, 0.0, 0.0})});
   spec.statics.push_back({"wall_left",
-                          meshes.add("wall_left.obj",
+                          meshes.add("wall_left.stl",
                                      boxFromCorners({-1.9, 0, 0}, {x_back, wall_t, wall_h})),
                           pose({0.0, y_left, 0.0})});
 
@@ -727,7 +730,7 @@ void workshopScene(const fs::path& scene_dir) {
   cab_bench.height = 0.75;
   const double x_cab_bench = x_back - 0.01 - 0.5 * cab_bench.length, y_cab_bench = 0.5;
   spec.statics.push_back({"bench_cabinet",
-                          meshes.add("bench_cabinet.obj", shapes::workbench(cab_bench)),
+                          meshes.add("bench_cabinet.stl", shapes::workbench(cab_bench)),
                           pose({x_cab_bench, y_cab_bench, 0.0})});
 
   // The cabinet on the bench's left end, open towards the robot (-x). Left of
@@ -742,7 +745,7 @@ void workshopScene(const fs::path& scene_dir) {
   const double y_cab = y_cab_bench + 0.5 * cab_bench.width - 0.02 - 0.5 * cab.width;
   const Pose X_WC =
       pose({x_back - 0.01 - 0.5 * cab.depth, y_cab, cab_bench.height + kRestGap}, M_PI);
-  spec.statics.push_back({"cabinet", meshes.add("cabinet.obj", shapes::cabinet(cab)), X_WC});
+  spec.statics.push_back({"cabinet", meshes.add("cabinet.stl", shapes::cabinet(cab)), X_WC});
   // Points in the cabinet frame: x_C forwards (towards the robot), interior
   // floor at z_C = panel.
   const double cab_front = 0.5 * cab.depth, cab_floor = cab.panel;
@@ -753,13 +756,13 @@ void workshopScene(const fs::path& scene_dir) {
   bench.length = 1.2;
   bench.width = 0.6;
   bench.height = 0.75;
-  const std::string bench_mesh = meshes.add("bench.obj", shapes::workbench(bench));
+  const std::string bench_mesh = meshes.add("bench.stl", shapes::workbench(bench));
   // The goal bench is 1.6 m long: the drill goes to one end, two tools stand
   // at the other.
   shapes::BenchParams long_bench = bench;
   long_bench.length = 1.6;
   const double x_goal_bench = 0.1, y_goal_bench = -1.9;
-  spec.statics.push_back({"bench_goal", meshes.add("bench_long.obj", shapes::workbench(long_bench)),
+  spec.statics.push_back({"bench_goal", meshes.add("bench_long.stl", shapes::workbench(long_bench)),
                           pose({x_goal_bench, y_goal_bench, 0.0})});
   const double x_left_bench = -1.0, y_left_bench = y_left - 0.01 - 0.5 * bench.width;
   spec.statics.push_back({"bench_left", bench_mesh, pose({x_left_bench, y_left_bench, 0.0})});
@@ -769,7 +772,7 @@ void workshopScene(const fs::path& scene_dir) {
     vise.append(boxFromCorners({-0.07, -0.05, 0.03}, {-0.03, 0.05, 0.13}));  // fixed jaw
     vise.append(boxFromCorners({0.03, -0.05, 0.03}, {0.07, 0.05, 0.13}));    // moving jaw
     vise.append(boxFromCorners({0.07, -0.012, 0.06}, {0.16, 0.012, 0.085}));  // screw
-    spec.statics.push_back({"vise", meshes.add("vise.obj", vise),
+    spec.statics.push_back({"vise", meshes.add("vise.stl", vise),
                             pose({x_left_bench + 0.35, y_left_bench + 0.1, bench.height}, -M_PI / 2)});
   }
 
@@ -781,14 +784,14 @@ void workshopScene(const fs::path& scene_dir) {
   shelf.height = 1.15;
   shelf.boards = 2;
   shelf.bottom_clearance = 0.6;
-  const std::string shelf_mesh = meshes.add("shelf.obj", shapes::shelfUnit(shelf));
+  const std::string shelf_mesh = meshes.add("shelf.stl", shapes::shelfUnit(shelf));
   const double x_shelf = x_back - 0.01 - 0.5 * shelf.depth;
   const double y_shelf_a = -0.6, y_shelf_b = -1.4;
   spec.statics.push_back({"shelf_a", shelf_mesh, pose({x_shelf, y_shelf_a, 0.0}, M_PI)});
   spec.statics.push_back({"shelf_b", shelf_mesh, pose({x_shelf, y_shelf_b, 0.0}, M_PI)});
   const double board = shapes::shelfBoardHeights(shelf)[0];
   spec.statics.push_back(
-      {"pegboard", meshes.add("pegboard.obj", boxFromCorners({-0.02, -0.8, 0}, {0.0, 0.8, 0.6})),
+      {"pegboard", meshes.add("pegboard.stl", boxFromCorners({-0.02, -0.8, 0}, {0.0, 0.8, 0.6})),
        pose({x_back, -1.0, 1.35})});
 
   // A tool chest (a closed box, 0.9 m tall) at the front right, and a drill
@@ -800,7 +803,7 @@ void workshopScene(const fs::path& scene_dir) {
   const double x_chest = -1.5, y_chest = -1.5;
   spec.statics.push_back(
       {"tool_chest",
-       meshes.add("tool_chest.obj", boxFromCorners({-0.5 * chest.x(), -0.5 * chest.y(), 0},
+       meshes.add("tool_chest.stl", boxFromCorners({-0.5 * chest.x(), -0.5 * chest.y(), 0},
                                                    {0.5 * chest.x(), 0.5 * chest.y(), chest.z()})),
        pose({x_chest, y_chest, 0.0})});
   {
@@ -809,7 +812,7 @@ void workshopScene(const fs::path& scene_dir) {
     press.append(boxFromCorners({0.1, -0.04, 0.05}, {0.18, 0.04, 1.6}));        // column
     press.append(boxFromCorners({-0.12, -0.1, 1.3}, {0.1, 0.1, 1.55}));         // head
     press.append(boxFromCorners({-0.05, -0.012, 1.15}, {-0.026, 0.012, 1.3}));  // spindle
-    spec.statics.push_back({"drill_press", meshes.add("drill_press.obj", press),
+    spec.statics.push_back({"drill_press", meshes.add("drill_press.stl", press),
                             pose({-1.65, 1.4, 0.0}, M_PI)});
   }
 
@@ -829,7 +832,7 @@ void workshopScene(const fs::path& scene_dir) {
     throw std::logic_error("workshop: the drill does not fit in the cabinet");
   const Pose X_WDrill =
       X_WC * restingOn(cab_floor, cab_front - drill_back - 0.5 * drill_len, 0.0, M_PI);
-  MovableItem drill_item{"drill", meshes.add("drill.obj", drill_mesh), X_WDrill, drill_grasps,
+  MovableItem drill_item{"drill", meshes.add("drill.stl", drill_mesh), X_WDrill, drill_grasps,
                          std::nullopt, "the goal object, in the cabinet"};
 
   // The crate is tall enough to be held from the front as well as from above.
@@ -841,7 +844,7 @@ void workshopScene(const fs::path& scene_dir) {
   crate_spec.max_backoff = 0.07;
   const double x_crate = cab_front - 0.11;
   const Pose X_WCrate = X_WC * restingOn(cab_floor, x_crate, 0.0, 0.0);
-  MovableItem crate_item{"crate", meshes.add("crate.obj", crate_mesh), X_WCrate,
+  MovableItem crate_item{"crate", meshes.add("crate.stl", crate_mesh), X_WCrate,
                          makeGrasps("crate", crate_mesh, boxSites(crate_size), crate_spec),
                          std::nullopt, "in front of the drill, under the pulley"};
 
@@ -851,7 +854,7 @@ void workshopScene(const fs::path& scene_dir) {
   const std::vector<Pose> pulley_grasps =
       makeGrasps("pulley", pulley_mesh, shapes::pulleyGraspSites(pulley), hubGrasps());
   MovableItem pulley_item{
-      "pulley", meshes.add("pulley.obj", pulley_mesh),
+      "pulley", meshes.add("pulley.stl", pulley_mesh),
       X_WC * restingOn(cab_floor + kRestGap + crate_size.z(), x_crate, 0.0, 0.0), pulley_grasps,
       std::nullopt, "rests on the crate"};
 
@@ -869,7 +872,7 @@ void workshopScene(const fs::path& scene_dir) {
   // Fingertips 2.5 cm off the door's face rather than 1.2.
   door_spec.min_backoff = 0.013;
   MovableItem door_item{
-      "door", meshes.add("door.obj", door_mesh), X_WC * shapes::cabinetDoorPose(cab),
+      "door", meshes.add("door.stl", door_mesh), X_WC * shapes::cabinetDoorPose(cab),
       makeGrasps("door", door_mesh, mirrorY(shapes::doorGraspSites(door)), door_spec),
       MotionItem{X_DH, {0, 0, 0, 0, 0, 1}, {0, 0, 0, 0, 0, 0},
                  {0, 0, 0, 0, 0, 1.6}},
@@ -934,32 +937,32 @@ void workshopScene(const fs::path& scene_dir) {
   spec.movables = {drill_item, crate_item, pulley_item, door_item};
   // The cabinet bench is left free: it is where the robot puts things down
   // first. Front left bench, beside the vise.
-  add("hammer", "hammer.obj", hammer_mesh,
+  add("hammer", "hammer.stl", hammer_mesh,
       restingOn(top, x_left_bench - 0.1, y_left_bench + 0.12, 0.0), hammer_grasps);
-  add("mallet", "mallet.obj", mallet_mesh, restingOn(top, x_left_bench + 0.05, y_left_bench - 0.15, 0.0),
+  add("mallet", "mallet.stl", mallet_mesh, restingOn(top, x_left_bench + 0.05, y_left_bench - 0.15, 0.0),
       makeGrasps("mallet", mallet_mesh, shapes::hammerGraspSites(mallet), hammerGrasps()));
-  add("pinion", "pinion.obj", pinion_mesh, restingOn(top, x_left_bench - 0.4, y_left_bench + 0.1),
+  add("pinion", "pinion.stl", pinion_mesh, restingOn(top, x_left_bench - 0.4, y_left_bench + 0.1),
       makeGrasps("pinion", pinion_mesh, shapes::gearGraspSites(pinion), hubGrasps()));
   // Goal bench: the drill goes to its near end; a fan and a parts bin stand at
   // its far end.
-  add("fan", "fan.obj", fan_mesh, restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.05, M_PI / 2),
+  add("fan", "fan.stl", fan_mesh, restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.05, M_PI / 2),
       fan_grasps);
-  add("parts_bin", "parts_bin.obj", bin_mesh,
+  add("parts_bin", "parts_bin.stl", bin_mesh,
       restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.22, 0.0),
       makeGrasps("parts_bin", bin_mesh, boxSites(bin_size), bin_spec));
   // Shelves.
-  add("drill_spare", "drill.obj", drill_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a + 0.15, 0.0),
+  add("drill_spare", "drill.stl", drill_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a + 0.15, 0.0),
       drill_grasps);
-  add("sheave", "sheave.obj", sheave_mesh, restingOn(board, x_shelf - 0.08, y_shelf_a - 0.05),
+  add("sheave", "sheave.stl", sheave_mesh, restingOn(board, x_shelf - 0.08, y_shelf_a - 0.05),
       makeGrasps("sheave", sheave_mesh, shapes::pulleyGraspSites(sheave), hubGrasps()));
-  add("gear", "gear.obj", gear_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a - 0.22), gear_grasps);
-  add("pulley_spare", "pulley.obj", pulley_mesh, restingOn(board, x_shelf - 0.08, y_shelf_b + 0.15),
+  add("gear", "gear.stl", gear_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a - 0.22), gear_grasps);
+  add("pulley_spare", "pulley.stl", pulley_mesh, restingOn(board, x_shelf - 0.08, y_shelf_b + 0.15),
       pulley_grasps);
-  add("hammer_spare", "hammer.obj", hammer_mesh,
+  add("hammer_spare", "hammer.stl", hammer_mesh,
       restingOn(board, x_shelf - 0.1, y_shelf_b - 0.12, M_PI / 2), hammer_grasps);
   // Tool chest; one more gear on the front left bench.
-  add("fan_spare", "fan.obj", fan_mesh, restingOn(chest.z(), x_chest, y_chest, 0.0), fan_grasps);
-  add("gear_spare", "gear.obj", gear_mesh, restingOn(top, x_left_bench - 0.3, y_left_bench - 0.17),
+  add("fan_spare", "fan.stl", fan_mesh, restingOn(chest.z(), x_chest, y_chest, 0.0), fan_grasps);
+  add("gear_spare", "gear.stl", gear_mesh, restingOn(top, x_left_bench - 0.3, y_left_bench - 0.17),
       gear_grasps);
 
   spec.goal_object = "drill";

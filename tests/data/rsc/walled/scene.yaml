@@ -7,12 +7,12 @@ robot:
   gripper_links: [link3, tool]
   approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
 static:
-  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
-  - {name: cubicle, mesh: ../../../../scenes/planar_cubicle/meshes/cubicle.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: cubicle, mesh: ../../../../scenes/planar_cubicle/meshes/cubicle.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
   - {name: wall, mesh: wall.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
 movable:
   - name: goal_box
-    mesh: ../../../../scenes/planar_cubicle/meshes/box.obj
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
     pose: {xyz: [0.950, 0.000, 0.051], rpy: [0, 0, 0]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
@@ -20,7 +20,7 @@ movable:
       - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
       - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
   - name: front
-    mesh: ../../../../scenes/planar_cubicle/meshes/box.obj
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
     pose: {xyz: [0.640, 0.000, 0.051], rpy: [0, 0, 0]}
     grasps:
       - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}

@@ -9,16 +9,16 @@ robot:
   gripper_links: [tool]
   approach: {axis: [0, 0, -1], length: 0.05, width: 0.04, height: 0.04}
 static:
-  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.obj, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
 movable:
   - name: box
-    mesh: ../../../../scenes/planar_cubicle/meshes/box.obj
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
     pose: {xyz: [0.5, 0.0, 0.051], rpy: [0, 0, 0]}
     grasps:
       - {xyz: [0, 0, 0.08], rpy: [0, 0, 0]}
       - {xyz: [0, 0, 0.08], rpy: [0, 0, 1.570796]}
   - name: crate
-    mesh: ../../../../scenes/planar_cubicle/meshes/box.obj
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
     pose: {xyz: [0.0, -0.6, 0.051], rpy: [0, 0, 0]}
     grasps:
       - {xyz: [0, 0, 0.08], rpy: [0, 0, 0]}
