@@ -43,29 +43,32 @@ start=$(date +%s)
 mkdir -p "$out"
 status=0
 
-if [ "$assemble_only" = 0 ]; then
-bash tools/build.sh --build-dir build >/dev/null
+# The four runs; their outputs stay in OUT.
+run_all() {
+  bash tools/build.sh --build-dir build >/dev/null
 
-# rsc-bench writes its outputs even when a plan fails validation (exit 1):
-# the run goes on, and this script exits 1 at the end.
-echo "== 1/4 shipped scenes, fast vs paper ($trials trials)" >&2
-"$bench" "${scenes[@]}" --trials "$trials" --jobs "$jobs" --mode fast,paper --out "$out/main" || status=1
+  # rsc-bench writes its outputs even when a plan fails validation (exit 1):
+  # the run goes on, and this script exits 1 at the end.
+  echo "== 1/4 shipped scenes, fast vs paper ($trials trials)" >&2
+  "$bench" "${scenes[@]}" --trials "$trials" --jobs "$jobs" --mode fast,paper --out "$out/main" || status=1
 
-echo "== 2/4 ablations ($ablation_trials trials)" >&2
-"$bench" "${scenes[@]}" --trials "$ablation_trials" --jobs "$jobs" --mode ablations \
-  --out "$out/ablations" || status=1
+  echo "== 2/4 ablations ($ablation_trials trials)" >&2
+  "$bench" "${scenes[@]}" --trials "$ablation_trials" --jobs "$jobs" --mode ablations \
+    --out "$out/ablations" || status=1
 
-echo "== 3/4 scaling study ($scaling_trials trials)" >&2
-rm -rf "$out/clutter-scenes"
-build/tools/rsc-make-clutter "$out/clutter-scenes" --m 4,8,16,32,64 --k 1,2,4,8 -q
-"$bench" "$out"/clutter-scenes/clutter_* --trials "$scaling_trials" --jobs "$jobs" --mode fast \
-  --out "$out/scaling" --plot "$plot" || status=1
+  echo "== 3/4 scaling study ($scaling_trials trials)" >&2
+  rm -rf "$out/clutter-scenes"
+  build/tools/rsc-make-clutter "$out/clutter-scenes" --m 4,8,16,32,64 --k 1,2,4,8 -q
+  "$bench" "$out"/clutter-scenes/clutter_* --trials "$scaling_trials" --jobs "$jobs" --mode fast \
+    --out "$out/scaling" --plot "$plot" || status=1
 
-echo "== 4/4 micro-benchmarks" >&2
-build/tests/benchmarks/rsc-benchmarks --benchmark_min_time=0.2 > "$out/micro.txt" 2>/dev/null
-echo $(( ($(date +%s) - start) / 60 )) > "$out/minutes.txt"
-git rev-parse --short HEAD > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
-fi
+  echo "== 4/4 micro-benchmarks" >&2
+  build/tests/benchmarks/rsc-benchmarks --benchmark_min_time=0.2 > "$out/micro.txt" 2>/dev/null
+  echo $(( ($(date +%s) - start) / 60 )) > "$out/minutes.txt"
+  git rev-parse --short HEAD > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
+}
+
+[ "$assemble_only" = 1 ] || run_all
 
 # Each run's Markdown without its title, its headings one level down.
 section() {

@@ -590,8 +590,9 @@ struct CollisionWorld::Impl {
       probes[i].reset();
       if (!movables[i]) continue;
       const TriangleMesh& mesh = scene->movables[i].mesh;
-      const TriangleMesh hull =
-          inflate_primitives && padding > 0.0 ? convexHull(mesh) : TriangleMesh();
+      // A body with a hull bound is known to be non-convex (setBodyParts).
+      const bool may_be_convex = inflate_primitives && padding > 0.0 && !movables[i]->bound();
+      const TriangleMesh hull = may_be_convex ? convexHull(mesh) : TriangleMesh();
       if (!hull.empty() && isConvex(mesh, hull)) {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
         probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
@@ -749,14 +750,11 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
     throw std::invalid_argument("CollisionWorld::robotInCollision: expected one pose per link");
   // The links' boxes and their union: a movable far from the union is far
   // from every link.
-  fcl::AABBd robot_box;
-  bool first = true;
+  fcl::AABBd robot_box;  // starts empty
   for (int i : w.link_bodies) {
     Body& link = *w.links[i];
     link.setPose(X_WL[i]);
-    if (first) robot_box = link.box();
-    else robot_box += link.box();
-    first = false;
+    robot_box += link.box();
   }
 
   Impl::Query state{report, query.all_contacts};

@@ -648,8 +648,9 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
     // the same segment count and interpolation, shortcuts and the direct
     // line through motionValid), and it is not repeated.
     int bad = problem.valid(path.front()) ? -1 : 0;
-    for (size_t i = 0; problem.constrained() && bad < 0 && i + 1 < path.size(); ++i)
-      if (!problem.motionValid(path[i], path[i + 1])) bad = static_cast<int>(i);
+    if (problem.constrained())
+      for (size_t i = 0; bad < 0 && i + 1 < path.size(); ++i)
+        if (!problem.motionValid(path[i], path[i + 1])) bad = static_cast<int>(i);
     if (bad >= 0) {
       result.failure = "path re-check failed at segment " + std::to_string(bad);
       return finish(result);

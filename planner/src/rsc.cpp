@@ -211,14 +211,15 @@ bool Search::touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) 
 }
 
 RobotQuery& Search::freshQuery(const std::vector<int>& obstacles) {
-  RobotQuery& rq = query_;
-  rq.statics = rq.self = true;
-  rq.all_contacts = false;
-  rq.held = -1;
-  rq.X_EO = Pose::Identity();
-  rq.movables.assign(obstacles.begin(), obstacles.end());
-  rq.gripper_exempt.clear();
-  return rq;
+  // Every field back to its default, the two vectors' buffers kept.
+  std::vector<int> movables = std::move(query_.movables);
+  std::vector<int> exempt = std::move(query_.gripper_exempt);
+  query_ = RobotQuery();
+  movables.assign(obstacles.begin(), obstacles.end());
+  exempt.clear();
+  query_.movables = std::move(movables);
+  query_.gripper_exempt = std::move(exempt);
+  return query_;
 }
 
 bool Search::navValid(const Config& q, const std::vector<int>& obstacles,

@@ -94,8 +94,10 @@ const std::map<std::string, PaperRow>& paperTable1() {
   };
   return rows;
 }
-double paperValue(const PaperRow& r, const std::string& key) {
-  if (key == "m_bar") return r.m_bar;
+// The times of Table I in a row (the paper's, or a trial's record), by name;
+// NaN for another name.
+template <class Row>
+double tableOneTime(const Row& r, const std::string& key) {
   if (key == "t_total") return r.t_total;
   if (key == "t_rrt") return r.t_rrt;
   if (key == "t_sv") return r.t_sv;
@@ -104,6 +106,9 @@ double paperValue(const PaperRow& r, const std::string& key) {
   if (key == "t_N") return r.t_N;
   if (key == "t_grasp") return r.t_grasp;
   return NAN;
+}
+double paperValue(const PaperRow& r, const std::string& key) {
+  return key == "m_bar" ? r.m_bar : tableOneTime(r, key);
 }
 // The paper's Table II: average proportion of t_total over all experiments.
 const std::map<std::string, double>& paperTable2() {
@@ -499,14 +504,10 @@ const std::vector<std::string>& componentNames() {
 }
 
 double component(const TrialRecord& r, const std::string& name) {
-  if (name == "t_total") return r.t_total;
-  if (name == "t_rrt") return r.t_rrt;
-  if (name == "t_sv") return r.t_sv;
-  if (name == "t_place") return r.t_place;
-  if (name == "t_M") return r.t_M;
-  if (name == "t_N") return r.t_N;
-  if (name == "t_grasp") return r.t_grasp;
-  throw std::invalid_argument("unknown component '" + name + "'");
+  const auto& names = componentNames();
+  if (name != "t_total" && std::find(names.begin(), names.end(), name) == names.end())
+    throw std::invalid_argument("unknown component '" + name + "'");
+  return tableOneTime(r, name);
 }
 
 double quantile(std::vector<double> v, double q) {

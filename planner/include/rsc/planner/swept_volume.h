@@ -7,6 +7,7 @@
 // pose, intersect C_V?" through an FCL broadphase structure (in the .cpp).
 #include <cstddef>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -43,16 +44,10 @@ struct SweptHull {
   SweptHull& operator=(const SweptHull&) = default;
   // noexcept, so that growing a std::vector<SweptHull> moves rather than
   // copies its points (Eigen::AlignedBox declares no noexcept move).
-  SweptHull(SweptHull&& o) noexcept
-      : points(std::move(o.points)), inflation(o.inflation), link(o.link), box(o.box) {}
-  SweptHull& operator=(SweptHull&& o) noexcept {
-    points = std::move(o.points);
-    inflation = o.inflation;
-    link = o.link;
-    box = o.box;
-    return *this;
-  }
+  SweptHull(SweptHull&&) noexcept = default;
+  SweptHull& operator=(SweptHull&&) noexcept = default;
 };
+static_assert(std::is_nothrow_move_constructible_v<SweptHull>);
 
 // Per planning joint, a bound on the distance from that joint's axis of any
 // point of a body held rigidly by the end effector, whose hull (end-effector
