@@ -71,6 +71,21 @@ TEST(Rsc, FirstNavigateFromTheStartIsCheckedForBlockers) {
   }
 }
 
+TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
+  // The first grasp path (the straight line from the start) is valid only
+  // under the union of the four grasps' touch allowances. Rejecting it and
+  // failing the node, as before, failed every round the same way: no plan in
+  // 30 s. Planned again for the grasp reached, it solves in the first round.
+  const Problem p = load("corner");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RscResult r = solve(p, seed);
+    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.plan.stats.rounds, 1) << "seed " << seed;
+    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"goal_box"})) << "seed " << seed;
+    expectValid(p, r.plan, seed);
+  }
+}
+
 TEST(Rsc, SameSeedGivesTheSamePlan) {
   const Problem p = load("direct");
   const RscResult a = solve(p, 7), b = solve(p, 7);

@@ -137,6 +137,12 @@ class Search {
     std::vector<Config> path;  // from the robot's start (the candidate first Navigate)
   };
   std::optional<Grasped> planGrasp(int oc, const std::vector<int>& fut);
+  // PlanGrasp failures of this sampling round, as (object, FUT). More
+  // obstacles only shrink the free space, so a grasp of O_c that failed (no
+  // valid IK goal, or no path within the bounded effort) is not tried again
+  // in the round with those obstacles or more.
+  bool graspKnownToFail(int oc, const std::vector<int>& fut) const;
+  void rememberGraspFailure(int oc, const std::vector<int>& fut);
   struct PlacementGoal {
     Config q;
     Pose X_WO;
@@ -178,6 +184,7 @@ class Search {
   std::vector<Pose> X_WL_;  // forward-kinematics scratch
   RobotQuery query_;        // query scratch (keeps its vectors' capacity)
   std::vector<std::vector<int>> penalty_;  // per object, per placement candidate
+  std::vector<std::pair<int, std::vector<int>>> grasp_failures_;  // this round's
   Config lower_, upper_;
   Config weights_, held_weights_;
   PlanStats stats_;
@@ -321,6 +328,7 @@ std::vector<Config> Search::densify(const std::vector<Config>& path, bool held) 
 
 std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>& fut) {
   ScopedTimer timer(stats_.t_grasp);
+  if (graspKnownToFail(oc, fut)) return std::nullopt;
   const MovableObject& obj = scene_.movables[oc];
   const ObjectArtifacts& oa = art_.objects[oc];
   // Grasps in a random order so that rounds differ; blocked approaches skipped.
@@ -345,20 +353,46 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     }
     if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
   }
-  if (goals.empty()) return std::nullopt;
+  if (goals.empty()) {
+    rememberGraspFailure(oc, fut);
+    return std::nullopt;
+  }
   auto valid = [&](const Config& q) { return navValid(q, fut, touch); };
   double t_rrt_grasp = 0.0;  // already inside this function's timer
   MotionResult r = plan(scene_.robot.start, goals, valid, false, t_rrt_grasp);
-  if (!r.solved) return std::nullopt;
+  if (!r.solved) {
+    rememberGraspFailure(oc, fut);
+    return std::nullopt;
+  }
   const int g = goal_grasp[r.goal_index];
   // Touching is allowed only near the grasp actually used: re-check with it.
   const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
   auto valid_used = [&](const Config& q) { return navValid(q, fut, used); };
   if (firstInvalidSegment(r.path, valid_used,
                           opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                          &weights_) >= 0)
-    return std::nullopt;
-  return Grasped{r.path.back(), g, std::move(r.path)};
+                          &weights_) < 0)
+    return Grasped{r.path.back(), g, std::move(r.path)};
+  // The path touched the object near another grasp (rounding a corner of a
+  // box from one face to the next, say): plan again for this grasp alone,
+  // with only its allowance.
+  std::vector<Config> goals_g;
+  for (size_t i = 0; i < goals.size(); ++i)
+    if (goal_grasp[i] == g) goals_g.push_back(goals[i]);
+  MotionResult r_g = plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp);
+  if (!r_g.solved) return std::nullopt;
+  return Grasped{r_g.path.back(), g, std::move(r_g.path)};
+}
+
+bool Search::graspKnownToFail(int oc, const std::vector<int>& fut) const {
+  for (const auto& [object, obstacles] : grasp_failures_)
+    if (object == oc && std::all_of(obstacles.begin(), obstacles.end(),
+                                    [&](int x) { return contains(fut, x); }))
+      return true;
+  return false;
+}
+
+void Search::rememberGraspFailure(int oc, const std::vector<int>& fut) {
+  grasp_failures_.emplace_back(oc, fut);
 }
 
 std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, const Config& r_t,
@@ -626,6 +660,7 @@ RscResult Search::run() {
   while (!solved && !timeUp()) {
     ++stats_.rounds;
     nodes_this_round_ = 0;
+    grasp_failures_.clear();
     cv_.truncate(0);
     steps.clear();
     solved = node(goal, {}, {}, std::nullopt, -1, -1, steps);
