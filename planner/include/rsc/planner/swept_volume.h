@@ -4,7 +4,10 @@
 // at both ends of the segment, grown by a proven bound on how far the true
 // sweep strays from the chord; segments are subdivided until that bound is
 // within the budget. The set of volumes answers "does this object, at this
-// pose, intersect C_V?" through an FCL broadphase structure (in the .cpp).
+// pose, intersect C_V?": axis-aligned boxes first, then MPR on the volume's
+// support function (in the .cpp). C_V is a stack that grows and shrinks with
+// the search, and holds a few thousand volumes at most, so a linear scan of
+// boxes beats maintaining a broadphase tree (FCL's) through every truncation.
 #include <cstddef>
 #include <memory>
 #include <type_traits>
@@ -68,9 +71,22 @@ class SweepBuilder {
                  std::vector<SweptHull>& out) const;
 
  private:
+  // A body's planning joints from the root down: what its second-order
+  // deviation bound needs (see sweepPath in the .cpp).
+  struct Chain {
+    std::vector<int> joints;     // planning joint indices, root first
+    std::vector<char> revolute;  // revolute or continuous (else prismatic)
+    std::vector<double> reach;   // bound on the distance of any body point from the joint's origin
+  };
+  Chain chainOf(int link, const std::vector<double>& reach) const;
+  // Bound on |p''| of every point p of the body along q_a + t dq, t in [0, 1],
+  // given a bound L on |p'|.
+  static double secondDerivativeBound(const Chain& chain, const Eigen::VectorXd& dq, double L);
+
   const RobotModel& robot_;
   const std::vector<LinkArtifacts>& links_;
   SweepOptions options_;
+  std::vector<Chain> chains_;  // per link
 };
 
 // C_V: an append-only stack of volumes with truncation for backtracking.
