@@ -81,16 +81,19 @@ Fingerprint hashFileContent(const std::filesystem::path& path, std::uint64_t* si
     throw InputError(path.string(), std::string("cannot read file: ") + std::strerror(errno));
   }
   StatePtr state = newState();
-  std::vector<std::uint8_t> buffer(std::size_t{1} << 20);
+  // Uninitialised and small: a zeroed 1 MiB vector cost rsc-plan a memset
+  // and 256 fresh pages per hashed file.
+  constexpr std::size_t kChunk = std::size_t{64} << 10;
+  const std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[kChunk]);
   std::uint64_t total = 0;
   for (;;) {
-    ssize_t n = ::read(file.fd, buffer.data(), buffer.size());
+    ssize_t n = ::read(file.fd, buffer.get(), kChunk);
     if (n < 0) {
       if (errno == EINTR) continue;
       throw InputError(path.string(), std::string("cannot read file: ") + std::strerror(errno));
     }
     if (n == 0) break;
-    XXH3_128bits_update(state.get(), buffer.data(), static_cast<std::size_t>(n));
+    XXH3_128bits_update(state.get(), buffer.get(), static_cast<std::size_t>(n));
     total += static_cast<std::uint64_t>(n);
   }
   if (size) *size = total;
