@@ -62,9 +62,22 @@ struct ConvexPart {
   std::vector<Eigen::Vector3d> vertices;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // vertex mean (inside)
   Eigen::Vector3d box_c = Eigen::Vector3d::Zero(), box_h = Eigen::Vector3d::Zero();
+  // The hull's edge graph (CSR: the neighbours of vertex i are
+  // neighbours[first[i]] .. neighbours[first[i + 1] - 1]), for parts with
+  // enough vertices that the support function climbs it instead of scanning.
+  std::vector<int> first, neighbours;
 };
 
-ConvexPart makePart(std::vector<Eigen::Vector3d> vertices) {
+// From this many vertices on, the support function climbs the edge graph: on
+// a convex polytope a vertex no neighbour of which is further along d is
+// furthest along d, and MPR's successive directions are close, so each
+// climb starts near its answer.
+constexpr std::size_t kClimbFromVertices = 24;
+
+// A convex part from its vertices; with the triangles of their hull (which
+// must use every vertex), the edge graph for the support function as well.
+ConvexPart makePart(std::vector<Eigen::Vector3d> vertices,
+                    const std::vector<std::array<int, 3>>* hull_triangles = nullptr) {
   ConvexPart part;
   Eigen::AlignedBox3d box;
   for (const auto& v : vertices) {
@@ -74,32 +87,75 @@ ConvexPart makePart(std::vector<Eigen::Vector3d> vertices) {
   part.center /= static_cast<double>(std::max<std::size_t>(1, vertices.size()));
   part.box_c = box.center();
   part.box_h = 0.5 * box.sizes();
+  if (hull_triangles && vertices.size() >= kClimbFromVertices) {
+    std::vector<std::vector<int>> adj(vertices.size());
+    for (const auto& t : *hull_triangles)
+      for (int k = 0; k < 3; ++k) {
+        adj[t[k]].push_back(t[(k + 1) % 3]);
+        adj[t[(k + 1) % 3]].push_back(t[k]);
+      }
+    part.first.push_back(0);
+    for (auto& a : adj) {
+      std::sort(a.begin(), a.end());
+      a.erase(std::unique(a.begin(), a.end()), a.end());
+      part.neighbours.insert(part.neighbours.end(), a.begin(), a.end());
+      part.first.push_back(static_cast<int>(part.neighbours.size()));
+    }
+  }
   part.vertices = std::move(vertices);
   return part;
 }
 
+ConvexPart makePart(const TriangleMesh& hull) { return makePart(hull.vertices, &hull.triangles); }
+
 // A convex part at a pose, for libccd's support-function interface: the
-// support point is found in the part frame (direction rotated in).
+// support point is found in the part frame (direction rotated in). `start`
+// carries the last support vertex from one call to the next.
 struct PlacedPart {
   const ConvexPart* part;
   const Pose* X;
+  mutable int start = 0;
 };
+
+// Index of a vertex of `part` furthest along d (part frame).
+int supportVertex(const ConvexPart& part, const Eigen::Vector3d& d, int start) {
+  const auto& v = part.vertices;
+  if (part.first.empty()) {
+    std::size_t best = 0;
+    double best_dot = v[0].dot(d);
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      const double x = v[i].dot(d);
+      if (x > best_dot) {
+        best_dot = x;
+        best = i;
+      }
+    }
+    return static_cast<int>(best);
+  }
+  int best = start;
+  double best_dot = v[best].dot(d);
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int k = part.first[best], end = part.first[best + 1]; k < end; ++k) {
+      const int u = part.neighbours[k];
+      const double x = v[u].dot(d);
+      if (x > best_dot) {
+        best_dot = x;
+        best = u;
+        moved = true;
+        break;
+      }
+    }
+  }
+  return best;
+}
 
 void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   const auto* p = static_cast<const PlacedPart*>(obj);
   const Eigen::Vector3d d_W(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
   const Eigen::Vector3d d = kernels::rotateInverse(*p->X, d_W);
-  const auto& v = p->part->vertices;
-  std::size_t best = 0;
-  double best_dot = v[0].dot(d);
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    const double x = v[i].dot(d);
-    if (x > best_dot) {
-      best_dot = x;
-      best = i;
-    }
-  }
-  const Eigen::Vector3d s = kernels::apply(*p->X, v[best]);
+  p->start = supportVertex(*p->part, d, p->start);
+  const Eigen::Vector3d s = kernels::apply(*p->X, p->part->vertices[p->start]);
   ccdVec3Set(out, s.x(), s.y(), s.z());
 }
 
@@ -111,13 +167,8 @@ void partCenter(const void* obj, ccd_vec3_t* out) {
 
 // Volumes of two convex parts overlap (MPR; touching may count either way).
 // The tolerance is far below libccd's default, which misses overlaps of
-// 1e-5 m (see swept_volume.cpp).
-bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
-  // Boxes first (each part's box rotated into the world).
-  const Eigen::Vector3d ca = kernels::apply(X_A, a.box_c), cb = kernels::apply(X_B, b.box_c);
-  const Eigen::Vector3d ha = kernels::rotateAbs(X_A, a.box_h);
-  const Eigen::Vector3d hb = kernels::rotateAbs(X_B, b.box_h);
-  if (((ca - cb).cwiseAbs() - ha - hb).maxCoeff() > 0.0) return false;
+// 1e-5 m (see swept_volume.cpp). No box test: see partsIntersect.
+bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = partSupport;
@@ -128,6 +179,25 @@ bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, c
   ccd.max_iterations = 200;
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
   return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
+}
+
+// Part a's box (its own frame) as a box in another frame, X_BA from a's frame
+// to that one: a necessary condition for meeting a part of that frame is
+// that the two boxes overlap.
+struct BoxIn {
+  Eigen::Vector3d c, h;
+  BoxIn(const ConvexPart& a, const Pose& X_BA)
+      : c(kernels::apply(X_BA, a.box_c)), h(kernels::rotateAbs(X_BA, a.box_h)) {}
+  bool overlaps(const ConvexPart& b) const {
+    return ((c - b.box_c).cwiseAbs() - h - b.box_h).maxCoeff() <= 0.0;
+  }
+};
+
+// Boxes first (a's box carried into b's frame), then MPR.
+bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+  Pose X_BA;
+  kernels::inverseCompose(X_B, X_A, X_BA);
+  return BoxIn(a, X_BA).overlaps(b) && partsMpr(a, X_A, b, X_B);
 }
 
 // The vertex-connected parts of a mesh, if every part is convex (a closed
@@ -280,7 +350,7 @@ std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
   for (const TriangleMesh& piece : pieces) {
     const TriangleMesh hull = convexHull(piece);
     if (hull.empty() || !isConvex(piece, hull)) return {};
-    parts.push_back(makePart(hull.vertices));
+    parts.push_back(makePart(hull));
   }
   return parts;
 }
@@ -296,7 +366,7 @@ void setBodyParts(Body& body, const TriangleMesh& mesh) {
     return;
   }
   if (mesh.triangles.size() > kMaxSurfaceParts) {
-    body.setBound(std::make_shared<const ConvexPart>(makePart(convexHull(mesh).vertices)));
+    body.setBound(std::make_shared<const ConvexPart>(makePart(convexHull(mesh))));
     return;
   }
   for (const auto& t : mesh.triangles)
@@ -440,9 +510,13 @@ struct CollisionWorld::Impl {
     if (convex_fast_path && (a.padded() || b.padded()) && !a.parts().empty() &&
         !b.parts().empty()) {
       const Pose X_A = a.getTransform(), X_B = b.getTransform();
-      for (const auto& pa : a.parts())
+      Pose X_BA;
+      kernels::inverseCompose(X_B, X_A, X_BA);
+      for (const auto& pa : a.parts()) {
+        const BoxIn box(pa, X_BA);  // once per part of a, not per pair
         for (const auto& pb : b.parts())
-          if (partsIntersect(pa, X_A, pb, X_B)) return true;
+          if (box.overlaps(pb) && partsMpr(pa, X_A, pb, X_B)) return true;
+      }
       // Triangles stand for a surface: a body inside the other's padded hull
       // crosses none (as in the FCL path below).
       if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
@@ -525,7 +599,7 @@ struct CollisionWorld::Impl {
         if (primitives) {
           const TriangleMesh hull = paddedShape(shape, padding);
           hulls.push_back(hullPlanes(hull));
-          parts.push_back(makePart(hull.vertices));
+          parts.push_back(makePart(hull));
           mesh.append(hull);
         } else {
           mesh.append(shape.toMesh());
@@ -597,7 +671,7 @@ struct CollisionWorld::Impl {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
         probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
         probes[i]->setHulls({hullPlanes(padded)});
-        probes[i]->setParts({makePart(padded.vertices)});
+        probes[i]->setParts({makePart(padded)});
       } else {
         probes[i] = std::make_unique<Body>(std::const_pointer_cast<Bvh>(
             std::static_pointer_cast<const Bvh>(movables[i]->collisionGeometry())));

@@ -38,6 +38,25 @@ inline void compose(const Pose& P, const Pose& J, Pose& C) {
   c[15] = 1.0;
 }
 
+// C = P^-1 * J for two rigid transforms (C must not be P or J).
+inline void inverseCompose(const Pose& P, const Pose& J, Pose& C) {
+  const double* p = P.data();
+  const double* j = J.data();
+  double* c = C.data();
+  for (int col = 0; col < 4; ++col) {
+    const double* jc = j + 4 * col;
+    // Translation: P_R^T (J_t - P_t); rotation columns: P_R^T J_c.
+    const double j0 = col == 3 ? jc[0] - p[12] : jc[0];
+    const double j1 = col == 3 ? jc[1] - p[13] : jc[1];
+    const double j2 = col == 3 ? jc[2] - p[14] : jc[2];
+    c[4 * col + 0] = p[0] * j0 + p[1] * j1 + p[2] * j2;
+    c[4 * col + 1] = p[4] * j0 + p[5] * j1 + p[6] * j2;
+    c[4 * col + 2] = p[8] * j0 + p[9] * j1 + p[10] * j2;
+  }
+  c[3] = c[7] = c[11] = 0.0;
+  c[15] = 1.0;
+}
+
 // C.linear() = C.linear() * M for a 3x3 rotation M (row-major m[3r + c]).
 inline void rotateRight(Pose& C, const double* m) {
   double* c = C.data();
