@@ -927,6 +927,12 @@ TEST_F(PlanarSweep, QueryInsideAVolumeIntersectsAndFarAwayDoesNot) {
   const Margin m = exactMargin(hulls_a_, path_a_, Q, 1e-6);
   ASSERT_GT(m.min, 0.001) << "the placement must be clear of every inflated hull";
   EXPECT_FALSE(set.intersects(id, beyond));
+  // A margin grows the query by a ball. `beyond` is at most 3 mm clear of
+  // volume i (the cube's centre is 3 mm + h beyond its inflated face) and at
+  // least 1 mm clear of every volume (m.min covers the volumes whose boxes
+  // come within 1 mm): a 6 mm margin meets volume i, 0.5 mm meets nothing.
+  EXPECT_TRUE(set.intersects(id, beyond, 0.006));
+  EXPECT_FALSE(set.intersects(id, beyond, 0.0005));
 }
 
 TEST_F(PlanarSweep, TruncateDropsLaterVolumesAndKeepsQueryMeshes) {

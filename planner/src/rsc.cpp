@@ -408,7 +408,9 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
     if (i != oc) oq.movables.push_back(i);
 
   auto tryPose = [&](const Pose& X_WO, int candidate) {
-    if (cv_.intersects(query_mesh_[oc], X_WO)) return;
+    // Kept the padding away from C_V, as the robot was from obstacles when
+    // those paths were planned.
+    if (cv_.intersects(query_mesh_[oc], X_WO, opt_.padding)) return;
     if (world_.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
     const TouchAllowance touch{oc, X_WO, {X_WG}};

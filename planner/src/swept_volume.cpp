@@ -256,7 +256,8 @@ int SweptVolumeSet::addQueryMesh(const TriangleMesh& mesh) {
 
 const SweptHull& SweptVolumeSet::volume(std::size_t i) const { return impl_->volumes.at(i); }
 
-bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W) const {
+bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W, double margin) const {
+  margin = std::max(0.0, margin);
   const auto& local = impl_->queries.at(query_mesh);
   auto& pts = impl_->scratch;
   pts.resize(local.size());
@@ -265,6 +266,9 @@ bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W) const {
     pts[i] = X_W * local[i];
     box.extend(pts[i]);
   }
+  // The margin grows the query; both tests below see it.
+  box.min().array() -= margin;
+  box.max().array() += margin;
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = support;
@@ -274,7 +278,7 @@ bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W) const {
   ccd.max_iterations = 200;
   // MPR stops within this of the boundary; the default (1e-4) misses shallow overlaps.
   ccd.mpr_tolerance = 1e-10;
-  const SupportSet q{pts.data(), pts.size(), 0.0};
+  const SupportSet q{pts.data(), pts.size(), margin};
   for (const SweptHull& v : impl_->volumes) {
     if (!v.box.intersects(box)) continue;
     const SupportSet s{v.points.data(), v.points.size(), v.inflation};

@@ -104,9 +104,9 @@ class SweptVolumeSet {
   // Registers a query mesh (in its own frame) once, building its BVH; returns
   // its id. Query meshes survive truncate().
   int addQueryMesh(const TriangleMesh& mesh);
-  // Whether query mesh `id` placed at X_W intersects any volume (boolean
-  // overlap; touching may count either way).
-  bool intersects(int query_mesh, const Pose& X_W) const;
+  // Whether query mesh `id` placed at X_W, grown by `margin` (metres), intersects
+  // any volume (boolean overlap; touching may count either way).
+  bool intersects(int query_mesh, const Pose& X_W, double margin = 0.0) const;
   const SweptHull& volume(std::size_t i) const;
 
  private:
