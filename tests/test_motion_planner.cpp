@@ -320,6 +320,33 @@ TEST(MotionPlanner, IterationLimitRespectedAndReported) {
   EXPECT_EQ(planMotion(r, rng2).iterations, 300);
 }
 
+TEST(MotionPlanner, EveryIterationOfTheBudgetGrowsTheTrees) {
+  // From three dimensions on, OMPL's setup draws 100 states through the same
+  // sampler (to size its default projection); they once used up the budget,
+  // so that 50 iterations planned nothing. Each iteration checks at least
+  // one state. A 3-D box with the goal walled in.
+  MotionRequest r;
+  r.start = Eigen::VectorXd::Constant(3, 0.1);
+  r.goals = {Eigen::VectorXd::Constant(3, 0.9)};
+  r.lower = Eigen::VectorXd::Zero(3);
+  r.upper = Eigen::VectorXd::Ones(3);
+  r.is_valid = [](const Eigen::VectorXd& q) {
+    const double d = (q - Eigen::VectorXd::Constant(3, 0.9)).norm();
+    return d < 0.05 || d > 0.2;  // a shell around the goal
+  };
+  r.max_iterations = 0;
+  std::mt19937_64 rng(5);
+  const MotionResult none = planMotion(r, rng);
+  EXPECT_EQ(none.iterations, 0);
+  r.max_iterations = 50;
+  rng.seed(5);
+  const MotionResult some = planMotion(r, rng);
+  EXPECT_FALSE(some.solved);
+  EXPECT_EQ(some.iterations, 50);
+  EXPECT_EQ(some.failure, "iteration limit 50 reached");
+  EXPECT_GE(some.validity_checks - none.validity_checks, 50);
+}
+
 TEST(MotionPlanner, TimeLimitIsASafetyNet) {
   const DiscWorld world = ringWorld();
   MotionRequest r = pointRequest(world);

@@ -729,6 +729,10 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
     }
     return false;
   });
+  // si->setup() drew 100 states through our sampler (from 3 dimensions on,
+  // OMPL sizes its default projection by sampling): the budget counts
+  // RRT iterations from here.
+  problem.samples = 0;
   const ob::PlannerStatus status = planner->solve(ptc);
   result.iterations = static_cast<int>(problem.samples);
 
