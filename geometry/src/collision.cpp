@@ -94,12 +94,16 @@ ConvexPart makePart(std::vector<Eigen::Vector3d> vertices,
         adj[t[k]].push_back(t[(k + 1) % 3]);
         adj[t[(k + 1) % 3]].push_back(t[k]);
       }
-    part.first.push_back(0);
-    for (auto& a : adj) {
-      std::sort(a.begin(), a.end());
-      a.erase(std::unique(a.begin(), a.end()), a.end());
-      part.neighbours.insert(part.neighbours.end(), a.begin(), a.end());
-      part.first.push_back(static_cast<int>(part.neighbours.size()));
+    // A vertex on no triangle would end every climb that starts there: such
+    // a part keeps the scan.
+    if (std::none_of(adj.begin(), adj.end(), [](const auto& a) { return a.empty(); })) {
+      part.first.push_back(0);
+      for (auto& a : adj) {
+        std::sort(a.begin(), a.end());
+        a.erase(std::unique(a.begin(), a.end()), a.end());
+        part.neighbours.insert(part.neighbours.end(), a.begin(), a.end());
+        part.first.push_back(static_cast<int>(part.neighbours.size()));
+      }
     }
   }
   part.vertices = std::move(vertices);
