@@ -86,6 +86,27 @@ TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
   }
 }
 
+TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
+  // The goal's Manipulate path can carry it around the box "aside". The
+  // paper's PlanManipulation ignores every object not yet in O_FUT, so its
+  // path runs through "aside", which then has to move; planned around every
+  // object first, nothing else moves.
+  const Problem p = load("aside");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RscResult r = solve(p, seed);
+    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"goal_box"})) << "seed " << seed;
+    expectValid(p, r.plan, seed);
+  }
+  RscOptions paper;
+  paper.seed = 1;
+  paper.prefer_free_paths = false;
+  const RscResult r = planRsc(p.scene, p.artifacts, paper);
+  ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
+  EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"aside", "goal_box"}));
+  expectValid(p, r.plan, 1);
+}
+
 TEST(Rsc, SameSeedGivesTheSamePlan) {
   const Problem p = load("direct");
   const RscResult a = solve(p, 7), b = solve(p, 7);

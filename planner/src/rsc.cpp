@@ -158,7 +158,13 @@ class Search {
 
   MotionResult plan(const Config& start, const std::vector<Config>& goals,
                     const std::function<bool(const Config&)>& valid, bool held, double& t_acc,
-                    std::function<bool(Eigen::VectorXd&)> project = {});
+                    std::function<bool(Eigen::VectorXd&)> project = {}, int max_iterations = 0);
+  // The obstacle sets a Manipulate or Navigate path is planned against, in
+  // turn until one succeeds: with prefer_free_paths first every movable but
+  // `except` where it stands (a path that needs nothing else moved, found
+  // with a tenth of the effort), then O_FUT alone as in the paper.
+  std::vector<std::vector<int>> obstacleSets(const std::vector<int>& fut, int except) const;
+  int freePathIterations() const { return std::max(1, opt_.rrt_iterations / 10); }
   // For an object with a motion constraint carried at X_EO: the first-order
   // retraction (paper Eq. 4) of a configuration onto the configurations that
   // keep the object on its constraint: the object's coordinates at q clamped
@@ -278,7 +284,8 @@ std::function<bool(Eigen::VectorXd&)> Search::constraintRetraction(int object,
 
 MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
                           const std::function<bool(const Config&)>& valid, bool held,
-                          double& t_acc, std::function<bool(Eigen::VectorXd&)> project) {
+                          double& t_acc, std::function<bool(Eigen::VectorXd&)> project,
+                          int max_iterations) {
   MotionRequest req;
   req.project = std::move(project);
   req.start = start;
@@ -291,7 +298,7 @@ MotionResult Search::plan(const Config& start, const std::vector<Config>& goals,
   // robot (or held-object) point moves along it.
   req.resolution = opt_.check_step;
   req.l1_spacing = true;
-  req.max_iterations = opt_.rrt_iterations;
+  req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;
   req.simplify = opt_.simplify;
   req.time_limit = std::max(0.05, std::chrono::duration<double>(deadline_ - Clock::now()).count());
   const auto t0 = Clock::now();
@@ -326,6 +333,18 @@ std::vector<Config> Search::densify(const std::vector<Config>& path, bool held) 
   return out;
 }
 
+std::vector<std::vector<int>> Search::obstacleSets(const std::vector<int>& fut, int except) const {
+  std::vector<std::vector<int>> sets;
+  if (opt_.prefer_free_paths) {
+    std::vector<int> all;
+    for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+      if (i != except) all.push_back(i);
+    if (all.size() > fut.size()) sets.push_back(std::move(all));
+  }
+  sets.push_back(fut);
+  return sets;
+}
+
 std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>& fut) {
   ScopedTimer timer(stats_.t_grasp);
   if (graspKnownToFail(oc, fut)) return std::nullopt;
@@ -357,30 +376,47 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     rememberGraspFailure(oc, fut);
     return std::nullopt;
   }
-  auto valid = [&](const Config& q) { return navValid(q, fut, touch); };
   double t_rrt_grasp = 0.0;  // already inside this function's timer
-  MotionResult r = plan(scene_.robot.start, goals, valid, false, t_rrt_grasp);
-  if (!r.solved) {
-    rememberGraspFailure(oc, fut);
-    return std::nullopt;
+  // The path from the start is the candidate first Navigate: first around
+  // every movable (then nothing needs moving for it), then around O_FUT.
+  const std::vector<std::vector<int>> sets = obstacleSets(fut, oc);
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::vector<int>& obstacles = sets[k];
+    const bool last = k + 1 == sets.size();
+    std::vector<Config> goals_k;
+    std::vector<int> grasps_k;
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const TouchAllowance single{oc, obj.X_WO, {obj.X_WO * obj.grasps[goal_grasp[i]]}};
+      if (last || navValid(goals[i], obstacles, single)) {
+        goals_k.push_back(goals[i]);
+        grasps_k.push_back(goal_grasp[i]);
+      }
+    }
+    if (goals_k.empty()) continue;
+    const int iterations = last ? 0 : freePathIterations();
+    auto valid = [&](const Config& q) { return navValid(q, obstacles, touch); };
+    MotionResult r = plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, iterations);
+    if (!r.solved) continue;
+    const int g = grasps_k[r.goal_index];
+    // Touching is allowed only near the grasp actually used: re-check with it.
+    const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
+    auto valid_used = [&](const Config& q) { return navValid(q, obstacles, used); };
+    if (firstInvalidSegment(r.path, valid_used,
+                            opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
+                            &weights_) < 0)
+      return Grasped{r.path.back(), g, std::move(r.path)};
+    // The path touched the object near another grasp (rounding a corner of a
+    // box from one face to the next, say): plan again for this grasp alone,
+    // with only its allowance.
+    std::vector<Config> goals_g;
+    for (std::size_t i = 0; i < goals_k.size(); ++i)
+      if (grasps_k[i] == g) goals_g.push_back(goals_k[i]);
+    MotionResult r_g = plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp, {}, iterations);
+    if (r_g.solved) return Grasped{r_g.path.back(), g, std::move(r_g.path)};
+    if (last) return std::nullopt;
   }
-  const int g = goal_grasp[r.goal_index];
-  // Touching is allowed only near the grasp actually used: re-check with it.
-  const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
-  auto valid_used = [&](const Config& q) { return navValid(q, fut, used); };
-  if (firstInvalidSegment(r.path, valid_used,
-                          opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                          &weights_) < 0)
-    return Grasped{r.path.back(), g, std::move(r.path)};
-  // The path touched the object near another grasp (rounding a corner of a
-  // box from one face to the next, say): plan again for this grasp alone,
-  // with only its allowance.
-  std::vector<Config> goals_g;
-  for (size_t i = 0; i < goals.size(); ++i)
-    if (goal_grasp[i] == g) goals_g.push_back(goals[i]);
-  MotionResult r_g = plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp);
-  if (!r_g.solved) return std::nullopt;
-  return Grasped{r_g.path.back(), g, std::move(r_g.path)};
+  rememberGraspFailure(oc, fut);
+  return std::nullopt;
 }
 
 bool Search::graspKnownToFail(int oc, const std::vector<int>& fut) const {
@@ -525,12 +561,15 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   // Line 3: PlanManipulation, multi-goal over the placements.
   std::vector<Config> goals;
   for (const auto& p : placements) goals.push_back(p.q);
-  auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, fut); };
+  const std::vector<std::vector<int>> manip_sets = obstacleSets(fut, oc);
   MotionResult m;
-  {
+  for (std::size_t k = 0; k < manip_sets.size() && !m.solved; ++k) {
+    const std::vector<int>& obstacles = manip_sets[k];
+    auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, obstacles); };
     double t_unused = 0;
     m = plan(r_t, goals, manip_valid, true, t_unused,
-             obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>());
+             obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
+             k + 1 < manip_sets.size() ? freePathIterations() : 0);
     stats_.t_M += t_unused;
   }
   if (!m.solved) {
@@ -554,10 +593,16 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       const MovableObject& nx = scene_.movables[next_object];
       touch.push_back({next_object, nx.X_WO, {nx.X_WO * nx.grasps[next_grasp]}});
     }
-    auto nav_valid = [&](const Config& q) { return navValid(q, fut2, touch); };
-    double t_unused = 0;
-    MotionResult n = plan(r_t1, {*r_next}, nav_valid, false, t_unused);
-    stats_.t_N += t_unused;
+    const std::vector<std::vector<int>> nav_sets = obstacleSets(fut2, -1);
+    MotionResult n;
+    for (std::size_t k = 0; k < nav_sets.size() && !n.solved; ++k) {
+      const std::vector<int>& obstacles = nav_sets[k];
+      auto nav_valid = [&](const Config& q) { return navValid(q, obstacles, touch); };
+      double t_unused = 0;
+      n = plan(r_t1, {*r_next}, nav_valid, false, t_unused, {},
+               k + 1 < nav_sets.size() ? freePathIterations() : 0);
+      stats_.t_N += t_unused;
+    }
     world_.setObjectPose(oc, obj.X_WO);
     if (!n.solved) {
       ++counters_.nav_fail;

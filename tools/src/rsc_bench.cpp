@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
       "the paper's Tables I and II beside ours (Markdown), every trial and summary (JSON) and,\n"
       "for scenes from rsc-make-clutter, a plot of t_total against m and k (SVG).\n"
       "Modes: fast (defaults), paper (paper-faithful: rejection-sampled placements, discrete\n"
-      "swept volumes, no approach prefilter, FCL only, no shortcutting), ablate:FLAG (fast with\n"
-      "one improvement off), ablations (all of those), all (fast, paper, ablations).\n"
+      "swept volumes, no approach prefilter, FCL only, no shortcutting, no free paths first),\n"
+      "ablate:FLAG (fast with one improvement off), ablations (all of those), all (fast, paper,\n"
+      "ablations).\n"
       "Exit codes: 0 done, 2 bad input or usage, 1 internal error, a trial that crashed or a\n"
       "solved plan that rsc-validate rejected (the outputs are written all the same)."};
   std::vector<std::string> inputs, mode_names, ablate, plan_args;
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--ablate", ablate,
                  "switch one improvement off in an extra mode: rejection-sampler, discrete-swept-volume, "
-                 "no-approach-prefilter, fcl-only, no-simplify (repeatable)")
+                 "no-approach-prefilter, fcl-only, no-simplify, no-free-paths-first (repeatable)")
       ->delimiter(',');
   app.add_option("--time-limit", cfg.time_limit, "rsc-plan --time-limit per trial (s)")
       ->capture_default_str()

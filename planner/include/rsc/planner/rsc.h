@@ -40,6 +40,11 @@ struct RscOptions {
   double sweep_inflation = 0.01;
   // Shortcut RRT paths (smaller swept volumes, fewer blockers).
   bool simplify = true;
+  // Plan each Manipulate and Navigate path around every movable object
+  // first (with a tenth of rrt_iterations), and only then with O_FUT as
+  // the only movable obstacles (the paper's PlanManipulation and
+  // PlanNavigation): an object that a path can go around is not moved.
+  bool prefer_free_paths = true;
   // Paper-faithful variants (for rsc-bench --mode paper), each switching one
   // of our improvements off:
   // C_V as the link (and held-object) hulls at every check_step along each
