@@ -2,6 +2,7 @@
 // unsolvable case. Every plan is replayed by the independent validator.
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -43,32 +44,34 @@ void expectValid(const Problem& p, const Plan& plan, std::uint64_t seed) {
   EXPECT_TRUE(v.valid) << "seed " << seed;
 }
 
-TEST(Rsc, DirectBlockerMovesFirstAndUnreachableBoxNever) {
-  const Problem p = load("direct");
+// Seeds 1-3 solve, move exactly `moved` (in execution order) and pass the
+// validator; `more` checks anything else about each plan.
+void expectSolvesMoving(const Problem& p, const std::vector<std::string>& moved,
+                        const std::function<void(const RscResult&, std::uint64_t)>& more = {}) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const RscResult r = solve(p, seed);
     ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
-    // The box in front of the opening blocks every way out of the cubicle;
-    // the far box is beyond the arm's reach and can never block.
-    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"front", "goal_box"})) << "seed " << seed;
+    EXPECT_EQ(r.plan.objects_moved, moved) << "seed " << seed;
+    if (more) more(r, seed);
+    expectValid(p, r.plan, seed);
+  }
+}
+
+TEST(Rsc, DirectBlockerMovesFirstAndUnreachableBoxNever) {
+  // The box in front of the opening blocks every way out of the cubicle;
+  // the far box is beyond the arm's reach and can never block.
+  expectSolvesMoving(load("direct"), {"front", "goal_box"}, [](const RscResult& r, std::uint64_t) {
     ASSERT_FALSE(r.plan.steps.empty());
     EXPECT_EQ(r.plan.steps.front().op, PlanStep::Op::Navigate);
     EXPECT_EQ(r.plan.steps.back().op, PlanStep::Op::Manipulate);
     EXPECT_EQ(r.plan.steps.back().object, "goal_box");
-    expectValid(p, r.plan, seed);
-  }
+  });
 }
 
 TEST(Rsc, FirstNavigateFromTheStartIsCheckedForBlockers) {
   // Nothing blocks the goal's own Manipulate; only the way from the start
   // configuration to the first grasp passes through the side box.
-  const Problem p = load("first_nav");
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solve(p, seed);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
-    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"side", "goal_box"})) << "seed " << seed;
-    expectValid(p, r.plan, seed);
-  }
+  expectSolvesMoving(load("first_nav"), {"side", "goal_box"});
 }
 
 TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
@@ -76,14 +79,9 @@ TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
   // under the union of the four grasps' touch allowances. Rejecting it and
   // failing the node, as before, failed every round the same way: no plan in
   // 30 s. Planned again for the grasp reached, it solves in the first round.
-  const Problem p = load("corner");
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solve(p, seed);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+  expectSolvesMoving(load("corner"), {"goal_box"}, [](const RscResult& r, std::uint64_t seed) {
     EXPECT_EQ(r.plan.stats.rounds, 1) << "seed " << seed;
-    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"goal_box"})) << "seed " << seed;
-    expectValid(p, r.plan, seed);
-  }
+  });
 }
 
 TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
@@ -92,12 +90,7 @@ TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
   // path runs through "aside", which then has to move; planned around every
   // object first, nothing else moves.
   const Problem p = load("aside");
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solve(p, seed);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
-    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"goal_box"})) << "seed " << seed;
-    expectValid(p, r.plan, seed);
-  }
+  expectSolvesMoving(p, {"goal_box"});
   RscOptions paper;
   paper.seed = 1;
   paper.prefer_free_paths = false;
