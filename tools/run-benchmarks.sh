@@ -9,7 +9,7 @@
 #   tools/run-benchmarks.sh [--trials N] [--ablation-trials N] [--scaling-trials N]
 #                           [--jobs J] [--out DIR] [--output FILE] [--assemble-only]
 # Defaults: 100, 30 and 10 trials, J = number of cores, OUT = build/bench-run,
-# FILE = BENCHMARKS.md. Takes about 25 minutes on 2 cores with the defaults.
+# FILE = BENCHMARKS.md. Takes about 15 minutes on 2 cores with the defaults.
 # --assemble-only writes FILE again from the outputs of an earlier run in OUT.
 set -euo pipefail
 cd "$(dirname "$0")/.."
