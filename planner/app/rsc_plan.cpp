@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("!--no-simplify", opt.simplify, "do not shortcut RRT paths");
   app.add_flag("!--no-free-paths-first", opt.prefer_free_paths,
-               "plan Manipulate and Navigate paths with only the objects moved later as obstacles "
+               "plan Manipulate, Navigate and grasp paths with only the objects moved later as obstacles "
                "(the paper), without first trying a path around every object");
   app.add_flag("--discrete-swept-volume", opt.discrete_swept_volume,
                "paper mode: C_V as link hulls at poses along each path (no conservative sweep hulls)");

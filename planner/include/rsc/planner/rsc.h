@@ -40,7 +40,7 @@ struct RscOptions {
   double sweep_inflation = 0.01;
   // Shortcut RRT paths (smaller swept volumes, fewer blockers).
   bool simplify = true;
-  // Plan each Manipulate and Navigate path around every movable object
+  // Plan each Manipulate, Navigate and grasp path around every movable object
   // first (with a tenth of rrt_iterations), and only then with O_FUT as
   // the only movable obstacles (the paper's PlanManipulation and
   // PlanNavigation): an object that a path can go around is not moved.
