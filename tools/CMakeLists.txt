@@ -58,6 +58,6 @@ add_dependencies(rsc-bench rsc-plan rsc-preprocess rsc-validate)
 
 # Seeded clutter scenes for the scaling study (planar arm of scenes/planar_cubicle).
 add_executable(rsc-make-clutter src/make_clutter.cpp)
-target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry CLI11::CLI11)
+target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry rsc::shapes CLI11::CLI11)
 target_compile_definitions(rsc-make-clutter PRIVATE
   RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf")

@@ -171,7 +171,7 @@ void partCenter(const void* obj, ccd_vec3_t* out) {
 
 // Volumes of two convex parts overlap (MPR; touching may count either way).
 // The tolerance is far below libccd's default, which misses overlaps of
-// 1e-5 m (see swept_volume.cpp). No box test: see partsIntersect.
+// 1e-5 m (see swept_volume.cpp). No box test: see somePartsMeet.
 bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
   ccd_t ccd;
   CCD_INIT(&ccd);
@@ -197,11 +197,18 @@ struct BoxIn {
   }
 };
 
-// Boxes first (a's box carried into b's frame), then MPR.
-bool partsIntersect(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+// Does some part of `a` (at X_A) meet one of the `nb` parts at `b` (at X_B)?
+// Each part of a has its box carried into b's frame once; box tests, then MPR.
+bool somePartsMeet(const std::vector<ConvexPart>& a, const Pose& X_A, const ConvexPart* b,
+                   std::size_t nb, const Pose& X_B) {
   Pose X_BA;
   kernels::inverseCompose(X_B, X_A, X_BA);
-  return BoxIn(a, X_BA).overlaps(b) && partsMpr(a, X_A, b, X_B);
+  for (const ConvexPart& pa : a) {
+    const BoxIn box(pa, X_BA);
+    for (std::size_t i = 0; i < nb; ++i)
+      if (box.overlaps(b[i]) && partsMpr(pa, X_A, b[i], X_B)) return true;
+  }
+  return false;
 }
 
 // The vertex-connected parts of a mesh, if every part is convex (a closed
@@ -513,14 +520,9 @@ struct CollisionWorld::Impl {
     // it exactly (nesting included) without the BVH traversal.
     if (convex_fast_path && (a.padded() || b.padded()) && !a.parts().empty() &&
         !b.parts().empty()) {
-      const Pose X_A = a.getTransform(), X_B = b.getTransform();
-      Pose X_BA;
-      kernels::inverseCompose(X_B, X_A, X_BA);
-      for (const auto& pa : a.parts()) {
-        const BoxIn box(pa, X_BA);  // once per part of a, not per pair
-        for (const auto& pb : b.parts())
-          if (box.overlaps(pb) && partsMpr(pa, X_A, pb, X_B)) return true;
-      }
+      if (somePartsMeet(a.parts(), a.getTransform(), b.parts().data(), b.parts().size(),
+                        b.getTransform()))
+        return true;
       // Triangles stand for a surface: a body inside the other's padded hull
       // crosses none (as in the FCL path below).
       if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
@@ -545,11 +547,7 @@ struct CollisionWorld::Impl {
   // `a` padded and made of convex parts, none of which meets b's hull.
   static bool separatedFromBound(const Body& a, const Body& b) {
     if (!a.padded() || a.parts().empty() || a.surfaceParts() || !b.bound()) return false;
-    const Pose& X_A = a.getTransform();
-    const Pose& X_B = b.getTransform();
-    for (const auto& pa : a.parts())
-      if (partsIntersect(pa, X_A, *b.bound(), X_B)) return false;
-    return true;
+    return !somePartsMeet(a.parts(), a.getTransform(), b.bound().get(), 1, b.getTransform());
   }
 
   static bool nestedInHull(const Body& hull, const Body& other) {

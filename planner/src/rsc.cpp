@@ -159,12 +159,16 @@ class Search {
   MotionResult plan(const Config& start, const std::vector<Config>& goals,
                     const std::function<bool(const Config&)>& valid, bool held, double& t_acc,
                     std::function<bool(Eigen::VectorXd&)> project = {}, int max_iterations = 0);
-  // The obstacle sets a Manipulate or Navigate path is planned against, in
-  // turn until one succeeds: with prefer_free_paths first every movable but
-  // `except` where it stands (a path that needs nothing else moved, found
-  // with a tenth of the effort), then O_FUT alone as in the paper.
-  std::vector<std::vector<int>> obstacleSets(const std::vector<int>& fut, int except) const;
-  int freePathIterations() const { return std::max(1, opt_.rrt_iterations / 10); }
+  // The movables a path is planned against, in turn until one plan succeeds:
+  // with prefer_free_paths first every movable but `except` where it stands
+  // (a free path: nothing else needs moving), with a tenth of the RRT effort;
+  // then O_FUT alone, as in the paper, with the full effort.
+  struct Obstacles {
+    std::vector<int> movables;
+    bool free = false;
+    int max_iterations = 0;  // for plan(): 0 is the default effort
+  };
+  std::vector<Obstacles> obstacleSets(const std::vector<int>& fut, int except) const;
   // For an object with a motion constraint carried at X_EO: the first-order
   // retraction (paper Eq. 4) of a configuration onto the configurations that
   // keep the object on its constraint: the object's coordinates at q clamped
@@ -333,15 +337,15 @@ std::vector<Config> Search::densify(const std::vector<Config>& path, bool held) 
   return out;
 }
 
-std::vector<std::vector<int>> Search::obstacleSets(const std::vector<int>& fut, int except) const {
-  std::vector<std::vector<int>> sets;
+std::vector<Search::Obstacles> Search::obstacleSets(const std::vector<int>& fut, int except) const {
+  std::vector<Obstacles> sets;
   if (opt_.prefer_free_paths) {
-    std::vector<int> all;
+    Obstacles all{{}, true, std::max(1, opt_.rrt_iterations / 10)};
     for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
-      if (i != except) all.push_back(i);
-    if (all.size() > fut.size()) sets.push_back(std::move(all));
+      if (i != except) all.movables.push_back(i);
+    if (all.movables.size() > fut.size()) sets.push_back(std::move(all));
   }
-  sets.push_back(fut);
+  sets.push_back({fut, false, 0});
   return sets;
 }
 
@@ -379,28 +383,27 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
   double t_rrt_grasp = 0.0;  // already inside this function's timer
   // The path from the start is the candidate first Navigate: first around
   // every movable (then nothing needs moving for it), then around O_FUT.
-  const std::vector<std::vector<int>> sets = obstacleSets(fut, oc);
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    const std::vector<int>& obstacles = sets[k];
-    const bool last = k + 1 == sets.size();
+  for (const Obstacles& set : obstacleSets(fut, oc)) {
+    // The goals are valid among O_FUT already; a free path needs them valid
+    // among all the movables.
     std::vector<Config> goals_k;
     std::vector<int> grasps_k;
     for (std::size_t i = 0; i < goals.size(); ++i) {
       const TouchAllowance single{oc, obj.X_WO, {obj.X_WO * obj.grasps[goal_grasp[i]]}};
-      if (last || navValid(goals[i], obstacles, single)) {
+      if (!set.free || navValid(goals[i], set.movables, single)) {
         goals_k.push_back(goals[i]);
         grasps_k.push_back(goal_grasp[i]);
       }
     }
     if (goals_k.empty()) continue;
-    const int iterations = last ? 0 : freePathIterations();
-    auto valid = [&](const Config& q) { return navValid(q, obstacles, touch); };
-    MotionResult r = plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, iterations);
+    auto valid = [&](const Config& q) { return navValid(q, set.movables, touch); };
+    MotionResult r =
+        plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, set.max_iterations);
     if (!r.solved) continue;
     const int g = grasps_k[r.goal_index];
     // Touching is allowed only near the grasp actually used: re-check with it.
     const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
-    auto valid_used = [&](const Config& q) { return navValid(q, obstacles, used); };
+    auto valid_used = [&](const Config& q) { return navValid(q, set.movables, used); };
     if (firstInvalidSegment(r.path, valid_used,
                             opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
                             &weights_) < 0)
@@ -411,9 +414,10 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     std::vector<Config> goals_g;
     for (std::size_t i = 0; i < goals_k.size(); ++i)
       if (grasps_k[i] == g) goals_g.push_back(goals_k[i]);
-    MotionResult r_g = plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp, {}, iterations);
+    MotionResult r_g =
+        plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp, {}, set.max_iterations);
     if (r_g.solved) return Grasped{r_g.path.back(), g, std::move(r_g.path)};
-    if (last) return std::nullopt;
+    if (!set.free) return std::nullopt;
   }
   rememberGraspFailure(oc, fut);
   return std::nullopt;
@@ -561,16 +565,15 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   // Line 3: PlanManipulation, multi-goal over the placements.
   std::vector<Config> goals;
   for (const auto& p : placements) goals.push_back(p.q);
-  const std::vector<std::vector<int>> manip_sets = obstacleSets(fut, oc);
   MotionResult m;
-  for (std::size_t k = 0; k < manip_sets.size() && !m.solved; ++k) {
-    const std::vector<int>& obstacles = manip_sets[k];
-    auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, obstacles); };
+  for (const Obstacles& set : obstacleSets(fut, oc)) {
+    auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables); };
     double t_unused = 0;
     m = plan(r_t, goals, manip_valid, true, t_unused,
              obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
-             k + 1 < manip_sets.size() ? freePathIterations() : 0);
+             set.max_iterations);
     stats_.t_M += t_unused;
+    if (m.solved) break;
   }
   if (!m.solved) {
     ++counters_.manip_fail;
@@ -593,15 +596,13 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       const MovableObject& nx = scene_.movables[next_object];
       touch.push_back({next_object, nx.X_WO, {nx.X_WO * nx.grasps[next_grasp]}});
     }
-    const std::vector<std::vector<int>> nav_sets = obstacleSets(fut2, -1);
     MotionResult n;
-    for (std::size_t k = 0; k < nav_sets.size() && !n.solved; ++k) {
-      const std::vector<int>& obstacles = nav_sets[k];
-      auto nav_valid = [&](const Config& q) { return navValid(q, obstacles, touch); };
+    for (const Obstacles& set : obstacleSets(fut2, -1)) {
+      auto nav_valid = [&](const Config& q) { return navValid(q, set.movables, touch); };
       double t_unused = 0;
-      n = plan(r_t1, {*r_next}, nav_valid, false, t_unused, {},
-               k + 1 < nav_sets.size() ? freePathIterations() : 0);
+      n = plan(r_t1, {*r_next}, nav_valid, false, t_unused, {}, set.max_iterations);
       stats_.t_N += t_unused;
+      if (n.solved) break;
     }
     world_.setObjectPose(oc, obj.X_WO);
     if (!n.solved) {

@@ -36,6 +36,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/tools/shapes.h"
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
@@ -43,19 +44,14 @@ using Eigen::Vector3d;
 namespace rsc {
 namespace {
 
+using shapes::boxFromCorners;
+
 constexpr double kBox = 0.1;              // edge of every movable box (m)
 constexpr double kRestZ = 0.051;          // box centre: 1 mm above the table top
 constexpr double kGraspOffset = 0.06;     // tool frame from the box centre
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTableHalf = 1.6;
 constexpr double kClutterSpacing = 0.17;  // between box centres (a rotated box reaches 0.0707)
-
-TriangleMesh boxFromCorners(const Vector3d& lo, const Vector3d& hi) {
-  TriangleMesh m = makeBox(hi - lo);
-  Pose X = Pose::Identity();
-  X.translation() = 0.5 * (lo + hi);
-  return m.transformed(X);
-}
 
 // Faces of a box, by the outward direction of the face the tool approaches.
 enum Face { kMinusX = 0, kMinusY = 1, kPlusX = 2, kPlusY = 3 };

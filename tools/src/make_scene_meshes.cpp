@@ -40,13 +40,7 @@ using Eigen::Vector3d;
 namespace rsc {
 namespace {
 
-// An axis-aligned box given by its min and max corners.
-TriangleMesh boxFromCorners(const Vector3d& lo, const Vector3d& hi) {
-  TriangleMesh m = makeBox(hi - lo);
-  Pose X = Pose::Identity();
-  X.translation() = 0.5 * (lo + hi);
-  return m.transformed(X);
-}
+using shapes::boxFromCorners;
 
 bool g_verbose = false;
 

@@ -415,6 +415,13 @@ TriangleMesh revolve(const std::vector<Vector2d>& profile_rz, int segments) {
   return m;
 }
 
+TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  TriangleMesh m = makeBox(hi - lo);
+  Pose X = Pose::Identity();
+  X.translation() = 0.5 * (lo + hi);
+  return m.transformed(X);
+}
+
 TriangleMesh unionOfBoxes(const std::vector<Eigen::AlignedBox3d>& boxes) {
   if (boxes.empty()) bad("unionOfBoxes", "no boxes");
   for (std::size_t b = 0; b < boxes.size(); ++b) {

@@ -79,6 +79,9 @@ TriangleMesh revolve(const std::vector<Eigen::Vector2d>& profile_rz, int segment
 // a corner).
 TriangleMesh unionOfBoxes(const std::vector<Eigen::AlignedBox3d>& boxes);
 
+// An axis-aligned box given by its min and max corners.
+TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
 // ---------------------------------------------------------------------------
 // Where a parallel-jaw gripper can close on a generated object (object frame).
 // The jaws close along close_O, squeezing `width` of material centred at p_OC;
