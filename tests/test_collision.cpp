@@ -292,9 +292,6 @@ class Reference {
     const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
     const auto movable = [](int i) { return BodyRef{BodyRef::Kind::Movable, i}; };
     const auto stat = [](int i) { return BodyRef{BodyRef::Kind::Static, i}; };
-    const auto listed = [](const std::vector<int>& v, int x) {
-      return std::find(v.begin(), v.end(), x) != v.end();
-    };
 
     std::vector<std::pair<BodyPair, PairEval>> out;
     const auto check = [&](const RefBody& a, const RefBody& b, const BodyPair& pair) {
@@ -308,8 +305,9 @@ class Reference {
       }
       for (int m : query.movables) {
         if (m == query.held) continue;
-        // A gripper-exempt movable may touch the gripper links.
-        if (gripper_.count(i) && listed(query.gripper_exempt, m)) continue;
+        // A pair the query's matrix ignores (the gripper and an object it may touch).
+        if (query.allowed && AllowedCollisions::ignored(query.allowed->get(link(i), movable(m))))
+          continue;
         check(links[i], worldBody(scene_.movables[m].mesh, poses_[m]), {link(i), movable(m)});
       }
     }
@@ -334,7 +332,10 @@ class Reference {
         check(held, worldBody(scene_.movables[m].mesh, poses_[m]), {movable(h), movable(m)});
       }
       for (int i = 0; i < robot.numLinks(); ++i) {
-        if (!gripper_.count(i)) check(links[i], held, {link(i), movable(h)});
+        // The carried object against every link its query's matrix does not ignore.
+        if (query.allowed && AllowedCollisions::ignored(query.allowed->get(link(i), movable(h))))
+          continue;
+        check(links[i], held, {link(i), movable(h)});
       }
     }
     return out;
@@ -654,6 +655,9 @@ TEST(Collision, HeldObjectMayTouchGripperOnly) {
   const Reference ref_strict(no_gripper);
   const Eigen::VectorXd q = s.robot.start;
 
+  // The carry: the gripper links ignore the held object (none in `strict`).
+  AllowedCollisions carry = world.allowed();
+  carry.allowCarry(gripperLinks(s), 0);
   RobotQuery query;
   query.movables = {0, 1};
   query.held = 0;
@@ -666,8 +670,10 @@ TEST(Collision, HeldObjectMayTouchGripperOnly) {
   ASSERT_TRUE(touching.hits.count(finger_key)) << "fixture changed: " << keysText(touching.hits);
 
   CollisionReport report;
+  RobotQuery strict_query = query;
+  query.allowed = &carry;
   EXPECT_FALSE(world.robotInCollision(q, query, &report)) << world.describe(report);
-  EXPECT_TRUE(strict.robotInCollision(q, query, &report));
+  EXPECT_TRUE(strict.robotInCollision(q, strict_query, &report));
   EXPECT_EQ(reportKeys(s, report), touching.hits) << world.describe(report);
 
   // The held object's stored pose is ignored: put it across the upper arm.
@@ -738,7 +744,9 @@ TEST(Collision, GripperExemptMovableMayTouchGripperOnly) {
   EXPECT_TRUE(world.robotInCollision(q, query, &report));
   EXPECT_EQ(reportKeys(s, report), touching.hits) << world.describe(report);
 
-  query.gripper_exempt = {0};
+  AllowedCollisions exempt = world.allowed();
+  exempt.setLinks(gripperLinks(s), {BodyRef::Kind::Movable, 0}, AllowedCollisions::kIgnored);
+  query.allowed = &exempt;
   ASSERT_TRUE(ref.robot(q, query, 0.0).hits.empty());
   EXPECT_FALSE(world.robotInCollision(q, query, &report)) << world.describe(report);
 
@@ -905,9 +913,12 @@ void randomRobotCases(double padding, unsigned seed, int cases, bool held) {
   CollisionWorld world(s, padding);
   Reference ref(s);
   RobotQuery query = everything();
+  AllowedCollisions carry = world.allowed();
   if (held) {
     query.held = 0;
     query.X_EO = poseFromXyzRpy({0.075, 0, 0}, {0, 0, 0});
+    carry.allowCarry(gripperLinks(s), 0);
+    query.allowed = &carry;
   }
   std::mt19937 rng(seed);
   int hits = 0, frees = 0, skipped = 0, self_hits = 0, held_hits = 0;

@@ -62,9 +62,12 @@ class SceneProbe {
       for (int call = 0; call < 6 && static_cast<int>(sols.size()) < per_grasp; ++call)
         for (auto& q : ik_->solveAll(X_WG, scene_.robot.start, rng, 4)) sols.push_back(q);
       for (const auto& q : sols) {
+        // At the grasp the gripper may touch the object (exact, no overlap).
+        AllowedCollisions touch = world_.allowed();
+        touch.allowApproach(gripperLinks(scene_), object, 0.0);
         RobotQuery statics;
         statics.movables = {object};
-        statics.gripper_exempt = {object};
+        statics.allowed = &touch;
         if (world_.robotInCollision(q, statics)) continue;
         GraspConfig gc{g, q, {}};
         RobotQuery others;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -183,6 +184,24 @@ bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const P
   ccd.max_iterations = 200;
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
   return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
+}
+
+// Penetration depth of two convex parts (MPR), 0 when they do not overlap.
+double partsPenetration(const ConvexPart& a, const Pose& X_A, const ConvexPart& b,
+                        const Pose& X_B) {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = partSupport;
+  ccd.support2 = partSupport;
+  ccd.center1 = partCenter;
+  ccd.center2 = partCenter;
+  ccd.mpr_tolerance = 1e-10;
+  ccd.max_iterations = 200;
+  const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
+  ccd_real_t depth = 0;
+  ccd_vec3_t dir, pos;
+  if (ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos) != 0) return 0.0;
+  return std::max(0.0, static_cast<double>(depth));
 }
 
 // Part a's box (its own frame) as a box in another frame, X_BA from a's frame
@@ -366,6 +385,73 @@ std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
   return parts;
 }
 
+// A body as pieces whose overlap depth can be measured: convex solids, or the
+// triangles of a closed non-convex surface (then `mesh`, body frame, decides
+// whether a point lies inside it).
+struct Solid {
+  std::vector<ConvexPart> parts;
+  bool surface = false;
+  const TriangleMesh* mesh = nullptr;
+};
+
+Solid solidOf(const TriangleMesh& mesh) {
+  Solid s;
+  s.parts = convexParts(mesh);
+  if (!s.parts.empty()) return s;
+  s.surface = true;
+  s.mesh = &mesh;
+  for (const auto& t : mesh.triangles)
+    s.parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  return s;
+}
+
+// Is p (mesh frame) inside the closed mesh? Parity of the crossings of a ray
+// in a direction no axis-aligned mesh edge or face is parallel to.
+bool insideMesh(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.0123, 0.0371).normalized();
+  int crossings = 0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+    const Eigen::Vector3d h = d.cross(e2);
+    const double det = e1.dot(h);
+    if (std::abs(det) < 1e-18) continue;
+    const Eigen::Vector3d sv = p - a;
+    const double u = sv.dot(h) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Eigen::Vector3d qv = sv.cross(e1);
+    const double v = d.dot(qv) / det;
+    if (v < 0.0 || u + v > 1.0) continue;
+    if (e2.dot(qv) / det > 0.0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+// The deepest overlap of two solids (0 when none; infinity when a solid
+// lies inside the other's closed surface without crossing it).
+double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose& X_B) {
+  Pose X_BA;
+  kernels::inverseCompose(X_B, X_A, X_BA);
+  double depth = 0.0;
+  for (const ConvexPart& pa : a.parts) {
+    const BoxIn box(pa, X_BA);
+    for (const ConvexPart& pb : b.parts)
+      if (box.overlaps(pb)) depth = std::max(depth, partsPenetration(pa, X_A, pb, X_B));
+  }
+  if (depth > 0.0) return depth;
+  // Nesting: a piece of one inside the other's closed surface.
+  const auto nested = [](const Solid& in, const Pose& X_I, const Solid& out, const Pose& X_O) {
+    if (!out.surface || !out.mesh) return false;
+    const Pose X_OI = X_O.inverse() * X_I;
+    for (const ConvexPart& p : in.parts)
+      if (insideMesh(*out.mesh, X_OI * p.center)) return true;
+    return false;
+  };
+  if (nested(a, X_A, b, X_B) || nested(b, X_B, a, X_A))
+    return std::numeric_limits<double>::infinity();
+  return 0.0;
+}
+
 // Up to this many triangles, a mesh that is not a union of convex parts is
 // tested triangle by triangle (box prefilter, MPR); above, FCL's BVH pays off.
 constexpr std::size_t kMaxSurfaceParts = 256;
@@ -479,8 +565,18 @@ struct CollisionWorld::Impl {
   bool culled = false;
   std::vector<std::vector<int>> link_statics;
 
-  std::vector<std::pair<int, int>> self_pairs;  // link pairs checked for self-collision
-  std::vector<int> held_links;                  // links a held object is checked against
+  std::vector<std::pair<int, int>> self_pairs;  // link pairs the scene does not ignore
+  AllowedCollisions acm;                        // the scene's standing entries
+  // Exact pieces for measuring overlap depths (allowed contacts): per link
+  // the hull of each collision shape; per static and movable its solid.
+  std::vector<Solid> link_solids, movable_solids;
+  // Statics' solids are built when a contact with one is first measured
+  // (large meshes; most scenes never allow one).
+  mutable std::vector<std::unique_ptr<Solid>> static_solids;
+  const Solid& staticSolid(int s) const {
+    if (!static_solids[s]) static_solids[s] = std::make_unique<Solid>(::rsc::solidOf(scene->statics[s].mesh));
+    return *static_solids[s];
+  }
 
   fcl::CollisionRequestd collision_request;  // boolean: one contact, no contact data
   fcl::DistanceRequestd distance_request;    // no nearest points, unsigned
@@ -497,20 +593,54 @@ struct CollisionWorld::Impl {
     bool all_contacts = false;
     bool hit = false;
     // Records a colliding pair; true when the query can stop.
-    bool record(const BodyRef& a, const BodyRef& b) {
+    bool record(const BodyRef& a, const BodyRef& b,
+                double depth = std::numeric_limits<double>::quiet_NaN()) {
       hit = true;
-      if (report) report->pairs.emplace_back(a, b);
+      if (report) {
+        report->pairs.emplace_back(a, b);
+        report->depths.push_back(depth);
+      }
       return !all_contacts;
     }
   };
 
-  struct TreeQuery {
-    const Impl* impl;
+  // A body of the query with what its pairs need: its exact solid and pose.
+  struct Probe {
     const Body* body;
     BodyRef ref;
+    const Solid* solid;
+    const Pose* X;
+  };
+
+  struct TreeQuery {
+    const Impl* impl;
+    Probe probe;
+    const AllowedCollisions* acm;
     Query* query;
     bool stopped = false;
   };
+
+  const Solid& solidOf(const BodyRef& b) const {
+    switch (b.kind) {
+      case BodyRef::Kind::RobotLink: return link_solids[b.index];
+      case BodyRef::Kind::Static: return staticSolid(b.index);
+      case BodyRef::Kind::Movable: break;
+    }
+    return movable_solids[b.index];
+  }
+
+  // The pair as the allowed-collision entry v says: ignored; an allowed
+  // contact (exact pieces, overlap measured against v); or forbidden (the
+  // padded test). Records a violation; true when the query can stop.
+  bool testPair(float v, const Probe& a, const Probe& b, Query& q) const {
+    if (AllowedCollisions::ignored(v)) return false;
+    if (AllowedCollisions::forbidden(v)) {
+      return pairNearAndCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
+    }
+    if (!aabbNear(a.body->box(), b.body->box(), padding)) return false;
+    const double depth = solidsOverlap(*a.solid, *a.X, *b.solid, *b.X);
+    return depth > static_cast<double>(v) + 1e-9 && q.record(a.ref, b.ref, depth);
+  }
 
   // Narrowphase for two bodies whose AABBs are already known to be near.
   // Boolean overlap first; with padding, a separation distance that FCL prunes
@@ -565,18 +695,26 @@ struct CollisionWorld::Impl {
 
   static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
     auto* tq = static_cast<TreeQuery*>(data);
-    const Body* other = static_cast<const Body*>((o1 == tq->body) ? o2 : o1);
-    if (!tq->impl->pairCollides(*tq->body, *other)) return false;
+    const Body* other = static_cast<const Body*>((o1 == tq->probe.body) ? o2 : o1);
     const int s = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
-    tq->stopped = tq->query->record(tq->ref, {BodyRef::Kind::Static, s});
+    const BodyRef ref{BodyRef::Kind::Static, s};
+    const float v = tq->acm->get(tq->probe.ref, ref);
+    if (AllowedCollisions::ignored(v)) return false;
+    if (AllowedCollisions::forbidden(v)) {
+      if (!tq->impl->pairCollides(*tq->probe.body, *other)) return false;
+      tq->stopped = tq->query->record(tq->probe.ref, ref);
+      return tq->stopped;
+    }
+    const Probe sp{other, ref, &tq->impl->staticSolid(s), &tq->impl->scene->statics[s].X_WO};
+    tq->stopped = tq->impl->testPair(v, tq->probe, sp, *tq->query);
     return tq->stopped;
   }
 
-  // `body` vs every static; true when the query can stop.
-  bool againstStatics(const Body& body, const BodyRef& ref, Query& q) const {
+  // `probe` vs every static; true when the query can stop.
+  bool againstStatics(const Probe& probe, const AllowedCollisions& acm, Query& q) const {
     if (!static_tree || static_tree->empty()) return false;
-    TreeQuery tq{this, &body, ref, &q};
-    static_tree->collide(const_cast<Body*>(&body), &tq, &Impl::treeCallback);
+    TreeQuery tq{this, probe, &acm, &q};
+    static_tree->collide(const_cast<Body*>(probe.body), &tq, &Impl::treeCallback);
     return tq.stopped;
   }
 
@@ -647,12 +785,12 @@ struct CollisionWorld::Impl {
   }
 
   // Link i vs the statics it can reach; true when the query can stop.
-  bool linkAgainstStatics(int i, const BodyRef& ref, Query& q) const {
-    if (!culled) return againstStatics(*links[i], ref, q);
-    for (int s : link_statics[i]) {
-      if (pairNearAndCollides(*links[i], *statics[s]) &&
-          q.record(ref, {BodyRef::Kind::Static, s}))
-        return true;
+  bool linkAgainstStatics(const Probe& link, const AllowedCollisions& acm, Query& q) const {
+    if (!culled) return againstStatics(link, acm, q);
+    for (int s : link_statics[link.ref.index]) {
+      const BodyRef ref{BodyRef::Kind::Static, s};
+      const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
+      if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
     }
     return false;
   }
@@ -738,30 +876,28 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   }
   w.buildProbes();
 
-  // Self-collision pairs, fixed once: adjacent links and the scene's
-  // disable_collisions pairs are never checked.
-  std::vector<char> disabled(static_cast<std::size_t>(robot.numLinks()) * robot.numLinks(), 0);
-  for (const auto& [a, b] : scene.robot.disable_collisions) {
-    const int ia = robot.linkIndex(a), ib = robot.linkIndex(b);
-    if (ia < 0 || ib < 0) continue;  // the scene loader reports unknown names
-    disabled[ia * robot.numLinks() + ib] = disabled[ib * robot.numLinks() + ia] = 1;
-  }
+  // The scene's standing entries; self-collision pairs it ignores are never
+  // checked (a query's matrix cannot bring them back).
+  w.acm = AllowedCollisions::fromScene(scene);
   for (std::size_t x = 0; x < w.link_bodies.size(); ++x) {
     for (std::size_t y = x + 1; y < w.link_bodies.size(); ++y) {
       const int a = w.link_bodies[x], b = w.link_bodies[y];
-      if (robot.adjacent(a, b) || disabled[a * robot.numLinks() + b]) continue;
+      if (AllowedCollisions::ignored(w.acm.get({BodyRef::Kind::RobotLink, a},
+                                               {BodyRef::Kind::RobotLink, b})))
+        continue;
       w.self_pairs.emplace_back(a, b);
     }
   }
-
-  std::vector<char> gripper(robot.numLinks(), 0);
-  for (const auto& name : scene.robot.gripper_links) {
-    const int i = robot.linkIndex(name);
-    if (i >= 0) gripper[i] = 1;
-  }
-  for (int i : w.link_bodies) {
-    if (!gripper[i]) w.held_links.push_back(i);
-  }
+  // Exact pieces for depths: the hull of each link shape, each object's solid.
+  w.link_solids.resize(robot.numLinks());
+  for (int i = 0; i < robot.numLinks(); ++i)
+    for (const Shape& shape : robot.link(i).collision) {
+      const TriangleMesh hull = convexHull(shape.toMesh());
+      if (!hull.empty()) w.link_solids[i].parts.push_back(makePart(hull));
+    }
+  w.movable_solids.reserve(scene.movables.size());
+  for (const auto& m : scene.movables) w.movable_solids.push_back(solidOf(m.mesh));
+  w.static_solids.resize(scene.statics.size());
   w.X_WL.reserve(robot.numLinks());
 }
 
@@ -824,6 +960,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   if (query.held >= 0) checkMovable(*w.scene, query.held, "robotInCollision (held)");
   if (static_cast<int>(X_WL.size()) != w.scene->robot_model.numLinks())
     throw std::invalid_argument("CollisionWorld::robotInCollision: expected one pose per link");
+  const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
   // The links' boxes and their union: a movable far from the union is far
   // from every link.
   fcl::AABBd robot_box;  // starts empty
@@ -834,53 +971,54 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   }
 
   Impl::Query state{report, query.all_contacts};
-  const auto linkRef = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
-  const auto movableRef = [](int i) { return BodyRef{BodyRef::Kind::Movable, i}; };
+  const auto linkProbe = [&](int i) {
+    return Impl::Probe{w.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
+  };
+  const auto movableProbe = [&](int m) {
+    return Impl::Probe{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
+                       &w.poses[m]};
+  };
 
   if (query.statics) {
     for (int i : w.link_bodies) {
-      if (w.linkAgainstStatics(i, linkRef(i), state)) return true;
+      if (w.linkAgainstStatics(linkProbe(i), acm, state)) return true;
     }
   }
 
   for (int m : query.movables) {
     // The held object's stored pose is meaningless while it is carried.
     if (m == query.held || !w.movables[m]) continue;
-    const Body& obj = *w.movables[m];
-    if (!aabbNear(robot_box, obj.box(), w.padding)) continue;
-    const bool exempt = std::find(query.gripper_exempt.begin(), query.gripper_exempt.end(), m) !=
-                        query.gripper_exempt.end();
-    for (int i : exempt ? w.held_links : w.link_bodies) {
-      if (w.pairNearAndCollides(*w.links[i], obj) && state.record(linkRef(i), movableRef(m))) {
+    if (!aabbNear(robot_box, w.movables[m]->box(), w.padding)) continue;
+    const Impl::Probe obj = movableProbe(m);
+    for (int i : w.link_bodies) {
+      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, obj.ref), linkProbe(i), obj, state))
         return true;
-      }
     }
   }
 
   if (query.self) {
     for (const auto& [a, b] : w.self_pairs) {
-      if (w.pairNearAndCollides(*w.links[a], *w.links[b]) && state.record(linkRef(a), linkRef(b))) {
+      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, a}, {BodyRef::Kind::RobotLink, b}),
+                     linkProbe(a), linkProbe(b), state))
         return true;
-      }
     }
   }
 
   if (query.held >= 0 && w.probes[query.held]) {
     const int h = query.held;
     Body& held = *w.probes[h];
-    held.setPose(X_WL[w.scene->robot_model.endEffector()] * query.X_EO);
-    if (query.statics && w.againstStatics(held, movableRef(h), state)) return true;
+    const Pose X_WH = X_WL[w.scene->robot_model.endEffector()] * query.X_EO;
+    held.setPose(X_WH);
+    const Impl::Probe hp{&held, {BodyRef::Kind::Movable, h}, &w.movable_solids[h], &X_WH};
+    if (query.statics && w.againstStatics(hp, acm, state)) return true;
     for (int m : query.movables) {
       if (m == h || !w.movables[m]) continue;
-      if (w.pairNearAndCollides(held, *w.movables[m]) &&
-          state.record(movableRef(h), movableRef(m))) {
-        return true;
-      }
+      const Impl::Probe obj = movableProbe(m);
+      if (w.testPair(acm.get(hp.ref, obj.ref), hp, obj, state)) return true;
     }
-    for (int i : w.held_links) {
-      if (w.pairNearAndCollides(*w.links[i], held) && state.record(linkRef(i), movableRef(h))) {
+    for (int i : w.link_bodies) {
+      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, hp.ref), linkProbe(i), hp, state))
         return true;
-      }
     }
   }
   return state.hit;
@@ -893,20 +1031,47 @@ bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const Obje
   checkMovable(*w.scene, movable, "objectInCollision");
   for (int m : query.movables) checkMovable(*w.scene, m, "objectInCollision");
   if (!w.probes[movable]) return false;
+  const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
 
   Body& probe = *w.probes[movable];
   probe.setPose(X_WO);
-  const BodyRef self{BodyRef::Kind::Movable, movable};
+  const Impl::Probe self{&probe, {BodyRef::Kind::Movable, movable}, &w.movable_solids[movable], &X_WO};
   Impl::Query state{report, query.all_contacts};
-  if (query.statics && w.againstStatics(probe, self, state)) return true;
+  if (query.statics && w.againstStatics(self, acm, state)) return true;
   for (int m : query.movables) {
     if (m == movable || !w.movables[m]) continue;
-    if (w.pairNearAndCollides(probe, *w.movables[m]) &&
-        state.record(self, BodyRef{BodyRef::Kind::Movable, m})) {
-      return true;
-    }
+    const Impl::Probe obj{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
+                          &w.poses[m]};
+    if (w.testPair(acm.get(self.ref, obj.ref), self, obj, state)) return true;
   }
   return state.hit;
+}
+
+const AllowedCollisions& CollisionWorld::allowed() const { return impl_->acm; }
+
+double CollisionWorld::overlapDepth(const BodyRef& a, const BodyRef& b, const std::vector<Pose>& X_WL,
+                                    int held, const Pose& X_EO) const {
+  const Impl& w = *impl_;
+  const int ee = w.scene->robot_model.endEffector();
+  const auto pose = [&](const BodyRef& r) -> Pose {
+    switch (r.kind) {
+      case BodyRef::Kind::RobotLink:
+        if (r.index < 0 || r.index >= static_cast<int>(X_WL.size()))
+          throw std::out_of_range("CollisionWorld::overlapDepth: link index out of range");
+        return X_WL[r.index];
+      case BodyRef::Kind::Static:
+        if (r.index < 0 || r.index >= static_cast<int>(w.scene->statics.size()))
+          throw std::out_of_range("CollisionWorld::overlapDepth: static index out of range");
+        return w.scene->statics[r.index].X_WO;
+      case BodyRef::Kind::Movable:
+        checkMovable(*w.scene, r.index, "overlapDepth");
+        if (r.index == held) return X_WL.at(ee) * X_EO;
+        return w.poses[r.index];
+    }
+    return Pose::Identity();
+  };
+  const Pose X_A = pose(a), X_B = pose(b);
+  return solidsOverlap(w.solidOf(a), X_A, w.solidOf(b), X_B);
 }
 
 std::string CollisionWorld::describe(const BodyRef& body) const {
@@ -933,9 +1098,18 @@ std::string CollisionWorld::describe(const BodyRef& body) const {
 std::string CollisionWorld::describe(const CollisionReport& report) const {
   if (report.pairs.empty()) return "no collision";
   std::string out;
-  for (const auto& [a, b] : report.pairs) {
+  for (std::size_t i = 0; i < report.pairs.size(); ++i) {
     if (!out.empty()) out += ", ";
-    out += describe(a) + " vs " + describe(b);
+    out += describe(report.pairs[i].first) + " vs " + describe(report.pairs[i].second);
+    const double d = i < report.depths.size() ? report.depths[i]
+                                               : std::numeric_limits<double>::quiet_NaN();
+    if (std::isinf(d)) {
+      out += " (one inside the other)";
+    } else if (!std::isnan(d)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (overlap %.1f mm)", d * 1000.0);
+      out += buf;
+    }
   }
   return out;
 }

@@ -87,6 +87,8 @@ std::string planToJson(const Plan& plan, const PlanWriteOptions& options) {
     for (const auto& q : s.path) path.push_back(configToJson(q));
     js["path"] = std::move(path);
     if (s.op == PlanStep::Op::Manipulate) js["final_pose"] = poseToJson(s.final_pose);
+    if (s.op == PlanStep::Op::Navigate && s.retreat_to >= 0) js["retreat_to"] = s.retreat_to;
+    if (s.op == PlanStep::Op::Navigate && s.approach_from >= 0) js["approach_from"] = s.approach_from;
     steps.push_back(std::move(js));
   }
   j["steps"] = std::move(steps);
@@ -147,6 +149,19 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     if (!path.is_array() || path.empty()) r.fail(p + ".path", "expected a non-empty array of waypoints");
     for (size_t k = 0; k < path.size(); ++k)
       s.path.push_back(r.vector(path[k], p + ".path[" + std::to_string(k) + "]", dof));
+    // The optional indices of the straight approach and retreat (navigate only).
+    for (const auto& [key, field] : {std::pair<const char*, int*>{"approach_from", &s.approach_from},
+                                     {"retreat_to", &s.retreat_to}}) {
+      auto it = steps[i].find(key);
+      if (it == steps[i].end()) continue;
+      const std::string kp = p + "." + key;
+      if (s.op != PlanStep::Op::Navigate) r.fail(kp, "only a navigate step has one");
+      const double k = r.number(*it, kp);
+      if (k < 0 || k != std::floor(k) || k >= static_cast<double>(s.path.size()))
+        r.fail(kp, "expected a waypoint index of the step's path (0.." +
+                       std::to_string(s.path.size() - 1) + ")");
+      *field = static_cast<int>(k);
+    }
     plan.steps.push_back(std::move(s));
   }
   if (auto it = j.find("objects_moved"); it != j.end() && it->is_array()) {

@@ -41,13 +41,34 @@ class ScopedTimer {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
-// An object the gripper may touch while the end effector is within the
-// approach length of one grasp pose (DESIGN.md "Validity").
-struct TouchAllowance {
-  int object = -1;
-  Pose X_WO = Pose::Identity();
-  std::vector<Pose> X_WG;  // grasp poses of the end effector near which touching is allowed
+// While alive, the entries of `links` with `other` in `acm` are `value`;
+// then they are what they were.
+class ScopedEntries {
+ public:
+  ScopedEntries(AllowedCollisions& acm, const std::vector<int>& links, int movable, float value)
+      : acm_(acm), links_(links), other_{BodyRef::Kind::Movable, movable} {
+    if (movable < 0) return;
+    for (int l : links_) saved_.push_back(acm_.get({BodyRef::Kind::RobotLink, l}, other_));
+    acm_.setLinks(links_, other_, value);
+  }
+  ~ScopedEntries() {
+    for (std::size_t i = 0; i < saved_.size(); ++i)
+      acm_.set({BodyRef::Kind::RobotLink, links_[i]}, other_, saved_[i]);
+  }
+  ScopedEntries(const ScopedEntries&) = delete;
+  ScopedEntries& operator=(const ScopedEntries&) = delete;
+
+ private:
+  AllowedCollisions& acm_;
+  const std::vector<int>& links_;
+  BodyRef other_;
+  std::vector<float> saved_;
 };
+
+std::vector<int> withObject(std::vector<int> v, int x) {
+  if (x >= 0 && std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+  return v;
+}
 
 // The planner's world: primitives inflated by the padding (boolean checks),
 // each link tested only against the statics it can reach.
@@ -77,7 +98,9 @@ class Search {
         ik_(makeIkSolver(scene.robot_model, ikOptions(scene.robot_model))),
         retraction_solver_(scene.robot_model, retractionOptions()),
         rng_(options.seed),
-        sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}) {
+        sweeper_(scene.robot_model, artifacts.links, SweepOptions{options.sweep_inflation, 64}),
+        acm_(world_.allowed()),
+        gripper_(gripperLinks(scene)) {
     if (artifacts.objects.size() != scene.movables.size() ||
         artifacts.links.size() != static_cast<size_t>(robot_.numLinks()))
       throw InputError(scene.file.string(), "cache does not match the scene (object or link count)");
@@ -115,26 +138,43 @@ class Search {
   bool timeUp() const { return Clock::now() >= deadline_; }
 
   // --- validity -----------------------------------------------------------
-  bool touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) const;
-  bool navValid(const Config& q, const std::vector<int>& obstacles,
-                const std::vector<TouchAllowance>& touch) {
-    return navValid(q, obstacles, touch.data(), touch.size());
-  }
-  bool navValid(const Config& q, const std::vector<int>& obstacles, const TouchAllowance& touch) {
-    return navValid(q, obstacles, &touch, 1);
-  }
-  bool navValid(const Config& q, const std::vector<int>& obstacles, const TouchAllowance* touch,
-                std::size_t num_touch);
+  // The robot at q among the statics, itself and `obstacles` (movables at
+  // their current poses), everything kept the padding apart except what
+  // acm_ allows at the moment (a carry, a grasp approach).
+  bool navValid(const Config& q, const std::vector<int>& obstacles);
   // query_ reset for a new check, keeping the capacity of its vectors.
   RobotQuery& freshQuery(const std::vector<int>& obstacles);
   bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
   Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
 
+  // --- straight approach and retreat ------------------------------------------
+  // The straight approach to grasp pose X_WG, reached at q_g: waypoints from
+  // the pre-grasp (end effector approach_length back along the approach
+  // axis, same orientation) to q_g, the end effector within kLineTolerance
+  // of the line between them too (interpolation checked). Empty when IK
+  // along the line fails.
+  std::vector<Config> straightApproach(const Config& q_g, const Pose& X_WG) const;
+  // Every state of `line` valid among `obstacles` with the gripper allowed to
+  // touch `object` (exact geometry, no overlap) and its pre-grasp end valid
+  // with no allowance at all (the RRT's end there).
+  bool approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
+                     int object, bool pre_grasp_first);
+  // The end effector's distance from the approach line of X_WG (lateral and
+  // rotation), and how far back along it.
+  struct LineOffset {
+    double along = 0, lateral = 0, rotation = 0;
+  };
+  LineOffset lineOffset(const Config& q, const Pose& X_WG) const;
+
   // --- RSC -----------------------------------------------------------------
   struct Grasped {
     Config q;
     int grasp = -1;
-    std::vector<Config> path;  // from the robot's start (the candidate first Navigate)
+    // From the robot's start (the candidate first Navigate): the RRT path to
+    // the pre-grasp, then the straight approach from approach_from on.
+    std::vector<Config> path;
+    int approach_from = 0;
+    std::vector<Config> approach;  // pre-grasp -> q
   };
   std::optional<Grasped> planGrasp(int oc, const std::vector<int>& fut);
   // PlanGrasp failures of this sampling round, as (object, FUT). More
@@ -147,14 +187,16 @@ class Search {
     Config q;
     Pose X_WO;
     int candidate = -1;  // index into the object's placements, -1 for the goal pose
+    std::vector<Config> retreat;  // q -> post-release (with_retreat only)
   };
   std::vector<PlacementGoal> findPlacements(int oc, int grasp, const Config& r_t,
-                                            const std::vector<int>& fut);
+                                            const std::vector<int>& fut, bool with_retreat);
   std::vector<int> identifyBlocking(const std::vector<Config>& path, int held, const Pose& X_EO,
                                     const std::vector<int>& exclude);
+  // next_approach: the straight approach of the object moved after O_c
+  // (pre-grasp -> grasp), null for the goal object.
   bool node(int oc, const std::vector<int>& past, const std::vector<int>& fut,
-            const std::optional<Config>& r_next, int next_object, int next_grasp,
-            std::vector<PlanStep>& out);
+            const std::vector<Config>* next_approach, std::vector<PlanStep>& out);
 
   MotionResult plan(const Config& start, const std::vector<Config>& goals,
                     const std::function<bool(const Config&)>& valid, bool held, double& t_acc,
@@ -193,6 +235,10 @@ class Search {
   std::vector<int> query_mesh_;
   std::vector<Pose> X_WL_;  // forward-kinematics scratch
   RobotQuery query_;        // query scratch (keeps its vectors' capacity)
+  // What may touch what now: the scene's entries, changed while a carry or a
+  // grasp approach is checked (ScopedEntries).
+  AllowedCollisions acm_;
+  std::vector<int> gripper_;  // robot.gripper_links
   std::vector<std::vector<int>> penalty_;  // per object, per placement candidate
   std::vector<std::pair<int, std::vector<int>>> grasp_failures_;  // this round's
   Config lower_, upper_;
@@ -221,37 +267,106 @@ void Search::computeWeights() {
           heldObjectLever(robot_, art_.objects[i].hull.transformed(g.inverse())));
 }
 
-bool Search::touchAllowed(const Eigen::Vector3d& p_WE, const TouchAllowance& t) const {
-  for (const Pose& X_WG : t.X_WG)
-    if ((X_WG.translation() - p_WE).norm() <= scene_.robot.approach_length) return true;
-  return false;
-}
-
 RobotQuery& Search::freshQuery(const std::vector<int>& obstacles) {
-  // Every field back to its default, the two vectors' buffers kept.
+  // Every field back to its default, the movables' buffer kept.
   std::vector<int> movables = std::move(query_.movables);
-  std::vector<int> exempt = std::move(query_.gripper_exempt);
   query_ = RobotQuery();
   movables.assign(obstacles.begin(), obstacles.end());
-  exempt.clear();
   query_.movables = std::move(movables);
-  query_.gripper_exempt = std::move(exempt);
+  query_.allowed = &acm_;
   return query_;
 }
 
-bool Search::navValid(const Config& q, const std::vector<int>& obstacles,
-                      const TouchAllowance* touch, std::size_t num_touch) {
+bool Search::navValid(const Config& q, const std::vector<int>& obstacles) {
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
-  const Eigen::Vector3d p_WE = X_WL_[robot_.endEffector()].translation();
-  RobotQuery& rq = freshQuery(obstacles);
-  for (std::size_t i = 0; i < num_touch; ++i) {
-    const TouchAllowance& t = touch[i];
-    if (!contains(rq.movables, t.object)) rq.movables.push_back(t.object);
-    // Near its grasp the gripper may touch the object; the other links may not.
-    if (touchAllowed(p_WE, t)) rq.gripper_exempt.push_back(t.object);
+  return !world_.robotInCollision(X_WL_, freshQuery(obstacles));
+}
+
+// The end effector may stray this far (metres) from the approach line.
+constexpr double kLineTolerance = 1e-3;
+// Waypoints of a straight line at most this far apart (metres) before the
+// interpolation check subdivides.
+constexpr double kLineStep = 0.01;
+
+Search::LineOffset Search::lineOffset(const Config& q, const Pose& X_WG) const {
+  const Pose X_GE = X_WG.inverse() * robot_.endEffectorPose(q);
+  const Eigen::Vector3d& a = scene_.robot.approach_axis;
+  LineOffset o;
+  o.along = -X_GE.translation().dot(a);
+  o.lateral = (X_GE.translation() + o.along * a).norm();
+  o.rotation = rotationDistance(X_GE.linear(), Eigen::Matrix3d::Identity());
+  return o;
+}
+
+std::vector<Config> Search::straightApproach(const Config& q_g, const Pose& X_WG) const {
+  const double length = scene_.robot.approach_length;
+  const Eigen::Vector3d& axis = scene_.robot.approach_axis;
+  const auto target = [&](double t) {
+    Pose X = X_WG;
+    X.translation() -= t * (X_WG.linear() * axis);
+    return X;
+  };
+  const auto onLine = [&](const Config& q) {
+    const LineOffset o = lineOffset(q, X_WG);
+    return o.lateral <= 0.5 * kLineTolerance && o.rotation <= 1e-3 &&
+           o.along >= -0.5 * kLineTolerance && o.along <= length + 0.5 * kLineTolerance;
+  };
+  // From the grasp backwards, each step a short descent from the last one.
+  const int n = std::max(1, static_cast<int>(std::ceil(length / kLineStep)));
+  std::vector<Config> back{q_g};
+  std::vector<double> ts{0.0};
+  for (int k = 1; k <= n; ++k) {
+    const double t = length * k / n;
+    auto q = retraction_solver_.descend(target(t), back.back());
+    if (!q || !robot_.withinLimits(*q, 1e-9)) return {};
+    back.push_back(*q);
+    ts.push_back(t);
   }
-  return !world_.robotInCollision(X_WL_, rq);
+  // Interpolation between waypoints must stay on the line too: subdivide
+  // where a midpoint strays (a few times at most), else give up.
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<Config> refined{back.front()};
+    std::vector<double> rts{ts.front()};
+    bool all_ok = true;
+    for (std::size_t i = 1; i < back.size(); ++i) {
+      bool ok = true;
+      for (double f : {0.25, 0.5, 0.75}) ok = ok && onLine(back[i - 1] + f * (back[i] - back[i - 1]));
+      if (!ok) {
+        all_ok = false;
+        const double tm = 0.5 * (ts[i - 1] + ts[i]);
+        auto q = retraction_solver_.descend(target(tm), back[i - 1]);
+        if (!q || !robot_.withinLimits(*q, 1e-9)) return {};
+        refined.push_back(*q);
+        rts.push_back(tm);
+      }
+      refined.push_back(back[i]);
+      rts.push_back(ts[i]);
+    }
+    back = std::move(refined);
+    ts = std::move(rts);
+    if (all_ok) {
+      std::reverse(back.begin(), back.end());
+      return back;
+    }
+  }
+  return {};
+}
+
+bool Search::approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
+                           int object, bool pre_grasp_first) {
+  if (line.empty()) return false;
+  const std::vector<int> with = withObject(obstacles, object);
+  // The pre-grasp end: where the RRT arrives, nothing allowed.
+  const Config& free_end = pre_grasp_first ? line.front() : line.back();
+  if (!navValid(free_end, with)) return false;
+  ScopedEntries touch(acm_, gripper_, object, 0.0f);
+  auto valid = [&](const Config& q) { return navValid(q, with); };
+  for (const Config& q : line)
+    if (!valid(q)) return false;
+  return firstInvalidSegment(line, valid,
+                             opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
+                             &weights_) < 0;
 }
 
 Pose Search::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
@@ -266,7 +381,7 @@ bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
   RobotQuery& rq = freshQuery(obstacles);
-  rq.held = held;
+  rq.held = held;  // the caller allows the carry (acm_)
   // A constrained object does not rest on a support: checked where it is.
   rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
   return !world_.robotInCollision(X_WL_, rq);
@@ -361,63 +476,59 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
         oa.initial_grasp_clear[g])
       clear.push_back(g);
   std::shuffle(clear.begin(), clear.end(), rng_);
-  TouchAllowance touch{oc, obj.X_WO, {}};
-  for (int g : clear) touch.X_WG.push_back(obj.X_WO * obj.grasps[g]);
-  std::vector<Config> goals;
-  std::vector<int> goal_grasp;
+  // Goals are pre-grasp configurations whose straight approach is valid.
+  struct Candidate {
+    int grasp;
+    std::vector<Config> approach;  // pre-grasp -> grasp
+  };
+  std::vector<Candidate> candidates;
   for (int g : clear) {
     const Pose X_WG = obj.X_WO * obj.grasps[g];
-    const TouchAllowance single{oc, obj.X_WO, {X_WG}};
     for (const Config& q : ik_->solveAll(X_WG, scene_.robot.start, rng_, opt_.ik_solutions)) {
-      if (!navValid(q, fut, single)) continue;
-      goals.push_back(q);
-      goal_grasp.push_back(g);
-      if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
+      std::vector<Config> line = straightApproach(q, X_WG);
+      if (!approachValid(line, fut, oc, true)) continue;
+      candidates.push_back({g, std::move(line)});
+      if (static_cast<int>(candidates.size()) >= opt_.max_grasp_goals) break;
     }
-    if (static_cast<int>(goals.size()) >= opt_.max_grasp_goals) break;
+    if (static_cast<int>(candidates.size()) >= opt_.max_grasp_goals) break;
   }
-  if (goals.empty()) {
+  if (candidates.empty()) {
     rememberGraspFailure(oc, fut);
     return std::nullopt;
   }
   double t_rrt_grasp = 0.0;  // already inside this function's timer
   // The path from the start is the candidate first Navigate: first around
   // every movable (then nothing needs moving for it), then around O_FUT.
+  // The RRT ends at the pre-grasp, where the gripper touches nothing.
   for (const Obstacles& set : obstacleSets(fut, oc)) {
-    // The goals are valid among O_FUT already; a free path needs them valid
-    // among all the movables.
+    // The approaches are valid among O_FUT already; a free path needs them
+    // valid among all the movables.
     std::vector<Config> goals_k;
-    std::vector<int> grasps_k;
-    for (std::size_t i = 0; i < goals.size(); ++i) {
-      const TouchAllowance single{oc, obj.X_WO, {obj.X_WO * obj.grasps[goal_grasp[i]]}};
-      if (!set.free || navValid(goals[i], set.movables, single)) {
-        goals_k.push_back(goals[i]);
-        grasps_k.push_back(goal_grasp[i]);
+    std::vector<const Candidate*> cand_k;
+    for (const Candidate& c : candidates) {
+      if (!set.free || approachValid(c.approach, set.movables, oc, true)) {
+        goals_k.push_back(c.approach.front());
+        cand_k.push_back(&c);
       }
     }
     if (goals_k.empty()) continue;
-    auto valid = [&](const Config& q) { return navValid(q, set.movables, touch); };
+    const std::vector<int> obstacles = withObject(set.movables, oc);
+    auto valid = [&](const Config& q) { return navValid(q, obstacles); };
     MotionResult r =
         plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, set.max_iterations);
-    if (!r.solved) continue;
-    const int g = grasps_k[r.goal_index];
-    // Touching is allowed only near the grasp actually used: re-check with it.
-    const TouchAllowance used{oc, obj.X_WO, {obj.X_WO * obj.grasps[g]}};
-    auto valid_used = [&](const Config& q) { return navValid(q, set.movables, used); };
-    if (firstInvalidSegment(r.path, valid_used,
-                            opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                            &weights_) < 0)
-      return Grasped{r.path.back(), g, std::move(r.path)};
-    // The path touched the object near another grasp (rounding a corner of a
-    // box from one face to the next, say): plan again for this grasp alone,
-    // with only its allowance.
-    std::vector<Config> goals_g;
-    for (std::size_t i = 0; i < goals_k.size(); ++i)
-      if (grasps_k[i] == g) goals_g.push_back(goals_k[i]);
-    MotionResult r_g =
-        plan(scene_.robot.start, goals_g, valid_used, false, t_rrt_grasp, {}, set.max_iterations);
-    if (r_g.solved) return Grasped{r_g.path.back(), g, std::move(r_g.path)};
-    if (!set.free) return std::nullopt;
+    if (!r.solved) {
+      if (!set.free) break;
+      continue;
+    }
+    const Candidate& c = *cand_k[r.goal_index];
+    Grasped out;
+    out.q = c.approach.back();
+    out.grasp = c.grasp;
+    out.path = std::move(r.path);
+    out.approach_from = static_cast<int>(out.path.size()) - 1;
+    out.path.insert(out.path.end(), c.approach.begin() + 1, c.approach.end());
+    out.approach = c.approach;
+    return out;
   }
   rememberGraspFailure(oc, fut);
   return std::nullopt;
@@ -436,7 +547,8 @@ void Search::rememberGraspFailure(int oc, const std::vector<int>& fut) {
 }
 
 std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, const Config& r_t,
-                                                          const std::vector<int>& fut) {
+                                                          const std::vector<int>& fut,
+                                                          bool with_retreat) {
   ScopedTimer timer(stats_.t_place);
   const MovableObject& obj = scene_.movables[oc];
   const ObjectArtifacts& oa = art_.objects[oc];
@@ -453,13 +565,20 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
     if (cv_.intersects(query_mesh_[oc], X_WO, opt_.padding)) return;
     if (world_.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
-    const TouchAllowance touch{oc, X_WO, {X_WG}};
     world_.setObjectPose(oc, X_WO);
     for (const Config& q : ik_->solveAll(X_WG, r_t, rng_, opt_.ik_solutions)) {
-      if (navValid(q, fut, touch)) {
-        out.push_back({q, X_WO, candidate});
-        break;
+      std::vector<Config> retreat;
+      if (with_retreat) {
+        // The release ends with the straight retreat (the approach backwards).
+        retreat = straightApproach(q, X_WG);
+        std::reverse(retreat.begin(), retreat.end());
+        if (!approachValid(retreat, fut, oc, false)) continue;
+      } else {
+        ScopedEntries touch(acm_, gripper_, oc, 0.0f);
+        if (!navValid(q, withObject(fut, oc))) continue;
       }
+      out.push_back({q, X_WO, candidate, std::move(retreat)});
+      break;
     }
     world_.setObjectPose(oc, obj.X_WO);
   };
@@ -498,6 +617,7 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
     rq.statics = false;
     rq.self = false;
     rq.all_contacts = true;
+    rq.allowed = &acm_;
     for (int c : candidates)
       if (!contains(found, c)) rq.movables.push_back(c);
     if (rq.movables.empty()) break;
@@ -526,8 +646,7 @@ std::vector<int> Search::identifyBlocking(const std::vector<Config>& path, int h
 }
 
 bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& fut,
-                  const std::optional<Config>& r_next, int next_object, int next_grasp,
-                  std::vector<PlanStep>& out) {
+                  const std::vector<Config>* next_approach, std::vector<PlanStep>& out) {
   if (timeUp()) return false;
   if (opt_.max_nodes_per_round > 0 && nodes_this_round_ >= opt_.max_nodes_per_round) {
     ++counters_.node_limit;
@@ -556,7 +675,8 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   const Pose X_EO = obj.grasps[grasp].inverse();
 
   // Line 2: FindPlacements.
-  const std::vector<PlacementGoal> placements = findPlacements(oc, grasp, r_t, fut);
+  const std::vector<PlacementGoal> placements =
+      findPlacements(oc, grasp, r_t, fut, next_approach != nullptr);
   if (placements.empty()) {
     ++counters_.place_fail;
     return false;
@@ -566,14 +686,17 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   std::vector<Config> goals;
   for (const auto& p : placements) goals.push_back(p.q);
   MotionResult m;
-  for (const Obstacles& set : obstacleSets(fut, oc)) {
-    auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables); };
-    double t_unused = 0;
-    m = plan(r_t, goals, manip_valid, true, t_unused,
-             obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
-             set.max_iterations);
-    stats_.t_M += t_unused;
-    if (m.solved) break;
+  {
+    ScopedEntries carry(acm_, gripper_, oc, AllowedCollisions::kIgnored);
+    for (const Obstacles& set : obstacleSets(fut, oc)) {
+      auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables); };
+      double t_unused = 0;
+      m = plan(r_t, goals, manip_valid, true, t_unused,
+               obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
+               set.max_iterations);
+      stats_.t_M += t_unused;
+      if (m.solved) break;
+    }
   }
   if (!m.solved) {
     ++counters_.manip_fail;
@@ -582,25 +705,24 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     return false;
   }
   const PlacementGoal& placed = placements[m.goal_index];
-  const Config& r_t1 = m.path.back();
 
   // Line 4-5: O_FUT gets O_c; PlanNavigation to the next object's grasp.
   std::vector<int> fut2 = fut;
   fut2.push_back(oc);
+  // The Navigate: the straight retreat from the placement, an RRT path from
+  // its end to the next object's pre-grasp, and that object's straight
+  // approach.
   std::vector<Config> nav_path;
-  if (r_next) {
+  int nav_retreat_to = -1, nav_approach_from = -1;
+  if (next_approach) {
     world_.setObjectPose(oc, placed.X_WO);
-    std::vector<TouchAllowance> touch = {
-        {oc, placed.X_WO, {placed.X_WO * obj.grasps[grasp]}}};
-    if (next_object >= 0) {
-      const MovableObject& nx = scene_.movables[next_object];
-      touch.push_back({next_object, nx.X_WO, {nx.X_WO * nx.grasps[next_grasp]}});
-    }
+    const Config& from = placed.retreat.back();
     MotionResult n;
     for (const Obstacles& set : obstacleSets(fut2, -1)) {
-      auto nav_valid = [&](const Config& q) { return navValid(q, set.movables, touch); };
+      auto nav_valid = [&](const Config& q) { return navValid(q, set.movables); };
       double t_unused = 0;
-      n = plan(r_t1, {*r_next}, nav_valid, false, t_unused, {}, set.max_iterations);
+      n = plan(from, {next_approach->front()}, nav_valid, false, t_unused, {},
+               set.max_iterations);
       stats_.t_N += t_unused;
       if (n.solved) break;
     }
@@ -610,7 +732,11 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       if (placed.candidate >= 0) ++penalty_[oc][placed.candidate];
       return false;
     }
-    nav_path = std::move(n.path);
+    nav_path = placed.retreat;
+    nav_retreat_to = static_cast<int>(nav_path.size()) - 1;
+    nav_path.insert(nav_path.end(), n.path.begin() + 1, n.path.end());
+    nav_approach_from = static_cast<int>(nav_path.size()) - 1;
+    nav_path.insert(nav_path.end(), next_approach->begin() + 1, next_approach->end());
   }
 
   // Line 6: C_V gets the swept volumes of both paths.
@@ -640,7 +766,10 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
         blockers_seen_.push_back(scene_.movables[x].name);
       }
   };
-  addBlockers(identifyBlocking(m.path, oc, X_EO, fut2));
+  {
+    ScopedEntries carry(acm_, gripper_, oc, AllowedCollisions::kIgnored);
+    addBlockers(identifyBlocking(m.path, oc, X_EO, fut2));
+  }
   if (!nav_path.empty()) addBlockers(identifyBlocking(nav_path, -1, Pose::Identity(), fut2));
   addBlockers(oa.supports);
 
@@ -657,6 +786,8 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       PlanStep n;
       n.op = PlanStep::Op::Navigate;
       n.path = nav_path;
+      n.retreat_to = nav_retreat_to;
+      n.approach_from = nav_approach_from;
       mine.push_back(std::move(n));
     }
   }
@@ -669,6 +800,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       PlanStep n;
       n.op = PlanStep::Op::Navigate;
       n.path = grasped->path;
+      n.approach_from = grasped->approach_from;
       out.push_back(std::move(n));
       for (auto& s : mine) out.push_back(std::move(s));
       return true;
@@ -682,7 +814,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     for (int x : past2)
       if (x != op) rest.push_back(x);
     std::vector<PlanStep> before;
-    if (node(op, rest, fut2, r_t, oc, grasp, before)) {
+    if (node(op, rest, fut2, &grasped->approach, before)) {
       for (auto& s : before) out.push_back(std::move(s));
       for (auto& s : mine) out.push_back(std::move(s));
       return true;
@@ -711,7 +843,7 @@ RscResult Search::run() {
     grasp_failures_.clear();
     cv_.truncate(0);
     steps.clear();
-    solved = node(goal, {}, {}, std::nullopt, -1, -1, steps);
+    solved = node(goal, {}, {}, nullptr, steps);
   }
   stats_.t_total = secondsSince(t0);
   result.plan.stats = stats_;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "rsc/geometry/collision.h"
@@ -51,16 +54,26 @@ std::optional<double> heightAt(const UpwardTriangle& t, const Eigen::Vector2d& p
   return t.a.z() + u * (t.b.z() - t.a.z()) + v * (t.c.z() - t.a.z());
 }
 
+// A grasp whose straight approach (or retreat) the gripper may be on: there,
+// and only there, the gripper links may touch the object (overlap at most
+// ValidateOptions::contact_depth).
 struct Touch {
   int object = -1;
   Pose X_WG = Pose::Identity();
+  // Waypoint positions (segment + s) where the plan says the straight part
+  // is: at or after `from` for an approach, at or before `to` for a retreat;
+  // unbounded when the plan does not say.
+  double from = -std::numeric_limits<double>::infinity();
+  double to = std::numeric_limits<double>::infinity();
 };
 
 class Replay {
  public:
   Replay(const Scene& scene, const Plan& plan, const ValidateOptions& opt)
       : scene_(scene), plan_(plan), opt_(opt), robot_(scene.robot_model), world_(scene, 0.0),
-        upward_(upwardTriangles(scene, opt.support_normal_tolerance_deg)) {
+        upward_(upwardTriangles(scene, opt.support_normal_tolerance_deg)),
+        acm_(world_.allowed()),
+        gripper_(gripperLinks(scene)) {
     for (const auto& m : scene.movables) X_WO_.push_back(m.X_WO);
   }
 
@@ -75,9 +88,26 @@ class Replay {
   }
   bool checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
                   const Pose& X_EO, const std::vector<Touch>& touch);
+  // States checked between two waypoints at the resolution; -1 when that
+  // would exceed kMaxStatesPerSegment (a resolution too fine to check).
+  int stepsBetween(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    const double n = std::ceil((b - a).cwiseAbs().maxCoeff() / opt_.resolution);
+    if (!(n <= static_cast<double>(kMaxStatesPerSegment))) return -1;
+    return std::max(1, static_cast<int>(n));
+  }
+  std::string resolutionMessage() const {
+    std::ostringstream os;
+    os << "checking at resolution " << opt_.resolution << " would need more than "
+       << kMaxStatesPerSegment << " states on one segment";
+    return os.str();
+  }
+  static constexpr int kMaxStatesPerSegment = 1000000;
   bool checkPath(int step, const std::vector<Eigen::VectorXd>& path, int held, const Pose& X_EO,
                  const std::vector<Touch>& touch);
   bool checkConstraint(int step, int segment, double s, int obj, const Pose& X_WO);
+  // The parts a navigate step declares straight (approach_from, retreat_to)
+  // keep the end effector on the approach line of their grasp.
+  bool checkStraightParts(int step, const PlanStep& st, const std::vector<Touch>& touch);
   bool checkPlacement(int step, int obj, const Pose& X_WO);
 
   const Scene& scene_;
@@ -88,7 +118,24 @@ class Replay {
   std::vector<UpwardTriangle> upward_;
   std::vector<Pose> X_WO_;  // current object poses
   ValidationResult result_;
+  AllowedCollisions acm_;   // the scene's entries, changed per state
+  std::vector<int> gripper_;
+
+  // Is the end effector at q on the straight approach line of X_WG?
+  bool onApproachLine(const Pose& X_WE, const Pose& X_WG, double* lateral = nullptr) const;
 };
+
+bool Replay::onApproachLine(const Pose& X_WE, const Pose& X_WG, double* lateral) const {
+  const Pose X_GE = X_WG.inverse() * X_WE;
+  const Eigen::Vector3d& a = scene_.robot.approach_axis;
+  const double along = -X_GE.translation().dot(a);
+  const double off = (X_GE.translation() + along * a).norm();
+  if (lateral) *lateral = off;
+  const double tol = opt_.approach_line_tolerance;
+  return off <= tol && along >= -tol && along <= scene_.robot.approach_length + tol &&
+         rotationDistance(X_GE.linear(), Eigen::Matrix3d::Identity()) <=
+             opt_.approach_rotation_tolerance;
+}
 
 bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
                         const Pose& X_EO, const std::vector<Touch>& touch) {
@@ -104,28 +151,53 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
         return violation(step, segment, s, "joint-limit", os.str());
       }
   }
+  // What may touch what in this state: the held object is carried by the
+  // gripper; an object whose grasp the gripper is on the straight approach
+  // (or retreat) of may be touched by the gripper links, up to contact_depth.
+  const Pose X_WE = robot_.endEffectorPose(q);
+  const double pos = segment < 0 ? 0.0 : segment + s;
+  AllowedCollisions& acm = acm_;
+  std::vector<int> touched;
+  if (held >= 0) acm.allowCarry(gripper_, held);
+  for (const auto& t : touch) {
+    if (pos < t.from - 1e-12 || pos > t.to + 1e-12) continue;
+    if (!onApproachLine(X_WE, t.X_WG)) continue;
+    acm.allowApproach(gripper_, t.object, opt_.contact_depth);
+    touched.push_back(t.object);
+  }
   CollisionReport report;
   RobotQuery rq;
   rq.all_contacts = true;
-  for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m) {
-    if (m == held) continue;
-    bool touched = false;
-    for (const auto& t : touch) touched |= t.object == m;
-    if (!touched) rq.movables.push_back(m);
-  }
+  rq.allowed = &acm;
+  for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m)
+    if (m != held) rq.movables.push_back(m);
   // Robot vs statics and movables, without self-collision, to name the rule.
   rq.self = false;
   if (held >= 0) {
     rq.held = held;
     rq.X_EO = X_EO;
   }
-  if (world_.robotInCollision(q, rq, &report)) {
+  const bool hit = world_.robotInCollision(q, rq, &report);
+  if (held >= 0) acm.forbidGripper(gripper_, held);
+  for (int m : touched) acm.forbidGripper(gripper_, m);
+  if (hit) {
     bool held_involved = false;
-    for (const auto& [a, b] : report.pairs)
+    bool gripper_touch = false;
+    for (const auto& [a, b] : report.pairs) {
       held_involved |= (a.kind == BodyRef::Kind::Movable && a.index == held) ||
                        (b.kind == BodyRef::Kind::Movable && b.index == held);
+      for (int m : touched)
+        gripper_touch |= (b.kind == BodyRef::Kind::Movable && b.index == m);
+    }
+    std::string why = world_.describe(report);
+    if (gripper_touch) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " (on the straight approach or retreat the gripper may touch it by at most %.1f mm)",
+                    opt_.contact_depth * 1000.0);
+      why += buf;
+    }
     return violation(step, segment, s, held_involved ? "held-object-collision" : "collision",
-                     world_.describe(report) + " at q = " + fmtVec(q));
+                     why + " at q = " + fmtVec(q));
   }
   RobotQuery sq;
   sq.statics = false;
@@ -133,26 +205,6 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   sq.all_contacts = true;
   if (world_.robotInCollision(q, sq, &report))
     return violation(step, segment, s, "self-collision", world_.describe(report) + " at q = " + fmtVec(q));
-  const Eigen::Vector3d p_WE = robot_.endEffectorPose(q).translation();
-  for (const auto& t : touch) {
-    RobotQuery tq;
-    tq.statics = false;
-    tq.self = false;
-    tq.all_contacts = true;
-    const bool near = (t.X_WG.translation() - p_WE).norm() <= scene_.robot.approach_length;
-    if (near) {
-      tq.held = t.object;
-      tq.X_EO = robot_.endEffectorPose(q).inverse() * X_WO_[t.object];
-    } else {
-      tq.movables = {t.object};
-    }
-    if (world_.robotInCollision(q, tq, &report))
-      return violation(step, segment, s, "collision",
-                       world_.describe(report) + (near ? " (only gripper links may touch it here)"
-                                                       : " (the gripper is farther than the approach "
-                                                         "length from the grasp)") +
-                           " at q = " + fmtVec(q));
-  }
   if (held >= 0 && scene_.movables[held].motion)
     return checkConstraint(step, segment, s, held, robot_.endEffectorPose(q) * X_EO);
   return true;
@@ -163,10 +215,41 @@ bool Replay::checkPath(int step, const std::vector<Eigen::VectorXd>& path, int h
   if (path.size() == 1) return checkState(step, -1, 0.0, path[0], held, X_EO, touch);
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::VectorXd d = path[i + 1] - path[i];
-    const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / opt_.resolution)));
+    const int n = stepsBetween(path[i], path[i + 1]);
+    if (n < 0) return violation(step, static_cast<int>(i), 0, "resolution", resolutionMessage());
     for (int k = (i == 0 ? 0 : 1); k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
       if (!checkState(step, static_cast<int>(i), s, path[i] + d * s, held, X_EO, touch)) return false;
+    }
+  }
+  return true;
+}
+
+bool Replay::checkStraightParts(int step, const PlanStep& st, const std::vector<Touch>& touch) {
+  const int last = static_cast<int>(st.path.size()) - 1;
+  for (const Touch& t : touch) {
+    const bool approach = std::isfinite(t.from);
+    if (!approach && !std::isfinite(t.to)) continue;
+    const int first_wp = approach ? static_cast<int>(t.from) : 0;
+    const int last_wp = approach ? last : static_cast<int>(t.to);
+    for (int i = first_wp; i <= last_wp; ++i) {
+      const int n = i < last_wp ? stepsBetween(st.path[i], st.path[i + 1]) : 1;
+      if (n < 0) return violation(step, i, 0, "resolution", resolutionMessage());
+      for (int k = 0; k < n; ++k) {
+        if (i == last_wp && k > 0) break;
+        const double s = i < last_wp ? static_cast<double>(k) / n : 0.0;
+        const Eigen::VectorXd q = i < last_wp ? st.path[i] + (st.path[i + 1] - st.path[i]) * s
+                                              : st.path[i];
+        double lateral = 0;
+        if (onApproachLine(robot_.endEffectorPose(q), t.X_WG, &lateral)) continue;
+        std::ostringstream os;
+        os << "the " << (approach ? "approach to" : "retreat from") << " '"
+           << scene_.movables[t.object].name << "' is not straight: the end effector is "
+           << lateral * 1000.0 << " mm off the approach line (at most "
+           << opt_.approach_line_tolerance * 1000.0
+           << " mm), or turned, or beyond the approach length";
+        return violation(step, i, s, "approach", os.str());
+      }
     }
   }
   return true;
@@ -260,15 +343,20 @@ ValidationResult Replay::run() {
     prev_end = st.path.back();
     if (st.op == PlanStep::Op::Navigate) {
       std::vector<Touch> touch;
-      auto addTouch = [&](const PlanStep* m) {
+      // The object just released (retreat) and the one grasped next (approach).
+      auto addTouch = [&](const PlanStep* m, bool approach) {
         if (!m || m->op != PlanStep::Op::Manipulate) return;
         const int o = scene_.movableIndex(m->object);
         if (o < 0 || m->grasp < 0 || m->grasp >= static_cast<int>(scene_.movables[o].grasps.size()))
           return;
-        touch.push_back({o, X_WO_[o] * scene_.movables[o].grasps[m->grasp]});
+        Touch t{o, X_WO_[o] * scene_.movables[o].grasps[m->grasp]};
+        if (approach && st.approach_from >= 0) t.from = st.approach_from;
+        if (!approach && st.retreat_to >= 0) t.to = st.retreat_to;
+        touch.push_back(t);
       };
-      addTouch(i > 0 ? &plan_.steps[i - 1] : nullptr);
-      addTouch(i + 1 < plan_.steps.size() ? &plan_.steps[i + 1] : nullptr);
+      addTouch(i > 0 ? &plan_.steps[i - 1] : nullptr, false);
+      addTouch(i + 1 < plan_.steps.size() ? &plan_.steps[i + 1] : nullptr, true);
+      if (!checkStraightParts(step, st, touch)) return result_;
       if (!checkPath(step, st.path, -1, Pose::Identity(), touch)) return result_;
       continue;
     }

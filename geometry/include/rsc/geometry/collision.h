@@ -7,26 +7,13 @@
 
 #include <Eigen/Core>
 
+#include "rsc/geometry/allowed_collisions.h"
+#include "rsc/geometry/collision_types.h"
 #include "rsc/geometry/pose.h"
 
 namespace rsc {
 
 struct Scene;
-
-// A body in the world.
-struct BodyRef {
-  enum class Kind { RobotLink, Static, Movable };
-  Kind kind = Kind::Static;
-  int index = -1;  // link index, or index into Scene::statics / Scene::movables
-  bool operator==(const BodyRef& o) const { return kind == o.kind && index == o.index; }
-};
-
-struct CollisionReport {
-  // Colliding pairs found, each once: (link, static / movable / held object),
-  // (link, link) for self-collision, (held or queried object, static / movable).
-  std::vector<std::pair<BodyRef, BodyRef>> pairs;
-  void clear() { pairs.clear(); }
-};
 
 // What a robot-configuration query checks.
 struct RobotQuery {
@@ -36,13 +23,15 @@ struct RobotQuery {
   std::vector<int> movables;
   // A held object (index into Scene::movables, -1 for none) carried rigidly at
   // X_EO (object in end-effector frame). It is checked against statics, the
-  // listed movables and the robot links except the gripper links. Its current
+  // listed movables and the robot links, each pair as `allowed` says (a carry
+  // ignores the gripper links: AllowedCollisions::allowCarry). Its current
   // world pose is ignored.
   int held = -1;
   Pose X_EO = Pose::Identity();
-  // Movables of `movables` that the gripper links may touch (an object being
-  // grasped or just released): they are checked against the other links only.
-  std::vector<int> gripper_exempt;
+  // What may touch what in this query; null: the world's own (the scene's
+  // standing entries, CollisionWorld::allowed()). Not owned; must outlive
+  // the call.
+  const AllowedCollisions* allowed = nullptr;
   // Collect every colliding pair rather than stop at the first.
   bool all_contacts = false;
 };
@@ -51,6 +40,7 @@ struct ObjectQuery {
   bool statics = true;
   std::vector<int> movables;  // the object itself is always skipped
   bool all_contacts = false;
+  const AllowedCollisions* allowed = nullptr;  // as in RobotQuery
 };
 
 class CollisionWorld {
@@ -70,6 +60,20 @@ class CollisionWorld {
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
 
   const Scene& scene() const;
+
+  // The scene's standing allowed-collision entries (AllowedCollisions::
+  // fromScene), used by queries that name no matrix of their own.
+  const AllowedCollisions& allowed() const;
+
+  // How deeply two bodies overlap (metres, 0 when they do not; infinity when
+  // one lies inside the other's closed surface): the largest MPR penetration
+  // depth between their convex pieces (a link: the convex hull of each
+  // collision shape; an object: its convex parts, or its triangles when it is
+  // not a union of convex parts). Exact geometry, no padding. The robot at
+  // link poses X_WL; the held object, when one of the bodies is
+  // Movable `held`, at X_WL[end effector] * X_EO.
+  double overlapDepth(const BodyRef& a, const BodyRef& b, const std::vector<Pose>& X_WL,
+                      int held = -1, const Pose& X_EO = Pose::Identity()) const;
 
   void setPadding(double padding);
 

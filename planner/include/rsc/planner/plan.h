@@ -19,6 +19,12 @@ struct PlanStep {
   int grasp = -1;                     // Manipulate: index into the object's grasps
   std::vector<Eigen::VectorXd> path;  // joint-space waypoints, linear in between
   Pose final_pose = Pose::Identity(); // Manipulate: object pose at the end
+  // Navigate: index of the waypoint where the straight approach to the next
+  // grasp starts (it runs to the last waypoint), and of the waypoint where the
+  // straight retreat from the grasp just released ends (it runs from the
+  // first); -1 when the step has none. Optional in the file.
+  int approach_from = -1;
+  int retreat_to = -1;
 };
 
 // Seconds per component, the columns of the paper's Table I, plus counters.

@@ -28,6 +28,13 @@ struct ValidateOptions {
   // Goal pose match.
   double goal_position_tolerance = 1e-3;
   double goal_rotation_tolerance = 1e-2;
+  // The gripper links may overlap the object they approach or leave by at
+  // most this much (metres), and only on the straight approach: the end
+  // effector within approach_line_tolerance of the grasp's approach line,
+  // turned by at most approach_rotation_tolerance (radians).
+  double contact_depth = 0.002;
+  double approach_line_tolerance = 1e-3;
+  double approach_rotation_tolerance = 5e-3;
   // Constrained objects: largest deviation from the constraint (m / rad).
   double constraint_tolerance = 1e-3;
   // Stop at the first violation.

@@ -1,0 +1,96 @@
+#include "rsc/geometry/allowed_collisions.h"
+
+#include <stdexcept>
+
+#include "rsc/geometry/robot.h"
+#include "rsc/geometry/scene.h"
+
+namespace rsc {
+
+AllowedCollisions::AllowedCollisions(int num_links, int num_statics, int num_movables)
+    : num_links_(num_links),
+      num_statics_(num_statics),
+      num_movables_(num_movables),
+      n_(num_links + num_statics + num_movables),
+      values_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kForbidden) {}
+
+int AllowedCollisions::slot(const BodyRef& b) const {
+  int limit = 0, offset = 0;
+  switch (b.kind) {
+    case BodyRef::Kind::RobotLink:
+      limit = num_links_;
+      break;
+    case BodyRef::Kind::Static:
+      limit = num_statics_;
+      offset = num_links_;
+      break;
+    case BodyRef::Kind::Movable:
+      limit = num_movables_;
+      offset = num_links_ + num_statics_;
+      break;
+  }
+  if (b.index < 0 || b.index >= limit)
+    throw std::out_of_range("AllowedCollisions: body index " + std::to_string(b.index) +
+                            " out of range (" + std::to_string(limit) + " of its kind)");
+  return offset + b.index;
+}
+
+void AllowedCollisions::set(const BodyRef& a, const BodyRef& b, float max_depth) {
+  values_[index(a, b)] = max_depth;
+  values_[index(b, a)] = max_depth;
+}
+
+void AllowedCollisions::setLinks(const std::vector<int>& links, const BodyRef& other,
+                                 float max_depth) {
+  for (int l : links) set({BodyRef::Kind::RobotLink, l}, other, max_depth);
+}
+
+bool AllowedCollisions::ignoresAllStatics(int link) const {
+  for (int s = 0; s < num_statics_; ++s)
+    if (!ignored(get({BodyRef::Kind::RobotLink, link}, {BodyRef::Kind::Static, s}))) return false;
+  return true;
+}
+
+std::vector<int> gripperLinks(const Scene& scene) {
+  std::vector<int> out;
+  for (const auto& name : scene.robot.gripper_links) {
+    const int i = scene.robot_model.linkIndex(name);
+    if (i >= 0) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<int> linksFixedToWorld(const Scene& scene) {
+  const RobotModel& robot = scene.robot_model;
+  // Links are numbered so that every parent comes before its child.
+  std::vector<char> moves(robot.numLinks(), 0);
+  std::vector<char> planning(robot.numJoints(), 0);
+  for (int j : robot.planningJoints()) planning[j] = 1;
+  for (int j = 0; j < robot.numJoints(); ++j) {
+    const Joint& joint = robot.joint(j);
+    moves[joint.child_link] = moves[joint.parent_link] || planning[j];
+  }
+  std::vector<int> fixed;
+  for (int l = 0; l < robot.numLinks(); ++l)
+    if (!moves[l]) fixed.push_back(l);
+  return fixed;
+}
+
+AllowedCollisions AllowedCollisions::fromScene(const Scene& scene) {
+  const RobotModel& robot = scene.robot_model;
+  AllowedCollisions acm(robot.numLinks(), static_cast<int>(scene.statics.size()),
+                        static_cast<int>(scene.movables.size()));
+  const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
+  for (int a = 0; a < robot.numLinks(); ++a)
+    for (int b = a + 1; b < robot.numLinks(); ++b)
+      if (robot.adjacent(a, b)) acm.set(link(a), link(b), kIgnored);
+  for (const auto& [a, b] : scene.robot.disable_collisions) {
+    const int ia = robot.linkIndex(a), ib = robot.linkIndex(b);
+    if (ia >= 0 && ib >= 0) acm.set(link(ia), link(ib), kIgnored);  // the loader names unknown ones
+  }
+  for (int l : linksFixedToWorld(scene))
+    for (int s = 0; s < acm.numStatics(); ++s) acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
+  return acm;
+}
+
+}  // namespace rsc
