@@ -91,20 +91,18 @@ IPose exact(const Pose& X) {
   return p;
 }
 
-// The motion of a joint over its whole range, in the joint frame.
-IPose jointRange(const Joint& joint) {
+// The motion of a joint over the values [lo, hi] it takes, in the joint frame.
+IPose jointRange(const Joint& joint, double lo, double hi) {
   IPose m = exact(Pose::Identity());
   const Eigen::Vector3d& k = joint.axis;
   switch (joint.type) {
     case JointType::Fixed:
       break;
     case JointType::Prismatic:
-      for (int i = 0; i < 3; ++i) m.t[i] = point(k[i]) * Interval{joint.lower, joint.upper};
+      for (int i = 0; i < 3; ++i) m.t[i] = point(k[i]) * Interval{lo, hi};
       break;
     case JointType::Revolute:
     case JointType::Continuous: {
-      const double lo = joint.type == JointType::Continuous ? -kInf : joint.lower;
-      const double hi = joint.type == JointType::Continuous ? kInf : joint.upper;
       const Interval s = cosRange(lo - M_PI / 2, hi - M_PI / 2);
       const Interval c = cosRange(lo, hi);
       const Interval one_minus_c{1.0 - c.hi, 1.0 - c.lo};
@@ -130,7 +128,10 @@ std::vector<Eigen::AlignedBox3d> reachableBoxes(
   // Joint order is topological: every parent before its child.
   for (int j = 0; j < robot.numJoints(); ++j) {
     const Joint& joint = robot.joint(j);
-    X[joint.child_link] = compose(compose(X[joint.parent_link], exact(joint.X_PJ)), jointRange(joint));
+    // Off-chain joints at their fixed values, mimics over their master's range.
+    const auto [lo, hi] = robot.jointValueRange(j);
+    X[joint.child_link] =
+        compose(compose(X[joint.parent_link], exact(joint.X_PJ)), jointRange(joint, lo, hi));
   }
   std::vector<Eigen::AlignedBox3d> boxes(n);  // empty (null) boxes
   for (int l = 0; l < n && l < static_cast<int>(points_L.size()); ++l) {

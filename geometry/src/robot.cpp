@@ -2,6 +2,7 @@
 // geometric Jacobian, adjacency. URDF loading lives in robot_urdf.cpp.
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -91,9 +92,9 @@ void RobotModel::finalizeTopology() {
     group_adjacent_[b * num_groups_ + a] = 1;
   }
 
-  default_joint_value_.assign(joints_.size(), 0.0);
-  for (size_t j = 0; j < joints_.size(); ++j) {
-    default_joint_value_[j] = std::clamp(0.0, joints_[j].lower, joints_[j].upper);
+  // Values already set survive addFixedFrame, which only appends joints.
+  for (size_t j = off_chain_value_.size(); j < joints_.size(); ++j) {
+    off_chain_value_.push_back(std::clamp(0.0, joints_[j].lower, joints_[j].upper));
   }
 
   // Default end effector: follow the first child joint down to a leaf.
@@ -119,10 +120,82 @@ void RobotModel::setEndEffector(const std::string& link_name) {
   planning_joints_.clear();
   joint_to_q_.assign(joints_.size(), -1);
   for (int j : chain_joints_) {
-    if (joints_[j].type == JointType::Fixed) continue;
+    if (joints_[j].type == JointType::Fixed || joints_[j].mimic_joint >= 0) continue;
     joint_to_q_[j] = static_cast<int>(planning_joints_.size());
     planning_joints_.push_back(j);
   }
+  updateJointSources();
+}
+
+void RobotModel::updateJointSources() {
+  joint_source_.assign(joints_.size(), JointSource{});
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    JointSource& src = joint_source_[j];
+    // Follow the mimic chain to an independent joint (loadUrdf rejects cycles).
+    int master = static_cast<int>(j);
+    while (joints_[master].mimic_joint >= 0) {
+      const Joint& m = joints_[master];
+      src.offset = m.mimic_multiplier * src.offset + m.mimic_offset;
+      src.multiplier *= m.mimic_multiplier;
+      master = m.mimic_joint;
+    }
+    if (joints_[j].type == JointType::Fixed) {
+      src = JointSource{};
+    } else if (joint_to_q_[master] >= 0) {
+      src.q = joint_to_q_[master];
+    } else {
+      src.value = src.multiplier * off_chain_value_[master] + src.offset;
+    }
+  }
+  moved_by_planning_.assign(links_.size(), 0);
+  // Joint order is topological: the parent link is decided first.
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    const JointSource& src = joint_source_[j];
+    const bool moves = src.q >= 0 && src.multiplier != 0.0;
+    moved_by_planning_[joints_[j].child_link] =
+        moved_by_planning_[joints_[j].parent_link] || moves ? 1 : 0;
+  }
+}
+
+void RobotModel::setJointValue(int j, double value) {
+  if (j < 0 || j >= numJoints()) {
+    throw std::out_of_range("RobotModel::setJointValue: joint index " + std::to_string(j) +
+                            " out of range");
+  }
+  const Joint& joint = joints_[j];
+  const auto fail = [&](const std::string& reason) {
+    throw InputError(source_.string(), reason, -1, "joint '" + joint.name + "'");
+  };
+  if (joint.type == JointType::Fixed) fail("joint '" + joint.name + "' is a fixed joint");
+  if (joint.mimic_joint >= 0) {
+    fail("joint '" + joint.name + "' mimics '" + joints_[joint.mimic_joint].name +
+         "' and follows it; set '" + joints_[joint.mimic_joint].name + "' instead");
+  }
+  if (joint_to_q_[j] >= 0) {
+    fail("joint '" + joint.name +
+         "' is a planning joint (its value comes from the configuration, robot.start)");
+  }
+  constexpr double kLimitTolerance = 1e-9;  // as withinLimits
+  if (!std::isfinite(value) || !(value >= joint.lower - kLimitTolerance) ||
+      !(value <= joint.upper + kLimitTolerance)) {
+    std::ostringstream msg;
+    msg << "joint '" << joint.name << "' value " << value << " is outside its limits ["
+        << joint.lower << ", " << joint.upper << "]";
+    fail(msg.str());
+  }
+  off_chain_value_[j] = std::clamp(value, joint.lower, joint.upper);
+  updateJointSources();
+}
+
+std::pair<double, double> RobotModel::jointValueRange(int j) const {
+  const JointSource& src = joint_source_[j];
+  if (src.q < 0) return {src.value, src.value};
+  if (src.multiplier == 0.0) return {src.offset, src.offset};
+  const Joint& master = joints_[planning_joints_[src.q]];
+  double lo = src.multiplier * master.lower + src.offset;
+  double hi = src.multiplier * master.upper + src.offset;
+  if (lo > hi) std::swap(lo, hi);
+  return {lo, hi};
 }
 
 int RobotModel::addFixedFrame(const std::string& name, const std::string& parent_link,
@@ -190,11 +263,6 @@ void RobotModel::checkConfiguration(const Eigen::VectorXd& q, const char* caller
                                 std::to_string(q.size()) + " values, robot '" + name_ + "' has " +
                                 std::to_string(dof()) + " planning joints");
   }
-}
-
-double RobotModel::jointValue(int j, const Eigen::VectorXd& q) const {
-  const int qi = joint_to_q_[j];
-  return qi >= 0 ? q[qi] : default_joint_value_[j];
 }
 
 void RobotModel::forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& X_WL) const {
@@ -267,26 +335,32 @@ Eigen::MatrixXd RobotModel::jacobian(const Eigen::VectorXd& q) const {
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, dof());
   // First pass: walk the chain, leaving each planning joint's world axis in
   // rows 3-5 and its world origin in rows 0-2; the EE origin is known after.
+  // First pass: walk the chain, noting each moving joint's world axis and
+  // origin; the EE origin is known after. A mimic joint on the chain (value
+  // m * q_i + c) adds m times its own column to column i.
+  struct Moving {
+    int joint;
+    Eigen::Vector3d p_WJ, axis_W;
+  };
+  std::vector<Moving> moving;
+  moving.reserve(chain_joints_.size());
   Pose X = X_WB_;
   for (int j : chain_joints_) {
     const Joint& joint = joints_[j];
-    const int qi = joint_to_q_[j];
-    if (qi >= 0) {
+    if (joint_source_[j].q >= 0) {
       const Pose X_WJ = X * joint.X_PJ;
-      J.block<3, 1>(0, qi) = X_WJ.translation();
-      J.block<3, 1>(3, qi) = X_WJ.linear() * joint.axis;
+      moving.push_back({j, X_WJ.translation(), X_WJ.linear() * joint.axis});
     }
     X = X * jointMotion(joint, jointValue(j, q));
   }
   const Eigen::Vector3d p_WE = X.translation();
-  for (int i = 0; i < dof(); ++i) {
-    const Eigen::Vector3d axis_W = J.block<3, 1>(3, i);
-    if (joints_[planning_joints_[i]].type == JointType::Prismatic) {
-      J.block<3, 1>(0, i) = axis_W;
-      J.block<3, 1>(3, i).setZero();
+  for (const Moving& m : moving) {
+    const JointSource& src = joint_source_[m.joint];
+    if (joints_[m.joint].type == JointType::Prismatic) {
+      J.block<3, 1>(0, src.q) += src.multiplier * m.axis_W;
     } else {
-      const Eigen::Vector3d p_WJ = J.block<3, 1>(0, i);
-      J.block<3, 1>(0, i) = axis_W.cross(p_WE - p_WJ);
+      J.block<3, 1>(0, src.q) += src.multiplier * m.axis_W.cross(p_WE - m.p_WJ);
+      J.block<3, 1>(3, src.q) += src.multiplier * m.axis_W;
     }
   }
   return J;

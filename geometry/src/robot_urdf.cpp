@@ -14,6 +14,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <tuple>
@@ -318,6 +319,43 @@ std::string percentDecode(const std::string& s) {
   return out;
 }
 
+// package://, file:// or a plain path (relative to `dir`), normalized; throws
+// std::invalid_argument with the reason. Does not check that the file exists.
+fs::path resolveUri(PackageResolver& resolver, const std::string& uri, const fs::path& dir) {
+  fs::path path;
+  const std::string kPackage = "package://";
+  const std::string kFile = "file://";
+  if (uri.compare(0, kPackage.size(), kPackage) == 0) {
+    const std::string rest = uri.substr(kPackage.size());
+    const size_t slash = rest.find('/');
+    const std::string name = rest.substr(0, slash);
+    if (name.empty() || slash == std::string::npos || slash + 1 >= rest.size()) {
+      throw std::invalid_argument("malformed package URI (want package://NAME/PATH)");
+    }
+    const std::optional<fs::path> package = resolver.find(name);
+    if (!package) {
+      throw std::invalid_argument(
+          "package '" + name +
+          "' not found (a folder whose package.xml names it, or a folder of that name, "
+          "under: " +
+          resolver.describeRoots() + "; add its parent folder to RSC_PACKAGE_PATH)");
+    }
+    path = *package / rest.substr(slash + 1);
+  } else if (uri.compare(0, kFile.size(), kFile) == 0) {
+    std::string p = percentDecode(uri.substr(kFile.size()));
+    // file://localhost/abs/path
+    if (p.compare(0, 10, "localhost/") == 0) p = p.substr(9);
+    path = p;
+  } else if (uri.find("://") != std::string::npos) {
+    throw std::invalid_argument(
+        "unsupported URI scheme (use a relative path, file:// or package://)");
+  } else {
+    path = uri;
+  }
+  if (path.is_relative()) path = dir / path;
+  return path.lexically_normal();
+}
+
 // --- the loader -----------------------------------------------------------------
 
 Pose toPose(const urdf::Pose& p) {
@@ -421,39 +459,11 @@ class UrdfLoader {
     const int line = linkLine(link);
     if (uri.empty()) fail("collision <mesh> has an empty filename", line, element);
     fs::path path;
-    const std::string kPackage = "package://";
-    const std::string kFile = "file://";
-    if (uri.compare(0, kPackage.size(), kPackage) == 0) {
-      const std::string rest = uri.substr(kPackage.size());
-      const size_t slash = rest.find('/');
-      const std::string name = rest.substr(0, slash);
-      if (name.empty() || slash == std::string::npos || slash + 1 >= rest.size()) {
-        fail("collision mesh '" + uri + "': malformed package URI (want package://NAME/PATH)", line,
-             element);
-      }
-      const std::optional<fs::path> package = resolver_.find(name);
-      if (!package) {
-        fail("collision mesh '" + uri + "': package '" + name +
-                 "' not found (a folder whose package.xml names it, or a folder of that name, "
-                 "under: " +
-                 resolver_.describeRoots() + "; add its parent folder to RSC_PACKAGE_PATH)",
-             line, element);
-      }
-      path = *package / rest.substr(slash + 1);
-    } else if (uri.compare(0, kFile.size(), kFile) == 0) {
-      std::string p = percentDecode(uri.substr(kFile.size()));
-      // file://localhost/abs/path
-      if (p.compare(0, 10, "localhost/") == 0) p = p.substr(9);
-      path = p;
-    } else if (uri.find("://") != std::string::npos) {
-      fail("collision mesh '" + uri + "': unsupported URI scheme (use a relative path, file:// or "
-               "package://)",
-           line, element);
-    } else {
-      path = uri;
+    try {
+      path = resolveUri(resolver_, uri, dir_);
+    } catch (const std::invalid_argument& e) {
+      fail("collision mesh '" + uri + "': " + e.what(), line, element);
     }
-    if (path.is_relative()) path = dir_ / path;
-    path = path.lexically_normal();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) {
       fail("collision mesh '" + uri + "' not found: " + path.string() +
@@ -568,6 +578,14 @@ class UrdfLoader {
       j.axis = axis.normalized();
     }
     if (u.limits) j.max_velocity = u.limits->velocity;
+    if (u.mimic) {
+      // Resolved to an index once every joint is loaded (load()).
+      if (!std::isfinite(u.mimic->multiplier) || !std::isfinite(u.mimic->offset)) {
+        fail("<mimic> multiplier and offset must be finite", line, element);
+      }
+      j.mimic_multiplier = u.mimic->multiplier;
+      j.mimic_offset = u.mimic->offset;
+    }
     if (j.type == JointType::Continuous) {
       j.lower = -std::numeric_limits<double>::infinity();
       j.upper = std::numeric_limits<double>::infinity();
@@ -593,6 +611,23 @@ class UrdfLoader {
     name = model->getName();
     const urdf::LinkConstSharedPtr root = model->getRoot();
     if (!root) fail("URDF has no root link");
+    // urdfdom keeps the last of two parent joints of a link without a word
+    // and accepts a loop below the root: the walk below would never end.
+    std::map<std::string, std::string> parent_joint_of;  // child link -> joint
+    std::vector<std::string> joint_names;
+    for (const auto& [jname, joint] : model->joints_) joint_names.push_back(jname);
+    std::sort(joint_names.begin(), joint_names.end(), [&](const std::string& a, const std::string& b) {
+      return jointOffset(a) < jointOffset(b);
+    });
+    for (const std::string& jname : joint_names) {
+      const std::string& child = model->joints_.at(jname)->child_link_name;
+      const auto [it, inserted] = parent_joint_of.emplace(child, jname);
+      if (!inserted) {
+        fail("link '" + child + "' has two parent joints, '" + it->second + "' and '" + jname +
+                 "' (a URDF must be a tree)",
+             jointLine(jname), "joint '" + jname + "'");
+      }
+    }
 
     // Depth-first from the root, child joints in document order, so that
     // joint i is the parent joint of link i + 1 (see robot.h).
@@ -628,6 +663,7 @@ class UrdfLoader {
                        [&](const urdf::JointSharedPtr& a, const urdf::JointSharedPtr& b) {
                          return jointOffset(a->name) < jointOffset(b->name);
                        });
+      if (links.size() > model->links_.size()) fail("joint cycle below link '" + ul.name + "'");
       // Pushed in reverse so that the first child is expanded first.
       for (auto it = children.rbegin(); it != children.rend(); ++it) {
         const urdf::LinkConstSharedPtr child = model->getLink((*it)->child_link_name);
@@ -637,6 +673,46 @@ class UrdfLoader {
                jointLine((*it)->name), "joint '" + (*it)->name + "'");
         }
         stack.push_back({child, *it, li});
+      }
+    }
+    // Links the walk did not reach hang below a loop of joints (with one
+    // parent each, they have no root of their own).
+    if (links.size() < model->links_.size()) {
+      std::set<std::string> reached;
+      for (const Link& l : links) reached.insert(l.name);
+      std::string missing;
+      for (const auto& [lname, link] : model->links_) {
+        if (!reached.count(lname)) missing += (missing.empty() ? "'" : ", '") + lname + "'";
+      }
+      fail("links " + missing + " are not below the root link '" + root->name +
+           "' (a joint cycle)");
+    }
+
+    // <mimic joint="MASTER">: the master must exist, and mimics must not loop.
+    for (Joint& j : joints) {
+      const urdf::JointConstSharedPtr u = model->getJoint(j.name);
+      if (!u || !u->mimic) continue;
+      const std::string& master = u->mimic->joint_name;
+      const std::string element = "joint '" + j.name + "'";
+      const auto found = std::find_if(joints.begin(), joints.end(),
+                                      [&](const Joint& k) { return k.name == master; });
+      if (found == joints.end()) {
+        fail("<mimic joint=\"" + master + "\">: no joint named '" + master + "'",
+             jointLine(j.name), element);
+      }
+      if (found->type == JointType::Fixed || j.type == JointType::Fixed) {
+        fail("<mimic joint=\"" + master + "\">: a fixed joint can neither mimic nor be mimicked",
+             jointLine(j.name), element);
+      }
+      j.mimic_joint = static_cast<int>(found - joints.begin());
+    }
+    for (size_t start = 0; start < joints.size(); ++start) {
+      size_t steps = 0;
+      for (int k = static_cast<int>(start); joints[k].mimic_joint >= 0; k = joints[k].mimic_joint) {
+        if (++steps > joints.size()) {
+          fail("<mimic> joints form a cycle through '" + joints[start].name + "'",
+               jointLine(joints[start].name), "joint '" + joints[start].name + "'");
+        }
       }
     }
   }
@@ -651,6 +727,13 @@ class UrdfLoader {
 };
 
 }  // namespace
+
+fs::path resolveResourceUri(const std::string& uri, const fs::path& base_dir,
+                            const UrdfLoadOptions& options) {
+  const fs::path dir = fs::absolute(base_dir);
+  PackageResolver resolver(dir, options.package_path);
+  return resolveUri(resolver, uri, dir);
+}
 
 RobotModel RobotModel::loadUrdf(const std::filesystem::path& urdf_path,
                                 const UrdfLoadOptions& options) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,11 @@ struct Joint {
   // must clamp them to a finite range (or wrap the angle) themselves.
   double lower = 0.0, upper = 0.0;  // continuous: -inf, +inf
   double max_velocity = 0.0;        // 0 when the URDF gives none
+  // URDF <mimic>: value = mimic_multiplier * value(mimic_joint) + mimic_offset.
+  // -1 when the joint is independent. A mimic joint is never a planning joint.
+  int mimic_joint = -1;
+  double mimic_multiplier = 1.0;
+  double mimic_offset = 0.0;
 };
 
 struct UrdfLoadOptions {
@@ -69,13 +75,26 @@ struct UrdfLoadOptions {
   std::vector<std::filesystem::path> package_path;
 };
 
+// Resolves a resource URI the way loadUrdf resolves collision mesh names:
+// package://NAME/REST (packages found as UrdfLoadOptions describes, base_dir
+// standing in for the URDF's folder), file:// (percent-decoded), or a plain
+// path, a relative one against base_dir. The file need not exist. Throws
+// std::invalid_argument with the reason (malformed package URI, unsupported
+// scheme, package not found).
+std::filesystem::path resolveResourceUri(const std::string& uri,
+                                         const std::filesystem::path& base_dir,
+                                         const UrdfLoadOptions& options = {});
+
 // Links are numbered depth-first from the root (link 0), children in URDF
 // document order; joint i is the parent joint of link i + 1, so iterating
 // joints in index order visits every parent before its child.
 class RobotModel {
  public:
   // Throws InputError naming the URDF (and the link/joint) on any problem:
-  // unparsable XML, unknown joint type, a mesh that cannot be found or loaded.
+  // unparsable XML, unknown joint type, a mesh that cannot be found or loaded,
+  // a <mimic> naming a missing joint (or mimics in a cycle), a link with two
+  // parent joints, a joint cycle. Only <collision> geometry is read: <visual>
+  // meshes are never resolved, so they may be absent.
   static RobotModel loadUrdf(const std::filesystem::path& urdf_path,
                              const UrdfLoadOptions& options = {});
 
@@ -94,9 +113,11 @@ class RobotModel {
   int linkIndex(const std::string& name) const;
   int jointIndex(const std::string& name) const;
 
-  // Chooses the end effector; the planning joints become the non-fixed joints
-  // on the chain root -> end effector, in chain order. Throws InputError for an
-  // unknown link. loadUrdf picks the deepest leaf of the first branch until set.
+  // Chooses the end effector; the planning joints become the non-fixed,
+  // non-mimic joints on the chain root -> end effector, in chain order. Throws
+  // InputError for an unknown link. loadUrdf picks the deepest leaf of the first
+  // branch until set. Values set by setJointValue are kept (a joint that has
+  // become a planning joint takes its value from q instead).
   void setEndEffector(const std::string& link_name);
   // Adds a link without geometry, rigidly attached to `parent_link` at X_PC
   // (a tool centre point, say), and returns its index. The end effector is
@@ -115,14 +136,39 @@ class RobotModel {
   void setBasePose(const Pose& X_WB) { X_WB_ = X_WB; }
   const Pose& basePose() const { return X_WB_; }
 
+  // The fixed value of joint `j` off the planning chain (an open gripper).
+  // Until set, such a joint sits at 0 clamped into its limits. Mimic joints of
+  // j follow it. Throws InputError (the URDF as file, "joint 'NAME'" as
+  // element) when j is a planning joint, a mimic joint, a fixed joint, or the
+  // value is outside its limits (1e-9 tolerance) or not finite; the reason
+  // reads well on its own (e.reason()).
+  void setJointValue(int j, double value);
+  // The value joint j takes off the planning chain (setJointValue's, or the
+  // default; a mimic joint's follows its master's). Meaningless for planning
+  // joints and mimics of them, which move with q.
+  double fixedJointValue(int j) const { return joint_source_[j].value; }
+  // Smallest interval holding every value joint j takes over all q within the
+  // limits: the limits for a planning joint (continuous: +-inf), the mapped
+  // master range for a mimic of one, a single value off the chain (0 for a
+  // fixed joint).
+  std::pair<double, double> jointValueRange(int j) const;
+  // True when some planning joint, or a mimic of one, lies between the root
+  // and `link`: the link can move relative to the world. False for the root,
+  // a fixed base and everything welded to it or attached through joints off
+  // the planning chain (those hold their fixed values). Such links never move,
+  // so the collision world need not test them against the static obstacles.
+  bool movedByPlanning(int link) const { return moved_by_planning_[link] != 0; }
+
   // World pose of every link for planning-joint values q (size dof()). Joints
-  // off the planning chain stay at 0 clamped into their limits.
+  // off the planning chain hold their fixed values (setJointValue); mimic
+  // joints follow their master.
   void forwardKinematics(const Eigen::VectorXd& q, std::vector<Pose>& X_WL) const;
   Pose linkPose(const Eigen::VectorXd& q, int link) const;
   Pose endEffectorPose(const Eigen::VectorXd& q) const { return linkPose(q, end_effector_); }
 
   // Geometric Jacobian (6 x dof) of the end effector origin in world
-  // coordinates: rows 0-2 linear velocity, rows 3-5 angular velocity.
+  // coordinates: rows 0-2 linear velocity, rows 3-5 angular velocity. A mimic
+  // joint on the chain adds multiplier times its own column to its master's.
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& q) const;
 
   // Links rigidly attached (a chain of fixed joints) or joined by one joint:
@@ -138,8 +184,19 @@ class RobotModel {
   int root_ = 0;
   int end_effector_ = 0;
   std::vector<int> planning_joints_;
-  std::vector<int> joint_to_q_;  // joint index -> index in q, or -1
-  std::vector<double> default_joint_value_;
+  std::vector<int> joint_to_q_;  // joint index -> index in q (planning joints only), or -1
+  // Per joint, where forwardKinematics takes its value from: multiplier *
+  // q[q] + offset when q >= 0 (a planning joint: 1, 0; a mimic of one), else
+  // `value`. Recomputed by updateJointSources, never per call.
+  struct JointSource {
+    int q = -1;
+    double multiplier = 1.0;
+    double offset = 0.0;
+    double value = 0.0;
+  };
+  std::vector<JointSource> joint_source_;
+  std::vector<double> off_chain_value_;  // per joint: setJointValue's value or the default
+  std::vector<char> moved_by_planning_;  // per link
   std::vector<int> rigid_group_;  // link -> id of its fixed-joint group
   Pose X_WB_ = Pose::Identity();
   std::vector<int> chain_joints_;       // joints root -> end effector, in order
@@ -156,14 +213,20 @@ class RobotModel {
 
   // After links_/joints_ are filled: rigid groups, adjacency, default end effector.
   void finalizeTopology();
-  // Value of joint j for planning values q (its default when off the chain).
-  double jointValue(int j, const Eigen::VectorXd& q) const;
+  // joint_source_ and moved_by_planning_ from the chain, mimics and values.
+  void updateJointSources();
+  // Value of joint j for planning values q (its fixed value when off the chain).
+  double jointValue(int j, const Eigen::VectorXd& q) const {
+    const JointSource& s = joint_source_[j];
+    return s.q >= 0 ? s.multiplier * q[s.q] + s.offset : s.value;
+  }
   void checkConfiguration(const Eigen::VectorXd& q, const char* caller) const;
 };
 
 // A conservative world-frame box around every point of each link (points_L[l]:
 // points of link l in its frame, e.g. its collision mesh vertices) over all
-// configurations within the joint limits (continuous joints: any angle), by
+// configurations within the joint limits (continuous joints: any angle; joints
+// off the planning chain at their fixed values, mimics following them), by
 // interval forward kinematics at the robot's base pose. Null (empty) boxes for
 // links without points; unbounded where a prismatic joint is. Loose in general,
 // exact in what the chain never changes (a planar arm's heights).
