@@ -776,5 +776,232 @@ TEST(RobotFixtures, PlanarIiwaSpheres) {
   checkJacobian(robot, "planar_iiwa, end effector iiwa_link_ee", 502);
 }
 
+// --- joint values off the chain, mimic joints, movedByPlanning ----------------------
+
+Pose translation(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.translation() = Vector3d(x, y, z);
+  return X;
+}
+Pose rotation(const Vector3d& axis, double angle) {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  return X;
+}
+
+// pedestal_mimic.urdf composed by hand from its text (no RobotModel code).
+struct PedestalReference {
+  Pose base, pedestal, sensor, link1, flap, link2, link3, tool, finger_a, finger_b;
+};
+PedestalReference pedestalByHand(const Pose& X_WB, double q1, double q2, double slide,
+                                 double pan) {
+  PedestalReference r;
+  r.base = X_WB;
+  r.pedestal = r.base * translation(0, 0, 0.3);
+  r.sensor = r.pedestal * translation(0.15, 0, 0.2) * rotation(Vector3d::UnitZ(), pan);
+  r.link1 = r.pedestal * translation(0, 0, 0.25) * rotation(Vector3d::UnitZ(), q1);
+  r.flap = r.link1 * translation(0.05, 0, 0.1) * rotation(Vector3d::UnitX(), 2 * q1 - 0.2);
+  r.link2 = r.link1 * translation(0, 0, 0.3) * rotation(Vector3d::UnitY(), q2);
+  r.link3 = r.link2 * translation(0.4, 0, 0) * rotation(Vector3d(0, 0.6, 0.8), 0.5 * q2 + 0.1);
+  r.tool = r.link3 * translation(0.2, 0, 0);
+  r.finger_a = r.link3 * translation(0.2, slide, 0);
+  r.finger_b = r.link3 * translation(0.2, -slide + 0.01, 0);
+  return r;
+}
+
+RobotModel pedestalRobot() {
+  RobotModel robot = RobotModel::loadUrdf(urdfDir() / "pedestal_mimic.urdf");
+  robot.setEndEffector("tool");
+  return robot;
+}
+
+TEST(RobotMimic, MimicJointsAreNotPlanningJoints) {
+  const RobotModel robot = pedestalRobot();
+  EXPECT_EQ(robot.planningJointNames(), (std::vector<std::string>{"j1", "j2"}));
+  const Joint& j3 = robot.joint(robot.jointIndex("j3"));
+  EXPECT_EQ(j3.mimic_joint, robot.jointIndex("j2"));
+  EXPECT_DOUBLE_EQ(j3.mimic_multiplier, 0.5);
+  EXPECT_DOUBLE_EQ(j3.mimic_offset, 0.1);
+  const Joint& b = robot.joint(robot.jointIndex("finger_b_joint"));
+  EXPECT_EQ(b.mimic_joint, robot.jointIndex("slide"));
+  EXPECT_DOUBLE_EQ(b.mimic_multiplier, -1.0);
+  EXPECT_EQ(robot.joint(robot.jointIndex("slide")).mimic_joint, -1);
+}
+
+TEST(RobotMimic, ForwardKinematicsFollowsMastersAndFixedValues) {
+  RobotModel robot = pedestalRobot();
+  robot.setBasePose(poseFromXyzRpy({0.3, -0.2, 0.1}, {0.1, 0, 0.7}));
+  std::mt19937 rng(601);
+  std::vector<Pose> X_WL;
+  for (int pass = 0; pass < 2; ++pass) {
+    // Second pass: the gripper opened and the sensor panned off the chain.
+    const double slide = pass == 0 ? 0.0 : 0.04;
+    const double pan = pass == 0 ? 0.0 : 0.5;
+    if (pass == 1) {
+      robot.setJointValue(robot.jointIndex("slide"), slide);
+      robot.setJointValue(robot.jointIndex("pan"), pan);
+    }
+    for (int sample = 0; sample < 10; ++sample) {
+      const VectorXd q = randomConfig(robot, rng);
+      const PedestalReference ref = pedestalByHand(robot.basePose(), q[0], q[1], slide, pan);
+      robot.forwardKinematics(q, X_WL);
+      const std::vector<std::pair<const char*, const Pose*>> expected = {
+          {"base", &ref.base},         {"pedestal", &ref.pedestal}, {"sensor", &ref.sensor},
+          {"link1", &ref.link1},       {"flap", &ref.flap},         {"link2", &ref.link2},
+          {"link3", &ref.link3},       {"tool", &ref.tool},         {"finger_a", &ref.finger_a},
+          {"finger_b", &ref.finger_b}};
+      for (const auto& [name, X] : expected) {
+        const int l = robot.linkIndex(name);
+        EXPECT_LT(poseError(X_WL[l], *X), 1e-12) << name << " pass " << pass << " q = " << q.transpose();
+        EXPECT_LT(poseError(robot.linkPose(q, l), *X), 1e-12) << name << " pass " << pass;
+      }
+    }
+  }
+  // Opening the gripper moved finger_a 0.04 along link3's y, finger_b (the mirror) 0.04 back.
+  const VectorXd q = VectorXd::Constant(2, 0.3);
+  robot.forwardKinematics(q, X_WL);
+  const Vector3d y_W = X_WL[robot.linkIndex("link3")].linear().col(1);
+  const Vector3d tool = X_WL[robot.linkIndex("tool")].translation();
+  EXPECT_TRUE((X_WL[robot.linkIndex("finger_a")].translation() - tool).isApprox(0.04 * y_W, 1e-12));
+  EXPECT_TRUE((X_WL[robot.linkIndex("finger_b")].translation() - tool).isApprox(-0.03 * y_W, 1e-12));
+  EXPECT_DOUBLE_EQ(robot.fixedJointValue(robot.jointIndex("finger_b_joint")), -0.03);
+}
+
+TEST(RobotMimic, JacobianWithAMimicOnTheChain) {
+  RobotModel robot = pedestalRobot();
+  robot.setBasePose(poseFromXyzRpy({0.1, 0.2, 0.3}, {0.2, -0.1, 0.4}));
+  // j3 (0.5 * j2 + 0.1) lies between j2 and the tool.
+  checkJacobian(robot, "pedestal_mimic, end effector tool", 602);
+  robot.setEndEffector("flap");  // flap_joint = 2 * j1 - 0.2 on the chain
+  EXPECT_EQ(robot.planningJointNames(), (std::vector<std::string>{"j1"}));
+  checkJacobian(robot, "pedestal_mimic, end effector flap", 603);
+  robot.setEndEffector("finger_b");  // finger_b_joint mimics slide, a planning joint now
+  EXPECT_EQ(robot.planningJointNames(), (std::vector<std::string>{"j1", "j2"}));
+  checkJacobian(robot, "pedestal_mimic, end effector finger_b", 604);
+  robot.setEndEffector("finger_a");
+  EXPECT_EQ(robot.planningJointNames(), (std::vector<std::string>{"j1", "j2", "slide"}));
+  checkJacobian(robot, "pedestal_mimic, end effector finger_a", 605);
+}
+
+TEST(RobotMimic, SetJointValueRejectsWhatIsNotAFreeJoint) {
+  RobotModel robot = pedestalRobot();
+  const auto set = [&](const char* joint, double v) { robot.setJointValue(robot.jointIndex(joint), v); };
+  EXPECT_THROW_MSG(set("j1", 0.1), InputError,
+                   "pedestal_mimic.urdf: joint 'j1': joint 'j1' is a planning joint");
+  EXPECT_THROW_MSG(set("finger_b_joint", 0.01), InputError,
+                   "joint 'finger_b_joint' mimics 'slide' and follows it; set 'slide' instead");
+  EXPECT_THROW_MSG(set("j3", 0.1), InputError, "joint 'j3' mimics 'j2'");
+  EXPECT_THROW_MSG(set("weld", 0.0), InputError, "joint 'weld' is a fixed joint");
+  EXPECT_THROW_MSG(set("slide", 0.05), InputError,
+                   "joint 'slide' value 0.05 is outside its limits [0, 0.04]");
+  EXPECT_THROW_MSG(set("slide", std::nan("")), InputError, "is outside its limits");
+  EXPECT_THROW(robot.setJointValue(99, 0.0), std::out_of_range);
+  // Nothing was changed by the failures.
+  EXPECT_DOUBLE_EQ(robot.fixedJointValue(robot.jointIndex("slide")), 0.0);
+}
+
+TEST(RobotMimic, ValuesSurviveEndEffectorAndToolFrameChanges) {
+  RobotModel robot = pedestalRobot();
+  const int slide = robot.jointIndex("slide");
+  robot.setJointValue(slide, 0.03);
+  robot.addFixedFrame("tcp", "tool", translation(0, 0, 0.1));
+  EXPECT_DOUBLE_EQ(robot.fixedJointValue(slide), 0.03);
+  EXPECT_DOUBLE_EQ(robot.fixedJointValue(robot.jointIndex("finger_b_joint")), -0.02);
+  // slide on the chain moves with q; off it again, it holds its value.
+  robot.setEndEffector("finger_a");
+  EXPECT_EQ(robot.dof(), 3);
+  robot.setEndEffector("tcp");
+  const VectorXd q = VectorXd::Zero(2);
+  const Pose X_a = robot.linkPose(q, robot.linkIndex("finger_a"));
+  const Pose X_3 = robot.linkPose(q, robot.linkIndex("link3"));
+  EXPECT_TRUE((X_3.inverse() * X_a).translation().isApprox(Vector3d(0.2, 0.03, 0), 1e-12));
+}
+
+TEST(RobotMimic, JointValueRanges) {
+  RobotModel robot = pedestalRobot();
+  using Range = std::pair<double, double>;
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("j1")), Range(-3, 3));
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("flap_joint")), Range(-6.2, 5.8));
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("j3")), Range(-0.9, 1.1));
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("weld")), Range(0, 0));
+  robot.setJointValue(robot.jointIndex("slide"), 0.02);
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("slide")), Range(0.02, 0.02));
+  EXPECT_EQ(robot.jointValueRange(robot.jointIndex("finger_b_joint")), Range(-0.01, -0.01));
+  // reachableBoxes uses them: finger_a's box is the single point where it stands.
+  const std::vector<std::vector<Vector3d>> points(robot.numLinks(), {Vector3d::Zero()});
+  robot.setEndEffector("pedestal");  // nothing moves: every box is a point
+  const auto boxes = reachableBoxes(robot, points);
+  std::vector<Pose> X_WL;
+  robot.forwardKinematics(VectorXd::Zero(0), X_WL);
+  for (int l = 0; l < robot.numLinks(); ++l) {
+    EXPECT_LT((boxes[l].max() - boxes[l].min()).norm(), 1e-9) << robot.link(l).name;
+    EXPECT_LT((boxes[l].center() - X_WL[l].translation()).norm(), 1e-9) << robot.link(l).name;
+  }
+}
+
+TEST(RobotMimic, MovedByPlanning) {
+  RobotModel robot = pedestalRobot();
+  const auto moved = [&](const char* link) { return robot.movedByPlanning(robot.linkIndex(link)); };
+  // The base, the welded pedestal and the sensor (its pan joint is off the chain) never move.
+  EXPECT_FALSE(moved("base"));
+  EXPECT_FALSE(moved("pedestal"));
+  EXPECT_FALSE(moved("sensor"));
+  for (const char* link : {"link1", "flap", "link2", "link3", "tool", "finger_a", "finger_b"}) {
+    EXPECT_TRUE(moved(link)) << link;
+  }
+  // Planning the sensor alone: the arm, its flap mimic included, stands still.
+  robot.setEndEffector("sensor");
+  EXPECT_EQ(robot.planningJointNames(), (std::vector<std::string>{"pan"}));
+  EXPECT_TRUE(moved("sensor"));
+  for (const char* link : {"base", "pedestal", "link1", "flap", "link2", "tool", "finger_b"}) {
+    EXPECT_FALSE(moved(link)) << link;
+  }
+  // A tool frame on a fixed link does not move either.
+  robot.addFixedFrame("camera", "pedestal", translation(0, 0, 1));
+  EXPECT_FALSE(moved("camera"));
+}
+
+TEST(RobotMimic, ShippedPandaOpensBothFingers) {
+  // scenes/common/panda_description: no visual meshes shipped, package:// resolved
+  // through its package.xml.
+  RobotModel robot =
+      RobotModel::loadUrdf(test::scenesDir() / "common/panda_description/urdf/panda.urdf");
+  robot.setEndEffector("panda_hand");
+  ASSERT_EQ(robot.dof(), 7);
+  const int left = robot.linkIndex("panda_leftfinger"), right = robot.linkIndex("panda_rightfinger");
+  const int hand = robot.linkIndex("panda_hand");
+  std::mt19937 rng(606);
+  const VectorXd q = randomConfig(robot, rng);
+  std::vector<Pose> closed, open;
+  robot.forwardKinematics(q, closed);
+  robot.setJointValue(robot.jointIndex("panda_finger_joint1"), 0.04);
+  robot.forwardKinematics(q, open);
+  const Vector3d y_W = closed[hand].linear().col(1);
+  EXPECT_TRUE((open[left].translation() - closed[left].translation()).isApprox(0.04 * y_W, 1e-12));
+  EXPECT_TRUE((open[right].translation() - closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
+  EXPECT_LT(poseError(open[hand], closed[hand]), 1e-15);
+  EXPECT_FALSE(robot.movedByPlanning(robot.linkIndex("panda_link0")));
+  EXPECT_TRUE(robot.movedByPlanning(robot.linkIndex("panda_link1")));
+  EXPECT_TRUE(robot.movedByPlanning(right));
+  EXPECT_THROW_MSG(robot.setJointValue(robot.jointIndex("panda_finger_joint2"), 0.01), InputError,
+                   "mimics 'panda_finger_joint1'");
+}
+
+TEST(RobotBadInput, MimicAndTreeErrors) {
+  using R = RobotModel;
+  EXPECT_THROW_MSG(R::loadUrdf(bad("mimic_missing.urdf")), InputError,
+                   "mimic_missing.urdf:10: joint 'jb': <mimic joint=\"no_such_joint\">: no joint "
+                   "named 'no_such_joint'");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("mimic_cycle.urdf")), InputError,
+                   "<mimic> joints form a cycle through 'ja'");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("two_parents.urdf")), InputError,
+                   "two_parents.urdf:11: joint 'jc_from_b': link 'c' has two parent joints, "
+                   "'jc_from_a' and 'jc_from_b'");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("root_cycle.urdf")), InputError,
+                   "link 'a' has two parent joints, 'j0' and 'ba'");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("joint_cycle.urdf")), InputError,
+                   "links 'a', 'b' are not below the root link 'base' (a joint cycle)");
+}
+
 }  // namespace
 }  // namespace rsc
