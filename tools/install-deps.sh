@@ -15,6 +15,7 @@ packages=(
   libfcl-dev libccd-dev
   libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
   liburdfdom-dev liburdfdom-headers-dev
+  libtinyxml2-dev
   libyaml-cpp-dev
   nlohmann-json3-dev
   libcli11-dev
