@@ -13,12 +13,14 @@
 #include <initializer_list>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/srdf.h"
 
 namespace rsc {
 namespace {
@@ -280,11 +282,188 @@ TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::
 
 // ---- sections -----------------------------------------------------------------
 
+bool sameUnorderedPair(const std::pair<std::string, std::string>& a,
+                       const std::pair<std::string, std::string>& b) {
+  return (a.first == b.first && a.second == b.second) ||
+         (a.first == b.second && a.second == b.first);
+}
+
+// robot.srdf: read it, check its names against the URDF, merge its pairs.
+// The model is for parseJointValues (robot.gripper_state).
+SrdfModel parseSrdf(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                    const std::string& path, const SceneLoadOptions& options, Scene& scene) {
+  RobotSpec& spec = scene.robot;
+  const std::string text = parseName(r, node, path);
+  if (text.find("://") != std::string::npos) {
+    try {
+      spec.srdf = absoluteNormal(resolveResourceUri(text, spec.urdf.parent_path(), options.urdf));
+    } catch (const std::invalid_argument& e) {
+      r.fail(node, path, "SRDF '" + text + "': " + e.what());
+    }
+    std::error_code ec;
+    if (!fs::is_regular_file(spec.srdf, ec)) {
+      r.fail(node, path,
+             "SRDF file '" + text + "' does not exist (resolved to " + spec.srdf.string() + ")");
+    }
+  } else {
+    spec.srdf = resolveFile(r, dir, node, path, "SRDF file");
+  }
+  SrdfModel srdf;
+  try {
+    srdf = readSrdf(spec.srdf);
+    checkSrdfAgainstRobot(srdf, scene.robot_model);
+  } catch (const InputError& e) {
+    r.fail(node, path, std::string("cannot load SRDF: ") + e.what());
+  }
+  for (const SrdfDisabledPair& p : srdf.disable_collisions) {
+    const std::pair<std::string, std::string> pair(p.link1, p.link2);
+    const bool known = std::any_of(spec.disable_collisions.begin(), spec.disable_collisions.end(),
+                                   [&](const auto& q) { return sameUnorderedPair(pair, q); });
+    if (!known) spec.disable_collisions.push_back(pair);
+  }
+  return srdf;
+}
+
+// robot.gripper_state, then robot.joint_values over it: each value set on the
+// model, which checks it (RobotModel::setJointValue).
+void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel* srdf,
+                      Scene& scene) {
+  RobotSpec& spec = scene.robot;
+  RobotModel& model = scene.robot_model;
+  // The joints a value may be given for, for messages.
+  std::vector<std::string> settable;
+  for (int j = 0; j < model.numJoints(); ++j) {
+    const Joint& joint = model.joint(j);
+    const bool planning = std::find(model.planningJoints().begin(), model.planningJoints().end(),
+                                    j) != model.planningJoints().end();
+    if (joint.type != JointType::Fixed && joint.mimic_joint < 0 && !planning) {
+      settable.push_back(joint.name);
+    }
+  }
+  const std::string settable_text = settable.empty() ? "none" : joinNames(settable);
+
+  struct Entry {
+    std::string joint;
+    double value;
+    YAML::Node node;
+    std::string path;
+  };
+  std::vector<Entry> explicit_values;
+  if (auto n = robot_map.find("joint_values")) {
+    const std::string path = robot_map.child("joint_values");
+    if (!n->IsMap()) {
+      r.fail(*n, path, "expected a map of joint name: value, got " + describeKind(*n));
+    }
+    for (auto it = n->begin(); it != n->end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) r.fail(key, path, "map keys must be joint names");
+      const std::string name = key.Scalar();
+      const std::string entry_path = path + "." + name;
+      for (const Entry& e : explicit_values) {
+        if (e.joint == name) r.fail(key, entry_path, "duplicate key '" + name + "'");
+      }
+      if (model.jointIndex(name) < 0) {
+        r.fail(key, entry_path,
+               "no joint named '" + name + "' in the URDF " + spec.urdf.string() +
+                   " (joints off the planning chain: " + settable_text + ")");
+      }
+      explicit_values.push_back({name, parseNumber(r, it->second, entry_path), it->second,
+                                 entry_path});
+    }
+  }
+
+  if (auto n = robot_map.find("gripper_state")) {
+    const std::string path = robot_map.child("gripper_state");
+    spec.gripper_state = parseName(r, *n, path);
+    if (!srdf) {
+      r.fail(*n, path, "needs robot.srdf, the SRDF that defines group_state '" +
+                           spec.gripper_state + "'");
+    }
+    const SrdfGroupState* state = srdf->groupState(spec.gripper_state);
+    if (!state) {
+      r.fail(*n, path,
+             "no group_state '" + spec.gripper_state + "' in the SRDF " + spec.srdf.string() +
+                 " (group states: " + srdf->groupStateNames() + ")");
+    }
+    for (const auto& [name, value] : state->joint_values) {
+      const int j = model.jointIndex(name);  // checked by checkSrdfAgainstRobot
+      const bool planning = std::find(model.planningJoints().begin(),
+                                      model.planningJoints().end(),
+                                      j) != model.planningJoints().end();
+      if (planning || model.joint(j).mimic_joint >= 0) continue;
+      const std::string& joint_name = name;
+      if (std::any_of(explicit_values.begin(), explicit_values.end(),
+                      [&](const Entry& e) { return e.joint == joint_name; })) {
+        continue;
+      }
+      try {
+        model.setJointValue(j, value);
+      } catch (const InputError& e) {
+        r.fail(*n, path,
+               "group_state '" + state->name + "' of the SRDF " + spec.srdf.string() + " (line " +
+                   std::to_string(state->line) + "): " + e.reason());
+      }
+      spec.joint_values[name] = value;
+    }
+  }
+
+  for (const Entry& e : explicit_values) {
+    try {
+      model.setJointValue(model.jointIndex(e.joint), e.value);
+    } catch (const InputError& err) {
+      r.fail(e.node, e.path, err.reason());
+    }
+    spec.joint_values[e.joint] = e.value;
+  }
+}
+
+// allowed_contacts: [[link, static], ...].
+void parseAllowedContacts(const Reader& r, const YAML::Node& node, Scene& scene) {
+  const std::string path = "allowed_contacts";
+  if (!node.IsSequence()) {
+    r.fail(node, path, "expected a sequence of [link, static object] pairs, got " +
+                           describeKind(node));
+  }
+  std::size_t i = 0;
+  for (const auto& pair : node) {
+    const std::string pair_path = indexPath(path, i++);
+    if (!pair.IsSequence() || pair.size() != 2) {
+      r.fail(pair, pair_path, "expected a pair [link, static object], got " + describeKind(pair));
+    }
+    const std::string link = parseName(r, pair[0], indexPath(pair_path, 0));
+    const int link_index = scene.robot_model.linkIndex(link);
+    if (link_index < 0) {
+      r.fail(pair[0], indexPath(pair_path, 0),
+             "link '" + link + "' is not in the URDF " + scene.robot.urdf.string());
+    }
+    const std::string object = parseName(r, pair[1], indexPath(pair_path, 1));
+    const int static_index = scene.staticIndex(object);
+    if (static_index < 0) {
+      if (scene.movableIndex(object) >= 0) {
+        r.fail(pair[1], indexPath(pair_path, 1),
+               "'" + object + "' is a movable object; allowed_contacts pairs a robot link with a "
+               "static object");
+      }
+      std::vector<std::string> names;
+      for (const auto& s : scene.statics) names.push_back(s.name);
+      r.fail(pair[1], indexPath(pair_path, 1),
+             "unknown static object '" + object + "' (static objects: " +
+                 (names.empty() ? std::string("none") : joinNames(names)) + ")");
+    }
+    const std::pair<int, int> contact(link_index, static_index);
+    if (std::find(scene.allowed_contacts.begin(), scene.allowed_contacts.end(), contact) ==
+        scene.allowed_contacts.end()) {
+      scene.allowed_contacts.push_back(contact);
+      scene.allowed_contact_names.emplace_back(link, object);
+    }
+  }
+}
+
 void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
                 const SceneLoadOptions& options, Scene& scene) {
   const MapView map(r, node, "robot",
                     {"urdf", "base_pose", "start", "end_effector", "tool_frame", "gripper_links",
-                     "disable_collisions", "approach"});
+                     "disable_collisions", "approach", "srdf", "gripper_state", "joint_values"});
   RobotSpec& spec = scene.robot;
 
   const YAML::Node urdf_node = map.require("urdf");
@@ -378,6 +557,10 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
       spec.disable_collisions.emplace_back(std::move(a), std::move(b));
     }
   }
+
+  std::optional<SrdfModel> srdf;
+  if (auto n = map.find("srdf")) srdf = parseSrdf(r, dir, *n, map.child("srdf"), options, scene);
+  parseJointValues(r, map, srdf ? &*srdf : nullptr, scene);
 
   if (auto n = map.find("approach")) {
     const MapView approach(r, *n, map.child("approach"), {"axis", "length", "width", "height"});
@@ -534,7 +717,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
     throw InputError(r.file(), "the scene file is empty", -1);
   }
   const MapView top(r, root, "",
-                    {"name", "robot", "static", "movable", "goal", "preprocess", "planner"});
+                    {"name", "robot", "static", "movable", "goal", "allowed_contacts",
+                     "preprocess", "planner"});
 
   if (auto n = top.find("name")) scene.name = parseName(r, *n, "name");
 
@@ -592,6 +776,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
   }
   scene.goal.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
 
+  if (auto n = top.find("allowed_contacts")) parseAllowedContacts(r, *n, scene);
+
   for (const char* section : {"preprocess", "planner"}) {
     std::vector<YAML::Node> ancestors;
     if (auto n = top.find(section)) parseParams(r, *n, section, scene.params, ancestors);
@@ -631,6 +817,7 @@ std::vector<fs::path> Scene::inputFiles() const {
   };
   add(file);
   add(robot.urdf);
+  add(robot.srdf);
   for (const auto& s : statics) add(s.mesh_path);
   for (const auto& m : movables) add(m.mesh_path);
   for (int i = 0; i < robot_model.numLinks(); ++i) {

@@ -74,7 +74,21 @@ struct RobotSpec {
   // the same when the arm is swapped.
   std::optional<Pose> tool_frame;
   std::vector<std::string> gripper_links;
+  // The scene's own pairs, then the SRDF's <disable_collisions> (each
+  // unordered pair once).
   std::vector<std::pair<std::string, std::string>> disable_collisions;
+  // Optional `srdf`: absolute path of the MoveIt SRDF (empty when none); a
+  // relative path is taken from the scene directory, package:// and file://
+  // URIs are resolved like the URDF's meshes.
+  std::filesystem::path srdf;
+  // Optional `gripper_state`: an SRDF group_state whose joints off the
+  // planning chain fill joint_values (its planning and mimic joints are
+  // skipped: robot.start sets the former, the latter follow their master).
+  std::string gripper_state;
+  // Values of joints off the planning chain, as set on robot_model
+  // (RobotModel::setJointValue): gripper_state's, overridden by the scene's
+  // own `joint_values` map. Joints not named stay at 0 clamped into limits.
+  std::map<std::string, double> joint_values;
   // Grasp approach (extension): the end effector moves along +approach_axis
   // (end-effector frame) over approach_length to reach a grasp; the gripper's
   // cross-section across that axis is approach_width x approach_height.
@@ -99,6 +113,12 @@ struct Scene {
   std::vector<StaticObject> statics;
   std::vector<MovableObject> movables;
   GoalSpec goal;
+  // Optional top-level `allowed_contacts: [[link, static], ...]`: robot links
+  // and static objects that may touch (a robot base mounted on its table), as
+  // (link index in robot_model, index into statics), each pair once, in file
+  // order; allowed_contact_names holds the same pairs by name.
+  std::vector<std::pair<int, int>> allowed_contacts;
+  std::vector<std::pair<std::string, std::string>> allowed_contact_names;
   // Numeric settings from the optional `preprocess:` and `planner:` maps,
   // flattened with dots: {preprocess: {support: {tol: 0.1}}} gives
   // params["preprocess.support.tol"] = 0.1 (booleans are 0/1). The scene
@@ -109,7 +129,7 @@ struct Scene {
 
   int movableIndex(const std::string& name) const;  // -1 when absent
   int staticIndex(const std::string& name) const;   // -1 when absent
-  // Every file the scene depends on (scene.yaml, meshes, URDF, URDF meshes),
+  // Every file the scene depends on (scene.yaml, meshes, URDF, URDF meshes, SRDF),
   // absolute, sorted, unique: the cache fingerprint hashes these.
   std::vector<std::filesystem::path> inputFiles() const;
 };
@@ -122,7 +142,11 @@ struct SceneLoadOptions {
 // InputError naming the file, the line and the key for every problem:
 // malformed YAML, a missing key, a wrong type, duplicate names, a movable
 // object without grasps, an unknown goal object, a start configuration outside
-// the joint limits or of the wrong size, a mesh path that does not exist.
+// the joint limits or of the wrong size, a mesh path that does not exist, a
+// joint_values entry for an unknown, planning or mimic joint or outside its
+// limits, an SRDF that cannot be read or names links the URDF lacks, an
+// unknown gripper_state, an allowed_contacts pair naming an unknown link or
+// static object.
 // Unknown keys are errors (a typo must not be silently ignored), except keys
 // starting with "x-", which are reserved for user extensions and skipped.
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
