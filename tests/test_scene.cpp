@@ -422,5 +422,204 @@ TEST(Scene, RandomByteEditsLoadOrThrowInputError) {
   fs::remove_all(tmp);
 }
 
+// --- the Panda scene: joint_values, srdf, gripper_state, allowed_contacts ----------
+
+fs::path pandaDescription() { return test::scenesDir() / "common" / "panda_description"; }
+
+// A Panda scene whose robot section ends with `robot_extra` (lines from 6 on)
+// and whose top level ends with `top_extra`.
+std::string pandaScene(const std::string& robot_extra, const std::string& top_extra = "") {
+  const std::string good = fs::weakly_canonical(goodDir()).string();
+  return "name: panda_test\n"
+         "robot:\n"
+         "  urdf: " + (pandaDescription() / "urdf/panda.urdf").string() + "\n"
+         "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
+         "  end_effector: panda_hand\n" +
+         robot_extra +
+         "static:\n"
+         "  - {name: table, mesh: " + good + "/meshes/table.obj, pose: {xyz: [0.5, 0, 0.4]}}\n"
+         "movable:\n"
+         "  - name: block\n"
+         "    mesh: " + good + "/meshes/block.obj\n"
+         "    pose: {xyz: [0.5, 0.1, 0.45]}\n"
+         "    grasps: [{xyz: [0.1, 0.05, 0.35]}]\n"
+         "goal: {object: block, pose: {xyz: [0.6, 0.2, 0.45]}}\n" +
+         top_extra;
+}
+
+class PandaScene : public ::testing::Test {
+ protected:
+  void SetUp() override { tmp_ = test::tempDir("panda_scene"); }
+  void TearDown() override { fs::remove_all(tmp_); }
+  fs::path write(const std::string& text, const std::string& name = "scene.yaml") {
+    writeText(tmp_ / name, text);
+    return tmp_ / name;
+  }
+  Scene load(const std::string& robot_extra, const std::string& top_extra = "") {
+    return loadScene(write(pandaScene(robot_extra, top_extra)));
+  }
+  void expectError(const std::string& robot_extra, const std::string& top_extra,
+                   const std::string& prefix, const std::string& reason) {
+    const fs::path file = write(pandaScene(robot_extra, top_extra));
+    EXPECT_THROW_MSG(loadScene(file), InputError, "scene.yaml:" + prefix);
+    EXPECT_THROW_MSG(loadScene(file), InputError, reason);
+  }
+  fs::path tmp_;
+};
+
+TEST_F(PandaScene, JointValuesOpenTheGripper) {
+  const Scene closed = load("");
+  const Scene open = load("  joint_values: {panda_finger_joint1: 0.04}\n");
+  EXPECT_TRUE(closed.robot.joint_values.empty());
+  EXPECT_EQ(open.robot.joint_values, (std::map<std::string, double>{{"panda_finger_joint1", 0.04}}));
+  const RobotModel& a = closed.robot_model;
+  const RobotModel& b = open.robot_model;
+  ASSERT_EQ(b.dof(), 7);
+  const Eigen::VectorXd q = open.robot.start;
+  std::vector<Pose> X_closed, X_open;
+  a.forwardKinematics(q, X_closed);
+  b.forwardKinematics(q, X_open);
+  const int hand = b.linkIndex("panda_hand");
+  const Eigen::Vector3d y_W = X_open[hand].linear().col(1);
+  const int left = b.linkIndex("panda_leftfinger"), right = b.linkIndex("panda_rightfinger");
+  EXPECT_TRUE((X_open[left].translation() - X_closed[left].translation()).isApprox(0.04 * y_W, 1e-12));
+  // panda_finger_joint2 mimics joint1 (axis -y).
+  EXPECT_TRUE((X_open[right].translation() - X_closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
+  EXPECT_TRUE(b.linkPose(q, left).isApprox(X_open[left], 1e-12));
+  EXPECT_DOUBLE_EQ(b.fixedJointValue(b.jointIndex("panda_finger_joint2")), 0.04);
+  // The base and what is welded to it never move; the arm and fingers do.
+  EXPECT_FALSE(b.movedByPlanning(b.linkIndex("panda_link0")));
+  EXPECT_TRUE(b.movedByPlanning(b.linkIndex("panda_link1")));
+  EXPECT_TRUE(b.movedByPlanning(left));
+}
+
+TEST_F(PandaScene, JointValuesErrors) {
+  expectError("  joint_values: {panda_finger_joint9: 0.04}\n", "",
+              "6: robot.joint_values.panda_finger_joint9: ",
+              "no joint named 'panda_finger_joint9' in the URDF");
+  expectError("  joint_values: {panda_finger_joint9: 0.04}\n", "",
+              "6: robot.joint_values.panda_finger_joint9: ",
+              "(joints off the planning chain: panda_finger_joint1)");
+  expectError("  joint_values: {panda_joint2: 0.1}\n", "", "6: robot.joint_values.panda_joint2: ",
+              "joint 'panda_joint2' is a planning joint");
+  expectError("  joint_values: {panda_finger_joint2: 0.01}\n", "",
+              "6: robot.joint_values.panda_finger_joint2: ",
+              "joint 'panda_finger_joint2' mimics 'panda_finger_joint1'");
+  expectError("  joint_values:\n    panda_finger_joint1: 0.05\n", "",
+              "7: robot.joint_values.panda_finger_joint1: ",
+              "joint 'panda_finger_joint1' value 0.05 is outside its limits [0, 0.04]");
+  expectError("  joint_values: {panda_finger_joint1: wide}\n", "",
+              "6: robot.joint_values.panda_finger_joint1: ", "expected a number, got 'wide'");
+  expectError("  joint_values: [0.04]\n", "", "6: robot.joint_values: ",
+              "expected a map of joint name: value, got a sequence");
+  expectError("  joint_values: {panda_finger_joint1: 0.01, panda_finger_joint1: 0.02}\n", "",
+              "6: robot.joint_values.panda_finger_joint1: ", "duplicate key");
+}
+
+TEST_F(PandaScene, SrdfPairsMergedAndFileTracked) {
+  // A package:// URI, resolved like the URDF's meshes.
+  const Scene s = load(
+      "  srdf: package://moveit_resources_panda_description/config/panda.srdf\n"
+      "  disable_collisions: [[panda_link1, panda_link0], [panda_link0, panda_link5]]\n");
+  EXPECT_EQ(fs::weakly_canonical(s.robot.srdf),
+            fs::weakly_canonical(pandaDescription() / "config/panda.srdf"));
+  // The scene's two pairs first; the SRDF's 33 after, link0-link1 only once.
+  ASSERT_EQ(s.robot.disable_collisions.size(), 34u);
+  EXPECT_EQ(s.robot.disable_collisions[1],
+            std::make_pair(std::string("panda_link0"), std::string("panda_link5")));
+  const auto files = s.inputFiles();
+  EXPECT_NE(std::find(files.begin(), files.end(),
+                      fs::weakly_canonical(pandaDescription() / "config/panda.srdf")),
+            files.end());
+  EXPECT_TRUE(s.robot.joint_values.empty());  // no gripper_state: the SRDF sets no values
+
+  // A path relative to the scene directory.
+  fs::create_directories(tmp_ / "config");
+  fs::copy_file(pandaDescription() / "config/panda.srdf", tmp_ / "config/my.srdf");
+  const Scene r = load("  srdf: config/my.srdf\n");
+  EXPECT_EQ(r.robot.srdf, (tmp_ / "config/my.srdf").lexically_normal());
+  EXPECT_EQ(r.robot.disable_collisions.size(), 33u);
+}
+
+TEST_F(PandaScene, GripperStateFillsJointValues) {
+  const std::string srdf = "  srdf: " + (pandaDescription() / "config/panda.srdf").string() + "\n";
+  const Scene open = load(srdf + "  gripper_state: open\n");
+  EXPECT_EQ(open.robot.gripper_state, "open");
+  // panda_finger_joint2 (a mimic) is skipped: it follows joint1.
+  EXPECT_EQ(open.robot.joint_values, (std::map<std::string, double>{{"panda_finger_joint1", 0.035}}));
+  const RobotModel& m = open.robot_model;
+  EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint1")), 0.035);
+  EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.035);
+  const int hand = m.linkIndex("panda_hand"), left = m.linkIndex("panda_leftfinger");
+  const Pose X_HL = m.linkPose(open.robot.start, hand).inverse() * m.linkPose(open.robot.start, left);
+  EXPECT_TRUE(X_HL.translation().isApprox(Eigen::Vector3d(0, 0.035, 0.0584), 1e-12));
+
+  // Explicit joint_values win over the state.
+  const Scene over = load(srdf + "  gripper_state: open\n  joint_values: {panda_finger_joint1: 0.01}\n");
+  EXPECT_EQ(over.robot.joint_values.at("panda_finger_joint1"), 0.01);
+  EXPECT_DOUBLE_EQ(over.robot_model.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.01);
+  // An arm state: every joint is a planning joint (robot.start sets them), so nothing is filled.
+  const Scene ready = load(srdf + "  gripper_state: ready\n");
+  EXPECT_TRUE(ready.robot.joint_values.empty());
+  EXPECT_DOUBLE_EQ(ready.robot_model.fixedJointValue(m.jointIndex("panda_finger_joint1")), 0.0);
+}
+
+TEST_F(PandaScene, SrdfAndGripperStateErrors) {
+  const std::string srdf_path = (pandaDescription() / "config/panda.srdf").string();
+  const std::string srdf = "  srdf: " + srdf_path + "\n";
+  expectError(srdf + "  gripper_state: half_open\n", "", "7: robot.gripper_state: ",
+              "no group_state 'half_open' in the SRDF " + srdf_path +
+                  " (group states: ready, open, close)");
+  expectError("  gripper_state: open\n", "", "6: robot.gripper_state: ",
+              "needs robot.srdf, the SRDF that defines group_state 'open'");
+  expectError("  srdf: config/none.srdf\n", "", "6: robot.srdf: ",
+              "SRDF file 'config/none.srdf' does not exist");
+  expectError("  srdf: package://moveit_resources_panda_description/config/none.srdf\n", "",
+              "6: robot.srdf: ", "SRDF file 'package://moveit_resources_panda_description/config/none.srdf' does not exist");
+  expectError("  srdf: package://rsc_no_such_package/panda.srdf\n", "", "6: robot.srdf: ",
+              "package 'rsc_no_such_package' not found");
+  writeText(tmp_ / "broken.srdf", "<robot name=\"panda\">\n  <group name=\"hand\">\n</robot>\n");
+  expectError("  srdf: broken.srdf\n", "", "6: robot.srdf: cannot load SRDF: ",
+              "broken.srdf:2: malformed XML");
+  writeText(tmp_ / "alien.srdf",
+            "<robot name=\"panda\">\n"
+            "  <disable_collisions link1=\"panda_link0\" link2=\"panda_link9\" reason=\"Never\"/>\n"
+            "</robot>\n");
+  expectError("  srdf: alien.srdf\n", "", "6: robot.srdf: cannot load SRDF: ",
+              "alien.srdf:2: disable_collisions: link 'panda_link9' is not in the URDF");
+  // A group_state value outside the joint's limits names the state and the SRDF.
+  writeText(tmp_ / "wide.srdf",
+            "<robot name=\"panda\">\n  <group name=\"hand\"><link name=\"panda_hand\"/></group>\n"
+            "  <group_state name=\"wide\" group=\"hand\">\n"
+            "    <joint name=\"panda_finger_joint1\" value=\"0.08\"/>\n  </group_state>\n</robot>\n");
+  expectError("  srdf: wide.srdf\n  gripper_state: wide\n", "", "7: robot.gripper_state: ",
+              "group_state 'wide' of the SRDF " + (tmp_ / "wide.srdf").string() +
+                  " (line 3): joint 'panda_finger_joint1' value 0.08 is outside its limits");
+}
+
+TEST_F(PandaScene, AllowedContacts) {
+  const Scene s = load("", "allowed_contacts: [[panda_link0, table], [panda_link1, table], "
+                           "[panda_link0, table]]\n");
+  const int link0 = s.robot_model.linkIndex("panda_link0");
+  const int link1 = s.robot_model.linkIndex("panda_link1");
+  EXPECT_EQ(s.allowed_contacts, (std::vector<std::pair<int, int>>{{link0, 0}, {link1, 0}}));
+  EXPECT_EQ(s.allowed_contact_names,
+            (std::vector<std::pair<std::string, std::string>>{{"panda_link0", "table"},
+                                                              {"panda_link1", "table"}}));
+  EXPECT_TRUE(load("").allowed_contacts.empty());
+
+  // Top-level key on line 14 (the scene text has 13 lines before it).
+  expectError("", "allowed_contacts: [[panda_link9, table]]\n", "14: allowed_contacts[0][0]: ",
+              "link 'panda_link9' is not in the URDF");
+  expectError("", "allowed_contacts: [[panda_link0, bench]]\n", "14: allowed_contacts[0][1]: ",
+              "unknown static object 'bench' (static objects: table)");
+  expectError("", "allowed_contacts: [[panda_link0, block]]\n", "14: allowed_contacts[0][1]: ",
+              "'block' is a movable object; allowed_contacts pairs a robot link with a static object");
+  expectError("", "allowed_contacts:\n  - [panda_link0]\n", "15: allowed_contacts[0]: ",
+              "expected a pair [link, static object], got a sequence");
+  expectError("", "allowed_contacts: {panda_link0: table}\n", "14: allowed_contacts: ",
+              "expected a sequence of [link, static object] pairs, got a map");
+}
+
 }  // namespace
 }  // namespace rsc
