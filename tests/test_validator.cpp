@@ -20,6 +20,7 @@
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/planner/ik.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
@@ -205,6 +206,10 @@ Plan withDetour(const Plan& plan, const Detour& d) {
   auto& path = broken.steps[d.step].path;
   const Config back = path[d.waypoint];
   path.insert(path.begin() + d.waypoint + 1, {d.q_bad, back});
+  // The straight parts' indices follow the waypoints they name.
+  PlanStep& st = broken.steps[d.step];
+  if (st.approach_from > d.waypoint) st.approach_from += 2;
+  if (st.retreat_to > d.waypoint) st.retreat_to += 2;
   return broken;
 }
 
@@ -347,6 +352,9 @@ TEST_F(PlannedCubicle, GraspIndexOfAnotherDeclaredGrasp) {
   PlanStep& st = broken.steps[m];
   const int declared = static_cast<int>(scene_->movables[scene_->movableIndex(st.object)].grasps.size());
   st.grasp = (st.grasp + 2) % declared;  // the opposite side of the box
+  // The navigate step before it declares a straight approach to the grasp it
+  // really reaches; without that claim the grasp itself is what fails.
+  broken.steps[m - 1].approach_from = -1;
   Violation v;
   ASSERT_TRUE(firstViolation(*scene_, broken, v));
   EXPECT_EQ(v.rule, "grasp");
@@ -419,6 +427,97 @@ TEST_F(PlannedCubicle, FinalPoseThatTheGraspDoesNotCarryTo) {
   EXPECT_EQ(v.rule, "final-pose");
   EXPECT_EQ(v.step, static_cast<int>(m));
   EXPECT_TRUE(contains(v.message, "final_pose of '" + broken.steps[m].object + "'")) << v.message;
+}
+
+// The end effector `ahead` metres further along the approach axis than the
+// grasp pose X_WG (IK from q).
+Config pastTheGrasp(const Scene& scene, const Pose& X_WG, const Config& q, double ahead) {
+  Pose X = X_WG;
+  X.translation() += ahead * (X_WG.linear() * scene.robot.approach_axis);
+  const DlsIkSolver ik(scene.robot_model);
+  const auto r = ik.descend(X, q);
+  EXPECT_TRUE(r) << "no IK " << ahead << " m past the grasp";
+  return r ? *r : q;
+}
+
+// The scene with the face of the first grasped box that the gripper
+// approaches pushed `grow` metres towards the gripper (the grasp leaves 1 cm
+// between tool and face): the plan's straight approach then ends inside it.
+Scene withGrownFace(const Scene& scene, const Plan& p, double grow) {
+  Scene s = scene;
+  const PlanStep& m = p.steps[1];
+  const int o = s.movableIndex(m.object);
+  const Pose& X_OG = s.movables[o].grasps[m.grasp];
+  const Eigen::Vector3d dir_O = X_OG.linear() * s.robot.approach_axis;  // into the box
+  for (auto& v : s.movables[o].mesh.vertices)
+    if (v.dot(dir_O) < 0.0) v -= grow * dir_O;
+  return s;
+}
+
+TEST_F(PlannedCubicle, GripperThreeMillimetresIntoTheObjectOnTheApproachIsRejected) {
+  const Plan& p = plan();
+  ASSERT_EQ(p.steps[0].op, PlanStep::Op::Navigate);
+  ASSERT_GE(p.steps[0].approach_from, 0) << "the first navigate ends with its straight approach";
+  const std::string object = p.steps[1].object;
+  Violation v;
+  ASSERT_TRUE(firstViolation(withGrownFace(*scene_, p, 0.013), p, v));
+  EXPECT_EQ(v.rule, "collision");
+  EXPECT_EQ(v.step, 0);
+  EXPECT_GE(v.segment, p.steps[0].approach_from);
+  // The first state past 2 mm fails; the depth is named.
+  const std::string key = "link 'link3' vs movable '" + object + "' (overlap ";
+  const auto at = v.message.find(key);
+  ASSERT_NE(at, std::string::npos) << v.message;
+  const double depth_mm = std::stod(v.message.substr(at + key.size()));
+  EXPECT_GT(depth_mm, 2.0) << v.message;
+  EXPECT_LE(depth_mm, 3.05) << v.message;
+  EXPECT_TRUE(contains(v.message, "by at most 2.0 mm")) << v.message;
+  // 1.5 mm on the approach is a touch the rule allows.
+  const ValidationResult ok = validatePlan(withGrownFace(*scene_, p, 0.0115), p);
+  EXPECT_TRUE(ok.valid || ok.violations.front().step > 0) << describe(ok.violations.front(), p);
+}
+
+TEST_F(PlannedCubicle, LinkThroughTheBoxJustReleasedIsRejected) {
+  // After the first release, the arm pushes 4 cm on into the box it let go
+  // of (3 cm inside: the grasp leaves 1 cm), then retreats as planned.
+  Plan broken = plan();
+  std::size_t n = 2;
+  while (n < broken.steps.size() && broken.steps[n].op != PlanStep::Op::Navigate) ++n;
+  ASSERT_LT(n, broken.steps.size()) << "a navigate step after a release";
+  PlanStep& nav = broken.steps[n];
+  ASSERT_GE(nav.retreat_to, 0);
+  const PlanStep& released = broken.steps[n - 1];
+  const int o = scene_->movableIndex(released.object);
+  const Pose X_WG = released.final_pose * scene_->movables[o].grasps[released.grasp];
+  const Config q_release = nav.path.front();
+  const Config q_in = pastTheGrasp(*scene_, X_WG, q_release, 0.04);
+  nav.path.insert(nav.path.begin() + 1, {q_in, q_release});
+  nav.retreat_to += 2;
+  if (nav.approach_from >= 0) nav.approach_from += 2;
+  Violation v;
+  ASSERT_TRUE(firstViolation(*scene_, broken, v));
+  EXPECT_EQ(v.rule, "collision");
+  EXPECT_EQ(v.step, static_cast<int>(n));
+  EXPECT_EQ(v.segment, 0);
+  EXPECT_TRUE(contains(v.message, "link 'link3' vs movable '" + released.object + "' (overlap "))
+      << v.message;
+  EXPECT_TRUE(contains(v.message, "mm)")) << v.message;
+}
+
+TEST_F(PlannedCubicle, DeclaredApproachThatIsNotStraightIsRejected) {
+  // A detour sideways inside the part the plan declares straight.
+  Plan broken = plan();
+  PlanStep& nav = broken.steps[0];
+  ASSERT_GE(nav.approach_from, 0);
+  const int k = static_cast<int>(nav.path.size()) - 1;
+  Config side = nav.path[k - 1];
+  side[0] += 0.02;
+  nav.path.insert(nav.path.begin() + k, side);
+  Violation v;
+  ASSERT_TRUE(firstViolation(*scene_, broken, v));
+  EXPECT_EQ(v.rule, "approach");
+  EXPECT_EQ(v.step, 0);
+  EXPECT_TRUE(contains(v.message, "is not straight")) << v.message;
 }
 
 TEST_F(PlannedCubicle, EveryBrokenPlanGetsItsOwnRule) {

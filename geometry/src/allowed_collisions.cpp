@@ -62,17 +62,9 @@ std::vector<int> gripperLinks(const Scene& scene) {
 
 std::vector<int> linksFixedToWorld(const Scene& scene) {
   const RobotModel& robot = scene.robot_model;
-  // Links are numbered so that every parent comes before its child.
-  std::vector<char> moves(robot.numLinks(), 0);
-  std::vector<char> planning(robot.numJoints(), 0);
-  for (int j : robot.planningJoints()) planning[j] = 1;
-  for (int j = 0; j < robot.numJoints(); ++j) {
-    const Joint& joint = robot.joint(j);
-    moves[joint.child_link] = moves[joint.parent_link] || planning[j];
-  }
   std::vector<int> fixed;
   for (int l = 0; l < robot.numLinks(); ++l)
-    if (!moves[l]) fixed.push_back(l);
+    if (!robot.movedByPlanning(l)) fixed.push_back(l);
   return fixed;
 }
 
@@ -90,6 +82,8 @@ AllowedCollisions AllowedCollisions::fromScene(const Scene& scene) {
   }
   for (int l : linksFixedToWorld(scene))
     for (int s = 0; s < acm.numStatics(); ++s) acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
+  for (const auto& [l, s] : scene.allowed_contacts)
+    acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
   return acm;
 }
 

@@ -181,6 +181,13 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   if (held >= 0) acm.forbidGripper(gripper_, held);
   for (int m : touched) acm.forbidGripper(gripper_, m);
   if (hit) {
+    // Every overlap gets its depth, forbidden pairs too.
+    std::vector<Pose> X_WL;
+    robot_.forwardKinematics(q, X_WL);
+    for (std::size_t i = 0; i < report.pairs.size(); ++i)
+      if (i < report.depths.size() && std::isnan(report.depths[i]))
+        report.depths[i] = world_.overlapDepth(report.pairs[i].first, report.pairs[i].second, X_WL,
+                                               held, X_EO);
     bool held_involved = false;
     bool gripper_touch = false;
     for (const auto& [a, b] : report.pairs) {
@@ -356,8 +363,8 @@ ValidationResult Replay::run() {
       };
       addTouch(i > 0 ? &plan_.steps[i - 1] : nullptr, false);
       addTouch(i + 1 < plan_.steps.size() ? &plan_.steps[i + 1] : nullptr, true);
-      if (!checkStraightParts(step, st, touch)) return result_;
       if (!checkPath(step, st.path, -1, Pose::Identity(), touch)) return result_;
+      if (!checkStraightParts(step, st, touch)) return result_;
       continue;
     }
     const int obj = scene_.movableIndex(st.object);
