@@ -112,7 +112,9 @@ class Search {
       if (!std::isfinite(upper_[i])) upper_[i] = std::max(M_PI, scene.robot.start[i]);
     }
     computeWeights();
-    held_lift_ = std::max(0.0, options.padding - 0.5 * artifacts.params.placement_gap);
+    // Clear of the padded check by kLiftMargin whether the object rests a
+    // placement gap above its support or exactly on it (zero gap).
+    held_lift_ = options.padding + kLiftMargin;
     for (const auto& obj : art_.objects) query_mesh_.push_back(cv_.addQueryMesh(obj.hull));
     penalty_.resize(scene.movables.size());
     for (size_t i = 0; i < scene.movables.size(); ++i)
@@ -224,8 +226,10 @@ class Search {
   const RobotModel& robot_;
   CollisionWorld world_;
   // The held object is checked raised by this much: clear of everything by
-  // the padding sideways and above, and by padding - lift below, so that it
-  // may leave (and reach) a support it rests on a placement gap above.
+  // the padding sideways and above, and by nothing below, so that it may
+  // leave (and reach) a support it rests on, at zero gap or a placement gap
+  // above it.
+  static constexpr double kLiftMargin = 5e-4;
   double held_lift_ = 0.0;
   std::unique_ptr<IkSolver> ik_;
   DlsIkSolver retraction_solver_;

@@ -22,6 +22,21 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// How deep an object may rest in its support (mesh noise), metres.
+constexpr float kRestingDepth = 0.002f;
+
+// How far the object's lowest point (world height z_lo_R relative to its
+// origin, for its initial orientation) is above the static under its centre
+// of gravity at the start: +inf when nothing is within `tolerance` below
+// it; negative when it sinks into it.
+double restingGap(const RayScene& rays, const MovableObject& obj, double z_lo_R, double tolerance) {
+  const Eigen::Vector3d cog = obj.X_WO * obj.p_OCog;
+  const double up = static_cast<double>(kRestingDepth) + 1e-4;
+  const Eigen::Vector3d from(cog.x(), cog.y(), obj.X_WO.translation().z() + z_lo_R + up);
+  const double d = rays.castRay(from, -Eigen::Vector3d::UnitZ(), 0.0, up + tolerance);
+  return std::isfinite(d) ? d - up : std::numeric_limits<double>::infinity();
+}
+
 // Rotation about z by yaw, applied in the world frame.
 Eigen::Matrix3d yawRotation(double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -167,7 +182,16 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
   else
     exact = std::make_unique<PlacementSampler>(a.regions);
   const bool no_support = params.rejection_sampler ? rejection->empty() : exact->empty();
+  // Placements may rest on their support: an object touches (or, as mesh
+  // noise, sinks up to 2 mm into) the static it stands on.
+  AllowedCollisions resting = world.allowed();
+  for (size_t i = 0; i < scene.movables.size(); ++i)
+    for (size_t s = 0; s < scene.statics.size(); ++s)
+      resting.set({BodyRef::Kind::Movable, static_cast<int>(i)},
+                  {BodyRef::Kind::Static, static_cast<int>(s)}, kRestingDepth);
   ObjectQuery statics_only;
+  statics_only.allowed = &resting;
+  const RayScene rays(statics_W);
   for (size_t i = 0; i < scene.movables.size(); ++i) {
     const MovableObject& obj = scene.movables[i];
     ObjectArtifacts& oa = a.objects[i];
@@ -201,6 +225,12 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
     }
     const double height = z_hi - z_lo;
     const Eigen::Vector3d cog_R = R0 * obj.p_OCog;  // COG offset in the rotated frame
+    // Placements rest as the object does at the start when it stands on a
+    // static closer than the placement gap (zero gap, as scenes exported
+    // from simulators are): a grasp that reaches it there reaches it at
+    // every placement of the same height (a planar arm's plane).
+    const double gap = std::clamp(restingGap(rays, obj, z_lo, params.resting_tolerance), 0.0,
+                                  params.placement_gap);
     int attempts = 0;
     while (static_cast<int>(oa.placements.size()) < params.placements_per_object &&
            attempts < params.max_placement_attempts) {
@@ -209,13 +239,13 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
       // Uniform in [-pi, pi) from 53 random bits: the same on every standard library.
       const double yaw = -M_PI + 2.0 * M_PI * static_cast<double>(rng() >> 11) * 0x1.0p-53;
       const SupportRegion& region = a.regions[p.region];
-      if (height + params.placement_gap > region.headroom) continue;
+      if (height + gap > region.headroom) continue;
       Pose X = Pose::Identity();
       X.linear() = yawRotation(yaw) * R0;
       // The COG goes over the sampled point; the lowest point rests on the plane.
       const Eigen::Vector3d cog_W = yawRotation(yaw) * cog_R;
       X.translation() = Eigen::Vector3d(p.p_W.x() - cog_W.x(), p.p_W.y() - cog_W.y(),
-                                        p.p_W.z() - z_lo + params.placement_gap);
+                                        p.p_W.z() - z_lo + gap);
       if (world.objectInCollision(static_cast<int>(i), X, statics_only)) continue;
       PlacementCandidate pc;
       pc.X_WO = X;
@@ -227,7 +257,6 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
 
   t0 = Clock::now();
   say("approach", "ray bundles over grasp approach corridors (Embree)");
-  const RayScene rays(statics_W);
   for (size_t i = 0; i < scene.movables.size(); ++i) {
     const MovableObject& obj = scene.movables[i];
     ObjectArtifacts& oa = a.objects[i];

@@ -119,6 +119,9 @@ class Replay {
   std::vector<Pose> X_WO_;  // current object poses
   ValidationResult result_;
   AllowedCollisions acm_;   // the scene's entries, changed per state
+  // The carried object's pose at the start and at the end of the current
+  // manipulate step (lift-off and set-down).
+  Pose lift_from_ = Pose::Identity(), set_down_at_ = Pose::Identity();
   std::vector<int> gripper_;
 
   // Is the end effector at q on the straight approach line of X_WG?
@@ -158,7 +161,25 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   const double pos = segment < 0 ? 0.0 : segment + s;
   AllowedCollisions& acm = acm_;
   std::vector<int> touched;
-  if (held >= 0) acm.allowCarry(gripper_, held);
+  std::vector<BodyRef> resting;  // bodies the held object may rest on here
+  if (held >= 0) {
+    acm.allowCarry(gripper_, held);
+    // Lift-off and set-down: resting contact with what is under it.
+    const Pose X_WH = X_WE * X_EO;
+    const auto near = [&](const Pose& X) {
+      return (X.translation() - X_WH.translation()).norm() <= opt_.lift_zone;
+    };
+    // Anywhere else it may only touch (a planar arm slides what it carries
+    // over the table it rests on), not overlap.
+    const double depth = near(lift_from_) || near(set_down_at_) ? opt_.resting_max_penetration
+                                                                : opt_.touch_depth;
+    for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st)
+      resting.push_back({BodyRef::Kind::Static, st});
+    for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m)
+      if (m != held) resting.push_back({BodyRef::Kind::Movable, m});
+    for (const BodyRef& b : resting)
+      acm.set({BodyRef::Kind::Movable, held}, b, static_cast<float>(depth));
+  }
   for (const auto& t : touch) {
     if (pos < t.from - 1e-12 || pos > t.to + 1e-12) continue;
     if (!onApproachLine(X_WE, t.X_WG)) continue;
@@ -179,6 +200,7 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   }
   const bool hit = world_.robotInCollision(q, rq, &report);
   if (held >= 0) acm.forbidGripper(gripper_, held);
+  for (const BodyRef& b : resting) acm.set({BodyRef::Kind::Movable, held}, b, AllowedCollisions::kForbidden);
   for (int m : touched) acm.forbidGripper(gripper_, m);
   if (hit) {
     // Every overlap gets its depth, forbidden pairs too.
@@ -393,6 +415,8 @@ ValidationResult Replay::run() {
       if (!violation(step, 0, 0, "grasp", os.str())) return result_;
     }
     const Pose X_EO = X_OG.inverse();
+    lift_from_ = X_WO_[obj];
+    set_down_at_ = robot_.endEffectorPose(st.path.back()) * X_EO;
     if (!checkPath(step, st.path, obj, X_EO, {})) return result_;
     const Pose X_end = robot_.endEffectorPose(st.path.back()) * X_EO;
     const double ep = (X_end.translation() - st.final_pose.translation()).norm();

@@ -23,7 +23,14 @@ struct ValidateOptions {
   // Placement: lowest point this close above an upward static face (metres),
   // faces within this angle of +z (degrees).
   double resting_max_gap = 0.005;
-  double resting_max_penetration = 0.001;
+  // Resting contact: an object may rest up to this far into its support
+  // (mesh noise), at a placement and while the carried object is within
+  // lift_zone of where its step starts or ends (lift-off and set-down).
+  double resting_max_penetration = 0.002;
+  double lift_zone = 0.01;
+  // Elsewhere the carried object may touch what it slides over (a planar arm
+  // carries objects over the table they rest on) by at most this much.
+  double touch_depth = 1e-5;
   double support_normal_tolerance_deg = 5.0;
   // Goal pose match.
   double goal_position_tolerance = 1e-3;
