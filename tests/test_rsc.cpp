@@ -1,5 +1,6 @@
 // RSC search on toy scenes with known answers, plus determinism and the
 // unsolvable case. Every plan is replayed by the independent validator.
+#include <map>
 #include <algorithm>
 #include <filesystem>
 #include <functional>
@@ -82,6 +83,66 @@ TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
   expectSolvesMoving(load("corner"), {"goal_box"}, [](const RscResult& r, std::uint64_t seed) {
     EXPECT_EQ(r.plan.stats.rounds, 1) << "seed " << seed;
   });
+}
+
+TEST(Rsc, ObjectStandingOnTheGoalPoseIsMovedFirst) {
+  // The goal pose is occupied: the squatter is a blocker of the goal's
+  // Manipulate (its placement a constraint, not a dead end) and moves first.
+  expectSolvesMoving(load("occupied_goal"), {"squatter", "goal_box"});
+}
+
+TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
+  // Boxes rest exactly on the table; every placement rests exactly too (the
+  // planar arm reaches its grasps only in the boxes' plane).
+  expectSolvesMoving(load("zero_gap"), {"front", "goal_box"}, [](const RscResult& r, std::uint64_t seed) {
+    for (const PlanStep& st : r.plan.steps)
+      if (st.op == PlanStep::Op::Manipulate)
+        EXPECT_NEAR(st.final_pose.translation().z(), 0.050, 1e-9) << "seed " << seed << " " << st.object;
+  });
+}
+
+TEST(Rsc, NavigateStepsEndWithTheStraightApproachAndStartWithTheRetreat) {
+  const Problem p = load("zero_gap");
+  const RscResult r = solve(p, 1);
+  ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
+  const RobotModel& robot = p.scene.robot_model;
+  const Eigen::Vector3d axis = p.scene.robot.approach_axis;
+  const double length = p.scene.robot.approach_length;
+  std::map<std::string, Pose> X_WO;
+  for (const auto& m : p.scene.movables) X_WO[m.name] = m.X_WO;
+  for (std::size_t i = 0; i < r.plan.steps.size(); ++i) {
+    const PlanStep& st = r.plan.steps[i];
+    if (st.op == PlanStep::Op::Manipulate) {
+      X_WO[st.object] = st.final_pose;
+      continue;
+    }
+    // The straight part: on the line of the next grasp, orientation fixed,
+    // from approach_length back to the grasp.
+    ASSERT_LT(i + 1, r.plan.steps.size());
+    const PlanStep& next = r.plan.steps[i + 1];
+    const int o = p.scene.movableIndex(next.object);
+    const Pose X_WG = X_WO[next.object] * p.scene.movables[o].grasps[next.grasp];
+    ASSERT_GE(st.approach_from, 0) << "step " << i;
+    const auto offset = [&](const Eigen::VectorXd& q) {
+      const Pose X_GE = X_WG.inverse() * robot.endEffectorPose(q);
+      const double along = -X_GE.translation().dot(axis);
+      return std::make_pair(along, (X_GE.translation() + along * axis).norm());
+    };
+    EXPECT_NEAR(offset(st.path[st.approach_from]).first, length, 1e-3) << "step " << i;
+    for (std::size_t k = st.approach_from; k + 1 < st.path.size(); ++k)
+      for (double f : {0.0, 0.25, 0.5, 0.75})
+        EXPECT_LE(offset(st.path[k] + f * (st.path[k + 1] - st.path[k])).second, 1e-3)
+            << "step " << i << " waypoint " << k;
+    EXPECT_NEAR(offset(st.path.back()).first, 0.0, 1e-4);
+    if (i > 0) {
+      ASSERT_GE(st.retreat_to, 0) << "step " << i << " follows a release";
+      const PlanStep& prev = r.plan.steps[i - 1];
+      const int po = p.scene.movableIndex(prev.object);
+      const Pose X_WR = prev.final_pose * p.scene.movables[po].grasps[prev.grasp];
+      const Pose X_RE = X_WR.inverse() * robot.endEffectorPose(st.path[st.retreat_to]);
+      EXPECT_NEAR(-X_RE.translation().dot(axis), length, 1e-3) << "step " << i;
+    }
+  }
 }
 
 TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -85,6 +86,12 @@ CollisionWorld makeWorld(const Scene& scene, const RscOptions& options) {
 struct Counters {
   int grasp_fail = 0, place_fail = 0, manip_fail = 0, nav_fail = 0, stack_fail = 0;
   int node_limit = 0;
+  // Per step (grasp, placement, manipulate, navigate), failures per object.
+  std::map<std::string, std::map<int, int>> by_object;
+  void fail(int& counter, const char* step, int object) {
+    ++counter;
+    ++by_object[step][object];
+  }
 };
 
 class Search {
@@ -230,6 +237,8 @@ class Search {
   // leave (and reach) a support it rests on, at zero gap or a placement gap
   // above it.
   static constexpr double kLiftMargin = 5e-4;
+  // Sampling rounds in a row without an RRT call after which the search stops.
+  static constexpr int kMaxIdleRounds = 500;
   double held_lift_ = 0.0;
   std::unique_ptr<IkSolver> ik_;
   DlsIkSolver retraction_solver_;
@@ -557,11 +566,18 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
   const MovableObject& obj = scene_.movables[oc];
   const ObjectArtifacts& oa = art_.objects[oc];
   std::vector<PlacementGoal> out;
-  // Every other movable at its initial pose.
+  // Free placements avoid every other movable at its initial pose; the goal
+  // pose only the objects moved later (O_FUT, there when O_c is put down):
+  // one that stands in the goal pose is a blocker of the Manipulate path
+  // (identifyBlocking), moved before, like one in a swept volume.
   ObjectQuery oq;
   oq.statics = false;
-  for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
-    if (i != oc) oq.movables.push_back(i);
+  if (oc == scene_.goal.object_index) {
+    oq.movables = fut;
+  } else {
+    for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+      if (i != oc) oq.movables.push_back(i);
+  }
 
   auto tryPose = [&](const Pose& X_WO, int candidate) {
     // Kept the padding away from C_V, as the robot was from obstacles when
@@ -664,14 +680,14 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   // An object resting on O_c must move before it (Sec. VII): never after.
   for (int s : oa.supports)
     if (contains(fut, s)) {
-      ++counters_.stack_fail;
+      counters_.fail(counters_.stack_fail, "support order", oc);
       return false;
     }
 
   // Fig. 4, line 1: PlanGrasp from the robot's start.
   const auto grasped = planGrasp(oc, fut);
   if (!grasped) {
-    ++counters_.grasp_fail;
+    counters_.fail(counters_.grasp_fail, "grasp", oc);
     return false;
   }
   const Config& r_t = grasped->q;
@@ -682,7 +698,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
   const std::vector<PlacementGoal> placements =
       findPlacements(oc, grasp, r_t, fut, next_approach != nullptr);
   if (placements.empty()) {
-    ++counters_.place_fail;
+    counters_.fail(counters_.place_fail, "placement", oc);
     return false;
   }
 
@@ -703,7 +719,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     }
   }
   if (!m.solved) {
-    ++counters_.manip_fail;
+    counters_.fail(counters_.manip_fail, "manipulate", oc);
     for (const auto& p : placements)
       if (p.candidate >= 0) ++penalty_[oc][p.candidate];
     return false;
@@ -732,7 +748,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     }
     world_.setObjectPose(oc, obj.X_WO);
     if (!n.solved) {
-      ++counters_.nav_fail;
+      counters_.fail(counters_.nav_fail, "navigate", oc);
       if (placed.candidate >= 0) ++penalty_[oc][placed.candidate];
       return false;
     }
@@ -832,8 +848,9 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
 
 RscResult Search::run() {
   const auto t0 = Clock::now();
-  deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(
-                       std::chrono::duration<double>(opt_.time_limit));
+  // Limits beyond a year are a year (the deadline must not overflow).
+  const double limit = std::clamp(opt_.time_limit, 0.0, 3.15e7);
+  deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
   stats_.seed = opt_.seed;
   RscResult result;
   result.plan.scene = scene_.name;
@@ -841,13 +858,24 @@ RscResult Search::run() {
   const int goal = scene_.goal.object_index;
   bool solved = false;
   std::vector<PlanStep> steps;
+  // Rounds in a row that planned no path: each failed before any RRT call
+  // (no grasp, placement or approach had a valid IK goal), so another round
+  // only redraws the same kind of samples.
+  int idle_rounds = 0;
+  bool stuck = false;
   while (!solved && !timeUp()) {
     ++stats_.rounds;
     nodes_this_round_ = 0;
     grasp_failures_.clear();
     cv_.truncate(0);
     steps.clear();
+    const int rrt_before = stats_.rrt_calls;
     solved = node(goal, {}, {}, nullptr, steps);
+    idle_rounds = stats_.rrt_calls == rrt_before ? idle_rounds + 1 : 0;
+    if (!solved && idle_rounds >= kMaxIdleRounds) {
+      stuck = true;
+      break;
+    }
   }
   stats_.t_total = secondsSince(t0);
   result.plan.stats = stats_;
@@ -859,10 +887,17 @@ RscResult Search::run() {
       if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
     return result;
   }
-  result.status = RscStatus::TimeLimit;
+  result.status = stuck ? RscStatus::Infeasible : RscStatus::TimeLimit;
   result.plan.status = "failed";
   std::ostringstream msg;
-  msg << "time limit " << opt_.time_limit << " s reached after " << stats_.rounds
+  if (stuck)
+    msg << "the search cannot progress: " << kMaxIdleRounds
+        << " sampling rounds in a row found no valid goal configuration to plan a path to; ";
+  if (stuck)
+    msg << "stopped";
+  else
+    msg << "time limit " << opt_.time_limit << " s reached";
+  msg << " after " << stats_.rounds
       << " sampling round(s), " << stats_.nodes << " RSC node(s), " << stats_.rrt_calls
       << " RRT call(s); failures: grasp " << counters_.grasp_fail << ", placement "
       << counters_.place_fail << ", manipulate " << counters_.manip_fail << ", navigate "
@@ -875,6 +910,26 @@ RscResult Search::run() {
   if (!uniq.empty()) {
     msg << "; blocking objects found:";
     for (const auto& b : uniq) msg << " " << b;
+  }
+  // The step that failed most, and on which objects.
+  const std::pair<const std::string, std::map<int, int>>* worst = nullptr;
+  int worst_count = 0;
+  for (const auto& entry : counters_.by_object) {
+    int n = 0;
+    for (const auto& [o, c] : entry.second) n += c;
+    if (n > worst_count) {
+      worst_count = n;
+      worst = &entry;
+    }
+  }
+  if (worst) {
+    msg << "; most failures at " << worst->first << " (";
+    bool first = true;
+    for (const auto& [o, c] : worst->second) {
+      msg << (first ? "" : ", ") << "'" << scene_.movables[o].name << "' " << c;
+      first = false;
+    }
+    msg << ")";
   }
   if (stats_.nodes > 0 && counters_.grasp_fail == stats_.nodes)
     msg << "; the goal object '" << scene_.movables[goal].name

@@ -1,0 +1,30 @@
+# A can-sized box stands exactly where the goal box must go: the goal
+# placement is occupied, so the box in it is a blocker of the goal's
+# Manipulate and is moved first (issue: occupied placements are constraints,
+# not dead ends).
+name: occupied_goal
+robot:
+  urdf: ../../../../scenes/planar_cubicle/robot/planar3.urdf
+  start: [-1.2, 0.5, 0.5]
+  end_effector: tool
+  gripper_links: [link3, tool]
+  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
+static:
+  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.stl, pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}
+movable:
+  - name: goal_box
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
+    pose: {xyz: [0.700, 0.000, 0.051], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
+  - name: squatter
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
+    pose: {xyz: [0.020, 0.710, 0.051], rpy: [0, 0, 0.3]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.001], rpy: [0, 0, 0.000000]}
+      - {xyz: [0.0000, -0.0600, -0.001], rpy: [0, 0, 1.570796]}
+      - {xyz: [0.0600, 0.0000, -0.001], rpy: [0, 0, 3.141593]}
+      - {xyz: [0.0000, 0.0600, -0.001], rpy: [0, 0, -1.570796]}
+goal:
+  object: goal_box
+  pose: {xyz: [0.000, 0.700, 0.051], rpy: [0, 0, 1.5708]}
