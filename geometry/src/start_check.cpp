@@ -1,0 +1,138 @@
+#include "rsc/geometry/start_check.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/scene.h"
+
+namespace rsc {
+namespace {
+
+// The scene's standing entries with every pair that is tested at all set to
+// `tolerance`: exact geometry, overlap measured (a forbidden entry would be a
+// boolean test that counts touching as a collision).
+AllowedCollisions startMatrix(const CollisionWorld& world, double tolerance) {
+  const Scene& scene = world.scene();
+  AllowedCollisions acm = world.allowed();
+  const auto tol = static_cast<float>(tolerance);
+  const int nl = acm.numLinks(), ns = acm.numStatics(), nm = acm.numMovables();
+  std::vector<BodyRef> bodies;
+  for (int i = 0; i < nl; ++i) bodies.push_back({BodyRef::Kind::RobotLink, i});
+  for (int i = 0; i < ns; ++i) bodies.push_back({BodyRef::Kind::Static, i});
+  for (int i = 0; i < nm; ++i) bodies.push_back({BodyRef::Kind::Movable, i});
+  for (std::size_t x = 0; x < bodies.size(); ++x)
+    for (std::size_t y = x + 1; y < bodies.size(); ++y)
+      if (!AllowedCollisions::ignored(acm.get(bodies[x], bodies[y])))
+        acm.set(bodies[x], bodies[y], tol);
+  // allowed_contacts are ignored pairs whether or not the world's matrix has
+  // them already (a mounted base on its table).
+  for (const auto& [l, s] : scene.allowed_contacts)
+    if (l >= 0 && l < nl && s >= 0 && s < ns)
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kIgnored);
+  return acm;
+}
+
+void collect(const CollisionWorld& world, const CollisionReport& report,
+             const std::vector<Pose>& X_WL, double tolerance, std::vector<StartContact>& out) {
+  for (std::size_t i = 0; i < report.pairs.size(); ++i) {
+    const auto& [a, b] = report.pairs[i];
+    double d = i < report.depths.size() ? report.depths[i] : std::numeric_limits<double>::quiet_NaN();
+    if (std::isnan(d)) d = world.overlapDepth(a, b, X_WL);
+    if (!(d > tolerance)) continue;
+    out.push_back({a, b, d});
+  }
+}
+
+std::string describeBody(const Scene& s, const BodyRef& body) {
+  const int i = body.index;
+  switch (body.kind) {
+    case BodyRef::Kind::RobotLink:
+      if (i >= 0 && i < s.robot_model.numLinks()) return "link '" + s.robot_model.link(i).name + "'";
+      return "link #" + std::to_string(i);
+    case BodyRef::Kind::Static:
+      if (i >= 0 && i < static_cast<int>(s.statics.size())) return "static '" + s.statics[i].name + "'";
+      return "static #" + std::to_string(i);
+    case BodyRef::Kind::Movable:
+      if (i >= 0 && i < static_cast<int>(s.movables.size())) return "movable '" + s.movables[i].name + "'";
+      return "movable #" + std::to_string(i);
+  }
+  return "unknown body";
+}
+
+}  // namespace
+
+std::vector<StartContact> checkStartState(const CollisionWorld& world, double tolerance) {
+  const Scene& scene = world.scene();
+  const AllowedCollisions acm = startMatrix(world, tolerance);
+  std::vector<StartContact> out;
+  CollisionReport report;
+
+  std::vector<Pose> X_WL;
+  scene.robot_model.forwardKinematics(scene.robot.start, X_WL);
+  RobotQuery rq;
+  rq.statics = true;
+  rq.self = true;
+  for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) rq.movables.push_back(m);
+  rq.allowed = &acm;
+  rq.all_contacts = true;
+  if (world.robotInCollision(X_WL, rq, &report)) collect(world, report, X_WL, tolerance, out);
+
+  // Each object against the statics and the objects after it: every pair once.
+  for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) {
+    ObjectQuery oq;
+    oq.statics = true;
+    for (int k = m + 1; k < static_cast<int>(scene.movables.size()); ++k) oq.movables.push_back(k);
+    oq.allowed = &acm;
+    oq.all_contacts = true;
+    if (world.objectInCollision(m, world.objectPose(m), oq, &report))
+      collect(world, report, X_WL, tolerance, out);
+  }
+  return out;
+}
+
+std::vector<StartContact> checkStartState(const Scene& scene, double tolerance) {
+  const CollisionWorld world(scene, 0.0);
+  return checkStartState(world, tolerance);
+}
+
+std::string describeStartContacts(const Scene& scene, const std::vector<StartContact>& contacts) {
+  if (contacts.empty()) return "no collision";
+  std::string out;
+  for (const StartContact& c : contacts) {
+    if (!out.empty()) out += ", ";
+    out += describeBody(scene, c.a) + " vs " + describeBody(scene, c.b);
+    if (std::isinf(c.depth)) {
+      out += " (one inside the other)";
+    } else {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (overlap %.1f mm)", c.depth * 1000.0);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+std::string describeStartContacts(const CollisionWorld& world,
+                                  const std::vector<StartContact>& contacts) {
+  return describeStartContacts(world.scene(), contacts);
+}
+
+void requireCollisionFreeStart(const CollisionWorld& world, double tolerance) {
+  const std::vector<StartContact> contacts = checkStartState(world, tolerance);
+  if (contacts.empty()) return;
+  char tol[32];
+  std::snprintf(tol, sizeof tol, "%.1f", tolerance * 1000.0);
+  throw InputError(world.scene().file.string(),
+                   "start state in collision: " + describeStartContacts(world, contacts) +
+                       " (resting contact up to " + tol + " mm is allowed)");
+}
+
+void requireCollisionFreeStart(const Scene& scene, double tolerance) {
+  const CollisionWorld world(scene, 0.0);
+  requireCollisionFreeStart(world, tolerance);
+}
+
+}  // namespace rsc
