@@ -1,0 +1,56 @@
+#pragma once
+// Fail fast, and say why: before any search, can the goal object be grasped
+// at all? A plan must grasp the goal object at its start pose and hold it by
+// the same grasp at its goal pose, so some grasp needs a collision-free IK
+// solution at both (statics and self only: every other movable could be
+// moved away; the gripper links may touch the goal object itself). When no
+// grasp has, no ordering of the other objects can help, and the reason is
+// per grasp: out of reach, no solution within the joint limits, or what the
+// best solution collides with.
+//
+// A necessary condition, not a sufficient one: exact geometry (no padding),
+// more IK solutions than the search tries per grasp, no approach corridor.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rsc {
+
+struct Scene;
+class CollisionWorld;
+
+struct FeasibilityOptions {
+  std::uint64_t seed = 1;
+  // IK solutions tried per grasp and pose, from the start configuration.
+  int ik_solutions = 16;
+  // Random restarts of an iterative IK solver (the closed forms ignore it).
+  int ik_restarts = 32;
+};
+
+// Why one grasp fails, at the goal object's start pose or its goal pose.
+struct GraspFailure {
+  int grasp = -1;
+  bool at_goal = false;       // false: at the start pose
+  std::string reason;         // "out of reach ...", "colliding: link 'a' vs static 'b'"
+};
+
+struct Feasibility {
+  bool feasible = true;
+  // Empty when feasible; otherwise a line naming the object, then one line
+  // per grasp saying why it fails at which pose ("goal object 'box' has no
+  // grasp ...:\n  grasp 0: start pose: out of reach (...)\n  grasp 1: goal
+  // pose: colliding: link 'l3' vs static 'wall' (the best of 2 IK solutions)").
+  std::string reason;
+  int feasible_grasp = -1;           // the first grasp found feasible
+  std::vector<GraspFailure> failures;  // one per grasp tried, when infeasible
+};
+
+// Checks scene.goal; builds its own exact collision world.
+Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options = {});
+
+// The same with a world of the scene (its object poses are changed during
+// the call and restored; its padding is used for the forbidden pairs, so pass
+// an exact one for a necessary condition).
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options = {});
+
+}  // namespace rsc
