@@ -2,6 +2,7 @@
 // The offline stage: scene -> SceneArtifacts (DESIGN.md, "The offline stage").
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "rsc/cache/artifacts.h"
 
@@ -23,5 +24,16 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
 // Per robot link: hull of its collision geometry and lever-arm bounds about
 // every planning joint (see LinkArtifacts).
 std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot);
+
+// What the grasp-approach flags say about the scene, for a person to read:
+// per object whose grasp/placement pairs are all blocked by static geometry
+// along the approach corridor (or whose every grasp at its start pose is, or,
+// for an object other than the goal object, every grasp at every placement),
+// one line naming the object, the counts, the corridor (robot.approach), the
+// statics the corridors run into and the likely cause ("object 'box3': all
+// 32 grasp/placement pairs are blocked ...; check
+// robot.approach"; the programs prefix "warning: "). Empty when every
+// object keeps a clear pair.
+std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifacts& artifacts);
 
 }  // namespace rsc
