@@ -14,8 +14,11 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
+#include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/start_check.h"
+#include "rsc/planner/feasibility.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
 
@@ -58,7 +61,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 solved, 2 bad input or usage, 3 no plan within the limits, 1 internal error."};
   std::string scene_dir, cache_path, out_path;
   rsc::RscOptions opt;
-  bool rebuild = false, quiet = false, reproducible = false;
+  bool rebuild = false, quiet = false, reproducible = false, feasibility_check = true;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
   app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
@@ -83,6 +86,9 @@ int main(int argc, char** argv) {
                "try IK for every grasp, ignoring the approach corridors found blocked by rsc-preprocess");
   app.add_flag("--fcl-only", opt.fcl_only,
                "collision checks through FCL BVHs only (no convex MPR fast path, no culling)");
+  app.add_flag("!--no-feasibility-check", feasibility_check,
+               "search even when no grasp of the goal object has a collision-free IK solution at both "
+               "its start and its goal pose (by default rsc-plan exits 3 at once, saying why)");
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
                "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
@@ -97,6 +103,10 @@ int main(int argc, char** argv) {
   try {
     const auto t_load0 = std::chrono::steady_clock::now();
     const rsc::Scene scene = rsc::loadScene(scene_dir);
+    // One exact world for the checks before the search (the search builds
+    // its own, padded).
+    rsc::CollisionWorld exact(scene, 0.0);
+    rsc::requireCollisionFreeStart(exact);  // InputError: exit 2 below
     const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
     rsc::SceneArtifacts artifacts;
     try {
@@ -118,6 +128,18 @@ int main(int argc, char** argv) {
     }
     const double t_load =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load0).count();
+
+    // No grasp of the goal object works at both its start and goal pose: no
+    // ordering of the other objects can help, so say why at once.
+    rsc::FeasibilityOptions fopt;
+    fopt.seed = opt.seed;
+    const rsc::Feasibility feasible =
+        feasibility_check ? rsc::checkGoalFeasibility(exact, fopt) : rsc::Feasibility{};
+    if (!feasible.feasible) {
+      std::fprintf(stderr, "rsc-plan: %s: no plan (infeasible, found before searching): %s\n",
+                   scene.name.c_str(), feasible.reason.c_str());
+      return rsc::kExitNoPlan;
+    }
 
     const rsc::RscResult result = rsc::planRsc(scene, artifacts, opt);
     const rsc::PlanStats& st = result.plan.stats;

@@ -18,6 +18,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/start_check.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/preprocess/preview_frames.h"
 
@@ -25,7 +26,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts& a) {
+nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts& a,
+                              const std::vector<std::string>& warnings) {
   nlohmann::ordered_json j;
   j["scene"] = scene.name;
   j["fingerprint"] = a.fingerprint.hex();
@@ -49,6 +51,7 @@ nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts
                             {"grasp_pairs_kept", kept},
                             {"grasp_pairs_blocked", blocked}});
   }
+  j["warnings"] = warnings;
   j["timings"] = a.timings;
   return j;
 }
@@ -94,7 +97,13 @@ int main(int argc, char** argv) {
     };
     if (!quiet) std::fprintf(stderr, "[%6.3f s] loading scene %s\n", elapsed(), scene_dir.c_str());
     const rsc::Scene scene = rsc::loadScene(scene_dir);
+    rsc::requireCollisionFreeStart(scene);  // InputError: exit 2 below
     const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
+    // Warnings go to stderr even with -q: they are not progress.
+    auto warn = [](std::vector<std::string> lines) {
+      for (const auto& w : lines) std::fprintf(stderr, "rsc-preprocess: warning: %s\n", w.c_str());
+      return lines;
+    };
     auto drawFrames = [&](const rsc::SceneArtifacts& a) {
       if (frames_dir.empty()) return;
       const double t = elapsed();
@@ -109,7 +118,9 @@ int main(int argc, char** argv) {
         const rsc::SceneArtifacts existing = rsc::loadArtifacts(out, scene);
         if (rsc::computeFingerprint(scene, params) == existing.fingerprint) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
-          if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, existing).dump(2) + "\n");
+          const auto warnings = warn(rsc::approachWarnings(scene, existing));
+          if (!report_path.empty())
+            rsc::writeFileAtomically(report_path, report(scene, existing, warnings).dump(2) + "\n");
           drawFrames(existing);
           return rsc::kExitOk;
         }
@@ -123,6 +134,7 @@ int main(int argc, char** argv) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
         });
     rsc::saveArtifacts(out, a);
+    const auto warnings = warn(rsc::approachWarnings(scene, a));
     if (!quiet) {
       std::printf("%s: cache written to %s\n", scene.name.c_str(), out.c_str());
       double area = 0;
@@ -143,7 +155,8 @@ int main(int argc, char** argv) {
       for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
       std::printf("  (total %.3f)\n", elapsed());
     }
-    if (!report_path.empty()) rsc::writeFileAtomically(report_path, report(scene, a).dump(2) + "\n");
+    if (!report_path.empty())
+      rsc::writeFileAtomically(report_path, report(scene, a, warnings).dump(2) + "\n");
     drawFrames(a);
     return rsc::kExitOk;
   } catch (const rsc::InputError& e) {
