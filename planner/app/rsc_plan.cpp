@@ -133,8 +133,9 @@ int main(int argc, char** argv) {
     // ordering of the other objects can help, so say why at once.
     rsc::FeasibilityOptions fopt;
     fopt.seed = opt.seed;
+    fopt.approach_prefilter = opt.approach_prefilter;
     const rsc::Feasibility feasible =
-        feasibility_check ? rsc::checkGoalFeasibility(exact, fopt) : rsc::Feasibility{};
+        feasibility_check ? rsc::checkGoalFeasibility(exact, fopt, &artifacts) : rsc::Feasibility{};
     if (!feasible.feasible) {
       std::fprintf(stderr, "rsc-plan: %s: no plan (infeasible, found before searching): %s\n",
                    scene.name.c_str(), feasible.reason.c_str());

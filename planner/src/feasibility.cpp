@@ -1,9 +1,12 @@
 #include "rsc/planner/feasibility.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 
+#include "rsc/cache/artifacts.h"
 #include "rsc/geometry/allowed_collisions.h"
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/robot.h"
@@ -34,6 +37,37 @@ Eigen::AlignedBox3d endEffectorReach(const RobotModel& robot) {
   return box;
 }
 
+// A sphere the end-effector frame never leaves: centred on the first
+// planning joint's origin (no planning joint moves it), its radius the sum
+// of the joint offsets after it up to the end effector plus the travel of
+// every prismatic joint. Infinite radius when unbounded (a prismatic joint
+// without limits) or when there is no planning joint.
+struct ReachSphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = std::numeric_limits<double>::infinity();
+  std::string joint;
+};
+
+ReachSphere endEffectorSphere(const RobotModel& robot, const Eigen::VectorXd& q) {
+  ReachSphere out;
+  if (robot.dof() == 0) return out;
+  const int j0 = robot.planningJoints().front();
+  const Joint& first = robot.joint(j0);
+  out.joint = first.name;
+  out.centre = (robot.linkPose(q, first.parent_link) * first.X_PJ).translation();
+  double r = 0.0;
+  for (int cur = robot.endEffector(); robot.link(cur).parent_joint >= 0;) {
+    const int ji = robot.link(cur).parent_joint;
+    const Joint& J = robot.joint(ji);
+    if (J.type == JointType::Prismatic) r += std::max(std::abs(J.lower), std::abs(J.upper));
+    if (ji == j0) break;
+    r += J.X_PJ.translation().norm();
+    cur = J.parent_link;
+  }
+  if (std::isfinite(r)) out.radius = r;
+  return out;
+}
+
 // The goal object at its goal pose against the statics, with resting
 // contact allowed (DESIGN.md: up to 2 mm into its support).
 std::string goalPoseCollision(const CollisionWorld& world, int goal) {
@@ -53,7 +87,8 @@ std::string goalPoseCollision(const CollisionWorld& world, int goal) {
 
 }  // namespace
 
-Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options) {
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
   const Scene& scene = world.scene();
   Feasibility out;
   const int goal = scene.goal.object_index;
@@ -73,6 +108,11 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
   const std::unique_ptr<IkSolver> ik = makeIkSolver(robot, ik_options);
   std::mt19937_64 rng(options.seed);
   const Eigen::AlignedBox3d reach = endEffectorReach(robot);
+  const ReachSphere sphere = endEffectorSphere(robot, scene.robot.start);
+  const std::vector<std::uint8_t>* clear =
+      artifacts && options.approach_prefilter && goal < static_cast<int>(artifacts->objects.size())
+          ? &artifacts->objects[goal].initial_grasp_clear
+          : nullptr;
 
   // Statics, self and the goal object itself (where it stands, it cannot be
   // moved out of the way), the gripper allowed to touch it.
@@ -93,6 +133,13 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
     const std::vector<Eigen::VectorXd> solutions =
         ik->solveAll(X_WG, scene.robot.start, rng, options.ik_solutions);
     if (solutions.empty()) {
+      const double from_joint = (p - sphere.centre).norm();
+      if (from_joint > sphere.radius + 1e-4) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "out of reach (gripper at %s m, %.3f m from joint '%s'; the arm reaches at most %.3f m)",
+                      vec3(p).c_str(), from_joint, sphere.joint.c_str(), sphere.radius);
+        return buf;
+      }
       if (!reach.isEmpty() && !reach.contains(p))
         return "out of reach (gripper at " + vec3(p) +
                " m, outside the end effector's reachable box " + vec3(reach.min()) + " - " +
@@ -120,7 +167,11 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
 
   std::string per_grasp;
   for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g) {
-    const std::string at_start = failure(obj.X_WO, obj.grasps[g]);
+    const bool blocked = clear && g < static_cast<int>(clear->size()) && !(*clear)[g];
+    const std::string at_start =
+        blocked ? "approach corridor blocked by static geometry (rsc-preprocess's ray test; "
+                  "check robot.approach, or --no-approach-prefilter tries it anyway)"
+                : failure(obj.X_WO, obj.grasps[g]);
     const std::string at_goal = failure(scene.goal.X_WO, obj.grasps[g]);
     if (at_start.empty() && at_goal.empty()) {
       out.feasible_grasp = g;
@@ -139,14 +190,17 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
     per_grasp += "\n  grasp " + std::to_string(g) + ": " + why;
   }
   out.feasible = false;
-  out.reason = object + " has no grasp with a collision-free IK solution at both its start and its goal pose (statics and self only):" +
+  out.reason = object +
+               " has no grasp usable at both its start and its goal pose (a collision-free IK solution"
+               " among the statics and itself, a clear approach corridor at the start):" +
                per_grasp;
   return out;
 }
 
-Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options) {
+Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
   CollisionWorld world(scene, 0.0);
-  return checkGoalFeasibility(world, options);
+  return checkGoalFeasibility(world, options, artifacts);
 }
 
 }  // namespace rsc

@@ -17,6 +17,7 @@
 namespace rsc {
 
 struct Scene;
+struct SceneArtifacts;
 class CollisionWorld;
 
 struct FeasibilityOptions {
@@ -25,6 +26,10 @@ struct FeasibilityOptions {
   int ik_solutions = 16;
   // Random restarts of an iterative IK solver (the closed forms ignore it).
   int ik_restarts = 32;
+  // With artefacts given: a grasp whose approach corridor at the object's
+  // start pose rsc-preprocess found blocked is one the search never tries
+  // (RscOptions::approach_prefilter), so it counts as failing.
+  bool approach_prefilter = true;
 };
 
 // Why one grasp fails, at the goal object's start pose or its goal pose.
@@ -45,12 +50,15 @@ struct Feasibility {
   std::vector<GraspFailure> failures;  // one per grasp tried, when infeasible
 };
 
-// Checks scene.goal; builds its own exact collision world.
-Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options = {});
+// Checks scene.goal; builds its own exact collision world. `artifacts`
+// (optional) supplies the approach flags.
+Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options = {},
+                                 const SceneArtifacts* artifacts = nullptr);
 
 // The same with a world of the scene (its object poses are changed during
 // the call and restored; its padding is used for the forbidden pairs, so pass
 // an exact one for a necessary condition).
-Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options = {});
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options = {},
+                                 const SceneArtifacts* artifacts = nullptr);
 
 }  // namespace rsc
