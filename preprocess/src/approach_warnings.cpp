@@ -92,11 +92,12 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
       what = "all " + std::to_string(start_total + place_total) +
              " grasp/placement pairs (start pose included) are blocked";
     } else if (start_total > 0 && start_kept == 0) {
-      what = "every grasp at its start pose (" + std::to_string(start_total) +
-             ") is blocked, so it cannot be picked up,";
+      what = "every grasp at its start pose is blocked (" + std::to_string(start_total) + " of " +
+             std::to_string(start_total) + "; " + std::to_string(place_total - place_kept) + " of " +
+             std::to_string(place_total) + " at its placements), so it cannot be picked up,";
     } else if (!goal && place_total > 0 && place_kept == 0) {
-      what = "every grasp at every placement (" + std::to_string(place_total) +
-             " pairs) is blocked, so it cannot be put down anywhere,";
+      what = "every grasp at every placement is blocked (" + std::to_string(place_total) + " of " +
+             std::to_string(place_total) + " pairs), so it cannot be put down anywhere,";
       where = "its first placement";
       X_WO = oa.placements.front().X_WO;
     } else {
