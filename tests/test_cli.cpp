@@ -229,7 +229,15 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
   RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path plan = scratch() / "walled.json";
+  // The wall keeps the arm from the goal object: found before the search.
   r = run(kPlan + " " + shellQuote(scene) + " --time-limit 1 -o " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "no plan (infeasible, found before searching)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "link 'link3' vs static 'wall'")) << r.output;
+  EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
+  // The search itself says which limit it reached.
+  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 1 --no-feasibility-check -o " + shellQuote(plan),
+          scratch());
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_TRUE(contains(r.output, "time limit")) << r.output;
   EXPECT_TRUE(contains(r.output, "no plan")) << r.output;

@@ -86,25 +86,28 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
     for (const auto& pc : oa.placements)
       for (auto f : pc.grasp_clear) ++place_total, place_kept += f ? 1 : 0;
     const bool goal = static_cast<int>(i) == scene.goal.object_index;
-    std::string what, where = "its start pose";
+    std::string subject, detail, where = "its start pose";
     Pose X_WO = obj.X_WO;
     if (start_total + place_total > 0 && start_kept + place_kept == 0) {
-      what = "all " + std::to_string(start_total + place_total) +
-             " grasp/placement pairs (start pose included) are blocked";
+      subject = "all " + std::to_string(start_total + place_total) +
+                " grasp/placement pairs (start pose included) are";
     } else if (start_total > 0 && start_kept == 0) {
-      what = "every grasp at its start pose is blocked (" + std::to_string(start_total) + " of " +
-             std::to_string(start_total) + "; " + std::to_string(place_total - place_kept) + " of " +
-             std::to_string(place_total) + " at its placements), so it cannot be picked up,";
+      subject = "every grasp at its start pose is";
+      detail = ": " + std::to_string(start_total) + " of " + std::to_string(start_total) + " (and " +
+               std::to_string(place_total - place_kept) + " of " + std::to_string(place_total) +
+               " at its placements), so it cannot be picked up";
     } else if (!goal && place_total > 0 && place_kept == 0) {
-      what = "every grasp at every placement is blocked (" + std::to_string(place_total) + " of " +
-             std::to_string(place_total) + " pairs), so it cannot be put down anywhere,";
+      subject = "every grasp at every placement is";
+      detail = ": " + std::to_string(place_total) + " of " + std::to_string(place_total) +
+               " pairs, so it cannot be put down anywhere";
       where = "its first placement";
       X_WO = oa.placements.front().X_WO;
     } else {
       continue;
     }
-    std::string line = "object '" + obj.name + "': " + what +
-                       " by static geometry along the approach corridor (" + corridor(scene) + ")";
+    std::string line = "object '" + obj.name + "': " + subject +
+                       " blocked by static geometry along the approach corridor (" + corridor(scene) +
+                       ")" + detail;
     const std::string cause = likelyCause(scene, rayScene(), obj, X_WO, where);
     if (!cause.empty()) line += "; " + cause;
     line += "; check robot.approach";
