@@ -1,0 +1,206 @@
+#include "rsc/planner/feasibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <random>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/geometry/allowed_collisions.h"
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/robot.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/ik.h"
+
+namespace rsc {
+namespace {
+
+std::string vec3(const Eigen::Vector3d& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.3f %.3f %.3f]", v.x(), v.y(), v.z());
+  return buf;
+}
+
+// Where the end-effector frame can be at all, within the joint limits: a
+// conservative box (interval forward kinematics), so a target outside it is
+// certainly out of reach.
+Eigen::AlignedBox3d endEffectorReach(const RobotModel& robot) {
+  std::vector<std::vector<Eigen::Vector3d>> points(robot.numLinks());
+  points[robot.endEffector()].push_back(Eigen::Vector3d::Zero());
+  Eigen::AlignedBox3d box = reachableBoxes(robot, points)[robot.endEffector()];
+  // Rounding: a planar arm's box is flat, and its targets lie on it.
+  if (!box.isEmpty()) {
+    box.min().array() -= 1e-4;
+    box.max().array() += 1e-4;
+  }
+  return box;
+}
+
+// A sphere the end-effector frame never leaves: centred on the first
+// planning joint's origin (no planning joint moves it), its radius the sum
+// of the joint offsets after it up to the end effector plus the travel of
+// every prismatic joint. Infinite radius when unbounded (a prismatic joint
+// without limits) or when there is no planning joint.
+struct ReachSphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = std::numeric_limits<double>::infinity();
+  std::string joint;
+};
+
+ReachSphere endEffectorSphere(const RobotModel& robot, const Eigen::VectorXd& q) {
+  ReachSphere out;
+  if (robot.dof() == 0) return out;
+  const int j0 = robot.planningJoints().front();
+  const Joint& first = robot.joint(j0);
+  out.joint = first.name;
+  out.centre = (robot.linkPose(q, first.parent_link) * first.X_PJ).translation();
+  double r = 0.0;
+  for (int cur = robot.endEffector(); robot.link(cur).parent_joint >= 0;) {
+    const int ji = robot.link(cur).parent_joint;
+    const Joint& J = robot.joint(ji);
+    if (J.type == JointType::Prismatic) r += std::max(std::abs(J.lower), std::abs(J.upper));
+    if (ji == j0) break;
+    r += J.X_PJ.translation().norm();
+    cur = J.parent_link;
+  }
+  if (std::isfinite(r)) out.radius = r;
+  return out;
+}
+
+// The goal object at its goal pose against the statics, with resting
+// contact allowed (DESIGN.md: up to 2 mm into its support).
+std::string goalPoseCollision(const CollisionWorld& world, int goal) {
+  const Scene& scene = world.scene();
+  AllowedCollisions acm = world.allowed();
+  const BodyRef object{BodyRef::Kind::Movable, goal};
+  for (int s = 0; s < acm.numStatics(); ++s)
+    acm.set(object, {BodyRef::Kind::Static, s}, static_cast<float>(AllowedCollisions::kContactDepth));
+  ObjectQuery oq;
+  oq.statics = true;
+  oq.allowed = &acm;
+  oq.all_contacts = true;
+  CollisionReport report;
+  if (!world.objectInCollision(goal, scene.goal.X_WO, oq, &report)) return {};
+  return world.describe(report);
+}
+
+}  // namespace
+
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
+  const Scene& scene = world.scene();
+  Feasibility out;
+  const int goal = scene.goal.object_index;
+  if (goal < 0 || goal >= static_cast<int>(scene.movables.size())) return out;
+  const MovableObject& obj = scene.movables[goal];
+  const std::string object = "goal object '" + obj.name + "'";
+
+  if (const std::string hit = goalPoseCollision(world, goal); !hit.empty()) {
+    out.feasible = false;
+    out.reason = object + ": its goal pose collides with static geometry: " + hit;
+    return out;
+  }
+
+  const RobotModel& robot = scene.robot_model;
+  IkOptions ik_options;
+  ik_options.restarts = options.ik_restarts;
+  const std::unique_ptr<IkSolver> ik = makeIkSolver(robot, ik_options);
+  std::mt19937_64 rng(options.seed);
+  const Eigen::AlignedBox3d reach = endEffectorReach(robot);
+  const ReachSphere sphere = endEffectorSphere(robot, scene.robot.start);
+  const std::vector<std::uint8_t>* clear =
+      artifacts && options.approach_prefilter && goal < static_cast<int>(artifacts->objects.size())
+          ? &artifacts->objects[goal].initial_grasp_clear
+          : nullptr;
+
+  // Statics, self and the goal object itself (where it stands, it cannot be
+  // moved out of the way), the gripper allowed to touch it.
+  AllowedCollisions acm = world.allowed();
+  acm.allowCarry(gripperLinks(scene), goal);
+  RobotQuery rq;
+  rq.statics = true;
+  rq.self = true;
+  rq.movables = {goal};
+  rq.allowed = &acm;
+  rq.all_contacts = true;
+
+  // Why grasp X_OG fails with the object at X_WO; empty when it does not.
+  CollisionReport report, best;
+  const auto failure = [&](const Pose& X_WO, const Pose& X_OG) -> std::string {
+    const Pose X_WG = X_WO * X_OG;
+    const Eigen::Vector3d p = X_WG.translation();
+    const std::vector<Eigen::VectorXd> solutions =
+        ik->solveAll(X_WG, scene.robot.start, rng, options.ik_solutions);
+    if (solutions.empty()) {
+      const double from_joint = (p - sphere.centre).norm();
+      if (from_joint > sphere.radius + 1e-4) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "out of reach (gripper at %s m, %.3f m from joint '%s'; the arm reaches at most %.3f m)",
+                      vec3(p).c_str(), from_joint, sphere.joint.c_str(), sphere.radius);
+        return buf;
+      }
+      if (!reach.isEmpty() && !reach.contains(p))
+        return "out of reach (gripper at " + vec3(p) +
+               " m, outside the end effector's reachable box " + vec3(reach.min()) + " - " +
+               vec3(reach.max()) + ")";
+      return "no IK solution within the joint limits (gripper at " + vec3(p) +
+             " m: out of reach in this orientation, or beyond the joint limits)";
+    }
+    world.setObjectPose(goal, X_WO);
+    best.clear();
+    bool found = false;
+    for (const Eigen::VectorXd& q : solutions) {
+      if (!world.robotInCollision(q, rq, &report)) {
+        found = true;
+        break;
+      }
+      if (best.pairs.empty() || report.pairs.size() < best.pairs.size()) best = report;
+    }
+    world.setObjectPose(goal, obj.X_WO);
+    if (found) return {};
+    char n[32];
+    std::snprintf(n, sizeof n, "%zu", solutions.size());
+    return std::string("colliding: ") + world.describe(best) + " (the best of " + n +
+           " IK solution" + (solutions.size() == 1 ? "" : "s") + ")";
+  };
+
+  std::string per_grasp;
+  for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g) {
+    const bool blocked = clear && g < static_cast<int>(clear->size()) && !(*clear)[g];
+    const std::string at_start =
+        blocked ? "approach corridor blocked by static geometry (rsc-preprocess's ray test; "
+                  "check robot.approach, or --no-approach-prefilter tries it anyway)"
+                : failure(obj.X_WO, obj.grasps[g]);
+    const std::string at_goal = failure(scene.goal.X_WO, obj.grasps[g]);
+    if (at_start.empty() && at_goal.empty()) {
+      out.feasible_grasp = g;
+      out.failures.clear();
+      return out;
+    }
+    std::string why;
+    if (!at_start.empty()) {
+      out.failures.push_back({g, false, at_start});
+      why += "start pose: " + at_start;
+    }
+    if (!at_goal.empty()) {
+      out.failures.push_back({g, true, at_goal});
+      why += std::string(why.empty() ? "" : "; ") + "goal pose: " + at_goal;
+    }
+    per_grasp += "\n  grasp " + std::to_string(g) + ": " + why;
+  }
+  out.feasible = false;
+  out.reason = object +
+               " has no grasp usable at both its start and its goal pose (a collision-free IK solution"
+               " among the statics and itself, a clear approach corridor at the start):" +
+               per_grasp;
+  return out;
+}
+
+Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
+  CollisionWorld world(scene, 0.0);
+  return checkGoalFeasibility(world, options, artifacts);
+}
+
+}  // namespace rsc
