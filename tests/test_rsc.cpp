@@ -145,6 +145,12 @@ TEST(Rsc, NavigateStepsEndWithTheStraightApproachAndStartWithTheRetreat) {
   }
 }
 
+TEST(Rsc, StartInsideThePaddingIsPlannedFrom) {
+  // link1 starts 5 mm from a post: valid at padding 0, inside the 1 cm
+  // padding. The first motion leaves the contact.
+  expectSolvesMoving(load("start_near"), {"front", "goal_box"});
+}
+
 TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
   // The goal's Manipulate path can carry it around the box "aside". The
   // paper's PlanManipulation ignores every object not yet in O_FUT, so its

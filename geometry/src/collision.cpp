@@ -338,6 +338,17 @@ TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double p
   return convexHull(pts);
 }
 
+// A primitive, or a closed mesh whose hull adds at most a third to its
+// volume: padding its hull instead of the shape stays a tight superset.
+bool nearlyConvex(const Shape& shape) {
+  if (shape.kind != Shape::Kind::Mesh) return true;
+  if (!shape.mesh || shape.mesh->empty()) return false;
+  const double v = shape.mesh->signedVolume();
+  if (!(v > 0.0)) return false;
+  const TriangleMesh hull = convexHull(*shape.mesh);
+  return !hull.empty() && hull.signedVolume() <= 4.0 / 3.0 * v;
+}
+
 // A closed mesh whose volume equals its hull's (to rounding) is convex.
 bool isConvex(const TriangleMesh& mesh, const TriangleMesh& hull) {
   const double v = mesh.signedVolume(), h = hull.signedVolume();
@@ -570,6 +581,7 @@ struct CollisionWorld::Impl {
   // Exact pieces for measuring overlap depths (allowed contacts): per link
   // the hull of each collision shape; per static and movable its solid.
   std::vector<Solid> link_solids, movable_solids;
+  std::vector<TriangleMesh> link_meshes;  // what link_solids point into
   // Statics' solids are built when a contact with one is first measured
   // (large meshes; most scenes never allow one).
   mutable std::vector<std::unique_ptr<Solid>> static_solids;
@@ -730,8 +742,10 @@ struct CollisionWorld::Impl {
     link_bodies.clear();
     for (int i = 0; i < robot.numLinks(); ++i) {
       const Link& link = robot.link(i);
+      // Primitives, and meshes close to their convex hull (a real arm's
+      // collision meshes), are padded as hulls: conservative, and boolean.
       bool primitives = inflate_primitives && padding > 0.0;
-      for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
+      for (const Shape& shape : link.collision) primitives &= nearlyConvex(shape);
       TriangleMesh mesh;
       std::vector<std::vector<Eigen::Vector4d>> hulls;
       std::vector<ConvexPart> parts;
@@ -889,12 +903,14 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
     }
   }
   // Exact pieces for depths: the hull of each link shape, each object's solid.
+  // A link's solid: its shapes' convex parts, or its triangles when a shape
+  // is not a union of convex parts (then a point can be tested inside it).
+  w.link_meshes.resize(robot.numLinks());
   w.link_solids.resize(robot.numLinks());
-  for (int i = 0; i < robot.numLinks(); ++i)
-    for (const Shape& shape : robot.link(i).collision) {
-      const TriangleMesh hull = convexHull(shape.toMesh());
-      if (!hull.empty()) w.link_solids[i].parts.push_back(makePart(hull));
-    }
+  for (int i = 0; i < robot.numLinks(); ++i) {
+    for (const Shape& shape : robot.link(i).collision) w.link_meshes[i].append(shape.toMesh());
+    if (!w.link_meshes[i].empty()) w.link_solids[i] = solidOf(w.link_meshes[i]);
+  }
   w.movable_solids.reserve(scene.movables.size());
   for (const auto& m : scene.movables) w.movable_solids.push_back(solidOf(m.mesh));
   w.static_solids.resize(scene.statics.size());

@@ -156,6 +156,11 @@ class Search {
   bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
   Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
 
+  // A start inside the padding (valid at padding 0, as a robot resting
+  // against something is): near the start, states count as valid when they
+  // are valid without padding, so the first motion can leave the contact.
+  bool startRelaxedValid(const Config& q, const std::vector<int>& obstacles);
+
   // --- straight approach and retreat ------------------------------------------
   // The straight approach to grasp pose X_WG, reached at q_g: waypoints from
   // the pre-grasp (end effector approach_length back along the approach
@@ -252,6 +257,8 @@ class Search {
   // grasp approach is checked (ScopedEntries).
   AllowedCollisions acm_;
   std::vector<int> gripper_;  // robot.gripper_links
+  // Exact world (padding 0) for startRelaxedValid, made when first needed.
+  std::unique_ptr<CollisionWorld> exact_world_;
   std::vector<std::vector<int>> penalty_;  // per object, per placement candidate
   std::vector<std::pair<int, std::vector<int>>> grasp_failures_;  // this round's
   Config lower_, upper_;
@@ -294,6 +301,21 @@ bool Search::navValid(const Config& q, const std::vector<int>& obstacles) {
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
   return !world_.robotInCollision(X_WL_, freshQuery(obstacles));
+}
+
+// How far (weighted joint distance: a bound on any robot point's motion,
+// metres) from the start the padding is relaxed.
+constexpr double kStartRelaxRadius = 0.03;
+
+bool Search::startRelaxedValid(const Config& q, const std::vector<int>& obstacles) {
+  const Config& start = scene_.robot.start;
+  if ((weights_.array() * (q - start).array().abs()).sum() > kStartRelaxRadius) return false;
+  if (!exact_world_) exact_world_ = std::make_unique<CollisionWorld>(scene_, 0.0);
+  ++stats_.collision_checks;
+  RobotQuery rq;
+  rq.movables = obstacles;
+  rq.allowed = &acm_;
+  return !exact_world_->robotInCollision(q, rq);
 }
 
 // The end effector may stray this far (metres) from the approach line.
@@ -526,7 +548,9 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     }
     if (goals_k.empty()) continue;
     const std::vector<int> obstacles = withObject(set.movables, oc);
-    auto valid = [&](const Config& q) { return navValid(q, obstacles); };
+    auto valid = [&](const Config& q) {
+      return navValid(q, obstacles) || startRelaxedValid(q, obstacles);
+    };
     MotionResult r =
         plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, set.max_iterations);
     if (!r.solved) {
