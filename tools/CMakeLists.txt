@@ -39,7 +39,7 @@ target_link_libraries(rsc-view PRIVATE rsc::view CLI11::CLI11)
 
 # Procedural meshes of the shipped 3D scenes (gear, pulley, hammer, drill, fan,
 # door, furniture) and their building blocks; CGAL stays inside shapes.cpp.
-add_library(rsc_shapes STATIC src/shapes.cpp)
+add_library(rsc_shapes STATIC src/shapes.cpp src/top_grasps.cpp)
 add_library(rsc::shapes ALIAS rsc_shapes)
 target_include_directories(rsc_shapes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_shapes PUBLIC rsc::geometry PRIVATE CGAL::CGAL)
