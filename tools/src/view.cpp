@@ -442,11 +442,25 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
     const char* type = jt.type == JointType::Prismatic ? "prismatic"
                        : jt.type == JointType::Fixed   ? "fixed"
                                                        : "revolute";
-    // Off the planning chain a joint stays at 0 clamped into its limits.
-    const double value = jt.lower <= jt.upper ? std::clamp(0.0, jt.lower, jt.upper) : 0.0;
-    joints.push_back({{"type", type}, {"parent", jt.parent_link}, {"child", jt.child_link},
-                      {"origin", poseJson(jt.X_PJ)}, {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
-                      {"q", q_index[jn]}, {"value", value}});
+    // Off the planning chain a joint holds the model's value (robot.joint_values,
+    // an SRDF group_state: an open gripper; mimic joints follow their master);
+    // a mimic of a planning joint moves with it: value = mult * q + offset.
+    int q = q_index[jn];
+    double mult = 1.0, offset = 0.0;
+    if (q < 0 && jt.mimic_joint >= 0 && q_index[jt.mimic_joint] >= 0) {
+      q = q_index[jt.mimic_joint];
+      mult = jt.mimic_multiplier;
+      offset = jt.mimic_offset;
+    }
+    const double value = q < 0 && jt.type != JointType::Fixed ? robot.fixedJointValue(jn) : 0.0;
+    Json j{{"name", jt.name}, {"type", type}, {"parent", jt.parent_link}, {"child", jt.child_link},
+           {"origin", poseJson(jt.X_PJ)}, {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
+           {"q", q}, {"value", value}};
+    if (mult != 1.0 || offset != 0.0) {
+      j["mult"] = mult;
+      j["offset"] = offset;
+    }
+    joints.push_back(std::move(j));
   }
   data["robot"] = {{"links", std::move(links)}, {"joints", std::move(joints)},
                    {"root", robot.rootLink()}, {"ee", robot.endEffector()},

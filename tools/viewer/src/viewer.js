@@ -146,13 +146,15 @@ function main() {
   const base = poseMatrix(K.base);
   const joints = K.joints.map((j) => ({
     type: j.type, parent: j.parent, child: j.child, q: j.q, value: j.value,
+    mult: j.mult ?? 1, offset: j.offset ?? 0,
     origin: poseMatrix(j.origin), axis: new Vector3(j.axis[0], j.axis[1], j.axis[2]).normalize(),
   }));
   const motion = new Matrix4();
   function forwardKinematics(q, out) {
     out[K.root].copy(base);
     for (const j of joints) {
-      const v = j.q >= 0 ? q[j.q] : j.value;
+      // Off the chain: the joint's held value; a mimic of a planning joint follows it.
+      const v = j.q >= 0 ? j.mult * q[j.q] + j.offset : j.value;
       if (j.type === 'revolute') motion.makeRotationAxis(j.axis, v);
       else if (j.type === 'prismatic') motion.makeTranslation(j.axis.x * v, j.axis.y * v, j.axis.z * v);
       else motion.identity();
