@@ -7,7 +7,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 
 # Every library target that exists so far.
 set(RSC_TEST_LIBS rsc::geometry)
-foreach(lib cache preprocess planner validator shapes)
+foreach(lib cache preprocess planner validator shapes view)
   if(TARGET rsc_${lib})
     list(APPEND RSC_TEST_LIBS rsc::${lib})
   endif()
