@@ -157,8 +157,10 @@ std::vector<Pose> topDownGrasps(const TriangleMesh& mesh_O, const JawGripper& g,
     for (const auto& q : f.uvz) bounds.extend(q);
     const double cog_u = f.c * cog.x() + f.s * cog.y(), cog_v = -f.s * cog.x() + f.c * cog.y();
     std::vector<Found> found;
-    for (double cv = bounds.min().y(); cv <= bounds.max().y() + 1e-9; cv += p.grid_step) {
-      for (double cu = bounds.min().x(); cu <= bounds.max().x() + 1e-9; cu += p.grid_step) {
+    // The grid passes through the centre of gravity.
+    const auto first = [&](double lo, double c) { return c - std::floor((c - lo) / p.grid_step) * p.grid_step; };
+    for (double cv = first(bounds.min().y(), cog_v); cv <= bounds.max().y() + 1e-9; cv += p.grid_step) {
+      for (double cu = first(bounds.min().x(), cog_u); cu <= bounds.max().x() + 1e-9; cu += p.grid_step) {
         Eval e = evaluate(mesh_O, f, g, p, cu, cv);
         if (e.check == TopGraspCheck::NoMaterial || e.check == TopGraspCheck::TooLittle) continue;
         // Centre the jaws on the material between them, then check again.
