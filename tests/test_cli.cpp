@@ -235,11 +235,12 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
   EXPECT_TRUE(contains(r.output, "no plan (infeasible, found before searching)")) << r.output;
   EXPECT_TRUE(contains(r.output, "link 'link3' vs static 'wall'")) << r.output;
   EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
-  // The search itself says which limit it reached.
-  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 1 --no-feasibility-check -o " + shellQuote(plan),
+  // The search itself stops when its rounds cannot progress, and says so.
+  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 30 --no-feasibility-check -o " + shellQuote(plan),
           scratch());
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_TRUE(contains(r.output, "time limit")) << r.output;
+  EXPECT_TRUE(contains(r.output, "the search cannot progress")) << r.output;
+  EXPECT_TRUE(contains(r.output, "most failures at grasp ('goal_box'")) << r.output;
   EXPECT_TRUE(contains(r.output, "no plan")) << r.output;
   EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
 }

@@ -963,7 +963,8 @@ TEST(CollisionRandom, RobotHoldingObjectMatchesBruteForce) { randomRobotCases(0.
 namespace rsc {
 namespace {
 
-// With inflate_primitives, links made only of primitives are grown by a cube
+// With inflate_primitives, links made only of primitives (or nearly convex
+// meshes) are grown by a cube
 // of half-size `padding` and checked by boolean overlap: every pair closer
 // than the padding is still found (conservative), and nothing is reported
 // beyond sqrt(3) * padding per inflated body (the cube's corners). A convex
@@ -973,15 +974,19 @@ TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
   const Scene& s = testScene();
   const CollisionWorld world(s, p, /*inflate_primitives=*/true);
   const Reference ref(s);
+  // Links of primitives and of meshes within a third of their hull's volume
+  // (the forearm is a convex prism) are inflated as hulls.
   std::set<std::string> inflated;
   for (int i = 0; i < s.robot_model.numLinks(); ++i) {
     const Link& link = s.robot_model.link(i);
-    bool primitives = !link.collision.empty();
-    for (const Shape& shape : link.collision) primitives &= shape.kind != Shape::Kind::Mesh;
-    if (primitives) inflated.insert("link " + link.name);
+    bool hulls = !link.collision.empty();
+    for (const Shape& shape : link.collision)
+      hulls &= shape.kind != Shape::Kind::Mesh ||
+               convexHull(*shape.mesh).signedVolume() <= 4.0 / 3.0 * shape.mesh->signedVolume();
+    if (hulls) inflated.insert("link " + link.name);
   }
-  ASSERT_EQ(inflated.count("link forearm"), 0u);
-  ASSERT_EQ(inflated.size(), 6u);
+  ASSERT_EQ(inflated.count("link forearm"), 1u);
+  ASSERT_EQ(inflated.size(), 7u);
   const std::string held_name = "movable " + s.movables[0].name;
   const TriangleMesh held_hull = convexHull(s.movables[0].mesh);
   ASSERT_NEAR(held_hull.signedVolume(), s.movables[0].mesh.signedVolume(), 1e-12)

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "rsc/cache/artifacts.h"
+#include "rsc/geometry/allowed_collisions.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
@@ -96,8 +97,9 @@ TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
   // planar arm reaches its grasps only in the boxes' plane).
   expectSolvesMoving(load("zero_gap"), {"front", "goal_box"}, [](const RscResult& r, std::uint64_t seed) {
     for (const PlanStep& st : r.plan.steps)
-      if (st.op == PlanStep::Op::Manipulate)
+      if (st.op == PlanStep::Op::Manipulate) {
         EXPECT_NEAR(st.final_pose.translation().z(), 0.050, 1e-9) << "seed " << seed << " " << st.object;
+      }
   });
 }
 
@@ -149,6 +151,16 @@ TEST(Rsc, StartInsideThePaddingIsPlannedFrom) {
   // link1 starts 5 mm from a post: valid at padding 0, inside the 1 cm
   // padding. The first motion leaves the contact.
   expectSolvesMoving(load("start_near"), {"front", "goal_box"});
+}
+
+TEST(Rsc, RobotMountedOnItsTablePlans) {
+  // The base link rests on the table (zero gap): inside the padding in every
+  // configuration, but it never moves, so it is never tested against statics.
+  const Problem p = load("mounted");
+  const AllowedCollisions acm = AllowedCollisions::fromScene(p.scene);
+  EXPECT_TRUE(acm.ignoresAllStatics(p.scene.robot_model.linkIndex("base_link")));
+  EXPECT_FALSE(acm.ignoresAllStatics(p.scene.robot_model.linkIndex("link1")));
+  expectSolvesMoving(p, {"front", "goal_box"});
 }
 
 TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
@@ -213,13 +225,27 @@ TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
   }
 }
 
-TEST(Rsc, WalledInGoalFailsWithinTheTimeLimitSayingWhatWasTried) {
+TEST(Rsc, WalledInGoalStopsWhenItsRoundsCannotProgressSayingWhatWasTried) {
+  // No grasp of the walled-in box has a valid IK goal: every round fails
+  // before any RRT call, so the search stops long before its limit.
   const Problem p = load("walled");
-  const RscResult r = solve(p, 1, 1.0);
-  EXPECT_NE(r.status, RscStatus::Solved);
-  EXPECT_LT(r.plan.stats.t_total, 3.0);  // the limit is honoured (with slack for sanitizer builds)
-  EXPECT_NE(r.message.find("time limit 1 s"), std::string::npos) << r.message;
+  const RscResult r = solve(p, 1, 30.0);
+  EXPECT_EQ(r.status, RscStatus::Infeasible) << r.message;
+  EXPECT_LT(r.plan.stats.t_total, 10.0);
+  EXPECT_EQ(r.plan.stats.rrt_calls, 0);
+  EXPECT_NE(r.message.find("the search cannot progress"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("most failures at grasp ('goal_box' "), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("could never be grasped"), std::string::npos) << r.message;
+}
+
+TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
+  // The door needs tens of rounds; a tenth of a second is not enough.
+  const Problem p = load("door");
+  const RscResult r = solve(p, 1, 0.1);
+  EXPECT_EQ(r.status, RscStatus::TimeLimit) << r.message;
+  EXPECT_LT(r.plan.stats.t_total, 3.0);  // the limit is honoured (slack for sanitizer builds)
+  EXPECT_NE(r.message.find("time limit 0.1 s reached"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("most failures at "), std::string::npos) << r.message;
 }
 
 }  // namespace

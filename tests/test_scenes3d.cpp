@@ -473,15 +473,13 @@ void expectPandaTablePlans(const Scene& scene) {
   }
 }
 
-// DISABLED until the planner lifts an object off a support it rests on at
-// zero gap (the shipped scene's objects rest exactly on the table; today every
-// Manipulate path fails: "failures: ... manipulate N").
-TEST(PandaTableScene, DISABLED_PlansMoveBothBoxesThenTheCan) {
+// The shipped scene's objects rest exactly on the table (zero gap): each is
+// lifted straight off it and set down straight.
+TEST(PandaTableScene, PlansMoveBothBoxesThenTheCan) {
   expectPandaTablePlans(loadShipped("panda_table"));
 }
 
-// The same scene with every object (and the goal) raised 1 mm off the table:
-// checks the layout and the grasps while zero gap is not planned yet.
+// The same scene with every object (and the goal) raised 1 mm off the table.
 TEST(PandaTableScene, PlansMoveBothBoxesThenTheCanWithObjectsRaisedOneMillimetre) {
   Scene scene = loadShipped("panda_table");
   for (auto& m : scene.movables) m.X_WO.translation().z() += 0.001;

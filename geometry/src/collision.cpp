@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -342,6 +343,7 @@ TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double p
 // volume: padding its hull instead of the shape stays a tight superset.
 bool nearlyConvex(const Shape& shape) {
   if (shape.kind != Shape::Kind::Mesh) return true;
+  if (std::getenv("RSC_NO_HULL_LINKS")) return false;
   if (!shape.mesh || shape.mesh->empty()) return false;
   const double v = shape.mesh->signedVolume();
   if (!(v > 0.0)) return false;
@@ -566,6 +568,9 @@ struct CollisionWorld::Impl {
 
   std::vector<std::unique_ptr<Body>> links;     // per link; null without geometry
   std::vector<int> link_bodies;                 // links that have geometry
+  // Per link padded as hulls, the same hulls padded by half the padding, for
+  // link-link pairs (both sides padded: padding in all); null otherwise.
+  std::vector<std::unique_ptr<Body>> self_links;
   std::vector<std::unique_ptr<Body>> statics;   // per static; null for an empty mesh
   std::vector<std::unique_ptr<Body>> movables;  // per movable, at its stored pose
   std::vector<std::unique_ptr<Body>> probes;    // per movable, for queried/held poses
@@ -739,6 +744,8 @@ struct CollisionWorld::Impl {
     BvhCache cache;
     links.clear();
     links.resize(robot.numLinks());
+    self_links.clear();
+    self_links.resize(robot.numLinks());
     link_bodies.clear();
     for (int i = 0; i < robot.numLinks(); ++i) {
       const Link& link = robot.link(i);
@@ -769,6 +776,21 @@ struct CollisionWorld::Impl {
       }
       links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
       link_bodies.push_back(i);
+      if (primitives) {
+        // For link-link pairs, where both sides would be padded: half each.
+        TriangleMesh half_mesh;
+        std::vector<std::vector<Eigen::Vector4d>> half_hulls;
+        std::vector<ConvexPart> half_parts;
+        for (const Shape& shape : link.collision) {
+          const TriangleMesh hull = paddedShape(shape, 0.5 * padding);
+          half_hulls.push_back(hullPlanes(hull));
+          half_parts.push_back(makePart(hull));
+          half_mesh.append(hull);
+        }
+        self_links[i] = std::make_unique<Body>(cache.get(half_mesh), true);
+        self_links[i]->setHulls(std::move(half_hulls));
+        self_links[i]->setParts(std::move(half_parts));
+      }
     }
   }
 
@@ -1014,9 +1036,14 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
 
   if (query.self) {
     for (const auto& [a, b] : w.self_pairs) {
-      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, a}, {BodyRef::Kind::RobotLink, b}),
-                     linkProbe(a), linkProbe(b), state))
-        return true;
+      Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
+      if (w.self_links[a] && w.self_links[b]) {
+        w.self_links[a]->setPose(X_WL[a]);
+        w.self_links[b]->setPose(X_WL[b]);
+        pa.body = w.self_links[a].get();
+        pb.body = w.self_links[b].get();
+      }
+      if (w.testPair(acm.get(pa.ref, pb.ref), pa, pb, state)) return true;
     }
   }
 

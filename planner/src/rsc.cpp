@@ -153,7 +153,11 @@ class Search {
   bool navValid(const Config& q, const std::vector<int>& obstacles);
   // query_ reset for a new check, keeping the capacity of its vectors.
   RobotQuery& freshQuery(const std::vector<int>& obstacles);
-  bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles);
+  // `dragged`: the object is checked raised by held_lift_ (it slides over
+  // its support: a planar arm, a constrained object checks where it is);
+  // else where it is.
+  bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles,
+                  bool dragged = true);
   Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
 
   // A start inside the padding (valid at padding 0, as a robot resting
@@ -168,6 +172,21 @@ class Search {
   // of the line between them too (interpolation checked). Empty when IK
   // along the line fails.
   std::vector<Config> straightApproach(const Config& q_g, const Pose& X_WG) const;
+  // Waypoints from q0 (end effector at X0) to the end effector moved `length`
+  // along dir_W (world, unit), orientation fixed, within kLineTolerance of
+  // the line (interpolation checked); empty when IK along it fails.
+  std::vector<Config> straightLine(const Config& q0, const Pose& X0, const Eigen::Vector3d& dir_W,
+                                   double length) const;
+  // The straight lift of the end effector from q by liftHeight() (world +z):
+  // the start of a Manipulate, and reversed its set-down. Empty where the
+  // arm cannot move vertically (a planar arm: it slides what it carries).
+  std::vector<Config> verticalLift(const Config& q) const;
+  double liftHeight() const { return opt_.padding + kLiftMargin + 0.004; }
+  // Every state of a lift (or set-down) line valid carrying `held`, which may
+  // rest on what is under it (exact, kRestingDepth); its far end valid
+  // padded, as the RRT needs it.
+  bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
+                 const std::vector<int>& obstacles);
   // Every state of `line` valid among `obstacles` with the gripper allowed to
   // touch `object` (exact geometry, no overlap) and its pre-grasp end valid
   // with no allowance at all (the RRT's end there).
@@ -242,6 +261,8 @@ class Search {
   // leave (and reach) a support it rests on, at zero gap or a placement gap
   // above it.
   static constexpr double kLiftMargin = 5e-4;
+  // How deep an object may rest in its support at lift-off and set-down.
+  static constexpr float kRestingDepth = 0.002f;
   // Sampling rounds in a row without an RRT call after which the search stops.
   static constexpr int kMaxIdleRounds = 500;
   double held_lift_ = 0.0;
@@ -334,58 +355,94 @@ Search::LineOffset Search::lineOffset(const Config& q, const Pose& X_WG) const {
   return o;
 }
 
-std::vector<Config> Search::straightApproach(const Config& q_g, const Pose& X_WG) const {
-  const double length = scene_.robot.approach_length;
-  const Eigen::Vector3d& axis = scene_.robot.approach_axis;
+std::vector<Config> Search::straightLine(const Config& q0, const Pose& X0,
+                                         const Eigen::Vector3d& dir_W, double length) const {
   const auto target = [&](double t) {
-    Pose X = X_WG;
-    X.translation() -= t * (X_WG.linear() * axis);
+    Pose X = X0;
+    X.translation() += t * dir_W;
     return X;
   };
   const auto onLine = [&](const Config& q) {
-    const LineOffset o = lineOffset(q, X_WG);
-    return o.lateral <= 0.5 * kLineTolerance && o.rotation <= 1e-3 &&
-           o.along >= -0.5 * kLineTolerance && o.along <= length + 0.5 * kLineTolerance;
+    const Pose X = robot_.endEffectorPose(q);
+    const Eigen::Vector3d d = X.translation() - X0.translation();
+    const double along = d.dot(dir_W);
+    return (d - along * dir_W).norm() <= 0.5 * kLineTolerance &&
+           rotationDistance(X.linear(), X0.linear()) <= 1e-3 &&
+           along >= -0.5 * kLineTolerance && along <= length + 0.5 * kLineTolerance;
   };
-  // From the grasp backwards, each step a short descent from the last one.
+  // Each step a short descent from the last one.
   const int n = std::max(1, static_cast<int>(std::ceil(length / kLineStep)));
-  std::vector<Config> back{q_g};
+  std::vector<Config> line{q0};
   std::vector<double> ts{0.0};
   for (int k = 1; k <= n; ++k) {
     const double t = length * k / n;
-    auto q = retraction_solver_.descend(target(t), back.back());
+    auto q = retraction_solver_.descend(target(t), line.back());
     if (!q || !robot_.withinLimits(*q, 1e-9)) return {};
-    back.push_back(*q);
+    line.push_back(*q);
     ts.push_back(t);
   }
   // Interpolation between waypoints must stay on the line too: subdivide
   // where a midpoint strays (a few times at most), else give up.
   for (int pass = 0; pass < 4; ++pass) {
-    std::vector<Config> refined{back.front()};
+    std::vector<Config> refined{line.front()};
     std::vector<double> rts{ts.front()};
     bool all_ok = true;
-    for (std::size_t i = 1; i < back.size(); ++i) {
+    for (std::size_t i = 1; i < line.size(); ++i) {
       bool ok = true;
-      for (double f : {0.25, 0.5, 0.75}) ok = ok && onLine(back[i - 1] + f * (back[i] - back[i - 1]));
+      for (double f : {0.25, 0.5, 0.75}) ok = ok && onLine(line[i - 1] + f * (line[i] - line[i - 1]));
       if (!ok) {
         all_ok = false;
         const double tm = 0.5 * (ts[i - 1] + ts[i]);
-        auto q = retraction_solver_.descend(target(tm), back[i - 1]);
+        auto q = retraction_solver_.descend(target(tm), line[i - 1]);
         if (!q || !robot_.withinLimits(*q, 1e-9)) return {};
         refined.push_back(*q);
         rts.push_back(tm);
       }
-      refined.push_back(back[i]);
+      refined.push_back(line[i]);
       rts.push_back(ts[i]);
     }
-    back = std::move(refined);
+    line = std::move(refined);
     ts = std::move(rts);
-    if (all_ok) {
-      std::reverse(back.begin(), back.end());
-      return back;
-    }
+    if (all_ok) return line;
   }
   return {};
+}
+
+std::vector<Config> Search::straightApproach(const Config& q_g, const Pose& X_WG) const {
+  // From the grasp backwards along the approach axis, then reversed.
+  std::vector<Config> line = straightLine(q_g, X_WG, -(X_WG.linear() * scene_.robot.approach_axis),
+                                          scene_.robot.approach_length);
+  std::reverse(line.begin(), line.end());
+  return line;
+}
+
+std::vector<Config> Search::verticalLift(const Config& q) const {
+  return straightLine(q, robot_.endEffectorPose(q), Eigen::Vector3d::UnitZ(), liftHeight());
+}
+
+bool Search::liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
+                       const std::vector<int>& obstacles) {
+  if (line.empty()) return false;
+  // Resting contact with what the object stands on (lift-off, set-down):
+  // exact, at most kRestingDepth deep. The far end is the RRT's: padded.
+  if (!manipValid(line.back(), held, X_EO, obstacles, false)) return false;
+  std::vector<std::pair<BodyRef, float>> saved;
+  const BodyRef h{BodyRef::Kind::Movable, held};
+  const auto allow = [&](const BodyRef& b) {
+    saved.emplace_back(b, acm_.get(h, b));
+    acm_.set(h, b, kRestingDepth);
+  };
+  for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st) allow({BodyRef::Kind::Static, st});
+  for (int m : obstacles)
+    if (m != held) allow({BodyRef::Kind::Movable, m});
+  auto valid = [&](const Config& q) { return manipValid(q, held, X_EO, obstacles, false); };
+  bool ok = true;
+  for (const Config& q : line) ok = ok && valid(q);
+  ok = ok && firstInvalidSegment(line, valid,
+                                 opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
+                                 &held_weights_) < 0;
+  for (const auto& [b, v] : saved) acm_.set(h, b, v);
+  return ok;
 }
 
 bool Search::approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
@@ -412,13 +469,15 @@ Pose Search::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
 }
 
 bool Search::manipValid(const Config& q, int held, const Pose& X_EO,
-                        const std::vector<int>& obstacles) {
+                        const std::vector<int>& obstacles, bool dragged) {
   ++stats_.collision_checks;
   robot_.forwardKinematics(q, X_WL_);
   RobotQuery& rq = freshQuery(obstacles);
   rq.held = held;  // the caller allows the carry (acm_)
   // A constrained object does not rest on a support: checked where it is.
-  rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
+  rq.X_EO = scene_.movables[held].motion || !dragged
+                ? X_EO
+                : liftedGrasp(X_WL_[robot_.endEffector()], X_EO);
   return !world_.robotInCollision(X_WL_, rq);
 }
 
@@ -726,20 +785,57 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
     return false;
   }
 
-  // Line 3: PlanManipulation, multi-goal over the placements.
-  std::vector<Config> goals;
-  for (const auto& p : placements) goals.push_back(p.q);
+  // Line 3: PlanManipulation, multi-goal over the placements. An arm that
+  // can move its hand vertically lifts the object straight off its support
+  // and sets it down straight (the RRT plans between the two, the object
+  // checked where it is); one that cannot (a planar arm) slides it, checked
+  // raised clear of the support; a constrained object moves on its
+  // constraint from where it is.
   MotionResult m;
+  int placed_index = -1;
   {
     ScopedEntries carry(acm_, gripper_, oc, AllowedCollisions::kIgnored);
+    const std::vector<Config> lift = obj.motion ? std::vector<Config>() : verticalLift(r_t);
+    const bool lifting = !lift.empty();
+    // Per placement, its set-down from above (lifting), else its grasp.
+    std::vector<std::vector<Config>> downs(placements.size());
     for (const Obstacles& set : obstacleSets(fut, oc)) {
-      auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables); };
+      std::vector<Config> goals;
+      std::vector<int> goal_placement;
+      if (lifting) {
+        if (!liftValid(lift, oc, X_EO, set.movables)) continue;
+        for (std::size_t i = 0; i < placements.size(); ++i) {
+          if (downs[i].empty()) downs[i] = verticalLift(placements[i].q);
+          if (!liftValid(downs[i], oc, X_EO, set.movables)) continue;
+          goals.push_back(downs[i].back());
+          goal_placement.push_back(static_cast<int>(i));
+        }
+      } else {
+        for (std::size_t i = 0; i < placements.size(); ++i) {
+          goals.push_back(placements[i].q);
+          goal_placement.push_back(static_cast<int>(i));
+        }
+      }
+      if (goals.empty()) continue;
+      auto manip_valid = [&](const Config& q) {
+        return manipValid(q, oc, X_EO, set.movables, !lifting);
+      };
       double t_unused = 0;
-      m = plan(r_t, goals, manip_valid, true, t_unused,
+      m = plan(lifting ? lift.back() : r_t, goals, manip_valid, true, t_unused,
                obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
                set.max_iterations);
       stats_.t_M += t_unused;
-      if (m.solved) break;
+      if (!m.solved) continue;
+      placed_index = goal_placement[m.goal_index];
+      if (lifting) {
+        // lift, the RRT path, the set-down.
+        std::vector<Config> full = lift;
+        full.insert(full.end(), m.path.begin() + 1, m.path.end());
+        const std::vector<Config>& down = downs[placed_index];
+        full.insert(full.end(), down.rbegin() + 1, down.rend());
+        m.path = std::move(full);
+      }
+      break;
     }
   }
   if (!m.solved) {
@@ -748,7 +844,7 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
       if (p.candidate >= 0) ++penalty_[oc][p.candidate];
     return false;
   }
-  const PlacementGoal& placed = placements[m.goal_index];
+  const PlacementGoal& placed = placements[placed_index];
 
   // Line 4-5: O_FUT gets O_c; PlanNavigation to the next object's grasp.
   std::vector<int> fut2 = fut;

@@ -189,8 +189,9 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
     for (size_t s = 0; s < scene.statics.size(); ++s)
       resting.set({BodyRef::Kind::Movable, static_cast<int>(i)},
                   {BodyRef::Kind::Static, static_cast<int>(s)}, kRestingDepth);
-  ObjectQuery statics_only;
-  statics_only.allowed = &resting;
+  ObjectQuery statics_only;  // a constrained object hangs: nothing may touch
+  ObjectQuery resting_on_statics;
+  resting_on_statics.allowed = &resting;
   const RayScene rays(statics_W);
   for (size_t i = 0; i < scene.movables.size(); ++i) {
     const MovableObject& obj = scene.movables[i];
@@ -229,8 +230,11 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
     // static closer than the placement gap (zero gap, as scenes exported
     // from simulators are): a grasp that reaches it there reaches it at
     // every placement of the same height (a planar arm's plane).
-    const double gap = std::clamp(restingGap(rays, obj, z_lo, params.resting_tolerance), 0.0,
-                                  params.placement_gap);
+    // Embree's single precision: within 10 um of either end is that end.
+    double gap = std::clamp(restingGap(rays, obj, z_lo, params.resting_tolerance), 0.0,
+                            params.placement_gap);
+    if (gap > params.placement_gap - 1e-5) gap = params.placement_gap;
+    if (gap < 1e-5) gap = 0.0;
     int attempts = 0;
     while (static_cast<int>(oa.placements.size()) < params.placements_per_object &&
            attempts < params.max_placement_attempts) {
@@ -246,7 +250,7 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
       const Eigen::Vector3d cog_W = yawRotation(yaw) * cog_R;
       X.translation() = Eigen::Vector3d(p.p_W.x() - cog_W.x(), p.p_W.y() - cog_W.y(),
                                         p.p_W.z() - z_lo + gap);
-      if (world.objectInCollision(static_cast<int>(i), X, statics_only)) continue;
+      if (world.objectInCollision(static_cast<int>(i), X, resting_on_statics)) continue;
       PlacementCandidate pc;
       pc.X_WO = X;
       pc.region = p.region;

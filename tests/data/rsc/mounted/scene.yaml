@@ -1,0 +1,42 @@
+# The direct scene with the planar arm mounted on its table: the table top is
+# raised to z = 0.015, where the base link's cylinder ends, so the base rests on
+# it (zero gap), as a real mounted arm does; the boxes rest exactly on the
+# table too. The base never moves, so it is never tested against the table.
+name: mounted
+robot:
+  urdf: ../../../../scenes/planar_cubicle/robot/planar3.urdf
+  start: [-1.2, 0.5, 0.5]
+  end_effector: tool
+  gripper_links: [link3, tool]
+  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}
+static:
+  - {name: table, mesh: ../../../../scenes/planar_cubicle/meshes/table.stl, pose: {xyz: [0, 0, 0.015], rpy: [0, 0, 0]}}
+  - {name: cubicle, mesh: ../../../../scenes/planar_cubicle/meshes/cubicle.stl, pose: {xyz: [0, 0, 0.015], rpy: [0, 0, 0]}}
+movable:
+  - name: goal_box
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
+    pose: {xyz: [0.950, 0.000, 0.065], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.015], rpy: [0, 0, 0.000000]}
+      - {xyz: [0.0000, -0.0600, -0.015], rpy: [0, 0, 1.570796]}
+      - {xyz: [0.0600, 0.0000, -0.015], rpy: [0, 0, 3.141593]}
+      - {xyz: [0.0000, 0.0600, -0.015], rpy: [0, 0, -1.570796]}
+  - name: front
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
+    pose: {xyz: [0.640, 0.000, 0.065], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.015], rpy: [0, 0, 0.000000]}
+      - {xyz: [0.0000, -0.0600, -0.015], rpy: [0, 0, 1.570796]}
+      - {xyz: [0.0600, 0.0000, -0.015], rpy: [0, 0, 3.141593]}
+      - {xyz: [0.0000, 0.0600, -0.015], rpy: [0, 0, -1.570796]}
+  - name: far
+    mesh: ../../../../scenes/planar_cubicle/meshes/box.stl
+    pose: {xyz: [-1.350, 0.000, 0.065], rpy: [0, 0, 0]}
+    grasps:
+      - {xyz: [-0.0600, 0.0000, -0.015], rpy: [0, 0, 0.000000]}
+      - {xyz: [0.0000, -0.0600, -0.015], rpy: [0, 0, 1.570796]}
+      - {xyz: [0.0600, 0.0000, -0.015], rpy: [0, 0, 3.141593]}
+      - {xyz: [0.0000, 0.0600, -0.015], rpy: [0, 0, -1.570796]}
+goal:
+  object: goal_box
+  pose: {xyz: [0.050, 0.750, 0.065], rpy: [0, 0, 1.5708]}
