@@ -405,16 +405,27 @@ struct Solid {
   std::vector<ConvexPart> parts;
   bool surface = false;
   const TriangleMesh* mesh = nullptr;
+  ConvexPart box;  // box_c, box_h: around every part (body frame)
 };
 
 Solid solidOf(const TriangleMesh& mesh) {
   Solid s;
   s.parts = convexParts(mesh);
-  if (!s.parts.empty()) return s;
-  s.surface = true;
-  s.mesh = &mesh;
-  for (const auto& t : mesh.triangles)
-    s.parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  if (s.parts.empty()) {
+    s.surface = true;
+    s.mesh = &mesh;
+    for (const auto& t : mesh.triangles)
+      s.parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  }
+  Eigen::AlignedBox3d box;
+  for (const ConvexPart& p : s.parts) {
+    box.extend(p.box_c - p.box_h);
+    box.extend(p.box_c + p.box_h);
+  }
+  if (!box.isEmpty()) {
+    s.box.box_c = box.center();
+    s.box.box_h = 0.5 * box.sizes();
+  }
   return s;
 }
 
@@ -442,22 +453,29 @@ bool insideMesh(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
 
 // The deepest overlap of two solids (0 when none; infinity when a solid
 // lies inside the other's closed surface without crossing it).
-double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose& X_B) {
+double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose& X_B,
+                     bool nesting = true) {
   Pose X_BA;
   kernels::inverseCompose(X_B, X_A, X_BA);
+  if (a.parts.empty() || b.parts.empty() || !BoxIn(a.box, X_BA).overlaps(b.box)) return 0.0;
   double depth = 0.0;
   for (const ConvexPart& pa : a.parts) {
     const BoxIn box(pa, X_BA);
+    if (!box.overlaps(b.box)) continue;
     for (const ConvexPart& pb : b.parts)
       if (box.overlaps(pb)) depth = std::max(depth, partsPenetration(pa, X_A, pb, X_B));
   }
-  if (depth > 0.0) return depth;
-  // Nesting: a piece of one inside the other's closed surface.
+  if (depth > 0.0 || !nesting) return depth;
+  // Nesting: a piece of one inside the other's closed surface (and so
+  // inside its box).
   const auto nested = [](const Solid& in, const Pose& X_I, const Solid& out, const Pose& X_O) {
     if (!out.surface || !out.mesh) return false;
     const Pose X_OI = X_O.inverse() * X_I;
-    for (const ConvexPart& p : in.parts)
-      if (insideMesh(*out.mesh, X_OI * p.center)) return true;
+    for (const ConvexPart& p : in.parts) {
+      const Eigen::Vector3d c = X_OI * p.center;
+      if (((c - out.box.box_c).cwiseAbs() - out.box.box_h).maxCoeff() > 0.0) continue;
+      if (insideMesh(*out.mesh, c)) return true;
+    }
     return false;
   };
   if (nested(a, X_A, b, X_B) || nested(b, X_B, a, X_A))
@@ -655,7 +673,11 @@ struct CollisionWorld::Impl {
       return pairNearAndCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
     }
     if (!aabbNear(a.body->box(), b.body->box(), padding)) return false;
-    const double depth = solidsOverlap(*a.solid, *a.X, *b.solid, *b.X);
+    // A padded (planning) world does not look for one body wholly inside
+    // another: what it checks moves in steps shorter than any body, from
+    // outside (an approach starts the padding away), so a surface is crossed
+    // and found first. An exact world (a validator) does.
+    const double depth = solidsOverlap(*a.solid, *a.X, *b.solid, *b.X, padding <= 0.0);
     return depth > static_cast<double>(v) + 1e-9 && q.record(a.ref, b.ref, depth);
   }
 
