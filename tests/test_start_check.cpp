@@ -52,6 +52,19 @@ TEST(StartCheck, ShippedAndTestScenesStartCollisionFree) {
   }
 }
 
+TEST(StartCheck, MountedBaseRestingOnItsTableIsReportedNotRejected) {
+  // The planar arm's base cylinder ends exactly on the raised table top.
+  const Scene scene = loadScene(test::dataDir() / "rsc" / "mounted");
+  const CollisionWorld world(scene, 0.0);
+  EXPECT_TRUE(checkStartState(world).empty()) << describeStartContacts(world, checkStartState(world));
+  const auto fixed = fixedLinkContacts(world);
+  ASSERT_EQ(fixed.size(), 1u) << describeStartContacts(world, fixed);
+  EXPECT_EQ(describeStartContacts(world, fixed), "link 'base_link' vs static 'table' (overlap 0.0 mm)");
+  // Nothing to say for the unmounted arm of `direct`.
+  const Scene free_base = loadScene(direct());
+  EXPECT_TRUE(fixedLinkContacts(CollisionWorld(free_base, 0.0)).empty());
+}
+
 TEST(StartCheck, LinkInsideAStaticIsNamedWithItsDepth) {
   const Scene scene = loadScene(fixture("link_in_static"));
   const auto contacts = checkStartState(scene);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces BENCHMARKS.md: builds rsc (Release), then runs
-#   1. rsc-bench on the three shipped scenes, fast vs paper-faithful mode, in one run;
+#   1. rsc-bench on the four shipped scenes, fast vs paper-faithful mode, in one run;
 #   2. rsc-bench with each improvement switched off in turn (ablations), in one run;
 #   3. the scaling study: rsc-make-clutter scenes (m = 4..64, k = 1..8), fast mode;
 #   4. the micro-benchmarks (Google Benchmark, rsc-benchmarks);
@@ -37,7 +37,7 @@ while [ $# -gt 0 ]; do
 done
 
 bench=build/tools/rsc-bench
-scenes=(scenes/planar_cubicle scenes/tools scenes/workshop)
+scenes=(scenes/planar_cubicle scenes/tools scenes/workshop scenes/panda_table)
 plot=tests/benchmarks/scaling.svg
 start=$(date +%s)
 mkdir -p "$out"

@@ -12,27 +12,22 @@ AllowedCollisions::AllowedCollisions(int num_links, int num_statics, int num_mov
       num_statics_(num_statics),
       num_movables_(num_movables),
       n_(num_links + num_statics + num_movables),
-      values_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kForbidden) {}
+      values_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), kForbidden) {
+  const int k_link = static_cast<int>(BodyRef::Kind::RobotLink);
+  const int k_static = static_cast<int>(BodyRef::Kind::Static);
+  const int k_movable = static_cast<int>(BodyRef::Kind::Movable);
+  count_[k_link] = num_links;
+  count_[k_static] = num_statics;
+  count_[k_movable] = num_movables;
+  offset_[k_link] = 0;
+  offset_[k_static] = num_links;
+  offset_[k_movable] = num_links + num_statics;
+}
 
-int AllowedCollisions::slot(const BodyRef& b) const {
-  int limit = 0, offset = 0;
-  switch (b.kind) {
-    case BodyRef::Kind::RobotLink:
-      limit = num_links_;
-      break;
-    case BodyRef::Kind::Static:
-      limit = num_statics_;
-      offset = num_links_;
-      break;
-    case BodyRef::Kind::Movable:
-      limit = num_movables_;
-      offset = num_links_ + num_statics_;
-      break;
-  }
-  if (b.index < 0 || b.index >= limit)
-    throw std::out_of_range("AllowedCollisions: body index " + std::to_string(b.index) +
-                            " out of range (" + std::to_string(limit) + " of its kind)");
-  return offset + b.index;
+void AllowedCollisions::outOfRange(const BodyRef& b) const {
+  throw std::out_of_range("AllowedCollisions: body index " + std::to_string(b.index) +
+                          " out of range (" + std::to_string(count_[static_cast<int>(b.kind)]) +
+                          " of its kind)");
 }
 
 void AllowedCollisions::set(const BodyRef& a, const BodyRef& b, float max_depth) {

@@ -93,6 +93,32 @@ std::vector<StartContact> checkStartState(const CollisionWorld& world, double to
   return out;
 }
 
+std::vector<StartContact> fixedLinkContacts(const CollisionWorld& world) {
+  const Scene& scene = world.scene();
+  std::vector<StartContact> out;
+  const std::vector<int> fixed = linksFixedToWorld(scene);
+  if (fixed.empty() || scene.statics.empty()) return out;
+  // Only the fixed links' pairs with the statics, forbidden: an exact test.
+  AllowedCollisions acm = world.allowed();
+  const int n = scene.robot_model.numLinks();
+  for (int l = 0; l < n; ++l)
+    for (int s = 0; s < static_cast<int>(scene.statics.size()); ++s)
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kIgnored);
+  for (int l : fixed)
+    for (int s = 0; s < static_cast<int>(scene.statics.size()); ++s)
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kForbidden);
+  std::vector<Pose> X_WL;
+  scene.robot_model.forwardKinematics(scene.robot.start, X_WL);
+  RobotQuery rq;
+  rq.self = false;
+  rq.allowed = &acm;
+  rq.all_contacts = true;
+  CollisionReport report;
+  if (!world.robotInCollision(X_WL, rq, &report)) return out;
+  for (const auto& [a, b] : report.pairs) out.push_back({a, b, world.overlapDepth(a, b, X_WL)});
+  return out;
+}
+
 std::vector<StartContact> checkStartState(const Scene& scene, double tolerance) {
   const CollisionWorld world(scene, 0.0);
   return checkStartState(world, tolerance);

@@ -107,6 +107,13 @@ int main(int argc, char** argv) {
     // its own, padded).
     rsc::CollisionWorld exact(scene, 0.0);
     rsc::requireCollisionFreeStart(exact);  // InputError: exit 2 below
+    if (!quiet) {
+      const auto fixed = rsc::fixedLinkContacts(exact);
+      if (!fixed.empty())
+        std::fprintf(stderr,
+                     "rsc-plan: note: links fixed to the world are not tested against statics: %s\n",
+                     rsc::describeStartContacts(exact, fixed).c_str());
+    }
     const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
     rsc::SceneArtifacts artifacts;
     try {

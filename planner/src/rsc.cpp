@@ -187,6 +187,11 @@ class Search {
   // padded, as the RRT needs it.
   bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
                  const std::vector<int>& obstacles);
+  // The cheap test before a straight approach is computed: the grasp
+  // configuration q valid with the gripper touching `object` (exact), and
+  // the pre-grasp (one descent from q) valid with nothing allowed.
+  bool graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
+                      int object);
   // Every state of `line` valid among `obstacles` with the gripper allowed to
   // touch `object` (exact geometry, no overlap) and its pre-grasp end valid
   // with no allowance at all (the RRT's end there).
@@ -343,7 +348,7 @@ bool Search::startRelaxedValid(const Config& q, const std::vector<int>& obstacle
 constexpr double kLineTolerance = 1e-3;
 // Waypoints of a straight line at most this far apart (metres) before the
 // interpolation check subdivides.
-constexpr double kLineStep = 0.01;
+constexpr double kLineStep = 0.03;
 
 Search::LineOffset Search::lineOffset(const Config& q, const Pose& X_WG) const {
   const Pose X_GE = X_WG.inverse() * robot_.endEffectorPose(q);
@@ -443,6 +448,21 @@ bool Search::liftValid(const std::vector<Config>& line, int held, const Pose& X_
                                  &held_weights_) < 0;
   for (const auto& [b, v] : saved) acm_.set(h, b, v);
   return ok;
+}
+
+bool Search::graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
+                            int object) {
+  const std::vector<int> with = withObject(obstacles, object);
+  {
+    ScopedEntries touch(acm_, gripper_, object, 0.0f);
+    if (!navValid(q, with)) return false;
+  }
+  Pose X_pre = X_WG;
+  X_pre.translation() -= scene_.robot.approach_length * (X_WG.linear() * scene_.robot.approach_axis);
+  const auto q_pre = retraction_solver_.descend(X_pre, q);
+  // No descent straight there proves nothing (the line may still be found
+  // step by step); a colliding pre-grasp near q rules the grasp out.
+  return !q_pre || navValid(*q_pre, with);
 }
 
 bool Search::approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
@@ -579,6 +599,7 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
   for (int g : clear) {
     const Pose X_WG = obj.X_WO * obj.grasps[g];
     for (const Config& q : ik_->solveAll(X_WG, scene_.robot.start, rng_, opt_.ik_solutions)) {
+      if (!graspEndsValid(q, X_WG, fut, oc)) continue;
       std::vector<Config> line = straightApproach(q, X_WG);
       if (!approachValid(line, fut, oc, true)) continue;
       candidates.push_back({g, std::move(line)});
@@ -607,8 +628,10 @@ std::optional<Search::Grasped> Search::planGrasp(int oc, const std::vector<int>&
     }
     if (goals_k.empty()) continue;
     const std::vector<int> obstacles = withObject(set.movables, oc);
+    // Only a start inside the padding relaxes it near the start.
+    const bool relax = !navValid(scene_.robot.start, obstacles);
     auto valid = [&](const Config& q) {
-      return navValid(q, obstacles) || startRelaxedValid(q, obstacles);
+      return navValid(q, obstacles) || (relax && startRelaxedValid(q, obstacles));
     };
     MotionResult r =
         plan(scene_.robot.start, goals_k, valid, false, t_rrt_grasp, {}, set.max_iterations);
@@ -673,6 +696,7 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
       std::vector<Config> retreat;
       if (with_retreat) {
         // The release ends with the straight retreat (the approach backwards).
+        if (!graspEndsValid(q, X_WG, fut, oc)) continue;
         retreat = straightApproach(q, X_WG);
         std::reverse(retreat.begin(), retreat.end());
         if (!approachValid(retreat, fut, oc, false)) continue;

@@ -49,7 +49,10 @@ class AllowedCollisions {
 
   // The entry of a pair (symmetric). Throws std::out_of_range for a body
   // outside the matrix.
-  float get(const BodyRef& a, const BodyRef& b) const { return values_[index(a, b)]; }
+  float get(const BodyRef& a, const BodyRef& b) const {
+    return values_[static_cast<std::size_t>(slot(a)) * static_cast<std::size_t>(n_) +
+                   static_cast<std::size_t>(slot(b))];
+  }
   void set(const BodyRef& a, const BodyRef& b, float max_depth);
   // The same entry for each of `links` with `other`.
   void setLinks(const std::vector<int>& links, const BodyRef& other, float max_depth);
@@ -77,11 +80,19 @@ class AllowedCollisions {
   bool ignoresAllStatics(int link) const;
 
  private:
-  int slot(const BodyRef& b) const;
+  // Row of a body: links, then statics, then movables (inline: one lookup
+  // per pair in every collision query).
+  int slot(const BodyRef& b) const {
+    const int k = static_cast<int>(b.kind);
+    if (static_cast<unsigned>(b.index) >= static_cast<unsigned>(count_[k])) outOfRange(b);
+    return offset_[k] + b.index;
+  }
+  [[noreturn]] void outOfRange(const BodyRef& b) const;
   std::size_t index(const BodyRef& a, const BodyRef& b) const {
     return static_cast<std::size_t>(slot(a)) * static_cast<std::size_t>(n_) +
            static_cast<std::size_t>(slot(b));
   }
+  int offset_[3] = {0, 0, 0}, count_[3] = {0, 0, 0};  // by BodyRef::Kind
 
   int num_links_ = 0, num_statics_ = 0, num_movables_ = 0, n_ = 0;
   std::vector<float> values_;  // n_ x n_, symmetric

@@ -47,6 +47,11 @@ std::string describeStartContacts(const CollisionWorld& world,
                                   const std::vector<StartContact>& contacts);
 std::string describeStartContacts(const Scene& scene, const std::vector<StartContact>& contacts);
 
+// Links fixed to the world (no planning joint above them: a mounted base)
+// that touch or overlap a static: they are never tested against statics
+// (the answer never changes), and rsc-plan says once at load which these are.
+std::vector<StartContact> fixedLinkContacts(const CollisionWorld& world);
+
 // Throws InputError(scene.file, "start state in collision: <pairs>") when
 // checkStartState finds any pair; the programs exit 2 with that message.
 void requireCollisionFreeStart(const Scene& scene, double tolerance = kStartContactTolerance);
