@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -343,7 +342,6 @@ TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double p
 // volume: padding its hull instead of the shape stays a tight superset.
 bool nearlyConvex(const Shape& shape) {
   if (shape.kind != Shape::Kind::Mesh) return true;
-  if (std::getenv("RSC_NO_HULL_LINKS")) return false;
   if (!shape.mesh || shape.mesh->empty()) return false;
   const double v = shape.mesh->signedVolume();
   if (!(v > 0.0)) return false;
