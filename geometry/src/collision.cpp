@@ -170,10 +170,9 @@ void partCenter(const void* obj, ccd_vec3_t* out) {
   ccdVec3Set(out, c.x(), c.y(), c.z());
 }
 
-// Volumes of two convex parts overlap (MPR; touching may count either way).
-// The tolerance is far below libccd's default, which misses overlaps of
-// 1e-5 m (see swept_volume.cpp). No box test: see somePartsMeet.
-bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+// libccd set up for two placed convex parts. The MPR tolerance is far below
+// libccd's default, which misses overlaps of 1e-5 m (see swept_volume.cpp).
+ccd_t partsCcd() {
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = partSupport;
@@ -182,6 +181,13 @@ bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const P
   ccd.center2 = partCenter;
   ccd.mpr_tolerance = 1e-10;
   ccd.max_iterations = 200;
+  return ccd;
+}
+
+// Volumes of two convex parts overlap (MPR; touching may count either way).
+// No box test: see somePartsMeet.
+bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+  const ccd_t ccd = partsCcd();
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
   return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
 }
@@ -189,14 +195,7 @@ bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const P
 // Penetration depth of two convex parts (MPR), 0 when they do not overlap.
 double partsPenetration(const ConvexPart& a, const Pose& X_A, const ConvexPart& b,
                         const Pose& X_B) {
-  ccd_t ccd;
-  CCD_INIT(&ccd);
-  ccd.support1 = partSupport;
-  ccd.support2 = partSupport;
-  ccd.center1 = partCenter;
-  ccd.center2 = partCenter;
-  ccd.mpr_tolerance = 1e-10;
-  ccd.max_iterations = 200;
+  const ccd_t ccd = partsCcd();
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
   ccd_real_t depth = 0;
   ccd_vec3_t dir, pos;
