@@ -19,6 +19,11 @@
 #include "rsc/geometry/robot.h"
 #include "test_support.h"
 
+// urdfdom's parseURDF leaks the links it has made when it gives up on a
+// joint loop or a link with two parents (its links hold each other by
+// shared_ptr); the bad-URDF tests feed it such files on purpose. Only that.
+extern "C" const char* __lsan_default_suppressions() { return "leak:urdf::parseURDF\n"; }
+
 namespace rsc {
 namespace {
 

@@ -200,7 +200,10 @@ TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
   const MovableObject& door = p.scene.movables[door_index];
   ASSERT_TRUE(door.motion.has_value());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solve(p, seed);
+    // 70-130 sampling rounds (4-6 s in a Release build): most door placements
+    // leave no straight retreat from the door's edge past the cubicle. The
+    // limit leaves room for sanitizer builds (about 10x slower).
+    const RscResult r = solve(p, seed, 120.0);
     ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"})) << "seed " << seed;
     double max_off = 0.0, min_yaw = 1e9, max_yaw = -1e9;

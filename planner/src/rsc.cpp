@@ -197,12 +197,6 @@ class Search {
   // with no allowance at all (the RRT's end there).
   bool approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
                      int object, bool pre_grasp_first);
-  // The end effector's distance from the approach line of X_WG (lateral and
-  // rotation), and how far back along it.
-  struct LineOffset {
-    double along = 0, lateral = 0, rotation = 0;
-  };
-  LineOffset lineOffset(const Config& q, const Pose& X_WG) const;
 
   // --- RSC -----------------------------------------------------------------
   struct Grasped {
@@ -349,16 +343,6 @@ constexpr double kLineTolerance = 1e-3;
 // Waypoints of a straight line at most this far apart (metres) before the
 // interpolation check subdivides.
 constexpr double kLineStep = 0.03;
-
-Search::LineOffset Search::lineOffset(const Config& q, const Pose& X_WG) const {
-  const Pose X_GE = X_WG.inverse() * robot_.endEffectorPose(q);
-  const Eigen::Vector3d& a = scene_.robot.approach_axis;
-  LineOffset o;
-  o.along = -X_GE.translation().dot(a);
-  o.lateral = (X_GE.translation() + o.along * a).norm();
-  o.rotation = rotationDistance(X_GE.linear(), Eigen::Matrix3d::Identity());
-  return o;
-}
 
 std::vector<Config> Search::straightLine(const Config& q0, const Pose& X0,
                                          const Eigen::Vector3d& dir_W, double length) const {
