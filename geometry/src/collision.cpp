@@ -405,7 +405,7 @@ struct Solid {
   ConvexPart box;  // box_c, box_h: around every part (body frame)
 };
 
-Solid solidOf(const TriangleMesh& mesh) {
+Solid makeSolid(const TriangleMesh& mesh) {
   Solid s;
   s.parts = convexParts(mesh);
   if (s.parts.empty()) {
@@ -606,7 +606,7 @@ struct CollisionWorld::Impl {
   // (large meshes; most scenes never allow one).
   mutable std::vector<std::unique_ptr<Solid>> static_solids;
   const Solid& staticSolid(int s) const {
-    if (!static_solids[s]) static_solids[s] = std::make_unique<Solid>(::rsc::solidOf(scene->statics[s].mesh));
+    if (!static_solids[s]) static_solids[s] = std::make_unique<Solid>(makeSolid(scene->statics[s].mesh));
     return *static_solids[s];
   }
 
@@ -950,10 +950,10 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   w.link_solids.resize(robot.numLinks());
   for (int i = 0; i < robot.numLinks(); ++i) {
     for (const Shape& shape : robot.link(i).collision) w.link_meshes[i].append(shape.toMesh());
-    if (!w.link_meshes[i].empty()) w.link_solids[i] = solidOf(w.link_meshes[i]);
+    if (!w.link_meshes[i].empty()) w.link_solids[i] = makeSolid(w.link_meshes[i]);
   }
   w.movable_solids.reserve(scene.movables.size());
-  for (const auto& m : scene.movables) w.movable_solids.push_back(solidOf(m.mesh));
+  for (const auto& m : scene.movables) w.movable_solids.push_back(makeSolid(m.mesh));
   w.static_solids.resize(scene.statics.size());
   w.X_WL.reserve(robot.numLinks());
 }

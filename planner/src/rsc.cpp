@@ -42,28 +42,17 @@ class ScopedTimer {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
-// While alive, the entries of `links` with `other` in `acm` are `value`;
-// then they are what they were.
+// While alive, the gripper links' entries with `movable` in `acm` are
+// `value` (nothing changes for movable < 0).
 class ScopedEntries {
  public:
   ScopedEntries(AllowedCollisions& acm, const std::vector<int>& links, int movable, float value)
-      : acm_(acm), links_(links), other_{BodyRef::Kind::Movable, movable} {
-    if (movable < 0) return;
-    for (int l : links_) saved_.push_back(acm_.get({BodyRef::Kind::RobotLink, l}, other_));
-    acm_.setLinks(links_, other_, value);
+      : scope_(acm) {
+    if (movable >= 0) scope_.setLinks(links, {BodyRef::Kind::Movable, movable}, value);
   }
-  ~ScopedEntries() {
-    for (std::size_t i = 0; i < saved_.size(); ++i)
-      acm_.set({BodyRef::Kind::RobotLink, links_[i]}, other_, saved_[i]);
-  }
-  ScopedEntries(const ScopedEntries&) = delete;
-  ScopedEntries& operator=(const ScopedEntries&) = delete;
 
  private:
-  AllowedCollisions& acm_;
-  const std::vector<int>& links_;
-  BodyRef other_;
-  std::vector<float> saved_;
+  AllowedCollisions::Scope scope_;
 };
 
 std::vector<int> withObject(std::vector<int> v, int x) {
@@ -415,23 +404,18 @@ bool Search::liftValid(const std::vector<Config>& line, int held, const Pose& X_
   // Resting contact with what the object stands on (lift-off, set-down):
   // exact, at most kRestingDepth deep. The far end is the RRT's: padded.
   if (!manipValid(line.back(), held, X_EO, obstacles, false)) return false;
-  std::vector<std::pair<BodyRef, float>> saved;
+  AllowedCollisions::Scope resting(acm_);
   const BodyRef h{BodyRef::Kind::Movable, held};
-  const auto allow = [&](const BodyRef& b) {
-    saved.emplace_back(b, acm_.get(h, b));
-    acm_.set(h, b, kRestingDepth);
-  };
-  for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st) allow({BodyRef::Kind::Static, st});
+  for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st)
+    resting.set(h, {BodyRef::Kind::Static, st}, kRestingDepth);
   for (int m : obstacles)
-    if (m != held) allow({BodyRef::Kind::Movable, m});
+    if (m != held) resting.set(h, {BodyRef::Kind::Movable, m}, kRestingDepth);
   auto valid = [&](const Config& q) { return manipValid(q, held, X_EO, obstacles, false); };
-  bool ok = true;
-  for (const Config& q : line) ok = ok && valid(q);
-  ok = ok && firstInvalidSegment(line, valid,
-                                 opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                                 &held_weights_) < 0;
-  for (const auto& [b, v] : saved) acm_.set(h, b, v);
-  return ok;
+  for (const Config& q : line)
+    if (!valid(q)) return false;
+  return firstInvalidSegment(line, valid,
+                             opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
+                             &held_weights_) < 0;
 }
 
 bool Search::graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,

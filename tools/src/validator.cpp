@@ -159,11 +159,10 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   // (or retreat) of may be touched by the gripper links, up to contact_depth.
   const Pose X_WE = robot_.endEffectorPose(q);
   const double pos = segment < 0 ? 0.0 : segment + s;
-  AllowedCollisions& acm = acm_;
+  AllowedCollisions::Scope scope(acm_);  // this state's entries, undone after it
   std::vector<int> touched;
-  std::vector<BodyRef> resting;  // bodies the held object may rest on here
   if (held >= 0) {
-    acm.allowCarry(gripper_, held);
+    scope.setLinks(gripper_, {BodyRef::Kind::Movable, held}, AllowedCollisions::kIgnored);
     // Lift-off and set-down: resting contact with what is under it.
     const Pose X_WH = X_WE * X_EO;
     const auto near = [&](const Pose& X) {
@@ -173,23 +172,22 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
     // over the table it rests on), not overlap.
     const double depth = near(lift_from_) || near(set_down_at_) ? opt_.resting_max_penetration
                                                                 : opt_.touch_depth;
+    const BodyRef h{BodyRef::Kind::Movable, held};
     for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st)
-      resting.push_back({BodyRef::Kind::Static, st});
+      scope.set(h, {BodyRef::Kind::Static, st}, static_cast<float>(depth));
     for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m)
-      if (m != held) resting.push_back({BodyRef::Kind::Movable, m});
-    for (const BodyRef& b : resting)
-      acm.set({BodyRef::Kind::Movable, held}, b, static_cast<float>(depth));
+      if (m != held) scope.set(h, {BodyRef::Kind::Movable, m}, static_cast<float>(depth));
   }
   for (const auto& t : touch) {
     if (pos < t.from - 1e-12 || pos > t.to + 1e-12) continue;
     if (!onApproachLine(X_WE, t.X_WG)) continue;
-    acm.allowApproach(gripper_, t.object, opt_.contact_depth);
+    scope.setLinks(gripper_, {BodyRef::Kind::Movable, t.object}, static_cast<float>(opt_.contact_depth));
     touched.push_back(t.object);
   }
   CollisionReport report;
   RobotQuery rq;
   rq.all_contacts = true;
-  rq.allowed = &acm;
+  rq.allowed = &acm_;
   for (int m = 0; m < static_cast<int>(scene_.movables.size()); ++m)
     if (m != held) rq.movables.push_back(m);
   // Robot vs statics and movables, without self-collision, to name the rule.
@@ -199,9 +197,6 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
     rq.X_EO = X_EO;
   }
   const bool hit = world_.robotInCollision(q, rq, &report);
-  if (held >= 0) acm.forbidGripper(gripper_, held);
-  for (const BodyRef& b : resting) acm.set({BodyRef::Kind::Movable, held}, b, AllowedCollisions::kForbidden);
-  for (int m : touched) acm.forbidGripper(gripper_, m);
   if (hit) {
     // Every overlap gets its depth, forbidden pairs too.
     std::vector<Pose> X_WL;

@@ -70,10 +70,33 @@ class AllowedCollisions {
                      double depth = kContactDepth) {
     setLinks(gripper_links, {BodyRef::Kind::Movable, movable}, static_cast<float>(depth));
   }
-  // Back to the default (forbidden) for the gripper links and `movable`.
-  void forbidGripper(const std::vector<int>& gripper_links, int movable) {
-    setLinks(gripper_links, {BodyRef::Kind::Movable, movable}, kForbidden);
-  }
+
+  // Entries changed for a while: every set() through a Scope is undone,
+  // in reverse order, when the scope ends (a carry, an approach, a lift).
+  class Scope {
+   public:
+    explicit Scope(AllowedCollisions& acm) : acm_(acm) {}
+    ~Scope() {
+      for (auto it = saved_.rbegin(); it != saved_.rend(); ++it) acm_.set(it->a, it->b, it->value);
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+    void set(const BodyRef& a, const BodyRef& b, float max_depth) {
+      saved_.push_back({a, b, acm_.get(a, b)});
+      acm_.set(a, b, max_depth);
+    }
+    void setLinks(const std::vector<int>& links, const BodyRef& other, float max_depth) {
+      for (int l : links) set({BodyRef::Kind::RobotLink, l}, other, max_depth);
+    }
+
+   private:
+    struct Saved {
+      BodyRef a, b;
+      float value;
+    };
+    AllowedCollisions& acm_;
+    std::vector<Saved> saved_;
+  };
 
   // Links whose entry with every static is kIgnored (they are never tested
   // against statics).
