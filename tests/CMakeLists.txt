@@ -26,7 +26,13 @@ foreach(src ${RSC_TEST_SOURCES})
   # Tests may reach into third-party libraries to build independent references.
   target_link_libraries(${name} PRIVATE ${RSC_TEST_LIBS} GTest::gtest GTest::gtest_main
                         fcl assimp::assimp CGAL::CGAL embree yaml-cpp nlohmann_json::nlohmann_json)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The Slurm tests need a cluster: tools/run-tests.sh runs them (label slurm)
+  # through tools/slurm-local.sh, after the rest.
+  set(labels unit)
+  if(name STREQUAL "test_slurm")
+    set(labels slurm)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${labels})
 endforeach()
 
 if(RSC_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)

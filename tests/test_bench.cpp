@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rsc/geometry/scene.h"
+#include "bench_compare.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -241,6 +242,125 @@ TEST_F(Bench, BadArgumentsExitWithTwo) {
   const RunResult help = run(kBench + " --help", *root_);
   EXPECT_EQ(help.code, 0);
   EXPECT_TRUE(contains(help.output, "Exit codes")) << help.output;
+}
+
+// --- shards (issue 17) ---------------------------------------------------------
+
+class BenchShards : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { root_ = new fs::path(test::tempDir("bench_shards")); }
+  static void TearDownTestSuite() {
+    const auto* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    if (suite && suite->Passed()) fs::remove_all(*root_);
+    delete root_;
+  }
+  // planar_cubicle, fast mode, 5 seeds: the sweep every test here shards.
+  static std::string sweep(const std::string& out) {
+    return kBench + " " + shellQuote(test::scenesDir() / "planar_cubicle") +
+           " --mode fast --trials 5 --time-limit 20 -q --out " + shellQuote(*root_ / out);
+  }
+  static json load(const std::string& out) { return json::parse(readFile(*root_ / out / "bench.json")); }
+  static fs::path* root_;
+};
+fs::path* BenchShards::root_ = nullptr;
+
+TEST_F(BenchShards, MergeOfAllShardsIsTheUnshardedRun) {
+  RunResult r = run(sweep("full") + " --jobs 2", *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Caches built once, then three shards from them (as the array tasks do).
+  r = run(sweep("sharded") + " --prepare-only", *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(*root_ / "sharded" / "prepared.json"));
+  EXPECT_FALSE(fs::exists(*root_ / "sharded" / "bench.json")) << "--prepare-only runs no trial";
+  std::string shards;
+  const size_t expected_sizes[] = {1, 2, 2};  // 5 trials in 3 contiguous slices
+  for (int i = 1; i <= 3; ++i) {
+    const fs::path json_out = *root_ / ("shard-" + std::to_string(i) + ".json");
+    r = run(sweep("sharded") + " --prepared --shard " + std::to_string(i) + "/3 --json " + shellQuote(json_out), *root_);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const json shard = json::parse(readFile(json_out));
+    EXPECT_EQ(shard["shard"]["index"], i);
+    EXPECT_EQ(shard["shard"]["count"], 3);
+    EXPECT_EQ(shard["trials_detail"].size(), expected_sizes[i - 1]);
+    shards += " " + shellQuote(json_out);
+  }
+  // Given in another order: the merge puts the trials back in the sweep's order.
+  r = run(kBench + " --merge" + shards.substr(shards.find(' ', 1)) + shards.substr(0, shards.find(' ', 1)) +
+              " --expect-shards 3 -q --out " + shellQuote(*root_ / "merged"),
+          *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json full = load("full"), merged = load("merged");
+  EXPECT_FALSE(merged.contains("shard"));
+  EXPECT_FALSE(merged.contains("missing_trials"));
+  EXPECT_EQ(test::withoutTimings(merged["trials_detail"]), test::withoutTimings(full["trials_detail"]));
+  EXPECT_EQ(test::withoutTimings(merged), test::withoutTimings(full));
+  for (const auto& t : merged["trials_detail"]) EXPECT_TRUE(t["validated"].get<bool>()) << t;
+}
+
+TEST_F(BenchShards, MergeNamesTheTrialsOfAnAbsentShardAndFails) {
+  for (int i : {1, 3}) {
+    const RunResult r = run(sweep("part" + std::to_string(i)) + " --shard " + std::to_string(i) + "/3", *root_);
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  const std::string parts =
+      " " + shellQuote(*root_ / "part1" / "bench.json") + " " + shellQuote(*root_ / "part3" / "bench.json");
+  RunResult r = run(kBench + " --merge" + parts + " -q --out " + shellQuote(*root_ / "incomplete"), *root_);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "2 trial(s) missing")) << r.output;
+  EXPECT_TRUE(contains(r.output, "planar_cubicle/fast/seed 2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "planar_cubicle/fast/seed 3")) << r.output;
+  const json j = load("incomplete");
+  ASSERT_EQ(j["missing_trials"].size(), 2u);
+  EXPECT_EQ(j["missing_trials"][0]["seed"], 2);
+  EXPECT_TRUE(contains(readFile(*root_ / "incomplete" / "bench.md"), "## Missing trials"));
+  // Four shards were submitted: the fourth one's trials are missing as well.
+  r = run(kBench + " --merge" + parts + " --expect-shards 4 -q --out " + shellQuote(*root_ / "four"), *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "not one of 4 shards")) << r.output;
+  r = run(kBench + " --merge " + shellQuote(*root_ / "part1" / "bench.json") + " " +
+              shellQuote(*root_ / "part1" / "bench.json") + " -q --out " + shellQuote(*root_ / "twice"),
+          *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "given twice")) << r.output;
+}
+
+TEST_F(BenchShards, BadShardArgumentsExitWithTwo) {
+  const std::pair<std::string, std::string> cases[] = {
+      {" --shard 0/3", "--shard '0/3'"},
+      {" --shard 4/3", "--shard '4/3'"},
+      {" --shard 2", "--shard '2'"},
+      {" --shard a/b", "--shard 'a/b'"},
+      {" --prepared", "prepared.json: no prepared sweep here"},
+      {" --prepared --prepare-only", "not both"},
+      {" --slurm --shard 1/2", "--slurm makes its own shards"},
+      {" --dry-run", "go with --slurm"},
+  };
+  for (const auto& [args, says] : cases) {
+    const RunResult r = run(sweep("bad") + args, *root_);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, says)) << args << "\n" << r.output;
+  }
+}
+
+TEST_F(BenchShards, SlurmDryRunPrintsTheScriptsAndSubmitsNothing) {
+  const RunResult r = run(sweep("dry") + " --slurm --dry-run --slurm-tasks 4 --cpus-per-task 2 --partition short "
+                                         "--slurm-time 00:20:00 --sbatch-arg=--account=lab",
+                          *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* part :
+       {"prepare.sbatch <==", "trials.sbatch <==", "merge.sbatch <==", "#SBATCH --array=1-4",
+        "#SBATCH --partition=short", "#SBATCH --cpus-per-task=2", "#SBATCH --time=00:20:00", "#SBATCH --account=lab",
+        "--prepare-only", "--prepared --shard \"$i/4\"", "--jobs \"${SLURM_CPUS_PER_TASK:-1}\"",
+        "--merge --expect-shards 4", "--dependency=afterok:$PREPARE", "--dependency=afterany:$TRIALS",
+        "5 trial(s) in 4 array task(s)"})
+    EXPECT_TRUE(contains(r.output, part)) << part << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(*root_ / "dry")) << "a dry run writes nothing";
+}
+
+TEST_F(BenchShards, SlurmWithoutSbatchSaysWhatIsMissing) {
+  const RunResult r = run("env PATH=/nonexistent " + sweep("nosbatch") + " --slurm", *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "sbatch is not on PATH")) << r.output;
 }
 
 struct Counts {

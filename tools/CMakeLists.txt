@@ -46,7 +46,7 @@ target_link_libraries(rsc_shapes PUBLIC rsc::geometry PRIVATE CGAL::CGAL)
 
 # rsc-bench (issue 6): trials as independent rsc-plan / rsc-validate processes,
 # the paper's Tables I and II beside ours, ablations and the scaling plot.
-add_library(rsc_bench STATIC src/bench.cpp)
+add_library(rsc_bench STATIC src/bench.cpp src/bench_slurm.cpp)
 add_library(rsc::bench ALIAS rsc_bench)
 target_include_directories(rsc_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_bench PUBLIC rsc::geometry rsc::planner PRIVATE nlohmann_json::nlohmann_json yaml-cpp)

@@ -26,6 +26,7 @@ packages=(
   libxxhash-dev
   libpng-dev
   chromium
+  slurm-wlm munge
 )
 # Node.js and npm install the viewer's three.js; a machine that already has
 # them (from any source) keeps its own.

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: installs dependencies, builds the
-# Release configuration and runs every CTest test. With --sanitize it then does
-# the same for the AddressSanitizer + UndefinedBehaviorSanitizer configuration
-# (build-sanitize/); --only-sanitize runs just that one.
+# Release configuration and runs every CTest test, the Slurm ones (label
+# slurm) on a one-node Slurm that tools/slurm-local.sh starts and stops (needs
+# root). With --sanitize it then does the same for the AddressSanitizer +
+# UndefinedBehaviorSanitizer configuration (build-sanitize/, without the
+# Slurm tests); --only-sanitize runs just that one.
 #   tools/run-tests.sh [--sanitize] [--only-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +16,7 @@ for a in "$@"; do
     --sanitize) sanitize=1 ;;
     --no-sanitize) sanitize=0 ;;
     --only-sanitize) release=0; sanitize=1 ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
     *) echo "run-tests.sh: unknown argument '$a'" >&2; exit 2 ;;
   esac
 done
@@ -24,13 +26,16 @@ jobs=$(nproc)
 status=0
 if [ "$release" = 1 ]; then
   bash tools/build.sh --build-dir build
-  ctest --test-dir build --output-on-failure -j "$jobs" || status=1
+  ctest --test-dir build --output-on-failure -j "$jobs" -LE slurm || status=1
+  # rsc-bench --slurm against a real one-node Slurm (munged, slurmctld,
+  # slurmd), started for these tests and stopped after them.
+  bash tools/slurm-local.sh run -- ctest --test-dir build --output-on-failure -L slurm || status=1
 fi
 if [ "$sanitize" = 1 ]; then
   bash tools/build.sh --sanitize --build-dir build-sanitize
   # Leak checking stays on; halt on the first UBSan report.
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
-    ctest --test-dir build-sanitize --output-on-failure -j "$jobs" || status=1
+    ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slurm || status=1
 fi
 exit $status

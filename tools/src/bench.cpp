@@ -21,11 +21,13 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
 
@@ -367,6 +369,48 @@ SceneInfo loadSceneInfo(const fs::path& dir, const fs::path& snapshot_root,
   return info;
 }
 
+// A scene's entry in the results (and, with its run_dir, in the prepared file).
+ordered_json sceneInfoJson(const SceneInfo& s, bool with_run_dir = false) {
+  ordered_json js;
+  js["name"] = s.name;
+  js["dir"] = s.dir.string();
+  if (with_run_dir) js["run_dir"] = s.run_dir.string();
+  js["movables"] = s.movables;
+  js["statics"] = s.statics;
+  js["joints"] = s.joints;
+  if (s.clutter)
+    js["clutter"] = {{"m", s.clutter->m},
+                     {"k", s.clutter->k},
+                     {"direct", s.clutter->direct},
+                     {"indirect", s.clutter->indirect},
+                     {"seed", s.clutter->seed}};
+  js["preprocess_seconds"] = s.preprocess_seconds;
+  js["inputs_hash"] = s.inputs_hash;
+  js["input_files"] = s.input_files;
+  js["snapshot"] = s.snapshot;
+  return js;
+}
+
+SceneInfo sceneInfoFromJson(const nlohmann::json& s) {
+  SceneInfo info;
+  info.name = s.at("name").get<std::string>();
+  info.dir = s.value("dir", "");
+  info.run_dir = s.value("run_dir", "");
+  info.movables = s.value("movables", 0);
+  info.statics = s.value("statics", 0);
+  info.joints = s.value("joints", 0);
+  if (s.contains("clutter")) {
+    const auto& c = s["clutter"];
+    info.clutter = ClutterInfo{c.at("m").get<int>(), c.at("k").get<int>(), c.value("direct", 0),
+                               c.value("indirect", 0), c.value("seed", std::uint64_t{0})};
+  }
+  info.preprocess_seconds = s.value("preprocess_seconds", std::map<std::string, double>{});
+  info.inputs_hash = s.value("inputs_hash", "");
+  info.input_files = s.value("input_files", 0);
+  info.snapshot = s.value("snapshot", false);
+  return info;
+}
+
 const CellSummary* findCell(const std::vector<CellSummary>& cells, const std::string& scene,
                             const std::string& mode) {
   for (const auto& c : cells)
@@ -609,6 +653,42 @@ Ratio ratioOfMedians(const CellSummary& mode, const CellSummary& base, double ti
   return r;
 }
 
+// --- shards --------------------------------------------------------------------
+
+std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes, const std::vector<std::string>& modes,
+                                 int trials) {
+  std::vector<TrialKey> order;
+  order.reserve(scenes.size() * modes.size() * static_cast<size_t>(std::max(trials, 0)));
+  for (int seed = 1; seed <= trials; ++seed)
+    for (const auto& s : scenes)
+      for (const auto& m : modes) order.push_back({s, m, static_cast<std::uint64_t>(seed)});
+  return order;
+}
+
+std::pair<size_t, size_t> shardRange(size_t total, int index, int count) {
+  if (count < 1 || index < 1 || index > count) throw std::invalid_argument("shard index out of range");
+  const auto n = static_cast<size_t>(count);
+  return {total * static_cast<size_t>(index - 1) / n, total * static_cast<size_t>(index) / n};
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw BenchInputError("--shard '" + text + "': expected I/N with 1 <= I <= N, e.g. 2/8");
+    return std::stoi(part);
+  };
+  if (slash == std::string::npos) number("");
+  const int i = number(text.substr(0, slash)), n = number(text.substr(slash + 1));
+  if (n < 1 || i < 1 || i > n)
+    throw BenchInputError("--shard '" + text + "': expected I/N with 1 <= I <= N, e.g. 2/8");
+  return {i, n};
+}
+
+std::string trialName(const TrialKey& k) { return k.scene + "/" + k.mode + "/seed " + std::to_string(k.seed); }
+
+fs::path preparedFile(const fs::path& out_dir) { return out_dir / "prepared.json"; }
+
 // --- running -----------------------------------------------------------------
 
 fs::path findBinary(const std::string& name, const fs::path& bin_dir) {
@@ -630,6 +710,85 @@ fs::path findBinary(const std::string& name, const fs::path& bin_dir) {
   }
   return {};
 }
+
+namespace {
+
+using Logger = std::function<void(const std::string&)>;
+using CachePathFn = std::function<fs::path(const SceneInfo&, const std::string&)>;
+
+// Offline stage: rsc-preprocess for every scene and preprocessing
+// configuration (`keys`), `config.jobs` at a time; the wall times go into the
+// scenes' preprocess_seconds.
+void buildCaches(std::vector<SceneInfo>& scenes, const std::vector<std::string>& keys,
+                 const std::map<std::string, std::vector<std::string>>& key_args, const CachePathFn& cachePath,
+                 const BenchConfig& config, const std::function<void()>& tick, const Logger& log) {
+  std::deque<Job> pre;
+  std::vector<std::string> pre_errors;
+  for (auto& s : scenes) {
+    for (const auto& key : keys) {
+      const fs::path cache = cachePath(s, key);
+      fs::create_directories(cache.parent_path());
+      Job job;
+      job.argv = {config.preprocess_exe.string(), s.run_dir.string(), "--out", cache.string(), "--force", "-q"};
+      for (const auto& a : key_args.at(key)) job.argv.push_back(a);
+      job.log = cache.parent_path() / ("preprocess-" + key + ".log");
+      SceneInfo* sp = &s;
+      const fs::path logfile = job.log;
+      job.then = [&, sp, key, logfile](const ProcOutcome& o) -> std::optional<Job> {
+        if (o.exit_code == 0) {
+          sp->preprocess_seconds[key] = o.wall;
+          log(sp->name + ": cache '" + key + "' built in " + seconds(o.wall) + " s");
+        } else {
+          const std::string why = !o.spawn_error.empty() ? o.spawn_error
+                                  : o.signal             ? "killed by signal " + std::to_string(o.signal)
+                                                         : "exit " + std::to_string(o.exit_code);
+          pre_errors.push_back(sp->name + ": rsc-preprocess (" + key + ") failed (" + why +
+                               "): " + lastLine(logfile) + " [log: " + logfile.string() + "]");
+        }
+        return std::nullopt;
+      };
+      pre.push_back(std::move(job));
+    }
+  }
+  log("preprocessing " + std::to_string(pre.size()) + " cache(s)");
+  runPool(std::move(pre), config.jobs, tick);
+  if (!pre_errors.empty()) {
+    std::string msg;
+    for (const auto& e : pre_errors) msg += (msg.empty() ? "" : "\n") + e;
+    throw BenchInputError(msg);
+  }
+}
+
+void writePrepared(const fs::path& out, const std::vector<SceneInfo>& scenes) {
+  ordered_json j;
+  j["format"] = "rsc-bench-prepared/1";
+  j["scenes"] = ordered_json::array();
+  for (const auto& s : scenes) j["scenes"].push_back(sceneInfoJson(s, /*with_run_dir=*/true));
+  writeFileAtomically(preparedFile(out), j.dump(2) + "\n");
+}
+
+// The scenes prepare_only made ready in `out`, checked against the scene
+// folders of this run (same folders, same order).
+std::vector<SceneInfo> readPrepared(const fs::path& out, const std::vector<fs::path>& dirs) {
+  const fs::path file = preparedFile(out);
+  const std::string hint = "; run rsc-bench --prepare-only with the same scenes, modes and --out first";
+  if (!fs::is_regular_file(file)) throw BenchInputError(file.string() + ": no prepared sweep here" + hint);
+  std::vector<SceneInfo> scenes;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readBytes(file));
+    if (j.value("format", "") != "rsc-bench-prepared/1")
+      throw BenchInputError(file.string() + ": not an rsc-bench prepared sweep (format rsc-bench-prepared/1)");
+    for (const auto& s : j.at("scenes")) scenes.push_back(sceneInfoFromJson(s));
+  } catch (const nlohmann::json::exception& e) {
+    throw BenchInputError(file.string() + ": " + e.what());
+  }
+  bool same = scenes.size() == dirs.size();
+  for (size_t i = 0; same && i < dirs.size(); ++i) same = scenes[i].dir == dirs[i];
+  if (!same) throw BenchInputError(file.string() + ": prepared for other scene folders" + hint);
+  return scenes;
+}
+
+}  // namespace
 
 BenchResults runBench(const BenchConfig& config) {
   const auto t0 = Clock::now();
@@ -678,16 +837,10 @@ BenchResults runBench(const BenchConfig& config) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw BenchInputError(out.string() + ": cannot create the output folder: " + ec.message());
-  std::set<std::string> names;
-  for (size_t i = 0; i < config.scenes.size(); ++i) {
-    const fs::path& dir = config.scenes[i];
-    const fs::path snapshot_root = config.snapshot ? out / "snapshot" / std::to_string(i) : fs::path();
-    if (!snapshot_root.empty()) fs::remove_all(snapshot_root, ec);
-    SceneInfo info = loadSceneInfo(dir, snapshot_root, log);
-    if (!names.insert(info.name).second)
-      throw BenchInputError(dir.string() + ": a second scene named '" + info.name + "'");
-    res.scenes.push_back(std::move(info));
-  }
+  if (config.shard_count < 1 || config.shard_index < 1 || config.shard_index > config.shard_count)
+    throw BenchInputError("--shard: expected I/N with 1 <= I <= N");
+  res.shard_index = config.shard_index;
+  res.shard_count = config.shard_count;
 
   // Offline stage: one cache per scene per preprocessing configuration.
   std::vector<std::string> keys;
@@ -700,141 +853,140 @@ BenchResults runBench(const BenchConfig& config) {
   auto cachePath = [&](const SceneInfo& s, const std::string& key) {
     return out / safeName(s.name) / ("cache-" + key + ".rsccache");
   };
-  std::deque<Job> pre;
-  std::vector<std::string> pre_errors;
-  for (auto& s : res.scenes) {
-    fs::create_directories(out / safeName(s.name));
-    for (const auto& key : keys) {
-      Job job;
-      job.argv = {config.preprocess_exe.string(), s.run_dir.string(), "--out",
-                  cachePath(s, key).string(), "--force", "-q"};
-      for (const auto& a : key_args[key]) job.argv.push_back(a);
-      job.log = out / safeName(s.name) / ("preprocess-" + key + ".log");
-      SceneInfo* sp = &s;
-      const fs::path logfile = job.log;
-      job.then = [&, sp, key, logfile](const ProcOutcome& o) -> std::optional<Job> {
-        if (o.exit_code == 0) {
-          sp->preprocess_seconds[key] = o.wall;
-          log(sp->name + ": cache '" + key + "' built in " + seconds(o.wall) + " s");
-        } else {
-          const std::string why = !o.spawn_error.empty() ? o.spawn_error
-                                  : o.signal             ? "killed by signal " + std::to_string(o.signal)
-                                                         : "exit " + std::to_string(o.exit_code);
-          pre_errors.push_back(sp->name + ": rsc-preprocess (" + key + ") failed (" + why +
-                               "): " + lastLine(logfile) + " [log: " + logfile.string() + "]");
-        }
-        return std::nullopt;
-      };
-      pre.push_back(std::move(job));
+  if (config.prepared) {
+    res.scenes = readPrepared(out, config.scenes);
+    for (const auto& s : res.scenes)
+      for (const auto& key : keys)
+        if (!fs::is_regular_file(cachePath(s, key)))
+          throw BenchInputError(cachePath(s, key).string() + ": no such cache; run rsc-bench --prepare-only with "
+                                                             "the same scenes, modes and --out first");
+    log("using the scenes and caches prepared in " + out.string());
+  } else {
+    std::set<std::string> names;
+    for (size_t i = 0; i < config.scenes.size(); ++i) {
+      const fs::path& dir = config.scenes[i];
+      const fs::path snapshot_root = config.snapshot ? out / "snapshot" / std::to_string(i) : fs::path();
+      if (!snapshot_root.empty()) fs::remove_all(snapshot_root, ec);
+      SceneInfo info = loadSceneInfo(dir, snapshot_root, log);
+      if (!names.insert(info.name).second)
+        throw BenchInputError(dir.string() + ": a second scene named '" + info.name + "'");
+      res.scenes.push_back(std::move(info));
     }
+    buildCaches(res.scenes, keys, key_args, cachePath, config, sampleLoad, log);
   }
-  log("preprocessing " + std::to_string(pre.size()) + " cache(s)");
-  runPool(std::move(pre), config.jobs, sampleLoad);
-  if (!pre_errors.empty()) {
-    std::string msg;
-    for (const auto& e : pre_errors) msg += (msg.empty() ? "" : "\n") + e;
-    throw BenchInputError(msg);
+  if (config.prepare_only) {
+    writePrepared(out, res.scenes);
+    log("prepared " + std::to_string(res.scenes.size()) + " scene(s) in " + preparedFile(out).string());
+    res.wall_seconds = secondsSince(t0);
+    return res;
   }
-
   // Trials, interleaved (seed-major) so that changes in machine load fall on
   // every scene and mode alike.
   const double timeout = config.trial_timeout > 0 ? config.trial_timeout : 2 * config.time_limit + 30;
-  const size_t total = res.scenes.size() * config.modes.size() * static_cast<size_t>(config.trials);
+  std::vector<std::string> scene_names, mode_names;
+  for (const auto& sc : res.scenes) scene_names.push_back(sc.name);
+  for (const auto& m : config.modes) mode_names.push_back(m.name);
+  const std::vector<TrialKey> order = trialOrder(scene_names, mode_names, config.trials);
+  const auto [first, last] = shardRange(order.size(), config.shard_index, config.shard_count);
+  const size_t total = last - first;
   res.records.resize(total);
   size_t done = 0, idx = 0;
   std::deque<Job> queue;
-  for (int seed = 1; seed <= config.trials; ++seed) {
-    for (const auto& s : res.scenes) {
-      for (const auto& m : config.modes) {
-        TrialRecord& rec = res.records[idx++];
-        rec.scene = s.name;
-        rec.mode = m.name;
-        rec.seed = static_cast<std::uint64_t>(seed);
-        const fs::path dir = out / safeName(s.name) / safeName(m.name);
-        fs::create_directories(dir);
-        char stem[32];
-        std::snprintf(stem, sizeof stem, "seed-%04d", seed);
-        const fs::path plan = dir / (std::string(stem) + ".plan.json");
-        fs::remove(plan, ec);  // never read a plan from an earlier run
-        const fs::path scene_dir = s.run_dir;
-        Job job;
-        job.argv = {config.plan_exe.string(), scene_dir.string(), "--cache",
-                    cachePath(s, cacheKey(m)).string(), "--seed", std::to_string(seed),
-                    "--time-limit", format("%.17g", config.time_limit), "-o", plan.string(), "-q"};
-        for (const auto& a : m.plan_args) job.argv.push_back(a);
-        for (const auto& a : config.extra_plan_args) job.argv.push_back(a);
-        job.log = dir / (std::string(stem) + ".plan.log");
-        job.timeout = timeout;
-        const fs::path plan_log = job.log, validate_log = dir / (std::string(stem) + ".validate.log");
-        auto report = [&, recp = &rec] {
-          ++done;
-          std::string what = toString(recp->status);
-          if (recp->status == TrialStatus::Solved)
-            what += " in " + seconds(recp->t_total) + " s, " + (recp->validated ? "valid" : "INVALID");
-          if (!recp->message.empty() && !(recp->status == TrialStatus::Solved && recp->validated))
-            what += ": " + recp->message;
-          log(std::to_string(done) + "/" + std::to_string(total) + " " + recp->scene + " " + recp->mode +
-              " seed " + std::to_string(recp->seed) + ": " + what);
-        };
-        job.then = [&, recp = &rec, plan, plan_log, validate_log, scene_dir,
-                    report](const ProcOutcome& o) -> std::optional<Job> {
-          recp->wall_plan = o.wall;
-          recp->plan_exit = o.exit_code;
-          if (o.timed_out) {
-            recp->status = TrialStatus::Timeout;
-            recp->message = "killed after " + seconds(timeout) + " s";
-          } else if (o.exit_code == kExitOk) {
-            try {
-              const Plan p = readPlan(plan);
-              const PlanStats& st = p.stats;
-              recp->status = TrialStatus::Solved;
-              recp->objects_moved = static_cast<int>(p.objects_moved.size());
-              recp->t_total = st.t_total;
-              recp->t_rrt = st.t_rrt;
-              recp->t_sv = st.t_sv;
-              recp->t_place = st.t_place;
-              recp->t_M = st.t_M;
-              recp->t_N = st.t_N;
-              recp->t_grasp = st.t_grasp;
-              recp->rounds = st.rounds;
-              recp->nodes = st.nodes;
-              recp->rrt_calls = st.rrt_calls;
-              recp->rrt_iterations = st.rrt_iterations;
-              recp->collision_checks = st.collision_checks;
-            } catch (const std::exception& e) {
-              recp->status = TrialStatus::Error;
-              recp->message = std::string("unreadable plan: ") + e.what();
-              report();
-              return std::nullopt;
-            }
-            Job v;
-            v.argv = {config.validate_exe.string(), scene_dir.string(), plan.string(), "-q"};
-            v.log = validate_log;
-            v.timeout = timeout;
-            v.then = [recp, validate_log, report](const ProcOutcome& vo) -> std::optional<Job> {
-              recp->wall_validate = vo.wall;
-              recp->validate_exit = vo.exit_code;
-              recp->validated = vo.exit_code == kExitOk;
-              if (!recp->validated)
-                recp->message = vo.timed_out          ? "rsc-validate timed out"
-                                : !vo.spawn_error.empty() ? vo.spawn_error
-                                                          : "rsc-validate: " + lastLine(validate_log);
-              report();
-              return std::nullopt;
-            };
-            return v;
-          } else {
-            recp->status = o.exit_code == kExitNoPlan ? TrialStatus::NoPlan : TrialStatus::Error;
-            recp->message = !o.spawn_error.empty() ? o.spawn_error
-                            : o.signal ? "rsc-plan killed by signal " + std::to_string(o.signal)
-                                       : lastLine(plan_log);
-          }
+  std::map<std::string, const SceneInfo*> scene_by_name;
+  std::map<std::string, const Mode*> mode_by_name;
+  for (const auto& sc : res.scenes) scene_by_name[sc.name] = &sc;
+  for (const auto& m : config.modes) mode_by_name[m.name] = &m;
+  for (size_t k = first; k < last; ++k) {
+    const SceneInfo& s = *scene_by_name.at(order[k].scene);
+    const Mode& m = *mode_by_name.at(order[k].mode);
+    const auto seed = order[k].seed;
+    TrialRecord& rec = res.records[idx++];
+    rec.scene = s.name;
+    rec.mode = m.name;
+    rec.seed = seed;
+    const fs::path dir = out / safeName(s.name) / safeName(m.name);
+    fs::create_directories(dir);
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "seed-%04llu", static_cast<unsigned long long>(seed));
+    const fs::path plan = dir / (std::string(stem) + ".plan.json");
+    fs::remove(plan, ec);  // never read a plan from an earlier run
+    const fs::path scene_dir = s.run_dir;
+    Job job;
+    job.argv = {config.plan_exe.string(), scene_dir.string(), "--cache",
+                cachePath(s, cacheKey(m)).string(), "--seed", std::to_string(seed),
+                "--time-limit", format("%.17g", config.time_limit), "-o", plan.string(), "-q"};
+    for (const auto& a : m.plan_args) job.argv.push_back(a);
+    for (const auto& a : config.extra_plan_args) job.argv.push_back(a);
+    job.log = dir / (std::string(stem) + ".plan.log");
+    job.timeout = timeout;
+    const fs::path plan_log = job.log, validate_log = dir / (std::string(stem) + ".validate.log");
+    auto report = [&, recp = &rec] {
+      ++done;
+      std::string what = toString(recp->status);
+      if (recp->status == TrialStatus::Solved)
+        what += " in " + seconds(recp->t_total) + " s, " + (recp->validated ? "valid" : "INVALID");
+      if (!recp->message.empty() && !(recp->status == TrialStatus::Solved && recp->validated))
+        what += ": " + recp->message;
+      log(std::to_string(done) + "/" + std::to_string(total) + " " + recp->scene + " " + recp->mode +
+          " seed " + std::to_string(recp->seed) + ": " + what);
+    };
+    job.then = [&, recp = &rec, plan, plan_log, validate_log, scene_dir,
+                report](const ProcOutcome& o) -> std::optional<Job> {
+      recp->wall_plan = o.wall;
+      recp->plan_exit = o.exit_code;
+      if (o.timed_out) {
+        recp->status = TrialStatus::Timeout;
+        recp->message = "killed after " + seconds(timeout) + " s";
+      } else if (o.exit_code == kExitOk) {
+        try {
+          const Plan p = readPlan(plan);
+          const PlanStats& st = p.stats;
+          recp->status = TrialStatus::Solved;
+          recp->objects_moved = static_cast<int>(p.objects_moved.size());
+          recp->t_total = st.t_total;
+          recp->t_rrt = st.t_rrt;
+          recp->t_sv = st.t_sv;
+          recp->t_place = st.t_place;
+          recp->t_M = st.t_M;
+          recp->t_N = st.t_N;
+          recp->t_grasp = st.t_grasp;
+          recp->rounds = st.rounds;
+          recp->nodes = st.nodes;
+          recp->rrt_calls = st.rrt_calls;
+          recp->rrt_iterations = st.rrt_iterations;
+          recp->collision_checks = st.collision_checks;
+        } catch (const std::exception& e) {
+          recp->status = TrialStatus::Error;
+          recp->message = std::string("unreadable plan: ") + e.what();
+          report();
+          return std::nullopt;
+        }
+        Job v;
+        v.argv = {config.validate_exe.string(), scene_dir.string(), plan.string(), "-q"};
+        v.log = validate_log;
+        v.timeout = timeout;
+        v.then = [recp, validate_log, report](const ProcOutcome& vo) -> std::optional<Job> {
+          recp->wall_validate = vo.wall;
+          recp->validate_exit = vo.exit_code;
+          recp->validated = vo.exit_code == kExitOk;
+          if (!recp->validated)
+            recp->message = vo.timed_out          ? "rsc-validate timed out"
+                            : !vo.spawn_error.empty() ? vo.spawn_error
+                                                      : "rsc-validate: " + lastLine(validate_log);
           report();
           return std::nullopt;
         };
-        queue.push_back(std::move(job));
+        return v;
+      } else {
+        recp->status = o.exit_code == kExitNoPlan ? TrialStatus::NoPlan : TrialStatus::Error;
+        recp->message = !o.spawn_error.empty() ? o.spawn_error
+                        : o.signal ? "rsc-plan killed by signal " + std::to_string(o.signal)
+                                   : lastLine(plan_log);
       }
-    }
+      report();
+      return std::nullopt;
+    };
+    queue.push_back(std::move(job));
   }
   log("running " + std::to_string(total) + " trial(s) on " + std::to_string(config.jobs) + " process(es)");
   runPool(std::move(queue), config.jobs, sampleLoad);
@@ -856,6 +1008,12 @@ std::string toJson(const BenchResults& r) {
   j["trials"] = r.trials;
   j["jobs"] = r.jobs;
   j["time_limit"] = r.time_limit;
+  if (r.shard_count > 1) j["shard"] = {{"index", r.shard_index}, {"count", r.shard_count}};
+  if (!r.missing.empty()) {
+    j["missing_trials"] = ordered_json::array();
+    for (const auto& k : r.missing)
+      j["missing_trials"].push_back({{"scene", k.scene}, {"mode", k.mode}, {"seed", k.seed}});
+  }
   j["machine"] = {{"cores", r.machine.cores},
                   {"cpu", r.machine.cpu},
                   {"load_start", r.machine.load_start},
@@ -875,22 +1033,7 @@ std::string toJson(const BenchResults& r) {
       {"valid_rate", "solved plans accepted by rsc-validate / solved plans"}};
   j["scenes"] = ordered_json::array();
   for (const auto& s : r.scenes) {
-    ordered_json js;
-    js["name"] = s.name;
-    js["dir"] = s.dir.string();
-    js["movables"] = s.movables;
-    js["statics"] = s.statics;
-    js["joints"] = s.joints;
-    if (s.clutter)
-      js["clutter"] = {{"m", s.clutter->m},
-                       {"k", s.clutter->k},
-                       {"direct", s.clutter->direct},
-                       {"indirect", s.clutter->indirect},
-                       {"seed", s.clutter->seed}};
-    js["preprocess_seconds"] = s.preprocess_seconds;
-    js["inputs_hash"] = s.inputs_hash;
-    js["input_files"] = s.input_files;
-    js["snapshot"] = s.snapshot;
+    ordered_json js = sceneInfoJson(s);
     const auto pit = paperTable1().find(s.name);
     if (pit != paperTable1().end()) {
       const PaperRow& p = pit->second;
@@ -973,6 +1116,17 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
     r.trials = j.at("trials").get<int>();
     r.jobs = j.at("jobs").get<int>();
     r.time_limit = j.at("time_limit").get<double>();
+    if (j.contains("shard")) {
+      r.shard_index = j["shard"].at("index").get<int>();
+      r.shard_count = j["shard"].at("count").get<int>();
+      if (r.shard_count < 1 || r.shard_index < 1 || r.shard_index > r.shard_count)
+        throw BenchInputError(source + ": shard " + std::to_string(r.shard_index) + "/" +
+                              std::to_string(r.shard_count) + " is not a valid shard");
+    }
+    if (j.contains("missing_trials"))
+      for (const auto& m : j["missing_trials"])
+        r.missing.push_back({m.at("scene").get<std::string>(), m.at("mode").get<std::string>(),
+                             m.at("seed").get<std::uint64_t>()});
     const auto& mj = j.at("machine");
     r.machine.cores = mj.value("cores", 0);
     r.machine.cpu = mj.value("cpu", "");
@@ -988,22 +1142,7 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
       r.modes.push_back(mode);
     }
     for (const auto& s : j.at("scenes")) {
-      SceneInfo info;
-      info.name = s.at("name").get<std::string>();
-      info.dir = s.value("dir", "");
-      info.movables = s.value("movables", 0);
-      info.statics = s.value("statics", 0);
-      info.joints = s.value("joints", 0);
-      if (s.contains("clutter")) {
-        const auto& c = s["clutter"];
-        info.clutter = ClutterInfo{c.at("m").get<int>(), c.at("k").get<int>(), c.value("direct", 0),
-                                   c.value("indirect", 0), c.value("seed", std::uint64_t{0})};
-      }
-      info.preprocess_seconds = s.value("preprocess_seconds", std::map<std::string, double>{});
-      info.inputs_hash = s.value("inputs_hash", "");
-      info.input_files = s.value("input_files", 0);
-      info.snapshot = s.value("snapshot", false);
-      r.scenes.push_back(info);
+      r.scenes.push_back(sceneInfoFromJson(s));
     }
     for (const auto& t : j.at("trials_detail")) {
       TrialRecord rec;
@@ -1042,7 +1181,58 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
   return r;
 }
 
-BenchResults merge(const std::vector<BenchResults>& runs) {
+namespace {
+
+// Names of a run's scenes and modes, in its order.
+std::pair<std::vector<std::string>, std::vector<std::string>> sweepAxes(const BenchResults& r) {
+  std::pair<std::vector<std::string>, std::vector<std::string>> axes;
+  for (const auto& s : r.scenes) axes.first.push_back(s.name);
+  for (const auto& m : r.modes) axes.second.push_back(m.name);
+  return axes;
+}
+
+// Shards of one sweep back into the unsharded run: every shard of the same
+// scenes, modes and trial count; records in trialOrder; the trials of absent
+// shards listed as missing.
+void mergeShards(BenchResults& r, const std::vector<BenchResults>& runs, int expect_shards) {
+  const int count = expect_shards > 0 ? expect_shards : runs.front().shard_count;
+  const auto axes = sweepAxes(runs.front());
+  std::vector<bool> present(static_cast<size_t>(count) + 1, false);
+  for (const auto& o : runs) {
+    const std::string name = "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    if (o.shard_count != count)
+      throw BenchInputError(name + " is not one of " + std::to_string(count) + " shards of this sweep");
+    if (sweepAxes(o) != axes || o.trials != runs.front().trials || o.time_limit != runs.front().time_limit)
+      throw BenchInputError(name + " belongs to another sweep (other scenes, modes, trials or time limit)");
+    if (present[static_cast<size_t>(o.shard_index)]) throw BenchInputError(name + " is given twice");
+    present[static_cast<size_t>(o.shard_index)] = true;
+  }
+  const std::vector<TrialKey> order = trialOrder(axes.first, axes.second, r.trials);
+  std::map<std::tuple<std::string, std::string, std::uint64_t>, size_t> position;
+  for (size_t k = 0; k < order.size(); ++k) position[{order[k].scene, order[k].mode, order[k].seed}] = k;
+  auto pos = [&](const TrialRecord& t) {
+    const auto it = position.find({t.scene, t.mode, t.seed});
+    if (it == position.end())
+      throw BenchInputError("trial " + trialName({t.scene, t.mode, t.seed}) + " is not part of the sweep");
+    return it->second;
+  };
+  std::stable_sort(r.records.begin(), r.records.end(),
+                   [&](const TrialRecord& a, const TrialRecord& b) { return pos(a) < pos(b); });
+  for (size_t i = 1; i < r.records.size(); ++i)
+    if (pos(r.records[i]) == pos(r.records[i - 1]))
+      throw BenchInputError("trial " + trialName(order[pos(r.records[i])]) + " appears in two shards");
+  r.missing.clear();
+  for (int i = 1; i <= count; ++i) {
+    if (present[static_cast<size_t>(i)]) continue;
+    const auto [first, last] = shardRange(order.size(), i, count);
+    for (size_t k = first; k < last; ++k) r.missing.push_back(order[k]);
+  }
+  r.shard_index = r.shard_count = 1;
+}
+
+}  // namespace
+
+BenchResults merge(const std::vector<BenchResults>& runs, int expect_shards) {
   if (runs.empty()) return {};
   BenchResults r = runs.front();
   for (size_t i = 1; i < runs.size(); ++i) {
@@ -1063,8 +1253,13 @@ BenchResults merge(const std::vector<BenchResults>& runs) {
         for (const auto& [k, v] : s.preprocess_seconds) it->preprocess_seconds.emplace(k, v);
     }
     r.records.insert(r.records.end(), o.records.begin(), o.records.end());
+    r.missing.insert(r.missing.end(), o.missing.begin(), o.missing.end());
     if (!o.command.empty()) r.command += "\n" + o.command;
   }
+  const bool sharded = expect_shards > 0 || std::any_of(runs.begin(), runs.end(), [](const BenchResults& o) {
+                         return o.shard_count > 1;
+                       });
+  if (sharded) mergeShards(r, runs, expect_shards);
   return r;
 }
 
@@ -1115,6 +1310,14 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
       md << ")";
     }
     md << ".\n";
+  }
+
+  if (!r.missing.empty()) {
+    md << "\n## Missing trials\n\n"
+       << r.missing.size() << " trial(s) have no result: the shard that was to run them produced none.\n\n";
+    const size_t shown = std::min<size_t>(r.missing.size(), 100);
+    for (size_t i = 0; i < shown; ++i) md << "- " << trialName(r.missing[i]) << "\n";
+    if (shown < r.missing.size()) md << "- … and " << r.missing.size() - shown << " more (see the JSON)\n";
   }
 
   // Summary over every scene and mode.

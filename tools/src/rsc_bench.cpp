@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/tools/bench.h"
+#include "rsc/tools/bench_slurm.h"
 
 namespace fs = std::filesystem;
 
@@ -27,6 +29,37 @@ std::string readText(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// rsc-bench --slurm: the arguments every job shares, with absolute paths
+// (the jobs run elsewhere), then the scripts and their submission.
+int submitSweep(const rsc::bench::BenchConfig& cfg, const rsc::bench::SlurmOptions& slurm,
+                const std::string& bin_dir) {
+  auto exact = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  rsc::bench::SlurmSweep sw;
+  std::error_code ec;
+  sw.bench_exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw rsc::bench::BenchInputError("cannot find this rsc-bench's own path: " + ec.message());
+  sw.out_dir = fs::absolute(cfg.out_dir).lexically_normal();
+  for (const auto& s : cfg.scenes) {
+    if (!fs::is_directory(s)) throw rsc::bench::BenchInputError(s.string() + ": no such scene folder");
+    sw.args.push_back(fs::absolute(s).lexically_normal().string());
+  }
+  std::string modes;
+  for (const auto& m : cfg.modes) modes += (modes.empty() ? "" : ",") + m.name;
+  sw.args.insert(sw.args.end(), {"--mode", modes, "--trials", std::to_string(cfg.trials), "--time-limit",
+                                 exact(cfg.time_limit), "--out", sw.out_dir.string()});
+  if (cfg.trial_timeout > 0) sw.args.insert(sw.args.end(), {"--trial-timeout", exact(cfg.trial_timeout)});
+  for (const auto& a : cfg.extra_plan_args) sw.args.push_back("--plan-arg=" + a);
+  if (!cfg.snapshot) sw.args.push_back("--no-snapshot");
+  if (!bin_dir.empty()) sw.args.insert(sw.args.end(), {"--bin-dir", fs::absolute(bin_dir).string()});
+  sw.trials_total = static_cast<int>(cfg.scenes.size() * cfg.modes.size()) * cfg.trials;
+  sw.options = slurm;
+  return rsc::bench::submitSlurm(sw);
 }
 
 }  // namespace
@@ -77,6 +110,36 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-snapshot", cfg.snapshot,
                "run from the scene folders themselves instead of a copy of their input files");
   app.add_flag("--merge", merge, "summarise the JSON outputs of earlier runs instead of running trials");
+  std::string shard;
+  int expect_shards = 0;
+  rsc::bench::SlurmOptions slurm;
+  bool use_slurm = false;
+  app.add_option("--shard", shard,
+                 "run only the I-th of N equal slices of the trials (seed-major order), e.g. 2/8; "
+                 "--merge of all N results gives the unsharded run");
+  app.add_flag("--prepare-only", cfg.prepare_only,
+               "snapshot the scenes and build the caches in --out, run no trial (for --prepared shards)");
+  app.add_flag("--prepared", cfg.prepared,
+               "use the snapshot and caches --prepare-only made in --out instead of building them");
+  app.add_option("--expect-shards", expect_shards,
+                 "with --merge: N shards were run; trials of an absent shard are named as missing (exit 1)")
+      ->check(CLI::PositiveNumber);
+  auto* slurm_group = app.add_option_group("Slurm", "run the sweep as Slurm jobs (a job array of shards)");
+  slurm_group->add_flag("--slurm", use_slurm,
+                        "write and submit (sbatch) a prepare job, a job array of --slurm-tasks shards and a "
+                        "merge job; outputs land in --out");
+  slurm_group->add_option("--slurm-tasks", slurm.tasks, "array tasks (shards)")->capture_default_str()->check(CLI::PositiveNumber);
+  slurm_group->add_option("--cpus-per-task", slurm.cpus_per_task,
+                          "CPUs per task; each task runs that many trials at once (--jobs from SLURM_CPUS_PER_TASK)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  slurm_group->add_option("--partition", slurm.partition, "Slurm partition (default: the cluster's default)");
+  slurm_group->add_option("--slurm-time", slurm.time, "time limit of each job (Slurm format)")->capture_default_str();
+  slurm_group->add_option("--sbatch-arg", slurm.sbatch_args,
+                          "further sbatch option for every job, e.g. --sbatch-arg=--account=lab (repeatable)");
+  slurm_group->add_flag("--dry-run", slurm.dry_run, "print the batch scripts and sbatch commands, submit nothing");
+  slurm_group->add_flag("--hold", slurm.hold, "submit the array held (scontrol release starts it)");
+  slurm_group->add_flag("--wait", slurm.wait, "wait for the merge job, print the jobs' final state, exit with its code");
   app.add_flag("-q,--quiet", cfg.quiet, "no progress on stderr");
   try {
     app.parse(argc, argv);
@@ -89,11 +152,18 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
   try {
+    if (!shard.empty()) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
+    if (use_slurm && (merge || !shard.empty() || cfg.prepared || cfg.prepare_only))
+      throw rsc::bench::BenchInputError("--slurm makes its own shards: no --merge, --shard, --prepared or --prepare-only");
+    if (!use_slurm && (slurm.dry_run || slurm.hold || slurm.wait))
+      throw rsc::bench::BenchInputError("--dry-run, --hold and --wait go with --slurm");
+    if (expect_shards > 0 && !merge) throw rsc::bench::BenchInputError("--expect-shards goes with --merge");
+    if (cfg.prepared && cfg.prepare_only) throw rsc::bench::BenchInputError("--prepared or --prepare-only, not both");
     rsc::bench::BenchResults results;
     if (merge) {
       std::vector<rsc::bench::BenchResults> runs;
       for (const auto& f : inputs) runs.push_back(rsc::bench::fromJson(readText(f), f));
-      results = rsc::bench::merge(runs);
+      results = rsc::bench::merge(runs, expect_shards);
     } else {
       if (mode_names.empty() && ablate.empty()) mode_names = {"fast", "paper"};
       for (const auto& a : ablate) {
@@ -122,8 +192,10 @@ int main(int argc, char** argv) {
           return rsc::kExitBadInput;
         }
       }
+      if (use_slurm) return submitSweep(cfg, slurm, bin_dir);
       results = rsc::bench::runBench(cfg);
       results.command = command;
+      if (cfg.prepare_only) return rsc::kExitOk;
     }
 
     const fs::path out = out_dir;
@@ -139,7 +211,7 @@ int main(int argc, char** argv) {
       std::error_code ec;
       const fs::path rel = fs::relative(fs::absolute(plot), fs::absolute(md).parent_path(), ec);
       plot_link = ec || rel.empty() ? plot.string() : rel.string();
-    } else if (!plot_path.empty()) {
+    } else if (!plot_path.empty() && cfg.shard_count == 1) {
       std::fprintf(stderr, "rsc-bench: --plot: no scene from rsc-make-clutter in this run, no plot written\n");
     }
     rsc::writeFileAtomically(json, rsc::bench::toJson(results));
@@ -152,11 +224,20 @@ int main(int argc, char** argv) {
       if (t.status == rsc::bench::TrialStatus::Solved && !t.validated) ++invalid;
       if (t.status == rsc::bench::TrialStatus::Error) ++errors;
     }
+    if (!results.missing.empty()) {
+      std::string names;
+      for (size_t i = 0; i < results.missing.size() && i < 20; ++i)
+        names += (i ? ", " : "") + rsc::bench::trialName(results.missing[i]);
+      if (results.missing.size() > 20) names += ", ... (" + md.string() + " lists all)";
+      std::fprintf(stderr, "rsc-bench: %zu trial(s) missing, their shard left no result: %s\n",
+                   results.missing.size(), names.c_str());
+    }
     if (invalid || errors) {
       std::fprintf(stderr, "rsc-bench: %d solved plan(s) rejected by rsc-validate, %d trial(s) ended in an error\n",
                    invalid, errors);
       return rsc::kExitInternal;
     }
+    if (!results.missing.empty()) return rsc::kExitInternal;
     return rsc::kExitOk;
   } catch (const rsc::bench::BenchInputError& e) {
     std::fprintf(stderr, "rsc-bench: %s\n", e.what());

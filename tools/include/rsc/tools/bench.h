@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rsc::bench {
@@ -150,7 +151,34 @@ struct BenchConfig {
   std::vector<std::string> extra_plan_args;
   bool snapshot = true;  // run from a copy of each scene's input files
   bool quiet = false;
+  // Run only shard `shard_index` (1-based) of `shard_count` equal, contiguous
+  // slices of the trials in their canonical order (trialOrder).
+  int shard_index = 1, shard_count = 1;
+  // Cluster sweeps: `prepare_only` loads and snapshots the scenes, builds the
+  // caches and writes preparedFile(out_dir), running no trial; `prepared`
+  // reads that file instead (several shards at once never rebuild a cache).
+  bool prepare_only = false;
+  bool prepared = false;
 };
+
+// One trial's identity; trialOrder lists a run's trials in the order they are
+// queued and stored: seed-major, then scene, then mode, as given.
+struct TrialKey {
+  std::string scene, mode;
+  std::uint64_t seed = 0;
+  bool operator==(const TrialKey& o) const { return seed == o.seed && scene == o.scene && mode == o.mode; }
+};
+std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes, const std::vector<std::string>& modes,
+                                 int trials);
+// [begin, end) of shard `index` (1-based) of `count` equal contiguous slices
+// of `total` trials; slice sizes differ by at most one.
+std::pair<std::size_t, std::size_t> shardRange(std::size_t total, int index, int count);
+// Parses "I/N" (1 <= I <= N). Throws BenchInputError naming the text.
+std::pair<int, int> parseShard(const std::string& text);
+// "scene/mode/seed N", as the merge names a missing trial.
+std::string trialName(const TrialKey& k);
+// Where prepare_only writes the scenes and caches it made ready.
+std::filesystem::path preparedFile(const std::filesystem::path& out_dir);
 
 struct BenchResults {
   std::string command;        // how the run was invoked
@@ -162,6 +190,10 @@ struct BenchResults {
   std::vector<SceneInfo> scenes;
   std::vector<Mode> modes;
   std::vector<TrialRecord> records;
+  // A shard's own result says which slice it is (count 1: not a shard).
+  int shard_index = 1, shard_count = 1;
+  // After merging shards: the trials of shards whose result is absent.
+  std::vector<TrialKey> missing;
 };
 
 // Thrown for a problem the user can fix (bad scene, failing rsc-preprocess):
@@ -186,7 +218,13 @@ std::string toJson(const BenchResults& results);
 BenchResults fromJson(const std::string& text, const std::string& source);  // throws BenchInputError
 // Concatenates runs (scenes by name, records, wall time summed); the config of
 // the first run is kept and differing trial counts are allowed.
-BenchResults merge(const std::vector<BenchResults>& runs);
+// When the runs are shards of one sweep (shard_count > 1, all alike), the
+// result is that of the unsharded run: records in trialOrder, no shard
+// fields, and every trial of an absent shard listed in `missing`;
+// `expect_shards` (0: the count the shards state) is the number of shards
+// submitted. Throws BenchInputError for shards of different sweeps or a
+// shard given twice.
+BenchResults merge(const std::vector<BenchResults>& runs, int expect_shards = 0);
 // `plot_file`: the scaling plot to link from the scaling section (may be empty).
 std::string toMarkdown(const BenchResults& results, const std::string& plot_file = {});
 // t_total median against m, one line per k, log-log; empty when no scene has
