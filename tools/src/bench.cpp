@@ -1352,6 +1352,36 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
                               : std::to_string(invalid) + " solved plan(s) FAILED rsc-validate (see the JSON).")
      << (errors ? " " + std::to_string(errors) + " trial(s) ended in an error (see the JSON)." : "") << "\n";
 
+  // Throughput: what a node of this kind does per hour, and what a
+  // 10,000-trial sweep would take on a cluster of such nodes.
+  md << "\n## Throughput and cluster-size estimate\n\n"
+     << "Process seconds per trial: mean wall time of a trial's rsc-plan and rsc-validate processes in this run ("
+     << r.jobs << " at a time). A node of this kind (" << r.machine.cores
+     << " cores) running one trial per core does 3600 × cores / (s per trial) trials an hour; a 10,000-trial "
+        "sweep in array tasks then takes about 10,000 / (N × that) hours on N nodes, plus the caches, built once.\n\n";
+  md << "| scene | mode | s per trial | trials per node-hour | 10,000 trials on 1 node | on 10 nodes | on 100 nodes |\n";
+  md << "|---|---|---:|---:|---:|---:|---:|\n";
+  auto duration = [](double hours) {
+    return hours >= 1 ? format("%.1f h", hours) : hours * 60 >= 1 ? format("%.1f min", hours * 60)
+                                                                  : format("%.0f s", hours * 3600);
+  };
+  for (const auto& s : r.scenes) {
+    for (const auto& m : r.modes) {
+      double sum = 0;
+      int n = 0;
+      for (const auto& t : r.records)
+        if (t.scene == s.name && t.mode == m.name && t.status != TrialStatus::Error) {
+          sum += t.wall_plan + t.wall_validate;
+          ++n;
+        }
+      if (n == 0 || sum <= 0) continue;
+      const double per_trial = sum / n, per_hour = 3600.0 * std::max(r.machine.cores, 1) / per_trial;
+      md << "| " << s.name << " | " << m.name << " | " << format("%.3f", per_trial) << " | "
+         << format("%.0f", per_hour) << " | " << duration(1e4 / per_hour) << " | " << duration(1e4 / (10 * per_hour))
+         << " | " << duration(1e4 / (100 * per_hour)) << " |\n";
+    }
+  }
+
   // Table I per (non-generated) scene: the paper's column beside ours.
   const std::vector<std::string> rows = {"m_bar", "t_total", "t_rrt", "t_sv", "t_place", "t_M", "t_N", "t_grasp"};
   auto rowLabel = [](const std::string& k) { return k == "m_bar" ? std::string("m̄") : k; };
