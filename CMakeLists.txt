@@ -26,6 +26,15 @@ endif()
 
 option(RSC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RSC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RSC_PYTHON "Build the Python module rsc (pybind11)" ON)
+if(RSC_SANITIZE AND RSC_PYTHON)
+  message(STATUS "RSC_SANITIZE: the Python module is not built (it would need a sanitizer runtime in python3)")
+  set(RSC_PYTHON OFF)
+endif()
+if(RSC_PYTHON)
+  # The static libraries go into the Python extension module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 option(RSC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (target: benchmarks)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

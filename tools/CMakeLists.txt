@@ -61,3 +61,9 @@ add_executable(rsc-make-clutter src/make_clutter.cpp)
 target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry rsc::shapes CLI11::CLI11)
 target_compile_definitions(rsc-make-clutter PRIVATE
   RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf")
+
+# The Python module (issue 16): not in sanitizer builds (an instrumented
+# module cannot load into an uninstrumented interpreter).
+if(RSC_PYTHON)
+  add_subdirectory(python)
+endif()

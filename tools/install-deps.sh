@@ -27,6 +27,7 @@ packages=(
   libpng-dev
   chromium
   slurm-wlm munge
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # Node.js and npm install the viewer's three.js; a machine that already has
 # them (from any source) keeps its own.

@@ -106,7 +106,14 @@ start_munge() {
   exit 1
 }
 
-running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# running PIDFILE NAME: the pid file names a live process called NAME (a pid
+# file left by a killed daemon may name some other process by now).
+running() {
+  local pid
+  [ -f "$1" ] || return 1
+  pid=$(cat "$1" 2>/dev/null) || return 1
+  [ -n "$pid" ] && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$2" ]
+}
 
 start() {
   need_root
@@ -115,8 +122,8 @@ start() {
   write_conf
   start_munge
   export SLURM_CONF=$conf
-  running "$dir/slurmctld.pid" || /usr/sbin/slurmctld -f "$conf"
-  running "$dir/slurmd.pid" || /usr/sbin/slurmd -f "$conf"
+  running "$dir/slurmctld.pid" slurmctld || /usr/sbin/slurmctld -f "$conf"
+  running "$dir/slurmd.pid" slurmd || /usr/sbin/slurmd -f "$conf"
   local state=
   for _ in $(seq 120); do
     state=$(sinfo -h -n "$host" -o %t 2>/dev/null | head -1 || true)
@@ -133,7 +140,7 @@ start() {
 
 stop_pid() {
   local f=$1
-  running "$f" || return 0
+  running "$f" "$2" || return 0
   local pid
   pid=$(cat "$f")
   kill "$pid" 2>/dev/null || true
@@ -143,8 +150,8 @@ stop_pid() {
 
 stop() {
   [ -f "$conf" ] && SLURM_CONF=$conf scancel --full --quiet --user=root 2>/dev/null || true
-  stop_pid "$dir/slurmd.pid"
-  stop_pid "$dir/slurmctld.pid"
+  stop_pid "$dir/slurmd.pid" slurmd
+  stop_pid "$dir/slurmctld.pid" slurmctld
   if [ -f "$dir/started-munged" ]; then
     pkill -x munged 2>/dev/null || true
     rm -f "$dir/started-munged"

@@ -11,6 +11,7 @@
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/start_check.h"
 #include "rsc/planner/ik.h"
 
 namespace rsc {
@@ -201,6 +202,28 @@ Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& o
                                  const SceneArtifacts* artifacts) {
   CollisionWorld world(scene, 0.0);
   return checkGoalFeasibility(world, options, artifacts);
+}
+
+RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
+                         bool check_feasibility) {
+  CollisionWorld exact(scene, 0.0);
+  requireCollisionFreeStart(exact);
+  if (check_feasibility) {
+    FeasibilityOptions f;
+    f.seed = options.seed;
+    f.approach_prefilter = options.approach_prefilter;
+    const Feasibility feasible = checkGoalFeasibility(exact, f, &artifacts);
+    if (!feasible.feasible) {
+      RscResult r;
+      r.status = RscStatus::Infeasible;
+      r.plan.scene = scene.name;
+      r.plan.status = "failed";
+      r.plan.stats.seed = options.seed;
+      r.message = "infeasible, found before searching: " + feasible.reason;
+      return r;
+    }
+  }
+  return planRsc(scene, artifacts, options);
 }
 
 }  // namespace rsc

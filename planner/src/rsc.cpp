@@ -133,7 +133,13 @@ class Search {
   }
 
   void computeWeights();
-  bool timeUp() const { return Clock::now() >= deadline_; }
+  // The deadline has passed or the caller cancelled (remembered: once
+  // cancelled, the search unwinds without asking again).
+  bool timeUp() const {
+    if (cancelled_ || Clock::now() >= deadline_) return true;
+    if (opt_.cancel && opt_.cancel()) cancelled_ = true;
+    return cancelled_;
+  }
 
   // --- validity -----------------------------------------------------------
   // The robot at q among the statics, itself and `obstacles` (movables at
@@ -276,6 +282,7 @@ class Search {
   Counters counters_;
   std::vector<std::string> blockers_seen_;
   Clock::time_point deadline_;
+  mutable bool cancelled_ = false;
   int nodes_this_round_ = 0;
 };
 
@@ -977,6 +984,8 @@ RscResult Search::run() {
   bool stuck = false;
   while (!solved && !timeUp()) {
     ++stats_.rounds;
+    if (opt_.progress)
+      opt_.progress(RscProgress{stats_.rounds, stats_.nodes, stats_.rrt_calls, secondsSince(t0), opt_.time_limit});
     nodes_this_round_ = 0;
     grasp_failures_.clear();
     cv_.truncate(0);
@@ -999,13 +1008,14 @@ RscResult Search::run() {
       if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
     return result;
   }
-  result.status = stuck ? RscStatus::Infeasible : RscStatus::TimeLimit;
+  result.status = cancelled_ ? RscStatus::Cancelled : stuck ? RscStatus::Infeasible : RscStatus::TimeLimit;
   result.plan.status = "failed";
   std::ostringstream msg;
+  if (cancelled_) msg << "cancelled by the caller after " << stats_.t_total << " s; ";
   if (stuck)
     msg << "the search cannot progress: " << kMaxIdleRounds
         << " sampling rounds in a row found no valid goal configuration to plan a path to; ";
-  if (stuck)
+  if (stuck || cancelled_)
     msg << "stopped";
   else
     msg << "time limit " << opt_.time_limit << " s reached";
@@ -1051,6 +1061,16 @@ RscResult Search::run() {
 }
 
 }  // namespace
+
+const char* toString(RscStatus status) {
+  switch (status) {
+    case RscStatus::Solved: return "solved";
+    case RscStatus::TimeLimit: return "time-limit";
+    case RscStatus::Infeasible: return "infeasible";
+    case RscStatus::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
 
 RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options) {
   Search search(scene, artifacts, options);

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "rsc/planner/rsc.h"
+
 namespace rsc {
 
 struct Scene;
@@ -60,5 +62,13 @@ Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& o
 // an exact one for a necessary condition).
 Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options = {},
                                  const SceneArtifacts* artifacts = nullptr);
+
+// rsc-plan's search as a library call: the start state must be
+// collision-free (else InputError naming the bodies); unless
+// check_feasibility is false, a goal object that no grasp can hold at both
+// its start and goal pose gives an Infeasible result at once (the reason in
+// its message, no search); then planRsc.
+RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
+                         bool check_feasibility = true);
 
 }  // namespace rsc

@@ -9,6 +9,7 @@
 // (used goals dropped, placement choice biased away from earlier samples)
 // until the time limit. Deterministic for a seed.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "rsc/planner/plan.h"
@@ -57,9 +58,27 @@ struct RscOptions {
   // Collision checks through FCL's BVHs for every pair and every static
   // (no convex-part MPR fast path, no reachability culling of statics).
   bool fcl_only = false;
+
+  // Library use (rsc::pipeline, the Python module). `cancel` is polled as
+  // often as the deadline (it must be cheap and thread-safe, e.g. an atomic
+  // flag); when it returns true the search stops with RscStatus::Cancelled.
+  // `progress` is called at the start of every sampling round.
+  std::function<bool()> cancel;
+  std::function<void(const struct RscProgress&)> progress;
 };
 
-enum class RscStatus { Solved, TimeLimit, Infeasible };
+// What `RscOptions::progress` is told.
+struct RscProgress {
+  int round = 0;         // the round about to start (1 = first try)
+  int nodes = 0;         // RSC nodes expanded so far
+  int rrt_calls = 0;
+  double elapsed = 0;    // seconds since the search started
+  double time_limit = 0;
+};
+
+enum class RscStatus { Solved, TimeLimit, Infeasible, Cancelled };
+// "solved", "time-limit", "infeasible", "cancelled".
+const char* toString(RscStatus status);
 
 struct RscResult {
   RscStatus status = RscStatus::Infeasible;
