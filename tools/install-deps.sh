@@ -11,6 +11,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   libembree-dev
   libeigen3-dev
+  libqhull-dev
   libassimp-dev
   libfcl-dev libccd-dev
   libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev

@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "rsc/geometry/hull.h"
+#include "rsc/geometry/fast_hull.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 
@@ -334,7 +334,7 @@ TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double p
   for (const auto& v : vertices)
     for (int c = 0; c < 8; ++c)
       pts.push_back(v + padding * Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
-  return convexHull(pts);
+  return fastConvexHull(pts);
 }
 
 // A primitive, or a closed mesh whose hull adds at most a third to its
@@ -344,7 +344,7 @@ bool nearlyConvex(const Shape& shape) {
   if (!shape.mesh || shape.mesh->empty()) return false;
   const double v = shape.mesh->signedVolume();
   if (!(v > 0.0)) return false;
-  const TriangleMesh hull = convexHull(*shape.mesh);
+  const TriangleMesh hull = fastConvexHull(*shape.mesh);
   return !hull.empty() && hull.signedVolume() <= 4.0 / 3.0 * v;
 }
 
@@ -388,7 +388,7 @@ std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
   }
   std::vector<ConvexPart> parts;
   for (const TriangleMesh& piece : pieces) {
-    const TriangleMesh hull = convexHull(piece);
+    const TriangleMesh hull = fastConvexHull(piece);
     if (hull.empty() || !isConvex(piece, hull)) return {};
     parts.push_back(makePart(hull));
   }
@@ -491,7 +491,7 @@ void setBodyParts(Body& body, const TriangleMesh& mesh) {
     return;
   }
   if (mesh.triangles.size() > kMaxSurfaceParts) {
-    body.setBound(std::make_shared<const ConvexPart>(makePart(convexHull(mesh))));
+    body.setBound(std::make_shared<const ConvexPart>(makePart(fastConvexHull(mesh))));
     return;
   }
   for (const auto& t : mesh.triangles)
@@ -861,7 +861,7 @@ struct CollisionWorld::Impl {
       const TriangleMesh& mesh = scene->movables[i].mesh;
       // A body with a hull bound is known to be non-convex (setBodyParts).
       const bool may_be_convex = inflate_primitives && padding > 0.0 && !movables[i]->bound();
-      const TriangleMesh hull = may_be_convex ? convexHull(mesh) : TriangleMesh();
+      const TriangleMesh hull = may_be_convex ? fastConvexHull(mesh) : TriangleMesh();
       if (!hull.empty() && isConvex(mesh, hull)) {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
         probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
