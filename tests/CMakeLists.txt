@@ -5,13 +5,49 @@ include(GoogleTest)
 set(RSC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 
-# Every library target that exists so far.
-set(RSC_TEST_LIBS rsc::geometry)
-foreach(lib cache preprocess pipeline planner validator shapes view)
-  if(TARGET rsc_${lib})
-    list(APPEND RSC_TEST_LIBS rsc::${lib})
+# Each test links only what it tests: the libraries of the rsc headers it
+# includes (and the third-party ones it includes itself).
+set(RSC_HEADER_LIBS
+  "geometry/(error|file_io|pose|mesh|sampler)=rsc::core"
+  "geometry/(robot|scene|srdf|allowed_collisions)=rsc::model"
+  "geometry/(collision|collision_types|start_check|fast_hull)=rsc::collision"
+  "geometry/(hull|support)=rsc::surfaces"
+  "geometry/rays=rsc::raycast"
+  "geometry/render=rsc::render"
+  "cache/[a-z_]+=rsc::cache"
+  "preprocess/[a-z_]+=rsc::preprocess"
+  "pipeline/[a-z_]+=rsc::pipeline"
+  "planner/plan=rsc::plan"
+  "planner/(ik|motion_planner|rsc|swept_volume|feasibility)=rsc::planner"
+  "tools/validator=rsc::validator"
+  "tools/view=rsc::view"
+  "tools/(shapes|top_grasps)=rsc::shapes"
+  "tools/bench[a-z_]*=rsc::bench")
+set(RSC_THIRD_PARTY_LIBS "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
+function(rsc_test_libraries src out)
+  file(STRINGS ${src} includes REGEX "^#include [<\"]")
+  set(libs rsc::core)
+  foreach(entry ${RSC_HEADER_LIBS})
+    string(REPLACE "=" ";" kv "${entry}")
+    list(GET kv 0 pattern)
+    list(GET kv 1 lib)
+    if(includes MATCHES "#include \"rsc/${pattern}\\.h\"" AND TARGET ${lib})
+      list(APPEND libs ${lib})
+    endif()
+  endforeach()
+  foreach(entry ${RSC_THIRD_PARTY_LIBS})
+    string(REPLACE "=" ";" kv "${entry}")
+    list(GET kv 0 dir)
+    list(GET kv 1 lib)
+    if(includes MATCHES "#include <${dir}/")
+      list(APPEND libs ${lib})
+    endif()
+  endforeach()
+  if(includes MATCHES "#include <console_bridge/")
+    list(APPEND libs ${urdfdom_LIBRARIES})
   endif()
-endforeach()
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()
 
 file(GLOB RSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RSC_TEST_SOURCES})
@@ -23,9 +59,8 @@ foreach(src ${RSC_TEST_SOURCES})
     RSC_FIXTURES_DIR="${RSC_FIXTURES_DIR}"
     RSC_SCENES_DIR="${RSC_SOURCE_DIR}/scenes"
     RSC_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  # Tests may reach into third-party libraries to build independent references.
-  target_link_libraries(${name} PRIVATE ${RSC_TEST_LIBS} GTest::gtest GTest::gtest_main
-                        fcl assimp::assimp CGAL::CGAL embree yaml-cpp nlohmann_json::nlohmann_json)
+  rsc_test_libraries(${src} libs)
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   # The Slurm tests need a cluster: tools/run-tests.sh runs them (label slurm)
   # through tools/slurm-local.sh, after the rest.
   set(labels unit)
