@@ -528,7 +528,7 @@ TEST(RobotBadInput, UnreadableFile) {
   const fs::path p = tmp / "secret.urdf";
   writeText(p, "<robot name=\"x\"><link name=\"a\"/></robot>\n");
   fs::permissions(p, fs::perms::none);
-  EXPECT_THROW_MSG(RobotModel::loadUrdf(p), InputError, "cannot open URDF file");
+  EXPECT_THROW_MSG(RobotModel::loadUrdf(p), InputError, "URDF file cannot be opened");
   fs::permissions(p, fs::perms::owner_all);
   fs::remove_all(tmp);
 }

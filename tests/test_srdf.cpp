@@ -97,7 +97,7 @@ TEST(Srdf, ShippedPandaPairsCoverAdjacentLinks) {
 TEST(Srdf, BadFiles) {
   const fs::path tmp = test::tempDir("srdf_bad");
   EXPECT_THROW_MSG(readSrdf(tmp / "none.srdf"), InputError, "none.srdf: SRDF file does not exist");
-  EXPECT_THROW_MSG(readSrdf(tmp), InputError, "is a directory, not an SRDF file");
+  EXPECT_THROW_MSG(readSrdf(tmp), InputError, "SRDF file is a directory, not a regular file");
   const fs::path malformed = writeSrdf(tmp, "malformed.srdf",
                                        "<robot name=\"r\">\n  <group name=\"a\">\n"
                                        "    <link name=\"x\"/>\n</robot>\n");

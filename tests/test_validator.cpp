@@ -757,7 +757,7 @@ TEST_F(PlanFile, MalformedFilesNameTheKey) {
 }
 
 TEST_F(PlanFile, MissingFileIsAnInputError) {
-  EXPECT_THROW_MSG(readPlan(dir_ / "nope.json"), InputError, "cannot open plan file");
+  EXPECT_THROW_MSG(readPlan(dir_ / "nope.json"), InputError, "plan file does not exist");
 }
 
 }  // namespace

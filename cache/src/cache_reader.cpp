@@ -11,6 +11,7 @@
 
 #include "byte_io.h"
 #include "rsc/cache/format.h"
+#include "rsc/geometry/file_io.h"
 
 namespace rsc {
 namespace {
@@ -31,15 +32,17 @@ struct Fd {
   throw CacheError(kind, source, reason);
 }
 
-// Opens for reading; a missing file is its own kind so callers can say "build it".
+// Opens for reading, never blocking (a FIFO is refused, not waited on); a
+// missing file is its own kind so callers can say "build it".
 int openForRead(const std::filesystem::path& path) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  std::string problem;
+  int err = 0;
+  const int fd = openRegularFile(path, &problem, &err);
   if (fd < 0) {
-    if (errno == ENOENT)
+    if (err == ENOENT)
       fail(CacheErrorKind::kNotFound, path.string(),
            "no cache file (build it with rsc-preprocess)");
-    fail(CacheErrorKind::kIo, path.string(),
-         std::string("cannot read cache: ") + std::strerror(errno));
+    fail(CacheErrorKind::kIo, path.string(), "cannot read cache: cache file " + problem);
   }
   return fd;
 }

@@ -11,6 +11,7 @@
 
 #include "byte_io.h"
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 
 namespace rsc {
 namespace {
@@ -76,9 +77,12 @@ std::optional<Fingerprint> Fingerprint::fromHex(const std::string& hex) {
 
 Fingerprint hashFileContent(const std::filesystem::path& path, std::uint64_t* size) {
   Fd file;
-  file.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  std::string problem;
+  int err = 0;
+  file.fd = openRegularFile(path, &problem, &err);
   if (file.fd < 0) {
-    throw InputError(path.string(), std::string("cannot read file: ") + std::strerror(errno));
+    throw InputError(path.string(),
+                     std::string("cannot read file: ") + (err != 0 ? std::strerror(err) : problem.c_str()));
   }
   StatePtr state = newState();
   // Uninitialised and small: a zeroed 1 MiB vector cost rsc-plan a memset

@@ -18,7 +18,9 @@
 #include <vector>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/mesh.h"
+#include "rsc/geometry/numeric_policy.h"
 
 namespace rsc {
 namespace {
@@ -29,13 +31,6 @@ std::string lowerExtension(const std::filesystem::path& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
-}
-
-bool readWholeFile(const std::filesystem::path& path, std::string& bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
 }
 
 // Same test as assimp's STL reader: "solid" first, and the start is plain text.
@@ -475,13 +470,8 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
 TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options,
                       MeshCleanReport* report) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(file, "mesh file does not exist");
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(file, "mesh path is not a regular file");
-  }
-  std::string bytes;
-  if (!readWholeFile(path, bytes)) throw InputError(file, "cannot read mesh file");
+  // Never blocks: a FIFO or a device is refused before assimp opens it.
+  std::string bytes = readInputFile(path, "mesh file");
   if (bytes.empty()) throw InputError(file, "mesh file is empty");
 
   const std::string ext = lowerExtension(path);
@@ -577,6 +567,13 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
     if (s.x() * s.y() * s.z() < 0.0) {
       for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
     }
+  }
+
+  // Non-physical magnitudes (a vertex at 1e20 m) break Embree and FCL.
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const std::string element = "vertex " + std::to_string(i) +
+                                (s != Eigen::Vector3d::Ones() ? " (scaled)" : std::string());
+    for (int k = 0; k < 3; ++k) checkRange(mesh.vertices[i][k], kCoordinateRange, {file, element});
   }
 
   MeshCleanReport local;

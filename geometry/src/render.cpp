@@ -815,11 +815,7 @@ Image decodePng(const std::string& bytes, const std::string& source) {
 }
 
 Image readPng(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return decodePng(ss.str(), path.string());
+  return decodePng(readInputFile(path, "PNG file"), path.string());
 }
 
 // --- scene helpers -----------------------------------------------------------

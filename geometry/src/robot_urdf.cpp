@@ -26,6 +26,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
+#include "rsc/geometry/numeric_policy.h"
 #include "rsc/geometry/robot.h"
 
 namespace fs = std::filesystem;
@@ -181,11 +183,12 @@ constexpr int kMaxCrawledFolders = 20000;
 
 // <name> of a package.xml, or "" when absent or unreadable.
 std::string packageXmlName(const fs::path& package_xml) {
-  std::ifstream in(package_xml, std::ios::binary);
-  if (!in) return {};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text;
+  try {
+    text = readInputFile(package_xml, "package.xml");
+  } catch (const InputError&) {
+    return {};
+  }
   // Strip comments so a commented-out <name> does not count.
   for (size_t c; (c = text.find("<!--")) != std::string::npos;) {
     const size_t e = text.find("-->", c + 4);
@@ -379,16 +382,22 @@ class UrdfLoader {
   }
 
   std::string readFile(const fs::path& path) const {
-    std::error_code ec;
-    const auto status = fs::status(path, ec);
-    if (!fs::exists(status)) fail("URDF file does not exist");
-    if (fs::is_directory(status)) fail("is a directory, not a URDF file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(std::string("cannot open URDF file: ") + std::strerror(errno));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) fail("cannot read URDF file");
-    return ss.str();
+    try {
+      return readInputFile(path, "URDF file");
+    } catch (const InputError& e) {
+      fail(e.reason());
+    }
+  }
+
+  // Origins within 1 km, sizes positive and within 1 km (numeric_policy.h).
+  void checkOrigin(const urdf::Pose& p, int line, const std::string& element) const {
+    const double xyz[3] = {p.position.x, p.position.y, p.position.z};
+    for (int k = 0; k < 3; ++k) checkRange(xyz[k], kCoordinateRange, {file_, element + ": <origin xyz>", line});
+    const double q[4] = {p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w};
+    for (double v : q) checkFinite(v, {file_, element + ": <origin rpy>", line});
+  }
+  void checkSize(double v, const char* what, int line, const std::string& element) const {
+    checkRange(v, kLengthRange, {file_, element + ": " + what, line});
   }
 
   urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
@@ -464,11 +473,9 @@ class UrdfLoader {
     } catch (const std::invalid_argument& e) {
       fail("collision mesh '" + uri + "': " + e.what(), line, element);
     }
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) {
-      fail("collision mesh '" + uri + "' not found: " + path.string() +
-               (fs::exists(path, ec) ? " is not a regular file" : " does not exist"),
-           line, element);
+    const std::string problem = regularFileProblem(path);
+    if (!problem.empty()) {
+      fail("collision mesh '" + uri + "' not found: " + path.string() + " " + problem, line, element);
     }
     return path;
   }
@@ -500,6 +507,7 @@ class UrdfLoader {
     const std::string element = "link '" + link + "'";
     const int line = linkLine(link);
     Shape s;
+    checkOrigin(c.origin, line, element);
     s.X_LS = toPose(c.origin);
     if (!c.geometry) fail("collision element without geometry", line, element);
     switch (c.geometry->type) {
@@ -510,6 +518,7 @@ class UrdfLoader {
         if (!finitePositive(g.dim.x) || !finitePositive(g.dim.y) || !finitePositive(g.dim.z)) {
           fail("collision <box> size must be positive", line, element);
         }
+        for (double d : {g.dim.x, g.dim.y, g.dim.z}) checkSize(d, "<box size>", line, element);
         break;
       }
       case urdf::Geometry::CYLINDER: {
@@ -520,6 +529,8 @@ class UrdfLoader {
         if (!finitePositive(g.radius) || !finitePositive(g.length)) {
           fail("collision <cylinder> radius and length must be positive", line, element);
         }
+        checkSize(g.radius, "<cylinder radius>", line, element);
+        checkSize(g.length, "<cylinder length>", line, element);
         break;
       }
       case urdf::Geometry::SPHERE: {
@@ -527,6 +538,7 @@ class UrdfLoader {
         s.kind = Shape::Kind::Sphere;
         s.radius = g.radius;
         if (!finitePositive(g.radius)) fail("collision <sphere> radius must be positive", line, element);
+        checkSize(g.radius, "<sphere radius>", line, element);
         break;
       }
       case urdf::Geometry::MESH: {
@@ -537,6 +549,7 @@ class UrdfLoader {
           fail("collision mesh '" + g.filename + "': scale must be finite and non-zero", line,
                element);
         }
+        for (int k = 0; k < 3; ++k) checkRange(scale[k], kScaleRange, {file_, element + ": <mesh scale>", line});
         const fs::path path = resolveMesh(g.filename, link);
         s.mesh_file = path.string();
         s.mesh = loadMeshShared(path, scale, g.filename, link);
@@ -553,6 +566,7 @@ class UrdfLoader {
     const int line = jointLine(u.name);
     Joint j;
     j.name = u.name;
+    checkOrigin(u.parent_to_joint_origin_transform, line, element);
     j.X_PJ = toPose(u.parent_to_joint_origin_transform);
     switch (u.type) {
       case urdf::Joint::REVOLUTE: j.type = JointType::Revolute; break;
@@ -599,6 +613,9 @@ class UrdfLoader {
         msg << "invalid <limit>: lower " << j.lower << ", upper " << j.upper;
         fail(msg.str(), line, element);
       }
+      const NumericRange& range = j.type == JointType::Prismatic ? kCoordinateRange : kAngleRange;
+      checkRange(j.lower, range, {file_, element + ": <limit lower>", line});
+      checkRange(j.upper, range, {file_, element + ": <limit upper>", line});
     }
     return j;
   }

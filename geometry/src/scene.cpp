@@ -20,6 +20,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
+#include "rsc/geometry/numeric_policy.h"
 #include "rsc/geometry/srdf.h"
 
 namespace rsc {
@@ -50,12 +52,6 @@ std::string describeKind(const YAML::Node& node) {
     case YAML::NodeType::Undefined: break;
   }
   return "nothing";
-}
-
-std::string formatNumber(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
 }
 
 std::string indexPath(const std::string& path, std::size_t i) {
@@ -160,17 +156,21 @@ std::string parseName(const Reader& r, const YAML::Node& node, const std::string
   return s;
 }
 
-double parseNumber(const Reader& r, const YAML::Node& node, const std::string& path) {
+// A finite number, within `range` when one is given (numeric_policy.h).
+double parseNumber(const Reader& r, const YAML::Node& node, const std::string& path,
+                   const NumericRange* range = nullptr) {
   double v = 0.0;
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) {
     r.fail(node, path, "expected a number, got " + describeKind(node));
   }
   if (!std::isfinite(v)) r.fail(node, path, "expected a finite number, got " + describeKind(node));
+  if (range) checkRange(v, *range, {r.file(), path, lineOf(node)});
   return v;
 }
 
-double parsePositive(const Reader& r, const YAML::Node& node, const std::string& path) {
-  const double v = parseNumber(r, node, path);
+double parsePositive(const Reader& r, const YAML::Node& node, const std::string& path,
+                     const NumericRange& range) {
+  const double v = parseNumber(r, node, path, &range);
   if (!(v > 0.0)) r.fail(node, path, "expected a positive number, got " + formatNumber(v));
   return v;
 }
@@ -186,8 +186,9 @@ bool parseFlag(const Reader& r, const YAML::Node& node, const std::string& path)
   r.fail(node, path, "expected 0, 1, true or false, got " + describeKind(node));
 }
 
+// `ranges`: none, one for every element, or one per element.
 Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::string& path,
-                            int expected_size = -1) {
+                            int expected_size, const std::vector<NumericRange>& ranges) {
   const std::string what =
       expected_size >= 0 ? "a sequence of " + std::to_string(expected_size) + " numbers"
                          : std::string("a sequence of numbers");
@@ -200,46 +201,52 @@ Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::
   Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
   std::size_t i = 0;
   for (const auto& element : node) {
-    v[static_cast<Eigen::Index>(i)] = parseNumber(r, element, indexPath(path, i));
+    const NumericRange* range =
+        ranges.empty() ? nullptr : ranges.size() == 1 ? &ranges[0] : &ranges.at(i);
+    v[static_cast<Eigen::Index>(i)] = parseNumber(r, element, indexPath(path, i), range);
     ++i;
   }
   return v;
 }
 
-Eigen::Vector3d parseVector3(const Reader& r, const YAML::Node& node, const std::string& path) {
-  return parseVector(r, node, path, 3);
+Eigen::Vector3d parseVector3(const Reader& r, const YAML::Node& node, const std::string& path,
+                             const NumericRange& range) {
+  return parseVector(r, node, path, 3, {range});
 }
 
+// x y z (metres) then roll pitch yaw (radians).
 Vector6d parseVector6(const Reader& r, const YAML::Node& node, const std::string& path) {
-  return parseVector(r, node, path, 6);
+  return parseVector(r, node, path, 6,
+                     {kCoordinateRange, kCoordinateRange, kCoordinateRange, kAngleRange, kAngleRange,
+                      kAngleRange});
 }
 
 // {xyz: [..], rpy: [..]} or {xyz: [..], quat: [x, y, z, w]}; no rotation = identity.
 Pose parsePose(const Reader& r, const YAML::Node& node, const std::string& path) {
   const MapView map(r, node, path, {"xyz", "rpy", "quat"});
-  const Eigen::Vector3d xyz = parseVector3(r, map.require("xyz"), map.child("xyz"));
+  const Eigen::Vector3d xyz = parseVector3(r, map.require("xyz"), map.child("xyz"), kCoordinateRange);
   const auto rpy = map.find("rpy");
   const auto quat = map.find("quat");
   if (rpy && quat) r.fail(*quat, path, "give either rpy or quat, not both");
   if (quat) {
-    const Eigen::Vector4d q = parseVector(r, *quat, map.child("quat"), 4);
+    const Eigen::Vector4d q = parseVector(r, *quat, map.child("quat"), 4, {kQuaternionRange});
     if (q.norm() < 1e-12) r.fail(*quat, map.child("quat"), "quaternion [x, y, z, w] is zero");
     return poseFromXyzQuat(xyz, Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
   }
   const Eigen::Vector3d angles =
-      rpy ? parseVector3(r, *rpy, map.child("rpy")) : Eigen::Vector3d::Zero();
+      rpy ? parseVector3(r, *rpy, map.child("rpy"), kAngleRange) : Eigen::Vector3d::Zero();
   return poseFromXyzRpy(xyz, angles);
 }
 
 // A positive number (uniform) or [sx, sy, sz].
 Eigen::Vector3d parseScale(const Reader& r, const YAML::Node& node, const std::string& path) {
-  if (node.IsScalar()) return Eigen::Vector3d::Constant(parsePositive(r, node, path));
+  if (node.IsScalar()) return Eigen::Vector3d::Constant(parsePositive(r, node, path, kScaleRange));
   if (!node.IsSequence()) {
     r.fail(node, path,
            "expected a positive number or a sequence of 3 positive numbers, got " +
                describeKind(node));
   }
-  const Eigen::Vector3d s = parseVector3(r, node, path);
+  const Eigen::Vector3d s = parseVector3(r, node, path, kScaleRange);
   for (int i = 0; i < 3; ++i) {
     if (!(s[i] > 0.0)) {
       r.fail(node, indexPath(path, i), "expected a positive number, got " + formatNumber(s[i]));
@@ -255,11 +262,10 @@ fs::path resolveFile(const Reader& r, const fs::path& dir, const YAML::Node& nod
   const std::string text = parseName(r, node, path);
   const fs::path resolved = absoluteNormal(fs::path(text).is_absolute() ? fs::path(text)
                                                                          : dir / text);
-  std::error_code ec;
-  if (!fs::is_regular_file(resolved, ec)) {
+  const std::string problem = regularFileProblem(resolved);
+  if (!problem.empty()) {
     r.fail(node, path,
-           std::string(what) + " '" + text + "' does not exist (resolved to " +
-               resolved.string() + ")");
+           std::string(what) + " '" + text + "' " + problem + " (resolved to " + resolved.string() + ")");
   }
   return resolved;
 }
@@ -300,10 +306,10 @@ SrdfModel parseSrdf(const Reader& r, const fs::path& dir, const YAML::Node& node
     } catch (const std::invalid_argument& e) {
       r.fail(node, path, "SRDF '" + text + "': " + e.what());
     }
-    std::error_code ec;
-    if (!fs::is_regular_file(spec.srdf, ec)) {
+    const std::string problem = regularFileProblem(spec.srdf);
+    if (!problem.empty()) {
       r.fail(node, path,
-             "SRDF file '" + text + "' does not exist (resolved to " + spec.srdf.string() + ")");
+             "SRDF file '" + text + "' " + problem + " (resolved to " + spec.srdf.string() + ")");
     }
   } else {
     spec.srdf = resolveFile(r, dir, node, path, "SRDF file");
@@ -367,7 +373,7 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
                "no joint named '" + name + "' in the URDF " + spec.urdf.string() +
                    " (joints off the planning chain: " + settable_text + ")");
       }
-      explicit_values.push_back({name, parseNumber(r, it->second, entry_path), it->second,
+      explicit_values.push_back({name, parseNumber(r, it->second, entry_path, &kJointValueRange), it->second,
                                  entry_path});
     }
   }
@@ -515,7 +521,7 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
            "expected " + std::to_string(model.dof()) + " values, one per planning joint (" +
                joinNames(joint_names) + "), got " + std::to_string(start_node.size()));
   }
-  spec.start = parseVector(r, start_node, start_path, model.dof());
+  spec.start = parseVector(r, start_node, start_path, model.dof(), {kJointValueRange});
   const Eigen::VectorXd lower = model.lowerLimits();
   const Eigen::VectorXd upper = model.upperLimits();
   constexpr double kLimitTolerance = 1e-9;  // same as RobotModel::withinLimits
@@ -565,18 +571,18 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
   if (auto n = map.find("approach")) {
     const MapView approach(r, *n, map.child("approach"), {"axis", "length", "width", "height"});
     if (auto axis = approach.find("axis")) {
-      const Eigen::Vector3d a = parseVector3(r, *axis, approach.child("axis"));
+      const Eigen::Vector3d a = parseVector3(r, *axis, approach.child("axis"), kCoordinateRange);
       if (a.norm() < 1e-12) r.fail(*axis, approach.child("axis"), "approach axis is zero");
       spec.approach_axis = a.normalized();
     }
     if (auto v = approach.find("length")) {
-      spec.approach_length = parsePositive(r, *v, approach.child("length"));
+      spec.approach_length = parsePositive(r, *v, approach.child("length"), kLengthRange);
     }
     if (auto v = approach.find("width")) {
-      spec.approach_width = parsePositive(r, *v, approach.child("width"));
+      spec.approach_width = parsePositive(r, *v, approach.child("width"), kLengthRange);
     }
     if (auto v = approach.find("height")) {
-      spec.approach_height = parsePositive(r, *v, approach.child("height"));
+      spec.approach_height = parsePositive(r, *v, approach.child("height"), kLengthRange);
     }
   }
 }
@@ -670,7 +676,7 @@ MovableObject parseMovable(const Reader& r, const fs::path& dir, const YAML::Nod
 
   obj.mesh = loadObjectMesh(r, mesh_node, map.child("mesh"), obj.mesh_path, obj.mesh_scale);
   if (auto n = map.find("cog")) {
-    obj.p_OCog = parseVector3(r, *n, map.child("cog"));
+    obj.p_OCog = parseVector3(r, *n, map.child("cog"), kCoordinateRange);
     obj.cog_given = true;
   } else {
     obj.p_OCog = obj.mesh.centroid();
@@ -842,17 +848,10 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
                                               : file.stem().string();
 
   const Reader reader(file.string());
-  if (!fs::is_regular_file(file, ec)) {
-    throw InputError(file.string(), fs::exists(file, ec) ? "not a regular file"
-                                                         : "scene file does not exist");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(file, "scene file");
 
   try {
-    const YAML::Node root = YAML::Load(text.str());
+    const YAML::Node root = YAML::Load(text);
     return parseScene(reader, root, options, std::move(scene));
   } catch (const YAML::Exception& e) {
     // Malformed YAML (ParserException) or anything else yaml-cpp rejects.

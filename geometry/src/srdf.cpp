@@ -14,6 +14,7 @@
 #include <tinyxml2.h>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 
 namespace rsc {
 namespace {
@@ -122,17 +123,14 @@ SrdfModel readSrdf(const fs::path& path) {
   srdf.file = fs::absolute(path, ec).lexically_normal();
   if (ec) srdf.file = path;
   const SrdfReader reader(srdf.file.string());
-  const auto status = fs::status(srdf.file, ec);
-  if (!fs::exists(status)) reader.fail("SRDF file does not exist");
-  if (fs::is_directory(status)) reader.fail("is a directory, not an SRDF file");
-  std::ifstream in(srdf.file, std::ios::binary);
-  if (!in) reader.fail(std::string("cannot open SRDF file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) reader.fail("cannot read SRDF file");
+  std::string xml;
+  try {
+    xml = readInputFile(srdf.file, "SRDF file");
+  } catch (const InputError& e) {
+    reader.fail(e.reason());
+  }
 
   tinyxml2::XMLDocument doc;
-  const std::string xml = text.str();
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     const char* detail = doc.ErrorStr();
     reader.fail(std::string("malformed XML: ") + (detail ? detail : doc.ErrorName()),

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
+#include "rsc/geometry/numeric_policy.h"
 
 namespace rsc {
 namespace {
@@ -43,26 +45,37 @@ struct Reader {
   }
   double number(const ordered_json& j, const std::string& path) const {
     if (!j.is_number()) fail(path, "expected a number");
-    return j.get<double>();
+    const double v = j.get<double>();
+    checkFinite(v, {source, path});
+    return v;
+  }
+  double number(const ordered_json& j, const std::string& path, const NumericRange& range) const {
+    return checkRange(number(j, path), range, {source, path});
+  }
+  // A whole number in [0, hi] (an index, a count).
+  double count(const ordered_json& j, const std::string& path, double hi) const {
+    const double v = number(j, path, {0.0, hi, "an index or count"});
+    if (v != std::floor(v)) fail(path, "expected a whole number, got " + formatNumber(v));
+    return v;
   }
   std::string string(const ordered_json& j, const std::string& path) const {
     if (!j.is_string()) fail(path, "expected a string");
     return j.get<std::string>();
   }
-  Eigen::VectorXd vector(const ordered_json& j, const std::string& path, int size = -1) const {
+  Eigen::VectorXd vector(const ordered_json& j, const std::string& path, int size,
+                         const NumericRange& range) const {
     if (!j.is_array()) fail(path, "expected an array of numbers");
     if (size >= 0 && static_cast<int>(j.size()) != size)
       fail(path, "expected " + std::to_string(size) + " numbers, got " + std::to_string(j.size()));
     Eigen::VectorXd v(j.size());
     for (size_t i = 0; i < j.size(); ++i) {
-      v[i] = number(j[i], path + "[" + std::to_string(i) + "]");
-      if (!std::isfinite(v[i])) fail(path, "non-finite value");
+      v[i] = number(j[i], path + "[" + std::to_string(i) + "]", range);
     }
     return v;
   }
   Pose pose(const ordered_json& j, const std::string& path) const {
-    const Eigen::VectorXd xyz = vector(at(j, "xyz", path), path + ".xyz", 3);
-    const Eigen::VectorXd q = vector(at(j, "quat", path), path + ".quat", 4);
+    const Eigen::VectorXd xyz = vector(at(j, "xyz", path), path + ".xyz", 3, kCoordinateRange);
+    const Eigen::VectorXd q = vector(at(j, "quat", path), path + ".quat", 4, kQuaternionRange);
     if (q.norm() < 1e-12) fail(path + ".quat", "zero quaternion");
     return poseFromXyzQuat(xyz, Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
   }
@@ -117,6 +130,9 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     j = ordered_json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source, std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number no double holds (1e999).
+    throw InputError(source, std::string("number out of range (not a finite double): ") + e.what());
   }
   const Reader r{source};
   Plan plan;
@@ -138,9 +154,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     } else if (op == "manipulate") {
       s.op = PlanStep::Op::Manipulate;
       s.object = r.string(r.at(steps[i], "object", p), p + ".object");
-      const double g = r.number(r.at(steps[i], "grasp", p), p + ".grasp");
-      if (g < 0 || g != std::floor(g)) r.fail(p + ".grasp", "expected a grasp index");
-      s.grasp = static_cast<int>(g);
+      s.grasp = static_cast<int>(r.count(r.at(steps[i], "grasp", p), p + ".grasp", INT_MAX));
       s.final_pose = r.pose(r.at(steps[i], "final_pose", p), p + ".final_pose");
     } else {
       r.fail(p + ".op", "unknown op '" + op + "' (expected navigate or manipulate)");
@@ -148,7 +162,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     const auto& path = r.at(steps[i], "path", p);
     if (!path.is_array() || path.empty()) r.fail(p + ".path", "expected a non-empty array of waypoints");
     for (size_t k = 0; k < path.size(); ++k)
-      s.path.push_back(r.vector(path[k], p + ".path[" + std::to_string(k) + "]", dof));
+      s.path.push_back(r.vector(path[k], p + ".path[" + std::to_string(k) + "]", dof, kJointValueRange));
     // The optional indices of the straight approach and retreat (navigate only).
     for (const auto& [key, field] : {std::pair<const char*, int*>{"approach_from", &s.approach_from},
                                      {"retreat_to", &s.retreat_to}}) {
@@ -156,8 +170,8 @@ Plan planFromJson(const std::string& text, const std::string& source) {
       if (it == steps[i].end()) continue;
       const std::string kp = p + "." + key;
       if (s.op != PlanStep::Op::Navigate) r.fail(kp, "only a navigate step has one");
-      const double k = r.number(*it, kp);
-      if (k < 0 || k != std::floor(k) || k >= static_cast<double>(s.path.size()))
+      const double k = r.count(*it, kp, INT_MAX);
+      if (k >= static_cast<double>(s.path.size()))
         r.fail(kp, "expected a waypoint index of the step's path (0.." +
                        std::to_string(s.path.size() - 1) + ")");
       *field = static_cast<int>(k);
@@ -169,24 +183,31 @@ Plan planFromJson(const std::string& text, const std::string& source) {
       if (o.is_string()) plan.objects_moved.push_back(o.get<std::string>());
   }
   if (auto it = j.find("stats"); it != j.end() && it->is_object()) {
-    auto num = [&](const char* k, double d) {
+    // Optional numbers: a timing (finite), or a count up to `hi`.
+    auto num = [&](const char* k, double hi = 0.0) {
       auto f = it->find(k);
-      return f != it->end() && f->is_number() ? f->get<double>() : d;
+      if (f == it->end() || !f->is_number()) return 0.0;
+      const std::string path = std::string("stats.") + k;
+      return hi > 0.0 ? r.count(*f, path, hi) : r.number(*f, path);
     };
     PlanStats& st = plan.stats;
-    st.seed = static_cast<std::uint64_t>(num("seed", 0));
-    st.t_total = num("t_total", 0);
-    st.t_rrt = num("t_rrt", 0);
-    st.t_sv = num("t_sv", 0);
-    st.t_place = num("t_place", 0);
-    st.t_M = num("t_M", 0);
-    st.t_N = num("t_N", 0);
-    st.t_grasp = num("t_grasp", 0);
-    st.rounds = static_cast<int>(num("rounds", 0));
-    st.nodes = static_cast<int>(num("nodes", 0));
-    st.rrt_calls = static_cast<int>(num("rrt_calls", 0));
-    st.rrt_iterations = static_cast<long long>(num("rrt_iterations", 0));
-    st.collision_checks = static_cast<long long>(num("collision_checks", 0));
+    if (auto f = it->find("seed"); f != it->end() && f->is_number_unsigned()) {
+      st.seed = f->get<std::uint64_t>();
+    } else {
+      st.seed = static_cast<std::uint64_t>(num("seed", 9007199254740992.0));
+    }
+    st.t_total = num("t_total");
+    st.t_rrt = num("t_rrt");
+    st.t_sv = num("t_sv");
+    st.t_place = num("t_place");
+    st.t_M = num("t_M");
+    st.t_N = num("t_N");
+    st.t_grasp = num("t_grasp");
+    st.rounds = static_cast<int>(num("rounds", INT_MAX));
+    st.nodes = static_cast<int>(num("nodes", INT_MAX));
+    st.rrt_calls = static_cast<int>(num("rrt_calls", INT_MAX));
+    st.rrt_iterations = static_cast<long long>(num("rrt_iterations", 9007199254740992.0));
+    st.collision_checks = static_cast<long long>(num("collision_checks", 9007199254740992.0));
   }
   return plan;
 }
@@ -197,11 +218,7 @@ void writePlan(const std::filesystem::path& path, const Plan& plan,
 }
 
 Plan readPlan(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open plan file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return planFromJson(ss.str(), path.string());
+  return planFromJson(readInputFile(path, "plan file"), path.string());
 }
 
 }  // namespace rsc

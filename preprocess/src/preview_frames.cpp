@@ -99,13 +99,14 @@ Counts countOf(const ObjectArtifacts& o) {
 }  // namespace
 
 std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtifacts& artifacts,
-                                            const fs::path& dir, const PreviewFrameOptions& options) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the frames folder");
+                                            const fs::path& dir, const PreviewFrameOptions& options,
+                                            OutputFiles* outputs) {
   if (artifacts.objects.size() != scene.movables.size()) {
     throw std::invalid_argument("writePreprocessFrames: artefacts do not match the scene's objects");
   }
+  OutputFiles local;
+  OutputFiles& out = outputs ? *outputs : local;
+  out.createDirectories(dir, "frames");
 
   const ScenePalette pal = scenePalette(scene);
   const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(scene.robot_model);
@@ -188,7 +189,7 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
   std::vector<fs::path> files;
   auto emit = [&](const RenderScene& rs, const Camera& cam, const std::string& name) {
     const fs::path file = dir / name;
-    writePng(file, renderScene(rs, cam, ro));
+    out.write(file, encodePng(renderScene(rs, cam, ro)));
     files.push_back(file);
   };
   const std::vector<std::pair<Colour, std::string>> marks = {
@@ -280,6 +281,7 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
     emit(rs, top, stem + "_top.png");
     emit(rs, persp, stem + "_perspective.png");
   }
+  local.commit();
   return files;
 }
 

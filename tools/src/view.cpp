@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/hull.h"
 #include "rsc/geometry/render.h"
 #include "rsc/geometry/scene.h"
@@ -145,12 +146,13 @@ std::string hullPointsBase64(const TriangleMesh& mesh) {
   return base64(f);
 }
 
+// Empty when `p` is not a readable regular file (never blocks on a FIFO).
 std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return {};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return readInputFile(p, "viewer script");
+  } catch (const InputError&) {
+    return {};
+  }
 }
 
 // Text inside <script> must not close the element early: "</script" (any
@@ -553,11 +555,12 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
 }
 
 std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, const std::string& plan_file,
-                                      const fs::path& dir, const FrameOptions& options) {
+                                      const fs::path& dir, const FrameOptions& options,
+                                      OutputFiles* outputs) {
   checkPlanFitsScene(scene, plan, plan_file);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the frames folder");
+  OutputFiles local;
+  OutputFiles& out = outputs ? *outputs : local;
+  out.createDirectories(dir, "frames");
 
   const RobotModel& robot = scene.robot_model;
   const ScenePalette pal = scenePalette(scene);
@@ -644,10 +647,11 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
         std::snprintf(name, sizeof name, "step_%02d_%s.png", k + 1, at_end ? "end" : "start");
       }
       const fs::path file = dir / name;
-      writePng(file, renderScene(rs, cam, ro));
+      out.write(file, encodePng(renderScene(rs, cam, ro)));
       files.push_back(file);
     }
   }
+  local.commit();
   return files;
 }
 

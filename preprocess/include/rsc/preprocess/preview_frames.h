@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "rsc/geometry/file_io.h"
+
 namespace rsc {
 
 struct Scene;
@@ -24,10 +26,13 @@ struct PreviewFrameOptions {
 // movable object <name>_top.png and <name>_perspective.png (that object's
 // placements with their footprints, each grasp approach green when clear and
 // red when blocked). Returns the files written. Throws InputError when `dir`
-// cannot be created or a file cannot be written.
+// cannot be created or a file cannot be written. The files and the folders
+// it created are registered with `outputs` when given (the caller commits
+// them); without it, a failure removes what was written.
 std::vector<std::filesystem::path> writePreprocessFrames(const Scene& scene,
                                                          const SceneArtifacts& artifacts,
                                                          const std::filesystem::path& dir,
-                                                         const PreviewFrameOptions& options = {});
+                                                         const PreviewFrameOptions& options = {},
+                                                         OutputFiles* outputs = nullptr);
 
 }  // namespace rsc

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/pose.h"
 
 namespace rsc {
@@ -68,10 +69,13 @@ struct FrameOptions {
 
 // PNGs at the start and end of every step (step_01_start.png,
 // step_01_end.png, ...) in `dir` (created), each written atomically. Returns
-// the files in order.
+// the files in order. The files and the folders it created are registered
+// with `outputs` when given (the caller commits them); without it, a failure
+// removes what was written before the InputError leaves.
 std::vector<std::filesystem::path> writePlanFrames(const Scene& scene, const Plan& plan,
                                                    const std::string& plan_file,
                                                    const std::filesystem::path& dir,
-                                                   const FrameOptions& options = {});
+                                                   const FrameOptions& options = {},
+                                                   OutputFiles* outputs = nullptr);
 
 }  // namespace rsc
