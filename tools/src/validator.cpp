@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "rsc/geometry/collision.h"
+#include "rsc/geometry/error.h"
+#include "rsc/geometry/numeric_policy.h"
 #include "rsc/geometry/scene.h"
 
 namespace rsc {
@@ -54,6 +56,37 @@ std::optional<double> heightAt(const UpwardTriangle& t, const Eigen::Vector2d& p
   return t.a.z() + u * (t.b.z() - t.a.z()) + v * (t.c.z() - t.a.z());
 }
 
+// States on the segment a -> b at options.resolution, by checked conversion:
+// nullopt when more than options.max_states (or NaN).
+std::optional<std::int64_t> segmentStates(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                          const ValidateOptions& options) {
+  const double d = a.size() == 0 ? 0.0 : (b - a).cwiseAbs().maxCoeff();
+  return checkedStepCount(d, options.resolution, options.max_states);
+}
+
+// Counts the states the replay will check (every path, again along its
+// straight approach and retreat) before checking any, and refuses a plan and
+// resolution that need more than options.max_states: an input error, not a
+// replay of minutes or a count that overflows.
+void requireBoundedWork(const Plan& plan, const ValidateOptions& options) {
+  std::int64_t total = 0;
+  bool over = false;
+  for (const PlanStep& st : plan.steps) {
+    const int passes = 1 + (st.approach_from >= 0) + (st.retreat_to >= 0);
+    for (std::size_t i = 0; i + 1 < st.path.size() && !over; ++i) {
+      const auto n = segmentStates(st.path[i], st.path[i + 1], options);
+      over = !n || (total += passes * *n) > options.max_states;
+    }
+    over = over || ++total > options.max_states;
+    if (over) break;
+  }
+  if (!over) return;
+  std::ostringstream os;
+  os << "validating this plan at resolution " << options.resolution << " would check more than "
+     << options.max_states / 1000000.0 << " million states (the limit); use a coarser --resolution";
+  throw InputError("", os.str(), -1, "resolution");
+}
+
 // A grasp whose straight approach (or retreat) the gripper may be on: there,
 // and only there, the gripper links may touch the object (overlap at most
 // ValidateOptions::contact_depth).
@@ -88,20 +121,11 @@ class Replay {
   }
   bool checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
                   const Pose& X_EO, const std::vector<Touch>& touch);
-  // States checked between two waypoints at the resolution; -1 when that
-  // would exceed kMaxStatesPerSegment (a resolution too fine to check).
+  // States checked between two waypoints at the resolution. validatePlan
+  // has counted them all (requireBoundedWork), so each count fits.
   int stepsBetween(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-    const double n = std::ceil((b - a).cwiseAbs().maxCoeff() / opt_.resolution);
-    if (!(n <= static_cast<double>(kMaxStatesPerSegment))) return -1;
-    return std::max(1, static_cast<int>(n));
+    return static_cast<int>(segmentStates(a, b, opt_).value());
   }
-  std::string resolutionMessage() const {
-    std::ostringstream os;
-    os << "checking at resolution " << opt_.resolution << " would need more than "
-       << kMaxStatesPerSegment << " states on one segment";
-    return os.str();
-  }
-  static constexpr int kMaxStatesPerSegment = 1000000;
   bool checkPath(int step, const std::vector<Eigen::VectorXd>& path, int held, const Pose& X_EO,
                  const std::vector<Touch>& touch);
   bool checkConstraint(int step, int segment, double s, int obj, const Pose& X_WO);
@@ -240,7 +264,6 @@ bool Replay::checkPath(int step, const std::vector<Eigen::VectorXd>& path, int h
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::VectorXd d = path[i + 1] - path[i];
     const int n = stepsBetween(path[i], path[i + 1]);
-    if (n < 0) return violation(step, static_cast<int>(i), 0, "resolution", resolutionMessage());
     for (int k = (i == 0 ? 0 : 1); k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
       if (!checkState(step, static_cast<int>(i), s, path[i] + d * s, held, X_EO, touch)) return false;
@@ -258,7 +281,6 @@ bool Replay::checkStraightParts(int step, const PlanStep& st, const std::vector<
     const int last_wp = approach ? last : static_cast<int>(t.to);
     for (int i = first_wp; i <= last_wp; ++i) {
       const int n = i < last_wp ? stepsBetween(st.path[i], st.path[i + 1]) : 1;
-      if (n < 0) return violation(step, i, 0, "resolution", resolutionMessage());
       for (int k = 0; k < n; ++k) {
         if (i == last_wp && k > 0) break;
         const double s = i < last_wp ? static_cast<double>(k) / n : 0.0;
@@ -442,6 +464,7 @@ ValidationResult Replay::run() {
 }  // namespace
 
 ValidationResult validatePlan(const Scene& scene, const Plan& plan, const ValidateOptions& options) {
+  requireBoundedWork(plan, options);
   Replay replay(scene, plan, options);
   return replay.run();
 }

@@ -15,6 +15,9 @@ struct Scene;
 struct ValidateOptions {
   // Largest joint change (radians or metres) between checked states.
   double resolution = 0.002;
+  // Most states one validation may check: a plan and resolution that need
+  // more are refused (InputError, element "resolution") before any is.
+  long long max_states = 10000000;
   // Two waypoints are the same when no joint differs by more than this.
   double continuity_tolerance = 1e-6;
   // A grasp matches a declared one within these.
@@ -62,6 +65,8 @@ struct ValidationResult {
   long long states_checked = 0;
 };
 
+// Throws InputError (element "resolution", no file) when the plan needs more
+// than options.max_states states at options.resolution.
 ValidationResult validatePlan(const Scene& scene, const Plan& plan,
                               const ValidateOptions& options = {});
 
