@@ -182,6 +182,7 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
 }
 
 SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene) {
+  removeStaleCacheTemps(path);
   if (!std::filesystem::exists(path))
     throw CacheError(CacheErrorKind::kNotFound, path.string(),
                      "no cache here: run rsc-preprocess on the scene first");

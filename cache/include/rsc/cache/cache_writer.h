@@ -18,6 +18,13 @@
 
 namespace rsc {
 
+// Removes the temp files "<path>.tmp.<host>.<pid>.<n>" of processes that are
+// gone on this host (a writer killed mid-write leaves one, up to a cache's
+// size). Other hosts' files are left alone; best effort, never throws.
+// CacheWriter::commit and every reader of a cache (loadArtifacts) call it, so
+// a run that finds the cache current cleans up too.
+void removeStaleCacheTemps(const std::filesystem::path& path);
+
 class CacheWriter {
  public:
   CacheWriter(const Fingerprint& fingerprint, std::uint32_t format_version);
