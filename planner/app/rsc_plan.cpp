@@ -1,10 +1,13 @@
 // rsc-plan SCENE_DIR: loads a scene and its preprocessed cache, runs RSC and
 // writes the plan (JSON). Exit codes: 0 solved, 2 bad input, 3 no plan within
 // the limits, 1 internal error.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -14,6 +17,7 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
@@ -38,10 +42,15 @@ fs::path findPreprocessor(const char* argv0) {
   return "rsc-preprocess";
 }
 
-int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::path& cache) {
+// Runs rsc-preprocess; returns its exit code, or -1 when it did not exit
+// (killed by a signal: `*how` names it, "killed by signal 6 (SIGABRT)").
+int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::path& cache, std::string* how) {
   std::fprintf(stderr, "rsc-plan: rebuilding the cache with %s\n", exe.c_str());
   const pid_t pid = fork();
-  if (pid < 0) return -1;
+  if (pid < 0) {
+    *how = std::string("cannot start it: ") + std::strerror(errno);
+    return -1;
+  }
   if (pid == 0) {
     const std::string s = scene_dir.string(), c = cache.string();
     execlp(exe.c_str(), exe.c_str(), s.c_str(), "--out", c.c_str(), "--force",
@@ -49,8 +58,21 @@ int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::pa
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) {
+    *how = "exit " + std::to_string(WEXITSTATUS(status));
+    return WEXITSTATUS(status);
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* abbrev = sigabbrev_np(sig);
+    *how = "killed by signal " + std::to_string(sig) +
+           (abbrev ? " (SIG" + std::string(abbrev) + ")" : std::string());
+  } else {
+    *how = "stopped with wait status " + std::to_string(status);
+  }
+  return -1;
 }
 
 }  // namespace
@@ -63,16 +85,19 @@ int main(int argc, char** argv) {
   rsc::RscOptions opt;
   bool rebuild = false, quiet = false, reproducible = false, feasibility_check = true;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
-  app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
+  app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
+      ->check(rsc::cli::nonEmptyPath());
   app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(rsc::cli::unsigned64());
   app.add_option("--time-limit", opt.time_limit, "seconds for the whole search")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("-o,--output", out_path, "plan file to write (JSON)");
+      ->check(CLI::PositiveNumber)
+      ->check(rsc::cli::number(rsc::kTimeLimitRange, "s"));
+  app.add_option("-o,--output", out_path, "plan file to write (JSON)")->check(rsc::cli::nonEmptyPath());
   app.add_option("--padding", opt.padding, "clearance of robot links from obstacles (m)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(rsc::cli::number(rsc::kPaddingRange, "m"));
   app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -126,9 +151,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "rsc-plan: %s\n", e.what());
         return rsc::kExitBadInput;
       }
-      const int rc = runPreprocessor(findPreprocessor(argv[0]), scene_dir, cache);
+      std::string how;
+      const int rc = runPreprocessor(findPreprocessor(argv[0]), scene_dir, cache, &how);
       if (rc != 0) {
-        std::fprintf(stderr, "rsc-plan: rsc-preprocess failed (exit %d)\n", rc);
+        std::fprintf(stderr, "rsc-plan: rsc-preprocess failed (%s)\n", how.c_str());
         return rc == rsc::kExitBadInput ? rsc::kExitBadInput : rsc::kExitInternal;
       }
       artifacts = rsc::loadArtifacts(cache, scene);

@@ -14,6 +14,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/numeric_policy.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/ik.h"
 #include "rsc/planner/motion_planner.h"
@@ -960,8 +961,9 @@ bool Search::node(int oc, const std::vector<int>& past, const std::vector<int>& 
 
 RscResult Search::run() {
   const auto t0 = Clock::now();
-  // Limits beyond a year are a year (the deadline must not overflow).
-  const double limit = std::clamp(opt_.time_limit, 0.0, 3.15e7);
+  // Limits beyond a year are a year (the deadline must not overflow the
+  // clock's integer ticks); NaN or negative is no time at all.
+  const double limit = opt_.time_limit > 0.0 ? std::min(opt_.time_limit, kMaxDuration) : 0.0;
   deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
   stats_.seed = opt_.seed;
   RscResult result;

@@ -15,6 +15,7 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
@@ -67,21 +68,27 @@ int main(int argc, char** argv) {
   rsc::PreprocessParams params;
   bool force = false, quiet = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
-  app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
+  app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
+      ->check(rsc::cli::nonEmptyPath());
   app.add_option("--placements", params.placements_per_object, "stable placements per object")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", params.seed, "seed of the placement sampler")->capture_default_str();
+  app.add_option("--seed", params.seed, "seed of the placement sampler")
+      ->capture_default_str()
+      ->check(rsc::cli::unsigned64());
   app.add_flag("--rejection-sampler", params.rejection_sampler,
                "sample placements with the paper's bounding-box rejection sampler (Eq. 2-3)");
   app.add_option("--normal-tolerance", params.support.normal_tolerance_deg,
                  "degrees from +z for a supporting face")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(rsc::cli::number({0.0, 90.0, "a tilt from +z is at most 90 degrees"}, "deg"));
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
-  app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)");
+  app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)")
+      ->check(rsc::cli::nonEmptyPath());
   app.add_option("--frames", frames_dir,
                  "draw the support regions, placements and blocked grasp approaches (PNG, from above "
-                 "and in perspective) into this folder");
+                 "and in perspective) into this folder")
+      ->check(rsc::cli::nonEmptyPath());
   app.add_flag("-q,--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -104,10 +111,13 @@ int main(int argc, char** argv) {
       for (const auto& w : lines) std::fprintf(stderr, "rsc-preprocess: warning: %s\n", w.c_str());
       return lines;
     };
+    // The report and the frames: a failing exit leaves neither (the cache
+    // is complete and valid once written, so it stays).
+    rsc::OutputFiles outputs;
     auto drawFrames = [&](const rsc::SceneArtifacts& a) {
       if (frames_dir.empty()) return;
       const double t = elapsed();
-      const auto files = rsc::writePreprocessFrames(scene, a, frames_dir);
+      const auto files = rsc::writePreprocessFrames(scene, a, frames_dir, {}, &outputs);
       if (!quiet) {
         std::printf("  frames: %zu pictures in %s (%.2f s)\n", files.size(), frames_dir.c_str(), elapsed() - t);
       }
@@ -120,8 +130,9 @@ int main(int argc, char** argv) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
           const auto warnings = warn(rsc::approachWarnings(scene, existing));
           if (!report_path.empty())
-            rsc::writeFileAtomically(report_path, report(scene, existing, warnings).dump(2) + "\n");
+            outputs.write(report_path, report(scene, existing, warnings).dump(2) + "\n");
           drawFrames(existing);
+          outputs.commit();
           return rsc::kExitOk;
         }
       } catch (const rsc::CacheError&) {
@@ -155,9 +166,9 @@ int main(int argc, char** argv) {
       for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
       std::printf("  (total %.3f)\n", elapsed());
     }
-    if (!report_path.empty())
-      rsc::writeFileAtomically(report_path, report(scene, a, warnings).dump(2) + "\n");
+    if (!report_path.empty()) outputs.write(report_path, report(scene, a, warnings).dump(2) + "\n");
     drawFrames(a);
+    outputs.commit();
     return rsc::kExitOk;
   } catch (const rsc::InputError& e) {
     std::fprintf(stderr, "rsc-preprocess: %s\n", e.what());

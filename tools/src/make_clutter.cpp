@@ -32,6 +32,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/mesh.h"
@@ -283,11 +284,14 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
-  app.add_option("--seed", seed, "seed of the clutter positions")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the clutter positions")
+      ->capture_default_str()
+      ->check(rsc::cli::unsigned64());
   app.add_option("--start", start, "start configuration of the arm (3 joint angles, comma-separated)")
       ->delimiter(',')
       ->expected(3)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(rsc::cli::number(rsc::kAngleRange, "rad"));
   app.add_option("--urdf", urdf, "robot URDF to copy into each scene (the planar arm)")->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   try {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
@@ -21,7 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("PLAN", plan_path, "plan file (JSON)")->required();
   app.add_option("--resolution", opt.resolution, "largest joint change between checked states")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(rsc::cli::number({0.0, 1.0, "a joint step is at most 1 rad or 1 m"}));
   app.add_flag("--all", all, "report every violation, not only the first");
   app.add_flag("-q,--quiet", quiet, "print only violations");
   try {
@@ -34,7 +36,13 @@ int main(int argc, char** argv) {
   try {
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     const rsc::Plan plan = rsc::readPlan(plan_path);
-    const rsc::ValidationResult r = rsc::validatePlan(scene, plan, opt);
+    rsc::ValidationResult r;
+    try {
+      r = rsc::validatePlan(scene, plan, opt);
+    } catch (const rsc::InputError& e) {
+      // The validator does not know the file: name the plan (and the option).
+      throw rsc::InputError(plan_path, e.reason(), e.line(), "--" + e.element());
+    }
     if (r.valid) {
       if (!quiet)
         std::printf("%s: valid (%zu steps, %lld states checked)\n", plan_path.c_str(), plan.steps.size(),

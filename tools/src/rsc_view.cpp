@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
@@ -28,8 +30,9 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("PLAN", plan_path, "plan file (rsc-plan -o)")->required();
-  app.add_option("-o,--out", out_path, "HTML file to write")->required();
-  app.add_option("--frames", frames_dir, "also write PNG key frames into this folder");
+  app.add_option("-o,--out", out_path, "HTML file to write")->required()->check(rsc::cli::nonEmptyPath());
+  app.add_option("--frames", frames_dir, "also write PNG key frames into this folder")
+      ->check(rsc::cli::nonEmptyPath());
   app.add_option("--size", size, "key frame size WxH")->capture_default_str();
   app.add_option("--viewer-js", viewer_js,
                  "bundled viewer script (default: $RSC_VIEWER_JS or the build tree's)");
@@ -67,18 +70,21 @@ int main(int argc, char** argv) {
     options.viewer_script = viewer_js;
     rsc::ReplayStats stats;
     const std::string html = rsc::replayHtml(scene, plan, plan_path, options, &stats);
-    rsc::writeFileAtomically(out_path, html);
+    // The page and the frames stand or fall together: a failing exit leaves neither.
+    rsc::OutputFiles outputs;
+    outputs.write(out_path, html);
     const double t_html = seconds();
+    std::vector<fs::path> files;
+    if (!frames_dir.empty()) files = rsc::writePlanFrames(scene, plan, plan_path, frames_dir, frames, &outputs);
+    outputs.commit();
+    // Said once everything is written.
     if (!quiet) {
       std::printf("rsc-view: wrote %s (%.2f MB: %d steps, %.1f s of motion, %d meshes for %d bodies, "
                   "%d waypoints) in %.2f s (%.2f s reading scene and plan, %.2f s making the page)\n",
                   out_path.c_str(), stats.html_bytes / 1e6, static_cast<int>(plan.steps.size()),
                   stats.duration, stats.meshes, stats.bodies, stats.waypoints, t_html, t_read,
                   t_html - t_read);
-    }
-    if (!frames_dir.empty()) {
-      const auto files = rsc::writePlanFrames(scene, plan, plan_path, frames_dir, frames);
-      if (!quiet) {
+      if (!frames_dir.empty()) {
         std::printf("rsc-view: wrote %zu frames (%dx%d) to %s in %.2f s\n", files.size(), frames.width,
                     frames.height, frames_dir.c_str(), seconds() - t_html);
       }

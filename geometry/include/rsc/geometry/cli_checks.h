@@ -1,0 +1,55 @@
+#pragma once
+// Command-line checks shared by every rsc program, on the numeric policy of
+// numeric_policy.h: CLI11 validators that refuse NaN, infinities, numbers out
+// of their stated range, signed or overflowing seeds and empty file names.
+// CLI11 prefixes the option ("--padding: nan is not a finite number"), and
+// the programs exit 2. Header-only: only programs (which link CLI11) use it.
+#include <cerrno>
+#include <cstdlib>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "rsc/geometry/numeric_policy.h"
+
+namespace rsc::cli {
+
+// A real number in `range`; `unit` follows the bounds in the help text.
+inline CLI::Validator number(const NumericRange& range, const std::string& unit = "") {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        const char* begin = text.c_str();
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(begin, &end);
+        if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
+        return rangeProblem(v, range);
+      },
+      "in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "]" + (unit.empty() ? "" : " " + unit));
+}
+
+// An unsigned 64-bit integer (a seed): decimal digits only, at most
+// 18446744073709551615. strtoull would take "-1" as 2^64 - 1 and saturate
+// anything larger.
+inline CLI::Validator unsigned64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "expected an integer from 0 to 18446744073709551615, got '" + text + "'";
+        }
+        errno = 0;
+        (void)std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE) return text + " is larger than 18446744073709551615";
+        return {};
+      },
+      "0..2^64-1");
+}
+
+// A file name that is not empty (-o '' would otherwise be "no output").
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string { return text.empty() ? "empty file name" : std::string(); },
+      "");
+}
+
+}  // namespace rsc::cli
