@@ -354,6 +354,18 @@ TEST_F(Hostile, Item11_StaleTempFilesOfDeadProcessesAreRemovedByReaders) {
   EXPECT_FALSE(fs::exists(dead));
   fs::remove(alive);
   fs::remove(other_host);
+
+  // The writer was killed before any cache existed: the run that finds no
+  // cache cleans up as well.
+  const fs::path bare = makeScene("no_cache_yet", yaml());
+  const fs::path bare_cache = bare / ".rsc-cache" / "artifacts.rsccache";
+  fs::create_directories(bare_cache.parent_path());
+  const fs::path bare_dead = bare_cache.string() + ".tmp." + host + "." + std::to_string(child) + ".3";
+  writeText(bare_dead, "x");
+  r = run(kPlan + " " + shellQuote(bare) + " -q");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, bare_cache.string() + ": no cache: run rsc-preprocess")) << r.output;
+  EXPECT_FALSE(fs::exists(bare_dead));
 }
 
 // --- 12: outputs of a failing run, errno, non-regular inputs --------------------------

@@ -142,10 +142,15 @@ int main(int argc, char** argv) {
     const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
     rsc::SceneArtifacts artifacts;
     try {
-      if (!fs::exists(cache))
+      // Through loadArtifacts even when there is no cache: it also removes
+      // temp files left by a preprocessor killed mid-write.
+      try {
+        artifacts = rsc::loadArtifacts(cache, scene);
+      } catch (const rsc::CacheError& e) {
+        if (e.kind() != rsc::CacheErrorKind::kNotFound) throw;
         throw rsc::CacheError(rsc::CacheErrorKind::kNotFound, cache.string(),
                               "no cache: run rsc-preprocess " + scene_dir + " first (or pass --rebuild-cache)");
-      artifacts = rsc::loadArtifacts(cache, scene);
+      }
     } catch (const rsc::CacheError& e) {
       if (!rebuild) {
         std::fprintf(stderr, "rsc-plan: %s\n", e.what());

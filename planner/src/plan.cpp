@@ -52,10 +52,10 @@ struct Reader {
   double number(const ordered_json& j, const std::string& path, const NumericRange& range) const {
     return checkRange(number(j, path), range, {source, path});
   }
-  // A whole number in [0, hi] (an index, a count).
-  double count(const ordered_json& j, const std::string& path, double hi) const {
-    const double v = number(j, path, {0.0, hi, "an index or count"});
-    if (v != std::floor(v)) fail(path, "expected a whole number, got " + formatNumber(v));
+  // A whole number in [0, hi]: `noun` is "a grasp index", "a count", ...
+  double count(const ordered_json& j, const std::string& path, double hi, const std::string& noun) const {
+    const double v = number(j, path, {0.0, hi, "indices and counts are whole numbers from 0"});
+    if (v != std::floor(v)) fail(path, "expected " + noun + ", got " + formatNumber(v));
     return v;
   }
   std::string string(const ordered_json& j, const std::string& path) const {
@@ -154,7 +154,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     } else if (op == "manipulate") {
       s.op = PlanStep::Op::Manipulate;
       s.object = r.string(r.at(steps[i], "object", p), p + ".object");
-      s.grasp = static_cast<int>(r.count(r.at(steps[i], "grasp", p), p + ".grasp", INT_MAX));
+      s.grasp = static_cast<int>(r.count(r.at(steps[i], "grasp", p), p + ".grasp", INT_MAX, "a grasp index"));
       s.final_pose = r.pose(r.at(steps[i], "final_pose", p), p + ".final_pose");
     } else {
       r.fail(p + ".op", "unknown op '" + op + "' (expected navigate or manipulate)");
@@ -170,7 +170,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
       if (it == steps[i].end()) continue;
       const std::string kp = p + "." + key;
       if (s.op != PlanStep::Op::Navigate) r.fail(kp, "only a navigate step has one");
-      const double k = r.count(*it, kp, INT_MAX);
+      const double k = r.count(*it, kp, INT_MAX, "a waypoint index");
       if (k >= static_cast<double>(s.path.size()))
         r.fail(kp, "expected a waypoint index of the step's path (0.." +
                        std::to_string(s.path.size() - 1) + ")");
@@ -188,7 +188,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
       auto f = it->find(k);
       if (f == it->end() || !f->is_number()) return 0.0;
       const std::string path = std::string("stats.") + k;
-      return hi > 0.0 ? r.count(*f, path, hi) : r.number(*f, path);
+      return hi > 0.0 ? r.count(*f, path, hi, "a count") : r.number(*f, path);
     };
     PlanStats& st = plan.stats;
     if (auto f = it->find("seed"); f != it->end() && f->is_number_unsigned()) {

@@ -6,6 +6,7 @@
 // the programs exit 2. Header-only: only programs (which link CLI11) use it.
 #include <cerrno>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -25,7 +26,10 @@ inline CLI::Validator number(const NumericRange& range, const std::string& unit 
         if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
         return rangeProblem(v, range);
       },
-      "in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "]" + (unit.empty() ? "" : " " + unit));
+      (range.hi < std::numeric_limits<double>::max()
+           ? "in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "]"
+           : "finite, >= " + formatNumber(range.lo)) +
+          (unit.empty() ? "" : " " + unit));
 }
 
 // An unsigned 64-bit integer (a seed): decimal digits only, at most
