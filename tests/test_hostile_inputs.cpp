@@ -25,6 +25,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/numeric_policy.h"
+#include "rsc/geometry/robot.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -426,6 +427,27 @@ TEST_F(Hostile, Item12_NonRegularMeshOrPlanIsNamedForWhatItIs) {
   EXPECT_TRUE(contains(r.output, (dir / "dir.stl").string() + ": plan file is a directory, not a regular file"))
       << r.output;
   EXPECT_FALSE(contains(r.output, "malformed JSON")) << r.output;
+}
+
+TEST(HostileUnits, Item01_UrdfNumbersFollowThePolicy) {
+  const fs::path dir = test::tempDir("hostile_urdf");
+  const auto urdf = [&](const std::string& origin, const std::string& size, const std::string& upper) {
+    const fs::path p = dir / "r.urdf";
+    writeText(p, "<robot name=\"r\"><link name=\"base\"/>\n<link name=\"l1\"><collision><geometry><box size=\"" +
+                     size + "\"/></geometry></collision></link>\n<joint name=\"j1\" type=\"revolute\">"
+                     "<parent link=\"base\"/><child link=\"l1\"/><origin xyz=\"" + origin +
+                     "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"" + upper +
+                     "\" effort=\"1\" velocity=\"1\"/></joint></robot>\n");
+    return p;
+  };
+  EXPECT_NO_THROW(RobotModel::loadUrdf(urdf("0 0 0.1", "0.1 0.1 0.1", "1")));
+  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("1e20 0 0", "0.1 0.1 0.1", "1")), InputError,
+                   "joint 'j1': <origin xyz>: 1e+20 is outside [-1000, 1000] (coordinates are bounded by 1 km)");
+  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("0 0 0", "0.1 1e5 0.1", "1")), InputError,
+                   "link 'l1': <box size>: 100000 is outside [0, 1000] (lengths are bounded by 1 km)");
+  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("0 0 0", "0.1 0.1 0.1", "1e9")), InputError,
+                   "joint 'j1': <limit upper>: 1e+09 is outside [-100, 100] (angles are bounded by 100 rad)");
+  fs::remove_all(dir);
 }
 
 TEST(HostileUnits, Item12_WriteFailureSaysWhy) {
