@@ -22,7 +22,7 @@ function(rsc_geometry_library name)
 endfunction()
 
 rsc_geometry_library(core
-  SOURCES src/error.cpp src/file_io.cpp src/pose.cpp src/mesh.cpp src/mesh_io.cpp src/sampler.cpp
+  SOURCES src/error.cpp src/file_io.cpp src/numeric_policy.cpp src/pose.cpp src/mesh.cpp src/mesh_io.cpp src/sampler.cpp
           src/support_region.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp)

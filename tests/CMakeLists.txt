@@ -8,7 +8,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 # Each test links only what it tests: the libraries of the rsc headers it
 # includes (and the third-party ones it includes itself).
 set(RSC_HEADER_LIBS
-  "geometry/(error|file_io|pose|mesh|sampler)=rsc::core"
+  "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler)=rsc::core"
   "geometry/(robot|scene|srdf|allowed_collisions)=rsc::model"
   "geometry/(collision|collision_types|start_check|fast_hull)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"
@@ -23,7 +23,7 @@ set(RSC_HEADER_LIBS
   "tools/view=rsc::view"
   "tools/(shapes|top_grasps)=rsc::shapes"
   "tools/bench[a-z_]*=rsc::bench")
-set(RSC_THIRD_PARTY_LIBS "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
+set(RSC_THIRD_PARTY_LIBS "CLI=CLI11::CLI11" "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
 function(rsc_test_libraries src out)
   file(STRINGS ${src} includes REGEX "^#include [<\"]")
   set(libs rsc::core)
