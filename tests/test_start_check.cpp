@@ -209,9 +209,8 @@ TEST(ApproachWarnings, CorridorsIntoTheTableAreNamedWithTheCause) {
   params.placements_per_object = 20;
   const Scene bad = loadScene(fixture("approach_down"));
   const auto warnings = approachWarnings(bad, preprocessScene(bad, params));
-  // At least the two boxes on the table ('far' floats beside it, so its start
-  // corridors are clear; whether some placement of it keeps a clear pair
-  // depends on the sample).
+  // At least the two boxes in front of the cubicle ('far', in a corner of
+  // the table out of reach, may keep a clear pair at some sampled placement).
   ASSERT_GE(warnings.size(), 2u);
   for (const std::string& w : warnings) {
     EXPECT_TRUE(contains(w, "blocked by static geometry along the approach corridor")) << w;

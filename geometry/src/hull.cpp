@@ -180,8 +180,8 @@ TriangleMesh convexHull(const TriangleMesh& mesh) {
   return convexHull(points);
 }
 
-bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol) {
-  if (hull.triangles.empty()) return false;
+double hullDistance(const TriangleMesh& hull, const Eigen::Vector3d& p) {
+  double worst = -std::numeric_limits<double>::infinity();
   for (const auto& t : hull.triangles) {
     // The cross product of the two shorter edges is the most accurate normal.
     int apex = 0;
@@ -197,9 +197,14 @@ bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol
     const double len = n.norm();
     // A sliver face carries no plane; its neighbours bound the hull there.
     if (!(len > 0)) continue;
-    if (n.dot(p - a) / len > tol) return false;
+    worst = std::max(worst, n.dot(p - a) / len);
   }
-  return true;
+  return worst;
+}
+
+bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol) {
+  if (hull.triangles.empty()) return false;
+  return hullDistance(hull, p) <= tol;
 }
 
 double maxDistanceFromAxis(const TriangleMesh& hull, const Eigen::Vector3d& p_axis,

@@ -17,6 +17,7 @@
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/scene_sanity.h"
 #include "rsc/geometry/start_check.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/plan.h"
@@ -61,7 +62,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 solved, 2 bad input or usage, 3 no plan within the limits, 1 internal error."};
   std::string scene_dir, cache_path, out_path;
   rsc::RscOptions opt;
-  bool rebuild = false, quiet = false, reproducible = false, feasibility_check = true;
+  bool rebuild = false, quiet = false, reproducible = false, feasibility_check = true, strict = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
   app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
@@ -92,6 +93,9 @@ int main(int argc, char** argv) {
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
                "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
+  app.add_flag("--strict", strict,
+               "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
+               "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   try {
     app.parse(argc, argv);
@@ -132,6 +136,16 @@ int main(int argc, char** argv) {
         return rc == rsc::kExitBadInput ? rsc::kExitBadInput : rsc::kExitInternal;
       }
       artifacts = rsc::loadArtifacts(cache, scene);
+    }
+    {
+      // The sanity report with the cache's hulls (no CGAL here); the start
+      // state was checked above.
+      std::vector<rsc::TriangleMesh> hulls;
+      for (const auto& o : artifacts.objects) hulls.push_back(o.hull);
+      rsc::SanityOptions so;
+      so.start_state = false;
+      for (const std::string& w : rsc::requireSaneScene(exact, hulls, strict, so))
+        if (!quiet) std::fprintf(stderr, "rsc-plan: warning: %s\n", w.c_str());
     }
     const double t_load =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load0).count();

@@ -16,8 +16,11 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
 #include "rsc/geometry/error.h"
+#include "rsc/geometry/collision.h"
 #include "rsc/geometry/file_io.h"
+#include "rsc/geometry/hull.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/scene_sanity.h"
 #include "rsc/geometry/start_check.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/preprocess/preview_frames.h"
@@ -65,7 +68,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
   std::string scene_dir, out_path, report_path, frames_dir;
   rsc::PreprocessParams params;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, strict = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)");
   app.add_option("--placements", params.placements_per_object, "stable placements per object")
@@ -82,6 +85,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames_dir,
                  "draw the support regions, placements and blocked grasp approaches (PNG, from above "
                  "and in perspective) into this folder");
+  app.add_flag("--strict", strict,
+               "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
+               "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -97,10 +103,20 @@ int main(int argc, char** argv) {
     };
     if (!quiet) std::fprintf(stderr, "[%6.3f s] loading scene %s\n", elapsed(), scene_dir.c_str());
     const rsc::Scene scene = rsc::loadScene(scene_dir);
-    rsc::requireCollisionFreeStart(scene);  // InputError: exit 2 below
+    std::vector<std::string> sanity;
+    {
+      const rsc::CollisionWorld world(scene, 0.0);
+      rsc::requireCollisionFreeStart(world);  // InputError: exit 2 below
+      std::vector<rsc::TriangleMesh> hulls;
+      for (const auto& m : scene.movables) hulls.push_back(rsc::convexHull(m.mesh));
+      rsc::SanityOptions so;
+      so.start_state = false;
+      sanity = rsc::requireSaneScene(world, hulls, strict, so);
+    }
     const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
     // Warnings go to stderr even with -q: they are not progress.
-    auto warn = [](std::vector<std::string> lines) {
+    auto warn = [&sanity](std::vector<std::string> lines) {
+      lines.insert(lines.begin(), sanity.begin(), sanity.end());
       for (const auto& w : lines) std::fprintf(stderr, "rsc-preprocess: warning: %s\n", w.c_str());
       return lines;
     };

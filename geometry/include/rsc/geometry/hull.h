@@ -39,6 +39,11 @@ TriangleMesh convexHull(const TriangleMesh& mesh);
 // predicates are for tests that need them.
 bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol = 0);
 
+// The largest signed distance of p from a face plane of the closed,
+// outward-oriented convex mesh `hull`: positive outside (a lower bound of the
+// distance to the hull), <= 0 inside; -infinity for a mesh without faces.
+double hullDistance(const TriangleMesh& hull, const Eigen::Vector3d& p);
+
 // The lever arm about a joint axis: the largest distance of a vertex of `hull`
 // from the line through p_axis along axis_dir (any nonzero length; normalised
 // here). For a convex hull this bounds every point of the body it encloses.
