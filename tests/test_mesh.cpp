@@ -15,6 +15,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/tools/shapes.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -685,6 +686,40 @@ TEST(MeshIo, BinaryPlyThatAssimpMisreadsFailsCleanly) {
     EXPECT_NE(std::string(e.what()).find("Validation failed"), std::string::npos) << e.what();
     std::printf("  assimp cannot read it: %s\n", e.what());
   }
+}
+
+// simplifyMesh keeps what support extraction needs of a box: its corners,
+// its planes, its volume; within the budget it changes nothing.
+TEST(SimplifyMesh, TessellatedBoxBecomesACoarseBoxWithinTheBudget) {
+  const Eigen::Vector3d lo(-0.6, -0.4, 0.7), hi(0.6, 0.4, 0.75);
+  const TriangleMesh dense = shapes::tessellatedBox(lo, hi, 20000);
+  ASSERT_GE(dense.triangles.size(), 19000u);
+  ASSERT_TRUE(dense.isClosed());
+  EXPECT_NEAR(dense.signedVolume(), 1.2 * 0.8 * 0.05, 1e-12);
+  for (std::size_t budget : {1000u, 200u}) {
+    SCOPED_TRACE("budget " + std::to_string(budget));
+    const TriangleMesh m = simplifyMesh(dense, budget);
+    EXPECT_LE(m.triangles.size(), budget);
+    EXPECT_GE(m.triangles.size(), 12u);
+    EXPECT_TRUE(m.bounds().min().isApprox(lo, 1e-9)) << m.bounds().min().transpose();
+    EXPECT_TRUE(m.bounds().max().isApprox(hi, 1e-9)) << m.bounds().max().transpose();
+    // Every vertex stays on the box's surface.
+    for (const auto& v : m.vertices) {
+      const double d = std::min({v.x() - lo.x(), hi.x() - v.x(), v.y() - lo.y(), hi.y() - v.y(),
+                                 v.z() - lo.z(), hi.z() - v.z()});
+      EXPECT_NEAR(d, 0.0, 1e-9) << v.transpose();
+    }
+    // Upward area: the top, nearly all of it.
+    double up = 0.0;
+    for (int f = 0; f < static_cast<int>(m.triangles.size()); ++f)
+      if (m.faceNormal(f).z() > 0.999) {
+        const auto& t = m.triangles[f];
+        up += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+      }
+    EXPECT_NEAR(up, 1.2 * 0.8, 0.01 * 1.2 * 0.8);
+  }
+  const TriangleMesh same = simplifyMesh(dense, dense.triangles.size());
+  EXPECT_EQ(same.triangles, dense.triangles);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/tools/shapes.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -78,6 +79,31 @@ TEST(Preprocess, BoxTableHasOneRegionOfTheTopsArea) {
   EXPECT_EQ(a.links.size(), static_cast<size_t>(scene.robot_model.numLinks()));
   for (const char* stage : {"fingerprint", "support", "hulls", "placements", "approach"})
     EXPECT_EQ(a.timings.count(stage), 1u) << stage;
+}
+
+// Cost cap: a table tessellated into 20,000 triangles is simplified for
+// support extraction when over the budget, says so, and keeps its top.
+TEST(Preprocess, TableOverTheTriangleBudgetIsSimplifiedAndSaysSo) {
+  const fs::path dir = copyData("budget");
+  const Eigen::AlignedBox3d box = loadMesh(dir / "meshes" / "table.obj").bounds();
+  writeObj(dir / "meshes" / "table.obj", shapes::tessellatedBox(box.min(), box.max(), 20000));
+  const Scene scene = loadScene(dir / "table_box");
+  ASSERT_GT(scene.statics[0].mesh.triangles.size(), 19000u);
+  PreprocessParams params = smallParams();
+  params.support.max_triangles = 1000;
+  std::string said;
+  const SceneArtifacts a =
+      preprocessScene(scene, params, [&](const std::string& stage, const std::string& detail) {
+        said += stage + ": " + detail + "\n";
+      });
+  EXPECT_NE(said.find("static 'table': "), std::string::npos) << said;
+  EXPECT_NE(said.find(" triangles simplified to at most 1000 for support extraction (--support-triangle-budget)"),
+            std::string::npos)
+      << said;
+  ASSERT_EQ(a.regions.size(), 1u);
+  EXPECT_NEAR(a.regions[0].area, kTableW * kTableD, 0.01 * kTableW * kTableD);
+  EXPECT_NEAR(a.regions[0].height, kTableH, 1e-6);
+  EXPECT_FALSE(a.objects[0].placements.empty());
 }
 
 // Every placement, with either sampler: upright (initial orientation up to
@@ -329,6 +355,7 @@ TEST(PreprocessCache, FingerprintChangesWithEveryParameterAndMeshByte) {
        [](PreprocessParams& p) { p.support.headroom_relative_resolution *= 0.5; }},
       {"support.max_headroom_levels", [](PreprocessParams& p) { p.support.max_headroom_levels += 1; }},
       {"support.clean_input", [](PreprocessParams& p) { p.support.clean_input = !p.support.clean_input; }},
+      {"support.max_triangles", [](PreprocessParams& p) { p.support.max_triangles /= 2; }},
       {"placements_per_object", [](PreprocessParams& p) { p.placements_per_object += 1; }},
       {"max_placement_attempts", [](PreprocessParams& p) { p.max_placement_attempts += 1; }},
       {"seed", [](PreprocessParams& p) { p.seed += 1; }},

@@ -13,6 +13,7 @@
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
 #include "rsc/geometry/support.h"
+#include "rsc/tools/shapes.h"
 #include "test_support.h"
 
 // Under -DRSC_SANITIZE=ON, UBSan's vptr check rejects downcasts inside CGAL's
@@ -205,6 +206,37 @@ TEST(SupportSurfaces, BookshelfGivesBoardsWithGapsAsHeadroomAndAnOpenTop) {
   EXPECT_EQ(regions[n].headroom, kInf);
   EXPECT_LT(relErr(regions[n].area, (shelf.inner_width + 2 * shelf.side) * shelf.depth), 1e-9);
   expectConsistent(regions);
+}
+
+// Cost cap (SupportParams::max_triangles): a finely tessellated table with a
+// board above half of it, each of 20,000 triangles, gives the same regions
+// with a budget of 1000 triangles as without one: heights exact, areas and
+// headroom within 1 %.
+TEST(SupportSurfaces, MeshOverTheTriangleBudgetIsSimplifiedKeepingItsRegions) {
+  const TriangleMesh top = shapes::tessellatedBox({-0.6, -0.4, 0.70}, {0.6, 0.4, 0.75}, 20000);
+  const TriangleMesh board = shapes::tessellatedBox({0.0, -0.4, 1.05}, {0.6, 0.4, 1.08}, 20000);
+  ASSERT_GE(top.triangles.size(), 19000u);
+  SupportParams exact;
+  exact.max_triangles = 0;
+  SupportParams capped;
+  capped.max_triangles = 1000;
+  const auto want = extractSupportRegions({top, board}, exact);
+  const auto got = extractSupportRegions({top, board}, capped);
+  ASSERT_EQ(want.size(), 3u);  // under the board, beside it, the board's top
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    SCOPED_TRACE("region " + std::to_string(k));
+    EXPECT_EQ(got[k].owner, want[k].owner);
+    EXPECT_NEAR(got[k].height, want[k].height, 1e-9);
+    EXPECT_LT(relErr(got[k].area, want[k].area), 0.01) << got[k].area << " vs " << want[k].area;
+    if (std::isfinite(want[k].headroom))
+      EXPECT_LT(relErr(got[k].headroom, want[k].headroom), 0.01);
+    else
+      EXPECT_EQ(got[k].headroom, kInf);
+  }
+  expectConsistent(got);
+  capped.max_triangles = -1;
+  EXPECT_THROW_MSG(extractSupportRegions({top}, capped), InputError, "max_triangles");
 }
 
 TEST(SupportSurfaces, BoardTooCloseBelowAnotherIsRemoved) {

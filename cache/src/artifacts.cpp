@@ -22,6 +22,7 @@ void forEachParam(PreprocessParams& p, F&& f) {
   f("support.headroom_relative_resolution", p.support.headroom_relative_resolution);
   f("support.max_headroom_levels", p.support.max_headroom_levels);
   f("support.clean_input", p.support.clean_input);
+  f("support.max_triangles", p.support.max_triangles);
   f("placements_per_object", p.placements_per_object);
   f("max_placement_attempts", p.max_placement_attempts);
   f("seed", p.seed);

@@ -18,6 +18,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <Eigen/Eigenvalues>
+
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 
@@ -170,6 +172,125 @@ bool TriangleMesh::isClosed() const {
   return true;
 }
 
+namespace {
+
+// One clustering pass with `cells` cells along the longest side of the box.
+TriangleMesh clusterOnce(const TriangleMesh& mesh, const Eigen::AlignedBox3d& box, int cells) {
+  const Eigen::Vector3d size = box.sizes();
+  const double h = std::max(size.maxCoeff(), 1e-12) / cells;
+  Eigen::Array3i n;
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(size[a] / h)));
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    Eigen::Array3i c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor((p[a] - box.min()[a]) / h)), 0, n[a] - 1);
+    return c;
+  };
+  // Per vertex: the quadric of its faces' planes (unit normals, unweighted:
+  // a thin strip along an edge counts as much as the big face beside it).
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<Eigen::Matrix3d> A(nv, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Vector3d> b(nv, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> normals(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Eigen::Vector3d nf = mesh.faceNormal(static_cast<int>(f));
+    normals[f] = nf;
+    if (nf.isZero()) continue;
+    const double d = -nf.dot(mesh.vertices[mesh.triangles[f][0]]);
+    for (int v : mesh.triangles[f]) {
+      A[v] += nf * nf.transpose();
+      b[v] += d * nf;
+    }
+  }
+  // Cluster key: cell index and the face's dominant direction (0..5).
+  struct Cluster {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    Eigen::Array3i cell;
+    int index = -1;
+  };
+  std::unordered_map<std::uint64_t, int> key_to_cluster;
+  std::vector<Cluster> clusters;
+  std::vector<std::array<int, 3>> corner_cluster(mesh.triangles.size(), {-1, -1, -1});
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Eigen::Vector3d& nf = normals[f];
+    if (nf.isZero()) continue;
+    int axis = 0;
+    nf.cwiseAbs().maxCoeff(&axis);
+    const int dir = 2 * axis + (nf[axis] < 0 ? 1 : 0);
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[f][k];
+      const Eigen::Array3i c = cellOf(mesh.vertices[v]);
+      const std::uint64_t key =
+          ((static_cast<std::uint64_t>(c[0]) * static_cast<std::uint64_t>(n[1]) + static_cast<std::uint64_t>(c[1])) *
+               static_cast<std::uint64_t>(n[2]) + static_cast<std::uint64_t>(c[2])) * 6u + static_cast<std::uint64_t>(dir);
+      auto [it, fresh] = key_to_cluster.try_emplace(key, static_cast<int>(clusters.size()));
+      if (fresh) {
+        clusters.emplace_back();
+        clusters.back().cell = c;
+      }
+      Cluster& cl = clusters[it->second];
+      cl.A += A[v];
+      cl.b += b[v];
+      cl.sum += mesh.vertices[v];
+      ++cl.count;
+      corner_cluster[f][k] = it->second;
+    }
+  }
+  TriangleMesh out;
+  out.vertices.reserve(clusters.size());
+  for (Cluster& cl : clusters) {
+    // Minimise x'Ax + 2b'x about the mean, over the well-determined
+    // directions only (a plane fixes one, an edge two, a corner three).
+    const Eigen::Vector3d mean = cl.sum / cl.count;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cl.A);
+    const Eigen::Vector3d lambda = es.eigenvalues();
+    const Eigen::Vector3d g = -(cl.A * mean + cl.b);
+    Eigen::Vector3d x = mean;
+    for (int i = 0; i < 3; ++i)
+      if (lambda[i] > 1e-3 * lambda.maxCoeff() && lambda[i] > 0)
+        x += es.eigenvectors().col(i) * (es.eigenvectors().col(i).dot(g) / lambda[i]);
+    // Within the cell: far-off solutions of nearly parallel planes stay local.
+    for (int a = 0; a < 3; ++a) {
+      const double lo = box.min()[a] + cl.cell[a] * h;
+      x[a] = std::clamp(x[a], lo, std::max(lo, std::min(lo + h, box.max()[a])));
+    }
+    cl.index = static_cast<int>(out.vertices.size());
+    out.vertices.push_back(x);
+  }
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto& cc = corner_cluster[f];
+    if (cc[0] < 0 || cc[0] == cc[1] || cc[1] == cc[2] || cc[0] == cc[2]) continue;
+    const std::array<int, 3> t{clusters[cc[0]].index, clusters[cc[1]].index, clusters[cc[2]].index};
+    const Eigen::Vector3d nt =
+        (out.vertices[t[1]] - out.vertices[t[0]]).cross(out.vertices[t[2]] - out.vertices[t[0]]);
+    if (!(nt.dot(normals[f]) > 0)) continue;  // turned over or degenerate
+    out.triangles.push_back(t);
+  }
+  MeshCleanOptions clean;
+  clean.fix_orientation = false;
+  cleanMesh(out, clean);
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh simplifyMesh(const TriangleMesh& mesh, std::size_t max_triangles) {
+  if (mesh.triangles.size() <= max_triangles) return mesh;
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  // About two triangles per occupied cell on each face of the bounding box.
+  const Eigen::Vector3d s = box.sizes() / std::max(box.sizes().maxCoeff(), 1e-12);
+  const double face_cells = 2.0 * (s.x() * s.y() + s.y() * s.z() + s.x() * s.z());
+  int cells = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(max_triangles) / (2.0 * face_cells))));
+  for (;;) {
+    TriangleMesh out = clusterOnce(mesh, box, cells);
+    if (out.triangles.size() <= max_triangles || cells == 1) return out;
+    cells = std::max(1, static_cast<int>(cells * 0.8));
+  }
+}
+
 TriangleMesh TriangleMesh::transformed(const Pose& X_AB) const {
   TriangleMesh out;
   out.vertices.reserve(vertices.size());
@@ -239,10 +360,13 @@ MeshCleanReport cleanMesh(TriangleMesh& mesh, const MeshCleanOptions& options) {
         if (!p.allFinite()) continue;  // validateMesh reports these; never weld them
         const CellKey c{cellCoord(p.x(), tol), cellCoord(p.y(), tol), cellCoord(p.z(), tol)};
         int found = -1;
-        for (int dx = -1; dx <= 1 && found < 0; ++dx) {
-          for (int dy = -1; dy <= 1 && found < 0; ++dy) {
-            for (int dz = -1; dz <= 1 && found < 0; ++dz) {
-              auto it = grid.find(CellKey{c.x + dx, c.y + dy, c.z + dz});
+        // Own cell first: an exact duplicate (every corner of an STL file)
+        // is found with one lookup instead of up to 27.
+        static constexpr int kOrder[3] = {0, -1, 1};
+        for (int ix = 0; ix < 3 && found < 0; ++ix) {
+          for (int iy = 0; iy < 3 && found < 0; ++iy) {
+            for (int iz = 0; iz < 3 && found < 0; ++iz) {
+              auto it = grid.find(CellKey{c.x + kOrder[ix], c.y + kOrder[iy], c.z + kOrder[iz]});
               if (it == grid.end()) continue;
               for (int j : it->second) {
                 if ((mesh.vertices[j] - p).squaredNorm() <= tol2) {

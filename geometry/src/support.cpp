@@ -275,6 +275,7 @@ void checkParams(const SupportParams& p) {
   if (!(p.min_region_area >= 0.0 && std::isfinite(p.min_region_area))) {
     bad("min_region_area", "must be finite and >= 0");
   }
+  if (p.max_triangles < 0) bad("max_triangles", "must be >= 0 (0: no limit)");
   if (!(p.min_headroom >= 0.0 && std::isfinite(p.min_headroom))) {
     bad("min_headroom", "must be finite and >= 0");
   }
@@ -310,7 +311,11 @@ void collectFaces(const std::vector<TriangleMesh>& statics, const SupportParams&
         }
       }
     }
-    TriangleMesh mesh = in;
+    // Over the budget: simplified first, so that cleaning works on the
+    // small mesh (scene meshes are cleaned at load already).
+    TriangleMesh mesh = params.max_triangles > 0 && in.triangles.size() > static_cast<std::size_t>(params.max_triangles)
+                            ? simplifyMesh(in, static_cast<std::size_t>(params.max_triangles))
+                            : in;
     if (params.clean_input) cleanMesh(mesh);
 
     const int first = static_cast<int>(faces.size());

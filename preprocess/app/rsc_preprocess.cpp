@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
   app.add_option("--normal-tolerance", params.support.normal_tolerance_deg,
                  "degrees from +z for a supporting face")
       ->capture_default_str();
+  app.add_option("--support-triangle-budget", params.support.max_triangles,
+                 "static meshes with more triangles are simplified to this many for support extraction "
+                 "(0: no limit; time and memory grow with it)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
   app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)");
   app.add_option("--frames", frames_dir,
@@ -103,10 +108,11 @@ int main(int argc, char** argv) {
     };
     if (!quiet) std::fprintf(stderr, "[%6.3f s] loading scene %s\n", elapsed(), scene_dir.c_str());
     const rsc::Scene scene = rsc::loadScene(scene_dir);
+    // One exact world for the checks and the offline stage.
+    const rsc::CollisionWorld world(scene, 0.0);
+    rsc::requireCollisionFreeStart(world);  // InputError: exit 2 below
     std::vector<std::string> sanity;
     {
-      const rsc::CollisionWorld world(scene, 0.0);
-      rsc::requireCollisionFreeStart(world);  // InputError: exit 2 below
       std::vector<rsc::TriangleMesh> hulls;
       for (const auto& m : scene.movables) hulls.push_back(rsc::convexHull(m.mesh));
       rsc::SanityOptions so;
@@ -146,7 +152,7 @@ int main(int argc, char** argv) {
     }
 
     const rsc::SceneArtifacts a = rsc::preprocessScene(
-        scene, params, [&](const std::string& stage, const std::string& detail) {
+        world, params, [&](const std::string& stage, const std::string& detail) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
         });
     rsc::saveArtifacts(out, a);

@@ -120,6 +120,13 @@ std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot) {
 
 SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& params,
                                const ProgressFn& progress) {
+  const CollisionWorld world(scene, 0.0);
+  return preprocessScene(world, params, progress);
+}
+
+SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessParams& params,
+                               const ProgressFn& progress) {
+  const Scene& scene = world.scene();
   auto say = [&](const std::string& stage, const std::string& detail) {
     if (progress) progress(stage, detail);
   };
@@ -138,6 +145,12 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
 
   t0 = Clock::now();
   say("support", std::to_string(statics_W.size()) + " static obstacles");
+  const int budget = params.support.max_triangles;
+  for (std::size_t s = 0; s < statics_W.size(); ++s)
+    if (budget > 0 && statics_W[s].triangles.size() > static_cast<std::size_t>(budget))
+      say("support", "static '" + scene.statics[s].name + "': " + std::to_string(statics_W[s].triangles.size()) +
+                         " triangles simplified to at most " + std::to_string(budget) +
+                         " for support extraction (--support-triangle-budget)");
   a.regions = extractSupportRegions(statics_W, params.support);
   a.timings["support"] = since(t0);
 
@@ -173,7 +186,6 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
   say("placements", std::to_string(params.placements_per_object) + " per object, " +
                         (params.rejection_sampler ? "rejection sampler (paper Eq. 2-3)"
                                                   : "exact area-weighted sampler"));
-  CollisionWorld world(scene, 0.0);
   std::mt19937_64 rng(params.seed);
   std::unique_ptr<PlacementSampler> exact;
   std::unique_ptr<RejectionSampler> rejection;

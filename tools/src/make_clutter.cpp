@@ -205,13 +205,15 @@ std::string sceneName(int m, int k) {
 }
 
 void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std::vector<double>& start,
-                const std::string& urdf_text) {
+                const std::string& urdf_text, std::size_t table_triangles) {
   const Layout L = makeLayout(m, k, seed, start);
   fs::create_directories(dir / "meshes");
   fs::create_directories(dir / "robot");
   // Table top at z = 0.
-  writeBinaryStl(dir / "meshes" / "table.stl",
-           boxFromCorners({-kTableHalf, -kTableHalf, -0.05}, {kTableHalf, kTableHalf, 0.0}));
+  const Eigen::Vector3d table_lo(-kTableHalf, -kTableHalf, -0.05), table_hi(kTableHalf, kTableHalf, 0.0);
+  writeBinaryStl(dir / "meshes" / "table.stl", table_triangles > 12
+                                                   ? shapes::tessellatedBox(table_lo, table_hi, table_triangles)
+                                                   : boxFromCorners(table_lo, table_hi));
   // Two cubicles open towards the base, 15 cm walls, the size of the shipped
   // Fig. 7 cubicle: the goal's along +x and the goal pose's along +y.
   TriangleMesh walls;
@@ -274,6 +276,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<double> start = rsc::kDefaultStart;
   bool quiet = false;
+  std::size_t table_triangles = 12;
   app.add_option("OUT_DIR", out_dir, "folder to write the scene folders into")->required();
   app.add_option("--m", ms, "movable objects per scene (comma-separated)")
       ->delimiter(',')
@@ -289,6 +292,11 @@ int main(int argc, char** argv) {
       ->expected(3)
       ->capture_default_str();
   app.add_option("--urdf", urdf, "robot URDF to copy into each scene (the planar arm)")->capture_default_str();
+  app.add_option("--table-triangles", table_triangles,
+                 "tessellate the table into about this many triangles (a large mesh for measuring what "
+                 "its size costs; 12: a plain box)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{12}, std::size_t{50000000}));
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   try {
     app.parse(argc, argv);
@@ -306,7 +314,7 @@ int main(int argc, char** argv) {
           continue;
         }
         const fs::path dir = fs::path(out_dir) / rsc::sceneName(m, k);
-        rsc::writeScene(dir, m, k, seed, start, urdf_text);
+        rsc::writeScene(dir, m, k, seed, start, urdf_text, table_triangles);
         ++written;
         if (!quiet) std::printf("%s\n", dir.string().c_str());
       }

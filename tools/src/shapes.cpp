@@ -10,6 +10,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdint>
 #include <list>
@@ -420,6 +421,53 @@ TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi
   Pose X = Pose::Identity();
   X.translation() = 0.5 * (lo + hi);
   return m.transformed(X);
+}
+
+TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t triangles) {
+  const Eigen::Vector3d size = hi - lo;
+  const double area = 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
+  const double h = std::sqrt(2.0 * area / static_cast<double>(std::max<std::size_t>(triangles, 12)));
+  Eigen::Array3i n;
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::lround(size[a] / h)));
+  TriangleMesh m;
+  // Lattice points on the surface, welded by their integer coordinates.
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](std::array<int, 3> ijk) {
+    auto [it, fresh] = index.try_emplace(ijk, static_cast<int>(m.vertices.size()));
+    if (fresh) {
+      Eigen::Vector3d p;
+      for (int a = 0; a < 3; ++a) p[a] = lo[a] + size[a] * ijk[a] / n[a];
+      m.vertices.push_back(p);
+    }
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < n[u]; ++i) {
+        for (int j = 0; j < n[v]; ++j) {
+          std::array<int, 4> q;
+          const int du[4] = {0, 1, 1, 0}, dv[4] = {0, 0, 1, 1};
+          for (int c = 0; c < 4; ++c) {
+            std::array<int, 3> ijk{};
+            ijk[axis] = side * n[axis];
+            ijk[u] = i + du[c];
+            ijk[v] = j + dv[c];
+            q[c] = vertex(ijk);
+          }
+          // (u, v, axis) is right-handed: counter-clockwise about +axis.
+          if (side == 1) {
+            m.triangles.push_back({q[0], q[1], q[2]});
+            m.triangles.push_back({q[0], q[2], q[3]});
+          } else {
+            m.triangles.push_back({q[0], q[2], q[1]});
+            m.triangles.push_back({q[0], q[3], q[2]});
+          }
+        }
+      }
+    }
+  }
+  return m;
 }
 
 TriangleMesh unionOfBoxes(const std::vector<Eigen::AlignedBox3d>& boxes) {

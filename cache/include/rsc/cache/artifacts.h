@@ -22,8 +22,9 @@ struct Scene;
 
 // Bumped whenever the layout of the artefact sections, or what they mean,
 // changes (3: placements keep the object's resting gap at the start, zero
-// included, and may rest up to 2 mm into their support).
-inline constexpr std::uint32_t kArtifactsFormatVersion = 3;
+// included, and may rest up to 2 mm into their support; 4: the params
+// section holds support.max_triangles).
+inline constexpr std::uint32_t kArtifactsFormatVersion = 4;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {

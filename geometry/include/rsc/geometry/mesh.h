@@ -54,6 +54,20 @@ struct MeshCleanOptions {
 // (optionally) makes orientation consistent. Never throws.
 MeshCleanReport cleanMesh(TriangleMesh& mesh, const MeshCleanOptions& options = {});
 
+// At most `max_triangles` triangles standing for `mesh` (a bound on the cost
+// of what reads it: support extraction), by vertex clustering on a grid
+// (Rossignac-Borrel) that keeps planes and sharp edges: each triangle corner
+// joins the cluster of its grid cell and of the axis direction its face's
+// normal is nearest to (so the top and the bottom of a thin board stay
+// apart), and a cluster's vertex minimises the squared distances to the face
+// planes of its vertices (Lindstrom's quadric), within its cell. A flat face
+// keeps its plane and a box its corners; curved parts move by up to a cell.
+// Triangles whose corners fall into fewer than three clusters, or that turn
+// over, are dropped; the result may be open along former edges (cracks
+// between clusters of different directions). The grid is refined as far as
+// the budget allows. Returns the mesh itself when it is within the budget.
+TriangleMesh simplifyMesh(const TriangleMesh& mesh, std::size_t max_triangles);
+
 // Throws InputError(source, ...) for a mesh that cannot be used: no triangles,
 // non-finite coordinates, indices out of range.
 void validateMesh(const TriangleMesh& mesh, const std::string& source);

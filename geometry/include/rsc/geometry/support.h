@@ -39,6 +39,12 @@ struct SupportParams {
   // faces do not change the answer. Only an open mesh whose faces mostly point
   // the wrong way stays wrong.
   bool clean_input = true;
+  // Cost cap: an obstacle with more triangles than this is simplified to at
+  // most this many (simplifyMesh, before cleaning) before anything else, so
+  // that support extraction takes seconds, not minutes, on a scanned or
+  // finely tessellated mesh; its flat faces keep their planes and corners,
+  // so the regions found change little. 0: no limit.
+  int max_triangles = 100000;
 };
 
 // A polygon with holes in the world xy plane. CGAL's convention: the outer

@@ -9,6 +9,7 @@
 namespace rsc {
 
 struct Scene;
+class CollisionWorld;
 class RobotModel;
 
 // Called at the start of each stage with its name and a one-line detail.
@@ -19,6 +20,10 @@ using ProgressFn = std::function<void(const std::string& stage, const std::strin
 // lever-arm bounds of links and objects, grasp-approach flags (Embree), and
 // the input fingerprint. Deterministic for params.seed.
 SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& params,
+                               const ProgressFn& progress = {});
+// The same with the scene's exact collision world (padding 0, movables at
+// their initial poses) already built: a large static mesh's BVH is built once.
+SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessParams& params,
                                const ProgressFn& progress = {});
 
 // Per robot link: hull of its collision geometry and lever-arm bounds about

@@ -82,6 +82,11 @@ TriangleMesh unionOfBoxes(const std::vector<Eigen::AlignedBox3d>& boxes);
 // An axis-aligned box given by its min and max corners.
 TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 
+// The same box, closed and welded, with every face cut into a grid of
+// near-square cells so that it has about `triangles` triangles (at least 12):
+// a finely tessellated table for measuring what mesh size costs.
+TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t triangles);
+
 // ---------------------------------------------------------------------------
 // Where a parallel-jaw gripper can close on a generated object (object frame).
 // The jaws close along close_O, squeezing `width` of material centred at p_OC;
