@@ -37,6 +37,15 @@ if(RSC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/run-fuzzers.sh)" OFF)
+if(RSC_FUZZ)
+  # Coverage and sanitizers in every rsc library; the targets add the
+  # libFuzzer main (tests/fuzz/CMakeLists.txt). vptr off as for RSC_SANITIZE.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # --- third-party packages (all from Debian 12) -------------------------------
 # Eigen must be found in config mode before FCL (and before CGAL's modules can shadow it).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -65,4 +74,7 @@ add_subdirectory(tools)
 if(RSC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RSC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -29,6 +29,12 @@ foreach(src ${RSC_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The fuzz targets' entries (tests/fuzz), replaying their kept crash inputs.
+target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_common.cpp fuzz/entry_geometry.cpp
+               fuzz/entry_cache.cpp fuzz/entry_plan.cpp)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_compile_definitions(test_fuzz_regressions PRIVATE RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
+
 if(RSC_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)
 endif()

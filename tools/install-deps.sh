@@ -25,6 +25,7 @@ packages=(
   libtbb-dev
   libxxhash-dev
   libpng-dev
+  clang libclang-rt-14-dev
   chromium
 )
 # Node.js and npm install the viewer's three.js; a machine that already has
