@@ -1,9 +1,11 @@
 # rsc's geometry, one folder, several libraries by what they link, so that a
 # program links only what it calls (rsc-plan: no CGAL, Embree, TBB or libpng):
-#   rsc::core       errors, file helpers, poses, meshes (assimp), samplers, support-region queries
+#   rsc::core       errors, file helpers, numeric policy, poses, meshes (assimp), samplers,
+#                   queries on support regions and hulls already built
 #   rsc::model      robot model and kinematics (urdfdom), scene YAML (yaml-cpp), SRDF (tinyxml2),
 #                   allowed collisions
-#   rsc::collision  the FCL collision world, start-state checks, run-time hulls (Qhull)
+#   rsc::collision  the FCL collision world, start-state checks, the scene sanity report,
+#                   run-time hulls (Qhull)
 #   rsc::surfaces   exact hulls and support-surface extraction (CGAL)
 #   rsc::raycast    Embree ray queries (grasp approach corridors)
 #   rsc::render     Embree + libpng pictures
@@ -23,7 +25,7 @@ endfunction()
 
 rsc_geometry_library(core
   SOURCES src/error.cpp src/file_io.cpp src/numeric_policy.cpp src/pose.cpp src/mesh.cpp src/mesh_io.cpp src/sampler.cpp
-          src/support_region.cpp
+          src/support_region.cpp src/hull_queries.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp)
 rsc_geometry_library(model
@@ -32,7 +34,7 @@ rsc_geometry_library(model
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 target_include_directories(rsc_model PRIVATE ${urdfdom_INCLUDE_DIRS})
 rsc_geometry_library(collision
-  SOURCES src/collision.cpp src/start_check.cpp src/fast_hull.cpp
+  SOURCES src/collision.cpp src/start_check.cpp src/fast_hull.cpp src/scene_sanity.cpp
   PUBLIC rsc::model
   PRIVATE fcl ccd Qhull::qhull_r)
 rsc_geometry_library(surfaces

@@ -10,7 +10,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 set(RSC_HEADER_LIBS
   "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler)=rsc::core"
   "geometry/(robot|scene|srdf|allowed_collisions)=rsc::model"
-  "geometry/(collision|collision_types|start_check|fast_hull)=rsc::collision"
+  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"
   "geometry/rays=rsc::raycast"
   "geometry/render=rsc::render"
@@ -82,6 +82,13 @@ if(TARGET _rsc)
       ENVIRONMENT "PYTHONPATH=${RSC_PYTHON_DIR};RSC_BINARY_DIR=${CMAKE_BINARY_DIR};RSC_SCENES_DIR=${RSC_SOURCE_DIR}/scenes;RSC_TEST_DATA_DIR=${RSC_TEST_DATA_DIR};RSC_SOURCE_DIR=${RSC_SOURCE_DIR}")
   endforeach()
 endif()
+
+# The fuzz targets' entries (tests/fuzz), replaying their kept crash inputs.
+target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_common.cpp fuzz/entry_geometry.cpp
+               fuzz/entry_cache.cpp fuzz/entry_plan.cpp)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_compile_definitions(test_fuzz_regressions PRIVATE RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
+target_link_libraries(test_fuzz_regressions PRIVATE rsc::model rsc::cache rsc::plan)
 
 if(RSC_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)

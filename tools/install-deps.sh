@@ -26,6 +26,7 @@ packages=(
   libtbb-dev
   libxxhash-dev
   libpng-dev
+  clang libclang-rt-14-dev
   chromium
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

@@ -573,7 +573,16 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const std::string element = "vertex " + std::to_string(i) +
                                 (s != Eigen::Vector3d::Ones() ? " (scaled)" : std::string());
-    for (int k = 0; k < 3; ++k) checkRange(mesh.vertices[i][k], kCoordinateRange, {file, element});
+    for (int k = 0; k < 3; ++k) {
+      try {
+        checkRange(mesh.vertices[i][k], kCoordinateRange, {file, element});
+      } catch (const InputError& e) {
+        // Within a thousand times the bound: most likely a CAD export in millimetres.
+        if (!(std::fabs(mesh.vertices[i][k]) <= 1000.0 * kCoordinateRange.hi)) throw;
+        throw InputError(e.file(), e.reason() + "; a mesh in millimetres? (scale: [0.001, 0.001, 0.001])", e.line(),
+                         e.element());
+      }
+    }
   }
 
   MeshCleanReport local;
