@@ -122,14 +122,9 @@ int main(int argc, char** argv) {
                "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
                "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return e.get_exit_code() == 0 ? 0 : (code == 0 ? 0 : rsc::kExitBadInput);
-  }
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
-  try {
+  return rsc::cli::run("rsc-plan", [&]() -> int {
     const auto t_load0 = std::chrono::steady_clock::now();
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     // One exact world for the checks before the search (the search builds
@@ -214,11 +209,5 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "rsc-plan: %s: no plan: %s\n", scene.name.c_str(), result.message.c_str());
     return rsc::kExitNoPlan;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-plan: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-plan: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

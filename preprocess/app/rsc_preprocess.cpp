@@ -101,14 +101,9 @@ int main(int argc, char** argv) {
                "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
                "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "no progress output");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rsc::kExitBadInput;
-  }
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
-  try {
+  return rsc::cli::run("rsc-preprocess", [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -192,11 +187,5 @@ int main(int argc, char** argv) {
     drawFrames(a);
     outputs.commit();
     return rsc::kExitOk;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-preprocess: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-preprocess: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

@@ -302,13 +302,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{12}, std::size_t{50000000}));
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rsc::kExitBadInput;
-  }
-  try {
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
+  return rsc::cli::run("rsc-make-clutter", [&]() -> int {
     const std::string urdf_text = rsc::readText(urdf);
     int written = 0;
     for (int m : ms) {
@@ -328,14 +323,5 @@ int main(int argc, char** argv) {
       return rsc::kExitBadInput;
     }
     return rsc::kExitOk;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-make-clutter: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const fs::filesystem_error& e) {
-    std::fprintf(stderr, "rsc-make-clutter: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-make-clutter: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

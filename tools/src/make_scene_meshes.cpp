@@ -28,6 +28,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
@@ -1076,7 +1077,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", rsc::g_verbose, "print every candidate grasp and why it was dropped");
   app.add_option("--rest-gap", rsc::g_panda_table_gap,
                  "panda_table: objects rest this far above the table (metres; default 0, resting exactly on it)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
   const std::map<std::string, std::function<void(const fs::path&)>> generators = {
       {"planar_cubicle", rsc::planarCubicle},
@@ -1088,15 +1089,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rsc-make-scene-meshes: unknown scene '%s'\n", only.c_str());
     return rsc::kExitBadInput;
   }
-  try {
+  return rsc::cli::run("rsc-make-scene-meshes", [&] {
     for (const auto& [name, gen] : generators) {
       if (!only.empty() && only != name) continue;
       std::printf("%s:\n", name.c_str());
       gen(fs::path(scenes_dir) / name);
     }
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-make-scene-meshes: %s\n", e.what());
-    return rsc::kExitBadInput;
-  }
-  return rsc::kExitOk;
+    return int{rsc::kExitOk};
+  });
 }

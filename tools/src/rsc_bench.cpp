@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/tools/bench.h"
@@ -141,112 +142,103 @@ int main(int argc, char** argv) {
   slurm_group->add_flag("--hold", slurm.hold, "submit the array held (scontrol release starts it)");
   slurm_group->add_flag("--wait", slurm.wait, "wait for the merge job, print the jobs' final state, exit with its code");
   app.add_flag("-q,--quiet", cfg.quiet, "no progress on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rsc::kExitBadInput;
-  }
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
   std::string command = "rsc-bench";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
-  try {
-    if (!shard.empty()) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
-    if (use_slurm && (merge || !shard.empty() || cfg.prepared || cfg.prepare_only))
-      throw rsc::bench::BenchInputError("--slurm makes its own shards: no --merge, --shard, --prepared or --prepare-only");
-    if (!use_slurm && (slurm.dry_run || slurm.hold || slurm.wait))
-      throw rsc::bench::BenchInputError("--dry-run, --hold and --wait go with --slurm");
-    if (expect_shards > 0 && !merge) throw rsc::bench::BenchInputError("--expect-shards goes with --merge");
-    if (cfg.prepared && cfg.prepare_only) throw rsc::bench::BenchInputError("--prepared or --prepare-only, not both");
-    rsc::bench::BenchResults results;
-    if (merge) {
-      std::vector<rsc::bench::BenchResults> runs;
-      for (const auto& f : inputs) runs.push_back(rsc::bench::fromJson(readText(f), f));
-      results = rsc::bench::merge(runs, expect_shards);
-    } else {
-      if (mode_names.empty() && ablate.empty()) mode_names = {"fast", "paper"};
-      for (const auto& a : ablate) {
-        std::string flag = a;
-        if (flag.rfind("--", 0) == 0) flag = flag.substr(2);
-        mode_names.push_back("ablate:" + flag);
-      }
-      try {
-        cfg.modes = rsc::bench::expandModes(mode_names);
-      } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "rsc-bench: --mode/--ablate: %s\n", e.what());
-        return rsc::kExitBadInput;
-      }
-      for (const auto& s : inputs) cfg.scenes.emplace_back(s);
-      cfg.out_dir = out_dir;
-      cfg.extra_plan_args = plan_args;
-      cfg.plan_exe = rsc::bench::findBinary("rsc-plan", bin_dir);
-      cfg.preprocess_exe = rsc::bench::findBinary("rsc-preprocess", bin_dir);
-      cfg.validate_exe = rsc::bench::findBinary("rsc-validate", bin_dir);
-      const std::vector<std::pair<std::string, fs::path>> binaries = {
-          {"rsc-plan", cfg.plan_exe}, {"rsc-preprocess", cfg.preprocess_exe}, {"rsc-validate", cfg.validate_exe}};
-      for (const auto& [name, path] : binaries) {
-        if (path.empty()) {
-          std::fprintf(stderr, "rsc-bench: cannot find %s %s (pass --bin-dir)\n", name.c_str(),
-                       bin_dir.empty() ? "beside rsc-bench or in the build tree" : ("in " + bin_dir).c_str());
+  return rsc::cli::run("rsc-bench", [&]() -> int {
+    try {
+      if (!shard.empty()) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
+      if (use_slurm && (merge || !shard.empty() || cfg.prepared || cfg.prepare_only))
+        throw rsc::bench::BenchInputError("--slurm makes its own shards: no --merge, --shard, --prepared or --prepare-only");
+      if (!use_slurm && (slurm.dry_run || slurm.hold || slurm.wait))
+        throw rsc::bench::BenchInputError("--dry-run, --hold and --wait go with --slurm");
+      if (expect_shards > 0 && !merge) throw rsc::bench::BenchInputError("--expect-shards goes with --merge");
+      if (cfg.prepared && cfg.prepare_only) throw rsc::bench::BenchInputError("--prepared or --prepare-only, not both");
+      rsc::bench::BenchResults results;
+      if (merge) {
+        std::vector<rsc::bench::BenchResults> runs;
+        for (const auto& f : inputs) runs.push_back(rsc::bench::fromJson(readText(f), f));
+        results = rsc::bench::merge(runs, expect_shards);
+      } else {
+        if (mode_names.empty() && ablate.empty()) mode_names = {"fast", "paper"};
+        for (const auto& a : ablate) {
+          std::string flag = a;
+          if (flag.rfind("--", 0) == 0) flag = flag.substr(2);
+          mode_names.push_back("ablate:" + flag);
+        }
+        try {
+          cfg.modes = rsc::bench::expandModes(mode_names);
+        } catch (const std::invalid_argument& e) {
+          std::fprintf(stderr, "rsc-bench: --mode/--ablate: %s\n", e.what());
           return rsc::kExitBadInput;
         }
+        for (const auto& s : inputs) cfg.scenes.emplace_back(s);
+        cfg.out_dir = out_dir;
+        cfg.extra_plan_args = plan_args;
+        cfg.plan_exe = rsc::bench::findBinary("rsc-plan", bin_dir);
+        cfg.preprocess_exe = rsc::bench::findBinary("rsc-preprocess", bin_dir);
+        cfg.validate_exe = rsc::bench::findBinary("rsc-validate", bin_dir);
+        const std::vector<std::pair<std::string, fs::path>> binaries = {
+            {"rsc-plan", cfg.plan_exe}, {"rsc-preprocess", cfg.preprocess_exe}, {"rsc-validate", cfg.validate_exe}};
+        for (const auto& [name, path] : binaries) {
+          if (path.empty()) {
+            std::fprintf(stderr, "rsc-bench: cannot find %s %s (pass --bin-dir)\n", name.c_str(),
+                         bin_dir.empty() ? "beside rsc-bench or in the build tree" : ("in " + bin_dir).c_str());
+            return rsc::kExitBadInput;
+          }
+        }
+        if (use_slurm) return submitSweep(cfg, slurm, bin_dir);
+        results = rsc::bench::runBench(cfg);
+        results.command = command;
+        if (cfg.prepare_only) return rsc::kExitOk;
       }
-      if (use_slurm) return submitSweep(cfg, slurm, bin_dir);
-      results = rsc::bench::runBench(cfg);
-      results.command = command;
-      if (cfg.prepare_only) return rsc::kExitOk;
-    }
 
-    const fs::path out = out_dir;
-    const fs::path json = json_path.empty() ? out / "bench.json" : fs::path(json_path);
-    const fs::path md = md_path.empty() ? out / "bench.md" : fs::path(md_path);
-    fs::path plot = plot_path.empty() ? out / "scaling.svg" : fs::path(plot_path);
-    for (const fs::path& p : {json, md, plot})
-      if (p.has_parent_path()) fs::create_directories(p.parent_path());
-    const std::string svg = rsc::bench::scalingSvg(results);
-    std::string plot_link;
-    if (!svg.empty()) {
-      rsc::writeFileAtomically(plot, svg);
-      std::error_code ec;
-      const fs::path rel = fs::relative(fs::absolute(plot), fs::absolute(md).parent_path(), ec);
-      plot_link = ec || rel.empty() ? plot.string() : rel.string();
-    } else if (!plot_path.empty() && cfg.shard_count == 1) {
-      std::fprintf(stderr, "rsc-bench: --plot: no scene from rsc-make-clutter in this run, no plot written\n");
-    }
-    rsc::writeFileAtomically(json, rsc::bench::toJson(results));
-    rsc::writeFileAtomically(md, rsc::bench::toMarkdown(results, plot_link));
-    std::fprintf(stderr, "rsc-bench: wrote %s and %s%s%s (%.1f s)\n", json.c_str(), md.c_str(),
-                 svg.empty() ? "" : " and ", svg.empty() ? "" : plot.c_str(), results.wall_seconds);
+      const fs::path out = out_dir;
+      const fs::path json = json_path.empty() ? out / "bench.json" : fs::path(json_path);
+      const fs::path md = md_path.empty() ? out / "bench.md" : fs::path(md_path);
+      fs::path plot = plot_path.empty() ? out / "scaling.svg" : fs::path(plot_path);
+      for (const fs::path& p : {json, md, plot})
+        if (p.has_parent_path()) fs::create_directories(p.parent_path());
+      const std::string svg = rsc::bench::scalingSvg(results);
+      std::string plot_link;
+      if (!svg.empty()) {
+        rsc::writeFileAtomically(plot, svg);
+        std::error_code ec;
+        const fs::path rel = fs::relative(fs::absolute(plot), fs::absolute(md).parent_path(), ec);
+        plot_link = ec || rel.empty() ? plot.string() : rel.string();
+      } else if (!plot_path.empty() && cfg.shard_count == 1) {
+        std::fprintf(stderr, "rsc-bench: --plot: no scene from rsc-make-clutter in this run, no plot written\n");
+      }
+      rsc::writeFileAtomically(json, rsc::bench::toJson(results));
+      rsc::writeFileAtomically(md, rsc::bench::toMarkdown(results, plot_link));
+      std::fprintf(stderr, "rsc-bench: wrote %s and %s%s%s (%.1f s)\n", json.c_str(), md.c_str(),
+                   svg.empty() ? "" : " and ", svg.empty() ? "" : plot.c_str(), results.wall_seconds);
 
-    int invalid = 0, errors = 0;
-    for (const auto& t : results.records) {
-      if (t.status == rsc::bench::TrialStatus::Solved && !t.validated) ++invalid;
-      if (t.status == rsc::bench::TrialStatus::Error) ++errors;
+      int invalid = 0, errors = 0;
+      for (const auto& t : results.records) {
+        if (t.status == rsc::bench::TrialStatus::Solved && !t.validated) ++invalid;
+        if (t.status == rsc::bench::TrialStatus::Error) ++errors;
+      }
+      if (!results.missing.empty()) {
+        std::string names;
+        for (size_t i = 0; i < results.missing.size() && i < 20; ++i)
+          names += (i ? ", " : "") + rsc::bench::trialName(results.missing[i]);
+        if (results.missing.size() > 20) names += ", ... (" + md.string() + " lists all)";
+        std::fprintf(stderr, "rsc-bench: %zu trial(s) missing, their shard left no result: %s\n",
+                     results.missing.size(), names.c_str());
+      }
+      if (invalid || errors) {
+        std::fprintf(stderr, "rsc-bench: %d solved plan(s) rejected by rsc-validate, %d trial(s) ended in an error\n",
+                     invalid, errors);
+        return rsc::kExitInternal;
+      }
+      if (!results.missing.empty()) return rsc::kExitInternal;
+      return rsc::kExitOk;
+    } catch (const rsc::bench::BenchInputError& e) {
+      std::fprintf(stderr, "rsc-bench: %s\n", e.what());
+      return rsc::kExitBadInput;
     }
-    if (!results.missing.empty()) {
-      std::string names;
-      for (size_t i = 0; i < results.missing.size() && i < 20; ++i)
-        names += (i ? ", " : "") + rsc::bench::trialName(results.missing[i]);
-      if (results.missing.size() > 20) names += ", ... (" + md.string() + " lists all)";
-      std::fprintf(stderr, "rsc-bench: %zu trial(s) missing, their shard left no result: %s\n",
-                   results.missing.size(), names.c_str());
-    }
-    if (invalid || errors) {
-      std::fprintf(stderr, "rsc-bench: %d solved plan(s) rejected by rsc-validate, %d trial(s) ended in an error\n",
-                   invalid, errors);
-      return rsc::kExitInternal;
-    }
-    if (!results.missing.empty()) return rsc::kExitInternal;
-    return rsc::kExitOk;
-  } catch (const rsc::bench::BenchInputError& e) {
-    std::fprintf(stderr, "rsc-bench: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-bench: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-bench: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

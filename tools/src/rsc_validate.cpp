@@ -26,14 +26,9 @@ int main(int argc, char** argv) {
       ->check(rsc::cli::number({0.0, 1.0, "a joint step is at most 1 rad or 1 m"}));
   app.add_flag("--all", all, "report every violation, not only the first");
   app.add_flag("-q,--quiet", quiet, "print only violations");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rsc::kExitBadInput;
-  }
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
   opt.stop_at_first = !all;
-  try {
+  return rsc::cli::run("rsc-validate", [&]() -> int {
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     const rsc::Plan plan = rsc::readPlan(plan_path);
     rsc::ValidationResult r;
@@ -52,11 +47,5 @@ int main(int argc, char** argv) {
     for (const auto& v : r.violations)
       std::fprintf(stderr, "rsc-validate: %s: %s\n", plan_path.c_str(), rsc::describe(v, plan).c_str());
     return rsc::kExitBadInput;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-validate: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-validate: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

@@ -37,12 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--viewer-js", viewer_js,
                  "bundled viewer script (default: $RSC_VIEWER_JS or the build tree's)");
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : rsc::kExitBadInput;
-  }
+  if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
   rsc::FrameOptions frames;
   {
@@ -58,7 +53,7 @@ int main(int argc, char** argv) {
     frames.height = std::stoi(m[2]);
   }
 
-  try {
+  return rsc::cli::run("rsc-view", [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [&t0] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -90,11 +85,5 @@ int main(int argc, char** argv) {
       }
     }
     return rsc::kExitOk;
-  } catch (const rsc::InputError& e) {
-    std::fprintf(stderr, "rsc-view: %s\n", e.what());
-    return rsc::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsc-view: internal error: %s\n", e.what());
-    return rsc::kExitInternal;
-  }
+  });
 }

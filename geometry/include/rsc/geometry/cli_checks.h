@@ -5,12 +5,18 @@
 // CLI11 prefixes the option ("--padding: nan is not a finite number"), and
 // the programs exit 2. Header-only: only programs (which link CLI11) use it.
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "rsc/geometry/error.h"
 #include "rsc/geometry/numeric_policy.h"
 
 namespace rsc::cli {
@@ -54,6 +60,36 @@ inline CLI::Validator nonEmptyPath() {
   return CLI::Validator(
       [](std::string& text) -> std::string { return text.empty() ? "empty file name" : std::string(); },
       "");
+}
+
+// The exit-code contract every program keeps (DESIGN.md "Exit codes").
+// Parses the command line: nullopt when the program should go on, else the
+// exit code (0 after --help, 2 for bad usage; CLI11 has printed why).
+inline std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return std::nullopt;
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+}
+
+// Runs a program's body: an InputError (bad scene, mesh, URDF, cache, plan or
+// option) or a file-system error on the user's paths is "PROGRAM: message"
+// and exit 2; anything else is "PROGRAM: internal error: ..." and exit 1.
+inline int run(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
+    return kExitInternal;
+  }
 }
 
 }  // namespace rsc::cli
