@@ -26,9 +26,11 @@ endif()
 
 option(RSC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RSC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/run-fuzzers.sh)" OFF)
 option(RSC_PYTHON "Build the Python module rsc (pybind11)" ON)
-if(RSC_SANITIZE AND RSC_PYTHON)
-  message(STATUS "RSC_SANITIZE: the Python module is not built (it would need a sanitizer runtime in python3)")
+if((RSC_SANITIZE OR RSC_FUZZ) AND RSC_PYTHON)
+  message(STATUS "Sanitizer or fuzzer build: the Python module is not built (it would need a sanitizer runtime "
+                 "in python3)")
   set(RSC_PYTHON OFF)
 endif()
 if(RSC_PYTHON)
@@ -46,7 +48,6 @@ if(RSC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/run-fuzzers.sh)" OFF)
 if(RSC_FUZZ)
   # Coverage and sanitizers in every rsc library; the targets add the
   # libFuzzer main (tests/fuzz/CMakeLists.txt). vptr off as for RSC_SANITIZE.

@@ -5,6 +5,7 @@ target_link_libraries(rsc-make-scene-meshes PRIVATE rsc::geometry rsc::shapes CL
 # The independent plan validator: a small library (for the tests) and its app.
 add_library(rsc_validator STATIC src/validator.cpp)
 add_library(rsc::validator ALIAS rsc_validator)
+add_library(rsc::validate ALIAS rsc_validator)
 target_include_directories(rsc_validator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_validator PUBLIC rsc::collision rsc::plan)
 
