@@ -117,6 +117,9 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     j = ordered_json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source, std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double (1e999) is out_of_range (406), not a parse error.
+    throw InputError(source, std::string("number out of range: ") + e.what());
   }
   const Reader r{source};
   Plan plan;
