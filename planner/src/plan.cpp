@@ -131,7 +131,7 @@ Plan planFromJson(const std::string& text, const std::string& source) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   } catch (const nlohmann::json::out_of_range& e) {
-    // A number no double holds (1e999).
+    // A number no double holds (1e999) is out_of_range (406), not a parse error.
     throw InputError(source, std::string("number out of range (not a finite double): ") + e.what());
   }
   const Reader r{source};
