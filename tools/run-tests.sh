@@ -2,9 +2,10 @@
 # The whole test suite, from a fresh clone: installs dependencies, builds the
 # Release configuration and runs every CTest test, the Slurm ones (label
 # slurm) on a one-node Slurm that tools/slurm-local.sh starts and stops (needs
-# root). With --sanitize it then does the same for the AddressSanitizer +
-# UndefinedBehaviorSanitizer configuration (build-sanitize/, without the
-# Slurm tests); --only-sanitize runs just that one.
+# root), then each fuzz target for 60 s (tools/run-fuzzers.sh). With
+# --sanitize it then does the same for the AddressSanitizer +
+# UndefinedBehaviorSanitizer configuration (build-sanitize/, without the Slurm
+# tests and the fuzzers); --only-sanitize runs just that one.
 #   tools/run-tests.sh [--sanitize] [--only-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +17,7 @@ for a in "$@"; do
     --sanitize) sanitize=1 ;;
     --no-sanitize) sanitize=0 ;;
     --only-sanitize) release=0; sanitize=1 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "run-tests.sh: unknown argument '$a'" >&2; exit 2 ;;
   esac
 done
@@ -30,6 +31,9 @@ if [ "$release" = 1 ]; then
   # rsc-bench --slurm against a real one-node Slurm (munged, slurmctld,
   # slurmd), started for these tests and stopped after them.
   bash tools/slurm-local.sh run -- ctest --test-dir build --output-on-failure -L slurm || status=1
+  # The libFuzzer targets (clang, build-fuzz/), 60 s each; a crash fails the run
+  # and is kept under tests/data/fuzz-regressions/.
+  bash tools/run-fuzzers.sh --time 60 || status=1
 fi
 if [ "$sanitize" = 1 ]; then
   bash tools/build.sh --sanitize --build-dir build-sanitize

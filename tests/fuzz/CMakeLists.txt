@@ -12,7 +12,7 @@ endif()
 add_library(rsc_fuzz_common STATIC fuzz_common.cpp)
 target_compile_definitions(rsc_fuzz_common PUBLIC RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
 target_include_directories(rsc_fuzz_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rsc_fuzz_common PUBLIC rsc::geometry)  # InputError
+target_link_libraries(rsc_fuzz_common PUBLIC rsc::core)  # InputError
 
 # rsc_fuzz_target(NAME ENTRY [SEED fn] SOURCES ... LIBS ...)
 function(rsc_fuzz_target name entry)
@@ -27,16 +27,13 @@ function(rsc_fuzz_target name entry)
   set_property(GLOBAL APPEND PROPERTY RSC_FUZZ_TARGETS ${name})
 endfunction()
 
-rsc_fuzz_target(fuzz_scene fuzzScene SOURCES entry_geometry.cpp LIBS rsc::geometry)
-rsc_fuzz_target(fuzz_urdf fuzzUrdf SOURCES entry_geometry.cpp LIBS rsc::geometry)
-rsc_fuzz_target(fuzz_mesh fuzzMesh SOURCES entry_geometry.cpp LIBS rsc::geometry)
+rsc_fuzz_target(fuzz_scene fuzzScene SOURCES entry_geometry.cpp LIBS rsc::model)
+rsc_fuzz_target(fuzz_urdf fuzzUrdf SOURCES entry_geometry.cpp LIBS rsc::model)
+rsc_fuzz_target(fuzz_mesh fuzzMesh SOURCES entry_geometry.cpp LIBS rsc::model)
 rsc_fuzz_target(fuzz_cache fuzzCache SEED writeCacheSeed SOURCES entry_cache.cpp LIBS rsc::cache)
 # The plan reader is one file of the planner; compiled here so that the fuzz
 # build does not build the search and OMPL for it.
-rsc_fuzz_target(fuzz_plan fuzzPlan SEED writePlanSeed
-                SOURCES entry_plan.cpp ${RSC_SOURCE_DIR}/planner/src/plan.cpp
-                LIBS rsc::geometry nlohmann_json::nlohmann_json)
-target_include_directories(fuzz_plan PRIVATE ${RSC_SOURCE_DIR}/planner/include)
+rsc_fuzz_target(fuzz_plan fuzzPlan SEED writePlanSeed SOURCES entry_plan.cpp LIBS rsc::plan)
 
 get_property(targets GLOBAL PROPERTY RSC_FUZZ_TARGETS)
 add_custom_target(fuzzers DEPENDS ${targets})
