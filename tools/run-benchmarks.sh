@@ -75,6 +75,11 @@ section() {
   sed -e '/^# rsc-bench results$/d' -e 's/^##/###/' \
       -e "s|([^()]*$(basename "$plot"))|($plot)|g" "$1"
 }
+# Sections measured by hand (a Slurm cluster) follow this marker in the
+# existing file and are kept as they are.
+marker='<!-- measured by hand below: kept by tools/run-benchmarks.sh -->'
+kept=$(mktemp)
+if [ -f "$output" ]; then awk -v m="$marker" '$0 == m { keep = 1 } keep' "$output" > "$kept"; fi
 tmp=$(mktemp "${output}.XXXXXX")
 {
   echo "# rsc benchmarks"
@@ -89,7 +94,8 @@ tmp=$(mktemp "${output}.XXXXXX")
        "Trials use seeds 1..N; every solved plan is replayed by rsc-validate."
   echo
   echo "Contents: 1. fast vs paper-faithful mode on the shipped scenes (the paper's Tables I and II);" \
-       "2. what each improvement buys (ablations); 3. scaling with clutter; 4. micro-benchmarks."
+       "2. what each improvement buys (ablations); 3. scaling with clutter; 4. micro-benchmarks;" \
+       "then what was measured by hand (5. sweeps on a Slurm cluster)."
   echo
   echo "## 1. Shipped scenes: fast vs paper-faithful mode"
   echo
@@ -108,7 +114,9 @@ tmp=$(mktemp "${output}.XXXXXX")
   echo '```'
   cat "$out/micro.txt"
   echo '```'
+  if [ -s "$kept" ]; then echo; cat "$kept"; fi
 } > "$tmp"
+rm -f "$kept"
 mv "$tmp" "$output"
 echo "run-benchmarks.sh: wrote $output in $(( ($(date +%s) - start) / 60 )) min" >&2
 exit $status
