@@ -3,9 +3,11 @@
 # for a bounded time; a crashing input is kept under
 # tests/data/fuzz-regressions/<target>/ (test_fuzz_regressions replays them in
 # the normal build) and makes the script fail.
-#   tools/run-fuzzers.sh [--time S] [--long] [--only TARGET] [-j N]
-#   --time S   seconds per target (default 60); --long: 3600
-#   --only T   one target (fuzz_scene, fuzz_urdf, fuzz_mesh, fuzz_cache, fuzz_plan)
+#   tools/run-fuzzers.sh [--time S] [--long] [--only TARGET] [--unit-timeout S] [-j N]
+#   --time S          seconds per target (default 60); --long: 3600
+#   --only T          one target (fuzz_scene, fuzz_urdf, fuzz_mesh, fuzz_cache, fuzz_plan)
+#   --unit-timeout S  one input taking longer is a failure (default 10; raise it when the
+#                     machine is shared, e.g. several targets at once under nice)
 # Prints executions per second per target. Each target's corpus grows in
 # build-fuzz/fuzz-corpus/<target>/corpus (seeds: .../seeds, from tests/data).
 set -euo pipefail
@@ -13,6 +15,7 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 
 seconds=60
+unit_timeout=10
 only=
 jobs=$(nproc)
 while [ $# -gt 0 ]; do
@@ -20,13 +23,15 @@ while [ $# -gt 0 ]; do
     --time) seconds=$2; shift ;;
     --long) seconds=3600 ;;
     --only) only=$2; shift ;;
+    --unit-timeout) unit_timeout=$2; shift ;;
     -j) jobs=$2; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "run-fuzzers.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
   shift
 done
 case "$seconds" in ''|*[!0-9]*) echo "run-fuzzers.sh: --time needs whole seconds, got '$seconds'" >&2; exit 2 ;; esac
+case "$unit_timeout" in ''|*[!0-9]*) echo "run-fuzzers.sh: --unit-timeout needs whole seconds, got '$unit_timeout'" >&2; exit 2 ;; esac
 
 build=build-fuzz
 start=$(date +%s)
@@ -58,7 +63,7 @@ for t in "${targets[@]}"; do
   work=$(mktemp -d)
   log=$base/last-run.log
   set +e
-  RSC_FUZZ_WORK=$work "$exe" "$base/corpus" "$base/seeds" -max_total_time="$seconds" -timeout=10 \
+  RSC_FUZZ_WORK=$work "$exe" "$base/corpus" "$base/seeds" -max_total_time="$seconds" -timeout="$unit_timeout" \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$base/artifacts/" >"$log" 2>&1
   rc=$?
   set -e
