@@ -6,3 +6,6 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
 bash tools/main-job.sh "$@"
+if [ -f build/python/rsc/__init__.py ]; then
+  echo "Python: export PYTHONPATH=$PWD/build/python, then python3 -c 'import rsc' (see README, Python)"
+fi
