@@ -398,7 +398,7 @@ TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
     EXPECT_EQ(c.direct, e.direct);
     EXPECT_EQ(c.indirect, e.indirect);
     EXPECT_EQ(c.clutter, e.m - 1 - e.k);
-    EXPECT_EQ(s.goal.object, "goal_box");
+    EXPECT_EQ(s.goals.front().object, "goal_box");
     EXPECT_EQ(s.robot.start.size(), 3);
     // No two boxes overlap (centres at least a box diagonal apart), and clutter
     // stays out of the working area.

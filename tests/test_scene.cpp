@@ -195,9 +195,9 @@ TEST_F(GoodScene, MovableWithQuatPoseScaleCogAndMotion) {
 }
 
 TEST_F(GoodScene, GoalIndicesAndParams) {
-  EXPECT_EQ(scene().goal.object, "block");
-  EXPECT_EQ(scene().goal.object_index, 0);
-  EXPECT_TRUE(scene().goal.X_WO.isApprox(poseFromXyzRpy({1.1, 0.2, 0.45}, {0, 0, 1.57})));
+  EXPECT_EQ(scene().goals.front().object, "block");
+  EXPECT_EQ(scene().goals.front().object_index, 0);
+  EXPECT_TRUE(scene().goals.front().X_WO.isApprox(poseFromXyzRpy({1.1, 0.2, 0.45}, {0, 0, 1.57})));
 
   EXPECT_EQ(scene().movableIndex("block"), 0);
   EXPECT_EQ(scene().movableIndex("lid"), 1);
@@ -305,7 +305,7 @@ TEST_P(BadScene, FailsWithFileLineKeyAndReason) {
 const BadCase kBadCases[] = {
     // The bracket opened on line 4; yaml-cpp notices it is unclosed on line 5.
     {"malformed", 5, "", "malformed YAML: end of sequence flow not found"},
-    {"no_goal", 2, "goal", "required key 'goal' is missing"},
+    {"no_goal", 2, "goal", "required key 'goal' (or 'goals', a list) is missing"},
     {"start_string", 4, "robot.start", "expected a sequence of 3 numbers"},
     {"xyz_short", 17, "movable[1].pose.xyz", "expected 3 numbers, got 2"},
     {"bad_number", 18, "movable[1].grasps[0].xyz[1]", "expected a number, got 'five'"},

@@ -131,8 +131,8 @@ void expectAllGraspable(const Scene& scene) {
     std::printf("  %s\n", probe.summary(i, configs).c_str());
     EXPECT_FALSE(configs.empty()) << scene.movables[i].name << " cannot be grasped at its start";
   }
-  const auto at_goal = probe.graspConfigs(scene.goal.object_index, scene.goal.X_WO, 8);
-  std::printf("  at the goal pose: %s\n", probe.summary(scene.goal.object_index, at_goal).c_str());
+  const auto at_goal = probe.graspConfigs(scene.goals.front().object_index, scene.goals.front().X_WO, 8);
+  std::printf("  at the goal pose: %s\n", probe.summary(scene.goals.front().object_index, at_goal).c_str());
   EXPECT_FALSE(at_goal.empty()) << "the goal object cannot be grasped at its goal pose";
 }
 
@@ -220,7 +220,7 @@ TEST(WorkshopScene, PlannerShortcutsAgreeWithFcl) {
 TEST(ToolsScene, LoadsWithTheMobilePuma) {
   const Scene scene = loadShipped("tools");
   EXPECT_EQ(scene.robot_model.dof(), 8);
-  EXPECT_EQ(scene.goal.object, "hammer");
+  EXPECT_EQ(scene.goals.front().object, "hammer");
   for (const auto& m : scene.movables) EXPECT_GE(m.grasps.size(), 4u) << m.name;
 }
 
@@ -252,7 +252,7 @@ TEST(WorkshopScene, LoadsWith28ObjectsOf16Movable) {
   const Scene scene = loadShipped("workshop");
   EXPECT_EQ(scene.statics.size() + scene.movables.size(), 28u);
   EXPECT_EQ(scene.movables.size(), 16u);
-  EXPECT_EQ(scene.goal.object, "drill");
+  EXPECT_EQ(scene.goals.front().object, "drill");
   const int door = scene.movableIndex("door");
   ASSERT_GE(door, 0);
   ASSERT_TRUE(scene.movables[door].motion.has_value());
@@ -412,7 +412,7 @@ TEST(PandaTableScene, LoadsWithTheOpenPandaOnTheTableAndObjectsRestingOnIt) {
   EXPECT_EQ(robot.dof(), 7);
   ASSERT_EQ(scene.statics.size(), 2u);
   ASSERT_EQ(scene.movables.size(), 3u);
-  EXPECT_EQ(scene.goal.object, "can");
+  EXPECT_EQ(scene.goals.front().object, "can");
   const int table = 0;
   ASSERT_EQ(scene.statics[table].name, "table");
   double top = -1e9;
@@ -426,8 +426,8 @@ TEST(PandaTableScene, LoadsWithTheOpenPandaOnTheTableAndObjectsRestingOnIt) {
   }
   for (const auto& m : scene.movables)
     EXPECT_NEAR(lowestZ(m.mesh, m.X_WO), kPandaTableTop, 1e-9) << m.name;
-  const auto& can = scene.movables[scene.goal.object_index];
-  EXPECT_NEAR(lowestZ(can.mesh, scene.goal.X_WO), kPandaTableTop, 1e-9);
+  const auto& can = scene.movables[scene.goals.front().object_index];
+  EXPECT_NEAR(lowestZ(can.mesh, scene.goals.front().X_WO), kPandaTableTop, 1e-9);
 }
 
 // Nothing overlaps at the start apart from resting contact: each object
@@ -483,7 +483,7 @@ TEST(PandaTableScene, PlansMoveBothBoxesThenTheCan) {
 TEST(PandaTableScene, PlansMoveBothBoxesThenTheCanWithObjectsRaisedOneMillimetre) {
   Scene scene = loadShipped("panda_table");
   for (auto& m : scene.movables) m.X_WO.translation().z() += 0.001;
-  scene.goal.X_WO.translation().z() += 0.001;
+  scene.goals.front().X_WO.translation().z() += 0.001;
   expectPandaTablePlans(scene);
 }
 

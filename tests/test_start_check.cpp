@@ -165,7 +165,7 @@ TEST(Feasibility, GoalOutOfReachNamesEveryGrasp) {
   std::printf("checkGoalFeasibility(unreachable_goal): %.3f s\n", t);
   EXPECT_FALSE(f.feasible);
   EXPECT_EQ(f.feasible_grasp, -1);
-  const MovableObject& obj = scene.movables[scene.goal.object_index];
+  const MovableObject& obj = scene.movables[scene.goals.front().object_index];
   int at_goal = 0;
   for (const GraspFailure& g : f.failures)
     if (g.at_goal) {

@@ -407,13 +407,13 @@ TEST_F(PlannedCubicle, GoalNotReached) {
   // Without its last Navigate and Manipulate steps the plan is valid up to
   // its end, but the goal object is still in the cubicle.
   Plan broken = plan();
-  ASSERT_EQ(broken.steps.back().object, scene_->goal.object);
+  ASSERT_EQ(broken.steps.back().object, scene_->goals.front().object);
   broken.steps.resize(broken.steps.size() - 2);
   Violation v;
   ASSERT_TRUE(firstViolation(*scene_, broken, v));
   EXPECT_EQ(v.rule, "goal");
   EXPECT_EQ(v.step, -1);
-  EXPECT_TRUE(contains(describe(v, broken), "plan: goal: the goal object '" + scene_->goal.object + "' ends"))
+  EXPECT_TRUE(contains(describe(v, broken), "plan: goal: the goal object '" + scene_->goals.front().object + "' ends"))
       << describe(v, broken);
 }
 
@@ -600,7 +600,7 @@ TEST_F(Gantry, HandWrittenPlanIsValid) {
   for (const auto& v : r.violations) ADD_FAILURE() << describe(v, p);
   EXPECT_TRUE(r.valid);
   // It does reach the goal pose.
-  EXPECT_LT((p.steps.back().final_pose.translation() - scene_.goal.X_WO.translation()).norm(), 1e-9);
+  EXPECT_LT((p.steps.back().final_pose.translation() - scene_.goals.front().X_WO.translation()).norm(), 1e-9);
 }
 
 TEST_F(Gantry, FloatingPlacement) {

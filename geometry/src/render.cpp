@@ -830,7 +830,7 @@ ScenePalette scenePalette(const Scene& scene) {
   for (std::size_t i = 0; i < scene.statics.size(); ++i) p.statics.push_back(colourFromHex(kStatic[i % 5]));
   int k = 0;
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
-    if (static_cast<int>(i) == scene.goal.object_index) {
+    if (static_cast<int>(i) == scene.goals.front().object_index) {
       p.movables.push_back(colourFromHex("#e8b10e"));
     } else {
       p.movables.push_back(colourFromHex(kMovable[k++ % 8]));

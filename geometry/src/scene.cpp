@@ -723,7 +723,7 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
     throw InputError(r.file(), "the scene file is empty", -1);
   }
   const MapView top(r, root, "",
-                    {"name", "robot", "static", "movable", "goal", "allowed_contacts",
+                    {"name", "robot", "static", "movable", "goal", "goals", "allowed_contacts",
                      "preprocess", "planner"});
 
   if (auto n = top.find("name")) scene.name = parseName(r, *n, "name");
@@ -765,22 +765,48 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
     declare(scene.movables.back().name, element, path);
   }
 
-  const MapView goal(r, top.require("goal"), "goal", {"object", "pose"});
-  const YAML::Node object_node = goal.require("object");
-  scene.goal.object = parseName(r, object_node, goal.child("object"));
-  scene.goal.object_index = scene.movableIndex(scene.goal.object);
-  if (scene.goal.object_index < 0) {
-    if (scene.staticIndex(scene.goal.object) >= 0) {
+  // `goal: {object, pose}` (one) or `goals: [{object, pose}, ...]` (several).
+  const auto parseGoal = [&](const YAML::Node& node, const std::string& path) {
+    const MapView goal(r, node, path, {"object", "pose"});
+    const YAML::Node object_node = goal.require("object");
+    GoalSpec g;
+    g.object = parseName(r, object_node, goal.child("object"));
+    g.object_index = scene.movableIndex(g.object);
+    if (g.object_index < 0) {
+      if (scene.staticIndex(g.object) >= 0) {
+        r.fail(object_node, goal.child("object"),
+               "'" + g.object + "' is a static obstacle; a goal must be a movable object");
+      }
+      std::vector<std::string> names;
+      for (const auto& m : scene.movables) names.push_back(m.name);
       r.fail(object_node, goal.child("object"),
-             "'" + scene.goal.object + "' is a static obstacle; the goal must be a movable object");
+             "unknown object '" + g.object + "' (movable objects: " + joinNames(names) + ")");
     }
-    std::vector<std::string> names;
-    for (const auto& m : scene.movables) names.push_back(m.name);
-    r.fail(object_node, goal.child("object"),
-           "unknown object '" + scene.goal.object + "' (movable objects: " + joinNames(names) +
-               ")");
+    for (const GoalSpec& other : scene.goals)
+      if (other.object_index == g.object_index)
+        r.fail(object_node, goal.child("object"),
+               "'" + g.object + "' has two goals (an object ends at one pose)");
+    g.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
+    scene.goals.push_back(std::move(g));
+  };
+  const auto one = top.find("goal");
+  const auto several = top.find("goals");
+  if (one && several) {
+    r.fail(*several, "goals", "give either 'goal' (one) or 'goals' (a list), not both");
+  } else if (one) {
+    parseGoal(*one, "goal");
+  } else if (several) {
+    if (!several->IsSequence() || several->size() == 0)
+      r.fail(*several, "goals",
+             "expected a non-empty sequence of {object, pose}, got " + describeKind(*several));
+    std::size_t k = 0;
+    for (const auto& element : *several) {
+      parseGoal(element, indexPath("goals", k));
+      ++k;
+    }
+  } else {
+    r.fail(root, "goal", "required key 'goal' (or 'goals', a list) is missing");
   }
-  scene.goal.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
 
   if (auto n = top.find("allowed_contacts")) parseAllowedContacts(r, *n, scene);
 
@@ -792,6 +818,12 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
 }
 
 }  // namespace
+
+int Scene::goalOf(int object) const {
+  for (std::size_t k = 0; k < goals.size(); ++k)
+    if (goals[k].object_index == object) return static_cast<int>(k);
+  return -1;
+}
 
 double Scene::param(const std::string& key, double fallback) const {
   const auto it = params.find(key);

@@ -82,7 +82,7 @@ std::string goalPoseCollision(const CollisionWorld& world, int goal) {
   oq.allowed = &acm;
   oq.all_contacts = true;
   CollisionReport report;
-  if (!world.objectInCollision(goal, scene.goal.X_WO, oq, &report)) return {};
+  if (!world.objectInCollision(goal, scene.goals.front().X_WO, oq, &report)) return {};
   return world.describe(report);
 }
 
@@ -92,7 +92,7 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
                                  const SceneArtifacts* artifacts) {
   const Scene& scene = world.scene();
   Feasibility out;
-  const int goal = scene.goal.object_index;
+  const int goal = scene.goals.front().object_index;
   if (goal < 0 || goal >= static_cast<int>(scene.movables.size())) return out;
   const MovableObject& obj = scene.movables[goal];
   const std::string object = "goal object '" + obj.name + "'";
@@ -173,7 +173,7 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
         blocked ? "approach corridor blocked by static geometry (rsc-preprocess's ray test; "
                   "check robot.approach, or --no-approach-prefilter tries it anyway)"
                 : failure(obj.X_WO, obj.grasps[g]);
-    const std::string at_goal = failure(scene.goal.X_WO, obj.grasps[g]);
+    const std::string at_goal = failure(scene.goals.front().X_WO, obj.grasps[g]);
     if (at_start.empty() && at_goal.empty()) {
       out.feasible_grasp = g;
       out.failures.clear();

@@ -654,7 +654,7 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
   // (identifyBlocking), moved before, like one in a swept volume.
   ObjectQuery oq;
   oq.statics = false;
-  if (oc == scene_.goal.object_index) {
+  if (oc == scene_.goals.front().object_index) {
     oq.movables = fut;
   } else {
     for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
@@ -686,8 +686,8 @@ std::vector<Search::PlacementGoal> Search::findPlacements(int oc, int grasp, con
     world_.setObjectPose(oc, obj.X_WO);
   };
 
-  if (oc == scene_.goal.object_index) {
-    tryPose(scene_.goal.X_WO, -1);
+  if (oc == scene_.goals.front().object_index) {
+    tryPose(scene_.goals.front().X_WO, -1);
     return out;
   }
   // Candidates with a clear approach for this grasp, least used first, then random.
@@ -976,7 +976,7 @@ RscResult Search::run() {
   RscResult result;
   result.plan.scene = scene_.name;
   result.plan.joints = robot_.planningJointNames();
-  const int goal = scene_.goal.object_index;
+  const int goal = scene_.goals.front().object_index;
   bool solved = false;
   std::vector<PlanStep> steps;
   // Rounds in a row that planned no path: each failed before any RRT call

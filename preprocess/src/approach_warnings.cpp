@@ -85,7 +85,7 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
     for (auto f : oa.initial_grasp_clear) ++start_total, start_kept += f ? 1 : 0;
     for (const auto& pc : oa.placements)
       for (auto f : pc.grasp_clear) ++place_total, place_kept += f ? 1 : 0;
-    const bool goal = static_cast<int>(i) == scene.goal.object_index;
+    const bool goal = static_cast<int>(i) == scene.goals.front().object_index;
     std::string subject, detail, where = "its start pose";
     Pose X_WO = obj.X_WO;
     if (start_total + place_total > 0 && start_kept + place_kept == 0) {

@@ -132,8 +132,8 @@ PYBIND11_MODULE(_rsc, m) {
       .def_property_readonly("dof", [](const rsc::Scene& s) { return s.robot_model.dof(); })
       .def_property_readonly("start", [](const rsc::Scene& s) { return toArray(s.robot.start); },
                              "the robot's start configuration (numpy, one value per planning joint)")
-      .def_property_readonly("goal_object", [](const rsc::Scene& s) { return s.goal.object; })
-      .def_property_readonly("goal_pose", [](const rsc::Scene& s) { return toArray(s.goal.X_WO); },
+      .def_property_readonly("goal_object", [](const rsc::Scene& s) { return s.goals.front().object; })
+      .def_property_readonly("goal_pose", [](const rsc::Scene& s) { return toArray(s.goals.front().X_WO); },
                              "the goal object's goal pose (4x4 numpy)")
       .def("movable_pose", [](const rsc::Scene& s, const std::string& name) {
         const int i = s.movableIndex(name);

@@ -449,9 +449,9 @@ ValidationResult Replay::run() {
     X_WO_[obj] = X_end;
     world_.setObjectPose(obj, X_end);
   }
-  const int g = scene_.goal.object_index;
-  const double gp = (X_WO_[g].translation() - scene_.goal.X_WO.translation()).norm();
-  const double gr = rotationDistance(X_WO_[g].linear(), scene_.goal.X_WO.linear());
+  const int g = scene_.goals.front().object_index;
+  const double gp = (X_WO_[g].translation() - scene_.goals.front().X_WO.translation()).norm();
+  const double gr = rotationDistance(X_WO_[g].linear(), scene_.goals.front().X_WO.linear());
   if (gp > opt_.goal_position_tolerance || gr > opt_.goal_rotation_tolerance) {
     std::ostringstream os;
     os << "the goal object '" << scene_.movables[g].name << "' ends " << gp << " m and " << gr

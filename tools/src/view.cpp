@@ -513,8 +513,8 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   data["steps"] = std::move(steps);
   data["duration"] = t;
   data["timeline"] = {{"count", times.size()}, {"t", base64(times)}, {"q", base64(qs)}};
-  if (scene.goal.object_index >= 0) {
-    data["goal"] = {{"object", scene.goal.object_index}, {"pose", poseJson(scene.goal.X_WO)}};
+  if (scene.goals.front().object_index >= 0) {
+    data["goal"] = {{"object", scene.goals.front().object_index}, {"pose", poseJson(scene.goals.front().X_WO)}};
   }
   data["meshes"] = meshes.toJson();
 
@@ -533,7 +533,7 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
     html += "<div><span class=\"swatch\" style=\"background:" + colourToHex(pal.movables[i]) +
             "\"></span>" + htmlEscape(scene.movables[i].name) +
-            (static_cast<int>(i) == scene.goal.object_index ? " (goal)" : "") + "</div>\n";
+            (static_cast<int>(i) == scene.goals.front().object_index ? " (goal)" : "") + "</div>\n";
   }
   html += "</div>\n<h2>Keys</h2>\n<div id=\"legend-keys\" style=\"padding:0 10px 10px\">space: "
           "play/pause; arrows: previous/next step; drag: orbit; wheel: zoom. Ghosts: placements "
@@ -595,7 +595,7 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
   std::vector<std::pair<Colour, std::string>> legend;
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
     legend.emplace_back(pal.movables[i], scene.movables[i].name +
-                                             (static_cast<int>(i) == scene.goal.object_index ? " (goal)" : ""));
+                                             (static_cast<int>(i) == scene.goals.front().object_index ? " (goal)" : ""));
   }
 
   std::vector<fs::path> files;
@@ -628,13 +628,13 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
         }
       }
       // The goal pose, outlined in the goal object's colour.
-      if (scene.goal.object_index >= 0) {
-        const MovableObject& g = scene.movables[scene.goal.object_index];
+      if (scene.goals.front().object_index >= 0) {
+        const MovableObject& g = scene.movables[scene.goals.front().object_index];
         for (const auto& [a, b] : featureEdges(g.mesh)) {
           OverlayLine line;
-          line.a = scene.goal.X_WO * a;
-          line.b = scene.goal.X_WO * b;
-          line.colour = pal.movables[scene.goal.object_index] * 0.8f;
+          line.a = scene.goals.front().X_WO * a;
+          line.b = scene.goals.front().X_WO * b;
+          line.colour = pal.movables[scene.goals.front().object_index] * 0.8f;
           line.width_px = 2.0f;
           line.depth_test = true;
           rs.lines.push_back(line);

@@ -112,7 +112,12 @@ struct Scene {
   RobotModel robot_model;            // loaded from robot.urdf, base pose and end effector set
   std::vector<StaticObject> statics;
   std::vector<MovableObject> movables;
-  GoalSpec goal;
+  // What must end where: `goal:` (one) or `goals:` (a list) of scene.yaml,
+  // at least one, each object once, in file order. The scene's default
+  // planning request (rsc::PlanRequest); preprocessing never reads it.
+  std::vector<GoalSpec> goals;
+  // The index into `goals` of movable `object`, -1 when it has no goal.
+  int goalOf(int object) const;
   // Optional top-level `allowed_contacts: [[link, static], ...]`: robot links
   // and static objects that may touch (a robot base mounted on its table), as
   // (link index in robot_model, index into statics), each pair once, in file
