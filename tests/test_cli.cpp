@@ -232,7 +232,7 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
   // The wall keeps the arm from the goal object: found before the search.
   r = run(kPlan + " " + shellQuote(scene) + " --time-limit 1 -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_TRUE(contains(r.output, "no plan (infeasible, found before searching)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "no plan: infeasible, found before searching")) << r.output;
   EXPECT_TRUE(contains(r.output, "link 'link3' vs static 'wall'")) << r.output;
   EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
   // The search itself stops when its rounds cannot progress, and says so.

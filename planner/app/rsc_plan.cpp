@@ -88,6 +88,13 @@ int main(int argc, char** argv) {
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
       ->check(rsc::cli::nonEmptyPath());
+  std::string planners;
+  for (const auto& name : rsc::plannerNames())
+    planners += "\n  " + name + (name == rsc::kDefaultPlanner ? " (default)" : "") + ": " +
+                rsc::makePlanner(name)->description();
+  app.add_option("--planner", opt.planner, "the planner:" + planners)
+      ->capture_default_str()
+      ->check(CLI::IsMember(rsc::plannerNames()));
   app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
       ->capture_default_str()
       ->check(rsc::cli::unsigned64());
@@ -113,7 +120,7 @@ int main(int argc, char** argv) {
   app.add_flag("--fcl-only", opt.fcl_only,
                "collision checks through FCL BVHs only (no convex MPR fast path, no culling)");
   app.add_flag("!--no-feasibility-check", feasibility_check,
-               "search even when no grasp of the goal object has a collision-free IK solution at both "
+               "search even when no grasp of a goal object has a collision-free IK solution at both "
                "its start and its goal pose (by default rsc-plan exits 3 at once, saying why)");
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
@@ -176,20 +183,9 @@ int main(int argc, char** argv) {
     const double t_load =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load0).count();
 
-    // No grasp of the goal object works at both its start and goal pose: no
-    // ordering of the other objects can help, so say why at once.
-    rsc::FeasibilityOptions fopt;
-    fopt.seed = opt.seed;
-    fopt.approach_prefilter = opt.approach_prefilter;
-    const rsc::Feasibility feasible =
-        feasibility_check ? rsc::checkGoalFeasibility(exact, fopt, &artifacts) : rsc::Feasibility{};
-    if (!feasible.feasible) {
-      std::fprintf(stderr, "rsc-plan: %s: no plan (infeasible, found before searching): %s\n",
-                   scene.name.c_str(), feasible.reason.c_str());
-      return rsc::kExitNoPlan;
-    }
-
-    const rsc::RscResult result = rsc::planRsc(scene, artifacts, opt);
+    // The start was checked above; a goal object that no grasp can hold at
+    // its start and its goal pose fails at once, saying why (exit 3).
+    const rsc::RscResult result = rsc::planWithChecks(exact, artifacts, opt, feasibility_check);
     const rsc::PlanStats& st = result.plan.stats;
     if (result.status == rsc::RscStatus::Solved) {
       if (!out_path.empty()) rsc::writePlan(out_path, result.plan, {reproducible});

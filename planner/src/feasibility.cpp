@@ -71,8 +71,7 @@ ReachSphere endEffectorSphere(const RobotModel& robot, const Eigen::VectorXd& q)
 
 // The goal object at its goal pose against the statics, with resting
 // contact allowed (DESIGN.md: up to 2 mm into its support).
-std::string goalPoseCollision(const CollisionWorld& world, int goal) {
-  const Scene& scene = world.scene();
+std::string goalPoseCollision(const CollisionWorld& world, int goal, const Pose& X_goal) {
   AllowedCollisions acm = world.allowed();
   const BodyRef object{BodyRef::Kind::Movable, goal};
   for (int s = 0; s < acm.numStatics(); ++s)
@@ -82,22 +81,21 @@ std::string goalPoseCollision(const CollisionWorld& world, int goal) {
   oq.allowed = &acm;
   oq.all_contacts = true;
   CollisionReport report;
-  if (!world.objectInCollision(goal, scene.goals.front().X_WO, oq, &report)) return {};
+  if (!world.objectInCollision(goal, X_goal, oq, &report)) return {};
   return world.describe(report);
 }
 
-}  // namespace
-
-Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
-                                 const SceneArtifacts* artifacts) {
+// One goal.
+Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const FeasibilityOptions& options,
+                     const SceneArtifacts* artifacts) {
   const Scene& scene = world.scene();
   Feasibility out;
-  const int goal = scene.goals.front().object_index;
+  const int goal = spec.object_index;
   if (goal < 0 || goal >= static_cast<int>(scene.movables.size())) return out;
   const MovableObject& obj = scene.movables[goal];
   const std::string object = "goal object '" + obj.name + "'";
 
-  if (const std::string hit = goalPoseCollision(world, goal); !hit.empty()) {
+  if (const std::string hit = goalPoseCollision(world, goal, spec.X_WO); !hit.empty()) {
     out.feasible = false;
     out.reason = object + ": its goal pose collides with static geometry: " + hit;
     return out;
@@ -167,18 +165,22 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
   };
 
   std::string per_grasp;
+  bool start_ok = false, goal_ok = false;
   for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g) {
     const bool blocked = clear && g < static_cast<int>(clear->size()) && !(*clear)[g];
     const std::string at_start =
         blocked ? "approach corridor blocked by static geometry (rsc-preprocess's ray test; "
                   "check robot.approach, or --no-approach-prefilter tries it anyway)"
                 : failure(obj.X_WO, obj.grasps[g]);
-    const std::string at_goal = failure(scene.goals.front().X_WO, obj.grasps[g]);
+    const std::string at_goal = failure(spec.X_WO, obj.grasps[g]);
     if (at_start.empty() && at_goal.empty()) {
       out.feasible_grasp = g;
       out.failures.clear();
       return out;
     }
+    // Moved more than once, the object may be grasped anew at a buffer.
+    start_ok = start_ok || at_start.empty();
+    goal_ok = goal_ok || at_goal.empty();
     std::string why;
     if (!at_start.empty()) {
       out.failures.push_back({g, false, at_start});
@@ -190,6 +192,10 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
     }
     per_grasp += "\n  grasp " + std::to_string(g) + ": " + why;
   }
+  if (!options.same_grasp && start_ok && goal_ok) {
+    out.failures.clear();
+    return out;
+  }
   out.feasible = false;
   out.reason = object +
                " has no grasp usable at both its start and its goal pose (a collision-free IK solution"
@@ -198,21 +204,44 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
   return out;
 }
 
+}  // namespace
+
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
+  for (const GoalSpec& goal : world.scene().goals) {
+    Feasibility f = checkOne(world, goal, options, artifacts);
+    if (!f.feasible) return f;
+  }
+  return {};
+}
+
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,
                                  const SceneArtifacts* artifacts) {
   CollisionWorld world(scene, 0.0);
   return checkGoalFeasibility(world, options, artifacts);
 }
 
+FeasibilityOptions feasibilityOptions(const RscOptions& options) {
+  FeasibilityOptions f;
+  f.seed = options.seed;
+  f.approach_prefilter = options.approach_prefilter;
+  // Only the monotone planner holds each goal object by one grasp throughout.
+  f.same_grasp = options.planner == "rsc";
+  return f;
+}
+
 RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
                          bool check_feasibility) {
   CollisionWorld exact(scene, 0.0);
   requireCollisionFreeStart(exact);
+  return planWithChecks(exact, artifacts, options, check_feasibility);
+}
+
+RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+                         bool check_feasibility) {
+  const Scene& scene = exact.scene();
   if (check_feasibility) {
-    FeasibilityOptions f;
-    f.seed = options.seed;
-    f.approach_prefilter = options.approach_prefilter;
-    const Feasibility feasible = checkGoalFeasibility(exact, f, &artifacts);
+    const Feasibility feasible = checkGoalFeasibility(exact, feasibilityOptions(options), &artifacts);
     if (!feasible.feasible) {
       RscResult r;
       r.status = RscStatus::Infeasible;

@@ -485,6 +485,19 @@ Mode modeByName(const std::string& name) {
                    "--no-free-paths-first"};
     return m;
   }
+  // Another planner (rsc-plan --planner NAME; rsc-plan refuses a name it
+  // does not know, and every trial then records that message).
+  const std::string planner = "planner:";
+  if (name.rfind(planner, 0) == 0) {
+    const std::string which = name.substr(planner.size());
+    const bool ok = !which.empty() && std::all_of(which.begin(), which.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
+    });
+    if (!ok) throw std::invalid_argument("bad planner name in mode '" + name + "' (e.g. planner:rsc)");
+    m.description = "fast with rsc-plan --planner " + which;
+    m.plan_args = {"--planner", which};
+    return m;
+  }
   const std::string prefix = "ablate:";
   if (name.rfind(prefix, 0) == 0) {
     const std::string flag = name.substr(prefix.size());
@@ -496,7 +509,8 @@ Mode modeByName(const std::string& name) {
     else m.plan_args = {"--" + flag};
     return m;
   }
-  throw std::invalid_argument("unknown mode '" + name + "' (fast, paper, ablations, all or ablate:FLAG)");
+  throw std::invalid_argument("unknown mode '" + name +
+                              "' (fast, paper, ablations, all, ablate:FLAG or planner:NAME)");
 }
 
 std::vector<Mode> expandModes(const std::vector<std::string>& names) {

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
       "Modes: fast (defaults), paper (paper-faithful: rejection-sampled placements, discrete\n"
       "swept volumes, no approach prefilter, FCL only, no shortcutting, no free paths first),\n"
       "ablate:FLAG (fast with one improvement off), ablations (all of those), all (fast, paper,\n"
-      "ablations).\n"
+      "ablations), planner:NAME (fast with rsc-plan --planner NAME: rsc, rsc-buffers).\n"
       "Exit codes: 0 done, 2 bad input or usage, 1 internal error, a trial that crashed or a\n"
       "solved plan that rsc-validate rejected (the outputs are written all the same)."};
   std::vector<std::string> inputs, mode_names, ablate, plan_args;
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("-j,--jobs", cfg.jobs, "processes at a time (default: the number of cores)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--mode", mode_names, "fast, paper, ablations, all or ablate:FLAG; repeat or separate by commas "
+  app.add_option("--mode", mode_names, "fast, paper, ablations, all, ablate:FLAG or planner:NAME; repeat or separate by commas "
                                        "(default: fast,paper)")
       ->delimiter(',');
   app.add_option("--ablate", ablate,

@@ -32,6 +32,10 @@ struct FeasibilityOptions {
   // start pose rsc-preprocess found blocked is one the search never tries
   // (RscOptions::approach_prefilter), so it counts as failing.
   bool approach_prefilter = true;
+  // One grasp must work at both poses (an object moved once). Off: some
+  // grasp at the start pose and some at the goal pose (an object that may be
+  // put down on the way and grasped anew).
+  bool same_grasp = true;
 };
 
 // Why one grasp fails, at the goal object's start pose or its goal pose.
@@ -52,7 +56,7 @@ struct Feasibility {
   std::vector<GraspFailure> failures;  // one per grasp tried, when infeasible
 };
 
-// Checks scene.goal; builds its own exact collision world. `artifacts`
+// Checks every goal of the scene (the first failing one is reported); builds its own exact collision world. `artifacts`
 // (optional) supplies the approach flags.
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options = {},
                                  const SceneArtifacts* artifacts = nullptr);
@@ -70,5 +74,11 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
 // its message, no search); then planRsc.
 RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
                          bool check_feasibility = true);
+// The same with the caller's exact world (padding 0) of the scene, whose
+// start state the caller has checked already (rsc-plan).
+RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+                         bool check_feasibility = true);
+// The feasibility check that fits options.planner.
+FeasibilityOptions feasibilityOptions(const RscOptions& options);
 
 }  // namespace rsc

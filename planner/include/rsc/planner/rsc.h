@@ -13,6 +13,7 @@
 #include <string>
 
 #include "rsc/planner/plan.h"
+#include "rsc/planner/planner.h"
 
 namespace rsc {
 
@@ -20,6 +21,8 @@ struct Scene;
 struct SceneArtifacts;
 
 struct RscOptions {
+  // The planner (planner.h: "rsc", "rsc-buffers").
+  std::string planner = kDefaultPlanner;
   std::uint64_t seed = 1;
   double time_limit = 30.0;  // seconds, whole search
   // Robot links and held objects are kept this far from obstacles (metres);
@@ -76,19 +79,18 @@ struct RscProgress {
   double time_limit = 0;
 };
 
-enum class RscStatus { Solved, TimeLimit, Infeasible, Cancelled };
-// "solved", "time-limit", "infeasible", "cancelled".
-const char* toString(RscStatus status);
-
-struct RscResult {
-  RscStatus status = RscStatus::Infeasible;
-  Plan plan;            // steps empty unless solved; stats always filled
-  std::string message;  // what was tried, for a failure
-};
+// The names of the first interface, kept for callers written against it.
+using RscStatus = PlanStatus;
+using RscResult = PlanResult;
 
 // Throws InputError when the scene and artefacts disagree (a stale cache that
 // slipped through, a goal pose without IK solutions is not an error but a
 // failure result).
+// Runs options.planner on the scene's own request (PlanRequest::fromScene);
+// throws InputError for an unknown planner name too.
 RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+// The same for another request.
+PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
+                       const PlanRequest& request);
 
 }  // namespace rsc

@@ -28,7 +28,7 @@ struct Mode {
 // rejection-sampler (rsc-preprocess), discrete-swept-volume,
 // no-approach-prefilter, fcl-only, no-simplify (rsc-plan).
 const std::vector<std::string>& ablationFlags();
-// "fast", "paper" or "ablate:FLAG". Throws std::invalid_argument for an unknown name.
+// "fast", "paper", "ablate:FLAG" or "planner:NAME" (rsc-plan --planner NAME). Throws std::invalid_argument for an unknown name.
 Mode modeByName(const std::string& name);
 // Expands a --mode list: "fast", "paper", "ablations" (every ablate:FLAG),
 // "all" (fast, paper, ablations); duplicates removed, order kept. When an

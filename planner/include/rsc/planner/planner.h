@@ -1,0 +1,69 @@
+#pragma once
+// The planner interface, in the style of OMPL's base::Planner: a request
+// (where the robot starts, what must end where), a workspace holding one
+// run's state (search.h), and one result type whose status every planner
+// shares. makePlanner gives the planners by name (rsc-plan --planner,
+// rsc-bench modes, the Python module).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/geometry/pose.h"
+#include "rsc/planner/plan.h"
+
+namespace rsc {
+
+struct Scene;
+class Workspace;
+
+struct PlanGoal {
+  int object = -1;  // index into Scene::movables
+  Pose X_WO = Pose::Identity();
+};
+
+// What to plan: separate from the world (the scene and its artefacts), so
+// that a caller can ask for other goals without reloading or preprocessing.
+struct PlanRequest {
+  Eigen::VectorXd start;        // robot configuration, one value per planning joint
+  std::vector<PlanGoal> goals;  // each object at most once
+  // scene.yaml's request: robot.start and goal/goals.
+  static PlanRequest fromScene(const Scene& scene);
+};
+
+enum class PlanStatus { Solved, TimeLimit, Infeasible, Cancelled };
+// "solved", "time-limit", "infeasible", "cancelled".
+const char* toString(PlanStatus status);
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::Infeasible;
+  Plan plan;            // steps empty unless solved; stats always filled
+  std::string message;  // why, for a failure: what was tried, or what proves it impossible
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  // One line for --help.
+  virtual std::string description() const = 0;
+  // Plans the request from the workspace's world state (normally the
+  // scene's initial poses) within the workspace's deadline and options.
+  // Deterministic for the options' seed. Throws InputError for a request
+  // that does not fit the scene (a goal object index out of range, a start
+  // of the wrong size).
+  virtual PlanResult solve(const PlanRequest& request, Workspace& ws) = 0;
+};
+
+// "rsc": the paper's monotone RSC, several goals in turn, each object moved
+// at most once; it proves some problems impossible (a cycle of goal objects
+// each standing in another's goal pose) and says so.
+// "rsc-buffers" (the default): "rsc" first, then objects may be parked at
+// intermediate placements (buffers) and moved again.
+inline constexpr const char* kDefaultPlanner = "rsc-buffers";
+const std::vector<std::string>& plannerNames();
+// nullptr for an unknown name.
+std::unique_ptr<Planner> makePlanner(const std::string& name);
+
+}  // namespace rsc

@@ -1,0 +1,306 @@
+#pragma once
+// The parts RSC (paper Fig. 4) is built from, taken apart so that a second
+// planner can use them without copying the search:
+//
+//   SearchContext  what never changes during a run: scene, artefacts,
+//                  options, joint limits and lever-arm weights (const, may
+//                  be shared by runs on several threads);
+//   WorldState     where the objects and the robot are between two steps of
+//                  a plan (objects moved so far, the last release);
+//   Workspace      one run's mutable state: collision world (at the world
+//                  state's poses), C_V, the seeded generator, statistics,
+//                  deadline and memo tables;
+//   Primitives     the operations of one RSC node on a workspace: plan a
+//                  grasp, find placements, plan the transfer (Manipulate) and
+//                  the transit (Navigate), identify blocking objects.
+//
+// The recursion over orderings lives in rsc.cpp (planner "rsc" and
+// "rsc-buffers", planner.h).
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/geometry/allowed_collisions.h"
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/pose.h"
+#include "rsc/planner/ik.h"
+#include "rsc/planner/motion_planner.h"
+#include "rsc/planner/plan.h"
+#include "rsc/planner/rsc.h"
+#include "rsc/planner/swept_volume.h"
+
+namespace rsc {
+
+struct Scene;
+struct SceneArtifacts;
+class RobotModel;
+
+using Config = Eigen::VectorXd;
+
+class SearchContext {
+ public:
+  // Throws InputError when the artefacts do not match the scene (object or
+  // link count).
+  SearchContext(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+
+  const Scene& scene;
+  const SceneArtifacts& artifacts;
+  const RscOptions options;
+  const RobotModel& robot;
+  // Joint limits, an unbounded joint's taken as [-pi, pi] widened to the start.
+  Config lower, upper;
+  // Per-joint bounds on how far any robot point (weights) or any point of a
+  // held object in any grasp (held_weights) moves per unit of that joint:
+  // the weighted L1 metric bounds displacement.
+  Config weights, held_weights;
+  std::vector<int> gripper;  // robot.gripper_links
+  // The held object is checked raised by this much (padding + kLiftMargin):
+  // clear of everything by the padding sideways and above, and by nothing
+  // below, so that it may leave (and reach) a support it rests on.
+  double held_lift = 0.0;
+  static constexpr double kLiftMargin = 5e-4;
+  // How deep an object may rest in its support at lift-off and set-down.
+  static constexpr float kRestingDepth = 0.002f;
+  // The end effector may stray this far (metres) from a straight line.
+  static constexpr double kLineTolerance = 1e-3;
+  // Waypoints of a straight line at most this far apart before the
+  // interpolation check subdivides (metres).
+  static constexpr double kLineStep = 0.03;
+  // How far (weighted joint distance) from the run's start configuration a
+  // start inside the padding is relaxed.
+  static constexpr double kStartRelaxRadius = 0.03;
+  // Height of the straight lift off a support (and of the set-down).
+  double liftHeight() const { return options.padding + kLiftMargin + 0.004; }
+};
+
+// Where things are between two steps of a plan.
+struct WorldState {
+  std::vector<Pose> X_WO;  // per movable, world frame
+  std::vector<int> moves;  // per movable: Manipulate steps so far
+  Config q;                // the robot
+  // The object the gripper has just released at q (its straight retreat has
+  // not been made yet), -1 when none.
+  int released = -1;
+  int released_grasp = -1;
+
+  // The scene's start: every object at its initial pose, the robot at
+  // robot.start (or `start` when given).
+  static WorldState initial(const Scene& scene, const Config* start = nullptr);
+  bool unmoved(int object) const { return moves[static_cast<std::size_t>(object)] == 0; }
+};
+
+// Failure counts of a run, for the message of a failed search.
+struct SearchCounters {
+  int grasp_fail = 0, place_fail = 0, manip_fail = 0, nav_fail = 0, stack_fail = 0;
+  int node_limit = 0, fixed_blocker = 0;
+  // Per step ("grasp", "placement", "manipulate", "navigate", ...), failures
+  // per object.
+  std::map<std::string, std::map<int, int>> by_object;
+  void fail(int& counter, const char* step, int object) {
+    ++counter;
+    ++by_object[step][object];
+  }
+};
+
+class Workspace {
+ public:
+  explicit Workspace(const SearchContext& context);
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+
+  const SearchContext& context() const { return ctx_; }
+  // The world state; setState moves the collision world's objects there.
+  const WorldState& state() const { return state_; }
+  void setState(WorldState state);
+
+  // The deadline from now (limits beyond kMaxDuration are kMaxDuration, NaN
+  // or negative none at all), and whether it has passed or the caller's
+  // cancel hook said stop (remembered: once cancelled, always).
+  void startClock(double time_limit);
+  // The deadline moved to this many seconds after startClock (same bounds).
+  void setDeadline(double seconds_after_start);
+  bool timeUp() const;
+  bool cancelled() const { return cancelled_; }
+  double elapsed() const;
+  double remaining() const;
+
+  CollisionWorld world;  // padded, objects at state().X_WO
+  std::unique_ptr<IkSolver> ik;
+  DlsIkSolver retraction;
+  std::mt19937_64 rng;
+  SweepBuilder sweeper;
+  SweptVolumeSet cv;             // C_V
+  std::vector<int> query_mesh;   // per movable: its hull in cv
+  // What may touch what now: the scene's entries, changed while a carry or a
+  // grasp approach is checked.
+  AllowedCollisions acm;
+  PlanStats stats;
+  SearchCounters counters;
+  std::vector<std::string> blockers_seen;
+  // Per object, per placement candidate: how often it took part in a failure
+  // (least used first next time).
+  std::vector<std::vector<int>> penalty;
+  // PlanGrasp failures of this sampling round, as (object, obstacles): more
+  // obstacles only shrink the free space.
+  std::vector<std::pair<int, std::vector<int>>> grasp_failures;
+  int nodes_this_round = 0;
+
+  // Scratch (keeps its vectors' capacity across checks).
+  std::vector<Pose> X_WL;
+  RobotQuery query;
+  // Exact world (padding 0) for a start inside the padding, made when needed.
+  std::unique_ptr<CollisionWorld> exact_world;
+
+ private:
+  const SearchContext& ctx_;
+  WorldState state_;
+  std::chrono::steady_clock::time_point t0_, deadline_;
+  mutable bool cancelled_ = false;
+};
+
+// A grasp of an object where it stands, reached from the world state's robot
+// configuration: the candidate Navigate that precedes its Manipulate.
+struct GraspPlan {
+  Config q;       // at the grasp
+  int grasp = -1;
+  // From the workspace's robot configuration (its retreat first, when it
+  // has just released an object): the RRT path to the pre-grasp, then the
+  // straight approach from approach_from on.
+  std::vector<Config> path;
+  int retreat_to = -1;
+  int approach_from = 0;
+  std::vector<Config> approach;  // pre-grasp -> q
+};
+
+struct PlacementGoal {
+  Config q;  // at the grasp, object placed
+  Pose X_WO;
+  int candidate = -1;           // index into the object's placements, -1 for a given pose
+  std::vector<Config> retreat;  // q -> post-release (with_retreat only)
+};
+
+struct PlacementRequest {
+  // Movables at their current poses that the placement must avoid and the
+  // retreat must be valid among (O_FUT and what never moves).
+  std::vector<int> obstacles;
+  // Also avoid every other movable where it stands (a free placement must
+  // not need another object moved).
+  bool avoid_all = true;
+  // The straight retreat from the release must be valid (a Navigate follows).
+  bool with_retreat = false;
+  // Poses to try first (a goal pose); with free = false the only ones.
+  std::vector<Pose> poses;
+  bool free = true;
+};
+
+struct TransferPlan {  // Manipulate
+  std::vector<Config> path;
+  int placement = -1;  // index into the placements given
+};
+
+class Primitives {
+ public:
+  explicit Primitives(Workspace& ws);
+
+  // PlanGrasp: the object `object` grasped where it stands, from the world
+  // state's configuration, with `obstacles` (movables at their current poses)
+  // in the way; tried first around every movable (free path) when
+  // prefer_free_paths. nullopt when no grasp has a valid IK goal and straight
+  // approach, or no path was found within the bounded effort.
+  std::optional<GraspPlan> planGrasp(int object, const std::vector<int>& obstacles);
+
+  // FindPlacements: poses where `object`, held by `grasp`, can be put down,
+  // each with an IK solution near r_t: kept the padding away from C_V and
+  // from the request's obstacles, the approach prefilter and penalties
+  // ordering the candidates.
+  std::vector<PlacementGoal> findPlacements(int object, int grasp, const Config& r_t,
+                                            const PlacementRequest& request);
+
+  // PlanManipulation: from the grasp at r_t to one of the placements, carrying
+  // the object (lifted straight off its support and set down straight when
+  // the arm can; slid on a planar arm; on its constraint when it has one),
+  // among `obstacles`.
+  std::optional<TransferPlan> planTransfer(int object, int grasp, const Config& r_t,
+                                           const std::vector<PlacementGoal>& placements,
+                                           const std::vector<int>& obstacles);
+
+  // PlanNavigation: an RRT path from `from` to `to` with nothing held among
+  // `obstacles`, tried around every movable first (prefer_free_paths).
+  std::optional<std::vector<Config>> planTransit(const Config& from, const Config& to,
+                                                 const std::vector<int>& obstacles);
+
+  // IdentifyBlocking: the movables (not in `exclude`) that the path collides
+  // with where they stand (exact geometry; the held object too when held >= 0,
+  // carried at X_EO), in the order first met.
+  std::vector<int> identifyBlockers(const std::vector<Config>& path, int held, const Pose& X_EO,
+                                    const std::vector<int>& exclude);
+
+  // The straight retreat after releasing `object` held by `grasp` at q (the
+  // approach backwards), valid among `obstacles`; empty when IK along it
+  // fails or it collides.
+  std::vector<Config> retreatFrom(int object, int grasp, const Config& q,
+                                  const std::vector<int>& obstacles);
+
+  // C_V gets the swept volumes of a Manipulate (carrying `object` by `grasp`)
+  // and, when not empty, of the Navigate after it.
+  void addSweptVolumes(int object, int grasp, const std::vector<Config>& manipulate,
+                       const std::vector<Config>& navigate);
+
+  // The movable sets a path is planned against, in turn until one plan
+  // succeeds: with prefer_free_paths first every movable but `except` where it
+  // stands (with a tenth of the RRT effort), then `obstacles` alone.
+  struct Obstacles {
+    std::vector<int> movables;
+    bool free = false;
+    int max_iterations = 0;  // 0: the default effort
+  };
+  std::vector<Obstacles> obstacleSets(const std::vector<int>& obstacles, int except) const;
+
+  // Validity of a robot state with nothing held, among statics, itself and
+  // `obstacles` at their current poses (padded; what acm allows aside).
+  bool navValid(const Config& q, const std::vector<int>& obstacles);
+
+  // Waypoints so close that no robot (or held-object) point moves more than
+  // check_step between consecutive ones.
+  std::vector<Config> densify(const std::vector<Config>& path, bool held) const;
+
+ private:
+  RobotQuery& freshQuery(const std::vector<int>& obstacles);
+  bool manipValid(const Config& q, int held, const Pose& X_EO, const std::vector<int>& obstacles,
+                  bool dragged = true);
+  Pose liftedGrasp(const Pose& X_WE, const Pose& X_EO) const;
+  bool startRelaxedValid(const Config& q, const std::vector<int>& obstacles);
+  std::vector<Config> straightApproach(const Config& q_g, const Pose& X_WG) const;
+  std::vector<Config> straightLine(const Config& q0, const Pose& X0, const Eigen::Vector3d& dir_W,
+                                   double length) const;
+  std::vector<Config> verticalLift(const Config& q) const;
+  bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
+                 const std::vector<int>& obstacles);
+  bool graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
+                      int object);
+  bool approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles, int object,
+                     bool pre_grasp_first);
+  bool graspKnownToFail(int object, const std::vector<int>& obstacles) const;
+  void graspFailed(int object, const std::vector<int>& obstacles);
+  MotionResult plan(const Config& start, const std::vector<Config>& goals,
+                    const std::function<bool(const Config&)>& valid, bool held, double& t_acc,
+                    std::function<bool(Eigen::VectorXd&)> project = {}, int max_iterations = 0);
+  std::function<bool(Eigen::VectorXd&)> constraintRetraction(int object, const Pose& X_EO) const;
+
+  Workspace& ws_;
+  const SearchContext& ctx_;
+  const Scene& scene_;
+  const RscOptions& opt_;
+  const RobotModel& robot_;
+};
+
+}  // namespace rsc
