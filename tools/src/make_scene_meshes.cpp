@@ -1,5 +1,6 @@
-// rsc-make-scene-meshes: writes the meshes of the shipped scenes and, for the
-// 3D scenes (tools, workshop, panda_table), their scene.yaml too. The shipped scenes use
+// rsc-make-scene-meshes: writes the meshes of the shipped scenes and, for all
+// but planar_cubicle (tools, workshop, panda_table, planar_swap,
+// panda_rearrange), their scene.yaml too. The shipped scenes use
 // only geometry that this tool generates, so they can be rebuilt (and changed)
 // from code: `rsc-make-scene-meshes scenes [--scene NAME]`.
 //
@@ -367,6 +368,11 @@ struct MovableItem {
   std::string comment;
 };
 
+struct GoalItem {
+  std::string object;
+  Pose X_WO;
+};
+
 struct SceneSpec {
   std::string name;
   std::vector<std::string> header;  // comment lines (without '# ')
@@ -375,6 +381,9 @@ struct SceneSpec {
   std::vector<MovableItem> movables;
   std::string goal_object;
   Pose goal;
+  // Several goals, written as `goals:`; when empty, goal_object and goal are
+  // written as `goal:`.
+  std::vector<GoalItem> goals;
   // The robot section (with "robot:"); empty: the mobile PUMA.
   std::string robot_yaml;
   // Top-level keys written after the robot section (allowed_contacts, ...).
@@ -452,9 +461,17 @@ void writeScene(const fs::path& dir, const SceneSpec& spec) {
       y << "      upper: " << listYaml(m.motion->upper, 4) << "\n";
     }
   }
-  y << "goal:\n";
-  y << "  object: " << spec.goal_object << "\n";
-  y << "  pose: " << poseYaml(spec.X_WL * spec.goal) << "\n";
+  if (spec.goals.empty()) {
+    y << "goal:\n";
+    y << "  object: " << spec.goal_object << "\n";
+    y << "  pose: " << poseYaml(spec.X_WL * spec.goal) << "\n";
+  } else {
+    y << "goals:\n";
+    for (const GoalItem& g : spec.goals) {
+      y << "  - object: " << g.object << "\n";
+      y << "    pose: " << poseYaml(spec.X_WL * g.X_WO) << "\n";
+    }
+  }
   fs::create_directories(dir);
   const fs::path file = dir / "scene.yaml";
   std::ofstream out(file);
@@ -994,6 +1011,49 @@ void workshopScene(const fs::path& scene_dir) {
 // --rest-gap says otherwise.
 double g_panda_table_gap = 0.0;
 
+// The open Panda standing on a table top at height `top` (scenes/panda_table,
+// scenes/panda_rearrange), panda.srdf's "ready" pose.
+std::string pandaRobotYaml(double top) {
+  return "robot:\n"
+         "  urdf: ../common/panda_description/urdf/panda.urdf\n"
+         "  srdf: ../common/panda_description/config/panda.srdf\n"
+         "  gripper_state: open\n"
+         "  # panda_link0 rests on the table top.\n"
+         "  base_pose: {xyz: [0, 0, " + num(top) + "], rpy: [0, 0, 0]}\n"
+         "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
+         "  end_effector: panda_hand\n"
+         "  # Grasps are given for a tool z-axis approach with the jaws along x.\n"
+         "  tool_frame: {xyz: [0, 0, 0.1034], rpy: [0, 0, 1.5707963267948966]}\n"
+         "  gripper_links: [panda_hand, panda_leftfinger, panda_rightfinger, rsc_tool_frame]\n"
+         "  approach: {axis: [0, 0, 1], length: 0.06, width: 0.03, height: 0.03}\n";
+}
+
+// The Panda's table, 1.3 x 1.1 m, its top at `top`; placed with its centre
+// 0.4 m in front of the robot.
+TriangleMesh pandaTable(double top) {
+  shapes::BenchParams table;
+  table.length = 1.3;
+  table.width = 1.1;
+  table.height = top;
+  return shapes::workbench(table);
+}
+
+
+// Top-down grasps of the open Panda hand (3.5 cm a finger, panda.srdf's
+// "open") of an object resting `gap` above its support, the jaws' direction
+// every `yaw_step`.
+std::vector<Pose> pandaTopGrasps(const std::string& name, const TriangleMesh& m, double yaw_step,
+                                 double gap) {
+  const shapes::JawGripper hand = shapes::pandaGripper(0.035);
+  shapes::TopGraspParams p;
+  p.support_z = -gap;
+  p.yaw_step = yaw_step;
+  std::vector<Pose> g = shapes::topDownGrasps(m, hand, p);
+  std::printf("  %s: %zu top-down grasps\n", name.c_str(), g.size());
+  if (g.empty()) throw InputError("rsc-make-scene-meshes", "no top-down grasp of '" + name + "'");
+  return g;
+}
+
 void pandaTableScene(const fs::path& scene_dir) {
   MeshSet meshes(scene_dir);
   SceneSpec spec;
@@ -1010,25 +1070,8 @@ void pandaTableScene(const fs::path& scene_dir) {
   // panda.srdf's "ready".
   spec.start = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
   const double top = 0.75, gap = g_panda_table_gap;
-  spec.robot_yaml =
-      "robot:\n"
-      "  urdf: ../common/panda_description/urdf/panda.urdf\n"
-      "  srdf: ../common/panda_description/config/panda.srdf\n"
-      "  gripper_state: open\n"
-      "  # panda_link0 rests on the table top.\n"
-      "  base_pose: {xyz: [0, 0, " + num(top) + "], rpy: [0, 0, 0]}\n"
-      "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
-      "  end_effector: panda_hand\n"
-      "  # Grasps are given for a tool z-axis approach with the jaws along x.\n"
-      "  tool_frame: {xyz: [0, 0, 0.1034], rpy: [0, 0, 1.5707963267948966]}\n"
-      "  gripper_links: [panda_hand, panda_leftfinger, panda_rightfinger, rsc_tool_frame]\n"
-      "  approach: {axis: [0, 0, 1], length: 0.06, width: 0.03, height: 0.03}\n";
-
-  shapes::BenchParams table;
-  table.length = 1.3;
-  table.width = 1.1;
-  table.height = top;
-  spec.statics.push_back({"table", meshes.add("table.stl", shapes::workbench(table)), pose({0.4, 0.0, 0.0})});
+  spec.robot_yaml = pandaRobotYaml(top);
+  spec.statics.push_back({"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
 
   const double can_r = 0.029, can_h = 0.12, box_w = 0.05, box_h = 0.16, gap_side = 0.015;
   const double x_can = 0.55;
@@ -1039,18 +1082,10 @@ void pandaTableScene(const fs::path& scene_dir) {
                           meshes.add("backstop.stl", boxFromCorners({0.0, -0.3, 0.0}, {0.02, 0.3, 0.14})),
                           pose({x_stop, 0.0, top})});
 
-  const shapes::JawGripper hand = shapes::pandaGripper(0.035);
-  shapes::TopGraspParams gp;
-  gp.support_z = -gap;
   // Boxes every 90 deg (at 45 deg only a corner fits between the jaws), the
   // can every 45.
   auto grasps = [&](const std::string& name, const TriangleMesh& m, double yaw_step) {
-    shapes::TopGraspParams p = gp;
-    p.yaw_step = yaw_step;
-    std::vector<Pose> g = shapes::topDownGrasps(m, hand, p);
-    std::printf("  %s: %zu top-down grasps\n", name.c_str(), g.size());
-    if (g.empty()) throw InputError("rsc-make-scene-meshes", "no top-down grasp of '" + name + "'");
-    return g;
+    return pandaTopGrasps(name, m, yaw_step, gap);
   };
   const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
   const TriangleMesh box = boxFromCorners({-0.5 * box_w, -0.5 * box_w, 0.0}, {0.5 * box_w, 0.5 * box_w, box_h});
@@ -1062,6 +1097,118 @@ void pandaTableScene(const fs::path& scene_dir) {
   spec.movables.push_back({"can", can_mesh, pose({x_can, 0.0, top + gap}), grasps("can", can, 0.25 * M_PI), std::nullopt, ""});
   spec.goal_object = "can";
   spec.goal = pose({0.35, -0.35, top + gap});
+  writeScene(scene_dir, spec);
+}
+
+
+// ---------------------------------------------------------------------------
+// Non-monotone scenes (issue #15): goals that form a cycle, so that whichever
+// object moves first finds its goal taken and every plan moves some object
+// twice, parking it at an intermediate placement (a buffer) first.
+
+// Two boxes trade places in a cubicle (scenes/planar_swap). The planar arm of
+// planar_cubicle; a cubicle open towards the robot (-x) just wide and deep
+// enough for two 10 cm boxes side by side (2 cm from its walls, 4 cm apart),
+// so it has no room for a third: the buffer is the free table outside. Only
+// the grasp from the open side reaches a box in the cubicle. Boxes rest
+// exactly on the table (zero gap): the arm's plane z = 0.05 is their centres'.
+void planarSwapScene(const fs::path& scene_dir) {
+  MeshSet meshes(scene_dir);
+  SceneSpec spec;
+  spec.name = "planar_swap";
+  spec.header = {
+      "Two boxes in a cubicle open towards the planar arm must trade places:",
+      "box_a goes to box_b's place and box_b to box_a's. Each stands on the",
+      "other's goal, so no plan moves each box once (monotone RSC fails), and",
+      "the cubicle holds only the two: one box is parked on the free table",
+      "outside and moved again (box_a out, box_b in its place, box_a in box_b's).",
+      "Boxes rest exactly on the table; the arm moves in their plane (z = 0.05).",
+      "GENERATED by tools/src/make_scene_meshes.cpp, meshes included;",
+      "do not edit: change the generator and run",
+      "  rsc-make-scene-meshes scenes --scene planar_swap",
+  };
+  spec.start = {-1.2, 0.5, 0.5};
+  spec.robot_yaml =
+      "robot:\n"
+      "  urdf: ../planar_cubicle/robot/planar3.urdf\n"
+      "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n"
+      "  start: [-1.2, 0.5, 0.5]\n"
+      "  end_effector: tool\n"
+      "  gripper_links: [link3, tool]\n"
+      "  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}\n";
+
+  // Table slab as planar_cubicle's: top at z = 0.
+  spec.statics.push_back(
+      {"table", meshes.add("table.stl", boxFromCorners({-1.0, -1.2, -0.05}, {1.4, 1.2, 0.0})),
+       Pose::Identity()});
+  const double box = 0.1, x_box = 0.9, y_box = 0.07, wall = 0.05, clear = 0.02, height = 0.15;
+  const double x_back = x_box + 0.5 * box + clear, y_in = y_box + 0.5 * box + clear;
+  // Its side walls start 9 cm in front of the boxes: too short a space for a
+  // third box in front of them.
+  const double x_open = x_box - 0.5 * box - 0.09;
+  TriangleMesh cubicle;
+  cubicle.append(boxFromCorners({x_back, -y_in - wall, 0.0}, {x_back + wall, y_in + wall, height}));
+  cubicle.append(boxFromCorners({x_open, y_in, 0.0}, {x_back, y_in + wall, height}));
+  cubicle.append(boxFromCorners({x_open, -y_in - wall, 0.0}, {x_back, -y_in, height}));
+  spec.statics.push_back({"cubicle", meshes.add("cubicle.stl", cubicle), Pose::Identity()});
+
+  // From each side, the tool (its x-axis the approach) 1 cm off the face, in
+  // the box's mid-plane.
+  std::vector<Pose> grasps;
+  for (int k = 0; k < 4; ++k) {
+    const double yaw = 0.5 * M_PI * k;
+    grasps.push_back(pose({-0.06 * std::cos(yaw), -0.06 * std::sin(yaw), 0.0}, yaw));
+  }
+  const std::string mesh = meshes.add("box.stl", makeBox({box, box, box}));
+  const Pose place_a = pose({x_box, y_box, 0.5 * box}), place_b = pose({x_box, -y_box, 0.5 * box});
+  spec.movables.push_back({"box_a", mesh, place_a, grasps, std::nullopt, "left, +y"});
+  spec.movables.push_back({"box_b", mesh, place_b, grasps, std::nullopt, "right, -y"});
+  spec.goals = {{"box_a", place_b}, {"box_b", place_a}};
+  writeScene(scene_dir, spec);
+}
+
+// Three objects trade places on the Panda's table (scenes/panda_rearrange): a
+// can, a tall box and a low block stand in a row across the table 18 cm
+// apart, each on the next one's goal (can -> the box's spot, box -> the
+// block's, block -> the can's: a 3-cycle). The first object moved must be
+// parked on the free table (in front of the row or beside it) and moved again.
+// Grasps top-down with the hand open, as in panda_table; objects rest exactly
+// on the table (zero gap).
+void pandaRearrangeScene(const fs::path& scene_dir) {
+  MeshSet meshes(scene_dir);
+  SceneSpec spec;
+  spec.name = "panda_rearrange";
+  spec.header = {
+      "The Panda must rotate three objects standing in a row across the table:",
+      "the can goes to the box's spot, the box to the block's and the block to",
+      "the can's. Each stands on another's goal, so whichever moves first must",
+      "be parked on the free table (in front of the row or beside it) and moved",
+      "again: no plan moves each object once.",
+      "GENERATED by tools/src/make_scene_meshes.cpp, meshes and grasps included;",
+      "do not edit: change the generator and run",
+      "  rsc-make-scene-meshes scenes --scene panda_rearrange",
+  };
+  spec.start = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+  const double top = 0.75;
+  spec.robot_yaml = pandaRobotYaml(top);
+  spec.statics.push_back({"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
+
+  const double can_r = 0.029, can_h = 0.12, x_row = 0.5, y_spot = 0.18;
+  const Vector3d box_size(0.05, 0.05, 0.16), block_size(0.08, 0.045, 0.09);
+  const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
+  const TriangleMesh box = boxMesh(box_size), block = boxMesh(block_size);
+  // The can's spot (left), the box's (middle, turned) and the block's (right).
+  const Pose spot_can = pose({x_row, y_spot, top}), spot_box = pose({x_row, 0.0, top}, 0.3),
+             spot_block = pose({x_row, -y_spot, top});
+  // The can every 45 deg, the boxes every 90 (the block only across its
+  // narrow side: the other is wider than the open hand).
+  spec.movables.push_back({"can", meshes.add("can.stl", can), spot_can,
+                           pandaTopGrasps("can", can, 0.25 * M_PI, 0.0), std::nullopt, ""});
+  spec.movables.push_back({"box", meshes.add("box.stl", box), spot_box,
+                           pandaTopGrasps("box", box, 0.5 * M_PI, 0.0), std::nullopt, ""});
+  spec.movables.push_back({"block", meshes.add("block.stl", block), spot_block,
+                           pandaTopGrasps("block", block, 0.5 * M_PI, 0.0), std::nullopt, ""});
+  spec.goals = {{"can", spot_box}, {"box", spot_block}, {"block", spot_can}};
   writeScene(scene_dir, spec);
 }
 
@@ -1084,6 +1231,8 @@ int main(int argc, char** argv) {
       {"tools", rsc::toolsScene},
       {"workshop", rsc::workshopScene},
       {"panda_table", rsc::pandaTableScene},
+      {"planar_swap", rsc::planarSwapScene},
+      {"panda_rearrange", rsc::pandaRearrangeScene},
   };
   if (!only.empty() && !generators.count(only)) {
     std::fprintf(stderr, "rsc-make-scene-meshes: unknown scene '%s'\n", only.c_str());
