@@ -1108,7 +1108,7 @@ void pandaTableScene(const fs::path& scene_dir) {
 
 // Two boxes trade places in a cubicle (scenes/planar_swap). The planar arm of
 // planar_cubicle; a cubicle open towards the robot (-x) just wide and deep
-// enough for two 10 cm boxes side by side (2 cm from its walls, 4 cm apart),
+// enough for two 10 cm boxes side by side (3 cm from its walls, 6 cm apart),
 // so it has no room for a third: the buffer is the free table outside. Only
 // the grasp from the open side reaches a box in the cubicle. Boxes rest
 // exactly on the table (zero gap): the arm's plane z = 0.05 is their centres'.
@@ -1141,11 +1141,11 @@ void planarSwapScene(const fs::path& scene_dir) {
   spec.statics.push_back(
       {"table", meshes.add("table.stl", boxFromCorners({-1.0, -1.2, -0.05}, {1.4, 1.2, 0.0})),
        Pose::Identity()});
-  const double box = 0.1, x_box = 0.9, y_box = 0.07, wall = 0.05, clear = 0.02, height = 0.15;
+  const double box = 0.1, x_box = 0.9, y_box = 0.08, wall = 0.05, clear = 0.03, height = 0.15;
   const double x_back = x_box + 0.5 * box + clear, y_in = y_box + 0.5 * box + clear;
-  // Its side walls start 9 cm in front of the boxes: too short a space for a
-  // third box in front of them.
-  const double x_open = x_box - 0.5 * box - 0.09;
+  // Its side walls reach 3 cm in front of the boxes: the slots are short
+  // corridors (a box is carried into one beside the other box).
+  const double x_open = x_box - 0.5 * box - 0.03;
   TriangleMesh cubicle;
   cubicle.append(boxFromCorners({x_back, -y_in - wall, 0.0}, {x_back + wall, y_in + wall, height}));
   cubicle.append(boxFromCorners({x_open, y_in, 0.0}, {x_back, y_in + wall, height}));
