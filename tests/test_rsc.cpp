@@ -9,6 +9,7 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/geometry/allowed_collisions.h"
+#include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
@@ -249,6 +250,120 @@ TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
   EXPECT_LT(r.plan.stats.t_total, 3.0);  // the limit is honoured (slack for sanitizer builds)
   EXPECT_NE(r.message.find("time limit 0.1 s reached"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("most failures at "), std::string::npos) << r.message;
+}
+
+
+// --- several goals, objects moved twice, the planners ------------------------
+
+RscResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,
+                    double time_limit = 20.0) {
+  RscOptions opt;
+  opt.planner = planner;
+  opt.seed = seed;
+  opt.time_limit = time_limit;
+  return planRsc(p.scene, p.artifacts, opt);
+}
+
+// Each goal object ends at its goal pose (the last Manipulate of it).
+void expectGoalsReached(const Problem& p, const Plan& plan, std::uint64_t seed) {
+  for (const GoalSpec& g : p.scene.goals) {
+    const PlanStep* last = nullptr;
+    for (const PlanStep& s : plan.steps)
+      if (s.op == PlanStep::Op::Manipulate && s.object == g.object) last = &s;
+    ASSERT_NE(last, nullptr) << "seed " << seed << ": '" << g.object << "' never moved";
+    EXPECT_LT((last->final_pose.translation() - g.X_WO.translation()).norm(), 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(Planners, MonotoneRscProvesTheSwapImpossibleNamingTheCycle) {
+  // Each box stands on the other's goal: moved once, each must go before
+  // the other. Known before any search.
+  const Problem p = load("swap");
+  const RscResult r = solveWith(p, "rsc", 1);
+  EXPECT_EQ(r.status, PlanStatus::Infeasible) << r.message;
+  EXPECT_EQ(r.plan.stats.rounds, 0);
+  EXPECT_EQ(r.plan.stats.rrt_calls, 0);
+  EXPECT_NE(r.message.find("monotone planning (every object moved at most once) cannot solve it"),
+            std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(cycle 'box_a' -> 'box_b' -> 'box_a')"), std::string::npos) << r.message;
+}
+
+TEST(Planners, DefaultPlannerSolvesTheSwapMovingABoxTwice) {
+  const Problem p = load("swap");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RscResult r = solveWith(p, kDefaultPlanner, seed);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
+    const auto& moved = r.plan.objects_moved;
+    const auto twice = [&](const char* name) { return std::count(moved.begin(), moved.end(), name) >= 2; };
+    EXPECT_TRUE(twice("box_a") || twice("box_b")) << "seed " << seed;
+    expectGoalsReached(p, r.plan, seed);
+    expectValid(p, r.plan, seed);
+    // Between the two sub-plans the robot retreats straight from the box
+    // it has just put down.
+    bool retreat_then_approach = false;
+    for (const PlanStep& s : r.plan.steps)
+      retreat_then_approach = retreat_then_approach || (s.op == PlanStep::Op::Navigate && s.retreat_to > 0 &&
+                                                        s.approach_from > s.retreat_to);
+    EXPECT_TRUE(retreat_then_approach) << "seed " << seed;
+  }
+  // Deterministic for a seed.
+  EXPECT_EQ(planToJson(solveWith(p, kDefaultPlanner, 5).plan, {true}),
+            planToJson(solveWith(p, kDefaultPlanner, 5).plan, {true}));
+}
+
+TEST(Planners, OneGoalSceneGivesTheSamePlanWithEitherPlanner) {
+  // A buffer cannot help one goal: rsc-buffers is monotone RSC there.
+  const Problem p = load("direct");
+  EXPECT_EQ(planToJson(solveWith(p, "rsc", 4).plan, {true}),
+            planToJson(solveWith(p, "rsc-buffers", 4).plan, {true}));
+}
+
+TEST(Planners, RequestOtherThanTheScenesIsPlanned) {
+  // Only box_a's goal: box_b stands there, is not a goal, and is moved
+  // out of the way once (monotone).
+  const Problem p = load("swap");
+  RscOptions opt;
+  opt.planner = "rsc";
+  opt.seed = 2;
+  PlanRequest request = PlanRequest::fromScene(p.scene);
+  ASSERT_EQ(request.goals.size(), 2u);
+  request.goals.pop_back();
+  const PlanResult r = planRequest(p.scene, p.artifacts, opt, request);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+  EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"box_b", "box_a"}));
+  EXPECT_LT((r.plan.steps.back().final_pose.translation() - request.goals[0].X_WO.translation()).norm(), 1e-9);
+  // Goals met by the start need nothing.
+  PlanRequest met;
+  met.start = p.scene.robot.start;
+  met.goals = {{p.scene.movableIndex("box_b"), p.scene.movables[p.scene.movableIndex("box_b")].X_WO}};
+  const PlanResult none = planRequest(p.scene, p.artifacts, opt, met);
+  EXPECT_EQ(none.status, PlanStatus::Solved) << none.message;
+  EXPECT_TRUE(none.plan.steps.empty());
+  // A request that does not fit the scene is an input error.
+  PlanRequest bad = met;
+  bad.goals.push_back(bad.goals.front());
+  EXPECT_THROW(planRequest(p.scene, p.artifacts, opt, bad), InputError);
+  bad.goals = {{7, Pose::Identity()}};
+  EXPECT_THROW(planRequest(p.scene, p.artifacts, opt, bad), InputError);
+}
+
+TEST(Planners, KnownByNameAndAnUnknownNameIsAnInputError) {
+  for (const std::string& name : plannerNames()) {
+    const auto planner = makePlanner(name);
+    ASSERT_NE(planner, nullptr) << name;
+    EXPECT_EQ(planner->name(), name);
+    EXPECT_FALSE(planner->description().empty());
+  }
+  EXPECT_NE(std::find(plannerNames().begin(), plannerNames().end(), kDefaultPlanner), plannerNames().end());
+  EXPECT_EQ(makePlanner("nope"), nullptr);
+  const Problem p = load("direct");
+  try {
+    solveWith(p, "nope", 1);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope' (known: rsc, rsc-buffers)"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 #   1. rsc-bench on the four shipped scenes, fast vs paper-faithful mode, in one run;
 #   2. rsc-bench with each improvement switched off in turn (ablations), in one run;
 #   3. the scaling study: rsc-make-clutter scenes (m = 4..64, k = 1..8), fast mode;
-#   4. the micro-benchmarks (Google Benchmark, rsc-benchmarks);
+#   4. the scenes with several goals (planar_swap, panda_rearrange), rsc-buffers vs rsc;
+#   5. the micro-benchmarks (Google Benchmark, rsc-benchmarks);
 # and writes BENCHMARKS.md from their Markdown outputs (the scaling plot goes to
 # tests/benchmarks/scaling.svg). Every run's JSON (every trial) stays in OUT.
 #   tools/run-benchmarks.sh [--trials N] [--ablation-trials N] [--scaling-trials N]
@@ -38,31 +39,38 @@ done
 
 bench=build/tools/rsc-bench
 scenes=(scenes/planar_cubicle scenes/tools scenes/workshop scenes/panda_table)
+# Several goals, an object moved twice in every solution: the default planner
+# against monotone RSC (which proves them impossible).
+goal_scenes=(scenes/planar_swap scenes/panda_rearrange)
 plot=tests/benchmarks/scaling.svg
 start=$(date +%s)
 mkdir -p "$out"
 status=0
 
-# The four runs; their outputs stay in OUT.
+# The five runs; their outputs stay in OUT.
 run_all() {
   bash tools/build.sh --build-dir build >/dev/null
 
   # rsc-bench writes its outputs even when a plan fails validation (exit 1):
   # the run goes on, and this script exits 1 at the end.
-  echo "== 1/4 shipped scenes, fast vs paper ($trials trials)" >&2
+  echo "== 1/5 shipped scenes, fast vs paper ($trials trials)" >&2
   "$bench" "${scenes[@]}" --trials "$trials" --jobs "$jobs" --mode fast,paper --out "$out/main" || status=1
 
-  echo "== 2/4 ablations ($ablation_trials trials)" >&2
+  echo "== 2/5 ablations ($ablation_trials trials)" >&2
   "$bench" "${scenes[@]}" --trials "$ablation_trials" --jobs "$jobs" --mode ablations \
     --out "$out/ablations" || status=1
 
-  echo "== 3/4 scaling study ($scaling_trials trials)" >&2
+  echo "== 3/5 scaling study ($scaling_trials trials)" >&2
   rm -rf "$out/clutter-scenes"
   build/tools/rsc-make-clutter "$out/clutter-scenes" --m 4,8,16,32,64 --k 1,2,4,8 -q
   "$bench" "$out"/clutter-scenes/clutter_* --trials "$scaling_trials" --jobs "$jobs" --mode fast \
     --out "$out/scaling" --plot "$plot" || status=1
 
-  echo "== 4/4 micro-benchmarks" >&2
+  echo "== 4/5 several goals ($trials trials)" >&2
+  "$bench" "${goal_scenes[@]}" --trials "$trials" --jobs "$jobs" --mode fast,planner:rsc \
+    --out "$out/goals" || status=1
+
+  echo "== 5/5 micro-benchmarks" >&2
   build/tests/benchmarks/rsc-benchmarks --benchmark_min_time=0.2 > "$out/micro.txt" 2>/dev/null
   echo $(( ($(date +%s) - start) / 60 )) > "$out/minutes.txt"
   git rev-parse --short HEAD > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
@@ -94,8 +102,9 @@ tmp=$(mktemp "${output}.XXXXXX")
        "Trials use seeds 1..N; every solved plan is replayed by rsc-validate."
   echo
   echo "Contents: 1. fast vs paper-faithful mode on the shipped scenes (the paper's Tables I and II);" \
-       "2. what each improvement buys (ablations); 3. scaling with clutter; 4. micro-benchmarks;" \
-       "then what was measured by hand (5. sweeps on a Slurm cluster)."
+       "2. what each improvement buys (ablations); 3. scaling with clutter; 4. several goals and" \
+       "objects moved twice; 5. micro-benchmarks; then what was measured by hand (6. sweeps on a" \
+       "Slurm cluster)."
   echo
   echo "## 1. Shipped scenes: fast vs paper-faithful mode"
   echo
@@ -109,7 +118,11 @@ tmp=$(mktemp "${output}.XXXXXX")
   echo
   section "$out/scaling/bench.md"
   echo
-  echo "## 4. Micro-benchmarks (Google Benchmark)"
+  echo "## 4. Several goals, objects moved twice: rsc-buffers (fast) vs monotone rsc"
+  echo
+  section "$out/goals/bench.md"
+  echo
+  echo "## 5. Micro-benchmarks (Google Benchmark)"
   echo
   echo '```'
   cat "$out/micro.txt"

@@ -208,11 +208,13 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
 
 Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
                                  const SceneArtifacts* artifacts) {
+  Feasibility first;
   for (const GoalSpec& goal : world.scene().goals) {
     Feasibility f = checkOne(world, goal, options, artifacts);
     if (!f.feasible) return f;
+    if (&goal == &world.scene().goals.front()) first = std::move(f);
   }
-  return {};
+  return first;
 }
 
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,

@@ -212,7 +212,11 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
   // Line 8: nothing left to resolve, but the first Navigate from the start
   // must be clear as well.
   if (past2.empty()) {
-    const std::vector<int> first = prim_.identifyBlockers(grasped->path, -1, Pose::Identity(), exclude);
+    // Its retreat from the object just released is valid among everything
+    // already (the gripper touching that object, as it may).
+    const auto& path = grasped->path;
+    const std::vector<Config> after_retreat(path.begin() + std::max(0, grasped->retreat_to), path.end());
+    const std::vector<int> first = prim_.identifyBlockers(after_retreat, -1, Pose::Identity(), exclude);
     if (first.empty()) {
       PlanStep n;
       n.op = PlanStep::Op::Navigate;

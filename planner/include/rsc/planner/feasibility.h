@@ -52,7 +52,7 @@ struct Feasibility {
   // grasp ...:\n  grasp 0: start pose: out of reach (...)\n  grasp 1: goal
   // pose: colliding: link 'l3' vs static 'wall' (the best of 2 IK solutions)").
   std::string reason;
-  int feasible_grasp = -1;           // the first grasp found feasible
+  int feasible_grasp = -1;           // the first grasp found feasible (of the first goal)
   std::vector<GraspFailure> failures;  // one per grasp tried, when infeasible
 };
 

@@ -174,7 +174,9 @@ struct GraspPlan {
   int grasp = -1;
   // From the workspace's robot configuration (its retreat first, when it
   // has just released an object): the RRT path to the pre-grasp, then the
-  // straight approach from approach_from on.
+  // straight approach from approach_from on. The retreat (up to
+  // retreat_to) is valid among every movable, the gripper touching the
+  // released object.
   std::vector<Config> path;
   int retreat_to = -1;
   int approach_from = 0;
