@@ -214,6 +214,49 @@ TEST_F(GoodScene, GoalIndicesAndParams) {
   EXPECT_DOUBLE_EQ(scene().param("planner.no_such_key", 0.5), 0.5);
 }
 
+TEST_F(GoodScene, OneGoalIsAListOfOne) {
+  ASSERT_EQ(scene().goals.size(), 1u);
+  EXPECT_EQ(scene().goalOf(scene().movableIndex("block")), 0);
+  EXPECT_EQ(scene().goalOf(scene().movableIndex("lid")), -1);
+  EXPECT_EQ(scene().goalOf(-1), -1);
+}
+
+// `goals:` lists several, kept in file order (not movable order), each with
+// its object's index; goalOf maps an object back to its goal.
+TEST(Scene, GoalsListParsesInFileOrder) {
+  const fs::path tmp = test::tempDir("scene_goals");
+  const std::string one = "goal:\n  object: block\n  pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}\n";
+  std::string text = relocatableGoodScene();
+  ASSERT_NE(text.find(one), std::string::npos) << "the good scene's goal changed";
+  text = replaceAll(text, one,
+                    "goals:\n"
+                    "  - {object: lid, pose: {xyz: [1.0, -0.3, 0.5], rpy: [0, 0, 0.5]}}\n"
+                    "  - object: block\n"
+                    "    pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}\n");
+  writeText(tmp / "scene.yaml", text);
+  const Scene s = loadScene(tmp);
+  ASSERT_EQ(s.goals.size(), 2u);
+  EXPECT_EQ(s.goals[0].object, "lid");
+  EXPECT_EQ(s.goals[0].object_index, s.movableIndex("lid"));
+  EXPECT_TRUE(s.goals[0].X_WO.isApprox(poseFromXyzRpy({1.0, -0.3, 0.5}, {0, 0, 0.5})));
+  EXPECT_EQ(s.goals[1].object, "block");
+  EXPECT_EQ(s.goals[1].object_index, s.movableIndex("block"));
+  EXPECT_TRUE(s.goals[1].X_WO.isApprox(poseFromXyzRpy({1.1, 0.2, 0.45}, {0, 0, 1.57})));
+  EXPECT_EQ(s.goalOf(s.movableIndex("lid")), 0);
+  EXPECT_EQ(s.goalOf(s.movableIndex("block")), 1);
+  // A one-element list is the same as `goal:`.
+  writeText(tmp / "scene.yaml",
+            replaceAll(relocatableGoodScene(), one,
+                       "goals: [{object: block, pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}}]\n"));
+  const Scene single = loadScene(tmp);
+  const Scene good = loadScene(goodDir());
+  ASSERT_EQ(single.goals.size(), 1u);
+  EXPECT_EQ(single.goals[0].object, good.goals[0].object);
+  EXPECT_EQ(single.goals[0].object_index, good.goals[0].object_index);
+  EXPECT_TRUE(single.goals[0].X_WO.isApprox(good.goals[0].X_WO));
+  fs::remove_all(tmp);
+}
+
 TEST_F(GoodScene, InputFiles) {
   std::vector<fs::path> expected;
   for (const char* f : {"scene.yaml", "robot/arm.urdf", "robot/link1.obj", "meshes/table.obj",
@@ -311,6 +354,11 @@ const BadCase kBadCases[] = {
     {"bad_number", 18, "movable[1].grasps[0].xyz[1]", "expected a number, got 'five'"},
     {"unknown_goal", 20, "goal.object", "unknown object 'hammer' (movable objects: block, box)"},
     {"goal_static", 20, "goal.object", "'table' is a static obstacle"},
+    {"goal_and_goals", 23, "goals", "give either 'goal' (one) or 'goals' (a list), not both"},
+    {"goals_empty", 19, "goals", "expected a non-empty sequence of {object, pose}, got an empty one"},
+    {"goals_map", 19, "goals", "expected a non-empty sequence of {object, pose}, got a map"},
+    {"goal_twice", 21, "goals[1].object", "'block' has two goals (an object ends at one pose)"},
+    {"goals_unknown", 21, "goals[1].object", "unknown object 'hammer' (movable objects: block, box)"},
     {"duplicate_name", 15, "movable[1].name",
      "duplicate object name 'table' (first used by static[0], line 8)"},
     {"no_grasps", 18, "movable[1].grasps", "movable object 'box' has no grasps"},

@@ -798,7 +798,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
   } else if (several) {
     if (!several->IsSequence() || several->size() == 0)
       r.fail(*several, "goals",
-             "expected a non-empty sequence of {object, pose}, got " + describeKind(*several));
+             "expected a non-empty sequence of {object, pose}, got " +
+                 (several->IsSequence() ? std::string("an empty one") : describeKind(*several)));
     std::size_t k = 0;
     for (const auto& element : *several) {
       parseGoal(element, indexPath("goals", k));
