@@ -590,6 +590,40 @@ class Gantry : public ::testing::Test {
     return p;
   }
 
+  // Grasp 0 at the start pose, set down at (0.1, 0.4) turned by 0.2 rad; up,
+  // a quarter turn and down again to grasp 1 there; carried on to the goal.
+  Plan planMovedTwice() const {
+    Plan p;
+    p.scene = scene_.name;
+    p.joints = scene_.robot_model.planningJointNames();
+    const double turn = 1.570796;
+    PlanStep nav;
+    nav.path = {scene_.robot.start, q(0.5, 0, 0.3, 0, 0), q(0.5, 0, kZGrasp, 0, 0)};
+    PlanStep first;
+    first.op = PlanStep::Op::Manipulate;
+    first.object = "box";
+    first.grasp = 0;
+    first.path = {q(0.5, 0, kZGrasp, 0, 0), q(0.5, 0, 0.3, 0, 0), q(0.1, 0.4, 0.3, 0.2, 0),
+                  q(0.1, 0.4, kZGrasp, 0.2, 0)};
+    first.final_pose = carried(first.path.back());
+    PlanStep regrasp;
+    regrasp.path = {q(0.1, 0.4, kZGrasp, 0.2, 0), q(0.1, 0.4, 0.3, 0.2, 0), q(0.1, 0.4, 0.3, 0.2 + turn, 0),
+                    q(0.1, 0.4, kZGrasp, 0.2 + turn, 0)};
+    PlanStep second;
+    second.op = PlanStep::Op::Manipulate;
+    second.object = "box";
+    second.grasp = 1;
+    second.path = {q(0.1, 0.4, kZGrasp, 0.2 + turn, 0), q(0.1, 0.4, 0.3, 0.2 + turn, 0),
+                   q(-0.3, 0.5, 0.3, 0.5 + turn, 0), q(-0.3, 0.5, kZGrasp, 0.5 + turn, 0)};
+    second.final_pose = carried(second.path.back(), 1);
+    p.steps = {nav, first, regrasp, second};
+    p.objects_moved = {"box"};
+    return p;
+  }
+
+  // Tool height at a grasp of a box resting on the table.
+  static constexpr double kZGrasp = 0.051 + 0.08;
+
   Scene scene_;
   int box_ = -1;
 };
@@ -680,6 +714,65 @@ TEST_F(Gantry, GoalNotReached) {
   ASSERT_TRUE(firstViolation(scene_, p, v));
   EXPECT_EQ(v.rule, "goal");
   EXPECT_TRUE(contains(v.message, "the goal object 'box' ends 0.1 m")) << v.message;
+}
+
+// The box moved twice (planMovedTwice): the second Manipulate starts where
+// the first one left the box, with the other grasp.
+TEST_F(Gantry, ObjectMovedTwiceIsValid) {
+  const Plan p = planMovedTwice();
+  const ValidationResult r = validatePlan(scene_, p);
+  for (const auto& v : r.violations) ADD_FAILURE() << describe(v, p);
+  EXPECT_TRUE(r.valid);
+}
+
+TEST_F(Gantry, SecondMoveThatGraspsTheObjectWhereItStartedIsRejected) {
+  // The second Manipulate grasps the box at its initial pose, where it no
+  // longer is (the first one put it elsewhere).
+  Plan p = planMovedTwice();
+  const Config at_start = q(0.5, 0, kZGrasp, 0, 0);
+  p.steps[2].path = {p.steps[2].path.front(), q(0.1, 0.4, 0.3, 0.2, 0), q(0.5, 0, 0.3, 0, 0), at_start};
+  p.steps[3].path.front() = at_start;
+  p.steps[3].path.insert(p.steps[3].path.begin() + 1, q(0.5, 0, 0.3, 0, 0));
+  p.steps[3].grasp = 0;
+  Violation v;
+  ASSERT_TRUE(firstViolation(scene_, p, v));
+  EXPECT_EQ(v.rule, "grasp");
+  EXPECT_EQ(v.step, 3);
+  EXPECT_TRUE(contains(v.message, "away from grasp 0 of 'box'")) << v.message;
+}
+
+// Two goals: a plan that brings the box to its goal but leaves the crate
+// where it was is refused, naming the crate (and only the crate); with
+// neither reached and every violation asked for, each goal object is named.
+TEST_F(Gantry, EveryGoalIsChecked) {
+  Scene two = scene_;
+  GoalSpec crate;
+  crate.object = "crate";
+  crate.object_index = two.movableIndex("crate");
+  crate.X_WO = poseFromXyzRpy(Eigen::Vector3d(0.0, -0.3, 0.051), Eigen::Vector3d::Zero());
+  two.goals.push_back(crate);
+  ASSERT_EQ(two.goalOf(crate.object_index), 1);
+
+  const Plan p = plan();
+  ValidationResult r = validatePlan(two, p);
+  EXPECT_FALSE(r.valid);
+  ASSERT_EQ(r.violations.size(), 1u);
+  EXPECT_EQ(r.violations[0].rule, "goal");
+  EXPECT_EQ(r.violations[0].step, -1);
+  EXPECT_TRUE(contains(describe(r.violations[0], p), "plan: goal: the goal object 'crate' ends 0.3 m"))
+      << describe(r.violations[0], p);
+
+  ValidateOptions all;
+  all.stop_at_first = false;
+  const Plan short_of_both = plan(q(-0.3, 0.4, kZGrasp, 0.5, 0));
+  r = validatePlan(two, short_of_both, all);
+  ASSERT_EQ(r.violations.size(), 2u);
+  EXPECT_TRUE(contains(r.violations[0].message, "the goal object 'box' ends 0.1 m")) << r.violations[0].message;
+  EXPECT_TRUE(contains(r.violations[1].message, "the goal object 'crate' ends 0.3 m"))
+      << r.violations[1].message;
+
+  // The one-goal scene accepts the plan that leaves the crate alone.
+  EXPECT_TRUE(validatePlan(scene_, p).valid);
 }
 
 // --- malformed plan files ---------------------------------------------------

@@ -449,14 +449,18 @@ ValidationResult Replay::run() {
     X_WO_[obj] = X_end;
     world_.setObjectPose(obj, X_end);
   }
-  const int g = scene_.goals.front().object_index;
-  const double gp = (X_WO_[g].translation() - scene_.goals.front().X_WO.translation()).norm();
-  const double gr = rotationDistance(X_WO_[g].linear(), scene_.goals.front().X_WO.linear());
-  if (gp > opt_.goal_position_tolerance || gr > opt_.goal_rotation_tolerance) {
-    std::ostringstream os;
-    os << "the goal object '" << scene_.movables[g].name << "' ends " << gp << " m and " << gr
-       << " rad from its goal pose";
-    violation(-1, -1, 0, "goal", os.str());
+  // Every goal, where the objects end (an object may have been moved more
+  // than once: X_WO_ holds its last pose); one violation per goal missed.
+  for (const GoalSpec& goal : scene_.goals) {
+    const int g = goal.object_index;
+    const double gp = (X_WO_[g].translation() - goal.X_WO.translation()).norm();
+    const double gr = rotationDistance(X_WO_[g].linear(), goal.X_WO.linear());
+    if (gp > opt_.goal_position_tolerance || gr > opt_.goal_rotation_tolerance) {
+      std::ostringstream os;
+      os << "the goal object '" << scene_.movables[g].name << "' ends " << gp << " m and " << gr
+         << " rad from its goal pose";
+      if (!violation(-1, -1, 0, "goal", os.str())) break;
+    }
   }
   return result_;
 }

@@ -35,7 +35,7 @@ struct ValidateOptions {
   // carries objects over the table they rest on) by at most this much.
   double touch_depth = 1e-5;
   double support_normal_tolerance_deg = 5.0;
-  // Goal pose match.
+  // Goal pose match, for every goal object where the plan leaves it.
   double goal_position_tolerance = 1e-3;
   double goal_rotation_tolerance = 1e-2;
   // The gripper links may overlap the object they approach or leave by at
