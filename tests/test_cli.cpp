@@ -122,11 +122,12 @@ TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
   const fs::path scene = freshCubicle("stale");
   RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
-  // One byte of a comment: the scene means the same, but the cache was made
-  // from other bytes.
+  // One digit of a blocker's pose: the cache was made for another scene.
   std::string yaml = readFile(scene / "scene.yaml");
-  ASSERT_EQ(yaml.rfind("# The paper's", 0), 0u) << "the scene no longer starts with its comment";
-  yaml[2] = 't';
+  const std::string box5 = "pose: {xyz: [-0.600, -0.500, 0.051]";
+  const std::size_t at = yaml.find(box5);
+  ASSERT_NE(at, std::string::npos) << "box5 is no longer at " << box5;
+  yaml[at + box5.find("-0.500") + 4] = '1';  // y -0.510
   std::ofstream(scene / "scene.yaml", std::ios::binary) << yaml;
 
   const fs::path plan = scratch() / "stale.json";
@@ -140,6 +141,39 @@ TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
   EXPECT_TRUE(fs::exists(plan));
   // The rebuilt cache is current: no flag needed any more.
   r = run(kPlan + " " + shellQuote(scene) + " -q", scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// Preprocessing reads neither the goals nor the planner's settings: editing
+// them (or a comment) keeps the cache, for rsc-preprocess (nothing to do) and
+// rsc-plan (no rebuild, no "stale").
+TEST_F(Cli, EditingTheGoalOrPlannerSettingsKeepsTheCache) {
+  const fs::path scene = freshCubicle("goal_edit");
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path cache = scene / ".rsc-cache" / "artifacts.rsccache";
+  const std::string built = readFile(cache);
+  ASSERT_FALSE(built.empty());
+
+  std::string yaml = readFile(scene / "scene.yaml");
+  const std::string goal = "pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}";
+  const std::size_t at = yaml.find(goal);
+  ASSERT_NE(at, std::string::npos) << "the goal is no longer at " << goal;
+  yaml.replace(at, goal.size(), "pose: {xyz: [0.050, 0.755, 0.051], rpy: [0, 0, 1.5708]}");
+  yaml = "# goal moved by 5 mm\n" + yaml + "planner:\n  x-note: 1\n";
+  std::ofstream(scene / "scene.yaml", std::ios::binary) << yaml;
+
+  r = run(kPreprocess + " " + shellQuote(scene), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "is up to date")) << r.output;
+  EXPECT_EQ(readFile(cache), built) << "rsc-preprocess rebuilt the cache:\n" << r.output;
+  const fs::path plan = scratch() / "goal_edit.json";
+  r = run(kPlan + " " + shellQuote(scene) + " -q -o " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(contains(r.output, "stale")) << r.output;
+  EXPECT_EQ(readFile(cache), built) << "rsc-plan rewrote the cache";
+  ASSERT_TRUE(fs::exists(plan));
+  r = run(kValidate + " " + shellQuote(scene) + " " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 0) << r.output;
 }
 

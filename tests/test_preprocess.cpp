@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -497,6 +498,83 @@ TEST(PreprocessCache, StaleCacheIsRejected) {
   // Restoring the byte makes the same cache valid again.
   touchByte(dir / "meshes" / "box.obj");
   EXPECT_NO_THROW(loadArtifacts(path, scene));
+  fs::remove_all(dir);
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
+}
+
+// `text` with its one occurrence of `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the scene any more";
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "'" << from << "' is there twice";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The fingerprint covers what preprocessing reads: the goals and the
+// planner's settings in scene.yaml are not among it, so editing them keeps a
+// cache built before; a movable object's pose and a static's mesh are.
+TEST(PreprocessCache, GoalsAndPlannerSettingsAreNotInTheFingerprint) {
+  const fs::path dir = copyData("goals");
+  const fs::path file = dir / "stacked" / "scene.yaml";
+  const std::string original = readText(file);
+  const Scene scene = loadScene(file);
+  const PreprocessParams params = smallParams();
+  const Fingerprint fp0 = computeFingerprint(scene, params);
+  const fs::path path = defaultCachePath(scene);
+  saveArtifacts(path, preprocessScene(scene, params));
+
+  const std::string goal_pose = "pose: {xyz: [0.3, 0.2, 0.791], rpy: [0, 0, 0]}";
+  const std::string goal = "goal:\n  object: top\n  " + goal_pose;
+  const std::vector<std::pair<std::string, std::string>> kept = {
+      {"a goal pose", replaced(original, goal_pose, "pose: {xyz: [0.35, 0.25, 0.8], rpy: [0, 0, 1]}")},
+      {"a second goal (goals: a list)",
+       replaced(original, goal,
+                "goals:\n  - {object: top, " + goal_pose + "}\n"
+                "  - {object: side, pose: {xyz: [-0.3, 0.2, 0.791], rpy: [0, 0, 0]}}")},
+      {"planner settings", original + "planner:\n  padding: 0.02\n  rrt: {range: 0.5}\n"},
+      {"a comment", "# edited\n" + original},
+  };
+  for (const auto& [what, text] : kept) {
+    SCOPED_TRACE(what);
+    writeText(file, text);
+    const Scene edited = loadScene(file);
+    EXPECT_EQ(computeFingerprint(edited, params), fp0);
+    EXPECT_NO_THROW(loadArtifacts(path, edited));
+  }
+
+  const std::vector<std::pair<std::string, std::string>> changed = {
+      {"a movable object's pose",
+       replaced(original, "pose: {xyz: [0.3, 0, 0.921]", "pose: {xyz: [0.3, 0.01, 0.921]")},
+      {"a static's mesh", replaced(original, "mesh: ../meshes/table.obj", "mesh: ../meshes/table2.obj")},
+      {"the scene's preprocess settings", original + "preprocess:\n  support: {min_area: 0.01}\n"},
+  };
+  // The same table, other bytes: the scene still loads.
+  writeText(dir / "meshes" / "table2.obj", readText(dir / "meshes" / "table.obj") + "# a copy\n");
+  for (const auto& [what, text] : changed) {
+    SCOPED_TRACE(what);
+    writeText(file, text);
+    const Scene edited = loadScene(file);
+    EXPECT_NE(computeFingerprint(edited, params), fp0);
+    try {
+      loadArtifacts(path, edited);
+      ADD_FAILURE() << "a stale cache was accepted";
+    } catch (const CacheError& e) {
+      EXPECT_EQ(e.kind(), CacheErrorKind::kStaleFingerprint) << e.what();
+    }
+  }
+  // The same mesh edited in place, under the scene as it was.
+  writeText(file, original);
+  touchByte(dir / "meshes" / "table.obj");
+  EXPECT_NE(computeFingerprint(loadScene(file), params), fp0);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,8 @@
 #include "rsc/cache/artifacts.h"
 
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/cache_reader.h"
@@ -110,7 +112,21 @@ std::vector<int> getInts(SectionReader& s) {
 
 Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params) {
   FingerprintBuilder fb;
-  for (const auto& f : scene.inputFiles()) fb.addFileRelative(f, scene.dir);
+  // inputFiles() lists scene.file canonical (symlinks resolved); compare alike.
+  std::error_code ec;
+  std::filesystem::path scene_file = std::filesystem::weakly_canonical(scene.file, ec);
+  if (ec) scene_file = scene.file;
+  for (const auto& f : scene.inputFiles()) {
+    if (f == scene_file) {
+      // Preprocessing never reads the goals (approachWarnings runs on the
+      // scene at hand, not on the cache) nor the planner's settings: editing
+      // them must not send rsc-plan back to rsc-preprocess.
+      fb.addFileContent(fileRecordName(f, scene.dir),
+                        sceneTextWithout(f, {"goal", "goals", "planner"}));
+    } else {
+      fb.addFileRelative(f, scene.dir);
+    }
+  }
   PreprocessParams p = params;
   forEachParam(p, [&](const char* key, auto& v) {
     using T = std::decay_t<decltype(v)>;

@@ -111,23 +111,43 @@ void FingerprintBuilder::addRecord(Kind kind, const std::string& key, std::strin
   }
 }
 
-FingerprintBuilder& FingerprintBuilder::addFile(const std::string& name,
-                                                const std::filesystem::path& path) {
-  std::uint64_t size = 0;
-  Fingerprint content = hashFileContent(path, &size);
+namespace {
+
+// A file record's value: its size and content hash.
+std::string fileRecordValue(std::uint64_t size, const Fingerprint& content) {
   std::vector<std::uint8_t> value;
   cache_detail::appendPod(value, size);
   cache_detail::appendBytes(value, content.bytes.data(), content.bytes.size());
-  addRecord(Kind::kFile, name, std::string(value.begin(), value.end()));
+  return std::string(value.begin(), value.end());
+}
+
+}  // namespace
+
+FingerprintBuilder& FingerprintBuilder::addFile(const std::string& name,
+                                                const std::filesystem::path& path) {
+  std::uint64_t size = 0;
+  const Fingerprint content = hashFileContent(path, &size);
+  addRecord(Kind::kFile, name, fileRecordValue(size, content));
   return *this;
 }
 
 FingerprintBuilder& FingerprintBuilder::addFileRelative(const std::filesystem::path& path,
                                                         const std::filesystem::path& base_dir) {
+  return addFile(fileRecordName(path, base_dir), path);
+}
+
+FingerprintBuilder& FingerprintBuilder::addFileContent(const std::string& name,
+                                                       const std::string& content) {
+  const Fingerprint hash = fromHash(XXH3_128bits(content.data(), content.size()));
+  addRecord(Kind::kFile, name, fileRecordValue(content.size(), hash));
+  return *this;
+}
+
+std::string fileRecordName(const std::filesystem::path& path, const std::filesystem::path& base_dir) {
   std::filesystem::path rel =
       path.lexically_normal().lexically_relative(base_dir.lexically_normal());
   if (rel.empty()) rel = path.lexically_normal();
-  return addFile(rel.generic_string(), path);
+  return rel.generic_string();
 }
 
 FingerprintBuilder& FingerprintBuilder::addString(const std::string& key,

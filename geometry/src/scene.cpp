@@ -893,6 +893,25 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
   }
 }
 
+std::string sceneTextWithout(const fs::path& file, const std::vector<std::string>& drop) {
+  const std::string text = readInputFile(file, "scene file");
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (root.IsMap())
+      for (const std::string& key : drop) root.remove(key);
+    YAML::Emitter out;
+    out << root;
+    // The emitter refuses what it cannot write back (it sets an error rather
+    // than throwing); hashing the whole file then is the safe side: an edit of
+    // a dropped key rebuilds the cache, nothing else is missed.
+    if (!out.good()) return text;
+    return std::string(out.c_str(), out.size());
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+}
+
 Eigen::Matrix<double, 6, 1> constraintCoordinates(const MovableObject& obj, const Pose& X_WO) {
   const Pose X_OF = obj.motion ? obj.motion->X_OF : Pose::Identity();
   const Pose delta = X_OF.inverse() * obj.X_WO.inverse() * X_WO * X_OF;

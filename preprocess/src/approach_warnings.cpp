@@ -85,7 +85,8 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
     for (auto f : oa.initial_grasp_clear) ++start_total, start_kept += f ? 1 : 0;
     for (const auto& pc : oa.placements)
       for (auto f : pc.grasp_clear) ++place_total, place_kept += f ? 1 : 0;
-    const bool goal = static_cast<int>(i) == scene.goals.front().object_index;
+    // A goal object is put down at its goal pose, not on a placement.
+    const bool goal = scene.goalOf(static_cast<int>(i)) >= 0;
     std::string subject, detail, where = "its start pose";
     Pose X_WO = obj.X_WO;
     if (start_total + place_total > 0 && start_kept + place_kept == 0) {

@@ -90,8 +90,12 @@ struct SceneArtifacts {
   std::map<std::string, double> timings; // seconds per preprocessing stage
 };
 
-// Hash over the scene file, every mesh and URDF byte (Scene::inputFiles) and
-// every parameter.
+// Hash over the files of Scene::inputFiles and every parameter: every byte
+// of each mesh, URDF and SRDF; of scene.yaml, its YAML content
+// (sceneTextWithout) less the top-level `goal`, `goals` and `planner` keys,
+// which preprocessing never reads. Editing a goal pose, adding a goal or
+// changing a planner setting keeps the fingerprint (and the cache); editing a
+// comment or the layout of scene.yaml does too.
 Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params);
 
 // Default cache location of a scene: SCENE_DIR/.rsc-cache/artifacts.rsccache

@@ -1,6 +1,7 @@
 #pragma once
 // Input fingerprint of a cache (DESIGN.md, offline stage item 6): one 128-bit
-// hash over the scene file, every mesh and URDF byte and every preprocessing
+// hash over the scene file (less what preprocessing never reads, see
+// computeFingerprint), every mesh and URDF byte and every preprocessing
 // parameter. A cache whose fingerprint differs from the one computed from the
 // current inputs is stale.
 #include <array>
@@ -35,9 +36,13 @@ class FingerprintBuilder {
   // a rename of the file change the fingerprint, while moving the whole scene
   // directory does not. Throws InputError(path, ...) if the file can't be read.
   FingerprintBuilder& addFile(const std::string& name, const std::filesystem::path& path);
-  // Same, with name = `path` relative to `base_dir` (generic '/' separators).
+  // Same, with name = fileRecordName(path, base_dir).
   FingerprintBuilder& addFileRelative(const std::filesystem::path& path,
                                       const std::filesystem::path& base_dir);
+  // The record addFile would make, for `content` in place of the file's bytes:
+  // for a file of which only part matters (scene.yaml without the keys
+  // preprocessing never reads).
+  FingerprintBuilder& addFileContent(const std::string& name, const std::string& content);
 
   FingerprintBuilder& addString(const std::string& key, const std::string& value);
   // Bitwise: -0.0 differs from 0.0 and NaN payloads are distinguished, so any
@@ -54,6 +59,10 @@ class FingerprintBuilder {
   // (kind, key) -> encoded value (for a file: its size and content hash).
   std::map<std::pair<std::uint8_t, std::string>, std::string> records_;
 };
+
+// The record name of a file: `path` relative to `base_dir` (generic '/'
+// separators), or `path` itself when it has no relative form.
+std::string fileRecordName(const std::filesystem::path& path, const std::filesystem::path& base_dir);
 
 // XXH3-128 of a file's bytes, streamed (for callers that want a content hash
 // alone). Throws InputError(path, ...) if the file can't be read.

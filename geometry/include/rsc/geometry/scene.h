@@ -156,4 +156,12 @@ struct SceneLoadOptions {
 // starting with "x-", which are reserved for user extensions and skipped.
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
 
+// The scene file `file` as a stage that ignores some of its top-level keys
+// sees it: the YAML document re-emitted by yaml-cpp without the top-level keys
+// in `drop` (the cache fingerprint leaves out `goal`, `goals` and `planner`,
+// which preprocessing never reads). Comments, blank lines and indentation do
+// not survive the re-emission; keys, values and their order do. Throws
+// InputError naming the file when it cannot be read or is malformed YAML.
+std::string sceneTextWithout(const std::filesystem::path& file, const std::vector<std::string>& drop);
+
 }  // namespace rsc

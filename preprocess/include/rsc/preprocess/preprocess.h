@@ -33,7 +33,7 @@ std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot);
 // What the grasp-approach flags say about the scene, for a person to read:
 // per object whose grasp/placement pairs are all blocked by static geometry
 // along the approach corridor (or whose every grasp at its start pose is, or,
-// for an object other than the goal object, every grasp at every placement),
+// for an object that has no goal (Scene::goalOf), every grasp at every placement),
 // one line naming the object, the counts, the corridor (robot.approach), the
 // statics the corridors run into and the likely cause ("object 'box3': all
 // 32 grasp/placement pairs are blocked ...; check
