@@ -225,6 +225,60 @@ TEST_F(View, BadInputExitsWithTwoAndNamesTheFile) {
   EXPECT_FALSE(fs::exists(html));
 }
 
+// The page's data (the rsc-data script element).
+nlohmann::json pageData(const std::string& page) {
+  const std::string open = "id=\"rsc-data\">";
+  const std::size_t a = page.find(open);
+  if (a == std::string::npos) return nullptr;
+  const std::size_t b = page.find("</script>", a);
+  return nlohmann::json::parse(page.substr(a + open.size(), b - a - open.size()));
+}
+
+// A scene with two goals: the page lists both (data.goals, in goal order),
+// the legend marks both objects "(goal)", and the frames outline the second
+// goal pose too.
+TEST_F(View, EveryGoalIsShown) {
+  ASSERT_TRUE(fs::exists(plan()));
+  const fs::path two = scratch() / "two_goals" / "planar_cubicle";
+  copyTree(scene(), two);
+  std::string yaml = readFile(two / "scene.yaml");
+  const std::string goal = "goal:\n  object: goal_box\n  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}\n";
+  const std::size_t at = yaml.find(goal);
+  ASSERT_NE(at, std::string::npos) << "the cubicle's goal is no longer " << goal;
+  yaml.replace(at, goal.size(),
+               "goals:\n"
+               "  - {object: goal_box, pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}}\n"
+               "  - {object: box5, pose: {xyz: [-0.600, -0.250, 0.051], rpy: [0, 0, 0]}}\n");
+  std::ofstream(two / "scene.yaml", std::ios::binary) << yaml;
+
+  std::vector<nlohmann::json> data;
+  std::vector<Image> frames;
+  for (const fs::path& dir : {scene(), two}) {
+    const fs::path html = dir.parent_path() / "goals.html", out = dir.parent_path() / "goal_frames";
+    const RunResult r = run(kViewBin + " " + shellQuote(dir) + " " + shellQuote(plan()) + " -o " +
+                                shellQuote(html) + " --frames " + shellQuote(out) + " --size 320x240",
+                            scratch());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string page = readFile(html);
+    EXPECT_NE(page.find("goal_box (goal)"), std::string::npos);
+    EXPECT_EQ(page.find("box5 (goal)") != std::string::npos, dir == two);
+    data.push_back(pageData(page));
+    frames.push_back(readPng(out / "step_01_start.png"));
+  }
+  const Scene s = loadScene(two);
+  ASSERT_EQ(data[0]["goals"].size(), 1u) << data[0]["goals"];
+  ASSERT_EQ(data[1]["goals"].size(), 2u) << data[1]["goals"];
+  EXPECT_EQ(data[1]["goals"][0]["object"], s.movableIndex("goal_box"));
+  EXPECT_EQ(data[1]["goals"][1]["object"], s.movableIndex("box5"));
+  EXPECT_TRUE(data[1]["goals"][1].contains("pose"));
+  EXPECT_FALSE(data[1].contains("goal"));
+  // box5 turns gold and its goal pose is outlined.
+  int changed = 0;
+  for (int y = 0; y < frames[0].height; ++y)
+    for (int x = 0; x < frames[0].width; ++x) changed += channelDiff(frames[0].at(x, y), frames[1].at(x, y)) > 30;
+  EXPECT_GT(changed, 50);
+}
+
 TEST_F(View, HeadlessChromiumPlaysThePageWithoutErrors) {
   if (!fs::exists(chromium())) {
     GTEST_SKIP() << chromium() << " is absent (tools/install-deps.sh installs Debian's chromium); skipping";

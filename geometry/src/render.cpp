@@ -826,12 +826,15 @@ ScenePalette scenePalette(const Scene& scene) {
                                    "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
   static const char* kStatic[] = {"#c9c1b3", "#aab4c0", "#b9ad9a", "#c4c8cc", "#a99f92"};
   static const char* kLink[] = {"#56677d", "#8393a8"};
+  // Golds and ambers: every goal object reads as one, each its own shade so
+  // that its goal-pose outline can be told from the others'.
+  static const char* kGoal[] = {"#e8b10e", "#b8860b", "#f3d36b", "#8c6a08"};
   ScenePalette p;
   for (std::size_t i = 0; i < scene.statics.size(); ++i) p.statics.push_back(colourFromHex(kStatic[i % 5]));
   int k = 0;
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
-    if (static_cast<int>(i) == scene.goals.front().object_index) {
-      p.movables.push_back(colourFromHex("#e8b10e"));
+    if (const int g = scene.goalOf(static_cast<int>(i)); g >= 0) {
+      p.movables.push_back(colourFromHex(kGoal[g % 4]));
     } else {
       p.movables.push_back(colourFromHex(kMovable[k++ % 8]));
     }

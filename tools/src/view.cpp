@@ -513,9 +513,10 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   data["steps"] = std::move(steps);
   data["duration"] = t;
   data["timeline"] = {{"count", times.size()}, {"t", base64(times)}, {"q", base64(qs)}};
-  if (scene.goals.front().object_index >= 0) {
-    data["goal"] = {{"object", scene.goals.front().object_index}, {"pose", poseJson(scene.goals.front().X_WO)}};
-  }
+  Json goals = Json::array();
+  for (const GoalSpec& g : scene.goals)
+    if (g.object_index >= 0) goals.push_back({{"object", g.object_index}, {"pose", poseJson(g.X_WO)}});
+  data["goals"] = std::move(goals);
   data["meshes"] = meshes.toJson();
 
   std::string html = kPageHead;
@@ -533,11 +534,11 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
     html += "<div><span class=\"swatch\" style=\"background:" + colourToHex(pal.movables[i]) +
             "\"></span>" + htmlEscape(scene.movables[i].name) +
-            (static_cast<int>(i) == scene.goals.front().object_index ? " (goal)" : "") + "</div>\n";
+            (scene.goalOf(static_cast<int>(i)) >= 0 ? " (goal)" : "") + "</div>\n";
   }
   html += "</div>\n<h2>Keys</h2>\n<div id=\"legend-keys\" style=\"padding:0 10px 10px\">space: "
           "play/pause; arrows: previous/next step; drag: orbit; wheel: zoom. Ghosts: placements "
-          "(gold: goal pose).</div>\n";
+          "(gold: goal poses).</div>\n";
   html += "</aside>\n</main>\n";
   html += std::string("<script>") + kErrorHook + "</script>\n";
   html += "<script type=\"application/json\" id=\"rsc-data\">" + escapeForScript(data.dump()) +
@@ -594,8 +595,8 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
 
   std::vector<std::pair<Colour, std::string>> legend;
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
-    legend.emplace_back(pal.movables[i], scene.movables[i].name +
-                                             (static_cast<int>(i) == scene.goals.front().object_index ? " (goal)" : ""));
+    legend.emplace_back(pal.movables[i],
+                        scene.movables[i].name + (scene.goalOf(static_cast<int>(i)) >= 0 ? " (goal)" : ""));
   }
 
   std::vector<fs::path> files;
@@ -627,14 +628,15 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
           rs.items.push_back(ghost);
         }
       }
-      // The goal pose, outlined in the goal object's colour.
-      if (scene.goals.front().object_index >= 0) {
-        const MovableObject& g = scene.movables[scene.goals.front().object_index];
+      // Every goal pose, outlined in its goal object's colour.
+      for (const GoalSpec& goal : scene.goals) {
+        if (goal.object_index < 0) continue;
+        const MovableObject& g = scene.movables[goal.object_index];
         for (const auto& [a, b] : featureEdges(g.mesh)) {
           OverlayLine line;
-          line.a = scene.goals.front().X_WO * a;
-          line.b = scene.goals.front().X_WO * b;
-          line.colour = pal.movables[scene.goals.front().object_index] * 0.8f;
+          line.a = goal.X_WO * a;
+          line.b = goal.X_WO * b;
+          line.colour = pal.movables[goal.object_index] * 0.8f;
           line.width_px = 2.0f;
           line.depth_test = true;
           rs.lines.push_back(line);

@@ -117,7 +117,7 @@ function main() {
   });
 
   // Placements: a ghost of each Manipulate step's object at its final pose;
-  // the goal pose of the goal object in gold.
+  // every goal pose in its goal object's gold (data.goals, in goal order).
   const placementGroup = new Group();
   scene.add(placementGroup);
   function ghost(meshIndex, colour, pose) {
@@ -136,7 +136,7 @@ function main() {
   }
   const stepGhost = data.steps.map((s) => (s.op === 'manipulate'
       ? ghost(data.movables[s.object].mesh, data.movables[s.object].colour, s.final) : null));
-  if (data.goal) ghost(data.movables[data.goal.object].mesh, '#e8b10e', data.goal.pose);
+  for (const g of data.goals ?? []) ghost(data.movables[g.object].mesh, data.movables[g.object].colour, g.pose);
 
   // Forward kinematics, as RobotModel::forwardKinematics: joints in index
   // order (every parent before its child), X_WC = X_WP * X_PJ * motion(value).

@@ -158,9 +158,10 @@ Image decodePng(const std::string& bytes, const std::string& source);
 // --- scene helpers shared by the replay and the pictures -------------------
 
 // The colours of a scene's bodies: the HTML replay and every PNG use these.
-// The goal object is gold, other movables take a categorical palette in scene
-// order (never red or green: those mark blocked and clear), statics are muted
-// neutrals, robot links alternate two slate tones.
+// Goal objects are gold (the first goal's #e8b10e, further goals other golds
+// and ambers, in goal order), other movables take a categorical palette in
+// scene order (never red or green: those mark blocked and clear), statics are
+// muted neutrals, robot links alternate two slate tones.
 struct ScenePalette {
   std::vector<Colour> statics;
   std::vector<Colour> movables;
