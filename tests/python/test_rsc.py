@@ -63,6 +63,31 @@ def test_paths_and_configurations_are_numpy_arrays(scenes_dir, caches):
         scene.movable_pose("no_such_box")
 
 
+def test_goals_lists_every_goal_in_file_order(scenes_dir, scene_copy):
+    one = rsc.load_scene(scenes_dir / "planar_cubicle")
+    assert len(one.goals) == 1
+    (name, pose), = one.goals
+    assert name == one.goal_object == "goal_box"
+    assert isinstance(pose, np.ndarray) and pose.shape == (4, 4)
+    assert np.array_equal(pose, one.goal_pose)
+
+    d = scene_copy("planar_cubicle")
+    text = (d / "scene.yaml").read_text()
+    goal = "goal:\n  object: goal_box\n  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}\n"
+    assert goal in text
+    (d / "scene.yaml").write_text(text.replace(goal, (
+        "goals:\n"
+        "  - {object: box5, pose: {xyz: [-0.6, -0.25, 0.051], rpy: [0, 0, 0]}}\n"
+        "  - {object: goal_box, pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}}\n")))
+    two = rsc.load_scene(d)
+    assert [g[0] for g in two.goals] == ["box5", "goal_box"]
+    assert np.allclose(two.goals[0][1][:3, 3], [-0.6, -0.25, 0.051])
+    assert np.allclose(two.goals[1][1], one.goal_pose)
+    # goal_object / goal_pose are the first goal.
+    assert two.goal_object == "box5"
+    assert np.array_equal(two.goal_pose, two.goals[0][1])
+
+
 def test_plan_is_byte_identical_to_rsc_plan(scenes_dir, bin_dir, tmp_path):
     scene_dir = scenes_dir / "tools"
     cache, cli_plan = tmp_path / "tools.rsccache", tmp_path / "cli.json"

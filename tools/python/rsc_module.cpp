@@ -132,9 +132,17 @@ PYBIND11_MODULE(_rsc, m) {
       .def_property_readonly("dof", [](const rsc::Scene& s) { return s.robot_model.dof(); })
       .def_property_readonly("start", [](const rsc::Scene& s) { return toArray(s.robot.start); },
                              "the robot's start configuration (numpy, one value per planning joint)")
-      .def_property_readonly("goal_object", [](const rsc::Scene& s) { return s.goals.front().object; })
+      .def_property_readonly("goals", [](const rsc::Scene& s) {
+        py::list out;
+        for (const rsc::GoalSpec& g : s.goals) out.append(py::make_tuple(g.object, toArray(g.X_WO)));
+        return out;
+      }, "every goal, in scene-file order: a list of (object name, 4x4 numpy goal pose)")
+      // A scene has at least one goal (the loader refuses one without), so
+      // the one-goal properties of before stay meaningful: the first goal.
+      .def_property_readonly("goal_object", [](const rsc::Scene& s) { return s.goals.front().object; },
+                             "the first goal's object (goals[0][0]; a one-goal scene's only one)")
       .def_property_readonly("goal_pose", [](const rsc::Scene& s) { return toArray(s.goals.front().X_WO); },
-                             "the goal object's goal pose (4x4 numpy)")
+                             "the first goal's pose (goals[0][1], 4x4 numpy)")
       .def("movable_pose", [](const rsc::Scene& s, const std::string& name) {
         const int i = s.movableIndex(name);
         if (i < 0) throw py::key_error("no movable object '" + name + "' in scene '" + s.name + "'");
