@@ -135,7 +135,7 @@ struct Scene {
   int movableIndex(const std::string& name) const;  // -1 when absent
   int staticIndex(const std::string& name) const;   // -1 when absent
   // Every file the scene depends on (scene.yaml, meshes, URDF, URDF meshes, SRDF),
-  // absolute, sorted, unique: the cache fingerprint hashes these.
+  // absolute, sorted, unique: what the cache fingerprint hashes (computeFingerprint).
   std::vector<std::filesystem::path> inputFiles() const;
 };
 
