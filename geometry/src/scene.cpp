@@ -798,7 +798,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
   } else if (several) {
     if (!several->IsSequence() || several->size() == 0)
       r.fail(*several, "goals",
-             "expected a non-empty sequence of {object, pose}, got " + describeKind(*several));
+             "expected a non-empty sequence of {object, pose}, got " +
+                 (several->IsSequence() ? std::string("an empty one") : describeKind(*several)));
     std::size_t k = 0;
     for (const auto& element : *several) {
       parseGoal(element, indexPath("goals", k));
@@ -887,6 +888,25 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
     return parseScene(reader, root, options, std::move(scene));
   } catch (const YAML::Exception& e) {
     // Malformed YAML (ParserException) or anything else yaml-cpp rejects.
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+}
+
+std::string sceneTextWithout(const fs::path& file, const std::vector<std::string>& drop) {
+  const std::string text = readInputFile(file, "scene file");
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (root.IsMap())
+      for (const std::string& key : drop) root.remove(key);
+    YAML::Emitter out;
+    out << root;
+    // The emitter refuses what it cannot write back (it sets an error rather
+    // than throwing); hashing the whole file then is the safe side: an edit of
+    // a dropped key rebuilds the cache, nothing else is missed.
+    if (!out.good()) return text;
+    return std::string(out.c_str(), out.size());
+  } catch (const YAML::Exception& e) {
     throw InputError(file.string(), "malformed YAML: " + e.msg,
                      e.mark.is_null() ? -1 : e.mark.line + 1);
   }

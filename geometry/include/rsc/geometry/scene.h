@@ -135,7 +135,7 @@ struct Scene {
   int movableIndex(const std::string& name) const;  // -1 when absent
   int staticIndex(const std::string& name) const;   // -1 when absent
   // Every file the scene depends on (scene.yaml, meshes, URDF, URDF meshes, SRDF),
-  // absolute, sorted, unique: the cache fingerprint hashes these.
+  // absolute, sorted, unique: what the cache fingerprint hashes (computeFingerprint).
   std::vector<std::filesystem::path> inputFiles() const;
 };
 
@@ -155,5 +155,13 @@ struct SceneLoadOptions {
 // Unknown keys are errors (a typo must not be silently ignored), except keys
 // starting with "x-", which are reserved for user extensions and skipped.
 Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
+
+// The scene file `file` as a stage that ignores some of its top-level keys
+// sees it: the YAML document re-emitted by yaml-cpp without the top-level keys
+// in `drop` (the cache fingerprint leaves out `goal`, `goals` and `planner`,
+// which preprocessing never reads). Comments, blank lines and indentation do
+// not survive the re-emission; keys, values and their order do. Throws
+// InputError naming the file when it cannot be read or is malformed YAML.
+std::string sceneTextWithout(const std::filesystem::path& file, const std::vector<std::string>& drop);
 
 }  // namespace rsc
