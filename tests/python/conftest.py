@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-SHIPPED = ["planar_cubicle", "tools", "workshop", "panda_table"]
+SHIPPED = ["planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange"]
 
 
 def _env_path(name):

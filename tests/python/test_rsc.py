@@ -48,6 +48,22 @@ def test_readme_example_on_every_shipped_scene(name, scenes_dir, caches, bin_dir
         assert np.allclose(a.final_pose, b.final_pose, atol=1e-12)
 
 
+def test_planners_by_name_and_an_object_moved_twice(source_dir, caches):
+    assert rsc.planners() == ["rsc", "rsc-buffers"]
+    scene = rsc.load_scene(source_dir / "tests" / "data" / "rsc" / "swap")
+    art = artifacts(scene, caches)
+    monotone = rsc.plan(scene, art, planner="rsc", seed=1)
+    assert monotone.status == rsc.PlanStatus.infeasible
+    assert "(cycle 'box_a' -> 'box_b' -> 'box_a')" in monotone.message
+    result = rsc.plan(scene, art, seed=1)
+    assert result.solved, result.message
+    moved = result.objects_moved
+    assert max(moved.count("box_a"), moved.count("box_b")) >= 2, moved
+    assert rsc.validate(scene, result.plan).valid
+    with pytest.raises(rsc.InputError, match="unknown planner 'nope'"):
+        rsc.plan(scene, art, planner="nope")
+
+
 def test_paths_and_configurations_are_numpy_arrays(scenes_dir, caches):
     scene = rsc.load_scene(scenes_dir / "planar_cubicle")
     assert isinstance(scene.start, np.ndarray) and scene.start.shape == (scene.dof,)

@@ -293,8 +293,8 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("time_limit", &rsc::RscProgress::time_limit);
 
   m.def("plan",
-        [](const std::shared_ptr<rsc::Scene>& scene, const std::shared_ptr<Artifacts>& art, std::uint64_t seed,
-           double time_limit, double padding, int rrt_iterations, bool simplify, bool prefer_free_paths,
+        [](const std::shared_ptr<rsc::Scene>& scene, const std::shared_ptr<Artifacts>& art,
+           const std::string& planner, std::uint64_t seed, double time_limit, double padding, int rrt_iterations, bool simplify, bool prefer_free_paths,
            bool discrete_swept_volume, bool approach_prefilter, bool fcl_only, bool feasibility_check,
            const std::shared_ptr<CancelToken>& cancel,
            const std::function<void(const rsc::RscProgress&)>& progress) {
@@ -302,6 +302,7 @@ PYBIND11_MODULE(_rsc, m) {
             throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
                                   art->scene->file.string() + "), not to '" + scene->name + "'");
           rsc::RscOptions opt;
+          opt.planner = planner;
           opt.seed = seed;
           opt.time_limit = time_limit;
           opt.padding = padding;
@@ -328,13 +329,17 @@ PYBIND11_MODULE(_rsc, m) {
           out.plan = std::make_shared<rsc::Plan>(std::move(r.plan));
           return out;
         },
-        py::arg("scene"), py::arg("artifacts"), py::kw_only(), py::arg("seed") = 1, py::arg("time_limit") = 30.0,
+        py::arg("scene"), py::arg("artifacts"), py::kw_only(), py::arg("planner") = rsc::kDefaultPlanner,
+        py::arg("seed") = 1, py::arg("time_limit") = 30.0,
         py::arg("padding") = 0.01, py::arg("rrt_iterations") = 1000, py::arg("simplify") = true,
         py::arg("prefer_free_paths") = true, py::arg("discrete_swept_volume") = false,
         py::arg("approach_prefilter") = true, py::arg("fcl_only") = false, py::arg("feasibility_check") = true,
         py::arg("cancel") = nullptr, py::arg("progress") = nullptr,
-        "Plans with RSC, as rsc-plan does (same options, same plan for a seed). The GIL is released while "
+        "Plans with RSC, as rsc-plan does (same options, same plan for a seed; planner: one of planners()). The GIL is released while "
         "planning. progress(rsc.Progress) is called at the start of every sampling round.");
+
+  m.def("planners", [] { return rsc::plannerNames(); },
+        "The planners plan(planner=...) takes (rsc-plan --planner); the default is rsc-buffers.");
 
   // --- validation and viewing ----------------------------------------------------
   py::class_<rsc::ValidationResult>(m, "ValidationReport")

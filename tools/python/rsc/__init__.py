@@ -28,6 +28,7 @@ from ._rsc import (  # noqa: F401
     load_or_build_artifacts,
     load_scene,
     plan,
+    planners,
     read_plan,
     validate,
     view,
@@ -36,5 +37,5 @@ from ._rsc import (  # noqa: F401
 __all__ = [
     "Artifacts", "CacheError", "CancelToken", "InputError", "Plan", "PlanResult", "PlanStats",
     "PlanStatus", "PlanStep", "Progress", "Scene", "ValidationReport", "load_or_build_artifacts",
-    "load_scene", "plan", "read_plan", "validate", "view",
+    "load_scene", "plan", "planners", "read_plan", "validate", "view",
 ]
