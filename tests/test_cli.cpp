@@ -3,6 +3,7 @@
 // temporary directory, so that no cache lands in the source tree.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -44,13 +45,13 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 
 class Cli : public ::testing::Test {
  protected:
-  // root/scenes/planar_cubicle and root/tests/data/rsc/{direct,walled}: the toy
+  // root/scenes/planar_cubicle and root/tests/data/rsc/{direct,walled,swap}: the toy
   // scenes reach the cubicle's meshes through ../../../../scenes/planar_cubicle,
   // which resolves inside root too.
   static void SetUpTestSuite() {
     root_ = new fs::path(test::tempDir("cli"));
     copyTree(test::scenesDir() / "planar_cubicle", cubicle());
-    for (const char* s : {"direct", "walled"}) copyTree(test::dataDir() / "rsc" / s, toy(s));
+    for (const char* s : {"direct", "walled", "swap"}) copyTree(test::dataDir() / "rsc" / s, toy(s));
     for (const fs::path& scene : {cubicle(), toy("direct")}) {
       const RunResult r = run(kPreprocess + " -q " + shellQuote(scene), *root_);
       if (r.code != 0) ADD_FAILURE() << "rsc-preprocess " << scene << " exited " << r.code << ":\n" << r.output;
@@ -256,6 +257,35 @@ TEST_F(Cli, SameSeedGivesTheSamePlanFile) {
   EXPECT_GT(jc["stats"]["t_total"].get<double>(), 0.0);
   EXPECT_EQ(ja["stats"]["seed"].get<int>(), 5);
   EXPECT_EQ(ja["status"], "solved");
+}
+
+TEST_F(Cli, MonotonePlannerNamesTheCycleAndTheDefaultSolvesIt) {
+  // Two boxes on each other's goal: --planner rsc proves it impossible
+  // (exit 3, no plan file); the default planner moves one box twice.
+  const fs::path scene = toy("swap");
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path plan = scratch() / "swap.json";
+  r = run(kPlan + " " + shellQuote(scene) + " --planner rsc -o " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "swap: no plan: monotone planning (every object moved at most once) cannot solve it"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "(cycle 'box_a' -> 'box_b' -> 'box_a')")) << r.output;
+  EXPECT_FALSE(fs::exists(plan));
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 2 -o " + shellQuote(plan), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "swap: solved (seed 2)")) << r.output;
+  r = run(kValidate + " " + shellQuote(scene) + " " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream in(plan);
+  const std::vector<std::string> moved = nlohmann::json::parse(in).at("objects_moved");
+  EXPECT_TRUE(std::count(moved.begin(), moved.end(), "box_a") >= 2 ||
+              std::count(moved.begin(), moved.end(), "box_b") >= 2);
+  // An unknown planner is a usage error naming the choices.
+  r = run(kPlan + " " + shellQuote(scene) + " --planner nope", scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--planner")) << r.output;
+  EXPECT_TRUE(contains(r.output, "rsc-buffers")) << r.output;
 }
 
 TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {

@@ -347,6 +347,33 @@ TEST(Planners, RequestOtherThanTheScenesIsPlanned) {
   EXPECT_THROW(planRequest(p.scene, p.artifacts, opt, bad), InputError);
 }
 
+TEST(Planners, GoalReachedAtTheStartIsDisturbedOnlyWhenNeededAndRestored) {
+  // `front` is at its goal already but stands before the cubicle's
+  // opening: kept first (no way to goal_box), then moved aside and put back.
+  const Problem p = load("direct");
+  PlanRequest request = PlanRequest::fromScene(p.scene);
+  const int front = p.scene.movableIndex("front");
+  request.goals.push_back({front, p.scene.movables[front].X_WO});
+  RscOptions opt;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    opt.seed = seed;
+    const PlanResult r = planRequest(p.scene, p.artifacts, opt, request);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(std::count(r.plan.objects_moved.begin(), r.plan.objects_moved.end(), "front"), 2)
+        << "seed " << seed;
+    const PlanStep* last_front = nullptr;
+    for (const PlanStep& s : r.plan.steps)
+      if (s.op == PlanStep::Op::Manipulate && s.object == "front") last_front = &s;
+    ASSERT_NE(last_front, nullptr);
+    EXPECT_LT((last_front->final_pose.translation() - p.scene.movables[front].X_WO.translation()).norm(), 1e-9);
+  }
+  // Goal poses that overlap each other: impossible for every planner.
+  request.goals.back().X_WO = request.goals.front().X_WO;
+  const PlanResult clash = planRequest(p.scene, p.artifacts, opt, request);
+  EXPECT_EQ(clash.status, PlanStatus::Infeasible);
+  EXPECT_EQ(clash.message, "the goal poses of 'goal_box' and 'front' overlap");
+}
+
 TEST(Planners, KnownByNameAndAnUnknownNameIsAnInputError) {
   for (const std::string& name : plannerNames()) {
     const auto planner = makePlanner(name);

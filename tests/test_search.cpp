@@ -92,6 +92,28 @@ TEST_F(Primitive, PlacementAvoidsAGivenSweptVolume) {
     EXPECT_FALSE(ws_->cv.intersects(ws_->query_mesh[front], a.X_WO, context_->options.padding));
 }
 
+TEST_F(Primitive, TransferCarriesTheObjectFromItsGraspToAPlacement) {
+  const int front = index("front");
+  const auto grasp = prim_->planGrasp(front, {});
+  ASSERT_TRUE(grasp.has_value());
+  PlacementRequest free;
+  const auto placements = prim_->findPlacements(front, grasp->grasp, grasp->q, free);
+  ASSERT_FALSE(placements.empty());
+  const auto transfer = prim_->planTransfer(front, grasp->grasp, grasp->q, placements, {});
+  ASSERT_TRUE(transfer.has_value());
+  ASSERT_GE(transfer->placement, 0);
+  ASSERT_LT(transfer->placement, static_cast<int>(placements.size()));
+  // From the grasp to the chosen placement's grasp configuration: the
+  // object carried rigidly ends exactly at that placement.
+  EXPECT_EQ(transfer->path.front(), grasp->q);
+  EXPECT_EQ(transfer->path.back(), placements[transfer->placement].q);
+  const Pose X_EO = scene_->movables[front].grasps[grasp->grasp].inverse();
+  const Pose end = scene_->robot_model.endEffectorPose(transfer->path.back()) * X_EO;
+  EXPECT_LT((end.translation() - placements[transfer->placement].X_WO.translation()).norm(), 1e-6);
+  // Nothing else stands in its way (goal_box is in the cubicle, far away).
+  EXPECT_TRUE(prim_->identifyBlockers(transfer->path, front, X_EO, {}).empty());
+}
+
 TEST_F(Primitive, TransitToAContactNeedsTheContactAllowed) {
   const int front = index("front");
   const auto grasp = prim_->planGrasp(front, {});

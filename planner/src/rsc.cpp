@@ -294,9 +294,11 @@ struct Obstruction {
 };
 
 Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
+  const int k = static_cast<int>(request.goals.size());
+  if (k < 2) return {};  // one goal object goes straight to its goal
   const Scene& scene = ws.context().scene;
   const WorldState& state = ws.state();
-  CollisionWorld world(scene, 0.0);
+  CollisionWorld& world = ws.exactWorld();
   AllowedCollisions acm = world.allowed();
   const int n = static_cast<int>(scene.movables.size());
   // Objects resting against each other (zero gap) are not in each other's way.
@@ -304,7 +306,6 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
     for (int b = a + 1; b < n; ++b)
       acm.set({BodyRef::Kind::Movable, a}, {BodyRef::Kind::Movable, b},
               static_cast<float>(AllowedCollisions::kContactDepth));
-  for (int i = 0; i < n; ++i) world.setObjectPose(i, state.X_WO[i]);
   const auto overlaps = [&](int object, const Pose& X_WO, int other) {
     ObjectQuery oq;
     oq.statics = false;
@@ -313,7 +314,6 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
     return world.objectInCollision(object, X_WO, oq);
   };
   const auto name = [&](int i) { return "'" + scene.movables[i].name + "'"; };
-  const int k = static_cast<int>(request.goals.size());
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
       const PlanGoal &ga = request.goals[a], &gb = request.goals[b];

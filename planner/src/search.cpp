@@ -149,9 +149,18 @@ void Workspace::setState(WorldState state) {
     throw std::invalid_argument("Workspace::setState: a state of another scene");
   for (int i = 0; i < static_cast<int>(state.X_WO.size()); ++i) {
     world.setObjectPose(i, state.X_WO[i]);
-    if (exact_world) exact_world->setObjectPose(i, state.X_WO[i]);
+    if (exact_world_) exact_world_->setObjectPose(i, state.X_WO[i]);
   }
   state_ = std::move(state);
+}
+
+CollisionWorld& Workspace::exactWorld() {
+  if (!exact_world_) {
+    exact_world_ = std::make_unique<CollisionWorld>(ctx_.scene, 0.0);
+    for (int i = 0; i < static_cast<int>(state_.X_WO.size()); ++i)
+      exact_world_->setObjectPose(i, state_.X_WO[i]);
+  }
+  return *exact_world_;
 }
 
 void Workspace::startClock(double time_limit) {
@@ -211,16 +220,11 @@ bool Primitives::startRelaxedValid(const Config& q, const std::vector<int>& obst
   const Config& start = ws_.state().q;
   if ((ctx_.weights.array() * (q - start).array().abs()).sum() > SearchContext::kStartRelaxRadius)
     return false;
-  if (!ws_.exact_world) {
-    ws_.exact_world = std::make_unique<CollisionWorld>(scene_, 0.0);
-    for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
-      ws_.exact_world->setObjectPose(i, ws_.state().X_WO[i]);
-  }
   ++ws_.stats.collision_checks;
   RobotQuery rq;
   rq.movables = obstacles;
   rq.allowed = &ws_.acm;
-  return !ws_.exact_world->robotInCollision(q, rq);
+  return !ws_.exactWorld().robotInCollision(q, rq);
 }
 
 std::vector<Config> Primitives::straightLine(const Config& q0, const Pose& X0,

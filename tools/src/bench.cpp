@@ -1315,9 +1315,16 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
   md << "\nModes:\n\n";
   for (const auto& m : r.modes) {
     md << "- `" << m.name << "`: " << m.description;
+    // One entry per flag; a value joins the flag before it (--planner rsc).
     std::vector<std::string> args;
-    for (const auto& a : m.preprocess_args) args.push_back("rsc-preprocess " + a);
-    for (const auto& a : m.plan_args) args.push_back("rsc-plan " + a);
+    const auto add = [&](const char* program, const std::vector<std::string>& list) {
+      for (const auto& a : list) {
+        if (a.rfind("--", 0) != 0 && !args.empty()) args.back() += " " + a;
+        else args.push_back(std::string(program) + " " + a);
+      }
+    };
+    add("rsc-preprocess", m.preprocess_args);
+    add("rsc-plan", m.plan_args);
     if (!args.empty()) {
       md << " (";
       for (size_t i = 0; i < args.size(); ++i) md << (i ? ", " : "") << "`" << args[i] << "`";

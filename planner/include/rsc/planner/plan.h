@@ -44,7 +44,9 @@ struct Plan {
   std::vector<std::string> joints;
   std::string status = "solved";  // "solved" or "failed"
   std::vector<PlanStep> steps;
-  std::vector<std::string> objects_moved;  // execution order
+  // One entry per Manipulate step, in execution order: an object moved
+  // twice is named twice.
+  std::vector<std::string> objects_moved;
   PlanStats stats;
 };
 

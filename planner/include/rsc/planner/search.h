@@ -157,12 +157,14 @@ class Workspace {
   // Scratch (keeps its vectors' capacity across checks).
   std::vector<Pose> X_WL;
   RobotQuery query;
-  // Exact world (padding 0) for a start inside the padding, made when needed.
-  std::unique_ptr<CollisionWorld> exact_world;
+  // The exact world (padding 0, objects at state().X_WO), made when first
+  // needed: for a start inside the padding, and proofs about goal poses.
+  CollisionWorld& exactWorld();
 
  private:
   const SearchContext& ctx_;
   WorldState state_;
+  std::unique_ptr<CollisionWorld> exact_world_;
   std::chrono::steady_clock::time_point t0_, deadline_;
   mutable bool cancelled_ = false;
 };
