@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rsc/geometry/scene.h"
+#include "rsc/tools/bench.h"
 #include "bench_compare.h"
 #include "test_process.h"
 #include "test_support.h"
@@ -34,9 +35,9 @@ using test::run;
 using test::RunResult;
 using nlohmann::json;
 
-const std::string kBench = RSC_BINARY_DIR "/tools/rsc-bench";
-const std::string kClutter = RSC_BINARY_DIR "/tools/rsc-make-clutter";
-const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
+const std::string kBench = test::program("rsc-bench");
+const std::string kClutter = test::program("rsc-make-clutter");
+const std::string kValidate = test::program("rsc-validate");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -86,6 +87,45 @@ class Bench : public ::testing::Test {
 fs::path* Bench::root_ = nullptr;
 int Bench::code_ = -1;
 std::string* Bench::output_ = nullptr;
+
+TEST(BenchSummary, PlannerThatProvesItImpossibleNeverSolvesRatherThanRunningOutOfTime) {
+  using namespace rsc::bench;
+  std::vector<TrialRecord> records;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    TrialRecord fast;
+    fast.scene = "swap";
+    fast.mode = "fast";
+    fast.seed = seed;
+    fast.status = TrialStatus::Solved;
+    fast.stats.t_total = 0.1 * static_cast<double>(seed);
+    records.push_back(fast);
+    TrialRecord proved = fast;
+    proved.mode = "planner:rsc";
+    proved.status = TrialStatus::NoPlan;
+    proved.message = "rsc-plan: swap: no plan: monotone planning ... (cycle 'a' -> 'b' -> 'a')";
+    records.push_back(proved);
+    TrialRecord slow = proved;
+    slow.mode = "paper";
+    slow.message = "rsc-plan: swap: no plan: time limit 30 s reached after 9 sampling round(s)";
+    records.push_back(slow);
+  }
+  const CellSummary base = summarize("swap", "fast", records);
+  const CellSummary never = summarize("swap", "planner:rsc", records);
+  const CellSummary limit = summarize("swap", "paper", records);
+  EXPECT_DOUBLE_EQ(*base.median_all, 0.25);
+  EXPECT_EQ(never.gave_up, 4);
+  EXPECT_TRUE(never.never());
+  EXPECT_FALSE(ratioOfMedians(never, base, 30.0).value.has_value());
+  EXPECT_EQ(limit.gave_up, 0);
+  EXPECT_FALSE(limit.never());
+  const Ratio r = ratioOfMedians(limit, base, 30.0);
+  ASSERT_TRUE(r.value.has_value());
+  EXPECT_TRUE(r.lower_bound);
+  EXPECT_DOUBLE_EQ(*r.value, 120.0);
+  EXPECT_EQ(modeByName("planner:rsc").plan_args, (std::vector<std::string>{"--planner", "rsc"}));
+  EXPECT_THROW(modeByName("planner:"), std::invalid_argument);
+  EXPECT_THROW(modeByName("planner:a b"), std::invalid_argument);
+}
 
 TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
   ASSERT_EQ(code_, 0) << *output_;

@@ -26,9 +26,9 @@ using test::run;
 using test::RunResult;
 using nlohmann::json;
 
-const std::string kPlan = RSC_BINARY_DIR "/planner/rsc-plan";
-const std::string kPreprocess = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
-const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
+const std::string kPlan = test::program("rsc-plan");
+const std::string kPreprocess = test::program("rsc-preprocess");
+const std::string kValidate = test::program("rsc-validate");
 
 // Copies a folder, leaving out hidden entries (a cache from an earlier run).
 void copyTree(const fs::path& from, const fs::path& to) {

@@ -37,11 +37,11 @@ using test::readFile;
 using test::RunResult;
 using test::shellQuote;
 
-const std::string kPlan = RSC_BINARY_DIR "/planner/rsc-plan";
-const std::string kPreprocess = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
-const std::string kValidate = RSC_BINARY_DIR "/tools/rsc-validate";
-const std::string kView = RSC_BINARY_DIR "/tools/rsc-view";
-const std::string kClutter = RSC_BINARY_DIR "/tools/rsc-make-clutter";
+const std::string kPlan = test::program("rsc-plan");
+const std::string kPreprocess = test::program("rsc-preprocess");
+const std::string kValidate = test::program("rsc-validate");
+const std::string kView = test::program("rsc-view");
+const std::string kClutter = test::program("rsc-make-clutter");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

@@ -27,6 +27,14 @@ inline std::string readFile(const std::filesystem::path& p) {
   return ss.str();
 }
 
+// The path of one of the project's programs in this build tree ("rsc-plan",
+// "rsc-preprocess", "rsc-validate", "rsc-view", "rsc-bench", ...): where
+// each CMakeLists puts it, known here only.
+inline std::string program(const std::string& name) {
+  const char* folder = name == "rsc-plan" ? "planner" : name == "rsc-preprocess" ? "preprocess" : "tools";
+  return std::string(RSC_BINARY_DIR) + "/" + folder + "/" + name;
+}
+
 struct RunResult {
   int code = -1;       // exit code, -1 for a signal
   std::string output;  // stdout and stderr together

@@ -29,10 +29,10 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 
 // rsc-preprocess / rsc-plan of this build with `args`, in `dir`.
 RunResult preprocess(const std::string& args, const fs::path& dir) {
-  return test::run(RSC_BINARY_DIR "/preprocess/rsc-preprocess -q " + args, dir);
+  return test::run(test::program("rsc-preprocess") + " -q " + args, dir);
 }
 RunResult plan(const std::string& args, const fs::path& dir) {
-  return test::run(RSC_BINARY_DIR "/planner/rsc-plan " + args, dir);
+  return test::run(test::program("rsc-plan") + " " + args, dir);
 }
 
 const char* kGrasps = R"(    grasps:

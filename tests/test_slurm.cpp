@@ -29,7 +29,7 @@ using test::run;
 using test::RunResult;
 using test::shellQuote;
 
-const std::string kBench = RSC_BINARY_DIR "/tools/rsc-bench";
+const std::string kBench = test::program("rsc-bench");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

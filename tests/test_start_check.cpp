@@ -30,8 +30,8 @@ using test::run;
 using test::RunResult;
 using test::shellQuote;
 
-const std::string kPlan = RSC_BINARY_DIR "/planner/rsc-plan";
-const std::string kPreprocess = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
+const std::string kPlan = test::program("rsc-plan");
+const std::string kPreprocess = test::program("rsc-preprocess");
 
 fs::path fixture(const std::string& name) { return test::dataDir() / "start_check" / name; }
 fs::path direct() { return test::dataDir() / "rsc" / "direct"; }

@@ -35,9 +35,9 @@ using test::readFile;
 using test::run;
 using test::RunResult;
 
-const std::string kPlanBin = RSC_BINARY_DIR "/planner/rsc-plan";
-const std::string kPreprocessBin = RSC_BINARY_DIR "/preprocess/rsc-preprocess";
-const std::string kViewBin = RSC_BINARY_DIR "/tools/rsc-view";
+const std::string kPlanBin = test::program("rsc-plan");
+const std::string kPreprocessBin = test::program("rsc-preprocess");
+const std::string kViewBin = test::program("rsc-view");
 
 void copyTree(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);

@@ -96,7 +96,7 @@ const std::map<std::string, PaperRow>& paperTable1() {
   };
   return rows;
 }
-// The times of Table I in a row (the paper's, or a trial's record), by name;
+// The times of Table I in a row (the paper's, or a trial's PlanStats), by name;
 // NaN for another name.
 template <class Row>
 double tableOneTime(const Row& r, const std::string& key) {
@@ -431,9 +431,9 @@ std::map<std::string, double> pooledProportions(const BenchResults& r, const std
   std::map<std::string, double> sum;
   int n = 0;
   for (const auto& t : r.records) {
-    if (t.mode != mode || t.status != TrialStatus::Solved || !(t.t_total > 0)) continue;
+    if (t.mode != mode || t.status != TrialStatus::Solved || !(t.stats.t_total > 0)) continue;
     ++n;
-    for (const auto& c : componentNames()) sum[c] += component(t, c) / t.t_total;
+    for (const auto& c : componentNames()) sum[c] += component(t, c) / t.stats.t_total;
   }
   for (auto& [k, v] : sum) v /= n;
   if (n_out) *n_out = n;
@@ -568,7 +568,7 @@ double component(const TrialRecord& r, const std::string& name) {
   const auto& names = componentNames();
   if (name != "t_total" && std::find(names.begin(), names.end(), name) == names.end())
     throw std::invalid_argument("unknown component '" + name + "'");
-  return tableOneTime(r, name);
+  return tableOneTime(r.stats, name);
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -611,7 +611,11 @@ CellSummary summarize(const std::string& scene, const std::string& mode,
     c.seeds.push_back(r.seed);
     switch (r.status) {
       case TrialStatus::Solved: ++c.solved; break;
-      case TrialStatus::NoPlan: ++c.no_plan; break;
+      case TrialStatus::NoPlan:
+        ++c.no_plan;
+        // rsc-plan's last line names the limit it reached, if it did.
+        if (r.message.find("time limit") == std::string::npos) ++c.gave_up;
+        break;
       case TrialStatus::Timeout: ++c.timeouts; break;
       case TrialStatus::Error: ++c.errors; break;
     }
@@ -620,20 +624,21 @@ CellSummary summarize(const std::string& scene, const std::string& mode,
       continue;
     }
     if (r.validated) ++c.validated;
-    totals.push_back(r.t_total);
+    const PlanStats& st = r.stats;
+    totals.push_back(st.t_total);
     walls.push_back(r.wall_plan);
-    all.push_back(r.t_total);
+    all.push_back(st.t_total);
     moved += r.objects_moved;
     for (const auto& n : componentNames()) comp[n] += component(r, n);
-    if (r.t_total > 0) {
+    if (st.t_total > 0) {
       ++with_total;
-      for (const auto& n : componentNames()) prop[n] += component(r, n) / r.t_total;
+      for (const auto& n : componentNames()) prop[n] += component(r, n) / st.t_total;
     }
-    counters["rounds"] += r.rounds;
-    counters["nodes"] += r.nodes;
-    counters["rrt_calls"] += r.rrt_calls;
-    counters["rrt_iterations"] += static_cast<double>(r.rrt_iterations);
-    counters["collision_checks"] += static_cast<double>(r.collision_checks);
+    counters["rounds"] += st.rounds;
+    counters["nodes"] += st.nodes;
+    counters["rrt_calls"] += st.rrt_calls;
+    counters["rrt_iterations"] += static_cast<double>(st.rrt_iterations);
+    counters["collision_checks"] += static_cast<double>(st.collision_checks);
   }
   std::sort(c.seeds.begin(), c.seeds.end());
   c.success_rate = c.trials > 0 ? static_cast<double>(c.solved) / c.trials : 0.0;
@@ -659,7 +664,7 @@ Ratio ratioOfMedians(const CellSummary& mode, const CellSummary& base, double ti
   if (!base.median_all || *base.median_all <= 0) return r;
   if (mode.median_all) {
     r.value = *mode.median_all / *base.median_all;
-  } else if (mode.trials > 0) {
+  } else if (mode.trials > 0 && !mode.never()) {
     // Half or more ran out of time: their times are at least the limit.
     r.value = time_limit / *base.median_all;
     r.lower_bound = true;
@@ -938,7 +943,7 @@ BenchResults runBench(const BenchConfig& config) {
       ++done;
       std::string what = toString(recp->status);
       if (recp->status == TrialStatus::Solved)
-        what += " in " + seconds(recp->t_total) + " s, " + (recp->validated ? "valid" : "INVALID");
+        what += " in " + seconds(recp->stats.t_total) + " s, " + (recp->validated ? "valid" : "INVALID");
       if (!recp->message.empty() && !(recp->status == TrialStatus::Solved && recp->validated))
         what += ": " + recp->message;
       log(std::to_string(done) + "/" + std::to_string(total) + " " + recp->scene + " " + recp->mode +
@@ -957,18 +962,7 @@ BenchResults runBench(const BenchConfig& config) {
           const PlanStats& st = p.stats;
           recp->status = TrialStatus::Solved;
           recp->objects_moved = static_cast<int>(p.objects_moved.size());
-          recp->t_total = st.t_total;
-          recp->t_rrt = st.t_rrt;
-          recp->t_sv = st.t_sv;
-          recp->t_place = st.t_place;
-          recp->t_M = st.t_M;
-          recp->t_N = st.t_N;
-          recp->t_grasp = st.t_grasp;
-          recp->rounds = st.rounds;
-          recp->nodes = st.nodes;
-          recp->rrt_calls = st.rrt_calls;
-          recp->rrt_iterations = st.rrt_iterations;
-          recp->collision_checks = st.collision_checks;
+          recp->stats = st;
         } catch (const std::exception& e) {
           recp->status = TrialStatus::Error;
           recp->message = std::string("unreadable plan: ") + e.what();
@@ -1105,13 +1099,13 @@ std::string toJson(const BenchResults& r) {
     if (!t.message.empty()) jt["message"] = t.message;
     if (t.status == TrialStatus::Solved) {
       jt["objects_moved"] = t.objects_moved;
-      jt["t_total"] = t.t_total;
+      jt["t_total"] = t.stats.t_total;
       for (const auto& c : componentNames()) jt[c] = component(t, c);
-      jt["rounds"] = t.rounds;
-      jt["nodes"] = t.nodes;
-      jt["rrt_calls"] = t.rrt_calls;
-      jt["rrt_iterations"] = t.rrt_iterations;
-      jt["collision_checks"] = t.collision_checks;
+      jt["rounds"] = t.stats.rounds;
+      jt["nodes"] = t.stats.nodes;
+      jt["rrt_calls"] = t.stats.rrt_calls;
+      jt["rrt_iterations"] = t.stats.rrt_iterations;
+      jt["collision_checks"] = t.stats.collision_checks;
     }
     j["trials_detail"].push_back(jt);
   }
@@ -1172,18 +1166,20 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
       rec.message = t.value("message", "");
       if (rec.status == TrialStatus::Solved) {
         rec.objects_moved = t.at("objects_moved").get<int>();
-        rec.t_total = t.at("t_total").get<double>();
-        rec.t_rrt = t.at("t_rrt").get<double>();
-        rec.t_sv = t.at("t_sv").get<double>();
-        rec.t_place = t.at("t_place").get<double>();
-        rec.t_M = t.at("t_M").get<double>();
-        rec.t_N = t.at("t_N").get<double>();
-        rec.t_grasp = t.at("t_grasp").get<double>();
-        rec.rounds = t.value("rounds", 0);
-        rec.nodes = t.value("nodes", 0);
-        rec.rrt_calls = t.value("rrt_calls", 0);
-        rec.rrt_iterations = t.value("rrt_iterations", 0LL);
-        rec.collision_checks = t.value("collision_checks", 0LL);
+        PlanStats& st = rec.stats;
+        st.seed = rec.seed;
+        st.t_total = t.at("t_total").get<double>();
+        st.t_rrt = t.at("t_rrt").get<double>();
+        st.t_sv = t.at("t_sv").get<double>();
+        st.t_place = t.at("t_place").get<double>();
+        st.t_M = t.at("t_M").get<double>();
+        st.t_N = t.at("t_N").get<double>();
+        st.t_grasp = t.at("t_grasp").get<double>();
+        st.rounds = t.value("rounds", 0);
+        st.nodes = t.value("nodes", 0);
+        st.rrt_calls = t.value("rrt_calls", 0);
+        st.rrt_iterations = t.value("rrt_iterations", 0LL);
+        st.collision_checks = t.value("collision_checks", 0LL);
       }
       r.records.push_back(rec);
     }
@@ -1343,7 +1339,9 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
 
   // Summary over every scene and mode.
   md << "\n## Summary\n\n";
-  md << "Times in seconds over solved trials. *median (all)* counts an unsolved trial as infinitely slow; "
+  md << "Times in seconds over solved trials. *median (all)* counts an unsolved trial as infinitely slow "
+        "(*never*: half or more unsolved, each stopping before the time limit, e.g. proved impossible for "
+        "that planner); "
         "*ratio* is median (all) of the mode over that of `fast` in this run (>1: fast is faster).\n\n";
   md << "| scene | mode | trials | solved | valid | m̄ | mean t_total | median | p95 | median (all) | ratio vs fast |\n";
   md << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -1361,7 +1359,8 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
          << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–") << " | "
          << (c.t_total.n ? seconds(c.t_total.mean) : "–") << " | " << (c.t_total.n ? seconds(c.t_total.median) : "–")
          << " | " << (c.t_total.n ? seconds(c.t_total.p95) : "–") << " | "
-         << (c.median_all ? seconds(*c.median_all) : "> limit") << " | " << ratio << " |\n";
+         << (c.median_all ? seconds(*c.median_all) : c.never() ? "never" : "> limit") << " | " << ratio
+         << " |\n";
     }
   }
   int invalid = 0, errors = 0;

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "rsc/planner/plan.h"
+
 namespace rsc::bench {
 
 // One planner configuration: what rsc-preprocess and rsc-plan are given.
@@ -84,11 +86,9 @@ struct TrialRecord {
   double wall_plan = 0;       // seconds, rsc-plan process (load + search + write)
   double wall_validate = 0;
   std::string message;        // last stderr line of a failure or an invalid plan
-  // From the plan's stats (solved trials only).
+  // From the plan (solved trials only): its Manipulate steps and its stats.
   int objects_moved = 0;
-  double t_total = 0, t_rrt = 0, t_sv = 0, t_place = 0, t_M = 0, t_N = 0, t_grasp = 0;
-  int rounds = 0, nodes = 0, rrt_calls = 0;
-  long long rrt_iterations = 0, collision_checks = 0;
+  PlanStats stats;
 };
 
 // The components of the paper's Table I, in its column order.
@@ -109,6 +109,9 @@ double quantile(std::vector<double> sorted_values, double q);
 struct CellSummary {
   std::string scene, mode;
   int trials = 0, solved = 0, validated = 0, no_plan = 0, timeouts = 0, errors = 0;
+  // Of the no_plan trials, those that stopped before their time limit (the
+  // planner proved the problem impossible for it, or could not progress).
+  int gave_up = 0;
   double success_rate = 0;
   std::optional<double> valid_rate;   // validated / solved; none when nothing solved
   std::optional<double> objects_moved_mean;
@@ -120,11 +123,15 @@ struct CellSummary {
   // honest median time to a plan. None when half or more did not solve.
   std::optional<double> median_all;
   std::vector<std::uint64_t> seeds;
+  // Half or more did not solve, and every unsolved trial gave up before the
+  // limit: its median time is not "beyond the limit" but "never".
+  bool never() const { return !median_all && trials > 0 && gave_up == trials - solved; }
 };
 CellSummary summarize(const std::string& scene, const std::string& mode,
                       const std::vector<TrialRecord>& records);
 
-// median_all(mode) / median_all(fast) for one scene. `lower_bound` when the
+// median_all(mode) / median_all(fast) for one scene (none when the mode
+// never solves: CellSummary::never). `lower_bound` when the
 // mode's median is censored (half or more unsolved): then the ratio is at
 // least time_limit / median_all(fast).
 struct Ratio {
