@@ -223,12 +223,14 @@ Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& o
   return checkGoalFeasibility(world, options, artifacts);
 }
 
-FeasibilityOptions feasibilityOptions(const RscOptions& options) {
+FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goals) {
   FeasibilityOptions f;
   f.seed = options.seed;
   f.approach_prefilter = options.approach_prefilter;
-  // Only the monotone planner holds each goal object by one grasp throughout.
-  f.same_grasp = options.planner == "rsc";
+  // A goal object is held by one grasp from its start to its goal unless it
+  // may be parked on the way: with buffers and several goals (with one goal
+  // rsc-buffers is monotone RSC).
+  f.same_grasp = options.planner == "rsc" || goals < 2;
   return f;
 }
 
@@ -243,7 +245,7 @@ RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts,
                          bool check_feasibility) {
   const Scene& scene = exact.scene();
   if (check_feasibility) {
-    const Feasibility feasible = checkGoalFeasibility(exact, feasibilityOptions(options), &artifacts);
+    const Feasibility feasible = checkGoalFeasibility(exact, feasibilityOptions(options, scene.goals.size()), &artifacts);
     if (!feasible.feasible) {
       RscResult r;
       r.status = RscStatus::Infeasible;

@@ -10,6 +10,7 @@
 //
 // A necessary condition, not a sufficient one: exact geometry (no padding),
 // more IK solutions than the search tries per grasp, no approach corridor.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,7 +79,7 @@ RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, co
 // start state the caller has checked already (rsc-plan).
 RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
                          bool check_feasibility = true);
-// The feasibility check that fits options.planner.
-FeasibilityOptions feasibilityOptions(const RscOptions& options);
+// The feasibility check that fits options.planner for that many goals.
+FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goals);
 
 }  // namespace rsc

@@ -8,6 +8,11 @@
 // when every ordering has failed, new path and placement samples are drawn
 // (used goals dropped, placement choice biased away from earlier samples)
 // until the time limit. Deterministic for a seed.
+//
+// Several goals are reached in turn, one RSC search each (planner.h: "rsc"
+// moves every object at most once, "rsc-buffers" may park objects and move
+// them again); the search is built from the primitives of search.h. This
+// header holds the options every planner takes and the one-call entry points.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -83,11 +88,10 @@ struct RscProgress {
 using RscStatus = PlanStatus;
 using RscResult = PlanResult;
 
+// Runs options.planner on the scene's own request (PlanRequest::fromScene).
 // Throws InputError when the scene and artefacts disagree (a stale cache that
-// slipped through, a goal pose without IK solutions is not an error but a
-// failure result).
-// Runs options.planner on the scene's own request (PlanRequest::fromScene);
-// throws InputError for an unknown planner name too.
+// slipped through) or for an unknown planner name; a goal pose without IK
+// solutions is not an error but a failure result.
 RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
 // The same for another request.
 PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
