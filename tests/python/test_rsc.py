@@ -62,6 +62,17 @@ def test_planners_by_name_and_an_object_moved_twice(source_dir, caches):
     assert rsc.validate(scene, result.plan).valid
     with pytest.raises(rsc.InputError, match="unknown planner 'nope'"):
         rsc.plan(scene, art, planner="nope")
+    # Another request on the same cache: box_a alone to box_b's place, so
+    # box_b (no goal now) is moved out of the way once.
+    target = dict(scene.goals)["box_a"]
+    one = rsc.plan(scene, art, planner="rsc", seed=2, goals=[("box_a", target)])
+    assert one.solved, one.message
+    assert one.objects_moved == ["box_b", "box_a"]
+    assert np.allclose(one.plan.steps[-1].final_pose, target)
+    with pytest.raises(ValueError, match="unknown movable object 'mug'"):
+        rsc.plan(scene, art, goals=[("mug", target)])
+    with pytest.raises(ValueError, match="not a rigid transform"):
+        rsc.plan(scene, art, goals=[("box_a", 2 * target)])
 
 
 def test_paths_and_configurations_are_numpy_arrays(scenes_dir, caches):

@@ -6,6 +6,7 @@
 // (file, line, element, reason), rsc.CacheError (a subclass, with kind).
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -16,6 +17,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "rsc/cache/cache_error.h"
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/start_check.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/pipeline/pipeline.h"
@@ -68,6 +71,26 @@ py::array_t<double> toArray(const std::vector<Eigen::VectorXd>& path, int dof) {
   for (size_t r = 0; r < path.size(); ++r)
     for (int c = 0; c < dof; ++c) m(static_cast<py::ssize_t>(r), c) = c < path[r].size() ? path[r][c] : 0.0;
   return a;
+}
+
+// A 4x4 rigid transform from numpy (a rotation block within 1e-6 of
+// orthonormal, last row 0 0 0 1); `what` names it in the ValueError.
+rsc::Pose poseFromArray(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                        const std::string& what) {
+  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
+    throw py::value_error(what + ": expected a 4x4 pose");
+  auto m = a.unchecked<2>();
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = m(r, c);
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  if (!M.allFinite() || !(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
+      R.determinant() < 0 || !M.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
+    throw py::value_error(what + ": not a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+  rsc::Pose X = rsc::Pose::Identity();
+  X.linear() = R;
+  X.translation() = M.topRightCorner<3, 1>();
+  return X;
 }
 
 py::array_t<double> toArray(const rsc::Pose& X) {
@@ -297,7 +320,8 @@ PYBIND11_MODULE(_rsc, m) {
            const std::string& planner, std::uint64_t seed, double time_limit, double padding, int rrt_iterations, bool simplify, bool prefer_free_paths,
            bool discrete_swept_volume, bool approach_prefilter, bool fcl_only, bool feasibility_check,
            const std::shared_ptr<CancelToken>& cancel,
-           const std::function<void(const rsc::RscProgress&)>& progress) {
+           const std::function<void(const rsc::RscProgress&)>& progress,
+           const std::optional<std::vector<std::pair<std::string, py::array_t<double>>>>& goals) {
           if (art->scene.get() != scene.get() && art->scene->file != scene->file)
             throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
                                   art->scene->file.string() + "), not to '" + scene->name + "'");
@@ -318,10 +342,28 @@ PYBIND11_MODULE(_rsc, m) {
               py::gil_scoped_acquire acquire;
               progress(p);
             };
+          // Other goals than the scene's: a request of their own (the start
+          // state is checked; the feasibility check is the scene's goals').
+          std::optional<rsc::PlanRequest> request;
+          if (goals) {
+            request = rsc::PlanRequest::fromScene(*scene);
+            request->goals.clear();
+            for (const auto& [name, pose] : *goals) {
+              const int i = scene->movableIndex(name);
+              if (i < 0) throw py::value_error("goals: unknown movable object '" + name + "'");
+              request->goals.push_back({i, poseFromArray(pose, "goals: the pose of '" + name + "'")});
+            }
+          }
           rsc::RscResult r;
           {
             py::gil_scoped_release release;
-            r = rsc::planWithChecks(*scene, *art->data, opt, feasibility_check);
+            if (request) {
+              rsc::CollisionWorld exact(*scene, 0.0);
+              rsc::requireCollisionFreeStart(exact);
+              r = rsc::planRequest(*scene, *art->data, opt, *request);
+            } else {
+              r = rsc::planWithChecks(*scene, *art->data, opt, feasibility_check);
+            }
           }
           PlanResult out;
           out.status = r.status;
@@ -334,8 +376,9 @@ PYBIND11_MODULE(_rsc, m) {
         py::arg("padding") = 0.01, py::arg("rrt_iterations") = 1000, py::arg("simplify") = true,
         py::arg("prefer_free_paths") = true, py::arg("discrete_swept_volume") = false,
         py::arg("approach_prefilter") = true, py::arg("fcl_only") = false, py::arg("feasibility_check") = true,
-        py::arg("cancel") = nullptr, py::arg("progress") = nullptr,
-        "Plans with RSC, as rsc-plan does (same options, same plan for a seed; planner: one of planners()). The GIL is released while "
+        py::arg("cancel") = nullptr, py::arg("progress") = nullptr, py::arg("goals") = py::none(),
+        "Plans with RSC, as rsc-plan does (same options, same plan for a seed; planner: one of planners()). "
+        "goals=[(object name, 4x4 pose), ...] plans that request instead of the scene's goals (same cache). The GIL is released while "
         "planning. progress(rsc.Progress) is called at the start of every sampling round.");
 
   m.def("planners", [] { return rsc::plannerNames(); },
