@@ -503,33 +503,37 @@ class Rounds {
   bool stuck_ = false;
 };
 
-PlanResult solvedResult(const Scene& scene, Workspace& ws, std::vector<PlanStep> steps) {
+// A result of `status` with the plan's header and the run's statistics
+// (t_total up to now).
+PlanResult resultOf(Workspace& ws, PlanStatus status) {
+  const Scene& scene = ws.context().scene;
   PlanResult result;
+  result.status = status;
   result.plan.scene = scene.name;
   result.plan.joints = scene.robot_model.planningJointNames();
-  result.status = PlanStatus::Solved;
-  result.plan.status = "solved";
-  result.plan.steps = std::move(steps);
-  for (const auto& s : result.plan.steps)
-    if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
+  result.plan.status = status == PlanStatus::Solved ? "solved" : "failed";
   ws.stats.t_total = ws.elapsed();
   result.plan.stats = ws.stats;
   return result;
 }
 
-PlanResult failedResult(const Scene& scene, const PlanRequest& request, Workspace& ws, bool stuck,
+PlanResult solvedResult(Workspace& ws, std::vector<PlanStep> steps) {
+  PlanResult result = resultOf(ws, PlanStatus::Solved);
+  result.plan.steps = std::move(steps);
+  for (const auto& s : result.plan.steps)
+    if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
+  return result;
+}
+
+PlanResult failedResult(const PlanRequest& request, Workspace& ws, bool stuck,
                         const std::string& prefix = {}) {
-  PlanResult result;
-  result.plan.scene = scene.name;
-  result.plan.joints = scene.robot_model.planningJointNames();
-  ws.stats.t_total = ws.elapsed();
-  result.plan.stats = ws.stats;
+  const Scene& scene = ws.context().scene;
+  const bool cancelled = ws.cancelled();
+  PlanResult result =
+      resultOf(ws, cancelled ? PlanStatus::Cancelled : stuck ? PlanStatus::Infeasible : PlanStatus::TimeLimit);
   const PlanStats& stats = ws.stats;
   const SearchCounters& counters = ws.counters;
-  const bool cancelled = ws.cancelled();
   const double time_limit = ws.context().options.time_limit;
-  result.status = cancelled ? PlanStatus::Cancelled : stuck ? PlanStatus::Infeasible : PlanStatus::TimeLimit;
-  result.plan.status = "failed";
   std::ostringstream msg;
   msg << prefix;
   if (cancelled) msg << "cancelled by the caller after " << stats.t_total << " s; ";
@@ -580,16 +584,19 @@ PlanResult failedResult(const Scene& scene, const PlanRequest& request, Workspac
   return result;
 }
 
-PlanResult provedImpossible(const Scene& scene, Workspace& ws, const std::string& reason) {
-  PlanResult result;
-  result.plan.scene = scene.name;
-  result.plan.joints = scene.robot_model.planningJointNames();
-  result.plan.status = "failed";
-  ws.stats.t_total = ws.elapsed();
-  result.plan.stats = ws.stats;
-  result.status = PlanStatus::Infeasible;
+PlanResult provedImpossible(Workspace& ws, const std::string& reason) {
+  PlanResult result = resultOf(ws, PlanStatus::Infeasible);
   result.message = reason;
   return result;
+}
+
+// What every planner does first: the request checked against the scene, the
+// clock started, the objects and the robot where the request starts.
+void startSolve(const PlanRequest& request, Workspace& ws) {
+  const Scene& scene = ws.context().scene;
+  checkRequest(scene, request);
+  ws.startClock(ws.context().options.time_limit);
+  ws.setState(WorldState::initial(scene, &request.start));
 }
 
 // The paper's RSC, several goals in turn, each object moved at most once.
@@ -600,17 +607,14 @@ class MonotoneRsc : public Planner {
     return "the paper's monotone RSC: goals in turn, every object moved at most once";
   }
   PlanResult solve(const PlanRequest& request, Workspace& ws) override {
-    const Scene& scene = ws.context().scene;
-    checkRequest(scene, request);
-    ws.startClock(ws.context().options.time_limit);
-    ws.setState(WorldState::initial(scene, &request.start));
+    startSolve(request, ws);
     if (const Obstruction o = monotoneObstruction(ws, request); !o.reason.empty())
-      return provedImpossible(scene, ws, "monotone planning (every object moved at most once) cannot solve it: " +
-                                             o.reason);
+      return provedImpossible(ws, "monotone planning (every object moved at most once) cannot solve it: " +
+                                      o.reason);
     Rounds rounds(request, ws, false);
     std::vector<PlanStep> steps;
-    if (rounds.run(steps)) return solvedResult(scene, ws, std::move(steps));
-    return failedResult(scene, request, ws, rounds.stuck());
+    if (rounds.run(steps)) return solvedResult(ws, std::move(steps));
+    return failedResult(request, ws, rounds.stuck());
   }
 };
 
@@ -625,13 +629,11 @@ class BufferedRsc : public Planner {
     return "monotone RSC first, then objects parked at intermediate placements and moved again";
   }
   PlanResult solve(const PlanRequest& request, Workspace& ws) override {
+    startSolve(request, ws);
     const Scene& scene = ws.context().scene;
-    checkRequest(scene, request);
     const double limit = ws.context().options.time_limit;
-    ws.startClock(limit);
-    ws.setState(WorldState::initial(scene, &request.start));
     const Obstruction o = monotoneObstruction(ws, request);
-    if (o.all) return provedImpossible(scene, ws, o.reason);
+    if (o.all) return provedImpossible(ws, o.reason);
     std::vector<PlanStep> steps;
     // One goal: a buffer cannot help (every other object may already go
     // anywhere), so the monotone search has all the time; with several, a
@@ -639,18 +641,18 @@ class BufferedRsc : public Planner {
     if (o.reason.empty()) {
       if (request.goals.size() > 1) ws.setDeadline(limit / 3);
       Rounds monotone(request, ws, false);
-      if (monotone.run(steps)) return solvedResult(scene, ws, std::move(steps));
+      if (monotone.run(steps)) return solvedResult(ws, std::move(steps));
       if (request.goals.size() == 1 || ws.cancelled())
-        return failedResult(scene, request, ws, monotone.stuck());
+        return failedResult(request, ws, monotone.stuck());
       ws.setDeadline(limit);
       ws.setState(WorldState::initial(scene, &request.start));
     }
     Rounds buffered(request, ws, true);
-    if (buffered.run(steps)) return solvedResult(scene, ws, std::move(steps));
+    if (buffered.run(steps)) return solvedResult(ws, std::move(steps));
     const std::string prefix =
         o.reason.empty() ? std::string()
                          : "monotone planning cannot solve it (" + o.reason + "); with buffers: ";
-    return failedResult(scene, request, ws, buffered.stuck(), prefix);
+    return failedResult(request, ws, buffered.stuck(), prefix);
   }
 };
 
