@@ -40,6 +40,11 @@ endif()
 option(RSC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (target: benchmarks)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# tools/build.sh (and so the README's commands and CI) turns warnings into errors.
+option(RSC_WERROR "Treat compiler warnings as errors" OFF)
+if(RSC_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(RSC_SANITIZE)
   # vptr is off: CGAL's arrangement iterators (Boolean_set_operations_2) trip
   # UBSan's dynamic-type check on a downcast that is valid by construction.
@@ -67,7 +72,6 @@ find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ompl REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem serialization system)

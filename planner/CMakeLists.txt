@@ -7,23 +7,17 @@ add_library(rsc::plan ALIAS rsc_plan)
 target_include_directories(rsc_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_plan PUBLIC rsc::core PRIVATE nlohmann_json::nlohmann_json)
 
+# Every other source in src/ is the planner.
 file(GLOB RSC_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM RSC_PLANNER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/plan.cpp)
-if(RSC_PLANNER_SOURCES)
-  add_library(rsc_planner STATIC ${RSC_PLANNER_SOURCES})
-  add_library(rsc::planner ALIAS rsc_planner)
-  target_include_directories(rsc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(rsc_planner
-    PUBLIC rsc::collision rsc::plan
-    PRIVATE fcl ccd ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
-            nlohmann_json::nlohmann_json spdlog::spdlog)
-  if(TARGET rsc_cache)
-    target_link_libraries(rsc_planner PUBLIC rsc::cache)
-  endif()
-  target_include_directories(rsc_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+add_library(rsc_planner STATIC ${RSC_PLANNER_SOURCES})
+add_library(rsc::planner ALIAS rsc_planner)
+target_include_directories(rsc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rsc_planner
+  PUBLIC rsc::collision rsc::plan rsc::cache
+  PRIVATE fcl ccd ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
+          nlohmann_json::nlohmann_json)
+target_include_directories(rsc_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/rsc_plan.cpp)
-    add_executable(rsc-plan app/rsc_plan.cpp)
-    target_link_libraries(rsc-plan PRIVATE rsc::planner CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
-  endif()
-endif()
+add_executable(rsc-plan app/rsc_plan.cpp)
+target_link_libraries(rsc-plan PRIVATE rsc::planner CLI11::CLI11 nlohmann_json::nlohmann_json)

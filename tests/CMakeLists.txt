@@ -31,7 +31,7 @@ function(rsc_test_libraries src out)
     string(REPLACE "=" ";" kv "${entry}")
     list(GET kv 0 pattern)
     list(GET kv 1 lib)
-    if(includes MATCHES "#include \"rsc/${pattern}\\.h\"" AND TARGET ${lib})
+    if(includes MATCHES "#include \"rsc/${pattern}\\.h\"")
       list(APPEND libs ${lib})
     endif()
   endforeach()
@@ -49,6 +49,11 @@ function(rsc_test_libraries src out)
   set(${out} ${libs} PARENT_SCOPE)
 endfunction()
 
+set(RSC_SLURM_TESTS test_slurm)
+set(RSC_SLOW_TESTS test_scenes3d test_real_scene)
+set(RSC_INTEGRATION_TESTS test_bench test_cli test_hostile_inputs test_pipeline test_scene_sanity
+    test_start_check test_view test_preview_frames test_rsc test_panda_grasp test_ik_puma)
+
 file(GLOB RSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RSC_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -61,24 +66,35 @@ foreach(src ${RSC_TEST_SOURCES})
     RSC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   rsc_test_libraries(${src} libs)
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-  # The Slurm tests need a cluster: tools/run-tests.sh runs them (label slurm)
-  # through tools/slurm-local.sh, after the rest.
-  set(labels unit)
-  if(name STREQUAL "test_slurm")
+  # Labels: unit (one library, in-process, seconds), integration (runs the
+  # programs or plans whole scenes), slow (integration tests of a minute or
+  # more), slurm (needs a cluster: tools/run-tests.sh runs them through
+  # tools/slurm-local.sh, after the rest). `ctest -L unit` is the fast loop.
+  if(name IN_LIST RSC_SLURM_TESTS)
     set(labels slurm)
+    set(timeout 900)
+  elseif(name IN_LIST RSC_SLOW_TESTS)
+    set(labels integration slow)
+    set(timeout 900)
+  elseif(name IN_LIST RSC_INTEGRATION_TESTS)
+    set(labels integration)
+    set(timeout 600)
+  else()
+    set(labels unit)
+    set(timeout 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${labels})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS "${labels}")
 endforeach()
 
 # The Python module's tests (pytest from Debian's python3-pytest), one CTest
 # test per test file.
-if(TARGET _rsc)
+if(RSC_PYTHON)
   file(GLOB RSC_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(py ${RSC_PY_TESTS})
     get_filename_component(name ${py} NAME_WE)
     add_test(NAME python.${name}
              COMMAND ${RSC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${py})
-    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 LABELS python
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 LABELS "integration;python"
       ENVIRONMENT "PYTHONPATH=${RSC_PYTHON_DIR};RSC_BINARY_DIR=${CMAKE_BINARY_DIR};RSC_SCENES_DIR=${RSC_SOURCE_DIR}/scenes;RSC_TEST_DATA_DIR=${RSC_TEST_DATA_DIR};RSC_SOURCE_DIR=${RSC_SOURCE_DIR}")
   endforeach()
 endif()
@@ -90,6 +106,6 @@ target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(test_fuzz_regressions PRIVATE RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
 target_link_libraries(test_fuzz_regressions PRIVATE rsc::model rsc::cache rsc::plan)
 
-if(RSC_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+if(RSC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -25,7 +25,7 @@ fi
 generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
-  cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DRSC_SANITIZE="$sanitize"
+  cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DRSC_SANITIZE="$sanitize" -DRSC_WERROR=ON
 fi
 start=$(date +%s)
 cmake --build "$build_dir" -j "$jobs"
