@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -365,15 +366,6 @@ void fillRect(Image& img, int x0, int y0, int x1, int y1, const Colour& c, float
     for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) blendPixel(img, x, y, c, alpha);
 }
 
-// Text with a one-pixel light halo, so it reads over any background.
-void drawHaloText(Image& img, int x, int y, const std::string& text, const Colour& c, int scale) {
-  const Rgb8 halo{255, 255, 255};
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx)
-      if (dx || dy) drawText(img, x + dx, y + dy, text, halo, scale);
-  drawText(img, x, y, text, toRgb8(c), scale);
-}
-
 }  // namespace
 
 // --- colours and images ------------------------------------------------------
@@ -532,9 +524,178 @@ bool projectPoint(const Camera& camera, const Eigen::Vector3d& p_W, Eigen::Vecto
   return ok;
 }
 
+// --- labels ------------------------------------------------------------------
+
+namespace {
+
+// Does segment a-b cross (or touch) the rectangle?
+bool segmentHitsRect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const PixelRect& r) {
+  // Liang-Barsky clipping against [x0, x1] x [y0, y1].
+  double t0 = 0, t1 = 1;
+  const Eigen::Vector2d d = b - a;
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x() - r.x0, r.x1 - a.x(), a.y() - r.y0, r.y1 - a.y()};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return false;
+    } else {
+      const double t = q[i] / p[i];
+      if (p[i] < 0) t0 = std::max(t0, t);
+      else t1 = std::min(t1, t);
+      if (t0 > t1) return false;
+    }
+  }
+  return true;
+}
+
+PixelRect grown(const PixelRect& r, int by) { return {r.x0 - by, r.y0 - by, r.x1 + by, r.y1 + by}; }
+
+// A shorter form of a label that did not fit: its first half (at least
+// three characters) and a full stop; empty when there is nothing to shorten.
+std::string abbreviation(const std::string& text) {
+  if (text.size() <= 4) return {};
+  return text.substr(0, std::max<std::size_t>(3, text.size() / 2)) + ".";
+}
+
+}  // namespace
+
+std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width, int height,
+                                     int text_scale, const std::vector<PixelRect>& keep_clear) {
+  const int ts = std::max(1, text_scale);
+  const int pad = ts;              // box padding around the text
+  const int gap = std::max(1, ts);  // free pixels between two boxes
+  // A small square around every anchor: no label hides what another names.
+  // Anchors closer than two label heights to another are crowded: no box
+  // comes near them (a wider square), so that their leaders, radiating from
+  // the cluster, have room to pass between the boxes.
+  const int label_h = 8 * ts + 2 * pad;
+  const int crowd_r = label_h;  // half-size of a crowded anchor's free square
+  std::vector<PixelRect> anchors;
+  std::vector<char> crowded(requests.size(), 0);
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    for (std::size_t j = 0; j < requests.size() && !crowded[i]; ++j) {
+      crowded[i] = j != i && (requests[i].anchor - requests[j].anchor).norm() < 2.0 * label_h;
+    }
+    const int x = toPixel(requests[i].anchor.x()), y = toPixel(requests[i].anchor.y());
+    const int r = crowded[i] ? crowd_r : ts;
+    anchors.push_back({x - r, y - r, x + r + 1, y + r + 1});
+  }
+  struct Leader {
+    Eigen::Vector2d a, b;
+  };
+  std::vector<PlacedLabel> placed;
+  std::vector<Leader> leaders;
+  // Directions around the anchor: up first (labels sit above their object),
+  // then the diagonals above, the sides, below; the eight in between for
+  // the outer rings.
+  std::vector<Eigen::Vector2d> dirs8, dirs16;
+  for (const auto& d : {Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(-1, -1),
+                        Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(1, 1),
+                        Eigen::Vector2d(-1, 1), Eigen::Vector2d(0, 1)}) {
+    dirs8.push_back(d.normalized());
+  }
+  dirs16 = dirs8;
+  for (int k = 0; k < 8; ++k) {
+    const double a = (k + 0.5) * M_PI / 4;
+    dirs16.emplace_back(std::cos(a), std::sin(a));
+  }
+  const int radii[] = {3, 8, 14, 22, 32, 46, 64, 90, 125};
+
+  for (std::size_t ri = 0; ri < requests.size(); ++ri) {
+    const LabelRequest& req = requests[ri];
+    const Eigen::Vector2d a = req.anchor;
+    if (!(a.x() >= 0 && a.y() >= 0 && a.x() < width && a.y() < height)) continue;
+    auto fits = [&](const PixelRect& box, bool leader, const Eigen::Vector2d& end) {
+      if (!box.inside(width, height)) return false;
+      for (const PixelRect& k : keep_clear)
+        if (box.overlaps(k)) return false;
+      for (const PlacedLabel& p : placed)
+        if (grown(box, gap).overlaps(p.box)) return false;
+      for (std::size_t j = 0; j < anchors.size(); ++j)
+        if ((j != ri || crowded[j]) && box.overlaps(anchors[j])) return false;
+      for (const Leader& l : leaders)
+        if (segmentHitsRect(l.a, l.b, box)) return false;
+      if (leader) {
+        for (const PlacedLabel& p : placed)
+          if (segmentHitsRect(a, end, p.box)) return false;
+        for (const PixelRect& k : keep_clear)
+          if (segmentHitsRect(a, end, k)) return false;
+      }
+      return true;
+    };
+    bool done = false;
+    for (const std::string& text : {req.text, abbreviation(req.text)}) {
+      if (text.empty() || done) continue;
+      const int w = textWidth(text, ts) - ts + 2 * pad;  // the last glyph's spacing is not ink
+      const int h = 8 * ts + 2 * pad;
+      const Eigen::Vector2d half(0.5 * w, 0.5 * h);
+      std::vector<Eigen::Vector2d> centres;
+      auto ring = [&](int i) {
+        const double r = radii[i] * ts;
+        for (const Eigen::Vector2d& d : i < 3 ? dirs8 : dirs16) {
+          // The box sits just beyond distance r from the anchor along d.
+          const double m = std::max(std::abs(d.x()), std::abs(d.y()));
+          centres.push_back(a + d * r + Eigen::Vector2d(half.x() * d.x() / m, half.y() * d.y() / m));
+        }
+      };
+      // Columns of boxes right and left of the anchor, stacked up and down
+      // from its height: the leaders of a cluster fan out between the
+      // cluster and the columns, where no box stands.
+      auto columns = [&]() {
+        const int rows = height / (h + gap) + 1;
+        for (int k = 0; k <= rows; ++k) {
+          for (int sign : {1, -1}) {
+            if (k == 0 && sign < 0) continue;
+            for (double dx : {crowd_r + 4.0 * ts, crowd_r + 40.0 * ts}) {
+              for (int side : {1, -1}) {
+                centres.emplace_back(a.x() + side * (dx + half.x()), a.y() + sign * k * (h + gap));
+              }
+            }
+          }
+        }
+      };
+      if (!crowded[ri]) {
+        // At the anchor (texts) or just above it (labels of items), then close around it.
+        centres.push_back(req.centred ? a : Eigen::Vector2d(a.x(), a.y() - 2 * ts - half.y()));
+        for (int i = 0; i < 3; ++i) ring(i);
+      }
+      columns();
+      for (int i = 3; i < static_cast<int>(std::size(radii)); ++i) ring(i);
+      for (const Eigen::Vector2d& c : centres) {
+        PixelRect box;
+        box.x0 = toPixel(std::lround(c.x() - half.x()));
+        box.y0 = toPixel(std::lround(c.y() - half.y()));
+        // Pushed back inside the picture rather than given up.
+        box.x0 = std::clamp(box.x0, 0, std::max(0, width - w));
+        box.y0 = std::clamp(box.y0, 0, std::max(0, height - h));
+        box.x1 = box.x0 + w;
+        box.y1 = box.y0 + h;
+        const Eigen::Vector2d end(std::clamp(a.x(), double(box.x0), double(box.x1)),
+                                  std::clamp(a.y(), double(box.y0), double(box.y1)));
+        const bool leader = (end - a).norm() > 4.0 * ts;
+        if (!fits(box, leader, end)) continue;
+        PlacedLabel p;
+        p.request = static_cast<int>(ri);
+        p.text = text;
+        p.box = box;
+        p.text_x = box.x0 + pad;
+        p.text_y = box.y0 + pad;
+        p.leader = leader;
+        p.leader_end = end;
+        placed.push_back(p);
+        if (leader) leaders.push_back({a, end});
+        done = true;
+        break;
+      }
+    }
+  }
+  return placed;
+}
+
 // --- rendering ---------------------------------------------------------------
 
-Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOptions& options) {
+Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOptions& options,
+                  RenderReport* report) {
   const CameraFrame cf = cameraFrame(camera);
   if (options.supersample < 1 || options.supersample > 4) {
     throw std::invalid_argument("renderScene: supersample must be 1..4");
@@ -687,29 +848,96 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
   for (const OverlayPoint& p : scene.points) drawPoint(img, db, camera, cf, p);
 
   const int ts = std::max(1, options.text_scale);
-  // Item labels above the top centre of each labelled item's bounds.
-  for (const RenderItem& item : scene.items) {
+  const int lh = 10 * ts;
+  const bool panel = options.text_panel && (!scene.caption.empty() || !scene.legend.empty());
+  // The caption (top left) and legend (bottom left) boxes over the picture:
+  // labels keep clear of them.
+  PixelRect caption_box, legend_box;
+  std::vector<PixelRect> keep_clear;
+  if (!panel && !scene.caption.empty()) {
+    int w = 0;
+    for (const auto& line : scene.caption) w = std::max(w, textWidth(line, ts));
+    caption_box = {4, 4, 4 + w + 8 * ts, 4 + static_cast<int>(scene.caption.size()) * lh + 4 * ts};
+    keep_clear.push_back(caption_box);
+  }
+  if (!panel && !scene.legend.empty()) {
+    int w = 0;
+    for (const auto& e : scene.legend) w = std::max(w, textWidth(e.second, ts));
+    const int n = static_cast<int>(scene.legend.size());
+    legend_box = {4, camera.height - 4 - n * lh - 4 * ts, 4 + w + 20 * ts, camera.height - 4};
+    keep_clear.push_back(legend_box);
+  }
+
+  // Item labels (anchored at the top centre of the item's bounds) and
+  // overlay texts, by priority, placed so that none overlaps another.
+  struct Source {
+    int priority, source;
+    LabelRequest request;
+    Colour colour;
+  };
+  std::vector<Source> sources;
+  int unprojected = 0;
+  for (std::size_t i = 0; i < scene.items.size(); ++i) {
+    const RenderItem& item = scene.items[i];
     if (item.label.empty() || !item.mesh || item.mesh->empty()) continue;
     Eigen::AlignedBox3d b;
     for (const auto& v : item.mesh->vertices) b.extend(item.X_WM * v);
     const Eigen::Vector3d top(b.center().x(), b.center().y(), b.max().z());
     Eigen::Vector2d px;
     double z;
-    if (!project(camera, cf, top, px, z)) continue;
-    const int w = textWidth(item.label, ts);
-    drawHaloText(img, toPixel(px.x()) - w / 2, toPixel(px.y()) - 10 * ts,
-                 item.label, item.colour * 0.55f, ts);
+    if (!project(camera, cf, top, px, z)) {
+      ++unprojected;
+      continue;
+    }
+    sources.push_back({item.label_priority, static_cast<int>(i), {px, item.label, false}, item.colour * 0.55f});
   }
-  for (const OverlayText& t : scene.texts) {
+  for (std::size_t k = 0; k < scene.texts.size(); ++k) {
+    const OverlayText& t = scene.texts[k];
     Eigen::Vector2d px;
     double z;
-    if (!project(camera, cf, t.p, px, z)) continue;
-    const int w = textWidth(t.text, ts);
-    drawHaloText(img, toPixel(px.x()) - w / 2, toPixel(px.y()) - 4 * ts, t.text,
-                 t.colour, ts);
+    if (t.text.empty()) continue;
+    if (!project(camera, cf, t.p, px, z)) {
+      ++unprojected;
+      continue;
+    }
+    sources.push_back({t.priority, -1 - static_cast<int>(k), {px, t.text, true}, t.colour});
   }
-  const int lh = 10 * ts;
-  if (options.text_panel && (!scene.caption.empty() || !scene.legend.empty())) {
+  std::stable_sort(sources.begin(), sources.end(),
+                   [](const Source& a, const Source& b) { return a.priority > b.priority; });
+  std::vector<LabelRequest> requests;
+  for (const Source& s : sources) requests.push_back(s.request);
+  const std::vector<PlacedLabel> placed = placeLabels(requests, W, H, ts, keep_clear);
+  for (const PlacedLabel& l : placed) {
+    const Source& s = sources[l.request];
+    const Colour ink = s.colour;
+    if (l.leader) {
+      drawSegment(img, nullptr, s.request.anchor, l.leader_end, 1, 1, false, Colour(1, 1, 1), 3.0f);
+      drawSegment(img, nullptr, s.request.anchor, l.leader_end, 1, 1, false, ink, 1.2f);
+      for (int y = toPixel(s.request.anchor.y()) - 1; y <= toPixel(s.request.anchor.y()) + 1; ++y)
+        for (int x = toPixel(s.request.anchor.x()) - 1; x <= toPixel(s.request.anchor.x()) + 1; ++x)
+          blendPixel(img, x, y, ink, 1.0f);
+    }
+    fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, Colour(1, 1, 1), 0.78f);
+    drawText(img, l.text_x, l.text_y, l.text, toRgb8(ink), ts);
+  }
+  if (report) {
+    report->labels = placed;
+    report->label_source.clear();
+    report->labels_abbreviated = 0;
+    for (const PlacedLabel& l : placed) {
+      report->label_source.push_back(sources[l.request].source);
+      report->labels_abbreviated += l.text != sources[l.request].request.text;
+    }
+    report->labels_dropped = unprojected + static_cast<int>(sources.size() - placed.size());
+    report->keep_clear = keep_clear;
+    report->item_at.clear();
+    if (options.item_ids) {
+      report->item_at.reserve(buf.size());
+      for (const Sample& s : buf) report->item_at.push_back(s.item);
+    }
+  }
+
+  if (panel) {
     // Caption lines, then the legend in as many columns as fit, on a white
     // band below the picture.
     int colw = 0;
@@ -732,26 +960,17 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
     }
     img = std::move(out);
   } else {
-    // Caption box, top left.
     if (!scene.caption.empty()) {
-      int w = 0;
-      for (const auto& line : scene.caption) w = std::max(w, textWidth(line, ts));
-      fillRect(img, 4, 4, 4 + w + 8 * ts, 4 + static_cast<int>(scene.caption.size()) * lh + 4 * ts,
-               Colour(1, 1, 1), 0.8f);
+      fillRect(img, caption_box.x0, caption_box.y0, caption_box.x1, caption_box.y1, Colour(1, 1, 1), 0.8f);
       for (std::size_t i = 0; i < scene.caption.size(); ++i) {
         drawText(img, 4 + 4 * ts, 4 + 3 * ts + static_cast<int>(i) * lh, scene.caption[i],
                  Rgb8{20, 20, 25}, ts);
       }
     }
-    // Legend, bottom left.
     if (!scene.legend.empty()) {
-      int w = 0;
-      for (const auto& e : scene.legend) w = std::max(w, textWidth(e.second, ts));
-      const int n = static_cast<int>(scene.legend.size());
-      const int y0 = camera.height - 4 - n * lh - 4 * ts;
-      fillRect(img, 4, y0, 4 + w + 20 * ts, camera.height - 4, Colour(1, 1, 1), 0.8f);
-      for (int i = 0; i < n; ++i) {
-        const int y = y0 + 2 * ts + i * lh;
+      fillRect(img, legend_box.x0, legend_box.y0, legend_box.x1, legend_box.y1, Colour(1, 1, 1), 0.8f);
+      for (int i = 0; i < static_cast<int>(scene.legend.size()); ++i) {
+        const int y = legend_box.y0 + 2 * ts + i * lh;
         fillRect(img, 4 + 3 * ts, y, 4 + 11 * ts, y + 7 * ts, scene.legend[i].first, 1.0f);
         drawText(img, 4 + 14 * ts, y, scene.legend[i].second, Rgb8{20, 20, 25}, ts);
       }

@@ -82,7 +82,8 @@ struct RenderItem {
   Pose X_WM = Pose::Identity();
   Colour colour = Colour(0.7f, 0.7f, 0.7f);
   float opacity = 1.0f;  // < 1: translucent (seen through, casts no shadow)
-  std::string label;     // drawn at the projected bounding-box centre when not empty
+  std::string label;     // placed near the top of its projected bounds when not empty
+  int label_priority = 0;  // labels of higher priority are placed first
 };
 
 // 2D marks placed in 3D, drawn after shading. With depth_test they hide behind
@@ -100,9 +101,10 @@ struct OverlayPoint {
   bool depth_test = false;
 };
 struct OverlayText {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // text is centred on its projection
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // text is centred on its projection when it fits
   std::string text;
   Colour colour = Colour(0.1f, 0.1f, 0.1f);
+  int priority = 0;  // placed with the item labels, higher first
 };
 
 struct RenderScene {
@@ -130,12 +132,65 @@ struct RenderOptions {
   // Caption and legend on a white band below the picture (the image grows
   // by its height) instead of over the scene's corners.
   bool text_panel = false;
+  // Fill RenderReport::item_at (which item each pixel's centre ray hit).
+  bool item_ids = false;
+};
+
+// --- labels --------------------------------------------------------------
+// Item labels and overlay texts are placed greedily so that no two overlap:
+// each tries its spot above (or on, for texts) its anchor, then boxes at
+// growing distances in eight directions around it, joined to the anchor by
+// a leader line; one that finds no free spot is abbreviated, and dropped if
+// that does not fit either. Every box lies inside the picture and clear of
+// the caption and legend boxes and of the other labels' anchors and leaders.
+
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open: [x0, x1) x [y0, y1)
+  bool overlaps(const PixelRect& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+  bool inside(int width, int height) const { return x0 >= 0 && y0 >= 0 && x1 <= width && y1 <= height; }
+};
+
+struct LabelRequest {
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();  // pixel the label names
+  std::string text;
+  bool centred = false;  // first try the box centred on the anchor (else just above it)
+};
+
+struct PlacedLabel {
+  int request = -1;        // index into the requests
+  std::string text;        // as drawn: the request's text or its abbreviation
+  PixelRect box;           // the text with its padding (what is kept clear)
+  int text_x = 0, text_y = 0;  // top-left corner of the text
+  bool leader = false;     // moved off its anchor: a line joins box and anchor
+  Eigen::Vector2d leader_end = Eigen::Vector2d::Zero();  // where the leader meets the box
+};
+
+// Places labels in request order (put the important ones first). Requests
+// whose anchor is outside the image, or that fit nowhere, are left out of
+// the result. `keep_clear`: boxes no label may cover (caption, legend).
+std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width, int height,
+                                     int text_scale, const std::vector<PixelRect>& keep_clear = {});
+
+// What a render drew, for tests and callers that lay out around it.
+struct RenderReport {
+  std::vector<PlacedLabel> labels;
+  // Per placed label: the item (index into RenderScene::items) it names, or
+  // -1 - k for RenderScene::texts[k].
+  std::vector<int> label_source;
+  int labels_dropped = 0;       // labels that found no place (or anchor off the picture)
+  int labels_abbreviated = 0;
+  std::vector<PixelRect> keep_clear;  // the caption and legend boxes inside the picture
+  // With RenderOptions::item_ids: per pixel of the picture (row-major,
+  // without the text panel), the item its centre ray hits first (opaque
+  // items only), -1 for the background.
+  std::vector<int> item_at;
 };
 
 // Renders the scene. Items with a null or empty mesh are skipped. Throws
 // std::invalid_argument for a non-positive image size or bad options,
 // InputError for a mesh with non-finite vertices or bad indices.
-Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOptions& options = {});
+Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOptions& options = {},
+                  RenderReport* report = nullptr);
 
 // Pixel position (x right, y down, in pixels) and view depth of a world point;
 // false when the point is behind the camera.
