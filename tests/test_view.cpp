@@ -23,6 +23,8 @@
 
 #include "rsc/geometry/render.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/planner/plan.h"
+#include "rsc/tools/view.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -65,32 +67,42 @@ class View : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new fs::path(test::tempDir("view"));
-    copyTree(test::scenesDir() / "planar_cubicle", scene());
-    // Planning takes tens of seconds and CTest runs each test in its own
-    // process, so the plan is kept in the build tree and reused while the
-    // planner binaries and the scene files are unchanged.
-    const fs::path cached = fs::path(RSC_BINARY_DIR) / "tests" / "view_planar_cubicle_seed1.json";
-    const std::string stamp = inputStamp();
+    planScene("planar_cubicle");
+  }
+  // Copies shipped scene `name` into the scratch folder and plans it with
+  // seed 1 (root/NAME/ and root/NAME_plan.json). Planning takes a while and
+  // CTest runs each test in its own process, so the plan is kept in the
+  // build tree and reused while the planner binaries and the scene files are
+  // unchanged.
+  static fs::path planScene(const std::string& name) {
+    const fs::path dir = *root_ / name, out = *root_ / (name + "_plan.json");
+    if (fs::exists(out)) return out;
+    copyTree(test::scenesDir() / name, dir);
+    // Robots shared by several scenes (../common/...).
+    if (!fs::exists(*root_ / "common")) copyTree(test::scenesDir() / "common", *root_ / "common");
+    const fs::path cached = fs::path(RSC_BINARY_DIR) / "tests" / ("view_" + name + "_seed1.json");
+    const std::string stamp = inputStamp(name);
     if (fs::exists(cached) && readFile(cached.string() + ".stamp") == stamp) {
-      fs::copy_file(cached, plan());
-      return;
+      fs::copy_file(cached, out);
+      return out;
     }
-    RunResult r = run(kPreprocessBin + " -q " + shellQuote(scene()), *root_);
+    RunResult r = run(kPreprocessBin + " -q " + shellQuote(dir), *root_);
     if (r.code != 0) ADD_FAILURE() << "rsc-preprocess exited " << r.code << ":\n" << r.output;
-    r = run(kPlanBin + " -q " + shellQuote(scene()) + " --seed 1 -o " + shellQuote(plan()), *root_);
+    r = run(kPlanBin + " -q " + shellQuote(dir) + " --seed 1 -o " + shellQuote(out), *root_);
     if (r.code != 0) ADD_FAILURE() << "rsc-plan exited " << r.code << ":\n" << r.output;
     if (r.code == 0) {
       std::error_code ec;
-      fs::copy_file(plan(), cached.string() + ".tmp", fs::copy_options::overwrite_existing, ec);
+      fs::copy_file(out, cached.string() + ".tmp", fs::copy_options::overwrite_existing, ec);
       if (!ec) fs::rename(cached.string() + ".tmp", cached, ec);
       if (!ec) std::ofstream(cached.string() + ".stamp") << stamp;
     }
+    return out;
   }
   // Modification times and sizes of the planner binaries and the scene files.
-  static std::string inputStamp() {
+  static std::string inputStamp(const std::string& name) {
     std::ostringstream out;
     std::vector<fs::path> files{kPlanBin, kPreprocessBin};
-    for (const auto& e : fs::recursive_directory_iterator(test::scenesDir() / "planar_cubicle")) {
+    for (const auto& e : fs::recursive_directory_iterator(test::scenesDir() / name)) {
       if (e.is_regular_file() && e.path().string().find("/.") == std::string::npos) files.push_back(e.path());
     }
     std::sort(files.begin() + 2, files.end());
@@ -108,7 +120,7 @@ class View : public ::testing::Test {
     delete root_;
   }
   static fs::path scene() { return *root_ / "planar_cubicle"; }
-  static fs::path plan() { return *root_ / "plan.json"; }
+  static fs::path plan() { return *root_ / "planar_cubicle_plan.json"; }
   static fs::path scratch() { return *root_; }
 
   // Opens `page?query` in headless Chromium; returns the DOM and writes a
@@ -277,6 +289,179 @@ TEST_F(View, EveryGoalIsShown) {
   for (int y = 0; y < frames[0].height; ++y)
     for (int x = 0; x < frames[0].width; ++x) changed += channelDiff(frames[0].at(x, y), frames[1].at(x, y)) > 30;
   EXPECT_GT(changed, 50);
+}
+
+// HSV saturation of a pixel: shading scales all three channels alike, so it
+// tells a vivid body from a muted one whatever the light.
+double saturation(Rgb8 p) {
+  const int mx = std::max({p.r, p.g, p.b}), mn = std::min({p.r, p.g, p.b});
+  return mx == 0 ? 0.0 : static_cast<double>(mx - mn) / mx;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return -1;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// In every step frame rsc-view writes, the pixels of the step's object are
+// vivid and every other movable's are muted: the median saturation of the
+// object's pixels (which item each pixel shows comes from rendering the same
+// frame with item ids; the PNG must be that very picture) is at least 0.6
+// and at least 0.25 above each other movable's.
+TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
+  ASSERT_TRUE(fs::exists(plan()));
+  const fs::path html = scratch() / "highlight.html", frames = scratch() / "highlight_frames";
+  const RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+                              shellQuote(html) + " --frames " + shellQuote(frames) + " --size 320x240",
+                          scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Scene s = loadScene(scene());
+  const Plan p = readPlan(plan());
+  const std::vector<StepFocus> foci = stepFoci(s, p, plan().string());
+  ASSERT_EQ(foci.size(), p.steps.size());
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(s.robot_model);
+  FrameOptions fo;
+  fo.width = 320;
+  fo.height = 240;
+  RenderOptions ro;
+  ro.text_scale = 1;
+  ro.item_ids = true;
+  int checked = 0;
+  for (std::size_t k = 0; k < p.steps.size(); ++k) {
+    const StepFocus& f = foci[k];
+    if (p.steps[k].op == PlanStep::Op::Manipulate) {
+      EXPECT_EQ(f.object, s.movableIndex(p.steps[k].object));
+    }
+    if (f.object < 0) continue;
+    for (const char* at : {"start", "end"}) {
+      char name[64];
+      std::snprintf(name, sizeof name, "step_%02zu_%s.png", k + 1, at);
+      const Image png = readPng(frames / name);
+      RenderReport report;
+      const Camera cam = frameCamera(s, p, foci, static_cast<int>(k), fo);
+      const RenderScene rs = planFrameScene(s, p, foci, static_cast<int>(k), std::string(at) == "end", link_meshes);
+      const Image img = renderScene(rs, cam, ro, &report);
+      ASSERT_EQ(img.rgb, png.rgb) << name << " is not the frame planFrameScene describes";
+      // Pixels well inside a body (all four neighbours show it too), not under a label.
+      std::vector<std::vector<double>> sat(s.movables.size());
+      const int first = static_cast<int>(s.statics.size());
+      for (int y = 1; y + 1 < img.height; ++y) {
+        for (int x = 1; x + 1 < img.width; ++x) {
+          const int item = report.item_at[static_cast<std::size_t>(y) * img.width + x];
+          const int m = item - first;
+          if (m < 0 || m >= static_cast<int>(s.movables.size())) continue;
+          bool inner = true;
+          for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+            inner &= report.item_at[static_cast<std::size_t>(y + dy) * img.width + x + dx] == item;
+          }
+          for (const PlacedLabel& l : report.labels) {
+            inner &= !(x >= l.box.x0 - 1 && x <= l.box.x1 && y >= l.box.y0 - 1 && y <= l.box.y1);
+          }
+          if (inner) sat[m].push_back(saturation(png.at(x, y)));
+        }
+      }
+      if (sat[f.object].size() < 10) continue;  // hidden (behind the robot or a wall) in this frame
+      const double own = median(sat[f.object]);
+      EXPECT_GE(own, 0.6) << name << ": " << s.movables[f.object].name << " is not vivid";
+      for (std::size_t m = 0; m < s.movables.size(); ++m) {
+        if (static_cast<int>(m) == f.object || sat[m].size() < 10) continue;
+        EXPECT_LE(median(sat[m]), own - 0.25)
+            << name << ": " << s.movables[m].name << " is as vivid as the step's object " << s.movables[f.object].name;
+      }
+      // Labels only for the step's object, its blockers and the goals.
+      for (std::size_t i = 0; i < report.labels.size(); ++i) {
+        const int m = report.label_source[i] - first;
+        const bool wanted = m == f.object || std::count(f.blockers.begin(), f.blockers.end(), m) ||
+                            std::count(f.goals.begin(), f.goals.end(), m);
+        EXPECT_TRUE(wanted) << name << ": label " << report.labels[i].text;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 4);
+}
+
+// The step camera puts the work area (the robot over the step's motion and
+// the objects involved) in the picture: the bounding rectangle of its
+// projected box covers at least 40 % of the frame, in every step of a plan of
+// every shipped scene. The overview camera (the whole scene, as all frames
+// used to be) is printed for comparison.
+TEST_F(View, StepFramesFillThePictureWithTheWorkArea) {
+  for (const std::string name : {"planar_cubicle", "planar_swap", "panda_table", "panda_rearrange", "tools",
+                                 "workshop"}) {
+    const fs::path plan_file = planScene(name);
+    ASSERT_TRUE(fs::exists(plan_file)) << name;
+    const Scene s = loadScene(*root_ / name);
+    const Plan p = readPlan(plan_file);
+    const std::vector<StepFocus> foci = stepFoci(s, p, plan_file.string());
+    ASSERT_FALSE(foci.empty()) << name;
+    auto coverage = [](const Camera& cam, const Eigen::AlignedBox3d& box) {
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      for (int c = 0; c < 8; ++c) {
+        Eigen::Vector2d px;
+        if (!projectPoint(cam, box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)), &px)) return 0.0;
+        x0 = std::min(x0, px.x());
+        y0 = std::min(y0, px.y());
+        x1 = std::max(x1, px.x());
+        y1 = std::max(y1, px.y());
+      }
+      const double w = std::clamp(x1, 0.0, double(cam.width)) - std::clamp(x0, 0.0, double(cam.width));
+      const double h = std::clamp(y1, 0.0, double(cam.height)) - std::clamp(y0, 0.0, double(cam.height));
+      return w * h / (double(cam.width) * cam.height);
+    };
+    FrameOptions step, overview;
+    overview.view = FrameView::Overview;
+    double lowest = 1, lowest_overview = 1;
+    for (std::size_t k = 0; k < foci.size(); ++k) {
+      ASSERT_FALSE(foci[k].work_area.isEmpty()) << name << " step " << k + 1;
+      const double c = coverage(frameCamera(s, p, foci, static_cast<int>(k), step), foci[k].work_area);
+      const double o = coverage(frameCamera(s, p, foci, static_cast<int>(k), overview), foci[k].work_area);
+      EXPECT_GE(c, 0.40) << name << " step " << k + 1 << " (overview camera: " << o << ")";
+      lowest = std::min(lowest, c);
+      lowest_overview = std::min(lowest_overview, o);
+    }
+    std::printf("%s: %zu steps, work area covers at least %.0f %% of the step frames (%.0f %% with the "
+                "overview camera)\n",
+                name.c_str(), foci.size(), 100 * lowest, 100 * lowest_overview);
+  }
+}
+
+// --sheet writes DIR/sheet.png: one captioned tile per step's end frame,
+// --sheet-width pixels wide; --sheet without --frames and a bad --view are
+// usage errors that write nothing.
+TEST_F(View, ContactSheetHasATilePerStep) {
+  ASSERT_TRUE(fs::exists(plan()));
+  const fs::path html = scratch() / "sheet.html", frames = scratch() / "sheet_frames";
+  RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
+                        " --frames " + shellQuote(frames) + " --size 320x240 --sheet --sheet-width 700",
+                    scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Image sheet = readPng(frames / "sheet.png");
+  EXPECT_EQ(sheet.width, 700);
+  const std::size_t steps = readPlan(plan()).steps.size();
+  // Tiles in 3 columns for 5..9 steps, 4 beyond: rows * (tile + caption) fill the height.
+  const int cols = steps <= 3 ? static_cast<int>(steps) : steps <= 4 ? 2 : steps <= 9 ? 3 : 4;
+  const int tile_w = (700 - (cols + 1) * 8) / cols;
+  const int tile_h = tile_w * 240 / 320;
+  const int rows = (static_cast<int>(steps) + cols - 1) / cols;
+  EXPECT_GT(sheet.height, rows * tile_h);
+  // Each tile shows the scene (not the sheet's white) at its centre.
+  int shown = 0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const int x = 8 + static_cast<int>(k % cols) * (tile_w + 8) + tile_w / 2;
+    const int y = sheet.height - 8 - (rows - static_cast<int>(k / cols)) * (tile_h + 12 + 8) + 12 + tile_h / 2;
+    shown += sheet.at(x, y) != Rgb8{255, 255, 255};
+  }
+  EXPECT_EQ(shown, static_cast<int>(steps));
+
+  for (const std::string& bad : {std::string(" --sheet"), " --frames " + shellQuote(scratch() / "f2") + " --view sideways"}) {
+    const fs::path out = scratch() / "bad_sheet.html";
+    r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(out) + bad, scratch());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+    EXPECT_FALSE(fs::exists(scratch() / "f2")) << bad;
+  }
 }
 
 TEST_F(View, HeadlessChromiumPlaysThePageWithoutErrors) {

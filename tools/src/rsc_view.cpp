@@ -1,6 +1,7 @@
-// rsc-view SCENE_DIR PLAN -o FILE.html [--frames DIR] [--size WxH]: a
-// self-contained HTML replay of a plan (three.js inlined; opens offline), and
-// optionally PNG key frames at the start and end of every step.
+// rsc-view SCENE_DIR PLAN -o FILE.html [--frames DIR [--view overview|step]
+// [--sheet [--sheet-width W]]] [--size WxH]: a self-contained HTML replay of
+// a plan (three.js inlined; opens offline), and optionally PNG key frames at
+// the start and end of every step and a contact sheet of them.
 // Exit codes: 0 success, 2 bad input or usage, 1 internal error.
 #include <chrono>
 #include <cstdio>
@@ -27,13 +28,24 @@ int main(int argc, char** argv) {
       "with --frames PNG still frames at the start and end of every step (Embree, CPU).\n"
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
   std::string scene_dir, plan_path, out_path, frames_dir, size = "960x720", viewer_js;
-  bool quiet = false;
+  std::string view = "step";
+  bool quiet = false, sheet = false;
+  int sheet_width = 1200;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("PLAN", plan_path, "plan file (rsc-plan -o)")->required();
   app.add_option("-o,--out", out_path, "HTML file to write")->required()->check(rsc::cli::nonEmptyPath());
   app.add_option("--frames", frames_dir, "also write PNG key frames into this folder")
       ->check(rsc::cli::nonEmptyPath());
   app.add_option("--size", size, "key frame size WxH")->capture_default_str();
+  app.add_option("--view", view,
+                 "key frames' camera: 'step' frames each step's work area (the robot's motion and the "
+                 "objects involved), 'overview' the whole scene; the same direction either way")
+      ->check(CLI::IsMember({"overview", "step"}))
+      ->capture_default_str();
+  app.add_flag("--sheet", sheet, "with --frames: also DIR/sheet.png, every step's end frame in a captioned grid");
+  app.add_option("--sheet-width", sheet_width, "contact sheet width in pixels")
+      ->check(CLI::Range(200, 8192))
+      ->capture_default_str();
   app.add_option("--viewer-js", viewer_js,
                  "bundled viewer script (default: $RSC_VIEWER_JS or the build tree's)");
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
@@ -52,6 +64,13 @@ int main(int argc, char** argv) {
     frames.width = std::stoi(m[1]);
     frames.height = std::stoi(m[2]);
   }
+  if (sheet && frames_dir.empty()) {
+    std::fprintf(stderr, "rsc-view: --sheet: needs --frames DIR (the sheet is DIR/sheet.png)\n");
+    return rsc::kExitBadInput;
+  }
+  frames.view = view == "overview" ? rsc::FrameView::Overview : rsc::FrameView::Step;
+  frames.sheet = sheet;
+  frames.sheet_width = sheet_width;
 
   return rsc::cli::run("rsc-view", [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();

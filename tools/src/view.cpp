@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/hull.h"
@@ -555,93 +556,351 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   return html;
 }
 
-std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, const std::string& plan_file,
-                                      const fs::path& dir, const FrameOptions& options,
-                                      OutputFiles* outputs) {
-  checkPlanFitsScene(scene, plan, plan_file);
-  OutputFiles local;
-  OutputFiles& out = outputs ? *outputs : local;
-  out.createDirectories(dir, "frames");
+namespace {
 
-  const RobotModel& robot = scene.robot_model;
-  const ScenePalette pal = scenePalette(scene);
-  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(robot);
+// Configurations along a path, segments subdivided so that no planning joint
+// moves more than 0.05 rad (revolute) or 5 mm (prismatic) between two.
+std::vector<Eigen::VectorXd> densePath(const RobotModel& robot, const std::vector<Eigen::VectorXd>& path) {
+  std::vector<Eigen::VectorXd> out;
+  if (path.empty()) return out;
+  Eigen::VectorXd step(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) {
+    step[i] = robot.joint(robot.planningJoints()[i]).type == JointType::Prismatic ? 0.005 : 0.05;
+  }
+  out.push_back(path.front());
+  for (std::size_t w = 0; w + 1 < path.size(); ++w) {
+    const Eigen::VectorXd d = path[w + 1] - path[w];
+    const int n = std::clamp(static_cast<int>(std::ceil((d.cwiseAbs().array() / step.array()).maxCoeff())), 1,
+                             2000);
+    for (int k = 1; k <= n; ++k) out.push_back(path[w] + d * (static_cast<double>(k) / n));
+  }
+  return out;
+}
 
-  // One fixed camera for every frame (frames compare at a glance): it sees
-  // the statics, every object pose of the plan and the robot at every waypoint.
+void extendBox(Eigen::AlignedBox3d& box, const TriangleMesh& m, const Pose& X) {
+  for (const auto& v : m.vertices) box.extend(X * v);
+}
+
+// The step whose Manipulate the focus of `step` is (itself, or the next one
+// after a Navigate), -1 when there is none.
+int manipulateStepOf(const Plan& plan, int step) {
+  const int n = static_cast<int>(plan.steps.size());
+  if (step < 0 || step >= n) return -1;
+  if (plan.steps[step].op == PlanStep::Op::Manipulate) return step;
+  if (step + 1 < n && plan.steps[step + 1].op == PlanStep::Op::Manipulate) return step + 1;
+  return -1;
+}
+
+// A colour pushed towards a light grey: objects a frame is not about.
+Colour muted(const Colour& c, float keep) {
+  return c * keep + Colour(0.80f, 0.81f, 0.83f) * (1.0f - keep);
+}
+
+// The focus object's colour at full strength: saturation raised to at least
+// 0.75 (HSV), or a vivid violet for a grey one.
+Colour vivid(const Colour& c) {
+  const float mx = c.maxCoeff(), mn = c.minCoeff();
+  if (mx <= 0 || (mx - mn) / mx < 0.2f) return Colour(0.58f, 0.40f, 0.74f);
+  const float s = (mx - mn) / mx;
+  if (s >= 0.75f) return c;
+  // Keep hue and value: scale the distance from the maximum.
+  const float f = 0.75f / s;
+  return (Colour::Constant(mx) - (Colour::Constant(mx) - c) * f).cwiseMax(0.0f);
+}
+
+void addOutline(RenderScene& rs, const TriangleMesh& mesh, const Pose& X, const Colour& c, float width) {
+  for (const auto& [a, b] : featureEdges(mesh)) {
+    OverlayLine line;
+    line.a = X * a;
+    line.b = X * b;
+    line.colour = c;
+    line.width_px = width;
+    line.depth_test = true;
+    rs.lines.push_back(line);
+  }
+}
+
+Eigen::AlignedBox3d overviewBox(const Scene& scene, const Plan& plan,
+                                const std::vector<TriangleMesh>& link_meshes) {
+  // The statics, every object pose of the plan and the robot at every waypoint.
   Eigen::AlignedBox3d box;
-  auto addMesh = [&box](const TriangleMesh& m, const Pose& X) {
-    for (const auto& v : m.vertices) box.extend(X * v);
-  };
-  for (const auto& s : scene.statics) addMesh(s.mesh, s.X_WO);
-  for (const auto& m : scene.movables) addMesh(m.mesh, m.X_WO);
+  for (const auto& s : scene.statics) extendBox(box, s.mesh, s.X_WO);
+  for (const auto& m : scene.movables) extendBox(box, m.mesh, m.X_WO);
   std::vector<Pose> X_WL;
   std::vector<Eigen::VectorXd> configs{scene.robot.start};
   for (const auto& s : plan.steps) {
     configs.insert(configs.end(), s.path.begin(), s.path.end());
     if (s.op == PlanStep::Op::Manipulate) {
       const int m = scene.movableIndex(s.object);
-      addMesh(scene.movables[m].mesh, s.final_pose);
+      extendBox(box, scene.movables[m].mesh, s.final_pose);
     }
   }
   for (const auto& q : configs) {
-    robot.forwardKinematics(q, X_WL);
-    for (int l = 0; l < robot.numLinks(); ++l) addMesh(link_meshes[l], X_WL[l]);
+    scene.robot_model.forwardKinematics(q, X_WL);
+    for (int l = 0; l < scene.robot_model.numLinks(); ++l) extendBox(box, link_meshes[l], X_WL[l]);
   }
-  const Camera cam = framingCamera(box, defaultViewDirection(), options.width, options.height, 40.0, 0.02);
+  return box;
+}
+
+// Draws `tile` into `sheet` with its top-left corner at (x, y).
+void paste(Image& sheet, const Image& tile, int x, int y) {
+  for (int ty = 0; ty < tile.height; ++ty)
+    for (int tx = 0; tx < tile.width; ++tx) sheet.set(x + tx, y + ty, tile.at(tx, ty));
+}
+
+// `text` cut to at most `max_px` pixels of the font at `scale` ("..." marks a cut).
+std::string fitText(const std::string& text, int max_px, int scale) {
+  if (textWidth(text, scale) <= max_px) return text;
+  std::string t = text;
+  while (!t.empty() && textWidth(t + "...", scale) > max_px) t.pop_back();
+  return t + "...";
+}
+
+}  // namespace
+
+std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std::string& plan_file) {
+  checkPlanFitsScene(scene, plan, plan_file);
+  const RobotModel& robot = scene.robot_model;
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(robot);
+  const int n = static_cast<int>(plan.steps.size());
+  std::vector<int> goals;
+  for (const GoalSpec& g : scene.goals)
+    if (g.object_index >= 0) goals.push_back(g.object_index);
+
+  // Pose of every movable at the start of every step (and after the last).
+  std::vector<std::vector<Pose>> X_at(n + 1);
+  X_at[0].clear();
+  for (const auto& m : scene.movables) X_at[0].push_back(m.X_WO);
+  for (int k = 0; k < n; ++k) {
+    X_at[k + 1] = X_at[k];
+    const PlanStep& s = plan.steps[k];
+    if (s.op == PlanStep::Op::Manipulate) X_at[k + 1][scene.movableIndex(s.object)] = s.final_pose;
+  }
+
+  // Blockers per Manipulate step, found once: the paths of its Navigate
+  // approach and of the move itself against earlier-moved objects' poses
+  // before their moves.
+  CollisionWorld world(scene, 0.01);
+  std::map<int, std::pair<std::vector<int>, std::vector<int>>> blockers_of;  // manipulate step -> (objects, steps)
+  auto blockersOf = [&](int km) -> const std::pair<std::vector<int>, std::vector<int>>& {
+    auto it = blockers_of.find(km);
+    if (it != blockers_of.end()) return it->second;
+    const PlanStep& s = plan.steps[km];
+    const int m = scene.movableIndex(s.object);
+    const bool navigate_before = km > 0 && plan.steps[km - 1].op == PlanStep::Op::Navigate;
+    const int first = navigate_before ? km - 1 : km;
+    struct Leg {
+      std::vector<Eigen::VectorXd> q;
+      bool carrying;
+    };
+    std::vector<Leg> legs;
+    if (navigate_before) legs.push_back({densePath(robot, plan.steps[km - 1].path), false});
+    legs.push_back({densePath(robot, s.path), true});
+    std::pair<std::vector<int>, std::vector<int>> found;
+    std::vector<Pose> X_WL;
+    for (int j = 0; j < first; ++j) {
+      const PlanStep& sj = plan.steps[j];
+      if (sj.op != PlanStep::Op::Manipulate) continue;
+      const int b = scene.movableIndex(sj.object);
+      if (b == m || std::find(found.first.begin(), found.first.end(), b) != found.first.end()) continue;
+      world.setObjectPose(b, X_at[j][b]);
+      RobotQuery query;
+      query.statics = false;
+      query.self = false;
+      query.movables = {b};
+      bool hit = false;
+      for (const Leg& leg : legs) {
+        query.held = leg.carrying ? m : -1;
+        query.X_EO = scene.movables[m].grasps[s.grasp].inverse();
+        for (const auto& q : leg.q) {
+          robot.forwardKinematics(q, X_WL);
+          if (world.robotInCollision(X_WL, query)) {
+            hit = true;
+            break;
+          }
+        }
+        if (hit) break;
+      }
+      world.resetObjectPoses();
+      if (hit) {
+        found.first.push_back(b);
+        found.second.push_back(j);
+      }
+    }
+    return blockers_of.emplace(km, std::move(found)).first->second;
+  };
+
+  std::vector<StepFocus> out(n);
+  std::vector<Pose> X_WL;
+  for (int k = 0; k < n; ++k) {
+    StepFocus& f = out[k];
+    const PlanStep& s = plan.steps[k];
+    f.goals = goals;
+    const int km = manipulateStepOf(plan, k);
+    const Pose* X_EO = nullptr;
+    Pose X_EO_value;
+    if (km >= 0) {
+      const PlanStep& sm = plan.steps[km];
+      f.object = scene.movableIndex(sm.object);
+      f.X_start = X_at[km][f.object];
+      f.X_target = sm.final_pose;
+      const auto& [objects, steps] = blockersOf(km);
+      f.blockers = objects;
+      f.blocker_step = steps;
+      if (km == k) {
+        X_EO_value = scene.movables[f.object].grasps[sm.grasp].inverse();
+        X_EO = &X_EO_value;
+      }
+    }
+    Eigen::AlignedBox3d& box = f.work_area;
+    for (const auto& q : densePath(robot, s.path)) {
+      robot.forwardKinematics(q, X_WL);
+      for (int l = 0; l < robot.numLinks(); ++l) extendBox(box, link_meshes[l], X_WL[l]);
+      if (X_EO) extendBox(box, scene.movables[f.object].mesh, X_WL[robot.endEffector()] * *X_EO);
+    }
+    if (f.object >= 0) {
+      extendBox(box, scene.movables[f.object].mesh, f.X_start);
+      extendBox(box, scene.movables[f.object].mesh, f.X_target);
+    }
+    for (int b : f.blockers) extendBox(box, scene.movables[b].mesh, X_at[k][b]);
+  }
+  return out;
+}
+
+Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci, int step,
+                   const FrameOptions& options) {
+  if (options.view == FrameView::Step && step >= 0 && step < static_cast<int>(foci.size()) &&
+      !foci[step].work_area.isEmpty()) {
+    return framingCamera(foci[step].work_area, defaultViewDirection(), options.width, options.height, 40.0,
+                         0.06);
+  }
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(scene.robot_model);
+  return framingCamera(overviewBox(scene, plan, link_meshes), defaultViewDirection(), options.width,
+                       options.height, 40.0, 0.02);
+}
+
+RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci,
+                           int step, bool at_end, const std::vector<TriangleMesh>& link_meshes,
+                           bool panels) {
+  const ScenePalette pal = scenePalette(scene);
+  const int n = static_cast<int>(plan.steps.size());
+  const PlanState st = planStateAt(scene, plan, step, at_end);
+  RenderScene rs;
+  rs.items = sceneItems(scene, link_meshes, st.X_WO, st.q, n == 0);
+  const int first_movable = static_cast<int>(scene.statics.size());
+  auto isGoal = [&scene](int m) { return scene.goalOf(m) >= 0; };
+
+  if (n == 0) {
+    if (panels) {
+      rs.caption = {scene.name + ": plan " + plan.status + ", no steps"};
+      for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+        rs.legend.emplace_back(pal.movables[i],
+                               scene.movables[i].name + (isGoal(static_cast<int>(i)) ? " (goal)" : ""));
+      }
+    }
+  } else {
+    const StepFocus& f = foci.at(step);
+    const PlanStep& s = plan.steps[step];
+    // Everything but the step's object muted; its blockers and the goal
+    // objects less so (they are labelled).
+    for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+      const int m = static_cast<int>(i);
+      RenderItem& it = rs.items[first_movable + m];
+      const bool blocker = std::find(f.blockers.begin(), f.blockers.end(), m) != f.blockers.end();
+      if (m == f.object) {
+        it.colour = vivid(pal.movables[i]);
+        it.label = scene.movables[i].name;
+        it.label_priority = 3;
+      } else if (blocker || isGoal(m)) {
+        it.colour = muted(pal.movables[i], 0.45f);
+        it.label = scene.movables[i].name;
+        it.label_priority = blocker ? 2 : 1;
+      } else {
+        it.colour = muted(pal.movables[i], 0.25f);
+      }
+    }
+    for (std::size_t i = 0; i < scene.statics.size(); ++i) rs.items[i].colour = muted(pal.statics[i], 0.7f);
+    if (f.object >= 0) {
+      const MovableObject& obj = scene.movables[f.object];
+      const Colour c = vivid(pal.movables[f.object]);
+      // Its other pose, where it is going or where it came from, as a ghost.
+      const bool moved = s.op == PlanStep::Op::Manipulate && at_end;
+      const Pose& X_ghost = moved ? f.X_start : f.X_target;
+      const Pose& X_now = st.X_WO[f.object];
+      if (!X_ghost.isApprox(X_now, 1e-9)) {
+        RenderItem ghost;
+        ghost.mesh = &obj.mesh;
+        ghost.X_WM = X_ghost;
+        ghost.colour = c;
+        ghost.opacity = 0.35f;
+        rs.items.push_back(ghost);
+        addOutline(rs, obj.mesh, X_ghost, c * 0.7f, 1.5f);
+      }
+      addOutline(rs, obj.mesh, X_now, c * 0.35f, 2.5f);
+      if (panels) {
+        const std::string role = s.op == PlanStep::Op::Manipulate ? "moved in this step" : "grasped next";
+        rs.legend.emplace_back(c, obj.name + (isGoal(f.object) ? " (goal, " : " (") + role + ")");
+        if (!X_ghost.isApprox(X_now, 1e-9)) {
+          rs.legend.emplace_back(muted(c, 0.45f), obj.name + (moved ? " where it was" : " where it goes"));
+        }
+      }
+    }
+    if (panels) {
+      for (std::size_t b = 0; b < f.blockers.size(); ++b) {
+        const int m = f.blockers[b];
+        rs.legend.emplace_back(muted(pal.movables[m], 0.45f), scene.movables[m].name + " (was in its way, step " +
+                                                                 std::to_string(f.blocker_step[b] + 1) + ")");
+      }
+      for (int g : f.goals) {
+        if (g == f.object) continue;
+        rs.legend.emplace_back(muted(pal.movables[g], 0.45f), scene.movables[g].name + " (goal)");
+      }
+      char head[160];
+      std::snprintf(head, sizeof head, "%s  step %d/%d %s", scene.name.c_str(), step + 1, n,
+                    at_end ? "end" : "start");
+      rs.caption = {head, stepLabel(scene, plan, step)};
+    }
+  }
+  // Every goal pose, outlined in its goal object's colour.
+  for (const GoalSpec& goal : scene.goals) {
+    if (goal.object_index < 0) continue;
+    addOutline(rs, scene.movables[goal.object_index].mesh, goal.X_WO, pal.movables[goal.object_index] * 0.8f,
+               2.0f);
+  }
+  return rs;
+}
+
+std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, const std::string& plan_file,
+                                      const fs::path& dir, const FrameOptions& options,
+                                      OutputFiles* outputs) {
+  if (options.sheet && options.sheet_width < 64) {
+    throw std::invalid_argument("writePlanFrames: sheet_width must be at least 64");
+  }
+  const std::vector<StepFocus> foci = stepFoci(scene, plan, plan_file);
+  OutputFiles local;
+  OutputFiles& out = outputs ? *outputs : local;
+  out.createDirectories(dir, "frames");
+
+  const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(scene.robot_model);
   RenderOptions ro;
   ro.supersample = options.supersample;
   ro.text_scale = options.width >= 800 ? 2 : 1;
-
-  std::vector<std::pair<Colour, std::string>> legend;
-  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
-    legend.emplace_back(pal.movables[i],
-                        scene.movables[i].name + (scene.goalOf(static_cast<int>(i)) >= 0 ? " (goal)" : ""));
-  }
+  const int n = static_cast<int>(plan.steps.size());
+  // The overview camera is the same for every frame: made once.
+  FrameOptions overview = options;
+  overview.view = FrameView::Overview;
+  const Camera overview_cam = frameCamera(scene, plan, {}, -1, overview);
+  auto cameraOf = [&](int k, const FrameOptions& o) {
+    return o.view == FrameView::Overview || n == 0 ? frameCamera(scene, plan, {}, -1, o)
+                                                   : frameCamera(scene, plan, foci, k, o);
+  };
 
   std::vector<fs::path> files;
-  const int n = static_cast<int>(plan.steps.size());
   for (int k = 0; k < std::max(1, n); ++k) {
+    const Camera cam = options.view == FrameView::Overview || n == 0 ? overview_cam : cameraOf(k, options);
     for (bool at_end : {false, true}) {
       if (n == 0 && at_end) continue;
-      const PlanState st = planStateAt(scene, plan, k, at_end);
-      RenderScene rs;
-      rs.items = sceneItems(scene, link_meshes, st.X_WO, st.q);
-      rs.legend = legend;
-      if (n == 0) {
-        rs.caption = {scene.name + ": plan " + plan.status + ", no steps"};
-      } else {
-        const PlanStep& s = plan.steps[k];
-        char head[128];
-        std::snprintf(head, sizeof head, "%s  step %d/%d %s", scene.name.c_str(), k + 1, n,
-                      at_end ? "end" : "start");
-        rs.caption = {head, stepLabel(scene, plan, k)};
-        // The placement this step is heading for, as a ghost in the object's
-        // colour (the replay highlights it the same way).
-        if (s.op == PlanStep::Op::Manipulate && !at_end) {
-          const int m = scene.movableIndex(s.object);
-          RenderItem ghost;
-          ghost.mesh = &scene.movables[m].mesh;
-          ghost.X_WM = s.final_pose;
-          ghost.colour = pal.movables[m];
-          ghost.opacity = 0.35f;
-          rs.items.push_back(ghost);
-        }
-      }
-      // Every goal pose, outlined in its goal object's colour.
-      for (const GoalSpec& goal : scene.goals) {
-        if (goal.object_index < 0) continue;
-        const MovableObject& g = scene.movables[goal.object_index];
-        for (const auto& [a, b] : featureEdges(g.mesh)) {
-          OverlayLine line;
-          line.a = goal.X_WO * a;
-          line.b = goal.X_WO * b;
-          line.colour = pal.movables[goal.object_index] * 0.8f;
-          line.width_px = 2.0f;
-          line.depth_test = true;
-          rs.lines.push_back(line);
-        }
-      }
+      const RenderScene rs = planFrameScene(scene, plan, foci, k, at_end, link_meshes);
       char name[64];
       if (n == 0) {
         std::snprintf(name, sizeof name, "scene.png");
@@ -652,6 +911,52 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
       out.write(file, encodePng(renderScene(rs, cam, ro)));
       files.push_back(file);
     }
+  }
+
+  if (options.sheet && n > 0) {
+    // Tiles in a grid of about 4:3 overall, captioned under each.
+    const int cols = n <= 3 ? n : n <= 4 ? 2 : n <= 9 ? 3 : 4;
+    const int rows = (n + cols - 1) / cols;
+    const int gap = 8;
+    const int tile_w = std::max(16, (options.sheet_width - (cols + 1) * gap) / cols);
+    const int tile_h = std::max(16, static_cast<int>(std::lround(
+                                        static_cast<double>(tile_w) * options.height / options.width)));
+    const int cs = tile_w >= 360 ? 2 : 1;  // caption text scale
+    const int caption_h = 12 * cs;
+    const int head_h = 2 * 10 * cs + 2 * gap;
+    Image sheet(options.sheet_width, head_h + rows * (tile_h + caption_h + gap) + gap, Rgb8{255, 255, 255});
+    char head[200];
+    std::snprintf(head, sizeof head, "%s: plan %s, %d steps, each at its end", scene.name.c_str(),
+                  plan.status.c_str(), n);
+    drawText(sheet, gap, gap, fitText(head, sheet.width - 2 * gap, cs), Rgb8{20, 20, 25}, cs);
+    drawText(sheet, gap, gap + 10 * cs,
+             fitText("bold: the step's object; translucent: its other pose (before the move, or where it goes); "
+                     "labels: it, what was in its way, the goals",
+                     sheet.width - 2 * gap, cs),
+             Rgb8{70, 78, 92}, cs);
+    RenderOptions tro = ro;
+    tro.text_scale = 1;
+    FrameOptions to = options;
+    to.width = tile_w;
+    to.height = tile_h;
+    for (int k = 0; k < n; ++k) {
+      const Camera cam = cameraOf(k, to);
+      const RenderScene rs = planFrameScene(scene, plan, foci, k, true, link_meshes, false);
+      const Image tile = renderScene(rs, cam, tro);
+      const int x = gap + (k % cols) * (tile_w + gap);
+      const int y = head_h + (k / cols) * (tile_h + caption_h + gap);
+      paste(sheet, tile, x, y);
+      const PlanStep& s = plan.steps[k];
+      std::string text = std::to_string(k + 1) + "  " +
+                         (s.op == PlanStep::Op::Manipulate ? "manipulate " : "navigate ");
+      if (foci[k].object >= 0) {
+        text += (s.op == PlanStep::Op::Navigate ? "to " : "") + scene.movables[foci[k].object].name;
+      }
+      drawText(sheet, x, y + tile_h + 2 * cs, fitText(text, tile_w, cs), Rgb8{20, 20, 25}, cs);
+    }
+    const fs::path file = dir / "sheet.png";
+    out.write(file, encodePng(sheet));
+    files.push_back(file);
   }
   local.commit();
   return files;

@@ -10,6 +10,7 @@
 
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/geometry/render.h"
 
 namespace rsc {
 
@@ -61,17 +62,68 @@ struct ReplayStats {
 std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& plan_file,
                        const ReplayOptions& options = {}, ReplayStats* stats = nullptr);
 
+// Where the key frames' camera looks, always from defaultViewDirection() so
+// that the frames of one plan compare: at the whole scene (statics, every
+// object pose of the plan, the robot at every waypoint), or at each step's
+// work area (StepFocus::work_area), the same for the step's start and end.
+enum class FrameView { Overview, Step };
+
 struct FrameOptions {
   int width = 960;
   int height = 720;
   int supersample = 2;
+  FrameView view = FrameView::Step;
+  // Also a contact sheet, sheet.png: every step's end frame in a grid (tiles
+  // rendered at their own size, so that labels stay sharp), each captioned
+  // with its step number, operation and object. `sheet_width` pixels wide.
+  bool sheet = false;
+  int sheet_width = 1200;
 };
 
+// What a step's frames are about. The object in focus is the one the step
+// manipulates, or for a Navigate step the one the next step grasps (-1 for a
+// Navigate step that leads to no grasp). The plan records no blockers, so
+// they are inferred as the search of the paper (Sec. III) would have found
+// them: objects moved earlier in the plan whose pose before that move lies
+// in the way (within 1 cm) of the robot, or of the carried object, along
+// the focus object's own moves: its Manipulate step and the Navigate step
+// leading to it, path segments subdivided to 0.05 rad / 5 mm.
+struct StepFocus {
+  int object = -1;              // index into Scene::movables
+  Pose X_start = Pose::Identity();   // the focus object's pose before and after
+  Pose X_target = Pose::Identity();  // its Manipulate step (equal when it has none)
+  std::vector<int> blockers;    // indices into Scene::movables, in plan order
+  std::vector<int> blocker_step;  // per blocker: the (0-based) step that moved it out of the way
+  std::vector<int> goals;       // the goal objects (Scene::goals order)
+  // The robot over the step's path (with the carried object), the focus
+  // object at both poses and the blockers where they are during the step.
+  Eigen::AlignedBox3d work_area;
+};
+// One per plan step. Throws InputError as checkPlanFitsScene.
+std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std::string& plan_file);
+
+// The camera of step `step`'s frames (`foci` from stepFoci), or of the
+// whole plan for FrameView::Overview or a plan without steps.
+Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci, int step,
+                   const FrameOptions& options);
+
+// What the frame at the start or end of `step` draws: the scene's items in
+// sceneItems order (statics, movables, robot links; the focus object in its
+// full colour with a dark outline, the others muted) followed by the focus
+// object's ghost at its other pose; labels for the focus object, its
+// blockers and the goal objects only, and a legend of those. `link_meshes`
+// (robotLinkMeshes) and `scene` must outlive the result. With `panels`
+// false there is no caption or legend (the contact sheet's tiles).
+RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci,
+                           int step, bool at_end, const std::vector<TriangleMesh>& link_meshes,
+                           bool panels = true);
+
 // PNGs at the start and end of every step (step_01_start.png,
-// step_01_end.png, ...) in `dir` (created), each written atomically. Returns
-// the files in order. The files and the folders it created are registered
-// with `outputs` when given (the caller commits them); without it, a failure
-// removes what was written before the InputError leaves.
+// step_01_end.png, ...) in `dir` (created), and sheet.png with
+// FrameOptions::sheet, each written atomically. Returns the files in order.
+// The files and the folders it created are registered with `outputs` when
+// given (the caller commits them); without it, a failure removes what was
+// written before the InputError leaves.
 std::vector<std::filesystem::path> writePlanFrames(const Scene& scene, const Plan& plan,
                                                    const std::string& plan_file,
                                                    const std::filesystem::path& dir,
