@@ -816,7 +816,7 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
         it.label = scene.movables[i].name;
         it.label_priority = blocker ? 2 : 1;
       } else {
-        it.colour = muted(pal.movables[i], 0.25f);
+        it.colour = muted(pal.movables[i], 0.2f);
       }
     }
     for (std::size_t i = 0; i < scene.statics.size(); ++i) rs.items[i].colour = muted(pal.statics[i], 0.7f);
