@@ -874,6 +874,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
     int priority, source;
     LabelRequest request;
     Colour colour;
+    bool highlight = false;
+    Colour fill = Colour(1, 1, 1);
   };
   std::vector<Source> sources;
   int unprojected = 0;
@@ -889,7 +891,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
       ++unprojected;
       continue;
     }
-    sources.push_back({item.label_priority, static_cast<int>(i), {px, item.label, false}, item.colour * 0.55f});
+    sources.push_back({item.label_priority, static_cast<int>(i), {px, item.label, false}, item.colour * 0.55f,
+                       item.label_highlight, item.colour});
   }
   for (std::size_t k = 0; k < scene.texts.size(); ++k) {
     const OverlayText& t = scene.texts[k];
@@ -917,8 +920,15 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
         for (int x = toPixel(s.request.anchor.x()) - 1; x <= toPixel(s.request.anchor.x()) + 1; ++x)
           blendPixel(img, x, y, ink, 1.0f);
     }
-    fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, Colour(1, 1, 1), 0.78f);
-    drawText(img, l.text_x, l.text_y, l.text, toRgb8(ink), ts);
+    if (s.highlight) {
+      // Text in white or near black, whichever reads better on the colour.
+      const float luma = 0.299f * s.fill.x() + 0.587f * s.fill.y() + 0.114f * s.fill.z();
+      fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, s.fill, 1.0f);
+      drawText(img, l.text_x, l.text_y, l.text, luma > 0.55f ? Rgb8{20, 20, 25} : Rgb8{255, 255, 255}, ts);
+    } else {
+      fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, Colour(1, 1, 1), 0.78f);
+      drawText(img, l.text_x, l.text_y, l.text, toRgb8(ink), ts);
+    }
   }
   if (report) {
     report->labels = placed;

@@ -811,6 +811,7 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
         it.colour = vivid(pal.movables[i]);
         it.label = scene.movables[i].name;
         it.label_priority = 3;
+        it.label_highlight = true;
       } else if (blocker || isGoal(m)) {
         it.colour = muted(pal.movables[i], 0.45f);
         it.label = scene.movables[i].name;
@@ -930,8 +931,7 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
                   plan.status.c_str(), n);
     drawText(sheet, gap, gap, fitText(head, sheet.width - 2 * gap, cs), Rgb8{20, 20, 25}, cs);
     drawText(sheet, gap, gap + 10 * cs,
-             fitText("bold: the step's object; translucent: its other pose (before the move, or where it goes); "
-                     "labels: it, what was in its way, the goals",
+             fitText("bold: the step's object, translucent: its other pose; labels: it, its blockers, the goals",
                      sheet.width - 2 * gap, cs),
              Rgb8{70, 78, 92}, cs);
     RenderOptions tro = ro;

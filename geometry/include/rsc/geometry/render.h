@@ -84,6 +84,7 @@ struct RenderItem {
   float opacity = 1.0f;  // < 1: translucent (seen through, casts no shadow)
   std::string label;     // placed near the top of its projected bounds when not empty
   int label_priority = 0;  // labels of higher priority are placed first
+  bool label_highlight = false;  // the label on a box of the item's colour (the one a picture is about)
 };
 
 // 2D marks placed in 3D, drawn after shading. With depth_test they hide behind
