@@ -849,11 +849,12 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
     if (panels) {
       for (std::size_t b = 0; b < f.blockers.size(); ++b) {
         const int m = f.blockers[b];
-        rs.legend.emplace_back(muted(pal.movables[m], 0.45f), scene.movables[m].name + " (was in its way, step " +
-                                                                 std::to_string(f.blocker_step[b] + 1) + ")");
+        rs.legend.emplace_back(muted(pal.movables[m], 0.45f),
+                               scene.movables[m].name + (isGoal(m) ? " (goal; " : " (") + "was in its way, step " +
+                                   std::to_string(f.blocker_step[b] + 1) + ")");
       }
       for (int g : f.goals) {
-        if (g == f.object) continue;
+        if (g == f.object || std::count(f.blockers.begin(), f.blockers.end(), g)) continue;
         rs.legend.emplace_back(muted(pal.movables[g], 0.45f), scene.movables[g].name + " (goal)");
       }
       char head[160];

@@ -76,6 +76,7 @@ struct FrameOptions {
   // Also a contact sheet, sheet.png: every step's end frame in a grid (tiles
   // rendered at their own size, so that labels stay sharp), each captioned
   // with its step number, operation and object. `sheet_width` pixels wide.
+  // A plan without steps has no sheet (its one frame is scene.png).
   bool sheet = false;
   int sheet_width = 1200;
 };
