@@ -577,6 +577,10 @@ std::vector<Eigen::VectorXd> densePath(const RobotModel& robot, const std::vecto
   return out;
 }
 
+// Blockers: how close (metres) an earlier object's pose must come to the
+// robot or the carried object to count as in the way.
+constexpr double kBlockerPadding = 0.01;
+
 void extendBox(Eigen::AlignedBox3d& box, const TriangleMesh& m, const Pose& X) {
   for (const auto& v : m.vertices) box.extend(X * v);
 }
@@ -680,7 +684,19 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
   // Blockers per Manipulate step, found once: the paths of its Navigate
   // approach and of the move itself against earlier-moved objects' poses
   // before their moves.
-  CollisionWorld world(scene, 0.01);
+  CollisionWorld world(scene, kBlockerPadding);
+  // Bounding boxes (as 8-corner meshes) of the link and object meshes, for a
+  // quick test before the exact one.
+  auto boxMesh = [](const TriangleMesh& mesh) {
+    TriangleMesh out;
+    if (mesh.empty()) return out;
+    const Eigen::AlignedBox3d b = mesh.bounds();
+    for (int c = 0; c < 8; ++c) out.vertices.push_back(b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+    return out;
+  };
+  std::vector<TriangleMesh> link_box, object_box;
+  for (const auto& lm : link_meshes) link_box.push_back(boxMesh(lm));
+  for (const auto& mo : scene.movables) object_box.push_back(boxMesh(mo.mesh));
   std::map<int, std::pair<std::vector<int>, std::vector<int>>> blockers_of;  // manipulate step -> (objects, steps)
   auto blockersOf = [&](int km) -> const std::pair<std::vector<int>, std::vector<int>>& {
     auto it = blockers_of.find(km);
@@ -689,21 +705,43 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
     const int m = scene.movableIndex(s.object);
     const bool navigate_before = km > 0 && plan.steps[km - 1].op == PlanStep::Op::Navigate;
     const int first = navigate_before ? km - 1 : km;
+    // Per configuration of each leg: the link poses and the box around the
+    // robot (and the carried object), so that only configurations whose box
+    // meets a candidate's are checked exactly.
+    struct Config {
+      std::vector<Pose> X_WL;
+      Eigen::AlignedBox3d box;
+    };
     struct Leg {
-      std::vector<Eigen::VectorXd> q;
+      std::vector<Config> configs;
       bool carrying;
     };
+    const Pose X_EO = scene.movables[m].grasps[s.grasp].inverse();
+    auto leg = [&](const std::vector<Eigen::VectorXd>& path, bool carrying) {
+      Leg out{{}, carrying};
+      for (const auto& q : densePath(robot, path)) {
+        Config c;
+        robot.forwardKinematics(q, c.X_WL);
+        for (int l = 0; l < robot.numLinks(); ++l) extendBox(c.box, link_box[l], c.X_WL[l]);
+        if (carrying) extendBox(c.box, object_box[m], c.X_WL[robot.endEffector()] * X_EO);
+        out.configs.push_back(std::move(c));
+      }
+      return out;
+    };
     std::vector<Leg> legs;
-    if (navigate_before) legs.push_back({densePath(robot, plan.steps[km - 1].path), false});
-    legs.push_back({densePath(robot, s.path), true});
+    if (navigate_before) legs.push_back(leg(plan.steps[km - 1].path, false));
+    legs.push_back(leg(s.path, true));
     std::pair<std::vector<int>, std::vector<int>> found;
-    std::vector<Pose> X_WL;
     for (int j = 0; j < first; ++j) {
       const PlanStep& sj = plan.steps[j];
       if (sj.op != PlanStep::Op::Manipulate) continue;
       const int b = scene.movableIndex(sj.object);
       if (b == m || std::find(found.first.begin(), found.first.end(), b) != found.first.end()) continue;
       world.setObjectPose(b, X_at[j][b]);
+      Eigen::AlignedBox3d b_box;
+      extendBox(b_box, object_box[b], X_at[j][b]);
+      b_box.min().array() -= 2 * kBlockerPadding;
+      b_box.max().array() += 2 * kBlockerPadding;
       RobotQuery query;
       query.statics = false;
       query.self = false;
@@ -711,10 +749,10 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
       bool hit = false;
       for (const Leg& leg : legs) {
         query.held = leg.carrying ? m : -1;
-        query.X_EO = scene.movables[m].grasps[s.grasp].inverse();
-        for (const auto& q : leg.q) {
-          robot.forwardKinematics(q, X_WL);
-          if (world.robotInCollision(X_WL, query)) {
+        query.X_EO = X_EO;
+        for (const Config& c : leg.configs) {
+          if (!c.box.intersects(b_box)) continue;
+          if (world.robotInCollision(c.X_WL, query)) {
             hit = true;
             break;
           }
