@@ -570,8 +570,9 @@ std::vector<Eigen::VectorXd> densePath(const RobotModel& robot, const std::vecto
   out.push_back(path.front());
   for (std::size_t w = 0; w + 1 < path.size(); ++w) {
     const Eigen::VectorXd d = path[w + 1] - path[w];
-    const int n = std::clamp(static_cast<int>(std::ceil((d.cwiseAbs().array() / step.array()).maxCoeff())), 1,
-                             2000);
+    // In double first: a huge (finite) jump must not overflow the int.
+    const double pieces = std::ceil((d.cwiseAbs().array() / step.array()).maxCoeff());
+    const int n = pieces >= 1 ? static_cast<int>(std::min(pieces, 2000.0)) : 1;
     for (int k = 1; k <= n; ++k) out.push_back(path[w] + d * (static_cast<double>(k) / n));
   }
   return out;
