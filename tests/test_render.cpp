@@ -258,13 +258,15 @@ TEST(Render, BadInputIsRejected) {
 TEST(Render, CrowdedLabelsNeitherOverlapNorLeaveThePicture) {
   const TriangleMesh cube = makeBox(Eigen::Vector3d(0.01, 0.01, 0.01));
   RenderScene scene;
-  const Colour palette[] = {Colour(0.12f, 0.47f, 0.71f), Colour(1.0f, 0.5f, 0.05f), Colour(0.58f, 0.4f, 0.74f),
-                            Colour(0.55f, 0.34f, 0.29f), Colour(0.09f, 0.75f, 0.81f)};
+  const Colour palette[] = {Colour(0.12f, 0.47f, 0.71f), Colour(1.0f, 0.5f, 0.05f),
+                            Colour(0.58f, 0.4f, 0.74f), Colour(0.55f, 0.34f, 0.29f),
+                            Colour(0.09f, 0.75f, 0.81f)};
   std::vector<Eigen::Vector3d> anchors;
   for (int i = 0; i < 10; ++i) {
     // A 5 x 2 grid, 4 mm apart across and 8 mm deep: every anchor within
     // 2 cm of every other.
-    const Pose X = Pose(Eigen::Translation3d(0.004 * (i % 5) - 0.008, 0.008 * (i / 5) - 0.004, 0.0));
+    const Pose X =
+        Pose(Eigen::Translation3d(0.004 * (i % 5) - 0.008, 0.008 * (i / 5) - 0.004, 0.0));
     scene.items.push_back({&cube, X, palette[i % 5], 1.0f, "object_" + std::to_string(i)});
     anchors.push_back(X.translation() + Eigen::Vector3d(0, 0, 0.005));
   }
@@ -293,7 +295,8 @@ TEST(Render, CrowdedLabelsNeitherOverlapNorLeaveThePicture) {
   }
   int naive_overlaps = 0;
   for (std::size_t i = 0; i < naive.size(); ++i)
-    for (std::size_t j = i + 1; j < naive.size(); ++j) naive_overlaps += naive[i].overlaps(naive[j]);
+    for (std::size_t j = i + 1; j < naive.size(); ++j)
+      naive_overlaps += naive[i].overlaps(naive[j]);
   EXPECT_GE(naive_overlaps, 9) << "the scene no longer crowds its labels";
 
   ASSERT_EQ(report.labels.size(), 10u) << report.labels_dropped << " dropped";
@@ -303,12 +306,15 @@ TEST(Render, CrowdedLabelsNeitherOverlapNorLeaveThePicture) {
   for (std::size_t i = 0; i < report.labels.size(); ++i) {
     const PlacedLabel& l = report.labels[i];
     const PixelRect& b = l.box;
-    EXPECT_TRUE(b.inside(img.width, img.height)) << l.text << " at " << b.x0 << "," << b.y0 << ".." << b.x1 << "," << b.y1;
+    EXPECT_TRUE(b.inside(img.width, img.height))
+        << l.text << " at " << b.x0 << "," << b.y0 << ".." << b.x1 << "," << b.y1;
     EXPECT_GT(b.x1 - b.x0, 0);
     for (std::size_t j = i + 1; j < report.labels.size(); ++j) {
-      EXPECT_FALSE(b.overlaps(report.labels[j].box)) << l.text << " overlaps " << report.labels[j].text;
+      EXPECT_FALSE(b.overlaps(report.labels[j].box))
+          << l.text << " overlaps " << report.labels[j].text;
     }
-    for (const PixelRect& k : report.keep_clear) EXPECT_FALSE(b.overlaps(k)) << l.text << " covers the caption or legend";
+    for (const PixelRect& k : report.keep_clear)
+      EXPECT_FALSE(b.overlaps(k)) << l.text << " covers the caption or legend";
     const int item = report.label_source[i];
     ASSERT_GE(item, 0);
     ASSERT_LT(item, 10);
@@ -328,7 +334,8 @@ TEST(Render, CrowdedLabelsNeitherOverlapNorLeaveThePicture) {
 // abbreviated or dropped, never stacked.
 TEST(Render, LabelPlacementDropsWhatDoesNotFit) {
   std::vector<LabelRequest> requests{{Eigen::Vector2d(1, 1), "corner", false}};
-  for (int i = 0; i < 30; ++i) requests.push_back({Eigen::Vector2d(60, 50), "a_long_label_" + std::to_string(i), false});
+  for (int i = 0; i < 30; ++i)
+    requests.push_back({Eigen::Vector2d(60, 50), "a_long_label_" + std::to_string(i), false});
   const std::vector<PixelRect> keep{{0, 90, 40, 100}};
   const std::vector<PlacedLabel> placed = placeLabels(requests, 160, 100, 1, keep);
   ASSERT_FALSE(placed.empty());
@@ -337,14 +344,15 @@ TEST(Render, LabelPlacementDropsWhatDoesNotFit) {
   for (std::size_t i = 0; i < placed.size(); ++i) {
     EXPECT_TRUE(placed[i].box.inside(160, 100));
     EXPECT_FALSE(placed[i].box.overlaps(keep[0]));
-    for (std::size_t j = i + 1; j < placed.size(); ++j) EXPECT_FALSE(placed[i].box.overlaps(placed[j].box));
+    for (std::size_t j = i + 1; j < placed.size(); ++j)
+      EXPECT_FALSE(placed[i].box.overlaps(placed[j].box));
     corner |= placed[i].text == "corner";
     abbreviated |= placed[i].text != requests[placed[i].request].text;
     if (placed[i].leader) {
       // The leader ends on the box's boundary.
       const Eigen::Vector2d e = placed[i].leader_end;
-      EXPECT_TRUE(e.x() >= placed[i].box.x0 && e.x() <= placed[i].box.x1 && e.y() >= placed[i].box.y0 &&
-                  e.y() <= placed[i].box.y1);
+      EXPECT_TRUE(e.x() >= placed[i].box.x0 && e.x() <= placed[i].box.x1 &&
+                  e.y() >= placed[i].box.y0 && e.y() <= placed[i].box.y1);
     }
   }
   EXPECT_TRUE(corner) << "a label anchored in the corner is pushed inside, not dropped";

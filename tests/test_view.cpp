@@ -312,9 +312,10 @@ double median(std::vector<double> v) {
 TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
   ASSERT_TRUE(fs::exists(plan()));
   const fs::path html = scratch() / "highlight.html", frames = scratch() / "highlight_frames";
-  const RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
-                              shellQuote(html) + " --frames " + shellQuote(frames) + " --size 320x240",
-                          scratch());
+  const RunResult r =
+      run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+              shellQuote(html) + " --frames " + shellQuote(frames) + " --size 320x240",
+          scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const Scene s = loadScene(scene());
   const Plan p = readPlan(plan());
@@ -340,7 +341,8 @@ TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
       const Image png = readPng(frames / name);
       RenderReport report;
       const Camera cam = frameCamera(s, p, foci, static_cast<int>(k), fo);
-      const RenderScene rs = planFrameScene(s, p, foci, static_cast<int>(k), std::string(at) == "end", link_meshes);
+      const RenderScene rs =
+          planFrameScene(s, p, foci, static_cast<int>(k), std::string(at) == "end", link_meshes);
       const Image img = renderScene(rs, cam, ro, &report);
       ASSERT_EQ(img.rgb, png.rgb) << name << " is not the frame planFrameScene describes";
       // Pixels well inside a body (all four neighbours show it too), not under a label.
@@ -352,7 +354,8 @@ TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
           const int m = item - first;
           if (m < 0 || m >= static_cast<int>(s.movables.size())) continue;
           bool inner = true;
-          for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+          for (const auto& [dx, dy] :
+               {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
             inner &= report.item_at[static_cast<std::size_t>(y + dy) * img.width + x + dx] == item;
           }
           for (const PlacedLabel& l : report.labels) {
@@ -367,7 +370,8 @@ TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
       for (std::size_t m = 0; m < s.movables.size(); ++m) {
         if (static_cast<int>(m) == f.object || sat[m].size() < 10) continue;
         EXPECT_LE(median(sat[m]), own - 0.25)
-            << name << ": " << s.movables[m].name << " is as vivid as the step's object " << s.movables[f.object].name;
+            << name << ": " << s.movables[m].name << " is as vivid as the step's object "
+            << s.movables[f.object].name;
       }
       // Labels only for the step's object, its blockers and the goals.
       for (std::size_t i = 0; i < report.labels.size(); ++i) {
@@ -388,8 +392,8 @@ TEST_F(View, TheStepsObjectIsHighlightedAndTheOthersMuted) {
 // every shipped scene. The overview camera (the whole scene, as all frames
 // used to be) is printed for comparison.
 TEST_F(View, StepFramesFillThePictureWithTheWorkArea) {
-  for (const std::string name : {"planar_cubicle", "planar_swap", "panda_table", "panda_rearrange", "tools",
-                                 "workshop"}) {
+  for (const std::string name :
+       {"planar_cubicle", "planar_swap", "panda_table", "panda_rearrange", "tools", "workshop"}) {
     const fs::path plan_file = planScene(name);
     ASSERT_TRUE(fs::exists(plan_file)) << name;
     const Scene s = loadScene(*root_ / name);
@@ -400,14 +404,17 @@ TEST_F(View, StepFramesFillThePictureWithTheWorkArea) {
       double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
       for (int c = 0; c < 8; ++c) {
         Eigen::Vector2d px;
-        if (!projectPoint(cam, box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)), &px)) return 0.0;
+        if (!projectPoint(cam, box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)), &px))
+          return 0.0;
         x0 = std::min(x0, px.x());
         y0 = std::min(y0, px.y());
         x1 = std::max(x1, px.x());
         y1 = std::max(y1, px.y());
       }
-      const double w = std::clamp(x1, 0.0, double(cam.width)) - std::clamp(x0, 0.0, double(cam.width));
-      const double h = std::clamp(y1, 0.0, double(cam.height)) - std::clamp(y0, 0.0, double(cam.height));
+      const double w =
+          std::clamp(x1, 0.0, double(cam.width)) - std::clamp(x0, 0.0, double(cam.width));
+      const double h =
+          std::clamp(y1, 0.0, double(cam.height)) - std::clamp(y0, 0.0, double(cam.height));
       return w * h / (double(cam.width) * cam.height);
     };
     FrameOptions step, overview;
@@ -415,15 +422,18 @@ TEST_F(View, StepFramesFillThePictureWithTheWorkArea) {
     double lowest = 1, lowest_overview = 1;
     for (std::size_t k = 0; k < foci.size(); ++k) {
       ASSERT_FALSE(foci[k].work_area.isEmpty()) << name << " step " << k + 1;
-      const double c = coverage(frameCamera(s, p, foci, static_cast<int>(k), step), foci[k].work_area);
-      const double o = coverage(frameCamera(s, p, foci, static_cast<int>(k), overview), foci[k].work_area);
+      const double c =
+          coverage(frameCamera(s, p, foci, static_cast<int>(k), step), foci[k].work_area);
+      const double o =
+          coverage(frameCamera(s, p, foci, static_cast<int>(k), overview), foci[k].work_area);
       EXPECT_GE(c, 0.40) << name << " step " << k + 1 << " (overview camera: " << o << ")";
       lowest = std::min(lowest, c);
       lowest_overview = std::min(lowest_overview, o);
     }
-    std::printf("%s: %zu steps, work area covers at least %.0f %% of the step frames (%.0f %% with the "
-                "overview camera)\n",
-                name.c_str(), foci.size(), 100 * lowest, 100 * lowest_overview);
+    std::printf(
+        "%s: %zu steps, work area covers at least %.0f %% of the step frames (%.0f %% with the "
+        "overview camera)\n",
+        name.c_str(), foci.size(), 100 * lowest, 100 * lowest_overview);
   }
 }
 
@@ -433,8 +443,9 @@ TEST_F(View, StepFramesFillThePictureWithTheWorkArea) {
 TEST_F(View, ContactSheetHasATilePerStep) {
   ASSERT_TRUE(fs::exists(plan()));
   const fs::path html = scratch() / "sheet.html", frames = scratch() / "sheet_frames";
-  RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
-                        " --frames " + shellQuote(frames) + " --size 320x240 --sheet --sheet-width 700",
+  RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+                        shellQuote(html) + " --frames " + shellQuote(frames) +
+                        " --size 320x240 --sheet --sheet-width 700",
                     scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const Image sheet = readPng(frames / "sheet.png");
@@ -450,14 +461,19 @@ TEST_F(View, ContactSheetHasATilePerStep) {
   int shown = 0;
   for (std::size_t k = 0; k < steps; ++k) {
     const int x = 8 + static_cast<int>(k % cols) * (tile_w + 8) + tile_w / 2;
-    const int y = sheet.height - 8 - (rows - static_cast<int>(k / cols)) * (tile_h + 12 + 8) + 12 + tile_h / 2;
+    const int y = sheet.height - 8 - (rows - static_cast<int>(k / cols)) * (tile_h + 12 + 8) + 12 +
+                  tile_h / 2;
     shown += sheet.at(x, y) != Rgb8{255, 255, 255};
   }
   EXPECT_EQ(shown, static_cast<int>(steps));
 
-  for (const std::string& bad : {std::string(" --sheet"), " --frames " + shellQuote(scratch() / "f2") + " --view sideways"}) {
+  for (const std::string& bad :
+       {std::string(" --sheet"),
+        " --frames " + shellQuote(scratch() / "f2") + " --view sideways"}) {
     const fs::path out = scratch() / "bad_sheet.html";
-    r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(out) + bad, scratch());
+    r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+                shellQuote(out) + bad,
+            scratch());
     EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
     EXPECT_FALSE(fs::exists(out)) << bad;
     EXPECT_FALSE(fs::exists(scratch() / "f2")) << bad;

@@ -540,8 +540,10 @@ bool segmentHitsRect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const P
       if (q[i] < 0) return false;
     } else {
       const double t = q[i] / p[i];
-      if (p[i] < 0) t0 = std::max(t0, t);
-      else t1 = std::min(t1, t);
+      if (p[i] < 0)
+        t0 = std::max(t0, t);
+      else
+        t1 = std::min(t1, t);
       if (t0 > t1) return false;
     }
   }
@@ -559,10 +561,11 @@ std::string abbreviation(const std::string& text) {
 
 }  // namespace
 
-std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width, int height,
-                                     int text_scale, const std::vector<PixelRect>& keep_clear) {
+std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width,
+                                     int height, int text_scale,
+                                     const std::vector<PixelRect>& keep_clear) {
   const int ts = std::max(1, text_scale);
-  const int pad = ts;              // box padding around the text
+  const int pad = ts;               // box padding around the text
   const int gap = std::max(1, ts);  // free pixels between two boxes
   // A small square around every anchor: no label hides what another names.
   // Anchors closer than two label heights to another are crowded: no box
@@ -635,7 +638,8 @@ std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, 
         for (const Eigen::Vector2d& d : i < 3 ? dirs8 : dirs16) {
           // The box sits just beyond distance r from the anchor along d.
           const double m = std::max(std::abs(d.x()), std::abs(d.y()));
-          centres.push_back(a + d * r + Eigen::Vector2d(half.x() * d.x() / m, half.y() * d.y() / m));
+          centres.push_back(a + d * r +
+                            Eigen::Vector2d(half.x() * d.x() / m, half.y() * d.y() / m));
         }
       };
       // Columns of boxes right and left of the anchor, stacked up and down
@@ -891,8 +895,12 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
       ++unprojected;
       continue;
     }
-    sources.push_back({item.label_priority, static_cast<int>(i), {px, item.label, false}, item.colour * 0.55f,
-                       item.label_highlight, item.colour});
+    sources.push_back({item.label_priority,
+                       static_cast<int>(i),
+                       {px, item.label, false},
+                       item.colour * 0.55f,
+                       item.label_highlight,
+                       item.colour});
   }
   for (std::size_t k = 0; k < scene.texts.size(); ++k) {
     const OverlayText& t = scene.texts[k];
@@ -924,7 +932,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
       // Text in white or near black, whichever reads better on the colour.
       const float luma = 0.299f * s.fill.x() + 0.587f * s.fill.y() + 0.114f * s.fill.z();
       fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, s.fill, 1.0f);
-      drawText(img, l.text_x, l.text_y, l.text, luma > 0.55f ? Rgb8{20, 20, 25} : Rgb8{255, 255, 255}, ts);
+      drawText(img, l.text_x, l.text_y, l.text,
+               luma > 0.55f ? Rgb8{20, 20, 25} : Rgb8{255, 255, 255}, ts);
     } else {
       fillRect(img, l.box.x0, l.box.y0, l.box.x1, l.box.y1, Colour(1, 1, 1), 0.78f);
       drawText(img, l.text_x, l.text_y, l.text, toRgb8(ink), ts);
@@ -971,14 +980,16 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
     img = std::move(out);
   } else {
     if (!scene.caption.empty()) {
-      fillRect(img, caption_box.x0, caption_box.y0, caption_box.x1, caption_box.y1, Colour(1, 1, 1), 0.8f);
+      fillRect(img, caption_box.x0, caption_box.y0, caption_box.x1, caption_box.y1, Colour(1, 1, 1),
+               0.8f);
       for (std::size_t i = 0; i < scene.caption.size(); ++i) {
         drawText(img, 4 + 4 * ts, 4 + 3 * ts + static_cast<int>(i) * lh, scene.caption[i],
                  Rgb8{20, 20, 25}, ts);
       }
     }
     if (!scene.legend.empty()) {
-      fillRect(img, legend_box.x0, legend_box.y0, legend_box.x1, legend_box.y1, Colour(1, 1, 1), 0.8f);
+      fillRect(img, legend_box.x0, legend_box.y0, legend_box.x1, legend_box.y1, Colour(1, 1, 1),
+               0.8f);
       for (int i = 0; i < static_cast<int>(scene.legend.size()); ++i) {
         const int y = legend_box.y0 + 2 * ts + i * lh;
         fillRect(img, 4 + 3 * ts, y, 4 + 11 * ts, y + 7 * ts, scene.legend[i].first, 1.0f);

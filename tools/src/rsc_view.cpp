@@ -37,12 +37,14 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames_dir, "also write PNG key frames into this folder")
       ->check(rsc::cli::nonEmptyPath());
   app.add_option("--size", size, "key frame size WxH")->capture_default_str();
-  app.add_option("--view", view,
-                 "key frames' camera: 'step' frames each step's work area (the robot's motion and the "
-                 "objects involved), 'overview' the whole scene; the same direction either way")
+  app.add_option(
+         "--view", view,
+         "key frames' camera: 'step' frames each step's work area (the robot's motion and the "
+         "objects involved), 'overview' the whole scene; the same direction either way")
       ->check(CLI::IsMember({"overview", "step"}))
       ->capture_default_str();
-  app.add_flag("--sheet", sheet, "with --frames: also DIR/sheet.png, every step's end frame in a captioned grid");
+  app.add_flag("--sheet", sheet,
+               "with --frames: also DIR/sheet.png, every step's end frame in a captioned grid");
   app.add_option("--sheet-width", sheet_width, "contact sheet width in pixels")
       ->check(CLI::Range(200, 8192))
       ->capture_default_str();

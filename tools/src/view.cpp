@@ -560,7 +560,8 @@ namespace {
 
 // Configurations along a path, segments subdivided so that no planning joint
 // moves more than 0.05 rad (revolute) or 5 mm (prismatic) between two.
-std::vector<Eigen::VectorXd> densePath(const RobotModel& robot, const std::vector<Eigen::VectorXd>& path) {
+std::vector<Eigen::VectorXd> densePath(const RobotModel& robot,
+                                       const std::vector<Eigen::VectorXd>& path) {
   std::vector<Eigen::VectorXd> out;
   if (path.empty()) return out;
   Eigen::VectorXd step(robot.dof());
@@ -613,7 +614,8 @@ Colour vivid(const Colour& c) {
   return (Colour::Constant(mx) - (Colour::Constant(mx) - c) * f).cwiseMax(0.0f);
 }
 
-void addOutline(RenderScene& rs, const TriangleMesh& mesh, const Pose& X, const Colour& c, float width) {
+void addOutline(RenderScene& rs, const TriangleMesh& mesh, const Pose& X, const Colour& c,
+                float width) {
   for (const auto& [a, b] : featureEdges(mesh)) {
     OverlayLine line;
     line.a = X * a;
@@ -663,7 +665,8 @@ std::string fitText(const std::string& text, int max_px, int scale) {
 
 }  // namespace
 
-std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std::string& plan_file) {
+std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan,
+                                const std::string& plan_file) {
   checkPlanFitsScene(scene, plan, plan_file);
   const RobotModel& robot = scene.robot_model;
   const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(robot);
@@ -692,13 +695,15 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
     TriangleMesh out;
     if (mesh.empty()) return out;
     const Eigen::AlignedBox3d b = mesh.bounds();
-    for (int c = 0; c < 8; ++c) out.vertices.push_back(b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+    for (int c = 0; c < 8; ++c)
+      out.vertices.push_back(b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
     return out;
   };
   std::vector<TriangleMesh> link_box, object_box;
   for (const auto& lm : link_meshes) link_box.push_back(boxMesh(lm));
   for (const auto& mo : scene.movables) object_box.push_back(boxMesh(mo.mesh));
-  std::map<int, std::pair<std::vector<int>, std::vector<int>>> blockers_of;  // manipulate step -> (objects, steps)
+  std::map<int, std::pair<std::vector<int>, std::vector<int>>>
+      blockers_of;  // manipulate step -> (objects, steps)
   auto blockersOf = [&](int km) -> const std::pair<std::vector<int>, std::vector<int>>& {
     auto it = blockers_of.find(km);
     if (it != blockers_of.end()) return it->second;
@@ -737,7 +742,8 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
       const PlanStep& sj = plan.steps[j];
       if (sj.op != PlanStep::Op::Manipulate) continue;
       const int b = scene.movableIndex(sj.object);
-      if (b == m || std::find(found.first.begin(), found.first.end(), b) != found.first.end()) continue;
+      if (b == m || std::find(found.first.begin(), found.first.end(), b) != found.first.end())
+        continue;
       world.setObjectPose(b, X_at[j][b]);
       Eigen::AlignedBox3d b_box;
       extendBox(b_box, object_box[b], X_at[j][b]);
@@ -806,12 +812,12 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
   return out;
 }
 
-Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci, int step,
-                   const FrameOptions& options) {
+Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci,
+                   int step, const FrameOptions& options) {
   if (options.view == FrameView::Step && step >= 0 && step < static_cast<int>(foci.size()) &&
       !foci[step].work_area.isEmpty()) {
-    return framingCamera(foci[step].work_area, defaultViewDirection(), options.width, options.height, 40.0,
-                         0.06);
+    return framingCamera(foci[step].work_area, defaultViewDirection(), options.width,
+                         options.height, 40.0, 0.06);
   }
   const std::vector<TriangleMesh> link_meshes = robotLinkMeshes(scene.robot_model);
   return framingCamera(overviewBox(scene, plan, link_meshes), defaultViewDirection(), options.width,
@@ -833,8 +839,8 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
     if (panels) {
       rs.caption = {scene.name + ": plan " + plan.status + ", no steps"};
       for (std::size_t i = 0; i < scene.movables.size(); ++i) {
-        rs.legend.emplace_back(pal.movables[i],
-                               scene.movables[i].name + (isGoal(static_cast<int>(i)) ? " (goal)" : ""));
+        rs.legend.emplace_back(pal.movables[i], scene.movables[i].name +
+                                                    (isGoal(static_cast<int>(i)) ? " (goal)" : ""));
       }
     }
   } else {
@@ -859,7 +865,8 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
         it.colour = muted(pal.movables[i], 0.2f);
       }
     }
-    for (std::size_t i = 0; i < scene.statics.size(); ++i) rs.items[i].colour = muted(pal.statics[i], 0.7f);
+    for (std::size_t i = 0; i < scene.statics.size(); ++i)
+      rs.items[i].colour = muted(pal.statics[i], 0.7f);
     if (f.object >= 0) {
       const MovableObject& obj = scene.movables[f.object];
       const Colour c = vivid(pal.movables[f.object]);
@@ -878,10 +885,12 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
       }
       addOutline(rs, obj.mesh, X_now, c * 0.35f, 2.5f);
       if (panels) {
-        const std::string role = s.op == PlanStep::Op::Manipulate ? "moved in this step" : "grasped next";
+        const std::string role =
+            s.op == PlanStep::Op::Manipulate ? "moved in this step" : "grasped next";
         rs.legend.emplace_back(c, obj.name + (isGoal(f.object) ? " (goal, " : " (") + role + ")");
         if (!X_ghost.isApprox(X_now, 1e-9)) {
-          rs.legend.emplace_back(muted(c, 0.45f), obj.name + (moved ? " where it was" : " where it goes"));
+          rs.legend.emplace_back(muted(c, 0.45f),
+                                 obj.name + (moved ? " where it was" : " where it goes"));
         }
       }
     }
@@ -889,8 +898,9 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
       for (std::size_t b = 0; b < f.blockers.size(); ++b) {
         const int m = f.blockers[b];
         rs.legend.emplace_back(muted(pal.movables[m], 0.45f),
-                               scene.movables[m].name + (isGoal(m) ? " (goal; " : " (") + "was in its way, step " +
-                                   std::to_string(f.blocker_step[b] + 1) + ")");
+                               scene.movables[m].name + (isGoal(m) ? " (goal; " : " (") +
+                                   "was in its way, step " + std::to_string(f.blocker_step[b] + 1) +
+                                   ")");
       }
       for (int g : f.goals) {
         if (g == f.object || std::count(f.blockers.begin(), f.blockers.end(), g)) continue;
@@ -905,15 +915,15 @@ RenderScene planFrameScene(const Scene& scene, const Plan& plan, const std::vect
   // Every goal pose, outlined in its goal object's colour.
   for (const GoalSpec& goal : scene.goals) {
     if (goal.object_index < 0) continue;
-    addOutline(rs, scene.movables[goal.object_index].mesh, goal.X_WO, pal.movables[goal.object_index] * 0.8f,
-               2.0f);
+    addOutline(rs, scene.movables[goal.object_index].mesh, goal.X_WO,
+               pal.movables[goal.object_index] * 0.8f, 2.0f);
   }
   return rs;
 }
 
-std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, const std::string& plan_file,
-                                      const fs::path& dir, const FrameOptions& options,
-                                      OutputFiles* outputs) {
+std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan,
+                                      const std::string& plan_file, const fs::path& dir,
+                                      const FrameOptions& options, OutputFiles* outputs) {
   if (options.sheet && options.sheet_width < 64) {
     throw std::invalid_argument("writePlanFrames: sheet_width must be at least 64");
   }
@@ -938,7 +948,8 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
 
   std::vector<fs::path> files;
   for (int k = 0; k < std::max(1, n); ++k) {
-    const Camera cam = options.view == FrameView::Overview || n == 0 ? overview_cam : cameraOf(k, options);
+    const Camera cam =
+        options.view == FrameView::Overview || n == 0 ? overview_cam : cameraOf(k, options);
     for (bool at_end : {false, true}) {
       if (n == 0 && at_end) continue;
       const RenderScene rs = planFrameScene(scene, plan, foci, k, at_end, link_meshes);
@@ -960,18 +971,20 @@ std::vector<fs::path> writePlanFrames(const Scene& scene, const Plan& plan, cons
     const int rows = (n + cols - 1) / cols;
     const int gap = 8;
     const int tile_w = std::max(16, (options.sheet_width - (cols + 1) * gap) / cols);
-    const int tile_h = std::max(16, static_cast<int>(std::lround(
-                                        static_cast<double>(tile_w) * options.height / options.width)));
+    const int tile_h = std::max(16, static_cast<int>(std::lround(static_cast<double>(tile_w) *
+                                                                 options.height / options.width)));
     const int cs = tile_w >= 360 ? 2 : 1;  // caption text scale
     const int caption_h = 12 * cs;
     const int head_h = 2 * 10 * cs + 2 * gap;
-    Image sheet(options.sheet_width, head_h + rows * (tile_h + caption_h + gap) + gap, Rgb8{255, 255, 255});
+    Image sheet(options.sheet_width, head_h + rows * (tile_h + caption_h + gap) + gap,
+                Rgb8{255, 255, 255});
     char head[200];
     std::snprintf(head, sizeof head, "%s: plan %s, %d steps, each at its end", scene.name.c_str(),
                   plan.status.c_str(), n);
     drawText(sheet, gap, gap, fitText(head, sheet.width - 2 * gap, cs), Rgb8{20, 20, 25}, cs);
     drawText(sheet, gap, gap + 10 * cs,
-             fitText("bold: the step's object, translucent: its other pose; labels: it, its blockers, the goals",
+             fitText("bold: the step's object, translucent: its other pose; labels: it, its "
+                     "blockers, the goals",
                      sheet.width - 2 * gap, cs),
              Rgb8{70, 78, 92}, cs);
     RenderOptions tro = ro;

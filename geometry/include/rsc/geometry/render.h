@@ -83,8 +83,8 @@ struct RenderItem {
   Colour colour = Colour(0.7f, 0.7f, 0.7f);
   float opacity = 1.0f;  // < 1: translucent (seen through, casts no shadow)
   std::string label;     // placed near the top of its projected bounds when not empty
-  int label_priority = 0;  // labels of higher priority are placed first
-  bool label_highlight = false;  // the label on a box of the item's colour (the one a picture is about)
+  int label_priority = 0;        // labels of higher priority are placed first
+  bool label_highlight = false;  // label on a box of the item's colour: what a picture is about
 };
 
 // 2D marks placed in 3D, drawn after shading. With depth_test they hide behind
@@ -147,8 +147,12 @@ struct RenderOptions {
 
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open: [x0, x1) x [y0, y1)
-  bool overlaps(const PixelRect& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-  bool inside(int width, int height) const { return x0 >= 0 && y0 >= 0 && x1 <= width && y1 <= height; }
+  bool overlaps(const PixelRect& o) const {
+    return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+  }
+  bool inside(int width, int height) const {
+    return x0 >= 0 && y0 >= 0 && x1 <= width && y1 <= height;
+  }
 };
 
 struct LabelRequest {
@@ -158,19 +162,20 @@ struct LabelRequest {
 };
 
 struct PlacedLabel {
-  int request = -1;        // index into the requests
-  std::string text;        // as drawn: the request's text or its abbreviation
-  PixelRect box;           // the text with its padding (what is kept clear)
+  int request = -1;            // index into the requests
+  std::string text;            // as drawn: the request's text or its abbreviation
+  PixelRect box;               // the text with its padding (what is kept clear)
   int text_x = 0, text_y = 0;  // top-left corner of the text
-  bool leader = false;     // moved off its anchor: a line joins box and anchor
+  bool leader = false;         // moved off its anchor: a line joins box and anchor
   Eigen::Vector2d leader_end = Eigen::Vector2d::Zero();  // where the leader meets the box
 };
 
 // Places labels in request order (put the important ones first). Requests
 // whose anchor is outside the image, or that fit nowhere, are left out of
 // the result. `keep_clear`: boxes no label may cover (caption, legend).
-std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width, int height,
-                                     int text_scale, const std::vector<PixelRect>& keep_clear = {});
+std::vector<PlacedLabel> placeLabels(const std::vector<LabelRequest>& requests, int width,
+                                     int height, int text_scale,
+                                     const std::vector<PixelRect>& keep_clear = {});
 
 // What a render drew, for tests and callers that lay out around it.
 struct RenderReport {
@@ -178,7 +183,7 @@ struct RenderReport {
   // Per placed label: the item (index into RenderScene::items) it names, or
   // -1 - k for RenderScene::texts[k].
   std::vector<int> label_source;
-  int labels_dropped = 0;       // labels that found no place (or anchor off the picture)
+  int labels_dropped = 0;  // labels that found no place (or anchor off the picture)
   int labels_abbreviated = 0;
   std::vector<PixelRect> keep_clear;  // the caption and legend boxes inside the picture
   // With RenderOptions::item_ids: per pixel of the picture (row-major,

@@ -90,12 +90,12 @@ struct FrameOptions {
 // the focus object's own moves: its Manipulate step and the Navigate step
 // leading to it, path segments subdivided to 0.05 rad / 5 mm.
 struct StepFocus {
-  int object = -1;              // index into Scene::movables
+  int object = -1;                   // index into Scene::movables
   Pose X_start = Pose::Identity();   // the focus object's pose before and after
   Pose X_target = Pose::Identity();  // its Manipulate step (equal when it has none)
-  std::vector<int> blockers;    // indices into Scene::movables, in plan order
-  std::vector<int> blocker_step;  // per blocker: the (0-based) step that moved it out of the way
-  std::vector<int> goals;       // the goal objects (Scene::goals order)
+  std::vector<int> blockers;         // indices into Scene::movables, in plan order
+  std::vector<int> blocker_step;     // per blocker: the (0-based) step that moved it out of the way
+  std::vector<int> goals;            // the goal objects (Scene::goals order)
   // The robot over the step's path (with the carried object), the focus
   // object at both poses and the blockers where they are during the step.
   Eigen::AlignedBox3d work_area;
@@ -105,8 +105,8 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan, const std:
 
 // The camera of step `step`'s frames (`foci` from stepFoci), or of the
 // whole plan for FrameView::Overview or a plan without steps.
-Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci, int step,
-                   const FrameOptions& options);
+Camera frameCamera(const Scene& scene, const Plan& plan, const std::vector<StepFocus>& foci,
+                   int step, const FrameOptions& options);
 
 // What the frame at the start or end of `step` draws: the scene's items in
 // sceneItems order (statics, movables, robot links; the focus object in its
