@@ -22,6 +22,7 @@ set(RSC_HEADER_LIBS
   "tools/validator=rsc::validator"
   "tools/view=rsc::view"
   "tools/(shapes|top_grasps)=rsc::shapes"
+  "tools/crowd=rsc::crowd"
   "tools/bench[a-z_]*=rsc::bench")
 set(RSC_THIRD_PARTY_LIBS "CLI=CLI11::CLI11" "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
 function(rsc_test_libraries src out)

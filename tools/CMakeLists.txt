@@ -58,10 +58,16 @@ target_link_libraries(rsc-bench PRIVATE rsc::bench CLI11::CLI11)
 add_dependencies(rsc-bench rsc-plan rsc-preprocess rsc-validate)
 
 # Seeded clutter scenes for the scaling study (planar arm of scenes/planar_cubicle).
+# Its crowd family (issue 25): the Panda on a table, a can in a crowd.
+add_library(rsc_crowd STATIC src/crowd.cpp)
+add_library(rsc::crowd ALIAS rsc_crowd)
+target_include_directories(rsc_crowd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rsc_crowd PUBLIC rsc::collision PRIVATE rsc::shapes)
 add_executable(rsc-make-clutter src/make_clutter.cpp)
-target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry rsc::shapes CLI11::CLI11)
+target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry rsc::shapes rsc::crowd CLI11::CLI11)
 target_compile_definitions(rsc-make-clutter PRIVATE
-  RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf")
+  RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf"
+  RSC_PANDA_DIR="${RSC_SOURCE_DIR}/scenes/common/panda_description")
 
 # The Python module (issue 16): not in sanitizer builds (an instrumented
 # module cannot load into an uninstrumented interpreter).

@@ -18,6 +18,12 @@
 // base) and from the arm's start, so that they cost collision checks and
 // placement space but never block by construction (a sampled path may still
 // run into them: then they are moved too, and objects moved exceeds k + 1).
+//
+// rsc-make-clutter OUT_DIR --crowd --k 8,16,32 [--seed S]: the crowd family
+// (issue 25), one folder OUT_DIR/crowd_kKK per k: the Panda on a table takes a
+// can from the middle of a crowd of k cans and boxes, grasping it from the
+// side only (tools/src/crowd.cpp: the construction and its minimum number of
+// moves, written into the scene as x-min-moves).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -37,6 +43,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/tools/crowd.h"
 #include "rsc/tools/shapes.h"
 
 namespace fs = std::filesystem;
@@ -271,6 +278,9 @@ int main(int argc, char** argv) {
       "per combination of --m (movable objects, goal and blockers included) and --k (blocking\n"
       "objects: ceil(k/2) direct (at most 4), the rest indirect; k <= 10); combinations with\n"
       "k + 1 > m are skipped. The robot is the paper's three-link planar arm (Fig. 7).\n"
+      "With --crowd: one folder OUT_DIR/crowd_kKK per --k (1..35 crowd objects; default 8,16,32):\n"
+      "the Panda on a table takes a can from the middle of a crowd of k cans and boxes, from the\n"
+      "side only; the scene's x-min-moves is the construction's minimum number of objects moved.\n"
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
   std::string out_dir, urdf = RSC_PLANAR_URDF;
   std::vector<int> ms{4, 8, 16, 32, 64}, ks{1, 2, 4, 8};
@@ -283,10 +293,15 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(1, 500));
-  app.add_option("--k", ks, "blocking objects per scene (comma-separated, 0..10)")
-      ->delimiter(',')
-      ->capture_default_str()
-      ->check(CLI::Range(0, 10));
+  auto* k_opt = app.add_option("--k", ks, "blocking objects per scene (comma-separated, 0..10; with --crowd: "
+                                           "crowd objects, 1..35, default 8,16,32)")
+                   ->delimiter(',')
+                   ->capture_default_str();
+  bool crowd = false;
+  std::string panda_dir = RSC_PANDA_DIR;
+  app.add_flag("--crowd", crowd, "write the crowd family (the Panda on a table) instead");
+  app.add_option("--panda", panda_dir, "with --crowd: the panda_description folder to copy beside the scenes")
+      ->capture_default_str();
   app.add_option("--seed", seed, "seed of the clutter positions")
       ->capture_default_str()
       ->check(rsc::cli::unsigned64());
@@ -303,6 +318,33 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::size_t{12}, std::size_t{50000000}));
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
+  if (crowd) {
+    for (const char* planar_only : {"--m", "--start", "--urdf", "--table-triangles"}) {
+      if (app.count(planar_only)) {
+        std::fprintf(stderr, "rsc-make-clutter: %s applies to the planar family, not to --crowd\n", planar_only);
+        return rsc::kExitBadInput;
+      }
+    }
+    if (!k_opt->count()) ks = {8, 16, 32};
+  }
+  for (int k : ks) {
+    const int lo = crowd ? 1 : 0, hi = crowd ? rsc::crowd::kMaxObjects : 10;
+    if (k < lo || k > hi) {
+      std::fprintf(stderr, "rsc-make-clutter: --k: %d is not in %d..%d%s\n", k, lo, hi, crowd ? " (--crowd)" : "");
+      return rsc::kExitBadInput;
+    }
+  }
+  if (crowd) {
+    return rsc::cli::run("rsc-make-clutter", [&]() -> int {
+      for (int k : ks) {
+        const rsc::crowd::Written w = rsc::crowd::writeCrowdScene(out_dir, k, seed, panda_dir);
+        if (!quiet)
+          std::printf("%s (x-min-moves %d, %d layout draw%s)\n", w.dir.string().c_str(), w.min_moves, w.attempts,
+                      w.attempts == 1 ? "" : "s");
+      }
+      return rsc::kExitOk;
+    });
+  }
   return rsc::cli::run("rsc-make-clutter", [&]() -> int {
     const std::string urdf_text = rsc::readText(urdf);
     int written = 0;
