@@ -99,7 +99,8 @@ using Severity = SanityFinding::Severity;
 
 TEST(SceneSanity, ShippedScenesHaveNoFindings) {
   std::vector<fs::path> dirs;
-  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange"})
+  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange",
+                        "crowd_k08", "crowd_k16", "crowd_k32"})
     dirs.push_back(test::scenesDir() / s);
   for (const auto& e : fs::directory_iterator(test::dataDir() / "rsc")) dirs.push_back(e.path());
   for (const char* s : {"resting", "unreachable_goal", "approach_down"})
