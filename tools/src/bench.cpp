@@ -361,10 +361,11 @@ SceneInfo loadSceneInfo(const fs::path& dir, const fs::path& snapshot_root,
       ci.seed = c["seed"] ? c["seed"].as<std::uint64_t>() : 0;
       info.clutter = ci;
     }
+    if (const YAML::Node n = root["x-min-moves"]) info.min_moves = n.as<int>();
   } catch (const InputError& e) {
     throw BenchInputError(e.what());
   } catch (const YAML::Exception& e) {
-    throw BenchInputError(dir.string() + ": x-clutter: " + e.what());
+    throw BenchInputError(dir.string() + ": x-clutter or x-min-moves: " + e.what());
   }
   return info;
 }
@@ -384,6 +385,7 @@ ordered_json sceneInfoJson(const SceneInfo& s, bool with_run_dir = false) {
                      {"direct", s.clutter->direct},
                      {"indirect", s.clutter->indirect},
                      {"seed", s.clutter->seed}};
+  if (s.min_moves) js["min_moves"] = *s.min_moves;
   js["preprocess_seconds"] = s.preprocess_seconds;
   js["inputs_hash"] = s.inputs_hash;
   js["input_files"] = s.input_files;
@@ -397,6 +399,7 @@ SceneInfo sceneInfoFromJson(const nlohmann::json& s) {
   info.dir = s.value("dir", "");
   info.run_dir = s.value("run_dir", "");
   info.movables = s.value("movables", 0);
+  if (s.contains("min_moves")) info.min_moves = s.at("min_moves").get<int>();
   info.statics = s.value("statics", 0);
   info.joints = s.value("joints", 0);
   if (s.contains("clutter")) {
@@ -1356,7 +1359,8 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
       }
       md << "| " << s.name << " | " << m.name << " | " << c.trials << " | " << percent(c.success_rate)
          << " | " << (c.valid_rate ? percent(*c.valid_rate) : "–") << " | "
-         << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–") << " | "
+         << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–")
+         << (s.min_moves ? format(" (min %d)", *s.min_moves) : "") << " | "
          << (c.t_total.n ? seconds(c.t_total.mean) : "–") << " | " << (c.t_total.n ? seconds(c.t_total.median) : "–")
          << " | " << (c.t_total.n ? seconds(c.t_total.p95) : "–") << " | "
          << (c.median_all ? seconds(*c.median_all) : c.never() ? "never" : "> limit") << " | " << ratio

@@ -54,6 +54,9 @@ struct SceneInfo {
   int statics = 0;
   int joints = 0;
   std::optional<ClutterInfo> clutter;
+  // The scene's `x-min-moves` (rsc-make-clutter --crowd): the fewest objects
+  // any plan moves, the goal object included, as the construction knows it.
+  std::optional<int> min_moves;
   std::map<std::string, double> preprocess_seconds;  // per cache ("exact", "rejection"): wall time
   // FNV-1a (64 bit, hex) over the bytes of every input file (Scene::inputFiles)
   // when the run started, and how many files that is.
