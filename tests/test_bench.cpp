@@ -500,5 +500,35 @@ TEST(MakeClutter, BenchOnGeneratedScenesWritesTheScalingPlot) {
   if (!HasFailure()) fs::remove_all(root);
 }
 
+// rsc-make-clutter --crowd as a program: bad arguments exit 2 and write
+// nothing; rsc-bench reports the scene's x-min-moves beside m-bar.
+TEST(MakeClutter, CrowdSceneCarriesItsMinimumIntoTheBenchReport) {
+  const fs::path root = test::tempDir("bench_crowd");
+  for (const char* bad : {" --crowd --k 0", " --crowd --k 36", " --crowd --m 4", " --k 11"}) {
+    const RunResult r = run(kClutter + " " + shellQuote(root / "bad") + bad, root);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(root / "bad" / "crowd_k00")) << bad;
+  }
+  RunResult r = run(kClutter + " " + shellQuote(root / "scenes") + " --crowd --k 4 --seed 2 -q", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string yaml = readFile(root / "scenes" / "crowd_k04" / "scene.yaml");
+  const auto at = yaml.find("\nx-min-moves: ");
+  ASSERT_NE(at, std::string::npos) << yaml.substr(0, 2000);
+  const int min_moves = std::stoi(yaml.substr(at + 14));
+  EXPECT_GE(min_moves, 2);
+  r = run(kBench + " " + shellQuote(root / "scenes" / "crowd_k04") +
+              " --trials 1 --jobs 1 --mode fast --time-limit 20 -q --plan-arg=--padding --plan-arg=0.002 --out " +
+              shellQuote(root / "out"),
+          root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json j = json::parse(readFile(root / "out" / "bench.json"));
+  ASSERT_EQ(j["scenes"].size(), 1u);
+  EXPECT_EQ(j["scenes"][0]["min_moves"], min_moves);
+  const std::string md = readFile(root / "out" / "bench.md");
+  EXPECT_TRUE(contains(md, "(min " + std::to_string(min_moves) + ")")) << md;
+  expectWellFormedTables(md);
+  if (!HasFailure()) fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace rsc

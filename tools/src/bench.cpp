@@ -1360,7 +1360,7 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
       md << "| " << s.name << " | " << m.name << " | " << c.trials << " | " << percent(c.success_rate)
          << " | " << (c.valid_rate ? percent(*c.valid_rate) : "–") << " | "
          << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–")
-         << (s.min_moves ? format(" (min %d)", *s.min_moves) : "") << " | "
+         << (s.min_moves ? format(" (min %.0f)", *s.min_moves) : "") << " | "
          << (c.t_total.n ? seconds(c.t_total.mean) : "–") << " | " << (c.t_total.n ? seconds(c.t_total.median) : "–")
          << " | " << (c.t_total.n ? seconds(c.t_total.p95) : "–") << " | "
          << (c.median_all ? seconds(*c.median_all) : c.never() ? "never" : "> limit") << " | " << ratio
