@@ -6,6 +6,7 @@
 // of the objects still standing, then the target's side grasp is); the
 // shipped scenes are what the generator writes.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "rsc/geometry/collision.h"
 #include "rsc/geometry/error.h"
@@ -42,7 +41,8 @@ std::string readAll(const fs::path& p) {
 
 // The relative paths whose bytes differ between two listings, or that only
 // one has ("" when they agree).
-std::string differences(const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b) {
+std::string differences(const std::map<std::string, std::string>& a,
+                        const std::map<std::string, std::string>& b) {
   std::string out;
   for (const auto& [name, bytes] : a)
     if (!b.count(name) || b.at(name) != bytes) out += " " + name;
@@ -171,7 +171,8 @@ TEST_P(CrowdScene, MinMovesIsTheCorridorAndClearingItWorks) {
   bool first = true;
   for (int i = 0; i < static_cast<int>(s.movables[target].grasps.size()); ++i) {
     const auto b = crowd::graspBlockers(s, exact, g, target, i, allBut(n, {}));
-    if (first) N = {b.begin(), b.end()};
+    if (first)
+      N = {b.begin(), b.end()};
     else {
       std::set<int> both;
       for (int o : b)
@@ -192,13 +193,46 @@ TEST_P(CrowdScene, MinMovesIsTheCorridorAndClearingItWorks) {
     bool free = false;
     for (int i = 0; i < static_cast<int>(s.movables[o].grasps.size()) && !free; ++i)
       free = crowd::graspBlockers(s, tight, g, o, i, allBut(n, gone)).empty();
-    EXPECT_TRUE(free) << s.movables[o].name << " has no free top grasp once the objects before it are gone";
+    EXPECT_TRUE(free) << s.movables[o].name
+                      << " has no free top grasp once the objects before it are gone";
     gone.insert(o);
   }
   bool target_free = false;
   for (int i = 0; i < static_cast<int>(s.movables[target].grasps.size()); ++i)
-    target_free = target_free || crowd::graspBlockers(s, tight, g, target, i, allBut(n, gone)).empty();
+    target_free =
+        target_free || crowd::graspBlockers(s, tight, g, target, i, allBut(n, gone)).empty();
   EXPECT_TRUE(target_free);
+}
+
+// Every crowd object has a top grasp (gripper and straight approach 2 mm
+// clear) once the objects farther from the target than it are gone.
+TEST_P(CrowdScene, EveryObjectCanBeTakenFromAboveOnceTheOuterOnesAreGone) {
+  const Scene s = loadScene(dirFor(GetParam()));
+  const int n = static_cast<int>(s.movables.size());
+  const int target = s.movableIndex("target");
+  const crowd::RigidGripper g = crowd::rigidGripper(s);
+  const CollisionWorld tight(s, 0.002);
+  const Eigen::Vector2d p_t = s.movables[target].X_WO.translation().head<2>();
+  auto dist = [&](int o) { return (s.movables[o].X_WO.translation().head<2>() - p_t).norm(); };
+  int free_at_start = 0;
+  for (int o = 0; o < n; ++o) {
+    if (o == target) continue;
+    for (const Pose& X_OG : s.movables[o].grasps)
+      EXPECT_NEAR(X_OG.linear()(2, 2), -1.0, 1e-6) << "not top-down";
+    std::set<int> outer;
+    for (int q = 0; q < n; ++q)
+      if (q != target && dist(q) > dist(o) + 1e-9) outer.insert(q);
+    bool free = false, free_now = false;
+    for (int i = 0; i < static_cast<int>(s.movables[o].grasps.size()); ++i) {
+      free = free || crowd::graspBlockers(s, tight, g, o, i, allBut(n, outer)).empty();
+      free_now = free_now || crowd::graspBlockers(s, tight, g, o, i, allBut(n, {})).empty();
+    }
+    EXPECT_TRUE(free) << s.movables[o].name;
+    free_at_start += free_now ? 1 : 0;
+  }
+  // The target's grasps are all from the side: blocked while the crowd stands.
+  for (const Pose& X_OG : s.movables[target].grasps) EXPECT_NEAR(X_OG.linear()(2, 2), 0.0, 1e-6);
+  RecordProperty("free_at_start", free_at_start);
 }
 
 // The shipped scene is what its x-generator line writes.

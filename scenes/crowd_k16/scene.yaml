@@ -6,8 +6,9 @@
 # hand, its fingers and link7 meet at those grasps or on their straight approach (the
 # corridor) must be moved first; each crowd object can be grasped from above (the hand
 # open, its finger pads in the gaps) once the objects farther out are gone.
-# x-min-moves = the corridor + the target (every valid plan moves at least these; the
-# generator checked with exact geometry that they are enough for the gripper).
+# x-min-moves = the corridor + the target: every valid plan moves at least these, and the
+# generator checked with exact geometry that they are enough for the hand and link7 (not
+# for the rest of the arm nor for the carry to the goal).
 # Corridor, outermost first: can_06 can_09 can_11 box_03 box_04 box_05 box_01 box_02
 name: crowd_k16
 x-generator: "rsc-make-clutter OUT_DIR --crowd --k 16 --seed 1"

@@ -6,8 +6,9 @@
 # hand, its fingers and link7 meet at those grasps or on their straight approach (the
 # corridor) must be moved first; each crowd object can be grasped from above (the hand
 # open, its finger pads in the gaps) once the objects farther out are gone.
-# x-min-moves = the corridor + the target (every valid plan moves at least these; the
-# generator checked with exact geometry that they are enough for the gripper).
+# x-min-moves = the corridor + the target: every valid plan moves at least these, and the
+# generator checked with exact geometry that they are enough for the hand and link7 (not
+# for the rest of the arm nor for the carry to the goal).
 # Corridor, outermost first: box_08 can_04 box_09 box_04 box_05 can_01 box_02 box_03
 name: crowd_k32
 x-generator: "rsc-make-clutter OUT_DIR --crowd --k 32 --seed 1"

@@ -48,9 +48,16 @@
 //     from the target are gone;
 //  4. the target at its goal pose touches no crowd object and has a side
 //     grasp there that is 2 mm clear of them.
-// Beyond the rigid gripper the arm (link6 and up) comes in from the free
-// table in front, over the cleared corridor; rsc-plan finds such plans (the
-// shipped scenes are solved with |N| + 1 moves).
+// What the checks do not cover: the arm beyond the rigid gripper (link6 and
+// up, whose pose at a grasp depends on the inverse kinematics) and the carry
+// from the grasp to the goal. So |N| + 1 is proven a lower bound and proven
+// enough for the gripper; that it is enough for the whole arm is measured:
+// crowd_k08 (seed 1) is solved by rsc-plan --padding 0.002 with exactly 6 =
+// |N| + 1 moves; with its corridor taken away, crowd_k16 (seed 1) is solved
+// moving the target alone (seeds 2, 4, 5 of 1-6), so 9 = |N| + 1 moves do; for
+// crowd_k32 (seed 1) no such plan was found (with the corridor taken away,
+// rsc-plan still moved 7-18 more objects, seeds 1-6, mostly the block of columns -2, -3
+// on the goal's side: probably the carry out of the corridor by the folded arm).
 #include "rsc/tools/crowd.h"
 
 #include <algorithm>
@@ -75,18 +82,18 @@ using Eigen::Vector3d;
 namespace rsc::crowd {
 namespace {
 
-constexpr double kTop = 0.75;            // table top
+constexpr double kTop = 0.75;  // table top
 constexpr double kTargetX = 0.5;
 constexpr double kTargetDiameter = 0.064;
-constexpr double kHeight = 0.12;         // every object
-constexpr double kSideGraspZ = 0.065;    // the target's side grasps above the table
-constexpr double kRowGapMin = 0.026, kRowGapMax = 0.028;  // plus up to 2 mm from the sizes
-constexpr double kGapMin = 0.015, kGapMax = 0.030;        // along a row
+constexpr double kHeight = 0.12;       // every object
+constexpr double kSideGraspZ = 0.065;  // the target's side grasps above the table
+constexpr double kRowGapMin = 0.026, kRowGapMax = 0.028;        // plus up to 2 mm from the sizes
+constexpr double kGapMin = 0.015, kGapMax = 0.030;              // along a row
 constexpr double kCanBesideMin = 0.027, kBoxBesideMax = 0.023;  // gaps beside the target
-constexpr double kHandClear = 0.110;     // column +-2 in front: this far from the axis, at least
+constexpr double kHandClear = 0.110;  // column +-2 in front: this far from the axis, at least
 constexpr double kGoalX = 0.17, kGoalY = -0.45;
 constexpr int kRowMin = -2, kRowMax = 1, kColMax = 4;
-constexpr int kSegments = 32;            // cans: 32-gon prisms
+constexpr int kSegments = 32;  // cans: 32-gon prisms
 constexpr int kAttempts = 200;
 
 std::string num(double v, int digits = 5) {
@@ -98,12 +105,14 @@ std::string num(double v, int digits = 5) {
 
 std::string poseYaml(const Pose& X) {
   const Vector3d t = X.translation(), rpy = rpyFromRotation(X.linear());
-  return "{xyz: [" + num(t.x()) + ", " + num(t.y()) + ", " + num(t.z()) + "], rpy: [" + num(rpy.x(), 6) + ", " +
-         num(rpy.y(), 6) + ", " + num(rpy.z(), 6) + "]}";
+  return "{xyz: [" + num(t.x()) + ", " + num(t.y()) + ", " + num(t.z()) + "], rpy: [" +
+         num(rpy.x(), 6) + ", " + num(rpy.y(), 6) + ", " + num(rpy.z(), 6) + "]}";
 }
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * uniform01(rng);
+}
 
 struct Item {
   std::string name;
@@ -147,8 +156,10 @@ Layout drawLayout(int k, std::mt19937_64& rng) {
   }
   // Row lines: 6.4 cm plus the row gap apart.
   std::map<int, double> row_x{{0, kTargetX}};
-  for (int r = -1; r >= kRowMin; --r) row_x[r] = row_x[r + 1] - kTargetDiameter - uniform(rng, kRowGapMin, kRowGapMax);
-  for (int r = 1; r <= kRowMax; ++r) row_x[r] = row_x[r - 1] + kTargetDiameter + uniform(rng, kRowGapMin, kRowGapMax);
+  for (int r = -1; r >= kRowMin; --r)
+    row_x[r] = row_x[r + 1] - kTargetDiameter - uniform(rng, kRowGapMin, kRowGapMax);
+  for (int r = 1; r <= kRowMax; ++r)
+    row_x[r] = row_x[r - 1] + kTargetDiameter + uniform(rng, kRowGapMin, kRowGapMax);
   // Along each row outwards from column 0 (always taken before its
   // neighbours), each object a drawn gap beyond the previous one.
   for (int r = kRowMin; r <= kRowMax; ++r) {
@@ -165,7 +176,9 @@ Layout drawLayout(int k, std::mt19937_64& rng) {
         // the target a box stands close enough for the finger roots to meet
         // it and a can far enough for the fingers to pass it; in the rows in
         // front, column +-2 stands clear of the hand's 21 cm width.
-        if (r == 0 && c == 1) gap = it.can ? uniform(rng, kCanBesideMin, kGapMax) : uniform(rng, kGapMin, kBoxBesideMax);
+        if (r == 0 && c == 1)
+          gap =
+              it.can ? uniform(rng, kCanBesideMin, kGapMax) : uniform(rng, kGapMin, kBoxBesideMax);
         if (r < 0 && c == 2) gap = std::max(gap, kHandClear - (std::abs(prev.y) + 0.5 * prev.ey));
         it.y = prev.y + side * (0.5 * prev.ey + gap + 0.5 * it.ey);
       }
@@ -184,7 +197,8 @@ Layout drawLayout(int k, std::mt19937_64& rng) {
 
 TriangleMesh itemMesh(const Item& it) {
   if (it.can) return shapes::extrude({shapes::circle(0.5 * it.ex, kSegments), {}}, kHeight);
-  return shapes::boxFromCorners({-0.5 * it.ex, -0.5 * it.ey, 0.0}, {0.5 * it.ex, 0.5 * it.ey, kHeight});
+  return shapes::boxFromCorners({-0.5 * it.ex, -0.5 * it.ey, 0.0},
+                                {0.5 * it.ex, 0.5 * it.ey, kHeight});
 }
 
 // Top-down grasps of the open Panda hand (3.5 cm a finger): the palm 3 cm
@@ -260,7 +274,9 @@ Draft makeDraft(const Layout& L) {
        "  srdf: ../common/panda_description/config/panda.srdf\n"
        "  gripper_state: open\n"
        "  # panda_link0 rests on the table top.\n"
-       "  base_pose: {xyz: [0, 0, " << num(kTop, 4) << "], rpy: [0, 0, 0]}\n"
+       "  base_pose: {xyz: [0, 0, "
+    << num(kTop, 4)
+    << "], rpy: [0, 0, 0]}\n"
        "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
        "  end_effector: panda_hand\n"
        "  # Grasps are given for a tool z-axis approach with the jaws along x.\n"
@@ -273,19 +289,22 @@ Draft makeDraft(const Layout& L) {
   table.height = kTop;
   d.meshes.push_back({"table.stl", shapes::workbench(table)});
   y << "static:\n"
-       "  - {name: table, mesh: meshes/table.stl, pose: {xyz: [0.4000, 0.0000, 0.0000], rpy: [0, 0, 0]}}\n";
+       "  - {name: table, mesh: meshes/table.stl, pose: {xyz: [0.4000, 0.0000, 0.0000], rpy: [0, "
+       "0, 0]}}\n";
   y << "movable:\n";
   const TriangleMesh target_mesh = itemMesh(L.target);
   d.meshes.push_back({"target.stl", target_mesh});
   y << "  - name: target   # side grasps only, along the corridor (+x)\n"
        "    mesh: meshes/target.stl\n"
-       "    pose: " << poseYaml(atXY(L.target.x, L.target.y)) << "\n"
+       "    pose: "
+    << poseYaml(atXY(L.target.x, L.target.y)) << "\n"
     << graspsYaml(sideGrasps());
   for (const Item& it : L.crowd) {
     const TriangleMesh m = itemMesh(it);
     d.meshes.push_back({it.name + ".stl", m});
     char role[96];
-    std::snprintf(role, sizeof role, "   # row %d, column %d, %.1f x %.1f cm", it.row, it.col, 100 * it.ex, 100 * it.ey);
+    std::snprintf(role, sizeof role, "   # row %d, column %d, %.1f x %.1f cm", it.row, it.col,
+                  100 * it.ex, 100 * it.ey);
     y << "  - name: " << it.name << role << "\n"
       << "    mesh: meshes/" << it.name << ".stl\n"
       << "    pose: " << poseYaml(atXY(it.x, it.y)) << "\n"
@@ -293,7 +312,8 @@ Draft makeDraft(const Layout& L) {
   }
   y << "goal:\n"
        "  object: target\n"
-       "  pose: " << poseYaml(atXY(kGoalX, kGoalY, std::atan2(kGoalY, kGoalX))) << "\n";
+       "  pose: "
+    << poseYaml(atXY(kGoalX, kGoalY, std::atan2(kGoalY, kGoalX))) << "\n";
   d.yaml_body = y.str();
   d.layout = L;
   return d;
@@ -312,7 +332,8 @@ std::vector<int> allBut(int n, const std::set<int>& gone) {
   return v;
 }
 
-bool hasFreeGrasp(const Scene& s, const CollisionWorld& w, const RigidGripper& g, int o, const std::vector<int>& present) {
+bool hasFreeGrasp(const Scene& s, const CollisionWorld& w, const RigidGripper& g, int o,
+                  const std::vector<int>& present) {
   for (int i = 0; i < static_cast<int>(s.movables[o].grasps.size()); ++i)
     if (graspBlockers(s, w, g, o, i, present).empty()) return true;
   return false;
@@ -332,8 +353,8 @@ std::string checkConstruction(const Scene& s, std::vector<int>& corridor) {
     blocked.push_back(graspBlockers(s, exact, g, target, i, all));
     for (int o : graspBlockers(s, loose, g, target, i, all))
       if (!std::binary_search(blocked.back().begin(), blocked.back().end(), o))
-        return "'" + s.movables[o].name + "' is within 4 mm of the target's side grasp " + std::to_string(i) +
-               " without touching it";
+        return "'" + s.movables[o].name + "' is within 4 mm of the target's side grasp " +
+               std::to_string(i) + " without touching it";
   }
   std::vector<int> N = blocked[0];
   for (const auto& b : blocked) {
@@ -341,7 +362,8 @@ std::string checkConstruction(const Scene& s, std::vector<int>& corridor) {
     std::set_intersection(N.begin(), N.end(), b.begin(), b.end(), std::back_inserter(both));
     N = both;
   }
-  if (std::none_of(blocked.begin(), blocked.end(), [&](const std::vector<int>& b) { return b == N; }))
+  if (std::none_of(blocked.begin(), blocked.end(),
+                   [&](const std::vector<int>& b) { return b == N; }))
     return "no side grasp of the target is blocked by the corridor alone";
   // 2. The corridor, outermost first.
   corridor = N;
@@ -351,7 +373,8 @@ std::string checkConstruction(const Scene& s, std::vector<int>& corridor) {
   std::set<int> gone;
   for (int o : corridor) {
     if (!hasFreeGrasp(s, tight, g, o, allBut(n, gone)))
-      return "corridor object '" + s.movables[o].name + "' has no free top grasp once the ones before it are gone";
+      return "corridor object '" + s.movables[o].name +
+             "' has no free top grasp once the ones before it are gone";
     gone.insert(o);
   }
   // 3. Every crowd object, once those farther from the target are gone.
@@ -363,7 +386,8 @@ std::string checkConstruction(const Scene& s, std::vector<int>& corridor) {
     for (int q = 0; q < n; ++q)
       if (q != target && dist(q) > dist(o) + 1e-9) outer.insert(q);
     if (!hasFreeGrasp(s, tight, g, o, allBut(n, outer)))
-      return "'" + s.movables[o].name + "' has no free top grasp once its outer neighbours are gone";
+      return "'" + s.movables[o].name +
+             "' has no free top grasp once its outer neighbours are gone";
   }
   // 4. The goal.
   CollisionWorld at_goal(s, 0.002);
@@ -371,17 +395,22 @@ std::string checkConstruction(const Scene& s, std::vector<int>& corridor) {
   ObjectQuery oq;
   oq.statics = false;
   oq.movables = allBut(n, {target});
-  if (at_goal.objectInCollision(target, s.goals[0].X_WO, oq)) return "the goal pose touches a crowd object";
-  if (!hasFreeGrasp(s, at_goal, g, target, all)) return "no side grasp of the target is free at its goal pose";
+  if (at_goal.objectInCollision(target, s.goals[0].X_WO, oq))
+    return "the goal pose touches a crowd object";
+  if (!hasFreeGrasp(s, at_goal, g, target, all))
+    return "no side grasp of the target is free at its goal pose";
   return {};
 }
 
-std::string header(int k, std::uint64_t seed, const Layout& L, int min_moves, const std::vector<std::string>& corridor) {
+std::string header(int k, std::uint64_t seed, const Layout& L, int min_moves,
+                   const std::vector<std::string>& corridor) {
   int cans = 0;
   for (const Item& it : L.crowd) cans += it.can ? 1 : 0;
   std::ostringstream h;
-  h << "# GENERATED by rsc-make-clutter --crowd (tools/src/crowd.cpp); regenerate rather than edit.\n"
-       "# The Panda on a table must take the can 'target' to the free table at its front right. The\n"
+  h << "# GENERATED by rsc-make-clutter --crowd (tools/src/crowd.cpp); regenerate rather than "
+       "edit.\n"
+       "# The Panda on a table must take the can 'target' to the free table at its front right. "
+       "The\n"
        "# target stands in a crowd of "
     << k << " objects (" << cans << " cans, " << k - cans
     << " boxes, all 12 cm tall, resting on the table):\n"
@@ -390,8 +419,9 @@ std::string header(int k, std::uint64_t seed, const Layout& L, int min_moves, co
        "# hand, its fingers and link7 meet at those grasps or on their straight approach (the\n"
        "# corridor) must be moved first; each crowd object can be grasped from above (the hand\n"
        "# open, its finger pads in the gaps) once the objects farther out are gone.\n"
-       "# x-min-moves = the corridor + the target (every valid plan moves at least these; the\n"
-       "# generator checked with exact geometry that they are enough for the gripper).\n"
+       "# x-min-moves = the corridor + the target: every valid plan moves at least these, and the\n"
+       "# generator checked with exact geometry that they are enough for the hand and link7 (not\n"
+       "# for the rest of the arm nor for the carry to the goal).\n"
        "# Corridor, outermost first:";
   for (const auto& c : corridor) h << " " << c;
   h << "\n";
@@ -415,7 +445,8 @@ RigidGripper rigidGripper(const Scene& scene) {
   const Eigen::VectorXd q0 = scene.robot.start;
   Eigen::VectorXd q1 = q0;
   const Eigen::VectorXd lo = robot.lowerLimits(), hi = robot.upperLimits();
-  for (int i = 0; i < q1.size(); ++i) q1[i] = std::clamp(q1[i] + 0.3 * (i % 2 ? -1 : 1), lo[i], hi[i]);
+  for (int i = 0; i < q1.size(); ++i)
+    q1[i] = std::clamp(q1[i] + 0.3 * (i % 2 ? -1 : 1), lo[i], hi[i]);
   std::vector<Pose> A, B;
   robot.forwardKinematics(q0, A);
   robot.forwardKinematics(q1, B);
@@ -431,8 +462,9 @@ RigidGripper rigidGripper(const Scene& scene) {
   return g;
 }
 
-std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world, const RigidGripper& gripper,
-                               int object, int grasp, const std::vector<int>& present, double step) {
+std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world,
+                               const RigidGripper& gripper, int object, int grasp,
+                               const std::vector<int>& present, double step) {
   const RobotModel& robot = scene.robot_model;
   const Pose X_WG = world.objectPose(object) * scene.movables[object].grasps.at(grasp);
   RobotQuery q;
@@ -453,7 +485,8 @@ std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world, 
   for (int i = 0; i <= n; ++i) {
     Pose X_WE = X_WG;
     X_WE.translation() -= X_WG.linear() * axis * (length * i / n);
-    for (std::size_t j = 0; j < gripper.links.size(); ++j) X_WL[gripper.links[j]] = X_WE * gripper.X_EL[j];
+    for (std::size_t j = 0; j < gripper.links.size(); ++j)
+      X_WL[gripper.links[j]] = X_WE * gripper.X_EL[j];
     report.clear();
     if (world.robotInCollision(X_WL, q, &report))
       for (const auto& [a, b] : report.pairs)
@@ -463,10 +496,11 @@ std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world, 
   return {hit.begin(), hit.end()};
 }
 
-Written writeCrowdScene(const fs::path& out_dir, int k, std::uint64_t seed, const fs::path& panda_dir) {
+Written writeCrowdScene(const fs::path& out_dir, int k, std::uint64_t seed,
+                        const fs::path& panda_dir) {
   if (k < 1 || k > kMaxObjects)
-    throw InputError("--k", "the crowd has cells for 1.." + std::to_string(kMaxObjects) + " objects, not " +
-                                std::to_string(k));
+    throw InputError("--k", "the crowd has cells for 1.." + std::to_string(kMaxObjects) +
+                                " objects, not " + std::to_string(k));
   fs::create_directories(out_dir);
   copyMissing(panda_dir, out_dir / "common" / "panda_description");
   const std::string name = sceneName(k);
@@ -489,7 +523,8 @@ Written writeCrowdScene(const fs::path& out_dir, int k, std::uint64_t seed, cons
         w.min_moves = static_cast<int>(corridor.size()) + 1;
         w.attempts = attempt;
         w.dir = final_dir;
-        writeFileAtomically(tmp / "scene.yaml", header(k, seed, d.layout, w.min_moves, w.corridor) + d.yaml_body);
+        writeFileAtomically(tmp / "scene.yaml",
+                            header(k, seed, d.layout, w.min_moves, w.corridor) + d.yaml_body);
         // Into place: the earlier scene folder is removed only now.
         fs::remove_all(final_dir);
         fs::rename(tmp, final_dir);
@@ -501,8 +536,8 @@ Written writeCrowdScene(const fs::path& out_dir, int k, std::uint64_t seed, cons
     }
     fs::remove_all(tmp, ec);
   }
-  throw InputError(name, "no layout passed the construction's checks in " + std::to_string(kAttempts) +
-                             " draws (last: " + failure + ")");
+  throw InputError(name, "no layout passed the construction's checks in " +
+                             std::to_string(kAttempts) + " draws (last: " + failure + ")");
 }
 
 }  // namespace rsc::crowd

@@ -52,7 +52,8 @@ RigidGripper rigidGripper(const Scene& scene);
 // `object` at its pose in `world`, or anywhere on the straight approach to
 // it (the scene's approach axis and length, sampled every `step` metres).
 // Only the movables listed in `present` are checked; `object` is skipped.
-std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world, const RigidGripper& gripper,
-                               int object, int grasp, const std::vector<int>& present, double step = 0.002);
+std::vector<int> graspBlockers(const Scene& scene, const CollisionWorld& world,
+                               const RigidGripper& gripper, int object, int grasp,
+                               const std::vector<int>& present, double step = 0.002);
 
 }  // namespace rsc::crowd
