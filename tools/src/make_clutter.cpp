@@ -280,7 +280,8 @@ int main(int argc, char** argv) {
       "k + 1 > m are skipped. The robot is the paper's three-link planar arm (Fig. 7).\n"
       "With --crowd: one folder OUT_DIR/crowd_kKK per --k (1..35 crowd objects; default 8,16,32):\n"
       "the Panda on a table takes a can from the middle of a crowd of k cans and boxes, from the\n"
-      "side only; the scene's x-min-moves is the construction's minimum number of objects moved.\n"
+      "side only; the scene's x-min-moves is the construction's minimum number of objects moved\n"
+      "(a proven lower bound: what the hand meets at the target's grasps, and the target).\n"
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
   std::string out_dir, urdf = RSC_PLANAR_URDF;
   std::vector<int> ms{4, 8, 16, 32, 64}, ks{1, 2, 4, 8};
