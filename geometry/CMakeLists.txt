@@ -30,6 +30,7 @@ rsc_geometry_library(core
   PRIVATE assimp::assimp)
 rsc_geometry_library(model
   SOURCES src/robot.cpp src/robot_urdf.cpp src/reach.cpp src/scene.cpp src/srdf.cpp src/allowed_collisions.cpp
+          src/moveit_scene.cpp
   PUBLIC rsc::core
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 target_include_directories(rsc_model PRIVATE ${urdfdom_INCLUDE_DIRS})

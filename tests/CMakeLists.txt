@@ -9,7 +9,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 # includes (and the third-party ones it includes itself).
 set(RSC_HEADER_LIBS
   "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler)=rsc::core"
-  "geometry/(robot|scene|srdf|allowed_collisions)=rsc::model"
+  "geometry/(robot|scene|srdf|allowed_collisions|moveit_scene)=rsc::model"
   "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"
   "geometry/rays=rsc::raycast"
@@ -22,7 +22,8 @@ set(RSC_HEADER_LIBS
   "tools/validator=rsc::validator"
   "tools/view=rsc::view"
   "tools/(shapes|top_grasps)=rsc::shapes"
-  "tools/bench[a-z_]*=rsc::bench")
+  "tools/bench[a-z_]*=rsc::bench"
+  "tools/motion_bench=rsc::motion_bench")
 set(RSC_THIRD_PARTY_LIBS "CLI=CLI11::CLI11" "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
 function(rsc_test_libraries src out)
   file(STRINGS ${src} includes REGEX "^#include [<\"]")

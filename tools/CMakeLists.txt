@@ -68,3 +68,15 @@ target_compile_definitions(rsc-make-clutter PRIVATE
 if(RSC_PYTHON)
   add_subdirectory(python)
 endif()
+
+# rsc-bench --motion (issue 26): MotionBenchMaker problems through rsc's
+# RRT-Connect and through plain OMPL RRT-Connect with an FCL checker of its own.
+add_library(rsc_motion_bench STATIC src/motion_bench.cpp)
+add_library(rsc::motion_bench ALIAS rsc_motion_bench)
+target_include_directories(rsc_motion_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rsc_motion_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(rsc_motion_bench PUBLIC rsc::model
+  PRIVATE rsc::bench rsc::planner rsc::preprocess fcl ccd ${OMPL_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(rsc-bench PRIVATE rsc::motion_bench)
+target_compile_definitions(rsc-bench PRIVATE
+  RSC_PANDA_URDF="${RSC_SOURCE_DIR}/scenes/common/panda_description/urdf/panda.urdf")

@@ -187,6 +187,20 @@ void RobotModel::setJointValue(int j, double value) {
   updateJointSources();
 }
 
+void RobotModel::setJointLimits(int j, double lower, double upper) {
+  if (j < 0 || j >= numJoints())
+    throw std::out_of_range("RobotModel::setJointLimits: joint index " + std::to_string(j) + " out of range");
+  if (joints_[j].type == JointType::Fixed)
+    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name + "' is fixed");
+  if (!(lower <= upper))
+    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name + "': lower " +
+                                std::to_string(lower) + " > upper " + std::to_string(upper));
+  joints_[j].lower = lower;
+  joints_[j].upper = upper;
+  off_chain_value_[j] = std::clamp(off_chain_value_[j], lower, upper);
+  updateJointSources();
+}
+
 std::pair<double, double> RobotModel::jointValueRange(int j) const {
   const JointSource& src = joint_source_[j];
   if (src.q < 0) return {src.value, src.value};

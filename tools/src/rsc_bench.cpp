@@ -19,6 +19,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/tools/bench.h"
 #include "rsc/tools/bench_slurm.h"
+#include "rsc/tools/motion_bench.h"
 
 namespace fs = std::filesystem;
 
@@ -82,7 +83,8 @@ int main(int argc, char** argv) {
   std::string out_dir = "rsc-bench-out", bin_dir, json_path, md_path, plot_path;
   bool merge = false;
   cfg.jobs = std::max(1u, std::thread::hardware_concurrency());
-  app.add_option("SCENE_DIR", inputs, "scene directories (with --merge: rsc-bench JSON files)")->required();
+  app.add_option("SCENE_DIR", inputs,
+                 "scene directories (with --merge: rsc-bench JSON files; none with --motion)");
   app.add_option("--trials", cfg.trials, "trials per scene and mode (seeds 1..N)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -142,6 +144,39 @@ int main(int argc, char** argv) {
   slurm_group->add_flag("--hold", slurm.hold, "submit the array held (scontrol release starts it)");
   slurm_group->add_flag("--wait", slurm.wait, "wait for the merge job, print the jobs' final state, exit with its code");
   app.add_flag("-q,--quiet", cfg.quiet, "no progress on stderr");
+  std::string motion_dir;
+  rsc::bench::MotionBenchConfig motion;
+  motion.robot_urdf = RSC_PANDA_URDF;
+  auto* mg = app.add_option_group("Motion benchmark",
+                                  "--motion DIR: the MotionBenchMaker Panda problems (as VAMP ships them) through "
+                                  "rsc's RRT-Connect and plain OMPL RRT-Connect + FCL, in one process");
+  mg->add_option("--motion", motion_dir,
+                 "folder of <scenario>_panda/ problem folders, or one holding problems/ or problems.tar.bz2");
+  mg->add_option("--scenarios", motion.scenarios, "only these scenarios (comma-separated)")->delimiter(',');
+  mg->add_option("--problems", motion.problems, "the first N problems of each scenario (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  mg->add_option("--robot", motion.robot_urdf, "the Panda URDF")->capture_default_str();
+  mg->add_option("--seed", motion.seed, "seed of both planners")->capture_default_str();
+  mg->add_option("--problem-time-limit", motion.time_limit, "seconds per problem and planner")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  mg->add_option("--padding", motion.padding, "padding of rsc's world (m)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  mg->add_option("--check-step", motion.check_step, "rsc's displacement between checks (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  mg->add_option("--rrt-iterations", motion.rrt_iterations, "rsc's RRT iterations per problem")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  mg->add_option("--ompl-resolution", motion.ompl_resolution,
+                 "OMPL's validity checking resolution (fraction of the extent; default: rsc's check step's worst case)")
+      ->check(CLI::PositiveNumber);
+  mg->add_option("--validate-step", motion.validate_step, "replay resolution (m of any robot point's motion)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  mg->add_option("--check-samples", motion.check_samples, "random states per problem for the isolated check cost")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  mg->add_flag("!--no-simplify", motion.simplify, "no shortcutting (either planner)");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
   std::string command = "rsc-bench";
@@ -149,6 +184,24 @@ int main(int argc, char** argv) {
 
   return rsc::cli::run("rsc-bench", [&]() -> int {
     try {
+      if (!motion_dir.empty()) {
+        if (!inputs.empty() || merge || use_slurm)
+          throw rsc::bench::BenchInputError("--motion takes no SCENE_DIR, --merge or --slurm");
+        motion.problems_dir = motion_dir;
+        motion.quiet = cfg.quiet;
+        rsc::bench::MotionBenchResults r = rsc::bench::runMotionBench(motion);
+        r.command = command;
+        const fs::path out = out_dir;
+        const fs::path json = json_path.empty() ? out / "motion.json" : fs::path(json_path);
+        const fs::path md = md_path.empty() ? out / "motion.md" : fs::path(md_path);
+        for (const fs::path& p : {json, md})
+          if (p.has_parent_path()) fs::create_directories(p.parent_path());
+        rsc::writeFileAtomically(json, rsc::bench::motionToJson(r));
+        rsc::writeFileAtomically(md, rsc::bench::motionToMarkdown(r));
+        std::fprintf(stderr, "rsc-bench: wrote %s and %s (%.1f s)\n", json.c_str(), md.c_str(), r.wall_seconds);
+        return rsc::kExitOk;
+      }
+      if (inputs.empty()) throw rsc::bench::BenchInputError("SCENE_DIR is required (or --motion DIR)");
       if (!shard.empty()) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
       if (use_slurm && (merge || !shard.empty() || cfg.prepared || cfg.prepare_only))
         throw rsc::bench::BenchInputError("--slurm makes its own shards: no --merge, --shard, --prepared or --prepare-only");

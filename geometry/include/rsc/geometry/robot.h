@@ -143,6 +143,10 @@ class RobotModel {
   // value is outside its limits (1e-9 tolerance) or not finite; the reason
   // reads well on its own (e.reason()).
   void setJointValue(int j, double value);
+  // Widens or narrows joint j's limits (a gripper opened beyond its URDF
+  // limit, as a problem set states it). Throws std::invalid_argument for a
+  // fixed joint, NaN or lower > upper; std::out_of_range for a bad index.
+  void setJointLimits(int j, double lower, double upper);
   // The value joint j takes off the planning chain (setJointValue's, or the
   // default; a mimic joint's follows its master's). Meaningless for planning
   // joints and mimics of them, which move with q.
