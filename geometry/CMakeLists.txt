@@ -25,7 +25,7 @@ endfunction()
 
 rsc_geometry_library(core
   SOURCES src/error.cpp src/file_io.cpp src/numeric_policy.cpp src/pose.cpp src/mesh.cpp src/mesh_io.cpp src/sampler.cpp
-          src/support_region.cpp src/hull_queries.cpp
+          src/support_region.cpp src/hull_queries.cpp src/sphere_cover.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp)
 rsc_geometry_library(model

@@ -8,7 +8,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 # Each test links only what it tests: the libraries of the rsc headers it
 # includes (and the third-party ones it includes itself).
 set(RSC_HEADER_LIBS
-  "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler)=rsc::core"
+  "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler|sphere_cover)=rsc::core"
   "geometry/(robot|scene|srdf|allowed_collisions|moveit_scene)=rsc::model"
   "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"

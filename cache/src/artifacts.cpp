@@ -1,5 +1,6 @@
 #include "rsc/cache/artifacts.h"
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
@@ -108,6 +109,50 @@ std::vector<int> getInts(SectionReader& s) {
   return std::vector<int>(v.begin(), v.end());
 }
 
+// Section "link_spheres" (format 5): u64 count (0 or one per link), then per
+// link its bounding sphere, u64 n, n spheres; a sphere is centre x y z and
+// radius (f64 each).
+void putSphere(CacheWriter& w, const Sphere& s) {
+  w.putF64(s.center.x());
+  w.putF64(s.center.y());
+  w.putF64(s.center.z());
+  w.putF64(s.radius);
+}
+Sphere getSphere(SectionReader& s) {
+  Sphere sp;
+  sp.center.x() = s.getF64();
+  sp.center.y() = s.getF64();
+  sp.center.z() = s.getF64();
+  sp.radius = s.getF64();
+  if (!sp.center.allFinite() || !std::isfinite(sp.radius) || sp.radius < 0) s.fail("bad sphere");
+  return sp;
+}
+void putLinkSpheres(CacheWriter& w, const std::vector<SphereCover>& covers) {
+  w.beginSection("link_spheres");
+  w.putU64(covers.size());
+  for (const auto& c : covers) {
+    putSphere(w, c.bounding);
+    w.putU64(c.spheres.size());
+    for (const auto& sp : c.spheres) putSphere(w, sp);
+  }
+  w.endSection();
+}
+std::vector<SphereCover> getLinkSpheres(const CacheReader& reader, std::size_t links) {
+  SectionReader s = reader.section("link_spheres");
+  const std::uint64_t n = s.getU64();
+  // None (artefacts made without computeLinkSpheres), or one per link.
+  if (n != 0 && n != links) s.fail("link count does not match the links section");
+  std::vector<SphereCover> out(n);
+  for (auto& c : out) {
+    c.bounding = getSphere(s);
+    const std::uint64_t k = s.getU64();
+    if (k > s.remaining() / 32) s.fail("sphere count larger than the section");
+    for (std::uint64_t i = 0; i < k; ++i) c.spheres.push_back(getSphere(s));
+  }
+  s.expectEnd();
+  return out;
+}
+
 }  // namespace
 
 Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params) {
@@ -187,6 +232,7 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
     w.putF64Vector(l.lever);
   }
   w.endSection();
+  putLinkSpheres(w, a.link_spheres);
 
   w.beginSection("timings");
   w.putU64(a.timings.size());
@@ -272,6 +318,7 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
     }
     s.expectEnd();
   }
+  a.link_spheres = getLinkSpheres(reader, a.links.size());
   {
     SectionReader s = reader.section("timings");
     const std::uint64_t n = s.getU64();

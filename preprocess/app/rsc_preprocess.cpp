@@ -55,9 +55,34 @@ nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts
                             {"grasp_pairs_kept", kept},
                             {"grasp_pairs_blocked", blocked}});
   }
+  // Sphere models of the links (not used by the planner yet): count and
+  // volume excess over the hull (sum of volumes; the union's, sampled).
+  j["link_spheres"] = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < a.link_spheres.size() && i < a.links.size(); ++i) {
+    if (a.link_spheres[i].spheres.empty()) continue;
+    const rsc::SphereCoverStats st = rsc::sphereCoverStats(a.link_spheres[i], a.links[i].hull);
+    j["link_spheres"].push_back({{"link", a.links[i].name},
+                                 {"spheres", st.spheres},
+                                 {"bounding_radius", st.bounding_radius},
+                                 {"hull_volume", st.hull_volume},
+                                 {"sphere_volume_sum", st.sphere_volume_sum},
+                                 {"union_volume", st.union_volume}});
+  }
   j["warnings"] = warnings;
   j["timings"] = a.timings;
   return j;
+}
+
+// One line per link with spheres: count, bounding radius, volume excess.
+void printSpheres(const rsc::SceneArtifacts& a) {
+  for (size_t i = 0; i < a.link_spheres.size() && i < a.links.size(); ++i) {
+    if (a.link_spheres[i].spheres.empty()) continue;
+    const rsc::SphereCoverStats st = rsc::sphereCoverStats(a.link_spheres[i], a.links[i].hull);
+    const double hv = st.hull_volume > 0 ? st.hull_volume : 1.0;
+    std::printf("  link %-18s %3d spheres, bounding r=%.3f m, union %.2fx / sum %.2fx the hull's volume\n",
+                a.links[i].name.c_str(), st.spheres, st.bounding_radius, st.union_volume / hv,
+                st.sphere_volume_sum / hv);
+  }
 }
 
 }  // namespace
@@ -179,6 +204,7 @@ int main(int argc, char** argv) {
         std::printf("  %-16s %4zu placements, grasp/placement pairs kept %d, blocked %d\n",
                     a.objects[i].name.c_str(), a.objects[i].placements.size(), kept, blocked);
       }
+      printSpheres(a);
       std::printf("  time [s]:");
       for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
       std::printf("  (total %.3f)\n", elapsed());

@@ -165,6 +165,12 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   }
   a.timings["hulls"] = since(t0);
 
+  // Sphere models of the links (issue 26; not used by the planner yet).
+  t0 = Clock::now();
+  say("spheres", std::to_string(scene.robot_model.numLinks()) + " links");
+  a.link_spheres = computeLinkSpheres(scene.robot_model, a.links);
+  a.timings["spheres"] = since(t0);
+
   // Which objects rest on which at the start.
   std::vector<Eigen::AlignedBox3d> boxes;
   for (const auto& m : scene.movables) boxes.push_back(worldBox(m.mesh, m.X_WO));

@@ -14,6 +14,7 @@
 #include "rsc/cache/fingerprint.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/geometry/sphere_cover.h"
 #include "rsc/geometry/support.h"
 
 namespace rsc {
@@ -23,8 +24,8 @@ struct Scene;
 // Bumped whenever the layout of the artefact sections, or what they mean,
 // changes (3: placements keep the object's resting gap at the start, zero
 // included, and may rest up to 2 mm into their support; 4: the params
-// section holds support.max_triangles).
-inline constexpr std::uint32_t kArtifactsFormatVersion = 4;
+// section holds support.max_triangles; 5: the link_spheres section).
+inline constexpr std::uint32_t kArtifactsFormatVersion = 5;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {
@@ -87,6 +88,9 @@ struct SceneArtifacts {
   std::vector<SupportRegion> regions;
   std::vector<ObjectArtifacts> objects;  // one per Scene::movables entry, same order
   std::vector<LinkArtifacts> links;      // one per robot link, same order
+  // Section "link_spheres": one sphere cover per robot link, same order
+  // (computeLinkSpheres; empty when not computed; not used by the planner yet).
+  std::vector<SphereCover> link_spheres;
   std::map<std::string, double> timings; // seconds per preprocessing stage
 };
 

@@ -9,6 +9,7 @@
 namespace rsc {
 
 struct Scene;
+struct Link;
 class CollisionWorld;
 class RobotModel;
 
@@ -29,6 +30,27 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
 // Per robot link: hull of its collision geometry and lever-arm bounds about
 // every planning joint (see LinkArtifacts).
 std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot);
+
+// Per robot link (issue 26): spheres covering every point of its collision
+// geometry (sphere_cover.h, link frame), candidates placed by its hull in
+// `links` (computeLinkArtifacts); an empty cover for a link without geometry.
+// Not used by the planner yet.
+std::vector<SphereCover> computeLinkSpheres(const RobotModel& robot, const std::vector<LinkArtifacts>& links,
+                                            const SphereCoverParams& params = {});
+
+// One mesh (link frame) containing every collision shape of `link`: meshes
+// and boxes as they are, cylinders and spheres as polyhedra circumscribed
+// about them (Shape::toMesh's are inscribed).
+TriangleMesh linkCoveringMesh(const Link& link);
+
+// How a link's spheres compare with its hull, for the report: the sum of
+// their volumes and their union's (sampled, seeded), each over the hull's.
+struct SphereCoverStats {
+  int spheres = 0;
+  double bounding_radius = 0;
+  double hull_volume = 0, sphere_volume_sum = 0, union_volume = 0;
+};
+SphereCoverStats sphereCoverStats(const SphereCover& cover, const TriangleMesh& hull);
 
 // What the grasp-approach flags say about the scene, for a person to read:
 // per object whose grasp/placement pairs are all blocked by static geometry
