@@ -69,6 +69,12 @@ TEST(SphereCover, CoversEveryPandaLinkSurface) {
     EXPECT_EQ(outside, 0) << robot.link(i).name << ": " << outside << " of " << pts.size()
                           << " surface points outside every sphere (seed 7)";
     EXPECT_EQ(outside_bound, 0) << robot.link(i).name;
+    // The samples are dense enough to see a cover 1 mm too small.
+    std::vector<Sphere> smaller = c.spheres;
+    for (auto& sp : smaller) sp.radius -= 1e-3;
+    long long missed = 0;
+    for (const auto& p : pts) missed += !insideSomeSphere(smaller, p);
+    EXPECT_GT(missed, 0) << robot.link(i).name;
     // Not absurdly loose: the union stays within a few times the hull.
     const SphereCoverStats st = sphereCoverStats(c, links[i].hull);
     EXPECT_GT(st.union_volume, 0.5 * st.hull_volume) << robot.link(i).name;

@@ -11,6 +11,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -50,6 +51,9 @@ namespace fs = std::filesystem;
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Clock = std::chrono::steady_clock;
+
+// rsc's wall-clock safety net, in multiples of the time limit.
+constexpr double kRscWallFactor = 10.0;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -399,7 +403,10 @@ PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art, const 
                        std::unique_ptr<SearchContext>& ctx, std::unique_ptr<Workspace>& ws) {
   RscOptions opt;
   opt.seed = cfg.seed;
-  opt.time_limit = cfg.time_limit;
+  // rsc stops after rrt_iterations (deterministic); the wall clock is only a
+  // safety net, far enough that a loaded machine does not cut a run short.
+  const double wall_limit = kRscWallFactor * cfg.time_limit;
+  opt.time_limit = wall_limit;
   opt.padding = cfg.padding;
   opt.check_step = cfg.check_step;
   opt.rrt_iterations = cfg.rrt_iterations;
@@ -410,7 +417,7 @@ PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art, const 
   setup_seconds = threadSeconds() - t_setup;
   Primitives prims(*ws);
   PlannerRun run;
-  ws->startClock(cfg.time_limit);
+  ws->startClock(wall_limit);
   const double t0 = threadSeconds();
   auto result = prims.planTransit(p.start, p.goal, {});
   run.seconds = threadSeconds() - t0;
@@ -466,7 +473,9 @@ PlannerRun planWithOmpl(const MotionProblem& p, const MotionBenchConfig& cfg, do
   checker.setTiming(true);
   PlannerRun run;
   const double t0 = threadSeconds();
-  const ob::PlannerStatus status = ss.solve(cfg.time_limit);
+  // The limit counts this thread's CPU time, as the reported times do.
+  const ob::PlannerStatus status =
+      ss.solve(ob::PlannerTerminationCondition([&] { return threadSeconds() - t0 >= cfg.time_limit; }));
   run.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (run.solved && cfg.simplify) ss.simplifySolution();
   run.seconds = threadSeconds() - t0;
@@ -678,7 +687,9 @@ std::string motionToMarkdown(const MotionBenchResults& r) {
      << (c.simplify ? ", `simplifySolution()` included in its time" : "")
      << "; validity by FCL (Panda collision meshes as OBBRSS BVHs, a dynamic AABB tree of the exact boxes and "
         "cylinders, self-collision of the pairs the problem's matrix does not allow).\n";
-  md << "- Time limit " << c.time_limit << " s per problem and planner. Every path of both is replayed by the FCL "
+  md << "- Limits per problem: rsc " << c.rrt_iterations << " RRT iterations (a wall-clock safety net of "
+     << kRscWallFactor * c.time_limit << " s never fired unless a failure says so), OMPL " << c.time_limit
+     << " s of CPU time. Every path of both is replayed by the FCL "
      << "checker with at most " << c.validate_step * 1e3
      << " mm of any robot point's motion between states; an invalid path counts as unsolved. Times are over the "
         "valid runs; checks/s is every planning check over the planning time (failures included).\n\n";

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   mg->add_option("--robot", motion.robot_urdf, "the Panda URDF")->capture_default_str();
   mg->add_option("--seed", motion.seed, "seed of both planners")->capture_default_str();
-  mg->add_option("--problem-time-limit", motion.time_limit, "seconds per problem and planner")
+  mg->add_option("--problem-time-limit", motion.time_limit, "OMPL: CPU seconds per problem (rsc: --rrt-iterations, wall-clock safety net 10x this)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   mg->add_option("--padding", motion.padding, "padding of rsc's world (m)")->capture_default_str()->check(CLI::NonNegativeNumber);

@@ -30,7 +30,9 @@ struct MotionBenchConfig {
   std::filesystem::path robot_urdf;
   std::string end_effector = "panda_hand";
   std::uint64_t seed = 1;
-  double time_limit = 10.0;   // seconds per problem and planner
+  // Per problem: OMPL's CPU seconds; rsc stops after rrt_iterations, with a
+  // wall-clock safety net of 10 x this.
+  double time_limit = 10.0;
   // rsc (RscOptions): padding of the planner's world, displacement between
   // checks, RRT iterations per call, shortcutting.
   double padding = 0.0;
