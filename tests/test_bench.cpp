@@ -273,6 +273,11 @@ TEST_F(Bench, BadArgumentsExitWithTwo) {
       {shellQuote(*root_ / "no_such_scene") + out, "no_such_scene"},
       {scene + " --bin-dir " + shellQuote(*root_ / "no_bin") + out, "rsc-plan"},
       {"--merge " + shellQuote(*root_ / "no_such.json") + out, "no_such.json"},
+      // rsc-bench --motion (issue 26): the folder and the scenarios named.
+      {"--motion " + shellQuote(*root_ / "no_such_problems") + out, "no_such_problems"},
+      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") + " --scenarios kitchen" + out,
+       "kitchen"},
+      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") + " " + scene + out, "SCENE_DIR"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(kBench + " " + c.args, *root_);
