@@ -14,6 +14,7 @@
 #include "rsc/geometry/scene.h"
 #include "rsc/geometry/sphere_cover.h"
 #include "rsc/preprocess/preprocess.h"
+#include "test_support.h"
 
 namespace rsc {
 namespace {
@@ -84,6 +85,23 @@ TEST(SphereCover, CoversEveryPandaLinkSurface) {
     EXPECT_LE(c.bounding.radius, 0.5 * mesh.bounds().sizes().norm() + 1e-6) << robot.link(i).name;
   }
   EXPECT_GE(links_with_geometry, 10);
+}
+
+// A heavy mesh (VAMP's UR5 force-torque sensor, 43k triangles): covered,
+// with a sphere count set by the grid, not by the triangles.
+TEST(SphereCover, CoversAHeavyFixtureMesh) {
+  RSC_REQUIRE_FIXTURES(fixtures);
+  const fs::path stl = fixtures / "robots/vamp_ur5/meshes/robotiq_fts300.stl";
+  if (!fs::exists(stl)) GTEST_SKIP() << stl << " is absent; skipping";
+  const TriangleMesh mesh = loadMesh(stl);
+  ASSERT_GT(mesh.triangles.size(), 10000u);
+  const SphereCover c = coverWithSpheres(mesh, convexHull(mesh));
+  std::mt19937_64 rng(11);
+  long long outside = 0;
+  const auto pts = surfacePoints(mesh, 0.01, rng);
+  for (const auto& p : pts) outside += !insideSomeSphere(c.spheres, p);
+  EXPECT_EQ(outside, 0) << "of " << pts.size() << " (seed 11)";
+  EXPECT_LT(c.spheres.size(), 200u);
 }
 
 // A triangle much larger than the voxels, and one inside a single voxel: both

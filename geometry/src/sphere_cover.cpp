@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -153,7 +154,7 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
   const std::vector<Piece> pieces = surfacePieces(mesh, bounds.min(), h);
 
   // Candidate centres: grid points inside the hull (cube centres), then
-  // every piece's centroid; radius = depth inside the hull + margin.
+  // one per cube the surface meets; radius = depth inside the hull + margin.
   std::vector<Eigen::Vector3d> centers;
   const Eigen::Vector3d lo = bounds.min();
   const Eigen::Vector3i cells = ((bounds.max() - lo) / h).array().ceil().cast<int>().max(1);
@@ -163,7 +164,18 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
         const Eigen::Vector3d c = lo + h * (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5));
         if (hull.empty() || hullDistance(hull, c) <= 0) centers.push_back(c);
       }
-  for (const Piece& p : pieces) centers.push_back(p.centroid);
+  // Per occupied cube, the mean of its pieces' centroids (inside the cube):
+  // the candidates grow with the grid, not with the triangle count.
+  {
+    std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> cells;
+    for (const Piece& p : pieces) {
+      auto& e = cells[{p.cell.x(), p.cell.y(), p.cell.z()}];
+      if (e.second == 0) e.first.setZero();
+      e.first += p.centroid;
+      ++e.second;
+    }
+    for (const auto& [key, e] : cells) centers.push_back(e.first / e.second);
+  }
   std::vector<double> radii(centers.size());
   for (std::size_t c = 0; c < centers.size(); ++c) {
     const double depth = hull.empty() ? 0.0 : std::max(0.0, -hullDistance(hull, centers[c]));
