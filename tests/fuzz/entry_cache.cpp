@@ -21,8 +21,11 @@ namespace fs = std::filesystem;
 // The sections saveArtifacts writes, in order; the fuzzed ones carry what the
 // planner reads, the others must stay as written (the fingerprint covers the
 // parameters).
-const char* const kSections[] = {"params", "regions", "objects", "links", "timings"};
-bool fuzzed(const std::string& name) { return name == "regions" || name == "objects" || name == "links"; }
+const char* const kSections[] = {"params", "regions", "objects", "links", "link_spheres", "timings"};
+bool fuzzed(const std::string& name) {
+  return name == "regions" || name == "objects" || name == "links" || name == "link_spheres";
+}
+constexpr int kFuzzedSections = 4;
 
 struct Base {
   Scene scene;
@@ -68,6 +71,11 @@ const Base& base() {
       la.lever.assign(out.scene.robot_model.dof(), 0.5);
       a.links.push_back(la);
     }
+    // One bounding sphere and one cover sphere per link (section link_spheres).
+    SphereCover cover;
+    cover.bounding.radius = 0.2;
+    cover.spheres.push_back({Eigen::Vector3d(0, 0, 0.05), 0.1});
+    a.link_spheres.assign(a.links.size(), cover);
     a.timings["support"] = 0.25;
     const fs::path file = workDir() / "base.rsccache";
     saveArtifacts(file, a);
@@ -96,8 +104,8 @@ bool fuzzCache(const std::uint8_t* data, std::size_t size) {
     writeBytes(file, data, size);
     return load(file);
   }
-  // Section mode: [u32 length, payload] for regions, objects, links (the
-  // last one takes what is left).
+  // Section mode: [u32 length, payload] for regions, objects, links,
+  // link_spheres (the last one takes what is left).
   std::size_t pos = 1;
   CacheWriter w(b.fingerprint, kArtifactsFormatVersion);
   int chunk = 0;
@@ -107,12 +115,12 @@ bool fuzzCache(const std::uint8_t* data, std::size_t size) {
       w.putBytes(b.payloads[i].data(), b.payloads[i].size());
     } else {
       std::size_t n = size - pos;
-      if (++chunk < 3 && size - pos >= 4) {
+      if (++chunk < kFuzzedSections && size - pos >= 4) {
         std::uint32_t len = 0;
         std::memcpy(&len, data + pos, 4);
         pos += 4;
         n = std::min<std::size_t>(len, size - pos);
-      } else if (chunk < 3) {
+      } else if (chunk < kFuzzedSections) {
         n = 0;
       }
       w.putBytes(data + pos, n);
@@ -130,7 +138,7 @@ void writeCacheSeed(const fs::path& file) {
   for (std::size_t i = 0; i < std::size(kSections); ++i) {
     if (!fuzzed(kSections[i])) continue;
     const auto& p = b.payloads[i];
-    if (std::string(kSections[i]) != "links") {
+    if (std::string(kSections[i]) != "link_spheres") {  // the last takes the rest
       const auto len = static_cast<std::uint32_t>(p.size());
       const auto* l = reinterpret_cast<const std::uint8_t*>(&len);
       seed.insert(seed.end(), l, l + 4);
