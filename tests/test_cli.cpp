@@ -220,6 +220,15 @@ TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
     EXPECT_GT(kept, blocked) << o;
   }
 
+  // The links' sphere models (issue 26): count and volumes per link.
+  ASSERT_TRUE(j.at("link_spheres").is_array());
+  EXPECT_FALSE(j["link_spheres"].empty());
+  for (const auto& l : j["link_spheres"]) {
+    EXPECT_GT(l.at("spheres").get<int>(), 0) << l;
+    EXPECT_GT(l.at("union_volume").get<double>(), 0.5 * l.at("hull_volume").get<double>()) << l;
+    EXPECT_GE(l.at("sphere_volume_sum").get<double>(), l.at("union_volume").get<double>() * 0.95) << l;
+  }
+
   ASSERT_TRUE(j.at("timings").is_object());
   EXPECT_FALSE(j["timings"].empty());
   for (const auto& [stage, seconds] : j["timings"].items()) {
