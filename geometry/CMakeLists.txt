@@ -25,11 +25,12 @@ endfunction()
 
 rsc_geometry_library(core
   SOURCES src/error.cpp src/file_io.cpp src/numeric_policy.cpp src/pose.cpp src/mesh.cpp src/mesh_io.cpp src/sampler.cpp
-          src/support_region.cpp src/hull_queries.cpp
+          src/support_region.cpp src/hull_queries.cpp src/sphere_cover.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp)
 rsc_geometry_library(model
   SOURCES src/robot.cpp src/robot_urdf.cpp src/reach.cpp src/scene.cpp src/srdf.cpp src/allowed_collisions.cpp
+          src/moveit_scene.cpp
   PUBLIC rsc::core
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 target_include_directories(rsc_model PRIVATE ${urdfdom_INCLUDE_DIRS})
