@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       ->check(rsc::cli::unsigned64());
   app.add_option("--time-limit", opt.time_limit, "seconds for the whole search")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(rsc::cli::positive("s"))
       ->check(rsc::cli::number(rsc::kTimeLimitRange, "s"));
   app.add_option("-o,--output", out_path, "plan file to write (JSON)")->check(rsc::cli::nonEmptyPath());
   app.add_option("--padding", opt.padding, "clearance of robot links from obstacles (m)")
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       ->check(rsc::cli::number(rsc::kPaddingRange, "m"));
   app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rsc::cli::integer(1));
   app.add_flag("!--no-simplify", opt.simplify, "do not shortcut RRT paths");
   app.add_flag("!--no-free-paths-first", opt.prefer_free_paths,
                "plan Manipulate, Navigate and grasp paths with only the objects moved later as obstacles "

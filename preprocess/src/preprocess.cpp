@@ -132,6 +132,12 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   };
   if (params.placements_per_object < 0 || params.max_placement_attempts < 0)
     throw InputError(scene.file.string(), "placement counts must not be negative");
+  if (params.placements_per_object > params.max_placement_attempts)
+    throw InputError(scene.file.string(), std::to_string(params.placements_per_object) +
+                                              " placements per object: at most " +
+                                              std::to_string(params.max_placement_attempts) +
+                                              " (the sampler makes that many attempts per object, each giving at "
+                                              "most one placement)");
   SceneArtifacts a;
   a.params = params;
   auto t0 = Clock::now();

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("PLAN", plan_path, "plan file (JSON)")->required();
   app.add_option("--resolution", opt.resolution, "largest joint change between checked states")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(rsc::cli::positive())
       ->check(rsc::cli::number({0.0, 1.0, "a joint step is at most 1 rad or 1 m"}));
   app.add_flag("--all", all, "report every violation, not only the first");
   app.add_flag("-q,--quiet", quiet, "print only violations");

@@ -5,6 +5,7 @@
 // CLI11 prefixes the option ("--padding: nan is not a finite number"), and
 // the programs exit 2. Header-only: only programs (which link CLI11) use it.
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -36,6 +37,46 @@ inline CLI::Validator number(const NumericRange& range, const std::string& unit 
            ? "in [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) + "]"
            : "finite, >= " + formatNumber(range.lo)) +
           (unit.empty() ? "" : " " + unit));
+}
+
+// A finite real number > 0 (a time limit): "0 is not allowed: must be > 0"
+// (CLI11 prefixes the option). CLI::PositiveNumber would say "Value 0 not in
+// range 0.000000 to " and the 309 digits of the largest double.
+inline CLI::Validator positive(const std::string& unit = "") {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const char* begin = text.c_str();
+        char* end = nullptr;
+        const double v = std::strtod(begin, &end);
+        if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
+        if (!std::isfinite(v)) return text + " is not a finite number";
+        if (!(v > 0.0)) return text + " is not allowed: must be > 0";
+        return {};
+      },
+      std::string("> 0") + (unit.empty() ? "" : " " + unit));
+}
+
+// An integer in [lo, hi]: decimal digits, or a number such as 2e3 that is a
+// whole number (rewritten as its digits for CLI11's conversion). Messages say
+// "0 is not allowed: must be at least 1" or "2e9 is not allowed: must be at
+// most 20000 (why)"; `why` (optional) says where the upper bound comes from.
+inline CLI::Validator integer(long long lo, long long hi = std::numeric_limits<int>::max(),
+                              const std::string& why = "") {
+  return CLI::Validator(
+      [lo, hi, why](std::string& text) -> std::string {
+        const char* begin = text.c_str();
+        char* end = nullptr;
+        const double v = std::strtod(begin, &end);
+        if (text.empty() || end != begin + text.size() || !std::isfinite(v) || v != std::floor(v))
+          return "expected a whole number, got '" + text + "'";
+        if (v < static_cast<double>(lo)) return text + " is not allowed: must be at least " + std::to_string(lo);
+        if (v > static_cast<double>(hi))
+          return text + " is not allowed: must be at most " + std::to_string(hi) + (why.empty() ? "" : " (" + why + ")");
+        text = std::to_string(static_cast<long long>(v));
+        return {};
+      },
+      hi == std::numeric_limits<int>::max() ? ">= " + std::to_string(lo)
+                                            : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 // An unsigned 64-bit integer (a seed): decimal digits only, at most
