@@ -225,6 +225,34 @@ TEST_F(View, BadInputExitsWithTwoAndNamesTheFile) {
   EXPECT_FALSE(fs::exists(html));
 }
 
+// Issue 23: a run that fails (frames into a place that cannot be made)
+// leaves the earlier page and frames as they were, byte for byte.
+TEST_F(View, AFailingRunKeepsTheEarlierOutputs) {
+  const fs::path html = scratch() / "kept.html", frames = scratch() / "kept_frames";
+  RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
+                        " --frames " + shellQuote(frames) + " --size 64x48",
+                    scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Marked, so that a page rewritten with the same bytes would show too.
+  std::ofstream(html, std::ios::app) << "<!-- earlier -->\n";
+  const std::string page = readFile(html), frame = readFile(frames / "step_01_start.png");
+  ASSERT_FALSE(frame.empty());
+  const fs::path blocker = scratch() / "a_file";
+  std::ofstream(blocker) << "not a folder";
+  // Into a folder under a file: the page is made first, the frames fail.
+  r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
+              " --frames " + shellQuote(blocker / "frames") + " --size 64x48",
+          scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("frames"), std::string::npos) << r.output;
+  EXPECT_EQ(readFile(html), page) << "the earlier page is kept";
+  EXPECT_EQ(readFile(frames / "step_01_start.png"), frame);
+  for (const auto& e : fs::directory_iterator(scratch()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(frames))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 // The page's data (the rsc-data script element).
 nlohmann::json pageData(const std::string& page) {
   const std::string open = "id=\"rsc-data\">";

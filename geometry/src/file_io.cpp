@@ -94,11 +94,11 @@ std::string readInputFile(const std::filesystem::path& path, const std::string& 
   return bytes;
 }
 
-// Writes `bytes` to a temp file beside `path`, then renames it into place, so a
-// reader never sees a half-written file.
-void writeFileAtomically(const std::filesystem::path& path, const std::string& bytes) {
-  if (path.empty()) throw InputError("", "empty output file name");
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+namespace {
+
+// Writes `bytes` to `tmp` (created or truncated). Throws InputError naming
+// `path` (the file it stands for), leaving no `tmp`.
+void writeTemporary(const std::filesystem::path& tmp, const std::filesystem::path& path, const std::string& bytes) {
   const auto fail = [&](const std::string& step, int err) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
@@ -120,14 +120,52 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& b
   const int fd = out.fd;
   out.fd = -1;
   if (::close(fd) != 0) fail("write failed", errno);
+}
+
+std::filesystem::path temporaryFor(const std::filesystem::path& path) {
+  return path.string() + ".tmp." + std::to_string(::getpid());
+}
+
+}  // namespace
+
+// Writes `bytes` to a temp file beside `path`, then renames it into place, so a
+// reader never sees a half-written file.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& bytes) {
+  if (path.empty()) throw InputError("", "empty output file name");
+  const std::filesystem::path tmp = temporaryFor(path);
+  writeTemporary(tmp, path, bytes);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    fail("cannot rename the temporary file into place", errno);
+    const int err = errno;
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw InputError(path.string(), std::string("cannot rename the temporary file into place: ") +
+                                        std::strerror(err));
   }
+}
+
+std::string outputFileProblem(const std::filesystem::path& path) {
+  if (path.empty()) return "empty output file name";
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::symlink_status(path, ec);
+  std::filesystem::path parent = path.parent_path();
+  if (std::filesystem::exists(st)) {
+    if (std::filesystem::is_directory(st)) return "is a directory, not a file";
+    if (!std::filesystem::is_regular_file(st) && !std::filesystem::is_symlink(st))
+      return regularFileProblem(path);
+  } else {
+    // The nearest folder that exists, where the missing ones would be made.
+    while (!parent.empty() && !std::filesystem::exists(parent, ec)) parent = parent.parent_path();
+  }
+  if (parent.empty()) parent = ".";
+  if (!std::filesystem::is_directory(parent, ec)) return "cannot be made: " + parent.string() + " is not a folder";
+  if (::access(parent.c_str(), W_OK | X_OK) != 0)
+    return "cannot be written: " + parent.string() + ": " + std::strerror(errno);
+  return {};
 }
 
 OutputFiles::~OutputFiles() {
   std::error_code ec;
-  for (auto it = files_.rbegin(); it != files_.rend(); ++it) std::filesystem::remove(*it, ec);
+  for (auto it = staged_.rbegin(); it != staged_.rend(); ++it) std::filesystem::remove(it->first, ec);
   // Only if empty: a folder we created holds nothing of anyone else's, but
   // remove (not remove_all) keeps that certain.
   for (auto it = dirs_.rbegin(); it != dirs_.rend(); ++it) std::filesystem::remove(*it, ec);
@@ -156,12 +194,26 @@ void OutputFiles::createDirectories(const std::filesystem::path& dir, const std:
 }
 
 void OutputFiles::write(const std::filesystem::path& path, const std::string& bytes) {
-  writeFileAtomically(path, bytes);
-  files_.push_back(path);
+  if (path.empty()) throw InputError("", "empty output file name");
+  const std::filesystem::path tmp = temporaryFor(path);
+  writeTemporary(tmp, path, bytes);
+  for (const auto& [t, p] : staged_)
+    if (t == tmp) return;  // written again: the same temporary file
+  staged_.emplace_back(tmp, path);
 }
 
 void OutputFiles::commit() {
-  files_.clear();
+  for (std::size_t i = 0; i < staged_.size(); ++i) {
+    const auto& [tmp, path] = staged_[i];
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+      const int err = errno;
+      const std::string name = path.string();
+      staged_.erase(staged_.begin(), staged_.begin() + static_cast<std::ptrdiff_t>(i));  // those are in place
+      dirs_.clear();  // they hold the files renamed into place
+      throw InputError(name, std::string("cannot rename the temporary file into place: ") + std::strerror(err));
+    }
+  }
+  staged_.clear();
   dirs_.clear();
 }
 

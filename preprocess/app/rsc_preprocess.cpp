@@ -73,9 +73,13 @@ int main(int argc, char** argv) {
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
       ->check(rsc::cli::nonEmptyPath());
+  // Each sampler attempt gives at most one placement: more cannot be found.
+  const int max_attempts = params.max_placement_attempts;
   app.add_option("--placements", params.placements_per_object, "stable placements per object")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(rsc::cli::integer(0, max_attempts,
+                                "the sampler makes at most " + std::to_string(max_attempts) +
+                                    " attempts per object, each giving at most one placement"));
   app.add_option("--seed", params.seed, "seed of the placement sampler")
       ->capture_default_str()
       ->check(rsc::cli::unsigned64());
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
                  "static meshes with more triangles are simplified to this many for support extraction "
                  "(0: no limit; time and memory grow with it)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(rsc::cli::integer(0));
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
   app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)")
       ->check(rsc::cli::nonEmptyPath());
@@ -128,16 +132,18 @@ int main(int argc, char** argv) {
       for (const auto& w : lines) std::fprintf(stderr, "rsc-preprocess: warning: %s\n", w.c_str());
       return lines;
     };
-    // The report and the frames: a failing exit leaves neither (the cache
-    // is complete and valid once written, so it stays).
+    // The report and the frames are written to temporary files first, the
+    // cache last, and they are renamed into place together: a failing exit
+    // leaves the earlier cache, report and frames as they were.
     rsc::OutputFiles outputs;
+    std::string frames_line;
     auto drawFrames = [&](const rsc::SceneArtifacts& a) {
       if (frames_dir.empty()) return;
       const double t = elapsed();
       const auto files = rsc::writePreprocessFrames(scene, a, frames_dir, {}, &outputs);
-      if (!quiet) {
-        std::printf("  frames: %zu pictures in %s (%.2f s)\n", files.size(), frames_dir.c_str(), elapsed() - t);
-      }
+      char line[64];
+      std::snprintf(line, sizeof line, " (%.2f s)", elapsed() - t);
+      frames_line = "  frames: " + std::to_string(files.size()) + " pictures in " + frames_dir + line + "\n";
     };
 
     if (!force && fs::exists(out)) {
@@ -150,6 +156,7 @@ int main(int argc, char** argv) {
             outputs.write(report_path, report(scene, existing, warnings).dump(2) + "\n");
           drawFrames(existing);
           outputs.commit();
+          if (!quiet) std::printf("%s", frames_line.c_str());
           return rsc::kExitOk;
         }
       } catch (const rsc::CacheError&) {
@@ -161,8 +168,11 @@ int main(int argc, char** argv) {
         world, params, [&](const std::string& stage, const std::string& detail) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
         });
-    rsc::saveArtifacts(out, a);
     const auto warnings = warn(rsc::approachWarnings(scene, a));
+    if (!report_path.empty()) outputs.write(report_path, report(scene, a, warnings).dump(2) + "\n");
+    drawFrames(a);
+    rsc::saveArtifacts(out, a);
+    outputs.commit();
     if (!quiet) {
       std::printf("%s: cache written to %s\n", scene.name.c_str(), out.c_str());
       double area = 0;
@@ -182,10 +192,8 @@ int main(int argc, char** argv) {
       std::printf("  time [s]:");
       for (const auto& [k, v] : a.timings) std::printf(" %s %.4f", k.c_str(), v);
       std::printf("  (total %.3f)\n", elapsed());
+      std::printf("%s", frames_line.c_str());
     }
-    if (!report_path.empty()) outputs.write(report_path, report(scene, a, warnings).dump(2) + "\n");
-    drawFrames(a);
-    outputs.commit();
     return rsc::kExitOk;
   });
 }

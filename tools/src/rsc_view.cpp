@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
     options.viewer_script = viewer_js;
     rsc::ReplayStats stats;
     const std::string html = rsc::replayHtml(scene, plan, plan_path, options, &stats);
-    // The page and the frames stand or fall together: a failing exit leaves neither.
+    // The page and the frames stand or fall together: a failing exit leaves
+    // neither, and the earlier ones as they were (renamed into place at commit).
     rsc::OutputFiles outputs;
     outputs.write(out_path, html);
     const double t_html = seconds();

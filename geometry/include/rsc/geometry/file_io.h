@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rsc {
@@ -32,9 +33,18 @@ std::string readInputFile(const std::filesystem::path& path, const std::string& 
 // failure, leaving no temporary file.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& bytes);
 
-// The files and folders a program writes for one request. Unless commit() is
-// called, the destructor removes them (files, then the folders it created,
-// innermost first), so that no output survives a failing exit.
+// Why `path` cannot be an output file ("" when it can): "is a directory, not
+// a file", "is a FIFO, not a regular file", "cannot be made: F is not a
+// folder", "cannot be written: F: Permission denied" (F the folder it would
+// be written in, or the nearest existing one). By stat and access alone, to
+// refuse a destination before anything is written.
+std::string outputFileProblem(const std::filesystem::path& path);
+
+// The files and folders a program writes for one request, all or nothing:
+// write() puts each file in a temporary beside its place, commit() renames
+// them all into place. Unless commit() is called, the destructor removes the
+// temporaries and the folders it created (innermost first, only if empty):
+// a failing exit leaves no new output and every earlier one as it was.
 class OutputFiles {
  public:
   OutputFiles() = default;
@@ -45,13 +55,16 @@ class OutputFiles {
   // create_directories that remembers which levels it created. Throws
   // InputError(dir, "cannot create the <what> folder: <reason>").
   void createDirectories(const std::filesystem::path& dir, const std::string& what = "output");
-  // writeFileAtomically, remembering the file.
+  // Writes `bytes` to a temporary file beside `path` (InputError naming
+  // `path` on failure); `path` itself is untouched until commit().
   void write(const std::filesystem::path& path, const std::string& bytes);
-  // Keep everything written so far; later writes are guarded again.
+  // Renames every file written so far into place and keeps the folders;
+  // later writes are guarded again. Throws InputError naming the file whose
+  // rename failed (those before it are in place, the rest removed).
   void commit();
 
  private:
-  std::vector<std::filesystem::path> files_;
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, place
   std::vector<std::filesystem::path> dirs_;
 };
 
