@@ -23,15 +23,7 @@ std::vector<int> joined(std::vector<int> a, const std::vector<int>& b) {
   return a;
 }
 
-// An object counts as at its goal this close to it (a scene that states
-// the same pose twice; placements at a goal are exact).
-constexpr double kGoalPositionTolerance = 1e-4;  // metres
-constexpr double kGoalRotationTolerance = 1e-3;  // radians
-
-bool atPose(const Pose& a, const Pose& b) {
-  return (a.translation() - b.translation()).norm() <= kGoalPositionTolerance &&
-         rotationDistance(a.linear(), b.linear()) <= kGoalRotationTolerance;
-}
+bool atPose(const Pose& a, const Pose& b) { return atGoalPose(a, b); }
 
 // Sampling rounds in a row without an RRT call after which a search stops.
 constexpr int kMaxIdleRounds = 500;
@@ -673,11 +665,6 @@ PlanRequest PlanRequest::fromScene(const Scene& scene) {
   r.start = scene.robot.start;
   for (const GoalSpec& g : scene.goals) r.goals.push_back({g.object_index, g.X_WO});
   return r;
-}
-
-const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> names = {"rsc", "rsc-buffers"};
-  return names;
 }
 
 std::unique_ptr<Planner> makePlanner(const std::string& name) {

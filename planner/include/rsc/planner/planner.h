@@ -61,6 +61,11 @@ class Planner {
 // each standing in another's goal pose) and says so.
 // "rsc-buffers" (the default): "rsc" first, then objects may be parked at
 // intermediate placements (buffers) and moved again.
+// Whether an object at X_WO counts as at its goal pose X_goal (within
+// 1e-4 m and 1e-3 rad: a scene that states the same pose twice): the
+// planners' test, and the feasibility check's for a goal met at the start.
+bool atGoalPose(const Pose& X_WO, const Pose& X_goal);
+
 inline constexpr const char* kDefaultPlanner = "rsc-buffers";
 const std::vector<std::string>& plannerNames();
 // nullptr for an unknown name.

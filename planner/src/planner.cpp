@@ -1,0 +1,23 @@
+// planner.h's part that needs no planner, in rsc::plan: the planners' names
+// (rsc-bench checks planner:NAME modes without linking the planners) and when
+// an object counts as at its goal. makePlanner (rsc.cpp) makes the planners.
+#include "rsc/planner/planner.h"
+
+namespace rsc {
+
+// An object counts as at its goal this close to it (a scene that states
+// the same pose twice; placements at a goal are exact).
+constexpr double kGoalPositionTolerance = 1e-4;  // metres
+constexpr double kGoalRotationTolerance = 1e-3;  // radians
+
+bool atGoalPose(const Pose& X_WO, const Pose& X_goal) {
+  return (X_WO.translation() - X_goal.translation()).norm() <= kGoalPositionTolerance &&
+         rotationDistance(X_WO.linear(), X_goal.linear()) <= kGoalRotationTolerance;
+}
+
+const std::vector<std::string>& plannerNames() {
+  static const std::vector<std::string> names = {"rsc", "rsc-buffers"};
+  return names;
+}
+
+}  // namespace rsc
