@@ -3,6 +3,7 @@
 // Markdown, that every reported solved plan was validated (and replays), seeds
 // 1..N, exit codes for bad arguments, and generated clutter scenes that load
 // with the counts asked for.
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -125,6 +126,14 @@ TEST(BenchSummary, PlannerThatProvesItImpossibleNeverSolvesRatherThanRunningOutO
   EXPECT_EQ(modeByName("planner:rsc").plan_args, (std::vector<std::string>{"--planner", "rsc"}));
   EXPECT_THROW(modeByName("planner:"), std::invalid_argument);
   EXPECT_THROW(modeByName("planner:a b"), std::invalid_argument);
+  EXPECT_EQ(modeByName("planner:rsc-buffers").plan_args, (std::vector<std::string>{"--planner", "rsc-buffers"}));
+  try {
+    modeByName("planner:bogus");
+    ADD_FAILURE() << "planner:bogus was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(contains(e.what(), "unknown planner 'bogus'")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "known: rsc, rsc-buffers")) << e.what();
+  }
 }
 
 TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
@@ -284,6 +293,64 @@ TEST_F(Bench, BadArgumentsExitWithTwo) {
   EXPECT_TRUE(contains(help.output, "Exit codes")) << help.output;
 }
 
+// Issue 23: a merge that cannot write one of its outputs leaves none of them
+// (the destinations are checked before anything is written) and every
+// earlier output as it was.
+TEST_F(Bench, AFailingMergeLeavesNothingBehind) {
+  ASSERT_EQ(code_, 0) << *output_;
+  const std::string input = " --merge " + shellQuote(*root_ / "bench.json") + " -q";
+  const fs::path dir = *root_ / "a_folder";
+  fs::create_directories(dir);
+  RunResult r = run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --markdown " + shellQuote(dir), *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--markdown: " + dir.string() + " is a directory")) << r.output;
+  EXPECT_FALSE(fs::exists(*root_ / "m")) << "m/bench.json or m/ left behind";
+  r = run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --json " + shellQuote(dir / "x" / "y.json") +
+              " --plot " + shellQuote(dir),
+          *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--plot: ")) << r.output;
+  EXPECT_FALSE(fs::exists(*root_ / "m"));
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  // Earlier summaries stay as they were.
+  r = run(kBench + input + " --out " + shellQuote(*root_ / "kept"), *root_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ofstream(*root_ / "kept" / "bench.json", std::ios::app) << "\n";
+  const std::string earlier = readFile(*root_ / "kept" / "bench.json");
+  r = run(kBench + input + " --out " + shellQuote(*root_ / "kept") + " --markdown " + shellQuote(dir), *root_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(readFile(*root_ / "kept" / "bench.json"), earlier);
+  for (const auto& e : fs::directory_iterator(*root_ / "kept"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// --merge of what is not an rsc-bench result: a FIFO is refused by name
+// without blocking; JSON of another shape names the file and what was
+// expected, not nlohmann's exception.
+TEST_F(Bench, MergeRefusesWhatIsNotAResultByName) {
+  const fs::path fifo = *root_ / "fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  RunResult r = run("timeout 60 " + kBench + " --merge " + shellQuote(fifo) + " --out " + shellQuote(*root_ / "f"),
+                    *root_);
+  EXPECT_EQ(r.code, 2) << "124: blocked on the FIFO\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "fifo.json: rsc-bench result is a FIFO, not a regular file")) << r.output;
+  const std::pair<std::string, std::string> cases[] = {
+      {"[]", "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got an array"},
+      {"3", "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got a number"},
+      {"{\"format\": \"rsc-bench/1\", \"trials\": \"x\"}",
+       "array.json: not a valid rsc-bench result (format rsc-bench/1): type must be number, but is string"},
+      {"{\"format\": 1}", "array.json: not a valid rsc-bench result (format rsc-bench/1): "},
+  };
+  for (const auto& [text, says] : cases) {
+    std::ofstream(*root_ / "array.json") << text;
+    r = run(kBench + " --merge " + shellQuote(*root_ / "array.json") + " --out " + shellQuote(*root_ / "f"), *root_);
+    EXPECT_EQ(r.code, 2) << text << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, says)) << text << "\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "json.exception")) << text << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(*root_ / "f"));
+}
+
 // --- shards (issue 17) ---------------------------------------------------------
 
 class BenchShards : public ::testing::Test {
@@ -374,11 +441,34 @@ TEST_F(BenchShards, BadShardArgumentsExitWithTwo) {
       {" --prepared --prepare-only", "not both"},
       {" --slurm --shard 1/2", "--slurm makes its own shards"},
       {" --dry-run", "go with --slurm"},
+      // Issue 23: an empty shard, an unknown planner, checked before any trial.
+      {" --shard ''", "--shard '': expected I/N"},
+      {" --mode planner:bogus", "unknown planner 'bogus' in mode 'planner:bogus' (known: rsc, rsc-buffers)"},
   };
   for (const auto& [args, says] : cases) {
     const RunResult r = run(sweep("bad") + args, *root_);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     EXPECT_TRUE(contains(r.output, says)) << args << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(*root_ / "bad" / "bench.json")) << "no trial ran";
+  // Range messages name the option and the rule (not CLI11's "Value 0 not
+  // in range 0.000000 to" and the 309 digits of the largest double).
+  const std::string scene = shellQuote(test::scenesDir() / "planar_cubicle");
+  const std::pair<std::string, std::string> ranges[] = {
+      {scene + " --time-limit 0", "--time-limit: 0 is not allowed: must be > 0"},
+      {scene + " --time-limit nan", "--time-limit: nan is not a finite number"},
+      {scene + " --trials 0", "--trials: 0 is not allowed: must be at least 1"},
+      {scene + " --jobs 0", "--jobs: 0 is not allowed: must be at least 1"},
+      {scene + " --trial-timeout 0", "--trial-timeout: 0 is not allowed: must be > 0"},
+      {"--merge x.json --expect-shards 0", "--expect-shards: 0 is not allowed: must be at least 1"},
+      {scene + " --slurm --slurm-tasks 0", "--slurm-tasks: 0 is not allowed: must be at least 1"},
+      {scene + " --slurm --cpus-per-task 0", "--cpus-per-task: 0 is not allowed: must be at least 1"},
+  };
+  for (const auto& [args, says] : ranges) {
+    const RunResult r = run(kBench + " " + args, *root_);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, says)) << args << "\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "1797693134862315")) << args << "\n" << r.output;
   }
 }
 

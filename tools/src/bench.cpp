@@ -30,6 +30,7 @@
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
+#include "rsc/planner/planner.h"
 
 extern char** environ;
 
@@ -485,15 +486,16 @@ Mode modeByName(const std::string& name) {
                    "--no-free-paths-first"};
     return m;
   }
-  // Another planner (rsc-plan --planner NAME; rsc-plan refuses a name it
-  // does not know, and every trial then records that message).
+  // Another planner (rsc-plan --planner NAME), checked before any trial runs.
   const std::string planner = "planner:";
   if (name.rfind(planner, 0) == 0) {
     const std::string which = name.substr(planner.size());
-    const bool ok = !which.empty() && std::all_of(which.begin(), which.end(), [](char c) {
-      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
-    });
-    if (!ok) throw std::invalid_argument("bad planner name in mode '" + name + "' (e.g. planner:rsc)");
+    const auto& known = plannerNames();
+    if (std::find(known.begin(), known.end(), which) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("unknown planner '" + which + "' in mode '" + name + "' (known: " + list + ")");
+    }
     m.description = "fast with rsc-plan --planner " + which;
     m.plan_args = {"--planner", which};
     return m;
@@ -1112,10 +1114,22 @@ std::string toJson(const BenchResults& r) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+// nlohmann's message without its "[json.exception.type_error.302] " prefix.
+std::string jsonReason(const nlohmann::json::exception& e) {
+  const std::string what = e.what();
+  const size_t close = what.rfind("[json.exception.", 0) == 0 ? what.find("] ") : std::string::npos;
+  return close == std::string::npos ? what : what.substr(close + 2);
+}
+}  // namespace
+
 BenchResults fromJson(const std::string& text, const std::string& source) {
   BenchResults r;
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
+    if (!j.is_object())
+      throw BenchInputError(source + ": expected a JSON object (an rsc-bench result, format rsc-bench/1), got " +
+                            (j.is_array() ? "an array" : std::string("a ") + j.type_name()));
     if (j.value("format", "") != "rsc-bench/1")
       throw BenchInputError(source + ": not an rsc-bench result (format rsc-bench/1)");
     r.command = j.value("command", "");
@@ -1184,7 +1198,7 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
       r.records.push_back(rec);
     }
   } catch (const nlohmann::json::exception& e) {
-    throw BenchInputError(source + ": " + e.what());
+    throw BenchInputError(source + ": not a valid rsc-bench result (format rsc-bench/1): " + jsonReason(e));
   } catch (const std::invalid_argument& e) {
     throw BenchInputError(source + ": " + e.what());
   }

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -24,13 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw rsc::bench::BenchInputError(p.string() + ": cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // rsc-bench --slurm: the arguments every job shares, with absolute paths
 // (the jobs run elsewhere), then the scripts and their submission.
@@ -85,8 +76,8 @@ int main(int argc, char** argv) {
   app.add_option("SCENE_DIR", inputs, "scene directories (with --merge: rsc-bench JSON files)")->required();
   app.add_option("--trials", cfg.trials, "trials per scene and mode (seeds 1..N)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("-j,--jobs", cfg.jobs, "processes at a time (default: the number of cores)")->capture_default_str()->check(CLI::PositiveNumber);
+      ->check(rsc::cli::integer(1));
+  app.add_option("-j,--jobs", cfg.jobs, "processes at a time (default: the number of cores)")->capture_default_str()->check(rsc::cli::integer(1));
   app.add_option("--mode", mode_names, "fast, paper, ablations, all, ablate:FLAG or planner:NAME; repeat or separate by commas "
                                        "(default: fast,paper)")
       ->delimiter(',');
@@ -96,10 +87,10 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--time-limit", cfg.time_limit, "rsc-plan --time-limit per trial (s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rsc::cli::positive("s"));
   app.add_option("--trial-timeout", cfg.trial_timeout,
                  "kill a trial's process after this many seconds (default 2 x time limit + 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(rsc::cli::positive("s"));
   app.add_option("--out", out_dir, "folder for caches, plans and logs")->capture_default_str();
   app.add_option("--bin-dir", bin_dir,
                  "where rsc-plan, rsc-preprocess and rsc-validate are (a build tree or an install folder; "
@@ -115,7 +106,7 @@ int main(int argc, char** argv) {
   int expect_shards = 0;
   rsc::bench::SlurmOptions slurm;
   bool use_slurm = false;
-  app.add_option("--shard", shard,
+  CLI::Option* shard_option = app.add_option("--shard", shard,
                  "run only the I-th of N equal slices of the trials (seed-major order), e.g. 2/8; "
                  "--merge of all N results gives the unsharded run");
   app.add_flag("--prepare-only", cfg.prepare_only,
@@ -124,16 +115,16 @@ int main(int argc, char** argv) {
                "use the snapshot and caches --prepare-only made in --out instead of building them");
   app.add_option("--expect-shards", expect_shards,
                  "with --merge: N shards were run; trials of an absent shard are named as missing (exit 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(rsc::cli::integer(1));
   auto* slurm_group = app.add_option_group("Slurm", "run the sweep as Slurm jobs (a job array of shards)");
   slurm_group->add_flag("--slurm", use_slurm,
                         "write and submit (sbatch) a prepare job, a job array of --slurm-tasks shards and a "
                         "merge job; outputs land in --out");
-  slurm_group->add_option("--slurm-tasks", slurm.tasks, "array tasks (shards)")->capture_default_str()->check(CLI::PositiveNumber);
+  slurm_group->add_option("--slurm-tasks", slurm.tasks, "array tasks (shards)")->capture_default_str()->check(rsc::cli::integer(1));
   slurm_group->add_option("--cpus-per-task", slurm.cpus_per_task,
                           "CPUs per task; each task runs that many trials at once (--jobs from SLURM_CPUS_PER_TASK)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rsc::cli::integer(1));
   slurm_group->add_option("--partition", slurm.partition, "Slurm partition (default: the cluster's default)");
   slurm_group->add_option("--slurm-time", slurm.time, "time limit of each job (Slurm format)")->capture_default_str();
   slurm_group->add_option("--sbatch-arg", slurm.sbatch_args,
@@ -149,17 +140,35 @@ int main(int argc, char** argv) {
 
   return rsc::cli::run("rsc-bench", [&]() -> int {
     try {
-      if (!shard.empty()) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
-      if (use_slurm && (merge || !shard.empty() || cfg.prepared || cfg.prepare_only))
+      // Given at all, even empty (--shard ''), it must be I/N.
+      const bool sharded = shard_option->count() > 0;
+      if (sharded) std::tie(cfg.shard_index, cfg.shard_count) = rsc::bench::parseShard(shard);
+      if (use_slurm && (merge || sharded || cfg.prepared || cfg.prepare_only))
         throw rsc::bench::BenchInputError("--slurm makes its own shards: no --merge, --shard, --prepared or --prepare-only");
       if (!use_slurm && (slurm.dry_run || slurm.hold || slurm.wait))
         throw rsc::bench::BenchInputError("--dry-run, --hold and --wait go with --slurm");
       if (expect_shards > 0 && !merge) throw rsc::bench::BenchInputError("--expect-shards goes with --merge");
       if (cfg.prepared && cfg.prepare_only) throw rsc::bench::BenchInputError("--prepared or --prepare-only, not both");
+      // Every destination is checked before anything runs or is written.
+      const fs::path out = out_dir;
+      const fs::path json = json_path.empty() ? out / "bench.json" : fs::path(json_path);
+      const fs::path md = md_path.empty() ? out / "bench.md" : fs::path(md_path);
+      const fs::path plot = plot_path.empty() ? out / "scaling.svg" : fs::path(plot_path);
+      if (!use_slurm && !cfg.prepare_only) {
+        const std::pair<const char*, fs::path> destinations[] = {
+            {json_path.empty() ? "--out" : "--json", json},
+            {md_path.empty() ? "--out" : "--markdown", md},
+            {plot_path.empty() ? "--out" : "--plot", plot}};
+        for (const auto& [option, path] : destinations)
+          if (const std::string problem = rsc::outputFileProblem(path); !problem.empty())
+            throw rsc::bench::BenchInputError(std::string(option) + ": " + path.string() + " " + problem);
+      }
       rsc::bench::BenchResults results;
       if (merge) {
         std::vector<rsc::bench::BenchResults> runs;
-        for (const auto& f : inputs) runs.push_back(rsc::bench::fromJson(readText(f), f));
+        // Regular files only: a FIFO is refused by name, never opened to block.
+        for (const auto& f : inputs)
+          runs.push_back(rsc::bench::fromJson(rsc::readInputFile(f, "rsc-bench result"), f));
         results = rsc::bench::merge(runs, expect_shards);
       } else {
         if (mode_names.empty() && ablate.empty()) mode_names = {"fast", "paper"};
@@ -195,24 +204,24 @@ int main(int argc, char** argv) {
         if (cfg.prepare_only) return rsc::kExitOk;
       }
 
-      const fs::path out = out_dir;
-      const fs::path json = json_path.empty() ? out / "bench.json" : fs::path(json_path);
-      const fs::path md = md_path.empty() ? out / "bench.md" : fs::path(md_path);
-      fs::path plot = plot_path.empty() ? out / "scaling.svg" : fs::path(plot_path);
-      for (const fs::path& p : {json, md, plot})
-        if (p.has_parent_path()) fs::create_directories(p.parent_path());
+      // All or nothing: a failure leaves no summary file and every earlier one as it was.
+      rsc::OutputFiles outputs;
       const std::string svg = rsc::bench::scalingSvg(results);
+      for (const fs::path& p : {json, md})
+        if (p.has_parent_path()) outputs.createDirectories(p.parent_path());
+      if (!svg.empty() && plot.has_parent_path()) outputs.createDirectories(plot.parent_path());
       std::string plot_link;
       if (!svg.empty()) {
-        rsc::writeFileAtomically(plot, svg);
+        outputs.write(plot, svg);
         std::error_code ec;
         const fs::path rel = fs::relative(fs::absolute(plot), fs::absolute(md).parent_path(), ec);
         plot_link = ec || rel.empty() ? plot.string() : rel.string();
       } else if (!plot_path.empty() && cfg.shard_count == 1) {
         std::fprintf(stderr, "rsc-bench: --plot: no scene from rsc-make-clutter in this run, no plot written\n");
       }
-      rsc::writeFileAtomically(json, rsc::bench::toJson(results));
-      rsc::writeFileAtomically(md, rsc::bench::toMarkdown(results, plot_link));
+      outputs.write(json, rsc::bench::toJson(results));
+      outputs.write(md, rsc::bench::toMarkdown(results, plot_link));
+      outputs.commit();
       std::fprintf(stderr, "rsc-bench: wrote %s and %s%s%s (%.1f s)\n", json.c_str(), md.c_str(),
                    svg.empty() ? "" : " and ", svg.empty() ? "" : plot.c_str(), results.wall_seconds);
 
