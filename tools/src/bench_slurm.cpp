@@ -22,6 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// `s` as one word for bash, and for sbatch, which reads #SBATCH lines with
+// the same quotes: as it is when it has only safe characters, else in single
+// quotes with each ' as '\''. The one quoting of every value in a script.
 std::string quote(const std::string& s) {
   if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./:=,@%+") ==
                         std::string::npos)
@@ -37,22 +40,68 @@ std::string joinQuoted(const std::vector<std::string>& args) {
   return s;
 }
 
-// "#SBATCH" lines every job of the sweep shares, after its own.
-std::string header(const SlurmSweep& sw, const std::string& name, const fs::path& log, int cpus,
+// `value` as shown in a message: control characters as \n, \t or \xHH.
+std::string shown(const std::string& value) {
+  std::string out;
+  for (unsigned char c : value) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\r') out += "\\r";
+    else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else out += static_cast<char>(c);
+  }
+  return out;
+}
+
+// Refuses what no quoting carries into a batch script: a control character
+// (a newline would end the line: bash and sbatch would read the rest as a
+// line of its own). On an #SBATCH line also a backslash, which sbatch takes
+// as an escape even inside quotes (bash's single quotes keep it).
+void checkScriptValue(const std::string& option, const std::string& value, bool sbatch_line) {
+  for (unsigned char c : value)
+    if (c < 0x20 || c == 0x7f)
+      throw BenchInputError(option + " '" + shown(value) +
+                            "': a control character (newline, tab, ...) cannot go into a batch script");
+  if (sbatch_line && value.find('\\') != std::string::npos)
+    throw BenchInputError(option + " '" + value +
+                          "': a backslash cannot go into an #SBATCH line (sbatch reads it as an escape)");
+}
+
+// A path for sbatch --output: '%' doubled, since sbatch expands %j, %a, ...
+std::string outputPattern(const fs::path& p) {
+  std::string out;
+  for (char c : p.string()) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
+// "#SBATCH" lines every job of the sweep shares, after its own. `log` is a
+// sbatch --output pattern (outputPattern, then %a and the like).
+std::string header(const SlurmSweep& sw, const std::string& name, const std::string& log, int cpus,
                    const std::string& extra = {}) {
   const SlurmOptions& o = sw.options;
   std::ostringstream h;
   h << "#!/bin/bash\n"
     << "# Written by rsc-bench --slurm; submitted with sbatch.\n"
     << "#SBATCH --job-name=" << name << "\n"
-    << "#SBATCH --output=" << log.string() << "\n"
+    << "#SBATCH " << quote("--output=" + log) << "\n"
     << "#SBATCH --time=" << o.time << "\n"
     << "#SBATCH --cpus-per-task=" << cpus << "\n"
     << "#SBATCH --ntasks=1\n";
-  if (!o.partition.empty()) h << "#SBATCH --partition=" << o.partition << "\n";
-  for (const auto& a : o.sbatch_args) h << "#SBATCH " << a << "\n";
+  if (!o.partition.empty()) h << "#SBATCH " << quote("--partition=" + o.partition) << "\n";
+  for (const auto& a : o.sbatch_args) h << "#SBATCH " << quote(a) << "\n";
   h << extra;
   return h.str();
+}
+
+// Which option an argument of SlurmSweep::args came from, for messages.
+std::string optionOf(const std::vector<std::string>& args, size_t i) {
+  const std::string& a = args[i];
+  if (a.rfind("--", 0) == 0) return a.substr(0, a.find('='));
+  if (i > 0 && args[i - 1].rfind("--", 0) == 0 && args[i - 1].find('=') == std::string::npos) return args[i - 1];
+  return "SCENE_DIR";
 }
 
 struct Captured {
@@ -124,12 +173,22 @@ SlurmScripts slurmScripts(const SlurmSweep& sw) {
   const SlurmOptions& o = sw.options;
   if (o.tasks < 1) throw BenchInputError("--slurm-tasks must be at least 1");
   if (o.cpus_per_task < 1) throw BenchInputError("--cpus-per-task must be at least 1");
-  if (o.time.empty() || o.time.find_first_of(" \n'\"") != std::string::npos)
-    throw BenchInputError("--slurm-time '" + o.time + "': expected a Slurm time such as 01:00:00 or 2-00:00:00");
-  for (const auto& a : o.sbatch_args)
-    if (a.rfind("--", 0) != 0 || a.find('\n') != std::string::npos)
+  // Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S, or unlimited.
+  static const std::regex slurm_time(R"(([0-9]+-)?[0-9]+(:[0-9]+){0,2}|UNLIMITED|unlimited|INFINITE|infinite)");
+  if (!std::regex_match(o.time, slurm_time))
+    throw BenchInputError("--slurm-time '" + shown(o.time) +
+                          "': expected a Slurm time such as 01:00:00, 90 or 2-00:00:00");
+  checkScriptValue("--partition", o.partition, true);
+  for (const auto& a : o.sbatch_args) {
+    checkScriptValue("--sbatch-arg", a, true);
+    if (a.rfind("--", 0) != 0)
       throw BenchInputError("--sbatch-arg '" + a + "': expected one sbatch option such as --account=NAME");
+  }
+  checkScriptValue("rsc-bench's own path", sw.bench_exe.string(), false);
+  checkScriptValue("--out", sw.out_dir.string(), true);  // in every #SBATCH --output
+  for (size_t i = 0; i < sw.args.size(); ++i) checkScriptValue(optionOf(sw.args, i), sw.args[i], false);
   const fs::path dir = sw.out_dir / "slurm", logs = dir / "logs", shards = sw.out_dir / "shards";
+  const std::string log_pattern = outputPattern(logs);
   const std::string bench = quote(sw.bench_exe.string()), common = joinQuoted(sw.args);
   const std::string n = std::to_string(o.tasks);
   SlurmScripts s;
@@ -137,12 +196,12 @@ SlurmScripts slurmScripts(const SlurmSweep& sw) {
   s.trials = dir / "trials.sbatch";
   s.merge = dir / "merge.sbatch";
 
-  s.prepare_text = header(sw, "rsc-prepare", logs / "prepare.log", o.cpus_per_task) +
+  s.prepare_text = header(sw, "rsc-prepare", log_pattern + "/prepare.log", o.cpus_per_task) +
                    "# The scene snapshot and every cache, built once before the array.\n"
                    "set -euo pipefail\n"
                    "exec " + bench + " " + common + " --prepare-only --jobs \"${SLURM_CPUS_PER_TASK:-1}\"\n";
 
-  s.trials_text = header(sw, "rsc-trials", logs / "trials-%a.log", o.cpus_per_task,
+  s.trials_text = header(sw, "rsc-trials", log_pattern + "/trials-%a.log", o.cpus_per_task,
                          "#SBATCH --array=1-" + n + "\n") +
                   "# Task I runs shard I/" + n + " of the trials from the prepared caches.\n"
                   "set -euo pipefail\n"
@@ -153,14 +212,15 @@ SlurmScripts slurmScripts(const SlurmSweep& sw) {
                   "/shard-$i.md --plot " + quote(shards.string()) + "/shard-$i.svg\n";
 
   const std::string status_file = quote((dir / "merge.exit").string());
-  s.merge_text = header(sw, "rsc-merge", logs / "merge.log", 1) +
+  s.merge_text = header(sw, "rsc-merge", log_pattern + "/merge.log", 1) +
                  "# After the whole array (any outcome): one summary; trials of a task that\n"
                  "# left no result are named as missing and the job fails.\n"
                  "set -u\n"
                  "shopt -s nullglob\n"
                  "shards=(" + quote(shards.string()) + "/shard-*.json)\n"
                  "if [ ${#shards[@]} -eq 0 ]; then\n"
-                 "  echo \"rsc-bench merge: no array task left a result; see " + logs.string() + "/\" >&2\n"
+                 "  echo 'rsc-bench merge: no array task left a result; see '" + quote(logs.string() + "/") +
+                 " >&2\n"
                  "  status=1\n"
                  "else\n"
                  "  " + bench + " --merge --expect-shards " + n + " \"${shards[@]}\" --out " +
