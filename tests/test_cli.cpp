@@ -337,5 +337,101 @@ TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
   EXPECT_TRUE(contains(r.output, "missing key")) << r.output;
 }
 
+// --- issue 23 ---------------------------------------------------------------
+
+// Range messages name the option and the rule, without CLI11's 309-digit
+// largest double; --placements says where its limit comes from.
+TEST_F(Cli, RangeMessagesSayWhatIsAllowed) {
+  const std::string scene = shellQuote(toy("direct"));
+  struct Case {
+    std::string command, says;
+  };
+  const Case cases[] = {
+      {kPlan + " " + scene + " --time-limit 0", "--time-limit: 0 is not allowed: must be > 0"},
+      {kPlan + " " + scene + " --rrt-iterations 0", "--rrt-iterations: 0 is not allowed: must be at least 1"},
+      {kValidate + " " + scene + " plan.json --resolution 0", "--resolution: 0 is not allowed: must be > 0"},
+      {kPreprocess + " " + scene + " --placements 2e9",
+       "--placements: 2e9 is not allowed: must be at most 20000 (the sampler makes at most 20000 attempts"},
+      {kPreprocess + " " + scene + " --placements -1", "--placements: -1 is not allowed: must be at least 0"},
+      {kPreprocess + " " + scene + " --placements 2.5", "--placements: expected a whole number, got '2.5'"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run(c.command, scratch());
+    EXPECT_EQ(r.code, 2) << c.command << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, c.says)) << c.command << "\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "1797693134862315")) << c.command << "\n" << r.output;
+  }
+}
+
+// A failing rsc-preprocess (its frames folder cannot be made) leaves the
+// earlier report and cache as they were, byte for byte.
+TEST_F(Cli, AFailingPreprocessKeepsTheEarlierReportAndCache) {
+  const fs::path scene = freshCubicle("kept");
+  const fs::path report = scene.parent_path() / "report.json";
+  const fs::path cache = scene / ".rsc-cache" / "artifacts.rsccache";
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ofstream(report, std::ios::app) << "\n";  // marked: a rewrite with the same bytes would show
+  const std::string earlier_report = readFile(report), earlier_cache = readFile(cache);
+  ASSERT_FALSE(earlier_cache.empty());
+  const fs::path blocker = scene.parent_path() / "a_file";
+  std::ofstream(blocker) << "not a folder";
+  const std::string frames = " --frames " + shellQuote(blocker / "frames");
+  // The cache is up to date: only the report and the frames are written.
+  r = run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report) + frames, scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "frames")) << r.output;
+  EXPECT_EQ(readFile(report), earlier_report);
+  // Rebuilt with other parameters: the earlier cache stays too.
+  r = run(kPreprocess + " -q " + shellQuote(scene) + " --force --placements 30 --report " + shellQuote(report) +
+              frames,
+          scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(readFile(report), earlier_report);
+  EXPECT_TRUE(readFile(cache) == earlier_cache) << "the earlier cache was replaced";
+  for (const fs::path& dir : {scene.parent_path(), scene / ".rsc-cache"})
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// Goals met at the start: rsc-plan writes a plan of no steps (exit 0), the
+// feasibility check asks no grasp of them, and rsc-validate accepts that
+// plan; against a scene whose goal is elsewhere it is invalid.
+TEST_F(Cli, AGoalMetAtTheStartIsAnEmptyValidPlan) {
+  const fs::path dir = scratch() / "met_goal";
+  RunResult r = run(test::program("rsc-make-clutter") + " -q " + shellQuote(dir) + " --m 4 --k 1", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  fs::path scene;
+  for (const auto& e : fs::directory_iterator(dir)) scene = e.path();
+  ASSERT_FALSE(scene.empty());
+  const fs::path original = scratch() / "met_goal_original";
+  copyTree(scene, original);
+  // The goal: clutter_01 (beyond the arm's 1.2 m reach for seed 1) where it
+  // stands, its pose copied as text.
+  std::string yaml = readFile(scene / "scene.yaml");
+  const size_t name_at = yaml.find("- name: clutter_01 ");
+  ASSERT_NE(name_at, std::string::npos) << yaml;
+  const size_t pose_at = yaml.find("pose: {", name_at);
+  const std::string pose = yaml.substr(pose_at, yaml.find('\n', pose_at) - pose_at);
+  const size_t goal_at = yaml.find("\ngoal:");
+  ASSERT_NE(goal_at, std::string::npos) << yaml;
+  yaml = yaml.substr(0, goal_at) + "\ngoal:\n  object: clutter_01\n  " + pose + "\n";
+  std::ofstream(scene / "scene.yaml") << yaml;
+
+  r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path plan = scratch() / "met_goal.json";
+  r = run(kPlan + " -q " + shellQuote(scene) + " --time-limit 20 -o " + shellQuote(plan), scratch());
+  ASSERT_EQ(r.code, 0) << "feasibility check of a goal already met\n" << yaml << "\n" << r.output;
+  const json j = json::parse(readFile(plan));
+  EXPECT_TRUE(j.at("steps").empty()) << j.dump(1);
+  r = run(kValidate + " " + shellQuote(scene) + " " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  // The same plan where the goal (goal_box's) is elsewhere: invalid.
+  r = run(kValidate + " " + shellQuote(original) + " " + shellQuote(plan), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "from its goal pose (the plan has no steps")) << r.output;
+}
+
 }  // namespace
 }  // namespace rsc

@@ -531,10 +531,12 @@ TEST_F(PlannedCubicle, EveryBrokenPlanGetsItsOwnRule) {
   std::swap(joints.joints[0], joints.joints[1]);
   ASSERT_TRUE(firstViolation(*scene_, joints, v));
   EXPECT_EQ(v.rule, "joints");
+  // No steps where the goal is not met at the start (issue 23: valid when it is).
   Plan empty = plan();
   empty.steps.clear();
   ASSERT_TRUE(firstViolation(*scene_, empty, v));
-  EXPECT_EQ(v.rule, "empty");
+  EXPECT_EQ(v.rule, "goal");
+  EXPECT_TRUE(contains(v.message, "the plan has no steps")) << v.message;
   Plan unknown = plan();
   for (auto& st : unknown.steps)
     if (st.op == PlanStep::Op::Manipulate) {

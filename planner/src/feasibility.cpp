@@ -209,7 +209,13 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
 Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
                                  const SceneArtifacts* artifacts) {
   Feasibility first;
-  for (const GoalSpec& goal : world.scene().goals) {
+  const Scene& scene = world.scene();
+  for (const GoalSpec& goal : scene.goals) {
+    // Met at the start: no grasp needs to reach it (an empty plan, or one
+    // that leaves it where it stands).
+    if (goal.object_index >= 0 && goal.object_index < static_cast<int>(scene.movables.size()) &&
+        atGoalPose(scene.movables[goal.object_index].X_WO, goal.X_WO))
+      continue;
     Feasibility f = checkOne(world, goal, options, artifacts);
     if (!f.feasible) return f;
     if (&goal == &world.scene().goals.front()) first = std::move(f);

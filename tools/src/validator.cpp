@@ -371,10 +371,8 @@ ValidationResult Replay::run() {
     violation(-1, -1, 0, "status", "plan status is '" + plan_.status + "', not 'solved'");
     return result_;
   }
-  if (plan_.steps.empty()) {
-    violation(-1, -1, 0, "empty", "plan has no steps");
-    return result_;
-  }
+  // No steps: valid exactly when every goal is met where the objects start
+  // (rsc-plan's answer then), checked below like any plan's end.
   Eigen::VectorXd prev_end = scene_.robot.start;
   for (size_t i = 0; i < plan_.steps.size(); ++i) {
     const PlanStep& st = plan_.steps[i];
@@ -459,6 +457,7 @@ ValidationResult Replay::run() {
       std::ostringstream os;
       os << "the goal object '" << scene_.movables[g].name << "' ends " << gp << " m and " << gr
          << " rad from its goal pose";
+      if (plan_.steps.empty()) os << " (the plan has no steps: it stays where it starts)";
       if (!violation(-1, -1, 0, "goal", os.str())) break;
     }
   }
