@@ -477,9 +477,13 @@ TEST(RobotBadInput, EachFileHasItsOwnMessage) {
   EXPECT_THROW_MSG(R::loadUrdf(bad("does_not_exist.urdf")), InputError,
                    "does_not_exist.urdf: URDF file does not exist");
   EXPECT_THROW_MSG(R::loadUrdf(urdfDir() / "bad"), InputError, "is a directory");
+  // Not well-formed: tinyxml2's error and line (urdfdom's tinyxml would say
+  // "Error reading end tag" or "Error parsing Element." without a line).
   EXPECT_THROW_MSG(R::loadUrdf(bad("malformed.urdf")), InputError,
-                   "malformed.urdf: invalid URDF: Error reading end tag");
-  EXPECT_THROW_MSG(R::loadUrdf(bad("empty.urdf")), InputError, "Error document empty");
+                   "malformed.urdf:8: malformed XML: Error=XML_ERROR_MISMATCHED_ELEMENT");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("unquoted_attribute.urdf")), InputError,
+                   "unquoted_attribute.urdf:4: malformed XML: Error=XML_ERROR_PARSING_ATTRIBUTE");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("empty.urdf")), InputError, "empty.urdf: the URDF file is empty");
   EXPECT_THROW_MSG(R::loadUrdf(bad("not_a_robot.urdf")), InputError,
                    "Could not find the 'robot' element");
   // urdfdom's own text, with the joint's line and name recovered.

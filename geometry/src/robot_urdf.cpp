@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "rsc/geometry/error.h"
@@ -401,6 +402,17 @@ class UrdfLoader {
   }
 
   urdf::ModelInterfaceSharedPtr parse(const std::string& xml) {
+    // Well-formed XML first: urdfdom's tinyxml says only "Error parsing
+    // Element." for a tag left open; tinyxml2 says which and on what line.
+    {
+      tinyxml2::XMLDocument doc;
+      if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+        if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT) fail("the URDF file is empty (no XML element)");
+        const char* detail = doc.ErrorStr();
+        fail(std::string("malformed XML: ") + (detail ? detail : doc.ErrorName()),
+             doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : -1);
+      }
+    }
     ConsoleCapture capture;
     urdf::ModelInterfaceSharedPtr model;
     try {
