@@ -277,6 +277,7 @@ TEST_F(SlurmScripts, WhatNoQuotingCarriesIsRefusedNamingTheOption) {
     std::string says;
   };
   const std::string nl = "a\ntouch pwned-nl";
+  const std::string in = root_.string() + "/";
   const std::vector<Case> cases = {
       {"--partition", [&](SlurmSweep& s) { s.options.partition = nl; }, "control character"},
       {"--partition", [](SlurmSweep& s) { s.options.partition = "a\\b"; }, "backslash"},
@@ -285,11 +286,11 @@ TEST_F(SlurmScripts, WhatNoQuotingCarriesIsRefusedNamingTheOption) {
       {"--sbatch-arg", [&](SlurmSweep& s) { s.options.sbatch_args = {"--comment=" + nl}; }, "control character"},
       {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"--comment=a\\b"}; }, "backslash"},
       {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"touch pwned"}; }, "one sbatch option"},
-      {"--out", [&](SlurmSweep& s) { s.out_dir = "/tmp/" + nl; }, "control character"},
-      {"--out", [](SlurmSweep& s) { s.out_dir = "/tmp/a\tb"; }, "control character"},
-      {"--out", [](SlurmSweep& s) { s.out_dir = "/tmp/a\\b"; }, "backslash"},
-      {"rsc-bench's own path", [&](SlurmSweep& s) { s.bench_exe = "/tmp/" + nl; }, "control character"},
-      {"SCENE_DIR", [&](SlurmSweep& s) { s.args[0] = "/tmp/" + nl; }, "control character"},
+      {"--out", [&](SlurmSweep& s) { s.out_dir = in + nl; }, "control character"},
+      {"--out", [&](SlurmSweep& s) { s.out_dir = in + "a\tb"; }, "control character"},
+      {"--out", [&](SlurmSweep& s) { s.out_dir = in + "a\\b"; }, "backslash"},
+      {"rsc-bench's own path", [&](SlurmSweep& s) { s.bench_exe = in + nl; }, "control character"},
+      {"SCENE_DIR", [&](SlurmSweep& s) { s.args[0] = in + nl; }, "control character"},
       {"--plan-arg", [](SlurmSweep& s) { s.args.back() = "--plan-arg=a\rb"; }, "control character"},
       {"--mode", [](SlurmSweep& s) { s.args[2] = "fast\x7f"; }, "control character"},
   };
