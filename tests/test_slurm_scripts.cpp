@@ -8,6 +8,7 @@
 // control character, a backslash on an #SBATCH line) is refused, naming the
 // option. Label unit: no Slurm needed.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -252,6 +253,38 @@ TEST_F(SlurmScripts, HostileValuesReachTheCommandsAsSingleArgumentsAndNothingEls
   EXPECT_EQ(calls(log_), merged) << output;
   EXPECT_EQ(test::readFile(dir / "merge.exit"), "0\n");
 
+  EXPECT_EQ(pwned(root_), std::vector<std::string>{});
+}
+
+// Slurm's own sbatch, where it is installed, reads the #SBATCH lines the same
+// way: run with a configuration whose controller port answers nothing and
+// --test-only (never submits), its verbose log lists the arguments it found
+// before it tries to connect.
+TEST_F(SlurmScripts, TheInstalledSbatchReadsTheDirectivesAsWritten) {
+  fs::path sbatch;
+  std::istringstream dirs(old_path_);
+  for (std::string d; std::getline(dirs, d, ':') && sbatch.empty();)
+    if (!d.empty() && ::access((fs::path(d) / "sbatch").c_str(), X_OK) == 0) sbatch = fs::path(d) / "sbatch";
+  if (sbatch.empty()) GTEST_SKIP() << "no sbatch on PATH (Debian: slurm-client); the tokenizer test above still ran";
+  const fs::path conf = root_ / "slurm.conf", script = root_ / "prepare.sbatch", out = root_ / "sbatch.out";
+  std::ofstream(conf) << "ClusterName=rsctest\nSlurmctldHost=localhost\nSlurmctldPort=9\n"
+                         "NodeName=localhost CPUs=1 State=UNKNOWN\nPartitionName=batch Nodes=localhost Default=YES\n";
+  const std::string text = bench::slurmScripts(sw_).prepare_text;
+  std::ofstream(script) << text;
+  const std::string cmd = "cd " + test::shellQuote(cwd_) + " && SLURM_CONF=" + test::shellQuote(conf) + " timeout 5 " +
+                          test::shellQuote(sbatch) + " -vvvv --test-only " + test::shellQuote(script) + " > " +
+                          test::shellQuote(out) + " 2>&1";
+  (void)std::system(cmd.c_str());
+  std::vector<std::string> found;
+  std::istringstream lines(test::readFile(out));
+  const std::string tag = "Found in script, argument \"";
+  for (std::string line; std::getline(lines, line);) {
+    const size_t a = line.find(tag), b = line.rfind('"');
+    if (a != std::string::npos && b > a + tag.size()) found.push_back(line.substr(a + tag.size(), b - a - tag.size()));
+  }
+  if (found.empty()) GTEST_SKIP() << "this sbatch does not log the arguments it finds:\n" << test::readFile(out);
+  EXPECT_EQ(found, sbatchDirectives(text));
+  EXPECT_EQ(found.at(5), "--partition=" + sw_.options.partition);
   EXPECT_EQ(pwned(root_), std::vector<std::string>{});
 }
 
