@@ -22,7 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 // rsc-bench --slurm: the arguments every job shares, with absolute paths
 // (the jobs run elsewhere), then the scripts and their submission.
 int submitSweep(const rsc::bench::BenchConfig& cfg, const rsc::bench::SlurmOptions& slurm,
