@@ -177,20 +177,16 @@ int main(int argc, char** argv) {
       if (!motion_dir.empty()) {
         if (!inputs.empty() || merge || use_slurm)
           throw rsc::bench::BenchInputError("--motion takes no SCENE_DIR, --merge or --slurm");
-        for (const char* name : {"motion.json", "motion.md"}) {
-          const fs::path path = (json_path.empty() && std::string(name) == "motion.json")  ? fs::path(out_dir) / name
-                                : (md_path.empty() && std::string(name) == "motion.md") ? fs::path(out_dir) / name
-                                : fs::path(std::string(name) == "motion.json" ? json_path : md_path);
-          if (const std::string problem = rsc::outputFileProblem(path); !problem.empty())
-            throw rsc::bench::BenchInputError(path.string() + " " + problem);
-        }
+        const fs::path out = out_dir;
+        const fs::path json = json_path.empty() ? out / "motion.json" : fs::path(json_path);
+        const fs::path md = md_path.empty() ? out / "motion.md" : fs::path(md_path);
+        for (const fs::path& p : {json, md})
+          if (const std::string problem = rsc::outputFileProblem(p); !problem.empty())
+            throw rsc::bench::BenchInputError(p.string() + " " + problem);
         motion.problems_dir = motion_dir;
         motion.quiet = cfg.quiet;
         rsc::bench::MotionBenchResults r = rsc::bench::runMotionBench(motion);
         r.command = command;
-        const fs::path out = out_dir;
-        const fs::path json = json_path.empty() ? out / "motion.json" : fs::path(json_path);
-        const fs::path md = md_path.empty() ? out / "motion.md" : fs::path(md_path);
         // All or nothing, as for a sweep's summary.
         rsc::OutputFiles outputs;
         for (const fs::path& p : {json, md})
