@@ -18,7 +18,7 @@ set(RSC_HEADER_LIBS
   "preprocess/[a-z_]+=rsc::preprocess"
   "pipeline/[a-z_]+=rsc::pipeline"
   "planner/plan=rsc::plan"
-  "planner/(ik|motion_planner|rsc|swept_volume|feasibility|search|planner)=rsc::planner"
+  "planner/(ik|motion_planner|rsc|swept_volume|feasibility|search|planner|blocking_graph)=rsc::planner"
   "tools/validator=rsc::validator"
   "tools/view=rsc::view"
   "tools/(shapes|top_grasps)=rsc::shapes"

@@ -140,7 +140,7 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
   EXPECT_EQ(j["modes"][1]["preprocess_args"], json({"--rejection-sampler"}));
   EXPECT_EQ(j["modes"][1]["plan_args"],
             json({"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only", "--no-simplify",
-                  "--no-free-paths-first"}));
+                  "--no-free-paths-first", "--no-blocking-graph"}));
   EXPECT_GE(j["machine"]["cores"].get<int>(), 1);
   EXPECT_GT(j["wall_seconds"].get<double>(), 0.0);
 

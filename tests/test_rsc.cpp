@@ -81,9 +81,10 @@ TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
   // The first grasp path (the straight line from the start) is valid only
   // under the union of the four grasps' touch allowances. Rejecting it and
   // failing the node, as before, failed every round the same way: no plan in
-  // 30 s. Planned again for the grasp reached, it solves in the first round.
+  // 30 s. Planned again for the grasp reached, it solves in the first round
+  // (or before any round, by the order of removals of the blocking graph).
   expectSolvesMoving(load("corner"), {"goal_box"}, [](const RscResult& r, std::uint64_t seed) {
-    EXPECT_EQ(r.plan.stats.rounds, 1) << "seed " << seed;
+    EXPECT_LE(r.plan.stats.rounds, 1) << "seed " << seed;
   });
 }
 
@@ -174,6 +175,7 @@ TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
   RscOptions paper;
   paper.seed = 1;
   paper.prefer_free_paths = false;
+  paper.blocking_graph = false;  // the paper's RSC rounds alone
   const RscResult r = planRsc(p.scene, p.artifacts, paper);
   ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
   EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"aside", "goal_box"}));

@@ -1020,11 +1020,14 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
   // The links' boxes and their union: a movable far from the union is far
   // from every link.
-  fcl::AABBd robot_box;  // starts empty
+  if (query.links && query.links->size() != X_WL.size())
+    throw std::invalid_argument("CollisionWorld::robotInCollision: the link mask needs one entry per link");
+  const auto masked = [&](int i) { return query.links && !(*query.links)[static_cast<std::size_t>(i)]; };
+  fcl::AABBd robot_box;  // starts empty (the links tested against movables)
   for (int i : w.link_bodies) {
     Body& link = *w.links[i];
     link.setPose(X_WL[i]);
-    robot_box += link.box();
+    if (!masked(i)) robot_box += link.box();
   }
 
   Impl::Query state{report, query.all_contacts};
@@ -1038,6 +1041,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
 
   if (query.statics) {
     for (int i : w.link_bodies) {
+      if (masked(i)) continue;
       if (w.linkAgainstStatics(linkProbe(i), acm, state)) return true;
     }
   }
@@ -1048,6 +1052,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
     if (!aabbNear(robot_box, w.movables[m]->box(), w.padding)) continue;
     const Impl::Probe obj = movableProbe(m);
     for (int i : w.link_bodies) {
+      if (masked(i)) continue;
       if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, obj.ref), linkProbe(i), obj, state))
         return true;
     }
@@ -1079,6 +1084,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
       if (w.testPair(acm.get(hp.ref, obj.ref), hp, obj, state)) return true;
     }
     for (int i : w.link_bodies) {
+      if (masked(i)) continue;
       if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, hp.ref), linkProbe(i), hp, state))
         return true;
     }

@@ -106,6 +106,13 @@ int main(int argc, char** argv) {
   app.add_option("--padding", opt.padding, "clearance of robot links from obstacles (m)")
       ->capture_default_str()
       ->check(rsc::cli::number(rsc::kPaddingRange, "m"));
+  app.add_option("--grasp-clearance", opt.grasp_clearance,
+                 "clearance of the gripper links (and of an object put down) from their neighbours at a "
+                 "grasp, on its straight approach and retreat, lift and set-down (m; the other links keep "
+                 "--padding)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(rsc::cli::number(rsc::kPaddingRange, "m"));
   app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -113,6 +120,9 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-free-paths-first", opt.prefer_free_paths,
                "plan Manipulate, Navigate and grasp paths with only the objects moved later as obstacles "
                "(the paper), without first trying a path around every object");
+  app.add_flag("!--no-blocking-graph", opt.blocking_graph,
+               "one goal: go straight to the RSC rounds, without first planning the order of removals on "
+               "the geometric blocking graph");
   app.add_flag("--discrete-swept-volume", opt.discrete_swept_volume,
                "paper mode: C_V as link hulls at poses along each path (no conservative sweep hulls)");
   app.add_flag("!--no-approach-prefilter", opt.approach_prefilter,

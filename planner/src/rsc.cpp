@@ -155,9 +155,9 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
   std::vector<Config> nav_path;
   int nav_retreat_to = -1, nav_approach_from = -1;
   if (next_approach) {
-    ws_.world.setObjectPose(oc, placed.X_WO);
+    ws_.setObjectPose(oc, placed.X_WO);
     const auto transit = prim_.planTransit(placed.retreat.back(), next_approach->front(), obstacles2);
-    ws_.world.setObjectPose(oc, state.X_WO[oc]);
+    ws_.setObjectPose(oc, state.X_WO[oc]);
     if (!transit) {
       counters.fail(counters.nav_fail, "navigate", oc);
       if (placed.candidate >= 0) ++ws_.penalty[oc][placed.candidate];
@@ -186,8 +186,15 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
         ws_.blockers_seen.push_back(scene_.movables[x].name);
       }
   };
-  addBlockers(prim_.identifyBlockers(transfer->path, oc, X_EO, exclude));
-  if (!after.empty()) addBlockers(prim_.identifyBlockers(after, -1, Pose::Identity(), exclude));
+  NearRanges lift_near;
+  if (transfer->lift_to >= 0) lift_near.push_back({0, transfer->lift_to});
+  if (transfer->down_from >= 0)
+    lift_near.push_back({transfer->down_from, static_cast<int>(transfer->path.size()) - 1});
+  addBlockers(prim_.identifyBlockers(transfer->path, oc, X_EO, exclude, lift_near));
+  const NearRanges after_near =
+      next_approach ? NearRanges{{0, nav_retreat_to}, {nav_approach_from, static_cast<int>(after.size()) - 1}}
+                    : NearRanges{{0, static_cast<int>(after.size()) - 1}};
+  if (!after.empty()) addBlockers(prim_.identifyBlockers(after, -1, Pose::Identity(), exclude, after_near));
   addBlockers(resting);
 
   std::vector<PlanStep> mine;
@@ -216,7 +223,10 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
     // already (the gripper touching that object, as it may).
     const auto& path = grasped->path;
     const std::vector<Config> after_retreat(path.begin() + std::max(0, grasped->retreat_to), path.end());
-    const std::vector<int> first = prim_.identifyBlockers(after_retreat, -1, Pose::Identity(), exclude);
+    const int skipped = std::max(0, grasped->retreat_to);
+    const NearRanges first_near{{grasped->approach_from - skipped, static_cast<int>(after_retreat.size()) - 1}};
+    const std::vector<int> first =
+        prim_.identifyBlockers(after_retreat, -1, Pose::Identity(), exclude, first_near);
     if (first.empty()) {
       PlanStep n;
       n.op = PlanStep::Op::Navigate;
@@ -599,6 +609,18 @@ void startSolve(const PlanRequest& request, Workspace& ws) {
   ws.setState(WorldState::initial(scene, &request.start));
 }
 
+// One goal not reached yet: the lazy planner of the blocking graph first
+// (options.blocking_graph); the world back at the request's start when it
+// fails.
+bool tryRemovals(const PlanRequest& request, Workspace& ws, std::vector<PlanStep>& steps) {
+  if (!ws.context().options.blocking_graph || request.goals.size() != 1) return false;
+  const PlanGoal& g = request.goals.front();
+  if (atPose(ws.state().X_WO[g.object], g.X_WO)) return false;
+  if (planByRemovals(ws, g.object, g.X_WO, steps)) return true;
+  ws.setState(WorldState::initial(ws.context().scene, &request.start));
+  return false;
+}
+
 // The paper's RSC, several goals in turn, each object moved at most once.
 class MonotoneRsc : public Planner {
  public:
@@ -611,8 +633,9 @@ class MonotoneRsc : public Planner {
     if (const Obstruction o = monotoneObstruction(ws, request); !o.reason.empty())
       return provedImpossible(ws, "monotone planning (every object moved at most once) cannot solve it: " +
                                       o.reason);
-    Rounds rounds(request, ws, false);
     std::vector<PlanStep> steps;
+    if (tryRemovals(request, ws, steps)) return solvedResult(ws, std::move(steps));
+    Rounds rounds(request, ws, false);
     if (rounds.run(steps)) return solvedResult(ws, std::move(steps));
     return failedResult(request, ws, rounds.stuck());
   }
@@ -639,6 +662,7 @@ class BufferedRsc : public Planner {
     // anywhere), so the monotone search has all the time; with several, a
     // third of it.
     if (o.reason.empty()) {
+      if (tryRemovals(request, ws, steps)) return solvedResult(ws, std::move(steps));
       if (request.goals.size() > 1) ws.setDeadline(limit / 3);
       Rounds monotone(request, ws, false);
       if (monotone.run(steps)) return solvedResult(ws, std::move(steps));

@@ -10,6 +10,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/numeric_policy.h"
+#include "rsc/geometry/random.h"
 #include "rsc/geometry/scene.h"
 
 namespace rsc {
@@ -54,8 +55,8 @@ std::vector<int> withObject(std::vector<int> v, int x) {
 
 // The planner's world: primitives inflated by the padding (boolean checks),
 // each link tested only against the statics it can reach.
-CollisionWorld makeWorld(const Scene& scene, const RscOptions& options) {
-  CollisionWorld world(scene, options.padding, /*inflate_primitives=*/true);
+CollisionWorld makeWorld(const Scene& scene, const RscOptions& options, double padding) {
+  CollisionWorld world(scene, padding, /*inflate_primitives=*/true);
   if (options.fcl_only) {
     world.setConvexFastPath(false);
   } else {
@@ -88,6 +89,10 @@ SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifa
       options(options_in),
       robot(scene_in.robot_model),
       gripper(gripperLinks(scene_in)) {
+  hand_mask.assign(static_cast<std::size_t>(robot.numLinks()), 0);
+  for (int l : gripper) hand_mask[static_cast<std::size_t>(l)] = 1;
+  arm_mask.resize(hand_mask.size());
+  for (std::size_t l = 0; l < hand_mask.size(); ++l) arm_mask[l] = hand_mask[l] ? 0 : 1;
   if (artifacts.objects.size() != scene.movables.size() ||
       artifacts.links.size() != static_cast<size_t>(robot.numLinks()))
     throw InputError(scene.file.string(), "cache does not match the scene (object or link count)");
@@ -127,7 +132,9 @@ WorldState WorldState::initial(const Scene& scene, const Config* start) {
 // --- Workspace ------------------------------------------------------------
 
 Workspace::Workspace(const SearchContext& context)
-    : world(makeWorld(context.scene, context.options)),
+    : world(makeWorld(context.scene, context.options, context.options.padding)),
+      near_world(makeWorld(context.scene, context.options,
+                           std::min(context.options.padding, context.options.grasp_clearance))),
       ik(makeIkSolver(context.robot, searchIkOptions())),
       retraction(context.robot, retractionIkOptions()),
       rng(context.options.seed),
@@ -149,9 +156,16 @@ void Workspace::setState(WorldState state) {
     throw std::invalid_argument("Workspace::setState: a state of another scene");
   for (int i = 0; i < static_cast<int>(state.X_WO.size()); ++i) {
     world.setObjectPose(i, state.X_WO[i]);
+    near_world.setObjectPose(i, state.X_WO[i]);
     if (exact_world_) exact_world_->setObjectPose(i, state.X_WO[i]);
   }
   state_ = std::move(state);
+}
+
+void Workspace::setObjectPose(int object, const Pose& X_WO) {
+  world.setObjectPose(object, X_WO);
+  near_world.setObjectPose(object, X_WO);
+  if (exact_world_) exact_world_->setObjectPose(object, X_WO);
 }
 
 CollisionWorld& Workspace::exactWorld() {
@@ -211,6 +225,25 @@ bool Primitives::navValid(const Config& q, const std::vector<int>& obstacles) {
   ++ws_.stats.collision_checks;
   robot_.forwardKinematics(q, ws_.X_WL);
   return !ws_.world.robotInCollision(ws_.X_WL, freshQuery(obstacles));
+}
+
+bool Primitives::nearValid(const Config& q, const std::vector<int>& obstacles) {
+  ++ws_.stats.collision_checks;
+  robot_.forwardKinematics(q, ws_.X_WL);
+  RobotQuery& rq = freshQuery(obstacles);
+  rq.links = &ctx_.arm_mask;
+  if (ws_.world.robotInCollision(ws_.X_WL, rq)) return false;
+  rq.links = &ctx_.hand_mask;
+  rq.self = false;
+  return !ws_.near_world.robotInCollision(ws_.X_WL, rq);
+}
+
+// Waypoints near a grasp are checked so densely that no point moves more
+// than twice the grasp clearance between two checks (as check_step is
+// twice the padding for the padded checks).
+double Primitives::nearResolution() const {
+  const double step = std::max(1e-4, std::min(opt_.check_step, 2.0 * std::min(opt_.padding, opt_.grasp_clearance)));
+  return step / std::sqrt(static_cast<double>(robot_.dof()));
 }
 
 // A start inside the padding (valid at padding 0, as a robot resting against
@@ -288,8 +321,29 @@ std::vector<Config> Primitives::straightApproach(const Config& q_g, const Pose& 
   return line;
 }
 
-std::vector<Config> Primitives::verticalLift(const Config& q) const {
-  return straightLine(q, robot_.endEffectorPose(q), Eigen::Vector3d::UnitZ(), ctx_.liftHeight());
+std::vector<Config> Primitives::verticalLift(const Config& q, double height) const {
+  return straightLine(q, robot_.endEffectorPose(q), Eigen::Vector3d::UnitZ(), height);
+}
+
+std::vector<double> Primitives::liftHeights() const {
+  // Just clear of the support, else out of a crowd of neighbours: the hand
+  // lifted by its approach length, then twice that.
+  std::vector<double> h{ctx_.liftHeight()};
+  for (double f : {1.0, 2.0}) {
+    const double x = f * scene_.robot.approach_length + ctx_.liftHeight();
+    if (x > h.back() + 1e-6) h.push_back(x);
+  }
+  return h;
+}
+
+std::vector<Config> Primitives::liftFrom(const Config& q, int held, const Pose& X_EO,
+                                         const std::vector<int>& obstacles) {
+  for (double h : liftHeights()) {
+    std::vector<Config> line = verticalLift(q, h);
+    if (liftValid(line, held, X_EO, obstacles)) return line;
+    if (ws_.timeUp()) break;
+  }
+  return {};
 }
 
 bool Primitives::liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
@@ -298,18 +352,31 @@ bool Primitives::liftValid(const std::vector<Config>& line, int held, const Pose
   // Resting contact with what the object stands on (lift-off, set-down):
   // exact, at most SearchContext::kRestingDepth deep. The far end is the RRT's: padded.
   if (!manipValid(line.back(), held, X_EO, obstacles, false)) return false;
+  ScopedEntries carry(ws_.acm, ctx_.gripper, held, AllowedCollisions::kIgnored);
   AllowedCollisions::Scope resting(ws_.acm);
   const BodyRef h{BodyRef::Kind::Movable, held};
   for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st)
     resting.set(h, {BodyRef::Kind::Static, st}, SearchContext::kRestingDepth);
   for (int m : obstacles)
     if (m != held) resting.set(h, {BodyRef::Kind::Movable, m}, SearchContext::kRestingDepth);
-  auto valid = [&](const Config& q) { return manipValid(q, held, X_EO, obstacles, false); };
+  // Along the line: the held object (exact, as the entries say) and the
+  // arm padded, the gripper at the grasp clearance.
+  auto valid = [&](const Config& q) {
+    ++ws_.stats.collision_checks;
+    robot_.forwardKinematics(q, ws_.X_WL);
+    RobotQuery& rq = freshQuery(obstacles);
+    rq.held = held;
+    rq.X_EO = X_EO;
+    rq.links = &ctx_.arm_mask;
+    if (ws_.world.robotInCollision(ws_.X_WL, rq)) return false;
+    rq.held = -1;
+    rq.links = &ctx_.hand_mask;
+    rq.self = false;
+    return !ws_.near_world.robotInCollision(ws_.X_WL, rq);
+  };
   for (const Config& q : line)
     if (!valid(q)) return false;
-  return firstInvalidSegment(line, valid,
-                             opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                             &ctx_.held_weights) < 0;
+  return firstInvalidSegment(line, valid, nearResolution(), &ctx_.held_weights) < 0;
 }
 
 bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
@@ -317,7 +384,7 @@ bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG, const std::ve
   const std::vector<int> with = withObject(obstacles, object);
   {
     ScopedEntries touch(ws_.acm, ctx_.gripper, object, 0.0f);
-    if (!navValid(q, with)) return false;
+    if (!nearValid(q, with)) return false;
   }
   Pose X_pre = X_WG;
   X_pre.translation() -= scene_.robot.approach_length * (X_WG.linear() * scene_.robot.approach_axis);
@@ -335,12 +402,10 @@ bool Primitives::approachValid(const std::vector<Config>& line, const std::vecto
   const Config& free_end = pre_grasp_first ? line.front() : line.back();
   if (!navValid(free_end, with)) return false;
   ScopedEntries touch(ws_.acm, ctx_.gripper, object, 0.0f);
-  auto valid = [&](const Config& q) { return navValid(q, with); };
+  auto valid = [&](const Config& q) { return nearValid(q, with); };
   for (const Config& q : line)
     if (!valid(q)) return false;
-  return firstInvalidSegment(line, valid,
-                             opt_.check_step / std::sqrt(static_cast<double>(robot_.dof())),
-                             &ctx_.weights) < 0;
+  return firstInvalidSegment(line, valid, nearResolution(), &ctx_.weights) < 0;
 }
 
 Pose Primitives::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
@@ -478,7 +543,7 @@ std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& f
     if (!opt_.approach_prefilter || !state.unmoved(oc) ||
         g >= static_cast<int>(oa.initial_grasp_clear.size()) || oa.initial_grasp_clear[g])
       clear.push_back(g);
-  std::shuffle(clear.begin(), clear.end(), ws_.rng);
+  shuffleSeeded(clear, ws_.rng);
   // Goals are pre-grasp configurations whose straight approach is valid.
   struct Candidate {
     int grasp;
@@ -577,9 +642,10 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     // Kept the padding away from C_V, as the robot was from obstacles when
     // those paths were planned.
     if (ws_.cv.intersects(ws_.query_mesh[oc], X_WO, opt_.padding)) return;
-    if (ws_.world.objectInCollision(oc, X_WO, oq)) return;
+    // Put down among its neighbours with the grasp clearance.
+    if (ws_.near_world.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
-    ws_.world.setObjectPose(oc, X_WO);
+    ws_.setObjectPose(oc, X_WO);
     for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, opt_.ik_solutions)) {
       std::vector<Config> retreat;
       if (request.with_retreat) {
@@ -590,12 +656,12 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
         if (!approachValid(retreat, fut, oc, false)) continue;
       } else {
         ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
-        if (!navValid(q, withObject(fut, oc))) continue;
+        if (!nearValid(q, withObject(fut, oc))) continue;
       }
       out.push_back({q, X_WO, candidate, std::move(retreat)});
       break;
     }
-    ws_.world.setObjectPose(oc, ws_.state().X_WO[oc]);
+    ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
 
   for (const Pose& X_WO : request.poses) tryPose(X_WO, -1, given);
@@ -628,18 +694,21 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
   const MovableObject& obj = scene_.movables[oc];
   const Pose X_EO = obj.grasps[grasp].inverse();
   ScopedEntries carry(ws_.acm, ctx_.gripper, oc, AllowedCollisions::kIgnored);
-  const std::vector<Config> lift = obj.motion ? std::vector<Config>() : verticalLift(r_t);
-  const bool lifting = !lift.empty();
-  // Per placement, its set-down from above (lifting), else its grasp.
-  std::vector<std::vector<Config>> downs(placements.size());
+  // Whether the arm can lift at all (a planar arm cannot).
+  const bool lifting = !obj.motion && !verticalLift(r_t, ctx_.liftHeight()).empty();
   for (const Obstacles& set : obstacleSets(fut, oc)) {
     std::vector<Config> goals;
     std::vector<int> goal_placement;
+    // The lift and, per placement, its set-down from above: as high as it
+    // takes for the RRT's ends to clear the neighbours by the padding.
+    std::vector<Config> lift;
+    std::vector<std::vector<Config>> downs(placements.size());
     if (lifting) {
-      if (!liftValid(lift, oc, X_EO, set.movables)) continue;
+      lift = liftFrom(r_t, oc, X_EO, set.movables);
+      if (lift.empty()) continue;
       for (std::size_t i = 0; i < placements.size(); ++i) {
-        if (downs[i].empty()) downs[i] = verticalLift(placements[i].q);
-        if (!liftValid(downs[i], oc, X_EO, set.movables)) continue;
+        downs[i] = liftFrom(placements[i].q, oc, X_EO, set.movables);
+        if (downs[i].empty()) continue;
         goals.push_back(downs[i].back());
         goal_placement.push_back(static_cast<int>(i));
       }
@@ -662,8 +731,10 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
     if (lifting) {
       // lift, the RRT path, the set-down.
       out.path = lift;
+      out.lift_to = static_cast<int>(lift.size()) - 1;
       out.path.insert(out.path.end(), m.path.begin() + 1, m.path.end());
       const std::vector<Config>& down = downs[out.placement];
+      out.down_from = static_cast<int>(out.path.size()) - 1;
       out.path.insert(out.path.end(), down.rbegin() + 1, down.rend());
     } else {
       out.path = std::move(m.path);
@@ -686,7 +757,8 @@ std::optional<std::vector<Config>> Primitives::planTransit(const Config& from, c
 }
 
 std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, int held,
-                                              const Pose& X_EO, const std::vector<int>& exclude) {
+                                              const Pose& X_EO, const std::vector<int>& exclude,
+                                              const NearRanges& near) {
   std::vector<int> candidates;
   for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
     if (!contains(exclude, i) && i != held) candidates.push_back(i);
@@ -695,33 +767,61 @@ std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, i
   // Carrying: the gripper overlaps the held object by design.
   ScopedEntries carry(ws_.acm, ctx_.gripper, held, AllowedCollisions::kIgnored);
   CollisionReport report;
-  for (const Config& q : densify(path, held >= 0)) {
-    RobotQuery rq;
-    rq.statics = false;
-    rq.self = false;
-    rq.all_contacts = true;
-    rq.allowed = &ws_.acm;
-    for (int c : candidates)
-      if (!contains(found, c)) rq.movables.push_back(c);
-    if (rq.movables.empty()) break;
-    ++ws_.stats.collision_checks;
-    robot_.forwardKinematics(q, ws_.X_WL);
-    if (ws_.world.robotInCollision(ws_.X_WL, rq, &report)) {
-      for (const auto& [a, b] : report.pairs)
-        for (const BodyRef& body : {a, b})
-          if (body.kind == BodyRef::Kind::Movable && !contains(found, body.index) &&
-              contains(rq.movables, body.index))
-            found.push_back(body.index);
+  const auto collect = [&](const CollisionWorld& world, const RobotQuery& rq) {
+    if (!world.robotInCollision(ws_.X_WL, rq, &report)) return;
+    for (const auto& [a, b] : report.pairs)
+      for (const BodyRef& body : {a, b})
+        if (body.kind == BodyRef::Kind::Movable && body.index != held && !contains(found, body.index) &&
+            contains(candidates, body.index))
+          found.push_back(body.index);
+  };
+  const auto isNear = [&](int i) {
+    for (const auto& [a, b] : near)
+      if (i >= a && i <= b) return true;
+    return false;
+  };
+  // Each segment at its resolution: near a grasp at the clearance's.
+  const Config& w = held >= 0 ? ctx_.held_weights : ctx_.weights;
+  const double near_step = std::max(1e-4, 2.0 * std::min(opt_.padding, opt_.grasp_clearance));
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const bool seg_near = i > 0 && isNear(static_cast<int>(i - 1)) && isNear(static_cast<int>(i));
+    const bool here_near = isNear(static_cast<int>(i));
+    int n = 1;
+    Config d;
+    if (i > 0) {
+      d = path[i] - path[i - 1];
+      const double disp = (w.array() * d.array().abs()).sum();
+      n = std::max(1, static_cast<int>(std::ceil(disp / (seg_near ? near_step : opt_.check_step))));
     }
-    if (held >= 0) {
-      rq.held = held;
-      rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(ws_.X_WL[robot_.endEffector()], X_EO);
-      if (ws_.world.robotInCollision(ws_.X_WL, rq, &report)) {
-        for (const auto& [a, b] : report.pairs)
-          for (const BodyRef& body : {a, b})
-            if (body.kind == BodyRef::Kind::Movable && body.index != held &&
-                !contains(found, body.index) && contains(candidates, body.index))
-              found.push_back(body.index);
+    for (int k = i > 0 ? 1 : 0; k <= (i > 0 ? n : 0); ++k) {
+      const Config q = i > 0 ? Config(path[i - 1] + d * (static_cast<double>(k) / n)) : path[0];
+      const bool at_near = (k == n || i == 0) ? here_near : seg_near;
+      RobotQuery rq;
+      rq.statics = false;
+      rq.self = false;
+      rq.all_contacts = true;
+      rq.allowed = &ws_.acm;
+      for (int c : candidates)
+        if (!contains(found, c)) rq.movables.push_back(c);
+      if (rq.movables.empty()) return found;
+      ++ws_.stats.collision_checks;
+      robot_.forwardKinematics(q, ws_.X_WL);
+      if (at_near) {
+        rq.links = &ctx_.arm_mask;
+        collect(ws_.world, rq);
+        rq.links = &ctx_.hand_mask;
+        if (held >= 0) {
+          rq.held = held;
+          rq.X_EO = X_EO;
+        }
+        collect(ws_.near_world, rq);
+        continue;
+      }
+      collect(ws_.world, rq);
+      if (held >= 0) {
+        rq.held = held;
+        rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(ws_.X_WL[robot_.endEffector()], X_EO);
+        collect(ws_.world, rq);
       }
     }
   }
@@ -742,6 +842,141 @@ void Primitives::addSweptVolumes(int object, int grasp, const std::vector<Config
     if (!manipulate.empty()) ws_.sweeper.sweepPath(manipulate, &held_hull_E, hulls);
     if (!navigate.empty()) ws_.sweeper.sweepPath(navigate, nullptr, hulls);
   }
+  ws_.cv.add(std::move(hulls));
+}
+
+// --- The blocking graph's geometry ---------------------------------------
+
+std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
+  ScopedTimer timer(ws_.stats.t_grasp);
+  const MovableObject& obj = scene_.movables[oc];
+  const ObjectArtifacts& oa = ctx_.artifacts.objects[oc];
+  const WorldState& state = ws_.state();
+  const Pose& X_WO = state.X_WO[oc];
+  const Pose I = Pose::Identity();
+  const std::vector<int> self{oc};
+  std::vector<int> resting;
+  if (state.unmoved(oc))
+    for (int s : oa.supports)
+      if (state.unmoved(s)) resting.push_back(s);
+  std::vector<Access> out;
+  for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g) {
+    if (opt_.approach_prefilter && state.unmoved(oc) && g < static_cast<int>(oa.initial_grasp_clear.size()) &&
+        !oa.initial_grasp_clear[g])
+      continue;
+    const Pose X_WG = X_WO * obj.grasps[g];
+    const Pose X_EO = obj.grasps[g].inverse();
+    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, opt_.ik_solutions);
+    if (debug) std::fprintf(stderr, "access %s g%d: %zu IK\n", obj.name.c_str(), g, sols.size());
+    for (const Config& q : sols) {
+      if (ws_.timeUp()) return out;
+      {
+        ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
+        if (!nearValid(q, self)) {
+          if (debug) std::fprintf(stderr, "  grasp invalid\n");
+          continue;
+        }
+      }
+      std::vector<Config> line = straightApproach(q, X_WG);
+      if (!approachValid(line, {}, oc, true)) {
+        if (debug) std::fprintf(stderr, "  approach invalid (%zu)\n", line.size());
+        continue;
+      }
+      Access a;
+      a.grasp = g;
+      a.q = q;
+      const int last = static_cast<int>(line.size()) - 1;
+      a.blockers = identifyBlockers(line, -1, I, self, {{1, last}});
+      a.approach = std::move(line);
+      if (!obj.motion) {
+        const std::vector<double> heights = liftHeights();
+        a.lift = verticalLift(q, heights.size() > 1 ? heights[1] : heights[0]);
+        if (!a.lift.empty()) {
+          for (int b : identifyBlockers(a.lift, oc, X_EO, {}, {{0, static_cast<int>(a.lift.size()) - 1}}))
+            if (!contains(a.blockers, b)) a.blockers.push_back(b);
+        }
+      }
+      for (int b : resting)
+        if (!contains(a.blockers, b)) a.blockers.push_back(b);
+      if (goal) {
+        // The goal side: a grasp there with a valid set-down, and what stands
+        // in the goal pose or in the arm's way there.
+        const Pose X_WGg = *goal * obj.grasps[g];
+        bool found = false;
+        for (const Config& qg : ws_.ik->solveAll(X_WGg, q, ws_.rng, opt_.ik_solutions)) {
+          {
+            ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
+            if (!nearValid(qg, self)) continue;
+          }
+          std::vector<Config> down;
+          if (!obj.motion) {
+            const std::vector<double> heights = liftHeights();
+            down = verticalLift(qg, heights.size() > 1 ? heights[1] : heights[0]);
+          }
+          a.q_goal = qg;
+          const std::vector<Config> at{qg};
+          for (int b : identifyBlockers(down.empty() ? at : down, oc, X_EO, {}, {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}))
+            if (!contains(a.blockers, b)) a.blockers.push_back(b);
+          a.goal_down = std::move(down);
+          found = true;
+          break;
+        }
+        if (!found) continue;
+        ObjectQuery oq;
+        oq.statics = false;
+        oq.all_contacts = true;
+        for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+          if (i != oc) oq.movables.push_back(i);
+        CollisionReport report;
+        if (ws_.near_world.objectInCollision(oc, *goal, oq, &report))
+          for (const auto& [x, y] : report.pairs)
+            for (const BodyRef& body : {x, y})
+              if (body.kind == BodyRef::Kind::Movable && body.index != oc && !contains(a.blockers, body.index))
+                a.blockers.push_back(body.index);
+      }
+      std::sort(a.blockers.begin(), a.blockers.end());
+      // One option per grasp and blocker set.
+      bool same = false;
+      for (const Access& b : out) same = same || (b.grasp == a.grasp && b.blockers == a.blockers);
+      if (!same) out.push_back(std::move(a));
+    }
+  }
+  return out;
+}
+
+bool Primitives::accessBlockedBy(const Access& a, int oc, int other, const Pose* goal) {
+  std::vector<int> exclude;
+  for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
+    if (i != other) exclude.push_back(i);
+  const Pose I = Pose::Identity();
+  const Pose X_EO = scene_.movables[oc].grasps[a.grasp].inverse();
+  if (!identifyBlockers(a.approach, -1, I, exclude, {{1, static_cast<int>(a.approach.size()) - 1}}).empty())
+    return true;
+  if (!a.lift.empty() &&
+      !identifyBlockers(a.lift, oc, X_EO, exclude, {{0, static_cast<int>(a.lift.size()) - 1}}).empty())
+    return true;
+  if (goal) {
+    const std::vector<Config> at{a.q_goal};
+    const std::vector<Config>& down = a.goal_down.empty() ? at : a.goal_down;
+    if (!identifyBlockers(down, oc, X_EO, exclude, {{0, static_cast<int>(down.size()) - 1}}).empty()) return true;
+    ObjectQuery oq;
+    oq.statics = false;
+    oq.movables = {other};
+    if (ws_.near_world.objectInCollision(oc, *goal, oq)) return true;
+  }
+  return false;
+}
+
+void Primitives::addAccessVolumes(int object, const Access& a) {
+  ScopedTimer timer(ws_.stats.t_sv);
+  std::vector<SweptHull> hulls;
+  const Pose X_EO = scene_.movables[object].grasps[a.grasp].inverse();
+  const TriangleMesh held_hull_E = ctx_.artifacts.objects[object].hull.transformed(X_EO);
+  if (!a.approach.empty()) ws_.sweeper.sweepPath(a.approach, nullptr, hulls);
+  if (!a.lift.empty()) ws_.sweeper.sweepPath(a.lift, &held_hull_E, hulls);
+  if (!a.goal_down.empty()) ws_.sweeper.sweepPath(a.goal_down, &held_hull_E, hulls);
+  else if (a.q_goal.size() > 0) ws_.sweeper.sweepPath({a.q_goal}, &held_hull_E, hulls);
   ws_.cv.add(std::move(hulls));
 }
 

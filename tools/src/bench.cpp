@@ -456,7 +456,7 @@ ordered_json distributionJson(const Distribution& d) {
 const std::vector<std::string>& ablationFlags() {
   static const std::vector<std::string> flags = {"rejection-sampler", "discrete-swept-volume",
                                                  "no-approach-prefilter", "fcl-only", "no-simplify",
-                                                 "no-free-paths-first"};
+                                                 "no-free-paths-first", "no-blocking-graph"};
   return flags;
 }
 
@@ -466,6 +466,7 @@ std::string ablationDescription(const std::string& flag) {
   if (flag == "discrete-swept-volume") return "C_V as link hulls at poses along each path (Sec. VII-A) instead of conservative sweep hulls";
   if (flag == "no-approach-prefilter") return "IK tried for every grasp, no Embree approach-corridor prefilter";
   if (flag == "fcl-only") return "every collision check through FCL BVHs (no convex MPR fast path, no reachability culling)";
+  if (flag == "no-blocking-graph") return "one goal: the RSC rounds only, no order of removals planned on the geometric blocking graph first";
   if (flag == "no-free-paths-first") return "Manipulate and Navigate paths planned against O_FUT only, with no first try around every object";
   return "RRT paths not shortcut";
 }
@@ -482,7 +483,7 @@ Mode modeByName(const std::string& name) {
     m.description = "paper-faithful baseline: every improvement off";
     m.preprocess_args = {"--rejection-sampler"};
     m.plan_args = {"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only", "--no-simplify",
-                   "--no-free-paths-first"};
+                   "--no-free-paths-first", "--no-blocking-graph"};
     return m;
   }
   // Another planner (rsc-plan --planner NAME; rsc-plan refuses a name it

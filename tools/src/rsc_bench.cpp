@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--ablate", ablate,
                  "switch one improvement off in an extra mode: rejection-sampler, discrete-swept-volume, "
-                 "no-approach-prefilter, fcl-only, no-simplify, no-free-paths-first (repeatable)")
+                 "no-approach-prefilter, fcl-only, no-simplify, no-free-paths-first, no-blocking-graph (repeatable)")
       ->delimiter(',');
   app.add_option("--time-limit", cfg.time_limit, "rsc-plan --time-limit per trial (s)")
       ->capture_default_str()

@@ -34,6 +34,11 @@ struct RobotQuery {
   const AllowedCollisions* allowed = nullptr;
   // Collect every colliding pair rather than stop at the first.
   bool all_contacts = false;
+  // Per link: tested against statics, movables and the held object when
+  // non-zero (null: every link). Self-collision pairs are not masked. Lets a
+  // caller check some links in one world (the arm, padded) and the others in
+  // another (the gripper, with a small clearance). Not owned.
+  const std::vector<char>* links = nullptr;
 };
 
 struct ObjectQuery {

@@ -33,6 +33,12 @@ struct RscOptions {
   // Robot links and held objects are kept this far from obstacles (metres);
   // a held object may come within the placement gap / 2 of what is under it.
   double padding = 0.01;
+  // At a grasp, on its straight approach and retreat, on the straight lift
+  // off a support and set-down, the gripper links (and the object put down)
+  // are kept this far (metres) from their neighbours instead, the other
+  // links the padding: an open hand fits a 2 cm gap. The RRT ends (the
+  // pre-grasp, the top of a lift) keep the padding for every link.
+  double grasp_clearance = 0.002;
   // Largest displacement (metres) of any robot or held-object point between
   // two collision checks along a path.
   double check_step = 0.02;
@@ -54,6 +60,10 @@ struct RscOptions {
   // the only movable obstacles (the paper's PlanManipulation and
   // PlanNavigation): an object that a path can go around is not moved.
   bool prefer_free_paths = true;
+  // One goal: first the lazy planner of dense clutter (search.h:
+  // planByRemovals: the order of removals from a geometric blocking graph,
+  // motion-planned forwards), then the RSC rounds if it fails.
+  bool blocking_graph = true;
   // Paper-faithful variants (for rsc-bench --mode paper), each switching one
   // of our improvements off:
   // C_V as the link (and held-object) hulls at every check_step along each

@@ -63,6 +63,9 @@ class SearchContext {
   // the weighted L1 metric bounds displacement.
   Config weights, held_weights;
   std::vector<int> gripper;  // robot.gripper_links
+  // Per link: 1 for a gripper link (hand_mask), 1 for every other (arm_mask),
+  // for RobotQuery::links.
+  std::vector<char> hand_mask, arm_mask;
   // The held object is checked raised by this much (padding + kLiftMargin):
   // clear of everything by the padding sideways and above, and by nothing
   // below, so that it may leave (and reach) a support it rests on.
@@ -134,6 +137,10 @@ class Workspace {
   double remaining() const;
 
   CollisionWorld world;  // padded, objects at state().X_WO
+  // The same at the grasp clearance (gripper links near their neighbours).
+  CollisionWorld near_world;
+  // Both worlds (and the exact one) get the object there.
+  void setObjectPose(int object, const Pose& X_WO);
   std::unique_ptr<IkSolver> ik;
   DlsIkSolver retraction;
   std::mt19937_64 rng;
@@ -209,10 +216,45 @@ struct PlacementRequest {
 struct TransferPlan {  // Manipulate
   std::vector<Config> path;
   int placement = -1;  // index into the placements given
+  // The straight lift is path[0..lift_to], the set-down path[down_from..]
+  // (-1 when sliding or on a constraint).
+  int lift_to = -1, down_from = -1;
+};
+
+// Waypoint index ranges [first, last] of a path that are straight moves near
+// a grasp (approach, retreat, lift, set-down): there the gripper links and
+// the held object are checked at the grasp clearance.
+using NearRanges = std::vector<std::pair<int, int>>;
+
+// One way to take an object where it stands, found without an RRT (the
+// blocking graph, blocking_graph.h): a grasp with an IK solution valid among
+// the statics, its straight approach and lift, and the movables in the way.
+struct Access {
+  int grasp = -1;
+  Config q;                      // at the grasp
+  std::vector<Config> approach;  // pre-grasp -> q
+  std::vector<Config> lift;      // q -> lifted (empty: a planar arm slides)
+  // The target's goal side: at its grasp there, and its set-down (from above).
+  Config q_goal;
+  std::vector<Config> goal_down;
+  std::vector<int> blockers;  // movables in the way where they stand
 };
 
 class Primitives {
  public:
+  // The ways to take `object` where it stands (at most ik_solutions per
+  // grasp), each with the movables in its way: the arm at the grasp, on its
+  // straight approach (the pre-grasp padded, the rest near the grasp) and
+  // its lift carrying the object, and what rests on the object; with `goal`
+  // also the arm and the object at the goal pose. Only ways valid among the
+  // statics are kept.
+  std::vector<Access> accessOptions(int object, const Pose* goal);
+  // Whether movable `other` (where it stands now) is in the way of `a`, a
+  // way to take `object` (goal: as for accessOptions).
+  bool accessBlockedBy(const Access& a, int object, int other, const Pose* goal);
+  // C_V gets the volumes of a future access: its approach, lift and goal side.
+  void addAccessVolumes(int object, const Access& a);
+
   explicit Primitives(Workspace& ws);
 
   // PlanGrasp: the object `object` grasped where it stands, from the world
@@ -246,7 +288,7 @@ class Primitives {
   // with where they stand (exact geometry; the held object too when held >= 0,
   // carried at X_EO), in the order first met.
   std::vector<int> identifyBlockers(const std::vector<Config>& path, int held, const Pose& X_EO,
-                                    const std::vector<int>& exclude);
+                                    const std::vector<int>& exclude, const NearRanges& near = {});
 
   // The straight retreat after releasing `object` held by `grasp` at q (the
   // approach backwards), valid among `obstacles`; empty when IK along it
@@ -272,6 +314,9 @@ class Primitives {
   // Validity of a robot state with nothing held, among statics, itself and
   // `obstacles` at their current poses (padded; what acm allows aside).
   bool navValid(const Config& q, const std::vector<int>& obstacles);
+  // The same near a grasp: the gripper links at the grasp clearance (what
+  // acm allows aside), every other link padded.
+  bool nearValid(const Config& q, const std::vector<int>& obstacles);
 
   // Waypoints so close that no robot (or held-object) point moves more than
   // check_step between consecutive ones.
@@ -286,7 +331,14 @@ class Primitives {
   std::vector<Config> straightApproach(const Config& q_g, const Pose& X_WG) const;
   std::vector<Config> straightLine(const Config& q0, const Pose& X0, const Eigen::Vector3d& dir_W,
                                    double length) const;
-  std::vector<Config> verticalLift(const Config& q) const;
+  std::vector<Config> verticalLift(const Config& q, double height) const;
+  // The straight lift from q (grasped) of the first height in liftHeights()
+  // whose top is valid for the RRT (padded) and whose line is valid near
+  // the grasp; empty when none.
+  std::vector<Config> liftFrom(const Config& q, int held, const Pose& X_EO,
+                               const std::vector<int>& obstacles);
+  std::vector<double> liftHeights() const;
+  double nearResolution() const;
   bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
                  const std::vector<int>& obstacles);
   bool graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
@@ -306,5 +358,17 @@ class Primitives {
   const RscOptions& opt_;
   const RobotModel& robot_;
 };
+
+// The lazy planner of dense clutter (issue 25): from the workspace's world
+// state, the order of removals searched on the blocking graph
+// (blocking_graph.h), then motion-planned forwards one object at a time
+// among every movable where it stands (each removed object put off the
+// corridors of the objects still to come), the graph searched again after
+// each move. A motion that fails names what is in its way (a path planned
+// around the moved objects only) and the graph learns it. Every object is
+// moved at most once. True with the steps (Navigate, Manipulate per object,
+// the target last, at `goal`); false when the graph has no order or the
+// effort is spent (the caller falls back to the RSC rounds).
+bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps);
 
 }  // namespace rsc

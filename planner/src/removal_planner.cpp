@@ -1,0 +1,273 @@
+// The lazy planner of dense clutter (search.h: planByRemovals): the order of
+// removals from the blocking graph, motion planning only along it.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/planner/blocking_graph.h"
+#include "rsc/planner/search.h"
+
+namespace rsc {
+namespace {
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+// Repairs of the graph (blockers learnt from failed motions) per object
+// before the planner gives up on it.
+constexpr int kMaxRepairs = 3;
+
+class RemovalPlanner {
+ public:
+  RemovalPlanner(Workspace& ws, int target, const Pose& goal)
+      : ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
+        n_(static_cast<int>(scene_.movables.size())), access_(static_cast<std::size_t>(n_)),
+        computed_(static_cast<std::size_t>(n_), 0), learnt_(static_cast<std::size_t>(n_)),
+        repairs_(static_cast<std::size_t>(n_), 0) {}
+
+  bool run(std::vector<PlanStep>& steps) {
+    for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
+      if (ws_.timeUp()) return false;
+      BlockingGraph graph = buildGraph();
+      const auto plan = planRemovals(graph, target_, ws_.rng);
+      // RSC_DEBUG_GRAPH=1: the order and each outcome on stderr (for developers).
+      static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+      if (debug) {
+        std::fprintf(stderr, "graph %.3fs:", ws_.elapsed());
+        if (plan)
+          for (int o : plan->order) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+        else
+          std::fprintf(stderr, " no order");
+        std::fprintf(stderr, "\n");
+        if (!plan)
+          for (int o = 0; o < n_; ++o) {
+            if (!computed_[static_cast<std::size_t>(o)]) continue;
+            std::fprintf(stderr, "  %s:", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+            for (const AccessOption& a : graph.options[static_cast<std::size_t>(o)]) {
+              std::fprintf(stderr, " [g%d", a.grasp);
+              for (int b : a.blockers) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(b)].name.c_str());
+              std::fprintf(stderr, "]");
+            }
+            std::fprintf(stderr, "\n");
+          }
+      }
+      if (!plan) return false;
+      ++ws_.stats.nodes;
+      const int o = plan->order.front();
+      // The corridors of the objects still to come, for the placement.
+      ws_.cv.truncate(0);
+      for (std::size_t k = 1; k < plan->order.size(); ++k) {
+        const int p = plan->order[k];
+        prim_.addAccessVolumes(p, access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
+                                      graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(
+                                                                                     plan->option[k])]
+                                          .tag)]);
+      }
+      const int before = static_cast<int>(steps.size());
+      const Outcome r = move(o, steps);
+      if (debug)
+        std::fprintf(stderr, "  %s: %s\n", scene_.movables[static_cast<std::size_t>(o)].name.c_str(),
+                     r == Outcome::Done ? "done" : r == Outcome::Moved ? "moved" : r == Outcome::Learnt ? "learnt" : "failed");
+      if (r == Outcome::Done) return true;
+      if (r == Outcome::Moved) {
+        moved(o);
+        continue;
+      }
+      steps.resize(static_cast<std::size_t>(before));
+      if (r == Outcome::Failed) return false;
+      // Learnt: the graph is searched again.
+    }
+    return false;
+  }
+
+ private:
+  enum class Outcome { Moved, Done, Learnt, Failed };
+
+  const Pose* goalOf(int o) const { return o == target_ ? &goal_ : nullptr; }
+
+  const std::vector<Access>& access(int o) {
+    if (!computed_[static_cast<std::size_t>(o)]) {
+      access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o));
+      computed_[static_cast<std::size_t>(o)] = 1;
+    }
+    return access_[static_cast<std::size_t>(o)];
+  }
+
+  // The options of every object the target may need, from the target out.
+  BlockingGraph buildGraph() {
+    BlockingGraph g;
+    g.options.resize(static_cast<std::size_t>(n_));
+    g.fixed.assign(static_cast<std::size_t>(n_), 0);
+    const WorldState& state = ws_.state();
+    for (int i = 0; i < n_; ++i) g.fixed[static_cast<std::size_t>(i)] = state.unmoved(i) ? 0 : 1;
+    std::vector<char> seen(static_cast<std::size_t>(n_), 0);
+    std::vector<int> queue{target_};
+    seen[static_cast<std::size_t>(target_)] = 1;
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      const int o = queue[k];
+      if (g.fixed[static_cast<std::size_t>(o)]) continue;
+      const std::vector<Access>& opts = access(o);
+      for (std::size_t i = 0; i < opts.size(); ++i) {
+        AccessOption a;
+        a.grasp = opts[i].grasp;
+        a.tag = static_cast<int>(i);
+        a.blockers = opts[i].blockers;
+        for (int b : learnt_[static_cast<std::size_t>(o)])
+          if (!contains(a.blockers, b)) a.blockers.push_back(b);
+        for (int b : a.blockers)
+          if (!seen[static_cast<std::size_t>(b)]) {
+            seen[static_cast<std::size_t>(b)] = 1;
+            queue.push_back(b);
+          }
+        g.options[static_cast<std::size_t>(o)].push_back(std::move(a));
+      }
+    }
+    return g;
+  }
+
+  std::vector<int> movedObjects() const {
+    std::vector<int> m;
+    for (int i = 0; i < n_; ++i)
+      if (!ws_.state().unmoved(i)) m.push_back(i);
+    return m;
+  }
+
+  // New blockers of o (unmoved, not o) found on a path; Learnt when any.
+  Outcome learn(int o, const std::vector<int>& found) {
+    bool any = false;
+    for (int b : found)
+      if (b != o && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
+        learnt_[static_cast<std::size_t>(o)].push_back(b);
+        ws_.blockers_seen.push_back(scene_.movables[static_cast<std::size_t>(b)].name);
+        any = true;
+      }
+    // Nothing new: the RRT may find the way next time (a bounded number).
+    (void)any;
+    if (++repairs_[static_cast<std::size_t>(o)] > kMaxRepairs) return Outcome::Failed;
+    return Outcome::Learnt;
+  }
+
+  Outcome move(int o, std::vector<PlanStep>& steps) {
+    SearchCounters& counters = ws_.counters;
+    std::vector<int> others;
+    for (int i = 0; i < n_; ++i)
+      if (i != o) others.push_back(i);
+    const std::vector<int> fixed = movedObjects();
+    // Each RRT among the world as it is now: an earlier failure with other
+    // poses proves nothing.
+    ws_.grasp_failures.clear();
+    const auto grasped = prim_.planGrasp(o, others);
+    if (!grasped) {
+      counters.fail(counters.grasp_fail, "grasp", o);
+      ws_.grasp_failures.clear();
+      const auto probe = prim_.planGrasp(o, fixed);
+      ws_.grasp_failures.clear();
+      if (!probe) return Outcome::Failed;
+      const int skipped = std::max(0, probe->retreat_to);
+      const std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
+      std::vector<int> exclude = fixed;
+      exclude.push_back(o);
+      return learn(o, prim_.identifyBlockers(
+                          path, -1, Pose::Identity(), exclude,
+                          {{probe->approach_from - skipped, static_cast<int>(path.size()) - 1}}));
+    }
+    const int grasp = grasped->grasp;
+    const MovableObject& obj = scene_.movables[static_cast<std::size_t>(o)];
+    const Pose X_EO = obj.grasps[static_cast<std::size_t>(grasp)].inverse();
+    const bool target = o == target_;
+    PlacementRequest request;
+    request.obstacles = others;
+    request.with_retreat = !target;
+    if (target) {
+      request.poses.push_back(goal_);
+      request.free = false;
+    }
+    std::vector<PlacementGoal> placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    if (placements.empty() && !target && ws_.cv.size() > 0) {
+      // Nothing off the corridors: anywhere (the later motions are planned
+      // with it where it lands).
+      ws_.cv.truncate(0);
+      placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    }
+    if (placements.empty()) {
+      counters.fail(counters.place_fail, "placement", o);
+      return Outcome::Failed;
+    }
+    const auto transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
+    if (!transfer) {
+      counters.fail(counters.manip_fail, "manipulate", o);
+      const auto probe = prim_.planTransfer(o, grasp, grasped->q, placements, fixed);
+      if (!probe) return Outcome::Failed;
+      NearRanges near;
+      if (probe->lift_to >= 0) near.push_back({0, probe->lift_to});
+      if (probe->down_from >= 0) near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});
+      std::vector<int> exclude = fixed;
+      exclude.push_back(o);
+      return learn(o, prim_.identifyBlockers(probe->path, o, X_EO, exclude, near));
+    }
+    const PlacementGoal& placed = placements[static_cast<std::size_t>(transfer->placement)];
+    PlanStep n;
+    n.op = PlanStep::Op::Navigate;
+    n.path = grasped->path;
+    n.retreat_to = grasped->retreat_to;
+    n.approach_from = grasped->approach_from;
+    steps.push_back(std::move(n));
+    PlanStep m;
+    m.op = PlanStep::Op::Manipulate;
+    m.object = obj.name;
+    m.grasp = grasp;
+    m.path = transfer->path;
+    m.final_pose = placed.X_WO;
+    steps.push_back(std::move(m));
+    WorldState s = ws_.state();
+    s.X_WO[static_cast<std::size_t>(o)] = placed.X_WO;
+    ++s.moves[static_cast<std::size_t>(o)];
+    s.q = transfer->path.back();
+    s.released = o;
+    s.released_grasp = grasp;
+    ws_.setState(std::move(s));
+    return target ? Outcome::Done : Outcome::Moved;
+  }
+
+  // o left its place for a new one: out of every way it was in, and into
+  // the ways of those it now stands in.
+  void moved(int o) {
+    for (int p = 0; p < n_; ++p) {
+      if (!computed_[static_cast<std::size_t>(p)] || p == o) continue;
+      for (Access& a : access_[static_cast<std::size_t>(p)]) {
+        a.blockers.erase(std::remove(a.blockers.begin(), a.blockers.end(), o), a.blockers.end());
+        if (prim_.accessBlockedBy(a, p, o, goalOf(p))) a.blockers.push_back(o);
+      }
+      auto& l = learnt_[static_cast<std::size_t>(p)];
+      l.erase(std::remove(l.begin(), l.end(), o), l.end());
+    }
+  }
+
+  Workspace& ws_;
+  Primitives prim_;
+  const Scene& scene_;
+  const int target_;
+  const Pose goal_;
+  const int n_;
+  // Per object: its ways (computed when first needed, kept while it has not
+  // moved: what moves elsewhere is re-tested against them).
+  std::vector<std::vector<Access>> access_;
+  std::vector<char> computed_;
+  std::vector<std::vector<int>> learnt_;
+  std::vector<int> repairs_;
+};
+
+}  // namespace
+
+bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps) {
+  steps.clear();
+  RemovalPlanner planner(ws, target, goal);
+  const bool ok = planner.run(steps);
+  ws.cv.truncate(0);
+  if (!ok) steps.clear();
+  return ok;
+}
+
+}  // namespace rsc
