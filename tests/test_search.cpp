@@ -12,6 +12,7 @@
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/search.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/tools/validator.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -112,6 +113,74 @@ TEST_F(Primitive, TransferCarriesTheObjectFromItsGraspToAPlacement) {
   EXPECT_LT((end.translation() - placements[transfer->placement].X_WO.translation()).norm(), 1e-6);
   // Nothing else stands in its way (goal_box is in the cubicle, far away).
   EXPECT_TRUE(prim_->identifyBlockers(transfer->path, front, X_EO, {}).empty());
+}
+
+TEST_F(Primitive, BlockingGraphNamesTheBlockerWithoutAnRrt) {
+  const int goal = index("goal_box"), front = index("front");
+  const Pose& X_goal = scene_->goals.front().X_WO;
+  const int rrt_before = ws_->stats.rrt_calls;
+  const std::vector<Access> ways = prim_->accessOptions(goal, &X_goal);
+  EXPECT_EQ(ws_->stats.rrt_calls, rrt_before);  // geometry only
+  ASSERT_FALSE(ways.empty());
+  // The arm reaching into the cubicle passes `front`, whatever the way;
+  // `far` is never in it.
+  for (const Access& a : ways) {
+    EXPECT_EQ(a.blockers, std::vector<int>{front});
+    EXPECT_EQ(a.approach.back(), a.q);
+    EXPECT_GT(a.q_goal.size(), 0);
+  }
+  // `front` itself is free, and once it stands elsewhere it is out of the way.
+  const std::vector<Access> front_ways = prim_->accessOptions(front, nullptr);
+  ASSERT_FALSE(front_ways.empty());
+  EXPECT_TRUE(front_ways.front().blockers.empty());
+  WorldState s = ws_->state();
+  s.X_WO[front].translation() += Eigen::Vector3d(-1.6, -0.9, 0.0);
+  ++s.moves[front];
+  ws_->setState(s);
+  for (const Access& a : ways) EXPECT_FALSE(prim_->accessBlockedBy(a, goal, front, &X_goal));
+}
+
+TEST_F(Primitive, RemovedObjectNeverLandsInALaterSweptVolume) {
+  // The corridors (approach, grasp, goal side) of the object still to come
+  // go into C_V; the removed object's placements all stay off them, and
+  // some candidates would not have.
+  const int goal = index("goal_box"), front = index("front");
+  const Pose& X_goal = scene_->goals.front().X_WO;
+  for (const Access& a : prim_->accessOptions(goal, &X_goal)) prim_->addAccessVolumes(goal, a);
+  ASSERT_GT(ws_->cv.size(), 0u);
+  const double pad = context_->options.padding;
+  int excluded = 0;
+  for (const auto& c : artifacts_->objects[front].placements)
+    excluded += ws_->cv.intersects(ws_->query_mesh[front], c.X_WO, pad) ? 1 : 0;
+  EXPECT_GT(excluded, 0);
+  const auto grasp = prim_->planGrasp(front, {goal});
+  ASSERT_TRUE(grasp.has_value());
+  PlacementRequest request;
+  request.obstacles = {goal};
+  request.with_retreat = true;
+  const std::vector<PlacementGoal> placements =
+      prim_->findPlacements(front, grasp->grasp, grasp->q, request);
+  ASSERT_FALSE(placements.empty());
+  for (const PlacementGoal& p : placements)
+    EXPECT_FALSE(ws_->cv.intersects(ws_->query_mesh[front], p.X_WO, pad));
+}
+
+TEST_F(Primitive, LazyPlannerMovesTheBlockerThenTheGoalValidly) {
+  const int goal = index("goal_box");
+  std::vector<PlanStep> steps;
+  ASSERT_TRUE(planByRemovals(*ws_, goal, scene_->goals.front().X_WO, steps));
+  std::vector<std::string> moved;
+  for (const PlanStep& s : steps)
+    if (s.op == PlanStep::Op::Manipulate) moved.push_back(s.object);
+  EXPECT_EQ(moved, (std::vector<std::string>{"front", "goal_box"}));
+  Plan plan;
+  plan.scene = scene_->name;
+  plan.joints = scene_->robot_model.planningJointNames();
+  plan.status = "solved";
+  plan.steps = steps;
+  const ValidationResult v = validatePlan(*scene_, plan);
+  for (const auto& violation : v.violations) ADD_FAILURE() << describe(violation, plan);
+  EXPECT_TRUE(v.valid);
 }
 
 TEST_F(Primitive, TransitToAContactNeedsTheContactAllowed) {

@@ -939,7 +939,11 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
       // One option per grasp and blocker set.
       bool same = false;
       for (const Access& b : out) same = same || (b.grasp == a.grasp && b.blockers == a.blockers);
-      if (!same) out.push_back(std::move(a));
+      if (same) continue;
+      // Nothing in the way: no other way can be better.
+      const bool free = a.blockers.empty();
+      out.push_back(std::move(a));
+      if (free) return out;
     }
   }
   return out;
