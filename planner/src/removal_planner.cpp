@@ -66,7 +66,14 @@ class RemovalPlanner {
                                           .tag)]);
       }
       const int before = static_cast<int>(steps.size());
-      const Outcome r = move(o, steps);
+      // The chosen way first, then the others with nothing left in their way.
+      std::vector<std::pair<int, Config>> preferred;
+      const auto& ways = access_[static_cast<std::size_t>(o)];
+      const int chosen = graph.options[static_cast<std::size_t>(o)][static_cast<std::size_t>(plan->option.front())].tag;
+      preferred.emplace_back(ways[static_cast<std::size_t>(chosen)].grasp, ways[static_cast<std::size_t>(chosen)].q);
+      for (std::size_t i = 0; i < ways.size(); ++i)
+        if (static_cast<int>(i) != chosen && ways[i].blockers.empty()) preferred.emplace_back(ways[i].grasp, ways[i].q);
+      const Outcome r = move(o, preferred, steps);
       if (debug)
         std::fprintf(stderr, "  %s: %s\n", scene_.movables[static_cast<std::size_t>(o)].name.c_str(),
                      r == Outcome::Done ? "done" : r == Outcome::Moved ? "moved" : r == Outcome::Learnt ? "learnt" : "failed");
@@ -137,8 +144,9 @@ class RemovalPlanner {
   // New blockers of o (unmoved, not o) found on a path; Learnt when any.
   Outcome learn(int o, const std::vector<int>& found) {
     bool any = false;
+    // Not the target: it moves last.
     for (int b : found)
-      if (b != o && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
+      if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
         learnt_[static_cast<std::size_t>(o)].push_back(b);
         ws_.blockers_seen.push_back(scene_.movables[static_cast<std::size_t>(b)].name);
         any = true;
@@ -149,7 +157,8 @@ class RemovalPlanner {
     return Outcome::Learnt;
   }
 
-  Outcome move(int o, std::vector<PlanStep>& steps) {
+  Outcome move(int o, const std::vector<std::pair<int, Config>>& preferred, std::vector<PlanStep>& steps) {
+    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
     SearchCounters& counters = ws_.counters;
     std::vector<int> others;
     for (int i = 0; i < n_; ++i)
@@ -158,13 +167,19 @@ class RemovalPlanner {
     // Each RRT among the world as it is now: an earlier failure with other
     // poses proves nothing.
     ws_.grasp_failures.clear();
-    const auto grasped = prim_.planGrasp(o, others);
+    std::optional<GraspPlan> grasped = prim_.planGrasp(o, others, preferred);
+    // One more RRT before blaming the objects around it.
+    if (!grasped && !ws_.timeUp()) {
+      ws_.grasp_failures.clear();
+      grasped = prim_.planGrasp(o, others, preferred);
+    }
+    if (!grasped && debug) std::fprintf(stderr, "  grasp failed\n");
     if (!grasped) {
       counters.fail(counters.grasp_fail, "grasp", o);
       ws_.grasp_failures.clear();
       const auto probe = prim_.planGrasp(o, fixed);
       ws_.grasp_failures.clear();
-      if (!probe) return Outcome::Failed;
+      if (!probe) return learn(o, {});
       const int skipped = std::max(0, probe->retreat_to);
       const std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
       std::vector<int> exclude = fixed;
@@ -195,11 +210,14 @@ class RemovalPlanner {
       counters.fail(counters.place_fail, "placement", o);
       return Outcome::Failed;
     }
-    const auto transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
+    if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
+    std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
+    if (!transfer && !ws_.timeUp()) transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
     if (!transfer) {
+      if (debug) std::fprintf(stderr, "  manipulate failed\n");
       counters.fail(counters.manip_fail, "manipulate", o);
       const auto probe = prim_.planTransfer(o, grasp, grasped->q, placements, fixed);
-      if (!probe) return Outcome::Failed;
+      if (!probe) return learn(o, {});
       NearRanges near;
       if (probe->lift_to >= 0) near.push_back({0, probe->lift_to});
       if (probe->down_from >= 0) near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});

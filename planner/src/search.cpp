@@ -515,7 +515,8 @@ std::vector<Config> Primitives::retreatFrom(int object, int grasp, const Config&
   return retreat;
 }
 
-std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& fut) {
+std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& fut,
+                                               const std::vector<std::pair<int, Config>>& preferred) {
   ScopedTimer timer(ws_.stats.t_grasp);
   if (graspKnownToFail(oc, fut)) return std::nullopt;
   const MovableObject& obj = scene_.movables[oc];
@@ -550,7 +551,16 @@ std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& f
     std::vector<Config> approach;  // pre-grasp -> grasp
   };
   std::vector<Candidate> candidates;
+  for (const auto& [g, q] : preferred) {
+    if (static_cast<int>(candidates.size()) >= opt_.max_grasp_goals) break;
+    const Pose X_WG = X_WO * obj.grasps[g];
+    if (!graspEndsValid(q, X_WG, fut, oc)) continue;
+    std::vector<Config> line = straightApproach(q, X_WG);
+    if (!approachValid(line, fut, oc, true)) continue;
+    candidates.push_back({g, std::move(line)});
+  }
   for (int g : clear) {
+    if (static_cast<int>(candidates.size()) >= opt_.max_grasp_goals) break;
     const Pose X_WG = X_WO * obj.grasps[g];
     for (const Config& q : ws_.ik->solveAll(X_WG, from, ws_.rng, opt_.ik_solutions)) {
       if (!graspEndsValid(q, X_WG, fut, oc)) continue;

@@ -262,7 +262,10 @@ class Primitives {
   // in the way; tried first around every movable (free path) when
   // prefer_free_paths. nullopt when no grasp has a valid IK goal and straight
   // approach, or no path was found within the bounded effort.
-  std::optional<GraspPlan> planGrasp(int object, const std::vector<int>& obstacles);
+  // `preferred` (grasp, configuration at the grasp) are tried as goals
+  // before any IK solution (the blocking graph's ways).
+  std::optional<GraspPlan> planGrasp(int object, const std::vector<int>& obstacles,
+                                     const std::vector<std::pair<int, Config>>& preferred = {});
 
   // FindPlacements: poses where `object`, held by `grasp`, can be put down,
   // each with an IK solution near r_t: kept the padding away from C_V and
