@@ -96,7 +96,9 @@ class RemovalPlanner {
 
   const std::vector<Access>& access(int o) {
     if (!computed_[static_cast<std::size_t>(o)]) {
-      access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o));
+      // IK is sampled: no way at all is tried twice more before it counts.
+      for (int k = 0; k < 3 && access_[static_cast<std::size_t>(o)].empty() && !ws_.timeUp(); ++k)
+        access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o));
       computed_[static_cast<std::size_t>(o)] = 1;
     }
     return access_[static_cast<std::size_t>(o)];
@@ -168,8 +170,9 @@ class RemovalPlanner {
     // poses proves nothing.
     ws_.grasp_failures.clear();
     std::optional<GraspPlan> grasped = prim_.planGrasp(o, others, preferred);
-    // One more RRT before blaming the objects around it.
-    if (!grasped && !ws_.timeUp()) {
+    // Two more RRTs before blaming the objects around it (a way into a
+    // cleared corridor is a narrow passage).
+    for (int retry = 0; retry < 2 && !grasped && !ws_.timeUp(); ++retry) {
       ws_.grasp_failures.clear();
       grasped = prim_.planGrasp(o, others, preferred);
     }

@@ -329,7 +329,7 @@ std::vector<double> Primitives::liftHeights() const {
   // Just clear of the support, else out of a crowd of neighbours: the hand
   // lifted by its approach length, then twice that.
   std::vector<double> h{ctx_.liftHeight()};
-  for (double f : {1.0, 2.0}) {
+  for (double f : {1.0, 2.0, 3.0}) {
     const double x = f * scene_.robot.approach_length + ctx_.liftHeight();
     if (x > h.back() + 1e-6) h.push_back(x);
   }
@@ -337,10 +337,14 @@ std::vector<double> Primitives::liftHeights() const {
 }
 
 std::vector<Config> Primitives::liftFrom(const Config& q, int held, const Pose& X_EO,
-                                         const std::vector<int>& obstacles) {
-  for (double h : liftHeights()) {
-    std::vector<Config> line = verticalLift(q, h);
-    if (liftValid(line, held, X_EO, obstacles)) return line;
+                                         const std::vector<int>& obstacles, int min_level, int* used) {
+  const std::vector<double> heights = liftHeights();
+  for (int i = std::max(0, min_level); i < static_cast<int>(heights.size()); ++i) {
+    std::vector<Config> line = verticalLift(q, heights[static_cast<std::size_t>(i)]);
+    if (liftValid(line, held, X_EO, obstacles)) {
+      if (used) *used = i;
+      return line;
+    }
     if (ws_.timeUp()) break;
   }
   return {};
@@ -656,7 +660,10 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     if (ws_.near_world.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
     ws_.setObjectPose(oc, X_WO);
-    for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, opt_.ik_solutions)) {
+    // A given pose (a goal) keeps every IK solution found, a few more of
+    // them: which one can be set down from above is the transfer's to find.
+    const int n_ik = candidate < 0 ? std::max(opt_.ik_solutions, 4) : opt_.ik_solutions;
+    for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) {
       std::vector<Config> retreat;
       if (request.with_retreat) {
         // The release ends with the straight retreat (the approach backwards).
@@ -669,7 +676,7 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
         if (!nearValid(q, withObject(fut, oc))) continue;
       }
       out.push_back({q, X_WO, candidate, std::move(retreat)});
-      break;
+      if (candidate >= 0) break;
     }
     ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
@@ -706,18 +713,26 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
   ScopedEntries carry(ws_.acm, ctx_.gripper, oc, AllowedCollisions::kIgnored);
   // Whether the arm can lift at all (a planar arm cannot).
   const bool lifting = !obj.motion && !verticalLift(r_t, ctx_.liftHeight()).empty();
+  const int levels = static_cast<int>(liftHeights().size());
   for (const Obstacles& set : obstacleSets(fut, oc)) {
+   // With every obstacle, an RRT that fails is tried again from a higher
+   // lift (a crowd of tall neighbours: above them the way is open).
+   for (int level = 0; level < levels;) {
     std::vector<Config> goals;
     std::vector<int> goal_placement;
     // The lift and, per placement, its set-down from above: as high as it
     // takes for the RRT's ends to clear the neighbours by the padding.
     std::vector<Config> lift;
     std::vector<std::vector<Config>> downs(placements.size());
+    int used = level;
     if (lifting) {
-      lift = liftFrom(r_t, oc, X_EO, set.movables);
-      if (lift.empty()) continue;
+      lift = liftFrom(r_t, oc, X_EO, set.movables, level, &used);
+      if (lift.empty()) {
+        if (std::getenv("RSC_DEBUG_GRAPH")) std::fprintf(stderr, "  transfer: no lift from level %d\n", level);
+        break;
+      }
       for (std::size_t i = 0; i < placements.size(); ++i) {
-        downs[i] = liftFrom(placements[i].q, oc, X_EO, set.movables);
+        downs[i] = liftFrom(placements[i].q, oc, X_EO, set.movables, level);
         if (downs[i].empty()) continue;
         goals.push_back(downs[i].back());
         goal_placement.push_back(static_cast<int>(i));
@@ -728,14 +743,20 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
         goal_placement.push_back(static_cast<int>(i));
       }
     }
-    if (goals.empty()) continue;
+    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+    if (debug) std::fprintf(stderr, "  transfer level %d: lift %zu, %zu goal(s)\n", used, lift.size(), goals.size());
+    if (goals.empty()) break;
     auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables, !lifting); };
     double t_unused = 0;
     MotionResult m = plan(lifting ? lift.back() : r_t, goals, manip_valid, true, t_unused,
                           obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
                           set.max_iterations);
     ws_.stats.t_M += t_unused;
-    if (!m.solved) continue;
+    if (!m.solved) {
+      if (!lifting || set.free || ws_.timeUp()) break;
+      level = used + 1;
+      continue;
+    }
     TransferPlan out;
     out.placement = goal_placement[m.goal_index];
     if (lifting) {
@@ -750,6 +771,7 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
       out.path = std::move(m.path);
     }
     return out;
+   }
   }
   return std::nullopt;
 }

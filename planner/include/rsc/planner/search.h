@@ -338,8 +338,10 @@ class Primitives {
   // The straight lift from q (grasped) of the first height in liftHeights()
   // whose top is valid for the RRT (padded) and whose line is valid near
   // the grasp; empty when none.
+  // Heights below liftHeights()[min_level] are not tried; *used (when
+  // given) is the index of the height taken.
   std::vector<Config> liftFrom(const Config& q, int held, const Pose& X_EO,
-                               const std::vector<int>& obstacles);
+                               const std::vector<int>& obstacles, int min_level = 0, int* used = nullptr);
   std::vector<double> liftHeights() const;
   double nearResolution() const;
   bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
