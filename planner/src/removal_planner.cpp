@@ -143,18 +143,17 @@ class RemovalPlanner {
     return m;
   }
 
-  // New blockers of o (unmoved, not o) found on a path; Learnt when any.
+  // The first new blocker of o (unmoved, not o, not the target: it moves
+  // last) met on a path that ignored it: one at a time, since a path
+  // planned through the objects meets more of them than are in the way.
   Outcome learn(int o, const std::vector<int>& found) {
-    bool any = false;
-    // Not the target: it moves last.
     for (int b : found)
       if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
         learnt_[static_cast<std::size_t>(o)].push_back(b);
         ws_.blockers_seen.push_back(scene_.movables[static_cast<std::size_t>(b)].name);
-        any = true;
+        break;
       }
     // Nothing new: the RRT may find the way next time (a bounded number).
-    (void)any;
     if (++repairs_[static_cast<std::size_t>(o)] > kMaxRepairs) return Outcome::Failed;
     return Outcome::Learnt;
   }
@@ -183,13 +182,14 @@ class RemovalPlanner {
       const auto probe = prim_.planGrasp(o, fixed);
       ws_.grasp_failures.clear();
       if (!probe) return learn(o, {});
+      // From the grasp backwards: what stands nearest the object first.
       const int skipped = std::max(0, probe->retreat_to);
-      const std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
+      std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
+      std::reverse(path.begin(), path.end());
       std::vector<int> exclude = fixed;
       exclude.push_back(o);
-      return learn(o, prim_.identifyBlockers(
-                          path, -1, Pose::Identity(), exclude,
-                          {{probe->approach_from - skipped, static_cast<int>(path.size()) - 1}}));
+      return learn(o, prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
+                                             {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}}));
     }
     const int grasp = grasped->grasp;
     const MovableObject& obj = scene_.movables[static_cast<std::size_t>(o)];
