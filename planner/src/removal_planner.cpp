@@ -21,11 +21,11 @@ constexpr int kMaxRepairs = 3;
 
 class RemovalPlanner {
  public:
-  RemovalPlanner(Workspace& ws, int target, const Pose& goal)
-      : ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
+  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits)
+      : sample_transits_(sample_transits), ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
         n_(static_cast<int>(scene_.movables.size())), access_(static_cast<std::size_t>(n_)),
         computed_(static_cast<std::size_t>(n_), 0), learnt_(static_cast<std::size_t>(n_)),
-        repairs_(static_cast<std::size_t>(n_), 0) {}
+        repairs_(static_cast<std::size_t>(n_), 0), transit_(static_cast<std::size_t>(n_)) {}
 
   bool run(std::vector<PlanStep>& steps) {
     for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
@@ -58,12 +58,42 @@ class RemovalPlanner {
       const int o = plan->order.front();
       // The corridors of the objects still to come, for the placement.
       ws_.cv.truncate(0);
+      // The target's Manipulate to its goal, sampled once (C_V still empty).
+      if (sample_transits_ && plan->order.size() > 1 && !carry_) {
+        const Access& way = access_[static_cast<std::size_t>(target_)][static_cast<std::size_t>(
+            graph.options[static_cast<std::size_t>(target_)][static_cast<std::size_t>(plan->option.back())].tag)];
+        carry_ = std::vector<Config>();
+        carry_grasp_ = way.grasp;
+        PlacementRequest at_goal;
+        at_goal.obstacles = movedObjects();
+        at_goal.poses.push_back(goal_);
+        at_goal.free = false;
+        const std::vector<PlacementGoal> goals = prim_.findPlacements(target_, way.grasp, way.q, at_goal);
+        if (!goals.empty()) {
+          const auto probe = prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
+          if (probe) carry_ = probe->path;
+        }
+      }
       for (std::size_t k = 1; k < plan->order.size(); ++k) {
         const int p = plan->order[k];
-        prim_.addAccessVolumes(p, access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
-                                      graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(
-                                                                                     plan->option[k])]
-                                          .tag)]);
+        const Access& way = access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
+            graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(plan->option[k])].tag)];
+        prim_.addAccessVolumes(p, way);
+        // And the arm's way to the target: a path sampled once around what
+        // stood then (the paper's C_V of a future Navigate).
+        auto& transit = transit_[static_cast<std::size_t>(p)];
+        // (The target's only: the others' ways are short and local.)
+        if (!sample_transits_ || p != target_) continue;
+        if (!transit) {
+          ws_.grasp_failures.clear();
+          const auto probe = prim_.planGrasp(p, movedObjects(), {{way.grasp, way.q}});
+          ws_.grasp_failures.clear();
+          transit = probe ? std::vector<Config>(probe->path.begin() + std::max(0, probe->retreat_to),
+                                                probe->path.end())
+                          : std::vector<Config>();
+        }
+        if (!transit->empty()) prim_.addSweptVolumes(p, way.grasp, {}, *transit);
+        if (p == target_ && carry_ && !carry_->empty()) prim_.addSweptVolumes(p, carry_grasp_, *carry_, {});
       }
       const int before = static_cast<int>(steps.size());
       // The chosen way first, then the others with nothing left in their way.
@@ -181,6 +211,8 @@ class RemovalPlanner {
       ws_.grasp_failures.clear();
       const auto probe = prim_.planGrasp(o, fixed);
       ws_.grasp_failures.clear();
+      // Not even around the moved objects alone: the RRT may still find it
+      // (within the repair bound).
       if (!probe) return learn(o, {});
       // From the grasp backwards: what stands nearest the object first.
       const int skipped = std::max(0, probe->retreat_to);
@@ -266,6 +298,7 @@ class RemovalPlanner {
     }
   }
 
+  const bool sample_transits_;
   Workspace& ws_;
   Primitives prim_;
   const Scene& scene_;
@@ -278,13 +311,17 @@ class RemovalPlanner {
   std::vector<char> computed_;
   std::vector<std::vector<int>> learnt_;
   std::vector<int> repairs_;
+  std::vector<std::optional<std::vector<Config>>> transit_;  // per object, once sampled
+  std::optional<std::vector<Config>> carry_;  // the target's Manipulate, once sampled
+  int carry_grasp_ = -1;
 };
 
 }  // namespace
 
-bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps) {
+bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps,
+                    bool sample_transits) {
   steps.clear();
-  RemovalPlanner planner(ws, target, goal);
+  RemovalPlanner planner(ws, target, goal, sample_transits);
   const bool ok = planner.run(steps);
   ws.cv.truncate(0);
   if (!ok) steps.clear();

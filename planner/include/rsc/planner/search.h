@@ -373,7 +373,11 @@ class Primitives {
 // around the moved objects only) and the graph learns it. Every object is
 // moved at most once. True with the steps (Navigate, Manipulate per object,
 // the target last, at `goal`); false when the graph has no order or the
-// effort is spent (the caller falls back to the RSC rounds).
-bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps);
+// effort is spent (the caller falls back to the RSC rounds). With
+// sample_transits, the corridors also hold one sampled Navigate path to each
+// object still to come (an RRT around what stands then), so that a removed
+// object does not land where the arm must pass later.
+bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps,
+                    bool sample_transits = true);
 
 }  // namespace rsc
