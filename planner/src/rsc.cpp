@@ -616,7 +616,13 @@ bool tryRemovals(const PlanRequest& request, Workspace& ws, std::vector<PlanStep
   if (!ws.context().options.blocking_graph || request.goals.size() != 1) return false;
   const PlanGoal& g = request.goals.front();
   if (atPose(ws.state().X_WO[g.object], g.X_WO)) return false;
-  if (planByRemovals(ws, g.object, g.X_WO, steps)) return true;
+  // At most half the time: the rounds, which can do what the graph cannot
+  // (an object that blocks only where an RRT happens to pass), get the rest.
+  const double limit = ws.context().options.time_limit;
+  ws.setDeadline(limit / 2);
+  const bool solved = planByRemovals(ws, g.object, g.X_WO, steps);
+  ws.setDeadline(limit);
+  if (solved) return true;
   ws.setState(WorldState::initial(ws.context().scene, &request.start));
   return false;
 }
