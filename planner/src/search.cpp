@@ -790,7 +790,7 @@ std::optional<std::vector<Config>> Primitives::planTransit(const Config& from, c
 
 std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, int held,
                                               const Pose& X_EO, const std::vector<int>& exclude,
-                                              const NearRanges& near) {
+                                              const NearRanges& near, double near_step_in) {
   std::vector<int> candidates;
   for (int i = 0; i < static_cast<int>(scene_.movables.size()); ++i)
     if (!contains(exclude, i) && i != held) candidates.push_back(i);
@@ -814,7 +814,8 @@ std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, i
   };
   // Each segment at its resolution: near a grasp at the clearance's.
   const Config& w = held >= 0 ? ctx_.held_weights : ctx_.weights;
-  const double near_step = std::max(1e-4, 2.0 * std::min(opt_.padding, opt_.grasp_clearance));
+  const double near_step =
+      near_step_in > 0.0 ? near_step_in : std::max(1e-4, 2.0 * std::min(opt_.padding, opt_.grasp_clearance));
   for (std::size_t i = 0; i < path.size(); ++i) {
     const bool seg_near = i > 0 && isNear(static_cast<int>(i - 1)) && isNear(static_cast<int>(i));
     const bool here_near = isNear(static_cast<int>(i));
@@ -887,6 +888,9 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
   const Pose& X_WO = state.X_WO[oc];
   const Pose I = Pose::Identity();
   const std::vector<int> self{oc};
+  // The graph screens the straight moves at half the check step: what it
+  // misses a motion finds later (and the graph learns).
+  const double screen = 0.5 * opt_.check_step;
   std::vector<int> resting;
   if (state.unmoved(oc))
     for (int s : oa.supports)
@@ -899,7 +903,9 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
     const Pose X_WG = X_WO * obj.grasps[g];
     const Pose X_EO = obj.grasps[g].inverse();
     static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
-    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, opt_.ik_solutions);
+    // One IK solution per grasp for a blocker (its way is rarely the only
+    // one), all of them for the target.
+    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, goal ? opt_.ik_solutions : 1);
     if (debug) std::fprintf(stderr, "access %s g%d: %zu IK\n", obj.name.c_str(), g, sols.size());
     for (const Config& q : sols) {
       if (ws_.timeUp()) return out;
@@ -919,13 +925,13 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
       a.grasp = g;
       a.q = q;
       const int last = static_cast<int>(line.size()) - 1;
-      a.blockers = identifyBlockers(line, -1, I, self, {{1, last}});
+      a.blockers = identifyBlockers(line, -1, I, self, {{1, last}}, screen);
       a.approach = std::move(line);
       if (!obj.motion) {
         const std::vector<double> heights = liftHeights();
-        a.lift = verticalLift(q, heights.size() > 1 ? heights[1] : heights[0]);
+        a.lift = verticalLift(q, heights[0]);
         if (!a.lift.empty()) {
-          for (int b : identifyBlockers(a.lift, oc, X_EO, {}, {{0, static_cast<int>(a.lift.size()) - 1}}))
+          for (int b : identifyBlockers(a.lift, oc, X_EO, {}, {{0, static_cast<int>(a.lift.size()) - 1}}, screen))
             if (!contains(a.blockers, b)) a.blockers.push_back(b);
         }
       }
@@ -944,11 +950,12 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
           std::vector<Config> down;
           if (!obj.motion) {
             const std::vector<double> heights = liftHeights();
-            down = verticalLift(qg, heights.size() > 1 ? heights[1] : heights[0]);
+            down = verticalLift(qg, heights[0]);
           }
           a.q_goal = qg;
           const std::vector<Config> at{qg};
-          for (int b : identifyBlockers(down.empty() ? at : down, oc, X_EO, {}, {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}))
+          for (int b : identifyBlockers(down.empty() ? at : down, oc, X_EO, {},
+                                        {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}, screen))
             if (!contains(a.blockers, b)) a.blockers.push_back(b);
           a.goal_down = std::move(down);
           found = true;

@@ -290,8 +290,11 @@ class Primitives {
   // IdentifyBlocking: the movables (not in `exclude`) that the path collides
   // with where they stand (exact geometry; the held object too when held >= 0,
   // carried at X_EO), in the order first met.
+  // `near_step` (> 0): the resolution near a grasp instead of twice the
+  // grasp clearance (a coarser screen for the blocking graph).
   std::vector<int> identifyBlockers(const std::vector<Config>& path, int held, const Pose& X_EO,
-                                    const std::vector<int>& exclude, const NearRanges& near = {});
+                                    const std::vector<int>& exclude, const NearRanges& near = {},
+                                    double near_step = 0.0);
 
   // The straight retreat after releasing `object` held by `grasp` at q (the
   // approach backwards), valid among `obstacles`; empty when IK along it
