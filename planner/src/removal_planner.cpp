@@ -18,6 +18,9 @@ bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.
 // Repairs of the graph (blockers learnt from failed motions) per object
 // before the planner gives up on it.
 constexpr int kMaxRepairs = 3;
+// IK solutions kept at the target's goal pose: which one can be set down
+// from above is the transfer's to find.
+constexpr int kGoalIkSolutions = 4;
 
 class RemovalPlanner {
  public:
@@ -68,6 +71,7 @@ class RemovalPlanner {
         at_goal.obstacles = movedObjects();
         at_goal.poses.push_back(goal_);
         at_goal.free = false;
+        at_goal.pose_ik_solutions = kGoalIkSolutions;
         const std::vector<PlacementGoal> goals = prim_.findPlacements(target_, way.grasp, way.q, at_goal);
         if (!goals.empty()) {
           const auto probe = prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
@@ -233,6 +237,7 @@ class RemovalPlanner {
     if (target) {
       request.poses.push_back(goal_);
       request.free = false;
+      request.pose_ik_solutions = kGoalIkSolutions;
     }
     std::vector<PlacementGoal> placements = prim_.findPlacements(o, grasp, grasped->q, request);
     if (placements.empty() && !target && ws_.cv.size() > 0) {
@@ -246,8 +251,9 @@ class RemovalPlanner {
       return Outcome::Failed;
     }
     if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
-    std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
-    if (!transfer && !ws_.timeUp()) transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others);
+    std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
+    if (!transfer && !ws_.timeUp())
+      transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer) {
       if (debug) std::fprintf(stderr, "  manipulate failed\n");
       counters.fail(counters.manip_fail, "manipulate", o);

@@ -660,9 +660,10 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     if (ws_.near_world.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
     ws_.setObjectPose(oc, X_WO);
-    // A given pose (a goal) keeps every IK solution found, a few more of
-    // them: which one can be set down from above is the transfer's to find.
-    const int n_ik = candidate < 0 ? std::max(opt_.ik_solutions, 4) : opt_.ik_solutions;
+    // A given pose (a goal) may keep several IK solutions (pose_ik_solutions):
+    // which one can be set down from above is then the transfer's to find.
+    const bool keep_all = candidate < 0 && request.pose_ik_solutions > 0;
+    const int n_ik = keep_all ? request.pose_ik_solutions : opt_.ik_solutions;
     for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) {
       std::vector<Config> retreat;
       if (request.with_retreat) {
@@ -676,7 +677,7 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
         if (!nearValid(q, withObject(fut, oc))) continue;
       }
       out.push_back({q, X_WO, candidate, std::move(retreat)});
-      if (candidate >= 0) break;
+      if (!keep_all) break;
     }
     ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
@@ -702,7 +703,7 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
 
 std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Config& r_t,
                                                      const std::vector<PlacementGoal>& placements,
-                                                     const std::vector<int>& fut) {
+                                                     const std::vector<int>& fut, bool raise) {
   // An arm that can move its hand vertically lifts the object straight off
   // its support and sets it down straight (the RRT plans between the two,
   // the object checked where it is); one that cannot (a planar arm) slides
@@ -753,7 +754,7 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
                           set.max_iterations);
     ws_.stats.t_M += t_unused;
     if (!m.solved) {
-      if (!lifting || set.free || ws_.timeUp()) break;
+      if (!raise || !lifting || set.free || ws_.timeUp()) break;
       level = used + 1;
       continue;
     }

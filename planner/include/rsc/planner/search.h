@@ -211,6 +211,8 @@ struct PlacementRequest {
   // Poses to try first (a goal pose); with free = false the only ones.
   std::vector<Pose> poses;
   bool free = true;
+  // IK solutions kept per given pose (0: ik_solutions, the first valid one).
+  int pose_ik_solutions = 0;
 };
 
 struct TransferPlan {  // Manipulate
@@ -278,9 +280,11 @@ class Primitives {
   // the object (lifted straight off its support and set down straight when
   // the arm can; slid on a planar arm; on its constraint when it has one),
   // among `obstacles`.
+  // With `raise`, an RRT that fails among every obstacle is tried again
+  // from the next higher lift (a crowd of tall neighbours).
   std::optional<TransferPlan> planTransfer(int object, int grasp, const Config& r_t,
                                            const std::vector<PlacementGoal>& placements,
-                                           const std::vector<int>& obstacles);
+                                           const std::vector<int>& obstacles, bool raise = false);
 
   // PlanNavigation: an RRT path from `from` to `to` with nothing held among
   // `obstacles`, tried around every movable first (prefer_free_paths).
