@@ -29,12 +29,12 @@ rsc_geometry_library(core
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp)
 rsc_geometry_library(model
-  SOURCES src/robot.cpp src/robot_urdf.cpp src/reach.cpp src/scene.cpp src/srdf.cpp src/allowed_collisions.cpp
+  SOURCES src/robot.cpp src/robot_urdf.cpp src/reach.cpp src/scene.cpp src/srdf.cpp src/allowed_collisions.cpp src/self_collision.cpp
   PUBLIC rsc::core
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 target_include_directories(rsc_model PRIVATE ${urdfdom_INCLUDE_DIRS})
 rsc_geometry_library(collision
-  SOURCES src/collision.cpp src/start_check.cpp src/fast_hull.cpp src/scene_sanity.cpp
+  SOURCES src/collision.cpp src/start_check.cpp src/fast_hull.cpp src/scene_sanity.cpp src/self_collision_sampling.cpp
   PUBLIC rsc::model
   PRIVATE fcl ccd Qhull::qhull_r)
 rsc_geometry_library(surfaces

@@ -10,7 +10,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 set(RSC_HEADER_LIBS
   "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler)=rsc::core"
   "geometry/(robot|scene|srdf|allowed_collisions)=rsc::model"
-  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity)=rsc::collision"
+  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity|self_collision)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"
   "geometry/rays=rsc::raycast"
   "geometry/render=rsc::render"

@@ -550,9 +550,11 @@ TEST_F(PandaScene, JointValuesErrors) {
               "(joints off the planning chain: panda_finger_joint1)");
   expectError("  joint_values: {panda_joint2: 0.1}\n", "", "6: robot.joint_values.panda_joint2: ",
               "joint 'panda_joint2' is a planning joint");
+  // A mimic value must agree with its master (here at its default, 0).
   expectError("  joint_values: {panda_finger_joint2: 0.01}\n", "",
               "6: robot.joint_values.panda_finger_joint2: ",
-              "joint 'panda_finger_joint2' mimics 'panda_finger_joint1'");
+              "joint 'panda_finger_joint2' value 0.01 disagrees with 'panda_finger_joint1' = 0: "
+              "'panda_finger_joint2' mimics it as 1 * 'panda_finger_joint1' + 0 = 0");
   expectError("  joint_values:\n    panda_finger_joint1: 0.05\n", "",
               "7: robot.joint_values.panda_finger_joint1: ",
               "joint 'panda_finger_joint1' value 0.05 is outside its limits [0, 0.04]");
@@ -562,6 +564,22 @@ TEST_F(PandaScene, JointValuesErrors) {
               "expected a map of joint name: value, got a sequence");
   expectError("  joint_values: {panda_finger_joint1: 0.01, panda_finger_joint1: 0.02}\n", "",
               "6: robot.joint_values.panda_finger_joint1: ", "duplicate key");
+}
+
+TEST_F(PandaScene, ConsistentMimicValuesAreAcceptedAsRosListsThem) {
+  // A joint_states message lists the mimic joint too, with its master's value.
+  const Scene both = load("  joint_values: {panda_finger_joint1: 0.04, panda_finger_joint2: 0.04}\n");
+  const Scene master = load("  joint_values: {panda_finger_joint1: 0.04}\n");
+  const RobotModel& m = both.robot_model;
+  EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.04);
+  EXPECT_EQ(both.robot.joint_values, master.robot.joint_values);
+  // The mimic may come first in the map.
+  EXPECT_NO_THROW(load("  joint_values: {panda_finger_joint2: 0.02, panda_finger_joint1: 0.02}\n"));
+  // Inconsistent: both joints, both values and the mimic rule are named.
+  expectError("  joint_values: {panda_finger_joint1: 0.04, panda_finger_joint2: 0.03}\n", "",
+              "6: robot.joint_values.panda_finger_joint2: ",
+              "joint 'panda_finger_joint2' value 0.03 disagrees with 'panda_finger_joint1' = 0.04: "
+              "'panda_finger_joint2' mimics it as 1 * 'panda_finger_joint1' + 0 = 0.04");
 }
 
 TEST_F(PandaScene, SrdfPairsMergedAndFileTracked) {

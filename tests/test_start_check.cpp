@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -250,6 +251,36 @@ TEST(ApproachWarnings, AllPairsBlocked) {
       << warnings[2];
 }
 
+// --- settle hints -------------------------------------------------------------
+
+TEST(StartCheck, ObjectSunkIntoItsSupportGetsTheLiftThatMakesItRest) {
+  const Scene scene = loadScene(fixture("sunk"));
+  const auto contacts = checkStartState(scene);
+  ASSERT_EQ(contacts.size(), 1u) << describeStartContacts(scene, contacts);
+  EXPECT_NEAR(contacts[0].lift, 0.010, 1e-4);
+  EXPECT_NE(describeStartContacts(scene, contacts)
+                .find("movable 'front' vs static 'table' (overlap 10.0 mm); lift 'front' by 10.0 mm to rest "
+                      "on 'table'"),
+            std::string::npos)
+      << describeStartContacts(scene, contacts);
+  EXPECT_THROW_MSG(requireCollisionFreeStart(scene), InputError, "rsc-preprocess --settle");
+  // Deeper than 2 cm: no hint (that is not mesh noise or a rounded export).
+  const fs::path dir = test::tempDir("sunk_deep");
+  std::string text = test::readFile(fixture("sunk") / "scene.yaml");
+  const std::string scenes = "../../../../scenes";
+  for (std::size_t at; (at = text.find(scenes)) != std::string::npos;)
+    text.replace(at, scenes.size(), test::scenesDir().string());
+  const std::string z = "0.640, 0.000, 0.040";
+  text.replace(text.find(z), z.size(), "0.640, 0.000, 0.025");
+  std::ofstream(dir / "scene.yaml") << text;
+  const Scene deep = loadScene(dir);
+  const auto deep_contacts = checkStartState(deep);
+  ASSERT_EQ(deep_contacts.size(), 1u);
+  EXPECT_TRUE(std::isnan(deep_contacts[0].lift));
+  EXPECT_EQ(describeStartContacts(deep, deep_contacts).find("lift"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 // --- the programs ----------------------------------------------------------
 
 class StartCli : public ::testing::Test {
@@ -291,6 +322,41 @@ TEST_F(StartCli, ObjectsOverlappingExitTwoNamingBoth) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "start state in collision: movable 'front' vs movable 'beside' (overlap 10.0 mm)"))
       << r.output;
+}
+
+TEST_F(StartCli, SettleWritesALiftedCopyThatPassesAndLeavesTheOriginal) {
+  // The sunk scene with absolute mesh paths, in a folder of its own.
+  const fs::path dir = scratch() / "settle";
+  fs::create_directories(dir);
+  std::string text = test::readFile(fixture("sunk") / "scene.yaml");
+  const std::string scenes = "../../../../scenes";
+  for (std::size_t at; (at = text.find(scenes)) != std::string::npos;)
+    text.replace(at, scenes.size(), test::scenesDir().string());
+  std::ofstream(dir / "scene.yaml") << text;
+  RunResult r = run(kPreprocess + " " + shellQuote(dir) + " --out " + shellQuote(dir / "c.rsccache"), scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "lift 'front' by 10.0 mm to rest on 'table'")) << r.output;
+
+  r = run(kPreprocess + " " + shellQuote(dir) + " --settle", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "movable 'front': z 0.04 -> 0.05 (lifted 10.0 mm to rest on 'table')")) << r.output;
+  EXPECT_EQ(test::readFile(dir / "scene.yaml"), text) << "the original is never changed";
+  const fs::path settled = dir / "scene.settled.yaml";
+  ASSERT_TRUE(fs::exists(settled));
+  // Only the height changed: comments and layout stay.
+  std::string expected = text;
+  const std::string z = "[0.640, 0.000, 0.040]";
+  expected.replace(expected.find(z), z.size(), "[0.640, 0.000, 0.05]");
+  EXPECT_EQ(test::readFile(settled), expected);
+  const Scene fixed = loadScene(settled);
+  EXPECT_TRUE(checkStartState(fixed).empty()) << describeStartContacts(fixed, checkStartState(fixed));
+  r = run(kPreprocess + " -q " + shellQuote(settled) + " --out " + shellQuote(dir / "c.rsccache"), scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  // Nothing to settle in a scene that rests.
+  r = run(kPreprocess + " " + shellQuote(settled) + " --settle", scratch());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "nothing to settle")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "scene.settled.settled.yaml"));
 }
 
 TEST_F(StartCli, RestingAtZeroGapOrOneMillimetreInIsAccepted) {

@@ -33,6 +33,8 @@ void forEachParam(PreprocessParams& p, F&& f) {
   f("constrained_samples", p.constrained_samples);
   f("placement_gap", p.placement_gap);
   f("resting_tolerance", p.resting_tolerance);
+  f("self_collision.samples", p.self_collision_samples);
+  f("self_collision.always_fraction", p.self_collision_always);
 }
 
 void putRegion(CacheWriter& w, const SupportRegion& r) {
@@ -188,6 +190,20 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   }
   w.endSection();
 
+  // By link name, so that a reader can check them against its robot.
+  w.beginSection("self_collision");
+  w.putI64(a.self_collision.samples);
+  w.putU64(a.self_collision.pairs.size());
+  for (const SelfCollisionPair& p : a.self_collision.pairs) {
+    w.putString(p.link_a >= 0 && p.link_a < static_cast<int>(a.links.size()) ? a.links[p.link_a].name
+                                                                              : std::string());
+    w.putString(p.link_b >= 0 && p.link_b < static_cast<int>(a.links.size()) ? a.links[p.link_b].name
+                                                                              : std::string());
+    w.putU8(static_cast<std::uint8_t>(p.reason));
+    w.putF64(p.fraction);
+  }
+  w.endSection();
+
   w.beginSection("timings");
   w.putU64(a.timings.size());
   for (const auto& [k, v] : a.timings) {
@@ -273,6 +289,34 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
     s.expectEnd();
   }
   {
+    SectionReader s = reader.section("self_collision");
+    a.self_collision.samples = static_cast<int>(s.getI64());
+    const std::uint64_t n = s.getU64();
+    if (n > s.remaining()) s.fail("pair count larger than the section");
+    const auto index = [&](const std::string& name) {
+      for (std::size_t i = 0; i < a.links.size(); ++i)
+        if (a.links[i].name == name) return static_cast<int>(i);
+      s.fail("link '" + name + "' is not one of the cache's links");
+    };
+    for (std::uint64_t i = 0; i < n; ++i) {
+      SelfCollisionPair p;
+      p.link_a = index(s.getString());
+      p.link_b = index(s.getString());
+      const std::uint8_t r = s.getU8();
+      if (r >= kNumSelfCollisionReasons) s.fail("unknown reason " + std::to_string(r));
+      p.reason = static_cast<SelfCollisionReason>(r);
+      p.fraction = s.getF64();
+      if (p.link_a >= p.link_b) s.fail("pair not in (lower, higher) link order");
+      if (!a.self_collision.pairs.empty()) {
+        const SelfCollisionPair& q = a.self_collision.pairs.back();
+        if (std::make_pair(q.link_a, q.link_b) >= std::make_pair(p.link_a, p.link_b))
+          s.fail("pairs not sorted");
+      }
+      a.self_collision.pairs.push_back(p);
+    }
+    s.expectEnd();
+  }
+  {
     SectionReader s = reader.section("timings");
     const std::uint64_t n = s.getU64();
     if (n > s.remaining()) s.fail("timing count larger than the section");
@@ -283,6 +327,26 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
     s.expectEnd();
   }
   return a;
+}
+
+SelfCollisionParams selfCollisionParams(const PreprocessParams& params) {
+  SelfCollisionParams p;
+  p.samples = params.self_collision_samples;
+  p.always_fraction = params.self_collision_always;
+  p.seed = params.seed;
+  return p;
+}
+
+void useCachedSelfCollision(Scene& scene, const SceneArtifacts& artifacts) {
+  // The cache's links are the model's, in order (the fingerprint covers the
+  // URDF; loadArtifacts checked the names against the cache's own list).
+  const RobotModel& robot = scene.robot_model;
+  for (const SelfCollisionPair& p : artifacts.self_collision.pairs)
+    if (p.link_b >= robot.numLinks() || robot.link(p.link_a).name != artifacts.links[p.link_a].name ||
+        robot.link(p.link_b).name != artifacts.links[p.link_b].name)
+      throw CacheError(CacheErrorKind::kMalformed, defaultCachePath(scene).string(),
+                       "malformed cache: section 'self_collision': its links are not the robot's");
+  scene.self_collision = artifacts.self_collision;
 }
 
 }  // namespace rsc

@@ -63,17 +63,24 @@ std::vector<int> linksFixedToWorld(const Scene& scene) {
   return fixed;
 }
 
-AllowedCollisions AllowedCollisions::fromScene(const Scene& scene) {
+AllowedCollisions AllowedCollisions::fromScene(const Scene& scene, SelfCollisionUse use) {
   const RobotModel& robot = scene.robot_model;
   AllowedCollisions acm(robot.numLinks(), static_cast<int>(scene.statics.size()),
                         static_cast<int>(scene.movables.size()));
   const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
   for (int a = 0; a < robot.numLinks(); ++a)
     for (int b = a + 1; b < robot.numLinks(); ++b)
-      if (robot.adjacent(a, b)) acm.set(link(a), link(b), kIgnored);
+      if (robot.adjacent(a, b) || robot.relativelyFixed(a, b)) acm.set(link(a), link(b), kIgnored);
   for (const auto& [a, b] : scene.robot.disable_collisions) {
     const int ia = robot.linkIndex(a), ib = robot.linkIndex(b);
     if (ia >= 0 && ib >= 0) acm.set(link(ia), link(ib), kIgnored);  // the loader names unknown ones
+  }
+  if (use != SelfCollisionUse::kNone) {
+    for (const SelfCollisionPair& p : scene.self_collision.pairs) {
+      if (use == SelfCollisionUse::kCheckNever && p.reason == SelfCollisionReason::kNever) continue;
+      if (p.link_a < 0 || p.link_b >= robot.numLinks() || p.link_a >= p.link_b) continue;
+      acm.set(link(p.link_a), link(p.link_b), kIgnored);
+    }
   }
   for (int l : linksFixedToWorld(scene))
     for (int s = 0; s < acm.numStatics(); ++s) acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);

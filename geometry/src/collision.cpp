@@ -891,7 +891,8 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_primitives)
+CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_primitives,
+                               SelfCollisionUse use)
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
   w.inflate_primitives = inflate_primitives;
@@ -933,7 +934,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
 
   // The scene's standing entries; self-collision pairs it ignores are never
   // checked (a query's matrix cannot bring them back).
-  w.acm = AllowedCollisions::fromScene(scene);
+  w.acm = AllowedCollisions::fromScene(scene, use);
   for (std::size_t x = 0; x < w.link_bodies.size(); ++x) {
     for (std::size_t y = x + 1; y < w.link_bodies.size(); ++y) {
       const int a = w.link_bodies[x], b = w.link_bodies[y];

@@ -155,6 +155,16 @@ void RobotModel::updateJointSources() {
     moved_by_planning_[joints_[j].child_link] =
         moved_by_planning_[joints_[j].parent_link] || moves ? 1 : 0;
   }
+  // Links joined through joints whose value never changes share a group
+  // (joint order is topological, so the parent's group is known first).
+  motion_group_.assign(links_.size(), -1);
+  motion_group_[root_] = 0;
+  int groups = 1;
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    const JointSource& src = joint_source_[j];
+    const bool varies = src.q >= 0 && src.multiplier != 0.0;
+    motion_group_[joints_[j].child_link] = varies ? groups++ : motion_group_[joints_[j].parent_link];
+  }
 }
 
 void RobotModel::setJointValue(int j, double value) {
@@ -373,6 +383,13 @@ bool RobotModel::adjacent(int link_a, int link_b) const {
   const int a = rigid_group_[link_a];
   const int b = rigid_group_[link_b];
   return group_adjacent_[static_cast<size_t>(a) * num_groups_ + b] != 0;
+}
+
+bool RobotModel::relativelyFixed(int link_a, int link_b) const {
+  if (link_a < 0 || link_a >= numLinks() || link_b < 0 || link_b >= numLinks()) {
+    throw std::out_of_range("RobotModel::relativelyFixed: link index out of range");
+  }
+  return motion_group_[link_a] == motion_group_[link_b];
 }
 
 }  // namespace rsc

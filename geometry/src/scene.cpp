@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <initializer_list>
 #include <map>
@@ -413,13 +414,34 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
     }
   }
 
+  // A mimic joint's value is its master's mapped (ROS lists both in a
+  // joint_states message): accepted when it agrees, once the masters are set.
   for (const Entry& e : explicit_values) {
+    if (model.joint(model.jointIndex(e.joint)).mimic_joint >= 0) continue;
     try {
       model.setJointValue(model.jointIndex(e.joint), e.value);
     } catch (const InputError& err) {
       r.fail(e.node, e.path, err.reason());
     }
     spec.joint_values[e.joint] = e.value;
+  }
+  constexpr double kMimicTolerance = 1e-6;  // radians or metres
+  for (const Entry& e : explicit_values) {
+    const int j = model.jointIndex(e.joint);
+    const Joint& joint = model.joint(j);
+    if (joint.mimic_joint < 0) continue;
+    const Joint& master = model.joint(joint.mimic_joint);
+    const double master_value = model.jointValueAt(joint.mimic_joint, spec.start);
+    const double expected = model.jointValueAt(j, spec.start);
+    if (std::abs(e.value - expected) <= kMimicTolerance) continue;
+    const bool planned = std::find(model.planningJoints().begin(), model.planningJoints().end(),
+                                   joint.mimic_joint) != model.planningJoints().end();
+    r.fail(e.node, e.path,
+           "joint '" + e.joint + "' value " + formatNumber(e.value) + " disagrees with '" + master.name +
+               "' = " + formatNumber(master_value) + (planned ? " (robot.start)" : "") + ": '" + e.joint +
+               "' mimics it as " + formatNumber(joint.mimic_multiplier) + " * '" + master.name + "' + " +
+               formatNumber(joint.mimic_offset) + " = " + formatNumber(expected) +
+               " (give a consistent value, or only '" + master.name + "')");
   }
 }
 
@@ -564,6 +586,7 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
     }
   }
 
+  spec.scene_disable_collisions = static_cast<int>(spec.disable_collisions.size());
   std::optional<SrdfModel> srdf;
   if (auto n = map.find("srdf")) srdf = parseSrdf(r, dir, *n, map.child("srdf"), options, scene);
   parseJointValues(r, map, srdf ? &*srdf : nullptr, scene);
@@ -910,6 +933,47 @@ std::string sceneTextWithout(const fs::path& file, const std::vector<std::string
     throw InputError(file.string(), "malformed YAML: " + e.msg,
                      e.mark.is_null() ? -1 : e.mark.line + 1);
   }
+}
+
+std::string sceneTextWithHeights(const fs::path& file,
+                                 const std::vector<std::pair<int, double>>& heights) {
+  std::string text = readInputFile(file, "scene file");
+  const Reader r(file.string());
+  struct Edit {
+    std::size_t pos, size;
+    std::string value;
+  };
+  std::vector<Edit> edits;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    const YAML::Node movable = root.IsMap() ? root["movable"] : YAML::Node();
+    for (const auto& [index, z] : heights) {
+      const std::string path = indexPath("movable", static_cast<std::size_t>(index)) + ".pose.xyz[2]";
+      if (!movable.IsSequence() || index < 0 || static_cast<std::size_t>(index) >= movable.size())
+        r.fail(movable, path, "no such movable object");
+      const YAML::Node obj = movable[static_cast<std::size_t>(index)];
+      const YAML::Node xyz = obj.IsMap() && obj["pose"].IsMap() ? obj["pose"]["xyz"] : YAML::Node();
+      if (!xyz.IsSequence() || xyz.size() != 3 || !xyz[2].IsScalar())
+        r.fail(obj, path, "expected a pose with xyz: [x, y, z]");
+      const YAML::Node node = xyz[2];
+      const YAML::Mark mark = node.Mark();
+      const std::string& scalar = node.Scalar();
+      if (mark.is_null() || mark.pos < 0 ||
+          text.compare(static_cast<std::size_t>(mark.pos), scalar.size(), scalar) != 0)
+        r.fail(node, path, "the height is not written as a plain number here; edit it by hand");
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6f", z);
+      std::string value = buf;
+      while (value.size() > 1 && value.back() == '0' && value[value.size() - 2] != '.') value.pop_back();
+      edits.push_back({static_cast<std::size_t>(mark.pos), scalar.size(), value});
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string(), "malformed YAML: " + e.msg, e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+  // From the end, so that earlier offsets stay valid.
+  std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.pos > b.pos; });
+  for (const Edit& e : edits) text.replace(e.pos, e.size, e.value);
+  return text;
 }
 
 Eigen::Matrix<double, 6, 1> constraintCoordinates(const MovableObject& obj, const Pose& X_WO) {

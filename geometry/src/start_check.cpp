@@ -1,5 +1,6 @@
 #include "rsc/geometry/start_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,9 +15,16 @@ namespace {
 // The scene's standing entries with every pair that is tested at all set to
 // `tolerance`: exact geometry, overlap measured (a forbidden entry would be a
 // boolean test that counts touching as a collision).
-AllowedCollisions startMatrix(const CollisionWorld& world, double tolerance) {
+AllowedCollisions startMatrix(const CollisionWorld& world, double tolerance,
+                              const SelfCollisionMatrix* matrix) {
   const Scene& scene = world.scene();
   AllowedCollisions acm = world.allowed();
+  if (matrix) {
+    for (const SelfCollisionPair& p : matrix->pairs)
+      if (p.reason != SelfCollisionReason::kNever && p.link_a >= 0 && p.link_b < acm.numLinks())
+        acm.set({BodyRef::Kind::RobotLink, p.link_a}, {BodyRef::Kind::RobotLink, p.link_b},
+                AllowedCollisions::kIgnored);
+  }
   const auto tol = static_cast<float>(tolerance);
   const int nl = acm.numLinks(), ns = acm.numStatics(), nm = acm.numMovables();
   std::vector<BodyRef> bodies;
@@ -46,6 +54,35 @@ void collect(const CollisionWorld& world, const CollisionReport& report,
   }
 }
 
+// How far movable m must rise from its start pose to rest on static s
+// (their overlap at most 0.01 mm), by bisection over [0, kSettleLimit]; NaN
+// when even kSettleLimit leaves them overlapping.
+double settleLift(const CollisionWorld& world, int m, int s) {
+  const Scene& scene = world.scene();
+  AllowedCollisions acm(scene.robot_model.numLinks(), static_cast<int>(scene.statics.size()),
+                        static_cast<int>(scene.movables.size()));
+  for (int k = 0; k < acm.numStatics(); ++k)
+    acm.set({BodyRef::Kind::Movable, m}, {BodyRef::Kind::Static, k}, AllowedCollisions::kIgnored);
+  constexpr float kTouch = 1e-5f;
+  acm.set({BodyRef::Kind::Movable, m}, {BodyRef::Kind::Static, s}, kTouch);
+  ObjectQuery q;
+  q.statics = true;
+  q.allowed = &acm;
+  const Pose& X0 = scene.movables[m].X_WO;
+  const auto overlaps = [&](double lift) {
+    Pose X = X0;
+    X.translation().z() += lift;
+    return world.objectInCollision(m, X, q);
+  };
+  if (overlaps(kSettleLimit)) return std::numeric_limits<double>::quiet_NaN();
+  double lo = 0.0, hi = kSettleLimit;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (overlaps(mid) ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 std::string describeBody(const Scene& s, const BodyRef& body) {
   const int i = body.index;
   switch (body.kind) {
@@ -65,8 +102,16 @@ std::string describeBody(const Scene& s, const BodyRef& body) {
 }  // namespace
 
 std::vector<StartContact> checkStartState(const CollisionWorld& world, double tolerance) {
+  StartCheckOptions options;
+  options.tolerance = tolerance;
+  return checkStartState(world, options);
+}
+
+std::vector<StartContact> checkStartState(const CollisionWorld& world,
+                                          const StartCheckOptions& options) {
   const Scene& scene = world.scene();
-  const AllowedCollisions acm = startMatrix(world, tolerance);
+  const double tolerance = options.tolerance;
+  const AllowedCollisions acm = startMatrix(world, tolerance, options.self_collision);
   std::vector<StartContact> out;
   CollisionReport report;
 
@@ -74,7 +119,7 @@ std::vector<StartContact> checkStartState(const CollisionWorld& world, double to
   scene.robot_model.forwardKinematics(scene.robot.start, X_WL);
   RobotQuery rq;
   rq.statics = true;
-  rq.self = true;
+  rq.self = options.self;
   for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) rq.movables.push_back(m);
   rq.allowed = &acm;
   rq.all_contacts = true;
@@ -87,8 +132,37 @@ std::vector<StartContact> checkStartState(const CollisionWorld& world, double to
     for (int k = m + 1; k < static_cast<int>(scene.movables.size()); ++k) oq.movables.push_back(k);
     oq.allowed = &acm;
     oq.all_contacts = true;
+    const std::size_t first = out.size();
     if (world.objectInCollision(m, world.objectPose(m), oq, &report))
       collect(world, report, X_WL, tolerance, out);
+    // A movable sunk into the static under it: the lift that makes it rest.
+    for (std::size_t i = first; i < out.size(); ++i) {
+      StartContact& c = out[i];
+      if (c.a.kind == BodyRef::Kind::Movable && c.b.kind == BodyRef::Kind::Static)
+        c.lift = settleLift(world, c.a.index, c.b.index);
+    }
+  }
+  return out;
+}
+
+std::vector<SettleChange> settleChanges(const std::vector<StartContact>& contacts,
+                                        const CollisionWorld& world) {
+  const Scene& scene = world.scene();
+  std::vector<SettleChange> out;
+  for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) {
+    SettleChange change;
+    for (const StartContact& c : contacts) {
+      if (c.a.kind != BodyRef::Kind::Movable || c.a.index != m || !std::isfinite(c.lift)) continue;
+      if (change.movable < 0 || c.lift > change.lift) {
+        change.movable = m;
+        change.lift = c.lift;
+        change.support = c.b.index;
+      }
+    }
+    if (change.movable < 0) continue;
+    change.X_WO = scene.movables[m].X_WO;
+    change.X_WO.translation().z() += change.lift;
+    out.push_back(change);
   }
   return out;
 }
@@ -137,6 +211,13 @@ std::string describeStartContacts(const Scene& scene, const std::vector<StartCon
       std::snprintf(buf, sizeof buf, " (overlap %.1f mm)", c.depth * 1000.0);
       out += buf;
     }
+    if (std::isfinite(c.lift)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.1f", c.lift * 1000.0);
+      const int m = c.a.index, st = c.b.index;
+      out += "; lift '" + scene.movables[m].name + "' by " + buf + " mm to rest on '" +
+             scene.statics[st].name + "'";
+    }
   }
   return out;
 }
@@ -147,13 +228,25 @@ std::string describeStartContacts(const CollisionWorld& world,
 }
 
 void requireCollisionFreeStart(const CollisionWorld& world, double tolerance) {
-  const std::vector<StartContact> contacts = checkStartState(world, tolerance);
+  StartCheckOptions options;
+  options.tolerance = tolerance;
+  requireCollisionFreeStart(world, options);
+}
+
+void requireCollisionFreeStart(const CollisionWorld& world, const StartCheckOptions& options) {
+  const std::vector<StartContact> contacts = checkStartState(world, options);
   if (contacts.empty()) return;
   char tol[32];
-  std::snprintf(tol, sizeof tol, "%.1f", tolerance * 1000.0);
+  std::snprintf(tol, sizeof tol, "%.1f", options.tolerance * 1000.0);
+  const bool settle = std::any_of(contacts.begin(), contacts.end(),
+                                  [](const StartContact& c) { return std::isfinite(c.lift); });
   throw InputError(world.scene().file.string(),
                    "start state in collision: " + describeStartContacts(world, contacts) +
-                       " (resting contact up to " + tol + " mm is allowed)");
+                       " (resting contact up to " + tol + " mm is allowed" +
+                       (settle ? "; rsc-preprocess --settle writes the lifted poses to a copy of the "
+                                 "scene file"
+                               : "") +
+                       ")");
 }
 
 void requireCollisionFreeStart(const Scene& scene, double tolerance) {

@@ -133,18 +133,15 @@ int main(int argc, char** argv) {
 
   return rsc::cli::run("rsc-plan", [&]() -> int {
     const auto t_load0 = std::chrono::steady_clock::now();
-    const rsc::Scene scene = rsc::loadScene(scene_dir);
-    // One exact world for the checks before the search (the search builds
-    // its own, padded).
-    rsc::CollisionWorld exact(scene, 0.0);
-    rsc::requireCollisionFreeStart(exact);  // InputError: exit 2 below
-    if (!quiet) {
-      const auto fixed = rsc::fixedLinkContacts(exact);
-      if (!fixed.empty())
-        std::fprintf(stderr,
-                     "rsc-plan: note: links fixed to the world are not tested against statics: %s\n",
-                     rsc::describeStartContacts(exact, fixed).c_str());
-    }
+    rsc::Scene scene = rsc::loadScene(scene_dir);
+    // Without a usable cache the start state is checked at once, but for the
+    // robot's own link pairs, which the cache's self-collision matrix decides.
+    const auto earlyStartCheck = [&] {
+      const rsc::CollisionWorld world(scene, 0.0);
+      rsc::StartCheckOptions start;
+      start.self = false;
+      rsc::requireCollisionFreeStart(world, start);  // InputError: exit 2 below
+    };
     const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
     rsc::SceneArtifacts artifacts;
     try {
@@ -158,6 +155,7 @@ int main(int argc, char** argv) {
                               "no cache: run rsc-preprocess " + scene_dir + " first (or pass --rebuild-cache)");
       }
     } catch (const rsc::CacheError& e) {
+      earlyStartCheck();
       if (!rebuild) {
         std::fprintf(stderr, "rsc-plan: %s\n", e.what());
         return rsc::kExitBadInput;
@@ -169,6 +167,19 @@ int main(int argc, char** argv) {
         return rc == rsc::kExitBadInput ? rsc::kExitBadInput : rsc::kExitInternal;
       }
       artifacts = rsc::loadArtifacts(cache, scene);
+    }
+    // The planner's worlds skip the matrix's pairs from now on.
+    rsc::useCachedSelfCollision(scene, artifacts);
+    // One exact world for the checks before the search (the search builds
+    // its own, padded); it tests the matrix's "never" pairs.
+    rsc::CollisionWorld exact(scene, 0.0, false, rsc::SelfCollisionUse::kCheckNever);
+    rsc::requireCollisionFreeStart(exact);  // InputError: exit 2 below
+    if (!quiet) {
+      const auto fixed = rsc::fixedLinkContacts(exact);
+      if (!fixed.empty())
+        std::fprintf(stderr,
+                     "rsc-plan: note: links fixed to the world are not tested against statics: %s\n",
+                     rsc::describeStartContacts(exact, fixed).c_str());
     }
     {
       // The sanity report with the cache's hulls (no CGAL here); the start

@@ -236,7 +236,8 @@ FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goa
 
 RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
                          bool check_feasibility) {
-  CollisionWorld exact(scene, 0.0);
+  // The matrix's "never" pairs are tested at the start (DESIGN.md "Validity").
+  CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever);
   requireCollisionFreeStart(exact);
   return planWithChecks(exact, artifacts, options, check_feasibility);
 }

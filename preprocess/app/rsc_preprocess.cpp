@@ -3,11 +3,13 @@
 // Exit codes: 0 success, 2 bad input or usage, 1 internal error.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +24,7 @@
 #include "rsc/geometry/hull.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/geometry/scene_sanity.h"
+#include "rsc/geometry/self_collision.h"
 #include "rsc/geometry/start_check.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/preprocess/preview_frames.h"
@@ -29,6 +32,25 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+// The matrix: counts per reason, then every pair with its reason.
+nlohmann::ordered_json selfCollisionReport(const rsc::Scene& scene, const rsc::SelfCollisionMatrix& m) {
+  nlohmann::ordered_json j;
+  j["samples"] = m.samples;
+  const auto counts = m.counts();
+  nlohmann::ordered_json c = nlohmann::ordered_json::object();
+  for (int r = 0; r < rsc::kNumSelfCollisionReasons; ++r)
+    c[rsc::selfCollisionReasonName(static_cast<rsc::SelfCollisionReason>(r))] = counts[r];
+  j["counts"] = c;
+  j["pairs"] = nlohmann::ordered_json::array();
+  const rsc::RobotModel& robot = scene.robot_model;
+  for (const auto& p : m.pairs)
+    j["pairs"].push_back({{"link1", robot.link(p.link_a).name},
+                          {"link2", robot.link(p.link_b).name},
+                          {"reason", rsc::selfCollisionReasonName(p.reason)},
+                          {"fraction", p.fraction}});
+  return j;
+}
 
 nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts& a,
                               const std::vector<std::string>& warnings) {
@@ -55,9 +77,50 @@ nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts
                             {"grasp_pairs_kept", kept},
                             {"grasp_pairs_blocked", blocked}});
   }
+  j["self_collision"] = selfCollisionReport(scene, a.self_collision);
   j["warnings"] = warnings;
   j["timings"] = a.timings;
   return j;
+}
+
+// --settle: the scene file with every sunk movable lifted to rest on its
+// support, beside the original (SCENE.settled.yaml), by a textual edit of
+// the heights. Refuses (exit 2, nothing written) a start state that a lift
+// does not make collision-free.
+int settleScene(const rsc::CollisionWorld& world, const rsc::StartCheckOptions& options, bool quiet) {
+  const rsc::Scene& scene = world.scene();
+  const std::vector<rsc::StartContact> contacts = rsc::checkStartState(world, options);
+  const std::vector<rsc::SettleChange> changes = rsc::settleChanges(contacts, world);
+  for (const rsc::StartContact& c : contacts) {
+    const bool lifted = c.a.kind == rsc::BodyRef::Kind::Movable &&
+                        std::any_of(changes.begin(), changes.end(),
+                                    [&](const rsc::SettleChange& ch) { return ch.movable == c.a.index; });
+    if (!std::isfinite(c.lift) && !lifted) rsc::requireCollisionFreeStart(world, options);
+  }
+  if (changes.empty()) {
+    if (!quiet) std::printf("%s: nothing to settle: no object sinks into its support\n", scene.name.c_str());
+    return rsc::kExitOk;
+  }
+  std::vector<std::pair<int, double>> heights;
+  for (const rsc::SettleChange& ch : changes) {
+    // Up to the next 0.1 mm, so that the written value rests (never sinks).
+    const double lift = std::ceil(ch.lift * 1e4 - 1e-3) / 1e4;
+    heights.emplace_back(ch.movable, scene.movables[ch.movable].X_WO.translation().z() + lift);
+  }
+  const fs::path target = scene.file.parent_path() / (scene.file.stem().string() + ".settled.yaml");
+  rsc::OutputFiles outputs;
+  outputs.write(target, rsc::sceneTextWithHeights(scene.file, heights));
+  outputs.commit();
+  for (std::size_t i = 0; i < changes.size() && !quiet; ++i) {
+    const rsc::SettleChange& ch = changes[i];
+    std::printf("  movable '%s': z %g -> %g (lifted %.1f mm to rest on '%s')\n",
+                scene.movables[ch.movable].name.c_str(), scene.movables[ch.movable].X_WO.translation().z(),
+                heights[i].second, ch.lift * 1000.0, scene.statics[ch.support].name.c_str());
+  }
+  if (!quiet)
+    std::printf("%s: settled scene written to %s (the original is unchanged; run rsc-preprocess on it)\n",
+                scene.name.c_str(), target.c_str());
+  return rsc::kExitOk;
 }
 
 }  // namespace
@@ -69,7 +132,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 2 bad input or usage, 1 internal error."};
   std::string scene_dir, out_path, report_path, frames_dir;
   rsc::PreprocessParams params;
-  bool force = false, quiet = false, strict = false;
+  std::string srdf_pairs_path;
+  bool force = false, quiet = false, strict = false, settle = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--out", out_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
       ->check(rsc::cli::nonEmptyPath());
@@ -90,6 +154,17 @@ int main(int argc, char** argv) {
                  "(0: no limit; time and memory grow with it)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--self-collision-samples", params.self_collision_samples,
+                 "random configurations for the self-collision matrix (link pairs never or always in "
+                 "contact are not tested by the planner; seeded by --seed)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--write-srdf-pairs", srdf_pairs_path,
+                 "write the self-collision matrix as SRDF <disable_collisions> lines to this file")
+      ->check(rsc::cli::nonEmptyPath());
+  app.add_flag("--settle", settle,
+               "write the scene with every movable that sinks up to 2 cm into its support lifted to "
+               "rest on it, to SCENE.settled.yaml beside the scene file (never over it), and stop");
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
   app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)")
       ->check(rsc::cli::nonEmptyPath());
@@ -112,7 +187,34 @@ int main(int argc, char** argv) {
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     // One exact world for the checks and the offline stage.
     const rsc::CollisionWorld world(scene, 0.0);
-    rsc::requireCollisionFreeStart(world);  // InputError: exit 2 below
+    const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
+    // A current cache keeps its matrix; otherwise it is computed first: the
+    // start check skips the pairs it disables (but tests its "never" pairs).
+    std::optional<rsc::SceneArtifacts> existing;
+    if (!force && fs::exists(out)) {
+      try {
+        rsc::SceneArtifacts a = rsc::loadArtifacts(out, scene);
+        if (rsc::computeFingerprint(scene, params) == a.fingerprint) existing = std::move(a);
+      } catch (const rsc::CacheError&) {
+        // Stale or broken: rebuild below.
+      }
+    }
+    rsc::SelfCollisionMatrix matrix;
+    double t_matrix = 0.0;
+    if (existing) {
+      matrix = existing->self_collision;
+    } else {
+      const double t = elapsed();
+      if (!quiet)
+        std::fprintf(stderr, "[%6.3f s] self-collision: %d configurations, %d links\n", t,
+                     params.self_collision_samples, scene.robot_model.numLinks());
+      matrix = rsc::computeSelfCollision(world, params);
+      t_matrix = elapsed() - t;
+    }
+    rsc::StartCheckOptions start_options;
+    start_options.self_collision = &matrix;
+    if (settle) return settleScene(world, start_options, quiet);
+    rsc::requireCollisionFreeStart(world, start_options);  // InputError: exit 2 below
     std::vector<std::string> sanity;
     {
       std::vector<rsc::TriangleMesh> hulls;
@@ -121,7 +223,6 @@ int main(int argc, char** argv) {
       so.start_state = false;
       sanity = rsc::requireSaneScene(world, hulls, strict, so);
     }
-    const fs::path out = out_path.empty() ? rsc::defaultCachePath(scene) : fs::path(out_path);
     // Warnings go to stderr even with -q: they are not progress.
     auto warn = [&sanity](std::vector<std::string> lines) {
       lines.insert(lines.begin(), sanity.begin(), sanity.end());
@@ -140,27 +241,33 @@ int main(int argc, char** argv) {
       }
     };
 
-    if (!force && fs::exists(out)) {
-      try {
-        const rsc::SceneArtifacts existing = rsc::loadArtifacts(out, scene);
-        if (rsc::computeFingerprint(scene, params) == existing.fingerprint) {
-          if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
-          const auto warnings = warn(rsc::approachWarnings(scene, existing));
-          if (!report_path.empty())
-            outputs.write(report_path, report(scene, existing, warnings).dump(2) + "\n");
-          drawFrames(existing);
-          outputs.commit();
-          return rsc::kExitOk;
-        }
-      } catch (const rsc::CacheError&) {
-        // Stale or broken: rebuild below.
-      }
+    auto writeSrdfPairs = [&] {
+      if (!srdf_pairs_path.empty())
+        outputs.write(srdf_pairs_path,
+                      "<!-- self-collision matrix of '" + scene.robot_model.name() + "' by rsc-preprocess (" +
+                          rsc::describeSelfCollisionCounts(matrix) + ") -->\n" +
+                          rsc::srdfDisableLines(scene.robot_model, matrix));
+    };
+    if (existing) {
+      if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
+      if (!quiet)
+        std::printf("  self-collision matrix: %s\n", rsc::describeSelfCollisionCounts(matrix).c_str());
+      const auto warnings = warn(rsc::approachWarnings(scene, *existing));
+      if (!report_path.empty())
+        outputs.write(report_path, report(scene, *existing, warnings).dump(2) + "\n");
+      writeSrdfPairs();
+      drawFrames(*existing);
+      outputs.commit();
+      return rsc::kExitOk;
     }
 
-    const rsc::SceneArtifacts a = rsc::preprocessScene(
-        world, params, [&](const std::string& stage, const std::string& detail) {
+    rsc::SceneArtifacts a = rsc::preprocessScene(
+        world, params,
+        [&](const std::string& stage, const std::string& detail) {
           if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
-        });
+        },
+        &matrix);
+    a.timings["self_collision"] = t_matrix;
     rsc::saveArtifacts(out, a);
     const auto warnings = warn(rsc::approachWarnings(scene, a));
     if (!quiet) {
@@ -172,6 +279,8 @@ int main(int argc, char** argv) {
         std::printf("    %-16s z=%.4f area=%.4f headroom=%s\n", scene.statics[r.owner].name.c_str(),
                     r.height, r.area,
                     std::isfinite(r.headroom) ? std::to_string(r.headroom).c_str() : "open");
+      std::printf("  self-collision matrix: %s, %.3f s\n", rsc::describeSelfCollisionCounts(matrix).c_str(),
+                  t_matrix);
       for (size_t i = 0; i < a.objects.size(); ++i) {
         int kept = 0, blocked = 0;
         for (const auto& pc : a.objects[i].placements)
@@ -184,6 +293,7 @@ int main(int argc, char** argv) {
       std::printf("  (total %.3f)\n", elapsed());
     }
     if (!report_path.empty()) outputs.write(report_path, report(scene, a, warnings).dump(2) + "\n");
+    writeSrdfPairs();
     drawFrames(a);
     outputs.commit();
     return rsc::kExitOk;

@@ -13,6 +13,7 @@
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/sampler.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/self_collision.h"
 #include "rsc/geometry/support.h"
 
 namespace rsc {
@@ -124,8 +125,26 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
   return preprocessScene(world, params, progress);
 }
 
+SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world, const PreprocessParams& params) {
+  try {
+    return computeSelfCollisionMatrix(world, selfCollisionParams(params));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(world.scene().file.string(), e.what(), -1, "self-collision matrix");
+  }
+}
+
+std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix) {
+  static const char* kNames[kNumSelfCollisionReasons] = {"adjacent", "never moving", "SRDF", "scene",
+                                                         "default",  "always",       "never"};
+  const auto counts = matrix.counts();
+  std::string out;
+  for (int r = 0; r < kNumSelfCollisionReasons; ++r)
+    out += (r ? ", " : "") + std::string(kNames[r]) + " " + std::to_string(counts[r]);
+  return out + " (" + std::to_string(matrix.samples) + " samples)";
+}
+
 SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessParams& params,
-                               const ProgressFn& progress) {
+                               const ProgressFn& progress, const SelfCollisionMatrix* self_collision) {
   const Scene& scene = world.scene();
   auto say = [&](const std::string& stage, const std::string& detail) {
     if (progress) progress(stage, detail);
@@ -153,6 +172,15 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
                          " for support extraction (--support-triangle-budget)");
   a.regions = extractSupportRegions(statics_W, params.support);
   a.timings["support"] = since(t0);
+
+  t0 = Clock::now();
+  if (self_collision) {
+    a.self_collision = *self_collision;
+  } else {
+    say("self-collision", std::to_string(params.self_collision_samples) + " configurations");
+    a.self_collision = computeSelfCollision(world, params);
+  }
+  a.timings["self_collision"] = since(t0);
 
   t0 = Clock::now();
   say("hulls", std::to_string(scene.robot_model.numLinks()) + " links, " +

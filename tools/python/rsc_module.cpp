@@ -218,6 +218,8 @@ PYBIND11_MODULE(_rsc, m) {
             py::gil_scoped_release release;
             load = rsc::loadOrBuildArtifacts(*scene, params, cache.value_or(fs::path()), p);
           }
+          // Plans on this scene skip the cache's self-collision pairs from now on.
+          rsc::useCachedSelfCollision(*scene, load.artifacts);
           auto a = std::make_shared<Artifacts>();
           a->scene = scene;
           a->data = std::make_shared<const rsc::SceneArtifacts>(std::move(load.artifacts));
@@ -358,7 +360,7 @@ PYBIND11_MODULE(_rsc, m) {
           {
             py::gil_scoped_release release;
             if (request) {
-              rsc::CollisionWorld exact(*scene, 0.0);
+              rsc::CollisionWorld exact(*scene, 0.0, false, rsc::SelfCollisionUse::kCheckNever);
               rsc::requireCollisionFreeStart(exact);
               r = rsc::planRequest(*scene, *art->data, opt, *request);
             } else {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/numeric_policy.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/geometry/self_collision.h"
 
 namespace rsc {
 namespace {
@@ -103,7 +105,8 @@ struct Touch {
 class Replay {
  public:
   Replay(const Scene& scene, const Plan& plan, const ValidateOptions& opt)
-      : scene_(scene), plan_(plan), opt_(opt), robot_(scene.robot_model), world_(scene, 0.0),
+      : scene_(scene), plan_(plan), opt_(opt), robot_(scene.robot_model),
+        world_(scene, 0.0, false, SelfCollisionUse::kCheckNever),
         upward_(upwardTriangles(scene, opt.support_normal_tolerance_deg)),
         acm_(world_.allowed()),
         gripper_(gripperLinks(scene)) {
@@ -147,6 +150,10 @@ class Replay {
   // manipulate step (lift-off and set-down).
   Pose lift_from_ = Pose::Identity(), set_down_at_ = Pose::Identity();
   std::vector<int> gripper_;
+  // Link pairs found in contact, decided once: may they touch (the
+  // matrix's default and always pairs)?
+  std::map<std::pair<int, int>, bool> may_touch_;
+  bool mayTouch(int a, int b);
 
   // Is the end effector at q on the straight approach line of X_WG?
   bool onApproachLine(const Pose& X_WE, const Pose& X_WG, double* lateral = nullptr) const;
@@ -162,6 +169,20 @@ bool Replay::onApproachLine(const Pose& X_WE, const Pose& X_WG, double* lateral)
   return off <= tol && along >= -tol && along <= scene_.robot.approach_length + tol &&
          rotationDistance(X_GE.linear(), Eigen::Matrix3d::Identity()) <=
              opt_.approach_rotation_tolerance;
+}
+
+bool Replay::mayTouch(int a, int b) {
+  const auto key = std::minmax(a, b);
+  const auto it = may_touch_.find(key);
+  if (it != may_touch_.end()) return it->second;
+  SelfCollisionParams p;
+  p.samples = opt_.self_collision_samples;
+  p.always_fraction = opt_.self_collision_always;
+  p.seed = opt_.self_collision_seed;
+  const SelfCollisionReason r = classifySampledPair(world_, key.first, key.second, p);
+  const bool touch = r == SelfCollisionReason::kDefault || r == SelfCollisionReason::kAlways;
+  may_touch_.emplace(key, touch);
+  return touch;
 }
 
 bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& q, int held,
@@ -251,8 +272,21 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   sq.statics = false;
   sq.self = true;
   sq.all_contacts = true;
-  if (world_.robotInCollision(q, sq, &report))
-    return violation(step, segment, s, "self-collision", world_.describe(report) + " at q = " + fmtVec(q));
+  if (world_.robotInCollision(q, sq, &report)) {
+    // Pairs in contact in the default state or nearly always may touch.
+    CollisionReport kept;
+    for (std::size_t i = 0; i < report.pairs.size(); ++i) {
+      const auto& [a, b] = report.pairs[i];
+      if (a.kind == BodyRef::Kind::RobotLink && b.kind == BodyRef::Kind::RobotLink &&
+          mayTouch(a.index, b.index))
+        continue;
+      kept.pairs.push_back(report.pairs[i]);
+      kept.depths.push_back(i < report.depths.size() ? report.depths[i]
+                                                     : std::numeric_limits<double>::quiet_NaN());
+    }
+    if (!kept.pairs.empty())
+      return violation(step, segment, s, "self-collision", world_.describe(kept) + " at q = " + fmtVec(q));
+  }
   if (held >= 0 && scene_.movables[held].motion)
     return checkConstraint(step, segment, s, held, robot_.endEffectorPose(q) * X_EO);
   return true;

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "rsc/cache/cache_error.h"
+#include "rsc/geometry/collision.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/geometry/start_check.h"
 
@@ -37,9 +38,14 @@ ArtifactsLoad loadOrBuildArtifacts(const Scene& scene, const PreprocessParams& p
       out.reason = std::string(cacheErrorKindName(e.kind())) + ": " + e.what();
     }
   }
-  requireCollisionFreeStart(scene);
+  // The matrix first: the start check skips the pairs it disables.
+  const CollisionWorld world(scene, 0.0, false, SelfCollisionUse::kNone);
   if (progress) progress("cache", "building " + out.path.string() + " (" + out.reason + ")");
-  out.artifacts = preprocessScene(scene, params, progress);
+  const SelfCollisionMatrix matrix = computeSelfCollision(world, params);
+  StartCheckOptions start;
+  start.self_collision = &matrix;
+  requireCollisionFreeStart(world, start);
+  out.artifacts = preprocessScene(world, params, progress, &matrix);
   saveArtifacts(out.path, out.artifacts);
   out.built = true;
   return finish();

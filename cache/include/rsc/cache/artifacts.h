@@ -14,6 +14,7 @@
 #include "rsc/cache/fingerprint.h"
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
+#include "rsc/geometry/self_collision.h"
 #include "rsc/geometry/support.h"
 
 namespace rsc {
@@ -23,8 +24,9 @@ struct Scene;
 // Bumped whenever the layout of the artefact sections, or what they mean,
 // changes (3: placements keep the object's resting gap at the start, zero
 // included, and may rest up to 2 mm into their support; 4: the params
-// section holds support.max_triangles).
-inline constexpr std::uint32_t kArtifactsFormatVersion = 4;
+// section holds support.max_triangles; 5: the self_collision section, the
+// self-collision matrix, and its two parameters).
+inline constexpr std::uint32_t kArtifactsFormatVersion = 5;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {
@@ -44,6 +46,11 @@ struct PreprocessParams {
   double placement_gap = 0.001;
   // Two objects touch (one rests on the other) when this close vertically.
   double resting_tolerance = 0.005;
+  // The self-collision matrix (SelfCollisionParams; its seed is `seed`):
+  // random configurations sampled, and the share of them a pair must be in
+  // contact in to count as "always".
+  int self_collision_samples = 10000;
+  double self_collision_always = 0.95;
 };
 
 struct PlacementCandidate {
@@ -87,6 +94,9 @@ struct SceneArtifacts {
   std::vector<SupportRegion> regions;
   std::vector<ObjectArtifacts> objects;  // one per Scene::movables entry, same order
   std::vector<LinkArtifacts> links;      // one per robot link, same order
+  // The link pairs never tested by the planner, with their reasons (link
+  // indices of the scene's robot model; stored by name).
+  SelfCollisionMatrix self_collision;
   std::map<std::string, double> timings; // seconds per preprocessing stage
 };
 
@@ -109,5 +119,13 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& arti
 // current inputs and the parameters stored in the cache) each throw CacheError
 // with their own kind and message.
 SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene);
+
+// The SelfCollisionParams of `params`.
+SelfCollisionParams selfCollisionParams(const PreprocessParams& params);
+
+// Puts the cache's self-collision matrix into the scene (Scene::self_collision),
+// so that every collision world built on it from now on skips those pairs
+// (the planner) or all but the "never" ones (SelfCollisionUse::kCheckNever).
+void useCachedSelfCollision(Scene& scene, const SceneArtifacts& artifacts);
 
 }  // namespace rsc

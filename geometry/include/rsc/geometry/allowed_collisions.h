@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "rsc/geometry/collision_types.h"
+#include "rsc/geometry/self_collision.h"
 
 namespace rsc {
 
@@ -36,12 +37,15 @@ class AllowedCollisions {
   AllowedCollisions() = default;
   AllowedCollisions(int num_links, int num_statics, int num_movables);
 
-  // The scene's standing entries: adjacent links (RobotModel::adjacent) and
-  // robot.disable_collisions pairs ignored; links that no planning joint
-  // moves ignored against every static (they never move, so the answer never
-  // changes: a mounted base may rest on its table); the scene's
-  // allowed_contacts (link, static) pairs ignored.
-  static AllowedCollisions fromScene(const Scene& scene);
+  // The scene's standing entries: adjacent links (RobotModel::adjacent),
+  // links whose relative pose never changes (RobotModel::relativelyFixed)
+  // and robot.disable_collisions pairs ignored, and the pairs of the
+  // scene's self-collision matrix as `use` says; links that no planning
+  // joint moves ignored against every static (they never move, so the
+  // answer never changes: a mounted base may rest on its table); the
+  // scene's allowed_contacts (link, static) pairs ignored.
+  static AllowedCollisions fromScene(const Scene& scene,
+                                     SelfCollisionUse use = SelfCollisionUse::kSkipAll);
 
   int numLinks() const { return num_links_; }
   int numStatics() const { return num_statics_; }

@@ -53,8 +53,12 @@ class CollisionWorld {
   // grown by a cube of half-size `padding`: a superset of the padded shape, up
   // to sqrt(3) * padding at corners) so that their checks stay boolean and
   // fast; conservative, for planning.
+  // `use`: which pairs of the scene's self-collision matrix
+  // (Scene::self_collision) are never tested; the planner skips them all, a
+  // checker tests the "never" pairs (DESIGN.md "Validity").
   explicit CollisionWorld(const Scene& scene, double padding = 0.0,
-                          bool inflate_primitives = false);
+                          bool inflate_primitives = false,
+                          SelfCollisionUse use = SelfCollisionUse::kSkipAll);
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;

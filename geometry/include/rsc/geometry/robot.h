@@ -147,6 +147,12 @@ class RobotModel {
   // default; a mimic joint's follows its master's). Meaningless for planning
   // joints and mimics of them, which move with q.
   double fixedJointValue(int j) const { return joint_source_[j].value; }
+  // The value joint j takes at planning-joint values q (any joint: a planning
+  // joint's from q, a mimic's from its master, the others their fixed value).
+  double jointValueAt(int j, const Eigen::VectorXd& q) const {
+    checkConfiguration(q, "jointValueAt");
+    return jointValue(j, q);
+  }
   // Smallest interval holding every value joint j takes over all q within the
   // limits: the limits for a planning joint (continuous: +-inf), the mapped
   // master range for a mimic of one, a single value off the chain (0 for a
@@ -175,6 +181,12 @@ class RobotModel {
   // their collisions are never checked. Precisely: same fixed-joint group, or
   // the two groups are joined directly by one non-fixed joint.
   bool adjacent(int link_a, int link_b) const;
+  // No joint whose value changes with q lies on the tree path between the
+  // two links: they are welded by fixed joints or joined through joints held
+  // at constant values (off the planning chain, or a mimic with multiplier
+  // 0), so their relative pose never changes and their collision answer never
+  // does either (a self-collision matrix's "never moving" pairs).
+  bool relativelyFixed(int link_a, int link_b) const;
 
  private:
   std::string name_;
@@ -197,6 +209,7 @@ class RobotModel {
   std::vector<JointSource> joint_source_;
   std::vector<double> off_chain_value_;  // per joint: setJointValue's value or the default
   std::vector<char> moved_by_planning_;  // per link
+  std::vector<int> motion_group_;  // link -> id of its group over constant-valued joints
   std::vector<int> rigid_group_;  // link -> id of its fixed-joint group
   Pose X_WB_ = Pose::Identity();
   std::vector<int> chain_joints_;       // joints root -> end effector, in order

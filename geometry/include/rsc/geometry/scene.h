@@ -14,6 +14,7 @@
 #include "rsc/geometry/mesh.h"
 #include "rsc/geometry/pose.h"
 #include "rsc/geometry/robot.h"
+#include "rsc/geometry/self_collision.h"
 
 namespace rsc {
 
@@ -77,6 +78,8 @@ struct RobotSpec {
   // The scene's own pairs, then the SRDF's <disable_collisions> (each
   // unordered pair once).
   std::vector<std::pair<std::string, std::string>> disable_collisions;
+  // How many of disable_collisions (the first ones) are the scene's own.
+  int scene_disable_collisions = 0;
   // Optional `srdf`: absolute path of the MoveIt SRDF (empty when none); a
   // relative path is taken from the scene directory, package:// and file://
   // URIs are resolved like the URDF's meshes.
@@ -124,6 +127,11 @@ struct Scene {
   // order; allowed_contact_names holds the same pairs by name.
   std::vector<std::pair<int, int>> allowed_contacts;
   std::vector<std::pair<std::string, std::string>> allowed_contact_names;
+  // The offline self-collision matrix (computeSelfCollisionMatrix), empty
+  // after loadScene: rsc-preprocess computes it, the cache stores it and
+  // useCachedSelfCollision puts it here, where every CollisionWorld built
+  // on the scene afterwards finds it (SelfCollisionUse says which pairs it skips).
+  SelfCollisionMatrix self_collision;
   // Numeric settings from the optional `preprocess:` and `planner:` maps,
   // flattened with dots: {preprocess: {support: {tol: 0.1}}} gives
   // params["preprocess.support.tol"] = 0.1 (booleans are 0/1). The scene
@@ -163,5 +171,14 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
 // not survive the re-emission; keys, values and their order do. Throws
 // InputError naming the file when it cannot be read or is malformed YAML.
 std::string sceneTextWithout(const std::filesystem::path& file, const std::vector<std::string>& drop);
+
+// The scene file `file` with the height (the third `xyz` value of `pose`) of
+// some movables replaced: (index into `movable:`, new z) pairs. A textual
+// edit of those numbers only, so comments, layout and every other byte stay
+// as they were (rsc-preprocess --settle). Throws InputError naming the file
+// and the key when the file cannot be read, is malformed, or a height is not
+// a plain number in the text (an alias, say).
+std::string sceneTextWithHeights(const std::filesystem::path& file,
+                                 const std::vector<std::pair<int, double>>& heights);
 
 }  // namespace rsc

@@ -23,8 +23,22 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
                                const ProgressFn& progress = {});
 // The same with the scene's exact collision world (padding 0, movables at
 // their initial poses) already built: a large static mesh's BVH is built once.
+// `self_collision`: the matrix already computed for these parameters
+// (computeSelfCollision), which is then not computed again.
 SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessParams& params,
-                               const ProgressFn& progress = {});
+                               const ProgressFn& progress = {},
+                               const SelfCollisionMatrix* self_collision = nullptr);
+
+// The self-collision matrix of the world's robot for params
+// (selfCollisionParams): the world must not skip matrix pairs already
+// (build it with SelfCollisionUse::kNone, or on a scene without a matrix).
+// Throws InputError naming the scene file for a negative sample count or
+// a fraction outside (0, 1].
+SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world, const PreprocessParams& params);
+
+// "adjacent 12, never moving 40, SRDF 2, scene 0, default 3, always 1,
+// never 310 (10000 samples)".
+std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix);
 
 // Per robot link: hull of its collision geometry and lever-arm bounds about
 // every planning joint (see LinkArtifacts).

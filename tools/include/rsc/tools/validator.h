@@ -3,6 +3,7 @@
 // no padding, at a resolution much finer than the planner's. It shares only
 // the scene loader and the collision world with the planner, never the
 // planner's shortcuts.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,14 @@ struct ValidateOptions {
   double constraint_tolerance = 1e-3;
   // Stop at the first violation.
   bool stop_at_first = true;
+  // Link pairs in contact in the default state or in at least
+  // always_fraction of these sampled configurations may touch (the
+  // self-collision matrix's "default" and "always" pairs, decided for a
+  // pair in contact the way rsc-preprocess decides them, with its defaults;
+  // the "never" pairs are tested like any other).
+  int self_collision_samples = 10000;
+  double self_collision_always = 0.95;
+  std::uint64_t self_collision_seed = 1;
 };
 
 struct Violation {

@@ -1,0 +1,159 @@
+// The self-collision matrix's sampling (self_collision.h) over a collision
+// world; the types and the sample sequence are in self_collision.cpp.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "rsc/geometry/collision.h"
+#include "rsc/geometry/robot.h"
+#include "rsc/geometry/scene.h"
+#include "rsc/geometry/self_collision.h"
+
+namespace rsc {
+namespace {
+
+bool hasGeometry(const RobotModel& robot, int link) { return !robot.link(link).collision.empty(); }
+
+// Only the self-collision pairs, every contact.
+RobotQuery selfQuery(const AllowedCollisions* acm) {
+  RobotQuery q;
+  q.statics = false;
+  q.self = true;
+  q.all_contacts = true;
+  q.allowed = acm;
+  return q;
+}
+
+void checkParams(const SelfCollisionParams& p) {
+  if (p.samples < 0)
+    throw std::invalid_argument("self-collision matrix: the sample count must not be negative, got " +
+                                std::to_string(p.samples));
+  if (!(p.always_fraction > 0.0 && p.always_fraction <= 1.0))
+    throw std::invalid_argument("self-collision matrix: always_fraction must be in (0, 1], got " +
+                                std::to_string(p.always_fraction));
+}
+
+// Samples in contact needed for Always.
+int alwaysThreshold(const SelfCollisionParams& p) {
+  return static_cast<int>(std::ceil(p.always_fraction * p.samples - 1e-9));
+}
+
+}  // namespace
+
+SelfCollisionMatrix computeSelfCollisionMatrix(const CollisionWorld& world,
+                                               const SelfCollisionParams& params) {
+  checkParams(params);
+  const Scene& scene = world.scene();
+  const RobotModel& robot = scene.robot_model;
+  const int n = robot.numLinks();
+  // Per pair (a < b, both with geometry): its reason, or -1 while undecided.
+  std::vector<int> reason(static_cast<std::size_t>(n) * n, -1);
+  const auto at = [n](int a, int b) { return static_cast<std::size_t>(a) * n + b; };
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (!hasGeometry(robot, a) || !hasGeometry(robot, b)) continue;
+      // Parent and child, or bodies joined by one joint once fixed joints
+      // are merged (MoveIt's adjacency); links welded together or joined
+      // through held joints, but not parent and child: never moving.
+      const auto parentOf = [&](int l) {
+        const int j = robot.link(l).parent_joint;
+        return j < 0 ? -1 : robot.joint(j).parent_link;
+      };
+      const bool direct = parentOf(a) == b || parentOf(b) == a;
+      if (direct)
+        reason[at(a, b)] = static_cast<int>(SelfCollisionReason::kAdjacent);
+      else if (robot.relativelyFixed(a, b))
+        reason[at(a, b)] = static_cast<int>(SelfCollisionReason::kNeverMoving);
+      else if (robot.adjacent(a, b))
+        reason[at(a, b)] = static_cast<int>(SelfCollisionReason::kAdjacent);
+    }
+  const auto& named = scene.robot.disable_collisions;
+  for (std::size_t i = 0; i < named.size(); ++i) {
+    int a = robot.linkIndex(named[i].first), b = robot.linkIndex(named[i].second);
+    if (a < 0 || b < 0 || a == b || !hasGeometry(robot, a) || !hasGeometry(robot, b)) continue;
+    if (a > b) std::swap(a, b);
+    if (reason[at(a, b)] >= 0) continue;
+    const bool own = static_cast<int>(i) < scene.robot.scene_disable_collisions;
+    reason[at(a, b)] = static_cast<int>(own ? SelfCollisionReason::kScene : SelfCollisionReason::kSrdf);
+  }
+
+  // Everything still undecided is tested by the world (kNone: it skips only
+  // the pairs decided above); count contacts.
+  const AllowedCollisions& acm = world.allowed();
+  const RobotQuery query = selfQuery(&acm);
+  CollisionReport report;
+  std::vector<Pose> X_WL;
+  std::vector<char> in_default(static_cast<std::size_t>(n) * n, 0);
+  robot.forwardKinematics(defaultConfiguration(robot), X_WL);
+  world.robotInCollision(X_WL, query, &report);
+  for (const auto& [x, y] : report.pairs) {
+    const int a = std::min(x.index, y.index), b = std::max(x.index, y.index);
+    in_default[at(a, b)] = 1;
+  }
+  std::vector<int> hits(static_cast<std::size_t>(n) * n, 0);
+  for (int k = 0; k < params.samples; ++k) {
+    robot.forwardKinematics(selfCollisionSample(robot, params.seed, k), X_WL);
+    if (!world.robotInCollision(X_WL, query, &report)) continue;
+    for (const auto& [x, y] : report.pairs) {
+      const int a = std::min(x.index, y.index), b = std::max(x.index, y.index);
+      ++hits[at(a, b)];
+    }
+  }
+
+  SelfCollisionMatrix m;
+  m.samples = params.samples;
+  const int always = alwaysThreshold(params);
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (!hasGeometry(robot, a) || !hasGeometry(robot, b)) continue;
+      SelfCollisionPair p{a, b, SelfCollisionReason::kNever, 0.0};
+      const int r = reason[at(a, b)];
+      if (r >= 0) {
+        p.reason = static_cast<SelfCollisionReason>(r);
+      } else {
+        // Pairs the world does not test (none but the above) never reach here.
+        const int h = hits[at(a, b)];
+        p.fraction = params.samples > 0 ? static_cast<double>(h) / params.samples : 0.0;
+        if (in_default[at(a, b)])
+          p.reason = SelfCollisionReason::kDefault;
+        else if (params.samples > 0 && h >= always)
+          p.reason = SelfCollisionReason::kAlways;
+        else if (params.samples > 0 && h == 0)
+          p.reason = SelfCollisionReason::kNever;
+        else
+          continue;  // sometimes in contact: tested
+      }
+      m.pairs.push_back(p);
+    }
+  return m;
+}
+
+SelfCollisionReason classifySampledPair(const CollisionWorld& world, int link_a, int link_b,
+                                        const SelfCollisionParams& params) {
+  checkParams(params);
+  const RobotModel& robot = world.scene().robot_model;
+  if (link_a > link_b) std::swap(link_a, link_b);
+  // The world's entries with every other link pair ignored.
+  AllowedCollisions acm = world.allowed();
+  const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
+  const float entry = acm.get(link(link_a), link(link_b));
+  for (int a = 0; a < robot.numLinks(); ++a)
+    for (int b = a + 1; b < robot.numLinks(); ++b) acm.set(link(a), link(b), AllowedCollisions::kIgnored);
+  acm.set(link(link_a), link(link_b), AllowedCollisions::ignored(entry) ? AllowedCollisions::kForbidden : entry);
+  const RobotQuery query = selfQuery(&acm);
+  std::vector<Pose> X_WL;
+  robot.forwardKinematics(defaultConfiguration(robot), X_WL);
+  if (world.robotInCollision(X_WL, query)) return SelfCollisionReason::kDefault;
+  if (params.samples == 0) return SelfCollisionReason::kNever;
+  const int needed = alwaysThreshold(params);
+  int hits = 0;
+  for (int k = 0; k < params.samples; ++k) {
+    // Stop as soon as the rest cannot reach the threshold.
+    if (hits + (params.samples - k) < needed) break;
+    robot.forwardKinematics(selfCollisionSample(robot, params.seed, k), X_WL);
+    if (world.robotInCollision(X_WL, query)) ++hits;
+  }
+  return hits >= needed ? SelfCollisionReason::kAlways : SelfCollisionReason::kNever;
+}
+
+}  // namespace rsc
