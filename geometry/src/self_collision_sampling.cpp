@@ -78,50 +78,69 @@ SelfCollisionMatrix computeSelfCollisionMatrix(const CollisionWorld& world,
   }
 
   // Everything still undecided is tested by the world (kNone: it skips only
-  // the pairs decided above); count contacts.
-  const AllowedCollisions& acm = world.allowed();
+  // the pairs decided above). Default first: one configuration.
+  AllowedCollisions acm = world.allowed();
   const RobotQuery query = selfQuery(&acm);
+  const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
   CollisionReport report;
   std::vector<Pose> X_WL;
-  std::vector<char> in_default(static_cast<std::size_t>(n) * n, 0);
   robot.forwardKinematics(defaultConfiguration(robot), X_WL);
   world.robotInCollision(X_WL, query, &report);
   for (const auto& [x, y] : report.pairs) {
     const int a = std::min(x.index, y.index), b = std::max(x.index, y.index);
-    in_default[at(a, b)] = 1;
+    if (reason[at(a, b)] < 0) reason[at(a, b)] = static_cast<int>(SelfCollisionReason::kDefault);
+    acm.set(link(a), link(b), AllowedCollisions::kIgnored);
   }
-  std::vector<int> hits(static_cast<std::size_t>(n) * n, 0);
+  // Then the samples, in order. A pair is dropped from the queries once its
+  // answer is known: Always at the threshold, "tested" once it has been in
+  // contact and missed too often to reach it. Only the Never pairs (and
+  // the few that stay near the threshold) see every sample; the pairs
+  // near contact, whose narrowphase is the cost, leave early.
+  const int always = alwaysThreshold(params);
+  const int allowed_misses = params.samples - always;
+  std::vector<int> hits(static_cast<std::size_t>(n) * n, 0), decided_at(hits.size(), 0);
+  std::vector<std::pair<int, int>> seen;  // undecided pairs in contact at least once
   for (int k = 0; k < params.samples; ++k) {
     robot.forwardKinematics(selfCollisionSample(robot, params.seed, k), X_WL);
-    if (!world.robotInCollision(X_WL, query, &report)) continue;
-    for (const auto& [x, y] : report.pairs) {
-      const int a = std::min(x.index, y.index), b = std::max(x.index, y.index);
-      ++hits[at(a, b)];
+    if (world.robotInCollision(X_WL, query, &report)) {
+      for (const auto& [x, y] : report.pairs) {
+        const int a = std::min(x.index, y.index), b = std::max(x.index, y.index);
+        if (hits[at(a, b)]++ == 0) seen.emplace_back(a, b);
+      }
+    }
+    const int tested = k + 1;
+    for (std::size_t i = 0; i < seen.size();) {
+      const auto [a, b] = seen[i];
+      const int h = hits[at(a, b)];
+      const bool is_always = h >= always;
+      if (is_always || tested - h > allowed_misses) {
+        if (is_always) reason[at(a, b)] = static_cast<int>(SelfCollisionReason::kAlways);
+        decided_at[at(a, b)] = tested;
+        acm.set(link(a), link(b), AllowedCollisions::kIgnored);
+        seen[i] = seen.back();
+        seen.pop_back();
+      } else {
+        ++i;
+      }
     }
   }
 
   SelfCollisionMatrix m;
   m.samples = params.samples;
-  const int always = alwaysThreshold(params);
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b) {
       if (!hasGeometry(robot, a) || !hasGeometry(robot, b)) continue;
       SelfCollisionPair p{a, b, SelfCollisionReason::kNever, 0.0};
       const int r = reason[at(a, b)];
+      const int h = hits[at(a, b)];
       if (r >= 0) {
         p.reason = static_cast<SelfCollisionReason>(r);
+        // Always: the share of the samples seen until it was decided.
+        if (p.reason == SelfCollisionReason::kAlways) p.fraction = static_cast<double>(h) / decided_at[at(a, b)];
+      } else if (params.samples > 0 && h == 0) {
+        p.reason = SelfCollisionReason::kNever;
       } else {
-        // Pairs the world does not test (none but the above) never reach here.
-        const int h = hits[at(a, b)];
-        p.fraction = params.samples > 0 ? static_cast<double>(h) / params.samples : 0.0;
-        if (in_default[at(a, b)])
-          p.reason = SelfCollisionReason::kDefault;
-        else if (params.samples > 0 && h >= always)
-          p.reason = SelfCollisionReason::kAlways;
-        else if (params.samples > 0 && h == 0)
-          p.reason = SelfCollisionReason::kNever;
-        else
-          continue;  // sometimes in contact: tested
+        continue;  // sometimes in contact: tested
       }
       m.pairs.push_back(p);
     }

@@ -34,8 +34,10 @@ const char* selfCollisionReasonName(SelfCollisionReason reason);
 struct SelfCollisionPair {
   int link_a = -1, link_b = -1;  // link indices, link_a < link_b
   SelfCollisionReason reason = SelfCollisionReason::kNever;
-  // Share of the sampled configurations with the pair in contact (Default,
-  // Always, Never; 0 for the others, which are not sampled).
+  // Always: the share of the sampled configurations with the pair in
+  // contact, of those tested until the pair was decided (at least
+  // always_fraction); 0 for the others (Never: none in contact; the rest
+  // are not sampled).
   double fraction = 0.0;
 };
 
