@@ -3,6 +3,7 @@
 // cache round trip, its use by the worlds and the validator's per-pair
 // check, and MoveIt's own PR2 (fixtures), whose start state only passes the
 // start check with the matrix.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "rsc/geometry/self_collision.h"
 #include "rsc/geometry/start_check.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/tools/validator.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -229,6 +231,55 @@ TEST_F(ToyRobot, PreprocessReportsTheCountsAndWritesSrdfLines) {
   EXPECT_EQ(j["self_collision"]["counts"]["Always"], 1);
   EXPECT_EQ(j["self_collision"]["samples"], 500);
   EXPECT_EQ(j["self_collision"]["pairs"].size(), 21u);
+}
+
+// The validator: default and always pairs may touch, never pairs are tested.
+Plan standStill(const Scene& scene, const Eigen::VectorXd& q) {
+  Plan plan;
+  plan.scene = scene.name;
+  plan.joints = scene.robot_model.planningJointNames();
+  PlanStep step;
+  step.path = {q};
+  plan.steps.push_back(step);
+  return plan;
+}
+
+std::vector<std::string> selfViolations(const Scene& scene, const Plan& plan) {
+  ValidateOptions opt;
+  opt.stop_at_first = false;
+  opt.self_collision_samples = 500;
+  std::vector<std::string> out;
+  for (const Violation& v : validatePlan(scene, plan, opt).violations)
+    if (v.rule == "self-collision") out.push_back(v.message);
+  return out;
+}
+
+TEST_F(ToyRobot, ValidatorLetsAlwaysPairsTouchAndTestsNeverPairs) {
+  // The piston in the disc's rim (an Always pair): not a violation.
+  Eigen::VectorXd q(3);
+  q << 0.0, 0.5, 0.0;
+  EXPECT_TRUE(selfViolations(*scene_, standStill(*scene_, q)).empty());
+  // Without the scene's [paddle, disc] pair, the paddle across the rim is.
+  Scene bare = loadScene(writeToyScene(dir_ / "bare"));
+  bare.robot.disable_collisions.clear();
+  bare.robot.scene_disable_collisions = 0;
+  q << 0.0, 0.3, 0.0;
+  const auto found = selfViolations(bare, standStill(bare, q));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NE(found[0].find("link 'disc' vs link 'paddle'"), std::string::npos) << found[0];
+  // A matrix that calls the pair "never" (a sampling that missed its
+  // contact) lets the planner skip it; the validator still tests it.
+  const RobotModel& robot = bare.robot_model;
+  SelfCollisionMatrix m = computeSelfCollisionMatrix(CollisionWorld(bare, 0.0), params(500));
+  ASSERT_EQ(m.find(robot.linkIndex("disc"), robot.linkIndex("paddle")), nullptr) << "sometimes in contact";
+  m.pairs.push_back({robot.linkIndex("disc"), robot.linkIndex("paddle"), R::kNever, 0.0});
+  std::sort(m.pairs.begin(), m.pairs.end(), [](const SelfCollisionPair& a, const SelfCollisionPair& b) {
+    return std::make_pair(a.link_a, a.link_b) < std::make_pair(b.link_a, b.link_b);
+  });
+  bare.self_collision = m;
+  const CollisionWorld planner(bare, 0.0);
+  EXPECT_FALSE(planner.robotInCollision(q, RobotQuery{}));
+  EXPECT_EQ(selfViolations(bare, standStill(bare, q)).size(), 1u);
 }
 
 // --- MoveIt's PR2 (fixtures) -------------------------------------------------
