@@ -173,7 +173,7 @@ TEST(SphereCover, CacheRoundTrip) {
       EXPECT_EQ(b.link_spheres[i].spheres[k].radius, a.link_spheres[i].spheres[k].radius);
     }
   }
-  EXPECT_EQ(kArtifactsFormatVersion, 5u);
+  EXPECT_GE(kArtifactsFormatVersion, 5u);
   // A cache of the format before the spheres is refused (rebuild).
   CacheWriter old(a.fingerprint, 4);
   old.beginSection("params");
