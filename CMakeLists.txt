@@ -28,9 +28,11 @@ option(RSC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehavio
 option(RSC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/run-fuzzers.sh)" OFF)
 option(RSC_PYTHON "Build the Python module rsc (pybind11)" ON)
-if((RSC_SANITIZE OR RSC_FUZZ) AND RSC_PYTHON)
-  message(STATUS "Sanitizer or fuzzer build: the Python module is not built (it would need a sanitizer runtime "
-                 "in python3)")
+# The sanitizer build has the module too: its tests run python3 with the
+# compiler's libasan and libubsan preloaded (tests/CMakeLists.txt). The fuzzer
+# build (clang, libFuzzer) has none.
+if(RSC_FUZZ AND RSC_PYTHON)
+  message(STATUS "Fuzzer build: the Python module is not built")
   set(RSC_PYTHON OFF)
 endif()
 if(RSC_PYTHON)

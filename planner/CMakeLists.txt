@@ -1,14 +1,16 @@
 # rsc::planner — OMPL spaces, inverse kinematics, swept volumes, the RSC search
 # and plan output; plus the rsc-plan application. Never links rsc::preprocess.
 # rsc::plan: the plan file (read, write), for everything that handles plans
-# without planning them (rsc-validate, rsc-view, rsc-bench).
-add_library(rsc_plan STATIC src/plan.cpp)
+# without planning them (rsc-validate, rsc-view, rsc-bench), and the option
+# tables' checks (option_table.h).
+add_library(rsc_plan STATIC src/plan.cpp src/option_table.cpp)
 add_library(rsc::plan ALIAS rsc_plan)
 target_include_directories(rsc_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_plan PUBLIC rsc::core PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB RSC_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM RSC_PLANNER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/plan.cpp)
+list(REMOVE_ITEM RSC_PLANNER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/plan.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/option_table.cpp)
 if(RSC_PLANNER_SOURCES)
   add_library(rsc_planner STATIC ${RSC_PLANNER_SOURCES})
   add_library(rsc::planner ALIAS rsc_planner)

@@ -73,13 +73,29 @@ endforeach()
 # The Python module's tests (pytest from Debian's python3-pytest), one CTest
 # test per test file.
 if(TARGET _rsc)
+  # Sanitizer build: the instrumented module loads into an uninstrumented
+  # python3 only with the runtimes preloaded; the interpreter's own
+  # allocations at exit are not ours to report (detect_leaks=0).
+  set(RSC_PY_SANITIZER_ENV "")
+  if(RSC_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE rsc_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+                    OUTPUT_VARIABLE rsc_libubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT IS_ABSOLUTE "${rsc_libasan}" OR NOT IS_ABSOLUTE "${rsc_libubsan}")
+      message(FATAL_ERROR "RSC_SANITIZE: ${CMAKE_CXX_COMPILER} names no libasan.so / libubsan.so for the Python tests")
+    endif()
+    get_filename_component(rsc_libasan ${rsc_libasan} REALPATH)
+    get_filename_component(rsc_libubsan ${rsc_libubsan} REALPATH)
+    set(RSC_PY_SANITIZER_ENV "LD_PRELOAD=${rsc_libasan}:${rsc_libubsan};ASAN_OPTIONS=detect_leaks=0:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1;RSC_SANITIZED=1")
+  endif()
   file(GLOB RSC_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(py ${RSC_PY_TESTS})
     get_filename_component(name ${py} NAME_WE)
     add_test(NAME python.${name}
              COMMAND ${RSC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${py})
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 LABELS python
-      ENVIRONMENT "PYTHONPATH=${RSC_PYTHON_DIR};RSC_BINARY_DIR=${CMAKE_BINARY_DIR};RSC_SCENES_DIR=${RSC_SOURCE_DIR}/scenes;RSC_TEST_DATA_DIR=${RSC_TEST_DATA_DIR};RSC_SOURCE_DIR=${RSC_SOURCE_DIR}")
+      ENVIRONMENT "PYTHONPATH=${RSC_PYTHON_DIR};RSC_BINARY_DIR=${CMAKE_BINARY_DIR};RSC_SCENES_DIR=${RSC_SOURCE_DIR}/scenes;RSC_TEST_DATA_DIR=${RSC_TEST_DATA_DIR};RSC_SOURCE_DIR=${RSC_SOURCE_DIR};${RSC_PY_SANITIZER_ENV}")
   endforeach()
 endif()
 

@@ -63,8 +63,8 @@ target_link_libraries(rsc-make-clutter PRIVATE rsc::geometry rsc::shapes CLI11::
 target_compile_definitions(rsc-make-clutter PRIVATE
   RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf")
 
-# The Python module (issue 16): not in sanitizer builds (an instrumented
-# module cannot load into an uninstrumented interpreter).
+# The Python module (issue 16); in sanitizer builds its tests preload the
+# sanitizer runtimes into the uninstrumented interpreter.
 if(RSC_PYTHON)
   add_subdirectory(python)
 endif()

@@ -4,9 +4,10 @@ namespace rsc {
 namespace {
 std::string formatMessage(const std::string& file, const std::string& reason, int line,
                           const std::string& element) {
-  std::string msg = file.empty() ? std::string("<input>") : file;
-  if (line > 0) msg += ":" + std::to_string(line);
-  msg += ": ";
+  // The absent parts left out: "ELEMENT: REASON" for an option of no file.
+  std::string msg = file;
+  if (!file.empty() && line > 0) msg += ":" + std::to_string(line);
+  if (!msg.empty()) msg += ": ";
   if (!element.empty()) msg += element + ": ";
   msg += reason;
   return msg;

@@ -23,7 +23,9 @@
 #include "rsc/geometry/scene.h"
 #include "rsc/geometry/scene_sanity.h"
 #include "rsc/geometry/start_check.h"
+#include "rsc/planner/cli_options.h"
 #include "rsc/planner/feasibility.h"
+#include "rsc/planner/options.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
 
@@ -84,44 +86,14 @@ int main(int argc, char** argv) {
       "Exit codes: 0 solved, 2 bad input or usage, 3 no plan within the limits, 1 internal error."};
   std::string scene_dir, cache_path, out_path;
   rsc::RscOptions opt;
-  bool rebuild = false, quiet = false, reproducible = false, feasibility_check = true, strict = false;
+  bool rebuild = false, quiet = false, reproducible = false, strict = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
       ->check(rsc::cli::nonEmptyPath());
-  std::string planners;
-  for (const auto& name : rsc::plannerNames())
-    planners += "\n  " + name + (name == rsc::kDefaultPlanner ? " (default)" : "") + ": " +
-                rsc::makePlanner(name)->description();
-  app.add_option("--planner", opt.planner, "the planner:" + planners)
-      ->capture_default_str()
-      ->check(CLI::IsMember(rsc::plannerNames()));
-  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same plan")
-      ->capture_default_str()
-      ->check(rsc::cli::unsigned64());
-  app.add_option("--time-limit", opt.time_limit, "seconds for the whole search")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber)
-      ->check(rsc::cli::number(rsc::kTimeLimitRange, "s"));
   app.add_option("-o,--output", out_path, "plan file to write (JSON)")->check(rsc::cli::nonEmptyPath());
-  app.add_option("--padding", opt.padding, "clearance of robot links from obstacles (m)")
-      ->capture_default_str()
-      ->check(rsc::cli::number(rsc::kPaddingRange, "m"));
-  app.add_option("--rrt-iterations", opt.rrt_iterations, "effort per RRT-Connect call")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_flag("!--no-simplify", opt.simplify, "do not shortcut RRT paths");
-  app.add_flag("!--no-free-paths-first", opt.prefer_free_paths,
-               "plan Manipulate, Navigate and grasp paths with only the objects moved later as obstacles "
-               "(the paper), without first trying a path around every object");
-  app.add_flag("--discrete-swept-volume", opt.discrete_swept_volume,
-               "paper mode: C_V as link hulls at poses along each path (no conservative sweep hulls)");
-  app.add_flag("!--no-approach-prefilter", opt.approach_prefilter,
-               "try IK for every grasp, ignoring the approach corridors found blocked by rsc-preprocess");
-  app.add_flag("--fcl-only", opt.fcl_only,
-               "collision checks through FCL BVHs only (no convex MPR fast path, no culling)");
-  app.add_flag("!--no-feasibility-check", feasibility_check,
-               "search even when no grasp of a goal object has a collision-free IK solution at both "
-               "its start and its goal pose (by default rsc-plan exits 3 at once, saying why)");
+  // Every planning option from the one table (options.h) that the Python
+  // module's keywords are built from too.
+  rsc::cli::addTableOptions(app, opt, rsc::planOptionTable());
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
   app.add_flag("--reproducible", reproducible,
                "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
@@ -185,7 +157,8 @@ int main(int argc, char** argv) {
 
     // The start was checked above; a goal object that no grasp can hold at
     // its start and its goal pose fails at once, saying why (exit 3).
-    const rsc::RscResult result = rsc::planWithChecks(exact, artifacts, opt, feasibility_check);
+    const rsc::RscResult result =
+        rsc::planWithChecks(exact, artifacts, opt, rsc::PlanRequest::fromScene(scene));
     const rsc::PlanStats& st = result.plan.stats;
     if (result.status == rsc::RscStatus::Solved) {
       if (!out_path.empty()) rsc::writePlan(out_path, result.plan, {reproducible});

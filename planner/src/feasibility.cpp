@@ -13,6 +13,7 @@
 #include "rsc/geometry/scene.h"
 #include "rsc/geometry/start_check.h"
 #include "rsc/planner/ik.h"
+#include "rsc/planner/options.h"
 
 namespace rsc {
 namespace {
@@ -206,15 +207,26 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
 
 }  // namespace
 
-Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
-                                 const SceneArtifacts* artifacts) {
+Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGoal>& goals,
+                                 const FeasibilityOptions& options, const SceneArtifacts* artifacts) {
+  const Scene& scene = world.scene();
   Feasibility first;
-  for (const GoalSpec& goal : world.scene().goals) {
-    Feasibility f = checkOne(world, goal, options, artifacts);
+  for (size_t k = 0; k < goals.size(); ++k) {
+    GoalSpec spec;
+    spec.object_index = goals[k].object;
+    if (spec.object_index >= 0 && spec.object_index < static_cast<int>(scene.movables.size()))
+      spec.object = scene.movables[static_cast<size_t>(spec.object_index)].name;
+    spec.X_WO = goals[k].X_WO;
+    Feasibility f = checkOne(world, spec, options, artifacts);
     if (!f.feasible) return f;
-    if (&goal == &world.scene().goals.front()) first = std::move(f);
+    if (k == 0) first = std::move(f);
   }
   return first;
+}
+
+Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
+  return checkGoalFeasibility(world, PlanRequest::fromScene(world.scene()).goals, options, artifacts);
 }
 
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,
@@ -234,18 +246,43 @@ FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goa
   return f;
 }
 
-RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
-                         bool check_feasibility) {
-  CollisionWorld exact(scene, 0.0);
-  requireCollisionFreeStart(exact);
-  return planWithChecks(exact, artifacts, options, check_feasibility);
+namespace {
+
+// The request within the numeric policy: what a scene file would have been
+// refused for (a goal at 1e308 m) is refused from a library caller too.
+void checkRequestNumbers(const Scene& scene, const PlanRequest& request) {
+  for (Eigen::Index i = 0; i < request.start.size(); ++i)
+    if (const std::string p = rangeProblem(request.start[i], kJointValueRange); !p.empty())
+      throw InputError("", "value " + std::to_string(i) + ": " + p, -1, "start");
+  for (const PlanGoal& g : request.goals) {
+    const std::string who =
+        g.object >= 0 && g.object < static_cast<int>(scene.movables.size())
+            ? "the pose of '" + scene.movables[static_cast<size_t>(g.object)].name + "'"
+            : "the pose of object index " + std::to_string(g.object);
+    if (!g.X_WO.matrix().allFinite())
+      throw InputError("", who + " is not finite (" + std::string(kCoordinateRange.what) + ")", -1, "goals");
+    for (int a = 0; a < 3; ++a)
+      if (const std::string p = rangeProblem(g.X_WO.translation()[a], kCoordinateRange); !p.empty())
+        throw InputError("", who + ": translation " + "xyz"[a] + ": " + p, -1, "goals");
+  }
 }
 
-RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
-                         bool check_feasibility) {
+}  // namespace
+
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options) {
+  CollisionWorld exact(scene, 0.0);
+  requireCollisionFreeStart(exact);
+  return planWithChecks(exact, artifacts, options, PlanRequest::fromScene(scene));
+}
+
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+                          const PlanRequest& request) {
+  checkPlanOptions(options);
   const Scene& scene = exact.scene();
-  if (check_feasibility) {
-    const Feasibility feasible = checkGoalFeasibility(exact, feasibilityOptions(options, scene.goals.size()), &artifacts);
+  checkRequestNumbers(scene, request);
+  if (options.feasibility_check) {
+    const Feasibility feasible =
+        checkGoalFeasibility(exact, request.goals, feasibilityOptions(options, request.goals.size()), &artifacts);
     if (!feasible.feasible) {
       RscResult r;
       r.status = RscStatus::Infeasible;
@@ -256,7 +293,7 @@ RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts,
       return r;
     }
   }
-  return planRsc(scene, artifacts, options);
+  return planRequest(scene, artifacts, options, request);
 }
 
 }  // namespace rsc

@@ -4,11 +4,18 @@
 // Python object never outlives what it refers to. Paths and configurations
 // are numpy arrays (copies). Errors are Python exceptions: rsc.InputError
 // (file, line, element, reason), rsc.CacheError (a subclass, with kind).
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -23,6 +30,7 @@
 #include "rsc/geometry/scene.h"
 #include "rsc/pipeline/pipeline.h"
 #include "rsc/planner/feasibility.h"
+#include "rsc/planner/options.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/tools/validator.h"
@@ -117,6 +125,263 @@ std::string statusName(rsc::RscStatus s) {
   return n;
 }
 
+// --- arguments -------------------------------------------------------------------
+// Every argument is taken as a Python object and converted here, so that a
+// wrong type is a TypeError that names the function and the argument
+// ("plan(): artifacts must be an rsc.Artifacts, not NoneType") instead of
+// pybind11's overload listing or a null holder dereferenced.
+
+std::string typeName(py::handle h) { return Py_TYPE(h.ptr())->tp_name; }
+
+[[noreturn]] void wrongType(const std::string& fn, const std::string& arg, const std::string& expected,
+                            py::handle h) {
+  throw py::type_error(fn + "(): " + arg + " must be " + expected + ", not " + typeName(h));
+}
+
+// A value refused: a ValueError (rsc.InputError) naming the argument.
+[[noreturn]] void badValue(const std::string& arg, const std::string& problem) {
+  throw rsc::InputError("", problem, -1, arg);
+}
+
+template <class T>
+std::shared_ptr<T> objectArg(py::handle h, const std::string& fn, const std::string& arg, const char* type) {
+  if (h.is_none() || !py::isinstance<T>(h)) wrongType(fn, arg, std::string("an rsc.") + type, h);
+  std::shared_ptr<T> p = h.cast<std::shared_ptr<T>>();
+  if (!p) wrongType(fn, arg, std::string("an rsc.") + type, h);
+  return p;
+}
+
+// str, bytes or os.PathLike; not empty, no NUL character.
+fs::path pathArg(py::handle h, const std::string& fn, const std::string& arg) {
+  if (!(py::isinstance<py::str>(h) || py::isinstance<py::bytes>(h) || py::hasattr(h, "__fspath__")))
+    wrongType(fn, arg, "a path (str, bytes or os.PathLike)", h);
+  const std::string text = py::bytes(py::module_::import("os").attr("fsencode")(h));
+  if (text.empty()) badValue(arg, "an empty path");
+  if (text.find('\0') != std::string::npos) badValue(arg, "a path with a NUL character");
+  return fs::path(text);
+}
+
+std::optional<fs::path> optionalPathArg(py::handle h, const std::string& fn, const std::string& arg) {
+  if (h.is_none()) return std::nullopt;
+  return pathArg(h, fn, arg);
+}
+
+bool isNumpyBool(py::handle h) {
+  const std::string t = typeName(h);
+  return t == "numpy.bool_" || t == "numpy.bool";
+}
+
+bool boolArg(py::handle h, const std::string& fn, const std::string& arg) {
+  if (PyBool_Check(h.ptr())) return h.ptr() == Py_True;
+  if (isNumpyBool(h)) return PyObject_IsTrue(h.ptr()) == 1;
+  wrongType(fn, arg, "True or False", h);
+}
+
+std::string strArg(py::handle h, const std::string& fn, const std::string& arg) {
+  if (!PyUnicode_Check(h.ptr())) wrongType(fn, arg, "a str", h);
+  return h.cast<std::string>();
+}
+
+// A Python int (or numpy integer; not a bool, not a float) as an exact integer.
+py::int_ integerObject(py::handle h, const std::string& fn, const std::string& arg) {
+  if (PyBool_Check(h.ptr()) || isNumpyBool(h) || !PyIndex_Check(h.ptr())) wrongType(fn, arg, "an int", h);
+  PyObject* i = PyNumber_Index(h.ptr());  // a numpy array of floats has __index__, and raises
+  if (!i) {
+    PyErr_Clear();
+    wrongType(fn, arg, "an int", h);
+  }
+  return py::reinterpret_steal<py::int_>(i);
+}
+
+// An int within [lo, hi]; `bounds` says so in the message.
+long long integerArg(py::handle h, const std::string& fn, const std::string& arg, long long lo, long long hi,
+                     const std::string& bounds) {
+  const py::int_ i = integerObject(h, fn, arg);
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow != 0 || v < lo || v > hi)
+    badValue(arg, std::string(py::repr(i)) + " is outside " + bounds);
+  return v;
+}
+
+std::uint64_t seedArg(py::handle h, const std::string& fn, const std::string& arg) {
+  const py::int_ i = integerObject(h, fn, arg);
+  const unsigned long long v = PyLong_AsUnsignedLongLong(i.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    // The words of rsc::cli::unsigned64 (the command line's --seed).
+    badValue(arg, "expected an integer from 0 to 18446744073709551615, got " + std::string(py::repr(i)));
+  }
+  return v;
+}
+
+// A real number: a float, an int (too large for a double: infinite) or an
+// object with __float__ (numpy floats); not a bool, not a str.
+double realArg(py::handle h, const std::string& fn, const std::string& arg) {
+  PyObject* o = h.ptr();
+  if (PyBool_Check(o) || isNumpyBool(h)) wrongType(fn, arg, "a real number", h);
+  if (PyFloat_Check(o)) return PyFloat_AsDouble(o);
+  if (PyIndex_Check(o)) {
+    const py::int_ i = integerObject(h, fn, arg);
+    const double v = PyLong_AsDouble(i.ptr());
+    if (PyErr_Occurred()) {
+      PyErr_Clear();
+      return PyObject_RichCompareBool(i.ptr(), py::int_(0).ptr(), Py_LT) == 1
+                 ? -std::numeric_limits<double>::infinity()
+                 : std::numeric_limits<double>::infinity();
+    }
+    return v;
+  }
+  if (Py_TYPE(o)->tp_as_number && Py_TYPE(o)->tp_as_number->nb_float) {
+    const double v = PyFloat_AsDouble(o);
+    if (PyErr_Occurred()) throw py::error_already_set();
+    return v;
+  }
+  wrongType(fn, arg, "a real number", h);
+}
+
+// One keyword of an option table into `target`: the type checked here (a
+// TypeError), the value by the table (a ValueError naming the keyword and
+// the bound, the same check and text as the command line's).
+template <class O>
+void setOption(O& target, const rsc::OptionSpec<O>& spec, py::handle v, const std::string& fn) {
+  std::visit(
+      [&](auto member) {
+        auto& field = target.*member;
+        using T = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<T, double>) {
+          field = realArg(v, fn, spec.name);
+        } else if constexpr (std::is_same_v<T, int>) {
+          const py::int_ i = integerObject(v, fn, spec.name);
+          int overflow = 0;
+          const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+          if (overflow != 0) badValue(spec.name, std::string(py::repr(i)) + " is outside " + rsc::integerBounds(spec.bounds));
+          if (const std::string p = rsc::integerProblem(x, spec.bounds); !p.empty()) badValue(spec.name, p);
+          field = static_cast<int>(x);
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          field = seedArg(v, fn, spec.name);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          field = boolArg(v, fn, spec.name);
+        } else {
+          field = strArg(v, fn, spec.name);
+        }
+      },
+      spec.field);
+  if (const std::string p = rsc::optionProblem(spec, target); !p.empty()) badValue(spec.name, p);
+}
+
+// Keywords of an option table; `extra` lists the other keywords the function
+// takes (handled by the caller), anything else is a TypeError.
+template <class O>
+O optionsFromKwargs(const py::kwargs& kwargs, const std::vector<rsc::OptionSpec<O>>& table,
+                    const std::string& fn, const std::vector<std::string>& extra) {
+  O out;
+  for (auto item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (std::find(extra.begin(), extra.end(), key) != extra.end()) continue;
+    const rsc::OptionSpec<O>* spec = nullptr;
+    for (const auto& s : table)
+      if (s.flag && key == s.name) spec = &s;
+    if (!spec) {
+      std::string known;
+      for (const auto& s : table)
+        if (s.flag) known += (known.empty() ? "" : ", ") + std::string(s.name);
+      for (const auto& e : extra) known += ", " + e;
+      throw py::type_error(fn + "() got an unexpected keyword argument '" + key + "' (keywords: " + known + ")");
+    }
+    setOption(out, *spec, item.second, fn);
+  }
+  return out;
+}
+
+// The table's default of a row as a Python value.
+template <class O>
+py::object defaultOf(const rsc::OptionSpec<O>& spec) {
+  const O defaults{};
+  return std::visit([&](auto member) -> py::object { return py::cast(defaults.*member); }, spec.field);
+}
+
+// plan_options() / validate_options(): the rows with a keyword, as dicts.
+template <class O>
+py::list describeTable(const std::vector<rsc::OptionSpec<O>>& table) {
+  py::list out;
+  for (const auto& spec : table) {
+    if (!spec.flag) continue;
+    py::dict d;
+    d["name"] = spec.name;
+    d["flag"] = spec.flag;
+    d["type"] = rsc::typeOf(spec);
+    d["default"] = defaultOf(spec);
+    d["bounds"] = rsc::boundsOf(spec);
+    d["help"] = spec.help;
+    out.append(d);
+  }
+  return out;
+}
+
+// The keyword lines of a docstring: "time_limit=30 (real: finite, > 0 s): ...".
+template <class O>
+std::string keywordDoc(const std::vector<rsc::OptionSpec<O>>& table) {
+  std::string out;
+  for (const auto& spec : table) {
+    if (!spec.flag) continue;
+    out += "\n  " + std::string(spec.name) + "=" + std::string(py::repr(defaultOf(spec))) + " (" + rsc::boundsOf(spec) +
+           "; " + spec.flag + "): " + spec.help;
+  }
+  return out;
+}
+
+// Ctrl-C while a plan runs without the GIL: the planner's cancel hook
+// (polled with its deadline) takes the GIL at most every 50 ms of planning
+// and runs the pending signal handlers (PyErr_CheckSignals: only the main
+// thread's do anything); an exception they raise (KeyboardInterrupt)
+// cancels the plan and is raised when it returns.
+struct SignalWatch {
+  std::chrono::steady_clock::time_point next = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> error;
+
+  bool poll() {
+    if (error) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next) return false;
+    next = now + std::chrono::milliseconds(50);
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) error.emplace();
+    return error.has_value();
+  }
+};
+
+// The (object name, 4x4 pose) pairs of plan(goals=...): a request of the scene.
+rsc::PlanRequest requestOf(const rsc::Scene& scene, py::handle goals) {
+  const std::string fn = "plan";
+  if (PyUnicode_Check(goals.ptr()) || PyBytes_Check(goals.ptr()) || !PySequence_Check(goals.ptr()))
+    wrongType(fn, "goals", "a list of (object name, 4x4 pose) pairs or None", goals);
+  rsc::PlanRequest request = rsc::PlanRequest::fromScene(scene);
+  request.goals.clear();
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(goals);
+  if (seq.size() == 0) badValue("goals", "an empty list (None plans the scene's own goals)");
+  for (size_t k = 0; k < seq.size(); ++k) {
+    const py::object item = seq[k];
+    const std::string where = "goals[" + std::to_string(k) + "]";
+    if (PyUnicode_Check(item.ptr()) || !PySequence_Check(item.ptr()) || py::len(item) != 2)
+      wrongType(fn, where, "an (object name, 4x4 pose) pair", item);
+    const py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
+    const std::string name = strArg(pair[0], fn, where + "[0] (the object name)");
+    const int i = scene.movableIndex(name);
+    if (i < 0) badValue("goals", "unknown movable object '" + name + "'");
+    for (const rsc::PlanGoal& g : request.goals)
+      if (g.object == i) badValue("goals", "'" + name + "' has two goals");
+    const py::object pose = pair[1];
+    auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pose);
+    if (!array) {
+      PyErr_Clear();
+      wrongType(fn, where + "[1] (the pose of '" + name + "')", "a 4x4 array of numbers", pose);
+    }
+    request.goals.push_back({i, poseFromArray(array, "goals: the pose of '" + name + "'")});
+  }
+  return request;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_rsc, m) {
@@ -141,6 +406,11 @@ PYBIND11_MODULE(_rsc, m) {
       raise(cache_error, e, rsc::cacheErrorKindName(e.kind()));
     } catch (const rsc::InputError& e) {
       raise(input_error, e, nullptr);
+    } catch (const fs::filesystem_error& e) {
+      // An OSError of the errno's subclass (PermissionError, ...), with the path.
+      py::object err = py::module_::import("builtins")
+                           .attr("OSError")(e.code().value(), e.what(), e.path1().string());
+      PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(err.ptr())), err.ptr());
     }
   });
 
@@ -166,7 +436,8 @@ PYBIND11_MODULE(_rsc, m) {
                              "the first goal's object (goals[0][0]; a one-goal scene's only one)")
       .def_property_readonly("goal_pose", [](const rsc::Scene& s) { return toArray(s.goals.front().X_WO); },
                              "the first goal's pose (goals[0][1], 4x4 numpy)")
-      .def("movable_pose", [](const rsc::Scene& s, const std::string& name) {
+      .def("movable_pose", [](const rsc::Scene& s, py::object name_arg) {
+        const std::string name = strArg(name_arg, "movable_pose", "name");
         const int i = s.movableIndex(name);
         if (i < 0) throw py::key_error("no movable object '" + name + "' in scene '" + s.name + "'");
         return toArray(s.movables[static_cast<size_t>(i)].X_WO);
@@ -178,7 +449,8 @@ PYBIND11_MODULE(_rsc, m) {
         return o.str();
       });
 
-  m.def("load_scene", [](const fs::path& dir) {
+  m.def("load_scene", [](py::object dir_arg) {
+    const fs::path dir = pathArg(dir_arg, "load_scene", "scene_dir");
     py::gil_scoped_release release;
     return std::make_shared<rsc::Scene>(rsc::loadScene(dir));
   }, py::arg("scene_dir"), "Loads SCENE_DIR/scene.yaml (rsc.InputError names the file and line of a problem).");
@@ -202,8 +474,18 @@ PYBIND11_MODULE(_rsc, m) {
       });
 
   m.def("load_or_build_artifacts",
-        [](const std::shared_ptr<rsc::Scene>& scene, const std::optional<fs::path>& cache, const std::string& policy,
-           int placements, std::uint64_t seed, bool rejection_sampler) {
+        [](py::object scene_arg, py::object cache_arg, py::object policy_arg, py::object placements_arg,
+           py::object seed_arg, py::object rejection_arg) {
+          const std::string fn = "load_or_build_artifacts";
+          const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
+          const std::optional<fs::path> cache = optionalPathArg(cache_arg, fn, "cache");
+          const std::string policy = strArg(policy_arg, fn, "policy");
+          // rsc-preprocess --placements takes any count >= 0 (an int).
+          const int placements = static_cast<int>(integerArg(placements_arg, fn, "placements", 0,
+                                                             std::numeric_limits<int>::max(),
+                                                             "[0, 2147483647] (placements per object)"));
+          const std::uint64_t seed = seedArg(seed_arg, fn, "seed");
+          const bool rejection_sampler = boolArg(rejection_arg, fn, "rejection_sampler");
           rsc::CachePolicy p;
           if (policy == "build") p = rsc::CachePolicy::kBuildIfNeeded;
           else if (policy == "load") p = rsc::CachePolicy::kLoadOnly;
@@ -273,15 +555,19 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("steps", &rsc::Plan::steps)
       .def_readonly("objects_moved", &rsc::Plan::objects_moved)
       .def_readonly("stats", &rsc::Plan::stats)
-      .def("to_json", [](const rsc::Plan& p, bool reproducible) { return rsc::planToJson(p, {reproducible}); },
+      .def("to_json", [](const rsc::Plan& p, py::object reproducible) {
+             return rsc::planToJson(p, {boolArg(reproducible, "to_json", "reproducible")});
+           },
            py::arg("reproducible") = false, "the plan file's text; reproducible: 0 for wall-clock timings")
-      .def("save", [](const rsc::Plan& p, const fs::path& path, bool reproducible) {
-        rsc::writePlan(path, p, {reproducible});
+      .def("save", [](const rsc::Plan& p, py::object path, py::object reproducible) {
+        rsc::writePlan(pathArg(path, "save", "path"), p, {boolArg(reproducible, "save", "reproducible")});
       }, py::arg("path"), py::arg("reproducible") = false, "writes the plan file atomically")
       .def("__repr__", [](const rsc::Plan& p) {
         return "<rsc.Plan of '" + p.scene + "': " + p.status + ", " + std::to_string(p.steps.size()) + " steps>";
       });
-  m.def("read_plan", [](const fs::path& path) { return std::make_shared<rsc::Plan>(rsc::readPlan(path)); },
+  m.def("read_plan", [](py::object path) {
+    return std::make_shared<rsc::Plan>(rsc::readPlan(pathArg(path, "read_plan", "path")));
+  },
         py::arg("path"));
 
   py::enum_<rsc::RscStatus>(m, "PlanStatus")
@@ -315,71 +601,70 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("elapsed", &rsc::RscProgress::elapsed)
       .def_readonly("time_limit", &rsc::RscProgress::time_limit);
 
+  // The keywords come from the option table rsc-plan's command line is built
+  // from (options.h), checked by the same code; the plan is made by the
+  // checked entry point rsc-plan calls (planWithChecks).
   m.def("plan",
-        [](const std::shared_ptr<rsc::Scene>& scene, const std::shared_ptr<Artifacts>& art,
-           const std::string& planner, std::uint64_t seed, double time_limit, double padding, int rrt_iterations, bool simplify, bool prefer_free_paths,
-           bool discrete_swept_volume, bool approach_prefilter, bool fcl_only, bool feasibility_check,
-           const std::shared_ptr<CancelToken>& cancel,
-           const std::function<void(const rsc::RscProgress&)>& progress,
-           const std::optional<std::vector<std::pair<std::string, py::array_t<double>>>>& goals) {
+        [](py::object scene_arg, py::object art_arg, py::kwargs kwargs) {
+          const std::string fn = "plan";
+          const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
+          const auto art = objectArg<Artifacts>(art_arg, fn, "artifacts", "Artifacts");
+          rsc::RscOptions opt = optionsFromKwargs(kwargs, rsc::planOptionTable(), fn, {"cancel", "progress", "goals"});
+          rsc::checkPlanOptions(opt);
           if (art->scene.get() != scene.get() && art->scene->file != scene->file)
             throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
                                   art->scene->file.string() + "), not to '" + scene->name + "'");
-          rsc::RscOptions opt;
-          opt.planner = planner;
-          opt.seed = seed;
-          opt.time_limit = time_limit;
-          opt.padding = padding;
-          opt.rrt_iterations = rrt_iterations;
-          opt.simplify = simplify;
-          opt.prefer_free_paths = prefer_free_paths;
-          opt.discrete_swept_volume = discrete_swept_volume;
-          opt.approach_prefilter = approach_prefilter;
-          opt.fcl_only = fcl_only;
-          if (cancel) opt.cancel = [cancel] { return cancel->flag.load(std::memory_order_relaxed); };
+          std::shared_ptr<CancelToken> cancel;
+          if (kwargs.contains("cancel") && !py::object(kwargs["cancel"]).is_none())
+            cancel = objectArg<CancelToken>(kwargs["cancel"], fn, "cancel", "CancelToken");
+          std::function<void(const rsc::RscProgress&)> progress;
+          if (kwargs.contains("progress") && !py::object(kwargs["progress"]).is_none()) {
+            const py::object f = kwargs["progress"];
+            if (!PyCallable_Check(f.ptr())) wrongType(fn, "progress", "a callable or None", f);
+            progress = f.cast<std::function<void(const rsc::RscProgress&)>>();
+          }
+          // Other goals than the scene's: a request of their own.
+          rsc::PlanRequest request = rsc::PlanRequest::fromScene(*scene);
+          if (kwargs.contains("goals") && !py::object(kwargs["goals"]).is_none())
+            request = requestOf(*scene, kwargs["goals"]);
+
+          auto watch = std::make_shared<SignalWatch>();
+          opt.cancel = [cancel, watch] {
+            if (cancel && cancel->flag.load(std::memory_order_relaxed)) return true;
+            return watch->poll();
+          };
           if (progress)
             opt.progress = [progress](const rsc::RscProgress& p) {
               py::gil_scoped_acquire acquire;
               progress(p);
             };
-          // Other goals than the scene's: a request of their own (the start
-          // state is checked; the feasibility check is the scene's goals').
-          std::optional<rsc::PlanRequest> request;
-          if (goals) {
-            request = rsc::PlanRequest::fromScene(*scene);
-            request->goals.clear();
-            for (const auto& [name, pose] : *goals) {
-              const int i = scene->movableIndex(name);
-              if (i < 0) throw py::value_error("goals: unknown movable object '" + name + "'");
-              request->goals.push_back({i, poseFromArray(pose, "goals: the pose of '" + name + "'")});
-            }
-          }
           rsc::RscResult r;
           {
             py::gil_scoped_release release;
-            if (request) {
-              rsc::CollisionWorld exact(*scene, 0.0);
-              rsc::requireCollisionFreeStart(exact);
-              r = rsc::planRequest(*scene, *art->data, opt, *request);
-            } else {
-              r = rsc::planWithChecks(*scene, *art->data, opt, feasibility_check);
-            }
+            rsc::CollisionWorld exact(*scene, 0.0);
+            rsc::requireCollisionFreeStart(exact);
+            r = rsc::planWithChecks(exact, *art->data, opt, request);
           }
+          if (watch->error) throw *watch->error;
           PlanResult out;
           out.status = r.status;
           out.message = r.message;
           out.plan = std::make_shared<rsc::Plan>(std::move(r.plan));
           return out;
         },
-        py::arg("scene"), py::arg("artifacts"), py::kw_only(), py::arg("planner") = rsc::kDefaultPlanner,
-        py::arg("seed") = 1, py::arg("time_limit") = 30.0,
-        py::arg("padding") = 0.01, py::arg("rrt_iterations") = 1000, py::arg("simplify") = true,
-        py::arg("prefer_free_paths") = true, py::arg("discrete_swept_volume") = false,
-        py::arg("approach_prefilter") = true, py::arg("fcl_only") = false, py::arg("feasibility_check") = true,
-        py::arg("cancel") = nullptr, py::arg("progress") = nullptr, py::arg("goals") = py::none(),
-        "Plans with RSC, as rsc-plan does (same options, same plan for a seed; planner: one of planners()). "
-        "goals=[(object name, 4x4 pose), ...] plans that request instead of the scene's goals (same cache). The GIL is released while "
-        "planning. progress(rsc.Progress) is called at the start of every sampling round.");
+        py::arg("scene"), py::arg("artifacts"),
+        ("plan(scene, artifacts, **keywords): plans as rsc-plan does (the same options, checked alike; the "
+         "same plan for a seed). Keywords (name=default (bounds; rsc-plan's flag): help):" +
+         keywordDoc(rsc::planOptionTable()) +
+         "\n  cancel=None: an rsc.CancelToken; cancel() from any thread stops the plan (status cancelled)"
+         "\n  progress=None: called with an rsc.Progress at the start of every sampling round"
+         "\n  goals=None: [(object name, 4x4 pose), ...] plans that request instead of the scene's goals "
+         "(same cache)\nThe GIL is released while planning; Ctrl-C raises KeyboardInterrupt.")
+            .c_str());
+
+  m.def("plan_options", [] { return describeTable(rsc::planOptionTable()); },
+        "plan()'s keywords, from the table rsc-plan's options are built from: a list of dicts "
+        "(name, flag, type, default, bounds, help).");
 
   m.def("planners", [] { return rsc::plannerNames(); },
         "The planners plan(planner=...) takes (rsc-plan --planner); the default is rsc-buffers.");
@@ -400,19 +685,29 @@ PYBIND11_MODULE(_rsc, m) {
       });
 
   m.def("validate",
-        [](const std::shared_ptr<rsc::Scene>& scene, const PlanPtr& plan, double resolution, bool stop_at_first) {
-          rsc::ValidateOptions o;
-          o.resolution = resolution;
-          o.stop_at_first = stop_at_first;
+        [](py::object scene_arg, py::object plan_arg, py::kwargs kwargs) {
+          const auto scene = objectArg<rsc::Scene>(scene_arg, "validate", "scene", "Scene");
+          const auto plan = objectArg<rsc::Plan>(plan_arg, "validate", "plan", "Plan");
+          const rsc::ValidateOptions o = optionsFromKwargs(kwargs, rsc::validateOptionTable(), "validate", {});
+          rsc::checkOptions(o, rsc::validateOptionTable());
           py::gil_scoped_release release;
           return rsc::validatePlan(*scene, *plan, o);
         },
-        py::arg("scene"), py::arg("plan"), py::kw_only(), py::arg("resolution") = 0.002,
-        py::arg("stop_at_first") = true, "Replays the plan as rsc-validate does (exact geometry, no padding).");
+        py::arg("scene"), py::arg("plan"),
+        ("validate(scene, plan, **keywords): replays the plan as rsc-validate does (exact geometry, no "
+         "padding). Keywords (name=default (bounds; rsc-validate's flag): help):" +
+         keywordDoc(rsc::validateOptionTable()))
+            .c_str());
+
+  m.def("validate_options", [] { return describeTable(rsc::validateOptionTable()); },
+        "validate()'s keywords, from the table rsc-validate's options are built from.");
 
   m.def("view",
-        [](const std::shared_ptr<rsc::Scene>& scene, const PlanPtr& plan, const fs::path& html,
-           const std::optional<fs::path>& frames) {
+        [](py::object scene_arg, py::object plan_arg, py::object html_arg, py::object frames_arg) {
+          const auto scene = objectArg<rsc::Scene>(scene_arg, "view", "scene", "Scene");
+          const auto plan = objectArg<rsc::Plan>(plan_arg, "view", "plan", "Plan");
+          const fs::path html = pathArg(html_arg, "view", "html");
+          const std::optional<fs::path> frames = optionalPathArg(frames_arg, "view", "frames");
           py::gil_scoped_release release;
           rsc::writeFileAtomically(html, rsc::replayHtml(*scene, *plan, "<python>"));
           if (frames) rsc::writePlanFrames(*scene, *plan, "<python>", *frames);

@@ -9,6 +9,7 @@
 #include "rsc/geometry/cli_checks.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/planner/cli_options.h"
 #include "rsc/planner/plan.h"
 #include "rsc/tools/validator.h"
 
@@ -17,17 +18,13 @@ int main(int argc, char** argv) {
                "Exit codes: 0 valid, 2 bad input or an invalid plan, 1 internal error."};
   std::string scene_dir, plan_path;
   rsc::ValidateOptions opt;
-  bool all = false, quiet = false;
+  bool quiet = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("PLAN", plan_path, "plan file (JSON)")->required();
-  app.add_option("--resolution", opt.resolution, "largest joint change between checked states")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber)
-      ->check(rsc::cli::number({0.0, 1.0, "a joint step is at most 1 rad or 1 m"}));
-  app.add_flag("--all", all, "report every violation, not only the first");
+  // --resolution and --all from the table rsc.validate's keywords come from.
+  rsc::cli::addTableOptions(app, opt, rsc::validateOptionTable());
   app.add_flag("-q,--quiet", quiet, "print only violations");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
-  opt.stop_at_first = !all;
   return rsc::cli::run("rsc-validate", [&]() -> int {
     const rsc::Scene scene = rsc::loadScene(scene_dir);
     const rsc::Plan plan = rsc::readPlan(plan_path);

@@ -467,7 +467,18 @@ ValidationResult Replay::run() {
 
 }  // namespace
 
+const std::vector<OptionSpec<ValidateOptions>>& validateOptionTable() {
+  using O = ValidateOptions;
+  static const std::vector<OptionSpec<O>> table = {
+      {"resolution", "--resolution", "largest joint change between checked states (rad or m)",
+       {{0.0, 1.0, "a joint step is at most 1 rad or 1 m"}, true, ""}, &O::resolution},
+      {"stop_at_first", "--all", "stop at the first violation", {}, &O::stop_at_first},
+  };
+  return table;
+}
+
 ValidationResult validatePlan(const Scene& scene, const Plan& plan, const ValidateOptions& options) {
+  checkOptions(options, validateOptionTable());
   requireBoundedWork(plan, options);
   Replay replay(scene, plan, options);
   return replay.run();

@@ -10,7 +10,11 @@
 
 plan(), validate() and load_or_build_artifacts() release the GIL, so a thread
 pool plans several seeds at once. Errors: rsc.InputError (file, line, element,
-reason) and its subclass rsc.CacheError (kind).
+reason) and its subclass rsc.CacheError (kind); an argument of the wrong type
+is a TypeError naming it. plan() and validate() take rsc-plan's and
+rsc-validate's options as keywords, from the same tables (plan_options(),
+validate_options()) and with the same bounds; Ctrl-C during plan() raises
+KeyboardInterrupt.
 """
 from ._rsc import (  # noqa: F401
     Artifacts,
@@ -28,14 +32,16 @@ from ._rsc import (  # noqa: F401
     load_or_build_artifacts,
     load_scene,
     plan,
+    plan_options,
     planners,
     read_plan,
     validate,
+    validate_options,
     view,
 )
 
 __all__ = [
     "Artifacts", "CacheError", "CancelToken", "InputError", "Plan", "PlanResult", "PlanStats",
     "PlanStatus", "PlanStep", "Progress", "Scene", "ValidationReport", "load_or_build_artifacts",
-    "load_scene", "plan", "planners", "read_plan", "validate", "view",
+    "load_scene", "plan", "plan_options", "planners", "read_plan", "validate", "validate_options", "view",
 ]

@@ -68,17 +68,25 @@ Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& o
 Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options = {},
                                  const SceneArtifacts* artifacts = nullptr);
 
-// rsc-plan's search as a library call: the start state must be
-// collision-free (else InputError naming the bodies); unless
-// check_feasibility is false, a goal object that no grasp can hold at both
-// its start and goal pose gives an Infeasible result at once (the reason in
-// its message, no search); then planRsc.
-RscResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
-                         bool check_feasibility = true);
-// The same with the caller's exact world (padding 0) of the scene, whose
-// start state the caller has checked already (rsc-plan).
-RscResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
-                         bool check_feasibility = true);
+// Checks only these goals (a request's) instead of the scene's.
+Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGoal>& goals,
+                                 const FeasibilityOptions& options = {}, const SceneArtifacts* artifacts = nullptr);
+
+// The one checked planning entry point, of rsc-plan and the Python module
+// alike: the options within their table (options.h; InputError naming the
+// option and the bound), the request's start and goal poses within the
+// numeric policy (InputError, element "goals" / "start"); unless
+// options.feasibility_check is false, a goal object of the request that no
+// grasp can hold at both its start and goal pose gives an Infeasible result
+// at once (the reason in its message, no search); then the planner.
+// `exact` is a world of the scene with padding 0 whose start state the
+// caller has checked (requireCollisionFreeStart; rsc-plan does it before
+// loading the cache).
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+                          const PlanRequest& request);
+// The same for the scene's own request, with the start state checked here
+// (InputError naming the bodies).
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
 // The feasibility check that fits options.planner for that many goals.
 FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goals);
 

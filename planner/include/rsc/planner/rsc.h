@@ -66,11 +66,16 @@ struct RscOptions {
   // Collision checks through FCL's BVHs for every pair and every static
   // (no convex-part MPR fast path, no reachability culling of statics).
   bool fcl_only = false;
+  // planWithChecks (feasibility.h): a goal object that no grasp can hold at
+  // its start and its goal pose fails at once, saying why; off: search anyway.
+  bool feasibility_check = true;
 
   // Library use (rsc::pipeline, the Python module). `cancel` is polled as
   // often as the deadline (it must be cheap and thread-safe, e.g. an atomic
   // flag); when it returns true the search stops with RscStatus::Cancelled.
   // `progress` is called at the start of every sampling round.
+  // options.h declares every option above with its bounds (the command line
+  // and the Python keywords are built from it).
   std::function<bool()> cancel;
   std::function<void(const struct RscProgress&)> progress;
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "rsc/planner/option_table.h"
 #include "rsc/planner/plan.h"
 
 namespace rsc {
@@ -65,8 +66,13 @@ struct ValidationResult {
   long long states_checked = 0;
 };
 
-// Throws InputError (element "resolution", no file) when the plan needs more
-// than options.max_states states at options.resolution.
+// rsc-validate's options (--resolution, --all) and the keywords of the Python
+// module's rsc.validate, declared once (option_table.h).
+const std::vector<OptionSpec<ValidateOptions>>& validateOptionTable();
+
+// Throws InputError (no file, element: the option) for options the table
+// refuses (a resolution of 0, -1 or nan), and (element "resolution") when
+// the plan needs more than options.max_states states at options.resolution.
 ValidationResult validatePlan(const Scene& scene, const Plan& plan,
                               const ValidateOptions& options = {});
 

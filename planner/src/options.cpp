@@ -1,0 +1,59 @@
+#include "rsc/planner/options.h"
+
+#include "rsc/planner/planner.h"
+
+namespace rsc {
+namespace {
+
+std::string plannerLine(const std::string& name) {
+  const auto planner = makePlanner(name);
+  return planner ? planner->description() : std::string();
+}
+
+}  // namespace
+
+const std::vector<OptionSpec<RscOptions>>& planOptionTable() {
+  using O = RscOptions;
+  static const std::vector<OptionSpec<O>> table = {
+      {"planner", "--planner", "the planner", {{0, 0, ""}, false, "", &plannerNames, &plannerLine}, &O::planner},
+      {"seed", "--seed", "random seed; the same seed gives the same plan", {}, &O::seed},
+      {"time_limit", "--time-limit", "seconds for the whole search (more than a year counts as a year)",
+       {kTimeLimitRange, true, "s"}, &O::time_limit},
+      {"padding", "--padding", "clearance of robot links from obstacles", {kPaddingRange, false, "m"},
+       &O::padding},
+      {"rrt_iterations", "--rrt-iterations", "effort per RRT-Connect call", {kIterationRange}, &O::rrt_iterations},
+      {"simplify", "--no-simplify", "shortcut RRT paths (smaller swept volumes, fewer blockers)", {}, &O::simplify},
+      {"prefer_free_paths", "--no-free-paths-first",
+       "plan each Manipulate, Navigate and grasp path around every movable object first, and only then "
+       "with the objects moved later as the only movable obstacles (the paper's paths)",
+       {}, &O::prefer_free_paths},
+      {"discrete_swept_volume", "--discrete-swept-volume",
+       "paper mode: C_V as link hulls at poses along each path (no conservative sweep hulls)", {},
+       &O::discrete_swept_volume},
+      {"approach_prefilter", "--no-approach-prefilter",
+       "skip grasps whose approach corridor rsc-preprocess found blocked (the Embree prefilter)", {},
+       &O::approach_prefilter},
+      {"fcl_only", "--fcl-only", "collision checks through FCL BVHs only (no convex MPR fast path, no culling)",
+       {}, &O::fcl_only},
+      {"feasibility_check", "--no-feasibility-check",
+       "fail at once, saying why, when no grasp of a goal object has a collision-free IK solution at both "
+       "its start and its goal pose (rsc-plan exits 3)",
+       {}, &O::feasibility_check},
+      // Library only.
+      {"check_step", nullptr, "largest displacement between two collision checks along a path",
+       {{0.0, 1.0, "a check step is at most 1 m"}, true, "m"}, &O::check_step},
+      {"max_grasp_goals", nullptr, "grasp goal-set size", {kGoalCountRange}, &O::max_grasp_goals},
+      {"max_placement_goals", nullptr, "placement goal-set size", {kGoalCountRange}, &O::max_placement_goals},
+      {"ik_solutions", nullptr, "IK solutions tried per grasp or placement", {kGoalCountRange},
+       &O::ik_solutions},
+      {"max_nodes_per_round", nullptr, "RSC nodes per sampling round (0: no limit)",
+       {{0.0, 1e9, "a node budget is at most 1e9"}}, &O::max_nodes_per_round},
+      {"sweep_inflation", nullptr, "growth budget of a swept hull before it is subdivided",
+       {kPaddingRange, false, "m"}, &O::sweep_inflation},
+  };
+  return table;
+}
+
+void checkPlanOptions(const RscOptions& options) { checkOptions(options, planOptionTable()); }
+
+}  // namespace rsc
