@@ -296,9 +296,15 @@ O optionsFromKwargs(const py::kwargs& kwargs, const std::vector<rsc::OptionSpec<
 
 // The table's default of a row as a Python value.
 template <class O>
+const O& defaultOptions() {
+  static const O defaults;
+  return defaults;
+}
+
+template <class O>
 py::object defaultOf(const rsc::OptionSpec<O>& spec) {
-  const O defaults{};
-  return std::visit([&](auto member) -> py::object { return py::cast(defaults.*member); }, spec.field);
+  return std::visit([&](auto member) -> py::object { return py::cast(defaultOptions<O>().*member); },
+                    spec.field);
 }
 
 // plan_options() / validate_options(): the rows with a keyword, as dicts.
