@@ -3,7 +3,12 @@
 // view plans. Scenes, artefacts and plans are held by shared pointers, so a
 // Python object never outlives what it refers to. Paths and configurations
 // are numpy arrays (copies). Errors are Python exceptions: rsc.InputError
-// (file, line, element, reason), rsc.CacheError (a subclass, with kind).
+// (file, line, element, reason), rsc.CacheError (a subclass, with kind); an
+// argument of the wrong type (None where a Scene is expected) is a TypeError
+// naming it, never a crash; a file-system error an OSError. plan()'s and
+// validate()'s keywords are built from the option tables rsc-plan's and
+// rsc-validate's command lines come from (options.h, validator.h) and are
+// checked by the same code; plan() runs rsc-plan's checked entry point.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
