@@ -83,7 +83,8 @@ if(TARGET _rsc)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
                     OUTPUT_VARIABLE rsc_libubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
     if(NOT IS_ABSOLUTE "${rsc_libasan}" OR NOT IS_ABSOLUTE "${rsc_libubsan}")
-      message(FATAL_ERROR "RSC_SANITIZE: ${CMAKE_CXX_COMPILER} names no libasan.so / libubsan.so for the Python tests")
+      message(FATAL_ERROR "RSC_SANITIZE: ${CMAKE_CXX_COMPILER} names no libasan.so / libubsan.so to preload "
+                        "into python3 for the Python tests (configure with -DRSC_PYTHON=OFF to build without them)")
     endif()
     get_filename_component(rsc_libasan ${rsc_libasan} REALPATH)
     get_filename_component(rsc_libubsan ${rsc_libubsan} REALPATH)
