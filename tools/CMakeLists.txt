@@ -69,8 +69,8 @@ target_compile_definitions(rsc-make-clutter PRIVATE
   RSC_PLANAR_URDF="${RSC_SOURCE_DIR}/scenes/planar_cubicle/robot/planar3.urdf"
   RSC_PANDA_DIR="${RSC_SOURCE_DIR}/scenes/common/panda_description")
 
-# The Python module (issue 16): not in sanitizer builds (an instrumented
-# module cannot load into an uninstrumented interpreter).
+# The Python module (issue 16); in sanitizer builds its tests preload the
+# sanitizer runtimes into the uninstrumented interpreter.
 if(RSC_PYTHON)
   add_subdirectory(python)
 endif()
