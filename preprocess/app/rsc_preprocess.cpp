@@ -106,6 +106,8 @@ void printSpheres(const rsc::SceneArtifacts& a) {
                 a.links[i].name.c_str(), st.spheres, st.bounding_radius, st.union_volume / hv,
                 st.sphere_volume_sum / hv);
   }
+}
+
 // --settle: the scene file with every sunk movable lifted to rest on its
 // support, beside the original (SCENE.settled.yaml), by a textual edit of
 // the heights. Refuses (exit 2, nothing written) a start state that a lift
