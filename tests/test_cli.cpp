@@ -356,9 +356,9 @@ TEST_F(Cli, RangeMessagesSayWhatIsAllowed) {
     std::string command, says;
   };
   const Case cases[] = {
-      {kPlan + " " + scene + " --time-limit 0", "--time-limit: 0 is not allowed: must be > 0"},
-      {kPlan + " " + scene + " --rrt-iterations 0", "--rrt-iterations: 0 is not allowed: must be at least 1"},
-      {kValidate + " " + scene + " plan.json --resolution 0", "--resolution: 0 is not allowed: must be > 0"},
+      {kPlan + " " + scene + " --time-limit 0", "--time-limit: 0 is not above 0"},
+      {kPlan + " " + scene + " --rrt-iterations 0", "--rrt-iterations: 0 is outside [1, 1e+09]"},
+      {kValidate + " " + scene + " plan.json --resolution 0", "--resolution: 0 is outside (0, 1]"},
       {kPreprocess + " " + scene + " --placements 2e9",
        "--placements: 2e9 is not allowed: must be at most 20000 (the sampler makes at most 20000 attempts"},
       {kPreprocess + " " + scene + " --placements -1", "--placements: -1 is not allowed: must be at least 0"},

@@ -33,6 +33,7 @@ class RemovalPlanner {
   bool run(std::vector<PlanStep>& steps) {
     for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
       if (ws_.timeUp()) return false;
+      ws_.beginRound();  // each order tried counts as a round
       BlockingGraph graph = buildGraph();
       const auto plan = planRemovals(graph, target_, ws_.rng);
       // RSC_DEBUG_GRAPH=1: the order and each outcome on stderr (for developers).

@@ -405,11 +405,7 @@ class Rounds {
     int idle_rounds = 0;
     std::size_t round = 0;
     while (!ws_.timeUp()) {
-      ++ws_.stats.rounds;
-      const auto& progress = ws_.context().options.progress;
-      if (progress)
-        progress(RscProgress{ws_.stats.rounds, ws_.stats.nodes, ws_.stats.rrt_calls, ws_.elapsed(),
-                             ws_.context().options.time_limit});
+      ws_.beginRound();
       const int rrt_before = ws_.stats.rrt_calls;
       steps.clear();
       if (sequence(orders_[round++ % orders_.size()], steps)) return true;

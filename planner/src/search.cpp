@@ -201,6 +201,12 @@ double Workspace::remaining() const {
   return std::chrono::duration<double>(deadline_ - Clock::now()).count();
 }
 
+void Workspace::beginRound() {
+  ++stats.rounds;
+  if (const auto& progress = ctx_.options.progress)
+    progress(RscProgress{stats.rounds, stats.nodes, stats.rrt_calls, elapsed(), ctx_.options.time_limit});
+}
+
 // --- Primitives -------------------------------------------------------------
 
 Primitives::Primitives(Workspace& ws)

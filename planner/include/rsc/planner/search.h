@@ -135,6 +135,9 @@ class Workspace {
   bool cancelled() const { return cancelled_; }
   double elapsed() const;
   double remaining() const;
+  // A new sampling round (or removal order) begins: counted in the
+  // statistics and reported to options.progress.
+  void beginRound();
 
   CollisionWorld world;  // padded, objects at state().X_WO
   // The same at the grasp clearance (gripper links near their neighbours).

@@ -241,4 +241,10 @@ std::string toMarkdown(const BenchResults& results, const std::string& plot_file
 // clutter parameters.
 std::string scalingSvg(const BenchResults& results);
 
+// Facts about this host for a run record: the CPU model (/proc/cpuinfo),
+// the 1-minute load average, the time now as ISO 8601 UTC.
+std::string cpuModel();
+double loadAverage();
+std::string utcNow();
+
 }  // namespace rsc::bench
