@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -472,6 +473,42 @@ TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
   EXPECT_EQ(run(kClutter + " " + shellQuote(root / "d") + " --m 4 --k 8", root).code, 2);
   EXPECT_EQ(run(kClutter + " " + shellQuote(root / "d") + " --k 11", root).code, 2);
   EXPECT_EQ(run(kClutter, root).code, 2);
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+// Every object that has to move can be taken by the three-link arm: for one
+// of its grasps the wrist (joint 3, link3 = 0.3 m behind the tool along the
+// approach axis) is within the 0.9 m links 1-2 reach, at the grasp and at the
+// pre-grasp (approach_length back). k >= 6 at m = 16 had indirect_1_1 at
+// (0.66, -0.20) with a -y grasp only, whose pre-grasp wanted the wrist 0.906 m out.
+TEST(MakeClutter, EveryObjectToMoveHasAGraspWithinTheArmsReach) {
+  const fs::path root = test::tempDir("make_clutter_reach");
+  RunResult r = run(kClutter + " " + shellQuote(root) + " --m 16 --k 1,2,3,4,5,6,7,8,9,10 -q", root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  constexpr double kLink3 = 0.3, kReach12 = 0.5 + 0.4;
+  for (int k = 1; k <= 10; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "clutter_m16_k%d", k);
+    SCOPED_TRACE(name);
+    const Scene s = loadScene(root / name);
+    const Eigen::Vector3d axis = s.robot.approach_axis.normalized();
+    for (const auto& mo : s.movables) {
+      if (mo.name.rfind("clutter_", 0) == 0) continue;
+      double best = std::numeric_limits<double>::infinity();
+      for (const Pose& X_OG : mo.grasps) {
+        const Pose X_WG = mo.X_WO * X_OG;
+        const Eigen::Vector3d a_W = X_WG.linear() * axis;
+        double worst = 0.0;
+        for (double back : {0.0, s.robot.approach_length}) {
+          const Eigen::Vector3d wrist = X_WG.translation() - (back + kLink3) * a_W;
+          worst = std::max(worst, std::hypot(wrist.x(), wrist.y()));
+        }
+        best = std::min(best, worst);
+      }
+      EXPECT_LE(best, kReach12) << mo.name << ": every grasp's (pre-)grasp wants the wrist " << best
+                                << " m from the base";
+    }
+  }
   if (!HasFailure()) fs::remove_all(root);
 }
 

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -95,6 +96,9 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 // in the -x half, the same holds for the row on the -x side.
 const std::vector<double> kDefaultStart = {0.785, 0.0, 0.0};
 constexpr double kLinkLengths[3] = {0.5, 0.4, 0.3};
+constexpr double kJ2Limit = 2.8;          // |q2| at most (planar3.urdf)
+constexpr double kApproachLength = 0.06;  // the scene's approach length
+constexpr double kReachMargin = 0.01;     // the wrist this far inside the reach
 
 double segmentDistance(double x, double y, double ax, double ay, double bx, double by) {
   const double dx = bx - ax, dy = by - ay;
@@ -153,9 +157,12 @@ Layout makeLayout(int m, int k, std::uint64_t seed, const std::vector<double>& s
     double x, y;
     Face grasp;  // the only grasp while not last
   };
+  // The first element 4 cm nearer the base than the blocker (still across
+  // link3's way to it): at the blocker's 0.66 its pre-grasp would need the
+  // wrist 0.906 m out, beyond the 0.9 m links 1-2 reach (checkReach).
   const std::vector<RowElement> rows[2] = {
-      {{0.66, -0.20, kMinusY}, {0.66, -0.32, kMinusX}, {0.48, -0.32, kMinusY}},
-      {{-0.20, 0.66, kMinusX}, {-0.32, 0.66, kMinusY}, {-0.32, 0.48, kMinusX}},
+      {{0.62, -0.20, kMinusY}, {0.62, -0.32, kMinusX}, {0.44, -0.32, kMinusY}},
+      {{-0.20, 0.62, kMinusX}, {-0.32, 0.62, kMinusY}, {-0.32, 0.44, kMinusX}},
   };
   const int fronts = std::min(L.direct, 2);
   std::vector<int> row_length(2, 0);
@@ -198,6 +205,46 @@ Layout makeLayout(int m, int k, std::uint64_t seed, const std::vector<double>& s
   return L;
 }
 
+// The wrist (joint 3) for the tool at a grasp on face f of a box at (x, y),
+// the tool backed off `back` metres along its approach axis.
+void wristAt(const Box& b, Face f, double back, double& wx, double& wy) {
+  static const double dir[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};  // approach, into the box
+  const double* a = dir[f];
+  const double tool_x = b.x - kGraspOffset * a[0], tool_y = b.y - kGraspOffset * a[1];
+  wx = tool_x - (back + kLinkLengths[2]) * a[0];
+  wy = tool_y - (back + kLinkLengths[2]) * a[1];
+}
+
+// Whether the planar arm reaches a grasp on face f of b and its pre-grasp
+// (the tool kApproachLength back): the wrist within what links 1-2 reach
+// (the annulus between |l1 - l2 e^{i q2max}| and l1 + l2), with kReachMargin.
+bool graspReachable(const Box& b, Face f) {
+  const double l1 = kLinkLengths[0], l2 = kLinkLengths[1];
+  const double outer = l1 + l2 - kReachMargin;
+  const double inner = std::sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * std::cos(kJ2Limit)) + kReachMargin;
+  for (double back : {0.0, kApproachLength}) {
+    double wx = 0, wy = 0;
+    wristAt(b, f, back, wx, wy);
+    const double r = std::hypot(wx, wy);
+    if (r > outer || r < inner) return false;
+  }
+  return true;
+}
+
+// Refuses a layout with an object the arm cannot take: a box none of whose
+// grasps (grasp and pre-grasp) is within reach, or a row element whose only
+// grasp is not (the construction needs it).
+void checkReach(const Layout& L) {
+  for (const Box& b : L.boxes) {
+    if (b.role == "clutter") continue;  // clutter never has to move
+    bool any = false;
+    for (Face f : b.grasps) any |= graspReachable(b, f);
+    if (!any)
+      throw std::logic_error("rsc-make-clutter: layout error: no grasp of '" + b.name +
+                             "' is within the arm's reach (grasp and pre-grasp)");
+  }
+}
+
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw InputError(p.string(), "cannot read the robot URDF");
@@ -215,6 +262,7 @@ std::string sceneName(int m, int k) {
 void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std::vector<double>& start,
                 const std::string& urdf_text, std::size_t table_triangles) {
   const Layout L = makeLayout(m, k, seed, start);
+  checkReach(L);
   fs::create_directories(dir / "meshes");
   fs::create_directories(dir / "robot");
   // Table top at z = 0.
