@@ -94,6 +94,22 @@ TEST(Rsc, ObjectStandingOnTheGoalPoseIsMovedFirst) {
   expectSolvesMoving(load("occupied_goal"), {"squatter", "goal_box"});
 }
 
+// The shipped crowd (issue 25) with default options, as rsc-plan runs it:
+// every plan, the carried target's Manipulate included, passes the exact
+// validator (a report had the target grazing the table mid-segment).
+TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
+  Problem p{loadScene(test::scenesDir() / "crowd_k08"), {}};
+  p.artifacts = preprocessScene(p.scene, PreprocessParams{});
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    RscOptions opt;
+    opt.seed = seed;
+    const RscResult r = planRsc(p.scene, p.artifacts, opt);
+    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    EXPECT_EQ(r.plan.objects_moved.back(), "target") << "seed " << seed;
+    expectValid(p, r.plan, seed);
+  }
+}
+
 TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
   // Boxes rest exactly on the table; every placement rests exactly too (the
   // planar arm reaches its grasps only in the boxes' plane).
