@@ -69,14 +69,14 @@ foreach(src ${RSC_TEST_SOURCES})
   rsc_test_libraries(${src} libs)
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   # Labels: unit (one library, in-process, seconds), integration (runs the
-  # programs or plans whole scenes), slow (integration tests of a minute or
-  # more), slurm (needs a cluster: tools/run-tests.sh runs them through
+  # programs or plans whole scenes), slow (plans many whole scenes: the
+  # longest integration tests), slurm (needs a cluster: tools/run-tests.sh runs them through
   # tools/slurm-local.sh, after the rest). `ctest -L unit` is the fast loop.
   if(name IN_LIST RSC_SLURM_TESTS)
     set(labels slurm)
     set(timeout 900)
   elseif(name IN_LIST RSC_SLOW_TESTS)
-    set(labels integration slow)
+    set(labels slow)
     set(timeout 900)
   elseif(name IN_LIST RSC_INTEGRATION_TESTS)
     set(labels integration)
@@ -85,7 +85,7 @@ foreach(src ${RSC_TEST_SOURCES})
     set(labels unit)
     set(timeout 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS "${labels}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS ${labels})
 endforeach()
 
 # The Python module's tests (pytest from Debian's python3-pytest), one CTest

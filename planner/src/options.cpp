@@ -21,11 +21,11 @@ const std::vector<OptionSpec<RscOptions>>& planOptionTable() {
        {kTimeLimitRange, true, "s"}, &O::time_limit},
       {"padding", "--padding", "clearance of robot links from obstacles", {kPaddingRange, false, "m"},
        &O::padding},
+      {"rrt_iterations", "--rrt-iterations", "effort per RRT-Connect call", {kIterationRange}, &O::rrt_iterations},
       {"grasp_clearance", "--grasp-clearance",
        "clearance of the gripper links (and of an object put down) from their neighbours at a grasp, on its "
        "straight approach and retreat, lift and set-down (the other links keep the padding)",
        {kPaddingRange, true, "m"}, &O::grasp_clearance},
-      {"rrt_iterations", "--rrt-iterations", "effort per RRT-Connect call", {kIterationRange}, &O::rrt_iterations},
       {"simplify", "--no-simplify", "shortcut RRT paths (smaller swept volumes, fewer blockers)", {}, &O::simplify},
       {"prefer_free_paths", "--no-free-paths-first",
        "plan each Manipulate, Navigate and grasp path around every movable object first, and only then "
