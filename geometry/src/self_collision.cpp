@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rsc/geometry/file_io.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 
@@ -78,23 +79,10 @@ Eigen::VectorXd selfCollisionSample(const RobotModel& robot, std::uint64_t seed,
 }
 
 std::string srdfDisableLines(const RobotModel& robot, const SelfCollisionMatrix& matrix) {
-  const auto escape = [](const std::string& s) {
-    std::string out;
-    for (char c : s) {
-      switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += c;
-      }
-    }
-    return out;
-  };
   std::string out;
   for (const SelfCollisionPair& p : matrix.pairs) {
-    out += "  <disable_collisions link1=\"" + escape(robot.link(p.link_a).name) + "\" link2=\"" +
-           escape(robot.link(p.link_b).name) + "\" reason=\"" + selfCollisionReasonName(p.reason) +
+    out += "  <disable_collisions link1=\"" + markupEscape(robot.link(p.link_a).name) + "\" link2=\"" +
+           markupEscape(robot.link(p.link_b).name) + "\" reason=\"" + selfCollisionReasonName(p.reason) +
            "\"/>\n";
   }
   return out;

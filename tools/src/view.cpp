@@ -175,19 +175,7 @@ std::string escapeForScript(const std::string& s) {
   return out;
 }
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string htmlEscape(const std::string& s) { return markupEscape(s); }
 
 std::vector<int> trackedLinks(const RobotModel& robot, const std::vector<TriangleMesh>& meshes) {
   std::vector<int> out;

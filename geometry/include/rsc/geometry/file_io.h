@@ -28,6 +28,10 @@ std::string regularFileProblem(const std::filesystem::path& path);
 // regular file") or "cannot read <what>: <strerror>".
 std::string readInputFile(const std::filesystem::path& path, const std::string& what = "file");
 
+// `text` with &, <, > and " escaped, for an XML or HTML element or a
+// double-quoted attribute in a file we write (an SRDF snippet, a page).
+std::string markupEscape(const std::string& text);
+
 // Writes `bytes` to a temporary file beside `path`, then renames it into
 // place. Throws InputError naming `path` and the reason (strerror) on
 // failure, leaving no temporary file.
