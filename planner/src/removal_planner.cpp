@@ -268,19 +268,8 @@ class RemovalPlanner {
       return learn(o, prim_.identifyBlockers(probe->path, o, X_EO, exclude, near));
     }
     const PlacementGoal& placed = placements[static_cast<std::size_t>(transfer->placement)];
-    PlanStep n;
-    n.op = PlanStep::Op::Navigate;
-    n.path = grasped->path;
-    n.retreat_to = grasped->retreat_to;
-    n.approach_from = grasped->approach_from;
-    steps.push_back(std::move(n));
-    PlanStep m;
-    m.op = PlanStep::Op::Manipulate;
-    m.object = obj.name;
-    m.grasp = grasp;
-    m.path = transfer->path;
-    m.final_pose = placed.X_WO;
-    steps.push_back(std::move(m));
+    steps.push_back(PlanStep::navigate(grasped->path, grasped->retreat_to, grasped->approach_from));
+    steps.push_back(PlanStep::manipulate(obj.name, grasp, transfer->path, placed.X_WO));
     WorldState s = ws_.state();
     s.X_WO[static_cast<std::size_t>(o)] = placed.X_WO;
     ++s.moves[static_cast<std::size_t>(o)];

@@ -190,23 +190,8 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
   addBlockers(resting);
 
   std::vector<PlanStep> mine;
-  {
-    PlanStep s;
-    s.op = PlanStep::Op::Manipulate;
-    s.object = obj.name;
-    s.grasp = grasp;
-    s.path = transfer->path;
-    s.final_pose = placed.X_WO;
-    mine.push_back(std::move(s));
-    if (!nav_path.empty()) {
-      PlanStep n;
-      n.op = PlanStep::Op::Navigate;
-      n.path = nav_path;
-      n.retreat_to = nav_retreat_to;
-      n.approach_from = nav_approach_from;
-      mine.push_back(std::move(n));
-    }
-  }
+  mine.push_back(PlanStep::manipulate(obj.name, grasp, transfer->path, placed.X_WO));
+  if (!nav_path.empty()) mine.push_back(PlanStep::navigate(nav_path, nav_retreat_to, nav_approach_from));
 
   // Line 8: nothing left to resolve, but the first Navigate from the start
   // must be clear as well.
@@ -220,12 +205,7 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
     const std::vector<int> first =
         prim_.identifyBlockers(after_retreat, -1, Pose::Identity(), exclude, first_near);
     if (first.empty()) {
-      PlanStep n;
-      n.op = PlanStep::Op::Navigate;
-      n.path = grasped->path;
-      n.retreat_to = grasped->retreat_to;
-      n.approach_from = grasped->approach_from;
-      out.push_back(std::move(n));
+      out.push_back(PlanStep::navigate(grasped->path, grasped->retreat_to, grasped->approach_from));
       for (auto& s : mine) out.push_back(std::move(s));
       return true;
     }

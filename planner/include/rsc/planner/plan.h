@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,6 +26,24 @@ struct PlanStep {
   // first); -1 when the step has none. Optional in the file.
   int approach_from = -1;
   int retreat_to = -1;
+
+  static PlanStep navigate(std::vector<Eigen::VectorXd> path, int retreat_to, int approach_from) {
+    PlanStep n;
+    n.path = std::move(path);
+    n.retreat_to = retreat_to;
+    n.approach_from = approach_from;
+    return n;
+  }
+  static PlanStep manipulate(std::string object, int grasp, std::vector<Eigen::VectorXd> path,
+                             const Pose& final_pose) {
+    PlanStep m;
+    m.op = Op::Manipulate;
+    m.object = std::move(object);
+    m.grasp = grasp;
+    m.path = std::move(path);
+    m.final_pose = final_pose;
+    return m;
+  }
 };
 
 // Seconds per component, the columns of the paper's Table I, plus counters.
