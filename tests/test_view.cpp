@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -125,20 +126,33 @@ class View : public ::testing::Test {
 
   // Opens `page?query` in headless Chromium; returns the DOM and writes a
   // screenshot. A fresh profile per run; software WebGL (SwiftShader).
+  // Opens the page in headless Chromium and returns its DOM after the page
+  // has rendered. Virtual time runs slower than its budget on a loaded
+  // machine (software WebGL), so a page that has not rendered yet is opened
+  // again with a longer budget; a page that never renders still fails.
   static std::string openPage(const fs::path& page, const std::string& query, const fs::path& shot) {
     static int n = 0;
-    const fs::path profile = *root_ / ("chromium_profile_" + std::to_string(n++));
-    const std::string cmd = shellQuote(chromium()) +
-                            " --headless --no-sandbox --disable-gpu --use-angle=swiftshader"
-                            " --enable-unsafe-swiftshader --no-first-run --mute-audio"
-                            " --user-data-dir=" + shellQuote(profile) +
-                            " --window-size=" + std::to_string(kWinW) + "," + std::to_string(kWinH) +
-                            " --virtual-time-budget=4000 --screenshot=" + shellQuote(shot) +
-                            " --dump-dom " + shellQuote("file://" + page.string() + "?" + query);
-    const fs::path dom = *root_ / ("dom_" + std::to_string(n) + ".html");
-    const int status = std::system(("timeout 120 " + cmd + " > " + shellQuote(dom) + " 2>/dev/null").c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "chromium failed: " << cmd;
-    return readFile(dom);
+    std::string dom;
+    for (int budget_ms : {4000, 12000, 30000}) {
+      const fs::path profile = *root_ / ("chromium_profile_" + std::to_string(n++));
+      const std::string cmd = shellQuote(chromium()) +
+                              " --headless --no-sandbox --disable-gpu --use-angle=swiftshader"
+                              " --enable-unsafe-swiftshader --no-first-run --mute-audio"
+                              " --user-data-dir=" + shellQuote(profile) +
+                              " --window-size=" + std::to_string(kWinW) + "," + std::to_string(kWinH) +
+                              " --virtual-time-budget=" + std::to_string(budget_ms) +
+                              " --screenshot=" + shellQuote(shot) + " --dump-dom " +
+                              shellQuote("file://" + page.string() + "?" + query);
+      const fs::path dom_file = *root_ / ("dom_" + std::to_string(n) + ".html");
+      const int status =
+          std::system(("timeout 180 " + cmd + " > " + shellQuote(dom_file) + " 2>/dev/null").c_str());
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "chromium failed: " << cmd;
+      dom = readFile(dom_file);
+      if (dom.find("data-rsc-ready=\"1\"") != std::string::npos) break;
+      std::printf("%s?%s: not rendered within a virtual-time budget of %d ms; trying again\n",
+                  page.filename().c_str(), query.c_str(), budget_ms);
+    }
+    return dom;
   }
 
   static fs::path* root_;
