@@ -26,7 +26,7 @@ endif()
 
 option(RSC_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RSC_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/run-fuzzers.sh)" OFF)
+option(RSC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/scripts/run-fuzzers.sh)" OFF)
 option(RSC_PYTHON "Build the Python module rsc (pybind11)" ON)
 # The sanitizer build has the module too: its tests run python3 with the
 # compiler's libasan and libubsan preloaded (tests/CMakeLists.txt). The fuzzer
@@ -42,7 +42,7 @@ endif()
 option(RSC_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (target: benchmarks)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-# tools/build.sh (and so the README's commands and CI) turns warnings into errors.
+# tools/scripts/build.sh (and so the README's commands and CI) turns warnings into errors.
 option(RSC_WERROR "Treat compiler warnings as errors" OFF)
 if(RSC_WERROR)
   add_compile_options(-Werror)

@@ -6,7 +6,7 @@
 add_library(rsc_plan STATIC src/plan.cpp src/planner.cpp src/option_table.cpp)
 add_library(rsc::plan ALIAS rsc_plan)
 target_include_directories(rsc_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rsc_plan PUBLIC rsc::core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(rsc_plan PUBLIC rsc::mesh PRIVATE nlohmann_json::nlohmann_json)
 
 # Every other source in src/ is the planner.
 file(GLOB RSC_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -17,7 +17,7 @@ add_library(rsc_planner STATIC ${RSC_PLANNER_SOURCES})
 add_library(rsc::planner ALIAS rsc_planner)
 target_include_directories(rsc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_planner
-  PUBLIC rsc::collision rsc::plan rsc::cache
+  PUBLIC rsc::proximity rsc::plan rsc::cache
   PRIVATE fcl ccd ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
           nlohmann_json::nlohmann_json)
 target_include_directories(rsc_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -1,92 +1,56 @@
-# One GoogleTest executable per tests/test_*.cpp, each registered with CTest.
+# The test suites (GoogleTest, pytest), each registered with CTest.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(RSC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 
-# Each test links only what it tests: the libraries of the rsc headers it
-# includes (and the third-party ones it includes itself).
-set(RSC_HEADER_LIBS
-  "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler|sphere_cover)=rsc::core"
-  "geometry/(robot|scene|srdf|allowed_collisions|moveit_scene)=rsc::model"
-  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity|self_collision)=rsc::collision"
-  "geometry/(hull|support)=rsc::surfaces"
-  "geometry/rays=rsc::raycast"
-  "geometry/render=rsc::render"
-  "cache/[a-z_]+=rsc::cache"
-  "preprocess/[a-z_]+=rsc::preprocess"
-  "pipeline/[a-z_]+=rsc::pipeline"
-  "planner/(plan|option_table)=rsc::plan"
-  "planner/(ik|motion_planner|rsc|swept_volume|feasibility|search|planner|blocking_graph|options)=rsc::planner"
-  "tools/validator=rsc::validator"
-  "tools/view=rsc::view"
-  "tools/(shapes|top_grasps)=rsc::shapes"
-  "tools/crowd=rsc::crowd"
-  "tools/bench[a-z_]*=rsc::bench"
-  "tools/motion_bench=rsc::motion_bench")
-set(RSC_THIRD_PARTY_LIBS "CLI=CLI11::CLI11" "CGAL=CGAL::CGAL" "fcl=fcl" "nlohmann=nlohmann_json::nlohmann_json" "yaml-cpp=yaml-cpp")
-function(rsc_test_libraries src out)
-  file(STRINGS ${src} includes REGEX "^#include [<\"]")
-  set(libs rsc::core)
-  foreach(entry ${RSC_HEADER_LIBS})
-    string(REPLACE "=" ";" kv "${entry}")
-    list(GET kv 0 pattern)
-    list(GET kv 1 lib)
-    if(includes MATCHES "#include \"rsc/${pattern}\\.h\"")
-      list(APPEND libs ${lib})
-    endif()
-  endforeach()
-  foreach(entry ${RSC_THIRD_PARTY_LIBS})
-    string(REPLACE "=" ";" kv "${entry}")
-    list(GET kv 0 dir)
-    list(GET kv 1 lib)
-    if(includes MATCHES "#include <${dir}/")
-      list(APPEND libs ${lib})
-    endif()
-  endforeach()
-  if(includes MATCHES "#include <console_bridge/")
-    list(APPEND libs ${urdfdom_LIBRARIES})
-  endif()
-  set(${out} ${libs} PARENT_SCOPE)
-endfunction()
-
-set(RSC_SLURM_TESTS test_slurm)
-set(RSC_SLOW_TESTS test_scenes3d test_real_scene)
-set(RSC_INTEGRATION_TESTS test_bench test_cli test_hostile_inputs test_pipeline test_scene_sanity
-    test_start_check test_view test_preview_frames test_rsc test_panda_grasp test_ik_puma)
-
-file(GLOB RSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${RSC_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
+# One GoogleTest executable per test_*.cpp, in folders that mirror the
+# sources (geometry/, cache/, preprocess/, planner/, tools/) plus
+# integration/ (whole programs and scenes); each folder's CMakeLists.txt
+# registers its tests with rsc_test(NAME LABEL LIBRARIES...), naming the
+# libraries the test exercises.
+#
+# Labels: unit (one library, in-process, seconds), integration (runs the
+# programs or plans whole scenes), slow (plans many whole scenes: the longest
+# integration tests), slurm (needs a cluster: tools/scripts/run-tests.sh runs them
+# through tools/scripts/slurm-local.sh, after the rest). `ctest -L unit` is the
+# fast loop.
+set(RSC_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(RSC_REGISTERED_TESTS "" CACHE INTERNAL "")
+function(rsc_test name label)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${RSC_TESTS_DIR})
   target_compile_definitions(${name} PRIVATE
     RSC_TEST_DATA_DIR="${RSC_TEST_DATA_DIR}"
     RSC_FIXTURES_DIR="${RSC_FIXTURES_DIR}"
     RSC_SCENES_DIR="${RSC_SOURCE_DIR}/scenes"
     RSC_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  rsc_test_libraries(${src} libs)
-  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-  # Labels: unit (one library, in-process, seconds), integration (runs the
-  # programs or plans whole scenes), slow (plans many whole scenes: the
-  # longest integration tests), slurm (needs a cluster: tools/run-tests.sh runs them through
-  # tools/slurm-local.sh, after the rest). `ctest -L unit` is the fast loop.
-  if(name IN_LIST RSC_SLURM_TESTS)
-    set(labels slurm)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  if(label STREQUAL "slurm" OR label STREQUAL "slow")
     set(timeout 900)
-  elseif(name IN_LIST RSC_SLOW_TESTS)
-    set(labels slow)
-    set(timeout 900)
-  elseif(name IN_LIST RSC_INTEGRATION_TESTS)
-    set(labels integration)
+  elseif(label STREQUAL "integration")
     set(timeout 600)
-  else()
-    set(labels unit)
+  elseif(label STREQUAL "unit")
     set(timeout 300)
+  else()
+    message(FATAL_ERROR "rsc_test(${name}): label '${label}' is not unit, integration, slow or slurm")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS ${labels})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} LABELS ${label})
+  set(RSC_REGISTERED_TESTS ${RSC_REGISTERED_TESTS} ${src} CACHE INTERNAL "")
+endfunction()
+
+foreach(folder geometry cache preprocess planner tools integration)
+  add_subdirectory(${folder})
 endforeach()
+
+# Every test source is registered (a file left out would silently not run).
+file(GLOB_RECURSE RSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM RSC_TEST_SOURCES ${RSC_REGISTERED_TESTS})
+if(RSC_TEST_SOURCES)
+  message(FATAL_ERROR "tests: no rsc_test() registers ${RSC_TEST_SOURCES}")
+endif()
 
 # The Python module's tests (pytest from Debian's python3-pytest), one CTest
 # test per test file.
@@ -119,8 +83,8 @@ if(RSC_PYTHON)
 endif()
 
 # The fuzz targets' entries (tests/fuzz), replaying their kept crash inputs.
-target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_common.cpp fuzz/entry_geometry.cpp
-               fuzz/entry_cache.cpp fuzz/entry_plan.cpp)
+target_sources(test_fuzz_regressions PRIVATE ${RSC_TESTS_DIR}/fuzz/fuzz_common.cpp ${RSC_TESTS_DIR}/fuzz/entry_geometry.cpp
+               ${RSC_TESTS_DIR}/fuzz/entry_cache.cpp ${RSC_TESTS_DIR}/fuzz/entry_plan.cpp)
 target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 target_compile_definitions(test_fuzz_regressions PRIVATE RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
 target_link_libraries(test_fuzz_regressions PRIVATE rsc::model rsc::cache rsc::plan)

@@ -8,7 +8,7 @@
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/cache_reader.h"
 #include "rsc/cache/cache_writer.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/model/scene.h"
 
 namespace rsc {
 namespace {

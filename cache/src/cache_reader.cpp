@@ -11,7 +11,7 @@
 
 #include "byte_io.h"
 #include "rsc/cache/format.h"
-#include "rsc/geometry/file_io.h"
+#include "rsc/common/file_io.h"
 
 namespace rsc {
 namespace {

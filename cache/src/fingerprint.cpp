@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "byte_io.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/file_io.h"
+#include "rsc/common/error.h"
+#include "rsc/common/file_io.h"
 
 namespace rsc {
 namespace {

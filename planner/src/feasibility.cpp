@@ -7,11 +7,11 @@
 #include <random>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/allowed_collisions.h"
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/robot.h"
-#include "rsc/geometry/scene.h"
-#include "rsc/geometry/start_check.h"
+#include "rsc/model/allowed_collisions.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/model/robot.h"
+#include "rsc/model/scene.h"
+#include "rsc/proximity/start_check.h"
 #include "rsc/planner/ik.h"
 #include "rsc/planner/options.h"
 

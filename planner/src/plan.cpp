@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/file_io.h"
-#include "rsc/geometry/numeric_policy.h"
+#include "rsc/common/error.h"
+#include "rsc/common/file_io.h"
+#include "rsc/common/numeric_policy.h"
 
 namespace rsc {
 namespace {

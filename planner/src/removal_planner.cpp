@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/model/scene.h"
 #include "rsc/planner/blocking_graph.h"
 #include "rsc/planner/search.h"
 

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/common/error.h"
+#include "rsc/model/scene.h"
 #include "rsc/planner/search.h"
 
 namespace rsc {

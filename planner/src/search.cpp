@@ -8,10 +8,10 @@
 #include <limits>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/numeric_policy.h"
-#include "rsc/geometry/random.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/common/error.h"
+#include "rsc/common/numeric_policy.h"
+#include "rsc/common/random.h"
+#include "rsc/model/scene.h"
 
 namespace rsc {
 namespace {

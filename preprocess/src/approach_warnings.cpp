@@ -8,8 +8,8 @@
 #include <memory>
 #include <set>
 
-#include "rsc/geometry/rays.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/raycast/rays.h"
+#include "rsc/model/scene.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rsc/geometry/robot.h"
-#include "rsc/geometry/sphere_cover.h"
+#include "rsc/model/robot.h"
+#include "rsc/mesh/sphere_cover.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc {

@@ -6,15 +6,15 @@
 #include <random>
 #include <sstream>
 
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/hull.h"
-#include "rsc/geometry/rays.h"
-#include "rsc/geometry/robot.h"
-#include "rsc/geometry/sampler.h"
-#include "rsc/geometry/scene.h"
-#include "rsc/geometry/self_collision.h"
-#include "rsc/geometry/support.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/common/error.h"
+#include "rsc/surfaces/hull.h"
+#include "rsc/raycast/rays.h"
+#include "rsc/model/robot.h"
+#include "rsc/mesh/sampler.h"
+#include "rsc/model/scene.h"
+#include "rsc/proximity/self_collision_sampling.h"
+#include "rsc/surfaces/support.h"
 
 namespace rsc {
 namespace {

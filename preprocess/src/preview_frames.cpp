@@ -7,10 +7,10 @@
 #include <system_error>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/rays.h"
-#include "rsc/geometry/render.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/common/error.h"
+#include "rsc/raycast/rays.h"
+#include "rsc/render/render.h"
+#include "rsc/model/scene.h"
 
 namespace rsc {
 namespace {

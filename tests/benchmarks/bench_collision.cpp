@@ -4,7 +4,7 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/geometry/collision.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/planner/motion_planner.h"
 
 namespace rsc::bench {

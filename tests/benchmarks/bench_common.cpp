@@ -6,7 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "rsc/geometry/collision.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc::bench {

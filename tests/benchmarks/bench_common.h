@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/model/scene.h"
 
 namespace rsc::bench {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "rsc/geometry/robot.h"
+#include "rsc/model/robot.h"
 #include "rsc/planner/ik.h"
 
 namespace rsc::bench {

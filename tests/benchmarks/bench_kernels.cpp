@@ -6,7 +6,7 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/geometry/rays.h"
+#include "rsc/raycast/rays.h"
 #include "rsc/planner/swept_volume.h"
 #include "rsc/preprocess/preprocess.h"
 

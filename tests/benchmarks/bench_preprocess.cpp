@@ -12,8 +12,8 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/sampler.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/mesh/sampler.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc::bench {

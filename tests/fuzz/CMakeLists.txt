@@ -1,5 +1,5 @@
 # libFuzzer targets (issue #18): one per loader, each linking only what its
-# loader needs. Configured with -DRSC_FUZZ=ON and clang (tools/run-fuzzers.sh
+# loader needs. Configured with -DRSC_FUZZ=ON and clang (tools/scripts/run-fuzzers.sh
 # builds them in build-fuzz); every rsc library is then compiled with
 # -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists.txt).
 # Seed corpora are copied from tests/data and scenes/ at configure time into
@@ -12,7 +12,7 @@ endif()
 add_library(rsc_fuzz_common STATIC fuzz_common.cpp)
 target_compile_definitions(rsc_fuzz_common PUBLIC RSC_FUZZ_SOURCE_DIR="${RSC_SOURCE_DIR}")
 target_include_directories(rsc_fuzz_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rsc_fuzz_common PUBLIC rsc::core)  # InputError
+target_link_libraries(rsc_fuzz_common PUBLIC rsc::common)  # InputError
 
 # rsc_fuzz_target(NAME ENTRY [SEED fn] SOURCES ... LIBS ...)
 function(rsc_fuzz_target name entry)

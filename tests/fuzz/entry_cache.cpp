@@ -10,8 +10,8 @@
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/cache_reader.h"
 #include "rsc/cache/cache_writer.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/common/error.h"
+#include "rsc/model/scene.h"
 
 namespace rsc::fuzz {
 namespace {

@@ -4,10 +4,10 @@
 
 #include "fuzz_entries.h"
 #include "fuzz_util.h"
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/mesh.h"
-#include "rsc/geometry/robot.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/common/error.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/model/robot.h"
+#include "rsc/model/scene.h"
 
 namespace rsc::fuzz {
 namespace {

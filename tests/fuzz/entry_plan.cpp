@@ -2,7 +2,7 @@
 // rsc-validate and rsc-view read it.
 #include "fuzz_entries.h"
 #include "fuzz_util.h"
-#include "rsc/geometry/error.h"
+#include "rsc/common/error.h"
 #include "rsc/planner/plan.h"
 
 namespace rsc::fuzz {

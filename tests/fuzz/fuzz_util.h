@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "rsc/geometry/error.h"
+#include "rsc/common/error.h"
 
 namespace rsc::fuzz {
 

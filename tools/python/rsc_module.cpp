@@ -29,17 +29,17 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "rsc/cache/cache_error.h"
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/start_check.h"
-#include "rsc/geometry/file_io.h"
-#include "rsc/geometry/scene.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/start_check.h"
+#include "rsc/common/file_io.h"
+#include "rsc/model/scene.h"
 #include "rsc/pipeline/pipeline.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/options.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
-#include "rsc/tools/validator.h"
-#include "rsc/tools/view.h"
+#include "rsc/validate/validator.h"
+#include "rsc/view/view.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;

@@ -4,9 +4,9 @@
 #include <chrono>
 
 #include "rsc/cache/cache_error.h"
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/scene.h"
-#include "rsc/geometry/start_check.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/model/scene.h"
+#include "rsc/proximity/start_check.h"
 
 namespace rsc {
 

@@ -12,11 +12,11 @@
 #include <Eigen/Core>
 
 #include "rsc/cache/fingerprint.h"
-#include "rsc/geometry/mesh.h"
-#include "rsc/geometry/pose.h"
-#include "rsc/geometry/sphere_cover.h"
-#include "rsc/geometry/self_collision.h"
-#include "rsc/geometry/support.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/common/pose.h"
+#include "rsc/mesh/sphere_cover.h"
+#include "rsc/model/self_collision.h"
+#include "rsc/mesh/support_region.h"
 
 namespace rsc {
 

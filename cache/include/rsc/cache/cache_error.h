@@ -4,7 +4,7 @@
 // rsc-plan can offer to rebuild a stale or corrupt cache instead of failing.
 #include <string>
 
-#include "rsc/geometry/error.h"
+#include "rsc/common/error.h"
 
 namespace rsc {
 

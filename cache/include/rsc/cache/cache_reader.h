@@ -15,8 +15,8 @@
 
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/fingerprint.h"
-#include "rsc/geometry/mesh.h"
-#include "rsc/geometry/pose.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/common/pose.h"
 
 namespace rsc {
 

@@ -13,8 +13,8 @@
 #include <Eigen/Core>
 
 #include "rsc/cache/fingerprint.h"
-#include "rsc/geometry/mesh.h"
-#include "rsc/geometry/pose.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/common/pose.h"
 
 namespace rsc {
 

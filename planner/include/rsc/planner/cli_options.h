@@ -12,7 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rsc/geometry/cli_checks.h"
+#include "rsc/common/cli_checks.h"
 #include "rsc/planner/option_table.h"
 
 namespace rsc::cli {

@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "rsc/geometry/pose.h"
-#include "rsc/geometry/robot.h"
+#include "rsc/common/pose.h"
+#include "rsc/model/robot.h"
 
 namespace rsc {
 

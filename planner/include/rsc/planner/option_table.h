@@ -14,8 +14,8 @@
 #include <variant>
 #include <vector>
 
-#include "rsc/geometry/error.h"
-#include "rsc/geometry/numeric_policy.h"
+#include "rsc/common/error.h"
+#include "rsc/common/numeric_policy.h"
 
 namespace rsc {
 

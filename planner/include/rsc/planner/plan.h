@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "rsc/geometry/pose.h"
+#include "rsc/common/pose.h"
 
 namespace rsc {
 

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "rsc/geometry/pose.h"
+#include "rsc/common/pose.h"
 #include "rsc/planner/plan.h"
 
 namespace rsc {

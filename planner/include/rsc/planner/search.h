@@ -29,9 +29,9 @@
 
 #include <Eigen/Core>
 
-#include "rsc/geometry/allowed_collisions.h"
-#include "rsc/geometry/collision.h"
-#include "rsc/geometry/pose.h"
+#include "rsc/model/allowed_collisions.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/common/pose.h"
 #include "rsc/planner/ik.h"
 #include "rsc/planner/motion_planner.h"
 #include "rsc/planner/plan.h"

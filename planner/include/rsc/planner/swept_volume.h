@@ -16,9 +16,9 @@
 
 #include <Eigen/Core>
 
-#include "rsc/geometry/mesh.h"
-#include "rsc/geometry/pose.h"
-#include "rsc/geometry/robot.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/common/pose.h"
+#include "rsc/model/robot.h"
 
 namespace rsc {
 

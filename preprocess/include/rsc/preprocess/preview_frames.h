@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "rsc/geometry/file_io.h"
+#include "rsc/common/file_io.h"
 
 namespace rsc {
 

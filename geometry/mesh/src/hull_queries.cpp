@@ -1,0 +1,55 @@
+// The floating-point queries of hull.h on hulls already built (distance to
+// and containment in a convex mesh, lever arms): no CGAL, so the run-time
+// stage can use them on the cached hulls.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "rsc/mesh/hull_queries.h"
+
+namespace rsc {
+
+double hullDistance(const TriangleMesh& hull, const Eigen::Vector3d& p) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& t : hull.triangles) {
+    // The cross product of the two shorter edges is the most accurate normal.
+    int apex = 0;
+    double longest = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double e =
+          (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
+      if (e > longest) longest = e, apex = k;
+    }
+    const Eigen::Vector3d& a = hull.vertices[t[apex]];
+    const Eigen::Vector3d n =
+        (hull.vertices[t[(apex + 1) % 3]] - a).cross(hull.vertices[t[(apex + 2) % 3]] - a);
+    const double len = n.norm();
+    // A sliver face carries no plane; its neighbours bound the hull there.
+    if (!(len > 0)) continue;
+    worst = std::max(worst, n.dot(p - a) / len);
+  }
+  return worst;
+}
+
+bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol) {
+  if (hull.triangles.empty()) return false;
+  return hullDistance(hull, p) <= tol;
+}
+
+double maxDistanceFromAxis(const TriangleMesh& hull, const Eigen::Vector3d& p_axis,
+                           const Eigen::Vector3d& axis_dir) {
+  const double len = axis_dir.norm();
+  if (!(len > 0) || !std::isfinite(len)) {
+    throw std::invalid_argument("maxDistanceFromAxis: axis direction must be finite and nonzero");
+  }
+  const Eigen::Vector3d d = axis_dir / len;
+  double best = 0;
+  for (const auto& v : hull.vertices) {
+    const Eigen::Vector3d r = v - p_axis;
+    best = std::max(best, (r - r.dot(d) * d).norm());
+  }
+  return best;
+}
+
+}  // namespace rsc

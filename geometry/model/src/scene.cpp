@@ -1,0 +1,999 @@
+// scene.yaml reader (DESIGN.md "Scene directory"). yaml-cpp stays in this file.
+//
+// Every problem becomes an InputError carrying the scene file, the 1-based line
+// of the offending node and its key path ("movable[2].grasps[0].xyz"). Values
+// are decoded with YAML::convert<>::decode, which reports failure instead of
+// throwing BadConversion, so no yaml-cpp exception leaves this file.
+#include "rsc/model/scene.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rsc/common/error.h"
+#include "rsc/common/file_io.h"
+#include "rsc/common/numeric_policy.h"
+#include "rsc/model/srdf.h"
+
+namespace rsc {
+namespace {
+
+namespace fs = std::filesystem;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+constexpr const char* kCoordinateNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+int lineOf(const YAML::Node& node) {
+  // A zombie node (a lookup of an absent key) throws from Mark().
+  if (!node.IsDefined()) return -1;
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? -1 : mark.line + 1;
+}
+
+std::string describeKind(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: {
+      // Keep messages readable when the value is a whole pasted file.
+      const std::string& text = node.Scalar();
+      return "'" + (text.size() > 60 ? text.substr(0, 57) + "..." : text) + "'";
+    }
+    case YAML::NodeType::Sequence: return "a sequence";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+std::string indexPath(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// Absolute, normalized; what messages and inputFiles() report.
+fs::path absoluteNormal(const fs::path& p) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec);
+  if (ec) abs = p;
+  return abs.lexically_normal();
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& reason) const {
+    throw InputError(file_, reason, lineOf(node), path);
+  }
+
+  // Meshes loaded so far, by file and scale: a scene that uses one mesh for
+  // many objects reads (and cleans) it once.
+  std::map<std::pair<std::string, std::array<double, 3>>, TriangleMesh>& meshMemo() const {
+    return mesh_memo_;
+  }
+
+ private:
+  std::string file_;
+  mutable std::map<std::pair<std::string, std::array<double, 3>>, TriangleMesh> mesh_memo_;
+};
+
+// A YAML map whose keys have been checked: all strings, no duplicates, none
+// outside `allowed` (except the "x-" extension prefix).
+class MapView {
+ public:
+  MapView(const Reader& reader, const YAML::Node& node, std::string path,
+          std::initializer_list<const char*> allowed)
+      : reader_(reader), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) reader.fail(node, path_, "expected a map, got " + describeKind(node));
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) reader.fail(key, path_, "map keys must be strings");
+      const std::string name = key.Scalar();
+      if (find(name)) reader.fail(key, child(name), "duplicate key '" + name + "'");
+      const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                     [&](const char* a) { return name == a; });
+      if (!known && name.rfind("x-", 0) != 0) {
+        std::string expected;
+        for (const char* a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
+        reader.fail(key, path_, "unknown key '" + name + "' (expected one of: " + expected + ")");
+      }
+      entries_.emplace_back(name, it->second);
+    }
+  }
+
+  std::optional<YAML::Node> find(const std::string& key) const {
+    for (const auto& [name, value] : entries_) {
+      if (name == key) return value;
+    }
+    return std::nullopt;
+  }
+
+  YAML::Node require(const std::string& key) const {
+    if (auto value = find(key)) return *value;
+    reader_.fail(node_, child(key), "required key '" + key + "' is missing");
+  }
+
+  std::string child(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const YAML::Node& node() const { return node_; }
+  const std::string& path() const { return path_; }
+  const std::vector<std::pair<std::string, YAML::Node>>& entries() const { return entries_; }
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+// ---- scalars and vectors ----------------------------------------------------
+
+std::string parseString(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (!node.IsScalar()) r.fail(node, path, "expected a string, got " + describeKind(node));
+  return node.Scalar();
+}
+
+std::string parseName(const Reader& r, const YAML::Node& node, const std::string& path) {
+  std::string s = parseString(r, node, path);
+  if (s.empty()) r.fail(node, path, "expected a non-empty name");
+  return s;
+}
+
+// A finite number, within `range` when one is given (numeric_policy.h).
+double parseNumber(const Reader& r, const YAML::Node& node, const std::string& path,
+                   const NumericRange* range = nullptr) {
+  double v = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) {
+    r.fail(node, path, "expected a number, got " + describeKind(node));
+  }
+  if (!std::isfinite(v)) r.fail(node, path, "expected a finite number, got " + describeKind(node));
+  if (range) checkRange(v, *range, {r.file(), path, lineOf(node)});
+  return v;
+}
+
+double parsePositive(const Reader& r, const YAML::Node& node, const std::string& path,
+                     const NumericRange& range) {
+  const double v = parseNumber(r, node, path, &range);
+  if (!(v > 0.0)) r.fail(node, path, "expected a positive number, got " + formatNumber(v));
+  return v;
+}
+
+// true/false or 1/0.
+bool parseFlag(const Reader& r, const YAML::Node& node, const std::string& path) {
+  bool b = false;
+  if (node.IsScalar() && YAML::convert<bool>::decode(node, b)) return b;
+  if (node.IsScalar()) {
+    if (node.Scalar() == "1") return true;
+    if (node.Scalar() == "0") return false;
+  }
+  r.fail(node, path, "expected 0, 1, true or false, got " + describeKind(node));
+}
+
+// `ranges`: none, one for every element, or one per element.
+Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::string& path,
+                            int expected_size, const std::vector<NumericRange>& ranges) {
+  const std::string what =
+      expected_size >= 0 ? "a sequence of " + std::to_string(expected_size) + " numbers"
+                         : std::string("a sequence of numbers");
+  if (!node.IsSequence()) r.fail(node, path, "expected " + what + ", got " + describeKind(node));
+  if (expected_size >= 0 && static_cast<int>(node.size()) != expected_size) {
+    r.fail(node, path,
+           "expected " + std::to_string(expected_size) + " numbers, got " +
+               std::to_string(node.size()));
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+  std::size_t i = 0;
+  for (const auto& element : node) {
+    const NumericRange* range =
+        ranges.empty() ? nullptr : ranges.size() == 1 ? &ranges[0] : &ranges.at(i);
+    v[static_cast<Eigen::Index>(i)] = parseNumber(r, element, indexPath(path, i), range);
+    ++i;
+  }
+  return v;
+}
+
+Eigen::Vector3d parseVector3(const Reader& r, const YAML::Node& node, const std::string& path,
+                             const NumericRange& range) {
+  return parseVector(r, node, path, 3, {range});
+}
+
+// x y z (metres) then roll pitch yaw (radians).
+Vector6d parseVector6(const Reader& r, const YAML::Node& node, const std::string& path) {
+  return parseVector(r, node, path, 6,
+                     {kCoordinateRange, kCoordinateRange, kCoordinateRange, kAngleRange, kAngleRange,
+                      kAngleRange});
+}
+
+// {xyz: [..], rpy: [..]} or {xyz: [..], quat: [x, y, z, w]}; no rotation = identity.
+Pose parsePose(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const MapView map(r, node, path, {"xyz", "rpy", "quat"});
+  const Eigen::Vector3d xyz = parseVector3(r, map.require("xyz"), map.child("xyz"), kCoordinateRange);
+  const auto rpy = map.find("rpy");
+  const auto quat = map.find("quat");
+  if (rpy && quat) r.fail(*quat, path, "give either rpy or quat, not both");
+  if (quat) {
+    const Eigen::Vector4d q = parseVector(r, *quat, map.child("quat"), 4, {kQuaternionRange});
+    if (q.norm() < 1e-12) r.fail(*quat, map.child("quat"), "quaternion [x, y, z, w] is zero");
+    return poseFromXyzQuat(xyz, Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
+  }
+  const Eigen::Vector3d angles =
+      rpy ? parseVector3(r, *rpy, map.child("rpy"), kAngleRange) : Eigen::Vector3d::Zero();
+  return poseFromXyzRpy(xyz, angles);
+}
+
+// A positive number (uniform) or [sx, sy, sz].
+Eigen::Vector3d parseScale(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (node.IsScalar()) return Eigen::Vector3d::Constant(parsePositive(r, node, path, kScaleRange));
+  if (!node.IsSequence()) {
+    r.fail(node, path,
+           "expected a positive number or a sequence of 3 positive numbers, got " +
+               describeKind(node));
+  }
+  const Eigen::Vector3d s = parseVector3(r, node, path, kScaleRange);
+  for (int i = 0; i < 3; ++i) {
+    if (!(s[i] > 0.0)) {
+      r.fail(node, indexPath(path, i), "expected a positive number, got " + formatNumber(s[i]));
+    }
+  }
+  return s;
+}
+
+// ---- files --------------------------------------------------------------------
+
+fs::path resolveFile(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                     const std::string& path, const char* what) {
+  const std::string text = parseName(r, node, path);
+  const fs::path resolved = absoluteNormal(fs::path(text).is_absolute() ? fs::path(text)
+                                                                         : dir / text);
+  const std::string problem = regularFileProblem(resolved);
+  if (!problem.empty()) {
+    r.fail(node, path,
+           std::string(what) + " '" + text + "' " + problem + " (resolved to " + resolved.string() + ")");
+  }
+  return resolved;
+}
+
+TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::string& path,
+                            const fs::path& mesh_path, const Eigen::Vector3d& scale) {
+  MeshLoadOptions options;
+  options.scale = scale;
+  auto& memo = r.meshMemo();
+  const auto key = std::make_pair(mesh_path.lexically_normal().string(),
+                                  std::array<double, 3>{scale.x(), scale.y(), scale.z()});
+  if (const auto it = memo.find(key); it != memo.end()) return it->second;
+  try {
+    return memo.emplace(key, loadMesh(mesh_path, options)).first->second;
+  } catch (const InputError& e) {
+    // loadMesh names the mesh file; add where the scene asked for it.
+    r.fail(node, path, std::string("cannot load mesh: ") + e.what());
+  }
+}
+
+// ---- sections -----------------------------------------------------------------
+
+bool sameUnorderedPair(const std::pair<std::string, std::string>& a,
+                       const std::pair<std::string, std::string>& b) {
+  return (a.first == b.first && a.second == b.second) ||
+         (a.first == b.second && a.second == b.first);
+}
+
+// robot.srdf: read it, check its names against the URDF, merge its pairs.
+// The model is for parseJointValues (robot.gripper_state).
+SrdfModel parseSrdf(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                    const std::string& path, const SceneLoadOptions& options, Scene& scene) {
+  RobotSpec& spec = scene.robot;
+  const std::string text = parseName(r, node, path);
+  if (text.find("://") != std::string::npos) {
+    try {
+      spec.srdf = absoluteNormal(resolveResourceUri(text, spec.urdf.parent_path(), options.urdf));
+    } catch (const std::invalid_argument& e) {
+      r.fail(node, path, "SRDF '" + text + "': " + e.what());
+    }
+    const std::string problem = regularFileProblem(spec.srdf);
+    if (!problem.empty()) {
+      r.fail(node, path,
+             "SRDF file '" + text + "' " + problem + " (resolved to " + spec.srdf.string() + ")");
+    }
+  } else {
+    spec.srdf = resolveFile(r, dir, node, path, "SRDF file");
+  }
+  SrdfModel srdf;
+  try {
+    srdf = readSrdf(spec.srdf);
+    checkSrdfAgainstRobot(srdf, scene.robot_model);
+  } catch (const InputError& e) {
+    r.fail(node, path, std::string("cannot load SRDF: ") + e.what());
+  }
+  for (const SrdfDisabledPair& p : srdf.disable_collisions) {
+    const std::pair<std::string, std::string> pair(p.link1, p.link2);
+    const bool known = std::any_of(spec.disable_collisions.begin(), spec.disable_collisions.end(),
+                                   [&](const auto& q) { return sameUnorderedPair(pair, q); });
+    if (!known) spec.disable_collisions.push_back(pair);
+  }
+  return srdf;
+}
+
+// robot.gripper_state, then robot.joint_values over it: each value set on the
+// model, which checks it (RobotModel::setJointValue).
+void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel* srdf,
+                      Scene& scene) {
+  RobotSpec& spec = scene.robot;
+  RobotModel& model = scene.robot_model;
+  // The joints a value may be given for, for messages.
+  std::vector<std::string> settable;
+  for (int j = 0; j < model.numJoints(); ++j) {
+    const Joint& joint = model.joint(j);
+    const bool planning = std::find(model.planningJoints().begin(), model.planningJoints().end(),
+                                    j) != model.planningJoints().end();
+    if (joint.type != JointType::Fixed && joint.mimic_joint < 0 && !planning) {
+      settable.push_back(joint.name);
+    }
+  }
+  const std::string settable_text = settable.empty() ? "none" : joinNames(settable);
+
+  struct Entry {
+    std::string joint;
+    double value;
+    YAML::Node node;
+    std::string path;
+  };
+  std::vector<Entry> explicit_values;
+  if (auto n = robot_map.find("joint_values")) {
+    const std::string path = robot_map.child("joint_values");
+    if (!n->IsMap()) {
+      r.fail(*n, path, "expected a map of joint name: value, got " + describeKind(*n));
+    }
+    for (auto it = n->begin(); it != n->end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) r.fail(key, path, "map keys must be joint names");
+      const std::string name = key.Scalar();
+      const std::string entry_path = path + "." + name;
+      for (const Entry& e : explicit_values) {
+        if (e.joint == name) r.fail(key, entry_path, "duplicate key '" + name + "'");
+      }
+      if (model.jointIndex(name) < 0) {
+        r.fail(key, entry_path,
+               "no joint named '" + name + "' in the URDF " + spec.urdf.string() +
+                   " (joints off the planning chain: " + settable_text + ")");
+      }
+      explicit_values.push_back({name, parseNumber(r, it->second, entry_path, &kJointValueRange), it->second,
+                                 entry_path});
+    }
+  }
+
+  if (auto n = robot_map.find("gripper_state")) {
+    const std::string path = robot_map.child("gripper_state");
+    spec.gripper_state = parseName(r, *n, path);
+    if (!srdf) {
+      r.fail(*n, path, "needs robot.srdf, the SRDF that defines group_state '" +
+                           spec.gripper_state + "'");
+    }
+    const SrdfGroupState* state = srdf->groupState(spec.gripper_state);
+    if (!state) {
+      r.fail(*n, path,
+             "no group_state '" + spec.gripper_state + "' in the SRDF " + spec.srdf.string() +
+                 " (group states: " + srdf->groupStateNames() + ")");
+    }
+    for (const auto& [name, value] : state->joint_values) {
+      const int j = model.jointIndex(name);  // checked by checkSrdfAgainstRobot
+      const bool planning = std::find(model.planningJoints().begin(),
+                                      model.planningJoints().end(),
+                                      j) != model.planningJoints().end();
+      if (planning || model.joint(j).mimic_joint >= 0) continue;
+      const std::string& joint_name = name;
+      if (std::any_of(explicit_values.begin(), explicit_values.end(),
+                      [&](const Entry& e) { return e.joint == joint_name; })) {
+        continue;
+      }
+      try {
+        model.setJointValue(j, value);
+      } catch (const InputError& e) {
+        r.fail(*n, path,
+               "group_state '" + state->name + "' of the SRDF " + spec.srdf.string() + " (line " +
+                   std::to_string(state->line) + "): " + e.reason());
+      }
+      spec.joint_values[name] = value;
+    }
+  }
+
+  // A mimic joint's value is its master's mapped (ROS lists both in a
+  // joint_states message): accepted when it agrees, once the masters are set.
+  for (const Entry& e : explicit_values) {
+    if (model.joint(model.jointIndex(e.joint)).mimic_joint >= 0) continue;
+    try {
+      model.setJointValue(model.jointIndex(e.joint), e.value);
+    } catch (const InputError& err) {
+      r.fail(e.node, e.path, err.reason());
+    }
+    spec.joint_values[e.joint] = e.value;
+  }
+  constexpr double kMimicTolerance = 1e-6;  // radians or metres
+  for (const Entry& e : explicit_values) {
+    const int j = model.jointIndex(e.joint);
+    const Joint& joint = model.joint(j);
+    if (joint.mimic_joint < 0) continue;
+    const Joint& master = model.joint(joint.mimic_joint);
+    const double master_value = model.jointValueAt(joint.mimic_joint, spec.start);
+    const double expected = model.jointValueAt(j, spec.start);
+    if (std::abs(e.value - expected) <= kMimicTolerance) continue;
+    const bool planned = std::find(model.planningJoints().begin(), model.planningJoints().end(),
+                                   joint.mimic_joint) != model.planningJoints().end();
+    r.fail(e.node, e.path,
+           "joint '" + e.joint + "' value " + formatNumber(e.value) + " disagrees with '" + master.name +
+               "' = " + formatNumber(master_value) + (planned ? " (robot.start)" : "") + ": '" + e.joint +
+               "' mimics it as " + formatNumber(joint.mimic_multiplier) + " * '" + master.name + "' + " +
+               formatNumber(joint.mimic_offset) + " = " + formatNumber(expected) +
+               " (give a consistent value, or only '" + master.name + "')");
+  }
+}
+
+// allowed_contacts: [[link, static], ...].
+void parseAllowedContacts(const Reader& r, const YAML::Node& node, Scene& scene) {
+  const std::string path = "allowed_contacts";
+  if (!node.IsSequence()) {
+    r.fail(node, path, "expected a sequence of [link, static object] pairs, got " +
+                           describeKind(node));
+  }
+  std::size_t i = 0;
+  for (const auto& pair : node) {
+    const std::string pair_path = indexPath(path, i++);
+    if (!pair.IsSequence() || pair.size() != 2) {
+      r.fail(pair, pair_path, "expected a pair [link, static object], got " + describeKind(pair));
+    }
+    const std::string link = parseName(r, pair[0], indexPath(pair_path, 0));
+    const int link_index = scene.robot_model.linkIndex(link);
+    if (link_index < 0) {
+      r.fail(pair[0], indexPath(pair_path, 0),
+             "link '" + link + "' is not in the URDF " + scene.robot.urdf.string());
+    }
+    const std::string object = parseName(r, pair[1], indexPath(pair_path, 1));
+    const int static_index = scene.staticIndex(object);
+    if (static_index < 0) {
+      if (scene.movableIndex(object) >= 0) {
+        r.fail(pair[1], indexPath(pair_path, 1),
+               "'" + object + "' is a movable object; allowed_contacts pairs a robot link with a "
+               "static object");
+      }
+      std::vector<std::string> names;
+      for (const auto& s : scene.statics) names.push_back(s.name);
+      r.fail(pair[1], indexPath(pair_path, 1),
+             "unknown static object '" + object + "' (static objects: " +
+                 (names.empty() ? std::string("none") : joinNames(names)) + ")");
+    }
+    const std::pair<int, int> contact(link_index, static_index);
+    if (std::find(scene.allowed_contacts.begin(), scene.allowed_contacts.end(), contact) ==
+        scene.allowed_contacts.end()) {
+      scene.allowed_contacts.push_back(contact);
+      scene.allowed_contact_names.emplace_back(link, object);
+    }
+  }
+}
+
+void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                const SceneLoadOptions& options, Scene& scene) {
+  const MapView map(r, node, "robot",
+                    {"urdf", "base_pose", "start", "end_effector", "tool_frame", "gripper_links",
+                     "disable_collisions", "approach", "srdf", "gripper_state", "joint_values"});
+  RobotSpec& spec = scene.robot;
+
+  const YAML::Node urdf_node = map.require("urdf");
+  spec.urdf = resolveFile(r, dir, urdf_node, map.child("urdf"), "URDF file");
+  try {
+    scene.robot_model = RobotModel::loadUrdf(spec.urdf, options.urdf);
+  } catch (const InputError& e) {
+    r.fail(urdf_node, map.child("urdf"), std::string("cannot load robot: ") + e.what());
+  }
+  RobotModel& model = scene.robot_model;
+  const auto requireLink = [&](const YAML::Node& n, const std::string& path) {
+    std::string link = parseName(r, n, path);
+    if (model.linkIndex(link) < 0) {
+      r.fail(n, path, "link '" + link + "' is not in the URDF " + spec.urdf.string());
+    }
+    return link;
+  };
+
+  const YAML::Node ee_node = map.require("end_effector");
+  spec.end_effector = requireLink(ee_node, map.child("end_effector"));
+  try {
+    model.setEndEffector(spec.end_effector);
+  } catch (const InputError& e) {
+    r.fail(ee_node, map.child("end_effector"), e.what());
+  }
+  if (auto n = map.find("tool_frame")) {
+    spec.tool_frame = parsePose(r, *n, map.child("tool_frame"));
+    try {
+      model.addFixedFrame(kToolFrameLink, spec.end_effector, *spec.tool_frame);
+      model.setEndEffector(kToolFrameLink);
+    } catch (const InputError& e) {
+      r.fail(*n, map.child("tool_frame"), e.what());
+    }
+  }
+
+  if (auto n = map.find("base_pose")) spec.X_WB = parsePose(r, *n, map.child("base_pose"));
+  model.setBasePose(spec.X_WB);
+
+  const YAML::Node start_node = map.require("start");
+  const std::string start_path = map.child("start");
+  const std::vector<std::string> joint_names = model.planningJointNames();
+  if (!start_node.IsSequence()) {
+    r.fail(start_node, start_path,
+           "expected a sequence of " + std::to_string(model.dof()) +
+               " numbers (one per planning joint), got " + describeKind(start_node));
+  }
+  if (static_cast<int>(start_node.size()) != model.dof()) {
+    r.fail(start_node, start_path,
+           "expected " + std::to_string(model.dof()) + " values, one per planning joint (" +
+               joinNames(joint_names) + "), got " + std::to_string(start_node.size()));
+  }
+  spec.start = parseVector(r, start_node, start_path, model.dof(), {kJointValueRange});
+  const Eigen::VectorXd lower = model.lowerLimits();
+  const Eigen::VectorXd upper = model.upperLimits();
+  constexpr double kLimitTolerance = 1e-9;  // same as RobotModel::withinLimits
+  for (int i = 0; i < model.dof(); ++i) {
+    if (spec.start[i] < lower[i] - kLimitTolerance || spec.start[i] > upper[i] + kLimitTolerance) {
+      r.fail(start_node[static_cast<std::size_t>(i)], indexPath(start_path, i),
+             "joint '" + joint_names[i] + "' value " + formatNumber(spec.start[i]) +
+                 " is outside its limits [" + formatNumber(lower[i]) + ", " +
+                 formatNumber(upper[i]) + "]");
+    }
+  }
+
+  if (auto n = map.find("gripper_links")) {
+    const std::string path = map.child("gripper_links");
+    if (!n->IsSequence()) {
+      r.fail(*n, path, "expected a sequence of link names, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& element : *n) {
+      spec.gripper_links.push_back(requireLink(element, indexPath(path, i++)));
+    }
+  } else {
+    spec.gripper_links = {spec.end_effector};
+  }
+
+  if (auto n = map.find("disable_collisions")) {
+    const std::string path = map.child("disable_collisions");
+    if (!n->IsSequence()) {
+      r.fail(*n, path, "expected a sequence of [link, link] pairs, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& pair : *n) {
+      const std::string pair_path = indexPath(path, i++);
+      if (!pair.IsSequence() || pair.size() != 2) {
+        r.fail(pair, pair_path, "expected a pair [link, link], got " + describeKind(pair));
+      }
+      std::string a = requireLink(pair[0], indexPath(pair_path, 0));
+      std::string b = requireLink(pair[1], indexPath(pair_path, 1));
+      spec.disable_collisions.emplace_back(std::move(a), std::move(b));
+    }
+  }
+
+  spec.scene_disable_collisions = static_cast<int>(spec.disable_collisions.size());
+  std::optional<SrdfModel> srdf;
+  if (auto n = map.find("srdf")) srdf = parseSrdf(r, dir, *n, map.child("srdf"), options, scene);
+  parseJointValues(r, map, srdf ? &*srdf : nullptr, scene);
+
+  if (auto n = map.find("approach")) {
+    const MapView approach(r, *n, map.child("approach"), {"axis", "length", "width", "height"});
+    if (auto axis = approach.find("axis")) {
+      const Eigen::Vector3d a = parseVector3(r, *axis, approach.child("axis"), kCoordinateRange);
+      if (a.norm() < 1e-12) r.fail(*axis, approach.child("axis"), "approach axis is zero");
+      spec.approach_axis = a.normalized();
+    }
+    if (auto v = approach.find("length")) {
+      spec.approach_length = parsePositive(r, *v, approach.child("length"), kLengthRange);
+    }
+    if (auto v = approach.find("width")) {
+      spec.approach_width = parsePositive(r, *v, approach.child("width"), kLengthRange);
+    }
+    if (auto v = approach.find("height")) {
+      spec.approach_height = parsePositive(r, *v, approach.child("height"), kLengthRange);
+    }
+  }
+}
+
+MotionConstraint parseMotion(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const MapView map(r, node, path, {"frame", "free", "lower", "upper"});
+  MotionConstraint motion;
+  if (auto n = map.find("frame")) motion.X_OF = parsePose(r, *n, map.child("frame"));
+
+  const YAML::Node free_node = map.require("free");
+  const std::string free_path = map.child("free");
+  if (!free_node.IsSequence() || free_node.size() != 6) {
+    r.fail(free_node, free_path,
+           "expected a sequence of 6 flags (x y z roll pitch yaw), got " +
+               (free_node.IsSequence() ? std::to_string(free_node.size()) + " values"
+                                       : describeKind(free_node)));
+  }
+  for (std::size_t i = 0; i < 6; ++i) {
+    motion.free[i] = parseFlag(r, free_node[i], indexPath(free_path, i));
+  }
+  if (std::none_of(motion.free.begin(), motion.free.end(), [](bool b) { return b; })) {
+    r.fail(free_node, free_path,
+           "no free coordinate; an object that cannot move belongs in 'static'");
+  }
+
+  const YAML::Node lower_node = map.require("lower");
+  const YAML::Node upper_node = map.require("upper");
+  motion.lower = parseVector6(r, lower_node, map.child("lower"));
+  motion.upper = parseVector6(r, upper_node, map.child("upper"));
+  for (int i = 0; i < 6; ++i) {
+    const std::string coord = kCoordinateNames[i];
+    const double lo = motion.lower[i], hi = motion.upper[i];
+    if (!motion.free[i]) {
+      if (lo != 0.0 || hi != 0.0) {
+        r.fail(lower_node, path,
+               "coordinate '" + coord + "' is not free, so its limits must be 0, got [" +
+                   formatNumber(lo) + ", " + formatNumber(hi) + "]");
+      }
+      continue;
+    }
+    if (lo > hi) {
+      r.fail(lower_node, path,
+             "coordinate '" + coord + "': lower " + formatNumber(lo) + " > upper " +
+                 formatNumber(hi));
+    }
+    // The initial pose is coordinate 0 of the constraint frame; it must be allowed.
+    if (lo > 0.0 || hi < 0.0) {
+      r.fail(lower_node, path,
+             "coordinate '" + coord + "': limits [" + formatNumber(lo) + ", " +
+                 formatNumber(hi) + "] exclude the initial pose (0)");
+    }
+  }
+  return motion;
+}
+
+StaticObject parseStatic(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                         const std::string& path) {
+  const MapView map(r, node, path, {"name", "mesh", "pose", "scale"});
+  StaticObject obj;
+  obj.name = parseName(r, map.require("name"), map.child("name"));
+  const YAML::Node mesh_node = map.require("mesh");
+  obj.mesh_path = resolveFile(r, dir, mesh_node, map.child("mesh"), "mesh file");
+  obj.X_WO = parsePose(r, map.require("pose"), map.child("pose"));
+  if (auto n = map.find("scale")) obj.mesh_scale = parseScale(r, *n, map.child("scale"));
+  obj.mesh = loadObjectMesh(r, mesh_node, map.child("mesh"), obj.mesh_path, obj.mesh_scale);
+  return obj;
+}
+
+MovableObject parseMovable(const Reader& r, const fs::path& dir, const YAML::Node& node,
+                           const std::string& path) {
+  const MapView map(r, node, path, {"name", "mesh", "pose", "cog", "grasps", "motion", "scale"});
+  MovableObject obj;
+  obj.name = parseName(r, map.require("name"), map.child("name"));
+  const YAML::Node mesh_node = map.require("mesh");
+  obj.mesh_path = resolveFile(r, dir, mesh_node, map.child("mesh"), "mesh file");
+  obj.X_WO = parsePose(r, map.require("pose"), map.child("pose"));
+  if (auto n = map.find("scale")) obj.mesh_scale = parseScale(r, *n, map.child("scale"));
+
+  const YAML::Node grasps = map.require("grasps");
+  const std::string grasps_path = map.child("grasps");
+  if (!grasps.IsSequence()) {
+    r.fail(grasps, grasps_path, "expected a sequence of poses, got " + describeKind(grasps));
+  }
+  if (grasps.size() == 0) {
+    r.fail(grasps, grasps_path, "movable object '" + obj.name + "' has no grasps");
+  }
+  std::size_t i = 0;
+  for (const auto& g : grasps) obj.grasps.push_back(parsePose(r, g, indexPath(grasps_path, i++)));
+
+  if (auto n = map.find("motion")) obj.motion = parseMotion(r, *n, map.child("motion"));
+
+  obj.mesh = loadObjectMesh(r, mesh_node, map.child("mesh"), obj.mesh_path, obj.mesh_scale);
+  if (auto n = map.find("cog")) {
+    obj.p_OCog = parseVector3(r, *n, map.child("cog"), kCoordinateRange);
+    obj.cog_given = true;
+  } else {
+    obj.p_OCog = obj.mesh.centroid();
+  }
+  return obj;
+}
+
+// Numbers and booleans, nested maps flattened with dots. `ancestors` guards
+// against an alias to an enclosing map (`p: &a {q: *a}`), which would recurse forever.
+void parseParams(const Reader& r, const YAML::Node& node, const std::string& path,
+                 std::map<std::string, double>& params, std::vector<YAML::Node>& ancestors) {
+  if (!node.IsMap()) r.fail(node, path, "expected a map, got " + describeKind(node));
+  for (const auto& a : ancestors) {
+    if (a.is(node)) r.fail(node, path, "a map that contains itself (recursive alias)");
+  }
+  ancestors.push_back(node);
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar()) r.fail(key, path, "map keys must be strings");
+    if (key.Scalar().rfind("x-", 0) == 0) continue;
+    const std::string child = path + "." + key.Scalar();
+    const YAML::Node value = it->second;
+    if (value.IsMap()) {
+      parseParams(r, value, child, params, ancestors);
+      continue;
+    }
+    if (params.count(child)) r.fail(key, child, "duplicate key '" + key.Scalar() + "'");
+    double v = 0.0;
+    bool b = false;
+    if (value.IsScalar() && YAML::convert<double>::decode(value, v) && std::isfinite(v)) {
+      params[child] = v;
+    } else if (value.IsScalar() && YAML::convert<bool>::decode(value, b)) {
+      params[child] = b ? 1.0 : 0.0;
+    } else {
+      r.fail(value, child, "expected a finite number or a boolean, got " + describeKind(value));
+    }
+  }
+  ancestors.pop_back();
+}
+
+Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions& options,
+                 Scene scene) {
+  if (root.IsNull() || !root.IsDefined()) {
+    throw InputError(r.file(), "the scene file is empty", -1);
+  }
+  const MapView top(r, root, "",
+                    {"name", "robot", "static", "movable", "goal", "goals", "allowed_contacts",
+                     "preprocess", "planner"});
+
+  if (auto n = top.find("name")) scene.name = parseName(r, *n, "name");
+
+  parseRobot(r, scene.dir, top.require("robot"), options, scene);
+
+  // Where each name was declared, for the duplicate message.
+  std::map<std::string, std::pair<std::string, int>> declared;
+  const auto declare = [&](const std::string& name, const YAML::Node& node,
+                           const std::string& path) {
+    auto [it, inserted] = declared.emplace(name, std::make_pair(path, lineOf(node)));
+    if (!inserted) {
+      r.fail(node, path + ".name",
+             "duplicate object name '" + name + "' (first used by " + it->second.first +
+                 ", line " + std::to_string(it->second.second) + ")");
+    }
+  };
+
+  if (auto n = top.find("static")) {
+    if (!n->IsSequence()) {
+      r.fail(*n, "static", "expected a sequence of objects, got " + describeKind(*n));
+    }
+    std::size_t i = 0;
+    for (const auto& element : *n) {
+      const std::string path = indexPath("static", i++);
+      scene.statics.push_back(parseStatic(r, scene.dir, element, path));
+      declare(scene.statics.back().name, element, path);
+    }
+  }
+
+  const YAML::Node movable = top.require("movable");
+  if (!movable.IsSequence()) {
+    r.fail(movable, "movable", "expected a sequence of objects, got " + describeKind(movable));
+  }
+  std::size_t i = 0;
+  for (const auto& element : movable) {
+    const std::string path = indexPath("movable", i++);
+    scene.movables.push_back(parseMovable(r, scene.dir, element, path));
+    declare(scene.movables.back().name, element, path);
+  }
+
+  // `goal: {object, pose}` (one) or `goals: [{object, pose}, ...]` (several).
+  const auto parseGoal = [&](const YAML::Node& node, const std::string& path) {
+    const MapView goal(r, node, path, {"object", "pose"});
+    const YAML::Node object_node = goal.require("object");
+    GoalSpec g;
+    g.object = parseName(r, object_node, goal.child("object"));
+    g.object_index = scene.movableIndex(g.object);
+    if (g.object_index < 0) {
+      if (scene.staticIndex(g.object) >= 0) {
+        r.fail(object_node, goal.child("object"),
+               "'" + g.object + "' is a static obstacle; a goal must be a movable object");
+      }
+      std::vector<std::string> names;
+      for (const auto& m : scene.movables) names.push_back(m.name);
+      r.fail(object_node, goal.child("object"),
+             "unknown object '" + g.object + "' (movable objects: " + joinNames(names) + ")");
+    }
+    for (const GoalSpec& other : scene.goals)
+      if (other.object_index == g.object_index)
+        r.fail(object_node, goal.child("object"),
+               "'" + g.object + "' has two goals (an object ends at one pose)");
+    g.X_WO = parsePose(r, goal.require("pose"), goal.child("pose"));
+    scene.goals.push_back(std::move(g));
+  };
+  const auto one = top.find("goal");
+  const auto several = top.find("goals");
+  if (one && several) {
+    r.fail(*several, "goals", "give either 'goal' (one) or 'goals' (a list), not both");
+  } else if (one) {
+    parseGoal(*one, "goal");
+  } else if (several) {
+    if (!several->IsSequence() || several->size() == 0)
+      r.fail(*several, "goals",
+             "expected a non-empty sequence of {object, pose}, got " +
+                 (several->IsSequence() ? std::string("an empty one") : describeKind(*several)));
+    std::size_t k = 0;
+    for (const auto& element : *several) {
+      parseGoal(element, indexPath("goals", k));
+      ++k;
+    }
+  } else {
+    r.fail(root, "goal", "required key 'goal' (or 'goals', a list) is missing");
+  }
+
+  if (auto n = top.find("allowed_contacts")) parseAllowedContacts(r, *n, scene);
+
+  for (const char* section : {"preprocess", "planner"}) {
+    std::vector<YAML::Node> ancestors;
+    if (auto n = top.find(section)) parseParams(r, *n, section, scene.params, ancestors);
+  }
+  return scene;
+}
+
+}  // namespace
+
+int Scene::goalOf(int object) const {
+  for (std::size_t k = 0; k < goals.size(); ++k)
+    if (goals[k].object_index == object) return static_cast<int>(k);
+  return -1;
+}
+
+double Scene::param(const std::string& key, double fallback) const {
+  const auto it = params.find(key);
+  return it == params.end() ? fallback : it->second;
+}
+
+int Scene::movableIndex(const std::string& object_name) const {
+  for (std::size_t i = 0; i < movables.size(); ++i) {
+    if (movables[i].name == object_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Scene::staticIndex(const std::string& object_name) const {
+  for (std::size_t i = 0; i < statics.size(); ++i) {
+    if (statics[i].name == object_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<fs::path> Scene::inputFiles() const {
+  std::vector<fs::path> files;
+  const auto add = [&](const fs::path& p) {
+    if (p.empty()) return;
+    // Canonical so that two spellings of one file (../x, symlinks) count once.
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(p, ec);
+    files.push_back(ec ? absoluteNormal(p) : c);
+  };
+  add(file);
+  add(robot.urdf);
+  add(robot.srdf);
+  for (const auto& s : statics) add(s.mesh_path);
+  for (const auto& m : movables) add(m.mesh_path);
+  for (int i = 0; i < robot_model.numLinks(); ++i) {
+    for (const auto& shape : robot_model.link(i).collision) {
+      if (shape.kind == Shape::Kind::Mesh) add(shape.mesh_file);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  return files;
+}
+
+Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
+  Scene scene;
+  std::error_code ec;
+  fs::path file = absoluteNormal(path);
+  if (fs::is_directory(file, ec)) file = (file / "scene.yaml").lexically_normal();
+  scene.file = file;
+  scene.dir = file.parent_path();
+  // A directory's scene.yaml is named after the directory; any other YAML file after itself.
+  scene.name = file.filename() == "scene.yaml" ? scene.dir.filename().string()
+                                              : file.stem().string();
+
+  const Reader reader(file.string());
+  const std::string text = readInputFile(file, "scene file");
+
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return parseScene(reader, root, options, std::move(scene));
+  } catch (const YAML::Exception& e) {
+    // Malformed YAML (ParserException) or anything else yaml-cpp rejects.
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+}
+
+std::string sceneTextWithout(const fs::path& file, const std::vector<std::string>& drop) {
+  const std::string text = readInputFile(file, "scene file");
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (root.IsMap())
+      for (const std::string& key : drop) root.remove(key);
+    YAML::Emitter out;
+    out << root;
+    // The emitter refuses what it cannot write back (it sets an error rather
+    // than throwing); hashing the whole file then is the safe side: an edit of
+    // a dropped key rebuilds the cache, nothing else is missed.
+    if (!out.good()) return text;
+    return std::string(out.c_str(), out.size());
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+}
+
+std::string sceneTextWithHeights(const fs::path& file,
+                                 const std::vector<std::pair<int, double>>& heights) {
+  std::string text = readInputFile(file, "scene file");
+  const Reader r(file.string());
+  struct Edit {
+    std::size_t pos, size;
+    std::string value;
+  };
+  std::vector<Edit> edits;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    const YAML::Node movable = root.IsMap() ? root["movable"] : YAML::Node();
+    for (const auto& [index, z] : heights) {
+      const std::string path = indexPath("movable", static_cast<std::size_t>(index)) + ".pose.xyz[2]";
+      if (!movable.IsSequence() || index < 0 || static_cast<std::size_t>(index) >= movable.size())
+        r.fail(movable, path, "no such movable object");
+      const YAML::Node obj = movable[static_cast<std::size_t>(index)];
+      const YAML::Node xyz = obj.IsMap() && obj["pose"].IsMap() ? obj["pose"]["xyz"] : YAML::Node();
+      if (!xyz.IsSequence() || xyz.size() != 3 || !xyz[2].IsScalar())
+        r.fail(obj, path, "expected a pose with xyz: [x, y, z]");
+      const YAML::Node node = xyz[2];
+      const YAML::Mark mark = node.Mark();
+      const std::string& scalar = node.Scalar();
+      if (mark.is_null() || mark.pos < 0 ||
+          text.compare(static_cast<std::size_t>(mark.pos), scalar.size(), scalar) != 0)
+        r.fail(node, path, "the height is not written as a plain number here; edit it by hand");
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6f", z);
+      std::string value = buf;
+      while (value.size() > 1 && value.back() == '0' && value[value.size() - 2] != '.') value.pop_back();
+      edits.push_back({static_cast<std::size_t>(mark.pos), scalar.size(), value});
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string(), "malformed YAML: " + e.msg, e.mark.is_null() ? -1 : e.mark.line + 1);
+  }
+  // From the end, so that earlier offsets stay valid.
+  std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.pos > b.pos; });
+  for (const Edit& e : edits) text.replace(e.pos, e.size, e.value);
+  return text;
+}
+
+Eigen::Matrix<double, 6, 1> constraintCoordinates(const MovableObject& obj, const Pose& X_WO) {
+  const Pose X_OF = obj.motion ? obj.motion->X_OF : Pose::Identity();
+  const Pose delta = X_OF.inverse() * obj.X_WO.inverse() * X_WO * X_OF;
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = delta.translation();
+  v.tail<3>() = rpyFromRotation(delta.linear());
+  return v;
+}
+
+Pose constrainedPose(const MovableObject& obj, const Eigen::Matrix<double, 6, 1>& v) {
+  const Pose X_OF = obj.motion ? obj.motion->X_OF : Pose::Identity();
+  return obj.X_WO * X_OF * poseFromXyzRpy(v.head<3>(), v.tail<3>()) * X_OF.inverse();
+}
+
+Eigen::Matrix<double, 6, 1> clampToConstraint(const MotionConstraint& c,
+                                              Eigen::Matrix<double, 6, 1> v) {
+  for (int i = 0; i < 6; ++i) v[i] = c.free[i] ? std::clamp(v[i], c.lower[i], c.upper[i]) : 0.0;
+  return v;
+}
+
+}  // namespace rsc

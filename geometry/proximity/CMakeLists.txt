@@ -1,0 +1,6 @@
+# rsc::proximity: collision and distance queries (FCL, libccd), run-time hulls (Qhull).
+find_package(Qhull REQUIRED)
+rsc_geometry_library(proximity
+  SOURCES collision.cpp start_check.cpp fast_hull.cpp scene_sanity.cpp self_collision_sampling.cpp
+  PUBLIC rsc::model
+  PRIVATE fcl ccd Qhull::qhull_r)

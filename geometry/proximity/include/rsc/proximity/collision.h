@@ -1,0 +1,132 @@
+#pragma once
+// Collision world over FCL: robot links, static obstacles and movable objects.
+// FCL stays inside collision.cpp. Every query resets its report.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rsc/model/allowed_collisions.h"
+#include "rsc/model/collision_types.h"
+#include "rsc/common/pose.h"
+
+namespace rsc {
+
+struct Scene;
+
+// What a robot-configuration query checks.
+struct RobotQuery {
+  bool statics = true;
+  bool self = true;
+  // Movable objects to check at their current poses (indices into Scene::movables).
+  std::vector<int> movables;
+  // A held object (index into Scene::movables, -1 for none) carried rigidly at
+  // X_EO (object in end-effector frame). It is checked against statics, the
+  // listed movables and the robot links, each pair as `allowed` says (a carry
+  // ignores the gripper links: AllowedCollisions::allowCarry). Its current
+  // world pose is ignored.
+  int held = -1;
+  Pose X_EO = Pose::Identity();
+  // What may touch what in this query; null: the world's own (the scene's
+  // standing entries, CollisionWorld::allowed()). Not owned; must outlive
+  // the call.
+  const AllowedCollisions* allowed = nullptr;
+  // Collect every colliding pair rather than stop at the first.
+  bool all_contacts = false;
+  // Per link: tested against statics, movables and the held object when
+  // non-zero (null: every link). Self-collision pairs are not masked. Lets a
+  // caller check some links in one world (the arm, padded) and the others in
+  // another (the gripper, with a small clearance). Not owned.
+  const std::vector<char>* links = nullptr;
+};
+
+struct ObjectQuery {
+  bool statics = true;
+  std::vector<int> movables;  // the object itself is always skipped
+  bool all_contacts = false;
+  const AllowedCollisions* allowed = nullptr;  // as in RobotQuery
+};
+
+class CollisionWorld {
+ public:
+  // Builds collision geometry for every robot link, static and movable of the
+  // scene (which must outlive the world). Movables start at their initial poses.
+  // `padding` (metres): bodies closer than this count as colliding, by a
+  // separation distance. With `inflate_primitives`, robot links made of
+  // primitives are instead padded by inflating them (the hull of each shape
+  // grown by a cube of half-size `padding`: a superset of the padded shape, up
+  // to sqrt(3) * padding at corners) so that their checks stay boolean and
+  // fast; conservative, for planning.
+  // `use`: which pairs of the scene's self-collision matrix
+  // (Scene::self_collision) are never tested; the planner skips them all, a
+  // checker tests the "never" pairs (DESIGN.md "Validity").
+  explicit CollisionWorld(const Scene& scene, double padding = 0.0,
+                          bool inflate_primitives = false,
+                          SelfCollisionUse use = SelfCollisionUse::kSkipAll);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  const Scene& scene() const;
+
+  // The scene's standing allowed-collision entries (AllowedCollisions::
+  // fromScene), used by queries that name no matrix of their own.
+  const AllowedCollisions& allowed() const;
+
+  // How deeply two bodies overlap (metres, 0 when they do not; infinity when
+  // one lies inside the other's closed surface): the largest MPR penetration
+  // depth between their convex pieces (a link: the convex hull of each
+  // collision shape; an object: its convex parts, or its triangles when it is
+  // not a union of convex parts). Exact geometry, no padding. The robot at
+  // link poses X_WL; the held object, when one of the bodies is
+  // Movable `held`, at X_WL[end effector] * X_EO.
+  double overlapDepth(const BodyRef& a, const BodyRef& b, const std::vector<Pose>& X_WL,
+                      int held = -1, const Pose& X_EO = Pose::Identity()) const;
+
+  void setPadding(double padding);
+
+  // From now on, each robot link is checked only against the statics it can
+  // reach for some configuration within the joint limits (reachableBoxes in
+  // robot.h): a planar arm never tests the table it moves over. Sound for
+  // configurations within the limits; an independent checker should not
+  // call this.
+  void cullUnreachableStatics();
+
+  // With inflated primitives, bodies that are unions of convex parts (or
+  // small meshes, as triangles) are tested against padded bodies with MPR
+  // instead of FCL's BVH traversal: the same answers for surfaces, and a
+  // body nested in another counts as colliding. On by default; off for
+  // measuring what it buys (FCL only).
+  void setConvexFastPath(bool on);
+  double padding() const;
+
+  void setObjectPose(int movable, const Pose& X_WO);
+  const Pose& objectPose(int movable) const;
+  void resetObjectPoses();  // back to the scene's initial poses
+
+  // Robot at planning-joint configuration q.
+  bool robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
+                        CollisionReport* report = nullptr) const;
+
+  // The same for link poses already computed (RobotModel::forwardKinematics
+  // with the scene's base pose), so that a caller needing them too computes
+  // forward kinematics once.
+  bool robotInCollision(const std::vector<Pose>& X_WL, const RobotQuery& query,
+                        CollisionReport* report = nullptr) const;
+
+  // Movable object `movable` at X_WO (its stored pose is not changed).
+  bool objectInCollision(int movable, const Pose& X_WO, const ObjectQuery& query,
+                         CollisionReport* report = nullptr) const;
+
+  // Text for messages: "link 'forearm'", "static 'bench'", "movable 'fan'";
+  // a report as "link 'l2' vs static 'cubicle', ..." ("no collision" when empty).
+  std::string describe(const BodyRef& body) const;
+  std::string describe(const CollisionReport& report) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rsc

@@ -1,0 +1,1186 @@
+#include "rsc/proximity/collision.h"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <ccd/ccd.h>
+#include <ccd/vec3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rsc/proximity/fast_hull.h"
+#include "rsc/model/robot.h"
+#include "rsc/model/scene.h"
+
+#include "rsc/common/kernels.h"
+
+namespace rsc {
+namespace {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+// One vertex of every vertex-connected part of the mesh (union-find over its
+// triangles).
+std::vector<Eigen::Vector3d> partRepresentatives(const Bvh& bvh) {
+  std::vector<int> parent(bvh.num_vertices);
+  for (int i = 0; i < bvh.num_vertices; ++i) parent[i] = i;
+  const auto root = [&parent](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (int t = 0; t < bvh.num_tris; ++t) {
+    const fcl::Triangle& tri = bvh.tri_indices[t];
+    for (int k = 1; k < 3; ++k)
+      parent[root(static_cast<int>(tri[k]))] = root(static_cast<int>(tri[0]));
+  }
+  std::vector<char> seen(bvh.num_vertices, 0);
+  std::vector<Eigen::Vector3d> out;
+  for (int t = 0; t < bvh.num_tris; ++t) {
+    const int v = static_cast<int>(bvh.tri_indices[t][0]);
+    const int r = root(v);
+    if (seen[r]) continue;
+    seen[r] = 1;
+    out.push_back(bvh.vertices[v]);
+  }
+  return out;
+}
+
+// A convex piece of a body (body frame): its vertices and box.
+struct ConvexPart {
+  std::vector<Eigen::Vector3d> vertices;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // vertex mean (inside)
+  Eigen::Vector3d box_c = Eigen::Vector3d::Zero(), box_h = Eigen::Vector3d::Zero();
+  // The hull's edge graph (CSR: the neighbours of vertex i are
+  // neighbours[first[i]] .. neighbours[first[i + 1] - 1]), for parts with
+  // enough vertices that the support function climbs it instead of scanning.
+  std::vector<int> first, neighbours;
+};
+
+// From this many vertices on, the support function climbs the edge graph: on
+// a convex polytope a vertex no neighbour of which is further along d is
+// furthest along d, and MPR's successive directions are close, so each
+// climb starts near its answer.
+constexpr std::size_t kClimbFromVertices = 24;
+
+// A convex part from its vertices; with the triangles of their hull (which
+// must use every vertex), the edge graph for the support function as well.
+ConvexPart makePart(std::vector<Eigen::Vector3d> vertices,
+                    const std::vector<std::array<int, 3>>* hull_triangles = nullptr) {
+  ConvexPart part;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : vertices) {
+    box.extend(v);
+    part.center += v;
+  }
+  part.center /= static_cast<double>(std::max<std::size_t>(1, vertices.size()));
+  part.box_c = box.center();
+  part.box_h = 0.5 * box.sizes();
+  if (hull_triangles && vertices.size() >= kClimbFromVertices) {
+    std::vector<std::vector<int>> adj(vertices.size());
+    for (const auto& t : *hull_triangles)
+      for (int k = 0; k < 3; ++k) {
+        adj[t[k]].push_back(t[(k + 1) % 3]);
+        adj[t[(k + 1) % 3]].push_back(t[k]);
+      }
+    // A vertex on no triangle would end every climb that starts there: such
+    // a part keeps the scan.
+    if (std::none_of(adj.begin(), adj.end(), [](const auto& a) { return a.empty(); })) {
+      part.first.push_back(0);
+      for (auto& a : adj) {
+        std::sort(a.begin(), a.end());
+        a.erase(std::unique(a.begin(), a.end()), a.end());
+        part.neighbours.insert(part.neighbours.end(), a.begin(), a.end());
+        part.first.push_back(static_cast<int>(part.neighbours.size()));
+      }
+    }
+  }
+  part.vertices = std::move(vertices);
+  return part;
+}
+
+ConvexPart makePart(const TriangleMesh& hull) { return makePart(hull.vertices, &hull.triangles); }
+
+// A convex part at a pose, for libccd's support-function interface: the
+// support point is found in the part frame (direction rotated in). `start`
+// carries the last support vertex from one call to the next.
+struct PlacedPart {
+  const ConvexPart* part;
+  const Pose* X;
+  mutable int start = 0;
+};
+
+// Index of a vertex of `part` furthest along d (part frame).
+int supportVertex(const ConvexPart& part, const Eigen::Vector3d& d, int start) {
+  const auto& v = part.vertices;
+  if (part.first.empty()) {
+    std::size_t best = 0;
+    double best_dot = v[0].dot(d);
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      const double x = v[i].dot(d);
+      if (x > best_dot) {
+        best_dot = x;
+        best = i;
+      }
+    }
+    return static_cast<int>(best);
+  }
+  int best = start;
+  double best_dot = v[best].dot(d);
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int k = part.first[best], end = part.first[best + 1]; k < end; ++k) {
+      const int u = part.neighbours[k];
+      const double x = v[u].dot(d);
+      if (x > best_dot) {
+        best_dot = x;
+        best = u;
+        moved = true;
+        break;
+      }
+    }
+  }
+  return best;
+}
+
+void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* p = static_cast<const PlacedPart*>(obj);
+  const Eigen::Vector3d d_W(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
+  const Eigen::Vector3d d = kernels::rotateInverse(*p->X, d_W);
+  p->start = supportVertex(*p->part, d, p->start);
+  const Eigen::Vector3d s = kernels::apply(*p->X, p->part->vertices[p->start]);
+  ccdVec3Set(out, s.x(), s.y(), s.z());
+}
+
+void partCenter(const void* obj, ccd_vec3_t* out) {
+  const auto* p = static_cast<const PlacedPart*>(obj);
+  const Eigen::Vector3d c = kernels::apply(*p->X, p->part->center);
+  ccdVec3Set(out, c.x(), c.y(), c.z());
+}
+
+// libccd set up for two placed convex parts. The MPR tolerance is far below
+// libccd's default, which misses overlaps of 1e-5 m (see swept_volume.cpp).
+ccd_t partsCcd() {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = partSupport;
+  ccd.support2 = partSupport;
+  ccd.center1 = partCenter;
+  ccd.center2 = partCenter;
+  ccd.mpr_tolerance = 1e-10;
+  ccd.max_iterations = 200;
+  return ccd;
+}
+
+// Volumes of two convex parts overlap (MPR; touching may count either way).
+// No box test: see somePartsMeet.
+bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
+  const ccd_t ccd = partsCcd();
+  const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
+  return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
+}
+
+// Penetration depth of two convex parts (MPR), 0 when they do not overlap.
+double partsPenetration(const ConvexPart& a, const Pose& X_A, const ConvexPart& b,
+                        const Pose& X_B) {
+  const ccd_t ccd = partsCcd();
+  const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
+  ccd_real_t depth = 0;
+  ccd_vec3_t dir, pos;
+  if (ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos) != 0) return 0.0;
+  return std::max(0.0, static_cast<double>(depth));
+}
+
+// Part a's box (its own frame) as a box in another frame, X_BA from a's frame
+// to that one: a necessary condition for meeting a part of that frame is
+// that the two boxes overlap.
+struct BoxIn {
+  Eigen::Vector3d c, h;
+  BoxIn(const ConvexPart& a, const Pose& X_BA)
+      : c(kernels::apply(X_BA, a.box_c)), h(kernels::rotateAbs(X_BA, a.box_h)) {}
+  bool overlaps(const ConvexPart& b) const {
+    return ((c - b.box_c).cwiseAbs() - h - b.box_h).maxCoeff() <= 0.0;
+  }
+};
+
+// Does some part of `a` (at X_A) meet one of the `nb` parts at `b` (at X_B)?
+// Each part of a has its box carried into b's frame once; box tests, then MPR.
+bool somePartsMeet(const std::vector<ConvexPart>& a, const Pose& X_A, const ConvexPart* b,
+                   std::size_t nb, const Pose& X_B) {
+  Pose X_BA;
+  kernels::inverseCompose(X_B, X_A, X_BA);
+  for (const ConvexPart& pa : a) {
+    const BoxIn box(pa, X_BA);
+    for (std::size_t i = 0; i < nb; ++i)
+      if (box.overlaps(b[i]) && partsMpr(pa, X_A, b[i], X_B)) return true;
+  }
+  return false;
+}
+
+// The vertex-connected parts of a mesh, if every part is convex (a closed
+// mesh with its hull's volume); empty otherwise.
+std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
+
+// Face planes (n, d), n.p <= d inside, of a closed convex mesh.
+std::vector<Eigen::Vector4d> hullPlanes(const TriangleMesh& hull) {
+  std::vector<Eigen::Vector4d> planes;
+  for (int f = 0; f < static_cast<int>(hull.triangles.size()); ++f) {
+    const Eigen::Vector3d n = hull.faceNormal(f);
+    if (n.isZero()) continue;
+    planes.emplace_back(n.x(), n.y(), n.z(), n.dot(hull.vertices[hull.triangles[f][0]]));
+  }
+  return planes;
+}
+
+// An FCL collision object whose world AABB is the rotated local box (tighter
+// than FCL's bounding-sphere AABB for rotated objects) and can be inflated, so
+// that the broadphase tree itself applies the padding prefilter.
+class Body : public fcl::CollisionObjectd {
+ public:
+  explicit Body(const std::shared_ptr<Bvh>& geometry, bool padded = false)
+      : fcl::CollisionObjectd(geometry),
+        padded_(padded),
+        representatives_(partRepresentatives(*geometry)) {}
+
+  // The geometry already includes the world's padding: a boolean overlap
+  // test (plus the nesting test below) is all a pair with this body needs.
+  bool padded() const { return padded_; }
+
+  // One vertex (body frame) of every connected part of the mesh.
+  const std::vector<Eigen::Vector3d>& representatives() const { return representatives_; }
+
+  // For a padded body: the face planes of each of its convex parts.
+  void setHulls(std::vector<std::vector<Eigen::Vector4d>> hulls) { hulls_ = std::move(hulls); }
+
+  // The body as a union of convex parts (empty when it is not one): then a
+  // boolean test against another such body is a few MPR queries.
+  // `surface`: the parts are the mesh's triangles (a small non-convex mesh),
+  // so they stand for its surface, not its volume, as FCL's mesh test does.
+  void setParts(std::vector<ConvexPart> parts, bool surface = false) {
+    parts_ = std::move(parts);
+    surface_ = surface;
+  }
+  const std::vector<ConvexPart>& parts() const { return parts_; }
+  bool surfaceParts() const { return surface_; }
+
+  // For a body without parts: its convex hull (body frame), a cheap first
+  // test before the BVH traversal. Null when not set.
+  void setBound(std::shared_ptr<const ConvexPart> bound) { bound_ = std::move(bound); }
+  const std::shared_ptr<const ConvexPart>& bound() const { return bound_; }
+
+  // Is p_B (body frame) inside one of the convex parts?
+  bool insideHull(const Eigen::Vector3d& p_B) const {
+    for (const auto& planes : hulls_) {
+      bool inside = true;
+      for (const auto& pl : planes) {
+        if (pl.head<3>().dot(p_B) > pl[3] + 1e-12) {
+          inside = false;
+          break;
+        }
+      }
+      if (inside) return true;
+    }
+    return false;
+  }
+
+  // The world box, as getAABB() (an out-of-line call in FCL 0.7); setPose
+  // keeps it current.
+  const fcl::AABBd& box() const { return aabb; }
+
+  void setPose(const Pose& X_WB, double inflate = 0.0) {
+    setTransform(X_WB);
+    const fcl::AABBd& local = collisionGeometry()->aabb_local;
+    const Eigen::Vector3d c = 0.5 * (local.min_ + local.max_);
+    const Eigen::Vector3d h = 0.5 * (local.max_ - local.min_);
+    const Eigen::Vector3d c_W = kernels::apply(X_WB, c);
+    const Eigen::Vector3d h_W = kernels::rotateAbs(X_WB, h) + Eigen::Vector3d::Constant(inflate);
+    aabb.min_ = c_W - h_W;
+    aabb.max_ = c_W + h_W;
+  }
+
+ private:
+  bool padded_ = false;
+  std::vector<Eigen::Vector3d> representatives_;
+  std::vector<std::vector<Eigen::Vector4d>> hulls_;
+  std::vector<ConvexPart> parts_;
+  bool surface_ = false;
+  std::shared_ptr<const ConvexPart> bound_;
+};
+
+// A superset of the shape grown by `padding` in every direction: the convex
+// hull of its vertices each offset by the 8 corners of a cube of half-size
+// `padding` (contains the Minkowski sum of the convex shape with a ball).
+TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding);
+TriangleMesh paddedShape(const Shape& shape, double padding) {
+  return paddedPoints(shape.toMesh().vertices, padding);
+}
+
+// The same for a convex mesh given by its vertices.
+TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding) {
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(8 * vertices.size());
+  for (const auto& v : vertices)
+    for (int c = 0; c < 8; ++c)
+      pts.push_back(v + padding * Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+  return fastConvexHull(pts);
+}
+
+// A primitive, or a closed mesh whose hull adds at most a third to its
+// volume: padding its hull instead of the shape stays a tight superset.
+bool nearlyConvex(const Shape& shape) {
+  if (shape.kind != Shape::Kind::Mesh) return true;
+  if (!shape.mesh || shape.mesh->empty()) return false;
+  const double v = shape.mesh->signedVolume();
+  if (!(v > 0.0)) return false;
+  const TriangleMesh hull = fastConvexHull(*shape.mesh);
+  return !hull.empty() && hull.signedVolume() <= 4.0 / 3.0 * v;
+}
+
+// A closed mesh whose volume equals its hull's (to rounding) is convex.
+bool isConvex(const TriangleMesh& mesh, const TriangleMesh& hull) {
+  const double v = mesh.signedVolume(), h = hull.signedVolume();
+  return v > 0.0 && std::fabs(h - v) <= 1e-9 * h;
+}
+
+std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<int> parent(nv);
+  for (int i = 0; i < nv; ++i) parent[i] = i;
+  const auto root = [&parent](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) parent[root(t[k])] = root(t[0]);
+  std::vector<int> component(nv, -1);
+  std::vector<TriangleMesh> pieces;
+  std::vector<std::vector<int>> remap;
+  for (const auto& t : mesh.triangles) {
+    const int r = root(t[0]);
+    if (component[r] < 0) {
+      component[r] = static_cast<int>(pieces.size());
+      pieces.emplace_back();
+      remap.emplace_back(nv, -1);
+    }
+    const int c = component[r];
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      int& m = remap[c][t[k]];
+      if (m < 0) {
+        m = static_cast<int>(pieces[c].vertices.size());
+        pieces[c].vertices.push_back(mesh.vertices[t[k]]);
+      }
+      tri[k] = m;
+    }
+    pieces[c].triangles.push_back(tri);
+  }
+  std::vector<ConvexPart> parts;
+  for (const TriangleMesh& piece : pieces) {
+    const TriangleMesh hull = fastConvexHull(piece);
+    if (hull.empty() || !isConvex(piece, hull)) return {};
+    parts.push_back(makePart(hull));
+  }
+  return parts;
+}
+
+// A body as pieces whose overlap depth can be measured: convex solids, or the
+// triangles of a closed non-convex surface (then `mesh`, body frame, decides
+// whether a point lies inside it).
+struct Solid {
+  std::vector<ConvexPart> parts;
+  bool surface = false;
+  const TriangleMesh* mesh = nullptr;
+  ConvexPart box;  // box_c, box_h: around every part (body frame)
+};
+
+Solid makeSolid(const TriangleMesh& mesh) {
+  Solid s;
+  s.parts = convexParts(mesh);
+  if (s.parts.empty()) {
+    s.surface = true;
+    s.mesh = &mesh;
+    for (const auto& t : mesh.triangles)
+      s.parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  }
+  Eigen::AlignedBox3d box;
+  for (const ConvexPart& p : s.parts) {
+    box.extend(p.box_c - p.box_h);
+    box.extend(p.box_c + p.box_h);
+  }
+  if (!box.isEmpty()) {
+    s.box.box_c = box.center();
+    s.box.box_h = 0.5 * box.sizes();
+  }
+  return s;
+}
+
+// Is p (mesh frame) inside the closed mesh? Parity of the crossings of a ray
+// in a direction no axis-aligned mesh edge or face is parallel to.
+bool insideMesh(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.0123, 0.0371).normalized();
+  int crossings = 0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+    const Eigen::Vector3d h = d.cross(e2);
+    const double det = e1.dot(h);
+    if (std::abs(det) < 1e-18) continue;
+    const Eigen::Vector3d sv = p - a;
+    const double u = sv.dot(h) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Eigen::Vector3d qv = sv.cross(e1);
+    const double v = d.dot(qv) / det;
+    if (v < 0.0 || u + v > 1.0) continue;
+    if (e2.dot(qv) / det > 0.0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+// The deepest overlap of two solids (0 when none; infinity when a solid
+// lies inside the other's closed surface without crossing it).
+double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose& X_B,
+                     bool nesting = true) {
+  Pose X_BA;
+  kernels::inverseCompose(X_B, X_A, X_BA);
+  if (a.parts.empty() || b.parts.empty() || !BoxIn(a.box, X_BA).overlaps(b.box)) return 0.0;
+  double depth = 0.0;
+  for (const ConvexPart& pa : a.parts) {
+    const BoxIn box(pa, X_BA);
+    if (!box.overlaps(b.box)) continue;
+    for (const ConvexPart& pb : b.parts)
+      if (box.overlaps(pb)) depth = std::max(depth, partsPenetration(pa, X_A, pb, X_B));
+  }
+  if (depth > 0.0 || !nesting) return depth;
+  // Nesting: a piece of one inside the other's closed surface (and so
+  // inside its box).
+  const auto nested = [](const Solid& in, const Pose& X_I, const Solid& out, const Pose& X_O) {
+    if (!out.surface || !out.mesh) return false;
+    const Pose X_OI = X_O.inverse() * X_I;
+    for (const ConvexPart& p : in.parts) {
+      const Eigen::Vector3d c = X_OI * p.center;
+      if (((c - out.box.box_c).cwiseAbs() - out.box.box_h).maxCoeff() > 0.0) continue;
+      if (insideMesh(*out.mesh, c)) return true;
+    }
+    return false;
+  };
+  if (nested(a, X_A, b, X_B) || nested(b, X_B, a, X_A))
+    return std::numeric_limits<double>::infinity();
+  return 0.0;
+}
+
+// Up to this many triangles, a mesh that is not a union of convex parts is
+// tested triangle by triangle (box prefilter, MPR); above, FCL's BVH pays off.
+constexpr std::size_t kMaxSurfaceParts = 256;
+
+void setBodyParts(Body& body, const TriangleMesh& mesh) {
+  std::vector<ConvexPart> parts = convexParts(mesh);
+  if (!parts.empty()) {
+    body.setParts(std::move(parts));
+    return;
+  }
+  if (mesh.triangles.size() > kMaxSurfaceParts) {
+    body.setBound(std::make_shared<const ConvexPart>(makePart(fastConvexHull(mesh))));
+    return;
+  }
+  for (const auto& t : mesh.triangles)
+    parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+  body.setParts(std::move(parts), /*surface=*/true);
+}
+
+// AABBs closer than `gap` along every axis (a necessary condition for the
+// bodies being closer than `gap`).
+bool aabbNear(const fcl::AABBd& a, const fcl::AABBd& b, double gap) {
+  return (a.min_.array() <= b.max_.array() + gap).all() &&
+         (b.min_.array() <= a.max_.array() + gap).all();
+}
+
+std::uint64_t meshHash(const TriangleMesh& mesh) {
+  // FNV-1a over the raw coordinates and indices: equal meshes hash equal.
+  std::uint64_t h = 1469598103934665603ull;
+  auto feed = [&h](const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  };
+  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  feed(&nv, sizeof nv);
+  feed(&nt, sizeof nt);
+  for (const auto& v : mesh.vertices) feed(v.data(), 3 * sizeof(double));
+  for (const auto& t : mesh.triangles) feed(t.data(), 3 * sizeof(int));
+  return h;
+}
+
+bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.vertices == b.vertices && a.triangles == b.triangles;
+}
+
+std::shared_ptr<Bvh> buildBvh(const TriangleMesh& mesh) {
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  auto bvh = std::make_shared<Bvh>();
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+// One BVH per distinct mesh (identical link meshes, movables loaded from the
+// same file): the BVH is the bulk of the memory.
+class BvhCache {
+ public:
+  std::shared_ptr<Bvh> get(const TriangleMesh& mesh) {
+    const std::uint64_t h = meshHash(mesh);
+    for (const auto& e : entries_) {
+      if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.bvh;
+    }
+    auto owned = std::make_unique<TriangleMesh>(mesh);
+    entries_.push_back({h, owned.get(), buildBvh(mesh)});
+    owned_.push_back(std::move(owned));
+    return entries_.back().bvh;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t hash;
+    const TriangleMesh* mesh;
+    std::shared_ptr<Bvh> bvh;
+  };
+  std::vector<Entry> entries_;
+  std::vector<std::unique_ptr<TriangleMesh>> owned_;
+};
+
+void checkMovable(const Scene& scene, int movable, const char* what) {
+  if (movable < 0 || movable >= static_cast<int>(scene.movables.size())) {
+    throw std::out_of_range(std::string("CollisionWorld::") + what + ": movable index " +
+                            std::to_string(movable) + " out of range (scene has " +
+                            std::to_string(scene.movables.size()) + ")");
+  }
+}
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  const Scene* scene = nullptr;
+  double padding = 0.0;
+  bool inflate_primitives = false;
+
+  std::vector<std::unique_ptr<Body>> links;     // per link; null without geometry
+  std::vector<int> link_bodies;                 // links that have geometry
+  // Per link padded as hulls, the same hulls padded by half the padding, for
+  // link-link pairs (both sides padded: padding in all); null otherwise.
+  std::vector<std::unique_ptr<Body>> self_links;
+  std::vector<std::unique_ptr<Body>> statics;   // per static; null for an empty mesh
+  std::vector<std::unique_ptr<Body>> movables;  // per movable, at its stored pose
+  std::vector<std::unique_ptr<Body>> probes;    // per movable, for queried/held poses
+  std::vector<Pose> poses;                      // stored movable poses
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> static_tree;
+  bool convex_fast_path = true;
+  // After cullUnreachableStatics(): per link, the statics it can reach.
+  bool culled = false;
+  std::vector<std::vector<int>> link_statics;
+
+  std::vector<std::pair<int, int>> self_pairs;  // link pairs the scene does not ignore
+  AllowedCollisions acm;                        // the scene's standing entries
+  // Exact pieces for measuring overlap depths (allowed contacts): per link
+  // the hull of each collision shape; per static and movable its solid.
+  std::vector<Solid> link_solids, movable_solids;
+  std::vector<TriangleMesh> link_meshes;  // what link_solids point into
+  // Statics' solids are built when a contact with one is first measured
+  // (large meshes; most scenes never allow one).
+  mutable std::vector<std::unique_ptr<Solid>> static_solids;
+  const Solid& staticSolid(int s) const {
+    if (!static_solids[s]) static_solids[s] = std::make_unique<Solid>(makeSolid(scene->statics[s].mesh));
+    return *static_solids[s];
+  }
+
+  fcl::CollisionRequestd collision_request;  // boolean: one contact, no contact data
+  fcl::DistanceRequestd distance_request;    // no nearest points, unsigned
+
+  // Scratch reused so that a query does not allocate: FK poses, and a
+  // collision result cleared before every pair (FCL's CollisionResult
+  // accumulates contacts across calls, fcl issue 576; clear() keeps capacity).
+  mutable std::vector<Pose> X_WL;
+  mutable fcl::CollisionResultd collision_result;
+
+  // State of one query.
+  struct Query {
+    CollisionReport* report = nullptr;
+    bool all_contacts = false;
+    bool hit = false;
+    // Records a colliding pair; true when the query can stop.
+    bool record(const BodyRef& a, const BodyRef& b,
+                double depth = std::numeric_limits<double>::quiet_NaN()) {
+      hit = true;
+      if (report) {
+        report->pairs.emplace_back(a, b);
+        report->depths.push_back(depth);
+      }
+      return !all_contacts;
+    }
+  };
+
+  // A body of the query with what its pairs need: its exact solid and pose.
+  struct Probe {
+    const Body* body;
+    BodyRef ref;
+    const Solid* solid;
+    const Pose* X;
+  };
+
+  struct TreeQuery {
+    const Impl* impl;
+    Probe probe;
+    const AllowedCollisions* acm;
+    Query* query;
+    bool stopped = false;
+  };
+
+  const Solid& solidOf(const BodyRef& b) const {
+    switch (b.kind) {
+      case BodyRef::Kind::RobotLink: return link_solids[b.index];
+      case BodyRef::Kind::Static: return staticSolid(b.index);
+      case BodyRef::Kind::Movable: break;
+    }
+    return movable_solids[b.index];
+  }
+
+  // The pair as the allowed-collision entry v says: ignored; an allowed
+  // contact (exact pieces, overlap measured against v); or forbidden (the
+  // padded test). Records a violation; true when the query can stop.
+  bool testPair(float v, const Probe& a, const Probe& b, Query& q) const {
+    if (AllowedCollisions::ignored(v)) return false;
+    if (AllowedCollisions::forbidden(v)) {
+      return pairNearAndCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
+    }
+    if (!aabbNear(a.body->box(), b.body->box(), padding)) return false;
+    // A padded (planning) world does not look for one body wholly inside
+    // another: what it checks moves in steps shorter than any body, from
+    // outside (an approach starts the padding away), so a surface is crossed
+    // and found first. An exact world (a validator) does.
+    const double depth = solidsOverlap(*a.solid, *a.X, *b.solid, *b.X, padding <= 0.0);
+    return depth > static_cast<double>(v) + 1e-9 && q.record(a.ref, b.ref, depth);
+  }
+
+  // Narrowphase for two bodies whose AABBs are already known to be near.
+  // Boolean overlap first; with padding, a separation distance that FCL prunes
+  // at `padding` (its result starts there), never a penetration depth.
+  bool pairCollides(const Body& a, const Body& b) const {
+    // A padded pair is a boolean volume test; for convex parts, MPR decides
+    // it exactly (nesting included) without the BVH traversal.
+    if (convex_fast_path && (a.padded() || b.padded()) && !a.parts().empty() &&
+        !b.parts().empty()) {
+      if (somePartsMeet(a.parts(), a.getTransform(), b.parts().data(), b.parts().size(),
+                        b.getTransform()))
+        return true;
+      // Triangles stand for a surface: a body inside the other's padded hull
+      // crosses none (as in the FCL path below).
+      if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
+      return false;
+    }
+    // A padded convex body clear of the other's hull is clear of it.
+    if (convex_fast_path && (separatedFromBound(a, b) || separatedFromBound(b, a))) return false;
+    collision_result.clear();
+    fcl::collide(&a, &b, collision_request, collision_result);
+    if (collision_result.isCollision()) return true;
+    // An inflated convex part can swallow the other body whole: volumes
+    // overlap, surfaces do not cross. With no crossing, every connected part
+    // of the other body is entirely inside or outside each hull, so one vertex
+    // per part decides.
+    if (a.padded() || b.padded()) return nestedInHull(a, b) || nestedInHull(b, a);
+    if (padding <= 0.0) return false;
+    fcl::DistanceResultd dist(padding);
+    fcl::distance(&a, &b, distance_request, dist);
+    return dist.min_distance < padding;
+  }
+
+  // `a` padded and made of convex parts, none of which meets b's hull.
+  static bool separatedFromBound(const Body& a, const Body& b) {
+    if (!a.padded() || a.parts().empty() || a.surfaceParts() || !b.bound()) return false;
+    return !somePartsMeet(a.parts(), a.getTransform(), b.bound().get(), 1, b.getTransform());
+  }
+
+  static bool nestedInHull(const Body& hull, const Body& other) {
+    if (!hull.padded()) return false;
+    const Pose X_HO = hull.getTransform().inverse() * other.getTransform();
+    for (const auto& p_O : other.representatives()) {
+      if (hull.insideHull(X_HO * p_O)) return true;
+    }
+    return false;
+  }
+
+  bool pairNearAndCollides(const Body& a, const Body& b) const {
+    return aabbNear(a.box(), b.box(), padding) && pairCollides(a, b);
+  }
+
+  static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto* tq = static_cast<TreeQuery*>(data);
+    const Body* other = static_cast<const Body*>((o1 == tq->probe.body) ? o2 : o1);
+    const int s = static_cast<int>(reinterpret_cast<std::intptr_t>(other->getUserData()));
+    const BodyRef ref{BodyRef::Kind::Static, s};
+    const float v = tq->acm->get(tq->probe.ref, ref);
+    if (AllowedCollisions::ignored(v)) return false;
+    if (AllowedCollisions::forbidden(v)) {
+      if (!tq->impl->pairCollides(*tq->probe.body, *other)) return false;
+      tq->stopped = tq->query->record(tq->probe.ref, ref);
+      return tq->stopped;
+    }
+    const Probe sp{other, ref, &tq->impl->staticSolid(s), &tq->impl->scene->statics[s].X_WO};
+    tq->stopped = tq->impl->testPair(v, tq->probe, sp, *tq->query);
+    return tq->stopped;
+  }
+
+  // `probe` vs every static; true when the query can stop.
+  bool againstStatics(const Probe& probe, const AllowedCollisions& acm, Query& q) const {
+    if (!static_tree || static_tree->empty()) return false;
+    TreeQuery tq{this, probe, &acm, &q};
+    static_tree->collide(const_cast<Body*>(probe.body), &tq, &Impl::treeCallback);
+    return tq.stopped;
+  }
+
+  // Robot links: every shape tessellated and merged into one BVH per link, so
+  // all narrowphase work is mesh-mesh (exact triangle tests and distances;
+  // FCL 0.7's primitive-mesh paths go through GJK). With padding, links made
+  // of primitives only are built padded (see paddedShape).
+  void buildLinks() {
+    const RobotModel& robot = scene->robot_model;
+    BvhCache cache;
+    links.clear();
+    links.resize(robot.numLinks());
+    self_links.clear();
+    self_links.resize(robot.numLinks());
+    link_bodies.clear();
+    for (int i = 0; i < robot.numLinks(); ++i) {
+      const Link& link = robot.link(i);
+      // Primitives, and meshes close to their convex hull (a real arm's
+      // collision meshes), are padded as hulls: conservative, and boolean.
+      bool primitives = inflate_primitives && padding > 0.0;
+      for (const Shape& shape : link.collision) primitives &= nearlyConvex(shape);
+      TriangleMesh mesh;
+      std::vector<std::vector<Eigen::Vector4d>> hulls;
+      std::vector<ConvexPart> parts;
+      for (const Shape& shape : link.collision) {
+        if (primitives) {
+          const TriangleMesh hull = paddedShape(shape, padding);
+          hulls.push_back(hullPlanes(hull));
+          parts.push_back(makePart(hull));
+          mesh.append(hull);
+        } else {
+          mesh.append(shape.toMesh());
+        }
+      }
+      if (mesh.empty()) continue;
+      links[i] = std::make_unique<Body>(cache.get(mesh), primitives);
+      if (primitives) {
+        links[i]->setHulls(std::move(hulls));
+        links[i]->setParts(std::move(parts));
+      } else if (inflate_primitives) {
+        setBodyParts(*links[i], mesh);
+      }
+      links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+      link_bodies.push_back(i);
+      if (primitives) {
+        // For link-link pairs, where both sides would be padded: half each.
+        TriangleMesh half_mesh;
+        std::vector<std::vector<Eigen::Vector4d>> half_hulls;
+        std::vector<ConvexPart> half_parts;
+        for (const Shape& shape : link.collision) {
+          const TriangleMesh hull = paddedShape(shape, 0.5 * padding);
+          half_hulls.push_back(hullPlanes(hull));
+          half_parts.push_back(makePart(hull));
+          half_mesh.append(hull);
+        }
+        self_links[i] = std::make_unique<Body>(cache.get(half_mesh), true);
+        self_links[i]->setHulls(std::move(half_hulls));
+        self_links[i]->setParts(std::move(half_parts));
+      }
+    }
+  }
+
+  // Statics whose (padded) box meets the link's reachable box, per link.
+  void cull() {
+    const RobotModel& robot = scene->robot_model;
+    std::vector<std::vector<Eigen::Vector3d>> points(robot.numLinks());
+    for (int i : link_bodies) {
+      const Bvh& bvh = static_cast<const Bvh&>(*links[i]->collisionGeometry());
+      points[i].assign(bvh.vertices, bvh.vertices + bvh.num_vertices);
+    }
+    const std::vector<Eigen::AlignedBox3d> reach = reachableBoxes(robot, points);
+    link_statics.assign(robot.numLinks(), {});
+    for (int i : link_bodies) {
+      for (std::size_t s = 0; s < statics.size(); ++s) {
+        if (!statics[s]) continue;
+        const fcl::AABBd& b = statics[s]->getAABB();
+        // The static's box already carries the padding (rebuildStaticTree), and
+        // a padded link's hull its own: overlap of the two is necessary for a
+        // collision (the margin only absorbs rounding).
+        const Eigen::Vector3d lo = reach[i].min().array() - 1e-9;
+        const Eigen::Vector3d hi = reach[i].max().array() + 1e-9;
+        if ((b.min_.array() <= hi.array()).all() && (lo.array() <= b.max_.array()).all())
+          link_statics[i].push_back(static_cast<int>(s));
+      }
+    }
+    culled = true;
+  }
+
+  // Link i vs the statics it can reach; true when the query can stop.
+  bool linkAgainstStatics(const Probe& link, const AllowedCollisions& acm, Query& q) const {
+    if (!culled) return againstStatics(link, acm, q);
+    for (int s : link_statics[link.ref.index]) {
+      const BodyRef ref{BodyRef::Kind::Static, s};
+      const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
+      if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
+    }
+    return false;
+  }
+
+  // Bodies for movables at queried or carried poses. With inflated
+  // primitives a convex object is inflated there too (boolean checks, no
+  // distances); the copy at its stored pose stays exact.
+  void buildProbes() {
+    BvhCache cache;
+    for (std::size_t i = 0; i < movables.size(); ++i) {
+      probes[i].reset();
+      if (!movables[i]) continue;
+      const TriangleMesh& mesh = scene->movables[i].mesh;
+      // A body with a hull bound is known to be non-convex (setBodyParts).
+      const bool may_be_convex = inflate_primitives && padding > 0.0 && !movables[i]->bound();
+      const TriangleMesh hull = may_be_convex ? fastConvexHull(mesh) : TriangleMesh();
+      if (!hull.empty() && isConvex(mesh, hull)) {
+        const TriangleMesh padded = paddedPoints(hull.vertices, padding);
+        probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
+        probes[i]->setHulls({hullPlanes(padded)});
+        probes[i]->setParts({makePart(padded)});
+      } else {
+        probes[i] = std::make_unique<Body>(std::const_pointer_cast<Bvh>(
+            std::static_pointer_cast<const Bvh>(movables[i]->collisionGeometry())));
+        probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
+        probes[i]->setBound(movables[i]->bound());
+      }
+    }
+  }
+
+  void rebuildStaticTree() {
+    static_tree = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    std::vector<fcl::CollisionObjectd*> objects;
+    for (std::size_t i = 0; i < statics.size(); ++i) {
+      if (!statics[i]) continue;
+      // The tree's leaf boxes carry the padding, so the broadphase only hands
+      // over pairs whose AABBs come within `padding`.
+      statics[i]->setPose(scene->statics[i].X_WO, padding);
+      objects.push_back(statics[i].get());
+    }
+    static_tree->registerObjects(objects);
+    static_tree->setup();
+  }
+};
+
+CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_primitives,
+                               SelfCollisionUse use)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.inflate_primitives = inflate_primitives;
+  w.scene = &scene;
+  if (!(padding >= 0.0) || !std::isfinite(padding)) {
+    throw std::invalid_argument("CollisionWorld: padding must be finite and >= 0, got " +
+                                std::to_string(padding));
+  }
+  w.padding = padding;
+  w.collision_request = fcl::CollisionRequestd(1, false);
+  w.distance_request = fcl::DistanceRequestd(false, false);
+
+  BvhCache cache;
+  const RobotModel& robot = scene.robot_model;
+
+  w.buildLinks();
+
+  w.statics.resize(scene.statics.size());
+  for (std::size_t i = 0; i < scene.statics.size(); ++i) {
+    if (scene.statics[i].mesh.empty()) continue;
+    w.statics[i] = std::make_unique<Body>(cache.get(scene.statics[i].mesh));
+    if (inflate_primitives) setBodyParts(*w.statics[i], scene.statics[i].mesh);
+    w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+  }
+  w.rebuildStaticTree();
+
+  w.movables.resize(scene.movables.size());
+  w.probes.resize(scene.movables.size());
+  w.poses.resize(scene.movables.size());
+  for (std::size_t i = 0; i < scene.movables.size(); ++i) {
+    w.poses[i] = scene.movables[i].X_WO;
+    if (scene.movables[i].mesh.empty()) continue;
+    auto bvh = cache.get(scene.movables[i].mesh);
+    w.movables[i] = std::make_unique<Body>(bvh);
+    if (inflate_primitives) setBodyParts(*w.movables[i], scene.movables[i].mesh);
+    w.movables[i]->setPose(w.poses[i]);
+  }
+  w.buildProbes();
+
+  // The scene's standing entries; self-collision pairs it ignores are never
+  // checked (a query's matrix cannot bring them back).
+  w.acm = AllowedCollisions::fromScene(scene, use);
+  for (std::size_t x = 0; x < w.link_bodies.size(); ++x) {
+    for (std::size_t y = x + 1; y < w.link_bodies.size(); ++y) {
+      const int a = w.link_bodies[x], b = w.link_bodies[y];
+      if (AllowedCollisions::ignored(w.acm.get({BodyRef::Kind::RobotLink, a},
+                                               {BodyRef::Kind::RobotLink, b})))
+        continue;
+      w.self_pairs.emplace_back(a, b);
+    }
+  }
+  // Exact pieces for depths: the hull of each link shape, each object's solid.
+  // A link's solid: its shapes' convex parts, or its triangles when a shape
+  // is not a union of convex parts (then a point can be tested inside it).
+  w.link_meshes.resize(robot.numLinks());
+  w.link_solids.resize(robot.numLinks());
+  for (int i = 0; i < robot.numLinks(); ++i) {
+    for (const Shape& shape : robot.link(i).collision) w.link_meshes[i].append(shape.toMesh());
+    if (!w.link_meshes[i].empty()) w.link_solids[i] = makeSolid(w.link_meshes[i]);
+  }
+  w.movable_solids.reserve(scene.movables.size());
+  for (const auto& m : scene.movables) w.movable_solids.push_back(makeSolid(m.mesh));
+  w.static_solids.resize(scene.statics.size());
+  w.X_WL.reserve(robot.numLinks());
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+const Scene& CollisionWorld::scene() const { return *impl_->scene; }
+
+void CollisionWorld::setPadding(double padding) {
+  if (!(padding >= 0.0) || !std::isfinite(padding)) {
+    throw std::invalid_argument(
+        "CollisionWorld::setPadding: padding must be finite and >= 0, got " +
+        std::to_string(padding));
+  }
+  if (padding == impl_->padding) return;
+  impl_->padding = padding;
+  impl_->buildLinks();
+  impl_->buildProbes();
+  impl_->rebuildStaticTree();
+  if (impl_->culled) impl_->cull();
+}
+
+void CollisionWorld::cullUnreachableStatics() { impl_->cull(); }
+
+void CollisionWorld::setConvexFastPath(bool on) { impl_->convex_fast_path = on; }
+
+double CollisionWorld::padding() const { return impl_->padding; }
+
+void CollisionWorld::setObjectPose(int movable, const Pose& X_WO) {
+  checkMovable(*impl_->scene, movable, "setObjectPose");
+  impl_->poses[movable] = X_WO;
+  if (impl_->movables[movable]) impl_->movables[movable]->setPose(X_WO);
+}
+
+const Pose& CollisionWorld::objectPose(int movable) const {
+  checkMovable(*impl_->scene, movable, "objectPose");
+  return impl_->poses[movable];
+}
+
+void CollisionWorld::resetObjectPoses() {
+  for (std::size_t i = 0; i < impl_->poses.size(); ++i) {
+    setObjectPose(static_cast<int>(i), impl_->scene->movables[i].X_WO);
+  }
+}
+
+bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
+                                      CollisionReport* report) const {
+  impl_->scene->robot_model.forwardKinematics(q, impl_->X_WL);
+  return robotInCollision(impl_->X_WL, query, report);
+}
+
+bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const RobotQuery& query,
+                                      CollisionReport* report) const {
+  const Impl& w = *impl_;
+  if (report) report->clear();
+  const int num_movables = static_cast<int>(w.movables.size());
+  for (int m : query.movables)
+    if (m < 0 || m >= num_movables) checkMovable(*w.scene, m, "robotInCollision");
+  if (query.held >= 0) checkMovable(*w.scene, query.held, "robotInCollision (held)");
+  if (static_cast<int>(X_WL.size()) != w.scene->robot_model.numLinks())
+    throw std::invalid_argument("CollisionWorld::robotInCollision: expected one pose per link");
+  const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
+  // The links' boxes and their union: a movable far from the union is far
+  // from every link.
+  if (query.links && query.links->size() != X_WL.size())
+    throw std::invalid_argument("CollisionWorld::robotInCollision: the link mask needs one entry per link");
+  const auto masked = [&](int i) { return query.links && !(*query.links)[static_cast<std::size_t>(i)]; };
+  fcl::AABBd robot_box;  // starts empty (the links tested against movables)
+  for (int i : w.link_bodies) {
+    Body& link = *w.links[i];
+    link.setPose(X_WL[i]);
+    if (!masked(i)) robot_box += link.box();
+  }
+
+  Impl::Query state{report, query.all_contacts};
+  const auto linkProbe = [&](int i) {
+    return Impl::Probe{w.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
+  };
+  const auto movableProbe = [&](int m) {
+    return Impl::Probe{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
+                       &w.poses[m]};
+  };
+
+  if (query.statics) {
+    for (int i : w.link_bodies) {
+      if (masked(i)) continue;
+      if (w.linkAgainstStatics(linkProbe(i), acm, state)) return true;
+    }
+  }
+
+  for (int m : query.movables) {
+    // The held object's stored pose is meaningless while it is carried.
+    if (m == query.held || !w.movables[m]) continue;
+    if (!aabbNear(robot_box, w.movables[m]->box(), w.padding)) continue;
+    const Impl::Probe obj = movableProbe(m);
+    for (int i : w.link_bodies) {
+      if (masked(i)) continue;
+      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, obj.ref), linkProbe(i), obj, state))
+        return true;
+    }
+  }
+
+  if (query.self) {
+    for (const auto& [a, b] : w.self_pairs) {
+      Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
+      if (w.self_links[a] && w.self_links[b]) {
+        w.self_links[a]->setPose(X_WL[a]);
+        w.self_links[b]->setPose(X_WL[b]);
+        pa.body = w.self_links[a].get();
+        pb.body = w.self_links[b].get();
+      }
+      if (w.testPair(acm.get(pa.ref, pb.ref), pa, pb, state)) return true;
+    }
+  }
+
+  if (query.held >= 0 && w.probes[query.held]) {
+    const int h = query.held;
+    Body& held = *w.probes[h];
+    const Pose X_WH = X_WL[w.scene->robot_model.endEffector()] * query.X_EO;
+    held.setPose(X_WH);
+    const Impl::Probe hp{&held, {BodyRef::Kind::Movable, h}, &w.movable_solids[h], &X_WH};
+    if (query.statics && w.againstStatics(hp, acm, state)) return true;
+    for (int m : query.movables) {
+      if (m == h || !w.movables[m]) continue;
+      const Impl::Probe obj = movableProbe(m);
+      if (w.testPair(acm.get(hp.ref, obj.ref), hp, obj, state)) return true;
+    }
+    for (int i : w.link_bodies) {
+      if (masked(i)) continue;
+      if (w.testPair(acm.get({BodyRef::Kind::RobotLink, i}, hp.ref), linkProbe(i), hp, state))
+        return true;
+    }
+  }
+  return state.hit;
+}
+
+bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const ObjectQuery& query,
+                                       CollisionReport* report) const {
+  const Impl& w = *impl_;
+  if (report) report->clear();
+  checkMovable(*w.scene, movable, "objectInCollision");
+  for (int m : query.movables) checkMovable(*w.scene, m, "objectInCollision");
+  if (!w.probes[movable]) return false;
+  const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
+
+  Body& probe = *w.probes[movable];
+  probe.setPose(X_WO);
+  const Impl::Probe self{&probe, {BodyRef::Kind::Movable, movable}, &w.movable_solids[movable], &X_WO};
+  Impl::Query state{report, query.all_contacts};
+  if (query.statics && w.againstStatics(self, acm, state)) return true;
+  for (int m : query.movables) {
+    if (m == movable || !w.movables[m]) continue;
+    const Impl::Probe obj{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
+                          &w.poses[m]};
+    if (w.testPair(acm.get(self.ref, obj.ref), self, obj, state)) return true;
+  }
+  return state.hit;
+}
+
+const AllowedCollisions& CollisionWorld::allowed() const { return impl_->acm; }
+
+double CollisionWorld::overlapDepth(const BodyRef& a, const BodyRef& b, const std::vector<Pose>& X_WL,
+                                    int held, const Pose& X_EO) const {
+  const Impl& w = *impl_;
+  const int ee = w.scene->robot_model.endEffector();
+  const auto pose = [&](const BodyRef& r) -> Pose {
+    switch (r.kind) {
+      case BodyRef::Kind::RobotLink:
+        if (r.index < 0 || r.index >= static_cast<int>(X_WL.size()))
+          throw std::out_of_range("CollisionWorld::overlapDepth: link index out of range");
+        return X_WL[r.index];
+      case BodyRef::Kind::Static:
+        if (r.index < 0 || r.index >= static_cast<int>(w.scene->statics.size()))
+          throw std::out_of_range("CollisionWorld::overlapDepth: static index out of range");
+        return w.scene->statics[r.index].X_WO;
+      case BodyRef::Kind::Movable:
+        checkMovable(*w.scene, r.index, "overlapDepth");
+        if (r.index == held) return X_WL.at(ee) * X_EO;
+        return w.poses[r.index];
+    }
+    return Pose::Identity();
+  };
+  const Pose X_A = pose(a), X_B = pose(b);
+  return solidsOverlap(w.solidOf(a), X_A, w.solidOf(b), X_B);
+}
+
+std::string CollisionWorld::describe(const BodyRef& body) const {
+  const Scene& s = *impl_->scene;
+  const int i = body.index;
+  switch (body.kind) {
+    case BodyRef::Kind::RobotLink:
+      if (i >= 0 && i < s.robot_model.numLinks())
+        return "link '" + s.robot_model.link(i).name + "'";
+      return "link #" + std::to_string(i);
+    case BodyRef::Kind::Static:
+      if (i >= 0 && i < static_cast<int>(s.statics.size()))
+        return "static '" + s.statics[i].name + "'";
+      return "static #" + std::to_string(i);
+    case BodyRef::Kind::Movable:
+      if (i >= 0 && i < static_cast<int>(s.movables.size())) {
+        return "movable '" + s.movables[i].name + "'";
+      }
+      return "movable #" + std::to_string(i);
+  }
+  return "unknown body";
+}
+
+std::string CollisionWorld::describe(const CollisionReport& report) const {
+  if (report.pairs.empty()) return "no collision";
+  std::string out;
+  for (std::size_t i = 0; i < report.pairs.size(); ++i) {
+    if (!out.empty()) out += ", ";
+    out += describe(report.pairs[i].first) + " vs " + describe(report.pairs[i].second);
+    const double d = i < report.depths.size() ? report.depths[i]
+                                               : std::numeric_limits<double>::quiet_NaN();
+    if (std::isinf(d)) {
+      out += " (one inside the other)";
+    } else if (!std::isnan(d)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (overlap %.1f mm)", d * 1000.0);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace rsc

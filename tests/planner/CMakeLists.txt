@@ -1,0 +1,11 @@
+# Tests of planner/ (tests/CMakeLists.txt: rsc_test).
+# --- tests ---
+rsc_test(test_ik unit rsc::common rsc::model rsc::planner)
+rsc_test(test_ik_puma integration rsc::common rsc::model rsc::planner)
+rsc_test(test_motion_planner unit rsc::planner)
+rsc_test(test_search unit rsc::model rsc::cache rsc::preprocess rsc::planner rsc::validator)
+rsc_test(test_rsc integration rsc::common rsc::model rsc::cache rsc::preprocess rsc::plan rsc::planner rsc::validator)
+rsc_test(test_swept_volume unit rsc::common rsc::mesh rsc::model rsc::surfaces rsc::cache rsc::preprocess rsc::planner)
+rsc_test(test_blocking_graph unit rsc::common rsc::planner)
+rsc_test(test_options unit rsc::common rsc::plan rsc::planner rsc::validator CLI11::CLI11)
+rsc_test(test_panda_grasp integration rsc::mesh rsc::model rsc::cache rsc::preprocess rsc::plan rsc::planner rsc::validator rsc::view rsc::shapes)
