@@ -20,13 +20,12 @@ packages=(
   libyaml-cpp-dev
   nlohmann-json3-dev
   libcli11-dev
-  libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libtbb-dev
   libxxhash-dev
   libpng-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
   chromium
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
