@@ -5,7 +5,7 @@
 #   rsc::model      robot model and kinematics (urdfdom), scene YAML (yaml-cpp), SRDF (tinyxml2),
 #                   allowed collisions
 #   rsc::collision  the FCL collision world, start-state checks, the scene sanity report,
-#                   run-time hulls (Qhull)
+#                   run-time hulls (Qhull), MPR on convex shapes (mpr.h: the one libccd user)
 #   rsc::surfaces   exact hulls and support-surface extraction (CGAL)
 #   rsc::raycast    Embree ray queries (grasp approach corridors)
 #   rsc::render     Embree + libpng pictures
@@ -35,7 +35,7 @@ rsc_geometry_library(model
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 target_include_directories(rsc_model PRIVATE ${urdfdom_INCLUDE_DIRS})
 rsc_geometry_library(collision
-  SOURCES src/collision.cpp src/start_check.cpp src/fast_hull.cpp src/scene_sanity.cpp src/self_collision_sampling.cpp
+  SOURCES src/collision.cpp src/mpr.cpp src/start_check.cpp src/fast_hull.cpp src/scene_sanity.cpp src/self_collision_sampling.cpp
   PUBLIC rsc::model
   PRIVATE fcl ccd Qhull::qhull_r)
 rsc_geometry_library(surfaces

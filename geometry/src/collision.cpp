@@ -7,9 +7,6 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
-#include <ccd/ccd.h>
-#include <ccd/vec3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +19,7 @@
 #include <vector>
 
 #include "rsc/geometry/fast_hull.h"
+#include "rsc/geometry/mpr.h"
 #include "rsc/geometry/robot.h"
 #include "rsc/geometry/scene.h"
 
@@ -113,7 +111,7 @@ ConvexPart makePart(std::vector<Eigen::Vector3d> vertices,
 
 ConvexPart makePart(const TriangleMesh& hull) { return makePart(hull.vertices, &hull.triangles); }
 
-// A convex part at a pose, for libccd's support-function interface: the
+// A convex part at a pose, for the support-function interface of mpr.h: the
 // support point is found in the part frame (direction rotated in). `start`
 // carries the last support vertex from one call to the next.
 struct PlacedPart {
@@ -155,52 +153,37 @@ int supportVertex(const ConvexPart& part, const Eigen::Vector3d& d, int start) {
   return best;
 }
 
-void partSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+void partSupport(const void* obj, const double dir[3], double out[3]) {
   const auto* p = static_cast<const PlacedPart*>(obj);
-  const Eigen::Vector3d d_W(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
+  const Eigen::Vector3d d_W(dir[0], dir[1], dir[2]);
   const Eigen::Vector3d d = kernels::rotateInverse(*p->X, d_W);
   p->start = supportVertex(*p->part, d, p->start);
   const Eigen::Vector3d s = kernels::apply(*p->X, p->part->vertices[p->start]);
-  ccdVec3Set(out, s.x(), s.y(), s.z());
+  out[0] = s.x();
+  out[1] = s.y();
+  out[2] = s.z();
 }
 
-void partCenter(const void* obj, ccd_vec3_t* out) {
+void partCenter(const void* obj, double out[3]) {
   const auto* p = static_cast<const PlacedPart*>(obj);
   const Eigen::Vector3d c = kernels::apply(*p->X, p->part->center);
-  ccdVec3Set(out, c.x(), c.y(), c.z());
+  out[0] = c.x();
+  out[1] = c.y();
+  out[2] = c.z();
 }
 
-// libccd set up for two placed convex parts. The MPR tolerance is far below
-// libccd's default, which misses overlaps of 1e-5 m (see swept_volume.cpp).
-ccd_t partsCcd() {
-  ccd_t ccd;
-  CCD_INIT(&ccd);
-  ccd.support1 = partSupport;
-  ccd.support2 = partSupport;
-  ccd.center1 = partCenter;
-  ccd.center2 = partCenter;
-  ccd.mpr_tolerance = 1e-10;
-  ccd.max_iterations = 200;
-  return ccd;
-}
-
-// Volumes of two convex parts overlap (MPR; touching may count either way).
-// No box test: see somePartsMeet.
+// Volumes of two convex parts overlap (MPR, mpr.h; touching may count either
+// way). No box test: see somePartsMeet.
 bool partsMpr(const ConvexPart& a, const Pose& X_A, const ConvexPart& b, const Pose& X_B) {
-  const ccd_t ccd = partsCcd();
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
-  return ccdMPRIntersect(&pa, &pb, &ccd) != 0;
+  return mpr::intersect({&pa, partSupport, partCenter}, {&pb, partSupport, partCenter});
 }
 
 // Penetration depth of two convex parts (MPR), 0 when they do not overlap.
 double partsPenetration(const ConvexPart& a, const Pose& X_A, const ConvexPart& b,
                         const Pose& X_B) {
-  const ccd_t ccd = partsCcd();
   const PlacedPart pa{&a, &X_A}, pb{&b, &X_B};
-  ccd_real_t depth = 0;
-  ccd_vec3_t dir, pos;
-  if (ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos) != 0) return 0.0;
-  return std::max(0.0, static_cast<double>(depth));
+  return mpr::penetration({&pa, partSupport, partCenter}, {&pb, partSupport, partCenter});
 }
 
 // Part a's box (its own frame) as a box in another frame, X_BA from a's frame

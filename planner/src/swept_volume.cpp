@@ -2,25 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include <ccd/ccd.h>
-#include <ccd/vec3.h>
+#include <limits>
 
 #include "rsc/cache/artifacts.h"
+#include "rsc/geometry/mpr.h"
 
 namespace rsc {
 namespace {
 
-// A point set grown by a radius, for libccd's support-function interface.
+// A point set grown by a radius, for the support-function interface of mpr.h.
 struct SupportSet {
   const Eigen::Vector3d* points;
   std::size_t count;
   double radius;
 };
 
-void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+void support(const void* obj, const double dir[3], double out[3]) {
   const auto* s = static_cast<const SupportSet*>(obj);
-  const Eigen::Vector3d d(ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir));
+  const Eigen::Vector3d d(dir[0], dir[1], dir[2]);
   std::size_t best = 0;
   double best_dot = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < s->count; ++i) {
@@ -33,15 +32,19 @@ void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   Eigen::Vector3d p = s->points[best];
   const double n = d.norm();
   if (s->radius > 0 && n > 0) p += d * (s->radius / n);
-  ccdVec3Set(out, p.x(), p.y(), p.z());
+  out[0] = p.x();
+  out[1] = p.y();
+  out[2] = p.z();
 }
 
-void center(const void* obj, ccd_vec3_t* out) {
+void center(const void* obj, double out[3]) {
   const auto* s = static_cast<const SupportSet*>(obj);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < s->count; ++i) c += s->points[i];
   c /= static_cast<double>(std::max<std::size_t>(1, s->count));
-  ccdVec3Set(out, c.x(), c.y(), c.z());
+  out[0] = c.x();
+  out[1] = c.y();
+  out[2] = c.z();
 }
 
 Eigen::AlignedBox3d boxOf(const std::vector<Eigen::Vector3d>& pts, double grow) {
@@ -269,20 +272,12 @@ bool SweptVolumeSet::intersects(int query_mesh, const Pose& X_W, double margin) 
   // The margin grows the query; both tests below see it.
   box.min().array() -= margin;
   box.max().array() += margin;
-  ccd_t ccd;
-  CCD_INIT(&ccd);
-  ccd.support1 = support;
-  ccd.support2 = support;
-  ccd.center1 = center;
-  ccd.center2 = center;
-  ccd.max_iterations = 200;
-  // MPR stops within this of the boundary; the default (1e-4) misses shallow overlaps.
-  ccd.mpr_tolerance = 1e-10;
   const SupportSet q{pts.data(), pts.size(), margin};
+  const mpr::Shape query{&q, support, center};
   for (const SweptHull& v : impl_->volumes) {
     if (!v.box.intersects(box)) continue;
     const SupportSet s{v.points.data(), v.points.size(), v.inflation};
-    if (ccdMPRIntersect(&s, &q, &ccd)) return true;
+    if (mpr::intersect({&s, support, center}, query)) return true;
   }
   return false;
 }
