@@ -1,8 +1,9 @@
 # rsc::planner — OMPL spaces, inverse kinematics, swept volumes, the RSC search
 # and plan output; plus the rsc-plan application. Never links rsc::preprocess.
-# rsc::plan: the plan file (read, write), the planners' names and the option
-# tables' checks (option_table.h), for everything that handles plans without
-# planning them (rsc-validate, rsc-view, rsc-bench).
+# rsc::plan: the plan file (read, write) and the option tables' checks
+# (option_table.h), for everything that handles plans without planning them
+# (rsc-validate, rsc-view). The planners and their registry
+# (planner_registry.h) are rsc::planner.
 add_library(rsc_plan STATIC src/plan.cpp src/planner.cpp src/option_table.cpp)
 add_library(rsc::plan ALIAS rsc_plan)
 target_include_directories(rsc_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -18,7 +19,7 @@ add_library(rsc::planner ALIAS rsc_planner)
 target_include_directories(rsc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rsc_planner
   PUBLIC rsc::collision rsc::plan rsc::cache
-  PRIVATE fcl ccd ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
+  PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system
           nlohmann_json::nlohmann_json)
 target_include_directories(rsc_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 

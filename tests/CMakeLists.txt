@@ -10,7 +10,7 @@ set(RSC_FIXTURES_DIR ${RSC_SOURCE_DIR}/../shared/fixtures)
 set(RSC_HEADER_LIBS
   "geometry/(error|file_io|numeric_policy|cli_checks|pose|mesh|sampler|sphere_cover)=rsc::core"
   "geometry/(robot|scene|srdf|allowed_collisions|moveit_scene)=rsc::model"
-  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity|self_collision)=rsc::collision"
+  "geometry/(collision|collision_types|start_check|fast_hull|scene_sanity|self_collision|mpr)=rsc::collision"
   "geometry/(hull|support)=rsc::surfaces"
   "geometry/rays=rsc::raycast"
   "geometry/render=rsc::render"
@@ -18,7 +18,7 @@ set(RSC_HEADER_LIBS
   "preprocess/[a-z_]+=rsc::preprocess"
   "pipeline/[a-z_]+=rsc::pipeline"
   "planner/(plan|option_table)=rsc::plan"
-  "planner/(ik|motion_planner|rsc|swept_volume|feasibility|search|planner|blocking_graph|options)=rsc::planner"
+  "planner/(ik|motion_planner|rsc|swept_volume|feasibility|search|planner|blocking_graph|options|planner_registry|planner_support|rsc_planner|rsc_buffers_planner)=rsc::planner"
   "tools/validator=rsc::validator"
   "tools/view=rsc::view"
   "tools/(shapes|top_grasps)=rsc::shapes"
@@ -117,6 +117,9 @@ if(RSC_PYTHON)
       ENVIRONMENT "PYTHONPATH=${RSC_PYTHON_DIR};RSC_BINARY_DIR=${CMAKE_BINARY_DIR};RSC_SCENES_DIR=${RSC_SOURCE_DIR}/scenes;RSC_TEST_DATA_DIR=${RSC_TEST_DATA_DIR};RSC_SOURCE_DIR=${RSC_SOURCE_DIR};${RSC_PY_SANITIZER_ENV}")
   endforeach()
 endif()
+
+# The README's example planner (tools/examples), registered by the registry test.
+target_link_libraries(test_planner_registry PRIVATE rsc::example_planner)
 
 # The fuzz targets' entries (tests/fuzz), replaying their kept crash inputs.
 target_sources(test_fuzz_regressions PRIVATE fuzz/fuzz_common.cpp fuzz/entry_geometry.cpp

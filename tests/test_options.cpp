@@ -14,14 +14,13 @@
 #include "rsc/planner/option_table.h"
 #include "rsc/planner/options.h"
 #include "rsc/tools/validator.h"
+#include "test_support.h"
 
 namespace rsc {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // The InputError checkPlanOptions throws for `o`, or "" when it accepts it.
-std::string refusal(const RscOptions& o, std::string* element = nullptr) {
+std::string refusal(const PlannerOptions& o, std::string* element = nullptr) {
   try {
     checkPlanOptions(o);
   } catch (const InputError& e) {
@@ -34,7 +33,7 @@ std::string refusal(const RscOptions& o, std::string* element = nullptr) {
 // What a command line built from the table says about `args` ("" when parsed).
 std::string cliError(const std::vector<std::string>& args) {
   CLI::App app{"test"};
-  RscOptions o;
+  PlannerOptions o;
   cli::addTableOptions(app, o, planOptionTable());
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
@@ -46,7 +45,7 @@ std::string cliError(const std::vector<std::string>& args) {
 }
 
 TEST(Options, EveryDefaultIsWithinItsOwnBounds) {
-  const RscOptions plan_defaults;
+  const PlannerOptions plan_defaults;
   for (const auto& spec : planOptionTable()) EXPECT_EQ(optionProblem(spec, plan_defaults), "") << spec.name;
   const ValidateOptions validate_defaults;
   for (const auto& spec : validateOptionTable()) EXPECT_EQ(optionProblem(spec, validate_defaults), "") << spec.name;
@@ -55,24 +54,24 @@ TEST(Options, EveryDefaultIsWithinItsOwnBounds) {
 
 TEST(Options, OutOfBoundsValuesAreRefusedNamingTheOptionAndTheBound) {
   struct Case {
-    void (*set)(RscOptions&);
+    void (*set)(PlannerOptions&);
     const char* element;
     const char* bound;
   };
   const std::vector<Case> cases = {
-      {[](RscOptions& o) { o.time_limit = std::nan(""); }, "time_limit", "> 0"},
-      {[](RscOptions& o) { o.time_limit = 0; }, "time_limit", "> 0"},
-      {[](RscOptions& o) { o.time_limit = -1; }, "time_limit", "> 0"},
-      {[](RscOptions& o) { o.time_limit = std::numeric_limits<double>::infinity(); }, "time_limit", "> 0"},
-      {[](RscOptions& o) { o.padding = 2.0; }, "padding", "[0, 1]"},
-      {[](RscOptions& o) { o.padding = 1e308; }, "padding", "[0, 1]"},
-      {[](RscOptions& o) { o.rrt_iterations = 0; }, "rrt_iterations", "[1, 1e+09]"},
-      {[](RscOptions& o) { o.planner = "bogus"; }, "planner", "rsc-buffers"},
-      {[](RscOptions& o) { o.check_step = 0; }, "check_step", "(0, 1]"},
-      {[](RscOptions& o) { o.ik_solutions = -1; }, "ik_solutions", "[1, 1000]"},
+      {[](PlannerOptions& o) { o.time_limit = std::nan(""); }, "time_limit", "> 0"},
+      {[](PlannerOptions& o) { o.time_limit = 0; }, "time_limit", "> 0"},
+      {[](PlannerOptions& o) { o.time_limit = -1; }, "time_limit", "> 0"},
+      {[](PlannerOptions& o) { o.time_limit = std::numeric_limits<double>::infinity(); }, "time_limit", "> 0"},
+      {[](PlannerOptions& o) { o.padding = 2.0; }, "padding", "[0, 1]"},
+      {[](PlannerOptions& o) { o.padding = 1e308; }, "padding", "[0, 1]"},
+      {[](PlannerOptions& o) { o.rrt_iterations = 0; }, "rrt_iterations", "[1, 1e+09]"},
+      {[](PlannerOptions& o) { o.planner = "bogus"; }, "planner", "rsc-buffers"},
+      {[](PlannerOptions& o) { o.check_step = 0; }, "check_step", "(0, 1]"},
+      {[](PlannerOptions& o) { o.ik_solutions = -1; }, "ik_solutions", "[1, 1000]"},
   };
   for (const Case& c : cases) {
-    RscOptions o;
+    PlannerOptions o;
     c.set(o);
     std::string element;
     const std::string what = refusal(o, &element);
@@ -88,15 +87,15 @@ TEST(Options, OutOfBoundsValuesAreRefusedNamingTheOptionAndTheBound) {
 
 TEST(Options, TheCommandLineBuiltFromTheTableRefusesTheSameValuesInTheSameWords) {
   EXPECT_EQ(cliError({"--time-limit", "5", "--padding", "0.5", "--no-simplify", "--seed", "7"}), "");
-  const std::vector<std::pair<std::vector<std::string>, void (*)(RscOptions&)>> cases = {
-      {{"--time-limit", "0"}, [](RscOptions& o) { o.time_limit = 0; }},
-      {{"--time-limit", "nan"}, [](RscOptions& o) { o.time_limit = std::nan(""); }},
-      {{"--padding", "2"}, [](RscOptions& o) { o.padding = 2; }},
-      {{"--rrt-iterations", "0"}, [](RscOptions& o) { o.rrt_iterations = 0; }},
-      {{"--planner", "bogus"}, [](RscOptions& o) { o.planner = "bogus"; }},
+  const std::vector<std::pair<std::vector<std::string>, void (*)(PlannerOptions&)>> cases = {
+      {{"--time-limit", "0"}, [](PlannerOptions& o) { o.time_limit = 0; }},
+      {{"--time-limit", "nan"}, [](PlannerOptions& o) { o.time_limit = std::nan(""); }},
+      {{"--padding", "2"}, [](PlannerOptions& o) { o.padding = 2; }},
+      {{"--rrt-iterations", "0"}, [](PlannerOptions& o) { o.rrt_iterations = 0; }},
+      {{"--planner", "bogus"}, [](PlannerOptions& o) { o.planner = "bogus"; }},
   };
   for (const auto& [args, set] : cases) {
-    RscOptions o;
+    PlannerOptions o;
     set(o);
     std::string element;
     const std::string library = refusal(o, &element);
@@ -107,7 +106,7 @@ TEST(Options, TheCommandLineBuiltFromTheTableRefusesTheSameValuesInTheSameWords)
   }
   // A flag whose default is on is the one that switches it off.
   CLI::App app{"test"};
-  RscOptions o;
+  PlannerOptions o;
   cli::addTableOptions(app, o, planOptionTable());
   app.parse(std::vector<std::string>{"--no-feasibility-check", "--fcl-only"});
   EXPECT_FALSE(o.feasibility_check);

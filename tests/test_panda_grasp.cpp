@@ -166,11 +166,11 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   PreprocessParams params;
   params.placements_per_object = 40;
   const SceneArtifacts art = preprocessScene(scene, params);
-  RscOptions opt;
+  PlannerOptions opt;
   opt.seed = 1;
   opt.time_limit = 20.0;
-  const RscResult r = planRsc(scene, art, opt);
-  ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
+  const PlanResult r = planRsc(scene, art, opt);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   const ValidationResult v = validatePlan(scene, r.plan);
   for (const auto& violation : v.violations) ADD_FAILURE() << describe(violation, r.plan);
   EXPECT_TRUE(v.valid);

@@ -80,11 +80,11 @@ TEST_F(Pipeline, LoadOnlyRaisesCacheErrorsAndBuildRepairsThem) {
 
 TEST_F(Pipeline, PlanningReportsProgressAndStopsWhenCancelled) {
   const SceneArtifacts art = loadOrBuildArtifacts(*scene_, {}, dir_ / "c.rsccache").artifacts;
-  RscOptions opt;
-  std::vector<RscProgress> seen;
-  opt.progress = [&](const RscProgress& p) { seen.push_back(p); };
-  const RscResult solved = planWithChecks(*scene_, art, opt);
-  ASSERT_EQ(solved.status, RscStatus::Solved) << solved.message;
+  PlannerOptions opt;
+  std::vector<PlannerProgress> seen;
+  opt.progress = [&](const PlannerProgress& p) { seen.push_back(p); };
+  const PlanResult solved = planWithChecks(*scene_, art, opt);
+  ASSERT_EQ(solved.status, PlanStatus::Solved) << solved.message;
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.front().round, 1);
   EXPECT_EQ(seen.size(), static_cast<size_t>(solved.plan.stats.rounds));
@@ -92,8 +92,8 @@ TEST_F(Pipeline, PlanningReportsProgressAndStopsWhenCancelled) {
   int polls = 0;
   opt.progress = nullptr;
   opt.cancel = [&] { return ++polls > 3; };
-  const RscResult cancelled = planWithChecks(*scene_, art, opt);
-  EXPECT_EQ(cancelled.status, RscStatus::Cancelled);
+  const PlanResult cancelled = planWithChecks(*scene_, art, opt);
+  EXPECT_EQ(cancelled.status, PlanStatus::Cancelled);
   EXPECT_NE(cancelled.message.find("cancelled"), std::string::npos) << cancelled.message;
   EXPECT_STREQ(toString(cancelled.status), "cancelled");
   EXPECT_TRUE(cancelled.plan.steps.empty());

@@ -120,11 +120,11 @@ class RealMeshes : public ::testing::Test {
     const SceneArtifacts art = preprocessScene(scene, params);
     int ok = 0;
     for (int seed = 1; seed <= n; ++seed) {
-      RscOptions opt;
+      PlannerOptions opt;
       opt.seed = seed;
       opt.time_limit = 20.0;
-      const RscResult r = planRsc(scene, art, opt);
-      if (r.status != RscStatus::Solved) {
+      const PlanResult r = planRsc(scene, art, opt);
+      if (r.status != PlanStatus::Solved) {
         std::printf("  %s seed %d: %s\n", name.c_str(), seed, r.message.c_str());
         continue;
       }

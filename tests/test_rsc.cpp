@@ -12,6 +12,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
 #include "rsc/planner/plan.h"
+#include "rsc/planner/planner_registry.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/tools/validator.h"
@@ -33,8 +34,8 @@ Problem load(const std::string& name) {
   return p;
 }
 
-RscResult solve(const Problem& p, std::uint64_t seed, double time_limit = 20.0) {
-  RscOptions opt;
+PlanResult solve(const Problem& p, std::uint64_t seed, double time_limit = 20.0) {
+  PlannerOptions opt;
   opt.seed = seed;
   opt.time_limit = time_limit;
   return planRsc(p.scene, p.artifacts, opt);
@@ -50,10 +51,10 @@ void expectValid(const Problem& p, const Plan& plan, std::uint64_t seed) {
 // Seeds 1-3 solve, move exactly `moved` (in execution order) and pass the
 // validator; `more` checks anything else about each plan.
 void expectSolvesMoving(const Problem& p, const std::vector<std::string>& moved,
-                        const std::function<void(const RscResult&, std::uint64_t)>& more = {}) {
+                        const std::function<void(const PlanResult&, std::uint64_t)>& more = {}) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solve(p, seed);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    const PlanResult r = solve(p, seed);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved, moved) << "seed " << seed;
     if (more) more(r, seed);
     expectValid(p, r.plan, seed);
@@ -63,7 +64,7 @@ void expectSolvesMoving(const Problem& p, const std::vector<std::string>& moved,
 TEST(Rsc, DirectBlockerMovesFirstAndUnreachableBoxNever) {
   // The box in front of the opening blocks every way out of the cubicle;
   // the far box is beyond the arm's reach and can never block.
-  expectSolvesMoving(load("direct"), {"front", "goal_box"}, [](const RscResult& r, std::uint64_t) {
+  expectSolvesMoving(load("direct"), {"front", "goal_box"}, [](const PlanResult& r, std::uint64_t) {
     ASSERT_FALSE(r.plan.steps.empty());
     EXPECT_EQ(r.plan.steps.front().op, PlanStep::Op::Navigate);
     EXPECT_EQ(r.plan.steps.back().op, PlanStep::Op::Manipulate);
@@ -83,7 +84,7 @@ TEST(Rsc, GraspPathTouchingNearAnotherGraspIsPlannedAgainForTheGraspUsed) {
   // failing the node, as before, failed every round the same way: no plan in
   // 30 s. Planned again for the grasp reached, it solves in the first round
   // (or before any round, by the order of removals of the blocking graph).
-  expectSolvesMoving(load("corner"), {"goal_box"}, [](const RscResult& r, std::uint64_t seed) {
+  expectSolvesMoving(load("corner"), {"goal_box"}, [](const PlanResult& r, std::uint64_t seed) {
     EXPECT_LE(r.plan.stats.rounds, 1) << "seed " << seed;
   });
 }
@@ -101,10 +102,10 @@ TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
   Problem p{loadScene(test::scenesDir() / "crowd_k08"), {}};
   p.artifacts = preprocessScene(p.scene, PreprocessParams{});
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    RscOptions opt;
+    PlannerOptions opt;
     opt.seed = seed;
-    const RscResult r = planRsc(p.scene, p.artifacts, opt);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    const PlanResult r = planRsc(p.scene, p.artifacts, opt);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved.back(), "target") << "seed " << seed;
     expectValid(p, r.plan, seed);
   }
@@ -113,7 +114,7 @@ TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
 TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
   // Boxes rest exactly on the table; every placement rests exactly too (the
   // planar arm reaches its grasps only in the boxes' plane).
-  expectSolvesMoving(load("zero_gap"), {"front", "goal_box"}, [](const RscResult& r, std::uint64_t seed) {
+  expectSolvesMoving(load("zero_gap"), {"front", "goal_box"}, [](const PlanResult& r, std::uint64_t seed) {
     for (const PlanStep& st : r.plan.steps)
       if (st.op == PlanStep::Op::Manipulate) {
         EXPECT_NEAR(st.final_pose.translation().z(), 0.050, 1e-9) << "seed " << seed << " " << st.object;
@@ -123,8 +124,8 @@ TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
 
 TEST(Rsc, NavigateStepsEndWithTheStraightApproachAndStartWithTheRetreat) {
   const Problem p = load("zero_gap");
-  const RscResult r = solve(p, 1);
-  ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
+  const PlanResult r = solve(p, 1);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   const RobotModel& robot = p.scene.robot_model;
   const Eigen::Vector3d axis = p.scene.robot.approach_axis;
   const double length = p.scene.robot.approach_length;
@@ -188,21 +189,21 @@ TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
   // object first, nothing else moves.
   const Problem p = load("aside");
   expectSolvesMoving(p, {"goal_box"});
-  RscOptions paper;
+  PlannerOptions paper;
   paper.seed = 1;
   paper.prefer_free_paths = false;
   paper.blocking_graph = false;  // the paper's RSC rounds alone
-  const RscResult r = planRsc(p.scene, p.artifacts, paper);
-  ASSERT_EQ(r.status, RscStatus::Solved) << r.message;
+  const PlanResult r = planRsc(p.scene, p.artifacts, paper);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"aside", "goal_box"}));
   expectValid(p, r.plan, 1);
 }
 
 TEST(Rsc, SameSeedGivesTheSamePlan) {
   const Problem p = load("direct");
-  const RscResult a = solve(p, 7), b = solve(p, 7);
-  ASSERT_EQ(a.status, RscStatus::Solved);
-  ASSERT_EQ(b.status, RscStatus::Solved);
+  const PlanResult a = solve(p, 7), b = solve(p, 7);
+  ASSERT_EQ(a.status, PlanStatus::Solved);
+  ASSERT_EQ(b.status, PlanStatus::Solved);
   EXPECT_EQ(planToJson(a.plan, {true}), planToJson(b.plan, {true}));
 }
 
@@ -222,8 +223,8 @@ TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
     // 70-130 sampling rounds (4-6 s in a Release build): most door placements
     // leave no straight retreat from the door's edge past the cubicle. The
     // limit leaves room for sanitizer builds (about 10x slower).
-    const RscResult r = solve(p, seed, 120.0);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    const PlanResult r = solve(p, seed, 120.0);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"})) << "seed " << seed;
     double max_off = 0.0, min_yaw = 1e9, max_yaw = -1e9;
     for (const PlanStep& step : r.plan.steps) {
@@ -251,8 +252,8 @@ TEST(Rsc, WalledInGoalStopsWhenItsRoundsCannotProgressSayingWhatWasTried) {
   // No grasp of the walled-in box has a valid IK goal: every round fails
   // before any RRT call, so the search stops long before its limit.
   const Problem p = load("walled");
-  const RscResult r = solve(p, 1, 30.0);
-  EXPECT_EQ(r.status, RscStatus::Infeasible) << r.message;
+  const PlanResult r = solve(p, 1, 30.0);
+  EXPECT_EQ(r.status, PlanStatus::Infeasible) << r.message;
   EXPECT_LT(r.plan.stats.t_total, 10.0);
   EXPECT_EQ(r.plan.stats.rrt_calls, 0);
   EXPECT_NE(r.message.find("the search cannot progress"), std::string::npos) << r.message;
@@ -263,8 +264,8 @@ TEST(Rsc, WalledInGoalStopsWhenItsRoundsCannotProgressSayingWhatWasTried) {
 TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
   // The door needs tens of rounds; a tenth of a second is not enough.
   const Problem p = load("door");
-  const RscResult r = solve(p, 1, 0.1);
-  EXPECT_EQ(r.status, RscStatus::TimeLimit) << r.message;
+  const PlanResult r = solve(p, 1, 0.1);
+  EXPECT_EQ(r.status, PlanStatus::TimeLimit) << r.message;
   EXPECT_LT(r.plan.stats.t_total, 3.0);  // the limit is honoured (slack for sanitizer builds)
   EXPECT_NE(r.message.find("time limit 0.1 s reached"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("most failures at "), std::string::npos) << r.message;
@@ -273,9 +274,9 @@ TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
 
 // --- several goals, objects moved twice, the planners ------------------------
 
-RscResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,
+PlanResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,
                     double time_limit = 20.0) {
-  RscOptions opt;
+  PlannerOptions opt;
   opt.planner = planner;
   opt.seed = seed;
   opt.time_limit = time_limit;
@@ -297,7 +298,7 @@ TEST(Planners, MonotoneRscProvesTheSwapImpossibleNamingTheCycle) {
   // Each box stands on the other's goal: moved once, each must go before
   // the other. Known before any search.
   const Problem p = load("swap");
-  const RscResult r = solveWith(p, "rsc", 1);
+  const PlanResult r = solveWith(p, "rsc", 1);
   EXPECT_EQ(r.status, PlanStatus::Infeasible) << r.message;
   EXPECT_EQ(r.plan.stats.rounds, 0);
   EXPECT_EQ(r.plan.stats.rrt_calls, 0);
@@ -309,7 +310,7 @@ TEST(Planners, MonotoneRscProvesTheSwapImpossibleNamingTheCycle) {
 TEST(Planners, DefaultPlannerSolvesTheSwapMovingABoxTwice) {
   const Problem p = load("swap");
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const RscResult r = solveWith(p, kDefaultPlanner, seed);
+    const PlanResult r = solveWith(p, kDefaultPlanner, seed);
     ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     const auto& moved = r.plan.objects_moved;
     const auto twice = [&](const char* name) { return std::count(moved.begin(), moved.end(), name) >= 2; };
@@ -340,7 +341,7 @@ TEST(Planners, RequestOtherThanTheScenesIsPlanned) {
   // Only box_a's goal: box_b stands there, is not a goal, and is moved
   // out of the way once (monotone).
   const Problem p = load("swap");
-  RscOptions opt;
+  PlannerOptions opt;
   opt.planner = "rsc";
   opt.seed = 2;
   PlanRequest request = PlanRequest::fromScene(p.scene);
@@ -372,7 +373,7 @@ TEST(Planners, GoalReachedAtTheStartIsDisturbedOnlyWhenNeededAndRestored) {
   PlanRequest request = PlanRequest::fromScene(p.scene);
   const int front = p.scene.movableIndex("front");
   request.goals.push_back({front, p.scene.movables[front].X_WO});
-  RscOptions opt;
+  PlannerOptions opt;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     opt.seed = seed;
     const PlanResult r = planRequest(p.scene, p.artifacts, opt, request);
@@ -397,7 +398,8 @@ TEST(Planners, KnownByNameAndAnUnknownNameIsAnInputError) {
     const auto planner = makePlanner(name);
     ASSERT_NE(planner, nullptr) << name;
     EXPECT_EQ(planner->name(), name);
-    EXPECT_FALSE(planner->description().empty());
+    ASSERT_NE(findPlanner(name), nullptr) << name;
+    EXPECT_FALSE(findPlanner(name)->description.empty());
   }
   EXPECT_NE(std::find(plannerNames().begin(), plannerNames().end(), kDefaultPlanner), plannerNames().end());
   EXPECT_EQ(makePlanner("nope"), nullptr);

@@ -31,7 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The planner's padding (RscOptions::padding).
+// The planner's padding (PlannerOptions::padding).
 constexpr double kPadding = 0.01;
 
 // Robot configurations that grasp one object at one pose, collision-free
@@ -336,11 +336,11 @@ TEST(WorkshopScene, DoorOpensWithOneGraspAndSweepsFreely) {
 // Preprocesses (default parameters, as rsc-preprocess) and plans one seed.
 Plan planShipped(const Scene& scene, std::uint64_t seed) {
   const SceneArtifacts artifacts = preprocessScene(scene, PreprocessParams{});
-  RscOptions options;
+  PlannerOptions options;
   options.seed = seed;
   options.time_limit = 60.0;
-  const RscResult result = planRsc(scene, artifacts, options);
-  EXPECT_EQ(result.status, RscStatus::Solved) << "seed " << seed << ": " << result.message;
+  const PlanResult result = planRsc(scene, artifacts, options);
+  EXPECT_EQ(result.status, PlanStatus::Solved) << "seed " << seed << ": " << result.message;
   return result.plan;
 }
 

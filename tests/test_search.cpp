@@ -33,7 +33,7 @@ class Primitive : public ::testing::Test {
     delete scene_;
   }
   void SetUp() override {
-    RscOptions opt;
+    PlannerOptions opt;
     opt.seed = 3;
     opt.time_limit = 30;
     context_ = std::make_unique<SearchContext>(*scene_, *artifacts_, opt);

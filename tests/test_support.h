@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers for the test suites: where test data and third-party fixtures
-// live, and an expect-throws that checks the message.
+// live, a substring test, and an expect-throws that checks the message.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -37,7 +37,16 @@ inline std::filesystem::path tempDir(const std::string& name) {
   return p;
 }
 
+// Whether `part` occurs in `text` (messages, program output, files).
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 }  // namespace rsc::test
+
+namespace rsc {
+using test::contains;
+}  // namespace rsc
 
 // Skips the current test, with a message, when ../shared/fixtures is absent.
 #define RSC_REQUIRE_FIXTURES(var)                                                  \

@@ -221,8 +221,6 @@ Plan withDetour(const Plan& plan, const Detour& d) {
   return ::testing::AssertionSuccess();
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // --- the planar cubicle (paper Fig. 7), planned by RSC --------------------
 
 class PlannedCubicle : public ::testing::Test {
@@ -234,11 +232,11 @@ class PlannedCubicle : public ::testing::Test {
     artifacts_ = new SceneArtifacts(preprocessScene(*scene_, params));
     plans_ = new std::vector<Plan>();
     for (std::uint64_t seed : {1, 2, 3}) {
-      RscOptions opt;
+      PlannerOptions opt;
       opt.seed = seed;
       opt.time_limit = 30;
-      const RscResult r = planRsc(*scene_, *artifacts_, opt);
-      if (r.status == RscStatus::Solved) plans_->push_back(r.plan);
+      const PlanResult r = planRsc(*scene_, *artifacts_, opt);
+      if (r.status == PlanStatus::Solved) plans_->push_back(r.plan);
       else ADD_FAILURE() << "planar_cubicle seed " << seed << " not solved: " << r.message;
     }
   }

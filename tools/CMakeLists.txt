@@ -50,12 +50,21 @@ target_link_libraries(rsc_shapes PUBLIC rsc::geometry PRIVATE CGAL::CGAL)
 add_library(rsc_bench STATIC src/bench.cpp src/bench_slurm.cpp)
 add_library(rsc::bench ALIAS rsc_bench)
 target_include_directories(rsc_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rsc_bench PUBLIC rsc::model rsc::plan PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+# The planner registry (planner:NAME modes) and the option table (the modes'
+# rsc-plan flags) are rsc::planner's.
+target_link_libraries(rsc_bench PUBLIC rsc::model rsc::plan PRIVATE rsc::planner nlohmann_json::nlohmann_json yaml-cpp)
 
 add_executable(rsc-bench src/rsc_bench.cpp)
 target_link_libraries(rsc-bench PRIVATE rsc::bench CLI11::CLI11)
 # The trials run these; build them with rsc-bench.
 add_dependencies(rsc-bench rsc-plan rsc-preprocess rsc-validate)
+
+# The example planner of README "Adding a planner" (registered and run by
+# tests/test_planner_registry.cpp), built so that it keeps compiling.
+add_library(rsc_example_planner STATIC examples/stay_planner.cpp)
+add_library(rsc::example_planner ALIAS rsc_example_planner)
+target_include_directories(rsc_example_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/examples)
+target_link_libraries(rsc_example_planner PUBLIC rsc::planner)
 
 # Seeded clutter scenes for the scaling study (planar arm of scenes/planar_cubicle).
 # Its crowd family (issue 25): the Panda on a table, a can in a crowd.

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       "Plans manipulation among movable obstacles with ResolveSpatialConstraints (RSC).\n"
       "Exit codes: 0 solved, 2 bad input or usage, 3 no plan within the limits, 1 internal error."};
   std::string scene_dir, cache_path, out_path;
-  rsc::RscOptions opt;
+  rsc::PlannerOptions opt;
   bool rebuild = false, quiet = false, reproducible = false, strict = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
@@ -168,10 +168,10 @@ int main(int argc, char** argv) {
 
     // The start was checked above; a goal object that no grasp can hold at
     // its start and its goal pose fails at once, saying why (exit 3).
-    const rsc::RscResult result =
+    const rsc::PlanResult result =
         rsc::planWithChecks(exact, artifacts, opt, rsc::PlanRequest::fromScene(scene));
     const rsc::PlanStats& st = result.plan.stats;
-    if (result.status == rsc::RscStatus::Solved) {
+    if (result.status == rsc::PlanStatus::Solved) {
       if (!out_path.empty()) rsc::writePlan(out_path, result.plan, {reproducible});
       if (!quiet) {
         std::printf("%s: solved (seed %llu) in %.3f s, %zu steps\n", scene.name.c_str(),

@@ -14,6 +14,7 @@
 #include "rsc/geometry/start_check.h"
 #include "rsc/planner/ik.h"
 #include "rsc/planner/options.h"
+#include "rsc/planner/planner_registry.h"
 
 namespace rsc {
 namespace {
@@ -239,14 +240,15 @@ Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& o
   return checkGoalFeasibility(world, options, artifacts);
 }
 
-FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goals) {
+FeasibilityOptions feasibilityOptions(const PlannerOptions& options, std::size_t goals) {
   FeasibilityOptions f;
   f.seed = options.seed;
   f.approach_prefilter = options.approach_prefilter;
   // A goal object is held by one grasp from its start to its goal unless it
-  // may be parked on the way: with buffers and several goals (with one goal
-  // rsc-buffers is monotone RSC).
-  f.same_grasp = options.planner == "rsc" || goals < 2;
+  // may be parked on the way: by a planner that parks objects, with several
+  // goals (with one goal every other object may go anywhere already).
+  const PlannerInfo* planner = findPlanner(options.planner);
+  f.same_grasp = !planner || !planner->properties.may_park_objects || goals < 2;
   return f;
 }
 
@@ -273,14 +275,14 @@ void checkRequestNumbers(const Scene& scene, const PlanRequest& request) {
 
 }  // namespace
 
-PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options) {
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options) {
   // The matrix's "never" pairs are tested at the start (DESIGN.md "Validity").
   CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever);
   requireCollisionFreeStart(exact);
   return planWithChecks(exact, artifacts, options, PlanRequest::fromScene(scene));
 }
 
-PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const PlannerOptions& options,
                           const PlanRequest& request) {
   checkPlanOptions(options);
   const Scene& scene = exact.scene();
@@ -289,8 +291,8 @@ PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts
     const Feasibility feasible =
         checkGoalFeasibility(exact, request.goals, feasibilityOptions(options, request.goals.size()), &artifacts);
     if (!feasible.feasible) {
-      RscResult r;
-      r.status = RscStatus::Infeasible;
+      PlanResult r;
+      r.status = PlanStatus::Infeasible;
       r.plan.scene = scene.name;
       r.plan.status = "failed";
       r.plan.stats.seed = options.seed;

@@ -73,7 +73,13 @@ std::string choiceProblem(const std::string& v, const OptionBounds& b, const std
     if (c == v) return {};
   std::string known;
   for (const std::string& c : b.choices()) known += (known.empty() ? "" : ", ") + c;
-  return "unknown " + what + " '" + v + "' (known: " + known + ")";
+  std::string problem = "unknown " + what + " '" + v + "' (known: " + known + ")";
+  // With descriptions (the planners): one line per choice.
+  if (b.describe_choice) {
+    problem += ":";
+    for (const std::string& c : b.choices()) problem += "\n  " + c + ": " + b.describe_choice(c);
+  }
+  return problem;
 }
 
 }  // namespace rsc

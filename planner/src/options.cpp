@@ -1,19 +1,19 @@
 #include "rsc/planner/options.h"
 
-#include "rsc/planner/planner.h"
+#include "rsc/planner/planner_registry.h"
 
 namespace rsc {
 namespace {
 
 std::string plannerLine(const std::string& name) {
-  const auto planner = makePlanner(name);
-  return planner ? planner->description() : std::string();
+  const PlannerInfo* planner = findPlanner(name);
+  return planner ? planner->description : std::string();
 }
 
 }  // namespace
 
-const std::vector<OptionSpec<RscOptions>>& planOptionTable() {
-  using O = RscOptions;
+const std::vector<OptionSpec<PlannerOptions>>& planOptionTable() {
+  using O = PlannerOptions;
   static const std::vector<OptionSpec<O>> table = {
       {"planner", "--planner", "the planner", {{0, 0, ""}, false, "", &plannerNames, &plannerLine}, &O::planner},
       {"seed", "--seed", "random seed; the same seed gives the same plan", {}, &O::seed},
@@ -58,10 +58,14 @@ const std::vector<OptionSpec<RscOptions>>& planOptionTable() {
        {{0.0, 1e9, "a node budget is at most 1e9"}}, &O::max_nodes_per_round},
       {"sweep_inflation", nullptr, "growth budget of a swept hull before it is subdivided",
        {kPaddingRange, false, "m"}, &O::sweep_inflation},
+      {"max_rounds", "--max-rounds",
+       "effort budget: sampling rounds per run of the RSC rounds, then the search stops (exit 3, status "
+       "effort-limit); 0: no budget, only the time limit",
+       {{0.0, 1e9, "a round budget is at most 1e9"}}, &O::max_rounds},
   };
   return table;
 }
 
-void checkPlanOptions(const RscOptions& options) { checkOptions(options, planOptionTable()); }
+void checkPlanOptions(const PlannerOptions& options) { checkOptions(options, planOptionTable()); }
 
 }  // namespace rsc

@@ -1,6 +1,6 @@
-// planner.h's part that needs no planner, in rsc::plan: the planners' names
-// (rsc-bench checks planner:NAME modes without linking the planners) and when
-// an object counts as at its goal. makePlanner (rsc.cpp) makes the planners.
+// planner.h's part that needs no planner, in rsc::plan: when an object counts
+// as at its goal. The planners' names and makePlanner are the registry's
+// (planner_registry.cpp, rsc::planner).
 #include "rsc/planner/planner.h"
 
 namespace rsc {
@@ -13,11 +13,6 @@ constexpr double kGoalRotationTolerance = 1e-3;  // radians
 bool atGoalPose(const Pose& X_WO, const Pose& X_goal) {
   return (X_WO.translation() - X_goal.translation()).norm() <= kGoalPositionTolerance &&
          rotationDistance(X_WO.linear(), X_goal.linear()) <= kGoalRotationTolerance;
-}
-
-const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> names = {"rsc", "rsc-buffers"};
-  return names;
 }
 
 }  // namespace rsc

@@ -55,7 +55,7 @@ std::vector<int> withObject(std::vector<int> v, int x) {
 
 // The planner's world: primitives inflated by the padding (boolean checks),
 // each link tested only against the statics it can reach.
-CollisionWorld makeWorld(const Scene& scene, const RscOptions& options, double padding) {
+CollisionWorld makeWorld(const Scene& scene, const PlannerOptions& options, double padding) {
   CollisionWorld world(scene, padding, /*inflate_primitives=*/true);
   if (options.fcl_only) {
     world.setConvexFastPath(false);
@@ -83,7 +83,7 @@ IkOptions retractionIkOptions() {
 // --- SearchContext --------------------------------------------------------
 
 SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifacts_in,
-                             const RscOptions& options_in)
+                             const PlannerOptions& options_in)
     : scene(scene_in),
       artifacts(artifacts_in),
       options(options_in),
@@ -204,7 +204,7 @@ double Workspace::remaining() const {
 void Workspace::beginRound() {
   ++stats.rounds;
   if (const auto& progress = ctx_.options.progress)
-    progress(RscProgress{stats.rounds, stats.nodes, stats.rrt_calls, elapsed(), ctx_.options.time_limit});
+    progress(PlannerProgress{stats.rounds, stats.nodes, stats.rrt_calls, elapsed(), ctx_.options.time_limit});
 }
 
 // --- Primitives -------------------------------------------------------------

@@ -66,7 +66,7 @@ struct CancelToken {
 };
 
 struct PlanResult {
-  rsc::RscStatus status = rsc::RscStatus::Infeasible;
+  rsc::PlanStatus status = rsc::PlanStatus::Infeasible;
   std::string message;
   PlanPtr plan;
 };
@@ -123,7 +123,7 @@ std::vector<std::string> namesOf(const rsc::Scene& s, bool movables) {
   return out;
 }
 
-std::string statusName(rsc::RscStatus s) {
+std::string statusName(rsc::PlanStatus s) {
   std::string n = rsc::toString(s);
   for (auto& c : n)
     if (c == '-') c = '_';
@@ -583,17 +583,18 @@ PYBIND11_MODULE(_rsc, m) {
   },
         py::arg("path"));
 
-  py::enum_<rsc::RscStatus>(m, "PlanStatus")
-      .value("solved", rsc::RscStatus::Solved)
-      .value("time_limit", rsc::RscStatus::TimeLimit)
-      .value("infeasible", rsc::RscStatus::Infeasible)
-      .value("cancelled", rsc::RscStatus::Cancelled);
+  py::enum_<rsc::PlanStatus>(m, "PlanStatus")
+      .value("solved", rsc::PlanStatus::Solved)
+      .value("time_limit", rsc::PlanStatus::TimeLimit)
+      .value("infeasible", rsc::PlanStatus::Infeasible)
+      .value("cancelled", rsc::PlanStatus::Cancelled)
+      .value("effort_limit", rsc::PlanStatus::EffortLimit);
 
   py::class_<PlanResult>(m, "PlanResult")
       .def_readonly("status", &PlanResult::status)
       .def_readonly("message", &PlanResult::message, "what was tried, for a failure")
       .def_readonly("plan", &PlanResult::plan)
-      .def_property_readonly("solved", [](const PlanResult& r) { return r.status == rsc::RscStatus::Solved; })
+      .def_property_readonly("solved", [](const PlanResult& r) { return r.status == rsc::PlanStatus::Solved; })
       .def_property_readonly("objects_moved", [](const PlanResult& r) { return r.plan->objects_moved; })
       .def_property_readonly("stats", [](const PlanResult& r) { return r.plan->stats; })
       .def("__repr__", [](const PlanResult& r) {
@@ -607,12 +608,12 @@ PYBIND11_MODULE(_rsc, m) {
       .def("reset", [](CancelToken& t) { t.flag = false; })
       .def_property_readonly("cancelled", [](const CancelToken& t) { return t.flag.load(); });
 
-  py::class_<rsc::RscProgress>(m, "Progress")
-      .def_readonly("round", &rsc::RscProgress::round)
-      .def_readonly("nodes", &rsc::RscProgress::nodes)
-      .def_readonly("rrt_calls", &rsc::RscProgress::rrt_calls)
-      .def_readonly("elapsed", &rsc::RscProgress::elapsed)
-      .def_readonly("time_limit", &rsc::RscProgress::time_limit);
+  py::class_<rsc::PlannerProgress>(m, "Progress")
+      .def_readonly("round", &rsc::PlannerProgress::round)
+      .def_readonly("nodes", &rsc::PlannerProgress::nodes)
+      .def_readonly("rrt_calls", &rsc::PlannerProgress::rrt_calls)
+      .def_readonly("elapsed", &rsc::PlannerProgress::elapsed)
+      .def_readonly("time_limit", &rsc::PlannerProgress::time_limit);
 
   // The keywords come from the option table rsc-plan's command line is built
   // from (options.h), checked by the same code; the plan is made by the
@@ -622,7 +623,7 @@ PYBIND11_MODULE(_rsc, m) {
           const std::string fn = "plan";
           const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
           const auto art = objectArg<Artifacts>(art_arg, fn, "artifacts", "Artifacts");
-          rsc::RscOptions opt = optionsFromKwargs(kwargs, rsc::planOptionTable(), fn, {"cancel", "progress", "goals"});
+          rsc::PlannerOptions opt = optionsFromKwargs(kwargs, rsc::planOptionTable(), fn, {"cancel", "progress", "goals"});
           rsc::checkPlanOptions(opt);
           if (art->scene.get() != scene.get() && art->scene->file != scene->file)
             throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
@@ -630,11 +631,11 @@ PYBIND11_MODULE(_rsc, m) {
           std::shared_ptr<CancelToken> cancel;
           if (kwargs.contains("cancel") && !py::object(kwargs["cancel"]).is_none())
             cancel = objectArg<CancelToken>(kwargs["cancel"], fn, "cancel", "CancelToken");
-          std::function<void(const rsc::RscProgress&)> progress;
+          std::function<void(const rsc::PlannerProgress&)> progress;
           if (kwargs.contains("progress") && !py::object(kwargs["progress"]).is_none()) {
             const py::object f = kwargs["progress"];
             if (!PyCallable_Check(f.ptr())) wrongType(fn, "progress", "a callable or None", f);
-            progress = f.cast<std::function<void(const rsc::RscProgress&)>>();
+            progress = f.cast<std::function<void(const rsc::PlannerProgress&)>>();
           }
           // Other goals than the scene's: a request of their own.
           rsc::PlanRequest request = rsc::PlanRequest::fromScene(*scene);
@@ -647,11 +648,11 @@ PYBIND11_MODULE(_rsc, m) {
             return watch->poll();
           };
           if (progress)
-            opt.progress = [progress](const rsc::RscProgress& p) {
+            opt.progress = [progress](const rsc::PlannerProgress& p) {
               py::gil_scoped_acquire acquire;
               progress(p);
             };
-          rsc::RscResult r;
+          rsc::PlanResult r;
           {
             py::gil_scoped_release release;
             rsc::CollisionWorld exact(*scene, 0.0, false, rsc::SelfCollisionUse::kCheckNever);

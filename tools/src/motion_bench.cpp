@@ -369,7 +369,7 @@ namespace {
 PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art, const MotionBenchConfig& cfg,
                        double& setup_seconds, std::vector<Eigen::VectorXd>& path,
                        std::unique_ptr<SearchContext>& ctx, std::unique_ptr<Workspace>& ws) {
-  RscOptions opt;
+  PlannerOptions opt;
   opt.seed = cfg.seed;
   // rsc stops after rrt_iterations (deterministic); the wall clock is only a
   // safety net, far enough that a loaded machine does not cut a run short.

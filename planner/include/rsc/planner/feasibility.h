@@ -31,7 +31,7 @@ struct FeasibilityOptions {
   int ik_restarts = 32;
   // With artefacts given: a grasp whose approach corridor at the object's
   // start pose rsc-preprocess found blocked is one the search never tries
-  // (RscOptions::approach_prefilter), so it counts as failing.
+  // (PlannerOptions::approach_prefilter), so it counts as failing.
   bool approach_prefilter = true;
   // One grasp must work at both poses (an object moved once). Off: some
   // grasp at the start pose and some at the goal pose (an object that may be
@@ -82,12 +82,12 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGo
 // `exact` is a world of the scene with padding 0 whose start state the
 // caller has checked (requireCollisionFreeStart; rsc-plan does it before
 // loading the cache).
-PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const RscOptions& options,
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const PlannerOptions& options,
                           const PlanRequest& request);
 // The same for the scene's own request, with the start state checked here
 // (InputError naming the bodies).
-PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options);
 // The feasibility check that fits options.planner for that many goals.
-FeasibilityOptions feasibilityOptions(const RscOptions& options, std::size_t goals);
+FeasibilityOptions feasibilityOptions(const PlannerOptions& options, std::size_t goals);
 
 }  // namespace rsc

@@ -59,7 +59,9 @@ std::string choiceBounds(const OptionBounds& b);
 // "1e+100 is outside [0, 1] (paddings are bounded by 1 m)".
 std::string realProblem(double v, const OptionBounds& b);
 std::string integerProblem(long long v, const OptionBounds& b);
-// `what` names the kind of value in the message ("unknown planner 'x' (known: ...)").
+// `what` names the kind of value in the message ("unknown planner 'x' (known:
+// a, b)"), followed, when the bounds describe their choices, by a line per
+// choice ("\n  a: what a does").
 std::string choiceProblem(const std::string& v, const OptionBounds& b, const std::string& what);
 
 template <class Options>

@@ -1,5 +1,5 @@
 #pragma once
-// Every planning option of RscOptions, declared once (option_table.h): name,
+// Every planning option of PlannerOptions, declared once (option_table.h): name,
 // type, default, bounds and help. rsc-plan's command line and the keywords of
 // the Python module's rsc.plan are built from this table, and the checked
 // entry point planWithChecks (feasibility.h) refuses options outside it, so
@@ -16,10 +16,10 @@ inline constexpr NumericRange kIterationRange{1.0, 1e9, "an effort budget is at 
 inline constexpr NumericRange kGoalCountRange{1.0, 1000.0, "goal-set sizes are at most 1000"};
 
 // In command-line order; rows without a flag are library-only.
-const std::vector<OptionSpec<RscOptions>>& planOptionTable();
+const std::vector<OptionSpec<PlannerOptions>>& planOptionTable();
 
 // InputError naming the first option (by its table name, "padding") whose
 // value the table refuses, and the bound.
-void checkPlanOptions(const RscOptions& options);
+void checkPlanOptions(const PlannerOptions& options);
 
 }  // namespace rsc

@@ -2,8 +2,9 @@
 // The planner interface, in the style of OMPL's base::Planner: a request
 // (where the robot starts, what must end where), a workspace holding one
 // run's state (search.h), and one result type whose status every planner
-// shares. makePlanner gives the planners by name (rsc-plan --planner,
-// rsc-bench modes, the Python module).
+// shares. The planners are rows of the registry (planner_registry.h);
+// makePlanner gives them by name (rsc-plan --planner, rsc-bench modes, the
+// Python module).
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,8 +33,10 @@ struct PlanRequest {
   static PlanRequest fromScene(const Scene& scene);
 };
 
-enum class PlanStatus { Solved, TimeLimit, Infeasible, Cancelled };
-// "solved", "time-limit", "infeasible", "cancelled".
+// EffortLimit: the effort budget (PlannerOptions::max_rounds) was used up
+// before the time limit.
+enum class PlanStatus { Solved, TimeLimit, Infeasible, Cancelled, EffortLimit };
+// "solved", "time-limit", "infeasible", "cancelled", "effort-limit".
 const char* toString(PlanStatus status);
 
 struct PlanResult {
@@ -45,9 +48,8 @@ struct PlanResult {
 class Planner {
  public:
   virtual ~Planner() = default;
+  // Its registry name (planner_registry.h, where its description is).
   virtual std::string name() const = 0;
-  // One line for --help.
-  virtual std::string description() const = 0;
   // Plans the request from the workspace's world state (normally the
   // scene's initial poses) within the workspace's deadline and options.
   // Deterministic for the options' seed. Throws InputError for a request
@@ -56,19 +58,16 @@ class Planner {
   virtual PlanResult solve(const PlanRequest& request, Workspace& ws) = 0;
 };
 
-// "rsc": the paper's monotone RSC, several goals in turn, each object moved
-// at most once; it proves some problems impossible (a cycle of goal objects
-// each standing in another's goal pose) and says so.
-// "rsc-buffers" (the default): "rsc" first, then objects may be parked at
-// intermediate placements (buffers) and moved again.
 // Whether an object at X_WO counts as at its goal pose X_goal (within
 // 1e-4 m and 1e-3 rad: a scene that states the same pose twice): the
 // planners' test, and the feasibility check's for a goal met at the start.
 bool atGoalPose(const Pose& X_WO, const Pose& X_goal);
 
+// "rsc-buffers" (rsc_buffers_planner.h).
 inline constexpr const char* kDefaultPlanner = "rsc-buffers";
+// The registry's names, in its order (planner_registry.h; rsc::planner).
 const std::vector<std::string>& plannerNames();
-// nullptr for an unknown name.
+// A new planner of that name; nullptr for an unknown name.
 std::unique_ptr<Planner> makePlanner(const std::string& name);
 
 }  // namespace rsc

@@ -1,18 +1,12 @@
 #pragma once
-// ResolveSpatialConstraints (paper Fig. 4): a reverse-time, depth-first search
-// over orderings of blocking objects. Each node samples the Manipulate path of
-// one object and the Navigate path to the next object's grasp, adds their
-// swept volume to C_V and recurses into the objects that block them. With the
-// additions of DESIGN.md: the first Navigate from the robot's start is checked
-// for blockers too; an object resting on another moves before its support;
-// when every ordering has failed, new path and placement samples are drawn
-// (used goals dropped, placement choice biased away from earlier samples)
-// until the time limit. Deterministic for a seed.
-//
-// Several goals are reached in turn, one RSC search each (planner.h: "rsc"
-// moves every object at most once, "rsc-buffers" may park objects and move
-// them again); the search is built from the primitives of search.h. This
-// header holds the options every planner takes and the one-call entry points.
+// The options every planner takes (PlannerOptions; declared once with their
+// bounds in options.h, from which the command line and the Python keywords
+// are built) and the unchecked one-call entry points. The planners are in
+// the registry (planner_registry.h): "rsc", the paper's monotone
+// ResolveSpatialConstraints (rsc_planner.h), and "rsc-buffers", which may
+// park objects and move them again (rsc_buffers_planner.h); both are built
+// from the primitives of search.h. The checked entry point, which rsc-plan
+// and the Python module call, is planWithChecks (feasibility.h).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,8 +19,8 @@ namespace rsc {
 struct Scene;
 struct SceneArtifacts;
 
-struct RscOptions {
-  // The planner (planner.h: "rsc", "rsc-buffers").
+struct PlannerOptions {
+  // The planner (planner_registry.h: "rsc", "rsc-buffers", ...).
   std::string planner = kDefaultPlanner;
   std::uint64_t seed = 1;
   double time_limit = 30.0;  // seconds, whole search
@@ -51,6 +45,12 @@ struct RscOptions {
   int ik_solutions = 2;
   // Limit on RSC nodes per sampling round (0: none).
   int max_nodes_per_round = 400;
+  // Effort budget of the search (0: none): at most this many sampling rounds
+  // per run of the RSC rounds (rsc: one run; rsc-buffers: the monotone
+  // rounds, then the buffered ones), after which it stops with
+  // PlanStatus::EffortLimit. With a time limit that is never reached, the
+  // outcome no longer depends on the machine's speed.
+  int max_rounds = 0;
   // Swept volumes: the growth budget of a hull before subdividing (metres).
   double sweep_inflation = 0.01;
   // Shortcut RRT paths (smaller swept volumes, fewer blockers).
@@ -82,16 +82,16 @@ struct RscOptions {
 
   // Library use (rsc::pipeline, the Python module). `cancel` is polled as
   // often as the deadline (it must be cheap and thread-safe, e.g. an atomic
-  // flag); when it returns true the search stops with RscStatus::Cancelled.
+  // flag); when it returns true the search stops with PlanStatus::Cancelled.
   // `progress` is called at the start of every sampling round.
   // options.h declares every option above with its bounds (the command line
   // and the Python keywords are built from it).
   std::function<bool()> cancel;
-  std::function<void(const struct RscProgress&)> progress;
+  std::function<void(const struct PlannerProgress&)> progress;
 };
 
-// What `RscOptions::progress` is told.
-struct RscProgress {
+// What `PlannerOptions::progress` is told.
+struct PlannerProgress {
   int round = 0;         // the round about to start (1 = first try)
   int nodes = 0;         // RSC nodes expanded so far
   int rrt_calls = 0;
@@ -99,17 +99,14 @@ struct RscProgress {
   double time_limit = 0;
 };
 
-// The names of the first interface, kept for callers written against it.
-using RscStatus = PlanStatus;
-using RscResult = PlanResult;
-
 // Runs options.planner on the scene's own request (PlanRequest::fromScene).
 // Throws InputError when the scene and artefacts disagree (a stale cache that
-// slipped through) or for an unknown planner name; a goal pose without IK
-// solutions is not an error but a failure result.
-RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+// slipped through) or for an unknown planner name (listing the registry); a
+// goal pose without IK solutions is not an error but a failure result. No
+// option or feasibility checks: see planWithChecks (feasibility.h).
+PlanResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options);
 // The same for another request.
-PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
+PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options,
                        const PlanRequest& request);
 
 }  // namespace rsc

@@ -50,11 +50,11 @@ class SearchContext {
  public:
   // Throws InputError when the artefacts do not match the scene (object or
   // link count).
-  SearchContext(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options);
+  SearchContext(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options);
 
   const Scene& scene;
   const SceneArtifacts& artifacts;
-  const RscOptions options;
+  const PlannerOptions options;
   const RobotModel& robot;
   // Joint limits, an unbounded joint's taken as [-pi, pi] widened to the start.
   Config lower, upper;
@@ -370,7 +370,7 @@ class Primitives {
   Workspace& ws_;
   const SearchContext& ctx_;
   const Scene& scene_;
-  const RscOptions& opt_;
+  const PlannerOptions& opt_;
   const RobotModel& robot_;
 };
 

@@ -33,7 +33,7 @@ struct MotionBenchConfig {
   // Per problem: OMPL's CPU seconds; rsc stops after rrt_iterations, with a
   // wall-clock safety net of 10 x this.
   double time_limit = 10.0;
-  // rsc (RscOptions): padding of the planner's world, displacement between
+  // rsc (PlannerOptions): padding of the planner's world, displacement between
   // checks, RRT iterations per call, shortcutting.
   double padding = 0.0;
   double check_step = 0.02;

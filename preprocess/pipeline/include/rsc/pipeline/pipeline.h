@@ -1,7 +1,7 @@
 #pragma once
 // The pipeline as a library (rsc::pipeline): load a scene's cached artefacts
 // or build them in this process, then plan with cancel and progress hooks
-// (RscOptions). For programs and bindings that run many plans in one process;
+// (PlannerOptions). For programs and bindings that run many plans in one process;
 // rsc-plan itself keeps running rsc-preprocess as a separate process, as the
 // design requires.
 #include <filesystem>

@@ -1,4 +1,7 @@
-#include "rsc/planner/rsc.h"
+// rsc_rounds.h: the RSC search of one sub-problem (RscSearch), the rounds
+// over the goals of a request, the monotone obstruction and the failure
+// message.
+#include "rsc_rounds.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +13,9 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/scene.h"
-#include "rsc/planner/search.h"
+#include "rsc/planner/planner_support.h"
 
-namespace rsc {
+namespace rsc::rsc_rounds {
 namespace {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
@@ -24,27 +27,6 @@ std::vector<int> joined(std::vector<int> a, const std::vector<int>& b) {
 }
 
 bool atPose(const Pose& a, const Pose& b) { return atGoalPose(a, b); }
-
-// Sampling rounds in a row without an RRT call after which a search stops.
-constexpr int kMaxIdleRounds = 500;
-
-// Where an object may go when a sub-search moves it.
-enum class Destination {
-  Free,       // any stable placement (a non-goal object; a buffer)
-  GoalOnly,   // its goal pose only (the target; a goal object in monotone RSC)
-  GoalFirst,  // its goal pose, else any placement (a goal object with buffers)
-  Fixed,      // nowhere: it stays where it is, an obstacle to every path
-};
-
-// One goal object brought to its goal pose from the workspace's world state,
-// everything else placed as `where` allows.
-struct SubProblem {
-  int target = -1;
-  std::vector<Destination> where;  // per movable
-  std::vector<Pose> goal;          // per movable: its goal pose (GoalOnly, GoalFirst)
-  // A later sub-problem follows: the target's release needs a valid retreat.
-  bool retreat_at_end = false;
-};
 
 // ResolveSpatialConstraints (paper Fig. 4) of one sub-problem: one sampling
 // round, a depth-first search over the orderings of the blocking objects,
@@ -69,7 +51,7 @@ class RscSearch {
   Primitives prim_;
   const SubProblem& sub_;
   const Scene& scene_;
-  const RscOptions& opt_;
+  const PlannerOptions& opt_;
   std::vector<int> fixed_;
 };
 
@@ -246,23 +228,7 @@ WorldState applied(WorldState state, const Scene& scene, const std::vector<PlanS
   return state;
 }
 
-void checkRequest(const Scene& scene, const PlanRequest& request) {
-  const int n = static_cast<int>(scene.movables.size());
-  if (request.goals.empty()) throw InputError(scene.file.string(), "the planning request has no goal");
-  std::vector<int> seen;
-  for (const PlanGoal& g : request.goals) {
-    if (g.object < 0 || g.object >= n)
-      throw InputError(scene.file.string(), "a goal names object index " + std::to_string(g.object) +
-                                                " (the scene has " + std::to_string(n) + " movables)");
-    if (contains(seen, g.object))
-      throw InputError(scene.file.string(), "'" + scene.movables[g.object].name + "' has two goals");
-    seen.push_back(g.object);
-  }
-  if (request.start.size() != scene.robot_model.dof())
-    throw InputError(scene.file.string(), "the planning request's start has " +
-                                              std::to_string(request.start.size()) + " values, the robot " +
-                                              std::to_string(scene.robot_model.dof()) + " planning joints");
-}
+}  // namespace
 
 // What makes monotone planning (each object moved at most once, so a goal
 // object straight to its goal) impossible, from where the objects stand:
@@ -270,10 +236,6 @@ void checkRequest(const Scene& scene, const PlanRequest& request) {
 // for every planner: `all`), one where a goal object already at its goal
 // stands, or a cycle of goal objects each standing in the next one's goal
 // pose. Empty when none.
-struct Obstruction {
-  std::string reason;
-  bool all = false;
-};
 
 Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
   const int k = static_cast<int>(request.goals.size());
@@ -352,163 +314,131 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
           "): each must move before the other, so one of them must be moved twice"};
 }
 
-// The rounds of a planner: each round one sequence of sub-searches, one per
-// goal still to reach, in an order that changes from round to round; all
-// objects back at the request's start whenever a round fails.
-class Rounds {
- public:
-  Rounds(const PlanRequest& request, Workspace& ws, bool buffers)
-      : request_(request), ws_(ws), scene_(ws.context().scene), buffers_(buffers),
-        start_(ws.state()) {
-    std::vector<int> pending;
-    for (int k = 0; k < static_cast<int>(request.goals.size()); ++k)
-      if (!reached(start_, k)) pending.push_back(k);
-    // Every order of up to 5 goals in turn (lexicographic); more goals
-    // rotate through the request's order.
-    if (pending.size() <= 5) {
+Rounds::Rounds(const PlanRequest& request, Workspace& ws, bool buffers)
+    : request_(request), ws_(ws), scene_(ws.context().scene), buffers_(buffers), start_(ws.state()) {
+  std::vector<int> pending;
+  for (int k = 0; k < static_cast<int>(request.goals.size()); ++k)
+    if (!reached(start_, k)) pending.push_back(k);
+  // Every order of up to 5 goals in turn (lexicographic); more goals
+  // rotate through the request's order.
+  if (pending.size() <= 5) {
+    std::vector<int> p = pending;
+    do orders_.push_back(p);
+    while (std::next_permutation(p.begin(), p.end()));
+  } else {
+    for (std::size_t r = 0; r < pending.size(); ++r) {
       std::vector<int> p = pending;
-      do orders_.push_back(p);
-      while (std::next_permutation(p.begin(), p.end()));
-    } else {
-      for (std::size_t r = 0; r < pending.size(); ++r) {
-        std::vector<int> p = pending;
-        std::rotate(p.begin(), p.begin() + static_cast<long>(r), p.end());
-        orders_.push_back(p);
-      }
+      std::rotate(p.begin(), p.begin() + static_cast<long>(r), p.end());
+      orders_.push_back(p);
     }
   }
+}
 
-  // Runs rounds until solved, the workspace's deadline, or kMaxIdleRounds
-  // rounds in a row without an RRT call (stuck).
-  bool run(std::vector<PlanStep>& steps) {
-    if (orders_.front().empty()) return true;  // every goal reached at the start
-    int idle_rounds = 0;
-    std::size_t round = 0;
-    while (!ws_.timeUp()) {
-      ws_.beginRound();
-      const int rrt_before = ws_.stats.rrt_calls;
-      steps.clear();
-      if (sequence(orders_[round++ % orders_.size()], steps)) return true;
-      idle_rounds = ws_.stats.rrt_calls == rrt_before ? idle_rounds + 1 : 0;
-      if (idle_rounds >= kMaxIdleRounds) {
-        stuck_ = true;
-        break;
-      }
+bool Rounds::run(std::vector<PlanStep>& steps) {
+  if (orders_.front().empty()) return true;  // every goal reached at the start
+  const int max_rounds = ws_.context().options.max_rounds;
+  int idle_rounds = 0;
+  std::size_t round = 0;
+  while (!ws_.timeUp()) {
+    if (max_rounds > 0 && round >= static_cast<std::size_t>(max_rounds)) {
+      out_of_rounds_ = true;
+      break;
     }
-    return false;
-  }
-  bool stuck() const { return stuck_; }
-
- private:
-  bool reached(const WorldState& s, int k) const {
-    const PlanGoal& g = request_.goals[k];
-    return atPose(s.X_WO[g.object], g.X_WO);
-  }
-
-  SubProblem subProblem(int k, const std::vector<int>& pending, bool disturb) const {
-    const WorldState& s = ws_.state();
-    const int n = static_cast<int>(scene_.movables.size());
-    SubProblem sub;
-    sub.target = request_.goals[k].object;
-    sub.where.assign(n, Destination::Free);
-    sub.goal.assign(n, Pose::Identity());
-    for (int j = 0; j < static_cast<int>(request_.goals.size()); ++j) {
-      const int i = request_.goals[j].object;
-      sub.goal[i] = request_.goals[j].X_WO;
-      if (i == sub.target) continue;
-      if (reached(s, j))
-        sub.where[i] = disturb ? Destination::Free : Destination::Fixed;
-      else
-        sub.where[i] = buffers_ ? Destination::GoalFirst : Destination::GoalOnly;
+    ws_.beginRound();
+    const int rrt_before = ws_.stats.rrt_calls;
+    steps.clear();
+    if (sequence(orders_[round++ % orders_.size()], steps)) return true;
+    idle_rounds = ws_.stats.rrt_calls == rrt_before ? idle_rounds + 1 : 0;
+    if (idle_rounds >= kMaxIdleRounds) {
+      stuck_ = true;
+      break;
     }
-    // Monotone: what has moved once stays.
-    if (!buffers_)
-      for (int i = 0; i < n; ++i)
-        if (i != sub.target && !s.unmoved(i)) sub.where[i] = Destination::Fixed;
-    sub.retreat_at_end = pending.size() > 1;
-    return sub;
   }
+  return false;
+}
 
-  bool subSearch(const SubProblem& sub, std::vector<PlanStep>& part) {
-    ws_.nodes_this_round = 0;
-    ws_.grasp_failures.clear();
-    ws_.cv.truncate(0);
-    part.clear();
-    RscSearch search(ws_, sub);
-    return search.solve(part);
+bool Rounds::reached(const WorldState& s, int k) const {
+  const PlanGoal& g = request_.goals[k];
+  return atPose(s.X_WO[g.object], g.X_WO);
+}
+
+SubProblem Rounds::subProblem(int k, const std::vector<int>& pending, bool disturb) const {
+  const WorldState& s = ws_.state();
+  const int n = static_cast<int>(scene_.movables.size());
+  SubProblem sub;
+  sub.target = request_.goals[k].object;
+  sub.where.assign(n, Destination::Free);
+  sub.goal.assign(n, Pose::Identity());
+  for (int j = 0; j < static_cast<int>(request_.goals.size()); ++j) {
+    const int i = request_.goals[j].object;
+    sub.goal[i] = request_.goals[j].X_WO;
+    if (i == sub.target) continue;
+    if (reached(s, j))
+      sub.where[i] = disturb ? Destination::Free : Destination::Fixed;
+    else
+      sub.where[i] = buffers_ ? Destination::GoalFirst : Destination::GoalOnly;
   }
+  // Monotone: what has moved once stays.
+  if (!buffers_)
+    for (int i = 0; i < n; ++i)
+      if (i != sub.target && !s.unmoved(i)) sub.where[i] = Destination::Fixed;
+  sub.retreat_at_end = pending.size() > 1;
+  return sub;
+}
 
-  bool sequence(const std::vector<int>& order, std::vector<PlanStep>& steps) {
-    ws_.setState(start_);
-    std::vector<int> pending = order;
-    // Each goal once, and again for each time it was disturbed: a bound on
-    // the sub-searches of a round.
-    const int max_subs = 2 * static_cast<int>(request_.goals.size()) + 2;
-    for (int subs = 0; !pending.empty(); ++subs) {
-      if (subs >= max_subs || ws_.timeUp()) return false;
-      const int k = pending.front();
-      std::vector<PlanStep> part;
-      bool solved = subSearch(subProblem(k, pending, false), part);
-      // Goals reached so far are kept; only when that fails may they move
-      // (and then they are reached again later).
-      if (!solved && buffers_ && !ws_.timeUp()) {
-        bool any_reached = false;
-        for (int j = 0; j < static_cast<int>(request_.goals.size()); ++j)
-          any_reached = any_reached || (j != k && reached(ws_.state(), j));
-        if (any_reached) solved = subSearch(subProblem(k, pending, true), part);
-      }
-      if (!solved) return false;
-      ws_.setState(applied(ws_.state(), scene_, part));
-      for (auto& s : part) steps.push_back(std::move(s));
-      // Still to do: the pending ones not reached, in order, then any that
-      // this sub-search disturbed.
-      std::vector<int> next;
-      for (int j : pending)
-        if (!reached(ws_.state(), j)) next.push_back(j);
+bool Rounds::subSearch(const SubProblem& sub, std::vector<PlanStep>& part) {
+  ws_.nodes_this_round = 0;
+  ws_.grasp_failures.clear();
+  ws_.cv.truncate(0);
+  part.clear();
+  RscSearch search(ws_, sub);
+  return search.solve(part);
+}
+
+bool Rounds::sequence(const std::vector<int>& order, std::vector<PlanStep>& steps) {
+  ws_.setState(start_);
+  std::vector<int> pending = order;
+  // Each goal once, and again for each time it was disturbed: a bound on
+  // the sub-searches of a round.
+  const int max_subs = 2 * static_cast<int>(request_.goals.size()) + 2;
+  for (int subs = 0; !pending.empty(); ++subs) {
+    if (subs >= max_subs || ws_.timeUp()) return false;
+    const int k = pending.front();
+    std::vector<PlanStep> part;
+    bool solved = subSearch(subProblem(k, pending, false), part);
+    // Goals reached so far are kept; only when that fails may they move
+    // (and then they are reached again later).
+    if (!solved && buffers_ && !ws_.timeUp()) {
+      bool any_reached = false;
       for (int j = 0; j < static_cast<int>(request_.goals.size()); ++j)
-        if (!reached(ws_.state(), j) && !contains(next, j)) next.push_back(j);
-      pending = std::move(next);
+        any_reached = any_reached || (j != k && reached(ws_.state(), j));
+      if (any_reached) solved = subSearch(subProblem(k, pending, true), part);
     }
-    return true;
+    if (!solved) return false;
+    ws_.setState(applied(ws_.state(), scene_, part));
+    for (auto& s : part) steps.push_back(std::move(s));
+    // Still to do: the pending ones not reached, in order, then any that
+    // this sub-search disturbed.
+    std::vector<int> next;
+    for (int j : pending)
+      if (!reached(ws_.state(), j)) next.push_back(j);
+    for (int j = 0; j < static_cast<int>(request_.goals.size()); ++j)
+      if (!reached(ws_.state(), j) && !contains(next, j)) next.push_back(j);
+    pending = std::move(next);
   }
-
-  const PlanRequest& request_;
-  Workspace& ws_;
-  const Scene& scene_;
-  const bool buffers_;
-  const WorldState start_;
-  std::vector<std::vector<int>> orders_;
-  bool stuck_ = false;
-};
-
-// A result of `status` with the plan's header and the run's statistics
-// (t_total up to now).
-PlanResult resultOf(Workspace& ws, PlanStatus status) {
-  const Scene& scene = ws.context().scene;
-  PlanResult result;
-  result.status = status;
-  result.plan.scene = scene.name;
-  result.plan.joints = scene.robot_model.planningJointNames();
-  result.plan.status = status == PlanStatus::Solved ? "solved" : "failed";
-  ws.stats.t_total = ws.elapsed();
-  result.plan.stats = ws.stats;
-  return result;
+  return true;
 }
 
-PlanResult solvedResult(Workspace& ws, std::vector<PlanStep> steps) {
-  PlanResult result = resultOf(ws, PlanStatus::Solved);
-  result.plan.steps = std::move(steps);
-  for (const auto& s : result.plan.steps)
-    if (s.op == PlanStep::Op::Manipulate) result.plan.objects_moved.push_back(s.object);
-  return result;
-}
-
-PlanResult failedResult(const PlanRequest& request, Workspace& ws, bool stuck,
-                        const std::string& prefix = {}) {
+PlanResult failedResult(const PlanRequest& request, Workspace& ws, const Rounds& rounds,
+                        const std::string& prefix) {
   const Scene& scene = ws.context().scene;
   const bool cancelled = ws.cancelled();
-  PlanResult result =
-      resultOf(ws, cancelled ? PlanStatus::Cancelled : stuck ? PlanStatus::Infeasible : PlanStatus::TimeLimit);
+  const bool stuck = rounds.stuck();
+  const bool out_of_rounds = !cancelled && !stuck && rounds.outOfRounds();
+  PlanResult result = resultOf(ws, cancelled       ? PlanStatus::Cancelled
+                                   : stuck         ? PlanStatus::Infeasible
+                                   : out_of_rounds ? PlanStatus::EffortLimit
+                                                   : PlanStatus::TimeLimit);
   const PlanStats& stats = ws.stats;
   const SearchCounters& counters = ws.counters;
   const double time_limit = ws.context().options.time_limit;
@@ -520,6 +450,8 @@ PlanResult failedResult(const PlanRequest& request, Workspace& ws, bool stuck,
         << " sampling rounds in a row found no valid goal configuration to plan a path to; ";
   if (stuck || cancelled)
     msg << "stopped";
+  else if (out_of_rounds)
+    msg << "round budget (max_rounds " << ws.context().options.max_rounds << ") used up";
   else
     msg << "time limit " << time_limit << " s reached";
   msg << " after " << stats.rounds << " sampling round(s), " << stats.nodes << " RSC node(s), "
@@ -562,21 +494,6 @@ PlanResult failedResult(const PlanRequest& request, Workspace& ws, bool stuck,
   return result;
 }
 
-PlanResult provedImpossible(Workspace& ws, const std::string& reason) {
-  PlanResult result = resultOf(ws, PlanStatus::Infeasible);
-  result.message = reason;
-  return result;
-}
-
-// What every planner does first: the request checked against the scene, the
-// clock started, the objects and the robot where the request starts.
-void startSolve(const PlanRequest& request, Workspace& ws) {
-  const Scene& scene = ws.context().scene;
-  checkRequest(scene, request);
-  ws.startClock(ws.context().options.time_limit);
-  ws.setState(WorldState::initial(scene, &request.start));
-}
-
 // One goal not reached yet: the lazy planner of the blocking graph first
 // (options.blocking_graph); the world back at the request's start when it
 // fails.
@@ -595,105 +512,4 @@ bool tryRemovals(const PlanRequest& request, Workspace& ws, std::vector<PlanStep
   return false;
 }
 
-// The paper's RSC, several goals in turn, each object moved at most once.
-class MonotoneRsc : public Planner {
- public:
-  std::string name() const override { return "rsc"; }
-  std::string description() const override {
-    return "the paper's monotone RSC: goals in turn, every object moved at most once";
-  }
-  PlanResult solve(const PlanRequest& request, Workspace& ws) override {
-    startSolve(request, ws);
-    if (const Obstruction o = monotoneObstruction(ws, request); !o.reason.empty())
-      return provedImpossible(ws, "monotone planning (every object moved at most once) cannot solve it: " +
-                                      o.reason);
-    std::vector<PlanStep> steps;
-    if (tryRemovals(request, ws, steps)) return solvedResult(ws, std::move(steps));
-    Rounds rounds(request, ws, false);
-    if (rounds.run(steps)) return solvedResult(ws, std::move(steps));
-    return failedResult(request, ws, rounds.stuck());
-  }
-};
-
-// Monotone RSC first; then objects may be parked at intermediate placements
-// (buffers) and moved again: each goal in turn, its blockers (other goal
-// objects among them) moved to any stable placement, goals reached so far
-// kept, or disturbed and reached again when nothing else works.
-class BufferedRsc : public Planner {
- public:
-  std::string name() const override { return "rsc-buffers"; }
-  std::string description() const override {
-    return "monotone RSC first, then objects parked at intermediate placements and moved again";
-  }
-  PlanResult solve(const PlanRequest& request, Workspace& ws) override {
-    startSolve(request, ws);
-    const Scene& scene = ws.context().scene;
-    const double limit = ws.context().options.time_limit;
-    const Obstruction o = monotoneObstruction(ws, request);
-    if (o.all) return provedImpossible(ws, o.reason);
-    std::vector<PlanStep> steps;
-    // One goal: a buffer cannot help (every other object may already go
-    // anywhere), so the monotone search has all the time; with several, a
-    // third of it.
-    if (o.reason.empty()) {
-      if (tryRemovals(request, ws, steps)) return solvedResult(ws, std::move(steps));
-      if (request.goals.size() > 1) ws.setDeadline(limit / 3);
-      Rounds monotone(request, ws, false);
-      if (monotone.run(steps)) return solvedResult(ws, std::move(steps));
-      if (request.goals.size() == 1 || ws.cancelled())
-        return failedResult(request, ws, monotone.stuck());
-      ws.setDeadline(limit);
-      ws.setState(WorldState::initial(scene, &request.start));
-    }
-    Rounds buffered(request, ws, true);
-    if (buffered.run(steps)) return solvedResult(ws, std::move(steps));
-    const std::string prefix =
-        o.reason.empty() ? std::string()
-                         : "monotone planning cannot solve it (" + o.reason + "); with buffers: ";
-    return failedResult(request, ws, buffered.stuck(), prefix);
-  }
-};
-
-}  // namespace
-
-const char* toString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::TimeLimit: return "time-limit";
-    case PlanStatus::Infeasible: return "infeasible";
-    case PlanStatus::Cancelled: return "cancelled";
-  }
-  return "unknown";
-}
-
-PlanRequest PlanRequest::fromScene(const Scene& scene) {
-  PlanRequest r;
-  r.start = scene.robot.start;
-  for (const GoalSpec& g : scene.goals) r.goals.push_back({g.object_index, g.X_WO});
-  return r;
-}
-
-std::unique_ptr<Planner> makePlanner(const std::string& name) {
-  if (name == "rsc") return std::make_unique<MonotoneRsc>();
-  if (name == "rsc-buffers") return std::make_unique<BufferedRsc>();
-  return nullptr;
-}
-
-PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options,
-                       const PlanRequest& request) {
-  std::unique_ptr<Planner> planner = makePlanner(options.planner);
-  if (!planner) {
-    std::string known;
-    for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("planner", "unknown planner '" + options.planner + "' (known: " + known + ")");
-  }
-  const SearchContext context(scene, artifacts, options);
-  Workspace ws(context);
-  return planner->solve(request, ws);
-}
-
-RscResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const RscOptions& options) {
-  return planRequest(scene, artifacts, options, PlanRequest::fromScene(scene));
-}
-
-}  // namespace rsc
+}  // namespace rsc::rsc_rounds
