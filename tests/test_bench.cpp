@@ -41,8 +41,6 @@ const std::string kBench = test::program("rsc-bench");
 const std::string kClutter = test::program("rsc-make-clutter");
 const std::string kValidate = test::program("rsc-validate");
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // Every line of each Markdown table has as many cells as its header.
 void expectWellFormedTables(const std::string& md) {
   std::istringstream in(md);

@@ -41,8 +41,6 @@ void copyTree(const fs::path& from, const fs::path& to) {
   }
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 class Cli : public ::testing::Test {
  protected:
   // root/scenes/planar_cubicle and root/tests/data/rsc/{direct,walled,swap}: the toy

@@ -43,8 +43,6 @@ const std::string kValidate = test::program("rsc-validate");
 const std::string kView = test::program("rsc-view");
 const std::string kClutter = test::program("rsc-make-clutter");
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // Replaces the first occurrence of `from`; fails the test when absent.

@@ -25,8 +25,6 @@ namespace fs = std::filesystem;
 using test::RunResult;
 using test::shellQuote;
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // rsc-preprocess / rsc-plan of this build with `args`, in `dir`.
 RunResult preprocess(const std::string& args, const fs::path& dir) {
   return test::run(test::program("rsc-preprocess") + " -q " + args, dir);

@@ -31,8 +31,6 @@ using test::shellQuote;
 
 const std::string kBench = test::program("rsc-bench");
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 class Slurm : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -34,8 +34,6 @@ namespace fs = std::filesystem;
 using bench::SlurmSweep;
 using Call = std::vector<std::string>;  // program name, then its arguments
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 // Shell syntax that runs a command, splits a word or expands something when
 // pasted unquoted: each "touch" would leave a file pwned-TAG* in the folder
 // the scripts run in.

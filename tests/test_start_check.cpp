@@ -37,10 +37,6 @@ const std::string kPreprocess = test::program("rsc-preprocess");
 fs::path fixture(const std::string& name) { return test::dataDir() / "start_check" / name; }
 fs::path direct() { return test::dataDir() / "rsc" / "direct"; }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 // --- checkStartState ------------------------------------------------------
 
 TEST(StartCheck, ShippedAndTestScenesStartCollisionFree) {
