@@ -29,6 +29,7 @@
 #include "rsc/geometry/error.h"
 #include "rsc/geometry/file_io.h"
 #include "rsc/geometry/scene.h"
+#include "rsc/planner/options.h"
 #include "rsc/planner/plan.h"
 #include "rsc/planner/planner.h"
 
@@ -459,22 +460,55 @@ std::string utcNow() {
 
 // --- modes -------------------------------------------------------------------
 
+namespace {
+
+// rsc-plan's flag of a planning option, from the option table (options.h):
+// "simplify" -> "--no-simplify".
+std::string planFlag(const std::string& option) {
+  for (const auto& spec : planOptionTable())
+    if (spec.flag && option == spec.name) return spec.flag;
+  throw std::logic_error("rsc-bench: the planning option table has no rsc-plan flag for '" + option + "'");
+}
+
+// The paper-faithful variants of the planner (PlannerOptions, rsc.h), each
+// switching one of our improvements off: the option (its table name) and
+// what the mode does, in mode order.
+struct PlanAblation {
+  const char* option;
+  const char* description;
+};
+const std::vector<PlanAblation>& planAblations() {
+  static const std::vector<PlanAblation> a = {
+      {"discrete_swept_volume", "C_V as link hulls at poses along each path (Sec. VII-A) instead of conservative sweep hulls"},
+      {"approach_prefilter", "IK tried for every grasp, no Embree approach-corridor prefilter"},
+      {"fcl_only", "every collision check through FCL BVHs (no convex MPR fast path, no reachability culling)"},
+      {"simplify", "RRT paths not shortcut"},
+      {"prefer_free_paths", "Manipulate and Navigate paths planned against O_FUT only, with no first try around every object"},
+      {"blocking_graph", "one goal: the RSC rounds only, no order of removals planned on the geometric blocking graph first"},
+  };
+  return a;
+}
+
+// rsc-preprocess's ablation (not a planning option).
+constexpr const char* kRejectionSampler = "rejection-sampler";
+
+}  // namespace
+
 const std::vector<std::string>& ablationFlags() {
-  static const std::vector<std::string> flags = {"rejection-sampler", "discrete-swept-volume",
-                                                 "no-approach-prefilter", "fcl-only", "no-simplify",
-                                                 "no-free-paths-first", "no-blocking-graph"};
+  static const std::vector<std::string> flags = [] {
+    std::vector<std::string> f = {kRejectionSampler};
+    for (const PlanAblation& a : planAblations()) f.push_back(planFlag(a.option).substr(2));
+    return f;
+  }();
   return flags;
 }
 
 namespace {
 std::string ablationDescription(const std::string& flag) {
-  if (flag == "rejection-sampler") return "placements by bounding-box rejection sampling (Eq. 2-3) instead of the exact alias-table sampler";
-  if (flag == "discrete-swept-volume") return "C_V as link hulls at poses along each path (Sec. VII-A) instead of conservative sweep hulls";
-  if (flag == "no-approach-prefilter") return "IK tried for every grasp, no Embree approach-corridor prefilter";
-  if (flag == "fcl-only") return "every collision check through FCL BVHs (no convex MPR fast path, no reachability culling)";
-  if (flag == "no-blocking-graph") return "one goal: the RSC rounds only, no order of removals planned on the geometric blocking graph first";
-  if (flag == "no-free-paths-first") return "Manipulate and Navigate paths planned against O_FUT only, with no first try around every object";
-  return "RRT paths not shortcut";
+  if (flag == kRejectionSampler) return "placements by bounding-box rejection sampling (Eq. 2-3) instead of the exact alias-table sampler";
+  for (const PlanAblation& a : planAblations())
+    if ("--" + flag == planFlag(a.option)) return a.description;
+  throw std::logic_error("rsc-bench: no ablation '" + flag + "'");
 }
 }  // namespace
 
@@ -487,9 +521,8 @@ Mode modeByName(const std::string& name) {
   }
   if (name == "paper") {
     m.description = "paper-faithful baseline: every improvement off";
-    m.preprocess_args = {"--rejection-sampler"};
-    m.plan_args = {"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only", "--no-simplify",
-                   "--no-free-paths-first", "--no-blocking-graph"};
+    m.preprocess_args = {std::string("--") + kRejectionSampler};
+    for (const PlanAblation& a : planAblations()) m.plan_args.push_back(planFlag(a.option));
     return m;
   }
   // Another planner (rsc-plan --planner NAME), checked before any trial runs.
@@ -503,7 +536,7 @@ Mode modeByName(const std::string& name) {
       throw std::invalid_argument("unknown planner '" + which + "' in mode '" + name + "' (known: " + list + ")");
     }
     m.description = "fast with rsc-plan --planner " + which;
-    m.plan_args = {"--planner", which};
+    m.plan_args = {planFlag("planner"), which};
     return m;
   }
   const std::string prefix = "ablate:";
@@ -513,7 +546,7 @@ Mode modeByName(const std::string& name) {
     if (std::find(flags.begin(), flags.end(), flag) == flags.end())
       throw std::invalid_argument("unknown ablation '" + flag + "' (one of: " + joinArgs(flags) + ")");
     m.description = "fast with one improvement off: " + ablationDescription(flag);
-    if (flag == "rejection-sampler") m.preprocess_args = {"--" + flag};
+    if (flag == kRejectionSampler) m.preprocess_args = {"--" + flag};
     else m.plan_args = {"--" + flag};
     return m;
   }
@@ -940,8 +973,8 @@ BenchResults runBench(const BenchConfig& config) {
     const fs::path scene_dir = s.run_dir;
     Job job;
     job.argv = {config.plan_exe.string(), scene_dir.string(), "--cache",
-                cachePath(s, cacheKey(m)).string(), "--seed", std::to_string(seed),
-                "--time-limit", format("%.17g", config.time_limit), "-o", plan.string(), "-q"};
+                cachePath(s, cacheKey(m)).string(), planFlag("seed"), std::to_string(seed),
+                planFlag("time_limit"), format("%.17g", config.time_limit), "-o", plan.string(), "-q"};
     for (const auto& a : m.plan_args) job.argv.push_back(a);
     for (const auto& a : config.extra_plan_args) job.argv.push_back(a);
     job.log = dir / (std::string(stem) + ".plan.log");
