@@ -3,6 +3,8 @@
 // the README's example planner from tools/examples), and such a planner run
 // through planWithChecks, the entry rsc-plan and the Python module call.
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -172,6 +174,31 @@ TEST(PlannerRegistry, ExamplePlannerSolvesOnlyWhatIsMetAtTheStart) {
   ASSERT_EQ(yes.status, PlanStatus::Solved) << yes.message;
   EXPECT_TRUE(yes.plan.steps.empty());
   EXPECT_EQ(yes.plan.status, "solved");
+}
+
+std::string readText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+// README "Adding a planner" shows the example as it is compiled: the first
+// C++ block of that section is tools/examples/stay_planner.cpp without its
+// leading comment.
+TEST(PlannerRegistry, ReadmeExampleIsTheCompiledOne) {
+  const std::filesystem::path root = test::dataDir().parent_path().parent_path();
+  const std::string readme = readText(root / "README.md");
+  const std::size_t section = readme.find("### Adding a planner");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t begin = readme.find("```cpp\n", section);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = readme.find("```\n", begin + 7);
+  ASSERT_NE(end, std::string::npos);
+  const std::string shown = readme.substr(begin + 7, end - begin - 7);
+  std::string source = readText(root / "tools" / "examples" / "stay_planner.cpp");
+  while (source.rfind("//", 0) == 0) source.erase(0, source.find('\n') + 1);
+  EXPECT_EQ(shown, source);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 // of removals is searched on this graph, as target-retrieval planners do:
 // the smallest set of objects to move before the target can be taken, each
 // taken only once the objects in its way are gone. Motion planning then
-// follows that order (search.h, rsc.cpp: the lazy planner).
+// follows that order (search.h, rsc_rounds.cpp: the lazy planner).
 #include <cstdint>
 #include <optional>
 #include <random>

@@ -14,8 +14,8 @@
 //                  grasp, find placements, plan the transfer (Manipulate) and
 //                  the transit (Navigate), identify blocking objects.
 //
-// The recursion over orderings lives in rsc.cpp (planner "rsc" and
-// "rsc-buffers", planner.h).
+// The recursion over orderings lives in rsc_rounds.cpp (planners "rsc" and
+// "rsc-buffers", planner_registry.h).
 #include <chrono>
 #include <cstdint>
 #include <functional>
