@@ -108,6 +108,9 @@ class RealMeshes : public ::testing::Test {
     L_.box_z = L_.table_top + 0.002 - minZ(o_.box);
   }
 
+  // Sampling rounds per run of the RSC rounds (PlannerOptions::max_rounds).
+  static constexpr int kRoundBudget = 60;
+
   // Writes the scene with `robot_block`, preprocesses it and plans seeds
   // 1..n; returns how many solved and validated.
   int solveAndValidate(const std::string& name, const std::string& robot_block,
@@ -120,9 +123,12 @@ class RealMeshes : public ::testing::Test {
     const SceneArtifacts art = preprocessScene(scene, params);
     int ok = 0;
     for (int seed = 1; seed <= n; ++seed) {
+      // Bounded by effort, not by the clock (the time limit is a safety
+      // net): whether a seed solves does not depend on the machine's load.
       PlannerOptions opt;
       opt.seed = seed;
-      opt.time_limit = 20.0;
+      opt.max_rounds = kRoundBudget;
+      opt.time_limit = 3600.0;
       const PlanResult r = planRsc(scene, art, opt);
       if (r.status != PlanStatus::Solved) {
         std::printf("  %s seed %d: %s\n", name.c_str(), seed, r.message.c_str());
@@ -132,8 +138,9 @@ class RealMeshes : public ::testing::Test {
       for (const auto& violation : v.violations)
         ADD_FAILURE() << name << " seed " << seed << ": " << describe(violation, r.plan);
       if (v.valid) ++ok;
-      std::printf("  %s seed %d: solved in %.3f s, moved %zu, %s\n", name.c_str(), seed,
-                  r.plan.stats.t_total, r.plan.objects_moved.size(), v.valid ? "valid" : "INVALID");
+      std::printf("  %s seed %d: solved in %.3f s, %d round(s), moved %zu, %s\n", name.c_str(), seed,
+                  r.plan.stats.t_total, r.plan.stats.rounds, r.plan.objects_moved.size(),
+                  v.valid ? "valid" : "INVALID");
     }
     if (ok == n) fs::remove_all(dir);
     return ok;

@@ -272,6 +272,25 @@ TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
 }
 
 
+// The effort budget stops the search after that many sampling rounds, however
+// much time is left, with the same result on any machine.
+TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
+  const Problem p = load("door");
+  PlannerOptions opt;
+  opt.seed = 1;
+  opt.time_limit = 3600.0;
+  opt.max_rounds = 2;
+  opt.blocking_graph = false;  // only the RSC rounds count
+  const PlanResult r = planRsc(p.scene, p.artifacts, opt);
+  EXPECT_EQ(r.status, PlanStatus::EffortLimit) << r.message;
+  EXPECT_EQ(r.plan.stats.rounds, 2);
+  EXPECT_NE(r.message.find("round budget (max_rounds 2) used up after 2 sampling round(s)"), std::string::npos)
+      << r.message;
+  const PlanResult again = planRsc(p.scene, p.artifacts, opt);
+  EXPECT_EQ(again.message, r.message);
+  EXPECT_EQ(again.plan.stats.nodes, r.plan.stats.nodes);
+}
+
 // --- several goals, objects moved twice, the planners ------------------------
 
 PlanResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,

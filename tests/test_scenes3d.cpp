@@ -333,12 +333,17 @@ TEST(WorkshopScene, DoorOpensWithOneGraspAndSweepsFreely) {
 
 // --- end to end ----------------------------------------------------------------
 
-// Preprocesses (default parameters, as rsc-preprocess) and plans one seed.
+// Preprocesses (default parameters, as rsc-preprocess) and plans one seed,
+// bounded by effort (kRoundBudget sampling rounds), not by the clock: the
+// shipped scenes solve within 8 rounds for seeds 1-5, and the time limit is
+// only a safety net that a loaded machine does not reach.
+constexpr int kRoundBudget = 100;
 Plan planShipped(const Scene& scene, std::uint64_t seed) {
   const SceneArtifacts artifacts = preprocessScene(scene, PreprocessParams{});
   PlannerOptions options;
   options.seed = seed;
-  options.time_limit = 60.0;
+  options.max_rounds = kRoundBudget;
+  options.time_limit = 3600.0;
   const PlanResult result = planRsc(scene, artifacts, options);
   EXPECT_EQ(result.status, PlanStatus::Solved) << "seed " << seed << ": " << result.message;
   return result.plan;
