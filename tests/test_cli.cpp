@@ -288,11 +288,12 @@ TEST_F(Cli, MonotonePlannerNamesTheCycleAndTheDefaultSolvesIt) {
   const std::vector<std::string> moved = nlohmann::json::parse(in).at("objects_moved");
   EXPECT_TRUE(std::count(moved.begin(), moved.end(), "box_a") >= 2 ||
               std::count(moved.begin(), moved.end(), "box_b") >= 2);
-  // An unknown planner is a usage error naming the choices.
+  // An unknown planner is a usage error listing the registry: name and description.
   r = run(kPlan + " " + shellQuote(scene) + " --planner nope", scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--planner")) << r.output;
-  EXPECT_TRUE(contains(r.output, "rsc-buffers")) << r.output;
+  EXPECT_TRUE(contains(r.output, "\n  rsc: the paper's monotone RSC")) << r.output;
+  EXPECT_TRUE(contains(r.output, "\n  rsc-buffers: monotone RSC first")) << r.output;
 }
 
 TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
