@@ -5,10 +5,11 @@
 #   bench/     rsc::bench, rsc::motion_bench, rsc-bench
 #   scenegen/  rsc::shapes, rsc::crowd, rsc-make-scene-meshes, rsc-make-clutter
 #   python/    the Python module rsc (pybind11)
-#   examples/  small programs and scripts that use the libraries
+#   examples/  small programs and scripts that use the libraries (the example
+#              planner of README "Adding a planner", sweep.py)
 # Every program lands in BUILD/tools/ (scripts and tests find them there).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-foreach(area validate view scenegen bench)
+foreach(area validate view scenegen bench examples)
   add_subdirectory(${area})
 endforeach()
 # In sanitizer builds the module's tests preload the sanitizer runtimes into

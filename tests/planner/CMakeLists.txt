@@ -9,3 +9,4 @@ rsc_test(test_swept_volume unit rsc::common rsc::mesh rsc::model rsc::surfaces r
 rsc_test(test_blocking_graph unit rsc::common rsc::planner)
 rsc_test(test_options unit rsc::common rsc::plan rsc::planner rsc::validator CLI11::CLI11)
 rsc_test(test_panda_grasp integration rsc::mesh rsc::model rsc::cache rsc::preprocess rsc::plan rsc::planner rsc::validator rsc::view rsc::shapes)
+rsc_test(test_planner_registry unit rsc::common rsc::model rsc::proximity rsc::cache rsc::preprocess rsc::planner rsc::validator rsc::example_planner)

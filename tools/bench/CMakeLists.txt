@@ -5,7 +5,9 @@
 add_library(rsc_bench STATIC src/bench.cpp src/bench_slurm.cpp)
 add_library(rsc::bench ALIAS rsc_bench)
 target_include_directories(rsc_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rsc_bench PUBLIC rsc::model rsc::plan PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+# The planner registry (planner:NAME modes) and the option table (the modes'
+# rsc-plan flags) are rsc::planner's.
+target_link_libraries(rsc_bench PUBLIC rsc::model rsc::plan PRIVATE rsc::planner nlohmann_json::nlohmann_json yaml-cpp)
 
 add_library(rsc_motion_bench STATIC src/motion_bench.cpp)
 add_library(rsc::motion_bench ALIAS rsc_motion_bench)

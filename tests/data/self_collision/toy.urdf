@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A toy robot with known self-collision pairs (tests/test_self_collision.cpp):
+<!-- A toy robot with known self-collision pairs (tests/geometry/test_self_collision.cpp):
      base, with 'disc' and 'stop' welded to it and 'flag' on a joint off the
      planning chain (held); the chain j1 (about z) -> hub, j2 (sliding along -x)
      -> piston, j3 (about z) -> paddle.

@@ -1,6 +1,6 @@
 # Validator fixture: a gantry (x, y, z, yaw, roll) over the planar_cubicle table
 # (x -1..1.4, y -1.2..1.2, top at z = 0) carries a 10 cm box from above.
-# tests/test_validator.cpp writes valid and broken plans for it by hand.
+# tests/tools/test_validator.cpp writes valid and broken plans for it by hand.
 name: gantry
 robot:
   urdf: gantry.urdf
