@@ -81,6 +81,24 @@ find_package(Threads REQUIRED)
 
 set(RSC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# rsc_library(NAME SOURCES a.cpp ... PUBLIC libs... PRIVATE libs...): the
+# static library rsc::NAME of the current folder, from src/ (every source in
+# src/ must be listed), with its headers in include/ (include/rsc/NAME/...).
+function(rsc_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  list(TRANSFORM L_SOURCES PREPEND src/)
+  add_library(rsc_${name} STATIC ${L_SOURCES})
+  add_library(rsc::${name} ALIAS rsc_${name})
+  target_include_directories(rsc_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(rsc_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  # Every source in src/ belongs to the library.
+  file(GLOB all RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  list(REMOVE_ITEM all ${L_SOURCES})
+  if(all)
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt: the library does not list ${all}")
+  endif()
+endfunction()
+
 add_subdirectory(geometry)
 add_subdirectory(cache)
 add_subdirectory(preprocess)

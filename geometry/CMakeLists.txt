@@ -13,22 +13,8 @@
 #   raycast/    rsc::raycast    Embree ray queries (grasp approach corridors)
 #   render/     rsc::render     Embree + libpng pictures
 #   rsc::geometry               all of the above (tools and tests)
-# Third-party types stay in src/.
-function(rsc_geometry_library name)
-  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
-  list(TRANSFORM L_SOURCES PREPEND src/)
-  add_library(rsc_${name} STATIC ${L_SOURCES})
-  add_library(rsc::${name} ALIAS rsc_${name})
-  target_include_directories(rsc_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(rsc_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
-  # Every source in src/ belongs to the library.
-  file(GLOB all RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-  list(REMOVE_ITEM all ${L_SOURCES})
-  if(all)
-    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt: the library does not list ${all}")
-  endif()
-endfunction()
-
+# Third-party types stay in src/. Each folder declares its library with
+# rsc_library (the top-level CMakeLists.txt).
 foreach(lib common mesh model proximity surfaces raycast render)
   add_subdirectory(${lib})
 endforeach()

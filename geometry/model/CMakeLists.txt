@@ -1,6 +1,6 @@
 # rsc::model: robots (URDF, SRDF, kinematics) and scenes (YAML).
 find_package(tinyxml2 REQUIRED)
-rsc_geometry_library(model
+rsc_library(model
   SOURCES robot.cpp robot_urdf.cpp reach.cpp scene.cpp srdf.cpp allowed_collisions.cpp moveit_scene.cpp
           self_collision.cpp
   PUBLIC rsc::mesh

@@ -1,5 +1,5 @@
 # rsc::raycast: Embree ray queries (grasp approach corridors).
-rsc_geometry_library(raycast
+rsc_library(raycast
   SOURCES rays.cpp
   PUBLIC rsc::mesh
   PRIVATE embree)

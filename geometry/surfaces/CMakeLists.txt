@@ -1,5 +1,5 @@
 # rsc::surfaces: the offline stage's exact geometry (CGAL): hulls, support surfaces.
-rsc_geometry_library(surfaces
+rsc_library(surfaces
   SOURCES hull.cpp support.cpp
   PUBLIC rsc::mesh
   PRIVATE CGAL::CGAL)

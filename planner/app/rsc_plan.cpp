@@ -23,10 +23,10 @@
 #include "rsc/model/scene.h"
 #include "rsc/proximity/scene_sanity.h"
 #include "rsc/proximity/start_check.h"
-#include "rsc/planner/cli_options.h"
+#include "rsc/plan/cli_options.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/options.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 
 #include "bench_common.h"
 #include "rsc/proximity/collision.h"
-#include "rsc/planner/motion_planner.h"
+#include "rsc/motion/motion_planner.h"
 
 namespace rsc::bench {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "bench_common.h"
 #include "rsc/model/robot.h"
-#include "rsc/planner/ik.h"
+#include "rsc/motion/ik.h"
 
 namespace rsc::bench {
 namespace {

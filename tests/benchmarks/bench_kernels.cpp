@@ -7,7 +7,7 @@
 
 #include "bench_common.h"
 #include "rsc/raycast/rays.h"
-#include "rsc/planner/swept_volume.h"
+#include "rsc/motion/swept_volume.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc::bench {

@@ -1,9 +1,9 @@
-// Entry of the plan reader (planner/src/plan.cpp): a plan file as
+// Entry of the plan reader (planner/plan/src/plan.cpp): a plan file as
 // rsc-validate and rsc-view read it.
 #include "fuzz_entries.h"
 #include "fuzz_util.h"
 #include "rsc/common/error.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 
 namespace rsc::fuzz {
 

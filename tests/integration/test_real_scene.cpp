@@ -16,7 +16,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/mesh/mesh.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/scenegen/top_grasps.h"

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "rsc/common/random.h"
-#include "rsc/planner/blocking_graph.h"
+#include "rsc/search/blocking_graph.h"
 
 namespace rsc {
 namespace {

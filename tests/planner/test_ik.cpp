@@ -9,7 +9,7 @@
 
 #include "rsc/common/pose.h"
 #include "rsc/model/robot.h"
-#include "rsc/planner/ik.h"
+#include "rsc/motion/ik.h"
 #include "test_support.h"
 
 namespace rsc {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rsc/planner/motion_planner.h"
+#include "rsc/motion/motion_planner.h"
 
 namespace rsc {
 namespace {

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
-#include "rsc/planner/cli_options.h"
-#include "rsc/planner/option_table.h"
+#include "rsc/plan/cli_options.h"
+#include "rsc/plan/option_table.h"
 #include "rsc/planner/options.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"

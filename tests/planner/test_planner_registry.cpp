@@ -18,7 +18,7 @@
 #include "rsc/planner/options.h"
 #include "rsc/planner/planner_registry.h"
 #include "rsc/planner/planner_support.h"
-#include "rsc/planner/search.h"
+#include "rsc/search/search.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/validate/validator.h"
 #include "stay_planner.h"

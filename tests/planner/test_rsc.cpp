@@ -11,7 +11,7 @@
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 #include "rsc/planner/planner_registry.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"

@@ -10,7 +10,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/search.h"
+#include "rsc/search/search.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"

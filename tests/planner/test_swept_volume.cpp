@@ -28,7 +28,7 @@
 #include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
 #include "rsc/model/robot.h"
-#include "rsc/planner/swept_volume.h"
+#include "rsc/motion/swept_volume.h"
 #include "rsc/preprocess/preprocess.h"
 #include "test_support.h"
 

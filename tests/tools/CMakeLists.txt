@@ -1,6 +1,6 @@
 # Tests of tools/ (tests/CMakeLists.txt: rsc_test).
 # --- tests ---
-rsc_test(test_validator unit rsc::common rsc::model rsc::proximity rsc::cache rsc::preprocess rsc::plan rsc::planner rsc::validator)
+rsc_test(test_validator unit rsc::common rsc::model rsc::proximity rsc::cache rsc::preprocess rsc::plan rsc::motion rsc::planner rsc::validator)
 rsc_test(test_view integration rsc::model rsc::render rsc::plan rsc::view)
 rsc_test(test_preview_frames integration rsc::common rsc::model rsc::render rsc::cache rsc::preprocess)
 rsc_test(test_bench integration rsc::model rsc::bench)

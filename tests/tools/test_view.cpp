@@ -24,7 +24,7 @@
 
 #include "rsc/render/render.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 #include "rsc/view/view.h"
 #include "test_process.h"
 #include "test_support.h"

@@ -7,7 +7,7 @@
 #include "rsc/model/scene.h"
 #include "rsc/planner/planner_registry.h"
 #include "rsc/planner/planner_support.h"
-#include "rsc/planner/search.h"
+#include "rsc/search/search.h"
 
 namespace rsc::examples {
 

@@ -30,8 +30,9 @@
 #include "rsc/common/file_io.h"
 #include "rsc/model/scene.h"
 #include "rsc/planner/options.h"
-#include "rsc/planner/plan.h"
-#include "rsc/planner/planner.h"
+#include "rsc/plan/plan.h"
+#include "rsc/plan/planner.h"
+#include "rsc/planner/planner_registry.h"
 
 extern char** environ;
 

@@ -38,7 +38,7 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
-#include "rsc/planner/search.h"
+#include "rsc/search/search.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/bench/bench.h"
 

@@ -9,8 +9,8 @@
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/cli_options.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/cli_options.h"
+#include "rsc/plan/plan.h"
 #include "rsc/validate/validator.h"
 
 int main(int argc, char** argv) {

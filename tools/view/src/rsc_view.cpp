@@ -16,7 +16,7 @@
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 #include "rsc/view/view.h"
 
 namespace fs = std::filesystem;

@@ -20,7 +20,7 @@
 #include "rsc/surfaces/hull.h"
 #include "rsc/render/render.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 
 namespace rsc {
 namespace {

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "rsc/planner/plan.h"
+#include "rsc/plan/plan.h"
 
 namespace rsc::bench {
 

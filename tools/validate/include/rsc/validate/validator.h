@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "rsc/planner/option_table.h"
-#include "rsc/planner/plan.h"
+#include "rsc/plan/option_table.h"
+#include "rsc/plan/plan.h"
 
 namespace rsc {
 

@@ -1,0 +1,327 @@
+// The lazy planner of dense clutter (search.h: planByRemovals): the order of
+// removals from the blocking graph, motion planning only along it.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+#include "rsc/cache/artifacts.h"
+#include "rsc/model/scene.h"
+#include "rsc/search/blocking_graph.h"
+#include "rsc/search/search.h"
+
+namespace rsc {
+namespace {
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+// Repairs of the graph (blockers learnt from failed motions) per object
+// before the planner gives up on it.
+constexpr int kMaxRepairs = 3;
+// IK solutions kept at the target's goal pose: which one can be set down
+// from above is the transfer's to find.
+constexpr int kGoalIkSolutions = 4;
+
+class RemovalPlanner {
+ public:
+  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits)
+      : sample_transits_(sample_transits), ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
+        n_(static_cast<int>(scene_.movables.size())), access_(static_cast<std::size_t>(n_)),
+        computed_(static_cast<std::size_t>(n_), 0), learnt_(static_cast<std::size_t>(n_)),
+        repairs_(static_cast<std::size_t>(n_), 0), transit_(static_cast<std::size_t>(n_)) {}
+
+  bool run(std::vector<PlanStep>& steps) {
+    for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
+      if (ws_.timeUp()) return false;
+      ws_.beginRound();  // each order tried counts as a round
+      BlockingGraph graph = buildGraph();
+      const auto plan = planRemovals(graph, target_, ws_.rng);
+      // RSC_DEBUG_GRAPH=1: the order and each outcome on stderr (for developers).
+      static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+      if (debug) {
+        std::fprintf(stderr, "graph %.3fs:", ws_.elapsed());
+        if (plan)
+          for (int o : plan->order) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+        else
+          std::fprintf(stderr, " no order");
+        std::fprintf(stderr, "\n");
+        if (!plan)
+          for (int o = 0; o < n_; ++o) {
+            if (!computed_[static_cast<std::size_t>(o)]) continue;
+            std::fprintf(stderr, "  %s:", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+            for (const AccessOption& a : graph.options[static_cast<std::size_t>(o)]) {
+              std::fprintf(stderr, " [g%d", a.grasp);
+              for (int b : a.blockers) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(b)].name.c_str());
+              std::fprintf(stderr, "]");
+            }
+            std::fprintf(stderr, "\n");
+          }
+      }
+      if (!plan) return false;
+      ++ws_.stats.nodes;
+      const int o = plan->order.front();
+      // The corridors of the objects still to come, for the placement.
+      ws_.cv.truncate(0);
+      // The target's Manipulate to its goal, sampled once (C_V still empty).
+      if (sample_transits_ && plan->order.size() > 1 && !carry_) {
+        const Access& way = access_[static_cast<std::size_t>(target_)][static_cast<std::size_t>(
+            graph.options[static_cast<std::size_t>(target_)][static_cast<std::size_t>(plan->option.back())].tag)];
+        carry_ = std::vector<Config>();
+        carry_grasp_ = way.grasp;
+        PlacementRequest at_goal;
+        at_goal.obstacles = movedObjects();
+        at_goal.poses.push_back(goal_);
+        at_goal.free = false;
+        at_goal.pose_ik_solutions = kGoalIkSolutions;
+        const std::vector<PlacementGoal> goals = prim_.findPlacements(target_, way.grasp, way.q, at_goal);
+        if (!goals.empty()) {
+          const auto probe = prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
+          if (probe) carry_ = probe->path;
+        }
+      }
+      for (std::size_t k = 1; k < plan->order.size(); ++k) {
+        const int p = plan->order[k];
+        const Access& way = access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
+            graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(plan->option[k])].tag)];
+        prim_.addAccessVolumes(p, way);
+        // And the arm's way to the target: a path sampled once around what
+        // stood then (the paper's C_V of a future Navigate).
+        auto& transit = transit_[static_cast<std::size_t>(p)];
+        // (The target's only: the others' ways are short and local.)
+        if (!sample_transits_ || p != target_) continue;
+        if (!transit) {
+          ws_.grasp_failures.clear();
+          const auto probe = prim_.planGrasp(p, movedObjects(), {{way.grasp, way.q}});
+          ws_.grasp_failures.clear();
+          transit = probe ? std::vector<Config>(probe->path.begin() + std::max(0, probe->retreat_to),
+                                                probe->path.end())
+                          : std::vector<Config>();
+        }
+        if (!transit->empty()) prim_.addSweptVolumes(p, way.grasp, {}, *transit);
+        if (p == target_ && carry_ && !carry_->empty()) prim_.addSweptVolumes(p, carry_grasp_, *carry_, {});
+      }
+      const int before = static_cast<int>(steps.size());
+      // The chosen way first, then the others with nothing left in their way.
+      std::vector<std::pair<int, Config>> preferred;
+      const auto& ways = access_[static_cast<std::size_t>(o)];
+      const int chosen = graph.options[static_cast<std::size_t>(o)][static_cast<std::size_t>(plan->option.front())].tag;
+      preferred.emplace_back(ways[static_cast<std::size_t>(chosen)].grasp, ways[static_cast<std::size_t>(chosen)].q);
+      for (std::size_t i = 0; i < ways.size(); ++i)
+        if (static_cast<int>(i) != chosen && ways[i].blockers.empty()) preferred.emplace_back(ways[i].grasp, ways[i].q);
+      const Outcome r = move(o, preferred, steps);
+      if (debug)
+        std::fprintf(stderr, "  %s: %s\n", scene_.movables[static_cast<std::size_t>(o)].name.c_str(),
+                     r == Outcome::Done ? "done" : r == Outcome::Moved ? "moved" : r == Outcome::Learnt ? "learnt" : "failed");
+      if (r == Outcome::Done) return true;
+      if (r == Outcome::Moved) {
+        moved(o);
+        continue;
+      }
+      steps.resize(static_cast<std::size_t>(before));
+      if (r == Outcome::Failed) return false;
+      // Learnt: the graph is searched again.
+    }
+    return false;
+  }
+
+ private:
+  enum class Outcome { Moved, Done, Learnt, Failed };
+
+  const Pose* goalOf(int o) const { return o == target_ ? &goal_ : nullptr; }
+
+  const std::vector<Access>& access(int o) {
+    if (!computed_[static_cast<std::size_t>(o)]) {
+      // IK is sampled: no way at all is tried twice more before it counts.
+      for (int k = 0; k < 3 && access_[static_cast<std::size_t>(o)].empty() && !ws_.timeUp(); ++k)
+        access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o));
+      computed_[static_cast<std::size_t>(o)] = 1;
+    }
+    return access_[static_cast<std::size_t>(o)];
+  }
+
+  // The options of every object the target may need, from the target out.
+  BlockingGraph buildGraph() {
+    BlockingGraph g;
+    g.options.resize(static_cast<std::size_t>(n_));
+    g.fixed.assign(static_cast<std::size_t>(n_), 0);
+    const WorldState& state = ws_.state();
+    for (int i = 0; i < n_; ++i) g.fixed[static_cast<std::size_t>(i)] = state.unmoved(i) ? 0 : 1;
+    std::vector<char> seen(static_cast<std::size_t>(n_), 0);
+    std::vector<int> queue{target_};
+    seen[static_cast<std::size_t>(target_)] = 1;
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      const int o = queue[k];
+      if (g.fixed[static_cast<std::size_t>(o)]) continue;
+      const std::vector<Access>& opts = access(o);
+      for (std::size_t i = 0; i < opts.size(); ++i) {
+        AccessOption a;
+        a.grasp = opts[i].grasp;
+        a.tag = static_cast<int>(i);
+        a.blockers = opts[i].blockers;
+        for (int b : learnt_[static_cast<std::size_t>(o)])
+          if (!contains(a.blockers, b)) a.blockers.push_back(b);
+        for (int b : a.blockers)
+          if (!seen[static_cast<std::size_t>(b)]) {
+            seen[static_cast<std::size_t>(b)] = 1;
+            queue.push_back(b);
+          }
+        g.options[static_cast<std::size_t>(o)].push_back(std::move(a));
+      }
+    }
+    return g;
+  }
+
+  std::vector<int> movedObjects() const {
+    std::vector<int> m;
+    for (int i = 0; i < n_; ++i)
+      if (!ws_.state().unmoved(i)) m.push_back(i);
+    return m;
+  }
+
+  // The first new blocker of o (unmoved, not o, not the target: it moves
+  // last) met on a path that ignored it: one at a time, since a path
+  // planned through the objects meets more of them than are in the way.
+  Outcome learn(int o, const std::vector<int>& found) {
+    for (int b : found)
+      if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
+        learnt_[static_cast<std::size_t>(o)].push_back(b);
+        ws_.blockers_seen.push_back(scene_.movables[static_cast<std::size_t>(b)].name);
+        break;
+      }
+    // Nothing new: the RRT may find the way next time (a bounded number).
+    if (++repairs_[static_cast<std::size_t>(o)] > kMaxRepairs) return Outcome::Failed;
+    return Outcome::Learnt;
+  }
+
+  Outcome move(int o, const std::vector<std::pair<int, Config>>& preferred, std::vector<PlanStep>& steps) {
+    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+    SearchCounters& counters = ws_.counters;
+    std::vector<int> others;
+    for (int i = 0; i < n_; ++i)
+      if (i != o) others.push_back(i);
+    const std::vector<int> fixed = movedObjects();
+    // Each RRT among the world as it is now: an earlier failure with other
+    // poses proves nothing.
+    ws_.grasp_failures.clear();
+    std::optional<GraspPlan> grasped = prim_.planGrasp(o, others, preferred);
+    // Two more RRTs before blaming the objects around it (a way into a
+    // cleared corridor is a narrow passage).
+    for (int retry = 0; retry < 2 && !grasped && !ws_.timeUp(); ++retry) {
+      ws_.grasp_failures.clear();
+      grasped = prim_.planGrasp(o, others, preferred);
+    }
+    if (!grasped && debug) std::fprintf(stderr, "  grasp failed\n");
+    if (!grasped) {
+      counters.fail(counters.grasp_fail, "grasp", o);
+      ws_.grasp_failures.clear();
+      const auto probe = prim_.planGrasp(o, fixed);
+      ws_.grasp_failures.clear();
+      // Not even around the moved objects alone: the RRT may still find it
+      // (within the repair bound).
+      if (!probe) return learn(o, {});
+      // From the grasp backwards: what stands nearest the object first.
+      const int skipped = std::max(0, probe->retreat_to);
+      std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
+      std::reverse(path.begin(), path.end());
+      std::vector<int> exclude = fixed;
+      exclude.push_back(o);
+      return learn(o, prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
+                                             {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}}));
+    }
+    const int grasp = grasped->grasp;
+    const MovableObject& obj = scene_.movables[static_cast<std::size_t>(o)];
+    const Pose X_EO = obj.grasps[static_cast<std::size_t>(grasp)].inverse();
+    const bool target = o == target_;
+    PlacementRequest request;
+    request.obstacles = others;
+    request.with_retreat = !target;
+    if (target) {
+      request.poses.push_back(goal_);
+      request.free = false;
+      request.pose_ik_solutions = kGoalIkSolutions;
+    }
+    std::vector<PlacementGoal> placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    if (placements.empty() && !target && ws_.cv.size() > 0) {
+      // Nothing off the corridors: anywhere (the later motions are planned
+      // with it where it lands).
+      ws_.cv.truncate(0);
+      placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    }
+    if (placements.empty()) {
+      counters.fail(counters.place_fail, "placement", o);
+      return Outcome::Failed;
+    }
+    if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
+    std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
+    if (!transfer && !ws_.timeUp())
+      transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
+    if (!transfer) {
+      if (debug) std::fprintf(stderr, "  manipulate failed\n");
+      counters.fail(counters.manip_fail, "manipulate", o);
+      const auto probe = prim_.planTransfer(o, grasp, grasped->q, placements, fixed);
+      if (!probe) return learn(o, {});
+      NearRanges near;
+      if (probe->lift_to >= 0) near.push_back({0, probe->lift_to});
+      if (probe->down_from >= 0) near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});
+      std::vector<int> exclude = fixed;
+      exclude.push_back(o);
+      return learn(o, prim_.identifyBlockers(probe->path, o, X_EO, exclude, near));
+    }
+    const PlacementGoal& placed = placements[static_cast<std::size_t>(transfer->placement)];
+    steps.push_back(PlanStep::navigate(grasped->path, grasped->retreat_to, grasped->approach_from));
+    steps.push_back(PlanStep::manipulate(obj.name, grasp, transfer->path, placed.X_WO));
+    WorldState s = ws_.state();
+    s.X_WO[static_cast<std::size_t>(o)] = placed.X_WO;
+    ++s.moves[static_cast<std::size_t>(o)];
+    s.q = transfer->path.back();
+    s.released = o;
+    s.released_grasp = grasp;
+    ws_.setState(std::move(s));
+    return target ? Outcome::Done : Outcome::Moved;
+  }
+
+  // o left its place for a new one: out of every way it was in, and into
+  // the ways of those it now stands in.
+  void moved(int o) {
+    for (int p = 0; p < n_; ++p) {
+      if (!computed_[static_cast<std::size_t>(p)] || p == o) continue;
+      for (Access& a : access_[static_cast<std::size_t>(p)]) {
+        a.blockers.erase(std::remove(a.blockers.begin(), a.blockers.end(), o), a.blockers.end());
+        if (prim_.accessBlockedBy(a, p, o, goalOf(p))) a.blockers.push_back(o);
+      }
+      auto& l = learnt_[static_cast<std::size_t>(p)];
+      l.erase(std::remove(l.begin(), l.end(), o), l.end());
+    }
+  }
+
+  const bool sample_transits_;
+  Workspace& ws_;
+  Primitives prim_;
+  const Scene& scene_;
+  const int target_;
+  const Pose goal_;
+  const int n_;
+  // Per object: its ways (computed when first needed, kept while it has not
+  // moved: what moves elsewhere is re-tested against them).
+  std::vector<std::vector<Access>> access_;
+  std::vector<char> computed_;
+  std::vector<std::vector<int>> learnt_;
+  std::vector<int> repairs_;
+  std::vector<std::optional<std::vector<Config>>> transit_;  // per object, once sampled
+  std::optional<std::vector<Config>> carry_;  // the target's Manipulate, once sampled
+  int carry_grasp_ = -1;
+};
+
+}  // namespace
+
+bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps,
+                    bool sample_transits) {
+  steps.clear();
+  RemovalPlanner planner(ws, target, goal, sample_transits);
+  const bool ok = planner.run(steps);
+  ws.cv.truncate(0);
+  if (!ok) steps.clear();
+  return ok;
+}
+
+}  // namespace rsc
