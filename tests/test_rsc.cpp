@@ -34,8 +34,22 @@ Problem load(const std::string& name) {
   return p;
 }
 
-PlanResult solve(const Problem& p, std::uint64_t seed, double time_limit = 20.0) {
+// Searches are bounded by effort (kRoundBudget sampling rounds, more than
+// the 500 idle rounds after which a stuck search stops); the default time
+// limit is only a safety net that a loaded machine does not reach. The tests
+// of the time limit pass their own.
+constexpr int kRoundBudget = 1000;
+constexpr double kSafetyNet = 3600.0;
+
+PlannerOptions effortBound() {
   PlannerOptions opt;
+  opt.max_rounds = kRoundBudget;
+  opt.time_limit = kSafetyNet;
+  return opt;
+}
+
+PlanResult solve(const Problem& p, std::uint64_t seed, double time_limit = kSafetyNet) {
+  PlannerOptions opt = effortBound();
   opt.seed = seed;
   opt.time_limit = time_limit;
   return planRsc(p.scene, p.artifacts, opt);
@@ -102,7 +116,7 @@ TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
   Problem p{loadScene(test::scenesDir() / "crowd_k08"), {}};
   p.artifacts = preprocessScene(p.scene, PreprocessParams{});
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    PlannerOptions opt;
+    PlannerOptions opt = effortBound();
     opt.seed = seed;
     const PlanResult r = planRsc(p.scene, p.artifacts, opt);
     ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
@@ -189,7 +203,7 @@ TEST(Rsc, ObjectThatAPathCanGoAroundIsNotMoved) {
   // object first, nothing else moves.
   const Problem p = load("aside");
   expectSolvesMoving(p, {"goal_box"});
-  PlannerOptions paper;
+  PlannerOptions paper = effortBound();
   paper.seed = 1;
   paper.prefer_free_paths = false;
   paper.blocking_graph = false;  // the paper's RSC rounds alone
@@ -221,9 +235,8 @@ TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
   ASSERT_TRUE(door.motion.has_value());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     // 70-130 sampling rounds (4-6 s in a Release build): most door placements
-    // leave no straight retreat from the door's edge past the cubicle. The
-    // limit leaves room for sanitizer builds (about 10x slower).
-    const PlanResult r = solve(p, seed, 120.0);
+    // leave no straight retreat from the door's edge past the cubicle.
+    const PlanResult r = solve(p, seed);
     ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"})) << "seed " << seed;
     double max_off = 0.0, min_yaw = 1e9, max_yaw = -1e9;
@@ -252,7 +265,7 @@ TEST(Rsc, WalledInGoalStopsWhenItsRoundsCannotProgressSayingWhatWasTried) {
   // No grasp of the walled-in box has a valid IK goal: every round fails
   // before any RRT call, so the search stops long before its limit.
   const Problem p = load("walled");
-  const PlanResult r = solve(p, 1, 30.0);
+  const PlanResult r = solve(p, 1);
   EXPECT_EQ(r.status, PlanStatus::Infeasible) << r.message;
   EXPECT_LT(r.plan.stats.t_total, 10.0);
   EXPECT_EQ(r.plan.stats.rrt_calls, 0);
@@ -276,7 +289,7 @@ TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
 // much time is left, with the same result on any machine.
 TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
   const Problem p = load("door");
-  PlannerOptions opt;
+  PlannerOptions opt = effortBound();
   opt.seed = 1;
   opt.time_limit = 3600.0;
   opt.max_rounds = 2;
@@ -294,8 +307,8 @@ TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
 // --- several goals, objects moved twice, the planners ------------------------
 
 PlanResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,
-                    double time_limit = 20.0) {
-  PlannerOptions opt;
+                    double time_limit = kSafetyNet) {
+  PlannerOptions opt = effortBound();
   opt.planner = planner;
   opt.seed = seed;
   opt.time_limit = time_limit;
@@ -360,7 +373,7 @@ TEST(Planners, RequestOtherThanTheScenesIsPlanned) {
   // Only box_a's goal: box_b stands there, is not a goal, and is moved
   // out of the way once (monotone).
   const Problem p = load("swap");
-  PlannerOptions opt;
+  PlannerOptions opt = effortBound();
   opt.planner = "rsc";
   opt.seed = 2;
   PlanRequest request = PlanRequest::fromScene(p.scene);
@@ -392,7 +405,7 @@ TEST(Planners, GoalReachedAtTheStartIsDisturbedOnlyWhenNeededAndRestored) {
   PlanRequest request = PlanRequest::fromScene(p.scene);
   const int front = p.scene.movableIndex("front");
   request.goals.push_back({front, p.scene.movables[front].X_WO});
-  PlannerOptions opt;
+  PlannerOptions opt = effortBound();
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     opt.seed = seed;
     const PlanResult r = planRequest(p.scene, p.artifacts, opt, request);
