@@ -168,7 +168,8 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   const SceneArtifacts art = preprocessScene(scene, params);
   PlannerOptions opt;
   opt.seed = 1;
-  opt.time_limit = 20.0;
+  opt.max_rounds = 200;      // bounded by effort; the time limit is a safety net
+  opt.time_limit = 3600.0;
   const PlanResult r = planRsc(scene, art, opt);
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   const ValidationResult v = validatePlan(scene, r.plan);

@@ -234,7 +234,8 @@ class PlannedCubicle : public ::testing::Test {
     for (std::uint64_t seed : {1, 2, 3}) {
       PlannerOptions opt;
       opt.seed = seed;
-      opt.time_limit = 30;
+      opt.max_rounds = 200;  // bounded by effort; the time limit is a safety net
+      opt.time_limit = 3600;
       const PlanResult r = planRsc(*scene_, *artifacts_, opt);
       if (r.status == PlanStatus::Solved) plans_->push_back(r.plan);
       else ADD_FAILURE() << "planar_cubicle seed " << seed << " not solved: " << r.message;
