@@ -181,6 +181,13 @@ class RemovalPlanner {
   // The first new blocker of o (unmoved, not o, not the target: it moves
   // last) met on a path that ignored it: one at a time, since a path
   // planned through the objects meets more of them than are in the way.
+  bool newBlocker(int o, const std::vector<int>& found) const {
+    for (int b : found)
+      if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b))
+        return true;
+    return false;
+  }
+
   Outcome learn(int o, const std::vector<int>& found) {
     for (int b : found)
       if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
@@ -204,29 +211,39 @@ class RemovalPlanner {
     // poses proves nothing.
     ws_.grasp_failures.clear();
     std::optional<GraspPlan> grasped = prim_.planGrasp(o, others, preferred);
-    // Two more RRTs before blaming the objects around it (a way into a
-    // cleared corridor is a narrow passage).
-    for (int retry = 0; retry < 2 && !grasped && !ws_.timeUp(); ++retry) {
-      ws_.grasp_failures.clear();
-      grasped = prim_.planGrasp(o, others, preferred);
-    }
     if (!grasped && debug) std::fprintf(stderr, "  grasp failed\n");
     if (!grasped) {
-      counters.fail(counters.grasp_fail, "grasp", o);
+      // What stands in the way of a path around the moved objects alone,
+      // from the grasp backwards (what stands nearest the object first).
       ws_.grasp_failures.clear();
       const auto probe = prim_.planGrasp(o, fixed);
       ws_.grasp_failures.clear();
-      // Not even around the moved objects alone: the RRT may still find it
-      // (within the repair bound).
-      if (!probe) return learn(o, {});
-      // From the grasp backwards: what stands nearest the object first.
-      const int skipped = std::max(0, probe->retreat_to);
-      std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
-      std::reverse(path.begin(), path.end());
-      std::vector<int> exclude = fixed;
-      exclude.push_back(o);
-      return learn(o, prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
-                                             {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}}));
+      std::vector<int> found;
+      if (probe) {
+        const int skipped = std::max(0, probe->retreat_to);
+        std::vector<Config> path(probe->path.begin() + skipped, probe->path.end());
+        std::reverse(path.begin(), path.end());
+        std::vector<int> exclude = fixed;
+        exclude.push_back(o);
+        found = prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
+                                       {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}});
+      }
+      // More RRTs before blaming the objects around it (a way into a
+      // cleared corridor is a narrow passage): two when nothing new is in
+      // the probe's way, one when something is (an object the graph did not
+      // know of, in the way where an RRT passes: the likelier cause).
+      const int retries = newBlocker(o, found) ? 0 : 2;
+      for (int retry = 0; retry < retries && !grasped && !ws_.timeUp(); ++retry) {
+        ws_.grasp_failures.clear();
+        grasped = prim_.planGrasp(o, others, preferred);
+      }
+      if (!grasped) {
+        counters.fail(counters.grasp_fail, "grasp", o);
+        ws_.grasp_failures.clear();
+        // Not even around the moved objects alone: the RRT may still find
+        // it (within the repair bound).
+        return learn(o, found);
+      }
     }
     const int grasp = grasped->grasp;
     const MovableObject& obj = scene_.movables[static_cast<std::size_t>(o)];

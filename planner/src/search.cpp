@@ -244,13 +244,44 @@ bool Primitives::nearValid(const Config& q, const std::vector<int>& obstacles) {
   return !ws_.near_world.robotInCollision(ws_.X_WL, rq);
 }
 
-// Waypoints near a grasp are checked so densely that no point moves more
-// than twice the grasp clearance between two checks (as check_step is
-// twice the padding for the padded checks).
-double Primitives::nearResolution() const {
-  const double step = std::max(1e-4, std::min(opt_.check_step, 2.0 * std::min(opt_.padding, opt_.grasp_clearance)));
-  return step / std::sqrt(static_cast<double>(robot_.dof()));
+// The spacing (weighted L1 displacement, so no robot or held-object point
+// moves farther) of the states checked on a path whose bodies are kept
+// `margin` clear: twice the margin less 2 kMarginSlack, so that no point
+// between two checked states comes within kMarginSlack of an obstacle (each
+// is within half the spacing of a checked one, where it is `margin` clear).
+// At most check_step; a margin of 0 (exact checks) cannot be bounded so and
+// keeps check_step.
+double checkSpacing(double margin, double check_step) {
+  if (!(margin > 0.0)) return check_step;
+  return std::min(check_step, std::max({1e-4, margin, 2.0 * (margin - SearchContext::kMarginSlack)}));
 }
+
+double Primitives::transitStep() const { return checkSpacing(opt_.padding, opt_.check_step); }
+
+double Primitives::nearStep() const {
+  return checkSpacing(std::min(opt_.padding, opt_.grasp_clearance), opt_.check_step);
+}
+
+namespace {
+
+// Whether `valid` holds between the waypoints of `path` (not tested here),
+// states spaced `step` apart in the weighted L1 metric of `w` (the lever
+// arms: no point bounded by them moves farther between two of them).
+bool between(const std::vector<Config>& path, const Config& w, double step,
+             const std::function<bool(const Config&)>& valid) {
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Config d = path[i] - path[i - 1];
+    const double disp = (w.array() * d.array().abs()).sum();
+    if (!std::isfinite(disp)) return false;
+    const double n = std::ceil(disp / step);
+    if (n > 1e7) return false;  // no sane straight move is that long
+    for (int k = 1; k < static_cast<int>(n); ++k)
+      if (!valid(path[i - 1] + d * (k / n))) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 // A start inside the padding (valid at padding 0, as a robot resting against
 // something is): near the start, states count as valid when they are valid
@@ -386,7 +417,34 @@ bool Primitives::liftValid(const std::vector<Config>& line, int held, const Pose
   };
   for (const Config& q : line)
     if (!valid(q)) return false;
-  return firstInvalidSegment(line, valid, nearResolution(), &ctx_.held_weights) < 0;
+  // Between the waypoints each body at the spacing of its own margin: the
+  // arm (and the held object against it) padded at the transit step, the
+  // gripper and the held object against the world at the near step.
+  auto arm_valid = [&](const Config& q) {
+    ++ws_.stats.collision_checks;
+    robot_.forwardKinematics(q, ws_.X_WL);
+    RobotQuery& rq = freshQuery(obstacles);
+    rq.held = held;
+    rq.X_EO = X_EO;
+    rq.links = &ctx_.arm_mask;
+    return !ws_.world.robotInCollision(ws_.X_WL, rq);
+  };
+  const std::vector<char> no_links(ctx_.hand_mask.size(), 0);
+  auto near_valid = [&](const Config& q) {
+    ++ws_.stats.collision_checks;
+    robot_.forwardKinematics(q, ws_.X_WL);
+    RobotQuery& rq = freshQuery(obstacles);
+    rq.self = false;
+    rq.held = held;
+    rq.X_EO = X_EO;
+    rq.links = &no_links;
+    if (ws_.world.robotInCollision(ws_.X_WL, rq)) return false;
+    rq.held = -1;
+    rq.links = &ctx_.hand_mask;
+    return !ws_.near_world.robotInCollision(ws_.X_WL, rq);
+  };
+  return between(line, ctx_.held_weights, transitStep(), arm_valid) &&
+         between(line, ctx_.held_weights, nearStep(), near_valid);
 }
 
 bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
@@ -412,10 +470,27 @@ bool Primitives::approachValid(const std::vector<Config>& line, const std::vecto
   const Config& free_end = pre_grasp_first ? line.front() : line.back();
   if (!navValid(free_end, with)) return false;
   ScopedEntries touch(ws_.acm, ctx_.gripper, object, 0.0f);
-  auto valid = [&](const Config& q) { return nearValid(q, with); };
   for (const Config& q : line)
-    if (!valid(q)) return false;
-  return firstInvalidSegment(line, valid, nearResolution(), &ctx_.weights) < 0;
+    if (!nearValid(q, with)) return false;
+  // Between the waypoints: the arm padded at the transit step, the gripper
+  // at the near step (nearValid's two halves apart).
+  auto arm_valid = [&](const Config& q) {
+    ++ws_.stats.collision_checks;
+    robot_.forwardKinematics(q, ws_.X_WL);
+    RobotQuery& rq = freshQuery(with);
+    rq.links = &ctx_.arm_mask;
+    return !ws_.world.robotInCollision(ws_.X_WL, rq);
+  };
+  auto hand_valid = [&](const Config& q) {
+    ++ws_.stats.collision_checks;
+    robot_.forwardKinematics(q, ws_.X_WL);
+    RobotQuery& rq = freshQuery(with);
+    rq.links = &ctx_.hand_mask;
+    rq.self = false;
+    return !ws_.near_world.robotInCollision(ws_.X_WL, rq);
+  };
+  return between(line, ctx_.weights, transitStep(), arm_valid) &&
+         between(line, ctx_.weights, nearStep(), hand_valid);
 }
 
 Pose Primitives::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
@@ -466,7 +541,7 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   req.joint_weights = held ? ctx_.held_weights : ctx_.weights;
   // Lever-arm weights: the weighted L1 length of a segment bounds how far any
   // robot (or held-object) point moves along it.
-  req.resolution = opt_.check_step;
+  req.resolution = transitStep();
   req.l1_spacing = true;
   req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;
   req.simplify = opt_.simplify;

@@ -71,6 +71,9 @@ class SearchContext {
   // below, so that it may leave (and reach) a support it rests on.
   double held_lift = 0.0;
   static constexpr double kLiftMargin = 5e-4;
+  // What the padding keeps clear between two checked states at least
+  // (checkSpacing).
+  static constexpr double kMarginSlack = 1e-4;
   // How deep an object may rest in its support at lift-off and set-down.
   static constexpr float kRestingDepth = 0.002f;
   // The end effector may stray this far (metres) from a straight line.
@@ -84,6 +87,16 @@ class SearchContext {
   // Height of the straight lift off a support (and of the set-down).
   double liftHeight() const { return options.padding + kLiftMargin + 0.004; }
 };
+
+// The spacing (weighted L1 joint displacement, which bounds how far any
+// robot or held-object point moves) of the states checked along a path whose
+// bodies are kept `margin` clear of obstacles: 2 (margin - kMarginSlack),
+// at least the margin and 1e-4, at most check_step. Every point between two
+// checked states is within half the spacing of one of them, so no body comes
+// within kMarginSlack of an obstacle anywhere on the path (with margin >=
+// 2 kMarginSlack): the planner is at least as strict as rsc-validate, which
+// checks exact geometry. A margin of 0 (exact checks) gives check_step.
+double checkSpacing(double margin, double check_step);
 
 // Where things are between two steps of a plan.
 struct WorldState {
@@ -353,7 +366,11 @@ class Primitives {
   std::vector<Config> liftFrom(const Config& q, int held, const Pose& X_EO,
                                const std::vector<int>& obstacles, int min_level = 0, int* used = nullptr);
   std::vector<double> liftHeights() const;
-  double nearResolution() const;
+  // The spacing of checked states on padded paths (the RRTs, the arm near a
+  // grasp) and on the gripper's near a grasp: checkSpacing of the padding,
+  // of the grasp clearance.
+  double transitStep() const;
+  double nearStep() const;
   bool liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
                  const std::vector<int>& obstacles);
   bool graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
