@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -541,6 +543,28 @@ std::shared_ptr<Bvh> buildBvh(const TriangleMesh& mesh) {
   return bvh;
 }
 
+// The BVH of a mesh shared by every world alive in the process (a planner
+// builds several of one scene: padded, near a grasp, exact): built once
+// while some world holds it. BVHs are read-only once built.
+std::shared_ptr<Bvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
+  struct Entry {
+    std::uint64_t hash;
+    TriangleMesh mesh;
+    std::weak_ptr<Bvh> bvh;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> entries;
+  std::lock_guard<std::mutex> lock(mutex);
+  entries.erase(std::remove_if(entries.begin(), entries.end(), [](const Entry& e) { return e.bvh.expired(); }),
+                entries.end());
+  for (const auto& e : entries)
+    if (e.hash == h && sameMesh(e.mesh, mesh))
+      if (auto bvh = e.bvh.lock()) return bvh;
+  std::shared_ptr<Bvh> bvh = buildBvh(mesh);
+  entries.push_back({h, mesh, bvh});
+  return bvh;
+}
+
 // One BVH per distinct mesh (identical link meshes, movables loaded from the
 // same file): the BVH is the bulk of the memory.
 class BvhCache {
@@ -551,7 +575,7 @@ class BvhCache {
       if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.bvh;
     }
     auto owned = std::make_unique<TriangleMesh>(mesh);
-    entries_.push_back({h, owned.get(), buildBvh(mesh)});
+    entries_.push_back({h, owned.get(), sharedBvh(mesh, h)});
     owned_.push_back(std::move(owned));
     return entries_.back().bvh;
   }

@@ -24,8 +24,8 @@ constexpr int kGoalIkSolutions = 4;
 
 class RemovalPlanner {
  public:
-  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits)
-      : sample_transits_(sample_transits), ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
+  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits, bool every_transit)
+      : sample_transits_(sample_transits), every_transit_(every_transit), ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
         n_(static_cast<int>(scene_.movables.size())), access_(static_cast<std::size_t>(n_)),
         computed_(static_cast<std::size_t>(n_), 0), learnt_(static_cast<std::size_t>(n_)),
         repairs_(static_cast<std::size_t>(n_), 0), transit_(static_cast<std::size_t>(n_)) {}
@@ -79,16 +79,20 @@ class RemovalPlanner {
           if (probe) carry_ = probe->path;
         }
       }
+      later_.clear();
       for (std::size_t k = 1; k < plan->order.size(); ++k) {
         const int p = plan->order[k];
         const Access& way = access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
             graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(plan->option[k])].tag)];
+        later_.emplace_back(p, way);
         prim_.addAccessVolumes(p, way);
         // And the arm's way to the target: a path sampled once around what
         // stood then (the paper's C_V of a future Navigate).
         auto& transit = transit_[static_cast<std::size_t>(p)];
-        // (The target's only: the others' ways are short and local.)
-        if (!sample_transits_ || p != target_) continue;
+        // (The target's only, the others' ways being short and local, unless
+        // every_transit: a first attempt found an object walled in by the
+        // objects moved before it.)
+        if (!sample_transits_ || (p != target_ && !every_transit_)) continue;
         if (!transit) {
           ws_.grasp_failures.clear();
           const auto probe = prim_.planGrasp(p, movedObjects(), {{way.grasp, way.q}});
@@ -123,6 +127,9 @@ class RemovalPlanner {
     }
     return false;
   }
+
+  // An object could not be reached even around the moved objects alone.
+  bool walledIn() const { return walled_in_; }
 
  private:
   enum class Outcome { Moved, Done, Learnt, Failed };
@@ -181,11 +188,22 @@ class RemovalPlanner {
   // The first new blocker of o (unmoved, not o, not the target: it moves
   // last) met on a path that ignored it: one at a time, since a path
   // planned through the objects meets more of them than are in the way.
-  bool newBlocker(int o, const std::vector<int>& found) const {
+  // The blocker learn() would take from `found`, -1 for none.
+  int newBlocker(int o, const std::vector<int>& found) const {
     for (int b : found)
       if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b))
-        return true;
-    return false;
+        return b;
+    return -1;
+  }
+
+  // Whether the graph still has an order once o waits for b.
+  bool orderWith(int o, int b) {
+    auto& l = learnt_[static_cast<std::size_t>(o)];
+    l.push_back(b);
+    const BlockingGraph graph = buildGraph();
+    l.pop_back();
+    std::mt19937_64 rng(static_cast<std::uint64_t>(o) * 1000003u + static_cast<std::uint64_t>(b));
+    return planRemovals(graph, target_, rng).has_value();
   }
 
   Outcome learn(int o, const std::vector<int>& found) {
@@ -228,11 +246,14 @@ class RemovalPlanner {
         found = prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
                                        {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}});
       }
-      // More RRTs before blaming the objects around it (a way into a
-      // cleared corridor is a narrow passage): two when nothing new is in
-      // the probe's way, one when something is (an object the graph did not
-      // know of, in the way where an RRT passes: the likelier cause).
-      const int retries = newBlocker(o, found) ? 0 : 2;
+      // Two more RRTs before blaming the objects around it (a way into a
+      // cleared corridor is a narrow passage), none when the probe's path
+      // meets an object the graph did not know of and can still move first
+      // (in the way where an RRT passes: the likelier cause, and cheap to
+      // learn).
+      const int b = newBlocker(o, found);
+      const bool learnable = b >= 0 && orderWith(o, b);
+      const int retries = learnable ? 0 : 2;
       for (int retry = 0; retry < retries && !grasped && !ws_.timeUp(); ++retry) {
         ws_.grasp_failures.clear();
         grasped = prim_.planGrasp(o, others, preferred);
@@ -240,9 +261,18 @@ class RemovalPlanner {
       if (!grasped) {
         counters.fail(counters.grasp_fail, "grasp", o);
         ws_.grasp_failures.clear();
-        // Not even around the moved objects alone: the RRT may still find
-        // it (within the repair bound).
-        return learn(o, found);
+        // Not even around the moved objects alone: they stand in its way
+        // (placed there before every way was known) or the RRT may still
+        // find it. The first attempt gives up at once (the caller starts
+        // again, every way sampled before anything is placed); the second
+        // tries again within the repair bound.
+        if (!probe && !every_transit_) {
+          walled_in_ = true;
+          return Outcome::Failed;
+        }
+        // A blocker that would leave the graph no order is not learnt (the
+        // probe's path met it, the way need not): the RRTs try again.
+        return learn(o, learnable ? found : std::vector<int>());
       }
     }
     const int grasp = grasped->grasp;
@@ -268,6 +298,24 @@ class RemovalPlanner {
       counters.fail(counters.place_fail, "placement", o);
       return Outcome::Failed;
     }
+    if (!target) {
+      // Not where it would stand in the chosen way of an object still to
+      // come (the exact test of the graph; the corridors are hulls of the
+      // paths only), unless every placement would.
+      std::vector<PlacementGoal> keep;
+      for (const PlacementGoal& pg : placements) {
+        ws_.setObjectPose(o, pg.X_WO);
+        bool blocks = false;
+        for (const auto& [p, way] : later_)
+          if (p != o && prim_.accessBlockedBy(way, p, o, goalOf(p))) {
+            blocks = true;
+            break;
+          }
+        if (!blocks) keep.push_back(pg);
+      }
+      ws_.setObjectPose(o, ws_.state().X_WO[static_cast<std::size_t>(o)]);
+      if (!keep.empty()) placements = std::move(keep);
+    }
     if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
     std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer && !ws_.timeUp())
@@ -276,13 +324,20 @@ class RemovalPlanner {
       if (debug) std::fprintf(stderr, "  manipulate failed\n");
       counters.fail(counters.manip_fail, "manipulate", o);
       const auto probe = prim_.planTransfer(o, grasp, grasped->q, placements, fixed);
+      if (!probe && !every_transit_) {
+        walled_in_ = true;
+        return Outcome::Failed;
+      }
       if (!probe) return learn(o, {});
       NearRanges near;
       if (probe->lift_to >= 0) near.push_back({0, probe->lift_to});
       if (probe->down_from >= 0) near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});
       std::vector<int> exclude = fixed;
       exclude.push_back(o);
-      return learn(o, prim_.identifyBlockers(probe->path, o, X_EO, exclude, near));
+      const std::vector<int> found = prim_.identifyBlockers(probe->path, o, X_EO, exclude, near);
+      // Not a blocker that would leave the graph no order (as for a grasp).
+      const int b = newBlocker(o, found);
+      return learn(o, b >= 0 && !orderWith(o, b) ? std::vector<int>() : found);
     }
     const PlacementGoal& placed = placements[static_cast<std::size_t>(transfer->placement)];
     steps.push_back(PlanStep::navigate(grasped->path, grasped->retreat_to, grasped->approach_from));
@@ -312,6 +367,8 @@ class RemovalPlanner {
   }
 
   const bool sample_transits_;
+  const bool every_transit_;
+  bool walled_in_ = false;
   Workspace& ws_;
   Primitives prim_;
   const Scene& scene_;
@@ -326,6 +383,8 @@ class RemovalPlanner {
   std::vector<int> repairs_;
   std::vector<std::optional<std::vector<Config>>> transit_;  // per object, once sampled
   std::optional<std::vector<Config>> carry_;  // the target's Manipulate, once sampled
+  // The objects still to come after the one being moved, each with its way.
+  std::vector<std::pair<int, Access>> later_;
   int carry_grasp_ = -1;
 };
 
@@ -334,9 +393,19 @@ class RemovalPlanner {
 bool planByRemovals(Workspace& ws, int target, const Pose& goal, std::vector<PlanStep>& steps,
                     bool sample_transits) {
   steps.clear();
-  RemovalPlanner planner(ws, target, goal, sample_transits);
-  const bool ok = planner.run(steps);
+  const WorldState start = ws.state();
+  RemovalPlanner planner(ws, target, goal, sample_transits, false);
+  bool ok = planner.run(steps);
   ws.cv.truncate(0);
+  if (!ok && sample_transits && planner.walledIn() && !ws.timeUp()) {
+    // Again from the start, a way to every object sampled before anything
+    // is placed (the corridors then keep them reachable).
+    steps.clear();
+    ws.setState(start);
+    RemovalPlanner again(ws, target, goal, true, true);
+    ok = again.run(steps);
+    ws.cv.truncate(0);
+  }
   if (!ok) steps.clear();
   return ok;
 }
