@@ -247,13 +247,14 @@ class RemovalPlanner {
                                        {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}});
       }
       // Two more RRTs before blaming the objects around it (a way into a
-      // cleared corridor is a narrow passage), none when the probe's path
-      // meets an object the graph did not know of and can still move first
-      // (in the way where an RRT passes: the likelier cause, and cheap to
-      // learn).
+      // cleared corridor is a narrow passage), none for an object on the
+      // way to the target when the probe's path meets an object the graph
+      // did not know of and can still move first (in the way where an RRT
+      // passes: the likelier cause, and cheap to learn). The target keeps
+      // them: its way is the narrow one, and its time comes last.
       const int b = newBlocker(o, found);
       const bool learnable = b >= 0 && orderWith(o, b);
-      const int retries = learnable ? 0 : 2;
+      const int retries = learnable && o != target_ ? 0 : 2;
       for (int retry = 0; retry < retries && !grasped && !ws_.timeUp(); ++retry) {
         ws_.grasp_failures.clear();
         grasped = prim_.planGrasp(o, others, preferred);
