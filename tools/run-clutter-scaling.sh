@@ -11,9 +11,12 @@
 # before the next scene, so that both see the same machine load.
 #
 #   tools/run-clutter-scaling.sh --old BUILD_DIR --new BUILD_DIR [--trials N] [--time-limit T]
-#       [--crowd-k LIST] [--planar-k LIST] [--m M] [--seed S] [--jobs J] [--out DIR]
+#       [--old-time-limit T] [--crowd-k LIST] [--planar-k LIST] [--m M] [--seed S] [--jobs J]
+#       [--out DIR]
 #       [--plan-arg ARG]...
 #
+# --old-time-limit: the old build's limit per trial instead (default: --time-limit), for
+# an old build known to fail the deep scenes (its unsolved cells cost the limit each).
 # Defaults: 20 trials, 30 s, --crowd-k 4,8,16,32, --planar-k 1,2,...,10, m = 16,
 # scene seed 1, J = number of cores, OUT = scaling-run. BUILD_DIR is a build
 # folder (with tools/rsc-bench and planner/rsc-plan). An empty list skips that
@@ -27,7 +30,7 @@
 # validation or a run failed, 2 on bad usage.
 set -euo pipefail
 
-old="" new="" trials=20 time_limit=30 crowd_k="4,8,16,32" planar_k="1,2,3,4,5,6,7,8,9,10" m=16 seed=1
+old="" new="" trials=20 time_limit=30 old_time_limit="" crowd_k="4,8,16,32" planar_k="1,2,3,4,5,6,7,8,9,10" m=16 seed=1
 jobs=$(nproc) out=scaling-run
 plan_args=()
 usage() { sed -n '2,27p' "$0"; }
@@ -37,6 +40,7 @@ while [ $# -gt 0 ]; do
     --new) new=${2-}; shift ;;
     --trials) trials=${2-}; shift ;;
     --time-limit) time_limit=${2-}; shift ;;
+    --old-time-limit) old_time_limit=${2-}; shift ;;
     --crowd-k) crowd_k=${2-}; shift ;;
     --planar-k) planar_k=${2-}; shift ;;
     --m) m=${2-}; shift ;;
@@ -58,6 +62,8 @@ done
 [ -x "$new/tools/rsc-make-clutter" ] || die "$new: no tools/rsc-make-clutter"
 [[ "$trials" =~ ^[1-9][0-9]*$ ]] || die "--trials: '$trials' is not a positive whole number"
 [[ "$time_limit" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--time-limit: '$time_limit' is not a number of seconds"
+[ -n "$old_time_limit" ] || old_time_limit=$time_limit
+[[ "$old_time_limit" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--old-time-limit: '$old_time_limit' is not a number of seconds"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || die "--jobs: '$jobs' is not a positive whole number"
 [[ "$crowd_k" =~ ^([0-9]+(,[0-9]+)*)?$ ]] || die "--crowd-k: '$crowd_k' is not a comma-separated list"
 [[ "$planar_k" =~ ^([0-9]+(,[0-9]+)*)?$ ]] || die "--planar-k: '$planar_k' is not a comma-separated list"
@@ -79,11 +85,11 @@ start=$(date +%s)
 for s in "${scenes[@]}"; do
   name=$(basename "$s")
   for label in old new; do
-    b=$old
-    [ "$label" = new ] && b=$new
-    echo "== $name, $label build ($trials trials, $time_limit s)" >&2
+    b=$old limit=$old_time_limit
+    [ "$label" = new ] && b=$new limit=$time_limit
+    echo "== $name, $label build ($trials trials, $limit s)" >&2
     rc=0
-    "$b/tools/rsc-bench" "$s" --mode fast --trials "$trials" --time-limit "$time_limit" --jobs "$jobs" \
+    "$b/tools/rsc-bench" "$s" --mode fast --trials "$trials" --time-limit "$limit" --jobs "$jobs" \
         --out "$out/$label/$name" ${plan_args[@]+"${plan_args[@]}"} >"$out/$label/$name.log" 2>&1 || rc=$?
     if [ "$rc" -ne 0 ]; then
       echo "   rsc-bench exited $rc (see $out/$label/$name.log)" >&2
@@ -92,11 +98,12 @@ for s in "${scenes[@]}"; do
   done
 done
 
-python3 - "$out" "$old" "$new" "$time_limit" "$trials" "$(( $(date +%s) - start ))" "${scenes[@]}" <<'EOF' || status=1
+python3 - "$out" "$old" "$new" "$time_limit" "$trials" "$old_time_limit" "$(( $(date +%s) - start ))" "${scenes[@]}" <<'EOF' || status=1
 import json, math, os, re, sys
 
-out, old, new, limit, trials, wall = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
-scenes = sys.argv[7:]
+out, old, new, limit, trials, old_limit, wall = (sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4]),
+                                                 int(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7]))
+scenes = sys.argv[8:]
 
 def min_moves(scene_dir):
     text = open(os.path.join(scene_dir, "scene.yaml")).read()
@@ -151,10 +158,11 @@ def sec(v):
 md = []
 md.append("# Clutter scaling: %s (old) vs %s (new)\n" % (old, new))
 md.append("rsc-bench --mode fast (rsc-plan's default options), seeds 1-%d, time limit %g s per trial, every solved plan "
-          "replayed by rsc-validate; each scene ran on the old build, then the new one. Times in seconds over "
+          "replayed by rsc-validate%s; each scene ran on the old build, then the new one. Times in seconds over "
           "solved trials (p95: nearest rank). *moved*: objects moved per solved plan (the goal object "
           "included), mean; *min*: the construction's minimum (crowd: the scene's x-min-moves; planar: "
-          "k + 1). Wall time of the whole run: %d s.\n" % (trials, limit, wall))
+          "k + 1). Wall time of the whole run: %d s.\n" % (
+              trials, limit, "" if old_limit == limit else " (the old build: %g s)" % old_limit, wall))
 md.append("| scene | k | build | trials | solved | valid | median t_total | p95 t_total | moved | min | moved / min |")
 md.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
 for r in rows:

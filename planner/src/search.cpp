@@ -117,6 +117,9 @@ SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifa
   // Clear of the padded check by kLiftMargin whether the object rests a
   // placement gap above its support or exactly on it (zero gap).
   held_lift = options.padding + kLiftMargin;
+  // At the start and mid-range (one of them away from a singularity).
+  for (const Config& q : {Config(scene.robot.start), Config(0.5 * (lower + upper))})
+    if (q.size() == n && robot.jacobian(q).row(2).norm() > 1e-6) hand_lifts = true;
 }
 
 // --- WorldState -----------------------------------------------------------
@@ -795,6 +798,10 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
   ScopedEntries carry(ws_.acm, ctx_.gripper, oc, AllowedCollisions::kIgnored);
   // Whether the arm can lift at all (a planar arm cannot).
   const bool lifting = !obj.motion && !verticalLift(r_t, ctx_.liftHeight()).empty();
+  // An arm that can lift but not from here (IK along the line, a joint
+  // limit) does not slide it instead: sliding is checked with the object
+  // raised, which only a planar arm keeps at its height.
+  if (!obj.motion && !lifting && ctx_.hand_lifts) return std::nullopt;
   const int levels = static_cast<int>(liftHeights().size());
   for (const Obstacles& set : obstacleSets(fut, oc)) {
    // With every obstacle, an RRT that fails is tried again from a higher

@@ -70,6 +70,9 @@ class SearchContext {
   // clear of everything by the padding sideways and above, and by nothing
   // below, so that it may leave (and reach) a support it rests on.
   double held_lift = 0.0;
+  // Whether the end effector can move vertically at all (not a planar arm):
+  // such an arm lifts what it carries, it never slides it.
+  bool hand_lifts = false;
   static constexpr double kLiftMargin = 5e-4;
   // What the padding keeps clear between two checked states at least
   // (checkSpacing).
