@@ -14,6 +14,7 @@
 #include "rsc/planner/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/tools/crowd.h"
 #include "rsc/tools/validator.h"
 #include "test_support.h"
 
@@ -106,6 +107,25 @@ TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
     const RscResult r = planRsc(p.scene, p.artifacts, opt);
     ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
     EXPECT_EQ(r.plan.objects_moved.back(), "target") << "seed " << seed;
+    expectValid(p, r.plan, seed);
+  }
+}
+
+// The generated crowd of 4 (seed 1) with plan seed 17: the target's grasp
+// that the plan first took had no straight lift (IK along the line), and the
+// can was slid over the table the way a planar arm slides what it carries,
+// checked raised above it, while the Panda's joint-space segment dipped it
+// into the table. A 3-D arm lifts what it carries or takes another grasp.
+TEST(Rsc, ThreeDimensionalArmNeverSlidesTheCanOverTheTable) {
+  const auto dir = test::tempDir("rsc_crowd_k04");
+  const crowd::Written w = crowd::writeCrowdScene(dir, 4, 1, test::scenesDir() / "common" / "panda_description");
+  Problem p{loadScene(w.dir), {}};
+  p.artifacts = preprocessScene(p.scene, PreprocessParams{});
+  for (std::uint64_t seed : {17u, 1u}) {
+    RscOptions opt;
+    opt.seed = seed;
+    const RscResult r = planRsc(p.scene, p.artifacts, opt);
+    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
     expectValid(p, r.plan, seed);
   }
 }

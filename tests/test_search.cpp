@@ -3,6 +3,8 @@
 // swept volume, a transit plan with and without an allowed contact, and a
 // world state other than the scene's start.
 #include <algorithm>
+#include <cmath>
+#include <random>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -50,6 +52,64 @@ class Primitive : public ::testing::Test {
 };
 Scene* Primitive::scene_ = nullptr;
 SceneArtifacts* Primitive::artifacts_ = nullptr;
+
+TEST(CheckSpacing, KeepsEveryPointBetweenTwoChecksClearOfObstacles) {
+  constexpr double kSlack = SearchContext::kMarginSlack;
+  for (double margin : {0.01, 0.005, 0.003, 0.002, 0.001, 2 * kSlack}) {
+    const double s = checkSpacing(margin, 0.02);
+    EXPECT_GT(s, 0.0) << margin;
+    EXPECT_LE(s, 0.02) << margin;
+    // A point between two checks is within s / 2 of a checked state, where
+    // it is `margin` clear: at least kSlack clear.
+    EXPECT_LE(s / 2, margin - kSlack + 1e-15) << margin;
+  }
+  EXPECT_LE(checkSpacing(0.05, 0.02), 0.02);        // never coarser than check_step
+  EXPECT_DOUBLE_EQ(checkSpacing(0.0, 0.02), 0.02);  // exact checks: nothing to bound
+}
+
+// Segments whose states the padded check passes at the RRT's spacing never
+// touch anything with exact geometry in between (the validator's rule), at
+// a padding well below half the check step.
+TEST_F(Primitive, PaddedSegmentsCheckedAtTheirSpacingStayClearInBetween) {
+  RscOptions opt;
+  opt.seed = 5;
+  opt.padding = 0.003;
+  const SearchContext ctx(*scene_, *artifacts_, opt);
+  Workspace ws(ctx);
+  Primitives prim(ws);
+  const double step = checkSpacing(opt.padding, opt.check_step);
+  std::vector<int> all;
+  for (int i = 0; i < static_cast<int>(scene_->movables.size()); ++i) all.push_back(i);
+  RobotQuery exact;
+  exact.movables = all;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int passed = 0, near_misses = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Config a(ctx.lower.size()), b(ctx.lower.size());
+    for (int j = 0; j < a.size(); ++j) {
+      a[j] = ctx.lower[j] + u(ws.rng) * (ctx.upper[j] - ctx.lower[j]);
+      b[j] = a[j] + (u(ws.rng) - 0.5) * 0.6;
+    }
+    b = b.cwiseMax(ctx.lower).cwiseMin(ctx.upper);
+    const double l1 = (ctx.weights.array() * (b - a).array().abs()).sum();
+    const int n = std::max(1, static_cast<int>(std::ceil(l1 / step)));
+    bool ok = true;
+    for (int k = 0; k <= n && ok; ++k) ok = prim.navValid(a + (b - a) * (static_cast<double>(k) / n), all);
+    if (!ok) continue;
+    ++passed;
+    // Twenty times finer, exact geometry.
+    for (int k = 0; k <= 20 * n; ++k) {
+      const Config q = a + (b - a) * (static_cast<double>(k) / (20 * n));
+      ASSERT_FALSE(ws.exactWorld().robotInCollision(q, exact)) << "trial " << trial << " at " << k << "/" << 20 * n;
+    }
+    // At the old spacing (check_step) the same segment would have been
+    // passed with fewer states: count those that the finer one needed.
+    const int coarse = std::max(1, static_cast<int>(std::ceil(l1 / opt.check_step)));
+    if (coarse < n) ++near_misses;
+  }
+  EXPECT_GT(passed, 20);
+  EXPECT_GT(near_misses, 0);
+}
 
 TEST_F(Primitive, BlockedGraspNamesItsBlocker) {
   const int goal = index("goal_box");
