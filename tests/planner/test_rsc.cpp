@@ -137,10 +137,10 @@ TEST(Rsc, ThreeDimensionalArmNeverSlidesTheCanOverTheTable) {
   Problem p{loadScene(w.dir), {}};
   p.artifacts = preprocessScene(p.scene, PreprocessParams{});
   for (std::uint64_t seed : {17u, 1u}) {
-    RscOptions opt;
+    PlannerOptions opt;
     opt.seed = seed;
-    const RscResult r = planRsc(p.scene, p.artifacts, opt);
-    ASSERT_EQ(r.status, RscStatus::Solved) << "seed " << seed << ": " << r.message;
+    const PlanResult r = planRsc(p.scene, p.artifacts, opt);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     expectValid(p, r.plan, seed);
   }
 }

@@ -71,7 +71,7 @@ TEST(CheckSpacing, KeepsEveryPointBetweenTwoChecksClearOfObstacles) {
 // touch anything with exact geometry in between (the validator's rule), at
 // a padding well below half the check step.
 TEST_F(Primitive, PaddedSegmentsCheckedAtTheirSpacingStayClearInBetween) {
-  RscOptions opt;
+  PlannerOptions opt;
   opt.seed = 5;
   opt.padding = 0.003;
   const SearchContext ctx(*scene_, *artifacts_, opt);
