@@ -121,6 +121,7 @@ void RobotModel::setEndEffector(const std::string& link_name) {
   joint_to_q_.assign(joints_.size(), -1);
   for (int j : chain_joints_) {
     if (joints_[j].type == JointType::Fixed || joints_[j].mimic_joint >= 0) continue;
+    if (!planned_subset_.empty() && !planned_subset_[j]) continue;
     joint_to_q_[j] = static_cast<int>(planning_joints_.size());
     planning_joints_.push_back(j);
   }
@@ -241,6 +242,7 @@ int RobotModel::addFixedFrame(const std::string& name, const std::string& parent
   link.name = name;
   link.parent_joint = numJoints();
   links_[parent].child_joints.push_back(numJoints());
+  if (!planned_subset_.empty()) planned_subset_.push_back(0);
   // Appended after its parent: joint order stays topological.
   joints_.push_back(joint);
   links_.push_back(link);
@@ -248,6 +250,105 @@ int RobotModel::addFixedFrame(const std::string& name, const std::string& parent
   finalizeTopology();
   setEndEffector(ee);
   return numLinks() - 1;
+}
+
+void RobotModel::setPlannedJoints(const std::vector<int>& joints) {
+  if (joints.empty()) {
+    planned_subset_.clear();
+    setEndEffector(links_[end_effector_].name);
+    return;
+  }
+  std::vector<char> on_chain(joints_.size(), 0);
+  for (int l = end_effector_; links_[l].parent_joint >= 0;
+       l = joints_[links_[l].parent_joint].parent_link) {
+    on_chain[links_[l].parent_joint] = 1;
+  }
+  std::vector<char> subset(joints_.size(), 0);
+  for (int j : joints) {
+    if (j < 0 || j >= numJoints()) {
+      throw std::out_of_range("RobotModel::setPlannedJoints: joint index " + std::to_string(j) +
+                              " out of range");
+    }
+    const Joint& joint = joints_[j];
+    const auto fail = [&](const std::string& reason) {
+      throw InputError(source_.string(), reason, -1, "joint '" + joint.name + "'");
+    };
+    if (joint.type == JointType::Fixed) fail("joint '" + joint.name + "' is a fixed joint");
+    if (joint.mimic_joint >= 0) {
+      fail("joint '" + joint.name + "' mimics '" + joints_[joint.mimic_joint].name +
+           "' and cannot be planned on its own");
+    }
+    if (!on_chain[j]) {
+      fail("joint '" + joint.name + "' is not between the root link '" + links_[root_].name +
+           "' and the end effector '" + links_[end_effector_].name +
+           "' (the planner needs a serial chain to the end effector)");
+    }
+    subset[j] = 1;
+  }
+  planned_subset_ = std::move(subset);
+  setEndEffector(links_[end_effector_].name);
+}
+
+void RobotModel::addPlanarBase(const std::string& name, const std::string& parent_frame,
+                               const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) {
+  const std::string names[3] = {name + "/x", name + "/y", name + "/theta"};
+  const std::string link_names[3] = {parent_frame, name + "/x_link", name + "/y_link"};
+  for (const std::string& n : names) {
+    if (jointIndex(n) >= 0) {
+      throw InputError(source_.string(), "robot '" + name_ + "' already has a joint named '" + n + "'",
+                       -1, "planar base");
+    }
+  }
+  for (const std::string& n : link_names) {
+    if (linkIndex(n) >= 0) {
+      throw InputError(source_.string(), "robot '" + name_ + "' already has a link named '" + n + "'",
+                       -1, "planar base");
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!(lower[k] <= upper[k]) || !std::isfinite(lower[k]) || !std::isfinite(upper[k])) {
+      throw InputError(source_.string(), "planar base '" + name + "': bounds of '" + names[k] +
+                                             "' must be finite with lower <= upper",
+                       -1, "planar base");
+    }
+  }
+  const std::string ee = links_[end_effector_].name;
+  constexpr int kShift = 3;
+  for (Link& l : links_) {
+    if (l.parent_joint >= 0) l.parent_joint += kShift;
+    for (int& c : l.child_joints) c += kShift;
+  }
+  for (Joint& j : joints_) {
+    j.parent_link += kShift;
+    j.child_link += kShift;
+    if (j.mimic_joint >= 0) j.mimic_joint += kShift;
+  }
+  for (int& l : visual_only_links_) l += kShift;
+  std::vector<Link> new_links(kShift);
+  std::vector<Joint> new_joints(kShift);
+  for (int k = 0; k < kShift; ++k) {
+    new_links[k].name = link_names[k];
+    new_links[k].parent_joint = k == 0 ? -1 : k - 1;
+    new_links[k].child_joints = {k};
+    Joint& j = new_joints[k];
+    j.name = names[k];
+    j.type = k == 2 ? JointType::Revolute : JointType::Prismatic;
+    j.parent_link = k;
+    j.child_link = k + 1;
+    j.axis = Eigen::Vector3d::Unit(k);
+    j.lower = lower[k];
+    j.upper = upper[k];
+  }
+  links_[root_].parent_joint = kShift - 1;
+  links_.insert(links_.begin(), new_links.begin(), new_links.end());
+  joints_.insert(joints_.begin(), new_joints.begin(), new_joints.end());
+  std::vector<double> values(kShift);
+  for (int k = 0; k < kShift; ++k) values[k] = std::clamp(0.0, lower[k], upper[k]);
+  off_chain_value_.insert(off_chain_value_.begin(), values.begin(), values.end());
+  if (!planned_subset_.empty()) planned_subset_.insert(planned_subset_.begin(), kShift, 1);
+  root_ = 0;
+  finalizeTopology();
+  setEndEffector(ee);
 }
 
 std::vector<std::string> RobotModel::planningJointNames() const {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -295,7 +296,7 @@ bool sameUnorderedPair(const std::pair<std::string, std::string>& a,
          (a.first == b.second && a.second == b.first);
 }
 
-// robot.srdf: read it, check its names against the URDF, merge its pairs.
+// robot.srdf: read it and check its names against the URDF.
 // The model is for parseJointValues (robot.gripper_state).
 SrdfModel parseSrdf(const Reader& r, const fs::path& dir, const YAML::Node& node,
                     const std::string& path, const SceneLoadOptions& options, Scene& scene) {
@@ -322,13 +323,145 @@ SrdfModel parseSrdf(const Reader& r, const fs::path& dir, const YAML::Node& node
   } catch (const InputError& e) {
     r.fail(node, path, std::string("cannot load SRDF: ") + e.what());
   }
+  return srdf;
+}
+
+// The SRDF's <disable_collisions> after the scene's own pairs.
+void mergeSrdfPairs(const SrdfModel& srdf, RobotSpec& spec) {
   for (const SrdfDisabledPair& p : srdf.disable_collisions) {
     const std::pair<std::string, std::string> pair(p.link1, p.link2);
     const bool known = std::any_of(spec.disable_collisions.begin(), spec.disable_collisions.end(),
                                    [&](const auto& q) { return sameUnorderedPair(pair, q); });
     if (!known) spec.disable_collisions.push_back(pair);
   }
-  return srdf;
+}
+
+// One name or a non-empty sequence of names (robot.group, robot.hold_states).
+std::vector<std::pair<std::string, YAML::Node>> parseNameList(const Reader& r, const YAML::Node& node,
+                                                              const std::string& path) {
+  std::vector<std::pair<std::string, YAML::Node>> names;
+  if (node.IsSequence()) {
+    if (node.size() == 0) r.fail(node, path, "expected a name or a non-empty sequence of names");
+    std::size_t i = 0;
+    for (const auto& element : node) {
+      const std::string name = parseName(r, element, indexPath(path, i++));
+      for (const auto& [n, unused] : names) {
+        if (n == name) r.fail(element, path, "'" + name + "' is given twice");
+      }
+      names.emplace_back(name, element);
+    }
+  } else {
+    names.emplace_back(parseName(r, node, path), node);
+  }
+  return names;
+}
+
+// robot.base_bounds with robot.base_joint or the SRDF's planar virtual joint:
+// the mobile base's joints get the bounds as limits (the virtual joint's are
+// added to the model first). Returns their indices, empty without bounds.
+std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel* srdf, Scene& scene) {
+  RobotSpec& spec = scene.robot;
+  RobotModel& model = scene.robot_model;
+  const std::optional<YAML::Node> bounds_node = map.find("base_bounds");
+  const std::optional<YAML::Node> joint_node = map.find("base_joint");
+  if (!bounds_node) {
+    if (joint_node) {
+      r.fail(*joint_node, map.child("base_joint"),
+             "needs robot.base_bounds ({x: [lo, hi], y: [lo, hi], theta: [lo, hi]}): the base "
+             "moves within them");
+    }
+    return {};
+  }
+  const std::string bounds_path = map.child("base_bounds");
+  const MapView bounds(r, *bounds_node, bounds_path, {"x", "y", "theta"});
+  constexpr double kPi = 3.14159265358979323846;
+  Eigen::Vector3d lower(0, 0, -kPi), upper(0, 0, kPi);
+  const char* axes[3] = {"x", "y", "theta"};
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<YAML::Node> n = k < 2 ? std::optional<YAML::Node>(bounds.require(axes[k]))
+                                              : bounds.find(axes[k]);
+    if (!n) continue;
+    const std::string path = bounds.child(axes[k]);
+    if (!n->IsSequence() || n->size() != 2) {
+      r.fail(*n, path, "expected [lower, upper], got " + describeKind(*n));
+    }
+    const Eigen::VectorXd v = parseVector(r, *n, path, 2, {k < 2 ? kCoordinateRange : kAngleRange});
+    if (!(v[0] <= v[1])) {
+      r.fail(*n, path, "lower " + formatNumber(v[0]) + " > upper " + formatNumber(v[1]));
+    }
+    lower[k] = v[0];
+    upper[k] = v[1];
+  }
+  std::vector<int> joints;
+  if (joint_node) {
+    const std::string path = map.child("base_joint");
+    if (!joint_node->IsSequence() || joint_node->size() < 2 || joint_node->size() > 3) {
+      r.fail(*joint_node, path,
+             "expected the URDF's base joints [x, y] or [x, y, theta], got " + describeKind(*joint_node));
+    }
+    for (std::size_t k = 0; k < joint_node->size(); ++k) {
+      const YAML::Node element = (*joint_node)[k];
+      const std::string element_path = indexPath(path, k);
+      const std::string name = parseName(r, element, element_path);
+      const int j = model.jointIndex(name);
+      if (j < 0) r.fail(element, element_path, "no joint named '" + name + "' in the URDF " + spec.urdf.string());
+      const JointType type = model.joint(j).type;
+      const bool ok = k < 2 ? type == JointType::Prismatic
+                            : type == JointType::Revolute || type == JointType::Continuous;
+      if (!ok || model.joint(j).mimic_joint >= 0) {
+        r.fail(element, element_path,
+               "joint '" + name + "' must be " +
+                   (k < 2 ? "a prismatic joint (the base's " + std::string(axes[k]) + ")"
+                          : std::string("a revolute or continuous joint (the base's theta)")) +
+                   " that mimics no other");
+      }
+      if (std::find(joints.begin(), joints.end(), j) != joints.end()) {
+        r.fail(element, element_path, "joint '" + name + "' is given twice");
+      }
+      model.setJointLimits(j, lower[static_cast<int>(k)], upper[static_cast<int>(k)]);
+      joints.push_back(j);
+      spec.base_joints.push_back(name);
+    }
+    if (map.find("base_bounds") && joint_node->size() == 2 && bounds.find("theta")) {
+      r.fail(*bounds.find("theta"), bounds.child("theta"),
+             "robot.base_joint names no theta joint (x and y only)");
+    }
+    return joints;
+  }
+  const SrdfVirtualJoint* planar = nullptr;
+  if (srdf) {
+    for (const SrdfVirtualJoint& v : srdf->virtual_joints) {
+      if (v.type == "planar") {
+        planar = &v;
+        break;
+      }
+    }
+  }
+  if (!planar) {
+    r.fail(*bounds_node, bounds_path,
+           srdf ? "the SRDF " + spec.srdf.string() +
+                      " has no planar virtual_joint and robot.base_joint is not given: nothing "
+                      "to move the base"
+                : std::string("needs a mobile base: robot.srdf with a planar virtual_joint, or "
+                              "robot.base_joint naming the URDF's x, y, theta joints"));
+  }
+  const std::string root = model.link(model.rootLink()).name;
+  if (planar->child_link != root) {
+    r.fail(*bounds_node, bounds_path,
+           "the planar virtual_joint '" + planar->name + "' of the SRDF " + spec.srdf.string() +
+               " (line " + std::to_string(planar->line) + ") moves link '" + planar->child_link +
+               "', not the URDF's root link '" + root + "'");
+  }
+  try {
+    model.addPlanarBase(planar->name, planar->parent_frame, lower, upper);
+  } catch (const InputError& e) {
+    r.fail(*bounds_node, bounds_path, e.reason());
+  }
+  for (const char* axis : {"/x", "/y", "/theta"}) {
+    spec.base_joints.push_back(planar->name + axis);
+    joints.push_back(model.jointIndex(planar->name + axis));
+  }
+  return joints;
 }
 
 // robot.gripper_state, then robot.joint_values over it: each value set on the
@@ -376,6 +509,45 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
       }
       explicit_values.push_back({name, parseNumber(r, it->second, entry_path, &kJointValueRange), it->second,
                                  entry_path});
+    }
+  }
+
+  if (auto n = robot_map.find("hold_states")) {
+    const std::string path = robot_map.child("hold_states");
+    const auto names = parseNameList(r, *n, path);
+    if (!srdf) {
+      r.fail(*n, path, "needs robot.srdf, the SRDF that defines group_state '" + names.front().first + "'");
+    }
+    for (const auto& [name, node] : names) {
+      const SrdfGroupState* state = srdf->groupState(name);
+      if (!state) {
+        r.fail(node, path,
+               "no group_state '" + name + "' in the SRDF " + spec.srdf.string() +
+                   " (group states: " + srdf->groupStateNames() + ")");
+      }
+      spec.hold_states.push_back(name);
+      for (const auto& [joint_name, value] : state->joint_values) {
+        const int j = model.jointIndex(joint_name);  // checked by checkSrdfAgainstRobot
+        const Joint& joint = model.joint(j);
+        const bool planning = std::find(model.planningJoints().begin(), model.planningJoints().end(),
+                                        j) != model.planningJoints().end();
+        // Planning joints take robot.start, mimics follow their master, fixed
+        // joints cannot move.
+        if (planning || joint.mimic_joint >= 0 || joint.type == JointType::Fixed) continue;
+        const std::string& held = joint_name;
+        if (std::any_of(explicit_values.begin(), explicit_values.end(),
+                        [&](const Entry& e) { return e.joint == held; })) {
+          continue;
+        }
+        try {
+          model.setJointValue(j, value);
+        } catch (const InputError& e) {
+          r.fail(node, path,
+                 "group_state '" + state->name + "' of the SRDF " + spec.srdf.string() + " (line " +
+                     std::to_string(state->line) + "): " + e.reason());
+        }
+        spec.joint_values[joint_name] = value;
+      }
     }
   }
 
@@ -491,7 +663,8 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
                 const SceneLoadOptions& options, Scene& scene) {
   const MapView map(r, node, "robot",
                     {"urdf", "base_pose", "start", "end_effector", "tool_frame", "gripper_links",
-                     "disable_collisions", "approach", "srdf", "gripper_state", "joint_values"});
+                     "disable_collisions", "approach", "srdf", "gripper_state", "joint_values",
+                     "group", "hold_states", "base_bounds", "base_joint"});
   RobotSpec& spec = scene.robot;
 
   const YAML::Node urdf_node = map.require("urdf");
@@ -510,12 +683,92 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
     return link;
   };
 
-  const YAML::Node ee_node = map.require("end_effector");
-  spec.end_effector = requireLink(ee_node, map.child("end_effector"));
+  // The SRDF first: groups, the virtual joint and end effectors shape the model.
+  std::optional<SrdfModel> srdf;
+  if (auto n = map.find("srdf")) srdf = parseSrdf(r, dir, *n, map.child("srdf"), options, scene);
+  const std::vector<int> base_joints = parseBase(r, map, srdf ? &*srdf : nullptr, scene);
+
+  // robot.group: the planned joints (and, unless given, the end effector).
+  const std::optional<YAML::Node> group_node = map.find("group");
+  const std::string group_path = map.child("group");
+  SrdfGroupContents group;
+  std::string group_text;  // "'a', 'b'" for messages
+  std::vector<std::string> group_names;
+  if (group_node) {
+    const auto names = parseNameList(r, *group_node, group_path);
+    if (!srdf) {
+      r.fail(*group_node, group_path,
+             "needs robot.srdf, the SRDF that defines group '" + names.front().first + "'");
+    }
+    std::set<int> joints, links;
+    std::set<std::string> virtual_joints;
+    for (const auto& [name, node] : names) {
+      SrdfGroupContents c;
+      try {
+        c = expandSrdfGroup(*srdf, model, name);
+      } catch (const InputError& e) {
+        r.fail(node, group_path, "group '" + name + "': " + e.what());
+      }
+      joints.insert(c.joints.begin(), c.joints.end());
+      links.insert(c.links.begin(), c.links.end());
+      virtual_joints.insert(c.virtual_joints.begin(), c.virtual_joints.end());
+      group_names.push_back(name);
+      group_text += (group_text.empty() ? "'" : ", '") + name + "'";
+    }
+    for (const std::string& v : virtual_joints) {
+      const auto vj = std::find_if(srdf->virtual_joints.begin(), srdf->virtual_joints.end(),
+                                   [&](const SrdfVirtualJoint& x) { return x.name == v; });
+      if (vj->type == "fixed") continue;
+      if (vj->type == "planar" && !base_joints.empty()) continue;
+      r.fail(*group_node, group_path,
+             "group " + group_text + " of the SRDF " + spec.srdf.string() + " includes the " +
+                 vj->type + " virtual joint '" + v + "'" +
+                 (vj->type == "planar"
+                      ? ": give robot.base_bounds ({x: [lo, hi], y: [lo, hi], theta: [lo, hi]}) to plan the base"
+                      : ": only planar virtual joints can be planned"));
+    }
+    group.joints.assign(joints.begin(), joints.end());
+    group.links.assign(links.begin(), links.end());
+    spec.group = group_names;
+  }
+
+  // The end effector: robot.end_effector, else the SRDF end_effector of the group.
+  const SrdfEndEffector* srdf_ee = nullptr;
+  std::optional<YAML::Node> ee_node = map.find("end_effector");
+  if (ee_node) {
+    spec.end_effector = requireLink(*ee_node, map.child("end_effector"));
+  } else if (group_node) {
+    std::vector<const SrdfEndEffector*> candidates;
+    for (const SrdfEndEffector& e : srdf->end_effectors) {
+      const bool by_group = std::find(group_names.begin(), group_names.end(), e.parent_group) !=
+                            group_names.end();
+      const bool by_link =
+          e.parent_group.empty() &&
+          std::binary_search(group.links.begin(), group.links.end(), model.linkIndex(e.parent_link));
+      if (by_group || by_link) candidates.push_back(&e);
+    }
+    if (candidates.size() != 1) {
+      std::string listed;
+      for (const SrdfEndEffector* e : candidates) listed += (listed.empty() ? "" : ", ") + e->name;
+      r.fail(*group_node, group_path,
+             "group " + group_text + " of the SRDF " + spec.srdf.string() +
+                 (candidates.empty() ? std::string(" has no end_effector (none names it as parent_group "
+                                                   "or has its parent_link in it)")
+                                     : " has " + std::to_string(candidates.size()) +
+                                           " end effectors (" + listed + ")") +
+                 ": give robot.end_effector");
+    }
+    srdf_ee = candidates.front();
+    spec.end_effector = srdf_ee->parent_link;
+  } else {
+    ee_node = map.require("end_effector");
+  }
+  const YAML::Node ee_error_node = ee_node ? *ee_node : *group_node;
+  const std::string ee_error_path = ee_node ? map.child("end_effector") : group_path;
   try {
     model.setEndEffector(spec.end_effector);
   } catch (const InputError& e) {
-    r.fail(ee_node, map.child("end_effector"), e.what());
+    r.fail(ee_error_node, ee_error_path, e.what());
   }
   if (auto n = map.find("tool_frame")) {
     spec.tool_frame = parsePose(r, *n, map.child("tool_frame"));
@@ -524,6 +777,29 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
       model.setEndEffector(kToolFrameLink);
     } catch (const InputError& e) {
       r.fail(*n, map.child("tool_frame"), e.what());
+    }
+  }
+  if (group_node) {
+    std::vector<int> planned = group.joints;
+    planned.insert(planned.end(), base_joints.begin(), base_joints.end());
+    try {
+      model.setPlannedJoints(planned);
+    } catch (const InputError& e) {
+      r.fail(*group_node, group_path,
+             "group " + group_text + " of the SRDF " + spec.srdf.string() + ": " + e.reason());
+    }
+    if (model.dof() == 0) {
+      r.fail(*group_node, group_path,
+             "group " + group_text + " of the SRDF " + spec.srdf.string() + " plans no joint");
+    }
+  } else {
+    for (int j : base_joints) {
+      const auto& pj = model.planningJoints();
+      if (std::find(pj.begin(), pj.end(), j) == pj.end()) {
+        r.fail(*map.find("base_joint"), map.child("base_joint"),
+               "joint '" + model.joint(j).name + "' is not between the root link and the end effector '" +
+                   spec.end_effector + "'");
+      }
     }
   }
 
@@ -565,6 +841,19 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
     for (const auto& element : *n) {
       spec.gripper_links.push_back(requireLink(element, indexPath(path, i++)));
     }
+  } else if (srdf_ee) {
+    // The end effector's own link and the links of its SRDF group.
+    spec.gripper_links = {spec.end_effector};
+    SrdfGroupContents eef;
+    try {
+      eef = expandSrdfGroup(*srdf, model, srdf_ee->group);
+    } catch (const InputError& e) {
+      r.fail(*group_node, group_path, "end_effector '" + srdf_ee->name + "': " + e.what());
+    }
+    for (int l : eef.links) {
+      const std::string& name = model.link(l).name;
+      if (name != spec.end_effector) spec.gripper_links.push_back(name);
+    }
   } else {
     spec.gripper_links = {spec.end_effector};
   }
@@ -587,8 +876,7 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
   }
 
   spec.scene_disable_collisions = static_cast<int>(spec.disable_collisions.size());
-  std::optional<SrdfModel> srdf;
-  if (auto n = map.find("srdf")) srdf = parseSrdf(r, dir, *n, map.child("srdf"), options, scene);
+  if (srdf) mergeSrdfPairs(*srdf, spec);
   parseJointValues(r, map, srdf ? &*srdf : nullptr, scene);
 
   if (auto n = map.find("approach")) {

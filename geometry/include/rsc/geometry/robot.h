@@ -124,6 +124,25 @@ class RobotModel {
   // kept. Throws InputError for an unknown parent or a name in use.
   int addFixedFrame(const std::string& name, const std::string& parent_link, const Pose& X_PC);
   int endEffector() const { return end_effector_; }
+  // Restricts the planning joints to `joints` (a planning group): the
+  // non-fixed, non-mimic joints among them, in chain order; every other joint
+  // on the chain is held at its fixed value (setJointValue) like a joint off
+  // it. Empty: every chain joint plans again. Kept by later setEndEffector and
+  // addFixedFrame calls (a joint no longer on the new chain drops out). Throws
+  // InputError naming the joint when one is not between the root and the end
+  // effector (the group is not a serial chain to it), fixed or a mimic joint.
+  void setPlannedJoints(const std::vector<int>& joints);
+  // A planar base below the root (an SRDF planar virtual joint): a new root
+  // link `parent_frame` and joints NAME/x, NAME/y (prismatic along the new
+  // root's x and y) and NAME/theta (revolute about its z) down to the old
+  // root, limits from the bounds (theta within [-pi, pi] ideally, as any
+  // revolute joint). Every link and joint index shifts by 3 (links by 3 as
+  // well: the new root and two massless links between the base joints); the
+  // end effector is kept and the three joints are planned (if
+  // setPlannedJoints restricted the set they are added to it). Throws
+  // InputError for a name in use or bounds with lower > upper.
+  void addPlanarBase(const std::string& name, const std::string& parent_frame,
+                     const Eigen::Vector3d& lower, const Eigen::Vector3d& upper);
 
   int dof() const { return static_cast<int>(planning_joints_.size()); }
   const std::vector<int>& planningJoints() const { return planning_joints_; }
@@ -200,6 +219,7 @@ class RobotModel {
   int root_ = 0;
   int end_effector_ = 0;
   std::vector<int> planning_joints_;
+  std::vector<char> planned_subset_;  // per joint, empty when every chain joint plans
   std::vector<int> joint_to_q_;  // joint index -> index in q (planning joints only), or -1
   // Per joint, where forwardKinematics takes its value from: multiplier *
   // q[q] + offset when q >= 0 (a planning joint: 1, 0; a mimic of one), else

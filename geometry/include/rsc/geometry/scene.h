@@ -92,6 +92,21 @@ struct RobotSpec {
   // (RobotModel::setJointValue): gripper_state's, overridden by the scene's
   // own `joint_values` map. Joints not named stay at 0 clamped into limits.
   std::map<std::string, double> joint_values;
+  // Optional `group`: SRDF planning groups (one name or a list, united) whose
+  // joints are the planning joints (robot.start gives one value per planning
+  // joint, in chain order); every other joint is held (joint_values,
+  // hold_states, else 0 clamped into its limits). Empty: the whole chain
+  // root -> end_effector plans.
+  std::vector<std::string> group;
+  // Optional `hold_states`: SRDF group_states applied in order (before
+  // gripper_state and joint_values) to the joints that do not plan.
+  std::vector<std::string> hold_states;
+  // The mobile base, when planned: an SRDF planar virtual joint (joints
+  // NAME/x, NAME/y, NAME/theta added below the URDF root) or the URDF's own
+  // joints named by `base_joint` (x, y[, theta]); their limits are
+  // `base_bounds` {x: [lo, hi], y: [lo, hi], theta: [lo, hi]} (theta
+  // defaults to [-pi, pi]). Empty when the base does not move.
+  std::vector<std::string> base_joints;
   // Grasp approach (extension): the end effector moves along +approach_axis
   // (end-effector frame) over approach_length to reach a grasp; the gripper's
   // cross-section across that axis is approach_width x approach_height.

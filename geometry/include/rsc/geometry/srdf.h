@@ -36,13 +36,32 @@ struct SrdfDisabledPair {
   int line = -1;
 };
 
+// <virtual_joint name= type= parent_frame= child_link=>: how the URDF's root
+// sits in the world (fixed, floating or planar).
+struct SrdfVirtualJoint {
+  std::string name, type, parent_frame, child_link;
+  int line = -1;
+};
+
+// <end_effector name= parent_link= group= [parent_group=]>.
+struct SrdfEndEffector {
+  std::string name, parent_link, group, parent_group;
+  int line = -1;
+};
+
 struct SrdfModel {
   std::filesystem::path file;  // absolute
   std::string robot_name;      // <robot name=...>
   std::vector<SrdfGroup> groups;
   std::vector<SrdfGroupState> group_states;
   std::vector<SrdfDisabledPair> disable_collisions;
+  std::vector<SrdfVirtualJoint> virtual_joints;
+  std::vector<SrdfEndEffector> end_effectors;
 
+  // nullptr when absent.
+  const SrdfGroup* group(const std::string& name) const;
+  // "a, b": every group's name, in document order.
+  std::string groupNames() const;
   // nullptr when absent; the first of that name otherwise.
   const SrdfGroupState* groupState(const std::string& name) const;
   // "ready, open, close": every group state's name, in document order.
@@ -52,13 +71,30 @@ struct SrdfModel {
 // Throws InputError naming the file (and line, element) when it is missing or
 // unreadable, is not well-formed XML (tinyxml2's line), has no <robot> root,
 // or an element lacks a required attribute or has a non-numeric joint value.
-// Other MoveIt elements (virtual_joint, end_effector, passive_joint, ...) are
+// Other MoveIt elements (passive_joint, link_sphere_approximation, ...) are
 // skipped.
 SrdfModel readSrdf(const std::filesystem::path& path);
 
+// A group expanded as MoveIt does: <joint> entries, the parent joint of each
+// <link>, the joints of each <chain> (tip up to, not including, the base
+// link's parent joint) and the subgroups' recursively.
+struct SrdfGroupContents {
+  std::vector<int> joints;  // URDF joints that can move (not fixed, not mimic), sorted, unique
+  std::vector<int> links;   // the group's links, sorted, unique
+  std::vector<std::string> virtual_joints;  // names of the SRDF virtual joints it includes
+};
+
+// Throws InputError naming the SRDF (line and element where known) for a
+// group the SRDF does not define (listing those it does), a subgroup cycle,
+// or a chain whose base_link is not an ancestor of its tip_link.
+SrdfGroupContents expandSrdfGroup(const SrdfModel& srdf, const RobotModel& robot,
+                                  const std::string& group);
+
 // Throws InputError naming the SRDF, the line and the element when a
 // disable_collisions link or a group_state joint is not in `robot`, or a
-// group_state names a group the SRDF does not define.
+// group_state names a group the SRDF does not define; likewise for a group's
+// link, joint, chain or subgroup and an end_effector's parent_link and groups
+// (a virtual joint's name counts as a joint, its child_link must be a link).
 void checkSrdfAgainstRobot(const SrdfModel& srdf, const RobotModel& robot);
 
 }  // namespace rsc
