@@ -339,13 +339,22 @@ TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double p
 
 // A primitive, or a closed mesh whose hull adds at most a third to its
 // volume: padding its hull instead of the shape stays a tight superset.
-bool nearlyConvex(const Shape& shape) {
+bool nearlyConvex(const Shape& shape, bool gripper_link) {
   if (shape.kind != Shape::Kind::Mesh) return true;
   if (!shape.mesh || shape.mesh->empty()) return false;
   const double v = shape.mesh->signedVolume();
   if (!(v > 0.0)) return false;
   const TriangleMesh hull = fastConvexHull(*shape.mesh);
-  return !hull.empty() && hull.signedVolume() <= 4.0 / 3.0 * v;
+  // A finely tessellated mesh (a scanned part: the Robotiq hand's base and
+  // force sensor have 40,000 triangles each, its fingers 1,200 to 2,400)
+  // costs far more in padded distance queries than its hull's extra volume
+  // costs in clearance: it is padded as its hull up to twice its volume, a
+  // gripper link's (small, and checked at the grasp clearance all the time)
+  // up to 2.5 times. An arm link keeps its mesh below 10,000 triangles: the
+  // hull of a UR5's upper arm would meet its base.
+  const std::size_t fine = gripper_link ? 1000 : 10000;
+  const double slack = shape.mesh->triangles.size() < fine ? 4.0 / 3.0 : gripper_link ? 2.5 : 2.0;
+  return !hull.empty() && hull.signedVolume() <= slack * v;
 }
 
 // A closed mesh whose volume equals its hull's (to rounding) is convex.
@@ -771,7 +780,9 @@ struct CollisionWorld::Impl {
       // Primitives, and meshes close to their convex hull (a real arm's
       // collision meshes), are padded as hulls: conservative, and boolean.
       bool primitives = inflate_primitives && padding > 0.0;
-      for (const Shape& shape : link.collision) primitives &= nearlyConvex(shape);
+      const std::vector<std::string>& gripper = scene->robot.gripper_links;
+      const bool gripper_link = std::find(gripper.begin(), gripper.end(), link.name) != gripper.end();
+      for (const Shape& shape : link.collision) primitives &= nearlyConvex(shape, gripper_link);
       TriangleMesh mesh;
       std::vector<std::vector<Eigen::Vector4d>> hulls;
       std::vector<ConvexPart> parts;
