@@ -52,7 +52,7 @@ function(rsc_test_libraries src out)
 endfunction()
 
 set(RSC_SLURM_TESTS test_slurm)
-set(RSC_SLOW_TESTS test_scenes3d test_real_scene)
+set(RSC_SLOW_TESTS test_scenes3d test_real_scene test_robot_scenes)
 set(RSC_INTEGRATION_TESTS test_bench test_cli test_hostile_inputs test_pipeline test_scene_sanity
     test_start_check test_view test_preview_frames test_rsc test_panda_grasp test_ik_puma)
 

@@ -99,7 +99,7 @@ using Severity = SanityFinding::Severity;
 
 TEST(SceneSanity, ShippedScenesHaveNoFindings) {
   std::vector<fs::path> dirs;
-  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange",
+  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange", "ur5_shelf",
                         "crowd_k08", "crowd_k16", "crowd_k32"})
     dirs.push_back(test::scenesDir() / s);
   for (const auto& e : fs::directory_iterator(test::dataDir() / "rsc")) dirs.push_back(e.path());

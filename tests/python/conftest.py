@@ -6,7 +6,8 @@ import shutil
 
 import pytest
 
-SHIPPED = ["planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange"]
+SHIPPED = ["planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange", "ur5_shelf",
+           "pr2_kitchen"]
 
 
 def _env_path(name):
