@@ -1295,7 +1295,7 @@ void ur5ShelfScene(const fs::path& scene_dir) {
   const double can_r = 0.03, can_h = 0.2;
   const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
   const std::string can_mesh = meshes.add("can.stl", can);
-  const std::vector<Pose> grasps = sideGrasps({0.11, 0.14}, 30.0 * M_PI / 180.0, 5);
+  const std::vector<Pose> grasps = sideGrasps({0.12}, 30.0 * M_PI / 180.0, 5);
   const double x_target = x_front + 0.17, x_block = x_front + 0.06, y_block = 0.075;
   spec.movables.push_back({"can_left", can_mesh, pose({x_block, y_block, board}), grasps, std::nullopt,
                            "in front of the target, left"});
