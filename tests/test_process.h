@@ -31,7 +31,9 @@ inline std::string readFile(const std::filesystem::path& p) {
 // "rsc-preprocess", "rsc-validate", "rsc-view", "rsc-bench", ...): where
 // each CMakeLists puts it, known here only.
 inline std::string program(const std::string& name) {
-  const char* folder = name == "rsc-plan" ? "planner" : name == "rsc-preprocess" ? "preprocess" : "tools";
+  const char* folder = name == "rsc-plan"         ? "planner"
+                       : name == "rsc-preprocess" ? "preprocess"
+                                                  : "tools";
   return std::string(RSC_BINARY_DIR) + "/" + folder + "/" + name;
 }
 

@@ -1,14 +1,13 @@
 #pragma once
 // Shared helpers for the test suites: where test data and third-party fixtures
 // live, a substring test, and an expect-throws that checks the message.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace rsc::test {
 
@@ -49,9 +48,9 @@ using test::contains;
 }  // namespace rsc
 
 // Skips the current test, with a message, when ../shared/fixtures is absent.
-#define RSC_REQUIRE_FIXTURES(var)                                                  \
-  const auto var##_opt = ::rsc::test::fixturesDir();                               \
-  if (!var##_opt) GTEST_SKIP() << "../shared/fixtures is absent; skipping";        \
+#define RSC_REQUIRE_FIXTURES(var)                                           \
+  const auto var##_opt = ::rsc::test::fixturesDir();                        \
+  if (!var##_opt) GTEST_SKIP() << "../shared/fixtures is absent; skipping"; \
   const std::filesystem::path var = *var##_opt
 
 // Expects `stmt` to throw `ExceptionType` whose what() contains `substring`.

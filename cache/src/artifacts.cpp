@@ -98,7 +98,8 @@ SupportRegion getRegion(SectionReader& s) {
   const std::vector<double> tri = s.getF64Vector();
   if (tri.size() % 6) s.fail("triangle coordinate count not a multiple of 6");
   for (size_t i = 0; i < tri.size(); i += 6)
-    r.triangles.push_back({Eigen::Vector2d(tri[i], tri[i + 1]), Eigen::Vector2d(tri[i + 2], tri[i + 3]),
+    r.triangles.push_back({Eigen::Vector2d(tri[i], tri[i + 1]),
+                           Eigen::Vector2d(tri[i + 2], tri[i + 3]),
                            Eigen::Vector2d(tri[i + 4], tri[i + 5])});
   return r;
 }
@@ -241,10 +242,12 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   w.putI64(a.self_collision.samples);
   w.putU64(a.self_collision.pairs.size());
   for (const SelfCollisionPair& p : a.self_collision.pairs) {
-    w.putString(p.link_a >= 0 && p.link_a < static_cast<int>(a.links.size()) ? a.links[p.link_a].name
-                                                                              : std::string());
-    w.putString(p.link_b >= 0 && p.link_b < static_cast<int>(a.links.size()) ? a.links[p.link_b].name
-                                                                              : std::string());
+    w.putString(p.link_a >= 0 && p.link_a < static_cast<int>(a.links.size())
+                    ? a.links[p.link_a].name
+                    : std::string());
+    w.putString(p.link_b >= 0 && p.link_b < static_cast<int>(a.links.size())
+                    ? a.links[p.link_b].name
+                    : std::string());
     w.putU8(static_cast<std::uint8_t>(p.reason));
     w.putF64(p.fraction);
   }
@@ -389,7 +392,8 @@ void useCachedSelfCollision(Scene& scene, const SceneArtifacts& artifacts) {
   // URDF; loadArtifacts checked the names against the cache's own list).
   const RobotModel& robot = scene.robot_model;
   for (const SelfCollisionPair& p : artifacts.self_collision.pairs)
-    if (p.link_b >= robot.numLinks() || robot.link(p.link_a).name != artifacts.links[p.link_a].name ||
+    if (p.link_b >= robot.numLinks() ||
+        robot.link(p.link_a).name != artifacts.links[p.link_a].name ||
         robot.link(p.link_b).name != artifacts.links[p.link_b].name)
       throw CacheError(CacheErrorKind::kMalformed, defaultCachePath(scene).string(),
                        "malformed cache: section 'self_collision': its links are not the robot's");

@@ -1,12 +1,12 @@
 #pragma once
 // Private to rsc::cache: little-endian encoding and xxHash wrappers.
+#include <xxhash.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <xxhash.h>
 
 // The format is little-endian and the encoder copies host bytes directly
 // (bulk vectors are one memcpy); a big-endian port would add byte swaps here.

@@ -92,7 +92,9 @@ struct TempFile {
 
 }  // namespace
 
-void removeStaleCacheTemps(const std::filesystem::path& path) { removeStaleTemps(path, hostName()); }
+void removeStaleCacheTemps(const std::filesystem::path& path) {
+  removeStaleTemps(path, hostName());
+}
 
 CacheWriter::CacheWriter(const Fingerprint& fingerprint, std::uint32_t format_version)
     : fingerprint_(fingerprint), format_version_(format_version) {}

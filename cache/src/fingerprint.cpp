@@ -81,8 +81,8 @@ Fingerprint hashFileContent(const std::filesystem::path& path, std::uint64_t* si
   int err = 0;
   file.fd = openRegularFile(path, &problem, &err);
   if (file.fd < 0) {
-    throw InputError(path.string(),
-                     std::string("cannot read file: ") + (err != 0 ? std::strerror(err) : problem.c_str()));
+    throw InputError(path.string(), std::string("cannot read file: ") +
+                                        (err != 0 ? std::strerror(err) : problem.c_str()));
   }
   StatePtr state = newState();
   // Uninitialised and small: a zeroed 1 MiB vector cost rsc-plan a memset
@@ -143,7 +143,8 @@ FingerprintBuilder& FingerprintBuilder::addFileContent(const std::string& name,
   return *this;
 }
 
-std::string fileRecordName(const std::filesystem::path& path, const std::filesystem::path& base_dir) {
+std::string fileRecordName(const std::filesystem::path& path,
+                           const std::filesystem::path& base_dir) {
   std::filesystem::path rel =
       path.lexically_normal().lexically_relative(base_dir.lexically_normal());
   if (rel.empty()) rel = path.lexically_normal();

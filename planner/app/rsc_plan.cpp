@@ -5,29 +5,28 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
 #include "rsc/common/cli_checks.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
-#include "rsc/proximity/scene_sanity.h"
-#include "rsc/proximity/start_check.h"
 #include "rsc/plan/cli_options.h"
+#include "rsc/plan/plan.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/options.h"
-#include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/scene_sanity.h"
+#include "rsc/proximity/start_check.h"
 
 namespace fs = std::filesystem;
 
@@ -40,14 +39,16 @@ fs::path findPreprocessor(const char* argv0) {
   fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) self = fs::absolute(argv0);
   const fs::path dir = self.parent_path();
-  for (const fs::path& p : {dir / "rsc-preprocess", dir.parent_path() / "preprocess" / "rsc-preprocess"})
+  for (const fs::path& p :
+       {dir / "rsc-preprocess", dir.parent_path() / "preprocess" / "rsc-preprocess"})
     if (fs::exists(p)) return p;
   return "rsc-preprocess";
 }
 
 // Runs rsc-preprocess; returns its exit code, or -1 when it did not exit
 // (killed by a signal: `*how` names it, "killed by signal 6 (SIGABRT)").
-int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::path& cache, std::string* how) {
+int runPreprocessor(const fs::path& exe, const fs::path& scene_dir, const fs::path& cache,
+                    std::string* how) {
   std::fprintf(stderr, "rsc-plan: rebuilding the cache with %s\n", exe.c_str());
   const pid_t pid = fork();
   if (pid < 0) {
@@ -88,18 +89,22 @@ int main(int argc, char** argv) {
   rsc::PlannerOptions opt;
   bool rebuild = false, quiet = false, reproducible = false, strict = false;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
-  app.add_option("--cache", cache_path, "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
+  app.add_option("--cache", cache_path,
+                 "cache file (default: SCENE_DIR/.rsc-cache/artifacts.rsccache)")
       ->check(rsc::cli::nonEmptyPath());
-  app.add_option("-o,--output", out_path, "plan file to write (JSON)")->check(rsc::cli::nonEmptyPath());
+  app.add_option("-o,--output", out_path, "plan file to write (JSON)")
+      ->check(rsc::cli::nonEmptyPath());
   // Every planning option from the one table (options.h) that the Python
   // module's keywords are built from too.
   rsc::cli::addTableOptions(app, opt, rsc::planOptionTable());
   app.add_flag("--rebuild-cache", rebuild, "rebuild a missing or stale cache with rsc-preprocess");
-  app.add_flag("--reproducible", reproducible,
-               "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
-  app.add_flag("--strict", strict,
-               "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
-               "sizes) as errors");
+  app.add_flag(
+      "--reproducible", reproducible,
+      "write 0 for the wall-clock timings so the plan file depends only on scene and seed");
+  app.add_flag(
+      "--strict", strict,
+      "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
+      "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
@@ -123,8 +128,9 @@ int main(int argc, char** argv) {
         artifacts = rsc::loadArtifacts(cache, scene);
       } catch (const rsc::CacheError& e) {
         if (e.kind() != rsc::CacheErrorKind::kNotFound) throw;
-        throw rsc::CacheError(rsc::CacheErrorKind::kNotFound, cache.string(),
-                              "no cache: run rsc-preprocess " + scene_dir + " first (or pass --rebuild-cache)");
+        throw rsc::CacheError(
+            rsc::CacheErrorKind::kNotFound, cache.string(),
+            "no cache: run rsc-preprocess " + scene_dir + " first (or pass --rebuild-cache)");
       }
     } catch (const rsc::CacheError& e) {
       earlyStartCheck();
@@ -149,9 +155,9 @@ int main(int argc, char** argv) {
     if (!quiet) {
       const auto fixed = rsc::fixedLinkContacts(exact);
       if (!fixed.empty())
-        std::fprintf(stderr,
-                     "rsc-plan: note: links fixed to the world are not tested against statics: %s\n",
-                     rsc::describeStartContacts(exact, fixed).c_str());
+        std::fprintf(
+            stderr, "rsc-plan: note: links fixed to the world are not tested against statics: %s\n",
+            rsc::describeStartContacts(exact, fixed).c_str());
     }
     {
       // The sanity report with the cache's hulls (no CGAL here); the start
@@ -178,9 +184,10 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(st.seed), st.t_total, result.plan.steps.size());
         std::printf("  objects moved (%zu):", result.plan.objects_moved.size());
         for (const auto& o : result.plan.objects_moved) std::printf(" %s", o.c_str());
-        std::printf("\n  time [s]: rrt %.4f  sv %.4f  place %.4f  M %.4f  N %.4f  grasp %.4f"
-                    "  (load %.4f)\n",
-                    st.t_rrt, st.t_sv, st.t_place, st.t_M, st.t_N, st.t_grasp, t_load);
+        std::printf(
+            "\n  time [s]: rrt %.4f  sv %.4f  place %.4f  M %.4f  N %.4f  grasp %.4f"
+            "  (load %.4f)\n",
+            st.t_rrt, st.t_sv, st.t_place, st.t_M, st.t_N, st.t_grasp, t_load);
         std::printf("  search: %d round(s), %d node(s), %d RRT call(s), %lld collision checks\n",
                     st.rounds, st.nodes, st.rrt_calls, st.collision_checks);
         if (!out_path.empty()) std::printf("  plan written to %s\n", out_path.c_str());

@@ -3,38 +3,38 @@
 // Exit codes: 0 success, 2 bad input or usage, 1 internal error.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/file_io.h"
-#include "rsc/surfaces/hull.h"
 #include "rsc/model/scene.h"
-#include "rsc/proximity/scene_sanity.h"
 #include "rsc/model/self_collision.h"
-#include "rsc/proximity/start_check.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/preprocess/preview_frames.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/scene_sanity.h"
+#include "rsc/proximity/start_check.h"
+#include "rsc/surfaces/hull.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 // The matrix: counts per reason, then every pair with its reason.
-nlohmann::ordered_json selfCollisionReport(const rsc::Scene& scene, const rsc::SelfCollisionMatrix& m) {
+nlohmann::ordered_json selfCollisionReport(const rsc::Scene& scene,
+                                           const rsc::SelfCollisionMatrix& m) {
   nlohmann::ordered_json j;
   j["samples"] = m.samples;
   const auto counts = m.counts();
@@ -59,11 +59,12 @@ nlohmann::ordered_json report(const rsc::Scene& scene, const rsc::SceneArtifacts
   j["fingerprint"] = a.fingerprint.hex();
   j["regions"] = nlohmann::ordered_json::array();
   for (const auto& r : a.regions) {
-    j["regions"].push_back({{"owner", scene.statics.at(r.owner).name},
-                            {"height", r.height},
-                            {"area", r.area},
-                            {"headroom", std::isfinite(r.headroom) ? nlohmann::ordered_json(r.headroom)
-                                                                   : nlohmann::ordered_json(nullptr)}});
+    j["regions"].push_back(
+        {{"owner", scene.statics.at(r.owner).name},
+         {"height", r.height},
+         {"area", r.area},
+         {"headroom", std::isfinite(r.headroom) ? nlohmann::ordered_json(r.headroom)
+                                                : nlohmann::ordered_json(nullptr)}});
   }
   j["objects"] = nlohmann::ordered_json::array();
   for (size_t i = 0; i < a.objects.size(); ++i) {
@@ -102,9 +103,10 @@ void printSpheres(const rsc::SceneArtifacts& a) {
     if (a.link_spheres[i].spheres.empty()) continue;
     const rsc::SphereCoverStats st = rsc::sphereCoverStats(a.link_spheres[i], a.links[i].hull);
     const double hv = st.hull_volume > 0 ? st.hull_volume : 1.0;
-    std::printf("  link %-18s %3d spheres, bounding r=%.3f m, union %.2fx / sum %.2fx the hull's volume\n",
-                a.links[i].name.c_str(), st.spheres, st.bounding_radius, st.union_volume / hv,
-                st.sphere_volume_sum / hv);
+    std::printf(
+        "  link %-18s %3d spheres, bounding r=%.3f m, union %.2fx / sum %.2fx the hull's volume\n",
+        a.links[i].name.c_str(), st.spheres, st.bounding_radius, st.union_volume / hv,
+        st.sphere_volume_sum / hv);
   }
 }
 
@@ -112,18 +114,21 @@ void printSpheres(const rsc::SceneArtifacts& a) {
 // support, beside the original (SCENE.settled.yaml), by a textual edit of
 // the heights. Refuses (exit 2, nothing written) a start state that a lift
 // does not make collision-free.
-int settleScene(const rsc::CollisionWorld& world, const rsc::StartCheckOptions& options, bool quiet) {
+int settleScene(const rsc::CollisionWorld& world, const rsc::StartCheckOptions& options,
+                bool quiet) {
   const rsc::Scene& scene = world.scene();
   const std::vector<rsc::StartContact> contacts = rsc::checkStartState(world, options);
   const std::vector<rsc::SettleChange> changes = rsc::settleChanges(contacts, world);
   for (const rsc::StartContact& c : contacts) {
-    const bool lifted = c.a.kind == rsc::BodyRef::Kind::Movable &&
-                        std::any_of(changes.begin(), changes.end(),
-                                    [&](const rsc::SettleChange& ch) { return ch.movable == c.a.index; });
+    const bool lifted =
+        c.a.kind == rsc::BodyRef::Kind::Movable &&
+        std::any_of(changes.begin(), changes.end(),
+                    [&](const rsc::SettleChange& ch) { return ch.movable == c.a.index; });
     if (!std::isfinite(c.lift) && !lifted) rsc::requireCollisionFreeStart(world, options);
   }
   if (changes.empty()) {
-    if (!quiet) std::printf("%s: nothing to settle: no object sinks into its support\n", scene.name.c_str());
+    if (!quiet)
+      std::printf("%s: nothing to settle: no object sinks into its support\n", scene.name.c_str());
     return rsc::kExitOk;
   }
   std::vector<std::pair<int, double>> heights;
@@ -139,12 +144,14 @@ int settleScene(const rsc::CollisionWorld& world, const rsc::StartCheckOptions& 
   for (std::size_t i = 0; i < changes.size() && !quiet; ++i) {
     const rsc::SettleChange& ch = changes[i];
     std::printf("  movable '%s': z %g -> %g (lifted %.1f mm to rest on '%s')\n",
-                scene.movables[ch.movable].name.c_str(), scene.movables[ch.movable].X_WO.translation().z(),
-                heights[i].second, ch.lift * 1000.0, scene.statics[ch.support].name.c_str());
+                scene.movables[ch.movable].name.c_str(),
+                scene.movables[ch.movable].X_WO.translation().z(), heights[i].second,
+                ch.lift * 1000.0, scene.statics[ch.support].name.c_str());
   }
   if (!quiet)
-    std::printf("%s: settled scene written to %s (the original is unchanged; run rsc-preprocess on it)\n",
-                scene.name.c_str(), target.c_str());
+    std::printf(
+        "%s: settled scene written to %s (the original is unchanged; run rsc-preprocess on it)\n",
+        scene.name.c_str(), target.c_str());
   return rsc::kExitOk;
 }
 
@@ -178,32 +185,37 @@ int main(int argc, char** argv) {
                  "degrees from +z for a supporting face")
       ->capture_default_str()
       ->check(rsc::cli::number({0.0, 90.0, "a tilt from +z is at most 90 degrees"}, "deg"));
-  app.add_option("--support-triangle-budget", params.support.max_triangles,
-                 "static meshes with more triangles are simplified to this many for support extraction "
-                 "(0: no limit; time and memory grow with it)")
+  app.add_option(
+         "--support-triangle-budget", params.support.max_triangles,
+         "static meshes with more triangles are simplified to this many for support extraction "
+         "(0: no limit; time and memory grow with it)")
       ->capture_default_str()
       ->check(rsc::cli::integer(0));
-  app.add_option("--self-collision-samples", params.self_collision_samples,
-                 "random configurations for the self-collision matrix (link pairs never or always in "
-                 "contact are not tested by the planner; seeded by --seed)")
+  app.add_option(
+         "--self-collision-samples", params.self_collision_samples,
+         "random configurations for the self-collision matrix (link pairs never or always in "
+         "contact are not tested by the planner; seeded by --seed)")
       ->capture_default_str()
       ->check(rsc::cli::integer(0));
   app.add_option("--write-srdf-pairs", srdf_pairs_path,
                  "write the self-collision matrix as SRDF <disable_collisions> lines to this file")
       ->check(rsc::cli::nonEmptyPath());
-  app.add_flag("--settle", settle,
-               "write the scene with every movable that sinks up to 2 cm into its support lifted to "
-               "rest on it, to SCENE.settled.yaml beside the scene file (never over it), and stop");
+  app.add_flag(
+      "--settle", settle,
+      "write the scene with every movable that sinks up to 2 cm into its support lifted to "
+      "rest on it, to SCENE.settled.yaml beside the scene file (never over it), and stop");
   app.add_flag("--force", force, "rebuild even when the cache is up to date");
   app.add_option("--report", report_path, "write a JSON report (regions, objects, timings)")
       ->check(rsc::cli::nonEmptyPath());
-  app.add_option("--frames", frames_dir,
-                 "draw the support regions, placements and blocked grasp approaches (PNG, from above "
-                 "and in perspective) into this folder")
+  app.add_option(
+         "--frames", frames_dir,
+         "draw the support regions, placements and blocked grasp approaches (PNG, from above "
+         "and in perspective) into this folder")
       ->check(rsc::cli::nonEmptyPath());
-  app.add_flag("--strict", strict,
-               "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
-               "sizes) as errors");
+  app.add_flag(
+      "--strict", strict,
+      "treat the scene sanity report's warnings (floating objects, open meshes, implausible "
+      "sizes) as errors");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
@@ -269,20 +281,23 @@ int main(int argc, char** argv) {
       const auto files = rsc::writePreprocessFrames(scene, a, frames_dir, {}, &outputs);
       char line[64];
       std::snprintf(line, sizeof line, " (%.2f s)", elapsed() - t);
-      frames_line = "  frames: " + std::to_string(files.size()) + " pictures in " + frames_dir + line + "\n";
+      frames_line =
+          "  frames: " + std::to_string(files.size()) + " pictures in " + frames_dir + line + "\n";
     };
 
     auto writeSrdfPairs = [&] {
       if (!srdf_pairs_path.empty())
-        outputs.write(srdf_pairs_path,
-                      "<!-- self-collision matrix of '" + scene.robot_model.name() + "' by rsc-preprocess (" +
-                          rsc::describeSelfCollisionCounts(matrix) + ") -->\n" +
-                          rsc::srdfDisableLines(scene.robot_model, matrix));
+        outputs.write(srdf_pairs_path, "<!-- self-collision matrix of '" +
+                                           scene.robot_model.name() + "' by rsc-preprocess (" +
+                                           rsc::describeSelfCollisionCounts(matrix) + ") -->\n" +
+                                           rsc::srdfDisableLines(scene.robot_model, matrix));
     };
     if (existing) {
-      if (!quiet) std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
       if (!quiet)
-        std::printf("  self-collision matrix: %s\n", rsc::describeSelfCollisionCounts(matrix).c_str());
+        std::fprintf(stderr, "[%6.3f s] cache %s is up to date\n", elapsed(), out.c_str());
+      if (!quiet)
+        std::printf("  self-collision matrix: %s\n",
+                    rsc::describeSelfCollisionCounts(matrix).c_str());
       const auto warnings = warn(rsc::approachWarnings(scene, *existing));
       if (!report_path.empty())
         outputs.write(report_path, report(scene, *existing, warnings).dump(2) + "\n");
@@ -296,7 +311,8 @@ int main(int argc, char** argv) {
     rsc::SceneArtifacts a = rsc::preprocessScene(
         world, params,
         [&](const std::string& stage, const std::string& detail) {
-          if (!quiet) std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
+          if (!quiet)
+            std::fprintf(stderr, "[%6.3f s] %s: %s\n", elapsed(), stage.c_str(), detail.c_str());
         },
         &matrix);
     a.timings["self_collision"] = t_matrix;
@@ -315,8 +331,8 @@ int main(int argc, char** argv) {
         std::printf("    %-16s z=%.4f area=%.4f headroom=%s\n", scene.statics[r.owner].name.c_str(),
                     r.height, r.area,
                     std::isfinite(r.headroom) ? std::to_string(r.headroom).c_str() : "open");
-      std::printf("  self-collision matrix: %s, %.3f s\n", rsc::describeSelfCollisionCounts(matrix).c_str(),
-                  t_matrix);
+      std::printf("  self-collision matrix: %s, %.3f s\n",
+                  rsc::describeSelfCollisionCounts(matrix).c_str(), t_matrix);
       for (size_t i = 0; i < a.objects.size(); ++i) {
         int kept = 0, blocked = 0;
         for (const auto& pc : a.objects[i].placements)

@@ -8,9 +8,9 @@
 #include <memory>
 #include <set>
 
-#include "rsc/raycast/rays.h"
 #include "rsc/model/scene.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/raycast/rays.h"
 
 namespace rsc {
 namespace {
@@ -44,7 +44,8 @@ std::string likelyCause(const Scene& scene, const RayScene& rays, const MovableO
   for (const Pose& X_OG : obj.grasps) {
     const Eigen::Vector3d d = corridorDirection(scene, X_WO, X_OG);
     if (d.z() < -0.7) ++down;
-    const RayHit h = rays.intersect((X_WO * X_OG).translation(), d, 0.0, scene.robot.approach_length);
+    const RayHit h =
+        rays.intersect((X_WO * X_OG).translation(), d, 0.0, scene.robot.approach_length);
     if (h.hit()) hit.insert(h.mesh);
   }
   std::string out;
@@ -57,8 +58,8 @@ std::string likelyCause(const Scene& scene, const RayScene& rays, const MovableO
     }
   }
   if (2 * down > static_cast<int>(obj.grasps.size())) {
-    out += std::string(out.empty() ? "" : "; ") +
-           "at " + where + " the corridors run downwards from the grasp (the gripper would come up "
+    out += std::string(out.empty() ? "" : "; ") + "at " + where +
+           " the corridors run downwards from the grasp (the gripper would come up "
            "through what the object stands on)";
   }
   return out;
@@ -94,9 +95,9 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
                 " grasp/placement pairs (start pose included) are";
     } else if (start_total > 0 && start_kept == 0) {
       subject = "every grasp at its start pose is";
-      detail = ": " + std::to_string(start_total) + " of " + std::to_string(start_total) + " (and " +
-               std::to_string(place_total - place_kept) + " of " + std::to_string(place_total) +
-               " at its placements), so it cannot be picked up";
+      detail = ": " + std::to_string(start_total) + " of " + std::to_string(start_total) +
+               " (and " + std::to_string(place_total - place_kept) + " of " +
+               std::to_string(place_total) + " at its placements), so it cannot be picked up";
     } else if (!goal && place_total > 0 && place_kept == 0) {
       subject = "every grasp at every placement is";
       detail = ": " + std::to_string(place_total) + " of " + std::to_string(place_total) +
@@ -107,8 +108,8 @@ std::vector<std::string> approachWarnings(const Scene& scene, const SceneArtifac
       continue;
     }
     std::string line = "object '" + obj.name + "': " + subject +
-                       " blocked by static geometry along the approach corridor (" + corridor(scene) +
-                       ")" + detail;
+                       " blocked by static geometry along the approach corridor (" +
+                       corridor(scene) + ")" + detail;
     const std::string cause = likelyCause(scene, rayScene(), obj, X_WO, where);
     if (!cause.empty()) line += "; " + cause;
     line += "; check robot.approach";

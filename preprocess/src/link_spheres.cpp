@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rsc/model/robot.h"
 #include "rsc/mesh/sphere_cover.h"
+#include "rsc/model/robot.h"
 #include "rsc/preprocess/preprocess.h"
 
 namespace rsc {
@@ -17,8 +17,8 @@ TriangleMesh linkCoveringMesh(const Link& link) {
       // toMesh's polyhedra have their vertices on the surface, so they lie
       // inside it: scaled about the shape's centre until every face plane is
       // at least the radius out (radially only, for a cylinder).
-      const TriangleMesh local = s.kind == Shape::Kind::Cylinder ? makeCylinder(s.radius, s.length)
-                                                                 : makeSphere(s.radius);
+      const TriangleMesh local =
+          s.kind == Shape::Kind::Cylinder ? makeCylinder(s.radius, s.length) : makeSphere(s.radius);
       double inradius = s.radius;
       for (int f = 0; f < static_cast<int>(local.triangles.size()); ++f) {
         const Eigen::Vector3d n = local.faceNormal(f);
@@ -40,7 +40,8 @@ TriangleMesh linkCoveringMesh(const Link& link) {
   return all;
 }
 
-std::vector<SphereCover> computeLinkSpheres(const RobotModel& robot, const std::vector<LinkArtifacts>& links,
+std::vector<SphereCover> computeLinkSpheres(const RobotModel& robot,
+                                            const std::vector<LinkArtifacts>& links,
                                             const SphereCoverParams& params) {
   std::vector<SphereCover> out(robot.numLinks());
   for (int i = 0; i < robot.numLinks(); ++i) {

@@ -6,14 +6,14 @@
 #include <random>
 #include <sstream>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
-#include "rsc/surfaces/hull.h"
-#include "rsc/raycast/rays.h"
-#include "rsc/model/robot.h"
 #include "rsc/mesh/sampler.h"
+#include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/self_collision_sampling.h"
+#include "rsc/raycast/rays.h"
+#include "rsc/surfaces/hull.h"
 #include "rsc/surfaces/support.h"
 
 namespace rsc {
@@ -21,7 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // How deep an object may rest in its support (mesh noise), metres.
 constexpr float kRestingDepth = 0.002f;
@@ -125,7 +127,8 @@ SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& param
   return preprocessScene(world, params, progress);
 }
 
-SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world, const PreprocessParams& params) {
+SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world,
+                                         const PreprocessParams& params) {
   try {
     return computeSelfCollisionMatrix(world, selfCollisionParams(params));
   } catch (const std::invalid_argument& e) {
@@ -134,8 +137,8 @@ SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world, const Prep
 }
 
 std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix) {
-  static const char* kNames[kNumSelfCollisionReasons] = {"adjacent", "never moving", "SRDF", "scene",
-                                                         "default",  "always",       "never"};
+  static const char* kNames[kNumSelfCollisionReasons] = {
+      "adjacent", "never moving", "SRDF", "scene", "default", "always", "never"};
   const auto counts = matrix.counts();
   std::string out;
   for (int r = 0; r < kNumSelfCollisionReasons; ++r)
@@ -144,7 +147,8 @@ std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix) {
 }
 
 SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessParams& params,
-                               const ProgressFn& progress, const SelfCollisionMatrix* self_collision) {
+                               const ProgressFn& progress,
+                               const SelfCollisionMatrix* self_collision) {
   const Scene& scene = world.scene();
   auto say = [&](const std::string& stage, const std::string& detail) {
     if (progress) progress(stage, detail);
@@ -152,11 +156,12 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   if (params.placements_per_object < 0 || params.max_placement_attempts < 0)
     throw InputError(scene.file.string(), "placement counts must not be negative");
   if (params.placements_per_object > params.max_placement_attempts)
-    throw InputError(scene.file.string(), std::to_string(params.placements_per_object) +
-                                              " placements per object: at most " +
-                                              std::to_string(params.max_placement_attempts) +
-                                              " (the sampler makes that many attempts per object, each giving at "
-                                              "most one placement)");
+    throw InputError(scene.file.string(),
+                     std::to_string(params.placements_per_object) +
+                         " placements per object: at most " +
+                         std::to_string(params.max_placement_attempts) +
+                         " (the sampler makes that many attempts per object, each giving at "
+                         "most one placement)");
   SceneArtifacts a;
   a.params = params;
   auto t0 = Clock::now();
@@ -173,7 +178,8 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   const int budget = params.support.max_triangles;
   for (std::size_t s = 0; s < statics_W.size(); ++s)
     if (budget > 0 && statics_W[s].triangles.size() > static_cast<std::size_t>(budget))
-      say("support", "static '" + scene.statics[s].name + "': " + std::to_string(statics_W[s].triangles.size()) +
+      say("support", "static '" + scene.statics[s].name +
+                         "': " + std::to_string(statics_W[s].triangles.size()) +
                          " triangles simplified to at most " + std::to_string(budget) +
                          " for support extraction (--support-triangle-budget)");
   a.regions = extractSupportRegions(statics_W, params.support);
@@ -291,7 +297,8 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
     while (static_cast<int>(oa.placements.size()) < params.placements_per_object &&
            attempts < params.max_placement_attempts) {
       ++attempts;
-      const SupportSample p = params.rejection_sampler ? rejection->sample(rng) : exact->sample(rng);
+      const SupportSample p =
+          params.rejection_sampler ? rejection->sample(rng) : exact->sample(rng);
       // Uniform in [-pi, pi) from 53 random bits: the same on every standard library.
       const double yaw = -M_PI + 2.0 * M_PI * static_cast<double>(rng() >> 11) * 0x1.0p-53;
       const SupportRegion& region = a.regions[p.region];
@@ -300,8 +307,8 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
       X.linear() = yawRotation(yaw) * R0;
       // The COG goes over the sampled point; the lowest point rests on the plane.
       const Eigen::Vector3d cog_W = yawRotation(yaw) * cog_R;
-      X.translation() = Eigen::Vector3d(p.p_W.x() - cog_W.x(), p.p_W.y() - cog_W.y(),
-                                        p.p_W.z() - z_lo + gap);
+      X.translation() =
+          Eigen::Vector3d(p.p_W.x() - cog_W.x(), p.p_W.y() - cog_W.y(), p.p_W.z() - z_lo + gap);
       if (world.objectInCollision(static_cast<int>(i), X, resting_on_statics)) continue;
       PlacementCandidate pc;
       pc.X_WO = X;

@@ -8,9 +8,9 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/common/error.h"
+#include "rsc/model/scene.h"
 #include "rsc/raycast/rays.h"
 #include "rsc/render/render.h"
-#include "rsc/model/scene.h"
 
 namespace rsc {
 namespace {
@@ -59,12 +59,14 @@ void addCorridorBox(std::vector<OverlayLine>& out, const Scene& scene, const Pos
 // The corridor's axis, from where the approach starts to the grasp.
 void addCorridorAxis(std::vector<OverlayLine>& out, const Scene& scene, const Pose& X_WC,
                      const Colour& c, float width) {
-  addLine(out, X_WC * Eigen::Vector3d(0, 0, -scene.robot.approach_length), X_WC.translation(), c, width);
+  addLine(out, X_WC * Eigen::Vector3d(0, 0, -scene.robot.approach_length), X_WC.translation(), c,
+          width);
 }
 
 std::string fileSafe(const std::string& name) {
   std::string out;
-  for (char ch : name) out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_') ? ch : '_';
+  for (char ch : name)
+    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_') ? ch : '_';
   return out.empty() ? std::string("object") : out;
 }
 
@@ -102,7 +104,8 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
                                             const fs::path& dir, const PreviewFrameOptions& options,
                                             OutputFiles* outputs) {
   if (artifacts.objects.size() != scene.movables.size()) {
-    throw std::invalid_argument("writePreprocessFrames: artefacts do not match the scene's objects");
+    throw std::invalid_argument(
+        "writePreprocessFrames: artefacts do not match the scene's objects");
   }
   OutputFiles local;
   OutputFiles& out = outputs ? *outputs : local;
@@ -119,7 +122,8 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
     for (const auto& v : it.mesh->vertices) box.extend(it.X_WM * v);
   }
   const Camera top = topDownCamera(box, options.width, options.height);
-  const Camera persp = framingCamera(box, defaultViewDirection(), options.width, options.height, 40.0, 0.02);
+  const Camera persp =
+      framingCamera(box, defaultViewDirection(), options.width, options.height, 40.0, 0.02);
   RenderOptions ro;
   ro.supersample = options.supersample;
   ro.text_scale = options.width >= 800 ? 2 : 1;
@@ -143,7 +147,8 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
       const int base_index = static_cast<int>(sheet.vertices.size());
       for (const auto& p : t) sheet.vertices.emplace_back(p.x(), p.y(), reg.heightAt(p) + lift);
       sheet.triangles.push_back({base_index, base_index + 1, base_index + 2});
-      const double a = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+      const double a = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() -
+                                      (t[1] - t[0]).y() * (t[2] - t[0]).x());
       centroid += a * (t[0] + t[1] + t[2]) / 3.0;
       area += a;
     }
@@ -192,8 +197,9 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
     out.write(file, encodePng(renderScene(rs, cam, ro)));
     files.push_back(file);
   };
-  const std::vector<std::pair<Colour, std::string>> marks = {
-      {kColourSupport, "support region"}, {kColourBlocked, "blocked approach"}, {kColourClear, "clear approach"}};
+  const std::vector<std::pair<Colour, std::string>> marks = {{kColourSupport, "support region"},
+                                                             {kColourBlocked, "blocked approach"},
+                                                             {kColourClear, "clear approach"}};
 
   // Overview: every object's placements as dots with a heading tick, every
   // blocked approach as a red line, the initial corridors as boxes.
@@ -215,10 +221,12 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
         pt.colour = pal.movables[i];
         pt.radius_px = 2.5f;
         rs.points.push_back(pt);
-        addLine(rs.lines, pt.p, pt.p + pc.X_WO.linear().col(0) * tick, pal.movables[i] * 0.7f, 1.0f);
+        addLine(rs.lines, pt.p, pt.p + pc.X_WO.linear().col(0) * tick, pal.movables[i] * 0.7f,
+                1.0f);
         for (std::size_t g = 0; g < pc.grasp_clear.size() && g < obj.grasps.size(); ++g) {
           if (!pc.grasp_clear[g]) {
-            addCorridorAxis(rs.lines, scene, corridorFrame(scene, pc.X_WO * obj.grasps[g]), kColourBlocked, 1.5f);
+            addCorridorAxis(rs.lines, scene, corridorFrame(scene, pc.X_WO * obj.grasps[g]),
+                            kColourBlocked, 1.5f);
           }
         }
       }
@@ -226,14 +234,15 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
         addCorridorBox(rs.lines, scene, corridorFrame(scene, obj.X_WO * obj.grasps[g]),
                        oa.initial_grasp_clear[g] ? kColourClear : kColourBlocked);
       }
-      rs.legend.emplace_back(pal.movables[i], obj.name + ": " + std::to_string(c.placements) +
-                                                  " placements, " + std::to_string(c.blocked + c.initial_blocked) +
-                                                  "/" + std::to_string(c.approaches + c.initial_approaches) +
-                                                  " approaches blocked");
+      rs.legend.emplace_back(pal.movables[i],
+                             obj.name + ": " + std::to_string(c.placements) + " placements, " +
+                                 std::to_string(c.blocked + c.initial_blocked) + "/" +
+                                 std::to_string(c.approaches + c.initial_approaches) +
+                                 " approaches blocked");
     }
     rs.legend.insert(rs.legend.end(), marks.begin(), marks.end());
-    rs.caption = {scene.name + ": " + std::to_string(artifacts.regions.size()) + " support regions, " +
-                      fmt("%.3f m^2", total_area),
+    rs.caption = {scene.name + ": " + std::to_string(artifacts.regions.size()) +
+                      " support regions, " + fmt("%.3f m^2", total_area),
                   std::to_string(placements) + " placements, " + std::to_string(blocked) + " of " +
                       std::to_string(approaches) + " grasp approaches blocked"};
     emit(rs, top, "overview_top.png");
@@ -250,11 +259,14 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
     RenderScene rs = baseScene();
     const Eigen::AlignedBox3d ob = obj.mesh.bounds();
     const double z0 = ob.min().z();
-    const Eigen::Vector3d corners[4] = {{ob.min().x(), ob.min().y(), z0}, {ob.max().x(), ob.min().y(), z0},
-                                        {ob.max().x(), ob.max().y(), z0}, {ob.min().x(), ob.max().y(), z0}};
+    const Eigen::Vector3d corners[4] = {{ob.min().x(), ob.min().y(), z0},
+                                        {ob.max().x(), ob.min().y(), z0},
+                                        {ob.max().x(), ob.max().y(), z0},
+                                        {ob.min().x(), ob.max().y(), z0}};
     for (const PlacementCandidate& pc : oa.placements) {
       for (int k = 0; k < 4; ++k) {
-        addLine(rs.lines, pc.X_WO * corners[k], pc.X_WO * corners[(k + 1) % 4], pal.movables[i] * 0.8f, 1.0f);
+        addLine(rs.lines, pc.X_WO * corners[k], pc.X_WO * corners[(k + 1) % 4],
+                pal.movables[i] * 0.8f, 1.0f);
       }
       OverlayPoint pt;
       pt.p = pc.X_WO.translation();
@@ -271,10 +283,11 @@ std::vector<fs::path> writePreprocessFrames(const Scene& scene, const SceneArtif
       addCorridorBox(rs.lines, scene, corridorFrame(scene, obj.X_WO * obj.grasps[g]),
                      oa.initial_grasp_clear[g] ? kColourClear : kColourBlocked);
     }
-    rs.caption = {scene.name + " / " + obj.name + ": " + std::to_string(c.placements) + " placements",
-                  "approaches blocked: " + std::to_string(c.initial_blocked) + " of " +
-                      std::to_string(c.initial_approaches) + " at the start, " + std::to_string(c.blocked) +
-                      " of " + std::to_string(c.approaches) + " at placements"};
+    rs.caption = {
+        scene.name + " / " + obj.name + ": " + std::to_string(c.placements) + " placements",
+        "approaches blocked: " + std::to_string(c.initial_blocked) + " of " +
+            std::to_string(c.initial_approaches) + " at the start, " + std::to_string(c.blocked) +
+            " of " + std::to_string(c.approaches) + " at placements"};
     rs.legend = {{pal.movables[i], obj.name + " placements"}};
     rs.legend.insert(rs.legend.end(), marks.begin(), marks.end());
     const std::string stem = fileSafe(obj.name);

@@ -4,8 +4,8 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/motion/motion_planner.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc::bench {
 namespace {

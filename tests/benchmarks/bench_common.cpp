@@ -6,8 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc::bench {
 
@@ -15,7 +15,8 @@ std::vector<std::filesystem::path> shippedScenes() {
   std::vector<std::filesystem::path> out;
   if (!std::filesystem::is_directory(scenesDir())) return out;
   for (const auto& e : std::filesystem::directory_iterator(scenesDir()))
-    if (e.is_directory() && std::filesystem::exists(e.path() / "scene.yaml")) out.push_back(e.path());
+    if (e.is_directory() && std::filesystem::exists(e.path() / "scene.yaml"))
+      out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -54,7 +55,8 @@ std::vector<Eigen::VectorXd> validConfigurations(const Scene& scene, double padd
   std::mt19937_64 rng(seed);
   std::vector<Eigen::VectorXd> out;
   for (int tries = 0; static_cast<int>(out.size()) < n; ++tries) {
-    if (tries > 1000 * n) throw std::runtime_error("too few collision-free configurations in " + scene.name);
+    if (tries > 1000 * n)
+      throw std::runtime_error("too few collision-free configurations in " + scene.name);
     Eigen::VectorXd q = randomConfiguration(scene.robot_model, rng);
     if (!world.robotInCollision(q, query)) out.push_back(std::move(q));
   }

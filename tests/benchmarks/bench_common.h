@@ -1,12 +1,11 @@
 #pragma once
 // Shared set-up of the benchmarks: shipped scenes, loaded once each, with their
 // artefacts (built once in memory, never written into the source tree).
+#include <Eigen/Core>
 #include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/model/scene.h"

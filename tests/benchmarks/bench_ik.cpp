@@ -16,8 +16,7 @@ namespace {
 
 const RobotModel& pumaMobile() {
   static const RobotModel robot = [] {
-    RobotModel r =
-        RobotModel::loadUrdf(scenesDir() / "common/puma_mobile/urdf/puma_mobile.urdf");
+    RobotModel r = RobotModel::loadUrdf(scenesDir() / "common/puma_mobile/urdf/puma_mobile.urdf");
     r.setEndEffector("tool0");
     return r;
   }();
@@ -50,8 +49,10 @@ void BM_IkPumaMobileSolve(benchmark::State& state) {
   const bool dls = state.range(0) != 0;
   const bool same_base = state.range(1) != 0;
   std::unique_ptr<IkSolver> solver;
-  if (dls) solver = std::make_unique<DlsIkSolver>(robot);
-  else solver = MobileSphericalWristIkSolver::tryCreate(robot);
+  if (dls)
+    solver = std::make_unique<DlsIkSolver>(robot);
+  else
+    solver = MobileSphericalWristIkSolver::tryCreate(robot);
   const auto qs = queries(robot, same_base, 512, 17);
   std::mt19937_64 rng(3);
   size_t k = 0;
@@ -64,8 +65,7 @@ void BM_IkPumaMobileSolve(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(solver->name());
-  state.counters["solved"] =
-      static_cast<double>(solved) / static_cast<double>(state.iterations());
+  state.counters["solved"] = static_cast<double>(solved) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_IkPumaMobileSolve)
     ->Args({0, 0})

@@ -6,9 +6,9 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/raycast/rays.h"
 #include "rsc/motion/swept_volume.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/raycast/rays.h"
 
 namespace rsc::bench {
 namespace {
@@ -41,7 +41,8 @@ void BM_SweepSegment(benchmark::State& state) {
     k = (k + 1) % (qs.size() - 1);
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["hulls_per_segment"] = static_cast<double>(hulls) / static_cast<double>(state.iterations());
+  state.counters["hulls_per_segment"] =
+      static_cast<double>(hulls) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_SweepSegment)->Arg(0)->Arg(1)->ArgName("held")->Unit(benchmark::kMicrosecond);
 
@@ -78,7 +79,8 @@ void BM_PlacementFilter(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["volumes"] = static_cast<double>(volumes);
-  state.counters["rejected_fraction"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  state.counters["rejected_fraction"] =
+      static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PlacementFilter)->Arg(1)->Arg(8)->ArgName("segments");
 
@@ -109,7 +111,8 @@ void BM_ApproachRayBundle(benchmark::State& state) {
   std::vector<ApproachQuery> queries;
   for (size_t i = 0; i < a.objects.size(); ++i)
     for (const auto& pc : a.objects[i].placements)
-      for (const Pose& X_OG : s.movables[i].grasps) queries.push_back(approachQuery(s, pc.X_WO * X_OG, n));
+      for (const Pose& X_OG : s.movables[i].grasps)
+        queries.push_back(approachQuery(s, pc.X_WO * X_OG, n));
   if (queries.empty()) {
     state.SkipWithError("no placement candidates");
     return;
@@ -121,7 +124,8 @@ void BM_ApproachRayBundle(benchmark::State& state) {
     k = (k + 1) % queries.size();
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["blocked_fraction"] = static_cast<double>(blocked) / static_cast<double>(state.iterations());
+  state.counters["blocked_fraction"] =
+      static_cast<double>(blocked) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ApproachRayBundle)->Arg(5)->Arg(9)->ArgName("rays_across");
 

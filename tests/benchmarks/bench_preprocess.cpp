@@ -3,7 +3,6 @@
 // a whole placement-candidate draw with each, the offline stage with each
 // stage's time as a counter, and loading its cache (build/load ratio).
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <chrono>
@@ -12,9 +11,9 @@
 #include <random>
 
 #include "bench_common.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/mesh/sampler.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc::bench {
 namespace {
@@ -60,7 +59,8 @@ void BM_RejectionSampler(benchmark::State& state, std::string name) {
     attempts += n;
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["acceptance"] = static_cast<double>(state.iterations()) / static_cast<double>(attempts);
+  state.counters["acceptance"] =
+      static_cast<double>(state.iterations()) / static_cast<double>(attempts);
   state.counters["expected_acceptance"] = sampler.acceptanceRate();
   state.counters["triangles"] = sampler.numTriangles();
   state.counters["area_m2"] = sampler.totalArea();
@@ -137,8 +137,9 @@ void BM_LoadArtifacts(benchmark::State& state, std::string name) {
   const auto t_build0 = Clock::now();
   const SceneArtifacts built = preprocessScene(s, PreprocessParams{});
   const double t_build = seconds(t_build0);
-  const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     ("rsc_bench_" + name + "_" + std::to_string(::getpid()) + ".rsccache");
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("rsc_bench_" + name + "_" + std::to_string(::getpid()) + ".rsccache");
   saveArtifacts(path, built);
   double t_load = 0;
   for (auto _ : state) {
@@ -176,8 +177,10 @@ void BM_LoadScene(benchmark::State& state, std::string name) {
 void registerSceneBenchmarks() {
   for (const auto& dir : shippedScenes()) {
     const std::string name = dir.filename().string();
-    benchmark::RegisterBenchmark(("BM_PlacementSampler/" + name).c_str(), BM_PlacementSampler, name);
-    benchmark::RegisterBenchmark(("BM_RejectionSampler/" + name).c_str(), BM_RejectionSampler, name);
+    benchmark::RegisterBenchmark(("BM_PlacementSampler/" + name).c_str(), BM_PlacementSampler,
+                                 name);
+    benchmark::RegisterBenchmark(("BM_RejectionSampler/" + name).c_str(), BM_RejectionSampler,
+                                 name);
     benchmark::RegisterBenchmark(("BM_PlacementAttempt/exact/" + name).c_str(), BM_PlacementAttempt,
                                  name, false);
     benchmark::RegisterBenchmark(("BM_PlacementAttempt/rejection/" + name).c_str(),

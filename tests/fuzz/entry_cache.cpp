@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 // The sections saveArtifacts writes, in order; the fuzzed ones carry what the
 // planner reads, the others must stay as written (the fingerprint covers the
 // parameters).
-const char* const kSections[] = {"params", "regions", "objects", "links", "link_spheres", "self_collision", "timings"};
+const char* const kSections[] = {"params",       "regions",        "objects", "links",
+                                 "link_spheres", "self_collision", "timings"};
 bool fuzzed(const std::string& name) {
   return name == "regions" || name == "objects" || name == "links" || name == "link_spheres";
 }
@@ -48,8 +49,9 @@ const Base& base() {
     r.plane = {0, 0, 0.75};
     r.polygons = {Polygon2{{{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}, {}}};
     r.area = 1.0;
-    r.triangles = {{Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, -0.5), Eigen::Vector2d(0.5, 0.5)},
-                   {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(-0.5, 0.5)}};
+    r.triangles = {
+        {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, -0.5), Eigen::Vector2d(0.5, 0.5)},
+        {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(-0.5, 0.5)}};
     a.regions.push_back(r);
     for (const MovableObject& m : out.scene.movables) {
       ObjectArtifacts o;

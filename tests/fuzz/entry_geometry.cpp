@@ -54,12 +54,14 @@ bool fuzzUrdf(const std::uint8_t* data, std::size_t size) {
 }
 
 bool fuzzMesh(const std::uint8_t* data, std::size_t size) {
-  auto startsWith = [&](const char* s) { return size >= std::strlen(s) && std::memcmp(data, s, std::strlen(s)) == 0; };
+  auto startsWith = [&](const char* s) {
+    return size >= std::strlen(s) && std::memcmp(data, s, std::strlen(s)) == 0;
+  };
   std::uint32_t n = 0;
   if (size >= 84) std::memcpy(&n, data + 80, 4);
-  const char* ext = startsWith("ply")                                  ? ".ply"
+  const char* ext = startsWith("ply")                                               ? ".ply"
                     : startsWith("solid") || (size >= 84 && size == 84 + 50ull * n) ? ".stl"
-                                                                         : ".obj";
+                                                                                    : ".obj";
   const fs::path file = workDir() / (std::string("mesh") + ext);
   writeBytes(file, data, size);
   return accepted([&] { (void)loadMesh(file); });

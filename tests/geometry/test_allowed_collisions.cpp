@@ -7,11 +7,11 @@
 #include <cmath>
 #include <string>
 
-#include "rsc/model/allowed_collisions.h"
-#include "rsc/proximity/collision.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
+#include "rsc/model/allowed_collisions.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -63,8 +63,9 @@ class Contact : public ::testing::Test {
 TEST_F(Contact, SceneEntriesIgnoreAdjacentAndDisabledLinksOnly) {
   const AllowedCollisions& acm = world_->allowed();
   const auto L = [&](const char* n) { return BodyRef{BodyRef::Kind::RobotLink, link(n)}; };
-  EXPECT_TRUE(AllowedCollisions::ignored(acm.get(L("tool"), L("finger_l"))));    // welded
-  EXPECT_TRUE(AllowedCollisions::ignored(acm.get(L("base_link"), L("forearm"))));  // disable_collisions
+  EXPECT_TRUE(AllowedCollisions::ignored(acm.get(L("tool"), L("finger_l"))));  // welded
+  EXPECT_TRUE(
+      AllowedCollisions::ignored(acm.get(L("base_link"), L("forearm"))));  // disable_collisions
   EXPECT_TRUE(AllowedCollisions::forbidden(acm.get(L("finger_l"), L("base_link"))));
   EXPECT_TRUE(AllowedCollisions::forbidden(acm.get(L("finger_l"), {BodyRef::Kind::Movable, 0})));
   // The base never moves: it is never tested against statics.

@@ -13,12 +13,12 @@
 #include <utility>
 #include <vector>
 
-#include "rsc/proximity/collision.h"
-#include "rsc/surfaces/hull.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/surfaces/hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -1014,7 +1014,8 @@ TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
     if (query.held >= 0) inflated_now.insert(held_name);
     for (const auto& [pair, eval] : ref.robotPairs(q, query, 2 * corner + 0.01)) {
       const auto key = pairKey(s, pair);
-      const int n = static_cast<int>(inflated_now.count(key.first) + inflated_now.count(key.second));
+      const int n =
+          static_cast<int>(inflated_now.count(key.first) + inflated_now.count(key.second));
       const double bound = n == 0 ? p : n * corner;
       const bool in1 = inflated_now.count(refName(s, pair.first)) > 0;
       const bool in2 = inflated_now.count(refName(s, pair.second)) > 0;

@@ -47,7 +47,8 @@ TEST(FastHull, RandomCloudsGiveTheExactHullsSolid) {
 
 TEST(FastHull, MeshHullIgnoresUnusedVerticesAndKeepsACubesVolume) {
   TriangleMesh cube;
-  for (int c = 0; c < 8; ++c) cube.vertices.emplace_back(c & 1 ? 1.0 : 0.0, c & 2 ? 2.0 : 0.0, c & 4 ? 0.5 : 0.0);
+  for (int c = 0; c < 8; ++c)
+    cube.vertices.emplace_back(c & 1 ? 1.0 : 0.0, c & 2 ? 2.0 : 0.0, c & 4 ? 0.5 : 0.0);
   cube.vertices.emplace_back(10.0, 10.0, 10.0);  // used by no triangle
   cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                     {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
@@ -70,7 +71,8 @@ TEST(FastHull, FlatSetsBecomeThinSolidsAroundThem) {
     EXPECT_GT(hull.signedVolume(), 0.0);
     for (const auto& p : pts) EXPECT_TRUE(hullContains(hull, p, 0.0));
     // Thin: the unit square grown by the padding on both sides, at most.
-    EXPECT_LT(hull.signedVolume(), 1.01 * std::pow(1 + 2 * kFastHullFlatPadding, 2) * 2 * kFastHullFlatPadding);
+    EXPECT_LT(hull.signedVolume(),
+              1.01 * std::pow(1 + 2 * kFastHullFlatPadding, 2) * 2 * kFastHullFlatPadding);
   }
 }
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "rsc/common/error.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/scenegen/shapes.h"
 #include "test_support.h"
 
@@ -714,7 +714,9 @@ TEST(SimplifyMesh, TessellatedBoxBecomesACoarseBoxWithinTheBudget) {
     for (int f = 0; f < static_cast<int>(m.triangles.size()); ++f)
       if (m.faceNormal(f).z() > 0.999) {
         const auto& t = m.triangles[f];
-        up += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+        up +=
+            0.5 *
+            (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
       }
     EXPECT_NEAR(up, 1.2 * 0.8, 0.01 * 1.2 * 0.8);
   }

@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "test_support.h"
 
 namespace rsc {

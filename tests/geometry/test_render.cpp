@@ -1,11 +1,11 @@
 // The CPU renderer (geometry/render.h): pixel facts of scenes whose picture is
 // known in advance, PNG round trips, overlays and the error paths.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/render/render.h"
@@ -104,7 +104,8 @@ TEST(Render, ABoxShadowsTheFloorUnderALightFromAbove) {
   const TriangleMesh floor = makeBox(Eigen::Vector3d(2, 2, 0.02));
   const TriangleMesh box = makeBox(Eigen::Vector3d(0.4, 0.4, 0.1));
   RenderScene scene;
-  scene.items.push_back({&floor, Pose(Eigen::Translation3d(0, 0, -0.01)), Colour(0.8f, 0.8f, 0.8f), 1.0f, ""});
+  scene.items.push_back(
+      {&floor, Pose(Eigen::Translation3d(0, 0, -0.01)), Colour(0.8f, 0.8f, 0.8f), 1.0f, ""});
   // A box hovering over the floor, seen from a camera tilted so that the
   // floor below the box's centre is hidden but its shadow at the side is not.
   scene.items.push_back({&box, Pose(Eigen::Translation3d(0, 0, 0.5)), kBlue, 1.0f, ""});
@@ -204,8 +205,9 @@ TEST(Render, PngRoundTripIsExact) {
   Image img(37, 21);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
-      img.set(x, y, Rgb8{static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 11),
-                         static_cast<std::uint8_t>((x + y) * 3)});
+      img.set(x, y,
+              Rgb8{static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 11),
+                   static_cast<std::uint8_t>((x + y) * 3)});
   const std::filesystem::path dir = test::tempDir("render_png");
   const std::filesystem::path file = dir / "img.png";
   writePng(file, img);

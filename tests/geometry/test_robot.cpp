@@ -1,6 +1,8 @@
 // RobotModel: URDF loading (urdfdom), package:// resolution, collision shapes,
 // forward kinematics against closed forms and an independent Panda model,
 // Jacobian against central finite differences, adjacency, bad input.
+#include <console_bridge/console.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -11,9 +13,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <console_bridge/console.h>
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/model/robot.h"
@@ -275,9 +274,9 @@ TEST(RobotMixed, ForwardKinematicsMatchesClosedForm) {
     const double d = q[0], alpha = kPi / 2 + q[1], th = q[2];
     const Vector3d p_tool(d + 0.4 * std::cos(th) * std::cos(alpha),
                           0.1 + 0.4 * std::cos(th) * std::sin(alpha), 0.55 - 0.4 * std::sin(th));
-    const Matrix3d R_tool = (Eigen::AngleAxisd(alpha, Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(th, Vector3d::UnitY()))
-                                .toRotationMatrix();
+    const Matrix3d R_tool =
+        (Eigen::AngleAxisd(alpha, Vector3d::UnitZ()) * Eigen::AngleAxisd(th, Vector3d::UnitY()))
+            .toRotationMatrix();
     const Pose X = robot.endEffectorPose(q);
     EXPECT_LT((X.translation() - p_tool).norm(), 1e-12)
         << "seed " << seed << " sample " << sample << " q = " << q.transpose();
@@ -307,9 +306,9 @@ TEST(RobotMixed, SetEndEffectorChangesChain) {
                 .maxCoeff(),
             1e-15);
   // The arm is now off the chain, at rail 0, spin 0, elbow 0.
-  EXPECT_LT((robot.linkPose(q, robot.linkIndex("tool")).translation() - Vector3d(0, 0.5, 0.55))
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (robot.linkPose(q, robot.linkIndex("tool")).translation() - Vector3d(0, 0.5, 0.55)).norm(),
+      1e-12);
   checkJacobian(robot, "mixed, end effector side", 201);
 
   robot.setEndEffector("mount");
@@ -362,17 +361,17 @@ TEST(RobotMixed, AdjacencyWithFixedJoints) {
     return ab;
   };
   // Rigid groups: {world} {cart, mount} {rotor} {arm, tool} {side}.
-  EXPECT_TRUE(adj("cart", "mount"));    // fixed joint
-  EXPECT_TRUE(adj("arm", "tool"));      // fixed joint
-  EXPECT_TRUE(adj("world", "cart"));    // one prismatic joint
-  EXPECT_TRUE(adj("world", "mount"));   // mount welded to cart
-  EXPECT_TRUE(adj("cart", "rotor"));    // cart's group joined to rotor by spin
-  EXPECT_TRUE(adj("rotor", "tool"));    // tool welded to arm, joined to rotor by elbow
+  EXPECT_TRUE(adj("cart", "mount"));   // fixed joint
+  EXPECT_TRUE(adj("arm", "tool"));     // fixed joint
+  EXPECT_TRUE(adj("world", "cart"));   // one prismatic joint
+  EXPECT_TRUE(adj("world", "mount"));  // mount welded to cart
+  EXPECT_TRUE(adj("cart", "rotor"));   // cart's group joined to rotor by spin
+  EXPECT_TRUE(adj("rotor", "tool"));   // tool welded to arm, joined to rotor by elbow
   EXPECT_TRUE(adj("world", "side"));
-  EXPECT_FALSE(adj("cart", "arm"));     // two joints apart
+  EXPECT_FALSE(adj("cart", "arm"));  // two joints apart
   EXPECT_FALSE(adj("mount", "tool"));
   EXPECT_FALSE(adj("world", "rotor"));
-  EXPECT_FALSE(adj("cart", "side"));    // siblings through world
+  EXPECT_FALSE(adj("cart", "side"));  // siblings through world
   EXPECT_FALSE(adj("side", "rotor"));
 }
 
@@ -440,8 +439,7 @@ TEST(RobotPackages, PackagePathFromEnvironmentAndOptions) {
 
   EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf), InputError, "package 'rsc_env_pkg' not found");
 
-  ::setenv("RSC_PACKAGE_PATH", ("/nonexistent_rsc_folder::" + (tmp / "store").string()).c_str(),
-           1);
+  ::setenv("RSC_PACKAGE_PATH", ("/nonexistent_rsc_folder::" + (tmp / "store").string()).c_str(), 1);
   const RobotModel from_env = RobotModel::loadUrdf(urdf);
   EXPECT_EQ(fs::path(from_env.link(0).collision.at(0).mesh_file), (pkg / "m/part.obj"));
   EXPECT_NEAR(from_env.link(0).collision.at(0).mesh->signedVolume(), 0.125, 1e-12);
@@ -483,7 +481,8 @@ TEST(RobotBadInput, EachFileHasItsOwnMessage) {
                    "malformed.urdf:8: malformed XML: Error=XML_ERROR_MISMATCHED_ELEMENT");
   EXPECT_THROW_MSG(R::loadUrdf(bad("unquoted_attribute.urdf")), InputError,
                    "unquoted_attribute.urdf:4: malformed XML: Error=XML_ERROR_PARSING_ATTRIBUTE");
-  EXPECT_THROW_MSG(R::loadUrdf(bad("empty.urdf")), InputError, "empty.urdf: the URDF file is empty");
+  EXPECT_THROW_MSG(R::loadUrdf(bad("empty.urdf")), InputError,
+                   "empty.urdf: the URDF file is empty");
   EXPECT_THROW_MSG(R::loadUrdf(bad("not_a_robot.urdf")), InputError,
                    "Could not find the 'robot' element");
   // urdfdom's own text, with the joint's line and name recovered.
@@ -576,10 +575,8 @@ Matrix4d pandaDh(const VectorXd& q) {
     const double ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
     const double ct = std::cos(th), st = std::sin(th);
     Matrix4d Ti;
-    Ti << ct, -st, 0, a[i],
-          st * ca, ct * ca, -sa, -d[i] * sa,
-          st * sa, ct * sa, ca, d[i] * ca,
-          0, 0, 0, 1;
+    Ti << ct, -st, 0, a[i], st * ca, ct * ca, -sa, -d[i] * sa, st * sa, ct * sa, ca, d[i] * ca, 0,
+        0, 0, 1;
     T = T * Ti;
   }
   return T;
@@ -605,14 +602,12 @@ Matrix4d rotZ(double q) { return homogeneous(0, 0, 0, 0, 0, q); }
 
 Matrix4d pandaUrdfByHand(const VectorXd& q, bool hand) {
   const double h = 1.57079632679;  // as written in panda.urdf
-  Matrix4d T = homogeneous(0, 0, 0.333, 0, 0, 0) * rotZ(q[0]) *
-               homogeneous(0, 0, 0, -h, 0, 0) * rotZ(q[1]) *
-               homogeneous(0, -0.316, 0, h, 0, 0) * rotZ(q[2]) *
-               homogeneous(0.0825, 0, 0, h, 0, 0) * rotZ(q[3]) *
-               homogeneous(-0.0825, 0.384, 0, -h, 0, 0) * rotZ(q[4]) *
-               homogeneous(0, 0, 0, h, 0, 0) * rotZ(q[5]) *
-               homogeneous(0.088, 0, 0, h, 0, 0) * rotZ(q[6]) *
-               homogeneous(0, 0, 0.107, 0, 0, 0);  // panda_joint8 (fixed) -> panda_link8
+  Matrix4d T =
+      homogeneous(0, 0, 0.333, 0, 0, 0) * rotZ(q[0]) * homogeneous(0, 0, 0, -h, 0, 0) * rotZ(q[1]) *
+      homogeneous(0, -0.316, 0, h, 0, 0) * rotZ(q[2]) * homogeneous(0.0825, 0, 0, h, 0, 0) *
+      rotZ(q[3]) * homogeneous(-0.0825, 0.384, 0, -h, 0, 0) * rotZ(q[4]) *
+      homogeneous(0, 0, 0, h, 0, 0) * rotZ(q[5]) * homogeneous(0.088, 0, 0, h, 0, 0) * rotZ(q[6]) *
+      homogeneous(0, 0, 0.107, 0, 0, 0);  // panda_joint8 (fixed) -> panda_link8
   if (hand) T = T * homogeneous(0, 0, 0, 0, 0, -0.785398163397);  // panda_hand_joint
   return T;
 }
@@ -676,10 +671,10 @@ TEST(RobotPanda, ForwardKinematicsMatchesHandDerivedModels) {
   RobotModel robot = RobotModel::loadUrdf(*urdf);
   robot.setEndEffector("panda_link8");
   ASSERT_EQ(robot.dof(), 7);
-  EXPECT_EQ(robot.planningJointNames(),
-            (std::vector<std::string>{"panda_joint1", "panda_joint2", "panda_joint3",
-                                      "panda_joint4", "panda_joint5", "panda_joint6",
-                                      "panda_joint7"}));
+  EXPECT_EQ(
+      robot.planningJointNames(),
+      (std::vector<std::string>{"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
+                                "panda_joint5", "panda_joint6", "panda_joint7"}));
   const int link8 = robot.linkIndex("panda_link8");
   const int hand = robot.linkIndex("panda_hand");
 
@@ -717,8 +712,9 @@ TEST(RobotPanda, ForwardKinematicsMatchesHandDerivedModels) {
   // With a base pose, everything moves with it.
   const Pose X_WB = randomPose(rng);
   robot.setBasePose(X_WB);
-  EXPECT_LT(poseError(robot.linkPose(other, hand), Pose(X_WB.matrix() * pandaUrdfByHand(other, true))),
-            1e-12);
+  EXPECT_LT(
+      poseError(robot.linkPose(other, hand), Pose(X_WB.matrix() * pandaUrdfByHand(other, true))),
+      1e-12);
 }
 
 TEST(RobotPanda, AdjacencyAndJacobian) {
@@ -802,8 +798,7 @@ Pose rotation(const Vector3d& axis, double angle) {
 struct PedestalReference {
   Pose base, pedestal, sensor, link1, flap, link2, link3, tool, finger_a, finger_b;
 };
-PedestalReference pedestalByHand(const Pose& X_WB, double q1, double q2, double slide,
-                                 double pan) {
+PedestalReference pedestalByHand(const Pose& X_WB, double q1, double q2, double slide, double pan) {
   PedestalReference r;
   r.base = X_WB;
   r.pedestal = r.base * translation(0, 0, 0.3);
@@ -855,13 +850,14 @@ TEST(RobotMimic, ForwardKinematicsFollowsMastersAndFixedValues) {
       const PedestalReference ref = pedestalByHand(robot.basePose(), q[0], q[1], slide, pan);
       robot.forwardKinematics(q, X_WL);
       const std::vector<std::pair<const char*, const Pose*>> expected = {
-          {"base", &ref.base},         {"pedestal", &ref.pedestal}, {"sensor", &ref.sensor},
-          {"link1", &ref.link1},       {"flap", &ref.flap},         {"link2", &ref.link2},
-          {"link3", &ref.link3},       {"tool", &ref.tool},         {"finger_a", &ref.finger_a},
+          {"base", &ref.base},        {"pedestal", &ref.pedestal}, {"sensor", &ref.sensor},
+          {"link1", &ref.link1},      {"flap", &ref.flap},         {"link2", &ref.link2},
+          {"link3", &ref.link3},      {"tool", &ref.tool},         {"finger_a", &ref.finger_a},
           {"finger_b", &ref.finger_b}};
       for (const auto& [name, X] : expected) {
         const int l = robot.linkIndex(name);
-        EXPECT_LT(poseError(X_WL[l], *X), 1e-12) << name << " pass " << pass << " q = " << q.transpose();
+        EXPECT_LT(poseError(X_WL[l], *X), 1e-12)
+            << name << " pass " << pass << " q = " << q.transpose();
         EXPECT_LT(poseError(robot.linkPose(q, l), *X), 1e-12) << name << " pass " << pass;
       }
     }
@@ -872,7 +868,8 @@ TEST(RobotMimic, ForwardKinematicsFollowsMastersAndFixedValues) {
   const Vector3d y_W = X_WL[robot.linkIndex("link3")].linear().col(1);
   const Vector3d tool = X_WL[robot.linkIndex("tool")].translation();
   EXPECT_TRUE((X_WL[robot.linkIndex("finger_a")].translation() - tool).isApprox(0.04 * y_W, 1e-12));
-  EXPECT_TRUE((X_WL[robot.linkIndex("finger_b")].translation() - tool).isApprox(-0.03 * y_W, 1e-12));
+  EXPECT_TRUE(
+      (X_WL[robot.linkIndex("finger_b")].translation() - tool).isApprox(-0.03 * y_W, 1e-12));
   EXPECT_DOUBLE_EQ(robot.fixedJointValue(robot.jointIndex("finger_b_joint")), -0.03);
 }
 
@@ -894,7 +891,9 @@ TEST(RobotMimic, JacobianWithAMimicOnTheChain) {
 
 TEST(RobotMimic, SetJointValueRejectsWhatIsNotAFreeJoint) {
   RobotModel robot = pedestalRobot();
-  const auto set = [&](const char* joint, double v) { robot.setJointValue(robot.jointIndex(joint), v); };
+  const auto set = [&](const char* joint, double v) {
+    robot.setJointValue(robot.jointIndex(joint), v);
+  };
   EXPECT_THROW_MSG(set("j1", 0.1), InputError,
                    "pedestal_mimic.urdf: joint 'j1': joint 'j1' is a planning joint");
   EXPECT_THROW_MSG(set("finger_b_joint", 0.01), InputError,
@@ -977,7 +976,8 @@ TEST(RobotMimic, ShippedPandaOpensBothFingers) {
       RobotModel::loadUrdf(test::scenesDir() / "common/panda_description/urdf/panda.urdf");
   robot.setEndEffector("panda_hand");
   ASSERT_EQ(robot.dof(), 7);
-  const int left = robot.linkIndex("panda_leftfinger"), right = robot.linkIndex("panda_rightfinger");
+  const int left = robot.linkIndex("panda_leftfinger"),
+            right = robot.linkIndex("panda_rightfinger");
   const int hand = robot.linkIndex("panda_hand");
   std::mt19937 rng(606);
   const VectorXd q = randomConfig(robot, rng);
@@ -987,7 +987,8 @@ TEST(RobotMimic, ShippedPandaOpensBothFingers) {
   robot.forwardKinematics(q, open);
   const Vector3d y_W = closed[hand].linear().col(1);
   EXPECT_TRUE((open[left].translation() - closed[left].translation()).isApprox(0.04 * y_W, 1e-12));
-  EXPECT_TRUE((open[right].translation() - closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
+  EXPECT_TRUE(
+      (open[right].translation() - closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
   EXPECT_LT(poseError(open[hand], closed[hand]), 1e-15);
   EXPECT_FALSE(robot.movedByPlanning(robot.linkIndex("panda_link0")));
   EXPECT_TRUE(robot.movedByPlanning(robot.linkIndex("panda_link1")));

@@ -2,14 +2,14 @@
 // robot.group (subgroups, chains, joints, links), the end effector from the
 // SRDF's end_effector, hold_states, a planar virtual joint with base_bounds and
 // robot.base_joint, on a toy robot the test writes itself.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/model/robot.h"
@@ -176,13 +176,15 @@ TEST_F(RobotGroups, HoldStatesSetTheHeldJoints) {
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("torso_joint")), 0.2);
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("head_pan")), 0.5);
   // torso_up's elbow is a planning joint: robot.start decides it.
-  EXPECT_EQ(s.robot.joint_values, (std::map<std::string, double>{{"head_pan", 0.5}, {"torso_joint", 0.2}}));
+  EXPECT_EQ(s.robot.joint_values,
+            (std::map<std::string, double>{{"head_pan", 0.5}, {"torso_joint", 0.2}}));
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
   const Pose X_head = m.linkPose(q, m.linkIndex("head"));
   EXPECT_NEAR(Eigen::AngleAxisd(X_head.linear()).angle(), 0.5, 1e-12);
   // joint_values win over a state; a single name is accepted.
-  const Scene over =
-      load("  group: arm\n  start: [0, 0, 0]\n  hold_states: head_left\n  joint_values: {head_pan: -0.25}\n");
+  const Scene over = load(
+      "  group: arm\n  start: [0, 0, 0]\n  hold_states: head_left\n  joint_values: {head_pan: "
+      "-0.25}\n");
   EXPECT_DOUBLE_EQ(over.robot_model.fixedJointValue(m.jointIndex("head_pan")), -0.25);
 }
 
@@ -197,23 +199,25 @@ TEST_F(RobotGroups, GroupAndStateErrorsNameTheFileAndTheGroup) {
               "group 'arm_and_head' of the SRDF " + srdf +
                   ": joint 'head_pan' is not between the root link 'base_footprint' and the end "
                   "effector 'hand' (the planner needs a serial chain to the end effector)");
-  expectError("  group: loop_a\n  start: [0]\n", "5: robot.group: ",
-              "group 'loop_a' contains itself through its subgroups");
-  expectError("  group: head\n  start: [0]\n", "5: robot.group: ",
-              "group 'head' of the SRDF " + srdf + " has no end_effector");
+  expectError("  group: loop_a\n  start: [0]\n",
+              "5: robot.group: ", "group 'loop_a' contains itself through its subgroups");
+  expectError("  group: head\n  start: [0]\n",
+              "5: robot.group: ", "group 'head' of the SRDF " + srdf + " has no end_effector");
   expectError("  group: base\n  start: [0]\n", "5: robot.group: ",
               "includes the planar virtual joint 'world_joint': give robot.base_bounds");
   expectError("  group: arm\n  start: [0, 0, 0]\n  hold_states: [head_left, sitting]\n",
               "7: robot.hold_states: ",
               "no group_state 'sitting' in the SRDF " + srdf +
                   " (group states: head_left, torso_up, head_far)");
-  expectError("  group: arm\n  start: [0, 0, 0]\n  hold_states: [head_far]\n", "7: robot.hold_states: ",
+  expectError("  group: arm\n  start: [0, 0, 0]\n  hold_states: [head_far]\n",
+              "7: robot.hold_states: ",
               "group_state 'head_far' of the SRDF " + srdf +
                   " (line 16): joint 'head_pan' value 2 is outside its limits [-1, 1]");
   // Without an SRDF.
   writeText(tmp_ / "scene.yaml",
             "name: toy\nrobot:\n  urdf: toy.urdf\n  group: arm\n  start: [0, 0, 0]\n"
-            "movable:\n  - {name: block, mesh: box.obj, pose: {xyz: [2, 2, 0]}, grasps: [{xyz: [0, 0, 0.1]}]}\n"
+            "movable:\n  - {name: block, mesh: box.obj, pose: {xyz: [2, 2, 0]}, grasps: [{xyz: [0, "
+            "0, 0.1]}]}\n"
             "goal: {object: block, pose: {xyz: [2.5, 2, 0]}}\n");
   EXPECT_THROW_MSG(loadScene(tmp_ / "scene.yaml"), InputError,
                    "robot.group: needs robot.srdf, the SRDF that defines group 'arm'");
@@ -226,8 +230,8 @@ TEST_F(RobotGroups, PlanarVirtualJointBecomesThreeBoundedBaseJoints) {
       "  start: [1, 0.2, 0.5, 0, 0, 0]\n");
   const RobotModel& m = s.robot_model;
   ASSERT_EQ(m.planningJointNames(),
-            (std::vector<std::string>{"world_joint/x", "world_joint/y", "world_joint/theta", "shoulder",
-                                      "elbow", "wrist"}));
+            (std::vector<std::string>{"world_joint/x", "world_joint/y", "world_joint/theta",
+                                      "shoulder", "elbow", "wrist"}));
   EXPECT_EQ(s.robot.base_joints,
             (std::vector<std::string>{"world_joint/x", "world_joint/y", "world_joint/theta"}));
   EXPECT_TRUE(m.lowerLimits().head(3).isApprox(Eigen::Vector3d(-1, -0.5, -1)));
@@ -246,7 +250,8 @@ TEST_F(RobotGroups, PlanarVirtualJointBecomesThreeBoundedBaseJoints) {
   }
   // The base's x column of the Jacobian is the world x axis.
   const Eigen::MatrixXd J = m.jacobian(s.robot.start);
-  EXPECT_TRUE(J.col(0).isApprox((Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished(), 1e-12));
+  EXPECT_TRUE(
+      J.col(0).isApprox((Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished(), 1e-12));
   // The old URDF's pairs and links still resolve: the hand is adjacent to its finger.
   EXPECT_TRUE(m.adjacent(m.linkIndex("hand"), m.linkIndex("finger")));
 
@@ -279,18 +284,21 @@ TEST_F(RobotGroups, PlanarVirtualJointBecomesThreeBoundedBaseJoints) {
 }
 
 TEST_F(RobotGroups, BaseBoundsErrors) {
-  expectError("  group: [base, arm]\n  base_bounds: {x: [2, 1], y: [0, 1]}\n  start: [0, 0, 0, 0, 0, 0]\n",
-              "6: robot.base_bounds.x: ", "lower 2 > upper 1");
+  expectError(
+      "  group: [base, arm]\n  base_bounds: {x: [2, 1], y: [0, 1]}\n  start: [0, 0, 0, 0, 0, 0]\n",
+      "6: robot.base_bounds.x: ", "lower 2 > upper 1");
   expectError("  group: [base, arm]\n  base_bounds: {x: [0, 1]}\n  start: [0, 0, 0, 0, 0, 0]\n",
               "6: robot.base_bounds.y: ", "required key 'y' is missing");
-  expectError("  group: [base, arm]\n  base_bounds: {x: [0, 1], y: [0, 1], z: [0, 1]}\n  start: [0]\n",
-              "6: robot.base_bounds: ", "unknown key 'z'");
+  expectError(
+      "  group: [base, arm]\n  base_bounds: {x: [0, 1], y: [0, 1], z: [0, 1]}\n  start: [0]\n",
+      "6: robot.base_bounds: ", "unknown key 'z'");
   expectError("  end_effector: hand\n  base_joint: [torso_joint, shoulder]\n  start: [0]\n",
               "6: robot.base_joint: ", "needs robot.base_bounds");
   // base_joint must name a prismatic x and y (and a revolute theta).
-  expectError("  end_effector: hand\n  base_joint: [shoulder, torso_joint]\n"
-              "  base_bounds: {x: [0, 1], y: [0, 1]}\n  start: [0]\n",
-              "6: robot.base_joint[0]: ", "joint 'shoulder' must be a prismatic joint (the base's x)");
+  expectError(
+      "  end_effector: hand\n  base_joint: [shoulder, torso_joint]\n"
+      "  base_bounds: {x: [0, 1], y: [0, 1]}\n  start: [0]\n",
+      "6: robot.base_joint[0]: ", "joint 'shoulder' must be a prismatic joint (the base's x)");
 }
 
 // A URDF that models the base as joints (x, y prismatic; theta revolute).
@@ -310,13 +318,15 @@ TEST(BaseJoint, UrdfBaseJointsTakeTheBounds) {
     <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 </robot>
 )");
-  writeText(tmp / "box.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  writeText(tmp / "box.obj",
+            "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   writeText(tmp / "scene.yaml",
             "name: mobile\nrobot:\n  urdf: mobile.urdf\n  end_effector: arm\n"
             "  base_joint: [base_x, base_y, base_theta]\n"
             "  base_bounds: {x: [-1, 3], y: [-2, 2], theta: [-3, 3]}\n"
             "  start: [0, 0, 0, 0]\n"
-            "movable:\n  - {name: block, mesh: box.obj, pose: {xyz: [2, 2, 0]}, grasps: [{xyz: [0, 0, 0.1]}]}\n"
+            "movable:\n  - {name: block, mesh: box.obj, pose: {xyz: [2, 2, 0]}, grasps: [{xyz: [0, "
+            "0, 0.1]}]}\n"
             "goal: {object: block, pose: {xyz: [2.5, 2, 0]}}\n");
   const Scene s = loadScene(tmp / "scene.yaml");
   EXPECT_EQ(s.robot.base_joints, (std::vector<std::string>{"base_x", "base_y", "base_theta"}));

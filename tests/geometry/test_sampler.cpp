@@ -3,16 +3,16 @@
 // seeded chi-square tests over regions and over a grid of cells, with the
 // expected counts computed from the region polygons (not from the triangles
 // the samplers use).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <map>
 #include <random>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
-
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/mesh/sampler.h"
 #include "rsc/surfaces/support.h"
 #include "test_support.h"
@@ -143,7 +143,8 @@ double clippedRingArea(const std::vector<Eigen::Vector2d>& ring, const Eigen::Ve
   return 0.5 * twice;
 }
 
-double regionCellArea(const SupportRegion& r, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+double regionCellArea(const SupportRegion& r, const Eigen::Vector2d& lo,
+                      const Eigen::Vector2d& hi) {
   double a = 0.0;
   for (const Polygon2& p : r.polygons) {
     a += clippedRingArea(p.outer, lo, hi);
@@ -214,7 +215,8 @@ TEST(PlacementSampler, UniformOverRegionsAndCells) {
   std::mt19937_64 rng(seed);
   Grid grid;
   std::vector<double> by_region, by_cell;
-  histogram(regions, grid, [&] { return sampler.sample(rng); }, by_region, by_cell);
+  histogram(
+      regions, grid, [&] { return sampler.sample(rng); }, by_region, by_cell);
 
   std::vector<double> expected_region;
   for (std::size_t r = 0; r < regions.size(); ++r) {
@@ -252,7 +254,8 @@ TEST(PlacementSampler, AliasTableMatchesVeryUnequalTriangles) {
     const double s = size(gen) * (r % 4 == 0 ? 10.0 : 1.0);
     regions[r].height = r;
     regions[r].plane = Eigen::Vector3d(0, 0, r);
-    regions[r].triangles.push_back({Eigen::Vector2d(0, 0), Eigen::Vector2d(s, 0), Eigen::Vector2d(0, s)});
+    regions[r].triangles.push_back(
+        {Eigen::Vector2d(0, 0), Eigen::Vector2d(s, 0), Eigen::Vector2d(0, s)});
     regions[r].area = 0.5 * s * s;
     total += regions[r].area;
   }
@@ -348,7 +351,8 @@ TEST(RejectionSampler, PaperSchemeGivesTheSameDistribution) {
   // Against the alias sampler directly.
   std::vector<double> exact_region, exact_cell;
   std::mt19937_64 rng2(seed + 1);
-  histogram(regions, grid, [&] { return exact.sample(rng2); }, exact_region, exact_cell);
+  histogram(
+      regions, grid, [&] { return exact.sample(rng2); }, exact_region, exact_cell);
   const ChiSquare two = homogeneity(by_cell, exact_cell);
   EXPECT_LT(two.statistic, chiSquareCritical(two.dof)) << "seeds " << seed << ", " << seed + 1;
 
@@ -362,7 +366,8 @@ TEST(RejectionSampler, PaperSchemeGivesTheSameDistribution) {
 
 TEST(RejectionSampler, RightTriangleAcceptsHalfTheAttempts) {
   std::vector<SupportRegion> regions(1);
-  regions[0].triangles.push_back({Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0), Eigen::Vector2d(0, 1)});
+  regions[0].triangles.push_back(
+      {Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0), Eigen::Vector2d(0, 1)});
   regions[0].area = 1.0;
   const RejectionSampler sampler(regions);
   EXPECT_DOUBLE_EQ(sampler.boxArea(), 2.0);

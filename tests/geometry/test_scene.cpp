@@ -1,14 +1,14 @@
 // Scene loading: the good fixture scene parses to known values, every file in
 // the bad corpus fails with the file, line, key path and reason, and no edit
 // of a scene file (truncation, byte mutation) gets anything but InputError out.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/common/pose.h"
@@ -41,7 +41,8 @@ void writeText(const fs::path& p, const std::string& text) {
 }
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) {
+  for (std::size_t pos = s.find(from); pos != std::string::npos;
+       pos = s.find(from, pos + to.size())) {
     s.replace(pos, from.size(), to);
   }
   return s;
@@ -95,8 +96,8 @@ TEST_F(GoodScene, Robot) {
 
   // base_pose: z up 0.5, yaw 90 degrees (x axis turns into y).
   EXPECT_TRUE(robot.X_WB.translation().isApprox(Eigen::Vector3d(0, 0, 0.5)));
-  EXPECT_TRUE((robot.X_WB.linear() * Eigen::Vector3d::UnitX())
-                  .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(
+      (robot.X_WB.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
   EXPECT_TRUE(robot.X_WB.linear().isApprox(referenceRpy(0, 0, M_PI / 2), 1e-12));
 
   ASSERT_EQ(robot.start.size(), 3);
@@ -166,7 +167,8 @@ TEST_F(GoodScene, MovableWithQuatPoseScaleCogAndMotion) {
   const MovableObject& lid = scene().movables[1];
   EXPECT_EQ(lid.name, "lid");
   // "./meshes/block.obj" is the same file as the first movable's.
-  EXPECT_EQ(fs::weakly_canonical(lid.mesh_path), fs::weakly_canonical(goodDir() / "meshes/block.obj"));
+  EXPECT_EQ(fs::weakly_canonical(lid.mesh_path),
+            fs::weakly_canonical(goodDir() / "meshes/block.obj"));
   // quat [0, 0, 1, 1] normalized is a 90 degree yaw.
   EXPECT_TRUE(lid.X_WO.linear().isApprox(
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
@@ -225,7 +227,8 @@ TEST_F(GoodScene, OneGoalIsAListOfOne) {
 // its object's index; goalOf maps an object back to its goal.
 TEST(Scene, GoalsListParsesInFileOrder) {
   const fs::path tmp = test::tempDir("scene_goals");
-  const std::string one = "goal:\n  object: block\n  pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}\n";
+  const std::string one =
+      "goal:\n  object: block\n  pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}\n";
   std::string text = relocatableGoodScene();
   ASSERT_NE(text.find(one), std::string::npos) << "the good scene's goal changed";
   text = replaceAll(text, one,
@@ -245,9 +248,10 @@ TEST(Scene, GoalsListParsesInFileOrder) {
   EXPECT_EQ(s.goalOf(s.movableIndex("lid")), 0);
   EXPECT_EQ(s.goalOf(s.movableIndex("block")), 1);
   // A one-element list is the same as `goal:`.
-  writeText(tmp / "scene.yaml",
-            replaceAll(relocatableGoodScene(), one,
-                       "goals: [{object: block, pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}}]\n"));
+  writeText(
+      tmp / "scene.yaml",
+      replaceAll(relocatableGoodScene(), one,
+                 "goals: [{object: block, pose: {xyz: [1.1, 0.2, 0.45], rpy: [0, 0, 1.57]}}]\n"));
   const Scene single = loadScene(tmp);
   const Scene good = loadScene(goodDir());
   ASSERT_EQ(single.goals.size(), 1u);
@@ -292,7 +296,8 @@ TEST(Scene, DefaultNameAndAbsolutePaths) {
   EXPECT_EQ(file.name, "variant");
   // Absolute mesh/URDF paths are taken as they are.
   EXPECT_EQ(file.movables.size(), 2u);
-  EXPECT_EQ(fs::weakly_canonical(file.robot.urdf), fs::weakly_canonical(goodDir() / "robot/arm.urdf"));
+  EXPECT_EQ(fs::weakly_canonical(file.robot.urdf),
+            fs::weakly_canonical(goodDir() / "robot/arm.urdf"));
   fs::remove_all(tmp);
 }
 
@@ -355,10 +360,12 @@ const BadCase kBadCases[] = {
     {"unknown_goal", 20, "goal.object", "unknown object 'hammer' (movable objects: block, box)"},
     {"goal_static", 20, "goal.object", "'table' is a static obstacle"},
     {"goal_and_goals", 23, "goals", "give either 'goal' (one) or 'goals' (a list), not both"},
-    {"goals_empty", 19, "goals", "expected a non-empty sequence of {object, pose}, got an empty one"},
+    {"goals_empty", 19, "goals",
+     "expected a non-empty sequence of {object, pose}, got an empty one"},
     {"goals_map", 19, "goals", "expected a non-empty sequence of {object, pose}, got a map"},
     {"goal_twice", 21, "goals[1].object", "'block' has two goals (an object ends at one pose)"},
-    {"goals_unknown", 21, "goals[1].object", "unknown object 'hammer' (movable objects: block, box)"},
+    {"goals_unknown", 21, "goals[1].object",
+     "unknown object 'hammer' (movable objects: block, box)"},
     {"duplicate_name", 15, "movable[1].name",
      "duplicate object name 'table' (first used by static[0], line 8)"},
     {"no_grasps", 18, "movable[1].grasps", "movable object 'box' has no grasps"},
@@ -421,7 +428,8 @@ TEST(Scene, UrdfErrorNamesSceneAndUrdfFile) {
 TEST(Scene, MissingMeshNamesResolvedPath) {
   const std::string resolved =
       (fs::weakly_canonical(goodDir() / "meshes") / "no_such_block.obj").string();
-  EXPECT_THROW_MSG(loadScene(badFile("missing_mesh")), InputError, "(resolved to " + resolved + ")");
+  EXPECT_THROW_MSG(loadScene(badFile("missing_mesh")), InputError,
+                   "(resolved to " + resolved + ")");
 }
 
 // Whatever is left of a truncated scene file either loads or is an InputError.
@@ -463,8 +471,9 @@ TEST(Scene, RandomByteEditsLoadOrThrowInputError) {
       loadScene(file);
     } catch (const InputError&) {
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "seed " << seed << ", trial " << trial
-                    << ": non-InputError: " << e.what() << "\n--- scene ---\n" << edited;
+      ADD_FAILURE() << "seed " << seed << ", trial " << trial << ": non-InputError: " << e.what()
+                    << "\n--- scene ---\n"
+                    << edited;
     }
   }
   fs::remove_all(tmp);
@@ -480,15 +489,21 @@ std::string pandaScene(const std::string& robot_extra, const std::string& top_ex
   const std::string good = fs::weakly_canonical(goodDir()).string();
   return "name: panda_test\n"
          "robot:\n"
-         "  urdf: " + (pandaDescription() / "urdf/panda.urdf").string() + "\n"
+         "  urdf: " +
+         (pandaDescription() / "urdf/panda.urdf").string() +
+         "\n"
          "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
          "  end_effector: panda_hand\n" +
          robot_extra +
          "static:\n"
-         "  - {name: table, mesh: " + good + "/meshes/table.obj, pose: {xyz: [0.5, 0, 0.4]}}\n"
+         "  - {name: table, mesh: " +
+         good +
+         "/meshes/table.obj, pose: {xyz: [0.5, 0, 0.4]}}\n"
          "movable:\n"
          "  - name: block\n"
-         "    mesh: " + good + "/meshes/block.obj\n"
+         "    mesh: " +
+         good +
+         "/meshes/block.obj\n"
          "    pose: {xyz: [0.5, 0.1, 0.45]}\n"
          "    grasps: [{xyz: [0.1, 0.05, 0.35]}]\n"
          "goal: {object: block, pose: {xyz: [0.6, 0.2, 0.45]}}\n" +
@@ -519,7 +534,8 @@ TEST_F(PandaScene, JointValuesOpenTheGripper) {
   const Scene closed = load("");
   const Scene open = load("  joint_values: {panda_finger_joint1: 0.04}\n");
   EXPECT_TRUE(closed.robot.joint_values.empty());
-  EXPECT_EQ(open.robot.joint_values, (std::map<std::string, double>{{"panda_finger_joint1", 0.04}}));
+  EXPECT_EQ(open.robot.joint_values,
+            (std::map<std::string, double>{{"panda_finger_joint1", 0.04}}));
   const RobotModel& a = closed.robot_model;
   const RobotModel& b = open.robot_model;
   ASSERT_EQ(b.dof(), 7);
@@ -530,9 +546,11 @@ TEST_F(PandaScene, JointValuesOpenTheGripper) {
   const int hand = b.linkIndex("panda_hand");
   const Eigen::Vector3d y_W = X_open[hand].linear().col(1);
   const int left = b.linkIndex("panda_leftfinger"), right = b.linkIndex("panda_rightfinger");
-  EXPECT_TRUE((X_open[left].translation() - X_closed[left].translation()).isApprox(0.04 * y_W, 1e-12));
+  EXPECT_TRUE(
+      (X_open[left].translation() - X_closed[left].translation()).isApprox(0.04 * y_W, 1e-12));
   // panda_finger_joint2 mimics joint1 (axis -y).
-  EXPECT_TRUE((X_open[right].translation() - X_closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
+  EXPECT_TRUE(
+      (X_open[right].translation() - X_closed[right].translation()).isApprox(-0.04 * y_W, 1e-12));
   EXPECT_TRUE(b.linkPose(q, left).isApprox(X_open[left], 1e-12));
   EXPECT_DOUBLE_EQ(b.fixedJointValue(b.jointIndex("panda_finger_joint2")), 0.04);
   // The base and what is welded to it never move; the arm and fingers do.
@@ -548,8 +566,8 @@ TEST_F(PandaScene, JointValuesErrors) {
   expectError("  joint_values: {panda_finger_joint9: 0.04}\n", "",
               "6: robot.joint_values.panda_finger_joint9: ",
               "(joints off the planning chain: panda_finger_joint1)");
-  expectError("  joint_values: {panda_joint2: 0.1}\n", "", "6: robot.joint_values.panda_joint2: ",
-              "joint 'panda_joint2' is a planning joint");
+  expectError("  joint_values: {panda_joint2: 0.1}\n", "",
+              "6: robot.joint_values.panda_joint2: ", "joint 'panda_joint2' is a planning joint");
   // A mimic value must agree with its master (here at its default, 0).
   expectError("  joint_values: {panda_finger_joint2: 0.01}\n", "",
               "6: robot.joint_values.panda_finger_joint2: ",
@@ -560,15 +578,16 @@ TEST_F(PandaScene, JointValuesErrors) {
               "joint 'panda_finger_joint1' value 0.05 is outside its limits [0, 0.04]");
   expectError("  joint_values: {panda_finger_joint1: wide}\n", "",
               "6: robot.joint_values.panda_finger_joint1: ", "expected a number, got 'wide'");
-  expectError("  joint_values: [0.04]\n", "", "6: robot.joint_values: ",
-              "expected a map of joint name: value, got a sequence");
+  expectError("  joint_values: [0.04]\n", "",
+              "6: robot.joint_values: ", "expected a map of joint name: value, got a sequence");
   expectError("  joint_values: {panda_finger_joint1: 0.01, panda_finger_joint1: 0.02}\n", "",
               "6: robot.joint_values.panda_finger_joint1: ", "duplicate key");
 }
 
 TEST_F(PandaScene, ConsistentMimicValuesAreAcceptedAsRosListsThem) {
   // A joint_states message lists the mimic joint too, with its master's value.
-  const Scene both = load("  joint_values: {panda_finger_joint1: 0.04, panda_finger_joint2: 0.04}\n");
+  const Scene both =
+      load("  joint_values: {panda_finger_joint1: 0.04, panda_finger_joint2: 0.04}\n");
   const Scene master = load("  joint_values: {panda_finger_joint1: 0.04}\n");
   const RobotModel& m = both.robot_model;
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.04);
@@ -612,16 +631,19 @@ TEST_F(PandaScene, GripperStateFillsJointValues) {
   const Scene open = load(srdf + "  gripper_state: open\n");
   EXPECT_EQ(open.robot.gripper_state, "open");
   // panda_finger_joint2 (a mimic) is skipped: it follows joint1.
-  EXPECT_EQ(open.robot.joint_values, (std::map<std::string, double>{{"panda_finger_joint1", 0.035}}));
+  EXPECT_EQ(open.robot.joint_values,
+            (std::map<std::string, double>{{"panda_finger_joint1", 0.035}}));
   const RobotModel& m = open.robot_model;
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint1")), 0.035);
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.035);
   const int hand = m.linkIndex("panda_hand"), left = m.linkIndex("panda_leftfinger");
-  const Pose X_HL = m.linkPose(open.robot.start, hand).inverse() * m.linkPose(open.robot.start, left);
+  const Pose X_HL =
+      m.linkPose(open.robot.start, hand).inverse() * m.linkPose(open.robot.start, left);
   EXPECT_TRUE(X_HL.translation().isApprox(Eigen::Vector3d(0, 0.035, 0.0584), 1e-12));
 
   // Explicit joint_values win over the state.
-  const Scene over = load(srdf + "  gripper_state: open\n  joint_values: {panda_finger_joint1: 0.01}\n");
+  const Scene over =
+      load(srdf + "  gripper_state: open\n  joint_values: {panda_finger_joint1: 0.01}\n");
   EXPECT_EQ(over.robot.joint_values.at("panda_finger_joint1"), 0.01);
   EXPECT_DOUBLE_EQ(over.robot_model.fixedJointValue(m.jointIndex("panda_finger_joint2")), 0.01);
   // An arm state: every joint is a planning joint (robot.start sets them), so nothing is filled.
@@ -638,15 +660,17 @@ TEST_F(PandaScene, SrdfAndGripperStateErrors) {
                   " (group states: ready, open, close)");
   expectError("  gripper_state: open\n", "", "6: robot.gripper_state: ",
               "needs robot.srdf, the SRDF that defines group_state 'open'");
-  expectError("  srdf: config/none.srdf\n", "", "6: robot.srdf: ",
-              "SRDF file 'config/none.srdf' does not exist");
-  expectError("  srdf: package://moveit_resources_panda_description/config/none.srdf\n", "",
-              "6: robot.srdf: ", "SRDF file 'package://moveit_resources_panda_description/config/none.srdf' does not exist");
-  expectError("  srdf: package://rsc_no_such_package/panda.srdf\n", "", "6: robot.srdf: ",
-              "package 'rsc_no_such_package' not found");
+  expectError("  srdf: config/none.srdf\n", "",
+              "6: robot.srdf: ", "SRDF file 'config/none.srdf' does not exist");
+  expectError(
+      "  srdf: package://moveit_resources_panda_description/config/none.srdf\n", "",
+      "6: robot.srdf: ",
+      "SRDF file 'package://moveit_resources_panda_description/config/none.srdf' does not exist");
+  expectError("  srdf: package://rsc_no_such_package/panda.srdf\n", "",
+              "6: robot.srdf: ", "package 'rsc_no_such_package' not found");
   writeText(tmp_ / "broken.srdf", "<robot name=\"panda\">\n  <group name=\"hand\">\n</robot>\n");
-  expectError("  srdf: broken.srdf\n", "", "6: robot.srdf: cannot load SRDF: ",
-              "broken.srdf:2: malformed XML");
+  expectError("  srdf: broken.srdf\n", "",
+              "6: robot.srdf: cannot load SRDF: ", "broken.srdf:2: malformed XML");
   writeText(tmp_ / "alien.srdf",
             "<robot name=\"panda\">\n"
             "  <disable_collisions link1=\"panda_link0\" link2=\"panda_link9\" reason=\"Never\"/>\n"
@@ -654,35 +678,37 @@ TEST_F(PandaScene, SrdfAndGripperStateErrors) {
   expectError("  srdf: alien.srdf\n", "", "6: robot.srdf: cannot load SRDF: ",
               "alien.srdf:2: disable_collisions: link 'panda_link9' is not in the URDF");
   // A group_state value outside the joint's limits names the state and the SRDF.
-  writeText(tmp_ / "wide.srdf",
-            "<robot name=\"panda\">\n  <group name=\"hand\"><link name=\"panda_hand\"/></group>\n"
-            "  <group_state name=\"wide\" group=\"hand\">\n"
-            "    <joint name=\"panda_finger_joint1\" value=\"0.08\"/>\n  </group_state>\n</robot>\n");
+  writeText(
+      tmp_ / "wide.srdf",
+      "<robot name=\"panda\">\n  <group name=\"hand\"><link name=\"panda_hand\"/></group>\n"
+      "  <group_state name=\"wide\" group=\"hand\">\n"
+      "    <joint name=\"panda_finger_joint1\" value=\"0.08\"/>\n  </group_state>\n</robot>\n");
   expectError("  srdf: wide.srdf\n  gripper_state: wide\n", "", "7: robot.gripper_state: ",
               "group_state 'wide' of the SRDF " + (tmp_ / "wide.srdf").string() +
                   " (line 3): joint 'panda_finger_joint1' value 0.08 is outside its limits");
 }
 
 TEST_F(PandaScene, AllowedContacts) {
-  const Scene s = load("", "allowed_contacts: [[panda_link0, table], [panda_link1, table], "
-                           "[panda_link0, table]]\n");
+  const Scene s = load("",
+                       "allowed_contacts: [[panda_link0, table], [panda_link1, table], "
+                       "[panda_link0, table]]\n");
   const int link0 = s.robot_model.linkIndex("panda_link0");
   const int link1 = s.robot_model.linkIndex("panda_link1");
   EXPECT_EQ(s.allowed_contacts, (std::vector<std::pair<int, int>>{{link0, 0}, {link1, 0}}));
-  EXPECT_EQ(s.allowed_contact_names,
-            (std::vector<std::pair<std::string, std::string>>{{"panda_link0", "table"},
-                                                              {"panda_link1", "table"}}));
+  EXPECT_EQ(s.allowed_contact_names, (std::vector<std::pair<std::string, std::string>>{
+                                         {"panda_link0", "table"}, {"panda_link1", "table"}}));
   EXPECT_TRUE(load("").allowed_contacts.empty());
 
   // Top-level key on line 14 (the scene text has 13 lines before it).
-  expectError("", "allowed_contacts: [[panda_link9, table]]\n", "14: allowed_contacts[0][0]: ",
-              "link 'panda_link9' is not in the URDF");
+  expectError("", "allowed_contacts: [[panda_link9, table]]\n",
+              "14: allowed_contacts[0][0]: ", "link 'panda_link9' is not in the URDF");
   expectError("", "allowed_contacts: [[panda_link0, bench]]\n", "14: allowed_contacts[0][1]: ",
               "unknown static object 'bench' (static objects: table)");
-  expectError("", "allowed_contacts: [[panda_link0, block]]\n", "14: allowed_contacts[0][1]: ",
-              "'block' is a movable object; allowed_contacts pairs a robot link with a static object");
-  expectError("", "allowed_contacts:\n  - [panda_link0]\n", "15: allowed_contacts[0]: ",
-              "expected a pair [link, static object], got a sequence");
+  expectError(
+      "", "allowed_contacts: [[panda_link0, block]]\n", "14: allowed_contacts[0][1]: ",
+      "'block' is a movable object; allowed_contacts pairs a robot link with a static object");
+  expectError("", "allowed_contacts:\n  - [panda_link0]\n",
+              "15: allowed_contacts[0]: ", "expected a pair [link, static object], got a sequence");
   expectError("", "allowed_contacts: {panda_link0: table}\n", "14: allowed_contacts: ",
               "expected a sequence of [link, static object] pairs, got a map");
 }

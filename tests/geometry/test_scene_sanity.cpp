@@ -2,19 +2,19 @@
 // kind of nonsense a scene can state, each built in a temporary directory
 // from the planar_cubicle robot and table with one object changed, and the
 // programs' exit codes and --strict. The shipped scenes have no findings.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
-#include "rsc/surfaces/hull.h"
 #include "rsc/mesh/mesh.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/scene_sanity.h"
+#include "rsc/surfaces/hull.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -42,15 +42,17 @@ const char* kGrasps = R"(    grasps:
 // `mesh`) at `xyz`, with optional extra lines (cog, scale).
 std::string movable(const std::string& name, const std::string& xyz, const std::string& mesh = "",
                     const std::string& extra = "") {
-  const std::string m = mesh.empty() ? (test::scenesDir() / "planar_cubicle/meshes/box.stl").string() : mesh;
-  return "  - name: " + name + "\n    mesh: " + m + "\n    pose: {xyz: [" + xyz + "], rpy: [0, 0, 0]}\n" +
-         extra + kGrasps;
+  const std::string m =
+      mesh.empty() ? (test::scenesDir() / "planar_cubicle/meshes/box.stl").string() : mesh;
+  return "  - name: " + name + "\n    mesh: " + m + "\n    pose: {xyz: [" + xyz +
+         "], rpy: [0, 0, 0]}\n" + extra + kGrasps;
 }
 
 // The planar_cubicle arm and table (top at z = 0), the goal box resting on
 // it at x = 0.95, plus `movables` and `statics` entries; written to a fresh
 // directory `name`.
-fs::path writeScene(const std::string& name, const std::string& movables, const std::string& statics = "") {
+fs::path writeScene(const std::string& name, const std::string& movables,
+                    const std::string& statics = "") {
   const fs::path dir = test::tempDir("sanity_" + name);
   const fs::path pc = test::scenesDir() / "planar_cubicle";
   std::ofstream f(dir / "scene.yaml");
@@ -89,7 +91,8 @@ const SanityFinding* find(const std::vector<SanityFinding>& all, const std::stri
 
 std::string list(const std::vector<SanityFinding>& all) {
   std::string s;
-  for (const SanityFinding& f : all) s += (f.severity == SanityFinding::Severity::Error ? "E " : "W ") + f.text() + "\n";
+  for (const SanityFinding& f : all)
+    s += (f.severity == SanityFinding::Severity::Error ? "E " : "W ") + f.text() + "\n";
   return s;
 }
 
@@ -97,8 +100,8 @@ using Severity = SanityFinding::Severity;
 
 TEST(SceneSanity, ShippedScenesHaveNoFindings) {
   std::vector<fs::path> dirs;
-  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap", "panda_rearrange", "ur5_shelf",
-                        "crowd_k08", "crowd_k16", "crowd_k32"})
+  for (const char* s : {"planar_cubicle", "tools", "workshop", "panda_table", "planar_swap",
+                        "panda_rearrange", "ur5_shelf", "crowd_k08", "crowd_k16", "crowd_k32"})
     dirs.push_back(test::scenesDir() / s);
   for (const auto& e : fs::directory_iterator(test::dataDir() / "rsc")) dirs.push_back(e.path());
   for (const char* s : {"resting", "unreachable_goal", "approach_down"})
@@ -144,12 +147,14 @@ TEST(SceneSanity, ObjectFloatingHalfAMetreUpIsAWarningNamingTheGap) {
 }
 
 TEST(SceneSanity, ObjectOnAnotherObjectIsSupported) {
-  const auto all = findings(writeScene("stacked", movable("low", "0.6, 0, 0.051") + movable("high", "0.6, 0, 0.151")));
+  const auto all = findings(
+      writeScene("stacked", movable("low", "0.6, 0, 0.051") + movable("high", "0.6, 0, 0.151")));
   EXPECT_TRUE(all.empty()) << list(all);
 }
 
 TEST(SceneSanity, TwoMovablesAtOnePoseAreAnError) {
-  const auto all = findings(writeScene("same_pose", movable("a", "0.6, 0, 0.051") + movable("b", "0.6, 0, 0.051")));
+  const auto all = findings(
+      writeScene("same_pose", movable("a", "0.6, 0, 0.051") + movable("b", "0.6, 0, 0.051")));
   const SanityFinding* f = find(all, "movable 'a'", "movable 'b'");
   ASSERT_NE(f, nullptr) << list(all);
   EXPECT_EQ(f->severity, Severity::Error);
@@ -157,7 +162,8 @@ TEST(SceneSanity, TwoMovablesAtOnePoseAreAnError) {
 }
 
 TEST(SceneSanity, CentreOfGravityTenMetresOutsideItsObjectIsAnError) {
-  const auto all = findings(writeScene("cog", movable("box", "0.6, 0, 0.051", "", "    cog: [10, 0, 0]\n")));
+  const auto all =
+      findings(writeScene("cog", movable("box", "0.6, 0, 0.051", "", "    cog: [10, 0, 0]\n")));
   const SanityFinding* f = find(all, "movable 'box'", "centre of gravity [10.000 0.000 0.000]");
   ASSERT_NE(f, nullptr) << list(all);
   EXPECT_EQ(f->severity, Severity::Error);
@@ -168,7 +174,8 @@ TEST(SceneSanity, ZeroVolumeMovableIsAnError) {
   TriangleMesh square;
   square.vertices = {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}};
   square.triangles = {{0, 1, 2}, {0, 2, 3}};
-  const auto all = findings(writeScene("flat", movable("sheet", "0.6, 0, 0.001", meshFile("square", square))));
+  const auto all =
+      findings(writeScene("flat", movable("sheet", "0.6, 0, 0.001", meshFile("square", square))));
   const SanityFinding* f = find(all, "movable 'sheet'", "has no volume");
   ASSERT_NE(f, nullptr) << list(all);
   EXPECT_EQ(f->severity, Severity::Error);
@@ -177,7 +184,8 @@ TEST(SceneSanity, ZeroVolumeMovableIsAnError) {
 TEST(SceneSanity, OpenMeshIsAWarning) {
   TriangleMesh box = makeBox({0.1, 0.1, 0.1});
   box.triangles.pop_back();  // one triangle short of closed
-  const auto all = findings(writeScene("open", movable("cup", "0.6, 0, 0.051", meshFile("open_box", box))));
+  const auto all =
+      findings(writeScene("open", movable("cup", "0.6, 0, 0.051", meshFile("open_box", box))));
   const SanityFinding* f = find(all, "movable 'cup'", "open_box.stl is not watertight");
   ASSERT_NE(f, nullptr) << list(all);
   EXPECT_EQ(f->severity, Severity::Warning);
@@ -187,10 +195,13 @@ TEST(SceneSanity, MeshInMillimetresIsAWarningWithAHint) {
   // A 100 mm box read as millimetres (100 m across) and a table 400 times too
   // large (coordinates beyond 1 km are refused by the loader, with the same
   // hint: see Hostile.Item01_*).
-  const std::string big_table = "  - {name: big_table, mesh: " +
-                                (test::scenesDir() / "planar_cubicle/meshes/table.stl").string() +
-                                ", pose: {xyz: [0, 0, -50], rpy: [0, 0, 0]}, scale: [400, 400, 1]}\n";
-  const auto all = findings(writeScene("mm", movable("crate", "300, 0, 50.001", meshFile("box_mm", makeBox({100, 100, 100}))), big_table));
+  const std::string big_table =
+      "  - {name: big_table, mesh: " +
+      (test::scenesDir() / "planar_cubicle/meshes/table.stl").string() +
+      ", pose: {xyz: [0, 0, -50], rpy: [0, 0, 0]}, scale: [400, 400, 1]}\n";
+  const auto all = findings(writeScene(
+      "mm", movable("crate", "300, 0, 50.001", meshFile("box_mm", makeBox({100, 100, 100}))),
+      big_table));
   for (const std::string object : {"movable 'crate'", "static 'big_table'"}) {
     const SanityFinding* f = find(all, object, "implausibly large");
     ASSERT_NE(f, nullptr) << object << "\n" << list(all);
@@ -200,11 +211,14 @@ TEST(SceneSanity, MeshInMillimetresIsAWarningWithAHint) {
 }
 
 TEST(SceneSanity, MeshBeyondOneKilometreInMillimetresIsRefusedWithTheHint) {
-  const std::string huge_table = "  - {name: huge_table, mesh: " +
-                                 (test::scenesDir() / "planar_cubicle/meshes/table.stl").string() +
-                                 ", pose: {xyz: [0, 0, -50], rpy: [0, 0, 0]}, scale: [1000, 1000, 1]}\n";
+  const std::string huge_table =
+      "  - {name: huge_table, mesh: " +
+      (test::scenesDir() / "planar_cubicle/meshes/table.stl").string() +
+      ", pose: {xyz: [0, 0, -50], rpy: [0, 0, 0]}, scale: [1000, 1000, 1]}\n";
   const fs::path dir = writeScene("mm_huge", movable("box", "0.6, 0, 0.051"), huge_table);
-  EXPECT_THROW_MSG(loadScene(dir), InputError, "(coordinates are bounded by 1 km); a mesh in millimetres? (scale: [0.001, 0.001, 0.001])");
+  EXPECT_THROW_MSG(
+      loadScene(dir), InputError,
+      "(coordinates are bounded by 1 km); a mesh in millimetres? (scale: [0.001, 0.001, 0.001])");
 }
 
 TEST(SceneSanity, RequireSaneSceneThrowsOnErrorsAndWithStrictOnWarnings) {
@@ -223,7 +237,8 @@ TEST(SceneSanity, RequireSaneSceneThrowsOnErrorsAndWithStrictOnWarnings) {
 // --- the programs ---------------------------------------------------------
 
 TEST(SceneSanityCli, PreprocessAndPlanExitTwoOnErrorsAndWarnOtherwise) {
-  const fs::path cog = writeScene("cli_cog", movable("box", "0.6, 0, 0.051", "", "    cog: [10, 0, 0]\n"));
+  const fs::path cog =
+      writeScene("cli_cog", movable("box", "0.6, 0, 0.051", "", "    cog: [10, 0, 0]\n"));
   RunResult r = preprocess(shellQuote(cog) + " --out " + shellQuote(cog / "c.rsccache"), cog);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "scene sanity: movable 'box': centre of gravity")) << r.output;
@@ -233,8 +248,10 @@ TEST(SceneSanityCli, PreprocessAndPlanExitTwoOnErrorsAndWarnOtherwise) {
   const std::string cache = shellQuote(fl / "c.rsccache");
   r = preprocess(shellQuote(fl) + " --out " + cache, fl);
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "rsc-preprocess: warning: movable 'box': floats 500.")) << r.output;
-  r = preprocess("--strict --force " + shellQuote(fl) + " --out " + shellQuote(fl / "s.rsccache"), fl);
+  EXPECT_TRUE(contains(r.output, "rsc-preprocess: warning: movable 'box': floats 500."))
+      << r.output;
+  r = preprocess("--strict --force " + shellQuote(fl) + " --out " + shellQuote(fl / "s.rsccache"),
+                 fl);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "movable 'box': floats 500.")) << r.output;
   EXPECT_TRUE(contains(r.output, "(--strict)")) << r.output;

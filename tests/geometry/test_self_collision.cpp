@@ -3,24 +3,24 @@
 // cache round trip, its use by the worlds and the validator's per-pair
 // check, and MoveIt's own PR2 (fixtures), whose start state only passes the
 // start check with the matrix.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/self_collision_sampling.h"
 #include "rsc/proximity/start_check.h"
-#include "rsc/preprocess/preprocess.h"
 #include "rsc/validate/validator.h"
 #include "test_process.h"
 #include "test_support.h"
@@ -40,17 +40,22 @@ fs::path boxMesh() { return test::scenesDir() / "planar_cubicle" / "meshes" / "b
 fs::path writeToyScene(const fs::path& dir, const std::string& robot_extra = "") {
   fs::create_directories(dir);
   std::ofstream(dir / "scene.yaml") << "robot:\n"
-                                       "  urdf: " << toyUrdf().string() << "\n"
+                                       "  urdf: "
+                                    << toyUrdf().string()
+                                    << "\n"
                                        "  start: [0, 0.5, 0]\n"
                                        "  end_effector: paddle\n"
                                        "  disable_collisions: [[paddle, disc]]\n"
                                     << robot_extra
                                     << "static:\n"
-                                       "  - {name: block, mesh: " << boxMesh().string()
+                                       "  - {name: block, mesh: "
+                                    << boxMesh().string()
                                     << ", pose: {xyz: [10, 0, 0]}}\n"
                                        "movable:\n"
                                        "  - name: box\n"
-                                       "    mesh: " << boxMesh().string() << "\n"
+                                       "    mesh: "
+                                    << boxMesh().string()
+                                    << "\n"
                                        "    pose: {xyz: [10, 0, 1]}\n"
                                        "    grasps: [{xyz: [0, 0, 0.1]}]\n"
                                        "goal: {object: box, pose: {xyz: [10, 1, 1]}}\n";
@@ -60,7 +65,8 @@ fs::path writeToyScene(const fs::path& dir, const std::string& robot_extra = "")
 std::map<std::pair<std::string, std::string>, R> byName(const RobotModel& robot,
                                                         const SelfCollisionMatrix& m) {
   std::map<std::pair<std::string, std::string>, R> out;
-  for (const auto& p : m.pairs) out[{robot.link(p.link_a).name, robot.link(p.link_b).name}] = p.reason;
+  for (const auto& p : m.pairs)
+    out[{robot.link(p.link_a).name, robot.link(p.link_b).name}] = p.reason;
   return out;
 }
 
@@ -90,17 +96,27 @@ TEST_F(ToyRobot, EveryPairGetsTheReasonTheGeometrySays) {
   ASSERT_EQ(robot.planningJointNames(), (std::vector<std::string>{"j1", "j2", "j3"}));
   // Linked by index order in the file: base disc stop flag hub piston paddle.
   const std::map<std::pair<std::string, std::string>, R> expected = {
-      {{"base", "disc"}, R::kAdjacent},      {{"base", "stop"}, R::kAdjacent},
-      {{"base", "flag"}, R::kAdjacent},      {{"base", "hub"}, R::kAdjacent},
-      {{"hub", "piston"}, R::kAdjacent},     {{"piston", "paddle"}, R::kAdjacent},
-      {{"disc", "stop"}, R::kNeverMoving},   {{"disc", "flag"}, R::kNeverMoving},
-      {{"stop", "flag"}, R::kNeverMoving},   {{"disc", "paddle"}, R::kScene},
-      {{"stop", "paddle"}, R::kDefault},     {{"disc", "piston"}, R::kAlways},
-      {{"base", "piston"}, R::kNever},       {{"base", "paddle"}, R::kNever},
+      {{"base", "disc"}, R::kAdjacent},
+      {{"base", "stop"}, R::kAdjacent},
+      {{"base", "flag"}, R::kAdjacent},
+      {{"base", "hub"}, R::kAdjacent},
+      {{"hub", "piston"}, R::kAdjacent},
+      {{"piston", "paddle"}, R::kAdjacent},
+      {{"disc", "stop"}, R::kNeverMoving},
+      {{"disc", "flag"}, R::kNeverMoving},
+      {{"stop", "flag"}, R::kNeverMoving},
+      {{"disc", "paddle"}, R::kScene},
+      {{"stop", "paddle"}, R::kDefault},
+      {{"disc", "piston"}, R::kAlways},
+      {{"base", "piston"}, R::kNever},
+      {{"base", "paddle"}, R::kNever},
       // MoveIt merges fixed joints: disc and stop are the base's body, which j1 joins to the hub.
-      {{"disc", "hub"}, R::kAdjacent},       {{"stop", "hub"}, R::kAdjacent},
-      {{"stop", "piston"}, R::kNever},       {{"flag", "hub"}, R::kNever},
-      {{"flag", "piston"}, R::kNever},       {{"flag", "paddle"}, R::kNever},
+      {{"disc", "hub"}, R::kAdjacent},
+      {{"stop", "hub"}, R::kAdjacent},
+      {{"stop", "piston"}, R::kNever},
+      {{"flag", "hub"}, R::kNever},
+      {{"flag", "piston"}, R::kNever},
+      {{"flag", "paddle"}, R::kNever},
       {{"hub", "paddle"}, R::kNever}};
   const auto got = byName(robot, m);
   for (const auto& [pair, reason] : expected) {
@@ -159,10 +175,12 @@ TEST_F(ToyRobot, HeldJointsMakePairsNeverMovingAndSrdfLinesNameTheReason) {
   const CollisionWorld world(*scene_, 0.0);
   const SelfCollisionMatrix m = computeSelfCollisionMatrix(world, params(200));
   const std::string lines = srdfDisableLines(robot, m);
-  EXPECT_NE(lines.find("  <disable_collisions link1=\"disc\" link2=\"piston\" reason=\"Always\"/>\n"),
-            std::string::npos)
+  EXPECT_NE(
+      lines.find("  <disable_collisions link1=\"disc\" link2=\"piston\" reason=\"Always\"/>\n"),
+      std::string::npos)
       << lines;
-  EXPECT_NE(lines.find("link1=\"disc\" link2=\"flag\" reason=\"NeverMoving\""), std::string::npos) << lines;
+  EXPECT_NE(lines.find("link1=\"disc\" link2=\"flag\" reason=\"NeverMoving\""), std::string::npos)
+      << lines;
 }
 
 TEST_F(ToyRobot, WorldsSkipTheMatrixPairsAndCheckersTestTheNeverOnes) {
@@ -175,7 +193,8 @@ TEST_F(ToyRobot, WorldsSkipTheMatrixPairsAndCheckersTestTheNeverOnes) {
   EXPECT_FALSE(checkStartState(plain).empty());
   StartCheckOptions start;
   start.self_collision = &m;
-  EXPECT_TRUE(checkStartState(plain, start).empty()) << describeStartContacts(plain, checkStartState(plain, start));
+  EXPECT_TRUE(checkStartState(plain, start).empty())
+      << describeStartContacts(plain, checkStartState(plain, start));
 
   scene_->self_collision = m;
   const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
@@ -214,13 +233,14 @@ TEST_F(ToyRobot, CacheKeepsTheMatrixAndItsParametersEnterTheFingerprint) {
 
 TEST_F(ToyRobot, PreprocessReportsTheCountsAndWritesSrdfLines) {
   const fs::path srdf = dir_ / "pairs.srdf", report = dir_ / "report.json";
-  const test::RunResult r =
-      test::run(kPreprocess + " " + test::shellQuote(dir_) + " --self-collision-samples 500 --placements 5" +
-                    " --write-srdf-pairs " + test::shellQuote(srdf) + " --report " + test::shellQuote(report),
-                dir_);
+  const test::RunResult r = test::run(
+      kPreprocess + " " + test::shellQuote(dir_) + " --self-collision-samples 500 --placements 5" +
+          " --write-srdf-pairs " + test::shellQuote(srdf) + " --report " + test::shellQuote(report),
+      dir_);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("self-collision matrix: adjacent 8, never moving 3, SRDF 0, scene 1, default 1, "
-                          "always 1, never 7 (500 samples)"),
+  EXPECT_NE(r.output.find(
+                "self-collision matrix: adjacent 8, never moving 3, SRDF 0, scene 1, default 1, "
+                "always 1, never 7 (500 samples)"),
             std::string::npos)
       << r.output;
   const std::string lines = test::readFile(srdf);
@@ -271,11 +291,13 @@ TEST_F(ToyRobot, ValidatorLetsAlwaysPairsTouchAndTestsNeverPairs) {
   // contact) lets the planner skip it; the validator still tests it.
   const RobotModel& robot = bare.robot_model;
   SelfCollisionMatrix m = computeSelfCollisionMatrix(CollisionWorld(bare, 0.0), params(500));
-  ASSERT_EQ(m.find(robot.linkIndex("disc"), robot.linkIndex("paddle")), nullptr) << "sometimes in contact";
+  ASSERT_EQ(m.find(robot.linkIndex("disc"), robot.linkIndex("paddle")), nullptr)
+      << "sometimes in contact";
   m.pairs.push_back({robot.linkIndex("disc"), robot.linkIndex("paddle"), R::kNever, 0.0});
-  std::sort(m.pairs.begin(), m.pairs.end(), [](const SelfCollisionPair& a, const SelfCollisionPair& b) {
-    return std::make_pair(a.link_a, a.link_b) < std::make_pair(b.link_a, b.link_b);
-  });
+  std::sort(m.pairs.begin(), m.pairs.end(),
+            [](const SelfCollisionPair& a, const SelfCollisionPair& b) {
+              return std::make_pair(a.link_a, a.link_b) < std::make_pair(b.link_a, b.link_b);
+            });
   bare.self_collision = m;
   const CollisionWorld planner(bare, 0.0);
   EXPECT_FALSE(planner.robotInCollision(q, RobotQuery{}));
@@ -290,15 +312,23 @@ fs::path writePr2Scene(const fs::path& fixtures, const fs::path& dir) {
   std::ofstream(dir / "scene.yaml")
       << "# The PR2 as moveit_resources has it, its URDF and SRDF unchanged; a fixed base.\n"
          "robot:\n"
-         "  urdf: " << (pr2 / "urdf" / "robot.xml").string() << "\n"
-         "  srdf: " << (pr2 / "srdf" / "robot.xml").string() << "\n"
+         "  urdf: "
+      << (pr2 / "urdf" / "robot.xml").string()
+      << "\n"
+         "  srdf: "
+      << (pr2 / "srdf" / "robot.xml").string()
+      << "\n"
          "  end_effector: r_wrist_roll_link\n"
          "  start: [0.1, 0, 0, 0, -0.5, 0, -0.5, 0]\n"
          "static:\n"
-         "  - {name: block, mesh: " << boxMesh().string() << ", pose: {xyz: [10, 0, 0]}}\n"
+         "  - {name: block, mesh: "
+      << boxMesh().string()
+      << ", pose: {xyz: [10, 0, 0]}}\n"
          "movable:\n"
          "  - name: box\n"
-         "    mesh: " << boxMesh().string() << "\n"
+         "    mesh: "
+      << boxMesh().string()
+      << "\n"
          "    pose: {xyz: [10, 0, 0.1]}\n"
          "    grasps: [{xyz: [0, 0, 0.1]}]\n"
          "goal: {object: box, pose: {xyz: [10, 0.5, 0.1]}}\n";
@@ -317,14 +347,16 @@ TEST(Pr2, StartCheckPassesWithTheMatrixAndItNamesWheelAndShoulderPairs) {
   // they are skipped now (never moving); the right shoulder moves.
   const std::string before = describeStartContacts(world, checkStartState(world));
   EXPECT_EQ(before.find("wheel"), std::string::npos) << before;
-  EXPECT_NE(before.find("link 'r_shoulder_pan_link' vs link 'r_upper_arm_link'"), std::string::npos) << before;
+  EXPECT_NE(before.find("link 'r_shoulder_pan_link' vs link 'r_upper_arm_link'"), std::string::npos)
+      << before;
 
   SelfCollisionParams p;
   p.samples = 1000;
   const auto t0 = std::chrono::steady_clock::now();
   const SelfCollisionMatrix m = computeSelfCollisionMatrix(world, p);
   std::printf("PR2 matrix, %d samples: %.2f s, %zu pairs\n", p.samples,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.pairs.size());
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              m.pairs.size());
   StartCheckOptions start;
   start.self_collision = &m;
   const auto after = checkStartState(world, start);
@@ -352,10 +384,10 @@ TEST(Pr2, PreprocessRunsOnTheUpstreamFilesAndReportsThePairs) {
   RSC_REQUIRE_FIXTURES(fixtures);
   const fs::path dir = writePr2Scene(fixtures, test::tempDir("pr2_preprocess"));
   const fs::path report = dir / "report.json";
-  const test::RunResult r = test::run(kPreprocess + " " + test::shellQuote(dir) +
-                                          " --self-collision-samples 1000 --placements 5 --report " +
-                                          test::shellQuote(report),
-                                      dir);
+  const test::RunResult r = test::run(
+      kPreprocess + " " + test::shellQuote(dir) +
+          " --self-collision-samples 1000 --placements 5 --report " + test::shellQuote(report),
+      dir);
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(test::readFile(report));
   std::map<std::string, std::string> reason;

@@ -9,11 +9,11 @@
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/cache_writer.h"
-#include "rsc/surfaces/hull.h"
+#include "rsc/mesh/sphere_cover.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
-#include "rsc/mesh/sphere_cover.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/surfaces/hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -25,7 +25,8 @@ const fs::path kPanda = fs::path(RSC_SCENES_DIR) / "common/panda_description/urd
 
 // Points on every triangle: its vertices, edge points and uniform samples
 // (about one per `spacing`^2 of area, at least 8 per triangle).
-std::vector<Eigen::Vector3d> surfacePoints(const TriangleMesh& m, double spacing, std::mt19937_64& rng) {
+std::vector<Eigen::Vector3d> surfacePoints(const TriangleMesh& m, double spacing,
+                                           std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> pts;
   for (const auto& t : m.triangles) {
@@ -108,15 +109,18 @@ TEST(SphereCover, CoversAHeavyFixtureMesh) {
 // covered, and no sphere credited with a piece it does not hold.
 TEST(SphereCover, CoversLargeAndTinyTriangles) {
   TriangleMesh m;
-  m.vertices = {{0, 0, 0}, {0.3, 0.01, 0.02}, {0.05, 0.25, -0.04}, {1, 1, 1}, {1.001, 1, 1}, {1, 1.002, 1.0005}};
+  m.vertices = {{0, 0, 0}, {0.3, 0.01, 0.02}, {0.05, 0.25, -0.04},
+                {1, 1, 1}, {1.001, 1, 1},     {1, 1.002, 1.0005}};
   m.triangles = {{0, 1, 2}, {3, 4, 5}};
   SphereCoverParams p;
   p.voxel = 0.02;
   p.margin = 0.005;
   const SphereCover c = coverWithSpheres(m, TriangleMesh(), p);
   std::mt19937_64 rng(3);
-  for (const auto& q : surfacePoints(m, 0.001, rng)) EXPECT_TRUE(insideSomeSphere(c.spheres, q)) << q.transpose();
-  EXPECT_THROW(coverWithSpheres(m, TriangleMesh(), SphereCoverParams{0.0, 0.01}), std::invalid_argument);
+  for (const auto& q : surfacePoints(m, 0.001, rng))
+    EXPECT_TRUE(insideSomeSphere(c.spheres, q)) << q.transpose();
+  EXPECT_THROW(coverWithSpheres(m, TriangleMesh(), SphereCoverParams{0.0, 0.01}),
+               std::invalid_argument);
 }
 
 TEST(SphereCover, PrimitiveShapesAreCoveredNotInscribed) {

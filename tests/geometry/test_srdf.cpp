@@ -1,11 +1,11 @@
 // SRDF reader: the shipped Panda SRDF parses to its groups, states and pairs,
 // its pairs cover every adjacent link pair of the URDF, and each bad file
 // gives the file, line and element.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/model/robot.h"
@@ -40,7 +40,8 @@ TEST(Srdf, ShippedPandaGroupsAndStates) {
   ASSERT_EQ(srdf.groups.size(), 2u);
   EXPECT_EQ(srdf.groups[0].name, "panda_arm");
   ASSERT_EQ(srdf.groups[0].chains.size(), 1u);
-  EXPECT_EQ(srdf.groups[0].chains[0], std::make_pair(std::string("panda_link0"), std::string("panda_link8")));
+  EXPECT_EQ(srdf.groups[0].chains[0],
+            std::make_pair(std::string("panda_link0"), std::string("panda_link8")));
   EXPECT_EQ(srdf.groups[1].name, "hand");
   EXPECT_EQ(srdf.groups[1].links,
             (std::vector<std::string>{"panda_hand", "panda_leftfinger", "panda_rightfinger"}));
@@ -104,23 +105,28 @@ TEST(Srdf, BadFiles) {
   // tinyxml2 names the element left open, on its line.
   EXPECT_THROW_MSG(readSrdf(malformed), InputError, "malformed.srdf:2: malformed XML: ");
   EXPECT_THROW_MSG(readSrdf(malformed), InputError, "XML_ERROR_MISMATCHED_ELEMENT");
-  const fs::path not_robot = writeSrdf(tmp, "not_robot.srdf", "<?xml version=\"1.0\"?>\n<model/>\n");
-  EXPECT_THROW_MSG(readSrdf(not_robot), InputError, "not_robot.srdf:2: the root element must be <robot>");
-  const fs::path no_link2 = writeSrdf(tmp, "no_link2.srdf",
-                                      "<robot name=\"r\">\n\n  <disable_collisions link1=\"a\"/>\n</robot>\n");
+  const fs::path not_robot =
+      writeSrdf(tmp, "not_robot.srdf", "<?xml version=\"1.0\"?>\n<model/>\n");
+  EXPECT_THROW_MSG(readSrdf(not_robot), InputError,
+                   "not_robot.srdf:2: the root element must be <robot>");
+  const fs::path no_link2 =
+      writeSrdf(tmp, "no_link2.srdf",
+                "<robot name=\"r\">\n\n  <disable_collisions link1=\"a\"/>\n</robot>\n");
   EXPECT_THROW_MSG(readSrdf(no_link2), InputError,
                    "no_link2.srdf:3: disable_collisions: <disable_collisions> needs a non-empty "
                    "'link2' attribute");
-  const fs::path bad_value = writeSrdf(
-      tmp, "bad_value.srdf",
-      "<robot name=\"r\">\n  <group_state name=\"s\" group=\"g\">\n"
-      "    <joint name=\"j\" value=\"wide\"/>\n  </group_state>\n</robot>\n");
-  EXPECT_THROW_MSG(readSrdf(bad_value), InputError,
-                   "bad_value.srdf:3: group_state 's': joint 'j' value 'wide' is not one finite number");
-  const fs::path no_group = writeSrdf(tmp, "no_group.srdf",
-                                      "<robot name=\"r\">\n  <group_state name=\"s\"/>\n</robot>\n");
-  EXPECT_THROW_MSG(readSrdf(no_group), InputError,
-                   "no_group.srdf:2: group_state 's': <group_state> needs a non-empty 'group' attribute");
+  const fs::path bad_value =
+      writeSrdf(tmp, "bad_value.srdf",
+                "<robot name=\"r\">\n  <group_state name=\"s\" group=\"g\">\n"
+                "    <joint name=\"j\" value=\"wide\"/>\n  </group_state>\n</robot>\n");
+  EXPECT_THROW_MSG(
+      readSrdf(bad_value), InputError,
+      "bad_value.srdf:3: group_state 's': joint 'j' value 'wide' is not one finite number");
+  const fs::path no_group = writeSrdf(
+      tmp, "no_group.srdf", "<robot name=\"r\">\n  <group_state name=\"s\"/>\n</robot>\n");
+  EXPECT_THROW_MSG(
+      readSrdf(no_group), InputError,
+      "no_group.srdf:2: group_state 's': <group_state> needs a non-empty 'group' attribute");
   fs::remove_all(tmp);
 }
 
@@ -140,13 +146,15 @@ TEST(Srdf, NamesCheckedAgainstTheRobot) {
       "<robot name=\"panda\">\n  <group name=\"hand\"><link name=\"panda_hand\"/></group>\n"
       "  <group_state name=\"open\" group=\"hand\">\n"
       "    <joint name=\"panda_finger_joint3\" value=\"0.01\"/>\n  </group_state>\n</robot>\n");
-  EXPECT_THROW_MSG(checkSrdfAgainstRobot(readSrdf(bad_joint), robot), InputError,
-                   "bad_joint.srdf:3: group_state 'open': joint 'panda_finger_joint3' is not in the URDF");
+  EXPECT_THROW_MSG(
+      checkSrdfAgainstRobot(readSrdf(bad_joint), robot), InputError,
+      "bad_joint.srdf:3: group_state 'open': joint 'panda_finger_joint3' is not in the URDF");
   const fs::path bad_group = writeSrdf(
       tmp, "bad_group.srdf",
       "<robot name=\"panda\">\n  <group_state name=\"open\" group=\"gripper\"/>\n</robot>\n");
-  EXPECT_THROW_MSG(checkSrdfAgainstRobot(readSrdf(bad_group), robot), InputError,
-                   "bad_group.srdf:2: group_state 'open': group 'gripper' is not defined in this SRDF");
+  EXPECT_THROW_MSG(
+      checkSrdfAgainstRobot(readSrdf(bad_group), robot), InputError,
+      "bad_group.srdf:2: group_state 'open': group 'gripper' is not defined in this SRDF");
   fs::remove_all(tmp);
 }
 

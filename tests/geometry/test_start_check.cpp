@@ -4,22 +4,22 @@
 // once), and rsc-preprocess's warning when the approach corridors are
 // blocked (approachWarnings). Fixtures: tests/data/start_check, each the
 // tests/data/rsc/direct scene with one change.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
-#include "rsc/proximity/start_check.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/start_check.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -41,8 +41,9 @@ fs::path direct() { return test::dataDir() / "rsc" / "direct"; }
 
 TEST(StartCheck, ShippedAndTestScenesStartCollisionFree) {
   for (const fs::path& dir :
-       {test::scenesDir() / "planar_cubicle", test::scenesDir() / "tools", test::scenesDir() / "workshop",
-        direct(), test::dataDir() / "rsc" / "walled", fixture("resting"), fixture("unreachable_goal")}) {
+       {test::scenesDir() / "planar_cubicle", test::scenesDir() / "tools",
+        test::scenesDir() / "workshop", direct(), test::dataDir() / "rsc" / "walled",
+        fixture("resting"), fixture("unreachable_goal")}) {
     const Scene scene = loadScene(dir);
     const auto contacts = checkStartState(scene);
     EXPECT_TRUE(contacts.empty()) << dir << ": " << describeStartContacts(scene, contacts);
@@ -53,10 +54,12 @@ TEST(StartCheck, MountedBaseRestingOnItsTableIsReportedNotRejected) {
   // The planar arm's base cylinder ends exactly on the raised table top.
   const Scene scene = loadScene(test::dataDir() / "rsc" / "mounted");
   const CollisionWorld world(scene, 0.0);
-  EXPECT_TRUE(checkStartState(world).empty()) << describeStartContacts(world, checkStartState(world));
+  EXPECT_TRUE(checkStartState(world).empty())
+      << describeStartContacts(world, checkStartState(world));
   const auto fixed = fixedLinkContacts(world);
   ASSERT_EQ(fixed.size(), 1u) << describeStartContacts(world, fixed);
-  EXPECT_EQ(describeStartContacts(world, fixed), "link 'base_link' vs static 'table' (overlap 0.0 mm)");
+  EXPECT_EQ(describeStartContacts(world, fixed),
+            "link 'base_link' vs static 'table' (overlap 0.0 mm)");
   // Nothing to say for the unmounted arm of `direct`.
   const Scene free_base = loadScene(direct());
   EXPECT_TRUE(fixedLinkContacts(CollisionWorld(free_base, 0.0)).empty());
@@ -75,7 +78,8 @@ TEST(StartCheck, LinkInsideAStaticIsNamedWithItsDepth) {
   EXPECT_GT(c.depth, 0.02);
   const std::string text = describeStartContacts(scene, contacts);
   EXPECT_TRUE(contains(text, "link 'link2' vs static 'post' (overlap ")) << text;
-  EXPECT_THROW_MSG(requireCollisionFreeStart(scene), InputError, "start state in collision: link 'link2'");
+  EXPECT_THROW_MSG(requireCollisionFreeStart(scene), InputError,
+                   "start state in collision: link 'link2'");
   EXPECT_THROW_MSG(requireCollisionFreeStart(scene), InputError, scene.file.string());
 }
 
@@ -89,8 +93,8 @@ TEST(StartCheck, RestingContactIsAllowedUpToTwoMillimetres) {
   for (double p : {-0.001, 0.0, 0.001, 0.0015, 0.0019, 0.0025, 0.004, 0.01}) {
     scene.movables[front].X_WO.translation().z() = 0.05 - p;
     const auto contacts = checkStartState(scene);
-    SCOPED_TRACE("box " + std::to_string(p * 1000) + " mm into the table: " +
-                 describeStartContacts(scene, contacts));
+    SCOPED_TRACE("box " + std::to_string(p * 1000) +
+                 " mm into the table: " + describeStartContacts(scene, contacts));
     if (p <= 0.002) {
       EXPECT_TRUE(contacts.empty());
       continue;
@@ -144,8 +148,8 @@ TEST(StartCheck, RobotAgainstAMovableAndItselfToo) {
 // --- checkGoalFeasibility --------------------------------------------------
 
 TEST(Feasibility, SolvableScenesAreFeasible) {
-  for (const fs::path& dir : {direct(), test::scenesDir() / "planar_cubicle", test::scenesDir() / "tools",
-                              test::scenesDir() / "workshop"}) {
+  for (const fs::path& dir : {direct(), test::scenesDir() / "planar_cubicle",
+                              test::scenesDir() / "tools", test::scenesDir() / "workshop"}) {
     const Scene scene = loadScene(dir);
     const Feasibility f = checkGoalFeasibility(scene);
     EXPECT_TRUE(f.feasible) << dir << ": " << f.reason;
@@ -240,10 +244,13 @@ TEST(ApproachWarnings, AllPairsBlocked) {
   a.objects[2].placements[3].grasp_clear[1] = 1;  // 'far' keeps one pair
   const auto warnings = approachWarnings(scene, a);
   ASSERT_EQ(warnings.size(), 3u);
-  EXPECT_TRUE(contains(warnings[0], "object 'goal_box': all 36 grasp/placement pairs")) << warnings[0];
-  EXPECT_TRUE(contains(warnings[2], "object 'far': every grasp at its start pose is blocked by static geometry along the "
-                       "approach corridor (robot.approach axis [0 0 1], length 0.06, width 0.03 x 0.03): "
-                       "4 of 4 (and 31 of 32 at its placements), so it cannot be picked up"))
+  EXPECT_TRUE(contains(warnings[0], "object 'goal_box': all 36 grasp/placement pairs"))
+      << warnings[0];
+  EXPECT_TRUE(contains(
+      warnings[2],
+      "object 'far': every grasp at its start pose is blocked by static geometry along the "
+      "approach corridor (robot.approach axis [0 0 1], length 0.06, width 0.03 x 0.03): "
+      "4 of 4 (and 31 of 32 at its placements), so it cannot be picked up"))
       << warnings[2];
 }
 
@@ -255,7 +262,8 @@ TEST(StartCheck, ObjectSunkIntoItsSupportGetsTheLiftThatMakesItRest) {
   ASSERT_EQ(contacts.size(), 1u) << describeStartContacts(scene, contacts);
   EXPECT_NEAR(contacts[0].lift, 0.010, 1e-4);
   EXPECT_NE(describeStartContacts(scene, contacts)
-                .find("movable 'front' vs static 'table' (overlap 10.0 mm); lift 'front' by 10.0 mm to rest "
+                .find("movable 'front' vs static 'table' (overlap 10.0 mm); lift 'front' by 10.0 "
+                      "mm to rest "
                       "on 'table'"),
             std::string::npos)
       << describeStartContacts(scene, contacts);
@@ -290,12 +298,13 @@ class StartCli : public ::testing::Test {
   static fs::path scratch() { return *root_; }
   static fs::path cacheOf(const std::string& name) { return *root_ / (name + ".rsccache"); }
   static RunResult preprocess(const std::string& name, const std::string& extra = "") {
-    return run(kPreprocess + " -q " + shellQuote(fixture(name)) + " --out " + shellQuote(cacheOf(name)) +
-                   " --force" + extra,
+    return run(kPreprocess + " -q " + shellQuote(fixture(name)) + " --out " +
+                   shellQuote(cacheOf(name)) + " --force" + extra,
                scratch());
   }
   static RunResult plan(const std::string& name, const std::string& extra = "") {
-    return run(kPlan + " -q " + shellQuote(fixture(name)) + " --cache " + shellQuote(cacheOf(name)) + extra,
+    return run(kPlan + " -q " + shellQuote(fixture(name)) + " --cache " +
+                   shellQuote(cacheOf(name)) + extra,
                scratch());
   }
   static fs::path* root_;
@@ -306,7 +315,8 @@ TEST_F(StartCli, LinkInsideAStaticExitsTwoNamingBoth) {
   const std::string file = (fixture("link_in_static") / "scene.yaml").string();
   for (const RunResult& r : {preprocess("link_in_static"), plan("link_in_static")}) {
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_TRUE(contains(r.output, file + ": start state in collision: link 'link2' vs static 'post' (overlap "))
+    EXPECT_TRUE(contains(
+        r.output, file + ": start state in collision: link 'link2' vs static 'post' (overlap "))
         << r.output;
     EXPECT_TRUE(contains(r.output, " mm)")) << r.output;
   }
@@ -316,7 +326,8 @@ TEST_F(StartCli, LinkInsideAStaticExitsTwoNamingBoth) {
 TEST_F(StartCli, ObjectsOverlappingExitTwoNamingBoth) {
   const RunResult r = preprocess("overlap");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "start state in collision: movable 'front' vs movable 'beside' (overlap 10.0 mm)"))
+  EXPECT_TRUE(contains(
+      r.output, "start state in collision: movable 'front' vs movable 'beside' (overlap 10.0 mm)"))
       << r.output;
 }
 
@@ -329,13 +340,16 @@ TEST_F(StartCli, SettleWritesALiftedCopyThatPassesAndLeavesTheOriginal) {
   for (std::size_t at; (at = text.find(scenes)) != std::string::npos;)
     text.replace(at, scenes.size(), test::scenesDir().string());
   std::ofstream(dir / "scene.yaml") << text;
-  RunResult r = run(kPreprocess + " " + shellQuote(dir) + " --out " + shellQuote(dir / "c.rsccache"), scratch());
+  RunResult r = run(
+      kPreprocess + " " + shellQuote(dir) + " --out " + shellQuote(dir / "c.rsccache"), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "lift 'front' by 10.0 mm to rest on 'table'")) << r.output;
 
   r = run(kPreprocess + " " + shellQuote(dir) + " --settle", scratch());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "movable 'front': z 0.04 -> 0.05 (lifted 10.0 mm to rest on 'table')")) << r.output;
+  EXPECT_TRUE(
+      contains(r.output, "movable 'front': z 0.04 -> 0.05 (lifted 10.0 mm to rest on 'table')"))
+      << r.output;
   EXPECT_EQ(test::readFile(dir / "scene.yaml"), text) << "the original is never changed";
   const fs::path settled = dir / "scene.settled.yaml";
   ASSERT_TRUE(fs::exists(settled));
@@ -345,8 +359,10 @@ TEST_F(StartCli, SettleWritesALiftedCopyThatPassesAndLeavesTheOriginal) {
   expected.replace(expected.find(z), z.size(), "[0.640, 0.000, 0.05]");
   EXPECT_EQ(test::readFile(settled), expected);
   const Scene fixed = loadScene(settled);
-  EXPECT_TRUE(checkStartState(fixed).empty()) << describeStartContacts(fixed, checkStartState(fixed));
-  r = run(kPreprocess + " -q " + shellQuote(settled) + " --out " + shellQuote(dir / "c.rsccache"), scratch());
+  EXPECT_TRUE(checkStartState(fixed).empty())
+      << describeStartContacts(fixed, checkStartState(fixed));
+  r = run(kPreprocess + " -q " + shellQuote(settled) + " --out " + shellQuote(dir / "c.rsccache"),
+          scratch());
   EXPECT_EQ(r.code, 0) << r.output;
   // Nothing to settle in a scene that rests.
   r = run(kPreprocess + " " + shellQuote(settled) + " --settle", scratch());
@@ -375,7 +391,8 @@ TEST_F(StartCli, UnreachableGoalExitsThreeAtOnceSayingWhyPerGrasp) {
   EXPECT_LT(t, 5.0) << "a goal out of reach must fail before the search (time limit 30 s)";
   EXPECT_TRUE(contains(r.output, "no plan")) << r.output;
   EXPECT_TRUE(contains(r.output, "goal object 'goal_box'")) << r.output;
-  for (int g = 0; g < 4; ++g) EXPECT_TRUE(contains(r.output, "grasp " + std::to_string(g) + ": ")) << r.output;
+  for (int g = 0; g < 4; ++g)
+    EXPECT_TRUE(contains(r.output, "grasp " + std::to_string(g) + ": ")) << r.output;
   EXPECT_TRUE(contains(r.output, "out of reach")) << r.output;
   EXPECT_FALSE(contains(r.output, "time limit")) << r.output;
 }
@@ -384,9 +401,9 @@ TEST_F(StartCli, BlockedCorridorsGetAPreprocessWarningInTheReport) {
   const fs::path report = scratch() / "approach_down.json";
   RunResult r = preprocess("approach_down", " --report " + shellQuote(report));
   ASSERT_EQ(r.code, 0) << r.output;  // -q: warnings are printed all the same
-  EXPECT_TRUE(contains(r.output, "rsc-preprocess: warning: object 'goal_box': "))
+  EXPECT_TRUE(contains(r.output, "rsc-preprocess: warning: object 'goal_box': ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "blocked by static geometry along the approach corridor"))
       << r.output;
-  EXPECT_TRUE(contains(r.output, "blocked by static geometry along the approach corridor")) << r.output;
   EXPECT_TRUE(contains(r.output, "check robot.approach")) << r.output;
   const auto j = nlohmann::json::parse(test::readFile(report));
   ASSERT_TRUE(j.at("warnings").is_array());

@@ -1,5 +1,7 @@
 // Support-surface extraction: known areas, heights and headrooms of furniture
 // built from boxes, robustness to mesh defects, and a real Gazebo mesh.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -7,13 +9,11 @@
 #include <map>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
 #include "rsc/common/error.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
-#include "rsc/surfaces/support.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/scenegen/shapes.h"
+#include "rsc/surfaces/support.h"
 #include "test_support.h"
 
 // Under -DRSC_SANITIZE=ON, UBSan's vptr check rejects downcasts inside CGAL's
@@ -45,8 +45,8 @@ TriangleMesh table(double w, double d, double h, double t = 0.04, double leg = 0
   TriangleMesh m = box({w, d, t}, {0, 0, h - t / 2});
   for (int sx : {-1, 1}) {
     for (int sy : {-1, 1}) {
-      m.append(box({leg, leg, h - t},
-                   {sx * (w / 2 - leg / 2), sy * (d / 2 - leg / 2), (h - t) / 2}));
+      m.append(
+          box({leg, leg, h - t}, {sx * (w / 2 - leg / 2), sy * (d / 2 - leg / 2), (h - t) / 2}));
     }
   }
   return m;
@@ -182,7 +182,8 @@ struct Bookshelf {
     const double sx = inner_width / 2 + side / 2;
     m.append(box({side, depth, height}, {-sx, 0, height / 2}));
     m.append(box({side, depth, height}, {sx, 0, height / 2}));
-    for (double z : board_bottoms) m.append(box({inner_width, depth, board}, {0, 0, z + board / 2}));
+    for (double z : board_bottoms)
+      m.append(box({inner_width, depth, board}, {0, 0, z + board / 2}));
     m.append(box({inner_width + 2 * side, depth, board}, {0, 0, height + board / 2}));
     return m;
   }
@@ -315,8 +316,7 @@ TEST(SupportSurfaces, DuplicatedOrFlippedFacesDoNotChangeTheAnswer) {
   ASSERT_EQ(want.size(), 3u);
 
   auto isTop = [](const TriangleMesh& m, int f) {
-    return m.faceNormal(f).z() > 0.99 &&
-           std::abs(m.vertices[m.triangles[f][0]].z() - 0.75) < 1e-9;
+    return m.faceNormal(f).z() > 0.99 && std::abs(m.vertices[m.triangles[f][0]].z() - 0.75) < 1e-9;
   };
   {  // every top triangle twice
     auto s = base;

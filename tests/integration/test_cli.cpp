@@ -1,17 +1,16 @@
 // The command lines (DESIGN.md "Exit codes"): rsc-preprocess, rsc-plan and
 // rsc-validate run as separate processes on copies of the shipped scenes in a
 // temporary directory, so that no cache lands in the source tree.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "test_process.h"
 #include "test_support.h"
@@ -20,11 +19,11 @@ namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
-using test::shellQuote;
+using nlohmann::json;
 using test::readFile;
 using test::run;
 using test::RunResult;
-using nlohmann::json;
+using test::shellQuote;
 
 const std::string kPlan = test::program("rsc-plan");
 const std::string kPreprocess = test::program("rsc-preprocess");
@@ -36,8 +35,10 @@ void copyTree(const fs::path& from, const fs::path& to) {
   for (const auto& e : fs::directory_iterator(from)) {
     const std::string name = e.path().filename().string();
     if (!name.empty() && name[0] == '.') continue;
-    if (e.is_directory()) copyTree(e.path(), to / name);
-    else fs::copy_file(e.path(), to / name);
+    if (e.is_directory())
+      copyTree(e.path(), to / name);
+    else
+      fs::copy_file(e.path(), to / name);
   }
 }
 
@@ -49,10 +50,12 @@ class Cli : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = new fs::path(test::tempDir("cli"));
     copyTree(test::scenesDir() / "planar_cubicle", cubicle());
-    for (const char* s : {"direct", "walled", "swap"}) copyTree(test::dataDir() / "rsc" / s, toy(s));
+    for (const char* s : {"direct", "walled", "swap"})
+      copyTree(test::dataDir() / "rsc" / s, toy(s));
     for (const fs::path& scene : {cubicle(), toy("direct")}) {
       const RunResult r = run(kPreprocess + " -q " + shellQuote(scene), *root_);
-      if (r.code != 0) ADD_FAILURE() << "rsc-preprocess " << scene << " exited " << r.code << ":\n" << r.output;
+      if (r.code != 0)
+        ADD_FAILURE() << "rsc-preprocess " << scene << " exited " << r.code << ":\n" << r.output;
     }
   }
   static void TearDownTestSuite() {
@@ -92,7 +95,8 @@ TEST_F(Cli, BadArgumentsExitWithTwo) {
       {kPreprocess + " " + shellQuote(scratch() / "no_such_scene"), "no_such_scene"},
       {kValidate + " " + scene, "PLAN"},
       {kValidate + " --no-such-flag " + scene + " plan.json", "--no-such-flag"},
-      {kValidate + " " + scene + " " + shellQuote(scratch() / "no_such_plan.json"), "no_such_plan.json"},
+      {kValidate + " " + scene + " " + shellQuote(scratch() / "no_such_plan.json"),
+       "no_such_plan.json"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(c.command, scratch());
@@ -112,7 +116,8 @@ TEST_F(Cli, PlanWithoutACacheNamesItAndSaysToPreprocess) {
   const fs::path plan = scratch() / "nocache.json";
   const RunResult r = run(kPlan + " " + shellQuote(scene) + " -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, (scene / ".rsc-cache" / "artifacts.rsccache").string())) << r.output;
+  EXPECT_TRUE(contains(r.output, (scene / ".rsc-cache" / "artifacts.rsccache").string()))
+      << r.output;
   EXPECT_TRUE(contains(r.output, "run rsc-preprocess")) << r.output;
   EXPECT_FALSE(fs::exists(plan));
 }
@@ -135,7 +140,8 @@ TEST_F(Cli, StaleCacheIsRefusedAndRebuiltOnRequest) {
   EXPECT_TRUE(contains(r.output, "stale")) << r.output;
   EXPECT_FALSE(fs::exists(plan));
 
-  r = run(kPlan + " " + shellQuote(scene) + " -q --rebuild-cache -o " + shellQuote(plan), scratch());
+  r = run(kPlan + " " + shellQuote(scene) + " -q --rebuild-cache -o " + shellQuote(plan),
+          scratch());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(plan));
   // The rebuilt cache is current: no flag needed any more.
@@ -178,7 +184,8 @@ TEST_F(Cli, EditingTheGoalOrPlannerSettingsKeepsTheCache) {
 
 TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
   const fs::path report = scratch() / "report.json";
-  const RunResult r = run(kPreprocess + " -q " + shellQuote(cubicle()) + " --report " + shellQuote(report), scratch());
+  const RunResult r = run(
+      kPreprocess + " -q " + shellQuote(cubicle()) + " --report " + shellQuote(report), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const json j = json::parse(readFile(report));
 
@@ -208,7 +215,8 @@ TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
     const auto& o = j["objects"][i];
     EXPECT_EQ(o.at("name").get<std::string>(), names[i]);
     const int placements = o.at("placements").get<int>();
-    const int kept = o.at("grasp_pairs_kept").get<int>(), blocked = o.at("grasp_pairs_blocked").get<int>();
+    const int kept = o.at("grasp_pairs_kept").get<int>(),
+              blocked = o.at("grasp_pairs_blocked").get<int>();
     EXPECT_GT(placements, 0) << o;
     EXPECT_GE(kept, 0) << o;
     EXPECT_GE(blocked, 0) << o;
@@ -224,7 +232,8 @@ TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
   for (const auto& l : j["link_spheres"]) {
     EXPECT_GT(l.at("spheres").get<int>(), 0) << l;
     EXPECT_GT(l.at("union_volume").get<double>(), 0.5 * l.at("hull_volume").get<double>()) << l;
-    EXPECT_GE(l.at("sphere_volume_sum").get<double>(), l.at("union_volume").get<double>() * 0.95) << l;
+    EXPECT_GE(l.at("sphere_volume_sum").get<double>(), l.at("union_volume").get<double>() * 0.95)
+        << l;
   }
 
   ASSERT_TRUE(j.at("timings").is_object());
@@ -237,8 +246,10 @@ TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
 
 json withoutTimings(json plan) {
   for (auto it = plan["stats"].begin(); it != plan["stats"].end();) {
-    if (it.key().rfind("t_", 0) == 0) it = plan["stats"].erase(it);
-    else ++it;
+    if (it.key().rfind("t_", 0) == 0)
+      it = plan["stats"].erase(it);
+    else
+      ++it;
   }
   return plan;
 }
@@ -247,9 +258,9 @@ TEST_F(Cli, SameSeedGivesTheSamePlanFile) {
   const fs::path scene = toy("direct");
   auto plan = [&](const std::string& name, bool reproducible) {
     const fs::path out = scratch() / name;
-    const RunResult r = run(kPlan + " " + shellQuote(scene) + " -q --seed 5" + (reproducible ? " --reproducible" : "") +
-                          " -o " + shellQuote(out),
-                      scratch());
+    const RunResult r = run(kPlan + " " + shellQuote(scene) + " -q --seed 5" +
+                                (reproducible ? " --reproducible" : "") + " -o " + shellQuote(out),
+                            scratch());
     EXPECT_EQ(r.code, 0) << r.output;
     return readFile(out);
   };
@@ -275,7 +286,9 @@ TEST_F(Cli, MonotonePlannerNamesTheCycleAndTheDefaultSolvesIt) {
   const fs::path plan = scratch() / "swap.json";
   r = run(kPlan + " " + shellQuote(scene) + " --planner rsc -o " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_TRUE(contains(r.output, "swap: no plan: monotone planning (every object moved at most once) cannot solve it"))
+  EXPECT_TRUE(contains(
+      r.output,
+      "swap: no plan: monotone planning (every object moved at most once) cannot solve it"))
       << r.output;
   EXPECT_TRUE(contains(r.output, "(cycle 'box_a' -> 'box_b' -> 'box_a')")) << r.output;
   EXPECT_FALSE(fs::exists(plan));
@@ -308,7 +321,8 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
   EXPECT_TRUE(contains(r.output, "link 'link3' vs static 'wall'")) << r.output;
   EXPECT_FALSE(fs::exists(plan)) << "a failed search must not leave a plan file";
   // The search itself stops when its rounds cannot progress, and says so.
-  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 30 --no-feasibility-check -o " + shellQuote(plan),
+  r = run(kPlan + " " + shellQuote(scene) + " --time-limit 30 --no-feasibility-check -o " +
+              shellQuote(plan),
           scratch());
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_TRUE(contains(r.output, "the search cannot progress")) << r.output;
@@ -319,7 +333,8 @@ TEST_F(Cli, UnsolvableSceneExitsThreeSayingWhichLimit) {
 
 TEST_F(Cli, ValidateAcceptsProducedPlansAndNamesTheStepOfABrokenOne) {
   const fs::path plan = scratch() / "cubicle.json";
-  RunResult r = run(kPlan + " " + shellQuote(cubicle()) + " -q --seed 2 -o " + shellQuote(plan), scratch());
+  RunResult r =
+      run(kPlan + " " + shellQuote(cubicle()) + " -q --seed 2 -o " + shellQuote(plan), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   r = run(kValidate + " " + shellQuote(cubicle()) + " " + shellQuote(plan), scratch());
   EXPECT_EQ(r.code, 0) << r.output;
@@ -359,9 +374,12 @@ TEST_F(Cli, RangeMessagesSayWhatIsAllowed) {
       {kPlan + " " + scene + " --rrt-iterations 0", "--rrt-iterations: 0 is outside [1, 1e+09]"},
       {kValidate + " " + scene + " plan.json --resolution 0", "--resolution: 0 is outside (0, 1]"},
       {kPreprocess + " " + scene + " --placements 2e9",
-       "--placements: 2e9 is not allowed: must be at most 20000 (the sampler makes at most 20000 attempts"},
-      {kPreprocess + " " + scene + " --placements -1", "--placements: -1 is not allowed: must be at least 0"},
-      {kPreprocess + " " + scene + " --placements 2.5", "--placements: expected a whole number, got '2.5'"},
+       "--placements: 2e9 is not allowed: must be at most 20000 (the sampler makes at most 20000 "
+       "attempts"},
+      {kPreprocess + " " + scene + " --placements -1",
+       "--placements: -1 is not allowed: must be at least 0"},
+      {kPreprocess + " " + scene + " --placements 2.5",
+       "--placements: expected a whole number, got '2.5'"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(c.command, scratch());
@@ -377,7 +395,8 @@ TEST_F(Cli, AFailingPreprocessKeepsTheEarlierReportAndCache) {
   const fs::path scene = freshCubicle("kept");
   const fs::path report = scene.parent_path() / "report.json";
   const fs::path cache = scene / ".rsc-cache" / "artifacts.rsccache";
-  RunResult r = run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report), scratch());
+  RunResult r =
+      run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   std::ofstream(report, std::ios::app) << "\n";  // marked: a rewrite with the same bytes would show
   const std::string earlier_report = readFile(report), earlier_cache = readFile(cache);
@@ -386,13 +405,14 @@ TEST_F(Cli, AFailingPreprocessKeepsTheEarlierReportAndCache) {
   std::ofstream(blocker) << "not a folder";
   const std::string frames = " --frames " + shellQuote(blocker / "frames");
   // The cache is up to date: only the report and the frames are written.
-  r = run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report) + frames, scratch());
+  r = run(kPreprocess + " -q " + shellQuote(scene) + " --report " + shellQuote(report) + frames,
+          scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "frames")) << r.output;
   EXPECT_EQ(readFile(report), earlier_report);
   // Rebuilt with other parameters: the earlier cache stays too.
-  r = run(kPreprocess + " -q " + shellQuote(scene) + " --force --placements 30 --report " + shellQuote(report) +
-              frames,
+  r = run(kPreprocess + " -q " + shellQuote(scene) + " --force --placements 30 --report " +
+              shellQuote(report) + frames,
           scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(readFile(report), earlier_report);
@@ -407,7 +427,8 @@ TEST_F(Cli, AFailingPreprocessKeepsTheEarlierReportAndCache) {
 // plan; against a scene whose goal is elsewhere it is invalid.
 TEST_F(Cli, AGoalMetAtTheStartIsAnEmptyValidPlan) {
   const fs::path dir = scratch() / "met_goal";
-  RunResult r = run(test::program("rsc-make-clutter") + " -q " + shellQuote(dir) + " --m 4 --k 1", scratch());
+  RunResult r =
+      run(test::program("rsc-make-clutter") + " -q " + shellQuote(dir) + " --m 4 --k 1", scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   fs::path scene;
   for (const auto& e : fs::directory_iterator(dir)) scene = e.path();
@@ -429,7 +450,8 @@ TEST_F(Cli, AGoalMetAtTheStartIsAnEmptyValidPlan) {
   r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path plan = scratch() / "met_goal.json";
-  r = run(kPlan + " -q " + shellQuote(scene) + " --time-limit 20 -o " + shellQuote(plan), scratch());
+  r = run(kPlan + " -q " + shellQuote(scene) + " --time-limit 20 -o " + shellQuote(plan),
+          scratch());
   ASSERT_EQ(r.code, 0) << "feasibility check of a goal already met\n" << yaml << "\n" << r.output;
   const json j = json::parse(readFile(plan));
   EXPECT_TRUE(j.at("steps").empty()) << j.dump(1);

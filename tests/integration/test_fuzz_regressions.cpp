@@ -4,14 +4,14 @@
 // accepted or refused with an InputError, never crash or throw anything else
 // (and under build-sanitize, never trip a sanitizer). The entries' own seeds
 // go through them too, so that the harness is known to work.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fuzz_entries.h"
 #include "test_support.h"
@@ -36,9 +36,11 @@ bool feed(Entry entry, const fs::path& file) {
   SCOPED_TRACE(file.string());
   std::ifstream in(file, std::ios::binary);
   EXPECT_TRUE(in) << file;
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
   bool accepted = false;
-  EXPECT_NO_THROW(accepted = entry(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+  EXPECT_NO_THROW(accepted =
+                      entry(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
   return accepted;
 }
 

@@ -3,6 +3,7 @@
 // code, that the message names the file (or option) and the problem, and that
 // no output file is left behind. Every run is under `timeout`, so a test of a
 // former hang fails instead of hanging.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -19,12 +20,10 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/numeric_policy.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/robot.h"
 #include "test_process.h"
 #include "test_support.h"
@@ -43,7 +42,9 @@ const std::string kValidate = test::program("rsc-validate");
 const std::string kView = test::program("rsc-view");
 const std::string kClutter = test::program("rsc-make-clutter");
 
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 // Replaces the first occurrence of `from`; fails the test when absent.
 std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {
@@ -73,7 +74,8 @@ std::string tetrahedronStl(float far) {
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;
   if (!fs::exists(dir)) return names;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) names.push_back(fs::relative(e.path(), dir).string());
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    names.push_back(fs::relative(e.path(), dir).string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -103,7 +105,9 @@ class Hostile : public ::testing::Test {
   }
 
   // Every program run is bounded: a hang becomes exit 124.
-  static RunResult run(const std::string& command) { return test::run("timeout 120 " + command, *root_); }
+  static RunResult run(const std::string& command) {
+    return test::run("timeout 120 " + command, *root_);
+  }
 
   static fs::path makeScene(const std::string& name, const std::string& yaml) {
     const fs::path dir = *root_ / name;
@@ -121,9 +125,10 @@ class Hostile : public ::testing::Test {
     return dir;
   }
   static const std::string& yaml() { return *yaml_; }
-  static std::string view(const fs::path& plan_file, const fs::path& html, const std::string& extra = "") {
-    return kView + " " + shellQuote(scene()) + " " + shellQuote(plan_file) + " -o " + shellQuote(html) +
-           " --viewer-js " + shellQuote(viewerJs()) + extra;
+  static std::string view(const fs::path& plan_file, const fs::path& html,
+                          const std::string& extra = "") {
+    return kView + " " + shellQuote(scene()) + " " + shellQuote(plan_file) + " -o " +
+           shellQuote(html) + " --viewer-js " + shellQuote(viewerJs()) + extra;
   }
 
   static fs::path* root_;
@@ -139,31 +144,42 @@ const std::string kBoxMesh = "/planar_cubicle/meshes/box.stl";
 TEST_F(Hostile, Item01_VertexPoseAndGraspBeyondOneKilometreAreRefusedByName) {
   const fs::path dir = scratch("far_vertex");
   writeText(dir / "far.stl", tetrahedronStl(1e20f));
-  const std::string mesh_yaml = replaceOnce(yaml(), test::scenesDir().string() + kBoxMesh, (dir / "far.stl").string());
+  const std::string mesh_yaml =
+      replaceOnce(yaml(), test::scenesDir().string() + kBoxMesh, (dir / "far.stl").string());
   const fs::path s1 = makeScene("far_vertex/scene", mesh_yaml);
-  RunResult r = run(kPreprocess + " -q " + shellQuote(s1) + " --frames " + shellQuote(dir / "frames"));
+  RunResult r =
+      run(kPreprocess + " -q " + shellQuote(s1) + " --frames " + shellQuote(dir / "frames"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, (dir / "far.stl").string() + ": vertex ")) << r.output;
-  EXPECT_TRUE(contains(r.output, ": 1e+20 is outside [-1000, 1000] (coordinates are bounded by 1 km)")) << r.output;
+  EXPECT_TRUE(
+      contains(r.output, ": 1e+20 is outside [-1000, 1000] (coordinates are bounded by 1 km)"))
+      << r.output;
   EXPECT_TRUE(contains(r.output, "movable[0].mesh")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "frames"));
   // rsc-view --frames reads the same scene.
-  r = run(kView + " " + shellQuote(s1) + " " + shellQuote(plan()) + " -o " + shellQuote(dir / "v.html") +
-          " --viewer-js " + shellQuote(viewerJs()) + " --frames " + shellQuote(dir / "vframes"));
+  r = run(kView + " " + shellQuote(s1) + " " + shellQuote(plan()) + " -o " +
+          shellQuote(dir / "v.html") + " --viewer-js " + shellQuote(viewerJs()) + " --frames " +
+          shellQuote(dir / "vframes"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "coordinates are bounded by 1 km")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "v.html"));
   EXPECT_FALSE(fs::exists(dir / "vframes"));
 
   // A movable pose and a grasp at 1e20 m.
-  const fs::path s2 = makeScene("far_vertex/pose", replaceOnce(yaml(), "xyz: [0.950, 0.000, 0.051]", "xyz: [1e20, 0, 0.051]"));
+  const fs::path s2 = makeScene("far_vertex/pose", replaceOnce(yaml(), "xyz: [0.950, 0.000, 0.051]",
+                                                               "xyz: [1e20, 0, 0.051]"));
   r = run(kPreprocess + " -q " + shellQuote(s2));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "scene.yaml:15: movable[0].pose.xyz[0]: 1e+20 is outside [-1000, 1000]")) << r.output;
-  const fs::path s3 = makeScene("far_vertex/grasp", replaceOnce(yaml(), "xyz: [-0.0600, 0.0000, -0.001]", "xyz: [-1e20, 0, 0]"));
+  EXPECT_TRUE(
+      contains(r.output, "scene.yaml:15: movable[0].pose.xyz[0]: 1e+20 is outside [-1000, 1000]"))
+      << r.output;
+  const fs::path s3 =
+      makeScene("far_vertex/grasp",
+                replaceOnce(yaml(), "xyz: [-0.0600, 0.0000, -0.001]", "xyz: [-1e20, 0, 0]"));
   r = run(kPreprocess + " -q " + shellQuote(s3));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "movable[0].grasps[0].xyz[0]: -1e+20 is outside [-1000, 1000]")) << r.output;
+  EXPECT_TRUE(contains(r.output, "movable[0].grasps[0].xyz[0]: -1e+20 is outside [-1000, 1000]"))
+      << r.output;
 }
 
 TEST_F(Hostile, Item01_RebuildNamesTheSignalThatKilledThePreprocessor) {
@@ -174,9 +190,11 @@ TEST_F(Hostile, Item01_RebuildNamesTheSignalThatKilledThePreprocessor) {
   writeText(bin / "rsc-preprocess", "#!/bin/sh\nkill -ABRT $$\n");
   fs::permissions(bin / "rsc-preprocess", fs::perms::owner_all);
   const fs::path s = makeScene("signal_scene", yaml());
-  const RunResult r = run(shellQuote(bin / "rsc-plan") + " " + shellQuote(s) + " -q --rebuild-cache");
+  const RunResult r =
+      run(shellQuote(bin / "rsc-plan") + " " + shellQuote(s) + " -q --rebuild-cache");
   EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_TRUE(contains(r.output, "rsc-preprocess failed (killed by signal 6 (SIGABRT))")) << r.output;
+  EXPECT_TRUE(contains(r.output, "rsc-preprocess failed (killed by signal 6 (SIGABRT))"))
+      << r.output;
 }
 
 // --- 3: FIFOs never block ------------------------------------------------------
@@ -187,14 +205,17 @@ TEST_F(Hostile, Item03_FifoAsCacheOrPlanIsRefusedWithoutBlocking) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0) << std::strerror(errno);
   RunResult r = run(kPlan + " " + shellQuote(scene()) + " -q --cache " + shellQuote(fifo));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, fifo.string() + ": cannot read cache: cache file is a FIFO, not a regular file"))
+  EXPECT_TRUE(contains(
+      r.output, fifo.string() + ": cannot read cache: cache file is a FIFO, not a regular file"))
       << r.output;
   r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(fifo));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, fifo.string() + ": plan file is a FIFO, not a regular file")) << r.output;
+  EXPECT_TRUE(contains(r.output, fifo.string() + ": plan file is a FIFO, not a regular file"))
+      << r.output;
   r = run(view(fifo, dir / "out.html"));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, fifo.string() + ": plan file is a FIFO, not a regular file")) << r.output;
+  EXPECT_TRUE(contains(r.output, fifo.string() + ": plan file is a FIFO, not a regular file"))
+      << r.output;
   EXPECT_EQ(listing(dir), std::vector<std::string>{"fifo"});
 }
 
@@ -213,13 +234,18 @@ TEST(HostileUnits, Item05_CheckedStepCount) {
 
 TEST_F(Hostile, Item05_ResolutionBeyondTheWorkCapIsAnInputError) {
   for (const char* res : {"1e-12", "1e-8", "1e-300"}) {
-    const RunResult r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " --resolution " + res);
+    const RunResult r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(plan()) +
+                            " --resolution " + res);
     EXPECT_EQ(r.code, 2) << res << "\n" << r.output;
-    EXPECT_TRUE(contains(r.output, plan().string() + ": --resolution: validating this plan at resolution")) << r.output;
-    EXPECT_TRUE(contains(r.output, "would check more than 10 million states (the limit)")) << r.output;
+    EXPECT_TRUE(
+        contains(r.output, plan().string() + ": --resolution: validating this plan at resolution"))
+        << r.output;
+    EXPECT_TRUE(contains(r.output, "would check more than 10 million states (the limit)"))
+        << r.output;
     EXPECT_FALSE(contains(r.output, "valid (")) << r.output;
   }
-  RunResult r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " --resolution nan");
+  RunResult r =
+      run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " --resolution nan");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--resolution: nan is not a finite number")) << r.output;
   // A fine resolution under the cap still checks every state.
@@ -231,11 +257,13 @@ TEST_F(Hostile, Item05_ResolutionBeyondTheWorkCapIsAnInputError) {
 
 TEST_F(Hostile, Item06_HugeTimeLimitStillSolvesAndNanIsRefused) {
   const fs::path dir = scratch("time_limit");
-  RunResult r = run(kPlan + " " + shellQuote(scene()) + " -q --seed 1 --time-limit 1e308 -o " + shellQuote(dir / "p.json"));
+  RunResult r = run(kPlan + " " + shellQuote(scene()) + " -q --seed 1 --time-limit 1e308 -o " +
+                    shellQuote(dir / "p.json"));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "p.json"));
   for (const char* bad : {"nan", "inf", "-1"}) {
-    r = run(kPlan + " " + shellQuote(scene()) + " -q --time-limit " + bad + " -o " + shellQuote(dir / "q.json"));
+    r = run(kPlan + " " + shellQuote(scene()) + " -q --time-limit " + bad + " -o " +
+            shellQuote(dir / "q.json"));
     EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
     EXPECT_TRUE(contains(r.output, "--time-limit")) << r.output;
   }
@@ -248,7 +276,9 @@ TEST_F(Hostile, Item07_PaddingOutOfRangeNamesTheOptionAndTheBound) {
   EXPECT_TRUE(contains(r.output, "--padding: nan is not a finite number")) << r.output;
   r = run(kPlan + " " + shellQuote(scene()) + " -q --padding 1e308");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "--padding: 1e+308 is outside [0, 1] (paddings are bounded by 1 m)")) << r.output;
+  EXPECT_TRUE(
+      contains(r.output, "--padding: 1e+308 is outside [0, 1] (paddings are bounded by 1 m)"))
+      << r.output;
 }
 
 // --- 8: numbers in a plan ------------------------------------------------------
@@ -263,7 +293,8 @@ TEST_F(Hostile, Item08_PlanNumbersBeyondTheirBoundsNameTheFile) {
                                  view(huge, dir / "out.html")}) {
     const RunResult r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd << "\n" << r.output;
-    EXPECT_TRUE(contains(r.output, huge.string() + ": number out of range (not a finite double)")) << r.output;
+    EXPECT_TRUE(contains(r.output, huge.string() + ": number out of range (not a finite double)"))
+        << r.output;
     EXPECT_TRUE(contains(r.output, "1e999")) << r.output;
   }
   // A waypoint far outside any joint range.
@@ -276,8 +307,10 @@ TEST_F(Hostile, Item08_PlanNumbersBeyondTheirBoundsNameTheFile) {
   writeText(far_plan, far);
   const RunResult r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(far_plan));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, far_plan.string() + ": steps[0].path[0][0]: 1e+300 is outside [-1000, 1000] "
-                                                    "(joint values are bounded by 1000 (m or rad))")) << r.output;
+  EXPECT_TRUE(contains(r.output, far_plan.string() +
+                                     ": steps[0].path[0][0]: 1e+300 is outside [-1000, 1000] "
+                                     "(joint values are bounded by 1000 (m or rad))"))
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "out.html"));
 }
 
@@ -286,9 +319,10 @@ TEST_F(Hostile, Item08_PlanNumbersBeyondTheirBoundsNameTheFile) {
 TEST_F(Hostile, Item09_SeedMustBeAnUnsignedSixtyFourBitInteger) {
   const fs::path dir = scratch("seeds");
   const std::string s = shellQuote(scene());
-  for (const std::string& program : {kPlan + " " + s + " -q", kPreprocess + " " + s + " -q --out " +
-                                         shellQuote(dir / "c.rsccache"),
-                                     kClutter + " " + shellQuote(dir / "clutter") + " --m 4 --k 1"}) {
+  for (const std::string& program :
+       {kPlan + " " + s + " -q",
+        kPreprocess + " " + s + " -q --out " + shellQuote(dir / "c.rsccache"),
+        kClutter + " " + shellQuote(dir / "clutter") + " --m 4 --k 1"}) {
     for (const char* seed : {"-1", "18446744073709551616", "1e3", "0x10"}) {
       const RunResult r = run(program + " --seed " + seed);
       EXPECT_EQ(r.code, 2) << program << " --seed " << seed << "\n" << r.output;
@@ -298,7 +332,8 @@ TEST_F(Hostile, Item09_SeedMustBeAnUnsignedSixtyFourBitInteger) {
   }
   EXPECT_TRUE(listing(dir).empty());
   // The largest seed is a seed.
-  const RunResult r = run(kClutter + " " + shellQuote(dir / "clutter") + " --m 4 --k 1 --seed 18446744073709551615");
+  const RunResult r = run(kClutter + " " + shellQuote(dir / "clutter") +
+                          " --m 4 --k 1 --seed 18446744073709551615");
   EXPECT_EQ(r.code, 0) << r.output;
 }
 
@@ -337,7 +372,8 @@ TEST_F(Hostile, Item11_StaleTempFilesOfDeadProcessesAreRemovedByReaders) {
   ASSERT_TRUE(fs::exists(cache));
   const fs::path dead = cache.string() + ".tmp." + host + "." + std::to_string(child) + ".0";
   const fs::path alive = cache.string() + ".tmp." + host + "." + std::to_string(::getpid()) + ".0";
-  const fs::path other_host = cache.string() + ".tmp.elsewhere-" + host + "." + std::to_string(child) + ".0";
+  const fs::path other_host =
+      cache.string() + ".tmp.elsewhere-" + host + "." + std::to_string(child) + ".0";
   for (const fs::path& p : {dead, alive, other_host}) writeText(p, std::string(4096, 'x'));
 
   // rsc-plan finds the cache current and writes nothing, yet cleans up.
@@ -359,11 +395,13 @@ TEST_F(Hostile, Item11_StaleTempFilesOfDeadProcessesAreRemovedByReaders) {
   const fs::path bare = makeScene("no_cache_yet", yaml());
   const fs::path bare_cache = bare / ".rsc-cache" / "artifacts.rsccache";
   fs::create_directories(bare_cache.parent_path());
-  const fs::path bare_dead = bare_cache.string() + ".tmp." + host + "." + std::to_string(child) + ".3";
+  const fs::path bare_dead =
+      bare_cache.string() + ".tmp." + host + "." + std::to_string(child) + ".3";
   writeText(bare_dead, "x");
   r = run(kPlan + " " + shellQuote(bare) + " -q");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, bare_cache.string() + ": no cache: run rsc-preprocess")) << r.output;
+  EXPECT_TRUE(contains(r.output, bare_cache.string() + ": no cache: run rsc-preprocess"))
+      << r.output;
   EXPECT_FALSE(fs::exists(bare_dead));
 }
 
@@ -373,9 +411,11 @@ TEST_F(Hostile, Item12_ViewLeavesNoOutputWhenFramesCannotBeWritten) {
   const fs::path dir = scratch("view_frames");
   writeText(dir / "file", "x");
   // The frames folder cannot be made (a file is in the way).
-  RunResult r = run(view(plan(), dir / "out.html", " --frames " + shellQuote(dir / "file" / "frames")));
+  RunResult r =
+      run(view(plan(), dir / "out.html", " --frames " + shellQuote(dir / "file" / "frames")));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, (dir / "file" / "frames").string() + ": cannot create the frames folder: "))
+  EXPECT_TRUE(contains(r.output,
+                       (dir / "file" / "frames").string() + ": cannot create the frames folder: "))
       << r.output;
   EXPECT_EQ(listing(dir), std::vector<std::string>{"file"});
 
@@ -387,10 +427,12 @@ TEST_F(Hostile, Item12_ViewLeavesNoOutputWhenFramesCannotBeWritten) {
   const auto kib = fs::file_size(dir / "out.html") / 1024 + 2;
   fs::remove(dir / "out.html");
   r = run("bash -c " + shellQuote("trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; exec " +
-                                  view(plan(), dir / "out.html", " --frames " + shellQuote(dir / "new" / "frames"))));
+                                  view(plan(), dir / "out.html",
+                                       " --frames " + shellQuote(dir / "new" / "frames"))));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, (dir / "new" / "frames" / "step_01_start.png").string() +
-                                     ": write failed: File too large")) << r.output;
+                                     ": write failed: File too large"))
+      << r.output;
   EXPECT_FALSE(contains(r.output, "wrote")) << r.output;
   EXPECT_EQ(listing(dir), std::vector<std::string>{"file"});
 }
@@ -407,44 +449,57 @@ TEST_F(Hostile, Item12_NonRegularMeshOrPlanIsNamedForWhatItIs) {
                {"dir.stl", "is a directory, not a regular file"},
                {"zero.stl", "is a device, not a regular file"}};
   for (const auto& c : cases) {
-    const fs::path s = makeScene(std::string("non_regular/") + c.file + "_scene",
-                                 replaceOnce(yaml(), test::scenesDir().string() + kBoxMesh, (dir / c.file).string()));
+    const fs::path s = makeScene(
+        std::string("non_regular/") + c.file + "_scene",
+        replaceOnce(yaml(), test::scenesDir().string() + kBoxMesh, (dir / c.file).string()));
     const RunResult r = run(kPreprocess + " -q " + shellQuote(s));
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_TRUE(contains(r.output, "movable[0].mesh: mesh file '" + (dir / c.file).string() + "' " + c.says))
+    EXPECT_TRUE(contains(r.output,
+                         "movable[0].mesh: mesh file '" + (dir / c.file).string() + "' " + c.says))
         << r.output;
     EXPECT_FALSE(contains(r.output, "does not exist")) << r.output;
   }
   // The loader itself, without the scene's check first.
-  EXPECT_THROW_MSG(loadMesh(dir / "fifo.stl"), InputError, "mesh file is a FIFO, not a regular file");
-  EXPECT_THROW_MSG(loadMesh(dir / "zero.stl"), InputError, "mesh file is a device, not a regular file");
+  EXPECT_THROW_MSG(loadMesh(dir / "fifo.stl"), InputError,
+                   "mesh file is a FIFO, not a regular file");
+  EXPECT_THROW_MSG(loadMesh(dir / "zero.stl"), InputError,
+                   "mesh file is a device, not a regular file");
 
   // A directory as the plan.
-  const RunResult r = run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(dir / "dir.stl"));
+  const RunResult r =
+      run(kValidate + " " + shellQuote(scene()) + " " + shellQuote(dir / "dir.stl"));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, (dir / "dir.stl").string() + ": plan file is a directory, not a regular file"))
+  EXPECT_TRUE(contains(
+      r.output, (dir / "dir.stl").string() + ": plan file is a directory, not a regular file"))
       << r.output;
   EXPECT_FALSE(contains(r.output, "malformed JSON")) << r.output;
 }
 
 TEST(HostileUnits, Item01_UrdfNumbersFollowThePolicy) {
   const fs::path dir = test::tempDir("hostile_urdf");
-  const auto urdf = [&](const std::string& origin, const std::string& size, const std::string& upper) {
+  const auto urdf = [&](const std::string& origin, const std::string& size,
+                        const std::string& upper) {
     const fs::path p = dir / "r.urdf";
-    writeText(p, "<robot name=\"r\"><link name=\"base\"/>\n<link name=\"l1\"><collision><geometry><box size=\"" +
-                     size + "\"/></geometry></collision></link>\n<joint name=\"j1\" type=\"revolute\">"
-                     "<parent link=\"base\"/><child link=\"l1\"/><origin xyz=\"" + origin +
-                     "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"" + upper +
-                     "\" effort=\"1\" velocity=\"1\"/></joint></robot>\n");
+    writeText(p,
+              "<robot name=\"r\"><link name=\"base\"/>\n<link "
+              "name=\"l1\"><collision><geometry><box size=\"" +
+                  size +
+                  "\"/></geometry></collision></link>\n<joint name=\"j1\" type=\"revolute\">"
+                  "<parent link=\"base\"/><child link=\"l1\"/><origin xyz=\"" +
+                  origin + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"" + upper +
+                  "\" effort=\"1\" velocity=\"1\"/></joint></robot>\n");
     return p;
   };
   EXPECT_NO_THROW(RobotModel::loadUrdf(urdf("0 0 0.1", "0.1 0.1 0.1", "1")));
-  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("1e20 0 0", "0.1 0.1 0.1", "1")), InputError,
-                   "joint 'j1': <origin xyz>: 1e+20 is outside [-1000, 1000] (coordinates are bounded by 1 km)");
-  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("0 0 0", "0.1 1e5 0.1", "1")), InputError,
-                   "link 'l1': <box size>: 100000 is outside [0, 1000] (lengths are bounded by 1 km)");
-  EXPECT_THROW_MSG(RobotModel::loadUrdf(urdf("0 0 0", "0.1 0.1 0.1", "1e9")), InputError,
-                   "joint 'j1': <limit upper>: 1e+09 is outside [-100, 100] (angles are bounded by 100 rad)");
+  EXPECT_THROW_MSG(
+      RobotModel::loadUrdf(urdf("1e20 0 0", "0.1 0.1 0.1", "1")), InputError,
+      "joint 'j1': <origin xyz>: 1e+20 is outside [-1000, 1000] (coordinates are bounded by 1 km)");
+  EXPECT_THROW_MSG(
+      RobotModel::loadUrdf(urdf("0 0 0", "0.1 1e5 0.1", "1")), InputError,
+      "link 'l1': <box size>: 100000 is outside [0, 1000] (lengths are bounded by 1 km)");
+  EXPECT_THROW_MSG(
+      RobotModel::loadUrdf(urdf("0 0 0", "0.1 0.1 0.1", "1e9")), InputError,
+      "joint 'j1': <limit upper>: 1e+09 is outside [-100, 100] (angles are bounded by 100 rad)");
   fs::remove_all(dir);
 }
 
@@ -455,7 +510,9 @@ TEST(HostileUnits, Item12_WriteFailureSaysWhy) {
     writeFileAtomically(dir / "taken", "x");
     ADD_FAILURE() << "writing over a directory succeeded";
   } catch (const InputError& e) {
-    EXPECT_TRUE(contains(e.what(), (dir / "taken").string() + ": cannot rename the temporary file into place: Is a directory"))
+    EXPECT_TRUE(contains(
+        e.what(),
+        (dir / "taken").string() + ": cannot rename the temporary file into place: Is a directory"))
         << e.what();
   }
   EXPECT_EQ(listing(dir), std::vector<std::string>{"taken"});

@@ -1,10 +1,10 @@
 // rsc::pipeline (issue 16): loadOrBuildArtifacts under each cache policy, and
 // planning as a library call with cancel and progress hooks.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/cache/cache_error.h"
 #include "rsc/model/scene.h"
@@ -20,7 +20,9 @@ namespace fs = std::filesystem;
 
 class Pipeline : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { scene_ = new Scene(loadScene(test::scenesDir() / "planar_cubicle")); }
+  static void SetUpTestSuite() {
+    scene_ = new Scene(loadScene(test::scenesDir() / "planar_cubicle"));
+  }
   static void TearDownTestSuite() { delete scene_; }
   void SetUp() override { dir_ = test::tempDir("pipeline"); }
   void TearDown() override {
@@ -34,10 +36,9 @@ Scene* Pipeline::scene_ = nullptr;
 TEST_F(Pipeline, BuildsAMissingCacheOnceThenLoadsIt) {
   const fs::path cache = dir_ / "a.rsccache";
   std::vector<std::string> stages;
-  const ArtifactsLoad first = loadOrBuildArtifacts(*scene_, {}, cache, CachePolicy::kBuildIfNeeded,
-                                                   [&](const std::string& stage, const std::string&) {
-                                                     stages.push_back(stage);
-                                                   });
+  const ArtifactsLoad first = loadOrBuildArtifacts(
+      *scene_, {}, cache, CachePolicy::kBuildIfNeeded,
+      [&](const std::string& stage, const std::string&) { stages.push_back(stage); });
   EXPECT_TRUE(first.built);
   EXPECT_EQ(first.reason, "missing");
   EXPECT_EQ(first.path, cache);

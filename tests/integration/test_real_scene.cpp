@@ -50,7 +50,8 @@ double maxZ(const TriangleMesh& m) {
 // fingers sweep lies 5 mm inside each finger's inner face, the palm stays 5 mm
 // above the object's top and the fingertips 1.5 cm above the table.
 // `support_z` is the table top in the object frame.
-std::string topGrasps(const TriangleMesh& mesh, double support_z, const shapes::JawGripper& gripper) {
+std::string topGrasps(const TriangleMesh& mesh, double support_z,
+                      const shapes::JawGripper& gripper) {
   shapes::TopGraspParams p;
   p.support_z = support_z;
   const std::vector<Pose> grasps = shapes::topDownGrasps(mesh, gripper, p);
@@ -74,7 +75,8 @@ std::string sceneYaml(const fs::path& fx, const std::string& robot_block, const 
   const fs::path ycb = fx / "objects/ycb/ycb";
   std::ostringstream s;
   s << "name: real_meshes\n" << robot_block;
-  s << "static:\n  - {name: cafe_table, mesh: " << (fx / "objects/gazebo_models/cafe_table/meshes/cafe_table.dae").string()
+  s << "static:\n  - {name: cafe_table, mesh: "
+    << (fx / "objects/gazebo_models/cafe_table/meshes/cafe_table.dae").string()
     << ", pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}}\n";
   s << "movable:\n";
   s << "  - name: drill\n    mesh: " << (ycb / "035_power_drill/google_16k/textured.obj").string()
@@ -83,7 +85,8 @@ std::string sceneYaml(const fs::path& fx, const std::string& robot_block, const 
   s << "  - name: hammer\n    mesh: " << (ycb / "048_hammer/google_16k/textured.obj").string()
     << "\n    pose: {xyz: [-0.2, -0.05, " << L.hammer_z << "], rpy: [0, 0, 0.4]}\n    grasps:\n"
     << topGrasps(o.hammer, L.table_top - L.hammer_z, gripper);
-  s << "  - name: cracker_box\n    mesh: " << (ycb / "003_cracker_box/google_16k/textured_vhacd.stl").string()
+  s << "  - name: cracker_box\n    mesh: "
+    << (ycb / "003_cracker_box/google_16k/textured_vhacd.stl").string()
     << "\n    pose: {xyz: [0.15, -0.25, " << L.box_z << "], rpy: [0, 0, 0.2]}\n    grasps:\n"
     << topGrasps(o.box, L.table_top - L.box_z, gripper);
   s << "goal:\n  object: drill\n  pose: {xyz: [-0.1, 0.25, " << L.drill_z << "], rpy: [0, 0, 0]}\n";
@@ -96,12 +99,14 @@ class RealMeshes : public ::testing::Test {
     RSC_REQUIRE_FIXTURES(fixtures);
     fx_ = fixtures;
     const fs::path ycb = fx_ / "objects/ycb/ycb";
-    const TriangleMesh table = loadMesh(fx_ / "objects/gazebo_models/cafe_table/meshes/cafe_table.dae");
+    const TriangleMesh table =
+        loadMesh(fx_ / "objects/gazebo_models/cafe_table/meshes/cafe_table.dae");
     o_.drill = loadMesh(ycb / "035_power_drill/google_16k/textured.obj");
     o_.hammer = loadMesh(ycb / "048_hammer/google_16k/textured.obj");
     o_.box = loadMesh(ycb / "003_cracker_box/google_16k/textured_vhacd.stl");
     L_.table_top = maxZ(table);
-    ASSERT_NEAR(L_.table_top, 0.775, 0.01) << "the cafe table's top (model.sdf: surface at 0.755 + 0.02)";
+    ASSERT_NEAR(L_.table_top, 0.775, 0.01)
+        << "the cafe table's top (model.sdf: surface at 0.755 + 0.02)";
     // Resting 2 mm above the top.
     L_.drill_z = L_.table_top + 0.002 - minZ(o_.drill);
     L_.hammer_z = L_.table_top + 0.002 - minZ(o_.hammer);
@@ -138,8 +143,8 @@ class RealMeshes : public ::testing::Test {
       for (const auto& violation : v.violations)
         ADD_FAILURE() << name << " seed " << seed << ": " << describe(violation, r.plan);
       if (v.valid) ++ok;
-      std::printf("  %s seed %d: solved in %.3f s, %d round(s), moved %zu, %s\n", name.c_str(), seed,
-                  r.plan.stats.t_total, r.plan.stats.rounds, r.plan.objects_moved.size(),
+      std::printf("  %s seed %d: solved in %.3f s, %d round(s), moved %zu, %s\n", name.c_str(),
+                  seed, r.plan.stats.t_total, r.plan.stats.rounds, r.plan.objects_moved.size(),
                   v.valid ? "valid" : "INVALID");
     }
     if (ok == n) fs::remove_all(dir);
@@ -161,7 +166,8 @@ std::string pumaBlock(const fs::path& scenes) {
 }
 
 TEST_F(RealMeshes, MobilePumaSolvesAndValidatesNineOfTenSeeds) {
-  EXPECT_GE(solveAndValidate("puma", pumaBlock(test::scenesDir()), shapes::pumaMobileGripper(), 10), 9);
+  EXPECT_GE(solveAndValidate("puma", pumaBlock(test::scenesDir()), shapes::pumaMobileGripper(), 10),
+            9);
 }
 
 // The same objects and goal with the arm swapped for the shipped Panda: the
@@ -172,7 +178,8 @@ TEST_F(RealMeshes, MobilePumaSolvesAndValidatesNineOfTenSeeds) {
 // holds the objects higher.
 TEST_F(RealMeshes, PandaWithOpenHandSolvesAndValidatesTwoOfThreeSeeds) {
   const std::string panda =
-      "robot:\n  urdf: " + (test::scenesDir() / "common/panda_description/urdf/panda.urdf").string() +
+      "robot:\n  urdf: " +
+      (test::scenesDir() / "common/panda_description/urdf/panda.urdf").string() +
       "\n  base_pose: {xyz: [-0.62, 0, 0.55], rpy: [0, 0, 0]}\n"
       "  start: [0, -0.3, 0, -2.2, 0, 2.0, 0.785]\n"
       "  end_effector: panda_hand\n"

@@ -3,6 +3,8 @@
 // as the mobile base) and scenes/ur5_shelf (VAMP's UR5 + Robotiq 85, group
 // manipulator). Their robot files are the upstream ones byte for byte; every
 // plan validates, the PR2's drives its base, the target is moved last.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,14 +14,12 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/scene.h"
 #include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"
 
@@ -89,7 +89,8 @@ Plan planSeed(const Prepared& p, std::uint64_t seed) {
 
 void expectValid(const Scene& scene, const Plan& plan, std::uint64_t seed) {
   const ValidationResult v = validatePlan(scene, plan);
-  for (const auto& violation : v.violations) ADD_FAILURE() << "seed " << seed << ": " << describe(violation, plan);
+  for (const auto& violation : v.violations)
+    ADD_FAILURE() << "seed " << seed << ": " << describe(violation, plan);
   EXPECT_TRUE(v.valid) << "seed " << seed;
 }
 
@@ -122,13 +123,14 @@ TEST_F(Pr2Kitchen, PlansTheSrdfGroupsBaseAndRightArmWithTheRestHeld) {
   const RobotModel& m = s.robot_model;
   EXPECT_EQ(s.robot.group, (std::vector<std::string>{"base", "right_arm"}));
   EXPECT_EQ(m.planningJointNames(),
-            (std::vector<std::string>{"world_joint/x", "world_joint/y", "world_joint/theta",
-                                      "r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint",
-                                      "r_elbow_flex_joint", "r_forearm_roll_joint", "r_wrist_flex_joint",
-                                      "r_wrist_roll_joint"}));
+            (std::vector<std::string>{
+                "world_joint/x", "world_joint/y", "world_joint/theta", "r_shoulder_pan_joint",
+                "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
+                "r_forearm_roll_joint", "r_wrist_flex_joint", "r_wrist_roll_joint"}));
   // The end effector from the SRDF's r_end_effector, the gripper from its group.
   EXPECT_EQ(s.robot.end_effector, "r_wrist_roll_link");
-  EXPECT_NE(std::find(s.robot.gripper_links.begin(), s.robot.gripper_links.end(), "r_gripper_l_finger_tip_link"),
+  EXPECT_NE(std::find(s.robot.gripper_links.begin(), s.robot.gripper_links.end(),
+                      "r_gripper_l_finger_tip_link"),
             s.robot.gripper_links.end());
   EXPECT_DOUBLE_EQ(m.fixedJointValue(m.jointIndex("torso_lift_joint")), 0.2);
   EXPECT_DOUBLE_EQ(m.lowerLimits()[0], -0.5);
@@ -144,7 +146,8 @@ TEST_F(Pr2Kitchen, PlansTheSrdfGroupsBaseAndRightArmWithTheRestHeld) {
 TEST_F(Pr2Kitchen, TheTargetIsOutOfReachFromTheStartBase) {
   const Scene& s = p_->scene;
   const RobotModel& m = s.robot_model;
-  const Eigen::Vector3d shoulder = m.linkPose(s.robot.start, m.linkIndex("r_shoulder_pan_link")).translation();
+  const Eigen::Vector3d shoulder =
+      m.linkPose(s.robot.start, m.linkIndex("r_shoulder_pan_link")).translation();
   const auto& target = s.movables[s.goals.front().object_index];
   // The PR2's arm reaches about 0.8 m from the shoulder (plus 0.18 m to the tool frame).
   EXPECT_GT((target.X_WO.translation() - shoulder).norm(), 1.5);
@@ -158,7 +161,8 @@ TEST_F(Pr2Kitchen, EveryPlanDrivesTheBaseMovesABlockerAndValidates) {
     double base_travel = 0.0;
     const Eigen::VectorXd& q0 = p_->scene.robot.start;
     for (const auto& step : plan.steps)
-      for (const auto& q : step.path) base_travel = std::max(base_travel, std::hypot(q[0] - q0[0], q[1] - q0[1]));
+      for (const auto& q : step.path)
+        base_travel = std::max(base_travel, std::hypot(q[0] - q0[0], q[1] - q0[1]));
     EXPECT_GT(base_travel, 1.0) << "seed " << seed;
     const int target = manipulateStep(plan, "target");
     EXPECT_EQ(target, static_cast<int>(plan.steps.size()) - 1) << "seed " << seed;
@@ -179,8 +183,8 @@ TEST_F(Ur5Shelf, PlansTheManipulatorGroupFromTheUpstreamFiles) {
   const Scene& s = p_->scene;
   EXPECT_EQ(s.robot.group, (std::vector<std::string>{"manipulator"}));
   EXPECT_EQ(s.robot_model.planningJointNames(),
-            (std::vector<std::string>{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
-                                      "wrist_2_joint", "wrist_3_joint"}));
+            (std::vector<std::string>{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                      "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}));
   expectStartFree(s);
 }
 

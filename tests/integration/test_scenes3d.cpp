@@ -6,6 +6,8 @@
 // grasped where it stands when the other movables are ignored, and the
 // blockers block every grasp they are said to block (so the number of objects
 // a plan must move does not depend on luck).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -14,15 +16,13 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/scene.h"
 #include "rsc/motion/ik.h"
 #include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"
 
@@ -46,7 +46,8 @@ struct GraspConfig {
 class SceneProbe {
  public:
   explicit SceneProbe(const Scene& scene)
-      : scene_(scene), world_(scene, kPadding, /*inflate_primitives=*/true),
+      : scene_(scene),
+        world_(scene, kPadding, /*inflate_primitives=*/true),
         ik_(makeIkSolver(scene.robot_model)) {}
 
   // Up to `per_grasp` IK solutions per grasp (several calls: different base
@@ -132,8 +133,10 @@ void expectAllGraspable(const Scene& scene) {
     std::printf("  %s\n", probe.summary(i, configs).c_str());
     EXPECT_FALSE(configs.empty()) << scene.movables[i].name << " cannot be grasped at its start";
   }
-  const auto at_goal = probe.graspConfigs(scene.goals.front().object_index, scene.goals.front().X_WO, 8);
-  std::printf("  at the goal pose: %s\n", probe.summary(scene.goals.front().object_index, at_goal).c_str());
+  const auto at_goal =
+      probe.graspConfigs(scene.goals.front().object_index, scene.goals.front().X_WO, 8);
+  std::printf("  at the goal pose: %s\n",
+              probe.summary(scene.goals.front().object_index, at_goal).c_str());
   EXPECT_FALSE(at_goal.empty()) << "the goal object cannot be grasped at its goal pose";
 }
 
@@ -170,21 +173,24 @@ TEST(WorkshopScene, PlannerShortcutsAgreeWithFcl) {
   fcl_only.setConvexFastPath(false);
   const int gear = scene.movableIndex("gear");
   ASSERT_GE(gear, 0);
-  ASSERT_GT(scene.movables[gear].mesh.triangles.size(), 256u) << "the test needs a large non-convex mesh";
+  ASSERT_GT(scene.movables[gear].mesh.triangles.size(), 256u)
+      << "the test needs a large non-convex mesh";
   SceneProbe probe(scene);
   const unsigned seed = 2024;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.05);
   int cases = 0, hits = 0, pairs = 0, extra = 0;
   for (int object = 0; object < static_cast<int>(scene.movables.size()); ++object) {
-    for (const auto& gc : probe.graspConfigs(object, scene.movables[object].X_WO, 4, seed + object)) {
+    for (const auto& gc :
+         probe.graspConfigs(object, scene.movables[object].X_WO, 4, seed + object)) {
       for (int k = 0; k < 6; ++k) {
         Eigen::VectorXd q = gc.q;
         for (int i = 0; i < q.size(); ++i) q[i] += (k == 0 ? 0.0 : noise(rng));
         q = q.cwiseMax(scene.robot_model.lowerLimits()).cwiseMin(scene.robot_model.upperLimits());
         RobotQuery query;
         query.all_contacts = true;
-        for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) query.movables.push_back(m);
+        for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m)
+          query.movables.push_back(m);
         if (k % 2 == 1) {
           query.held = gear;
           query.X_EO = scene.movables[gear].grasps.front().inverse();
@@ -211,8 +217,9 @@ TEST(WorkshopScene, PlannerShortcutsAgreeWithFcl) {
       }
     }
   }
-  std::printf("  %d configurations, %d in collision; %d colliding pairs, %d more by volume (nesting)\n",
-              cases, hits, pairs, extra);
+  std::printf(
+      "  %d configurations, %d in collision; %d colliding pairs, %d more by volume (nesting)\n",
+      cases, hits, pairs, extra);
   EXPECT_GT(cases, 200);
   EXPECT_GT(hits, cases / 10);
   EXPECT_LT(extra, pairs / 10 + 1);
@@ -247,7 +254,6 @@ TEST(ToolsScene, FanBlocksTheHammerAndGearBlocksTheFan) {
   EXPECT_EQ(fractionTouching(h, gear), 0.0);
   EXPECT_EQ(fractionTouching(f, gear), 1.0);
 }
-
 
 TEST(WorkshopScene, LoadsWith28ObjectsOf16Movable) {
   const Scene scene = loadShipped("workshop");
@@ -422,7 +428,8 @@ TEST(PandaTableScene, LoadsWithTheOpenPandaOnTheTableAndObjectsRestingOnIt) {
   const int table = 0;
   ASSERT_EQ(scene.statics[table].name, "table");
   double top = -1e9;
-  for (const auto& v : scene.statics[table].mesh.vertices) top = std::max(top, (scene.statics[table].X_WO * v).z());
+  for (const auto& v : scene.statics[table].mesh.vertices)
+    top = std::max(top, (scene.statics[table].X_WO * v).z());
   EXPECT_NEAR(top, kPandaTableTop, 1e-9);
   EXPECT_NEAR(robot.basePose().translation().z(), kPandaTableTop, 1e-9);
   for (const char* j : {"panda_finger_joint1", "panda_finger_joint2"}) {
@@ -493,7 +500,6 @@ TEST(PandaTableScene, PlansMoveBothBoxesThenTheCanWithObjectsRaisedOneMillimetre
   expectPandaTablePlans(scene);
 }
 
-
 // --- scenes/planar_swap and scenes/panda_rearrange (issue #15) -------------------
 //
 // Non-monotone scenes: every object has a goal, and the goals form one cycle
@@ -528,7 +534,8 @@ void expectOneGoalCycle(const Scene& scene) {
   CollisionWorld world(scene, 0.0);
   for (const GoalSpec& g : scene.goals) {
     for (int j = 0; j < n; ++j)
-      if (j != g.object_index && samePose(g.X_WO, scene.movables[j].X_WO)) occupant[g.object_index] = j;
+      if (j != g.object_index && samePose(g.X_WO, scene.movables[j].X_WO))
+        occupant[g.object_index] = j;
     const int j = occupant[g.object_index];
     ASSERT_GE(j, 0) << g.object << ": its goal pose is no other object's start pose";
     ObjectQuery q;
@@ -582,7 +589,8 @@ std::vector<std::set<int>> expectGraspableAtStartsAndGoals(const Scene& scene) {
       used[i].insert(c.grasp);
       if (c.touches.empty()) ++free;
     }
-    EXPECT_GT(free, 0) << scene.movables[i].name << " cannot be grasped at its start without touching another object";
+    EXPECT_GT(free, 0) << scene.movables[i].name
+                       << " cannot be grasped at its start without touching another object";
   }
   for (const GoalSpec& g : scene.goals) {
     const auto configs = probe.graspConfigs(g.object_index, g.X_WO, 8);
@@ -645,10 +653,13 @@ TEST(PlanarSwapScene, NothingOverlapsAtTheStartButRestingContact) {
 
 TEST(PlanarSwapScene, BoxesGraspableFromTheOpenSideOnlyAtTheStartAndTheGoal) {
   const Scene scene = loadShipped("planar_swap");
-  for (const auto& grasps : expectGraspableAtStartsAndGoals(scene)) EXPECT_EQ(grasps, std::set<int>{0});
+  for (const auto& grasps : expectGraspableAtStartsAndGoals(scene))
+    EXPECT_EQ(grasps, std::set<int>{0});
 }
 
-TEST(PlanarSwapScene, PreprocessesWithAFreeBufferOnTheTable) { expectAFreeBuffer(loadShipped("planar_swap")); }
+TEST(PlanarSwapScene, PreprocessesWithAFreeBufferOnTheTable) {
+  expectAFreeBuffer(loadShipped("planar_swap"));
+}
 
 // A can, a box and a block in a row on the Panda's table, their goals a
 // 3-cycle.
@@ -658,7 +669,8 @@ TEST(PandaRearrangeScene, LoadsWithThreeObjectsWhoseGoalsFormACycle) {
   ASSERT_EQ(scene.statics.size(), 1u);
   ASSERT_EQ(scene.movables.size(), 3u);
   EXPECT_NEAR(scene.robot_model.basePose().translation().z(), kPandaTableTop, 1e-9);
-  const int can = scene.movableIndex("can"), box = scene.movableIndex("box"), block = scene.movableIndex("block");
+  const int can = scene.movableIndex("can"), box = scene.movableIndex("box"),
+            block = scene.movableIndex("block");
   ASSERT_GE(can, 0);
   ASSERT_GE(box, 0);
   ASSERT_GE(block, 0);

@@ -2,11 +2,11 @@
 // with known answers: a chain, a ring around the target, a cycle that
 // monotone removal cannot break (it needs a buffer), fixed objects; and the
 // portable seeded shuffle (random.h) that search decisions use.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <numeric>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/random.h"
 #include "rsc/search/blocking_graph.h"
@@ -38,14 +38,16 @@ void expectConsistent(const BlockingGraph& g, const RemovalPlan& p, int target) 
     for (int b : g.options[o][p.option[k]].blockers) {
       const auto at = std::find(p.order.begin(), p.order.end(), b);
       ASSERT_NE(at, p.order.end()) << "blocker " << b << " of " << o << " is never moved";
-      EXPECT_LT(at - p.order.begin(), static_cast<long>(k)) << "blocker " << b << " moves after " << o;
+      EXPECT_LT(at - p.order.begin(), static_cast<long>(k))
+          << "blocker " << b << " moves after " << o;
     }
   }
 }
 
 TEST(BlockingGraph, ChainIsRemovedFromItsFreeEndToTheTarget) {
   // 0 (target) <- 1 <- 2 <- 3 (free); 4 and 5 stand apart.
-  const BlockingGraph g = graphOf({{way({1})}, {way({2})}, {way({3})}, {way({})}, {way({})}, {way({})}});
+  const BlockingGraph g =
+      graphOf({{way({1})}, {way({2})}, {way({3})}, {way({})}, {way({})}, {way({})}});
   std::mt19937_64 rng(1);
   const auto p = planRemovals(g, 0, rng);
   ASSERT_TRUE(p.has_value());

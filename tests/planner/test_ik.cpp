@@ -1,11 +1,11 @@
 // Inverse kinematics: the closed form of planar arms against forward
 // kinematics, damped least squares on 6R and 7R arms, masks, limits, and
 // determinism.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/pose.h"
 #include "rsc/model/robot.h"
@@ -189,10 +189,10 @@ TEST(AnalyticPlanarIk, Planar2RSolvesPlaneAndChecksHeight) {
     EXPECT_LT(positionError(robot.endEffectorPose(*q), X_WT), 1e-9);
   }
   // The tool is 5 cm above the joint plane (0.25): a target at 0.2 is out.
-  EXPECT_FALSE(solver->solve(poseFromXyzRpy({0.5, 0.1, 0.2}, {0, 0, 0}), Eigen::VectorXd::Zero(2),
-                             rng));
-  EXPECT_TRUE(solver->solve(poseFromXyzRpy({0.5, 0.1, 0.25}, {0, 0, 0}), Eigen::VectorXd::Zero(2),
-                            rng));
+  EXPECT_FALSE(
+      solver->solve(poseFromXyzRpy({0.5, 0.1, 0.2}, {0, 0, 0}), Eigen::VectorXd::Zero(2), rng));
+  EXPECT_TRUE(
+      solver->solve(poseFromXyzRpy({0.5, 0.1, 0.25}, {0, 0, 0}), Eigen::VectorXd::Zero(2), rng));
 }
 
 TEST(AnalyticPlanarIk, NotChosenForSpatialArm) {
@@ -206,7 +206,8 @@ TEST(AnalyticPlanarIk, NotChosenForSpatialArm) {
 
 TEST(AnalyticPlanarIk, PlanarIiwaFixture) {
   RSC_REQUIRE_FIXTURES(fixtures);
-  const auto urdf = fixtures / "robots/planar_iiwa/urdf/planar_iiwa14_spheres_dense_elbow_collision.urdf";
+  const auto urdf =
+      fixtures / "robots/planar_iiwa/urdf/planar_iiwa14_spheres_dense_elbow_collision.urdf";
   if (!std::filesystem::exists(urdf)) GTEST_SKIP() << urdf << " absent";
   RobotModel robot = RobotModel::loadUrdf(urdf);
   ASSERT_EQ(robot.dof(), 3) << "planar iiwa: joints 2, 4, 6";
@@ -264,7 +265,8 @@ TEST(DlsIk, UnreachableTargetFails) {
   options.restarts = 3;
   const DlsIkSolver solver(robot, options);
   std::mt19937_64 rng(3);
-  EXPECT_FALSE(solver.solve(poseFromXyzRpy({3.0, 0, 0.5}, {0, 0, 0}), Eigen::VectorXd::Zero(6), rng));
+  EXPECT_FALSE(
+      solver.solve(poseFromXyzRpy({3.0, 0, 0.5}, {0, 0, 0}), Eigen::VectorXd::Zero(6), rng));
 }
 
 TEST(DlsIk, DeterministicForAGivenRngState) {

@@ -3,6 +3,8 @@
 // structure detection (and its refusal for other arms), FK(IK(X)) = X on
 // random reachable targets, all eight branches, limits, determinism, fast
 // rejection of unreachable targets, the Jacobian, and loading through a scene.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,8 +15,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/common/pose.h"
 #include "rsc/model/robot.h"
@@ -104,8 +104,10 @@ TEST(PumaMobileUrdf, ChainLimitsAndFrames) {
   EXPECT_EQ(robot.joint(robot.planningJoints()[0]).type, JointType::Prismatic);
   EXPECT_EQ(robot.joint(robot.planningJoints()[1]).type, JointType::Prismatic);
   // Corke's PUMA 560 ranges (degrees) behind +-4 m of base travel.
-  const double lo[8] = {-4, -4, -160 * kDeg, -45 * kDeg, -225 * kDeg, -110 * kDeg, -100 * kDeg, -266 * kDeg};
-  const double hi[8] = {4, 4, 160 * kDeg, 225 * kDeg, 45 * kDeg, 170 * kDeg, 100 * kDeg, 266 * kDeg};
+  const double lo[8] = {-4,          -4,          -160 * kDeg, -45 * kDeg,
+                        -225 * kDeg, -110 * kDeg, -100 * kDeg, -266 * kDeg};
+  const double hi[8] = {4,         4,          160 * kDeg, 225 * kDeg,
+                        45 * kDeg, 170 * kDeg, 100 * kDeg, 266 * kDeg};
   for (int i = 0; i < 8; ++i) {
     EXPECT_NEAR(robot.lowerLimits()[i], lo[i], 1e-6) << names[i];
     EXPECT_NEAR(robot.upperLimits()[i], hi[i], 1e-6) << names[i];
@@ -191,8 +193,10 @@ TEST(PumaMobileUrdf, JacobianMatchesFiniteDifferences) {
         << J << "\nfinite differences =\n"
         << J_fd;
     // The base joints translate along world x and y and do not rotate.
-    EXPECT_LT((J.col(0) - (Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished()).norm(), 1e-12);
-    EXPECT_LT((J.col(1) - (Eigen::Matrix<double, 6, 1>() << 0, 1, 0, 0, 0, 0).finished()).norm(), 1e-12);
+    EXPECT_LT((J.col(0) - (Eigen::Matrix<double, 6, 1>() << 1, 0, 0, 0, 0, 0).finished()).norm(),
+              1e-12);
+    EXPECT_LT((J.col(1) - (Eigen::Matrix<double, 6, 1>() << 0, 1, 0, 0, 0, 0).finished()).norm(),
+              1e-12);
   }
 }
 
@@ -293,7 +297,8 @@ void expectSolves(const RobotModel& robot, const VectorXd& q, const Pose& X_WT,
   EXPECT_TRUE(robot.withinLimits(q)) << what << " q " << str(q);
   const Pose X_WE = robot.endEffectorPose(q);
   EXPECT_LE(positionError(X_WE, X_WT), tol.position_tolerance * 1.0001) << what << " q " << str(q);
-  EXPECT_LE(rotationError(X_WE, X_WT), tol.orientation_tolerance * 1.0001) << what << " q " << str(q);
+  EXPECT_LE(rotationError(X_WE, X_WT), tol.orientation_tolerance * 1.0001)
+      << what << " q " << str(q);
 }
 
 // Seeds on the target's base position: the closed form alone must reproduce
@@ -527,8 +532,8 @@ TEST(MobileSphericalWristIk, FixedBaseDhPuma) {
     const VectorXd q_true = randomConfig(robot, gen);
     const Pose X_WT = robot.endEffectorPose(q_true);
     const auto q = solver->solve(X_WT, randomConfig(robot, gen), rng);
-    const std::string what = "seed " + std::to_string(seed) + " trial " + std::to_string(t) +
-                             " q_true " + str(q_true);
+    const std::string what =
+        "seed " + std::to_string(seed) + " trial " + std::to_string(t) + " q_true " + str(q_true);
     ASSERT_TRUE(q) << what;
     expectSolves(robot, *q, X_WT, what);
   }
@@ -570,8 +575,8 @@ TEST(MobileSphericalWristIk, Puma560DescriptionFixture) {
     const VectorXd q_true = randomConfig(robot, gen);
     const Pose X_WT = robot.endEffectorPose(q_true);
     const auto q = solver->solve(X_WT, VectorXd::Zero(6), rng);
-    const std::string what = "seed " + std::to_string(seed) + " trial " + std::to_string(t) +
-                             " q_true " + str(q_true);
+    const std::string what =
+        "seed " + std::to_string(seed) + " trial " + std::to_string(t) + " q_true " + str(q_true);
     ASSERT_TRUE(q) << what;
     expectSolves(robot, *q, X_WT, what);
   }

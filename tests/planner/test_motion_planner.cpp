@@ -1,13 +1,13 @@
 // Multi-goal RRT-Connect in point worlds with disc obstacles: validity of the
 // returned path (re-checked independently), bit-exact determinism, multi-goal
 // behaviour, failure reporting, iteration limits and constrained planning.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/motion/motion_planner.h"
 
@@ -128,7 +128,9 @@ TEST(CheckMotion, ChecksEveryStateAtResolution) {
   for (int k = 0; k <= 5; ++k) EXPECT_NEAR(ts[k], k / 5.0, 1e-12);
 
   // A wall thicker than the resolution is always hit.
-  const StateValidityFn wall = [](const Eigen::VectorXd& q) { return !(q[0] > 0.5 && q[0] < 0.52); };
+  const StateValidityFn wall = [](const Eigen::VectorXd& q) {
+    return !(q[0] > 0.5 && q[0] < 0.52);
+  };
   EXPECT_FALSE(checkMotion(v2(0, 0), v2(1, 0.3), wall, 0.02));
   EXPECT_TRUE(checkMotion(v2(0, 0), v2(0.45, 0.3), wall, 0.02));
   // Invalid end states are reported even for a zero-length motion.
@@ -425,7 +427,8 @@ TEST(MotionPlanner, ConstrainedToCircleByRetraction) {
     }
     EXPECT_LT(min_y, -0.9) << "went round the bottom";
     for (size_t i = 0; i + 1 < res.path.size(); ++i) {
-      EXPECT_LE((res.path[i + 1] - res.path[i]).norm(), 2 * r.resolution * 1.0001) << "segment " << i;
+      EXPECT_LE((res.path[i + 1] - res.path[i]).norm(), 2 * r.resolution * 1.0001)
+          << "segment " << i;
     }
     EXPECT_EQ(firstInvalidSegment(res.path, r.is_valid, r.resolution), -1);
     std::mt19937_64 rng2(seed);

@@ -1,13 +1,13 @@
 // Options declared once (issue 24): the planning and validation option tables
 // check what the command lines and the Python keywords accept; the CLI11
 // options built from them refuse the same values with the same words.
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <gtest/gtest.h>
 
 #include "rsc/common/error.h"
 #include "rsc/plan/cli_options.h"
@@ -46,9 +46,11 @@ std::string cliError(const std::vector<std::string>& args) {
 
 TEST(Options, EveryDefaultIsWithinItsOwnBounds) {
   const PlannerOptions plan_defaults;
-  for (const auto& spec : planOptionTable()) EXPECT_EQ(optionProblem(spec, plan_defaults), "") << spec.name;
+  for (const auto& spec : planOptionTable())
+    EXPECT_EQ(optionProblem(spec, plan_defaults), "") << spec.name;
   const ValidateOptions validate_defaults;
-  for (const auto& spec : validateOptionTable()) EXPECT_EQ(optionProblem(spec, validate_defaults), "") << spec.name;
+  for (const auto& spec : validateOptionTable())
+    EXPECT_EQ(optionProblem(spec, validate_defaults), "") << spec.name;
   EXPECT_EQ(refusal(plan_defaults), "");
 }
 
@@ -62,7 +64,8 @@ TEST(Options, OutOfBoundsValuesAreRefusedNamingTheOptionAndTheBound) {
       {[](PlannerOptions& o) { o.time_limit = std::nan(""); }, "time_limit", "> 0"},
       {[](PlannerOptions& o) { o.time_limit = 0; }, "time_limit", "> 0"},
       {[](PlannerOptions& o) { o.time_limit = -1; }, "time_limit", "> 0"},
-      {[](PlannerOptions& o) { o.time_limit = std::numeric_limits<double>::infinity(); }, "time_limit", "> 0"},
+      {[](PlannerOptions& o) { o.time_limit = std::numeric_limits<double>::infinity(); },
+       "time_limit", "> 0"},
       {[](PlannerOptions& o) { o.padding = 2.0; }, "padding", "[0, 1]"},
       {[](PlannerOptions& o) { o.padding = 1e308; }, "padding", "[0, 1]"},
       {[](PlannerOptions& o) { o.rrt_iterations = 0; }, "rrt_iterations", "[1, 1e+09]"},
@@ -86,7 +89,8 @@ TEST(Options, OutOfBoundsValuesAreRefusedNamingTheOptionAndTheBound) {
 }
 
 TEST(Options, TheCommandLineBuiltFromTheTableRefusesTheSameValuesInTheSameWords) {
-  EXPECT_EQ(cliError({"--time-limit", "5", "--padding", "0.5", "--no-simplify", "--seed", "7"}), "");
+  EXPECT_EQ(cliError({"--time-limit", "5", "--padding", "0.5", "--no-simplify", "--seed", "7"}),
+            "");
   const std::vector<std::pair<std::vector<std::string>, void (*)(PlannerOptions&)>> cases = {
       {{"--time-limit", "0"}, [](PlannerOptions& o) { o.time_limit = 0; }},
       {{"--time-limit", "nan"}, [](PlannerOptions& o) { o.time_limit = std::nan(""); }},

@@ -13,11 +13,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/mesh/mesh.h"
@@ -65,7 +64,8 @@ void writeCanScene(const fs::path& dir) {
   std::ostringstream y;
   y << "name: panda_can\n"
     << "robot:\n"
-    << "  urdf: " << (test::scenesDir() / "common/panda_description/urdf/panda.urdf").string() << "\n"
+    << "  urdf: " << (test::scenesDir() / "common/panda_description/urdf/panda.urdf").string()
+    << "\n"
     << "  base_pose: {xyz: [0, 0, " << kTableTop << "], rpy: [0, 0, 0]}\n"
     << "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
     << "  end_effector: panda_hand\n"
@@ -82,7 +82,8 @@ void writeCanScene(const fs::path& dir) {
     << "], rpy: [0, 0, 0]}\n"
     << "    grasps:\n";
   for (const Pose& g : grasps) y << "      - " << poseYaml(g) << "\n";
-  y << "goal:\n  object: can\n  pose: {xyz: [0.4, 0.3, " << kTableTop + kGap << "], rpy: [0, 0, 0]}\n";
+  y << "goal:\n  object: can\n  pose: {xyz: [0.4, 0.3, " << kTableTop + kGap
+    << "], rpy: [0, 0, 0]}\n";
   std::ofstream(dir / "scene.yaml") << y.str();
 }
 
@@ -98,7 +99,8 @@ void expectFingersStraddleCan(const Eigen::Vector3d& p_l, const Eigen::Vector3d&
   EXPECT_LT(l.dot(r), 0.0) << where;
   const Eigen::Vector2d d = (r - l).normalized();
   const double off = std::abs(d.x() * l.y() - d.y() * l.x());
-  EXPECT_LT(off, 0.005) << where << ": the can's axis is " << off << " m off the line between the fingers";
+  EXPECT_LT(off, 0.005) << where << ": the can's axis is " << off
+                        << " m off the line between the fingers";
   EXPECT_NEAR((p_l - p_r).norm(), 2.0 * kFinger, 1e-6) << where;
 }
 
@@ -141,14 +143,16 @@ std::vector<Pose> pageForwardKinematics(const nlohmann::json& robot, const std::
   X[robot["root"].get<int>()] = poseFromJson(robot["base"]);
   for (const auto& j : robot["joints"]) {
     const int qi = j["q"].get<int>();
-    const double v = qi >= 0 ? j.value("mult", 1.0) * q[qi] + j.value("offset", 0.0)
-                             : j["value"].get<double>();
+    const double v =
+        qi >= 0 ? j.value("mult", 1.0) * q[qi] + j.value("offset", 0.0) : j["value"].get<double>();
     const Eigen::Vector3d axis(j["axis"][0].get<double>(), j["axis"][1].get<double>(),
                                j["axis"][2].get<double>());
     Pose motion = Pose::Identity();
     const std::string type = j["type"];
-    if (type == "revolute") motion.linear() = Eigen::AngleAxisd(v, axis.normalized()).toRotationMatrix();
-    else if (type == "prismatic") motion.translation() = v * axis;
+    if (type == "revolute")
+      motion.linear() = Eigen::AngleAxisd(v, axis.normalized()).toRotationMatrix();
+    else if (type == "prismatic")
+      motion.translation() = v * axis;
     X[j["child"].get<int>()] = X[j["parent"].get<int>()] * poseFromJson(j["origin"]) * motion;
   }
   return X;
@@ -160,7 +164,8 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   if (HasFatalFailure()) return;
   const Scene scene = loadScene(dir);
   const RobotModel& robot = scene.robot_model;
-  const int left = robot.linkIndex("panda_leftfinger"), right = robot.linkIndex("panda_rightfinger");
+  const int left = robot.linkIndex("panda_leftfinger"),
+            right = robot.linkIndex("panda_rightfinger");
   ASSERT_GE(left, 0);
   ASSERT_GE(right, 0);
   PreprocessParams params;
@@ -168,7 +173,7 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   const SceneArtifacts art = preprocessScene(scene, params);
   PlannerOptions opt;
   opt.seed = 1;
-  opt.max_rounds = 200;      // bounded by effort; the time limit is a safety net
+  opt.max_rounds = 200;  // bounded by effort; the time limit is a safety net
   opt.time_limit = 3600.0;
   const PlanResult r = planRsc(scene, art, opt);
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
@@ -180,8 +185,8 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   const Plan& plan = r.plan;
   int nav = -1;
   for (std::size_t k = 0; k + 1 < plan.steps.size(); ++k)
-    if (plan.steps[k].op == PlanStep::Op::Navigate && plan.steps[k + 1].op == PlanStep::Op::Manipulate &&
-        plan.steps[k + 1].object == "can")
+    if (plan.steps[k].op == PlanStep::Op::Navigate &&
+        plan.steps[k + 1].op == PlanStep::Op::Manipulate && plan.steps[k + 1].object == "can")
       nav = static_cast<int>(k);
   ASSERT_GE(nav, 0) << "no Navigate step before the can's Manipulate step";
   const PlanStep& step = plan.steps[nav];
@@ -213,7 +218,8 @@ TEST(PandaGrasp, OpenFingersStraddleTheCanDuringTheApproachAndTheReplayShowsThem
   ASSERT_NE(a, std::string::npos);
   const std::size_t b = html.find("</script>", a);
   ASSERT_NE(b, std::string::npos);
-  const nlohmann::json data = nlohmann::json::parse(html.substr(a + open_tag.size(), b - a - open_tag.size()));
+  const nlohmann::json data =
+      nlohmann::json::parse(html.substr(a + open_tag.size(), b - a - open_tag.size()));
   const nlohmann::json& K = data["robot"];
   int seen = 0;
   for (const auto& j : K["joints"]) {

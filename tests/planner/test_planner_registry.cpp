@@ -2,24 +2,24 @@
 // registered at run time through the public API (a toy defined here, and
 // the README's example planner from tools/examples), and such a planner run
 // through planWithChecks, the entry rsc-plan and the Python module call.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/options.h"
 #include "rsc/planner/planner_registry.h"
 #include "rsc/planner/planner_support.h"
-#include "rsc/search/search.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/search/search.h"
 #include "rsc/validate/validator.h"
 #include "stay_planner.h"
 #include "test_support.h"
@@ -45,7 +45,8 @@ class GiveUpPlanner : public Planner {
 
 void registerToys() {
   static const bool once = [] {
-    registerPlanner({"give-up", "gives up at once (a test's toy)", {true}, &makeInstance<GiveUpPlanner>});
+    registerPlanner(
+        {"give-up", "gives up at once (a test's toy)", {true}, &makeInstance<GiveUpPlanner>});
     examples::registerStayPlanner();
     return true;
   }();
@@ -106,8 +107,10 @@ TEST(PlannerRegistry, RegisteredPlannerIsKnownEverywhereAPlannerNameIsChecked) {
   opt.planner = "nope";
   EXPECT_THROW_MSG(checkPlanOptions(opt), InputError, "stay: moves nothing");
   // Names are unique; a row needs a name and a factory.
-  EXPECT_THROW(registerPlanner({"rsc", "again", {}, &makeInstance<GiveUpPlanner>}), std::invalid_argument);
-  EXPECT_THROW(registerPlanner({"", "nameless", {}, &makeInstance<GiveUpPlanner>}), std::invalid_argument);
+  EXPECT_THROW(registerPlanner({"rsc", "again", {}, &makeInstance<GiveUpPlanner>}),
+               std::invalid_argument);
+  EXPECT_THROW(registerPlanner({"", "nameless", {}, &makeInstance<GiveUpPlanner>}),
+               std::invalid_argument);
   EXPECT_THROW(registerPlanner({"no-factory", "none", {}, nullptr}), std::invalid_argument);
 }
 
@@ -147,13 +150,15 @@ TEST(PlannerRegistry, ToyPlannerRunsThroughTheCheckedEntryPoint) {
   // The checks before any planner: options out of bounds, then the
   // feasibility check; the toy is never called.
   opt.padding = 2.0;
-  EXPECT_THROW_MSG(checkedPlan(opt, PlanRequest::fromScene(w.scene)), InputError, "2 is outside [0, 1]");
+  EXPECT_THROW_MSG(checkedPlan(opt, PlanRequest::fromScene(w.scene)), InputError,
+                   "2 is outside [0, 1]");
   opt.padding = 0.01;
   PlanRequest far_away = PlanRequest::fromScene(w.scene);
   far_away.goals.front().X_WO.translation() << 5.0, 5.0, 0.051;
   const PlanResult infeasible = checkedPlan(opt, far_away);
   EXPECT_EQ(infeasible.status, PlanStatus::Infeasible);
-  EXPECT_TRUE(contains(infeasible.message, "infeasible, found before searching")) << infeasible.message;
+  EXPECT_TRUE(contains(infeasible.message, "infeasible, found before searching"))
+      << infeasible.message;
   EXPECT_EQ(g_toy_calls, 1);
 }
 

@@ -1,15 +1,15 @@
 // RSC search on toy scenes with known answers, plus determinism and the
 // unsolvable case. Every plan is replayed by the independent validator.
-#include <map>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <functional>
-
-#include <gtest/gtest.h>
+#include <map>
 
 #include "rsc/cache/artifacts.h"
-#include "rsc/model/allowed_collisions.h"
 #include "rsc/common/error.h"
+#include "rsc/model/allowed_collisions.h"
 #include "rsc/model/scene.h"
 #include "rsc/plan/plan.h"
 #include "rsc/planner/planner_registry.h"
@@ -133,7 +133,8 @@ TEST(Rsc, ShippedCrowdK08PlansPassTheValidator) {
 // into the table. A 3-D arm lifts what it carries or takes another grasp.
 TEST(Rsc, ThreeDimensionalArmNeverSlidesTheCanOverTheTable) {
   const auto dir = test::tempDir("rsc_crowd_k04");
-  const crowd::Written w = crowd::writeCrowdScene(dir, 4, 1, test::scenesDir() / "common" / "panda_description");
+  const crowd::Written w =
+      crowd::writeCrowdScene(dir, 4, 1, test::scenesDir() / "common" / "panda_description");
   Problem p{loadScene(w.dir), {}};
   p.artifacts = preprocessScene(p.scene, PreprocessParams{});
   for (std::uint64_t seed : {17u, 1u}) {
@@ -148,12 +149,14 @@ TEST(Rsc, ThreeDimensionalArmNeverSlidesTheCanOverTheTable) {
 TEST(Rsc, ObjectsRestingAtZeroGapArePickedAndPlacedAtZeroGap) {
   // Boxes rest exactly on the table; every placement rests exactly too (the
   // planar arm reaches its grasps only in the boxes' plane).
-  expectSolvesMoving(load("zero_gap"), {"front", "goal_box"}, [](const PlanResult& r, std::uint64_t seed) {
-    for (const PlanStep& st : r.plan.steps)
-      if (st.op == PlanStep::Op::Manipulate) {
-        EXPECT_NEAR(st.final_pose.translation().z(), 0.050, 1e-9) << "seed " << seed << " " << st.object;
-      }
-  });
+  expectSolvesMoving(load("zero_gap"), {"front", "goal_box"},
+                     [](const PlanResult& r, std::uint64_t seed) {
+                       for (const PlanStep& st : r.plan.steps)
+                         if (st.op == PlanStep::Op::Manipulate) {
+                           EXPECT_NEAR(st.final_pose.translation().z(), 0.050, 1e-9)
+                               << "seed " << seed << " " << st.object;
+                         }
+                     });
 }
 
 TEST(Rsc, NavigateStepsEndWithTheStraightApproachAndStartWithTheRetreat) {
@@ -258,7 +261,8 @@ TEST(Rsc, HingedDoorIsOpenedFirstAlongItsHinge) {
     // leave no straight retreat from the door's edge past the cubicle.
     const PlanResult r = solve(p, seed);
     ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
-    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"})) << "seed " << seed;
+    EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"door", "goal_box"}))
+        << "seed " << seed;
     double max_off = 0.0, min_yaw = 1e9, max_yaw = -1e9;
     for (const PlanStep& step : r.plan.steps) {
       if (step.op != PlanStep::Op::Manipulate || step.object != "door") continue;
@@ -304,7 +308,6 @@ TEST(Rsc, SearchThatNeedsMoreTimeSaysWhichLimitItReached) {
   EXPECT_NE(r.message.find("most failures at "), std::string::npos) << r.message;
 }
 
-
 // The effort budget stops the search after that many sampling rounds, however
 // much time is left, with the same result on any machine.
 TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
@@ -317,7 +320,8 @@ TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
   const PlanResult r = planRsc(p.scene, p.artifacts, opt);
   EXPECT_EQ(r.status, PlanStatus::EffortLimit) << r.message;
   EXPECT_EQ(r.plan.stats.rounds, 2);
-  EXPECT_NE(r.message.find("round budget (max_rounds 2) used up after 2 sampling round(s)"), std::string::npos)
+  EXPECT_NE(r.message.find("round budget (max_rounds 2) used up after 2 sampling round(s)"),
+            std::string::npos)
       << r.message;
   const PlanResult again = planRsc(p.scene, p.artifacts, opt);
   EXPECT_EQ(again.message, r.message);
@@ -327,7 +331,7 @@ TEST(Rsc, RoundBudgetStopsTheSearchWithEffortLimit) {
 // --- several goals, objects moved twice, the planners ------------------------
 
 PlanResult solveWith(const Problem& p, const std::string& planner, std::uint64_t seed,
-                    double time_limit = kSafetyNet) {
+                     double time_limit = kSafetyNet) {
   PlannerOptions opt = effortBound();
   opt.planner = planner;
   opt.seed = seed;
@@ -342,7 +346,8 @@ void expectGoalsReached(const Problem& p, const Plan& plan, std::uint64_t seed) 
     for (const PlanStep& s : plan.steps)
       if (s.op == PlanStep::Op::Manipulate && s.object == g.object) last = &s;
     ASSERT_NE(last, nullptr) << "seed " << seed << ": '" << g.object << "' never moved";
-    EXPECT_LT((last->final_pose.translation() - g.X_WO.translation()).norm(), 1e-9) << "seed " << seed;
+    EXPECT_LT((last->final_pose.translation() - g.X_WO.translation()).norm(), 1e-9)
+        << "seed " << seed;
   }
 }
 
@@ -355,8 +360,10 @@ TEST(Planners, MonotoneRscProvesTheSwapImpossibleNamingTheCycle) {
   EXPECT_EQ(r.plan.stats.rounds, 0);
   EXPECT_EQ(r.plan.stats.rrt_calls, 0);
   EXPECT_NE(r.message.find("monotone planning (every object moved at most once) cannot solve it"),
-            std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("(cycle 'box_a' -> 'box_b' -> 'box_a')"), std::string::npos) << r.message;
+            std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("(cycle 'box_a' -> 'box_b' -> 'box_a')"), std::string::npos)
+      << r.message;
 }
 
 TEST(Planners, DefaultPlannerSolvesTheSwapMovingABoxTwice) {
@@ -365,7 +372,9 @@ TEST(Planners, DefaultPlannerSolvesTheSwapMovingABoxTwice) {
     const PlanResult r = solveWith(p, kDefaultPlanner, seed);
     ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << ": " << r.message;
     const auto& moved = r.plan.objects_moved;
-    const auto twice = [&](const char* name) { return std::count(moved.begin(), moved.end(), name) >= 2; };
+    const auto twice = [&](const char* name) {
+      return std::count(moved.begin(), moved.end(), name) >= 2;
+    };
     EXPECT_TRUE(twice("box_a") || twice("box_b")) << "seed " << seed;
     expectGoalsReached(p, r.plan, seed);
     expectValid(p, r.plan, seed);
@@ -373,8 +382,9 @@ TEST(Planners, DefaultPlannerSolvesTheSwapMovingABoxTwice) {
     // it has just put down.
     bool retreat_then_approach = false;
     for (const PlanStep& s : r.plan.steps)
-      retreat_then_approach = retreat_then_approach || (s.op == PlanStep::Op::Navigate && s.retreat_to > 0 &&
-                                                        s.approach_from > s.retreat_to);
+      retreat_then_approach =
+          retreat_then_approach ||
+          (s.op == PlanStep::Op::Navigate && s.retreat_to > 0 && s.approach_from > s.retreat_to);
     EXPECT_TRUE(retreat_then_approach) << "seed " << seed;
   }
   // Deterministic for a seed.
@@ -402,11 +412,14 @@ TEST(Planners, RequestOtherThanTheScenesIsPlanned) {
   const PlanResult r = planRequest(p.scene, p.artifacts, opt, request);
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   EXPECT_EQ(r.plan.objects_moved, (std::vector<std::string>{"box_b", "box_a"}));
-  EXPECT_LT((r.plan.steps.back().final_pose.translation() - request.goals[0].X_WO.translation()).norm(), 1e-9);
+  EXPECT_LT(
+      (r.plan.steps.back().final_pose.translation() - request.goals[0].X_WO.translation()).norm(),
+      1e-9);
   // Goals met by the start need nothing.
   PlanRequest met;
   met.start = p.scene.robot.start;
-  met.goals = {{p.scene.movableIndex("box_b"), p.scene.movables[p.scene.movableIndex("box_b")].X_WO}};
+  met.goals = {
+      {p.scene.movableIndex("box_b"), p.scene.movables[p.scene.movableIndex("box_b")].X_WO}};
   const PlanResult none = planRequest(p.scene, p.artifacts, opt, met);
   EXPECT_EQ(none.status, PlanStatus::Solved) << none.message;
   EXPECT_TRUE(none.plan.steps.empty());
@@ -436,7 +449,9 @@ TEST(Planners, GoalReachedAtTheStartIsDisturbedOnlyWhenNeededAndRestored) {
     for (const PlanStep& s : r.plan.steps)
       if (s.op == PlanStep::Op::Manipulate && s.object == "front") last_front = &s;
     ASSERT_NE(last_front, nullptr);
-    EXPECT_LT((last_front->final_pose.translation() - p.scene.movables[front].X_WO.translation()).norm(), 1e-9);
+    EXPECT_LT(
+        (last_front->final_pose.translation() - p.scene.movables[front].X_WO.translation()).norm(),
+        1e-9);
   }
   // Goal poses that overlap each other: impossible for every planner.
   request.goals.back().X_WO = request.goals.front().X_WO;
@@ -453,14 +468,16 @@ TEST(Planners, KnownByNameAndAnUnknownNameIsAnInputError) {
     ASSERT_NE(findPlanner(name), nullptr) << name;
     EXPECT_FALSE(findPlanner(name)->description.empty());
   }
-  EXPECT_NE(std::find(plannerNames().begin(), plannerNames().end(), kDefaultPlanner), plannerNames().end());
+  EXPECT_NE(std::find(plannerNames().begin(), plannerNames().end(), kDefaultPlanner),
+            plannerNames().end());
   EXPECT_EQ(makePlanner("nope"), nullptr);
   const Problem p = load("direct");
   try {
     solveWith(p, "nope", 1);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope' (known: rsc, rsc-buffers)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope' (known: rsc, rsc-buffers)"),
+              std::string::npos)
         << e.what();
   }
 }

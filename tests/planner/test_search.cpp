@@ -2,18 +2,18 @@
 // answers: a blocked grasp names its blocker, a placement avoids a given
 // swept volume, a transit plan with and without an allowed contact, and a
 // world state other than the scene's start.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <filesystem>
-
-#include <gtest/gtest.h>
+#include <random>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/model/scene.h"
-#include "rsc/search/search.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/search/search.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"
 
@@ -94,13 +94,15 @@ TEST_F(Primitive, PaddedSegmentsCheckedAtTheirSpacingStayClearInBetween) {
     const double l1 = (ctx.weights.array() * (b - a).array().abs()).sum();
     const int n = std::max(1, static_cast<int>(std::ceil(l1 / step)));
     bool ok = true;
-    for (int k = 0; k <= n && ok; ++k) ok = prim.navValid(a + (b - a) * (static_cast<double>(k) / n), all);
+    for (int k = 0; k <= n && ok; ++k)
+      ok = prim.navValid(a + (b - a) * (static_cast<double>(k) / n), all);
     if (!ok) continue;
     ++passed;
     // Twenty times finer, exact geometry.
     for (int k = 0; k <= 20 * n; ++k) {
       const Config q = a + (b - a) * (static_cast<double>(k) / (20 * n));
-      ASSERT_FALSE(ws.exactWorld().robotInCollision(q, exact)) << "trial " << trial << " at " << k << "/" << 20 * n;
+      ASSERT_FALSE(ws.exactWorld().robotInCollision(q, exact))
+          << "trial " << trial << " at " << k << "/" << 20 * n;
     }
     // At the old spacing (check_step) the same segment would have been
     // passed with fewer states: count those that the finer one needed.
@@ -131,7 +133,8 @@ TEST_F(Primitive, PlacementAvoidsAGivenSweptVolume) {
   const auto grasp = prim_->planGrasp(front, {});
   ASSERT_TRUE(grasp.has_value());
   PlacementRequest free;
-  const std::vector<PlacementGoal> placements = prim_->findPlacements(front, grasp->grasp, grasp->q, free);
+  const std::vector<PlacementGoal> placements =
+      prim_->findPlacements(front, grasp->grasp, grasp->q, free);
   ASSERT_FALSE(placements.empty());
   const PlacementGoal& p = placements.front();
   EXPECT_GE(p.candidate, 0);
@@ -147,7 +150,8 @@ TEST_F(Primitive, PlacementAvoidsAGivenSweptVolume) {
   EXPECT_TRUE(ws_->cv.intersects(ws_->query_mesh[front], p.X_WO, context_->options.padding));
   EXPECT_TRUE(prim_->findPlacements(front, grasp->grasp, grasp->q, only).empty());
   // Free placements now all keep the padding away from C_V.
-  const std::vector<PlacementGoal> after = prim_->findPlacements(front, grasp->grasp, grasp->q, free);
+  const std::vector<PlacementGoal> after =
+      prim_->findPlacements(front, grasp->grasp, grasp->q, free);
   EXPECT_FALSE(after.empty());
   for (const PlacementGoal& a : after)
     EXPECT_FALSE(ws_->cv.intersects(ws_->query_mesh[front], a.X_WO, context_->options.padding));
@@ -275,8 +279,9 @@ TEST_F(Primitive, WorldStateMovesTheObjectsAndTheStart) {
   // `front` put down away from the cubicle (x 0.6 to 1 m), the robot at
   // that release.
   const PlacementGoal& away = *std::min_element(
-      placements.begin(), placements.end(),
-      [](const PlacementGoal& a, const PlacementGoal& b) { return a.X_WO.translation().x() < b.X_WO.translation().x(); });
+      placements.begin(), placements.end(), [](const PlacementGoal& a, const PlacementGoal& b) {
+        return a.X_WO.translation().x() < b.X_WO.translation().x();
+      });
   ASSERT_LT(away.X_WO.translation().x(), 0.45);
   WorldState s = ws_->state();
   s.X_WO[front] = away.X_WO;

@@ -7,6 +7,8 @@
 // to a chord between two of the points), compared with the inflation.
 // SweptVolumeSet::intersects is cross-checked the same way (exact distance
 // between convex polytopes).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -21,15 +23,13 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/surfaces/hull.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/robot.h"
 #include "rsc/motion/swept_volume.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/surfaces/hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -117,7 +117,7 @@ struct Polytope {
   std::vector<Vec3> normal;
   std::vector<double> offset;
   Eigen::Matrix<double, Eigen::Dynamic, 3> N;  // face normals as rows, for batches of points
-  Eigen::VectorXd d;                          // face offsets
+  Eigen::VectorXd d;                           // face offsets
   std::vector<std::pair<int, int>> edges;
   Eigen::AlignedBox3d box;
 };
@@ -178,7 +178,8 @@ double pointPolytopeDistance(const Polytope& P, const Vec3& p, double enough = k
 
 // The same for a point known to be outside, given its signed distances to
 // every face plane.
-double distanceOutside(const Polytope& P, const Vec3& p, const Eigen::Ref<const Eigen::VectorXd>& plane) {
+double distanceOutside(const Polytope& P, const Vec3& p,
+                       const Eigen::Ref<const Eigen::VectorXd>& plane) {
   double best = kInf;
   for (Eigen::Index f = 0; f < plane.size(); ++f) {
     if (plane[f] < -1e-9) continue;
@@ -251,8 +252,10 @@ std::string vec(const Vec3& v) {
 }
 
 std::string randomOrigin(std::mt19937& rng, double reach) {
-  const Vec3 xyz(uniform(rng, -reach, reach), uniform(rng, -reach, reach), uniform(rng, -reach, reach));
-  const Vec3 rpy(uniform(rng, -M_PI, M_PI), uniform(rng, -M_PI / 2, M_PI / 2), uniform(rng, -M_PI, M_PI));
+  const Vec3 xyz(uniform(rng, -reach, reach), uniform(rng, -reach, reach),
+                 uniform(rng, -reach, reach));
+  const Vec3 rpy(uniform(rng, -M_PI, M_PI), uniform(rng, -M_PI / 2, M_PI / 2),
+                 uniform(rng, -M_PI, M_PI));
   return "<origin xyz=\"" + vec(xyz) + "\" rpy=\"" + vec(rpy) + "\"/>";
 }
 
@@ -266,8 +269,8 @@ std::string randomCollision(std::mt19937& rng, bool boxes_only) {
          << uniform(rng, 0.02, 0.3) << "\"/>";
       break;
     case 1:
-      os << "<cylinder radius=\"" << uniform(rng, 0.01, 0.1) << "\" length=\"" << uniform(rng, 0.02, 0.4)
-         << "\"/>";
+      os << "<cylinder radius=\"" << uniform(rng, 0.01, 0.1) << "\" length=\""
+         << uniform(rng, 0.02, 0.4) << "\"/>";
       break;
     default:
       os << "<sphere radius=\"" << uniform(rng, 0.01, 0.12) << "\"/>";
@@ -486,7 +489,8 @@ class UnionCheck {
     for (size_t c = 0; c < b.key.size(); ++c) {
       const int j = b.planner_index[c];
       if (j < 0) return false;
-      if (segmentSegmentDistance(K_.col(c), K_.col(c), h.points[j], h.points[n + j]) > limit) return false;
+      if (segmentSegmentDistance(K_.col(c), K_.col(c), h.points[j], h.points[n + j]) > limit)
+        return false;
     }
     return true;
   }
@@ -506,7 +510,8 @@ class UnionCheck {
       if (d > limit) return false;
       worst = std::max(worst, d);
     }
-    if (rv.swept->inflation > 1e-6) worst_ratio = std::max(worst_ratio, worst / rv.swept->inflation);
+    if (rv.swept->inflation > 1e-6)
+      worst_ratio = std::max(worst_ratio, worst / rv.swept->inflation);
     return true;
   }
 
@@ -531,13 +536,11 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
     const int chain = chains++;
     const std::string urdf = randomChainUrdf(rng);
     const auto urdf_path = dir / ("chain_" + std::to_string(chain) + ".urdf");
-    {
-      std::ofstream(urdf_path) << urdf;
-    }
+    { std::ofstream(urdf_path) << urdf; }
     RobotModel robot = RobotModel::loadUrdf(urdf_path);
-    robot.setBasePose(poseFromXyzRpy(Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)),
-                                     Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1),
-                                          uniform(rng, -M_PI, M_PI))));
+    robot.setBasePose(poseFromXyzRpy(
+        Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)),
+        Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1), uniform(rng, -M_PI, M_PI))));
     const std::vector<LinkArtifacts> links = computeLinkArtifacts(robot);
     ASSERT_EQ(static_cast<int>(links.size()), robot.numLinks());
     // Bodies: every link, then the held object (slot numLinks()).
@@ -553,25 +556,29 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
     for (int sweep = 0; sweep < 4 && failures < 5; ++sweep) {
       SweepOptions sopt;
       sopt.max_inflation = kInflations[uniformInt(rng, 0, 3)];
-      sopt.max_subdivisions = kSubdivisions[std::discrete_distribution<int>({32, 20, 16, 8, 4, 1})(rng)];
+      sopt.max_subdivisions =
+          kSubdivisions[std::discrete_distribution<int>({32, 20, 16, 8, 4, 1})(rng)];
       const SweepBuilder builder(robot, links, sopt);
       // Paths of 1 (a configuration), 2 or 3 waypoints.
       const int r = uniformInt(rng, 0, 19);
       const int waypoints = r == 0 ? 1 : r < 16 ? 2 : 3;
       std::vector<Eigen::VectorXd> path{randomConfig(robot, rng)};
-      while (static_cast<int>(path.size()) < waypoints) path.push_back(randomNext(robot, path.back(), rng));
+      while (static_cast<int>(path.size()) < waypoints)
+        path.push_back(randomNext(robot, path.back(), rng));
       // Often a held object, rigid in the end-effector frame.
       const bool with_held = uniformInt(rng, 0, 9) < 7;
       TriangleMesh held_hull_E;
       samples[held_slot] = {};
       if (with_held) {
         const TriangleMesh held_E =
-            (uniformInt(rng, 0, 1) ? makeBox(Vec3(uniform(rng, 0.03, 0.3), uniform(rng, 0.03, 0.3),
-                                                  uniform(rng, 0.03, 0.3)))
-                                   : makeCylinder(uniform(rng, 0.02, 0.15), uniform(rng, 0.05, 0.3)))
+            (uniformInt(rng, 0, 1)
+                 ? makeBox(Vec3(uniform(rng, 0.03, 0.3), uniform(rng, 0.03, 0.3),
+                                uniform(rng, 0.03, 0.3)))
+                 : makeCylinder(uniform(rng, 0.02, 0.15), uniform(rng, 0.05, 0.3)))
                 .transformed(poseFromXyzRpy(
                     Vec3(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2)),
-                    Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1), uniform(rng, -M_PI, M_PI))));
+                    Vec3(uniform(rng, -M_PI, M_PI), uniform(rng, -1, 1),
+                         uniform(rng, -M_PI, M_PI))));
         held_hull_E = convexHull(held_E);
         samples[held_slot] = bodySamples(held_E, held_hull_E, kSurfaceExtra, rng, &held_hull_E);
       }
@@ -600,8 +607,8 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
         for (int body = 0; body <= robot.numLinks() && failures < 5; ++body) {
           if (samples[body].all.empty()) continue;
           auto& vols = by_body[body];
-          ASSERT_FALSE(vols.empty()) << "seed " << seed << " chain " << chain << ": no volume for body "
-                                     << body;
+          ASSERT_FALSE(vols.empty())
+              << "seed " << seed << " chain " << chain << ": no volume for body " << body;
           const bool exact_only = cases % kExactEvery == 0;
           ++cases;
           held_cases += body == held_slot;
@@ -616,14 +623,15 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
             double excess = 0;
             if (check.contains(vols, samples[body], X, exact_only, hint, bad, excess)) continue;
             ++failures;
-            ADD_FAILURE() << "seed " << seed << ", chain " << chain << " (" << urdf_path << "), sweep "
-                          << sweep << ", path segment " << ps << ": "
-                          << (body == held_slot ? std::string("held object") : "link " + std::to_string(body))
-                          << " point " << bad.transpose() << " at s = " << s << " of q_a = " << fmt(qa)
-                          << " -> q_b = " << fmt(qb) << " is " << excess
-                          << " m outside every inflated hull (" << vols.size() << " volumes; max_inflation "
-                          << sopt.max_inflation << ", max_subdivisions " << sopt.max_subdivisions
-                          << ")\nURDF:\n"
+            ADD_FAILURE() << "seed " << seed << ", chain " << chain << " (" << urdf_path
+                          << "), sweep " << sweep << ", path segment " << ps << ": "
+                          << (body == held_slot ? std::string("held object")
+                                                : "link " + std::to_string(body))
+                          << " point " << bad.transpose() << " at s = " << s
+                          << " of q_a = " << fmt(qa) << " -> q_b = " << fmt(qb) << " is " << excess
+                          << " m outside every inflated hull (" << vols.size()
+                          << " volumes; max_inflation " << sopt.max_inflation
+                          << ", max_subdivisions " << sopt.max_subdivisions << ")\nURDF:\n"
                           << urdf;
             break;
           }
@@ -633,12 +641,14 @@ TEST(SweptVolume, DenseSamplesOfRandomChainsLieInsideTheInflatedHulls) {
   }
   EXPECT_GE(cases, kMinCases);
   EXPECT_GT(held_cases, 1000);
-  std::cout << "[ info ] seed " << seed << ": " << chains << " chains, " << cases << " (segment, body) cases ("
-            << held_cases << " held object); " << check.key_points << " extreme points checked (poses held by "
-            << check.by_chord << " chord certificates, " << check.by_hull << " exact hull distances), "
-            << check.implied_points << " surface samples implied by convexity, " << check.single_points
-            << " checked singly (" << check.union_fallbacks
-            << " poses needed the union); largest distance / inflation " << check.worst_ratio << "\n";
+  std::cout << "[ info ] seed " << seed << ": " << chains << " chains, " << cases
+            << " (segment, body) cases (" << held_cases << " held object); " << check.key_points
+            << " extreme points checked (poses held by " << check.by_chord
+            << " chord certificates, " << check.by_hull << " exact hull distances), "
+            << check.implied_points << " surface samples implied by convexity, "
+            << check.single_points << " checked singly (" << check.union_fallbacks
+            << " poses needed the union); largest distance / inflation " << check.worst_ratio
+            << "\n";
   // Both certificates were used, and the bound is not vacuous: extreme
   // points do leave the plain hull of the end poses and need a good part of
   // the inflation.
@@ -706,7 +716,8 @@ TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
     const SweepBuilder builder(robot, links, sopt);
     std::vector<Eigen::VectorXd> path{randomConfig(robot, rng)};
     path.push_back(randomNext(robot, path.back(), rng));
-    const TriangleMesh held = makeBox(Vec3(0.1, 0.06, 0.04)).transformed(randomPose(rng, Vec3(0, 0, 0.1)));
+    const TriangleMesh held =
+        makeBox(Vec3(0.1, 0.06, 0.04)).transformed(randomPose(rng, Vec3(0, 0, 0.1)));
     std::vector<SweptHull> vols;
     builder.sweepPath(path, chain % 2 ? &held : nullptr, vols);
     ASSERT_FALSE(vols.empty());
@@ -717,7 +728,8 @@ TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
     set.add(vols);
     ASSERT_EQ(set.size(), vols.size());
     // Convex query meshes; the set uses the convex hull of their vertices.
-    const std::vector<TriangleMesh> queries = {makeBox(Vec3(0.02, 0.02, 0.02)), makeBox(Vec3(0.2, 0.05, 0.1)),
+    const std::vector<TriangleMesh> queries = {makeBox(Vec3(0.02, 0.02, 0.02)),
+                                               makeBox(Vec3(0.2, 0.05, 0.1)),
                                                convexHull(makeCylinder(0.04, 0.15, 12))};
     std::vector<int> ids;
     for (const auto& q : queries) ids.push_back(set.addQueryMesh(q));
@@ -727,8 +739,10 @@ TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
       // Around a random point of a random volume, at distances from deep
       // inside to clearly outside.
       const SweptHull& target = vols[uniformInt(rng, 0, static_cast<int>(vols.size()) - 1)];
-      const Vec3 anchor = target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
-      const double spread = std::array<double, 5>{0.005, 0.03, 0.1, 0.3, 0.6}[uniformInt(rng, 0, 4)];
+      const Vec3 anchor =
+          target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
+      const double spread =
+          std::array<double, 5>{0.005, 0.03, 0.1, 0.3, 0.6}[uniformInt(rng, 0, 4)];
       const Pose X = randomPose(rng, anchor + spread * randomUnit(rng) * uniform(rng, 0, 2));
       const Polytope Q = makePolytope(placed(queries[qi], X));
       const Margin m = exactMargin(hulls, vols, Q, kBand);
@@ -743,17 +757,18 @@ TEST(SweptVolumeSet, IntersectsAgreesWithTheExactDistanceOnRandomPlacements) {
       const bool got = set.intersects(ids[qi], X);
       if (got != expected) {
         ++failures;
-        ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", placement " << k << ", query " << qi
-                      << ": intersects() = " << got << " but the exact distance is "
-                      << (m.min < 0 ? "inside" : "outside") << " the inflation by " << std::abs(m.min)
-                      << " m\nX_W translation " << X.translation().transpose() << "\nX_W rotation\n"
+        ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", placement " << k << ", query "
+                      << qi << ": intersects() = " << got << " but the exact distance is "
+                      << (m.min < 0 ? "inside" : "outside") << " the inflation by "
+                      << std::abs(m.min) << " m\nX_W translation " << X.translation().transpose()
+                      << "\nX_W rotation\n"
                       << X.linear();
       }
     }
   }
-  std::cout << "[ info ] seed " << seed << ": " << placements << " placements, " << decided << " decided ("
-            << hits << " intersecting, " << misses << " apart), " << near << " within " << kBand
-            << " m of an inflated boundary\n";
+  std::cout << "[ info ] seed " << seed << ": " << placements << " placements, " << decided
+            << " decided (" << hits << " intersecting, " << misses << " apart), " << near
+            << " within " << kBand << " m of an inflated boundary\n";
   EXPECT_GE(decided, 1000);
   EXPECT_GE(hits, 200);
   EXPECT_GE(misses, 200);
@@ -787,7 +802,8 @@ TEST(SweptVolumeSet, IntersectsResolvesOverlapsNearTheInflatedBoundary) {
     for (int k = 0; k < 24; ++k) {
       // From far outside towards a point of a volume.
       const SweptHull& target = vols[uniformInt(rng, 0, static_cast<int>(vols.size()) - 1)];
-      const Vec3 goal = target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
+      const Vec3 goal =
+          target.points[uniformInt(rng, 0, static_cast<int>(target.points.size()) - 1)];
       const Vec3 dir_out = randomUnit(rng);
       const Pose R = randomPose(rng, Vec3::Zero());
       auto poseAt = [&](double t) {
@@ -816,19 +832,23 @@ TEST(SweptVolumeSet, IntersectsResolvesOverlapsNearTheInflatedBoundary) {
           ++checked;
           const bool got = set.intersects(id, poseAt(t));
           if (got != (margin < 0)) {
-            if (margin < 0) worst_missed_overlap = std::max(worst_missed_overlap, -margin);
-            else worst_false_overlap = std::max(worst_false_overlap, margin);
+            if (margin < 0)
+              worst_missed_overlap = std::max(worst_missed_overlap, -margin);
+            else
+              worst_false_overlap = std::max(worst_false_overlap, margin);
             if (++failures <= 5)
-              ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", line " << k << ": intersects() = "
-                            << got << " for a query whose exact margin to the inflated hulls is " << margin
-                            << " m (negative: overlapping); translation " << poseAt(t).translation().transpose();
+              ADD_FAILURE() << "seed " << seed << ", chain " << chain << ", line " << k
+                            << ": intersects() = " << got
+                            << " for a query whose exact margin to the inflated hulls is " << margin
+                            << " m (negative: overlapping); translation "
+                            << poseAt(t).translation().transpose();
           }
         }
       }
     }
   }
-  std::cout << "[ info ] seed " << seed << ": " << checked << " near-boundary placements, " << failures
-            << " wrong; largest overlap reported apart " << worst_missed_overlap
+  std::cout << "[ info ] seed " << seed << ": " << checked << " near-boundary placements, "
+            << failures << " wrong; largest overlap reported apart " << worst_missed_overlap
             << " m, largest gap reported overlapping " << worst_false_overlap << " m\n";
   EXPECT_GE(checked, 500);
   if (failures == 0) std::filesystem::remove_all(dir);

@@ -1,6 +1,8 @@
 // rsc::preprocess: preprocessScene on hand-made scenes with known answers
 // (tests/data/preprocess), lever-arm bounds of computeLinkArtifacts against
 // forward kinematics, and the artefact cache (fingerprint, round trip, stale).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -10,14 +12,12 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/scenegen/shapes.h"
 #include "test_support.h"
 
@@ -98,7 +98,8 @@ TEST(Preprocess, TableOverTheTriangleBudgetIsSimplifiedAndSaysSo) {
         said += stage + ": " + detail + "\n";
       });
   EXPECT_NE(said.find("static 'table': "), std::string::npos) << said;
-  EXPECT_NE(said.find(" triangles simplified to at most 1000 for support extraction (--support-triangle-budget)"),
+  EXPECT_NE(said.find(" triangles simplified to at most 1000 for support extraction "
+                      "(--support-triangle-budget)"),
             std::string::npos)
       << said;
   ASSERT_EQ(a.regions.size(), 1u);
@@ -161,11 +162,14 @@ TEST(Preprocess, DeterministicForASeedAndSeedMatters) {
   const SceneArtifacts b = preprocessScene(scene, params);
   ASSERT_EQ(a.objects[0].placements.size(), b.objects[0].placements.size());
   for (size_t k = 0; k < a.objects[0].placements.size(); ++k)
-    EXPECT_TRUE(a.objects[0].placements[k].X_WO.matrix() == b.objects[0].placements[k].X_WO.matrix()) << k;
+    EXPECT_TRUE(a.objects[0].placements[k].X_WO.matrix() ==
+                b.objects[0].placements[k].X_WO.matrix())
+        << k;
   PreprocessParams other = params;
   other.seed = params.seed + 1;
   const SceneArtifacts c = preprocessScene(scene, other);
-  EXPECT_FALSE(a.objects[0].placements[0].X_WO.matrix() == c.objects[0].placements[0].X_WO.matrix());
+  EXPECT_FALSE(a.objects[0].placements[0].X_WO.matrix() ==
+               c.objects[0].placements[0].X_WO.matrix());
 }
 
 // --- grasp approach flags, constrained objects ------------------------------------
@@ -210,8 +214,10 @@ TEST(Preprocess, StackedBoxRestsOnItsSupportAndNothingElseDoes) {
   for (size_t i = 0; i < scene.movables.size(); ++i) {
     SCOPED_TRACE(scene.movables[i].name);
     const auto& o = a.objects[i];
-    EXPECT_EQ(o.rests_on, (static_cast<int>(i) == top ? std::vector<int>{bottom} : std::vector<int>{}));
-    EXPECT_EQ(o.supports, (static_cast<int>(i) == bottom ? std::vector<int>{top} : std::vector<int>{}));
+    EXPECT_EQ(o.rests_on,
+              (static_cast<int>(i) == top ? std::vector<int>{bottom} : std::vector<int>{}));
+    EXPECT_EQ(o.supports,
+              (static_cast<int>(i) == bottom ? std::vector<int>{top} : std::vector<int>{}));
   }
 }
 
@@ -235,14 +241,17 @@ TEST(Preprocess, DoorSamplesClearTheStatics) {
   for (int k = 0; k < params.constrained_samples; ++k) {
     Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
     v[5] = -3.0 + 6.0 * k / (params.constrained_samples - 1);
-    free += exact.objectInCollision(door, constrainedPose(scene.movables[door], v), ObjectQuery()) ? 0 : 1;
+    free += exact.objectInCollision(door, constrainedPose(scene.movables[door], v), ObjectQuery())
+                ? 0
+                : 1;
   }
   ASSERT_GT(free, 0);
   ASSERT_LT(free, params.constrained_samples) << "no angle of the widened range meets a static";
   const auto& kept = a.objects[door].placements;
   EXPECT_EQ(static_cast<int>(kept.size()), free);
   for (const auto& pc : kept) {
-    EXPECT_FALSE(exact.objectInCollision(door, pc.X_WO, ObjectQuery())) << "angle " << pc.free_values[5];
+    EXPECT_FALSE(exact.objectInCollision(door, pc.X_WO, ObjectQuery()))
+        << "angle " << pc.free_values[5];
     EXPECT_GE(pc.free_values[5], -3.0);
     EXPECT_LE(pc.free_values[5], 3.0);
   }
@@ -258,7 +267,8 @@ TEST(Preprocess, DoorSamplesClearTheStatics) {
 TEST(LinkArtifacts, LeverBoundsHoldForRandomConfigurations) {
   RobotModel robot = RobotModel::loadUrdf(dataRoot() / "robot" / "chain.urdf");
   robot.setEndEffector("tool");
-  robot.setBasePose(poseFromXyzRpy(Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0.1, -0.2, 0.7)));
+  robot.setBasePose(
+      poseFromXyzRpy(Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(0.1, -0.2, 0.7)));
   ASSERT_EQ(robot.dof(), 4);
   const std::vector<LinkArtifacts> links = computeLinkArtifacts(robot);
   ASSERT_EQ(links.size(), static_cast<size_t>(robot.numLinks()));
@@ -344,23 +354,29 @@ TEST(PreprocessCache, FingerprintChangesWithEveryParameterAndMeshByte) {
   const PreprocessParams base;
   const Fingerprint fp0 = computeFingerprint(scene, base);
   EXPECT_EQ(computeFingerprint(scene, base), fp0);
-  EXPECT_EQ(preprocessScene(scene, smallParams()).fingerprint, computeFingerprint(scene, smallParams()));
+  EXPECT_EQ(preprocessScene(scene, smallParams()).fingerprint,
+            computeFingerprint(scene, smallParams()));
 
   const std::vector<std::pair<std::string, std::function<void(PreprocessParams&)>>> changes = {
-      {"support.normal_tolerance_deg", [](PreprocessParams& p) { p.support.normal_tolerance_deg += 1; }},
+      {"support.normal_tolerance_deg",
+       [](PreprocessParams& p) { p.support.normal_tolerance_deg += 1; }},
       {"support.height_tolerance", [](PreprocessParams& p) { p.support.height_tolerance *= 2; }},
       {"support.min_region_area", [](PreprocessParams& p) { p.support.min_region_area *= 2; }},
       {"support.min_headroom", [](PreprocessParams& p) { p.support.min_headroom *= 2; }},
-      {"support.headroom_resolution", [](PreprocessParams& p) { p.support.headroom_resolution *= 2; }},
+      {"support.headroom_resolution",
+       [](PreprocessParams& p) { p.support.headroom_resolution *= 2; }},
       {"support.headroom_relative_resolution",
        [](PreprocessParams& p) { p.support.headroom_relative_resolution *= 0.5; }},
-      {"support.max_headroom_levels", [](PreprocessParams& p) { p.support.max_headroom_levels += 1; }},
-      {"support.clean_input", [](PreprocessParams& p) { p.support.clean_input = !p.support.clean_input; }},
+      {"support.max_headroom_levels",
+       [](PreprocessParams& p) { p.support.max_headroom_levels += 1; }},
+      {"support.clean_input",
+       [](PreprocessParams& p) { p.support.clean_input = !p.support.clean_input; }},
       {"support.max_triangles", [](PreprocessParams& p) { p.support.max_triangles /= 2; }},
       {"placements_per_object", [](PreprocessParams& p) { p.placements_per_object += 1; }},
       {"max_placement_attempts", [](PreprocessParams& p) { p.max_placement_attempts += 1; }},
       {"seed", [](PreprocessParams& p) { p.seed += 1; }},
-      {"rejection_sampler", [](PreprocessParams& p) { p.rejection_sampler = !p.rejection_sampler; }},
+      {"rejection_sampler",
+       [](PreprocessParams& p) { p.rejection_sampler = !p.rejection_sampler; }},
       {"approach_rays", [](PreprocessParams& p) { p.approach_rays += 1; }},
       {"constrained_samples", [](PreprocessParams& p) { p.constrained_samples += 1; }},
       {"placement_gap", [](PreprocessParams& p) { p.placement_gap *= 2; }},
@@ -369,7 +385,8 @@ TEST(PreprocessCache, FingerprintChangesWithEveryParameterAndMeshByte) {
   for (const auto& [name, change] : changes) {
     PreprocessParams p = base;
     change(p);
-    EXPECT_NE(computeFingerprint(scene, p), fp0) << "parameter " << name << " is not in the fingerprint";
+    EXPECT_NE(computeFingerprint(scene, p), fp0)
+        << "parameter " << name << " is not in the fingerprint";
   }
 
   touchByte(dir / "meshes" / "table.obj");
@@ -535,11 +552,13 @@ TEST(PreprocessCache, GoalsAndPlannerSettingsAreNotInTheFingerprint) {
   const std::string goal_pose = "pose: {xyz: [0.3, 0.2, 0.791], rpy: [0, 0, 0]}";
   const std::string goal = "goal:\n  object: top\n  " + goal_pose;
   const std::vector<std::pair<std::string, std::string>> kept = {
-      {"a goal pose", replaced(original, goal_pose, "pose: {xyz: [0.35, 0.25, 0.8], rpy: [0, 0, 1]}")},
+      {"a goal pose",
+       replaced(original, goal_pose, "pose: {xyz: [0.35, 0.25, 0.8], rpy: [0, 0, 1]}")},
       {"a second goal (goals: a list)",
        replaced(original, goal,
-                "goals:\n  - {object: top, " + goal_pose + "}\n"
-                "  - {object: side, pose: {xyz: [-0.3, 0.2, 0.791], rpy: [0, 0, 0]}}")},
+                "goals:\n  - {object: top, " + goal_pose +
+                    "}\n"
+                    "  - {object: side, pose: {xyz: [-0.3, 0.2, 0.791], rpy: [0, 0, 0]}}")},
       {"planner settings", original + "planner:\n  padding: 0.02\n  rrt: {range: 0.5}\n"},
       {"a comment", "# edited\n" + original},
   };
@@ -554,7 +573,8 @@ TEST(PreprocessCache, GoalsAndPlannerSettingsAreNotInTheFingerprint) {
   const std::vector<std::pair<std::string, std::string>> changed = {
       {"a movable object's pose",
        replaced(original, "pose: {xyz: [0.3, 0, 0.921]", "pose: {xyz: [0.3, 0.01, 0.921]")},
-      {"a static's mesh", replaced(original, "mesh: ../meshes/table.obj", "mesh: ../meshes/table2.obj")},
+      {"a static's mesh",
+       replaced(original, "mesh: ../meshes/table.obj", "mesh: ../meshes/table2.obj")},
       {"the scene's preprocess settings", original + "preprocess:\n  support: {min_area: 0.01}\n"},
   };
   // The same table, other bytes: the scene still loads.

@@ -3,6 +3,7 @@
 // Markdown, that every reported solved plan was validated (and replays), seeds
 // 1..N, exit codes for bad arguments, and generated clutter scenes that load
 // with the counts asked for.
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -13,17 +14,15 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "rsc/model/scene.h"
-#include "rsc/bench/bench.h"
 #include "bench_compare.h"
+#include "rsc/bench/bench.h"
+#include "rsc/model/scene.h"
 #include "test_process.h"
 #include "test_support.h"
 
@@ -31,11 +30,11 @@ namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
-using test::shellQuote;
+using nlohmann::json;
 using test::readFile;
 using test::run;
 using test::RunResult;
-using nlohmann::json;
+using test::shellQuote;
 
 const std::string kBench = test::program("rsc-bench");
 const std::string kClutter = test::program("rsc-make-clutter");
@@ -46,15 +45,19 @@ void expectWellFormedTables(const std::string& md) {
   std::istringstream in(md);
   std::string line;
   int header_cells = -1, line_no = 0;
-  auto cells = [](const std::string& l) { return static_cast<int>(std::count(l.begin(), l.end(), '|')); };
+  auto cells = [](const std::string& l) {
+    return static_cast<int>(std::count(l.begin(), l.end(), '|'));
+  };
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line[0] != '|') {
       header_cells = -1;
       continue;
     }
-    if (header_cells < 0) header_cells = cells(line);
-    else EXPECT_EQ(cells(line), header_cells) << "Markdown line " << line_no << ": " << line;
+    if (header_cells < 0)
+      header_cells = cells(line);
+    else
+      EXPECT_EQ(cells(line), header_cells) << "Markdown line " << line_no << ": " << line;
   }
 }
 
@@ -64,11 +67,12 @@ class Bench : public ::testing::Test {
     root_ = new fs::path(test::tempDir("bench"));
     // Both modes, 3 trials on 2 processes; the caches, plans and logs go to
     // the output folder, never into the scene.
-    const RunResult r = run(kBench + " " + shellQuote(test::scenesDir() / "planar_cubicle") +
-                                " --trials 3 --jobs 2 --mode fast,paper --time-limit 20 --out " +
-                                shellQuote(*root_ / "out") + " --json " + shellQuote(*root_ / "bench.json") +
-                                " --markdown " + shellQuote(*root_ / "bench.md"),
-                            *root_);
+    const RunResult r =
+        run(kBench + " " + shellQuote(test::scenesDir() / "planar_cubicle") +
+                " --trials 3 --jobs 2 --mode fast,paper --time-limit 20 --out " +
+                shellQuote(*root_ / "out") + " --json " + shellQuote(*root_ / "bench.json") +
+                " --markdown " + shellQuote(*root_ / "bench.md"),
+            *root_);
     code_ = r.code;
     output_ = new std::string(r.output);
   }
@@ -125,7 +129,8 @@ TEST(BenchSummary, PlannerThatProvesItImpossibleNeverSolvesRatherThanRunningOutO
   EXPECT_EQ(modeByName("planner:rsc").plan_args, (std::vector<std::string>{"--planner", "rsc"}));
   EXPECT_THROW(modeByName("planner:"), std::invalid_argument);
   EXPECT_THROW(modeByName("planner:a b"), std::invalid_argument);
-  EXPECT_EQ(modeByName("planner:rsc-buffers").plan_args, (std::vector<std::string>{"--planner", "rsc-buffers"}));
+  EXPECT_EQ(modeByName("planner:rsc-buffers").plan_args,
+            (std::vector<std::string>{"--planner", "rsc-buffers"}));
   try {
     modeByName("planner:bogus");
     ADD_FAILURE() << "planner:bogus was accepted";
@@ -147,8 +152,8 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
   EXPECT_TRUE(j["modes"][0]["plan_args"].empty());
   EXPECT_EQ(j["modes"][1]["preprocess_args"], json({"--rejection-sampler"}));
   EXPECT_EQ(j["modes"][1]["plan_args"],
-            json({"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only", "--no-simplify",
-                  "--no-free-paths-first", "--no-blocking-graph"}));
+            json({"--discrete-swept-volume", "--no-approach-prefilter", "--fcl-only",
+                  "--no-simplify", "--no-free-paths-first", "--no-blocking-graph"}));
   EXPECT_GE(j["machine"]["cores"].get<int>(), 1);
   EXPECT_GT(j["wall_seconds"].get<double>(), 0.0);
 
@@ -166,7 +171,8 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
     EXPECT_EQ(c["trials"], 3);
     EXPECT_EQ(c["seeds"], json({1, 2, 3}));
     const int solved = c["solved"];
-    EXPECT_EQ(solved + c["no_plan"].get<int>() + c["timeouts"].get<int>() + c["errors"].get<int>(), 3);
+    EXPECT_EQ(solved + c["no_plan"].get<int>() + c["timeouts"].get<int>() + c["errors"].get<int>(),
+              3);
     EXPECT_EQ(c["errors"], 0);
     EXPECT_DOUBLE_EQ(c["success_rate"].get<double>(), solved / 3.0);
     // Every solved plan was replayed and accepted.
@@ -184,7 +190,8 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
       EXPECT_GE(c["objects_moved_mean"].get<double>(), 2.0);
       for (const std::string comp : {"t_rrt", "t_sv", "t_place", "t_M", "t_N", "t_grasp"}) {
         EXPECT_GE(c["components_mean"][comp].get<double>(), 0.0) << comp;
-        EXPECT_LE(c["components_mean"][comp].get<double>(), t["mean"].get<double>() * 1.0001) << comp;
+        EXPECT_LE(c["components_mean"][comp].get<double>(), t["mean"].get<double>() * 1.0001)
+            << comp;
         const double p = c["proportions"][comp];
         EXPECT_GE(p, 0.0) << comp;
         EXPECT_LE(p, 1.0001) << comp;
@@ -218,7 +225,10 @@ TEST_F(Bench, JsonHasEveryTrialAndEverySolvedPlanWasValidated) {
     EXPECT_DOUBLE_EQ(pj["stats"]["t_total"].get<double>(), t["t_total"].get<double>());
     EXPECT_EQ(pj["objects_moved"].size(), t["objects_moved"].get<size_t>());
     if (!replayed) {
-      const RunResult v = run(kValidate + " -q " + shellQuote(test::scenesDir() / "planar_cubicle") + " " + shellQuote(plan), *root_);
+      const RunResult v =
+          run(kValidate + " -q " + shellQuote(test::scenesDir() / "planar_cubicle") + " " +
+                  shellQuote(plan),
+              *root_);
       EXPECT_EQ(v.code, 0) << v.output;
       replayed = true;
     }
@@ -240,8 +250,9 @@ TEST_F(Bench, MarkdownMirrorsTablesOneAndTwoWithThePapersFigures) {
   EXPECT_TRUE(contains(md, "### planar_cubicle (paper Fig. 7)")) << md;
   EXPECT_TRUE(contains(md, "| | paper (2007) | fast | paper | paper / fast |")) << md;
   // The paper's Fig. 7 row of Table I and its Table II, beside ours.
-  for (const char* v : {"| m̄ | 4.6 |", "| t_total | 7.15 |", "| t_rrt | 2.63 |", "| t_grasp | 0.71 |",
-                        "| RRT | 46.7% |", "| SV | 22.9% |", "| Grasp | 12.5% |", "| Total | 100% |"})
+  for (const char* v :
+       {"| m̄ | 4.6 |", "| t_total | 7.15 |", "| t_rrt | 2.63 |", "| t_grasp | 0.71 |",
+        "| RRT | 46.7% |", "| SV | 22.9% |", "| Grasp | 12.5% |", "| Total | 100% |"})
     EXPECT_TRUE(contains(md, v)) << v << "\n" << md;
   EXPECT_TRUE(contains(md, "| planar_cubicle | fast | 3 |")) << md;
   EXPECT_TRUE(contains(md, "| planar_cubicle | paper | 3 |")) << md;
@@ -256,9 +267,10 @@ TEST_F(Bench, MarkdownMirrorsTablesOneAndTwoWithThePapersFigures) {
 
 TEST_F(Bench, MergeOfOneRunGivesTheSameSummary) {
   ASSERT_EQ(code_, 0) << *output_;
-  const RunResult r = run(kBench + " --merge " + shellQuote(*root_ / "bench.json") + " -q --out " +
-                              shellQuote(*root_ / "merged") + " --json " + shellQuote(*root_ / "merged.json"),
-                          *root_);
+  const RunResult r =
+      run(kBench + " --merge " + shellQuote(*root_ / "bench.json") + " -q --out " +
+              shellQuote(*root_ / "merged") + " --json " + shellQuote(*root_ / "merged.json"),
+          *root_);
   ASSERT_EQ(r.code, 0) << r.output;
   const json a = results(), b = json::parse(readFile(*root_ / "merged.json"));
   EXPECT_EQ(a["scenes"][0]["modes"], b["scenes"][0]["modes"]);
@@ -283,9 +295,11 @@ TEST_F(Bench, BadArgumentsExitWithTwo) {
       {"--merge " + shellQuote(*root_ / "no_such.json") + out, "no_such.json"},
       // rsc-bench --motion (issue 26): the folder and the scenarios named.
       {"--motion " + shellQuote(*root_ / "no_such_problems") + out, "no_such_problems"},
-      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") + " --scenarios kitchen" + out,
+      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") +
+           " --scenarios kitchen" + out,
        "kitchen"},
-      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") + " " + scene + out, "SCENE_DIR"},
+      {"--motion " + shellQuote(fs::path(RSC_TEST_DATA_DIR) / "motion_bench") + " " + scene + out,
+       "SCENE_DIR"},
   };
   for (const Case& c : cases) {
     const RunResult r = run(kBench + " " + c.args, *root_);
@@ -305,12 +319,14 @@ TEST_F(Bench, AFailingMergeLeavesNothingBehind) {
   const std::string input = " --merge " + shellQuote(*root_ / "bench.json") + " -q";
   const fs::path dir = *root_ / "a_folder";
   fs::create_directories(dir);
-  RunResult r = run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --markdown " + shellQuote(dir), *root_);
+  RunResult r =
+      run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --markdown " + shellQuote(dir),
+          *root_);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--markdown: " + dir.string() + " is a directory")) << r.output;
   EXPECT_FALSE(fs::exists(*root_ / "m")) << "m/bench.json or m/ left behind";
-  r = run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --json " + shellQuote(dir / "x" / "y.json") +
-              " --plot " + shellQuote(dir),
+  r = run(kBench + input + " --out " + shellQuote(*root_ / "m") + " --json " +
+              shellQuote(dir / "x" / "y.json") + " --plot " + shellQuote(dir),
           *root_);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "--plot: ")) << r.output;
@@ -321,7 +337,9 @@ TEST_F(Bench, AFailingMergeLeavesNothingBehind) {
   ASSERT_EQ(r.code, 0) << r.output;
   std::ofstream(*root_ / "kept" / "bench.json", std::ios::app) << "\n";
   const std::string earlier = readFile(*root_ / "kept" / "bench.json");
-  r = run(kBench + input + " --out " + shellQuote(*root_ / "kept") + " --markdown " + shellQuote(dir), *root_);
+  r = run(
+      kBench + input + " --out " + shellQuote(*root_ / "kept") + " --markdown " + shellQuote(dir),
+      *root_);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(readFile(*root_ / "kept" / "bench.json"), earlier);
   for (const auto& e : fs::directory_iterator(*root_ / "kept"))
@@ -334,20 +352,29 @@ TEST_F(Bench, AFailingMergeLeavesNothingBehind) {
 TEST_F(Bench, MergeRefusesWhatIsNotAResultByName) {
   const fs::path fifo = *root_ / "fifo.json";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
-  RunResult r = run("timeout 60 " + kBench + " --merge " + shellQuote(fifo) + " --out " + shellQuote(*root_ / "f"),
+  RunResult r = run("timeout 60 " + kBench + " --merge " + shellQuote(fifo) + " --out " +
+                        shellQuote(*root_ / "f"),
                     *root_);
   EXPECT_EQ(r.code, 2) << "124: blocked on the FIFO\n" << r.output;
-  EXPECT_TRUE(contains(r.output, "fifo.json: rsc-bench result is a FIFO, not a regular file")) << r.output;
+  EXPECT_TRUE(contains(r.output, "fifo.json: rsc-bench result is a FIFO, not a regular file"))
+      << r.output;
   const std::pair<std::string, std::string> cases[] = {
-      {"[]", "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got an array"},
-      {"3", "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got a number"},
+      {"[]",
+       "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got an "
+       "array"},
+      {"3",
+       "array.json: expected a JSON object (an rsc-bench result, format rsc-bench/1), got a "
+       "number"},
       {"{\"format\": \"rsc-bench/1\", \"trials\": \"x\"}",
-       "array.json: not a valid rsc-bench result (format rsc-bench/1): type must be number, but is string"},
+       "array.json: not a valid rsc-bench result (format rsc-bench/1): type must be number, but is "
+       "string"},
       {"{\"format\": 1}", "array.json: not a valid rsc-bench result (format rsc-bench/1): "},
   };
   for (const auto& [text, says] : cases) {
     std::ofstream(*root_ / "array.json") << text;
-    r = run(kBench + " --merge " + shellQuote(*root_ / "array.json") + " --out " + shellQuote(*root_ / "f"), *root_);
+    r = run(kBench + " --merge " + shellQuote(*root_ / "array.json") + " --out " +
+                shellQuote(*root_ / "f"),
+            *root_);
     EXPECT_EQ(r.code, 2) << text << "\n" << r.output;
     EXPECT_TRUE(contains(r.output, says)) << text << "\n" << r.output;
     EXPECT_FALSE(contains(r.output, "json.exception")) << text << "\n" << r.output;
@@ -370,7 +397,9 @@ class BenchShards : public ::testing::Test {
     return kBench + " " + shellQuote(test::scenesDir() / "planar_cubicle") +
            " --mode fast --trials 5 --time-limit 20 -q --out " + shellQuote(*root_ / out);
   }
-  static json load(const std::string& out) { return json::parse(readFile(*root_ / out / "bench.json")); }
+  static json load(const std::string& out) {
+    return json::parse(readFile(*root_ / out / "bench.json"));
+  }
   static fs::path* root_;
 };
 fs::path* BenchShards::root_ = nullptr;
@@ -387,7 +416,9 @@ TEST_F(BenchShards, MergeOfAllShardsIsTheUnshardedRun) {
   const size_t expected_sizes[] = {1, 2, 2};  // 5 trials in 3 contiguous slices
   for (int i = 1; i <= 3; ++i) {
     const fs::path json_out = *root_ / ("shard-" + std::to_string(i) + ".json");
-    r = run(sweep("sharded") + " --prepared --shard " + std::to_string(i) + "/3 --json " + shellQuote(json_out), *root_);
+    r = run(sweep("sharded") + " --prepared --shard " + std::to_string(i) + "/3 --json " +
+                shellQuote(json_out),
+            *root_);
     ASSERT_EQ(r.code, 0) << r.output;
     const json shard = json::parse(readFile(json_out));
     EXPECT_EQ(shard["shard"]["index"], i);
@@ -396,26 +427,30 @@ TEST_F(BenchShards, MergeOfAllShardsIsTheUnshardedRun) {
     shards += " " + shellQuote(json_out);
   }
   // Given in another order: the merge puts the trials back in the sweep's order.
-  r = run(kBench + " --merge" + shards.substr(shards.find(' ', 1)) + shards.substr(0, shards.find(' ', 1)) +
-              " --expect-shards 3 -q --out " + shellQuote(*root_ / "merged"),
+  r = run(kBench + " --merge" + shards.substr(shards.find(' ', 1)) +
+              shards.substr(0, shards.find(' ', 1)) + " --expect-shards 3 -q --out " +
+              shellQuote(*root_ / "merged"),
           *root_);
   ASSERT_EQ(r.code, 0) << r.output;
   const json full = load("full"), merged = load("merged");
   EXPECT_FALSE(merged.contains("shard"));
   EXPECT_FALSE(merged.contains("missing_trials"));
-  EXPECT_EQ(test::withoutTimings(merged["trials_detail"]), test::withoutTimings(full["trials_detail"]));
+  EXPECT_EQ(test::withoutTimings(merged["trials_detail"]),
+            test::withoutTimings(full["trials_detail"]));
   EXPECT_EQ(test::withoutTimings(merged), test::withoutTimings(full));
   for (const auto& t : merged["trials_detail"]) EXPECT_TRUE(t["validated"].get<bool>()) << t;
 }
 
 TEST_F(BenchShards, MergeNamesTheTrialsOfAnAbsentShardAndFails) {
   for (int i : {1, 3}) {
-    const RunResult r = run(sweep("part" + std::to_string(i)) + " --shard " + std::to_string(i) + "/3", *root_);
+    const RunResult r =
+        run(sweep("part" + std::to_string(i)) + " --shard " + std::to_string(i) + "/3", *root_);
     ASSERT_EQ(r.code, 0) << r.output;
   }
-  const std::string parts =
-      " " + shellQuote(*root_ / "part1" / "bench.json") + " " + shellQuote(*root_ / "part3" / "bench.json");
-  RunResult r = run(kBench + " --merge" + parts + " -q --out " + shellQuote(*root_ / "incomplete"), *root_);
+  const std::string parts = " " + shellQuote(*root_ / "part1" / "bench.json") + " " +
+                            shellQuote(*root_ / "part3" / "bench.json");
+  RunResult r =
+      run(kBench + " --merge" + parts + " -q --out " + shellQuote(*root_ / "incomplete"), *root_);
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "2 trial(s) missing")) << r.output;
   EXPECT_TRUE(contains(r.output, "planar_cubicle/fast/seed 2")) << r.output;
@@ -425,11 +460,14 @@ TEST_F(BenchShards, MergeNamesTheTrialsOfAnAbsentShardAndFails) {
   EXPECT_EQ(j["missing_trials"][0]["seed"], 2);
   EXPECT_TRUE(contains(readFile(*root_ / "incomplete" / "bench.md"), "## Missing trials"));
   // Four shards were submitted: the fourth one's trials are missing as well.
-  r = run(kBench + " --merge" + parts + " --expect-shards 4 -q --out " + shellQuote(*root_ / "four"), *root_);
+  r = run(
+      kBench + " --merge" + parts + " --expect-shards 4 -q --out " + shellQuote(*root_ / "four"),
+      *root_);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "not one of 4 shards")) << r.output;
   r = run(kBench + " --merge " + shellQuote(*root_ / "part1" / "bench.json") + " " +
-              shellQuote(*root_ / "part1" / "bench.json") + " -q --out " + shellQuote(*root_ / "twice"),
+              shellQuote(*root_ / "part1" / "bench.json") + " -q --out " +
+              shellQuote(*root_ / "twice"),
           *root_);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "given twice")) << r.output;
@@ -447,7 +485,8 @@ TEST_F(BenchShards, BadShardArgumentsExitWithTwo) {
       {" --dry-run", "go with --slurm"},
       // Issue 23: an empty shard, an unknown planner, checked before any trial.
       {" --shard ''", "--shard '': expected I/N"},
-      {" --mode planner:bogus", "unknown planner 'bogus' in mode 'planner:bogus' (known: rsc, rsc-buffers)"},
+      {" --mode planner:bogus",
+       "unknown planner 'bogus' in mode 'planner:bogus' (known: rsc, rsc-buffers)"},
   };
   for (const auto& [args, says] : cases) {
     const RunResult r = run(sweep("bad") + args, *root_);
@@ -466,7 +505,8 @@ TEST_F(BenchShards, BadShardArgumentsExitWithTwo) {
       {scene + " --trial-timeout 0", "--trial-timeout: 0 is not allowed: must be > 0"},
       {"--merge x.json --expect-shards 0", "--expect-shards: 0 is not allowed: must be at least 1"},
       {scene + " --slurm --slurm-tasks 0", "--slurm-tasks: 0 is not allowed: must be at least 1"},
-      {scene + " --slurm --cpus-per-task 0", "--cpus-per-task: 0 is not allowed: must be at least 1"},
+      {scene + " --slurm --cpus-per-task 0",
+       "--cpus-per-task: 0 is not allowed: must be at least 1"},
   };
   for (const auto& [args, says] : ranges) {
     const RunResult r = run(kBench + " " + args, *root_);
@@ -477,15 +517,18 @@ TEST_F(BenchShards, BadShardArgumentsExitWithTwo) {
 }
 
 TEST_F(BenchShards, SlurmDryRunPrintsTheScriptsAndSubmitsNothing) {
-  const RunResult r = run(sweep("dry") + " --slurm --dry-run --slurm-tasks 4 --cpus-per-task 2 --partition short "
-                                         "--slurm-time 00:20:00 --sbatch-arg=--account=lab",
-                          *root_);
+  const RunResult r =
+      run(sweep("dry") +
+              " --slurm --dry-run --slurm-tasks 4 --cpus-per-task 2 --partition short "
+              "--slurm-time 00:20:00 --sbatch-arg=--account=lab",
+          *root_);
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* part :
        {"prepare.sbatch <==", "trials.sbatch <==", "merge.sbatch <==", "#SBATCH --array=1-4",
-        "#SBATCH --partition=short", "#SBATCH --cpus-per-task=2", "#SBATCH --time=00:20:00", "#SBATCH --account=lab",
-        "--prepare-only", "--prepared --shard \"$i/4\"", "--jobs \"${SLURM_CPUS_PER_TASK:-1}\"",
-        "--merge --expect-shards 4", "--dependency=afterok:$PREPARE", "--dependency=afterany:$TRIALS",
+        "#SBATCH --partition=short", "#SBATCH --cpus-per-task=2", "#SBATCH --time=00:20:00",
+        "#SBATCH --account=lab", "--prepare-only", "--prepared --shard \"$i/4\"",
+        "--jobs \"${SLURM_CPUS_PER_TASK:-1}\"", "--merge --expect-shards 4",
+        "--dependency=afterok:$PREPARE", "--dependency=afterany:$TRIALS",
         "5 trial(s) in 4 array task(s)"})
     EXPECT_TRUE(contains(r.output, part)) << part << "\n" << r.output;
   EXPECT_FALSE(fs::exists(*root_ / "dry")) << "a dry run writes nothing";
@@ -503,24 +546,30 @@ struct Counts {
 Counts countRoles(const Scene& s) {
   Counts c;
   for (const auto& o : s.movables) {
-    if (o.name == "goal_box") ++c.goal;
-    else if (o.name.rfind("direct_", 0) == 0) ++c.direct;
-    else if (o.name.rfind("indirect_", 0) == 0) ++c.indirect;
-    else if (o.name.rfind("clutter_", 0) == 0) ++c.clutter;
+    if (o.name == "goal_box")
+      ++c.goal;
+    else if (o.name.rfind("direct_", 0) == 0)
+      ++c.direct;
+    else if (o.name.rfind("indirect_", 0) == 0)
+      ++c.indirect;
+    else if (o.name.rfind("clutter_", 0) == 0)
+      ++c.clutter;
   }
   return c;
 }
 
 TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
   const fs::path root = test::tempDir("make_clutter");
-  RunResult r = run(kClutter + " " + shellQuote(root / "a") + " --m 4,12,32 --k 1,4,8 --seed 5", root);
+  RunResult r =
+      run(kClutter + " " + shellQuote(root / "a") + " --m 4,12,32 --k 1,4,8 --seed 5", root);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "skipped m = 4, k = 4")) << r.output;
   EXPECT_FALSE(fs::exists(root / "a" / "clutter_m04_k8"));
   struct Expect {
     int m, k, direct, indirect;
   };
-  for (const Expect e : {Expect{4, 1, 1, 0}, Expect{12, 4, 2, 2}, Expect{12, 8, 4, 4}, Expect{32, 8, 4, 4}}) {
+  for (const Expect e :
+       {Expect{4, 1, 1, 0}, Expect{12, 4, 2, 2}, Expect{12, 8, 4, 4}, Expect{32, 8, 4, 4}}) {
     char name[32];
     std::snprintf(name, sizeof name, "clutter_m%02d_k%d", e.m, e.k);
     SCOPED_TRACE(name);
@@ -540,7 +589,8 @@ TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
       const Eigen::Vector3d p = s.movables[i].X_WO.translation();
       EXPECT_NEAR(p.z(), 0.051, 1e-9);
       if (s.movables[i].name.rfind("clutter_", 0) == 0) {
-        EXPECT_TRUE(p.x() <= -0.5 || std::hypot(p.x(), p.y()) >= 1.3) << s.movables[i].name << " at " << p.transpose();
+        EXPECT_TRUE(p.x() <= -0.5 || std::hypot(p.x(), p.y()) >= 1.3)
+            << s.movables[i].name << " at " << p.transpose();
       }
       for (size_t j = i + 1; j < s.movables.size(); ++j) {
         // Two 10 cm boxes are apart when their centres are a diagonal apart,
@@ -576,7 +626,8 @@ TEST(MakeClutter, ScenesLoadWithTheCountsAskedForAndAreSeeded) {
 // (0.66, -0.20) with a -y grasp only, whose pre-grasp wanted the wrist 0.906 m out.
 TEST(MakeClutter, EveryObjectToMoveHasAGraspWithinTheArmsReach) {
   const fs::path root = test::tempDir("make_clutter_reach");
-  RunResult r = run(kClutter + " " + shellQuote(root) + " --m 16 --k 1,2,3,4,5,6,7,8,9,10 -q", root);
+  RunResult r =
+      run(kClutter + " " + shellQuote(root) + " --m 16 --k 1,2,3,4,5,6,7,8,9,10 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
   constexpr double kLink3 = 0.3, kReach12 = 0.5 + 0.4;
   for (int k = 1; k <= 10; ++k) {
@@ -609,9 +660,11 @@ TEST(MakeClutter, BenchOnGeneratedScenesWritesTheScalingPlot) {
   const fs::path root = test::tempDir("bench_scaling");
   RunResult r = run(kClutter + " " + shellQuote(root / "scenes") + " --m 3,6 --k 1 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
-  r = run(kBench + " " + shellQuote(root / "scenes" / "clutter_m03_k1") + " " + shellQuote(root / "scenes" / "clutter_m06_k1") +
-              " --trials 2 --jobs 2 --mode fast --time-limit 20 -q --out " + shellQuote(root / "out") + " --plot " +
-              shellQuote(root / "scaling.svg") + " --markdown " + shellQuote(root / "scaling.md"),
+  r = run(kBench + " " + shellQuote(root / "scenes" / "clutter_m03_k1") + " " +
+              shellQuote(root / "scenes" / "clutter_m06_k1") +
+              " --trials 2 --jobs 2 --mode fast --time-limit 20 -q --out " +
+              shellQuote(root / "out") + " --plot " + shellQuote(root / "scaling.svg") +
+              " --markdown " + shellQuote(root / "scaling.md"),
           root);
   ASSERT_EQ(r.code, 0) << r.output;
   const json j = json::parse(readFile(root / "out" / "bench.json"));
@@ -639,7 +692,8 @@ TEST(MakeClutter, CrowdSceneCarriesItsMinimumIntoTheBenchReport) {
     EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
     EXPECT_FALSE(fs::exists(root / "bad" / "crowd_k00")) << bad;
   }
-  RunResult r = run(kClutter + " " + shellQuote(root / "scenes") + " --crowd --k 4 --seed 2 -q", root);
+  RunResult r =
+      run(kClutter + " " + shellQuote(root / "scenes") + " --crowd --k 4 --seed 2 -q", root);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string yaml = readFile(root / "scenes" / "crowd_k04" / "scene.yaml");
   const auto at = yaml.find("\nx-min-moves: ");
@@ -647,7 +701,8 @@ TEST(MakeClutter, CrowdSceneCarriesItsMinimumIntoTheBenchReport) {
   const int min_moves = std::stoi(yaml.substr(at + 14));
   EXPECT_GE(min_moves, 2);
   r = run(kBench + " " + shellQuote(root / "scenes" / "crowd_k04") +
-              " --trials 1 --jobs 1 --mode fast --time-limit 20 -q --plan-arg=--padding --plan-arg=0.002 --out " +
+              " --trials 1 --jobs 1 --mode fast --time-limit 20 -q --plan-arg=--padding "
+              "--plan-arg=0.002 --out " +
               shellQuote(root / "out"),
           root);
   ASSERT_EQ(r.code, 0) << r.output;

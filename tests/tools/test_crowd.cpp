@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/scenegen/crowd.h"
 #include "test_support.h"
 

@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "rsc/common/error.h"
-#include "rsc/surfaces/hull.h"
-#include "rsc/model/moveit_scene.h"
 #include "rsc/bench/bench.h"
 #include "rsc/bench/motion_bench.h"
+#include "rsc/common/error.h"
+#include "rsc/model/moveit_scene.h"
+#include "rsc/surfaces/hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -47,7 +47,8 @@ TEST(MoveItSceneReader, PlanningSceneOfTheBoxProblem) {
   const Eigen::Quaterniond q(0.9972531602635496, 0, 0, 0.07406844364750123);
   EXPECT_TRUE(base.X_WP.linear().isApprox(q.normalized().toRotationMatrix(), 1e-12));
   const WorldPrimitive& cap = byName(ps.primitives, "side_cap");
-  const Eigen::Quaterniond qc(0.9212477548743235, -0.0283616206065852, 0.3818591884381666, 0.06842333535374601);
+  const Eigen::Quaterniond qc(0.9212477548743235, -0.0283616206065852, 0.3818591884381666,
+                              0.06842333535374601);
   EXPECT_TRUE(cap.X_WP.linear().isApprox(qc.normalized().toRotationMatrix(), 1e-12));
   // Cylinder dimensions are [height, radius].
   const WorldPrimitive& can = byName(ps.primitives, "Can1");
@@ -56,7 +57,8 @@ TEST(MoveItSceneReader, PlanningSceneOfTheBoxProblem) {
   EXPECT_DOUBLE_EQ(can.radius, 0.03);
   // The matrix's true entries above the diagonal.
   EXPECT_EQ(ps.allowed_pairs.size(), 34u);
-  EXPECT_EQ(ps.allowed_pairs.front(), std::make_pair(std::string("panda_hand"), std::string("panda_leftfinger")));
+  EXPECT_EQ(ps.allowed_pairs.front(),
+            std::make_pair(std::string("panda_hand"), std::string("panda_leftfinger")));
 }
 
 TEST(MoveItSceneReader, RequestStartAndGoal) {
@@ -65,8 +67,8 @@ TEST(MoveItSceneReader, RequestStartAndGoal) {
   EXPECT_EQ(req.start.size(), 9u);
   EXPECT_EQ(req.goal.size(), 7u);
   const RobotModel robot = panda();
-  const MotionProblem p =
-      makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"), req, robot, kPanda, "box/0001");
+  const MotionProblem p = makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
+                                            req, robot, kPanda, "box/0001");
   Eigen::VectorXd start(7), goal(7);
   start << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
   goal << 0.4534448383669427, 1.7628, 0.1941262264518609, -0.8667848896139277, -0.3798524112731043,
@@ -91,8 +93,9 @@ TEST(MoveItSceneReader, RequestStartAndGoal) {
 
 TEST(MoveItSceneReader, StaticMeshesContainTheirPrimitives) {
   const RobotModel robot = panda();
-  const MotionProblem p = makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
-                                            readMotionPlanRequest(kData / "box_panda/request0001.yaml"), robot, kPanda);
+  const MotionProblem p =
+      makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
+                        readMotionPlanRequest(kData / "box_panda/request0001.yaml"), robot, kPanda);
   for (std::size_t i = 0; i < p.primitives.size(); ++i) {
     const WorldPrimitive& w = p.primitives[i];
     const StaticObject& s = p.scene.statics[i];
@@ -103,7 +106,8 @@ TEST(MoveItSceneReader, StaticMeshesContainTheirPrimitives) {
     std::vector<Eigen::Vector3d> pts;
     if (w.kind == WorldPrimitive::Kind::Box) {
       for (int c = 0; c < 8; ++c)
-        pts.push_back(0.5 * w.box_size.cwiseProduct(Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1)));
+        pts.push_back(0.5 * w.box_size.cwiseProduct(
+                                Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1)));
     } else {
       for (int k = 0; k < 360; ++k) {
         const double a = 2 * M_PI * (k + 0.5) / 360;
@@ -111,26 +115,28 @@ TEST(MoveItSceneReader, StaticMeshesContainTheirPrimitives) {
           pts.emplace_back(w.radius * std::cos(a), w.radius * std::sin(a), z);
       }
     }
-    for (const auto& x : pts) EXPECT_TRUE(hullContains(hull, x, 1e-12)) << w.name << " " << x.transpose();
+    for (const auto& x : pts)
+      EXPECT_TRUE(hullContains(hull, x, 1e-12)) << w.name << " " << x.transpose();
     // Tight: the mesh reaches no further than the circumscribed polygon.
-    const double r_max = w.kind == WorldPrimitive::Kind::Cylinder ? w.radius / std::cos(M_PI / kCylinderSegments) : 0;
+    const double r_max = w.kind == WorldPrimitive::Kind::Cylinder
+                             ? w.radius / std::cos(M_PI / kCylinderSegments)
+                             : 0;
     if (w.kind == WorldPrimitive::Kind::Cylinder) {
       for (const auto& v : s.mesh.vertices) EXPECT_LE(v.head<2>().norm(), r_max + 1e-12);
     }
   }
 }
 
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void writeText(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 TEST(MoveItSceneReader, BadInputNamesFileAndKey) {
   const fs::path dir = fs::temp_directory_path() / "rsc_test_moveit_scene";
   fs::create_directories(dir);
   const fs::path f = dir / "scene.yaml";
-  writeText(f, "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: cone\n"
-               "          dimensions: [1, 2]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
-               "          orientation: [0, 0, 0, 1]\n");
+  writeText(f,
+            "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: cone\n"
+            "          dimensions: [1, 2]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
+            "          orientation: [0, 0, 0, 1]\n");
   try {
     readPlanningScene(f);
     FAIL() << "no error";
@@ -140,18 +146,24 @@ TEST(MoveItSceneReader, BadInputNamesFileAndKey) {
     EXPECT_NE(e.reason().find("cone"), std::string::npos);
     EXPECT_EQ(e.line(), 5);
   }
-  writeText(f, "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
-               "          dimensions: [1, 2, 0]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
-               "          orientation: [0, 0, 0, 1]\n");
+  writeText(
+      f,
+      "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
+      "          dimensions: [1, 2, 0]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
+      "          orientation: [0, 0, 0, 1]\n");
   EXPECT_THROW(readPlanningScene(f), InputError);
-  writeText(f, "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
-               "          dimensions: [1, 2, 3]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
-               "          orientation: [0, 0, 0, 0]\n");
+  writeText(
+      f,
+      "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
+      "          dimensions: [1, 2, 3]\n      primitive_poses:\n        - position: [0, 0, 0]\n"
+      "          orientation: [0, 0, 0, 0]\n");
   EXPECT_THROW(readPlanningScene(f), InputError);
   writeText(f, "world: {collision_objects: [\n");
   EXPECT_THROW(readPlanningScene(f), InputError);
   const fs::path r = dir / "request.yaml";
-  writeText(r, "start_state:\n  joint_state:\n    name: [a, b]\n    position: [1]\ngoal_constraints: []\n");
+  writeText(
+      r,
+      "start_state:\n  joint_state:\n    name: [a, b]\n    position: [1]\ngoal_constraints: []\n");
   try {
     readMotionPlanRequest(r);
     FAIL() << "no error";
@@ -159,11 +171,13 @@ TEST(MoveItSceneReader, BadInputNamesFileAndKey) {
     EXPECT_EQ(e.element(), "start_state.joint_state.position");
   }
   // A request whose goal misses a planning joint.
-  writeText(r, "start_state:\n  joint_state:\n    name: [panda_joint1]\n    position: [0]\n"
-               "goal_constraints:\n  - joint_constraints:\n      - {joint_name: panda_joint1, position: 0}\n");
+  writeText(r,
+            "start_state:\n  joint_state:\n    name: [panda_joint1]\n    position: [0]\n"
+            "goal_constraints:\n  - joint_constraints:\n      - {joint_name: panda_joint1, "
+            "position: 0}\n");
   const RobotModel robot = panda();
-  EXPECT_THROW(makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"), readMotionPlanRequest(r),
-                                 robot, kPanda),
+  EXPECT_THROW(makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
+                                 readMotionPlanRequest(r), robot, kPanda),
                InputError);
   fs::remove_all(dir);
 }
@@ -182,8 +196,9 @@ TEST(MotionBench, FindsProblemsInVampOrder) {
 // whose ends are valid but whose middle goes through the box's wall.
 TEST(MotionBench, ReplayRejectsAPathThroughAWall) {
   const RobotModel robot = panda();
-  const MotionProblem p = makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
-                                            readMotionPlanRequest(kData / "box_panda/request0001.yaml"), robot, kPanda);
+  const MotionProblem p =
+      makeMotionProblem(readPlanningScene(kData / "box_panda/scene0001.yaml"),
+                        readMotionPlanRequest(kData / "box_panda/request0001.yaml"), robot, kPanda);
   bench::FclChecker checker(p);
   ASSERT_TRUE(checker.valid(p.start));
   ASSERT_TRUE(checker.valid(p.goal));
@@ -196,14 +211,15 @@ TEST(MotionBench, ReplayRejectsAPathThroughAWall) {
 
 TEST(MotionBench, BothPlannersSolveOneProblem) {
   const RobotModel robot = panda();
-  const MotionProblem p =
-      makeMotionProblem(readPlanningScene(kData / "table_pick_panda/scene0001.yaml"),
-                        readMotionPlanRequest(kData / "table_pick_panda/request0001.yaml"), robot, kPanda);
+  const MotionProblem p = makeMotionProblem(
+      readPlanningScene(kData / "table_pick_panda/scene0001.yaml"),
+      readMotionPlanRequest(kData / "table_pick_panda/request0001.yaml"), robot, kPanda);
   bench::MotionBenchConfig cfg;
   cfg.check_samples = 50;
   const Eigen::VectorXd w = bench::leverWeights(robot);
   bench::CheckSample sample;
-  const bench::MotionRecord rec = bench::runMotionProblem(p, cfg, w, bench::omplResolution(robot, cfg, w), &sample);
+  const bench::MotionRecord rec =
+      bench::runMotionProblem(p, cfg, w, bench::omplResolution(robot, cfg, w), &sample);
   EXPECT_TRUE(rec.rsc.solved) << rec.rsc.failure;
   EXPECT_TRUE(rec.rsc.valid) << rec.rsc.failure;
   EXPECT_TRUE(rec.ompl.solved) << rec.ompl.failure;
@@ -224,13 +240,15 @@ TEST(MotionBench, EveryFixtureProblemReads) {
   const fs::path dir = fs::temp_directory_path() / "rsc_test_mbm_unpack";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  ASSERT_EQ(std::system(("tar -xjf '" + archive.string() + "' -C '" + dir.string() + "'").c_str()), 0);
+  ASSERT_EQ(std::system(("tar -xjf '" + archive.string() + "' -C '" + dir.string() + "'").c_str()),
+            0);
   const auto files = bench::findMotionProblems(dir / "problems", {}, 0);
   EXPECT_EQ(files.size(), 700u);
   const RobotModel robot = panda();
   std::size_t primitives = 0;
   for (const auto& f : files) {
-    const MotionProblem p = makeMotionProblem(readPlanningScene(f.scene), readMotionPlanRequest(f.request), robot, kPanda);
+    const MotionProblem p = makeMotionProblem(readPlanningScene(f.scene),
+                                              readMotionPlanRequest(f.request), robot, kPanda);
     primitives += p.primitives.size();
     EXPECT_FALSE(p.primitives.empty()) << f.scene;
   }

@@ -1,20 +1,20 @@
 // rsc-preprocess --frames (preprocess/preview_frames.h): the pictures of
 // support regions, placements and grasp approaches exist, and show a blocked
 // approach exactly when the offline stage found one.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
 #include "rsc/common/error.h"
-#include "rsc/render/render.h"
 #include "rsc/model/scene.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/preprocess/preview_frames.h"
+#include "rsc/render/render.h"
 #include "test_support.h"
 
 namespace rsc {

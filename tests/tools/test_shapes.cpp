@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "rsc/common/error.h"
-#include "rsc/surfaces/hull.h"
 #include "rsc/mesh/mesh.h"
 #include "rsc/scenegen/shapes.h"
+#include "rsc/surfaces/hull.h"
 #include "test_support.h"
 
 namespace rsc::shapes {

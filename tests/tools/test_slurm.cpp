@@ -3,17 +3,17 @@
 // and sets RSC_SLURM_TEST=1 and SLURM_CONF (the README's test command does
 // that); on their own they skip, except under CI, where a missing cluster is
 // a failure.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <thread>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "bench_compare.h"
 #include "test_process.h"
@@ -40,8 +40,10 @@ class Slurm : public ::testing::Test {
       return;
     }
     if (std::getenv("CI"))
-      FAIL() << "no Slurm cluster: under CI the Slurm tests must run through tools/scripts/slurm-local.sh run -- ...";
-    GTEST_SKIP() << "needs a Slurm cluster: run `tools/scripts/slurm-local.sh run -- ctest --test-dir build -L slurm`";
+      FAIL() << "no Slurm cluster: under CI the Slurm tests must run through "
+                "tools/scripts/slurm-local.sh run -- ...";
+    GTEST_SKIP() << "needs a Slurm cluster: run `tools/scripts/slurm-local.sh run -- ctest "
+                    "--test-dir build -L slurm`";
   }
   void TearDown() override {
     if (!root_.empty() && !HasFailure()) fs::remove_all(root_);
@@ -70,23 +72,25 @@ class Slurm : public ::testing::Test {
 // planar_cubicle and tools, 20 seeds each, as a 4-task job array, merged:
 // the same trial records as the same sweep run locally.
 TEST_F(Slurm, ArraySweepEqualsTheSameSweepRunLocally) {
-  const std::string sweep =
-      kBench + " " + scene("planar_cubicle") + " " + scene("tools") + " --mode fast --trials 20 --time-limit 20";
+  const std::string sweep = kBench + " " + scene("planar_cubicle") + " " + scene("tools") +
+                            " --mode fast --trials 20 --time-limit 20";
   const RunResult local = run(sweep + " --jobs 2 -q --out " + shellQuote(root_ / "local"), root_);
   ASSERT_EQ(local.code, 0) << local.output;
-  const RunResult slurm = run(sweep + " --slurm --slurm-tasks 4 --cpus-per-task 1 --slurm-time 00:30:00 --wait --out " +
-                                  shellQuote(root_ / "slurm"),
-                              root_);
+  const RunResult slurm =
+      run(sweep + " --slurm --slurm-tasks 4 --cpus-per-task 1 --slurm-time 00:30:00 --wait --out " +
+              shellQuote(root_ / "slurm"),
+          root_);
   ASSERT_EQ(slurm.code, 0) << slurm.output;
-  for (const char* part : {"submitted 40 trial(s) in 4 array task(s)", "squeue:", "Outputs:", "final state:",
-                           "rsc-merge COMPLETED exit 0:0"})
+  for (const char* part : {"submitted 40 trial(s) in 4 array task(s)",
+                           "squeue:", "Outputs:", "final state:", "rsc-merge COMPLETED exit 0:0"})
     EXPECT_TRUE(contains(slurm.output, part)) << part << "\n" << slurm.output;
   for (int i = 1; i <= 4; ++i) {
     const fs::path shard = root_ / "slurm" / "shards" / ("shard-" + std::to_string(i) + ".json");
     ASSERT_TRUE(fs::exists(shard)) << shard;
     EXPECT_EQ(json::parse(readFile(shard))["trials_detail"].size(), 10u) << shard;
-    EXPECT_TRUE(contains(readFile(root_ / "slurm" / "slurm" / "logs" / ("trials-" + std::to_string(i) + ".log")),
-                         "using the scenes and caches prepared in"))
+    EXPECT_TRUE(contains(
+        readFile(root_ / "slurm" / "slurm" / "logs" / ("trials-" + std::to_string(i) + ".log")),
+        "using the scenes and caches prepared in"))
         << "task " << i << " built caches of its own";
   }
   const json a = json::parse(readFile(root_ / "local" / "bench.json"));
@@ -101,10 +105,11 @@ TEST_F(Slurm, ArraySweepEqualsTheSameSweepRunLocally) {
 // names that task's trials as missing and fails.
 TEST_F(Slurm, CancelledArrayTaskIsNamedMissingAndTheMergeFails) {
   const fs::path out = root_ / "cancel";
-  const RunResult submit = run(kBench + " " + scene("planar_cubicle") +
-                                   " --mode fast --trials 8 --time-limit 20 --slurm --slurm-tasks 4 --hold --out " +
-                                   shellQuote(out),
-                               root_);
+  const RunResult submit =
+      run(kBench + " " + scene("planar_cubicle") +
+              " --mode fast --trials 8 --time-limit 20 --slurm --slurm-tasks 4 --hold --out " +
+              shellQuote(out),
+          root_);
   ASSERT_EQ(submit.code, 0) << submit.output;
   EXPECT_TRUE(contains(submit.output, "(held: scontrol release")) << submit.output;
   const auto ids = jobs(out);

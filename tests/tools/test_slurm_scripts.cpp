@@ -7,6 +7,7 @@
 // (no file "pwned-*" appears). What no quoting carries (a newline or another
 // control character, a backslash on an #SBATCH line) is refused, naming the
 // option. Label unit: no Slurm needed.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,8 +20,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "rsc/bench/bench.h"
 #include "rsc/bench/bench_slurm.h"
@@ -38,8 +37,8 @@ using Call = std::vector<std::string>;  // program name, then its arguments
 // pasted unquoted: each "touch" would leave a file pwned-TAG* in the folder
 // the scripts run in.
 std::string hostile(const std::string& tag) {
-  return "x $(touch pwned-" + tag + ") `touch pwned-" + tag + "b`; touch pwned-" + tag + "c & 'q' \"d\" # $HOME " +
-         "* ? [a] ~ {b,c} < > | %j %a";
+  return "x $(touch pwned-" + tag + ") `touch pwned-" + tag + "b`; touch pwned-" + tag +
+         "c & 'q' \"d\" # $HOME " + "* ? [a] ~ {b,c} < > | %j %a";
 }
 
 void writeExecutable(const fs::path& file, const std::string& text) {
@@ -51,7 +50,8 @@ void writeExecutable(const fs::path& file, const std::string& text) {
 // A program that appends its name, its argument count and its arguments
 // (NUL-terminated) to $RSC_STUB_LOG; `then` runs after (bash).
 std::string stub(const std::string& name, const std::string& then = "") {
-  return "#!/bin/bash\n{ printf '%s\\0' " + name + " \"$#\"; printf '%s\\0' \"$@\"; } >> \"$RSC_STUB_LOG\"\n" + then;
+  return "#!/bin/bash\n{ printf '%s\\0' " + name +
+         " \"$#\"; printf '%s\\0' \"$@\"; } >> \"$RSC_STUB_LOG\"\n" + then;
 }
 
 // The calls the stubs recorded, in order.
@@ -95,7 +95,8 @@ std::vector<std::string> sbatchDirectives(const std::string& script) {
       std::string arg;
       bool quoted = false, escape = false, comment = false;
       char q = 0;
-      for (; p < line.size() && (quoted || !std::isspace(static_cast<unsigned char>(line[p]))); ++p) {
+      for (; p < line.size() && (quoted || !std::isspace(static_cast<unsigned char>(line[p])));
+           ++p) {
         const char c = line[p];
         if (escape) {
           escape = false;
@@ -143,9 +144,11 @@ class SlurmScripts : public ::testing::Test {
     fs::create_directories(cwd_);
     // sbatch prints the next job id (101, 102, ...), as --parsable does.
     writeExecutable(stubs_ / "sbatch",
-                    stub("sbatch", "n=$(cat \"$RSC_STUB_LOG.n\" 2>/dev/null || echo 100); n=$((n + 1))\n"
-                                   "echo \"$n\" > \"$RSC_STUB_LOG.n\"; echo \"$n\"\n"));
-    for (const char* p : {"squeue", "scancel", "sacct", "scontrol"}) writeExecutable(stubs_ / p, stub(p));
+                    stub("sbatch",
+                         "n=$(cat \"$RSC_STUB_LOG.n\" 2>/dev/null || echo 100); n=$((n + 1))\n"
+                         "echo \"$n\" > \"$RSC_STUB_LOG.n\"; echo \"$n\"\n"));
+    for (const char* p : {"squeue", "scancel", "sacct", "scontrol"})
+      writeExecutable(stubs_ / p, stub(p));
     const char* path = std::getenv("PATH");
     old_path_ = path ? path : "";
     setenv("PATH", (stubs_.string() + ":" + old_path_).c_str(), 1);
@@ -158,9 +161,14 @@ class SlurmScripts : public ::testing::Test {
     sw_.out_dir = root_ / ("out " + hostile("out"));
     const fs::path scene = root_ / ("scene " + hostile("scene") + " \\n");
     fs::create_directories(scene);
-    sw_.args = {scene.string(), "--mode",     "fast",
-                "--trials",     "3",          "--out",
-                sw_.out_dir.string(), "--plan-arg=--seed=" + hostile("plan") + " \\"};
+    sw_.args = {scene.string(),
+                "--mode",
+                "fast",
+                "--trials",
+                "3",
+                "--out",
+                sw_.out_dir.string(),
+                "--plan-arg=--seed=" + hostile("plan") + " \\"};
     sw_.trials_total = 3;
     sw_.options.tasks = 2;
     sw_.options.cpus_per_task = 3;
@@ -179,7 +187,8 @@ class SlurmScripts : public ::testing::Test {
   int runScript(const fs::path& script, std::string* output) {
     fs::remove(log_);
     const fs::path out = root_ / "script.out";
-    const std::string cmd = "cd " + test::shellQuote(cwd_) + " && SLURM_ARRAY_TASK_ID=2 SLURM_CPUS_PER_TASK=3 bash " +
+    const std::string cmd = "cd " + test::shellQuote(cwd_) +
+                            " && SLURM_ARRAY_TASK_ID=2 SLURM_CPUS_PER_TASK=3 bash " +
                             test::shellQuote(script) + " > " + test::shellQuote(out) + " 2>&1";
     const int status = std::system(cmd.c_str());
     *output = test::readFile(out);
@@ -200,12 +209,14 @@ class SlurmScripts : public ::testing::Test {
 TEST_F(SlurmScripts, HostileValuesReachTheCommandsAsSingleArgumentsAndNothingElseRuns) {
   ASSERT_EQ(bench::submitSlurm(sw_), 0);
   const fs::path dir = sw_.out_dir / "slurm";
-  const fs::path prepare = dir / "prepare.sbatch", trials = dir / "trials.sbatch", merge = dir / "merge.sbatch";
+  const fs::path prepare = dir / "prepare.sbatch", trials = dir / "trials.sbatch",
+                 merge = dir / "merge.sbatch";
   // The submission: sbatch and squeue each got the script paths as one argument.
   const std::vector<Call> submitted = calls(log_);
   const std::vector<Call> expected_submission = {
       {"sbatch", "--parsable", prepare.string()},
-      {"sbatch", "--parsable", "--kill-on-invalid-dep=yes", "--dependency=afterok:101", trials.string()},
+      {"sbatch", "--parsable", "--kill-on-invalid-dep=yes", "--dependency=afterok:101",
+       trials.string()},
       {"sbatch", "--parsable", "--dependency=afterany:102", merge.string()},
       {"squeue", "-j", "101,102,103"}};
   EXPECT_EQ(submitted, expected_submission);
@@ -213,16 +224,23 @@ TEST_F(SlurmScripts, HostileValuesReachTheCommandsAsSingleArgumentsAndNothingEls
   // What sbatch reads from the #SBATCH lines: the values as given, '%' of
   // the log path doubled (sbatch would expand %j and %a).
   std::string log_dir;
-  for (char c : (dir / "logs").string()) log_dir += c == '%' ? std::string("%%") : std::string(1, c);
+  for (char c : (dir / "logs").string())
+    log_dir += c == '%' ? std::string("%%") : std::string(1, c);
   const std::vector<std::string> directives = sbatchDirectives(test::readFile(prepare));
-  const std::vector<std::string> expected_directives = {
-      "--job-name=rsc-prepare", "--output=" + log_dir + "/prepare.log", "--time=00:10:00", "--cpus-per-task=3",
-      "--ntasks=1",             "--partition=" + sw_.options.partition, sw_.options.sbatch_args[0]};
+  const std::vector<std::string> expected_directives = {"--job-name=rsc-prepare",
+                                                        "--output=" + log_dir + "/prepare.log",
+                                                        "--time=00:10:00",
+                                                        "--cpus-per-task=3",
+                                                        "--ntasks=1",
+                                                        "--partition=" + sw_.options.partition,
+                                                        sw_.options.sbatch_args[0]};
   EXPECT_EQ(directives, expected_directives);
   const std::vector<std::string> trial_directives = sbatchDirectives(test::readFile(trials));
-  EXPECT_NE(std::find(trial_directives.begin(), trial_directives.end(), "--output=" + log_dir + "/trials-%a.log"),
+  EXPECT_NE(std::find(trial_directives.begin(), trial_directives.end(),
+                      "--output=" + log_dir + "/trials-%a.log"),
             trial_directives.end());
-  EXPECT_NE(std::find(trial_directives.begin(), trial_directives.end(), "--array=1-2"), trial_directives.end());
+  EXPECT_NE(std::find(trial_directives.begin(), trial_directives.end(), "--array=1-2"),
+            trial_directives.end());
 
   // Each script under bash: only the stub rsc-bench runs, with the arguments intended.
   std::string output;
@@ -231,10 +249,10 @@ TEST_F(SlurmScripts, HostileValuesReachTheCommandsAsSingleArgumentsAndNothingEls
 
   EXPECT_EQ(runScript(trials, &output), 0) << output;
   const fs::path shards = sw_.out_dir / "shards";
-  EXPECT_EQ(calls(log_), std::vector<Call>{bench({"--prepared", "--shard", "2/2", "--jobs", "3", "--json",
-                                                  (shards / "shard-2.json").string(), "--markdown",
-                                                  (shards / "shard-2.md").string(), "--plot",
-                                                  (shards / "shard-2.svg").string()})})
+  EXPECT_EQ(calls(log_), std::vector<Call>{bench({"--prepared", "--shard", "2/2", "--jobs", "3",
+                                                  "--json", (shards / "shard-2.json").string(),
+                                                  "--markdown", (shards / "shard-2.md").string(),
+                                                  "--plot", (shards / "shard-2.svg").string()})})
       << output;
 
   // The merge with no shard result: it says where the logs are, runs nothing, fails.
@@ -245,9 +263,9 @@ TEST_F(SlurmScripts, HostileValuesReachTheCommandsAsSingleArgumentsAndNothingEls
   // With both: one rsc-bench --merge of them.
   for (const char* f : {"shard-1.json", "shard-2.json"}) std::ofstream(shards / f) << "{}";
   EXPECT_EQ(runScript(merge, &output), 0) << output;
-  const std::vector<Call> merged = {{"rsc-bench", "--merge", "--expect-shards", "2",
-                                     (shards / "shard-1.json").string(), (shards / "shard-2.json").string(), "--out",
-                                     sw_.out_dir.string()}};
+  const std::vector<Call> merged = {
+      {"rsc-bench", "--merge", "--expect-shards", "2", (shards / "shard-1.json").string(),
+       (shards / "shard-2.json").string(), "--out", sw_.out_dir.string()}};
   EXPECT_EQ(calls(log_), merged) << output;
   EXPECT_EQ(test::readFile(dir / "merge.exit"), "0\n");
 
@@ -262,25 +280,32 @@ TEST_F(SlurmScripts, TheInstalledSbatchReadsTheDirectivesAsWritten) {
   fs::path sbatch;
   std::istringstream dirs(old_path_);
   for (std::string d; std::getline(dirs, d, ':') && sbatch.empty();)
-    if (!d.empty() && ::access((fs::path(d) / "sbatch").c_str(), X_OK) == 0) sbatch = fs::path(d) / "sbatch";
-  if (sbatch.empty()) GTEST_SKIP() << "no sbatch on PATH (Debian: slurm-client); the tokenizer test above still ran";
-  const fs::path conf = root_ / "slurm.conf", script = root_ / "prepare.sbatch", out = root_ / "sbatch.out";
+    if (!d.empty() && ::access((fs::path(d) / "sbatch").c_str(), X_OK) == 0)
+      sbatch = fs::path(d) / "sbatch";
+  if (sbatch.empty())
+    GTEST_SKIP() << "no sbatch on PATH (Debian: slurm-client); the tokenizer test above still ran";
+  const fs::path conf = root_ / "slurm.conf", script = root_ / "prepare.sbatch",
+                 out = root_ / "sbatch.out";
   std::ofstream(conf) << "ClusterName=rsctest\nSlurmctldHost=localhost\nSlurmctldPort=9\n"
-                         "NodeName=localhost CPUs=1 State=UNKNOWN\nPartitionName=batch Nodes=localhost Default=YES\n";
+                         "NodeName=localhost CPUs=1 State=UNKNOWN\nPartitionName=batch "
+                         "Nodes=localhost Default=YES\n";
   const std::string text = bench::slurmScripts(sw_).prepare_text;
   std::ofstream(script) << text;
-  const std::string cmd = "cd " + test::shellQuote(cwd_) + " && SLURM_CONF=" + test::shellQuote(conf) + " timeout 5 " +
-                          test::shellQuote(sbatch) + " -vvvv --test-only " + test::shellQuote(script) + " > " +
-                          test::shellQuote(out) + " 2>&1";
+  const std::string cmd = "cd " + test::shellQuote(cwd_) +
+                          " && SLURM_CONF=" + test::shellQuote(conf) + " timeout 5 " +
+                          test::shellQuote(sbatch) + " -vvvv --test-only " +
+                          test::shellQuote(script) + " > " + test::shellQuote(out) + " 2>&1";
   (void)std::system(cmd.c_str());
   std::vector<std::string> found;
   std::istringstream lines(test::readFile(out));
   const std::string tag = "Found in script, argument \"";
   for (std::string line; std::getline(lines, line);) {
     const size_t a = line.find(tag), b = line.rfind('"');
-    if (a != std::string::npos && b > a + tag.size()) found.push_back(line.substr(a + tag.size(), b - a - tag.size()));
+    if (a != std::string::npos && b > a + tag.size())
+      found.push_back(line.substr(a + tag.size(), b - a - tag.size()));
   }
-  if (found.empty()) GTEST_SKIP() << "this sbatch does not log the arguments it finds:\n" << test::readFile(out);
+  if (found.empty())
+    GTEST_SKIP() << "this sbatch does not log the arguments it finds:\n" << test::readFile(out);
   EXPECT_EQ(found, sbatchDirectives(text));
   EXPECT_EQ(found.at(5), "--partition=" + sw_.options.partition);
   EXPECT_EQ(pwned(root_), std::vector<std::string>{});
@@ -312,11 +337,15 @@ TEST_F(SlurmScripts, WhatNoQuotingCarriesIsRefusedNamingTheOption) {
   const std::vector<Case> cases = {
       {"--partition", [&](SlurmSweep& s) { s.options.partition = nl; }, "control character"},
       {"--partition", [](SlurmSweep& s) { s.options.partition = "a\\b"; }, "backslash"},
-      {"--slurm-time", [&](SlurmSweep& s) { s.options.time = "01:00:00\ntouch pwned-t"; }, "expected a Slurm time"},
+      {"--slurm-time", [&](SlurmSweep& s) { s.options.time = "01:00:00\ntouch pwned-t"; },
+       "expected a Slurm time"},
       {"--slurm-time", [](SlurmSweep& s) { s.options.time = "1 hour"; }, "expected a Slurm time"},
-      {"--sbatch-arg", [&](SlurmSweep& s) { s.options.sbatch_args = {"--comment=" + nl}; }, "control character"},
-      {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"--comment=a\\b"}; }, "backslash"},
-      {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"touch pwned"}; }, "one sbatch option"},
+      {"--sbatch-arg", [&](SlurmSweep& s) { s.options.sbatch_args = {"--comment=" + nl}; },
+       "control character"},
+      {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"--comment=a\\b"}; },
+       "backslash"},
+      {"--sbatch-arg", [](SlurmSweep& s) { s.options.sbatch_args = {"touch pwned"}; },
+       "one sbatch option"},
       {"--out", [&](SlurmSweep& s) { s.out_dir = in + nl; }, "control character"},
       {"--out", [&](SlurmSweep& s) { s.out_dir = in + "a\tb"; }, "control character"},
       {"--out", [&](SlurmSweep& s) { s.out_dir = in + "a\\b"; }, "backslash"},
@@ -350,16 +379,18 @@ TEST(SlurmScriptsCli, ANewlineInAnOptionIsExitTwo) {
   };
   for (const auto& [args, says] : cases) {
     const test::RunResult r =
-        test::run("cd " + test::shellQuote(root) + " && " + bench + " " + scene + " --mode fast --trials 2 --slurm --dry-run --out " +
+        test::run("cd " + test::shellQuote(root) + " && " + bench + " " + scene +
+                      " --mode fast --trials 2 --slurm --dry-run --out " +
                       test::shellQuote(root / "out") + args,
                   root);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     EXPECT_TRUE(contains(r.output, "rsc-bench: " + says + " '")) << args << "\n" << r.output;
     EXPECT_FALSE(contains(r.output, "#SBATCH")) << r.output;
   }
-  const test::RunResult r = test::run("cd " + test::shellQuote(root) + " && " + bench + " " + scene +
-                                          " --mode fast --slurm --dry-run --out " + test::shellQuote(root / "a\nb"),
-                                      root);
+  const test::RunResult r =
+      test::run("cd " + test::shellQuote(root) + " && " + bench + " " + scene +
+                    " --mode fast --slurm --dry-run --out " + test::shellQuote(root / "a\nb"),
+                root);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "rsc-bench: --out '")) << r.output;
   EXPECT_EQ(pwned(root), std::vector<std::string>{});

@@ -3,27 +3,27 @@
 // and message. Broken waypoints are placed with an independent search: the
 // collision world classifies states along a straight joint-space detour, so
 // that the first invalid state of the detour is of exactly the wanted kind.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
 #include "rsc/motion/ik.h"
 #include "rsc/plan/plan.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"
 
@@ -43,11 +43,11 @@ std::string fmt(const Config& q) {
 // What is wrong with a robot state, as bits.
 enum Fault : unsigned {
   kFree = 0,
-  kLimit = 1,       // outside the joint limits
-  kStatic = 2,      // a link touches a static obstacle
-  kMovable = 4,     // a link touches a movable object that is not being grasped or released
-  kSelf = 8,        // two non-adjacent links touch
-  kTouchObject = 16 // a link touches the object grasped or released next to this step
+  kLimit = 1,        // outside the joint limits
+  kStatic = 2,       // a link touches a static obstacle
+  kMovable = 4,      // a link touches a movable object that is not being grasped or released
+  kSelf = 8,         // two non-adjacent links touch
+  kTouchObject = 16  // a link touches the object grasped or released next to this step
 };
 
 // Classifies states of one Navigate step: movables at their poses for that
@@ -125,8 +125,8 @@ std::vector<int> touchObjects(const Scene& scene, const Plan& plan, size_t i) {
 
 // Marches from q0 along dir (max-norm 1) for at most t_max; returns the
 // detour end when the first faulty state has exactly the fault `wanted`.
-std::optional<Config> marchTo(const StateClassifier& c, const Config& q0, const Config& dir, double t_max,
-                              unsigned wanted) {
+std::optional<Config> marchTo(const StateClassifier& c, const Config& q0, const Config& dir,
+                              double t_max, unsigned wanted) {
   constexpr double kStep = 1e-3;  // half the validator's resolution
   double t_free = 0.0;
   unsigned f = kFree;
@@ -216,7 +216,8 @@ Plan withDetour(const Plan& plan, const Detour& d) {
 // The first violation, or a failure when the plan is valid.
 ::testing::AssertionResult firstViolation(const Scene& scene, const Plan& plan, Violation& out) {
   const ValidationResult r = validatePlan(scene, plan);
-  if (r.valid || r.violations.empty()) return ::testing::AssertionFailure() << "the broken plan validates";
+  if (r.valid || r.violations.empty())
+    return ::testing::AssertionFailure() << "the broken plan validates";
   out = r.violations.front();
   return ::testing::AssertionSuccess();
 }
@@ -237,8 +238,10 @@ class PlannedCubicle : public ::testing::Test {
       opt.max_rounds = 200;  // bounded by effort; the time limit is a safety net
       opt.time_limit = 3600;
       const PlanResult r = planRsc(*scene_, *artifacts_, opt);
-      if (r.status == PlanStatus::Solved) plans_->push_back(r.plan);
-      else ADD_FAILURE() << "planar_cubicle seed " << seed << " not solved: " << r.message;
+      if (r.status == PlanStatus::Solved)
+        plans_->push_back(r.plan);
+      else
+        ADD_FAILURE() << "planar_cubicle seed " << seed << " not solved: " << r.message;
     }
   }
   static void TearDownTestSuite() {
@@ -263,7 +266,8 @@ TEST_F(PlannedCubicle, EveryPlanRscProducesIsValid) {
   ASSERT_EQ(plans_->size(), 3u);
   for (const Plan& p : *plans_) {
     const ValidationResult r = validatePlan(*scene_, p);
-    for (const auto& v : r.violations) ADD_FAILURE() << "seed " << p.stats.seed << ": " << describe(v, p);
+    for (const auto& v : r.violations)
+      ADD_FAILURE() << "seed " << p.stats.seed << ": " << describe(v, p);
     EXPECT_TRUE(r.valid) << "seed " << p.stats.seed;
     EXPECT_GT(r.states_checked, 1000);
     // The same after a round trip through the plan file.
@@ -273,7 +277,8 @@ TEST_F(PlannedCubicle, EveryPlanRscProducesIsValid) {
 }
 
 TEST_F(PlannedCubicle, WaypointInCollisionWithAStaticObstacle) {
-  const auto d = findDetour(*scene_, plan(), kStatic, [](const Config&) { return std::vector<Config>{}; });
+  const auto d =
+      findDetour(*scene_, plan(), kStatic, [](const Config&) { return std::vector<Config>{}; });
   ASSERT_TRUE(d) << "no detour into a static obstacle found";
   Violation v;
   ASSERT_TRUE(firstViolation(*scene_, withDetour(plan(), *d), v)) << "detour to " << fmt(d->q_bad);
@@ -289,7 +294,8 @@ TEST_F(PlannedCubicle, WaypointInCollisionWithAStaticObstacle) {
 }
 
 TEST_F(PlannedCubicle, WaypointInCollisionWithAMovableObject) {
-  const auto d = findDetour(*scene_, plan(), kMovable, [](const Config&) { return std::vector<Config>{}; });
+  const auto d =
+      findDetour(*scene_, plan(), kMovable, [](const Config&) { return std::vector<Config>{}; });
   ASSERT_TRUE(d) << "no detour into a movable object found";
   Violation v;
   ASSERT_TRUE(firstViolation(*scene_, withDetour(plan(), *d), v)) << "detour to " << fmt(d->q_bad);
@@ -326,7 +332,8 @@ TEST_F(PlannedCubicle, WaypointInSelfCollision) {
 }
 
 TEST_F(PlannedCubicle, WaypointBeyondAJointLimit) {
-  const auto d = findDetour(*scene_, plan(), kLimit, [](const Config&) { return std::vector<Config>{}; });
+  const auto d =
+      findDetour(*scene_, plan(), kLimit, [](const Config&) { return std::vector<Config>{}; });
   ASSERT_TRUE(d) << "no detour past a joint limit found";
   Violation v;
   ASSERT_TRUE(firstViolation(*scene_, withDetour(plan(), *d), v)) << "detour to " << fmt(d->q_bad);
@@ -349,7 +356,8 @@ TEST_F(PlannedCubicle, GraspIndexOfAnotherDeclaredGrasp) {
   size_t m = 0;
   while (broken.steps[m].op != PlanStep::Op::Manipulate) ++m;
   PlanStep& st = broken.steps[m];
-  const int declared = static_cast<int>(scene_->movables[scene_->movableIndex(st.object)].grasps.size());
+  const int declared =
+      static_cast<int>(scene_->movables[scene_->movableIndex(st.object)].grasps.size());
   st.grasp = (st.grasp + 2) % declared;  // the opposite side of the box
   // The navigate step before it declares a straight approach to the grasp it
   // really reaches; without that claim the grasp itself is what fails.
@@ -358,7 +366,8 @@ TEST_F(PlannedCubicle, GraspIndexOfAnotherDeclaredGrasp) {
   ASSERT_TRUE(firstViolation(*scene_, broken, v));
   EXPECT_EQ(v.rule, "grasp");
   EXPECT_EQ(v.step, static_cast<int>(m));
-  EXPECT_TRUE(contains(v.message, "away from grasp " + std::to_string(st.grasp) + " of '" + st.object + "'"))
+  EXPECT_TRUE(contains(v.message,
+                       "away from grasp " + std::to_string(st.grasp) + " of '" + st.object + "'"))
       << v.message;
 }
 
@@ -371,7 +380,8 @@ TEST_F(PlannedCubicle, GraspIndexThatIsNotDeclared) {
   ASSERT_TRUE(firstViolation(*scene_, broken, v));
   EXPECT_EQ(v.rule, "grasp");
   EXPECT_EQ(v.step, static_cast<int>(m));
-  EXPECT_TRUE(contains(v.message, "grasp 7 of '" + broken.steps[m].object + "' does not exist")) << v.message;
+  EXPECT_TRUE(contains(v.message, "grasp 7 of '" + broken.steps[m].object + "' does not exist"))
+      << v.message;
 }
 
 TEST_F(PlannedCubicle, GapBetweenSteps) {
@@ -412,7 +422,8 @@ TEST_F(PlannedCubicle, GoalNotReached) {
   ASSERT_TRUE(firstViolation(*scene_, broken, v));
   EXPECT_EQ(v.rule, "goal");
   EXPECT_EQ(v.step, -1);
-  EXPECT_TRUE(contains(describe(v, broken), "plan: goal: the goal object '" + scene_->goals.front().object + "' ends"))
+  EXPECT_TRUE(contains(describe(v, broken),
+                       "plan: goal: the goal object '" + scene_->goals.front().object + "' ends"))
       << describe(v, broken);
 }
 
@@ -584,7 +595,8 @@ class Gantry : public ::testing::Test {
     man.grasp = 0;
     man.path = {q(0.5, 0, z_grasp, 0, 0), q(0.5, 0, 0.3, 0, 0), q(-0.3, 0.5, 0.3, 0.5, 0),
                 last.value_or(q(-0.3, 0.5, z_grasp, 0.5, 0))};
-    if (last) man.path.insert(man.path.end() - 1, Config(q((*last)[0], (*last)[1], 0.3, (*last)[3], 0)));
+    if (last)
+      man.path.insert(man.path.end() - 1, Config(q((*last)[0], (*last)[1], 0.3, (*last)[3], 0)));
     man.final_pose = carried(man.path.back());
     p.steps = {nav, man};
     p.objects_moved = {"box"};
@@ -608,8 +620,8 @@ class Gantry : public ::testing::Test {
                   q(0.1, 0.4, kZGrasp, 0.2, 0)};
     first.final_pose = carried(first.path.back());
     PlanStep regrasp;
-    regrasp.path = {q(0.1, 0.4, kZGrasp, 0.2, 0), q(0.1, 0.4, 0.3, 0.2, 0), q(0.1, 0.4, 0.3, 0.2 + turn, 0),
-                    q(0.1, 0.4, kZGrasp, 0.2 + turn, 0)};
+    regrasp.path = {q(0.1, 0.4, kZGrasp, 0.2, 0), q(0.1, 0.4, 0.3, 0.2, 0),
+                    q(0.1, 0.4, 0.3, 0.2 + turn, 0), q(0.1, 0.4, kZGrasp, 0.2 + turn, 0)};
     PlanStep second;
     second.op = PlanStep::Op::Manipulate;
     second.object = "box";
@@ -635,7 +647,9 @@ TEST_F(Gantry, HandWrittenPlanIsValid) {
   for (const auto& v : r.violations) ADD_FAILURE() << describe(v, p);
   EXPECT_TRUE(r.valid);
   // It does reach the goal pose.
-  EXPECT_LT((p.steps.back().final_pose.translation() - scene_.goals.front().X_WO.translation()).norm(), 1e-9);
+  EXPECT_LT(
+      (p.steps.back().final_pose.translation() - scene_.goals.front().X_WO.translation()).norm(),
+      1e-9);
 }
 
 TEST_F(Gantry, FloatingPlacement) {
@@ -653,7 +667,8 @@ TEST_F(Gantry, PlacementWithNothingUnderTheCentreOfGravity) {
   Violation v;
   ASSERT_TRUE(firstViolation(scene_, p, v));
   EXPECT_EQ(v.rule, "placement");
-  EXPECT_TRUE(contains(v.message, "no static upward surface lies under its centre of gravity")) << v.message;
+  EXPECT_TRUE(contains(v.message, "no static upward surface lies under its centre of gravity"))
+      << v.message;
 }
 
 TEST_F(Gantry, TiltedPlacement) {
@@ -678,7 +693,8 @@ TEST_F(Gantry, GraspPoseThatMatchesNoDeclaredGrasp) {
   EXPECT_EQ(v.rule, "grasp");
   EXPECT_EQ(v.step, 1);
   EXPECT_EQ(v.segment, 0);
-  EXPECT_TRUE(contains(v.message, "the end effector is 0.01 m and 0.2 rad away from grasp 0 of 'box'"))
+  EXPECT_TRUE(
+      contains(v.message, "the end effector is 0.01 m and 0.2 rad away from grasp 0 of 'box'"))
       << v.message;
 }
 
@@ -731,7 +747,8 @@ TEST_F(Gantry, SecondMoveThatGraspsTheObjectWhereItStartedIsRejected) {
   // longer is (the first one put it elsewhere).
   Plan p = planMovedTwice();
   const Config at_start = q(0.5, 0, kZGrasp, 0, 0);
-  p.steps[2].path = {p.steps[2].path.front(), q(0.1, 0.4, 0.3, 0.2, 0), q(0.5, 0, 0.3, 0, 0), at_start};
+  p.steps[2].path = {p.steps[2].path.front(), q(0.1, 0.4, 0.3, 0.2, 0), q(0.5, 0, 0.3, 0, 0),
+                     at_start};
   p.steps[3].path.front() = at_start;
   p.steps[3].path.insert(p.steps[3].path.begin() + 1, q(0.5, 0, 0.3, 0, 0));
   p.steps[3].grasp = 0;
@@ -760,7 +777,8 @@ TEST_F(Gantry, EveryGoalIsChecked) {
   ASSERT_EQ(r.violations.size(), 1u);
   EXPECT_EQ(r.violations[0].rule, "goal");
   EXPECT_EQ(r.violations[0].step, -1);
-  EXPECT_TRUE(contains(describe(r.violations[0], p), "plan: goal: the goal object 'crate' ends 0.3 m"))
+  EXPECT_TRUE(
+      contains(describe(r.violations[0], p), "plan: goal: the goal object 'crate' ends 0.3 m"))
       << describe(r.violations[0], p);
 
   ValidateOptions all;
@@ -768,7 +786,8 @@ TEST_F(Gantry, EveryGoalIsChecked) {
   const Plan short_of_both = plan(q(-0.3, 0.4, kZGrasp, 0.5, 0));
   r = validatePlan(two, short_of_both, all);
   ASSERT_EQ(r.violations.size(), 2u);
-  EXPECT_TRUE(contains(r.violations[0].message, "the goal object 'box' ends 0.1 m")) << r.violations[0].message;
+  EXPECT_TRUE(contains(r.violations[0].message, "the goal object 'box' ends 0.1 m"))
+      << r.violations[0].message;
   EXPECT_TRUE(contains(r.violations[1].message, "the goal object 'crate' ends 0.3 m"))
       << r.violations[1].message;
 
@@ -834,19 +853,22 @@ TEST_F(PlanFile, ValidFileReads) {
 TEST_F(PlanFile, MalformedFilesNameTheKey) {
   const std::string ok = validText();
   expectRejected(replaced(ok, R"("steps": [)", R"("stops": [)"), "steps", "missing key");
-  expectRejected(replaced(ok, R"([0.1, 0, 0], [0.2, 0, 0])", R"([0.1, 0], [0.2, 0, 0])"), "steps[1].path[0]",
-                 "expected 3 numbers, got 2");
-  expectRejected(replaced(ok, R"("op": "navigate")", R"("op": "fly")"), "steps[0].op", "unknown op 'fly'");
-  expectRejected(replaced(ok, R"("grasp": 1)", R"("grasp": 1.5)"), "steps[1].grasp", "expected a grasp index");
-  expectRejected(replaced(ok, R"("quat": [0, 0, 0, 1])", R"("q": [0, 0, 0, 1])"), "steps[1].final_pose.quat",
-                 "missing key");
-  expectRejected(replaced(ok, R"("quat": [0, 0, 0, 1])", R"("quat": [0, 0, 0, 0])"), "steps[1].final_pose.quat",
-                 "zero quaternion");
+  expectRejected(replaced(ok, R"([0.1, 0, 0], [0.2, 0, 0])", R"([0.1, 0], [0.2, 0, 0])"),
+                 "steps[1].path[0]", "expected 3 numbers, got 2");
+  expectRejected(replaced(ok, R"("op": "navigate")", R"("op": "fly")"), "steps[0].op",
+                 "unknown op 'fly'");
+  expectRejected(replaced(ok, R"("grasp": 1)", R"("grasp": 1.5)"), "steps[1].grasp",
+                 "expected a grasp index");
+  expectRejected(replaced(ok, R"("quat": [0, 0, 0, 1])", R"("q": [0, 0, 0, 1])"),
+                 "steps[1].final_pose.quat", "missing key");
+  expectRejected(replaced(ok, R"("quat": [0, 0, 0, 1])", R"("quat": [0, 0, 0, 0])"),
+                 "steps[1].final_pose.quat", "zero quaternion");
   expectRejected(replaced(ok, R"([[0, 0, 0], [0.1, 0, 0]])", R"([[0, "a", 0], [0.1, 0, 0]])"),
                  "steps[0].path[0][1]", "expected a number");
-  expectRejected(replaced(ok, R"("path": [[0, 0, 0], [0.1, 0, 0]])", R"("path": [])"), "steps[0].path",
-                 "non-empty array");
-  expectRejected(replaced(ok, R"("status": "solved")", R"("status": 1)"), "status", "expected a string");
+  expectRejected(replaced(ok, R"("path": [[0, 0, 0], [0.1, 0, 0]])", R"("path": [])"),
+                 "steps[0].path", "non-empty array");
+  expectRejected(replaced(ok, R"("status": "solved")", R"("status": 1)"), "status",
+                 "expected a string");
   expectRejected(ok.substr(0, ok.size() / 2), "plan.json", "malformed JSON");
 }
 

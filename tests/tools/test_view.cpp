@@ -4,6 +4,7 @@
 // it: the canvas must show the scene, the two pictures must differ, and the
 // page must raise no JavaScript error (its error hook writes a count into the
 // DOM; a page with a broken script shows the hook works).
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -19,12 +21,9 @@
 #include <utility>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "rsc/render/render.h"
 #include "rsc/model/scene.h"
 #include "rsc/plan/plan.h"
+#include "rsc/render/render.h"
 #include "rsc/view/view.h"
 #include "test_process.h"
 #include "test_support.h"
@@ -33,10 +32,10 @@ namespace rsc {
 namespace {
 
 namespace fs = std::filesystem;
-using test::shellQuote;
 using test::readFile;
 using test::run;
 using test::RunResult;
+using test::shellQuote;
 
 const std::string kPlanBin = test::program("rsc-plan");
 const std::string kPreprocessBin = test::program("rsc-preprocess");
@@ -47,8 +46,10 @@ void copyTree(const fs::path& from, const fs::path& to) {
   for (const auto& e : fs::directory_iterator(from)) {
     const std::string name = e.path().filename().string();
     if (!name.empty() && name[0] == '.') continue;
-    if (e.is_directory()) copyTree(e.path(), to / name);
-    else fs::copy_file(e.path(), to / name);
+    if (e.is_directory())
+      copyTree(e.path(), to / name);
+    else
+      fs::copy_file(e.path(), to / name);
   }
 }
 
@@ -104,7 +105,8 @@ class View : public ::testing::Test {
     std::ostringstream out;
     std::vector<fs::path> files{kPlanBin, kPreprocessBin};
     for (const auto& e : fs::recursive_directory_iterator(test::scenesDir() / name)) {
-      if (e.is_regular_file() && e.path().string().find("/.") == std::string::npos) files.push_back(e.path());
+      if (e.is_regular_file() && e.path().string().find("/.") == std::string::npos)
+        files.push_back(e.path());
     }
     std::sort(files.begin() + 2, files.end());
     for (const auto& f : files) {
@@ -130,7 +132,8 @@ class View : public ::testing::Test {
   // has rendered. Virtual time runs slower than its budget on a loaded
   // machine (software WebGL), so a page that has not rendered yet is opened
   // again with a longer budget; a page that never renders still fails.
-  static std::string openPage(const fs::path& page, const std::string& query, const fs::path& shot) {
+  static std::string openPage(const fs::path& page, const std::string& query,
+                              const fs::path& shot) {
     static int n = 0;
     std::string dom;
     for (int budget_ms : {4000, 12000, 30000}) {
@@ -138,14 +141,15 @@ class View : public ::testing::Test {
       const std::string cmd = shellQuote(chromium()) +
                               " --headless --no-sandbox --disable-gpu --use-angle=swiftshader"
                               " --enable-unsafe-swiftshader --no-first-run --mute-audio"
-                              " --user-data-dir=" + shellQuote(profile) +
-                              " --window-size=" + std::to_string(kWinW) + "," + std::to_string(kWinH) +
+                              " --user-data-dir=" +
+                              shellQuote(profile) + " --window-size=" + std::to_string(kWinW) +
+                              "," + std::to_string(kWinH) +
                               " --virtual-time-budget=" + std::to_string(budget_ms) +
                               " --screenshot=" + shellQuote(shot) + " --dump-dom " +
                               shellQuote("file://" + page.string() + "?" + query);
       const fs::path dom_file = *root_ / ("dom_" + std::to_string(n) + ".html");
-      const int status =
-          std::system(("timeout 180 " + cmd + " > " + shellQuote(dom_file) + " 2>/dev/null").c_str());
+      const int status = std::system(
+          ("timeout 180 " + cmd + " > " + shellQuote(dom_file) + " 2>/dev/null").c_str());
       EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "chromium failed: " << cmd;
       dom = readFile(dom_file);
       if (dom.find("data-rsc-ready=\"1\"") != std::string::npos) break;
@@ -165,14 +169,17 @@ std::string attribute(const std::string& dom, const std::string& name) {
   return std::regex_search(dom, m, re) ? m[1].str() : std::string("(absent)");
 }
 
-int channelDiff(Rgb8 a, Rgb8 b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
+int channelDiff(Rgb8 a, Rgb8 b) {
+  return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
+}
 
 TEST_F(View, WritesAPageAndOneFramePairPerStep) {
   ASSERT_TRUE(fs::exists(plan()));
   const fs::path html = scratch() / "plan.html", frames = scratch() / "frames";
-  const RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
-                              shellQuote(html) + " --frames " + shellQuote(frames) + " --size 320x240",
-                          scratch());
+  const RunResult r =
+      run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+              shellQuote(html) + " --frames " + shellQuote(frames) + " --size 320x240",
+          scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string page = readFile(html);
   EXPECT_LT(page.size(), 10u << 20);
@@ -184,7 +191,9 @@ TEST_F(View, WritesAPageAndOneFramePairPerStep) {
   std::string lower = page;
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   int closings = 0;
-  for (std::size_t at = lower.find("</script"); at != std::string::npos; at = lower.find("</script", at + 1)) ++closings;
+  for (std::size_t at = lower.find("</script"); at != std::string::npos;
+       at = lower.find("</script", at + 1))
+    ++closings;
   EXPECT_EQ(closings, 3);
 
   const nlohmann::json p = nlohmann::json::parse(readFile(plan()));
@@ -216,15 +225,17 @@ TEST_F(View, WritesAPageAndOneFramePairPerStep) {
 
 TEST_F(View, BadInputExitsWithTwoAndNamesTheFile) {
   const fs::path html = scratch() / "bad.html";
-  RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(scratch() / "no_plan.json") +
-                        " -o " + shellQuote(html),
+  RunResult r = run(kViewBin + " " + shellQuote(scene()) + " " +
+                        shellQuote(scratch() / "no_plan.json") + " -o " + shellQuote(html),
                     scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no_plan.json"), std::string::npos) << r.output;
 
   const fs::path broken = scratch() / "broken.json";
   std::ofstream(broken) << "{\"steps\": [";
-  r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(broken) + " -o " + shellQuote(html), scratch());
+  r = run(
+      kViewBin + " " + shellQuote(scene()) + " " + shellQuote(broken) + " -o " + shellQuote(html),
+      scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("broken.json"), std::string::npos) << r.output;
 
@@ -238,13 +249,15 @@ TEST_F(View, BadInputExitsWithTwoAndNamesTheFile) {
   }
   const fs::path wrong = scratch() / "wrong_object.json";
   std::ofstream(wrong) << p.dump();
-  r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(wrong) + " -o " + shellQuote(html), scratch());
+  r = run(
+      kViewBin + " " + shellQuote(scene()) + " " + shellQuote(wrong) + " -o " + shellQuote(html),
+      scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("wrong_object.json"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no_such_box"), std::string::npos) << r.output;
 
-  r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
-              " --size 12xbig",
+  r = run(kViewBin + " " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+              shellQuote(html) + " --size 12xbig",
           scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
@@ -255,8 +268,8 @@ TEST_F(View, BadInputExitsWithTwoAndNamesTheFile) {
 // leaves the earlier page and frames as they were, byte for byte.
 TEST_F(View, AFailingRunKeepsTheEarlierOutputs) {
   const fs::path html = scratch() / "kept.html", frames = scratch() / "kept_frames";
-  RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
-                        " --frames " + shellQuote(frames) + " --size 64x48",
+  RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+                        shellQuote(html) + " --frames " + shellQuote(frames) + " --size 64x48",
                     scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   // Marked, so that a page rewritten with the same bytes would show too.
@@ -266,8 +279,8 @@ TEST_F(View, AFailingRunKeepsTheEarlierOutputs) {
   const fs::path blocker = scratch() / "a_file";
   std::ofstream(blocker) << "not a folder";
   // Into a folder under a file: the page is made first, the frames fail.
-  r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html) +
-              " --frames " + shellQuote(blocker / "frames") + " --size 64x48",
+  r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
+              shellQuote(html) + " --frames " + shellQuote(blocker / "frames") + " --size 64x48",
           scratch());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("frames"), std::string::npos) << r.output;
@@ -296,7 +309,8 @@ TEST_F(View, EveryGoalIsShown) {
   const fs::path two = scratch() / "two_goals" / "planar_cubicle";
   copyTree(scene(), two);
   std::string yaml = readFile(two / "scene.yaml");
-  const std::string goal = "goal:\n  object: goal_box\n  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}\n";
+  const std::string goal =
+      "goal:\n  object: goal_box\n  pose: {xyz: [0.050, 0.750, 0.051], rpy: [0, 0, 1.5708]}\n";
   const std::size_t at = yaml.find(goal);
   ASSERT_NE(at, std::string::npos) << "the cubicle's goal is no longer " << goal;
   yaml.replace(at, goal.size(),
@@ -309,9 +323,10 @@ TEST_F(View, EveryGoalIsShown) {
   std::vector<Image> frames;
   for (const fs::path& dir : {scene(), two}) {
     const fs::path html = dir.parent_path() / "goals.html", out = dir.parent_path() / "goal_frames";
-    const RunResult r = run(kViewBin + " " + shellQuote(dir) + " " + shellQuote(plan()) + " -o " +
-                                shellQuote(html) + " --frames " + shellQuote(out) + " --size 320x240",
-                            scratch());
+    const RunResult r =
+        run(kViewBin + " " + shellQuote(dir) + " " + shellQuote(plan()) + " -o " +
+                shellQuote(html) + " --frames " + shellQuote(out) + " --size 320x240",
+            scratch());
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string page = readFile(html);
     EXPECT_NE(page.find("goal_box (goal)"), std::string::npos);
@@ -329,7 +344,8 @@ TEST_F(View, EveryGoalIsShown) {
   // box5 turns gold and its goal pose is outlined.
   int changed = 0;
   for (int y = 0; y < frames[0].height; ++y)
-    for (int x = 0; x < frames[0].width; ++x) changed += channelDiff(frames[0].at(x, y), frames[1].at(x, y)) > 30;
+    for (int x = 0; x < frames[0].width; ++x)
+      changed += channelDiff(frames[0].at(x, y), frames[1].at(x, y)) > 30;
   EXPECT_GT(changed, 50);
 }
 
@@ -524,11 +540,14 @@ TEST_F(View, ContactSheetHasATilePerStep) {
 
 TEST_F(View, HeadlessChromiumPlaysThePageWithoutErrors) {
   if (!fs::exists(chromium())) {
-    GTEST_SKIP() << chromium() << " is absent (tools/scripts/install-deps.sh installs Debian's chromium); skipping";
+    GTEST_SKIP()
+        << chromium()
+        << " is absent (tools/scripts/install-deps.sh installs Debian's chromium); skipping";
   }
   ASSERT_TRUE(fs::exists(plan()));
   const fs::path html = scratch() / "replay.html";
-  const RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " + shellQuote(html),
+  const RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) +
+                              " -o " + shellQuote(html),
                           scratch());
   ASSERT_EQ(r.code, 0) << r.output;
 
@@ -587,7 +606,8 @@ TEST_F(View, HeadlessChromiumPlaysThePageWithoutErrors) {
     }
   }
   const int area = (v.x1 - v.x0) * (v.y1 - v.y0);
-  EXPECT_GT(scene_px, area / 5) << "canvas looks blank: " << scene_px << " of " << area << " pixels";
+  EXPECT_GT(scene_px, area / 5) << "canvas looks blank: " << scene_px << " of " << area
+                                << " pixels";
   EXPECT_GT(colours, 50) << "canvas has too few colours to be a shaded scene";
   EXPECT_GT(changed, area / 200) << "the two times look the same: " << changed << " pixels changed";
 }
@@ -597,8 +617,8 @@ TEST_F(View, TheErrorHookCatchesAScriptThatThrows) {
   ASSERT_TRUE(fs::exists(plan()));
   const fs::path bad_js = scratch() / "throwing-viewer.js", html = scratch() / "throwing.html";
   std::ofstream(bad_js) << "document.body.dataset.rscReady = '1';\nnoSuchFunction();\n";
-  const RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) + " -o " +
-                              shellQuote(html) + " --viewer-js " + shellQuote(bad_js),
+  const RunResult r = run(kViewBin + " -q " + shellQuote(scene()) + " " + shellQuote(plan()) +
+                              " -o " + shellQuote(html) + " --viewer-js " + shellQuote(bad_js),
                           scratch());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string dom = openPage(html, "t=0", scratch() / "shot_throwing.png");

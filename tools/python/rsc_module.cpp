@@ -9,6 +9,12 @@
 // validate()'s keywords are built from the option tables rsc-plan's and
 // rsc-validate's command lines come from (options.h, validator.h) and are
 // checked by the same code; plan() runs rsc-plan's checked entry point.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,23 +28,17 @@
 #include <variant>
 #include <vector>
 
-#include <pybind11/functional.h>
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-#include <pybind11/stl/filesystem.h>
-
 #include "rsc/cache/cache_error.h"
-#include "rsc/proximity/collision.h"
-#include "rsc/proximity/start_check.h"
 #include "rsc/common/file_io.h"
 #include "rsc/model/scene.h"
 #include "rsc/pipeline/pipeline.h"
+#include "rsc/plan/plan.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/options.h"
-#include "rsc/plan/plan.h"
 #include "rsc/planner/planner_registry.h"
 #include "rsc/planner/rsc.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/start_check.h"
 #include "rsc/validate/validator.h"
 #include "rsc/view/view.h"
 
@@ -83,7 +83,8 @@ py::array_t<double> toArray(const std::vector<Eigen::VectorXd>& path, int dof) {
   py::array_t<double> a({static_cast<py::ssize_t>(path.size()), static_cast<py::ssize_t>(dof)});
   auto m = a.mutable_unchecked<2>();
   for (size_t r = 0; r < path.size(); ++r)
-    for (int c = 0; c < dof; ++c) m(static_cast<py::ssize_t>(r), c) = c < path[r].size() ? path[r][c] : 0.0;
+    for (int c = 0; c < dof; ++c)
+      m(static_cast<py::ssize_t>(r), c) = c < path[r].size() ? path[r][c] : 0.0;
   return a;
 }
 
@@ -100,7 +101,8 @@ rsc::Pose poseFromArray(const py::array_t<double, py::array::c_style | py::array
   const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
   if (!M.allFinite() || !(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
       R.determinant() < 0 || !M.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
-    throw py::value_error(what + ": not a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+    throw py::value_error(what +
+                          ": not a rigid transform (orthonormal rotation, last row 0 0 0 1)");
   rsc::Pose X = rsc::Pose::Identity();
   X.linear() = R;
   X.translation() = M.topRightCorner<3, 1>();
@@ -139,8 +141,8 @@ std::string statusName(rsc::PlanStatus s) {
 
 std::string typeName(py::handle h) { return Py_TYPE(h.ptr())->tp_name; }
 
-[[noreturn]] void wrongType(const std::string& fn, const std::string& arg, const std::string& expected,
-                            py::handle h) {
+[[noreturn]] void wrongType(const std::string& fn, const std::string& arg,
+                            const std::string& expected, py::handle h) {
   throw py::type_error(fn + "(): " + arg + " must be " + expected + ", not " + typeName(h));
 }
 
@@ -150,7 +152,8 @@ std::string typeName(py::handle h) { return Py_TYPE(h.ptr())->tp_name; }
 }
 
 template <class T>
-std::shared_ptr<T> objectArg(py::handle h, const std::string& fn, const std::string& arg, const char* type) {
+std::shared_ptr<T> objectArg(py::handle h, const std::string& fn, const std::string& arg,
+                             const char* type) {
   if (h.is_none() || !py::isinstance<T>(h)) wrongType(fn, arg, std::string("an rsc.") + type, h);
   std::shared_ptr<T> p = h.cast<std::shared_ptr<T>>();
   if (!p) wrongType(fn, arg, std::string("an rsc.") + type, h);
@@ -167,7 +170,8 @@ fs::path pathArg(py::handle h, const std::string& fn, const std::string& arg) {
   return fs::path(text);
 }
 
-std::optional<fs::path> optionalPathArg(py::handle h, const std::string& fn, const std::string& arg) {
+std::optional<fs::path> optionalPathArg(py::handle h, const std::string& fn,
+                                        const std::string& arg) {
   if (h.is_none()) return std::nullopt;
   return pathArg(h, fn, arg);
 }
@@ -190,7 +194,8 @@ std::string strArg(py::handle h, const std::string& fn, const std::string& arg) 
 
 // A Python int (or numpy integer; not a bool, not a float) as an exact integer.
 py::int_ integerObject(py::handle h, const std::string& fn, const std::string& arg) {
-  if (PyBool_Check(h.ptr()) || isNumpyBool(h) || !PyIndex_Check(h.ptr())) wrongType(fn, arg, "an int", h);
+  if (PyBool_Check(h.ptr()) || isNumpyBool(h) || !PyIndex_Check(h.ptr()))
+    wrongType(fn, arg, "an int", h);
   PyObject* i = PyNumber_Index(h.ptr());  // a numpy array of floats has __index__, and raises
   if (!i) {
     PyErr_Clear();
@@ -200,8 +205,8 @@ py::int_ integerObject(py::handle h, const std::string& fn, const std::string& a
 }
 
 // An int within [lo, hi]; `bounds` says so in the message.
-long long integerArg(py::handle h, const std::string& fn, const std::string& arg, long long lo, long long hi,
-                     const std::string& bounds) {
+long long integerArg(py::handle h, const std::string& fn, const std::string& arg, long long lo,
+                     long long hi, const std::string& bounds) {
   const py::int_ i = integerObject(h, fn, arg);
   int overflow = 0;
   const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
@@ -216,7 +221,8 @@ std::uint64_t seedArg(py::handle h, const std::string& fn, const std::string& ar
   if (PyErr_Occurred()) {
     PyErr_Clear();
     // The words of rsc::cli::unsigned64 (the command line's --seed).
-    badValue(arg, "expected an integer from 0 to 18446744073709551615, got " + std::string(py::repr(i)));
+    badValue(arg,
+             "expected an integer from 0 to 18446744073709551615, got " + std::string(py::repr(i)));
   }
   return v;
 }
@@ -261,8 +267,11 @@ void setOption(O& target, const rsc::OptionSpec<O>& spec, py::handle v, const st
           const py::int_ i = integerObject(v, fn, spec.name);
           int overflow = 0;
           const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
-          if (overflow != 0) badValue(spec.name, std::string(py::repr(i)) + " is outside " + rsc::integerBounds(spec.bounds));
-          if (const std::string p = rsc::integerProblem(x, spec.bounds); !p.empty()) badValue(spec.name, p);
+          if (overflow != 0)
+            badValue(spec.name,
+                     std::string(py::repr(i)) + " is outside " + rsc::integerBounds(spec.bounds));
+          if (const std::string p = rsc::integerProblem(x, spec.bounds); !p.empty())
+            badValue(spec.name, p);
           field = static_cast<int>(x);
         } else if constexpr (std::is_same_v<T, std::uint64_t>) {
           field = seedArg(v, fn, spec.name);
@@ -293,7 +302,8 @@ O optionsFromKwargs(const py::kwargs& kwargs, const std::vector<rsc::OptionSpec<
       for (const auto& s : table)
         if (s.flag) known += (known.empty() ? "" : ", ") + std::string(s.name);
       for (const auto& e : extra) known += ", " + e;
-      throw py::type_error(fn + "() got an unexpected keyword argument '" + key + "' (keywords: " + known + ")");
+      throw py::type_error(fn + "() got an unexpected keyword argument '" + key +
+                           "' (keywords: " + known + ")");
     }
     setOption(out, *spec, item.second, fn);
   }
@@ -309,8 +319,8 @@ const O& defaultOptions() {
 
 template <class O>
 py::object defaultOf(const rsc::OptionSpec<O>& spec) {
-  return std::visit([&](auto member) -> py::object { return py::cast(defaultOptions<O>().*member); },
-                    spec.field);
+  return std::visit(
+      [&](auto member) -> py::object { return py::cast(defaultOptions<O>().*member); }, spec.field);
 }
 
 // plan_options() / validate_options(): the rows with a keyword, as dicts.
@@ -337,8 +347,8 @@ std::string keywordDoc(const std::vector<rsc::OptionSpec<O>>& table) {
   std::string out;
   for (const auto& spec : table) {
     if (!spec.flag) continue;
-    out += "\n  " + std::string(spec.name) + "=" + std::string(py::repr(defaultOf(spec))) + " (" + rsc::boundsOf(spec) +
-           "; " + spec.flag + "): " + spec.help;
+    out += "\n  " + std::string(spec.name) + "=" + std::string(py::repr(defaultOf(spec))) + " (" +
+           rsc::boundsOf(spec) + "; " + spec.flag + "): " + spec.help;
   }
   return out;
 }
@@ -427,109 +437,139 @@ PYBIND11_MODULE(_rsc, m) {
   });
 
   // --- scene -------------------------------------------------------------------
-  py::class_<rsc::Scene, std::shared_ptr<rsc::Scene>>(m, "Scene", "A loaded scene.yaml with its meshes and robot.")
+  py::class_<rsc::Scene, std::shared_ptr<rsc::Scene>>(
+      m, "Scene", "A loaded scene.yaml with its meshes and robot.")
       .def_property_readonly("name", [](const rsc::Scene& s) { return s.name; })
       .def_property_readonly("dir", [](const rsc::Scene& s) { return s.dir; })
       .def_property_readonly("file", [](const rsc::Scene& s) { return s.file; })
       .def_property_readonly("movables", [](const rsc::Scene& s) { return namesOf(s, true); })
       .def_property_readonly("statics", [](const rsc::Scene& s) { return namesOf(s, false); })
-      .def_property_readonly("joints", [](const rsc::Scene& s) { return s.robot_model.planningJointNames(); })
+      .def_property_readonly("joints",
+                             [](const rsc::Scene& s) { return s.robot_model.planningJointNames(); })
       .def_property_readonly("dof", [](const rsc::Scene& s) { return s.robot_model.dof(); })
-      .def_property_readonly("start", [](const rsc::Scene& s) { return toArray(s.robot.start); },
-                             "the robot's start configuration (numpy, one value per planning joint)")
-      .def_property_readonly("goals", [](const rsc::Scene& s) {
-        py::list out;
-        for (const rsc::GoalSpec& g : s.goals) out.append(py::make_tuple(g.object, toArray(g.X_WO)));
-        return out;
-      }, "every goal, in scene-file order: a list of (object name, 4x4 numpy goal pose)")
+      .def_property_readonly(
+          "start", [](const rsc::Scene& s) { return toArray(s.robot.start); },
+          "the robot's start configuration (numpy, one value per planning joint)")
+      .def_property_readonly(
+          "goals",
+          [](const rsc::Scene& s) {
+            py::list out;
+            for (const rsc::GoalSpec& g : s.goals)
+              out.append(py::make_tuple(g.object, toArray(g.X_WO)));
+            return out;
+          },
+          "every goal, in scene-file order: a list of (object name, 4x4 numpy goal pose)")
       // A scene has at least one goal (the loader refuses one without), so
       // the one-goal properties of before stay meaningful: the first goal.
-      .def_property_readonly("goal_object", [](const rsc::Scene& s) { return s.goals.front().object; },
-                             "the first goal's object (goals[0][0]; a one-goal scene's only one)")
-      .def_property_readonly("goal_pose", [](const rsc::Scene& s) { return toArray(s.goals.front().X_WO); },
-                             "the first goal's pose (goals[0][1], 4x4 numpy)")
-      .def("movable_pose", [](const rsc::Scene& s, py::object name_arg) {
-        const std::string name = strArg(name_arg, "movable_pose", "name");
-        const int i = s.movableIndex(name);
-        if (i < 0) throw py::key_error("no movable object '" + name + "' in scene '" + s.name + "'");
-        return toArray(s.movables[static_cast<size_t>(i)].X_WO);
-      }, py::arg("name"), "a movable object's start pose (4x4 numpy)")
+      .def_property_readonly(
+          "goal_object", [](const rsc::Scene& s) { return s.goals.front().object; },
+          "the first goal's object (goals[0][0]; a one-goal scene's only one)")
+      .def_property_readonly(
+          "goal_pose", [](const rsc::Scene& s) { return toArray(s.goals.front().X_WO); },
+          "the first goal's pose (goals[0][1], 4x4 numpy)")
+      .def(
+          "movable_pose",
+          [](const rsc::Scene& s, py::object name_arg) {
+            const std::string name = strArg(name_arg, "movable_pose", "name");
+            const int i = s.movableIndex(name);
+            if (i < 0)
+              throw py::key_error("no movable object '" + name + "' in scene '" + s.name + "'");
+            return toArray(s.movables[static_cast<size_t>(i)].X_WO);
+          },
+          py::arg("name"), "a movable object's start pose (4x4 numpy)")
       .def("__repr__", [](const rsc::Scene& s) {
         std::ostringstream o;
-        o << "<rsc.Scene '" << s.name << "': " << s.movables.size() << " movable, " << s.statics.size()
-          << " static, " << s.robot_model.dof() << " joints>";
+        o << "<rsc.Scene '" << s.name << "': " << s.movables.size() << " movable, "
+          << s.statics.size() << " static, " << s.robot_model.dof() << " joints>";
         return o.str();
       });
 
-  m.def("load_scene", [](py::object dir_arg) {
-    const fs::path dir = pathArg(dir_arg, "load_scene", "scene_dir");
-    py::gil_scoped_release release;
-    return std::make_shared<rsc::Scene>(rsc::loadScene(dir));
-  }, py::arg("scene_dir"), "Loads SCENE_DIR/scene.yaml (rsc.InputError names the file and line of a problem).");
+  m.def(
+      "load_scene",
+      [](py::object dir_arg) {
+        const fs::path dir = pathArg(dir_arg, "load_scene", "scene_dir");
+        py::gil_scoped_release release;
+        return std::make_shared<rsc::Scene>(rsc::loadScene(dir));
+      },
+      py::arg("scene_dir"),
+      "Loads SCENE_DIR/scene.yaml (rsc.InputError names the file and line of a problem).");
 
   // --- artefacts ---------------------------------------------------------------
   py::class_<Artifacts, std::shared_ptr<Artifacts>>(m, "Artifacts", "A scene's preprocessed cache.")
-      .def_property_readonly("scene", [](const Artifacts& a) { return std::const_pointer_cast<rsc::Scene>(a.scene); })
+      .def_property_readonly(
+          "scene", [](const Artifacts& a) { return std::const_pointer_cast<rsc::Scene>(a.scene); })
       .def_readonly("path", &Artifacts::path)
       .def_readonly("built", &Artifacts::built, "built (and saved) by this call")
       .def_readonly("reason", &Artifacts::reason, "why it was built")
       .def_readonly("seconds", &Artifacts::seconds)
       .def_property_readonly("regions", [](const Artifacts& a) { return a.data->regions.size(); })
-      .def_property_readonly("placements", [](const Artifacts& a) {
-        py::dict d;
-        for (const auto& o : a.data->objects) d[py::str(o.name)] = o.placements.size();
-        return d;
-      }, "stable placements per movable object")
+      .def_property_readonly(
+          "placements",
+          [](const Artifacts& a) {
+            py::dict d;
+            for (const auto& o : a.data->objects) d[py::str(o.name)] = o.placements.size();
+            return d;
+          },
+          "stable placements per movable object")
       .def("__repr__", [](const Artifacts& a) {
         return "<rsc.Artifacts of '" + a.scene->name + "' at " + a.path.string() +
                (a.built ? " (built: " + a.reason + ")>" : " (loaded)>");
       });
 
-  m.def("load_or_build_artifacts",
-        [](py::object scene_arg, py::object cache_arg, py::object policy_arg, py::object placements_arg,
-           py::object seed_arg, py::object rejection_arg) {
-          const std::string fn = "load_or_build_artifacts";
-          const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
-          const std::optional<fs::path> cache = optionalPathArg(cache_arg, fn, "cache");
-          const std::string policy = strArg(policy_arg, fn, "policy");
-          // rsc-preprocess --placements takes any count >= 0 (an int).
-          const int placements = static_cast<int>(integerArg(placements_arg, fn, "placements", 0,
-                                                             std::numeric_limits<int>::max(),
-                                                             "[0, 2147483647] (placements per object)"));
-          const std::uint64_t seed = seedArg(seed_arg, fn, "seed");
-          const bool rejection_sampler = boolArg(rejection_arg, fn, "rejection_sampler");
-          rsc::CachePolicy p;
-          if (policy == "build") p = rsc::CachePolicy::kBuildIfNeeded;
-          else if (policy == "load") p = rsc::CachePolicy::kLoadOnly;
-          else if (policy == "rebuild") p = rsc::CachePolicy::kRebuild;
-          else throw py::value_error("policy must be 'build', 'load' or 'rebuild', not '" + policy + "'");
-          rsc::PreprocessParams params;
-          params.placements_per_object = placements;
-          params.seed = seed;
-          params.rejection_sampler = rejection_sampler;
-          rsc::ArtifactsLoad load;
-          {
-            py::gil_scoped_release release;
-            load = rsc::loadOrBuildArtifacts(*scene, params, cache.value_or(fs::path()), p);
-          }
-          // Plans on this scene skip the cache's self-collision pairs from now on.
-          rsc::useCachedSelfCollision(*scene, load.artifacts);
-          auto a = std::make_shared<Artifacts>();
-          a->scene = scene;
-          a->data = std::make_shared<const rsc::SceneArtifacts>(std::move(load.artifacts));
-          a->path = load.path;
-          a->built = load.built;
-          a->reason = load.reason;
-          a->seconds = load.seconds;
-          return a;
-        },
-        py::arg("scene"), py::arg("cache") = py::none(), py::arg("policy") = "build", py::arg("placements") = 200,
-        py::arg("seed") = 1, py::arg("rejection_sampler") = false,
-        "The scene's cache (default SCENE_DIR/.rsc-cache/artifacts.rsccache): loaded when current, else built in "
-        "this process and saved ('build'); 'load' raises rsc.CacheError instead; 'rebuild' always builds.");
+  m.def(
+      "load_or_build_artifacts",
+      [](py::object scene_arg, py::object cache_arg, py::object policy_arg,
+         py::object placements_arg, py::object seed_arg, py::object rejection_arg) {
+        const std::string fn = "load_or_build_artifacts";
+        const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
+        const std::optional<fs::path> cache = optionalPathArg(cache_arg, fn, "cache");
+        const std::string policy = strArg(policy_arg, fn, "policy");
+        // rsc-preprocess --placements takes any count >= 0 (an int).
+        const int placements = static_cast<int>(
+            integerArg(placements_arg, fn, "placements", 0, std::numeric_limits<int>::max(),
+                       "[0, 2147483647] (placements per object)"));
+        const std::uint64_t seed = seedArg(seed_arg, fn, "seed");
+        const bool rejection_sampler = boolArg(rejection_arg, fn, "rejection_sampler");
+        rsc::CachePolicy p;
+        if (policy == "build")
+          p = rsc::CachePolicy::kBuildIfNeeded;
+        else if (policy == "load")
+          p = rsc::CachePolicy::kLoadOnly;
+        else if (policy == "rebuild")
+          p = rsc::CachePolicy::kRebuild;
+        else
+          throw py::value_error("policy must be 'build', 'load' or 'rebuild', not '" + policy +
+                                "'");
+        rsc::PreprocessParams params;
+        params.placements_per_object = placements;
+        params.seed = seed;
+        params.rejection_sampler = rejection_sampler;
+        rsc::ArtifactsLoad load;
+        {
+          py::gil_scoped_release release;
+          load = rsc::loadOrBuildArtifacts(*scene, params, cache.value_or(fs::path()), p);
+        }
+        // Plans on this scene skip the cache's self-collision pairs from now on.
+        rsc::useCachedSelfCollision(*scene, load.artifacts);
+        auto a = std::make_shared<Artifacts>();
+        a->scene = scene;
+        a->data = std::make_shared<const rsc::SceneArtifacts>(std::move(load.artifacts));
+        a->path = load.path;
+        a->built = load.built;
+        a->reason = load.reason;
+        a->seconds = load.seconds;
+        return a;
+      },
+      py::arg("scene"), py::arg("cache") = py::none(), py::arg("policy") = "build",
+      py::arg("placements") = 200, py::arg("seed") = 1, py::arg("rejection_sampler") = false,
+      "The scene's cache (default SCENE_DIR/.rsc-cache/artifacts.rsccache): loaded when current, "
+      "else built in "
+      "this process and saved ('build'); 'load' raises rsc.CacheError instead; 'rebuild' always "
+      "builds.");
 
   // --- plans -------------------------------------------------------------------
-  py::class_<rsc::PlanStats>(m, "PlanStats", "Seconds per component (the paper's Table I) and counters.")
+  py::class_<rsc::PlanStats>(m, "PlanStats",
+                             "Seconds per component (the paper's Table I) and counters.")
       .def_readonly("seed", &rsc::PlanStats::seed)
       .def_readonly("t_total", &rsc::PlanStats::t_total)
       .def_readonly("t_rrt", &rsc::PlanStats::t_rrt)
@@ -545,20 +585,27 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("collision_checks", &rsc::PlanStats::collision_checks);
 
   py::class_<rsc::PlanStep>(m, "PlanStep", "A Navigate or Manipulate step: a joint-space path.")
-      .def_property_readonly("op", [](const rsc::PlanStep& s) {
-        return s.op == rsc::PlanStep::Op::Manipulate ? "manipulate" : "navigate";
-      })
+      .def_property_readonly("op",
+                             [](const rsc::PlanStep& s) {
+                               return s.op == rsc::PlanStep::Op::Manipulate ? "manipulate"
+                                                                            : "navigate";
+                             })
       .def_readonly("object", &rsc::PlanStep::object)
       .def_readonly("grasp", &rsc::PlanStep::grasp)
-      .def_property_readonly("path", [](const rsc::PlanStep& s) {
-        return toArray(s.path, s.path.empty() ? 0 : static_cast<int>(s.path.front().size()));
-      }, "waypoints (numpy, one row per waypoint)")
-      .def_property_readonly("final_pose", [](const rsc::PlanStep& s) { return toArray(s.final_pose); })
+      .def_property_readonly(
+          "path",
+          [](const rsc::PlanStep& s) {
+            return toArray(s.path, s.path.empty() ? 0 : static_cast<int>(s.path.front().size()));
+          },
+          "waypoints (numpy, one row per waypoint)")
+      .def_property_readonly("final_pose",
+                             [](const rsc::PlanStep& s) { return toArray(s.final_pose); })
       .def_readonly("approach_from", &rsc::PlanStep::approach_from)
       .def_readonly("retreat_to", &rsc::PlanStep::retreat_to)
       .def("__repr__", [](const rsc::PlanStep& s) {
-        return std::string("<rsc.PlanStep ") + (s.op == rsc::PlanStep::Op::Manipulate ? "manipulate '" + s.object + "'"
-                                                                                     : std::string("navigate")) +
+        return std::string("<rsc.PlanStep ") +
+               (s.op == rsc::PlanStep::Op::Manipulate ? "manipulate '" + s.object + "'"
+                                                      : std::string("navigate")) +
                ", " + std::to_string(s.path.size()) + " waypoints>";
       });
 
@@ -569,20 +616,30 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("steps", &rsc::Plan::steps)
       .def_readonly("objects_moved", &rsc::Plan::objects_moved)
       .def_readonly("stats", &rsc::Plan::stats)
-      .def("to_json", [](const rsc::Plan& p, py::object reproducible) {
-             return rsc::planToJson(p, {boolArg(reproducible, "to_json", "reproducible")});
-           },
-           py::arg("reproducible") = false, "the plan file's text; reproducible: 0 for wall-clock timings")
-      .def("save", [](const rsc::Plan& p, py::object path, py::object reproducible) {
-        rsc::writePlan(pathArg(path, "save", "path"), p, {boolArg(reproducible, "save", "reproducible")});
-      }, py::arg("path"), py::arg("reproducible") = false, "writes the plan file atomically")
+      .def(
+          "to_json",
+          [](const rsc::Plan& p, py::object reproducible) {
+            return rsc::planToJson(p, {boolArg(reproducible, "to_json", "reproducible")});
+          },
+          py::arg("reproducible") = false,
+          "the plan file's text; reproducible: 0 for wall-clock timings")
+      .def(
+          "save",
+          [](const rsc::Plan& p, py::object path, py::object reproducible) {
+            rsc::writePlan(pathArg(path, "save", "path"), p,
+                           {boolArg(reproducible, "save", "reproducible")});
+          },
+          py::arg("path"), py::arg("reproducible") = false, "writes the plan file atomically")
       .def("__repr__", [](const rsc::Plan& p) {
-        return "<rsc.Plan of '" + p.scene + "': " + p.status + ", " + std::to_string(p.steps.size()) + " steps>";
+        return "<rsc.Plan of '" + p.scene + "': " + p.status + ", " +
+               std::to_string(p.steps.size()) + " steps>";
       });
-  m.def("read_plan", [](py::object path) {
-    return std::make_shared<rsc::Plan>(rsc::readPlan(pathArg(path, "read_plan", "path")));
-  },
-        py::arg("path"));
+  m.def(
+      "read_plan",
+      [](py::object path) {
+        return std::make_shared<rsc::Plan>(rsc::readPlan(pathArg(path, "read_plan", "path")));
+      },
+      py::arg("path"));
 
   py::enum_<rsc::PlanStatus>(m, "PlanStatus")
       .value("solved", rsc::PlanStatus::Solved)
@@ -595,15 +652,18 @@ PYBIND11_MODULE(_rsc, m) {
       .def_readonly("status", &PlanResult::status)
       .def_readonly("message", &PlanResult::message, "what was tried, for a failure")
       .def_readonly("plan", &PlanResult::plan)
-      .def_property_readonly("solved", [](const PlanResult& r) { return r.status == rsc::PlanStatus::Solved; })
-      .def_property_readonly("objects_moved", [](const PlanResult& r) { return r.plan->objects_moved; })
+      .def_property_readonly(
+          "solved", [](const PlanResult& r) { return r.status == rsc::PlanStatus::Solved; })
+      .def_property_readonly("objects_moved",
+                             [](const PlanResult& r) { return r.plan->objects_moved; })
       .def_property_readonly("stats", [](const PlanResult& r) { return r.plan->stats; })
       .def("__repr__", [](const PlanResult& r) {
-        return "<rsc.PlanResult " + statusName(r.status) + " in " + std::to_string(r.plan->stats.t_total) + " s>";
+        return "<rsc.PlanResult " + statusName(r.status) + " in " +
+               std::to_string(r.plan->stats.t_total) + " s>";
       });
 
-  py::class_<CancelToken, std::shared_ptr<CancelToken>>(m, "CancelToken",
-                                                         "Pass to plan(cancel=...); cancel() from any thread.")
+  py::class_<CancelToken, std::shared_ptr<CancelToken>>(
+      m, "CancelToken", "Pass to plan(cancel=...); cancel() from any thread.")
       .def(py::init<>())
       .def("cancel", [](CancelToken& t) { t.flag = true; })
       .def("reset", [](CancelToken& t) { t.flag = false; })
@@ -619,114 +679,128 @@ PYBIND11_MODULE(_rsc, m) {
   // The keywords come from the option table rsc-plan's command line is built
   // from (options.h), checked by the same code; the plan is made by the
   // checked entry point rsc-plan calls (planWithChecks).
-  m.def("plan",
-        [](py::object scene_arg, py::object art_arg, py::kwargs kwargs) {
-          const std::string fn = "plan";
-          const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
-          const auto art = objectArg<Artifacts>(art_arg, fn, "artifacts", "Artifacts");
-          rsc::PlannerOptions opt = optionsFromKwargs(kwargs, rsc::planOptionTable(), fn, {"cancel", "progress", "goals"});
-          rsc::checkPlanOptions(opt);
-          if (art->scene.get() != scene.get() && art->scene->file != scene->file)
-            throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
-                                  art->scene->file.string() + "), not to '" + scene->name + "'");
-          std::shared_ptr<CancelToken> cancel;
-          if (kwargs.contains("cancel") && !py::object(kwargs["cancel"]).is_none())
-            cancel = objectArg<CancelToken>(kwargs["cancel"], fn, "cancel", "CancelToken");
-          std::function<void(const rsc::PlannerProgress&)> progress;
-          if (kwargs.contains("progress") && !py::object(kwargs["progress"]).is_none()) {
-            const py::object f = kwargs["progress"];
-            if (!PyCallable_Check(f.ptr())) wrongType(fn, "progress", "a callable or None", f);
-            progress = f.cast<std::function<void(const rsc::PlannerProgress&)>>();
-          }
-          // Other goals than the scene's: a request of their own.
-          rsc::PlanRequest request = rsc::PlanRequest::fromScene(*scene);
-          if (kwargs.contains("goals") && !py::object(kwargs["goals"]).is_none())
-            request = requestOf(*scene, kwargs["goals"]);
+  m.def(
+      "plan",
+      [](py::object scene_arg, py::object art_arg, py::kwargs kwargs) {
+        const std::string fn = "plan";
+        const auto scene = objectArg<rsc::Scene>(scene_arg, fn, "scene", "Scene");
+        const auto art = objectArg<Artifacts>(art_arg, fn, "artifacts", "Artifacts");
+        rsc::PlannerOptions opt =
+            optionsFromKwargs(kwargs, rsc::planOptionTable(), fn, {"cancel", "progress", "goals"});
+        rsc::checkPlanOptions(opt);
+        if (art->scene.get() != scene.get() && art->scene->file != scene->file)
+          throw py::value_error("these artefacts belong to scene '" + art->scene->name + "' (" +
+                                art->scene->file.string() + "), not to '" + scene->name + "'");
+        std::shared_ptr<CancelToken> cancel;
+        if (kwargs.contains("cancel") && !py::object(kwargs["cancel"]).is_none())
+          cancel = objectArg<CancelToken>(kwargs["cancel"], fn, "cancel", "CancelToken");
+        std::function<void(const rsc::PlannerProgress&)> progress;
+        if (kwargs.contains("progress") && !py::object(kwargs["progress"]).is_none()) {
+          const py::object f = kwargs["progress"];
+          if (!PyCallable_Check(f.ptr())) wrongType(fn, "progress", "a callable or None", f);
+          progress = f.cast<std::function<void(const rsc::PlannerProgress&)>>();
+        }
+        // Other goals than the scene's: a request of their own.
+        rsc::PlanRequest request = rsc::PlanRequest::fromScene(*scene);
+        if (kwargs.contains("goals") && !py::object(kwargs["goals"]).is_none())
+          request = requestOf(*scene, kwargs["goals"]);
 
-          auto watch = std::make_shared<SignalWatch>();
-          opt.cancel = [cancel, watch] {
-            if (cancel && cancel->flag.load(std::memory_order_relaxed)) return true;
-            return watch->poll();
+        auto watch = std::make_shared<SignalWatch>();
+        opt.cancel = [cancel, watch] {
+          if (cancel && cancel->flag.load(std::memory_order_relaxed)) return true;
+          return watch->poll();
+        };
+        if (progress)
+          opt.progress = [progress](const rsc::PlannerProgress& p) {
+            py::gil_scoped_acquire acquire;
+            progress(p);
           };
-          if (progress)
-            opt.progress = [progress](const rsc::PlannerProgress& p) {
-              py::gil_scoped_acquire acquire;
-              progress(p);
-            };
-          rsc::PlanResult r;
-          {
-            py::gil_scoped_release release;
-            rsc::CollisionWorld exact(*scene, 0.0, false, rsc::SelfCollisionUse::kCheckNever);
-            rsc::requireCollisionFreeStart(exact);
-            r = rsc::planWithChecks(exact, *art->data, opt, request);
-          }
-          if (watch->error) throw *watch->error;
-          PlanResult out;
-          out.status = r.status;
-          out.message = r.message;
-          out.plan = std::make_shared<rsc::Plan>(std::move(r.plan));
-          return out;
-        },
-        py::arg("scene"), py::arg("artifacts"),
-        ("plan(scene, artifacts, **keywords): plans as rsc-plan does (the same options, checked alike; the "
-         "same plan for a seed). Keywords (name=default (bounds; rsc-plan's flag): help):" +
-         keywordDoc(rsc::planOptionTable()) +
-         "\n  cancel=None: an rsc.CancelToken; cancel() from any thread stops the plan (status cancelled)"
-         "\n  progress=None: called with an rsc.Progress at the start of every sampling round"
-         "\n  goals=None: [(object name, 4x4 pose), ...] plans that request instead of the scene's goals "
-         "(same cache)\nThe GIL is released while planning; Ctrl-C raises KeyboardInterrupt.")
-            .c_str());
+        rsc::PlanResult r;
+        {
+          py::gil_scoped_release release;
+          rsc::CollisionWorld exact(*scene, 0.0, false, rsc::SelfCollisionUse::kCheckNever);
+          rsc::requireCollisionFreeStart(exact);
+          r = rsc::planWithChecks(exact, *art->data, opt, request);
+        }
+        if (watch->error) throw *watch->error;
+        PlanResult out;
+        out.status = r.status;
+        out.message = r.message;
+        out.plan = std::make_shared<rsc::Plan>(std::move(r.plan));
+        return out;
+      },
+      py::arg("scene"), py::arg("artifacts"),
+      ("plan(scene, artifacts, **keywords): plans as rsc-plan does (the same options, checked "
+       "alike; the "
+       "same plan for a seed). Keywords (name=default (bounds; rsc-plan's flag): help):" +
+       keywordDoc(rsc::planOptionTable()) +
+       "\n  cancel=None: an rsc.CancelToken; cancel() from any thread stops the plan (status "
+       "cancelled)"
+       "\n  progress=None: called with an rsc.Progress at the start of every sampling round"
+       "\n  goals=None: [(object name, 4x4 pose), ...] plans that request instead of the scene's "
+       "goals "
+       "(same cache)\nThe GIL is released while planning; Ctrl-C raises KeyboardInterrupt.")
+          .c_str());
 
-  m.def("plan_options", [] { return describeTable(rsc::planOptionTable()); },
-        "plan()'s keywords, from the table rsc-plan's options are built from: a list of dicts "
-        "(name, flag, type, default, bounds, help).");
+  m.def(
+      "plan_options", [] { return describeTable(rsc::planOptionTable()); },
+      "plan()'s keywords, from the table rsc-plan's options are built from: a list of dicts "
+      "(name, flag, type, default, bounds, help).");
 
-  m.def("planners", [] { return rsc::plannerNames(); },
-        "The planners plan(planner=...) takes (rsc-plan --planner); the default is rsc-buffers.");
+  m.def(
+      "planners", [] { return rsc::plannerNames(); },
+      "The planners plan(planner=...) takes (rsc-plan --planner); the default is rsc-buffers.");
 
   // --- validation and viewing ----------------------------------------------------
   py::class_<rsc::ValidationResult>(m, "ValidationReport")
       .def_readonly("valid", &rsc::ValidationResult::valid)
       .def_readonly("states_checked", &rsc::ValidationResult::states_checked)
-      .def_property_readonly("violations", [](const rsc::ValidationResult& r) {
-        std::vector<std::string> out;
-        for (const auto& v : r.violations) out.push_back(v.rule + ": " + v.message);
-        return out;
-      })
+      .def_property_readonly("violations",
+                             [](const rsc::ValidationResult& r) {
+                               std::vector<std::string> out;
+                               for (const auto& v : r.violations)
+                                 out.push_back(v.rule + ": " + v.message);
+                               return out;
+                             })
       .def("__bool__", [](const rsc::ValidationResult& r) { return r.valid; })
       .def("__repr__", [](const rsc::ValidationResult& r) {
         return std::string("<rsc.ValidationReport ") + (r.valid ? "valid" : "INVALID") + ", " +
                std::to_string(r.states_checked) + " states checked>";
       });
 
-  m.def("validate",
-        [](py::object scene_arg, py::object plan_arg, py::kwargs kwargs) {
-          const auto scene = objectArg<rsc::Scene>(scene_arg, "validate", "scene", "Scene");
-          const auto plan = objectArg<rsc::Plan>(plan_arg, "validate", "plan", "Plan");
-          const rsc::ValidateOptions o = optionsFromKwargs(kwargs, rsc::validateOptionTable(), "validate", {});
-          rsc::checkOptions(o, rsc::validateOptionTable());
-          py::gil_scoped_release release;
-          return rsc::validatePlan(*scene, *plan, o);
-        },
-        py::arg("scene"), py::arg("plan"),
-        ("validate(scene, plan, **keywords): replays the plan as rsc-validate does (exact geometry, no "
-         "padding). Keywords (name=default (bounds; rsc-validate's flag): help):" +
-         keywordDoc(rsc::validateOptionTable()))
-            .c_str());
+  m.def(
+      "validate",
+      [](py::object scene_arg, py::object plan_arg, py::kwargs kwargs) {
+        const auto scene = objectArg<rsc::Scene>(scene_arg, "validate", "scene", "Scene");
+        const auto plan = objectArg<rsc::Plan>(plan_arg, "validate", "plan", "Plan");
+        const rsc::ValidateOptions o =
+            optionsFromKwargs(kwargs, rsc::validateOptionTable(), "validate", {});
+        rsc::checkOptions(o, rsc::validateOptionTable());
+        py::gil_scoped_release release;
+        return rsc::validatePlan(*scene, *plan, o);
+      },
+      py::arg("scene"), py::arg("plan"),
+      ("validate(scene, plan, **keywords): replays the plan as rsc-validate does (exact geometry, "
+       "no "
+       "padding). Keywords (name=default (bounds; rsc-validate's flag): help):" +
+       keywordDoc(rsc::validateOptionTable()))
+          .c_str());
 
-  m.def("validate_options", [] { return describeTable(rsc::validateOptionTable()); },
-        "validate()'s keywords, from the table rsc-validate's options are built from.");
+  m.def(
+      "validate_options", [] { return describeTable(rsc::validateOptionTable()); },
+      "validate()'s keywords, from the table rsc-validate's options are built from.");
 
-  m.def("view",
-        [](py::object scene_arg, py::object plan_arg, py::object html_arg, py::object frames_arg) {
-          const auto scene = objectArg<rsc::Scene>(scene_arg, "view", "scene", "Scene");
-          const auto plan = objectArg<rsc::Plan>(plan_arg, "view", "plan", "Plan");
-          const fs::path html = pathArg(html_arg, "view", "html");
-          const std::optional<fs::path> frames = optionalPathArg(frames_arg, "view", "frames");
-          py::gil_scoped_release release;
-          rsc::writeFileAtomically(html, rsc::replayHtml(*scene, *plan, "<python>"));
-          if (frames) rsc::writePlanFrames(*scene, *plan, "<python>", *frames);
-        },
-        py::arg("scene"), py::arg("plan"), py::arg("html"), py::arg("frames") = py::none(),
-        "Writes the self-contained HTML replay (and, with frames=DIR, PNG stills of every step).");
+  m.def(
+      "view",
+      [](py::object scene_arg, py::object plan_arg, py::object html_arg, py::object frames_arg) {
+        const auto scene = objectArg<rsc::Scene>(scene_arg, "view", "scene", "Scene");
+        const auto plan = objectArg<rsc::Plan>(plan_arg, "view", "plan", "Plan");
+        const fs::path html = pathArg(html_arg, "view", "html");
+        const std::optional<fs::path> frames = optionalPathArg(frames_arg, "view", "frames");
+        py::gil_scoped_release release;
+        rsc::writeFileAtomically(html, rsc::replayHtml(*scene, *plan, "<python>"));
+        if (frames) rsc::writePlanFrames(*scene, *plan, "<python>", *frames);
+      },
+      py::arg("scene"), py::arg("plan"), py::arg("html"), py::arg("frames") = py::none(),
+      "Writes the self-contained HTML replay (and, with frames=DIR, PNG stills of every step).");
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite, from a fresh clone: installs dependencies, builds the
-# Release configuration and runs every CTest test, the Slurm ones (label
+# The whole test suite, from a fresh clone: installs dependencies, checks the
+# C++ formatting (tools/scripts/check-format.sh), builds the Release
+# configuration (warnings are errors) and runs every CTest test, the Slurm ones (label
 # slurm) on a one-node Slurm that tools/scripts/slurm-local.sh starts and stops (needs
 # root), then each fuzz target for 60 s (tools/scripts/run-fuzzers.sh). With
 # --sanitize it then does the same for the AddressSanitizer +
@@ -17,7 +18,7 @@ for a in "$@"; do
     --sanitize) sanitize=1 ;;
     --no-sanitize) sanitize=0 ;;
     --only-sanitize) release=0; sanitize=1 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "run-tests.sh: unknown argument '$a'" >&2; exit 2 ;;
   esac
 done
@@ -25,6 +26,8 @@ done
 bash tools/scripts/install-deps.sh
 jobs=$(nproc)
 status=0
+# A format difference fails the run; the build and the tests still run.
+bash tools/scripts/check-format.sh || status=1
 if [ "$release" = 1 ]; then
   bash tools/scripts/build.sh --build-dir build
   ctest --test-dir build --output-on-failure -j "$jobs" -LE slurm || status=1

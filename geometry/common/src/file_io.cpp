@@ -16,11 +16,11 @@ namespace {
 // "" for a regular file, else what it is instead.
 std::string kindProblem(mode_t mode) {
   if (S_ISREG(mode)) return {};
-  const char* kind = S_ISFIFO(mode)  ? "a FIFO"
-                     : S_ISDIR(mode) ? "a directory"
+  const char* kind = S_ISFIFO(mode)                   ? "a FIFO"
+                     : S_ISDIR(mode)                  ? "a directory"
                      : S_ISCHR(mode) || S_ISBLK(mode) ? "a device"
-                     : S_ISSOCK(mode) ? "a socket"
-                                      : "not a plain file";
+                     : S_ISSOCK(mode)                 ? "a socket"
+                                                      : "not a plain file";
   return std::string("is ") + kind + ", not a regular file";
 }
 
@@ -80,7 +80,8 @@ std::string readInputFile(const std::filesystem::path& path, const std::string& 
   if (file.fd < 0) throw InputError(path.string(), what + " " + problem);
   std::string bytes;
   struct stat st;
-  if (::fstat(file.fd, &st) == 0 && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));
+  if (::fstat(file.fd, &st) == 0 && st.st_size > 0)
+    bytes.reserve(static_cast<std::size_t>(st.st_size));
   char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
@@ -98,7 +99,8 @@ namespace {
 
 // Writes `bytes` to `tmp` (created or truncated). Throws InputError naming
 // `path` (the file it stands for), leaving no `tmp`.
-void writeTemporary(const std::filesystem::path& tmp, const std::filesystem::path& path, const std::string& bytes) {
+void writeTemporary(const std::filesystem::path& tmp, const std::filesystem::path& path,
+                    const std::string& bytes) {
   const auto fail = [&](const std::string& step, int err) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
@@ -106,8 +108,9 @@ void writeTemporary(const std::filesystem::path& tmp, const std::filesystem::pat
   };
   Fd out;
   out.fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (out.fd < 0) throw InputError(path.string(), std::string("cannot create a temporary file: ") +
-                                                      std::strerror(errno));
+  if (out.fd < 0)
+    throw InputError(path.string(),
+                     std::string("cannot create a temporary file: ") + std::strerror(errno));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(out.fd, bytes.data() + done, bytes.size() - done);
@@ -157,7 +160,8 @@ std::string outputFileProblem(const std::filesystem::path& path) {
     while (!parent.empty() && !std::filesystem::exists(parent, ec)) parent = parent.parent_path();
   }
   if (parent.empty()) parent = ".";
-  if (!std::filesystem::is_directory(parent, ec)) return "cannot be made: " + parent.string() + " is not a folder";
+  if (!std::filesystem::is_directory(parent, ec))
+    return "cannot be made: " + parent.string() + " is not a folder";
   if (::access(parent.c_str(), W_OK | X_OK) != 0)
     return "cannot be written: " + parent.string() + ": " + std::strerror(errno);
   return {};
@@ -165,7 +169,8 @@ std::string outputFileProblem(const std::filesystem::path& path) {
 
 OutputFiles::~OutputFiles() {
   std::error_code ec;
-  for (auto it = staged_.rbegin(); it != staged_.rend(); ++it) std::filesystem::remove(it->first, ec);
+  for (auto it = staged_.rbegin(); it != staged_.rend(); ++it)
+    std::filesystem::remove(it->first, ec);
   // Only if empty: a folder we created holds nothing of anyone else's, but
   // remove (not remove_all) keeps that certain.
   for (auto it = dirs_.rbegin(); it != dirs_.rend(); ++it) std::filesystem::remove(*it, ec);
@@ -187,9 +192,10 @@ void OutputFiles::createDirectories(const std::filesystem::path& dir, const std:
     }
   }
   if (!std::filesystem::is_directory(dir, ec)) {
-    throw InputError(dir.string(), "cannot create the " + what + " folder: " +
-                                       (std::filesystem::exists(dir, ec) ? "a file of that name exists"
-                                                                         : "it does not appear"));
+    throw InputError(dir.string(),
+                     "cannot create the " + what + " folder: " +
+                         (std::filesystem::exists(dir, ec) ? "a file of that name exists"
+                                                           : "it does not appear"));
   }
 }
 
@@ -208,9 +214,11 @@ void OutputFiles::commit() {
     if (::rename(tmp.c_str(), path.c_str()) != 0) {
       const int err = errno;
       const std::string name = path.string();
-      staged_.erase(staged_.begin(), staged_.begin() + static_cast<std::ptrdiff_t>(i));  // those are in place
+      staged_.erase(staged_.begin(),
+                    staged_.begin() + static_cast<std::ptrdiff_t>(i));  // those are in place
       dirs_.clear();  // they hold the files renamed into place
-      throw InputError(name, std::string("cannot rename the temporary file into place: ") + std::strerror(err));
+      throw InputError(
+          name, std::string("cannot rename the temporary file into place: ") + std::strerror(err));
     }
   }
   staged_.clear();
@@ -222,11 +230,20 @@ std::string markupEscape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

@@ -20,8 +20,8 @@ std::string notFinite(double v) { return formatNumber(v) + " is not a finite num
 std::string rangeProblem(double v, const NumericRange& range) {
   if (!std::isfinite(v)) return notFinite(v);
   if (v < range.lo || v > range.hi) {
-    return formatNumber(v) + " is outside [" + formatNumber(range.lo) + ", " + formatNumber(range.hi) +
-           "] (" + range.what + ")";
+    return formatNumber(v) + " is outside [" + formatNumber(range.lo) + ", " +
+           formatNumber(range.hi) + "] (" + range.what + ")";
   }
   return {};
 }

@@ -1,12 +1,12 @@
 // The floating-point queries of hull.h on hulls already built (distance to
 // and containment in a convex mesh, lever arms): no CGAL, so the run-time
 // stage can use them on the cached hulls.
+#include "rsc/mesh/hull_queries.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include "rsc/mesh/hull_queries.h"
 
 namespace rsc {
 

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -17,8 +18,6 @@
 #include <system_error>
 #include <unordered_map>
 #include <unordered_set>
-
-#include <Eigen/Eigenvalues>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -224,8 +223,12 @@ TriangleMesh clusterOnce(const TriangleMesh& mesh, const Eigen::AlignedBox3d& bo
       const int v = mesh.triangles[f][k];
       const Eigen::Array3i c = cellOf(mesh.vertices[v]);
       const std::uint64_t key =
-          ((static_cast<std::uint64_t>(c[0]) * static_cast<std::uint64_t>(n[1]) + static_cast<std::uint64_t>(c[1])) *
-               static_cast<std::uint64_t>(n[2]) + static_cast<std::uint64_t>(c[2])) * 6u + static_cast<std::uint64_t>(dir);
+          ((static_cast<std::uint64_t>(c[0]) * static_cast<std::uint64_t>(n[1]) +
+            static_cast<std::uint64_t>(c[1])) *
+               static_cast<std::uint64_t>(n[2]) +
+           static_cast<std::uint64_t>(c[2])) *
+              6u +
+          static_cast<std::uint64_t>(dir);
       auto [it, fresh] = key_to_cluster.try_emplace(key, static_cast<int>(clusters.size()));
       if (fresh) {
         clusters.emplace_back();
@@ -283,7 +286,8 @@ TriangleMesh simplifyMesh(const TriangleMesh& mesh, std::size_t max_triangles) {
   // About two triangles per occupied cell on each face of the bounding box.
   const Eigen::Vector3d s = box.sizes() / std::max(box.sizes().maxCoeff(), 1e-12);
   const double face_cells = 2.0 * (s.x() * s.y() + s.y() * s.z() + s.x() * s.z());
-  int cells = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(max_triangles) / (2.0 * face_cells))));
+  int cells = std::max(
+      1, static_cast<int>(std::sqrt(static_cast<double>(max_triangles) / (2.0 * face_cells))));
   for (;;) {
     TriangleMesh out = clusterOnce(mesh, box, cells);
     if (out.triangles.size() <= max_triangles || cells == 1) return out;

@@ -19,8 +19,8 @@
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/numeric_policy.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 namespace {
@@ -579,8 +579,9 @@ TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
       } catch (const InputError& e) {
         // Within a thousand times the bound: most likely a CAD export in millimetres.
         if (!(std::fabs(mesh.vertices[i][k]) <= 1000.0 * kCoordinateRange.hi)) throw;
-        throw InputError(e.file(), e.reason() + "; a mesh in millimetres? (scale: [0.001, 0.001, 0.001])", e.line(),
-                         e.element());
+        throw InputError(e.file(),
+                         e.reason() + "; a mesh in millimetres? (scale: [0.001, 0.001, 0.001])",
+                         e.line(), e.element());
       }
     }
   }

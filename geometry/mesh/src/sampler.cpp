@@ -11,9 +11,7 @@ namespace {
 
 // 53 random bits -> [0, 1). Written out rather than std::uniform_real_distribution
 // so that a seed gives the same numbers with every standard library.
-double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 double uniform01(std::mt19937& rng) {
   const std::uint64_t hi = static_cast<std::uint32_t>(rng());
   const std::uint64_t lo = static_cast<std::uint32_t>(rng());
@@ -37,8 +35,7 @@ bool usable(const SupportRegion& r, double min_headroom) { return r.headroom >= 
 
 }  // namespace
 
-PlacementSampler::PlacementSampler(const std::vector<SupportRegion>& regions,
-                                   double min_headroom) {
+PlacementSampler::PlacementSampler(const std::vector<SupportRegion>& regions, double min_headroom) {
   region_area_.assign(regions.size(), 0.0);
   std::vector<double> weights;
   for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
@@ -102,8 +99,7 @@ PlacementSampler::Sample PlacementSampler::draw(Rng& rng) const {
 PlacementSampler::Sample PlacementSampler::sample(std::mt19937_64& rng) const { return draw(rng); }
 PlacementSampler::Sample PlacementSampler::sample(std::mt19937& rng) const { return draw(rng); }
 
-RejectionSampler::RejectionSampler(const std::vector<SupportRegion>& regions,
-                                   double min_headroom) {
+RejectionSampler::RejectionSampler(const std::vector<SupportRegion>& regions, double min_headroom) {
   for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
     if (!usable(regions[r], min_headroom)) continue;
     for (const auto& t : regions[r].triangles) {
@@ -164,8 +160,7 @@ RejectionSampler::Sample RejectionSampler::sample(std::mt19937_64& rng,
   }
 }
 
-RejectionSampler::Sample RejectionSampler::sample(std::mt19937& rng,
-                                                  std::int64_t* attempts) const {
+RejectionSampler::Sample RejectionSampler::sample(std::mt19937& rng, std::int64_t* attempts) const {
   std::int64_t n = 0;
   for (;;) {
     ++n;

@@ -28,8 +28,8 @@ struct Piece {
 
 // The part of the polygon with x[axis] <= bound (keep_below) or >= bound
 // (Sutherland-Hodgman, one plane).
-std::vector<Eigen::Vector3d> clipPlane(const std::vector<Eigen::Vector3d>& poly, int axis, double bound,
-                                       bool keep_below) {
+std::vector<Eigen::Vector3d> clipPlane(const std::vector<Eigen::Vector3d>& poly, int axis,
+                                       double bound, bool keep_below) {
   std::vector<Eigen::Vector3d> out;
   const std::size_t n = poly.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -59,10 +59,12 @@ Piece makePiece(std::vector<Eigen::Vector3d> vertices) {
 
 // Every triangle clipped to every closed cube of the grid (side h, corner
 // at `origin`) that it meets.
-std::vector<Piece> surfacePieces(const TriangleMesh& mesh, const Eigen::Vector3d& origin, double h) {
+std::vector<Piece> surfacePieces(const TriangleMesh& mesh, const Eigen::Vector3d& origin,
+                                 double h) {
   std::vector<Piece> pieces;
   for (const auto& t : mesh.triangles) {
-    const std::vector<Eigen::Vector3d> tri = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    const std::vector<Eigen::Vector3d> tri = {mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                              mesh.vertices[t[2]]};
     Eigen::Vector3d lo = tri[0], hi = tri[0];
     for (const auto& v : tri) {
       lo = lo.cwiseMin(v);
@@ -139,8 +141,10 @@ Sphere boundingSphere(const std::vector<Eigen::Vector3d>& points) {
 
 }  // namespace
 
-SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull, const SphereCoverParams& params) {
-  if (!(params.voxel > 0) || !(params.margin > 0) || !std::isfinite(params.voxel) || !std::isfinite(params.margin))
+SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
+                             const SphereCoverParams& params) {
+  if (!(params.voxel > 0) || !(params.margin > 0) || !std::isfinite(params.voxel) ||
+      !std::isfinite(params.margin))
     throw std::invalid_argument("coverWithSpheres: voxel and margin must be positive and finite");
   SphereCover cover;
   if (mesh.empty()) return cover;
@@ -161,7 +165,8 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
   for (int i = 0; i < cells[0]; ++i)
     for (int j = 0; j < cells[1]; ++j)
       for (int k = 0; k < cells[2]; ++k) {
-        const Eigen::Vector3d c = lo + h * (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5));
+        const Eigen::Vector3d c =
+            lo + h * (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5));
         if (hull.empty() || hullDistance(hull, c) <= 0) centers.push_back(c);
       }
   // Per occupied cube, the mean of its pieces' centroids (inside the cube):
@@ -196,14 +201,17 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
     const Eigen::Vector3i r = q - cmin;
     return (static_cast<std::size_t>(r.x()) * dims.y() + r.y()) * dims.z() + r.z();
   };
-  for (std::size_t p = 0; p < pieces.size(); ++p) by_cell[cellIndex(pieces[p].cell)].push_back(static_cast<int>(p));
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    by_cell[cellIndex(pieces[p].cell)].push_back(static_cast<int>(p));
   std::vector<std::vector<int>> holds(centers.size());
   std::vector<char> held(pieces.size(), 0);
   for (std::size_t c = 0; c < centers.size(); ++c) {
     Eigen::Vector3i a, b;
     for (int k = 0; k < 3; ++k) {
-      a[k] = std::max(cmin[k], static_cast<int>(std::floor((centers[c][k] - radii[c] - lo[k]) / h)) - 1);
-      b[k] = std::min(cmax[k], static_cast<int>(std::floor((centers[c][k] + radii[c] - lo[k]) / h)) + 1);
+      a[k] = std::max(cmin[k],
+                      static_cast<int>(std::floor((centers[c][k] - radii[c] - lo[k]) / h)) - 1);
+      b[k] = std::min(cmax[k],
+                      static_cast<int>(std::floor((centers[c][k] + radii[c] - lo[k]) / h)) + 1);
     }
     for (int i = a[0]; i <= b[0]; ++i)
       for (int j = a[1]; j <= b[1]; ++j)
@@ -229,7 +237,8 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
   using Entry = std::tuple<int, double, int>;  // count, -radius, -index
   std::priority_queue<Entry> queue;
   for (std::size_t c = 0; c < centers.size(); ++c)
-    if (!holds[c].empty()) queue.emplace(static_cast<int>(holds[c].size()), -radii[c], -static_cast<int>(c));
+    if (!holds[c].empty())
+      queue.emplace(static_cast<int>(holds[c].size()), -radii[c], -static_cast<int>(c));
   std::vector<int> chosen;
   std::vector<std::vector<int>> assigned;
   while (left > 0 && !queue.empty()) {
@@ -266,7 +275,8 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
 }
 
 bool insideSomeSphere(const std::vector<Sphere>& spheres, const Eigen::Vector3d& p) {
-  return std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& s) { return s.contains(p); });
+  return std::any_of(spheres.begin(), spheres.end(),
+                     [&](const Sphere& s) { return s.contains(p); });
 }
 
 double sphereVolumeSum(const std::vector<Sphere>& spheres) {
@@ -287,7 +297,8 @@ double sphereUnionVolume(const std::vector<Sphere>& spheres, int samples, std::u
   const Eigen::Vector3d size = box.sizes();
   int inside = 0;
   for (int i = 0; i < samples; ++i) {
-    const Eigen::Vector3d p = box.min() + Eigen::Vector3d(u() * size.x(), u() * size.y(), u() * size.z());
+    const Eigen::Vector3d p =
+        box.min() + Eigen::Vector3d(u() * size.x(), u() * size.y(), u() * size.z());
     inside += insideSomeSphere(spheres, p);
   }
   return size.prod() * inside / samples;

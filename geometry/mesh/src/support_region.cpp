@@ -1,9 +1,9 @@
 // The CGAL-free part of support.h: areas of and point tests on the support
 // regions the offline stage found (the run-time stage reads them from the
 // cache and links no CGAL).
-#include <Eigen/Core>
-
 #include "rsc/mesh/support_region.h"
+
+#include <Eigen/Core>
 
 namespace rsc {
 

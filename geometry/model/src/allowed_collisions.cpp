@@ -83,7 +83,8 @@ AllowedCollisions AllowedCollisions::fromScene(const Scene& scene, SelfCollision
     }
   }
   for (int l : linksFixedToWorld(scene))
-    for (int s = 0; s < acm.numStatics(); ++s) acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
+    for (int s = 0; s < acm.numStatics(); ++s)
+      acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
   for (const auto& [l, s] : scene.allowed_contacts)
     acm.set(link(l), {BodyRef::Kind::Static, s}, kIgnored);
   return acm;

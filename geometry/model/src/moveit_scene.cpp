@@ -1,12 +1,12 @@
 #include "rsc/model/moveit_scene.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -28,7 +28,8 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& why) const {
     throw InputError(file_, why, lineOf(node), path);
   }
 
@@ -63,17 +64,20 @@ class Reader {
     return out;
   }
 
-  std::vector<double> numbers(const YAML::Node& n, const std::string& path, std::size_t count) const {
+  std::vector<double> numbers(const YAML::Node& n, const std::string& path,
+                              std::size_t count) const {
     std::vector<double> v = numbers(n, path);
     if (v.size() != count)
-      fail(n, path, "expected " + std::to_string(count) + " numbers, got " + std::to_string(v.size()));
+      fail(n, path,
+           "expected " + std::to_string(count) + " numbers, got " + std::to_string(v.size()));
     return v;
   }
 
   std::vector<std::string> texts(const YAML::Node& n, const std::string& path) const {
     if (!n.IsSequence()) fail(n, path, "expected a sequence of names");
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(text(n[i], path + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(text(n[i], path + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -95,11 +99,13 @@ class Reader {
     const YAML::Node pos_node = require(n, "position", path);
     const std::vector<double> pos = numbers(pos_node, path + ".position");
     if (pos.size() != names.size())
-      fail(pos_node, path + ".position",
-           std::to_string(pos.size()) + " positions for " + std::to_string(names.size()) + " names");
+      fail(
+          pos_node, path + ".position",
+          std::to_string(pos.size()) + " positions for " + std::to_string(names.size()) + " names");
     std::map<std::string, double> out;
     for (std::size_t i = 0; i < names.size(); ++i)
-      if (!out.emplace(names[i], pos[i]).second) fail(names_node, path + ".name", "joint '" + names[i] + "' twice");
+      if (!out.emplace(names[i], pos[i]).second)
+        fail(names_node, path + ".name", "joint '" + names[i] + "' twice");
     return out;
   }
 
@@ -112,7 +118,8 @@ YAML::Node loadYaml(const fs::path& file, const std::string& what) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string(), "malformed YAML: " + e.msg, e.mark.is_null() ? -1 : e.mark.line + 1);
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
   }
 }
 
@@ -137,7 +144,8 @@ WorldPrimitive readPrimitive(const Reader& r, const YAML::Node& n, const std::st
     d = r.numbers(dims_node, dpath, 1);
     p.radius = d[0];
   } else {
-    r.fail(type_node, path + ".type", "unsupported primitive type '" + type + "' (box, cylinder, sphere)");
+    r.fail(type_node, path + ".type",
+           "unsupported primitive type '" + type + "' (box, cylinder, sphere)");
   }
   for (double v : d)
     if (!(v > 0.0)) r.fail(dims_node, dpath, "dimensions must be positive");
@@ -164,8 +172,9 @@ PlanningSceneFile readPlanningScene(const fs::path& file) {
         for (const char* unsupported : {"meshes", "planes"}) {
           const YAML::Node u = obj[unsupported];
           if (u.IsDefined() && u.IsSequence() && u.size() > 0)
-            r.fail(u, path + "." + unsupported, std::string("object '") + id + "': " + unsupported +
-                                                    " are not supported (primitives only)");
+            r.fail(u, path + "." + unsupported,
+                   std::string("object '") + id + "': " + unsupported +
+                       " are not supported (primitives only)");
         }
         // The object's own pose, when given, carries its primitives' poses.
         Pose X_WO = Pose::Identity();
@@ -173,9 +182,11 @@ PlanningSceneFile readPlanningScene(const fs::path& file) {
         const YAML::Node prims = obj["primitives"];
         const YAML::Node poses = obj["primitive_poses"];
         const std::size_t n = prims.IsDefined() && prims.IsSequence() ? prims.size() : 0;
-        if (prims.IsDefined() && !prims.IsSequence()) r.fail(prims, path + ".primitives", "expected a sequence");
+        if (prims.IsDefined() && !prims.IsSequence())
+          r.fail(prims, path + ".primitives", "expected a sequence");
         if (n > 0 && (!poses.IsDefined() || !poses.IsSequence() || poses.size() != n))
-          r.fail(obj, path + ".primitive_poses", "expected one pose per primitive (" + std::to_string(n) + ")");
+          r.fail(obj, path + ".primitive_poses",
+                 "expected one pose per primitive (" + std::to_string(n) + ")");
         for (std::size_t k = 0; k < n; ++k) {
           const std::string kp = "[" + std::to_string(k) + "]";
           WorldPrimitive p = readPrimitive(r, prims[k], path + ".primitives" + kp);
@@ -188,10 +199,12 @@ PlanningSceneFile readPlanningScene(const fs::path& file) {
     const YAML::Node acm = root["allowed_collision_matrix"];
     if (acm.IsDefined() && !acm.IsNull()) {
       const std::vector<std::string> names =
-          r.texts(r.require(acm, "entry_names", "allowed_collision_matrix"), "allowed_collision_matrix.entry_names");
+          r.texts(r.require(acm, "entry_names", "allowed_collision_matrix"),
+                  "allowed_collision_matrix.entry_names");
       std::set<std::string> seen;
       for (const auto& nm : names)
-        if (!seen.insert(nm).second) r.fail(acm, "allowed_collision_matrix.entry_names", "'" + nm + "' twice");
+        if (!seen.insert(nm).second)
+          r.fail(acm, "allowed_collision_matrix.entry_names", "'" + nm + "' twice");
       const YAML::Node values = r.require(acm, "entry_values", "allowed_collision_matrix");
       if (!values.IsSequence() || values.size() != names.size())
         r.fail(values, "allowed_collision_matrix.entry_values",
@@ -227,16 +240,19 @@ MotionPlanRequestFile readMotionPlanRequest(const fs::path& file) {
     if (!root.IsMap()) r.fail(root, "", "expected a MoveIt MotionPlanRequest (a map)");
     if (root["group_name"].IsDefined()) out.group = r.text(root["group_name"], "group_name");
     const YAML::Node start = r.require(root, "start_state", "");
-    out.start = r.jointState(r.require(start, "joint_state", "start_state"), "start_state.joint_state");
+    out.start =
+        r.jointState(r.require(start, "joint_state", "start_state"), "start_state.joint_state");
     const YAML::Node goals = r.require(root, "goal_constraints", "");
     if (!goals.IsSequence() || goals.size() != 1)
       r.fail(goals, "goal_constraints", "expected exactly one goal constraint");
     const YAML::Node joints = goals[0]["joint_constraints"];
     if (!joints.IsDefined() || !joints.IsSequence() || joints.size() == 0)
-      r.fail(goals[0], "goal_constraints[0].joint_constraints", "expected a joint goal (joint_constraints)");
+      r.fail(goals[0], "goal_constraints[0].joint_constraints",
+             "expected a joint goal (joint_constraints)");
     for (std::size_t i = 0; i < joints.size(); ++i) {
       const std::string path = "goal_constraints[0].joint_constraints[" + std::to_string(i) + "]";
-      const std::string name = r.text(r.require(joints[i], "joint_name", path), path + ".joint_name");
+      const std::string name =
+          r.text(r.require(joints[i], "joint_name", path), path + ".joint_name");
       const double v = r.number(r.require(joints[i], "position", path), path + ".position");
       if (!out.goal.emplace(name, v).second) r.fail(joints[i], path, "joint '" + name + "' twice");
     }
@@ -251,11 +267,14 @@ namespace {
 // A closed mesh containing the primitive (primitive frame).
 TriangleMesh primitiveMesh(const WorldPrimitive& p) {
   switch (p.kind) {
-    case WorldPrimitive::Kind::Box: return makeBox(p.box_size);
+    case WorldPrimitive::Kind::Box:
+      return makeBox(p.box_size);
     case WorldPrimitive::Kind::Cylinder:
       // The n-gon circumscribed about the circle: its apothem is the radius.
-      return makeCylinder(p.radius / std::cos(M_PI / kCylinderSegments), p.length, kCylinderSegments);
-    case WorldPrimitive::Kind::Sphere: break;
+      return makeCylinder(p.radius / std::cos(M_PI / kCylinderSegments), p.length,
+                          kCylinderSegments);
+    case WorldPrimitive::Kind::Sphere:
+      break;
   }
   // A geodesic polyhedron whose every face plane is at least `radius` out.
   TriangleMesh m = makeSphere(1.0, 2);
@@ -269,7 +288,8 @@ TriangleMesh primitiveMesh(const WorldPrimitive& p) {
 }  // namespace
 
 MotionProblem makeMotionProblem(const PlanningSceneFile& ps, const MotionPlanRequestFile& req,
-                                const RobotModel& robot, const fs::path& robot_urdf, const std::string& name) {
+                                const RobotModel& robot, const fs::path& robot_urdf,
+                                const std::string& name) {
   MotionProblem out;
   out.name = name;
   out.primitives = ps.primitives;
@@ -282,7 +302,8 @@ MotionProblem makeMotionProblem(const PlanningSceneFile& ps, const MotionPlanReq
   s.robot.urdf = robot_urdf;
   s.robot.end_effector = robot.link(robot.endEffector()).name;
   for (const auto& [a, b] : ps.allowed_pairs)
-    if (robot.linkIndex(a) >= 0 && robot.linkIndex(b) >= 0) s.robot.disable_collisions.emplace_back(a, b);
+    if (robot.linkIndex(a) >= 0 && robot.linkIndex(b) >= 0)
+      s.robot.disable_collisions.emplace_back(a, b);
   for (const WorldPrimitive& p : ps.primitives) {
     StaticObject st;
     st.name = p.name;
@@ -307,8 +328,10 @@ MotionProblem makeMotionProblem(const PlanningSceneFile& ps, const MotionPlanReq
       // The problem's own hand state (MotionBenchMaker opens the Panda's
       // fingers to 0.065, the URDF says 0.04): the joint's range widened.
       char buf[240];
-      std::snprintf(buf, sizeof buf, "joint '%s' at %g, the request's start state, beyond its URDF limits [%g, %g] "
-                    "(limits widened)", joint.name.c_str(), v, joint.lower, joint.upper);
+      std::snprintf(buf, sizeof buf,
+                    "joint '%s' at %g, the request's start state, beyond its URDF limits [%g, %g] "
+                    "(limits widened)",
+                    joint.name.c_str(), v, joint.lower, joint.upper);
       out.notes.emplace_back(buf);
       s.robot_model.setJointLimits(j, std::min(v, joint.lower), std::max(v, joint.upper));
     }
@@ -323,10 +346,12 @@ MotionProblem makeMotionProblem(const PlanningSceneFile& ps, const MotionPlanReq
     const Joint& joint = robot.joint(chain[i]);
     const auto st = req.start.find(joint.name);
     if (st == req.start.end())
-      throw InputError(file, "no start value for planning joint '" + joint.name + "'", -1, "start_state");
+      throw InputError(file, "no start value for planning joint '" + joint.name + "'", -1,
+                       "start_state");
     const auto gl = req.goal.find(joint.name);
     if (gl == req.goal.end())
-      throw InputError(file, "no goal value for planning joint '" + joint.name + "'", -1, "goal_constraints");
+      throw InputError(file, "no goal value for planning joint '" + joint.name + "'", -1,
+                       "goal_constraints");
     out.start[i] = st->second;
     out.goal[i] = gl->second;
   }

@@ -39,8 +39,10 @@ Interval cosRange(double lo, double hi) {
   // Extrema at multiples of pi inside the range.
   for (double k = std::ceil(lo / M_PI); k * M_PI <= hi; k += 1.0) {
     const bool even = std::fmod(std::fabs(k), 2.0) == 0.0;
-    if (even) r.hi = 1.0;
-    else r.lo = -1.0;
+    if (even)
+      r.hi = 1.0;
+    else
+      r.lo = -1.0;
   }
   // Rounding of cos at the ends.
   r.lo = std::max(-1.0, r.lo - 1e-12);
@@ -111,7 +113,8 @@ IPose jointRange(const Joint& joint, double lo, double hi) {
       const Eigen::Matrix3d K2 = K * K;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-          m.R[i][j] = point(i == j ? 1.0 : 0.0) + point(K(i, j)) * s + point(K2(i, j)) * one_minus_c;
+          m.R[i][j] =
+              point(i == j ? 1.0 : 0.0) + point(K(i, j)) * s + point(K2(i, j)) * one_minus_c;
       break;
     }
   }

@@ -1,5 +1,7 @@
 // RobotModel kinematics and topology: chain selection, forward kinematics,
 // geometric Jacobian, adjacency. URDF loading lives in robot_urdf.cpp.
+#include "rsc/model/robot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,8 +9,6 @@
 #include <string>
 
 #include "rsc/common/error.h"
-#include "rsc/model/robot.h"
-
 #include "rsc/common/kernels.h"
 
 namespace rsc {
@@ -67,7 +67,8 @@ void RobotModel::finalizeTopology() {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
     for (int a = 0; a < 3; ++a)
-      if (joint.axis == Eigen::Vector3d::Unit(a)) fk_hints_[j].unit_axis = static_cast<signed char>(a);
+      if (joint.axis == Eigen::Vector3d::Unit(a))
+        fk_hints_[j].unit_axis = static_cast<signed char>(a);
     fk_hints_[j].no_rotation = joint.X_PJ.linear() == Eigen::Matrix3d::Identity();
   }
   // Union links over fixed joints; group ids are numbered in link order.
@@ -164,7 +165,8 @@ void RobotModel::updateJointSources() {
   for (size_t j = 0; j < joints_.size(); ++j) {
     const JointSource& src = joint_source_[j];
     const bool varies = src.q >= 0 && src.multiplier != 0.0;
-    motion_group_[joints_[j].child_link] = varies ? groups++ : motion_group_[joints_[j].parent_link];
+    motion_group_[joints_[j].child_link] =
+        varies ? groups++ : motion_group_[joints_[j].parent_link];
   }
 }
 
@@ -200,12 +202,15 @@ void RobotModel::setJointValue(int j, double value) {
 
 void RobotModel::setJointLimits(int j, double lower, double upper) {
   if (j < 0 || j >= numJoints())
-    throw std::out_of_range("RobotModel::setJointLimits: joint index " + std::to_string(j) + " out of range");
+    throw std::out_of_range("RobotModel::setJointLimits: joint index " + std::to_string(j) +
+                            " out of range");
   if (joints_[j].type == JointType::Fixed)
-    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name + "' is fixed");
+    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name +
+                                "' is fixed");
   if (!(lower <= upper))
-    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name + "': lower " +
-                                std::to_string(lower) + " > upper " + std::to_string(upper));
+    throw std::invalid_argument("RobotModel::setJointLimits: joint '" + joints_[j].name +
+                                "': lower " + std::to_string(lower) + " > upper " +
+                                std::to_string(upper));
   joints_[j].lower = lower;
   joints_[j].upper = upper;
   off_chain_value_[j] = std::clamp(off_chain_value_[j], lower, upper);
@@ -227,11 +232,13 @@ int RobotModel::addFixedFrame(const std::string& name, const std::string& parent
                               const Pose& X_PC) {
   const int parent = linkIndex(parent_link);
   if (parent < 0)
-    throw InputError(source_.string(), "no link named '" + parent_link + "' in robot '" + name_ + "'",
-                     -1, "tool frame parent");
+    throw InputError(source_.string(),
+                     "no link named '" + parent_link + "' in robot '" + name_ + "'", -1,
+                     "tool frame parent");
   if (linkIndex(name) >= 0)
-    throw InputError(source_.string(), "robot '" + name_ + "' already has a link named '" + name + "'",
-                     -1, "tool frame");
+    throw InputError(source_.string(),
+                     "robot '" + name_ + "' already has a link named '" + name + "'", -1,
+                     "tool frame");
   Joint joint;
   joint.name = name + "_joint";
   joint.type = JointType::Fixed;
@@ -295,20 +302,23 @@ void RobotModel::addPlanarBase(const std::string& name, const std::string& paren
   const std::string link_names[3] = {parent_frame, name + "/x_link", name + "/y_link"};
   for (const std::string& n : names) {
     if (jointIndex(n) >= 0) {
-      throw InputError(source_.string(), "robot '" + name_ + "' already has a joint named '" + n + "'",
-                       -1, "planar base");
+      throw InputError(source_.string(),
+                       "robot '" + name_ + "' already has a joint named '" + n + "'", -1,
+                       "planar base");
     }
   }
   for (const std::string& n : link_names) {
     if (linkIndex(n) >= 0) {
-      throw InputError(source_.string(), "robot '" + name_ + "' already has a link named '" + n + "'",
-                       -1, "planar base");
+      throw InputError(source_.string(),
+                       "robot '" + name_ + "' already has a link named '" + n + "'", -1,
+                       "planar base");
     }
   }
   for (int k = 0; k < 3; ++k) {
     if (!(lower[k] <= upper[k]) || !std::isfinite(lower[k]) || !std::isfinite(upper[k])) {
-      throw InputError(source_.string(), "planar base '" + name + "': bounds of '" + names[k] +
-                                             "' must be finite with lower <= upper",
+      throw InputError(source_.string(),
+                       "planar base '" + name + "': bounds of '" + names[k] +
+                           "' must be finite with lower <= upper",
                        -1, "planar base");
     }
   }

@@ -1,5 +1,9 @@
 // RobotModel::loadUrdf: urdfdom parsing (its console_bridge output captured
 // into the InputError), ROS-style package:// resolution, collision geometry.
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -21,10 +25,6 @@
 #include <unordered_map>
 #include <utility>
 #include <vector>
-
-#include <console_bridge/console.h>
-#include <tinyxml2.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -287,7 +287,8 @@ class PackageResolver {
       f.path = dir;
       f.folder_name = dir.filename().string();
       if (f.folder_name.empty()) f.folder_name = dir.parent_path().filename().string();
-      if (fs::is_regular_file(dir / "package.xml", ec)) f.xml_name = packageXmlName(dir / "package.xml");
+      if (fs::is_regular_file(dir / "package.xml", ec))
+        f.xml_name = packageXmlName(dir / "package.xml");
       root.folders->push_back(std::move(f));
       if (depth >= root.max_depth) continue;
       std::vector<fs::path> children;
@@ -393,7 +394,8 @@ class UrdfLoader {
   // Origins within 1 km, sizes positive and within 1 km (numeric_policy.h).
   void checkOrigin(const urdf::Pose& p, int line, const std::string& element) const {
     const double xyz[3] = {p.position.x, p.position.y, p.position.z};
-    for (int k = 0; k < 3; ++k) checkRange(xyz[k], kCoordinateRange, {file_, element + ": <origin xyz>", line});
+    for (int k = 0; k < 3; ++k)
+      checkRange(xyz[k], kCoordinateRange, {file_, element + ": <origin xyz>", line});
     const double q[4] = {p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w};
     for (double v : q) checkFinite(v, {file_, element + ": <origin rpy>", line});
   }
@@ -407,7 +409,8 @@ class UrdfLoader {
     {
       tinyxml2::XMLDocument doc;
       if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-        if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT) fail("the URDF file is empty (no XML element)");
+        if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT)
+          fail("the URDF file is empty (no XML element)");
         const char* detail = doc.ErrorStr();
         fail(std::string("malformed XML: ") + (detail ? detail : doc.ErrorName()),
              doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : -1);
@@ -487,7 +490,8 @@ class UrdfLoader {
     }
     const std::string problem = regularFileProblem(path);
     if (!problem.empty()) {
-      fail("collision mesh '" + uri + "' not found: " + path.string() + " " + problem, line, element);
+      fail("collision mesh '" + uri + "' not found: " + path.string() + " " + problem, line,
+           element);
     }
     return path;
   }
@@ -549,7 +553,8 @@ class UrdfLoader {
         const auto& g = static_cast<const urdf::Sphere&>(*c.geometry);
         s.kind = Shape::Kind::Sphere;
         s.radius = g.radius;
-        if (!finitePositive(g.radius)) fail("collision <sphere> radius must be positive", line, element);
+        if (!finitePositive(g.radius))
+          fail("collision <sphere> radius must be positive", line, element);
         checkSize(g.radius, "<sphere radius>", line, element);
         break;
       }
@@ -561,7 +566,8 @@ class UrdfLoader {
           fail("collision mesh '" + g.filename + "': scale must be finite and non-zero", line,
                element);
         }
-        for (int k = 0; k < 3; ++k) checkRange(scale[k], kScaleRange, {file_, element + ": <mesh scale>", line});
+        for (int k = 0; k < 3; ++k)
+          checkRange(scale[k], kScaleRange, {file_, element + ": <mesh scale>", line});
         const fs::path path = resolveMesh(g.filename, link);
         s.mesh_file = path.string();
         s.mesh = loadMeshShared(path, scale, g.filename, link);
@@ -581,10 +587,18 @@ class UrdfLoader {
     checkOrigin(u.parent_to_joint_origin_transform, line, element);
     j.X_PJ = toPose(u.parent_to_joint_origin_transform);
     switch (u.type) {
-      case urdf::Joint::REVOLUTE: j.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: j.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
-      case urdf::Joint::FIXED: j.type = JointType::Fixed; break;
+      case urdf::Joint::REVOLUTE:
+        j.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::FIXED:
+        j.type = JointType::Fixed;
+        break;
       case urdf::Joint::FLOATING:
       case urdf::Joint::PLANAR:
       default: {
@@ -645,9 +659,10 @@ class UrdfLoader {
     std::map<std::string, std::string> parent_joint_of;  // child link -> joint
     std::vector<std::string> joint_names;
     for (const auto& [jname, joint] : model->joints_) joint_names.push_back(jname);
-    std::sort(joint_names.begin(), joint_names.end(), [&](const std::string& a, const std::string& b) {
-      return jointOffset(a) < jointOffset(b);
-    });
+    std::sort(joint_names.begin(), joint_names.end(),
+              [&](const std::string& a, const std::string& b) {
+                return jointOffset(a) < jointOffset(b);
+              });
     for (const std::string& jname : joint_names) {
       const std::string& child = model->joints_.at(jname)->child_link_name;
       const auto [it, inserted] = parent_joint_of.emplace(child, jname);
@@ -697,8 +712,8 @@ class UrdfLoader {
       for (auto it = children.rbegin(); it != children.rend(); ++it) {
         const urdf::LinkConstSharedPtr child = model->getLink((*it)->child_link_name);
         if (!child) {
-          fail("joint '" + (*it)->name + "' names unknown child link '" +
-                   (*it)->child_link_name + "'",
+          fail("joint '" + (*it)->name + "' names unknown child link '" + (*it)->child_link_name +
+                   "'",
                jointLine((*it)->name), "joint '" + (*it)->name + "'");
         }
         stack.push_back({child, *it, li});
@@ -726,8 +741,8 @@ class UrdfLoader {
       const auto found = std::find_if(joints.begin(), joints.end(),
                                       [&](const Joint& k) { return k.name == master; });
       if (found == joints.end()) {
-        fail("<mimic joint=\"" + master + "\">: no joint named '" + master + "'",
-             jointLine(j.name), element);
+        fail("<mimic joint=\"" + master + "\">: no joint named '" + master + "'", jointLine(j.name),
+             element);
       }
       if (found->type == JointType::Fixed || j.type == JointType::Fixed) {
         fail("<mimic joint=\"" + master + "\">: a fixed joint can neither mimic nor be mimicked",

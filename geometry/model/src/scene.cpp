@@ -6,6 +6,8 @@
 // throwing BadConversion, so no yaml-cpp exception leaves this file.
 #include "rsc/model/scene.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,8 +20,6 @@
 #include <stdexcept>
 #include <system_error>
 #include <utility>
-
-#include <yaml-cpp/yaml.h>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -43,15 +43,19 @@ int lineOf(const YAML::Node& node) {
 
 std::string describeKind(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Null:
+      return "null";
     case YAML::NodeType::Scalar: {
       // Keep messages readable when the value is a whole pasted file.
       const std::string& text = node.Scalar();
       return "'" + (text.size() > 60 ? text.substr(0, 57) + "..." : text) + "'";
     }
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Undefined: break;
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Undefined:
+      break;
   }
   return "nothing";
 }
@@ -108,8 +112,8 @@ class MapView {
       if (!key.IsScalar()) reader.fail(key, path_, "map keys must be strings");
       const std::string name = key.Scalar();
       if (find(name)) reader.fail(key, child(name), "duplicate key '" + name + "'");
-      const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                     [&](const char* a) { return name == a; });
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; });
       if (!known && name.rfind("x-", 0) != 0) {
         std::string expected;
         for (const char* a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
@@ -191,9 +195,9 @@ bool parseFlag(const Reader& r, const YAML::Node& node, const std::string& path)
 // `ranges`: none, one for every element, or one per element.
 Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::string& path,
                             int expected_size, const std::vector<NumericRange>& ranges) {
-  const std::string what =
-      expected_size >= 0 ? "a sequence of " + std::to_string(expected_size) + " numbers"
-                         : std::string("a sequence of numbers");
+  const std::string what = expected_size >= 0
+                               ? "a sequence of " + std::to_string(expected_size) + " numbers"
+                               : std::string("a sequence of numbers");
   if (!node.IsSequence()) r.fail(node, path, "expected " + what + ", got " + describeKind(node));
   if (expected_size >= 0 && static_cast<int>(node.size()) != expected_size) {
     r.fail(node, path,
@@ -203,8 +207,9 @@ Eigen::VectorXd parseVector(const Reader& r, const YAML::Node& node, const std::
   Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
   std::size_t i = 0;
   for (const auto& element : node) {
-    const NumericRange* range =
-        ranges.empty() ? nullptr : ranges.size() == 1 ? &ranges[0] : &ranges.at(i);
+    const NumericRange* range = ranges.empty()       ? nullptr
+                                : ranges.size() == 1 ? &ranges[0]
+                                                     : &ranges.at(i);
     v[static_cast<Eigen::Index>(i)] = parseNumber(r, element, indexPath(path, i), range);
     ++i;
   }
@@ -219,14 +224,15 @@ Eigen::Vector3d parseVector3(const Reader& r, const YAML::Node& node, const std:
 // x y z (metres) then roll pitch yaw (radians).
 Vector6d parseVector6(const Reader& r, const YAML::Node& node, const std::string& path) {
   return parseVector(r, node, path, 6,
-                     {kCoordinateRange, kCoordinateRange, kCoordinateRange, kAngleRange, kAngleRange,
-                      kAngleRange});
+                     {kCoordinateRange, kCoordinateRange, kCoordinateRange, kAngleRange,
+                      kAngleRange, kAngleRange});
 }
 
 // {xyz: [..], rpy: [..]} or {xyz: [..], quat: [x, y, z, w]}; no rotation = identity.
 Pose parsePose(const Reader& r, const YAML::Node& node, const std::string& path) {
   const MapView map(r, node, path, {"xyz", "rpy", "quat"});
-  const Eigen::Vector3d xyz = parseVector3(r, map.require("xyz"), map.child("xyz"), kCoordinateRange);
+  const Eigen::Vector3d xyz =
+      parseVector3(r, map.require("xyz"), map.child("xyz"), kCoordinateRange);
   const auto rpy = map.find("rpy");
   const auto quat = map.find("quat");
   if (rpy && quat) r.fail(*quat, path, "give either rpy or quat, not both");
@@ -262,12 +268,13 @@ Eigen::Vector3d parseScale(const Reader& r, const YAML::Node& node, const std::s
 fs::path resolveFile(const Reader& r, const fs::path& dir, const YAML::Node& node,
                      const std::string& path, const char* what) {
   const std::string text = parseName(r, node, path);
-  const fs::path resolved = absoluteNormal(fs::path(text).is_absolute() ? fs::path(text)
-                                                                         : dir / text);
+  const fs::path resolved =
+      absoluteNormal(fs::path(text).is_absolute() ? fs::path(text) : dir / text);
   const std::string problem = regularFileProblem(resolved);
   if (!problem.empty()) {
     r.fail(node, path,
-           std::string(what) + " '" + text + "' " + problem + " (resolved to " + resolved.string() + ")");
+           std::string(what) + " '" + text + "' " + problem + " (resolved to " + resolved.string() +
+               ")");
   }
   return resolved;
 }
@@ -337,7 +344,8 @@ void mergeSrdfPairs(const SrdfModel& srdf, RobotSpec& spec) {
 }
 
 // One name or a non-empty sequence of names (robot.group, robot.hold_states).
-std::vector<std::pair<std::string, YAML::Node>> parseNameList(const Reader& r, const YAML::Node& node,
+std::vector<std::pair<std::string, YAML::Node>> parseNameList(const Reader& r,
+                                                              const YAML::Node& node,
                                                               const std::string& path) {
   std::vector<std::pair<std::string, YAML::Node>> names;
   if (node.IsSequence()) {
@@ -359,7 +367,8 @@ std::vector<std::pair<std::string, YAML::Node>> parseNameList(const Reader& r, c
 // robot.base_bounds with robot.base_joint or the SRDF's planar virtual joint:
 // the mobile base's joints get the bounds as limits (the virtual joint's are
 // added to the model first). Returns their indices, empty without bounds.
-std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel* srdf, Scene& scene) {
+std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel* srdf,
+                           Scene& scene) {
   RobotSpec& spec = scene.robot;
   RobotModel& model = scene.robot_model;
   const std::optional<YAML::Node> bounds_node = map.find("base_bounds");
@@ -378,8 +387,8 @@ std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel*
   Eigen::Vector3d lower(0, 0, -kPi), upper(0, 0, kPi);
   const char* axes[3] = {"x", "y", "theta"};
   for (int k = 0; k < 3; ++k) {
-    const std::optional<YAML::Node> n = k < 2 ? std::optional<YAML::Node>(bounds.require(axes[k]))
-                                              : bounds.find(axes[k]);
+    const std::optional<YAML::Node> n =
+        k < 2 ? std::optional<YAML::Node>(bounds.require(axes[k])) : bounds.find(axes[k]);
     if (!n) continue;
     const std::string path = bounds.child(axes[k]);
     if (!n->IsSequence() || n->size() != 2) {
@@ -397,14 +406,17 @@ std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel*
     const std::string path = map.child("base_joint");
     if (!joint_node->IsSequence() || joint_node->size() < 2 || joint_node->size() > 3) {
       r.fail(*joint_node, path,
-             "expected the URDF's base joints [x, y] or [x, y, theta], got " + describeKind(*joint_node));
+             "expected the URDF's base joints [x, y] or [x, y, theta], got " +
+                 describeKind(*joint_node));
     }
     for (std::size_t k = 0; k < joint_node->size(); ++k) {
       const YAML::Node element = (*joint_node)[k];
       const std::string element_path = indexPath(path, k);
       const std::string name = parseName(r, element, element_path);
       const int j = model.jointIndex(name);
-      if (j < 0) r.fail(element, element_path, "no joint named '" + name + "' in the URDF " + spec.urdf.string());
+      if (j < 0)
+        r.fail(element, element_path,
+               "no joint named '" + name + "' in the URDF " + spec.urdf.string());
       const JointType type = model.joint(j).type;
       const bool ok = k < 2 ? type == JointType::Prismatic
                             : type == JointType::Revolute || type == JointType::Continuous;
@@ -507,8 +519,8 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
                "no joint named '" + name + "' in the URDF " + spec.urdf.string() +
                    " (joints off the planning chain: " + settable_text + ")");
       }
-      explicit_values.push_back({name, parseNumber(r, it->second, entry_path, &kJointValueRange), it->second,
-                                 entry_path});
+      explicit_values.push_back({name, parseNumber(r, it->second, entry_path, &kJointValueRange),
+                                 it->second, entry_path});
     }
   }
 
@@ -516,7 +528,8 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
     const std::string path = robot_map.child("hold_states");
     const auto names = parseNameList(r, *n, path);
     if (!srdf) {
-      r.fail(*n, path, "needs robot.srdf, the SRDF that defines group_state '" + names.front().first + "'");
+      r.fail(*n, path,
+             "needs robot.srdf, the SRDF that defines group_state '" + names.front().first + "'");
     }
     for (const auto& [name, node] : names) {
       const SrdfGroupState* state = srdf->groupState(name);
@@ -529,8 +542,9 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
       for (const auto& [joint_name, value] : state->joint_values) {
         const int j = model.jointIndex(joint_name);  // checked by checkSrdfAgainstRobot
         const Joint& joint = model.joint(j);
-        const bool planning = std::find(model.planningJoints().begin(), model.planningJoints().end(),
-                                        j) != model.planningJoints().end();
+        const bool planning =
+            std::find(model.planningJoints().begin(), model.planningJoints().end(), j) !=
+            model.planningJoints().end();
         // Planning joints take robot.start, mimics follow their master, fixed
         // joints cannot move.
         if (planning || joint.mimic_joint >= 0 || joint.type == JointType::Fixed) continue;
@@ -555,8 +569,8 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
     const std::string path = robot_map.child("gripper_state");
     spec.gripper_state = parseName(r, *n, path);
     if (!srdf) {
-      r.fail(*n, path, "needs robot.srdf, the SRDF that defines group_state '" +
-                           spec.gripper_state + "'");
+      r.fail(*n, path,
+             "needs robot.srdf, the SRDF that defines group_state '" + spec.gripper_state + "'");
     }
     const SrdfGroupState* state = srdf->groupState(spec.gripper_state);
     if (!state) {
@@ -566,8 +580,7 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
     }
     for (const auto& [name, value] : state->joint_values) {
       const int j = model.jointIndex(name);  // checked by checkSrdfAgainstRobot
-      const bool planning = std::find(model.planningJoints().begin(),
-                                      model.planningJoints().end(),
+      const bool planning = std::find(model.planningJoints().begin(), model.planningJoints().end(),
                                       j) != model.planningJoints().end();
       if (planning || model.joint(j).mimic_joint >= 0) continue;
       const std::string& joint_name = name;
@@ -609,9 +622,10 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
     const bool planned = std::find(model.planningJoints().begin(), model.planningJoints().end(),
                                    joint.mimic_joint) != model.planningJoints().end();
     r.fail(e.node, e.path,
-           "joint '" + e.joint + "' value " + formatNumber(e.value) + " disagrees with '" + master.name +
-               "' = " + formatNumber(master_value) + (planned ? " (robot.start)" : "") + ": '" + e.joint +
-               "' mimics it as " + formatNumber(joint.mimic_multiplier) + " * '" + master.name + "' + " +
+           "joint '" + e.joint + "' value " + formatNumber(e.value) + " disagrees with '" +
+               master.name + "' = " + formatNumber(master_value) +
+               (planned ? " (robot.start)" : "") + ": '" + e.joint + "' mimics it as " +
+               formatNumber(joint.mimic_multiplier) + " * '" + master.name + "' + " +
                formatNumber(joint.mimic_offset) + " = " + formatNumber(expected) +
                " (give a consistent value, or only '" + master.name + "')");
   }
@@ -621,8 +635,8 @@ void parseJointValues(const Reader& r, const MapView& robot_map, const SrdfModel
 void parseAllowedContacts(const Reader& r, const YAML::Node& node, Scene& scene) {
   const std::string path = "allowed_contacts";
   if (!node.IsSequence()) {
-    r.fail(node, path, "expected a sequence of [link, static object] pairs, got " +
-                           describeKind(node));
+    r.fail(node, path,
+           "expected a sequence of [link, static object] pairs, got " + describeKind(node));
   }
   std::size_t i = 0;
   for (const auto& pair : node) {
@@ -641,8 +655,9 @@ void parseAllowedContacts(const Reader& r, const YAML::Node& node, Scene& scene)
     if (static_index < 0) {
       if (scene.movableIndex(object) >= 0) {
         r.fail(pair[1], indexPath(pair_path, 1),
-               "'" + object + "' is a movable object; allowed_contacts pairs a robot link with a "
-               "static object");
+               "'" + object +
+                   "' is a movable object; allowed_contacts pairs a robot link with a "
+                   "static object");
       }
       std::vector<std::string> names;
       for (const auto& s : scene.statics) names.push_back(s.name);
@@ -723,9 +738,9 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
       r.fail(*group_node, group_path,
              "group " + group_text + " of the SRDF " + spec.srdf.string() + " includes the " +
                  vj->type + " virtual joint '" + v + "'" +
-                 (vj->type == "planar"
-                      ? ": give robot.base_bounds ({x: [lo, hi], y: [lo, hi], theta: [lo, hi]}) to plan the base"
-                      : ": only planar virtual joints can be planned"));
+                 (vj->type == "planar" ? ": give robot.base_bounds ({x: [lo, hi], y: [lo, hi], "
+                                         "theta: [lo, hi]}) to plan the base"
+                                       : ": only planar virtual joints can be planned"));
     }
     group.joints.assign(joints.begin(), joints.end());
     group.links.assign(links.begin(), links.end());
@@ -740,11 +755,11 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
   } else if (group_node) {
     std::vector<const SrdfEndEffector*> candidates;
     for (const SrdfEndEffector& e : srdf->end_effectors) {
-      const bool by_group = std::find(group_names.begin(), group_names.end(), e.parent_group) !=
-                            group_names.end();
+      const bool by_group =
+          std::find(group_names.begin(), group_names.end(), e.parent_group) != group_names.end();
       const bool by_link =
-          e.parent_group.empty() &&
-          std::binary_search(group.links.begin(), group.links.end(), model.linkIndex(e.parent_link));
+          e.parent_group.empty() && std::binary_search(group.links.begin(), group.links.end(),
+                                                       model.linkIndex(e.parent_link));
       if (by_group || by_link) candidates.push_back(&e);
     }
     if (candidates.size() != 1) {
@@ -752,10 +767,11 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
       for (const SrdfEndEffector* e : candidates) listed += (listed.empty() ? "" : ", ") + e->name;
       r.fail(*group_node, group_path,
              "group " + group_text + " of the SRDF " + spec.srdf.string() +
-                 (candidates.empty() ? std::string(" has no end_effector (none names it as parent_group "
-                                                   "or has its parent_link in it)")
-                                     : " has " + std::to_string(candidates.size()) +
-                                           " end effectors (" + listed + ")") +
+                 (candidates.empty()
+                      ? std::string(" has no end_effector (none names it as parent_group "
+                                    "or has its parent_link in it)")
+                      : " has " + std::to_string(candidates.size()) + " end effectors (" + listed +
+                            ")") +
                  ": give robot.end_effector");
     }
     srdf_ee = candidates.front();
@@ -797,8 +813,9 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
       const auto& pj = model.planningJoints();
       if (std::find(pj.begin(), pj.end(), j) == pj.end()) {
         r.fail(*map.find("base_joint"), map.child("base_joint"),
-               "joint '" + model.joint(j).name + "' is not between the root link and the end effector '" +
-                   spec.end_effector + "'");
+               "joint '" + model.joint(j).name +
+                   "' is not between the root link and the end effector '" + spec.end_effector +
+                   "'");
       }
     }
   }
@@ -935,15 +952,15 @@ MotionConstraint parseMotion(const Reader& r, const YAML::Node& node, const std:
       continue;
     }
     if (lo > hi) {
-      r.fail(lower_node, path,
-             "coordinate '" + coord + "': lower " + formatNumber(lo) + " > upper " +
-                 formatNumber(hi));
+      r.fail(
+          lower_node, path,
+          "coordinate '" + coord + "': lower " + formatNumber(lo) + " > upper " + formatNumber(hi));
     }
     // The initial pose is coordinate 0 of the constraint frame; it must be allowed.
     if (lo > 0.0 || hi < 0.0) {
       r.fail(lower_node, path,
-             "coordinate '" + coord + "': limits [" + formatNumber(lo) + ", " +
-                 formatNumber(hi) + "] exclude the initial pose (0)");
+             "coordinate '" + coord + "': limits [" + formatNumber(lo) + ", " + formatNumber(hi) +
+                 "] exclude the initial pose (0)");
     }
   }
   return motion;
@@ -1048,8 +1065,8 @@ Scene parseScene(const Reader& r, const YAML::Node& root, const SceneLoadOptions
     auto [it, inserted] = declared.emplace(name, std::make_pair(path, lineOf(node)));
     if (!inserted) {
       r.fail(node, path + ".name",
-             "duplicate object name '" + name + "' (first used by " + it->second.first +
-                 ", line " + std::to_string(it->second.second) + ")");
+             "duplicate object name '" + name + "' (first used by " + it->second.first + ", line " +
+                 std::to_string(it->second.second) + ")");
     }
   };
 
@@ -1188,8 +1205,8 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
   scene.file = file;
   scene.dir = file.parent_path();
   // A directory's scene.yaml is named after the directory; any other YAML file after itself.
-  scene.name = file.filename() == "scene.yaml" ? scene.dir.filename().string()
-                                              : file.stem().string();
+  scene.name =
+      file.filename() == "scene.yaml" ? scene.dir.filename().string() : file.stem().string();
 
   const Reader reader(file.string());
   const std::string text = readInputFile(file, "scene file");
@@ -1236,7 +1253,8 @@ std::string sceneTextWithHeights(const fs::path& file,
     const YAML::Node root = YAML::Load(text);
     const YAML::Node movable = root.IsMap() ? root["movable"] : YAML::Node();
     for (const auto& [index, z] : heights) {
-      const std::string path = indexPath("movable", static_cast<std::size_t>(index)) + ".pose.xyz[2]";
+      const std::string path =
+          indexPath("movable", static_cast<std::size_t>(index)) + ".pose.xyz[2]";
       if (!movable.IsSequence() || index < 0 || static_cast<std::size_t>(index) >= movable.size())
         r.fail(movable, path, "no such movable object");
       const YAML::Node obj = movable[static_cast<std::size_t>(index)];
@@ -1252,11 +1270,13 @@ std::string sceneTextWithHeights(const fs::path& file,
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.6f", z);
       std::string value = buf;
-      while (value.size() > 1 && value.back() == '0' && value[value.size() - 2] != '.') value.pop_back();
+      while (value.size() > 1 && value.back() == '0' && value[value.size() - 2] != '.')
+        value.pop_back();
       edits.push_back({static_cast<std::size_t>(mark.pos), scalar.size(), value});
     }
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string(), "malformed YAML: " + e.msg, e.mark.is_null() ? -1 : e.mark.line + 1);
+    throw InputError(file.string(), "malformed YAML: " + e.msg,
+                     e.mark.is_null() ? -1 : e.mark.line + 1);
   }
   // From the end, so that earlier offsets stay valid.
   std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.pos > b.pos; });

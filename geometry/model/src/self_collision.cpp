@@ -33,13 +33,20 @@ double unit(std::uint64_t seed, std::uint64_t k, std::uint64_t j) {
 
 const char* selfCollisionReasonName(SelfCollisionReason reason) {
   switch (reason) {
-    case SelfCollisionReason::kAdjacent: return "Adjacent";
-    case SelfCollisionReason::kNeverMoving: return "NeverMoving";
-    case SelfCollisionReason::kSrdf: return "SRDF";
-    case SelfCollisionReason::kScene: return "Scene";
-    case SelfCollisionReason::kDefault: return "Default";
-    case SelfCollisionReason::kAlways: return "Always";
-    case SelfCollisionReason::kNever: return "Never";
+    case SelfCollisionReason::kAdjacent:
+      return "Adjacent";
+    case SelfCollisionReason::kNeverMoving:
+      return "NeverMoving";
+    case SelfCollisionReason::kSrdf:
+      return "SRDF";
+    case SelfCollisionReason::kScene:
+      return "Scene";
+    case SelfCollisionReason::kDefault:
+      return "Default";
+    case SelfCollisionReason::kAlways:
+      return "Always";
+    case SelfCollisionReason::kNever:
+      return "Never";
   }
   return "Unknown";
 }
@@ -81,9 +88,9 @@ Eigen::VectorXd selfCollisionSample(const RobotModel& robot, std::uint64_t seed,
 std::string srdfDisableLines(const RobotModel& robot, const SelfCollisionMatrix& matrix) {
   std::string out;
   for (const SelfCollisionPair& p : matrix.pairs) {
-    out += "  <disable_collisions link1=\"" + markupEscape(robot.link(p.link_a).name) + "\" link2=\"" +
-           markupEscape(robot.link(p.link_b).name) + "\" reason=\"" + selfCollisionReasonName(p.reason) +
-           "\"/>\n";
+    out += "  <disable_collisions link1=\"" + markupEscape(robot.link(p.link_a).name) +
+           "\" link2=\"" + markupEscape(robot.link(p.link_b).name) + "\" reason=\"" +
+           selfCollisionReasonName(p.reason) + "\"/>\n";
   }
   return out;
 }

@@ -1,19 +1,19 @@
 // MoveIt SRDF reader (srdf.h). tinyxml2 stays in this file.
 #include "rsc/model/srdf.h"
 
+#include <tinyxml2.h>
+
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <algorithm>
 #include <functional>
 #include <set>
 #include <sstream>
 #include <system_error>
-
-#include <tinyxml2.h>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -55,7 +55,8 @@ class SrdfReader {
       } else if (tag == "joint") {
         g.joints.push_back(required(*c, "name", element));
       } else if (tag == "chain") {
-        g.chains.emplace_back(required(*c, "base_link", element), required(*c, "tip_link", element));
+        g.chains.emplace_back(required(*c, "base_link", element),
+                              required(*c, "tip_link", element));
       } else if (tag == "group") {
         g.subgroups.push_back(required(*c, "name", element));
       }
@@ -80,8 +81,8 @@ class SrdfReader {
       const double v = std::strtod(begin, &end);
       while (end && *end && std::isspace(static_cast<unsigned char>(*end))) ++end;
       if (end == begin || (end && *end) || errno == ERANGE || !std::isfinite(v)) {
-        fail("joint '" + joint + "' value '" + text + "' is not one finite number",
-             c->GetLineNum(), element);
+        fail("joint '" + joint + "' value '" + text + "' is not one finite number", c->GetLineNum(),
+             element);
       }
       for (const auto& [name, value] : s.joint_values) {
         if (name == joint) fail("joint '" + joint + "' is given twice", c->GetLineNum(), element);
@@ -263,8 +264,7 @@ void checkSrdfAgainstRobot(const SrdfModel& srdf, const RobotModel& robot) {
     }
     for (const auto& [joint, value] : s.joint_values) {
       if (robot.jointIndex(joint) < 0) {
-        throw InputError(file, "joint '" + joint + "' is not in the URDF " + urdf, s.line,
-                         element);
+        throw InputError(file, "joint '" + joint + "' is not in the URDF " + urdf, s.line, element);
       }
     }
   }
@@ -279,8 +279,8 @@ SrdfGroupContents expandSrdfGroup(const SrdfModel& srdf, const RobotModel& robot
   std::function<void(const std::string&)> expand = [&](const std::string& name) {
     const SrdfGroup* g = srdf.group(name);
     if (!g) {
-      throw InputError(file, "no group '" + name + "' in this SRDF (groups: " + srdf.groupNames() +
-                                 ")");
+      throw InputError(file,
+                       "no group '" + name + "' in this SRDF (groups: " + srdf.groupNames() + ")");
     }
     const std::string element = "group '" + name + "'";
     if (std::find(stack.begin(), stack.end(), name) != stack.end()) {
@@ -301,7 +301,8 @@ SrdfGroupContents expandSrdfGroup(const SrdfModel& srdf, const RobotModel& robot
                              [&](const SrdfVirtualJoint& v) { return v.name == j; })) {
         virtual_joints.insert(j);
       } else {
-        throw InputError(file, "joint '" + j + "' is not in the URDF " + robot.sourceFile().string(),
+        throw InputError(file,
+                         "joint '" + j + "' is not in the URDF " + robot.sourceFile().string(),
                          g->line, element);
       }
     }
@@ -317,9 +318,10 @@ SrdfGroupContents expandSrdfGroup(const SrdfModel& srdf, const RobotModel& robot
     for (const auto& [base_name, tip_name] : g->chains) {
       const int base = robot.linkIndex(base_name), tip = robot.linkIndex(tip_name);
       if (base < 0 || tip < 0) {
-        throw InputError(file, "chain " + base_name + " -> " + tip_name + ": link '" +
-                                   (base < 0 ? base_name : tip_name) + "' is not in the URDF " +
-                                   robot.sourceFile().string(),
+        throw InputError(file,
+                         "chain " + base_name + " -> " + tip_name + ": link '" +
+                             (base < 0 ? base_name : tip_name) + "' is not in the URDF " +
+                             robot.sourceFile().string(),
                          g->line, element);
       }
       int l = tip;
@@ -327,8 +329,9 @@ SrdfGroupContents expandSrdfGroup(const SrdfModel& srdf, const RobotModel& robot
       while (l != base) {
         const int pj = robot.link(l).parent_joint;
         if (pj < 0) {
-          throw InputError(file, "chain " + base_name + " -> " + tip_name + ": '" + base_name +
-                                     "' is not an ancestor of '" + tip_name + "'",
+          throw InputError(file,
+                           "chain " + base_name + " -> " + tip_name + ": '" + base_name +
+                               "' is not an ancestor of '" + tip_name + "'",
                            g->line, element);
         }
         addJoint(pj);

@@ -20,12 +20,11 @@
 #include <utility>
 #include <vector>
 
-#include "rsc/proximity/fast_hull.h"
-#include "rsc/proximity/mpr.h"
+#include "rsc/common/kernels.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
-
-#include "rsc/common/kernels.h"
+#include "rsc/proximity/fast_hull.h"
+#include "rsc/proximity/mpr.h"
 
 namespace rsc {
 namespace {
@@ -547,7 +546,8 @@ std::shared_ptr<Bvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
   static std::mutex mutex;
   static std::vector<Entry> entries;
   std::lock_guard<std::mutex> lock(mutex);
-  entries.erase(std::remove_if(entries.begin(), entries.end(), [](const Entry& e) { return e.bvh.expired(); }),
+  entries.erase(std::remove_if(entries.begin(), entries.end(),
+                               [](const Entry& e) { return e.bvh.expired(); }),
                 entries.end());
   for (const auto& e : entries)
     if (e.hash == h && sameMesh(e.mesh, mesh))
@@ -597,8 +597,8 @@ struct CollisionWorld::Impl {
   double padding = 0.0;
   bool inflate_primitives = false;
 
-  std::vector<std::unique_ptr<Body>> links;     // per link; null without geometry
-  std::vector<int> link_bodies;                 // links that have geometry
+  std::vector<std::unique_ptr<Body>> links;  // per link; null without geometry
+  std::vector<int> link_bodies;              // links that have geometry
   // Per link padded as hulls, the same hulls padded by half the padding, for
   // link-link pairs (both sides padded: padding in all); null otherwise.
   std::vector<std::unique_ptr<Body>> self_links;
@@ -622,7 +622,8 @@ struct CollisionWorld::Impl {
   // (large meshes; most scenes never allow one).
   mutable std::vector<std::unique_ptr<Solid>> static_solids;
   const Solid& staticSolid(int s) const {
-    if (!static_solids[s]) static_solids[s] = std::make_unique<Solid>(makeSolid(scene->statics[s].mesh));
+    if (!static_solids[s])
+      static_solids[s] = std::make_unique<Solid>(makeSolid(scene->statics[s].mesh));
     return *static_solids[s];
   }
 
@@ -670,9 +671,12 @@ struct CollisionWorld::Impl {
 
   const Solid& solidOf(const BodyRef& b) const {
     switch (b.kind) {
-      case BodyRef::Kind::RobotLink: return link_solids[b.index];
-      case BodyRef::Kind::Static: return staticSolid(b.index);
-      case BodyRef::Kind::Movable: break;
+      case BodyRef::Kind::RobotLink:
+        return link_solids[b.index];
+      case BodyRef::Kind::Static:
+        return staticSolid(b.index);
+      case BodyRef::Kind::Movable:
+        break;
     }
     return movable_solids[b.index];
   }
@@ -788,7 +792,8 @@ struct CollisionWorld::Impl {
       // collision meshes), are padded as hulls: conservative, and boolean.
       bool primitives = inflate_primitives && padding > 0.0;
       const std::vector<std::string>& gripper = scene->robot.gripper_links;
-      const bool gripper_link = std::find(gripper.begin(), gripper.end(), link.name) != gripper.end();
+      const bool gripper_link =
+          std::find(gripper.begin(), gripper.end(), link.name) != gripper.end();
       for (const Shape& shape : link.collision) primitives &= nearlyConvex(shape, gripper_link);
       TriangleMesh mesh;
       std::vector<std::vector<Eigen::Vector4d>> hulls;
@@ -956,8 +961,8 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (std::size_t x = 0; x < w.link_bodies.size(); ++x) {
     for (std::size_t y = x + 1; y < w.link_bodies.size(); ++y) {
       const int a = w.link_bodies[x], b = w.link_bodies[y];
-      if (AllowedCollisions::ignored(w.acm.get({BodyRef::Kind::RobotLink, a},
-                                               {BodyRef::Kind::RobotLink, b})))
+      if (AllowedCollisions::ignored(
+              w.acm.get({BodyRef::Kind::RobotLink, a}, {BodyRef::Kind::RobotLink, b})))
         continue;
       w.self_pairs.emplace_back(a, b);
     }
@@ -1040,8 +1045,11 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   // The links' boxes and their union: a movable far from the union is far
   // from every link.
   if (query.links && query.links->size() != X_WL.size())
-    throw std::invalid_argument("CollisionWorld::robotInCollision: the link mask needs one entry per link");
-  const auto masked = [&](int i) { return query.links && !(*query.links)[static_cast<std::size_t>(i)]; };
+    throw std::invalid_argument(
+        "CollisionWorld::robotInCollision: the link mask needs one entry per link");
+  const auto masked = [&](int i) {
+    return query.links && !(*query.links)[static_cast<std::size_t>(i)];
+  };
   fcl::AABBd robot_box;  // starts empty (the links tested against movables)
   for (int i : w.link_bodies) {
     Body& link = *w.links[i];
@@ -1051,11 +1059,12 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
 
   Impl::Query state{report, query.all_contacts};
   const auto linkProbe = [&](int i) {
-    return Impl::Probe{w.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
+    return Impl::Probe{
+        w.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
   };
   const auto movableProbe = [&](int m) {
-    return Impl::Probe{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
-                       &w.poses[m]};
+    return Impl::Probe{
+        w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m], &w.poses[m]};
   };
 
   if (query.statics) {
@@ -1122,13 +1131,14 @@ bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const Obje
 
   Body& probe = *w.probes[movable];
   probe.setPose(X_WO);
-  const Impl::Probe self{&probe, {BodyRef::Kind::Movable, movable}, &w.movable_solids[movable], &X_WO};
+  const Impl::Probe self{
+      &probe, {BodyRef::Kind::Movable, movable}, &w.movable_solids[movable], &X_WO};
   Impl::Query state{report, query.all_contacts};
   if (query.statics && w.againstStatics(self, acm, state)) return true;
   for (int m : query.movables) {
     if (m == movable || !w.movables[m]) continue;
-    const Impl::Probe obj{w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m],
-                          &w.poses[m]};
+    const Impl::Probe obj{
+        w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m], &w.poses[m]};
     if (w.testPair(acm.get(self.ref, obj.ref), self, obj, state)) return true;
   }
   return state.hit;
@@ -1136,8 +1146,9 @@ bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const Obje
 
 const AllowedCollisions& CollisionWorld::allowed() const { return impl_->acm; }
 
-double CollisionWorld::overlapDepth(const BodyRef& a, const BodyRef& b, const std::vector<Pose>& X_WL,
-                                    int held, const Pose& X_EO) const {
+double CollisionWorld::overlapDepth(const BodyRef& a, const BodyRef& b,
+                                    const std::vector<Pose>& X_WL, int held,
+                                    const Pose& X_EO) const {
   const Impl& w = *impl_;
   const int ee = w.scene->robot_model.endEffector();
   const auto pose = [&](const BodyRef& r) -> Pose {
@@ -1188,8 +1199,8 @@ std::string CollisionWorld::describe(const CollisionReport& report) const {
   for (std::size_t i = 0; i < report.pairs.size(); ++i) {
     if (!out.empty()) out += ", ";
     out += describe(report.pairs[i].first) + " vs " + describe(report.pairs[i].second);
-    const double d = i < report.depths.size() ? report.depths[i]
-                                               : std::numeric_limits<double>::quiet_NaN();
+    const double d =
+        i < report.depths.size() ? report.depths[i] : std::numeric_limits<double>::quiet_NaN();
     if (std::isinf(d)) {
       out += " (one inside the other)";
     } else if (!std::isnan(d)) {

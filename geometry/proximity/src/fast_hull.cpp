@@ -29,14 +29,15 @@ bool qhullRun(const std::vector<Eigen::Vector3d>& points, TriangleMesh& out) {
   qhT* qh = &qh_qh;
   qh_zero(qh, quietStream());
   char flags[] = "qhull Qt";
-  const int exit_code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, flags,
-                                     nullptr, quietStream());
+  const int exit_code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False,
+                                     flags, nullptr, quietStream());
   bool ok = exit_code == 0;
   if (ok) {
     double extent = 0;
     for (const auto& p : points) extent = std::max(extent, p.cwiseAbs().maxCoeff());
-    const double min_area2 = std::pow(1e-12 * std::max(extent, 1e-3), 4);  // |cross|^2 below: degenerate
-    std::map<int, int> index;  // input point -> mesh vertex
+    const double min_area2 =
+        std::pow(1e-12 * std::max(extent, 1e-3), 4);  // |cross|^2 below: degenerate
+    std::map<int, int> index;                         // input point -> mesh vertex
     auto vertexOf = [&](vertexT* v) {
       const int id = qh_pointid(qh, v->point);
       const auto [it, fresh] = index.emplace(id, static_cast<int>(out.vertices.size()));
@@ -50,7 +51,8 @@ bool qhullRun(const std::vector<Eigen::Vector3d>& points, TriangleMesh& out) {
         break;
       }
       std::array<int, 3> t{};
-      for (int k = 0; k < 3; ++k) t[static_cast<size_t>(k)] = vertexOf(static_cast<vertexT*>(facet->vertices->e[k].p));
+      for (int k = 0; k < 3; ++k)
+        t[static_cast<size_t>(k)] = vertexOf(static_cast<vertexT*>(facet->vertices->e[k].p));
       const Eigen::Vector3d a = out.vertices[t[0]], b = out.vertices[t[1]], c = out.vertices[t[2]];
       const Eigen::Vector3d n = (b - a).cross(c - a);
       if (n.squaredNorm() <= min_area2) continue;  // a sliver of the triangulation
@@ -82,7 +84,8 @@ TriangleMesh fastConvexHull(const std::vector<Eigen::Vector3d>& points) {
   grown.reserve(8 * points.size());
   for (const auto& p : points)
     for (int c = 0; c < 8; ++c)
-      grown.push_back(p + kFastHullFlatPadding * Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+      grown.push_back(p + kFastHullFlatPadding *
+                              Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
   qhullRun(grown, hull);
   return hull;
 }

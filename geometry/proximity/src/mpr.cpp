@@ -1,11 +1,11 @@
 // mpr.h: libccd's MPR with one configuration.
 #include "rsc/proximity/mpr.h"
 
-#include <algorithm>
-#include <type_traits>
-
 #include <ccd/ccd.h>
 #include <ccd/vec3.h>
+
+#include <algorithm>
+#include <type_traits>
 
 namespace rsc::mpr {
 namespace {

@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <limits>
 
-#include "rsc/model/allowed_collisions.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/mesh/hull_queries.h"
+#include "rsc/model/allowed_collisions.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/start_check.h"
 
 namespace rsc {
@@ -34,7 +34,8 @@ double supportGap(const CollisionWorld& world, int m, double tolerance, double r
   // Every pair of the object tested, touching counts: a boolean overlap.
   AllowedCollisions acm = world.allowed();
   const BodyRef self{BodyRef::Kind::Movable, m};
-  for (int s = 0; s < acm.numStatics(); ++s) acm.set(self, {BodyRef::Kind::Static, s}, AllowedCollisions::kForbidden);
+  for (int s = 0; s < acm.numStatics(); ++s)
+    acm.set(self, {BodyRef::Kind::Static, s}, AllowedCollisions::kForbidden);
   ObjectQuery q;
   q.statics = true;
   for (int k = 0; k < static_cast<int>(scene.movables.size()); ++k) {
@@ -60,7 +61,10 @@ double supportGap(const CollisionWorld& world, int m, double tolerance, double r
   }
   while (hi - lo > 1e-4) {
     const double mid = 0.5 * (lo + hi);
-    if (touchesAt(mid, &report)) hi = mid; else lo = mid;
+    if (touchesAt(mid, &report))
+      hi = mid;
+    else
+      lo = mid;
   }
   touchesAt(hi, &report);
   if (below && !report.pairs.empty()) {
@@ -116,13 +120,15 @@ std::vector<SanityFinding> checkSceneSanity(const CollisionWorld& world,
   auto sizeFinding = [&](const std::string& object, const TriangleMesh& mesh) {
     const double diag = mesh.bounds().diagonal().norm();
     if (!(diag > options.size_factor * reach) || diag <= 10.0) return;
-    out.push_back({Severity::Warning, object,
-                   fmt("implausibly large: %.1f m across, %.0fx the robot's reach of %.2f m; a mesh in "
-                       "millimetres? (scale: [0.001, 0.001, 0.001])",
-                       diag, diag / reach, reach)});
+    out.push_back(
+        {Severity::Warning, object,
+         fmt("implausibly large: %.1f m across, %.0fx the robot's reach of %.2f m; a mesh in "
+             "millimetres? (scale: [0.001, 0.001, 0.001])",
+             diag, diag / reach, reach)});
   };
   for (std::size_t s = 0; s < scene.statics.size(); ++s)
-    sizeFinding(world.describe({BodyRef::Kind::Static, static_cast<int>(s)}), scene.statics[s].mesh);
+    sizeFinding(world.describe({BodyRef::Kind::Static, static_cast<int>(s)}),
+                scene.statics[s].mesh);
 
   for (int m = 0; m < static_cast<int>(scene.movables.size()); ++m) {
     const MovableObject& obj = scene.movables[m];
@@ -132,13 +138,15 @@ std::vector<SanityFinding> checkSceneSanity(const CollisionWorld& world,
       const double area = hull.surfaceArea();
       const double thickness = area > 0 ? 2.0 * std::abs(hull.signedVolume()) / area : 0.0;
       if (thickness < options.min_thickness) {
-        out.push_back({Severity::Error, name,
-                       fmt("has no volume (its convex hull is %.4f mm thick, %.3g m^3): a movable object "
-                           "must be a solid",
-                           thickness * 1e3, std::abs(hull.signedVolume()))});
+        out.push_back(
+            {Severity::Error, name,
+             fmt("has no volume (its convex hull is %.4f mm thick, %.3g m^3): a movable object "
+                 "must be a solid",
+                 thickness * 1e3, std::abs(hull.signedVolume()))});
       } else if (const double d = hullDistance(hull, obj.p_OCog); d > options.cog_tolerance) {
         out.push_back({Severity::Error, name,
-                       fmt("centre of gravity [%.3f %.3f %.3f]", obj.p_OCog.x(), obj.p_OCog.y(), obj.p_OCog.z()) +
+                       fmt("centre of gravity [%.3f %.3f %.3f]", obj.p_OCog.x(), obj.p_OCog.y(),
+                           obj.p_OCog.z()) +
                            fmt(" (object frame) lies %.3f m outside its convex hull", d) +
                            (obj.cog_given ? "; check its cog" : "")});
       }
@@ -154,14 +162,16 @@ std::vector<SanityFinding> checkSceneSanity(const CollisionWorld& world,
       std::string below;
       const double gap = supportGap(world, m, options.contact_tolerance, 10.0, &below);
       if (std::isinf(gap))
-        out.push_back({Severity::Warning, name,
-                       fmt("floats: nothing below it within %.0f m (resting contact within %.1f mm is "
-                           "support)",
-                           10.0, options.contact_tolerance * 1e3)});
+        out.push_back(
+            {Severity::Warning, name,
+             fmt("floats: nothing below it within %.0f m (resting contact within %.1f mm is "
+                 "support)",
+                 10.0, options.contact_tolerance * 1e3)});
       else if (gap > 0)
         out.push_back({Severity::Warning, name,
                        fmt("floats %.1f mm above ", gap * 1e3) + below +
-                           fmt(" (resting contact within %.1f mm is support)", options.contact_tolerance * 1e3)});
+                           fmt(" (resting contact within %.1f mm is support)",
+                               options.contact_tolerance * 1e3)});
     }
   }
   std::stable_sort(out.begin(), out.end(), [](const SanityFinding& a, const SanityFinding& b) {
@@ -171,8 +181,8 @@ std::vector<SanityFinding> checkSceneSanity(const CollisionWorld& world,
 }
 
 std::vector<std::string> requireSaneScene(const CollisionWorld& world,
-                                          const std::vector<TriangleMesh>& object_hulls, bool strict,
-                                          const SanityOptions& options) {
+                                          const std::vector<TriangleMesh>& object_hulls,
+                                          bool strict, const SanityOptions& options) {
   std::string errors;
   std::vector<std::string> warnings;
   int n = 0;

@@ -1,13 +1,14 @@
 // The self-collision matrix's sampling (self_collision_sampling.h) over a collision
 // world; the types and the sample sequence are in self_collision.cpp.
+#include "rsc/proximity/self_collision_sampling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
-#include "rsc/proximity/self_collision_sampling.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc {
 namespace {
@@ -26,8 +27,9 @@ RobotQuery selfQuery(const AllowedCollisions* acm) {
 
 void checkParams(const SelfCollisionParams& p) {
   if (p.samples < 0)
-    throw std::invalid_argument("self-collision matrix: the sample count must not be negative, got " +
-                                std::to_string(p.samples));
+    throw std::invalid_argument(
+        "self-collision matrix: the sample count must not be negative, got " +
+        std::to_string(p.samples));
   if (!(p.always_fraction > 0.0 && p.always_fraction <= 1.0))
     throw std::invalid_argument("self-collision matrix: always_fraction must be in (0, 1], got " +
                                 std::to_string(p.always_fraction));
@@ -74,7 +76,8 @@ SelfCollisionMatrix computeSelfCollisionMatrix(const CollisionWorld& world,
     if (a > b) std::swap(a, b);
     if (reason[at(a, b)] >= 0) continue;
     const bool own = static_cast<int>(i) < scene.robot.scene_disable_collisions;
-    reason[at(a, b)] = static_cast<int>(own ? SelfCollisionReason::kScene : SelfCollisionReason::kSrdf);
+    reason[at(a, b)] =
+        static_cast<int>(own ? SelfCollisionReason::kScene : SelfCollisionReason::kSrdf);
   }
 
   // Everything still undecided is tested by the world (kNone: it skips only
@@ -136,7 +139,8 @@ SelfCollisionMatrix computeSelfCollisionMatrix(const CollisionWorld& world,
       if (r >= 0) {
         p.reason = static_cast<SelfCollisionReason>(r);
         // Always: the share of the samples seen until it was decided.
-        if (p.reason == SelfCollisionReason::kAlways) p.fraction = static_cast<double>(h) / decided_at[at(a, b)];
+        if (p.reason == SelfCollisionReason::kAlways)
+          p.fraction = static_cast<double>(h) / decided_at[at(a, b)];
       } else if (params.samples > 0 && h == 0) {
         p.reason = SelfCollisionReason::kNever;
       } else {
@@ -157,8 +161,10 @@ SelfCollisionReason classifySampledPair(const CollisionWorld& world, int link_a,
   const auto link = [](int i) { return BodyRef{BodyRef::Kind::RobotLink, i}; };
   const float entry = acm.get(link(link_a), link(link_b));
   for (int a = 0; a < robot.numLinks(); ++a)
-    for (int b = a + 1; b < robot.numLinks(); ++b) acm.set(link(a), link(b), AllowedCollisions::kIgnored);
-  acm.set(link(link_a), link(link_b), AllowedCollisions::ignored(entry) ? AllowedCollisions::kForbidden : entry);
+    for (int b = a + 1; b < robot.numLinks(); ++b)
+      acm.set(link(a), link(b), AllowedCollisions::kIgnored);
+  acm.set(link(link_a), link(link_b),
+          AllowedCollisions::ignored(entry) ? AllowedCollisions::kForbidden : entry);
   const RobotQuery query = selfQuery(&acm);
   std::vector<Pose> X_WL;
   robot.forwardKinematics(defaultConfiguration(robot), X_WL);

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc {
 namespace {
@@ -39,7 +39,8 @@ AllowedCollisions startMatrix(const CollisionWorld& world, double tolerance,
   // them already (a mounted base on its table).
   for (const auto& [l, s] : scene.allowed_contacts)
     if (l >= 0 && l < nl && s >= 0 && s < ns)
-      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kIgnored);
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s},
+              AllowedCollisions::kIgnored);
   return acm;
 }
 
@@ -47,7 +48,8 @@ void collect(const CollisionWorld& world, const CollisionReport& report,
              const std::vector<Pose>& X_WL, double tolerance, std::vector<StartContact>& out) {
   for (std::size_t i = 0; i < report.pairs.size(); ++i) {
     const auto& [a, b] = report.pairs[i];
-    double d = i < report.depths.size() ? report.depths[i] : std::numeric_limits<double>::quiet_NaN();
+    double d =
+        i < report.depths.size() ? report.depths[i] : std::numeric_limits<double>::quiet_NaN();
     if (std::isnan(d)) d = world.overlapDepth(a, b, X_WL);
     if (!(d > tolerance)) continue;
     out.push_back({a, b, d});
@@ -87,13 +89,16 @@ std::string describeBody(const Scene& s, const BodyRef& body) {
   const int i = body.index;
   switch (body.kind) {
     case BodyRef::Kind::RobotLink:
-      if (i >= 0 && i < s.robot_model.numLinks()) return "link '" + s.robot_model.link(i).name + "'";
+      if (i >= 0 && i < s.robot_model.numLinks())
+        return "link '" + s.robot_model.link(i).name + "'";
       return "link #" + std::to_string(i);
     case BodyRef::Kind::Static:
-      if (i >= 0 && i < static_cast<int>(s.statics.size())) return "static '" + s.statics[i].name + "'";
+      if (i >= 0 && i < static_cast<int>(s.statics.size()))
+        return "static '" + s.statics[i].name + "'";
       return "static #" + std::to_string(i);
     case BodyRef::Kind::Movable:
-      if (i >= 0 && i < static_cast<int>(s.movables.size())) return "movable '" + s.movables[i].name + "'";
+      if (i >= 0 && i < static_cast<int>(s.movables.size()))
+        return "movable '" + s.movables[i].name + "'";
       return "movable #" + std::to_string(i);
   }
   return "unknown body";
@@ -177,10 +182,12 @@ std::vector<StartContact> fixedLinkContacts(const CollisionWorld& world) {
   const int n = scene.robot_model.numLinks();
   for (int l = 0; l < n; ++l)
     for (int s = 0; s < static_cast<int>(scene.statics.size()); ++s)
-      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kIgnored);
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s},
+              AllowedCollisions::kIgnored);
   for (int l : fixed)
     for (int s = 0; s < static_cast<int>(scene.statics.size()); ++s)
-      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s}, AllowedCollisions::kForbidden);
+      acm.set({BodyRef::Kind::RobotLink, l}, {BodyRef::Kind::Static, s},
+              AllowedCollisions::kForbidden);
   std::vector<Pose> X_WL;
   scene.robot_model.forwardKinematics(scene.robot.start, X_WL);
   RobotQuery rq;
@@ -240,13 +247,14 @@ void requireCollisionFreeStart(const CollisionWorld& world, const StartCheckOpti
   std::snprintf(tol, sizeof tol, "%.1f", options.tolerance * 1000.0);
   const bool settle = std::any_of(contacts.begin(), contacts.end(),
                                   [](const StartContact& c) { return std::isfinite(c.lift); });
-  throw InputError(world.scene().file.string(),
-                   "start state in collision: " + describeStartContacts(world, contacts) +
-                       " (resting contact up to " + tol + " mm is allowed" +
-                       (settle ? "; rsc-preprocess --settle writes the lifted poses to a copy of the "
-                                 "scene file"
-                               : "") +
-                       ")");
+  throw InputError(
+      world.scene().file.string(),
+      "start state in collision: " + describeStartContacts(world, contacts) +
+          " (resting contact up to " + tol + " mm is allowed" +
+          (settle ? "; rsc-preprocess --settle writes the lifted poses to a copy of the "
+                    "scene file"
+                  : "") +
+          ")");
 }
 
 void requireCollisionFreeStart(const Scene& scene, double tolerance) {

@@ -78,7 +78,8 @@ CameraFrame cameraFrame(const Camera& cam) {
   }
   CameraFrame c;
   c.f = cam.target - cam.eye;
-  if (!(c.f.norm() > 0) || !c.f.allFinite()) throw std::invalid_argument("camera: eye equals target");
+  if (!(c.f.norm() > 0) || !c.f.allFinite())
+    throw std::invalid_argument("camera: eye equals target");
   c.f.normalize();
   Eigen::Vector3d up = cam.up;
   if (!(up.cross(c.f).norm() > 1e-9 * up.norm())) {
@@ -197,8 +198,9 @@ void buildWorld(const RenderScene& rs, RayWorld& w) {
     RTCGeometry geom = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
+    auto* ib = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), m.triangles.size()));
     if (!vb || !ib) {
       rtcReleaseGeometry(geom);
       throw std::runtime_error("renderScene: allocating geometry buffers failed: " + w.last_error);
@@ -247,10 +249,10 @@ void initRayHit(RTCRayHit& rh, const Eigen::Vector3d& o, const Eigen::Vector3d& 
 
 // One sample of the hi-resolution buffer.
 struct Sample {
-  Eigen::Vector3f colour = Eigen::Vector3f::Zero();   // opaque surface or background
-  Eigen::Vector3f normal = Eigen::Vector3f::Zero();   // facing the camera
-  Eigen::Vector3f over = Eigen::Vector3f::Zero();     // translucent layers, premultiplied
-  float transmit = 1.0f;                              // what the layers let through
+  Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // opaque surface or background
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // facing the camera
+  Eigen::Vector3f over = Eigen::Vector3f::Zero();    // translucent layers, premultiplied
+  float transmit = 1.0f;                             // what the layers let through
   float depth = kInfF;
   int item = -1;
 };
@@ -296,8 +298,9 @@ bool visibleAt(const DepthBuffer& db, int x, int y, double depth) {
 
 // Antialiased thick segment; depth is interpolated in screen space (1/z for
 // perspective).
-void drawSegment(Image& img, const DepthBuffer* db, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                 double za, double zb, bool perspective, const Colour& c, float width) {
+void drawSegment(Image& img, const DepthBuffer* db, const Eigen::Vector2d& a,
+                 const Eigen::Vector2d& b, double za, double zb, bool perspective, const Colour& c,
+                 float width) {
   const double hw = 0.5 * std::max(0.5f, width);
   const int x0 = toPixel(std::floor(std::min(a.x(), b.x()) - hw - 1));
   const int x1 = toPixel(std::ceil(std::max(a.x(), b.x()) + hw + 1));
@@ -346,7 +349,8 @@ void drawPoint(Image& img, const DepthBuffer& db, const Camera& cam, const Camer
   if (!project(cam, cf, pt.p, p, z)) return;
   const double r = std::max(0.5f, pt.radius_px);
   const Colour rim = pt.colour * 0.35f;
-  if (p.x() < -r - 2 || p.y() < -r - 2 || p.x() > img.width + r + 2 || p.y() > img.height + r + 2) return;
+  if (p.x() < -r - 2 || p.y() < -r - 2 || p.x() > img.width + r + 2 || p.y() > img.height + r + 2)
+    return;
   for (int y = toPixel(p.y() - r - 2); y <= toPixel(p.y() + r + 2); ++y) {
     for (int x = toPixel(p.x() - r - 2); x <= toPixel(p.x() + r + 2); ++x) {
       if (!img.contains(x, y)) continue;
@@ -463,7 +467,9 @@ Camera framingCamera(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& view
   // Fit the eight corners tightly rather than the bounding sphere: centre the
   // box's angular extent across the view, then back off until every corner is
   // inside the (margin-reduced) frustum. Two rounds settle the centring.
-  auto corner = [&box](int c) { return box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)); };
+  auto corner = [&box](int c) {
+    return box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+  };
   auto fitDistance = [&](const Eigen::Vector3d& target) {
     double dist = 1e-3;
     for (int c = 0; c < 8; ++c) {
@@ -768,7 +774,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
       Eigen::Vector3f n(th.hit.Ng_x, th.hit.Ng_y, th.hit.Ng_z);
       n = n.norm() > 0 ? n.normalized() : Eigen::Vector3f(view);
       if (n.dot(view) < 0) n = -n;
-      const Eigen::Vector3f c = shade(it.colour, n, Lf, view, std::max(0.6f, options.ambient), true);
+      const Eigen::Vector3f c =
+          shade(it.colour, n, Lf, view, std::max(0.6f, options.ambient), true);
       s.over += s.transmit * it.opacity * c;
       s.transmit *= 1.0f - it.opacity;
       tnear = th.ray.tfar + eps * 10;
@@ -780,7 +787,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
   std::vector<Sample> buf(static_cast<std::size_t>(W) * H);
   tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
-      for (int x = 0; x < W; ++x) buf[static_cast<std::size_t>(y) * W + x] = trace(x + 0.5, y + 0.5);
+      for (int x = 0; x < W; ++x)
+        buf[static_cast<std::size_t>(y) * W + x] = trace(x + 0.5, y + 0.5);
   });
 
   // Outlines: silhouettes on the nearer side of an item boundary, creases
@@ -960,7 +968,8 @@ Image renderScene(const RenderScene& scene, const Camera& camera, const RenderOp
     // Caption lines, then the legend in as many columns as fit, on a white
     // band below the picture.
     int colw = 0;
-    for (const auto& e : scene.legend) colw = std::max(colw, 14 * ts + textWidth(e.second, ts) + 12 * ts);
+    for (const auto& e : scene.legend)
+      colw = std::max(colw, 14 * ts + textWidth(e.second, ts) + 12 * ts);
     const int cols = std::max(1, colw > 0 ? (camera.width - 8) / colw : 1);
     const int legend_rows = (static_cast<int>(scene.legend.size()) + cols - 1) / cols;
     const int rows = static_cast<int>(scene.caption.size()) + legend_rows;
@@ -1070,7 +1079,8 @@ ScenePalette scenePalette(const Scene& scene) {
   // that its goal-pose outline can be told from the others'.
   static const char* kGoal[] = {"#e8b10e", "#b8860b", "#f3d36b", "#8c6a08"};
   ScenePalette p;
-  for (std::size_t i = 0; i < scene.statics.size(); ++i) p.statics.push_back(colourFromHex(kStatic[i % 5]));
+  for (std::size_t i = 0; i < scene.statics.size(); ++i)
+    p.statics.push_back(colourFromHex(kStatic[i % 5]));
   int k = 0;
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
     if (const int g = scene.goalOf(static_cast<int>(i)); g >= 0) {
@@ -1117,7 +1127,8 @@ std::vector<RenderItem> sceneItems(const Scene& scene, const std::vector<Triangl
   }
   std::vector<Pose> X_WL;
   scene.robot_model.forwardKinematics(q, X_WL);
-  for (int l = 0; l < scene.robot_model.numLinks() && l < static_cast<int>(link_meshes.size()); ++l) {
+  for (int l = 0; l < scene.robot_model.numLinks() && l < static_cast<int>(link_meshes.size());
+       ++l) {
     if (link_meshes[l].empty()) continue;
     RenderItem it;
     it.mesh = &link_meshes[l];

@@ -313,7 +313,8 @@ void collectFaces(const std::vector<TriangleMesh>& statics, const SupportParams&
     }
     // Over the budget: simplified first, so that cleaning works on the
     // small mesh (scene meshes are cleaned at load already).
-    TriangleMesh mesh = params.max_triangles > 0 && in.triangles.size() > static_cast<std::size_t>(params.max_triangles)
+    TriangleMesh mesh = params.max_triangles > 0 &&
+                                in.triangles.size() > static_cast<std::size_t>(params.max_triangles)
                             ? simplifyMesh(in, static_cast<std::size_t>(params.max_triangles))
                             : in;
     if (params.clean_input) cleanMesh(mesh);
@@ -423,8 +424,7 @@ std::vector<std::vector<int>> clusterUpwardFaces(
   std::vector<std::vector<int>> clusters;
   std::unordered_map<int, int> root_to_cluster;
   for (int i = 0; i < static_cast<int>(up.size()); ++i) {
-    auto [it, inserted] =
-        root_to_cluster.emplace(uf.find(i), static_cast<int>(clusters.size()));
+    auto [it, inserted] = root_to_cluster.emplace(uf.find(i), static_cast<int>(clusters.size()));
     if (inserted) clusters.emplace_back();
     clusters[it->second].push_back(up[i]);
     faces[up[i]].cluster = it->second;
@@ -484,7 +484,8 @@ void emitRegion(const PolygonSet& piece, const Surface& s, double headroom,
   for (const CgalPwh& pwh : kept) {
     Polygon2 p;
     p.outer = toRing(pwh.outer_boundary(), true);
-    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) p.holes.push_back(toRing(*h, false));
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
+      p.holes.push_back(toRing(*h, false));
     r.polygons.push_back(std::move(p));
   }
   r.triangles = triangulate(kept);
@@ -591,9 +592,9 @@ void processSurface(const Surface& s, const std::vector<Face>& faces,
   while (i < covers.size() && !remaining.is_empty()) {
     const double g0 = covers[i].first;
     const bool last = ++levels == params.max_headroom_levels;
-    const double g1 = last ? kInf
-                           : g0 + std::max(params.headroom_resolution,
-                                           params.headroom_relative_resolution * g0);
+    const double g1 =
+        last ? kInf
+             : g0 + std::max(params.headroom_resolution, params.headroom_relative_resolution * g0);
     std::vector<CgalPolygon> level;
     std::size_t j = i;
     for (; j < covers.size() && covers[j].first <= g1; ++j) level.push_back(covers[j].second);

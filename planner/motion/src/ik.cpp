@@ -2,14 +2,13 @@
 // of planar 2R/3R arms.
 #include "rsc/motion/ik.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 
 namespace rsc {
 namespace {
@@ -24,8 +23,8 @@ bool isRotational(JointType t) { return t == JointType::Revolute || t == JointTy
 
 // The value q + 2*pi*k within [lo, hi] closest to `near`; nullopt if none.
 // A prismatic joint only has q itself.
-std::optional<double> wrapIntoLimits(double q, double near, double lo, double hi,
-                                     bool rotational, double tolerance = 1e-12) {
+std::optional<double> wrapIntoLimits(double q, double near, double lo, double hi, bool rotational,
+                                     double tolerance = 1e-12) {
   if (!std::isfinite(q)) return std::nullopt;
   if (!rotational) {
     if (q >= lo - tolerance && q <= hi + tolerance) return std::clamp(q, lo, hi);
@@ -99,10 +98,7 @@ bool poseWithinTolerance(const Pose& X_WE, const Pose& X_WT, const IkOptions& op
 // Damped least squares
 
 DlsIkSolver::DlsIkSolver(const RobotModel& robot, IkOptions options)
-    : robot_(robot),
-      options_(options),
-      lower_(robot.lowerLimits()),
-      upper_(robot.upperLimits()) {
+    : robot_(robot), options_(options), lower_(robot.lowerLimits()), upper_(robot.upperLimits()) {
   if (robot_.dof() == 0) throw std::invalid_argument("DlsIkSolver: robot has no planning joints");
   if ((options_.weights.array() < 0.0).any() || options_.weights.isZero()) {
     throw std::invalid_argument("DlsIkSolver: task weights must be >= 0 and not all zero");
@@ -221,8 +217,7 @@ std::optional<Eigen::VectorXd> DlsIkSolver::solve(const Pose& X_WE_target,
 
 std::vector<Eigen::VectorXd> DlsIkSolver::solveAll(const Pose& X_WE_target,
                                                    const Eigen::VectorXd& seed,
-                                                   std::mt19937_64& rng,
-                                                   int max_solutions) const {
+                                                   std::mt19937_64& rng, int max_solutions) const {
   std::vector<Eigen::VectorXd> found;
   if (max_solutions <= 0) return found;
   auto consider = [&](const std::optional<Eigen::VectorXd>& q) {
@@ -375,8 +370,10 @@ std::vector<Eigen::VectorXd> AnalyticPlanarIkSolver::solutions(const Pose& X_WE_
       const double near = std::isfinite(seed[i]) ? seed[i] : 0.0;
       // A rotation by q about the joint axis is one by sign * q about n.
       const auto v = wrapIntoLimits(sign_[i] * th[i], near, j.lower, j.upper, true);
-      if (!v) ok = false;
-      else q[i] = *v;
+      if (!v)
+        ok = false;
+      else
+        q[i] = *v;
     }
     if (!ok) continue;
     // Forward kinematics decides: it also checks the components out of the

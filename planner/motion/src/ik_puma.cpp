@@ -11,8 +11,8 @@
 // (two elbow choices, a planar two-link problem in the plane normal to joint
 // 2); t4, t5, t6 then follow from the orientation as Paden-Kahan subproblems
 // 2 and 1 (two wrist choices).
-#include "rsc/motion/ik.h"
-
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,8 +20,7 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
+#include "rsc/motion/ik.h"
 
 namespace rsc {
 namespace {
@@ -430,7 +429,8 @@ void MobileSphericalWristIkSolver::forEachBaseSample(const Pose& X_BT, const Vec
     const Vector2d r_seed = c_uv - t_seed;
     const double R_seed = r_seed.norm();
     const double phi = R_seed > 1e-12 ? std::atan2(r_seed.y(), r_seed.x()) : 0.0;
-    double best_R = radius(0.5 * (lo[0] + hi[0])), best_gap = std::numeric_limits<double>::infinity();
+    double best_R = radius(0.5 * (lo[0] + hi[0])),
+           best_gap = std::numeric_limits<double>::infinity();
     constexpr int kScan = 9;
     for (int side = 0; side < 2; ++side) {
       for (int i = 0; i < kScan; ++i) {
@@ -450,8 +450,7 @@ void MobileSphericalWristIkSolver::forEachBaseSample(const Pose& X_BT, const Vec
     const Vector3d n = X_BT.linear() * (R_BE0_.transpose() * axis_[5]);
     const Vector2d n_uv(n.dot(u_), n.dot(v_));
     if (n_uv.norm() > 0.3) {
-      const VectorXd s =
-          baseFor(radius(0.5 * (lo[0] + hi[0])), std::atan2(n_uv.y(), n_uv.x()));
+      const VectorXd s = baseFor(radius(0.5 * (lo[0] + hi[0])), std::atan2(n_uv.y(), n_uv.x()));
       if (inLimits(s) && visit(s)) return;
     }
   }

@@ -13,6 +13,20 @@
 // Termination counts RRT iterations (= uniform samples), never seconds.
 #include "rsc/motion/motion_planner.h"
 
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,20 +39,6 @@
 #include <queue>
 #include <stdexcept>
 #include <utility>
-
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/SpaceInformation.h>
-#include <ompl/base/StateSampler.h>
-#include <ompl/base/StateValidityChecker.h>
-#include <ompl/base/DiscreteMotionValidator.h>
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/goals/GoalStates.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsLinear.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/util/Console.h>
 
 namespace rsc {
 namespace {
@@ -334,8 +334,10 @@ class RetractionMotionValidator : public ob::MotionValidator {
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = p_.motionValid(values(s1), values(s2));
-    if (ok) ++valid_;
-    else ++invalid_;
+    if (ok)
+      ++valid_;
+    else
+      ++invalid_;
     return ok;
   }
   // Not used by RRTConnect; conservative: the last valid state is s1.
@@ -687,8 +689,8 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
     return std::make_shared<SeededSampler>(s, problem, mixSeed(sampler_seed + (*alloc_count)++));
   });
   const double extent = space->getMaximumExtent();
-  space->setLongestValidSegmentFraction(
-      extent > 0.0 ? std::min(1.0, problem.resolution() / extent) : 1.0);
+  space->setLongestValidSegmentFraction(extent > 0.0 ? std::min(1.0, problem.resolution() / extent)
+                                                     : 1.0);
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, problem));

@@ -160,9 +160,10 @@ void SweepBuilder::sweepPath(const std::vector<Eigen::VectorXd>& path,
       held_hull_E ? heldObjectLever(robot_, *held_hull_E) : Eigen::VectorXd();
   // The held object's lever is a distance from each joint's origin already.
   const Chain held_chain =
-      held_hull_E ? chainOf(robot_.endEffector(), std::vector<double>(held_lever.data(),
-                                                                      held_lever.data() + held_lever.size()))
-                  : Chain();
+      held_hull_E
+          ? chainOf(robot_.endEffector(),
+                    std::vector<double>(held_lever.data(), held_lever.data() + held_lever.size()))
+          : Chain();
   std::vector<Pose> X_a, X_b;
   auto emit = [&](const std::vector<Eigen::Vector3d>& local, const Pose& A, const Pose& B,
                   double inflation, int link) {
@@ -201,7 +202,8 @@ void SweepBuilder::sweepPath(const std::vector<Eigen::VectorXd>& path,
       if (links_[i].hull.vertices.empty()) continue;
       const auto& lever = links_[i].lever;
       double L = 0.0;
-      for (int j = 0; j < dq.size() && j < static_cast<int>(lever.size()); ++j) L += lever[j] * dq[j];
+      for (int j = 0; j < dq.size() && j < static_cast<int>(lever.size()); ++j)
+        L += lever[j] * dq[j];
       length[i] = L;
       accel[i] = secondDerivativeBound(chains_[i], dq, L);
       pieces = std::max(pieces, pieces_for(L, accel[i]));
@@ -223,8 +225,8 @@ void SweepBuilder::sweepPath(const std::vector<Eigen::VectorXd>& path,
       }
       if (held_hull_E) {
         const int ee = robot_.endEffector();
-        emit(held_hull_E->vertices, X_a[ee], X_b[ee],
-             deviation(length[n_links], accel[n_links], k), -1);
+        emit(held_hull_E->vertices, X_a[ee], X_b[ee], deviation(length[n_links], accel[n_links], k),
+             -1);
       }
       std::swap(X_a, X_b);
     }

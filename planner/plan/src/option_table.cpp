@@ -48,22 +48,23 @@ std::string choiceBounds(const OptionBounds& b) {
 }
 
 std::string realProblem(double v, const OptionBounds& b) {
-  if (!std::isfinite(v)) return formatNumber(v) + " is not a finite number (the bound: " + realBounds(b) + ")";
+  if (!std::isfinite(v))
+    return formatNumber(v) + " is not a finite number (the bound: " + realBounds(b) + ")";
   const bool low = b.above_lo ? !(v > b.range.lo) : v < b.range.lo;
   if (unbounded(b) && low)
-    return formatNumber(v) + " is not " + (b.above_lo ? "above " : "at least ") + formatNumber(b.range.lo) +
-           " (the bound: " + realBounds(b) + "; " + b.range.what + ")";
+    return formatNumber(v) + " is not " + (b.above_lo ? "above " : "at least ") +
+           formatNumber(b.range.lo) + " (the bound: " + realBounds(b) + "; " + b.range.what + ")";
   if (low || v > b.range.hi)
-    return formatNumber(v) + " is outside " + (b.above_lo ? "(" : "[") + formatNumber(b.range.lo) + ", " +
-           formatNumber(b.range.hi) + "] (" + b.range.what + ")";
+    return formatNumber(v) + " is outside " + (b.above_lo ? "(" : "[") + formatNumber(b.range.lo) +
+           ", " + formatNumber(b.range.hi) + "] (" + b.range.what + ")";
   return {};
 }
 
 std::string integerProblem(long long v, const OptionBounds& b) {
   const double d = static_cast<double>(v);
   if (d < b.range.lo || d > b.range.hi)
-    return std::to_string(v) + " is outside [" + integerText(b.range.lo) + ", " + integerText(b.range.hi) +
-           "] (" + b.range.what + ")";
+    return std::to_string(v) + " is outside [" + integerText(b.range.lo) + ", " +
+           integerText(b.range.hi) + "] (" + b.range.what + ")";
   return {};
 }
 

@@ -5,9 +5,8 @@
 #include <climits>
 #include <cmath>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
@@ -53,7 +52,8 @@ struct Reader {
     return checkRange(number(j, path), range, {source, path});
   }
   // A whole number in [0, hi]: `noun` is "a grasp index", "a count", ...
-  double count(const ordered_json& j, const std::string& path, double hi, const std::string& noun) const {
+  double count(const ordered_json& j, const std::string& path, double hi,
+               const std::string& noun) const {
     const double v = number(j, path, {0.0, hi, "indices and counts are whole numbers from 0"});
     if (v != std::floor(v)) fail(path, "expected " + noun + ", got " + formatNumber(v));
     return v;
@@ -101,7 +101,8 @@ std::string planToJson(const Plan& plan, const PlanWriteOptions& options) {
     js["path"] = std::move(path);
     if (s.op == PlanStep::Op::Manipulate) js["final_pose"] = poseToJson(s.final_pose);
     if (s.op == PlanStep::Op::Navigate && s.retreat_to >= 0) js["retreat_to"] = s.retreat_to;
-    if (s.op == PlanStep::Op::Navigate && s.approach_from >= 0) js["approach_from"] = s.approach_from;
+    if (s.op == PlanStep::Op::Navigate && s.approach_from >= 0)
+      js["approach_from"] = s.approach_from;
     steps.push_back(std::move(js));
   }
   j["steps"] = std::move(steps);
@@ -154,18 +155,22 @@ Plan planFromJson(const std::string& text, const std::string& source) {
     } else if (op == "manipulate") {
       s.op = PlanStep::Op::Manipulate;
       s.object = r.string(r.at(steps[i], "object", p), p + ".object");
-      s.grasp = static_cast<int>(r.count(r.at(steps[i], "grasp", p), p + ".grasp", INT_MAX, "a grasp index"));
+      s.grasp = static_cast<int>(
+          r.count(r.at(steps[i], "grasp", p), p + ".grasp", INT_MAX, "a grasp index"));
       s.final_pose = r.pose(r.at(steps[i], "final_pose", p), p + ".final_pose");
     } else {
       r.fail(p + ".op", "unknown op '" + op + "' (expected navigate or manipulate)");
     }
     const auto& path = r.at(steps[i], "path", p);
-    if (!path.is_array() || path.empty()) r.fail(p + ".path", "expected a non-empty array of waypoints");
+    if (!path.is_array() || path.empty())
+      r.fail(p + ".path", "expected a non-empty array of waypoints");
     for (size_t k = 0; k < path.size(); ++k)
-      s.path.push_back(r.vector(path[k], p + ".path[" + std::to_string(k) + "]", dof, kJointValueRange));
+      s.path.push_back(
+          r.vector(path[k], p + ".path[" + std::to_string(k) + "]", dof, kJointValueRange));
     // The optional indices of the straight approach and retreat (navigate only).
-    for (const auto& [key, field] : {std::pair<const char*, int*>{"approach_from", &s.approach_from},
-                                     {"retreat_to", &s.retreat_to}}) {
+    for (const auto& [key, field] :
+         {std::pair<const char*, int*>{"approach_from", &s.approach_from},
+          {"retreat_to", &s.retreat_to}}) {
       auto it = steps[i].find(key);
       if (it == steps[i].end()) continue;
       const std::string kp = p + "." + key;

@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/model/allowed_collisions.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
-#include "rsc/proximity/start_check.h"
 #include "rsc/motion/ik.h"
 #include "rsc/planner/options.h"
 #include "rsc/planner/planner_registry.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/start_check.h"
 
 namespace rsc {
 namespace {
@@ -77,7 +77,8 @@ std::string goalPoseCollision(const CollisionWorld& world, int goal, const Pose&
   AllowedCollisions acm = world.allowed();
   const BodyRef object{BodyRef::Kind::Movable, goal};
   for (int s = 0; s < acm.numStatics(); ++s)
-    acm.set(object, {BodyRef::Kind::Static, s}, static_cast<float>(AllowedCollisions::kContactDepth));
+    acm.set(object, {BodyRef::Kind::Static, s},
+            static_cast<float>(AllowedCollisions::kContactDepth));
   ObjectQuery oq;
   oq.statics = true;
   oq.allowed = &acm;
@@ -137,7 +138,9 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
       const double from_joint = (p - sphere.centre).norm();
       if (from_joint > sphere.radius + 1e-4) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "out of reach (gripper at %s m, %.3f m from joint '%s'; the arm reaches at most %.3f m)",
+        std::snprintf(buf, sizeof buf,
+                      "out of reach (gripper at %s m, %.3f m from joint '%s'; the arm reaches at "
+                      "most %.3f m)",
                       vec3(p).c_str(), from_joint, sphere.joint.c_str(), sphere.radius);
         return buf;
       }
@@ -199,17 +202,19 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
     return out;
   }
   out.feasible = false;
-  out.reason = object +
-               " has no grasp usable at both its start and its goal pose (a collision-free IK solution"
-               " among the statics and itself, a clear approach corridor at the start):" +
-               per_grasp;
+  out.reason =
+      object +
+      " has no grasp usable at both its start and its goal pose (a collision-free IK solution"
+      " among the statics and itself, a clear approach corridor at the start):" +
+      per_grasp;
   return out;
 }
 
 }  // namespace
 
 Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGoal>& goals,
-                                 const FeasibilityOptions& options, const SceneArtifacts* artifacts) {
+                                 const FeasibilityOptions& options,
+                                 const SceneArtifacts* artifacts) {
   const Scene& scene = world.scene();
   Feasibility first;
   for (size_t k = 0; k < goals.size(); ++k) {
@@ -219,7 +224,8 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGo
       spec.object = scene.movables[static_cast<size_t>(spec.object_index)].name;
       // Met at the start: no grasp needs to reach it (an empty plan, or one
       // that leaves it where it stands).
-      if (atGoalPose(scene.movables[static_cast<size_t>(spec.object_index)].X_WO, goals[k].X_WO)) continue;
+      if (atGoalPose(scene.movables[static_cast<size_t>(spec.object_index)].X_WO, goals[k].X_WO))
+        continue;
     }
     spec.X_WO = goals[k].X_WO;
     Feasibility f = checkOne(world, spec, options, artifacts);
@@ -231,7 +237,8 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGo
 
 Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions& options,
                                  const SceneArtifacts* artifacts) {
-  return checkGoalFeasibility(world, PlanRequest::fromScene(world.scene()).goals, options, artifacts);
+  return checkGoalFeasibility(world, PlanRequest::fromScene(world.scene()).goals, options,
+                              artifacts);
 }
 
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options,
@@ -266,7 +273,8 @@ void checkRequestNumbers(const Scene& scene, const PlanRequest& request) {
             ? "the pose of '" + scene.movables[static_cast<size_t>(g.object)].name + "'"
             : "the pose of object index " + std::to_string(g.object);
     if (!g.X_WO.matrix().allFinite())
-      throw InputError("", who + " is not finite (" + std::string(kCoordinateRange.what) + ")", -1, "goals");
+      throw InputError("", who + " is not finite (" + std::string(kCoordinateRange.what) + ")", -1,
+                       "goals");
     for (int a = 0; a < 3; ++a)
       if (const std::string p = rangeProblem(g.X_WO.translation()[a], kCoordinateRange); !p.empty())
         throw InputError("", who + ": translation " + "xyz"[a] + ": " + p, -1, "goals");
@@ -275,21 +283,22 @@ void checkRequestNumbers(const Scene& scene, const PlanRequest& request) {
 
 }  // namespace
 
-PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options) {
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts,
+                          const PlannerOptions& options) {
   // The matrix's "never" pairs are tested at the start (DESIGN.md "Validity").
   CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever);
   requireCollisionFreeStart(exact);
   return planWithChecks(exact, artifacts, options, PlanRequest::fromScene(scene));
 }
 
-PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const PlannerOptions& options,
-                          const PlanRequest& request) {
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts,
+                          const PlannerOptions& options, const PlanRequest& request) {
   checkPlanOptions(options);
   const Scene& scene = exact.scene();
   checkRequestNumbers(scene, request);
   if (options.feasibility_check) {
-    const Feasibility feasible =
-        checkGoalFeasibility(exact, request.goals, feasibilityOptions(options, request.goals.size()), &artifacts);
+    const Feasibility feasible = checkGoalFeasibility(
+        exact, request.goals, feasibilityOptions(options, request.goals.size()), &artifacts);
     if (!feasible.feasible) {
       PlanResult r;
       r.status = PlanStatus::Infeasible;

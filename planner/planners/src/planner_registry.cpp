@@ -17,10 +17,14 @@ namespace {
 // The built-in planners: one row each (name, description, properties, factory).
 std::vector<PlannerInfo> builtInPlanners() {
   return {
-      {"rsc", "the paper's monotone RSC: goals in turn, every object moved at most once", {false},
+      {"rsc",
+       "the paper's monotone RSC: goals in turn, every object moved at most once",
+       {false},
        &makeInstance<RscPlanner>},
-      {"rsc-buffers", "monotone RSC first, then objects parked at intermediate placements and moved again",
-       {true}, &makeInstance<RscBuffersPlanner>},
+      {"rsc-buffers",
+       "monotone RSC first, then objects parked at intermediate placements and moved again",
+       {true},
+       &makeInstance<RscBuffersPlanner>},
   };
 }
 
@@ -51,9 +55,11 @@ const PlannerInfo* findPlanner(const std::string& name) {
 
 void registerPlanner(PlannerInfo info) {
   if (info.name.empty()) throw std::invalid_argument("registerPlanner: a planner needs a name");
-  if (!info.make) throw std::invalid_argument("registerPlanner: planner '" + info.name + "' has no factory");
+  if (!info.make)
+    throw std::invalid_argument("registerPlanner: planner '" + info.name + "' has no factory");
   if (findPlanner(info.name))
-    throw std::invalid_argument("registerPlanner: a planner named '" + info.name + "' exists already");
+    throw std::invalid_argument("registerPlanner: a planner named '" + info.name +
+                                "' exists already");
   Registry& r = registry();
   r.names.push_back(info.name);
   r.planners.push_back(std::move(info));
@@ -71,21 +77,22 @@ std::unique_ptr<Planner> makePlanner(const std::string& name) {
   return info ? info->make() : nullptr;
 }
 
-PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options,
-                       const PlanRequest& request) {
+PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts,
+                       const PlannerOptions& options, const PlanRequest& request) {
   std::unique_ptr<Planner> planner = makePlanner(options.planner);
   if (!planner) {
     std::string known;
     for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("planner",
-                     "unknown planner '" + options.planner + "' (known: " + known + "):\n" + plannerListing());
+    throw InputError("planner", "unknown planner '" + options.planner + "' (known: " + known +
+                                    "):\n" + plannerListing());
   }
   const SearchContext context(scene, artifacts, options);
   Workspace ws(context);
   return planner->solve(request, ws);
 }
 
-PlanResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options) {
+PlanResult planRsc(const Scene& scene, const SceneArtifacts& artifacts,
+                   const PlannerOptions& options) {
   return planRequest(scene, artifacts, options, PlanRequest::fromScene(scene));
 }
 

@@ -11,26 +11,32 @@
 namespace rsc {
 namespace {
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 }  // namespace
 
 void checkRequest(const Scene& scene, const PlanRequest& request) {
   const int n = static_cast<int>(scene.movables.size());
-  if (request.goals.empty()) throw InputError(scene.file.string(), "the planning request has no goal");
+  if (request.goals.empty())
+    throw InputError(scene.file.string(), "the planning request has no goal");
   std::vector<int> seen;
   for (const PlanGoal& g : request.goals) {
     if (g.object < 0 || g.object >= n)
-      throw InputError(scene.file.string(), "a goal names object index " + std::to_string(g.object) +
-                                                " (the scene has " + std::to_string(n) + " movables)");
+      throw InputError(scene.file.string(), "a goal names object index " +
+                                                std::to_string(g.object) + " (the scene has " +
+                                                std::to_string(n) + " movables)");
     if (contains(seen, g.object))
-      throw InputError(scene.file.string(), "'" + scene.movables[g.object].name + "' has two goals");
+      throw InputError(scene.file.string(),
+                       "'" + scene.movables[g.object].name + "' has two goals");
     seen.push_back(g.object);
   }
   if (request.start.size() != scene.robot_model.dof())
-    throw InputError(scene.file.string(), "the planning request's start has " +
-                                              std::to_string(request.start.size()) + " values, the robot " +
-                                              std::to_string(scene.robot_model.dof()) + " planning joints");
+    throw InputError(scene.file.string(),
+                     "the planning request's start has " + std::to_string(request.start.size()) +
+                         " values, the robot " + std::to_string(scene.robot_model.dof()) +
+                         " planning joints");
 }
 
 // A result of `status` with the plan's header and the run's statistics
@@ -72,11 +78,16 @@ void startSolve(const PlanRequest& request, Workspace& ws) {
 
 const char* toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::TimeLimit: return "time-limit";
-    case PlanStatus::Infeasible: return "infeasible";
-    case PlanStatus::Cancelled: return "cancelled";
-    case PlanStatus::EffortLimit: return "effort-limit";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::TimeLimit:
+      return "time-limit";
+    case PlanStatus::Infeasible:
+      return "infeasible";
+    case PlanStatus::Cancelled:
+      return "cancelled";
+    case PlanStatus::EffortLimit:
+      return "effort-limit";
   }
   return "unknown";
 }

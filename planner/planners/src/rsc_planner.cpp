@@ -11,8 +11,8 @@ using namespace rsc_rounds;
 PlanResult RscPlanner::solve(const PlanRequest& request, Workspace& ws) {
   startSolve(request, ws);
   if (const Obstruction o = monotoneObstruction(ws, request); !o.reason.empty())
-    return provedImpossible(ws, "monotone planning (every object moved at most once) cannot solve it: " +
-                                    o.reason);
+    return provedImpossible(
+        ws, "monotone planning (every object moved at most once) cannot solve it: " + o.reason);
   std::vector<PlanStep> steps;
   if (tryRemovals(request, ws, steps)) return solvedResult(ws, std::move(steps));
   Rounds rounds(request, ws, false);

@@ -18,7 +18,9 @@
 namespace rsc::rsc_rounds {
 namespace {
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 std::vector<int> joined(std::vector<int> a, const std::vector<int>& b) {
   for (int x : b)
@@ -130,7 +132,8 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
   int nav_retreat_to = -1, nav_approach_from = -1;
   if (next_approach) {
     ws_.setObjectPose(oc, placed.X_WO);
-    const auto transit = prim_.planTransit(placed.retreat.back(), next_approach->front(), obstacles2);
+    const auto transit =
+        prim_.planTransit(placed.retreat.back(), next_approach->front(), obstacles2);
     ws_.setObjectPose(oc, state.X_WO[oc]);
     if (!transit) {
       counters.fail(counters.nav_fail, "navigate", oc);
@@ -166,14 +169,17 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
     lift_near.push_back({transfer->down_from, static_cast<int>(transfer->path.size()) - 1});
   addBlockers(prim_.identifyBlockers(transfer->path, oc, X_EO, exclude, lift_near));
   const NearRanges after_near =
-      next_approach ? NearRanges{{0, nav_retreat_to}, {nav_approach_from, static_cast<int>(after.size()) - 1}}
-                    : NearRanges{{0, static_cast<int>(after.size()) - 1}};
-  if (!after.empty()) addBlockers(prim_.identifyBlockers(after, -1, Pose::Identity(), exclude, after_near));
+      next_approach
+          ? NearRanges{{0, nav_retreat_to}, {nav_approach_from, static_cast<int>(after.size()) - 1}}
+          : NearRanges{{0, static_cast<int>(after.size()) - 1}};
+  if (!after.empty())
+    addBlockers(prim_.identifyBlockers(after, -1, Pose::Identity(), exclude, after_near));
   addBlockers(resting);
 
   std::vector<PlanStep> mine;
   mine.push_back(PlanStep::manipulate(obj.name, grasp, transfer->path, placed.X_WO));
-  if (!nav_path.empty()) mine.push_back(PlanStep::navigate(nav_path, nav_retreat_to, nav_approach_from));
+  if (!nav_path.empty())
+    mine.push_back(PlanStep::navigate(nav_path, nav_retreat_to, nav_approach_from));
 
   // Line 8: nothing left to resolve, but the first Navigate from the start
   // must be clear as well.
@@ -181,9 +187,11 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
     // Its retreat from the object just released is valid among everything
     // already (the gripper touching that object, as it may).
     const auto& path = grasped->path;
-    const std::vector<Config> after_retreat(path.begin() + std::max(0, grasped->retreat_to), path.end());
+    const std::vector<Config> after_retreat(path.begin() + std::max(0, grasped->retreat_to),
+                                            path.end());
     const int skipped = std::max(0, grasped->retreat_to);
-    const NearRanges first_near{{grasped->approach_from - skipped, static_cast<int>(after_retreat.size()) - 1}};
+    const NearRanges first_near{
+        {grasped->approach_from - skipped, static_cast<int>(after_retreat.size()) - 1}};
     const std::vector<int> first =
         prim_.identifyBlockers(after_retreat, -1, Pose::Identity(), exclude, first_near);
     if (first.empty()) {
@@ -265,7 +273,8 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
       const bool hit = overlaps(ga.object, ga.X_WO, gb.object);
       world.setObjectPose(gb.object, state.X_WO[gb.object]);
       if (hit)
-        return {"the goal poses of " + name(ga.object) + " and " + name(gb.object) + " overlap", true};
+        return {"the goal poses of " + name(ga.object) + " and " + name(gb.object) + " overlap",
+                true};
     }
   // h -> g: goal object h stands in g's goal pose, so h moves before g.
   std::vector<std::vector<int>> before(k);
@@ -276,8 +285,8 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
       const int other = request.goals[h].object;
       if (h == g || !overlaps(goal.object, goal.X_WO, other)) continue;
       if (atPose(state.X_WO[other], request.goals[h].X_WO))
-        return {name(other) + ", already at its goal, stands in the goal pose of " + name(goal.object) +
-                    ": one of them must move twice"};
+        return {name(other) + ", already at its goal, stands in the goal pose of " +
+                name(goal.object) + ": one of them must move twice"};
       before[g].push_back(h);
     }
   }
@@ -315,7 +324,11 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
 }
 
 Rounds::Rounds(const PlanRequest& request, Workspace& ws, bool buffers)
-    : request_(request), ws_(ws), scene_(ws.context().scene), buffers_(buffers), start_(ws.state()) {
+    : request_(request),
+      ws_(ws),
+      scene_(ws.context().scene),
+      buffers_(buffers),
+      start_(ws.state()) {
   std::vector<int> pending;
   for (int k = 0; k < static_cast<int>(request.goals.size()); ++k)
     if (!reached(start_, k)) pending.push_back(k);
@@ -455,9 +468,9 @@ PlanResult failedResult(const PlanRequest& request, Workspace& ws, const Rounds&
   else
     msg << "time limit " << time_limit << " s reached";
   msg << " after " << stats.rounds << " sampling round(s), " << stats.nodes << " RSC node(s), "
-      << stats.rrt_calls << " RRT call(s); failures: grasp " << counters.grasp_fail << ", placement "
-      << counters.place_fail << ", manipulate " << counters.manip_fail << ", navigate "
-      << counters.nav_fail;
+      << stats.rrt_calls << " RRT call(s); failures: grasp " << counters.grasp_fail
+      << ", placement " << counters.place_fail << ", manipulate " << counters.manip_fail
+      << ", navigate " << counters.nav_fail;
   if (counters.stack_fail) msg << ", support order " << counters.stack_fail;
   if (counters.node_limit) msg << ", node limit " << counters.node_limit;
   std::vector<std::string> uniq = ws.blockers_seen;

@@ -10,7 +10,11 @@ namespace {
 class RemovalSearch {
  public:
   RemovalSearch(const BlockingGraph& g, std::mt19937_64& rng, int max_nodes)
-      : g_(g), rng_(rng), max_nodes_(max_nodes), chosen_(g.options.size(), -1), inset_(g.options.size(), 0) {}
+      : g_(g),
+        rng_(rng),
+        max_nodes_(max_nodes),
+        chosen_(g.options.size(), -1),
+        inset_(g.options.size(), 0) {}
 
   void run(int target) {
     queue_.push_back(target);
@@ -48,7 +52,8 @@ class RemovalSearch {
 
  private:
   const AccessOption& option(int o) const {
-    return g_.options[static_cast<std::size_t>(o)][static_cast<std::size_t>(best_chosen_[static_cast<std::size_t>(o)])];
+    return g_.options[static_cast<std::size_t>(o)]
+                     [static_cast<std::size_t>(best_chosen_[static_cast<std::size_t>(o)])];
   }
 
   // `to` reached from `from` through the chosen options' blockers.
@@ -63,7 +68,8 @@ class RemovalSearch {
       seen[static_cast<std::size_t>(x)] = 1;
       const int c = chosen_[static_cast<std::size_t>(x)];
       if (c < 0) continue;
-      for (int b : g_.options[static_cast<std::size_t>(x)][static_cast<std::size_t>(c)].blockers) stack.push_back(b);
+      for (int b : g_.options[static_cast<std::size_t>(x)][static_cast<std::size_t>(c)].blockers)
+        stack.push_back(b);
     }
     return false;
   }
@@ -111,7 +117,8 @@ class RemovalSearch {
           queue_.push_back(b);
         }
       dfs(pos + 1);
-      for (std::size_t k = mark; k < queue_.size(); ++k) inset_[static_cast<std::size_t>(queue_[k])] = 0;
+      for (std::size_t k = mark; k < queue_.size(); ++k)
+        inset_[static_cast<std::size_t>(queue_[k])] = 0;
       queue_.resize(mark);
       chosen_[static_cast<std::size_t>(o)] = -1;
       if (cut_) return;
@@ -132,8 +139,9 @@ class RemovalSearch {
 
 }  // namespace
 
-std::optional<RemovalPlan> planRemovals(const BlockingGraph& graph, int target, std::mt19937_64& rng,
-                                        int max_nodes, RemovalSearchStats* stats) {
+std::optional<RemovalPlan> planRemovals(const BlockingGraph& graph, int target,
+                                        std::mt19937_64& rng, int max_nodes,
+                                        RemovalSearchStats* stats) {
   if (target < 0 || target >= static_cast<int>(graph.options.size())) return std::nullopt;
   RemovalSearch search(graph, rng, max_nodes);
   search.run(target);

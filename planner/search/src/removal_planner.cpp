@@ -13,7 +13,9 @@
 namespace rsc {
 namespace {
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 // Repairs of the graph (blockers learnt from failed motions) per object
 // before the planner gives up on it.
@@ -24,11 +26,21 @@ constexpr int kGoalIkSolutions = 4;
 
 class RemovalPlanner {
  public:
-  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits, bool every_transit)
-      : sample_transits_(sample_transits), every_transit_(every_transit), ws_(ws), prim_(ws), scene_(ws.context().scene), target_(target), goal_(goal),
-        n_(static_cast<int>(scene_.movables.size())), access_(static_cast<std::size_t>(n_)),
-        computed_(static_cast<std::size_t>(n_), 0), learnt_(static_cast<std::size_t>(n_)),
-        repairs_(static_cast<std::size_t>(n_), 0), transit_(static_cast<std::size_t>(n_)) {}
+  RemovalPlanner(Workspace& ws, int target, const Pose& goal, bool sample_transits,
+                 bool every_transit)
+      : sample_transits_(sample_transits),
+        every_transit_(every_transit),
+        ws_(ws),
+        prim_(ws),
+        scene_(ws.context().scene),
+        target_(target),
+        goal_(goal),
+        n_(static_cast<int>(scene_.movables.size())),
+        access_(static_cast<std::size_t>(n_)),
+        computed_(static_cast<std::size_t>(n_), 0),
+        learnt_(static_cast<std::size_t>(n_)),
+        repairs_(static_cast<std::size_t>(n_), 0),
+        transit_(static_cast<std::size_t>(n_)) {}
 
   bool run(std::vector<PlanStep>& steps) {
     for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
@@ -41,17 +53,21 @@ class RemovalPlanner {
       if (debug) {
         std::fprintf(stderr, "graph %.3fs:", ws_.elapsed());
         if (plan)
-          for (int o : plan->order) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+          for (int o : plan->order)
+            std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
         else
           std::fprintf(stderr, " no order");
         std::fprintf(stderr, "\n");
         if (!plan)
           for (int o = 0; o < n_; ++o) {
             if (!computed_[static_cast<std::size_t>(o)]) continue;
-            std::fprintf(stderr, "  %s:", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
+            std::fprintf(stderr,
+                         "  %s:", scene_.movables[static_cast<std::size_t>(o)].name.c_str());
             for (const AccessOption& a : graph.options[static_cast<std::size_t>(o)]) {
               std::fprintf(stderr, " [g%d", a.grasp);
-              for (int b : a.blockers) std::fprintf(stderr, " %s", scene_.movables[static_cast<std::size_t>(b)].name.c_str());
+              for (int b : a.blockers)
+                std::fprintf(stderr, " %s",
+                             scene_.movables[static_cast<std::size_t>(b)].name.c_str());
               std::fprintf(stderr, "]");
             }
             std::fprintf(stderr, "\n");
@@ -65,7 +81,10 @@ class RemovalPlanner {
       // The target's Manipulate to its goal, sampled once (C_V still empty).
       if (sample_transits_ && plan->order.size() > 1 && !carry_) {
         const Access& way = access_[static_cast<std::size_t>(target_)][static_cast<std::size_t>(
-            graph.options[static_cast<std::size_t>(target_)][static_cast<std::size_t>(plan->option.back())].tag)];
+            graph
+                .options[static_cast<std::size_t>(target_)]
+                        [static_cast<std::size_t>(plan->option.back())]
+                .tag)];
         carry_ = std::vector<Config>();
         carry_grasp_ = way.grasp;
         PlacementRequest at_goal;
@@ -73,9 +92,11 @@ class RemovalPlanner {
         at_goal.poses.push_back(goal_);
         at_goal.free = false;
         at_goal.pose_ik_solutions = kGoalIkSolutions;
-        const std::vector<PlacementGoal> goals = prim_.findPlacements(target_, way.grasp, way.q, at_goal);
+        const std::vector<PlacementGoal> goals =
+            prim_.findPlacements(target_, way.grasp, way.q, at_goal);
         if (!goals.empty()) {
-          const auto probe = prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
+          const auto probe =
+              prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
           if (probe) carry_ = probe->path;
         }
       }
@@ -83,7 +104,8 @@ class RemovalPlanner {
       for (std::size_t k = 1; k < plan->order.size(); ++k) {
         const int p = plan->order[k];
         const Access& way = access_[static_cast<std::size_t>(p)][static_cast<std::size_t>(
-            graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(plan->option[k])].tag)];
+            graph.options[static_cast<std::size_t>(p)][static_cast<std::size_t>(plan->option[k])]
+                .tag)];
         later_.emplace_back(p, way);
         prim_.addAccessVolumes(p, way);
         // And the arm's way to the target: a path sampled once around what
@@ -97,25 +119,35 @@ class RemovalPlanner {
           ws_.grasp_failures.clear();
           const auto probe = prim_.planGrasp(p, movedObjects(), {{way.grasp, way.q}});
           ws_.grasp_failures.clear();
-          transit = probe ? std::vector<Config>(probe->path.begin() + std::max(0, probe->retreat_to),
-                                                probe->path.end())
-                          : std::vector<Config>();
+          transit = probe
+                        ? std::vector<Config>(probe->path.begin() + std::max(0, probe->retreat_to),
+                                              probe->path.end())
+                        : std::vector<Config>();
         }
         if (!transit->empty()) prim_.addSweptVolumes(p, way.grasp, {}, *transit);
-        if (p == target_ && carry_ && !carry_->empty()) prim_.addSweptVolumes(p, carry_grasp_, *carry_, {});
+        if (p == target_ && carry_ && !carry_->empty())
+          prim_.addSweptVolumes(p, carry_grasp_, *carry_, {});
       }
       const int before = static_cast<int>(steps.size());
       // The chosen way first, then the others with nothing left in their way.
       std::vector<std::pair<int, Config>> preferred;
       const auto& ways = access_[static_cast<std::size_t>(o)];
-      const int chosen = graph.options[static_cast<std::size_t>(o)][static_cast<std::size_t>(plan->option.front())].tag;
-      preferred.emplace_back(ways[static_cast<std::size_t>(chosen)].grasp, ways[static_cast<std::size_t>(chosen)].q);
+      const int chosen =
+          graph.options[static_cast<std::size_t>(o)][static_cast<std::size_t>(plan->option.front())]
+              .tag;
+      preferred.emplace_back(ways[static_cast<std::size_t>(chosen)].grasp,
+                             ways[static_cast<std::size_t>(chosen)].q);
       for (std::size_t i = 0; i < ways.size(); ++i)
-        if (static_cast<int>(i) != chosen && ways[i].blockers.empty()) preferred.emplace_back(ways[i].grasp, ways[i].q);
+        if (static_cast<int>(i) != chosen && ways[i].blockers.empty())
+          preferred.emplace_back(ways[i].grasp, ways[i].q);
       const Outcome r = move(o, preferred, steps);
       if (debug)
-        std::fprintf(stderr, "  %s: %s\n", scene_.movables[static_cast<std::size_t>(o)].name.c_str(),
-                     r == Outcome::Done ? "done" : r == Outcome::Moved ? "moved" : r == Outcome::Learnt ? "learnt" : "failed");
+        std::fprintf(stderr, "  %s: %s\n",
+                     scene_.movables[static_cast<std::size_t>(o)].name.c_str(),
+                     r == Outcome::Done     ? "done"
+                     : r == Outcome::Moved  ? "moved"
+                     : r == Outcome::Learnt ? "learnt"
+                                            : "failed");
       if (r == Outcome::Done) return true;
       if (r == Outcome::Moved) {
         moved(o);
@@ -191,7 +223,8 @@ class RemovalPlanner {
   // The blocker learn() would take from `found`, -1 for none.
   int newBlocker(int o, const std::vector<int>& found) const {
     for (int b : found)
-      if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b))
+      if (b != o && b != target_ && ws_.state().unmoved(b) &&
+          !contains(learnt_[static_cast<std::size_t>(o)], b))
         return b;
     return -1;
   }
@@ -208,7 +241,8 @@ class RemovalPlanner {
 
   Outcome learn(int o, const std::vector<int>& found) {
     for (int b : found)
-      if (b != o && b != target_ && ws_.state().unmoved(b) && !contains(learnt_[static_cast<std::size_t>(o)], b)) {
+      if (b != o && b != target_ && ws_.state().unmoved(b) &&
+          !contains(learnt_[static_cast<std::size_t>(o)], b)) {
         learnt_[static_cast<std::size_t>(o)].push_back(b);
         ws_.blockers_seen.push_back(scene_.movables[static_cast<std::size_t>(b)].name);
         break;
@@ -218,7 +252,8 @@ class RemovalPlanner {
     return Outcome::Learnt;
   }
 
-  Outcome move(int o, const std::vector<std::pair<int, Config>>& preferred, std::vector<PlanStep>& steps) {
+  Outcome move(int o, const std::vector<std::pair<int, Config>>& preferred,
+               std::vector<PlanStep>& steps) {
     static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
     SearchCounters& counters = ws_.counters;
     std::vector<int> others;
@@ -243,8 +278,9 @@ class RemovalPlanner {
         std::reverse(path.begin(), path.end());
         std::vector<int> exclude = fixed;
         exclude.push_back(o);
-        found = prim_.identifyBlockers(path, -1, Pose::Identity(), exclude,
-                                       {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}});
+        found = prim_.identifyBlockers(
+            path, -1, Pose::Identity(), exclude,
+            {{0, static_cast<int>(path.size()) - 1 - (probe->approach_from - skipped)}});
       }
       // Two more RRTs before blaming the objects around it (a way into a
       // cleared corridor is a narrow passage), none for an object on the
@@ -318,7 +354,8 @@ class RemovalPlanner {
       if (!keep.empty()) placements = std::move(keep);
     }
     if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
-    std::optional<TransferPlan> transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
+    std::optional<TransferPlan> transfer =
+        prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer && !ws_.timeUp())
       transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer) {
@@ -332,7 +369,8 @@ class RemovalPlanner {
       if (!probe) return learn(o, {});
       NearRanges near;
       if (probe->lift_to >= 0) near.push_back({0, probe->lift_to});
-      if (probe->down_from >= 0) near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});
+      if (probe->down_from >= 0)
+        near.push_back({probe->down_from, static_cast<int>(probe->path.size()) - 1});
       std::vector<int> exclude = fixed;
       exclude.push_back(o);
       const std::vector<int> found = prim_.identifyBlockers(probe->path, o, X_EO, exclude, near);

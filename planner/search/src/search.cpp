@@ -33,7 +33,9 @@ class ScopedTimer {
   Clock::time_point t0_;
 };
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 // While alive, the gripper links' entries with `movable` in `acm` are
 // `value` (nothing changes for movable < 0).
@@ -141,7 +143,8 @@ Workspace::Workspace(const SearchContext& context)
       ik(makeIkSolver(context.robot, searchIkOptions())),
       retraction(context.robot, retractionIkOptions()),
       rng(context.options.seed),
-      sweeper(context.robot, context.artifacts.links, SweepOptions{context.options.sweep_inflation, 64}),
+      sweeper(context.robot, context.artifacts.links,
+              SweepOptions{context.options.sweep_inflation, 64}),
       acm(world.allowed()),
       ctx_(context),
       state_(WorldState::initial(context.scene)) {
@@ -189,7 +192,8 @@ void Workspace::setDeadline(double time_limit) {
   // Limits beyond a year are a year (the deadline must not overflow the
   // clock's integer ticks); NaN or negative is no time at all.
   const double limit = time_limit > 0.0 ? std::min(time_limit, kMaxDuration) : 0.0;
-  deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
+  deadline_ =
+      t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
 }
 
 bool Workspace::timeUp() const {
@@ -207,7 +211,8 @@ double Workspace::remaining() const {
 void Workspace::beginRound() {
   ++stats.rounds;
   if (const auto& progress = ctx_.options.progress)
-    progress(PlannerProgress{stats.rounds, stats.nodes, stats.rrt_calls, elapsed(), ctx_.options.time_limit});
+    progress(PlannerProgress{stats.rounds, stats.nodes, stats.rrt_calls, elapsed(),
+                             ctx_.options.time_limit});
 }
 
 // --- Primitives -------------------------------------------------------------
@@ -256,7 +261,8 @@ bool Primitives::nearValid(const Config& q, const std::vector<int>& obstacles) {
 // keeps check_step.
 double checkSpacing(double margin, double check_step) {
   if (!(margin > 0.0)) return check_step;
-  return std::min(check_step, std::max({1e-4, margin, 2.0 * (margin - SearchContext::kMarginSlack)}));
+  return std::min(check_step,
+                  std::max({1e-4, margin, 2.0 * (margin - SearchContext::kMarginSlack)}));
 }
 
 double Primitives::transitStep() const { return checkSpacing(opt_.padding, opt_.check_step); }
@@ -301,7 +307,7 @@ bool Primitives::startRelaxedValid(const Config& q, const std::vector<int>& obst
 }
 
 std::vector<Config> Primitives::straightLine(const Config& q0, const Pose& X0,
-                                         const Eigen::Vector3d& dir_W, double length) const {
+                                             const Eigen::Vector3d& dir_W, double length) const {
   const auto target = [&](double t) {
     Pose X = X0;
     X.translation() += t * dir_W;
@@ -313,7 +319,8 @@ std::vector<Config> Primitives::straightLine(const Config& q0, const Pose& X0,
     const double along = d.dot(dir_W);
     return (d - along * dir_W).norm() <= 0.5 * SearchContext::kLineTolerance &&
            rotationDistance(X.linear(), X0.linear()) <= 1e-3 &&
-           along >= -0.5 * SearchContext::kLineTolerance && along <= length + 0.5 * SearchContext::kLineTolerance;
+           along >= -0.5 * SearchContext::kLineTolerance &&
+           along <= length + 0.5 * SearchContext::kLineTolerance;
   };
   // Each step a short descent from the last one.
   const int n = std::max(1, static_cast<int>(std::ceil(length / SearchContext::kLineStep)));
@@ -334,7 +341,8 @@ std::vector<Config> Primitives::straightLine(const Config& q0, const Pose& X0,
     bool all_ok = true;
     for (std::size_t i = 1; i < line.size(); ++i) {
       bool ok = true;
-      for (double f : {0.25, 0.5, 0.75}) ok = ok && onLine(line[i - 1] + f * (line[i] - line[i - 1]));
+      for (double f : {0.25, 0.5, 0.75})
+        ok = ok && onLine(line[i - 1] + f * (line[i] - line[i - 1]));
       if (!ok) {
         all_ok = false;
         const double tm = 0.5 * (ts[i - 1] + ts[i]);
@@ -377,7 +385,8 @@ std::vector<double> Primitives::liftHeights() const {
 }
 
 std::vector<Config> Primitives::liftFrom(const Config& q, int held, const Pose& X_EO,
-                                         const std::vector<int>& obstacles, int min_level, int* used) {
+                                         const std::vector<int>& obstacles, int min_level,
+                                         int* used) {
   const std::vector<double> heights = liftHeights();
   for (int i = std::max(0, min_level); i < static_cast<int>(heights.size()); ++i) {
     std::vector<Config> line = verticalLift(q, heights[static_cast<std::size_t>(i)]);
@@ -391,7 +400,7 @@ std::vector<Config> Primitives::liftFrom(const Config& q, int held, const Pose& 
 }
 
 bool Primitives::liftValid(const std::vector<Config>& line, int held, const Pose& X_EO,
-                       const std::vector<int>& obstacles) {
+                           const std::vector<int>& obstacles) {
   if (line.empty()) return false;
   // Resting contact with what the object stands on (lift-off, set-down):
   // exact, at most SearchContext::kRestingDepth deep. The far end is the RRT's: padded.
@@ -450,15 +459,16 @@ bool Primitives::liftValid(const std::vector<Config>& line, int held, const Pose
          between(line, ctx_.held_weights, nearStep(), near_valid);
 }
 
-bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG, const std::vector<int>& obstacles,
-                            int object) {
+bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG,
+                                const std::vector<int>& obstacles, int object) {
   const std::vector<int> with = withObject(obstacles, object);
   {
     ScopedEntries touch(ws_.acm, ctx_.gripper, object, 0.0f);
     if (!nearValid(q, with)) return false;
   }
   Pose X_pre = X_WG;
-  X_pre.translation() -= scene_.robot.approach_length * (X_WG.linear() * scene_.robot.approach_axis);
+  X_pre.translation() -=
+      scene_.robot.approach_length * (X_WG.linear() * scene_.robot.approach_axis);
   const auto q_pre = ws_.retraction.descend(X_pre, q);
   // No descent straight there proves nothing (the line may still be found
   // step by step); a colliding pre-grasp near q rules the grasp out.
@@ -466,7 +476,7 @@ bool Primitives::graspEndsValid(const Config& q, const Pose& X_WG, const std::ve
 }
 
 bool Primitives::approachValid(const std::vector<Config>& line, const std::vector<int>& obstacles,
-                           int object, bool pre_grasp_first) {
+                               int object, bool pre_grasp_first) {
   if (line.empty()) return false;
   const std::vector<int> with = withObject(obstacles, object);
   // The pre-grasp end: where the RRT arrives, nothing allowed.
@@ -504,7 +514,7 @@ Pose Primitives::liftedGrasp(const Pose& X_WE, const Pose& X_EO) const {
 }
 
 bool Primitives::manipValid(const Config& q, int held, const Pose& X_EO,
-                        const std::vector<int>& obstacles, bool dragged) {
+                            const std::vector<int>& obstacles, bool dragged) {
   ++ws_.stats.collision_checks;
   robot_.forwardKinematics(q, ws_.X_WL);
   RobotQuery& rq = freshQuery(obstacles);
@@ -517,7 +527,7 @@ bool Primitives::manipValid(const Config& q, int held, const Pose& X_EO,
 }
 
 std::function<bool(Eigen::VectorXd&)> Primitives::constraintRetraction(int object,
-                                                                   const Pose& X_EO) const {
+                                                                       const Pose& X_EO) const {
   const MovableObject& obj = scene_.movables[object];
   const Pose X_OE = X_EO.inverse();
   return [this, &obj, X_EO, X_OE](Eigen::VectorXd& q) {
@@ -531,9 +541,9 @@ std::function<bool(Eigen::VectorXd&)> Primitives::constraintRetraction(int objec
 }
 
 MotionResult Primitives::plan(const Config& start, const std::vector<Config>& goals,
-                          const std::function<bool(const Config&)>& valid, bool held,
-                          double& t_acc, std::function<bool(Eigen::VectorXd&)> project,
-                          int max_iterations) {
+                              const std::function<bool(const Config&)>& valid, bool held,
+                              double& t_acc, std::function<bool(Eigen::VectorXd&)> project,
+                              int max_iterations) {
   MotionRequest req;
   req.project = std::move(project);
   req.start = start;
@@ -560,8 +570,8 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   static const bool debug = std::getenv("RSC_DEBUG_RRT") != nullptr;
   if (debug)
     std::fprintf(stderr, "rrt held=%d proj=%d goals=%zu solved=%d it=%d checks=%lld len=%zu %s\n",
-                 held, req.project ? 1 : 0, goals.size(), r.solved, r.iterations,
-                 r.validity_checks, r.path.size(), r.failure.c_str());
+                 held, req.project ? 1 : 0, goals.size(), r.solved, r.iterations, r.validity_checks,
+                 r.path.size(), r.failure.c_str());
   return r;
 }
 
@@ -581,7 +591,8 @@ std::vector<Config> Primitives::densify(const std::vector<Config>& path, bool he
   return out;
 }
 
-std::vector<Primitives::Obstacles> Primitives::obstacleSets(const std::vector<int>& fut, int except) const {
+std::vector<Primitives::Obstacles> Primitives::obstacleSets(const std::vector<int>& fut,
+                                                            int except) const {
   std::vector<Obstacles> sets;
   if (opt_.prefer_free_paths) {
     Obstacles all{{}, true, std::max(1, opt_.rrt_iterations / 10)};
@@ -593,7 +604,6 @@ std::vector<Primitives::Obstacles> Primitives::obstacleSets(const std::vector<in
   return sets;
 }
 
-
 std::vector<Config> Primitives::retreatFrom(int object, int grasp, const Config& q,
                                             const std::vector<int>& obstacles) {
   const Pose X_WG = ws_.state().X_WO[object] * scene_.movables[object].grasps[grasp];
@@ -603,8 +613,8 @@ std::vector<Config> Primitives::retreatFrom(int object, int grasp, const Config&
   return retreat;
 }
 
-std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& fut,
-                                               const std::vector<std::pair<int, Config>>& preferred) {
+std::optional<GraspPlan> Primitives::planGrasp(
+    int oc, const std::vector<int>& fut, const std::vector<std::pair<int, Config>>& preferred) {
   ScopedTimer timer(ws_.stats.t_grasp);
   if (graspKnownToFail(oc, fut)) return std::nullopt;
   const MovableObject& obj = scene_.movables[oc];
@@ -709,8 +719,8 @@ std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& f
 
 bool Primitives::graspKnownToFail(int oc, const std::vector<int>& fut) const {
   for (const auto& [object, obstacles] : ws_.grasp_failures)
-    if (object == oc && std::all_of(obstacles.begin(), obstacles.end(),
-                                    [&](int x) { return contains(fut, x); }))
+    if (object == oc &&
+        std::all_of(obstacles.begin(), obstacles.end(), [&](int x) { return contains(fut, x); }))
       return true;
   return false;
 }
@@ -804,63 +814,69 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
   if (!obj.motion && !lifting && ctx_.hand_lifts) return std::nullopt;
   const int levels = static_cast<int>(liftHeights().size());
   for (const Obstacles& set : obstacleSets(fut, oc)) {
-   // With every obstacle, an RRT that fails is tried again from a higher
-   // lift (a crowd of tall neighbours: above them the way is open).
-   for (int level = 0; level < levels;) {
-    std::vector<Config> goals;
-    std::vector<int> goal_placement;
-    // The lift and, per placement, its set-down from above: as high as it
-    // takes for the RRT's ends to clear the neighbours by the padding.
-    std::vector<Config> lift;
-    std::vector<std::vector<Config>> downs(placements.size());
-    int used = level;
-    if (lifting) {
-      lift = liftFrom(r_t, oc, X_EO, set.movables, level, &used);
-      if (lift.empty()) {
-        if (std::getenv("RSC_DEBUG_GRAPH")) std::fprintf(stderr, "  transfer: no lift from level %d\n", level);
-        break;
+    // With every obstacle, an RRT that fails is tried again from a higher
+    // lift (a crowd of tall neighbours: above them the way is open).
+    for (int level = 0; level < levels;) {
+      std::vector<Config> goals;
+      std::vector<int> goal_placement;
+      // The lift and, per placement, its set-down from above: as high as it
+      // takes for the RRT's ends to clear the neighbours by the padding.
+      std::vector<Config> lift;
+      std::vector<std::vector<Config>> downs(placements.size());
+      int used = level;
+      if (lifting) {
+        lift = liftFrom(r_t, oc, X_EO, set.movables, level, &used);
+        if (lift.empty()) {
+          if (std::getenv("RSC_DEBUG_GRAPH"))
+            std::fprintf(stderr, "  transfer: no lift from level %d\n", level);
+          break;
+        }
+        for (std::size_t i = 0; i < placements.size(); ++i) {
+          downs[i] = liftFrom(placements[i].q, oc, X_EO, set.movables, level);
+          if (downs[i].empty()) continue;
+          goals.push_back(downs[i].back());
+          goal_placement.push_back(static_cast<int>(i));
+        }
+      } else {
+        for (std::size_t i = 0; i < placements.size(); ++i) {
+          goals.push_back(placements[i].q);
+          goal_placement.push_back(static_cast<int>(i));
+        }
       }
-      for (std::size_t i = 0; i < placements.size(); ++i) {
-        downs[i] = liftFrom(placements[i].q, oc, X_EO, set.movables, level);
-        if (downs[i].empty()) continue;
-        goals.push_back(downs[i].back());
-        goal_placement.push_back(static_cast<int>(i));
+      static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+      if (debug)
+        std::fprintf(stderr, "  transfer level %d: lift %zu, %zu goal(s)\n", used, lift.size(),
+                     goals.size());
+      if (goals.empty()) break;
+      auto manip_valid = [&](const Config& q) {
+        return manipValid(q, oc, X_EO, set.movables, !lifting);
+      };
+      double t_unused = 0;
+      MotionResult m = plan(
+          lifting ? lift.back() : r_t, goals, manip_valid, true, t_unused,
+          obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
+          set.max_iterations);
+      ws_.stats.t_M += t_unused;
+      if (!m.solved) {
+        if (!raise || !lifting || set.free || ws_.timeUp()) break;
+        level = used + 1;
+        continue;
       }
-    } else {
-      for (std::size_t i = 0; i < placements.size(); ++i) {
-        goals.push_back(placements[i].q);
-        goal_placement.push_back(static_cast<int>(i));
+      TransferPlan out;
+      out.placement = goal_placement[m.goal_index];
+      if (lifting) {
+        // lift, the RRT path, the set-down.
+        out.path = lift;
+        out.lift_to = static_cast<int>(lift.size()) - 1;
+        out.path.insert(out.path.end(), m.path.begin() + 1, m.path.end());
+        const std::vector<Config>& down = downs[out.placement];
+        out.down_from = static_cast<int>(out.path.size()) - 1;
+        out.path.insert(out.path.end(), down.rbegin() + 1, down.rend());
+      } else {
+        out.path = std::move(m.path);
       }
+      return out;
     }
-    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
-    if (debug) std::fprintf(stderr, "  transfer level %d: lift %zu, %zu goal(s)\n", used, lift.size(), goals.size());
-    if (goals.empty()) break;
-    auto manip_valid = [&](const Config& q) { return manipValid(q, oc, X_EO, set.movables, !lifting); };
-    double t_unused = 0;
-    MotionResult m = plan(lifting ? lift.back() : r_t, goals, manip_valid, true, t_unused,
-                          obj.motion ? constraintRetraction(oc, X_EO) : std::function<bool(Eigen::VectorXd&)>(),
-                          set.max_iterations);
-    ws_.stats.t_M += t_unused;
-    if (!m.solved) {
-      if (!raise || !lifting || set.free || ws_.timeUp()) break;
-      level = used + 1;
-      continue;
-    }
-    TransferPlan out;
-    out.placement = goal_placement[m.goal_index];
-    if (lifting) {
-      // lift, the RRT path, the set-down.
-      out.path = lift;
-      out.lift_to = static_cast<int>(lift.size()) - 1;
-      out.path.insert(out.path.end(), m.path.begin() + 1, m.path.end());
-      const std::vector<Config>& down = downs[out.placement];
-      out.down_from = static_cast<int>(out.path.size()) - 1;
-      out.path.insert(out.path.end(), down.rbegin() + 1, down.rend());
-    } else {
-      out.path = std::move(m.path);
-    }
-    return out;
-   }
   }
   return std::nullopt;
 }
@@ -892,8 +908,8 @@ std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, i
     if (!world.robotInCollision(ws_.X_WL, rq, &report)) return;
     for (const auto& [a, b] : report.pairs)
       for (const BodyRef& body : {a, b})
-        if (body.kind == BodyRef::Kind::Movable && body.index != held && !contains(found, body.index) &&
-            contains(candidates, body.index))
+        if (body.kind == BodyRef::Kind::Movable && body.index != held &&
+            !contains(found, body.index) && contains(candidates, body.index))
           found.push_back(body.index);
   };
   const auto isNear = [&](int i) {
@@ -903,8 +919,9 @@ std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, i
   };
   // Each segment at its resolution: near a grasp at the clearance's.
   const Config& w = held >= 0 ? ctx_.held_weights : ctx_.weights;
-  const double near_step =
-      near_step_in > 0.0 ? near_step_in : std::max(1e-4, 2.0 * std::min(opt_.padding, opt_.grasp_clearance));
+  const double near_step = near_step_in > 0.0
+                               ? near_step_in
+                               : std::max(1e-4, 2.0 * std::min(opt_.padding, opt_.grasp_clearance));
   for (std::size_t i = 0; i < path.size(); ++i) {
     const bool seg_near = i > 0 && isNear(static_cast<int>(i - 1)) && isNear(static_cast<int>(i));
     const bool here_near = isNear(static_cast<int>(i));
@@ -942,7 +959,8 @@ std::vector<int> Primitives::identifyBlockers(const std::vector<Config>& path, i
       collect(ws_.world, rq);
       if (held >= 0) {
         rq.held = held;
-        rq.X_EO = scene_.movables[held].motion ? X_EO : liftedGrasp(ws_.X_WL[robot_.endEffector()], X_EO);
+        rq.X_EO =
+            scene_.movables[held].motion ? X_EO : liftedGrasp(ws_.X_WL[robot_.endEffector()], X_EO);
         collect(ws_.world, rq);
       }
     }
@@ -958,7 +976,8 @@ void Primitives::addSweptVolumes(int object, int grasp, const std::vector<Config
   const TriangleMesh held_hull_E = ctx_.artifacts.objects[object].hull.transformed(X_EO);
   if (opt_.discrete_swept_volume) {
     // The paper's C_V: the models at poses along the path (one pose each).
-    for (const Config& q : densify(manipulate, true)) ws_.sweeper.sweepPath({q}, &held_hull_E, hulls);
+    for (const Config& q : densify(manipulate, true))
+      ws_.sweeper.sweepPath({q}, &held_hull_E, hulls);
     for (const Config& q : densify(navigate, false)) ws_.sweeper.sweepPath({q}, nullptr, hulls);
   } else {
     if (!manipulate.empty()) ws_.sweeper.sweepPath(manipulate, &held_hull_E, hulls);
@@ -986,8 +1005,8 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
       if (state.unmoved(s)) resting.push_back(s);
   std::vector<Access> out;
   for (int g = 0; g < static_cast<int>(obj.grasps.size()); ++g) {
-    if (opt_.approach_prefilter && state.unmoved(oc) && g < static_cast<int>(oa.initial_grasp_clear.size()) &&
-        !oa.initial_grasp_clear[g])
+    if (opt_.approach_prefilter && state.unmoved(oc) &&
+        g < static_cast<int>(oa.initial_grasp_clear.size()) && !oa.initial_grasp_clear[g])
       continue;
     const Pose X_WG = X_WO * obj.grasps[g];
     const Pose X_EO = obj.grasps[g].inverse();
@@ -1020,7 +1039,8 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
         const std::vector<double> heights = liftHeights();
         a.lift = verticalLift(q, heights[0]);
         if (!a.lift.empty()) {
-          for (int b : identifyBlockers(a.lift, oc, X_EO, {}, {{0, static_cast<int>(a.lift.size()) - 1}}, screen))
+          for (int b : identifyBlockers(a.lift, oc, X_EO, {},
+                                        {{0, static_cast<int>(a.lift.size()) - 1}}, screen))
             if (!contains(a.blockers, b)) a.blockers.push_back(b);
         }
       }
@@ -1043,8 +1063,9 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
           }
           a.q_goal = qg;
           const std::vector<Config> at{qg};
-          for (int b : identifyBlockers(down.empty() ? at : down, oc, X_EO, {},
-                                        {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}, screen))
+          for (int b : identifyBlockers(
+                   down.empty() ? at : down, oc, X_EO, {},
+                   {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}, screen))
             if (!contains(a.blockers, b)) a.blockers.push_back(b);
           a.goal_down = std::move(down);
           found = true;
@@ -1060,7 +1081,8 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
         if (ws_.near_world.objectInCollision(oc, *goal, oq, &report))
           for (const auto& [x, y] : report.pairs)
             for (const BodyRef& body : {x, y})
-              if (body.kind == BodyRef::Kind::Movable && body.index != oc && !contains(a.blockers, body.index))
+              if (body.kind == BodyRef::Kind::Movable && body.index != oc &&
+                  !contains(a.blockers, body.index))
                 a.blockers.push_back(body.index);
       }
       std::sort(a.blockers.begin(), a.blockers.end());
@@ -1083,15 +1105,19 @@ bool Primitives::accessBlockedBy(const Access& a, int oc, int other, const Pose*
     if (i != other) exclude.push_back(i);
   const Pose I = Pose::Identity();
   const Pose X_EO = scene_.movables[oc].grasps[a.grasp].inverse();
-  if (!identifyBlockers(a.approach, -1, I, exclude, {{1, static_cast<int>(a.approach.size()) - 1}}).empty())
+  if (!identifyBlockers(a.approach, -1, I, exclude, {{1, static_cast<int>(a.approach.size()) - 1}})
+           .empty())
     return true;
   if (!a.lift.empty() &&
-      !identifyBlockers(a.lift, oc, X_EO, exclude, {{0, static_cast<int>(a.lift.size()) - 1}}).empty())
+      !identifyBlockers(a.lift, oc, X_EO, exclude, {{0, static_cast<int>(a.lift.size()) - 1}})
+           .empty())
     return true;
   if (goal) {
     const std::vector<Config> at{a.q_goal};
     const std::vector<Config>& down = a.goal_down.empty() ? at : a.goal_down;
-    if (!identifyBlockers(down, oc, X_EO, exclude, {{0, static_cast<int>(down.size()) - 1}}).empty()) return true;
+    if (!identifyBlockers(down, oc, X_EO, exclude, {{0, static_cast<int>(down.size()) - 1}})
+             .empty())
+      return true;
     ObjectQuery oq;
     oq.statics = false;
     oq.movables = {other};
@@ -1107,8 +1133,10 @@ void Primitives::addAccessVolumes(int object, const Access& a) {
   const TriangleMesh held_hull_E = ctx_.artifacts.objects[object].hull.transformed(X_EO);
   if (!a.approach.empty()) ws_.sweeper.sweepPath(a.approach, nullptr, hulls);
   if (!a.lift.empty()) ws_.sweeper.sweepPath(a.lift, &held_hull_E, hulls);
-  if (!a.goal_down.empty()) ws_.sweeper.sweepPath(a.goal_down, &held_hull_E, hulls);
-  else if (a.q_goal.size() > 0) ws_.sweeper.sweepPath({a.q_goal}, &held_hull_E, hulls);
+  if (!a.goal_down.empty())
+    ws_.sweeper.sweepPath(a.goal_down, &held_hull_E, hulls);
+  else if (a.q_goal.size() > 0)
+    ws_.sweeper.sweepPath({a.q_goal}, &held_hull_E, hulls);
   ws_.cv.add(std::move(hulls));
 }
 

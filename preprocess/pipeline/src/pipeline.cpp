@@ -4,8 +4,8 @@
 #include <chrono>
 
 #include "rsc/cache/cache_error.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/start_check.h"
 
 namespace rsc {
@@ -30,7 +30,8 @@ ArtifactsLoad loadOrBuildArtifacts(const Scene& scene, const PreprocessParams& p
   } else {
     try {
       out.artifacts = loadArtifacts(out.path, scene);
-      if (policy == CachePolicy::kLoadOnly || computeFingerprint(scene, params) == out.artifacts.fingerprint)
+      if (policy == CachePolicy::kLoadOnly ||
+          computeFingerprint(scene, params) == out.artifacts.fingerprint)
         return finish();
       out.reason = "built with other parameters";
     } catch (const CacheError& e) {

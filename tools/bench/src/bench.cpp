@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,20 +19,18 @@
 #include <deque>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
 
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
-
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
 #include "rsc/model/scene.h"
-#include "rsc/planner/options.h"
 #include "rsc/plan/plan.h"
 #include "rsc/plan/planner.h"
+#include "rsc/planner/options.h"
 #include "rsc/planner/planner_registry.h"
 
 extern char** environ;
@@ -117,9 +116,9 @@ double paperValue(const PaperRow& r, const std::string& key) {
 }
 // The paper's Table II: average proportion of t_total over all experiments.
 const std::map<std::string, double>& paperTable2() {
-  static const std::map<std::string, double> p = {{"t_rrt", 0.467}, {"t_sv", 0.229},
+  static const std::map<std::string, double> p = {{"t_rrt", 0.467},   {"t_sv", 0.229},
                                                   {"t_place", 0.118}, {"t_M", 0.449},
-                                                  {"t_N", 0.206}, {"t_grasp", 0.125}};
+                                                  {"t_N", 0.206},     {"t_grasp", 0.125}};
   return p;
 }
 const char* table2Label(const std::string& c) {
@@ -157,7 +156,8 @@ pid_t spawn(const Job& job, std::string& error) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
@@ -278,7 +278,8 @@ std::string readBytes(const fs::path& p) {
 // Copies every input file of `scene` to root + its absolute path, so that the
 // relative paths between them still resolve, plus any package.xml above them
 // (package:// URIs). Returns the scene folder inside the copy.
-fs::path snapshotScene(const Scene& scene, const std::vector<fs::path>& files, const fs::path& root) {
+fs::path snapshotScene(const Scene& scene, const std::vector<fs::path>& files,
+                       const fs::path& root) {
   std::set<fs::path> copy(files.begin(), files.end());
   for (const auto& f : files) {
     fs::path d = f.parent_path();
@@ -311,11 +312,13 @@ SceneInfo loadSceneInfo(const fs::path& dir, const fs::path& snapshot_root,
       try {
         const fs::path copy = snapshotScene(scene, files, snapshot_root);
         const Scene check = loadScene(copy);
-        if (check.name != scene.name) throw std::runtime_error("the copy loads as '" + check.name + "'");
+        if (check.name != scene.name)
+          throw std::runtime_error("the copy loads as '" + check.name + "'");
         info.run_dir = copy;
         info.snapshot = true;
       } catch (const std::exception& e) {
-        warn(scene.name + ": running from " + dir.string() + " itself, its copy did not work: " + e.what());
+        warn(scene.name + ": running from " + dir.string() +
+             " itself, its copy did not work: " + e.what());
       }
     }
     info.name = scene.name;
@@ -420,7 +423,8 @@ ordered_json optionalJson(const std::optional<double>& v) {
 
 ordered_json distributionJson(const Distribution& d) {
   if (d.n == 0) return ordered_json(nullptr);
-  return {{"n", d.n}, {"mean", d.mean}, {"median", d.median}, {"p95", d.p95}, {"min", d.min}, {"max", d.max}};
+  return {{"n", d.n},     {"mean", d.mean}, {"median", d.median},
+          {"p95", d.p95}, {"min", d.min},   {"max", d.max}};
 }
 
 }  // namespace
@@ -458,7 +462,6 @@ std::string utcNow() {
   return buf;
 }
 
-
 // --- modes -------------------------------------------------------------------
 
 namespace {
@@ -468,7 +471,8 @@ namespace {
 std::string planFlag(const std::string& option) {
   for (const auto& spec : planOptionTable())
     if (spec.flag && option == spec.name) return spec.flag;
-  throw std::logic_error("rsc-bench: the planning option table has no rsc-plan flag for '" + option + "'");
+  throw std::logic_error("rsc-bench: the planning option table has no rsc-plan flag for '" +
+                         option + "'");
 }
 
 // The paper-faithful variants of the planner (PlannerOptions, rsc.h), each
@@ -480,12 +484,19 @@ struct PlanAblation {
 };
 const std::vector<PlanAblation>& planAblations() {
   static const std::vector<PlanAblation> a = {
-      {"discrete_swept_volume", "C_V as link hulls at poses along each path (Sec. VII-A) instead of conservative sweep hulls"},
+      {"discrete_swept_volume",
+       "C_V as link hulls at poses along each path (Sec. VII-A) instead of conservative sweep "
+       "hulls"},
       {"approach_prefilter", "IK tried for every grasp, no Embree approach-corridor prefilter"},
-      {"fcl_only", "every collision check through FCL BVHs (no convex MPR fast path, no reachability culling)"},
+      {"fcl_only",
+       "every collision check through FCL BVHs (no convex MPR fast path, no reachability culling)"},
       {"simplify", "RRT paths not shortcut"},
-      {"prefer_free_paths", "Manipulate and Navigate paths planned against O_FUT only, with no first try around every object"},
-      {"blocking_graph", "one goal: the RSC rounds only, no order of removals planned on the geometric blocking graph first"},
+      {"prefer_free_paths",
+       "Manipulate and Navigate paths planned against O_FUT only, with no first try around every "
+       "object"},
+      {"blocking_graph",
+       "one goal: the RSC rounds only, no order of removals planned on the geometric blocking "
+       "graph first"},
   };
   return a;
 }
@@ -506,7 +517,9 @@ const std::vector<std::string>& ablationFlags() {
 
 namespace {
 std::string ablationDescription(const std::string& flag) {
-  if (flag == kRejectionSampler) return "placements by bounding-box rejection sampling (Eq. 2-3) instead of the exact alias-table sampler";
+  if (flag == kRejectionSampler)
+    return "placements by bounding-box rejection sampling (Eq. 2-3) instead of the exact "
+           "alias-table sampler";
   for (const PlanAblation& a : planAblations())
     if ("--" + flag == planFlag(a.option)) return a.description;
   throw std::logic_error("rsc-bench: no ablation '" + flag + "'");
@@ -534,7 +547,8 @@ Mode modeByName(const std::string& name) {
     if (std::find(known.begin(), known.end(), which) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw std::invalid_argument("unknown planner '" + which + "' in mode '" + name + "' (known: " + list + ")");
+      throw std::invalid_argument("unknown planner '" + which + "' in mode '" + name +
+                                  "' (known: " + list + ")");
     }
     m.description = "fast with rsc-plan --planner " + which;
     m.plan_args = {planFlag("planner"), which};
@@ -545,10 +559,13 @@ Mode modeByName(const std::string& name) {
     const std::string flag = name.substr(prefix.size());
     const auto& flags = ablationFlags();
     if (std::find(flags.begin(), flags.end(), flag) == flags.end())
-      throw std::invalid_argument("unknown ablation '" + flag + "' (one of: " + joinArgs(flags) + ")");
+      throw std::invalid_argument("unknown ablation '" + flag + "' (one of: " + joinArgs(flags) +
+                                  ")");
     m.description = "fast with one improvement off: " + ablationDescription(flag);
-    if (flag == kRejectionSampler) m.preprocess_args = {"--" + flag};
-    else m.plan_args = {"--" + flag};
+    if (flag == kRejectionSampler)
+      m.preprocess_args = {"--" + flag};
+    else
+      m.plan_args = {"--" + flag};
     return m;
   }
   throw std::invalid_argument("unknown mode '" + name +
@@ -571,8 +588,8 @@ std::vector<Mode> expandModes(const std::vector<std::string>& names) {
       add(n);
     }
   }
-  const bool any_ablation = std::any_of(list.begin(), list.end(),
-                                        [](const std::string& n) { return n.rfind("ablate:", 0) == 0; });
+  const bool any_ablation = std::any_of(
+      list.begin(), list.end(), [](const std::string& n) { return n.rfind("ablate:", 0) == 0; });
   if ((any_ablation || std::find(list.begin(), list.end(), "paper") != list.end()) &&
       std::find(list.begin(), list.end(), "fast") == list.end())
     list.insert(list.begin(), "fast");
@@ -583,10 +600,14 @@ std::vector<Mode> expandModes(const std::vector<std::string>& names) {
 
 std::string toString(TrialStatus s) {
   switch (s) {
-    case TrialStatus::Solved: return "solved";
-    case TrialStatus::NoPlan: return "no_plan";
-    case TrialStatus::Timeout: return "timeout";
-    case TrialStatus::Error: return "error";
+    case TrialStatus::Solved:
+      return "solved";
+    case TrialStatus::NoPlan:
+      return "no_plan";
+    case TrialStatus::Timeout:
+      return "timeout";
+    case TrialStatus::Error:
+      return "error";
   }
   return "error";
 }
@@ -602,7 +623,8 @@ TrialStatus trialStatusFromString(const std::string& s) {
 // --- statistics --------------------------------------------------------------
 
 const std::vector<std::string>& componentNames() {
-  static const std::vector<std::string> names = {"t_rrt", "t_sv", "t_place", "t_M", "t_N", "t_grasp"};
+  static const std::vector<std::string> names = {"t_rrt", "t_sv", "t_place",
+                                                 "t_M",   "t_N",  "t_grasp"};
   return names;
 }
 
@@ -652,14 +674,20 @@ CellSummary summarize(const std::string& scene, const std::string& mode,
     ++c.trials;
     c.seeds.push_back(r.seed);
     switch (r.status) {
-      case TrialStatus::Solved: ++c.solved; break;
+      case TrialStatus::Solved:
+        ++c.solved;
+        break;
       case TrialStatus::NoPlan:
         ++c.no_plan;
         // rsc-plan's last line names the limit it reached, if it did.
         if (r.message.find("time limit") == std::string::npos) ++c.gave_up;
         break;
-      case TrialStatus::Timeout: ++c.timeouts; break;
-      case TrialStatus::Error: ++c.errors; break;
+      case TrialStatus::Timeout:
+        ++c.timeouts;
+        break;
+      case TrialStatus::Error:
+        ++c.errors;
+        break;
     }
     if (r.status != TrialStatus::Solved) {
       all.push_back(std::numeric_limits<double>::infinity());
@@ -716,8 +744,8 @@ Ratio ratioOfMedians(const CellSummary& mode, const CellSummary& base, double ti
 
 // --- shards --------------------------------------------------------------------
 
-std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes, const std::vector<std::string>& modes,
-                                 int trials) {
+std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes,
+                                 const std::vector<std::string>& modes, int trials) {
   std::vector<TrialKey> order;
   order.reserve(scenes.size() * modes.size() * static_cast<size_t>(std::max(trials, 0)));
   for (int seed = 1; seed <= trials; ++seed)
@@ -727,7 +755,8 @@ std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes, const s
 }
 
 std::pair<size_t, size_t> shardRange(size_t total, int index, int count) {
-  if (count < 1 || index < 1 || index > count) throw std::invalid_argument("shard index out of range");
+  if (count < 1 || index < 1 || index > count)
+    throw std::invalid_argument("shard index out of range");
   const auto n = static_cast<size_t>(count);
   return {total * static_cast<size_t>(index - 1) / n, total * static_cast<size_t>(index) / n};
 }
@@ -735,7 +764,8 @@ std::pair<size_t, size_t> shardRange(size_t total, int index, int count) {
 std::pair<int, int> parseShard(const std::string& text) {
   const auto slash = text.find('/');
   auto number = [&](const std::string& part) {
-    if (part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos)
+    if (part.empty() || part.size() > 6 ||
+        part.find_first_not_of("0123456789") != std::string::npos)
       throw BenchInputError("--shard '" + text + "': expected I/N with 1 <= I <= N, e.g. 2/8");
     return std::stoi(part);
   };
@@ -746,7 +776,9 @@ std::pair<int, int> parseShard(const std::string& text) {
   return {i, n};
 }
 
-std::string trialName(const TrialKey& k) { return k.scene + "/" + k.mode + "/seed " + std::to_string(k.seed); }
+std::string trialName(const TrialKey& k) {
+  return k.scene + "/" + k.mode + "/seed " + std::to_string(k.seed);
+}
 
 fs::path preparedFile(const fs::path& out_dir) { return out_dir / "prepared.json"; }
 
@@ -781,8 +813,9 @@ using CachePathFn = std::function<fs::path(const SceneInfo&, const std::string&)
 // configuration (`keys`), `config.jobs` at a time; the wall times go into the
 // scenes' preprocess_seconds.
 void buildCaches(std::vector<SceneInfo>& scenes, const std::vector<std::string>& keys,
-                 const std::map<std::string, std::vector<std::string>>& key_args, const CachePathFn& cachePath,
-                 const BenchConfig& config, const std::function<void()>& tick, const Logger& log) {
+                 const std::map<std::string, std::vector<std::string>>& key_args,
+                 const CachePathFn& cachePath, const BenchConfig& config,
+                 const std::function<void()>& tick, const Logger& log) {
   std::deque<Job> pre;
   std::vector<std::string> pre_errors;
   for (auto& s : scenes) {
@@ -790,7 +823,12 @@ void buildCaches(std::vector<SceneInfo>& scenes, const std::vector<std::string>&
       const fs::path cache = cachePath(s, key);
       fs::create_directories(cache.parent_path());
       Job job;
-      job.argv = {config.preprocess_exe.string(), s.run_dir.string(), "--out", cache.string(), "--force", "-q"};
+      job.argv = {config.preprocess_exe.string(),
+                  s.run_dir.string(),
+                  "--out",
+                  cache.string(),
+                  "--force",
+                  "-q"};
       for (const auto& a : key_args.at(key)) job.argv.push_back(a);
       job.log = cache.parent_path() / ("preprocess-" + key + ".log");
       SceneInfo* sp = &s;
@@ -801,8 +839,8 @@ void buildCaches(std::vector<SceneInfo>& scenes, const std::vector<std::string>&
           log(sp->name + ": cache '" + key + "' built in " + seconds(o.wall) + " s");
         } else {
           const std::string why = !o.spawn_error.empty() ? o.spawn_error
-                                  : o.signal             ? "killed by signal " + std::to_string(o.signal)
-                                                         : "exit " + std::to_string(o.exit_code);
+                                  : o.signal ? "killed by signal " + std::to_string(o.signal)
+                                             : "exit " + std::to_string(o.exit_code);
           pre_errors.push_back(sp->name + ": rsc-preprocess (" + key + ") failed (" + why +
                                "): " + lastLine(logfile) + " [log: " + logfile.string() + "]");
         }
@@ -832,13 +870,16 @@ void writePrepared(const fs::path& out, const std::vector<SceneInfo>& scenes) {
 // folders of this run (same folders, same order).
 std::vector<SceneInfo> readPrepared(const fs::path& out, const std::vector<fs::path>& dirs) {
   const fs::path file = preparedFile(out);
-  const std::string hint = "; run rsc-bench --prepare-only with the same scenes, modes and --out first";
-  if (!fs::is_regular_file(file)) throw BenchInputError(file.string() + ": no prepared sweep here" + hint);
+  const std::string hint =
+      "; run rsc-bench --prepare-only with the same scenes, modes and --out first";
+  if (!fs::is_regular_file(file))
+    throw BenchInputError(file.string() + ": no prepared sweep here" + hint);
   std::vector<SceneInfo> scenes;
   try {
     const nlohmann::json j = nlohmann::json::parse(readBytes(file));
     if (j.value("format", "") != "rsc-bench-prepared/1")
-      throw BenchInputError(file.string() + ": not an rsc-bench prepared sweep (format rsc-bench-prepared/1)");
+      throw BenchInputError(file.string() +
+                            ": not an rsc-bench prepared sweep (format rsc-bench-prepared/1)");
     for (const auto& s : j.at("scenes")) scenes.push_back(sceneInfoFromJson(s));
   } catch (const nlohmann::json::exception& e) {
     throw BenchInputError(file.string() + ": " + e.what());
@@ -883,7 +924,8 @@ BenchResults runBench(const BenchConfig& config) {
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   struct RestoreSignals {
@@ -897,7 +939,8 @@ BenchResults runBench(const BenchConfig& config) {
   const fs::path out = fs::absolute(config.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) throw BenchInputError(out.string() + ": cannot create the output folder: " + ec.message());
+  if (ec)
+    throw BenchInputError(out.string() + ": cannot create the output folder: " + ec.message());
   if (config.shard_count < 1 || config.shard_index < 1 || config.shard_index > config.shard_count)
     throw BenchInputError("--shard: expected I/N with 1 <= I <= N");
   res.shard_index = config.shard_index;
@@ -919,14 +962,16 @@ BenchResults runBench(const BenchConfig& config) {
     for (const auto& s : res.scenes)
       for (const auto& key : keys)
         if (!fs::is_regular_file(cachePath(s, key)))
-          throw BenchInputError(cachePath(s, key).string() + ": no such cache; run rsc-bench --prepare-only with "
-                                                             "the same scenes, modes and --out first");
+          throw BenchInputError(cachePath(s, key).string() +
+                                ": no such cache; run rsc-bench --prepare-only with "
+                                "the same scenes, modes and --out first");
     log("using the scenes and caches prepared in " + out.string());
   } else {
     std::set<std::string> names;
     for (size_t i = 0; i < config.scenes.size(); ++i) {
       const fs::path& dir = config.scenes[i];
-      const fs::path snapshot_root = config.snapshot ? out / "snapshot" / std::to_string(i) : fs::path();
+      const fs::path snapshot_root =
+          config.snapshot ? out / "snapshot" / std::to_string(i) : fs::path();
       if (!snapshot_root.empty()) fs::remove_all(snapshot_root, ec);
       SceneInfo info = loadSceneInfo(dir, snapshot_root, log);
       if (!names.insert(info.name).second)
@@ -937,13 +982,15 @@ BenchResults runBench(const BenchConfig& config) {
   }
   if (config.prepare_only) {
     writePrepared(out, res.scenes);
-    log("prepared " + std::to_string(res.scenes.size()) + " scene(s) in " + preparedFile(out).string());
+    log("prepared " + std::to_string(res.scenes.size()) + " scene(s) in " +
+        preparedFile(out).string());
     res.wall_seconds = secondsSince(t0);
     return res;
   }
   // Trials, interleaved (seed-major) so that changes in machine load fall on
   // every scene and mode alike.
-  const double timeout = config.trial_timeout > 0 ? config.trial_timeout : 2 * config.time_limit + 30;
+  const double timeout =
+      config.trial_timeout > 0 ? config.trial_timeout : 2 * config.time_limit + 30;
   std::vector<std::string> scene_names, mode_names;
   for (const auto& sc : res.scenes) scene_names.push_back(sc.name);
   for (const auto& m : config.modes) mode_names.push_back(m.name);
@@ -973,9 +1020,17 @@ BenchResults runBench(const BenchConfig& config) {
     fs::remove(plan, ec);  // never read a plan from an earlier run
     const fs::path scene_dir = s.run_dir;
     Job job;
-    job.argv = {config.plan_exe.string(), scene_dir.string(), "--cache",
-                cachePath(s, cacheKey(m)).string(), planFlag("seed"), std::to_string(seed),
-                planFlag("time_limit"), format("%.17g", config.time_limit), "-o", plan.string(), "-q"};
+    job.argv = {config.plan_exe.string(),
+                scene_dir.string(),
+                "--cache",
+                cachePath(s, cacheKey(m)).string(),
+                planFlag("seed"),
+                std::to_string(seed),
+                planFlag("time_limit"),
+                format("%.17g", config.time_limit),
+                "-o",
+                plan.string(),
+                "-q"};
     for (const auto& a : m.plan_args) job.argv.push_back(a);
     for (const auto& a : config.extra_plan_args) job.argv.push_back(a);
     job.log = dir / (std::string(stem) + ".plan.log");
@@ -985,11 +1040,12 @@ BenchResults runBench(const BenchConfig& config) {
       ++done;
       std::string what = toString(recp->status);
       if (recp->status == TrialStatus::Solved)
-        what += " in " + seconds(recp->stats.t_total) + " s, " + (recp->validated ? "valid" : "INVALID");
+        what += " in " + seconds(recp->stats.t_total) + " s, " +
+                (recp->validated ? "valid" : "INVALID");
       if (!recp->message.empty() && !(recp->status == TrialStatus::Solved && recp->validated))
         what += ": " + recp->message;
-      log(std::to_string(done) + "/" + std::to_string(total) + " " + recp->scene + " " + recp->mode +
-          " seed " + std::to_string(recp->seed) + ": " + what);
+      log(std::to_string(done) + "/" + std::to_string(total) + " " + recp->scene + " " +
+          recp->mode + " seed " + std::to_string(recp->seed) + ": " + what);
     };
     job.then = [&, recp = &rec, plan, plan_log, validate_log, scene_dir,
                 report](const ProcOutcome& o) -> std::optional<Job> {
@@ -1020,7 +1076,7 @@ BenchResults runBench(const BenchConfig& config) {
           recp->validate_exit = vo.exit_code;
           recp->validated = vo.exit_code == kExitOk;
           if (!recp->validated)
-            recp->message = vo.timed_out          ? "rsc-validate timed out"
+            recp->message = vo.timed_out              ? "rsc-validate timed out"
                             : !vo.spawn_error.empty() ? vo.spawn_error
                                                       : "rsc-validate: " + lastLine(validate_log);
           report();
@@ -1038,7 +1094,8 @@ BenchResults runBench(const BenchConfig& config) {
     };
     queue.push_back(std::move(job));
   }
-  log("running " + std::to_string(total) + " trial(s) on " + std::to_string(config.jobs) + " process(es)");
+  log("running " + std::to_string(total) + " trial(s) on " + std::to_string(config.jobs) +
+      " process(es)");
   runPool(std::move(queue), config.jobs, sampleLoad);
   res.machine.load_end = loadAverage();
   res.machine.load_mean = load_n > 0 ? load_sum / load_n : res.machine.load_end;
@@ -1077,9 +1134,13 @@ std::string toJson(const BenchResults& r) {
                           {"plan_args", m.plan_args}});
   j["definitions"] = {
       {"times", "seconds; mean/median/p95 over solved trials (p95: linear interpolation)"},
-      {"median_all", "median over all trials with an unsolved trial counted as +infinity (null: half or more unsolved)"},
+      {"median_all",
+       "median over all trials with an unsolved trial counted as +infinity (null: half or more "
+       "unsolved)"},
       {"proportions", "Table II: mean over solved trials of t_x / t_total"},
-      {"ratio", "median_all(mode) / median_all(fast) in the same run; lower_bound: the mode's median is censored at the time limit"},
+      {"ratio",
+       "median_all(mode) / median_all(fast) in the same run; lower_bound: the mode's median is "
+       "censored at the time limit"},
       {"valid_rate", "solved plans accepted by rsc-validate / solved plans"}};
   j["scenes"] = ordered_json::array();
   for (const auto& s : r.scenes) {
@@ -1087,9 +1148,9 @@ std::string toJson(const BenchResults& r) {
     const auto pit = paperTable1().find(s.name);
     if (pit != paperTable1().end()) {
       const PaperRow& p = pit->second;
-      js["paper"] = {{"figure", p.figure},      {"m_bar", p.m_bar}, {"t_total", p.t_total},
-                     {"t_rrt", p.t_rrt},        {"t_sv", p.t_sv},   {"t_place", p.t_place},
-                     {"t_M", p.t_M},            {"t_N", p.t_N},     {"t_grasp", p.t_grasp}};
+      js["paper"] = {{"figure", p.figure}, {"m_bar", p.m_bar}, {"t_total", p.t_total},
+                     {"t_rrt", p.t_rrt},   {"t_sv", p.t_sv},   {"t_place", p.t_place},
+                     {"t_M", p.t_M},       {"t_N", p.t_N},     {"t_grasp", p.t_grasp}};
     }
     js["modes"] = ordered_json::object();
     const CellSummary* base = findCell(cells, s.name, "fast");
@@ -1168,8 +1229,9 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
     if (!j.is_object())
-      throw BenchInputError(source + ": expected a JSON object (an rsc-bench result, format rsc-bench/1), got " +
-                            (j.is_array() ? "an array" : std::string("a ") + j.type_name()));
+      throw BenchInputError(
+          source + ": expected a JSON object (an rsc-bench result, format rsc-bench/1), got " +
+          (j.is_array() ? "an array" : std::string("a ") + j.type_name()));
     if (j.value("format", "") != "rsc-bench/1")
       throw BenchInputError(source + ": not an rsc-bench result (format rsc-bench/1)");
     r.command = j.value("command", "");
@@ -1238,7 +1300,8 @@ BenchResults fromJson(const std::string& text, const std::string& source) {
       r.records.push_back(rec);
     }
   } catch (const nlohmann::json::exception& e) {
-    throw BenchInputError(source + ": not a valid rsc-bench result (format rsc-bench/1): " + jsonReason(e));
+    throw BenchInputError(source +
+                          ": not a valid rsc-bench result (format rsc-bench/1): " + jsonReason(e));
   } catch (const std::invalid_argument& e) {
     throw BenchInputError(source + ": " + e.what());
   }
@@ -1263,28 +1326,36 @@ void mergeShards(BenchResults& r, const std::vector<BenchResults>& runs, int exp
   const auto axes = sweepAxes(runs.front());
   std::vector<bool> present(static_cast<size_t>(count) + 1, false);
   for (const auto& o : runs) {
-    const std::string name = "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    const std::string name =
+        "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
     if (o.shard_count != count)
-      throw BenchInputError(name + " is not one of " + std::to_string(count) + " shards of this sweep");
-    if (sweepAxes(o) != axes || o.trials != runs.front().trials || o.time_limit != runs.front().time_limit)
-      throw BenchInputError(name + " belongs to another sweep (other scenes, modes, trials or time limit)");
-    if (present[static_cast<size_t>(o.shard_index)]) throw BenchInputError(name + " is given twice");
+      throw BenchInputError(name + " is not one of " + std::to_string(count) +
+                            " shards of this sweep");
+    if (sweepAxes(o) != axes || o.trials != runs.front().trials ||
+        o.time_limit != runs.front().time_limit)
+      throw BenchInputError(
+          name + " belongs to another sweep (other scenes, modes, trials or time limit)");
+    if (present[static_cast<size_t>(o.shard_index)])
+      throw BenchInputError(name + " is given twice");
     present[static_cast<size_t>(o.shard_index)] = true;
   }
   const std::vector<TrialKey> order = trialOrder(axes.first, axes.second, r.trials);
   std::map<std::tuple<std::string, std::string, std::uint64_t>, size_t> position;
-  for (size_t k = 0; k < order.size(); ++k) position[{order[k].scene, order[k].mode, order[k].seed}] = k;
+  for (size_t k = 0; k < order.size(); ++k)
+    position[{order[k].scene, order[k].mode, order[k].seed}] = k;
   auto pos = [&](const TrialRecord& t) {
     const auto it = position.find({t.scene, t.mode, t.seed});
     if (it == position.end())
-      throw BenchInputError("trial " + trialName({t.scene, t.mode, t.seed}) + " is not part of the sweep");
+      throw BenchInputError("trial " + trialName({t.scene, t.mode, t.seed}) +
+                            " is not part of the sweep");
     return it->second;
   };
   std::stable_sort(r.records.begin(), r.records.end(),
                    [&](const TrialRecord& a, const TrialRecord& b) { return pos(a) < pos(b); });
   for (size_t i = 1; i < r.records.size(); ++i)
     if (pos(r.records[i]) == pos(r.records[i - 1]))
-      throw BenchInputError("trial " + trialName(order[pos(r.records[i])]) + " appears in two shards");
+      throw BenchInputError("trial " + trialName(order[pos(r.records[i])]) +
+                            " appears in two shards");
   r.missing.clear();
   for (int i = 1; i <= count; ++i) {
     if (present[static_cast<size_t>(i)]) continue;
@@ -1308,11 +1379,14 @@ BenchResults merge(const std::vector<BenchResults>& runs, int expect_shards) {
     r.machine.load_mean = (r.machine.load_mean * static_cast<double>(i) + o.machine.load_mean) /
                           static_cast<double>(i + 1);
     for (const auto& m : o.modes)
-      if (std::none_of(r.modes.begin(), r.modes.end(), [&](const Mode& x) { return x.name == m.name; }))
+      if (std::none_of(r.modes.begin(), r.modes.end(),
+                       [&](const Mode& x) { return x.name == m.name; }))
         r.modes.push_back(m);
     for (const auto& s : o.scenes) {
-      auto it = std::find_if(r.scenes.begin(), r.scenes.end(), [&](const SceneInfo& x) { return x.name == s.name; });
-      if (it == r.scenes.end()) r.scenes.push_back(s);
+      auto it = std::find_if(r.scenes.begin(), r.scenes.end(),
+                             [&](const SceneInfo& x) { return x.name == s.name; });
+      if (it == r.scenes.end())
+        r.scenes.push_back(s);
       else
         for (const auto& [k, v] : s.preprocess_seconds) it->preprocess_seconds.emplace(k, v);
     }
@@ -1320,9 +1394,9 @@ BenchResults merge(const std::vector<BenchResults>& runs, int expect_shards) {
     r.missing.insert(r.missing.end(), o.missing.begin(), o.missing.end());
     if (!o.command.empty()) r.command += "\n" + o.command;
   }
-  const bool sharded = expect_shards > 0 || std::any_of(runs.begin(), runs.end(), [](const BenchResults& o) {
-                         return o.shard_count > 1;
-                       });
+  const bool sharded =
+      expect_shards > 0 || std::any_of(runs.begin(), runs.end(),
+                                       [](const BenchResults& o) { return o.shard_count > 1; });
   if (sharded) mergeShards(r, runs, expect_shards);
   return r;
 }
@@ -1333,13 +1407,16 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
   const std::vector<CellSummary> cells = summarizeAll(r);
   std::ostringstream md;
   auto has = [&](const std::string& mode) {
-    return std::any_of(r.modes.begin(), r.modes.end(), [&](const Mode& m) { return m.name == mode; });
+    return std::any_of(r.modes.begin(), r.modes.end(),
+                       [&](const Mode& m) { return m.name == mode; });
   };
   md << "# rsc-bench results\n\n";
-  md << "- Started " << r.started << ", " << seconds(r.wall_seconds) << " s wall for the whole run.\n";
+  md << "- Started " << r.started << ", " << seconds(r.wall_seconds)
+     << " s wall for the whole run.\n";
   md << "- Machine: " << r.machine.cores << " cores (" << r.machine.cpu << "); 1-min load average "
-     << format("%.2f", r.machine.load_start) << " at the start, " << format("%.2f", r.machine.load_mean)
-     << " on average, " << format("%.2f", r.machine.load_end) << " at the end.\n";
+     << format("%.2f", r.machine.load_start) << " at the start, "
+     << format("%.2f", r.machine.load_mean) << " on average, " << format("%.2f", r.machine.load_end)
+     << " at the end.\n";
   md << "- Up to " << r.trials << " trial(s) per scene and mode, seeds 1..N, " << r.jobs
      << " at a time, each an independent rsc-plan process (time limit " << seconds(r.time_limit)
      << " s); every solved plan replayed by rsc-validate.\n";
@@ -1369,8 +1446,10 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
     std::vector<std::string> args;
     const auto add = [&](const char* program, const std::vector<std::string>& list) {
       for (const auto& a : list) {
-        if (a.rfind("--", 0) != 0 && !args.empty()) args.back() += " " + a;
-        else args.push_back(std::string(program) + " " + a);
+        if (a.rfind("--", 0) != 0 && !args.empty())
+          args.back() += " " + a;
+        else
+          args.push_back(std::string(program) + " " + a);
       }
     };
     add("rsc-preprocess", m.preprocess_args);
@@ -1385,19 +1464,25 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
 
   if (!r.missing.empty()) {
     md << "\n## Missing trials\n\n"
-       << r.missing.size() << " trial(s) have no result: the shard that was to run them produced none.\n\n";
+       << r.missing.size()
+       << " trial(s) have no result: the shard that was to run them produced none.\n\n";
     const size_t shown = std::min<size_t>(r.missing.size(), 100);
     for (size_t i = 0; i < shown; ++i) md << "- " << trialName(r.missing[i]) << "\n";
-    if (shown < r.missing.size()) md << "- … and " << r.missing.size() - shown << " more (see the JSON)\n";
+    if (shown < r.missing.size())
+      md << "- … and " << r.missing.size() - shown << " more (see the JSON)\n";
   }
 
   // Summary over every scene and mode.
   md << "\n## Summary\n\n";
-  md << "Times in seconds over solved trials. *median (all)* counts an unsolved trial as infinitely slow "
-        "(*never*: half or more unsolved, each stopping before the time limit, e.g. proved impossible for "
+  md << "Times in seconds over solved trials. *median (all)* counts an unsolved trial as "
+        "infinitely slow "
+        "(*never*: half or more unsolved, each stopping before the time limit, e.g. proved "
+        "impossible for "
         "that planner); "
-        "*ratio* is median (all) of the mode over that of `fast` in this run (>1: fast is faster).\n\n";
-  md << "| scene | mode | trials | solved | valid | m̄ | mean t_total | median | p95 | median (all) | ratio vs fast |\n";
+        "*ratio* is median (all) of the mode over that of `fast` in this run (>1: fast is "
+        "faster).\n\n";
+  md << "| scene | mode | trials | solved | valid | m̄ | mean t_total | median | p95 | median (all) "
+        "| ratio vs fast |\n";
   md << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& s : r.scenes) {
     const CellSummary* base = findCell(cells, s.name, "fast");
@@ -1408,14 +1493,17 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
         const Ratio q = ratioOfMedians(c, *base, r.time_limit);
         if (q.value) ratio = (q.lower_bound ? "≥ " : "") + format("%.2f×", *q.value);
       }
-      md << "| " << s.name << " | " << m.name << " | " << c.trials << " | " << percent(c.success_rate)
-         << " | " << (c.valid_rate ? percent(*c.valid_rate) : "–") << " | "
-         << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–")
+      md << "| " << s.name << " | " << m.name << " | " << c.trials << " | "
+         << percent(c.success_rate) << " | " << (c.valid_rate ? percent(*c.valid_rate) : "–")
+         << " | " << (c.objects_moved_mean ? format("%.2f", *c.objects_moved_mean) : "–")
          << (s.min_moves ? format(" (min %.0f)", *s.min_moves) : "") << " | "
-         << (c.t_total.n ? seconds(c.t_total.mean) : "–") << " | " << (c.t_total.n ? seconds(c.t_total.median) : "–")
-         << " | " << (c.t_total.n ? seconds(c.t_total.p95) : "–") << " | "
-         << (c.median_all ? seconds(*c.median_all) : c.never() ? "never" : "> limit") << " | " << ratio
-         << " |\n";
+         << (c.t_total.n ? seconds(c.t_total.mean) : "–") << " | "
+         << (c.t_total.n ? seconds(c.t_total.median) : "–") << " | "
+         << (c.t_total.n ? seconds(c.t_total.p95) : "–") << " | "
+         << (c.median_all ? seconds(*c.median_all)
+             : c.never()  ? "never"
+                          : "> limit")
+         << " | " << ratio << " |\n";
     }
   }
   int invalid = 0, errors = 0;
@@ -1423,22 +1511,30 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
     if (t.status == TrialStatus::Solved && !t.validated) ++invalid;
     if (t.status == TrialStatus::Error) ++errors;
   }
-  md << "\n" << (invalid == 0 ? "Every solved plan passed rsc-validate."
-                              : std::to_string(invalid) + " solved plan(s) FAILED rsc-validate (see the JSON).")
-     << (errors ? " " + std::to_string(errors) + " trial(s) ended in an error (see the JSON)." : "") << "\n";
+  md << "\n"
+     << (invalid == 0
+             ? "Every solved plan passed rsc-validate."
+             : std::to_string(invalid) + " solved plan(s) FAILED rsc-validate (see the JSON).")
+     << (errors ? " " + std::to_string(errors) + " trial(s) ended in an error (see the JSON)." : "")
+     << "\n";
 
   // Throughput: what a node of this kind does per hour, and what a
   // 10,000-trial sweep would take on a cluster of such nodes.
   md << "\n## Throughput and cluster-size estimate\n\n"
-     << "Process seconds per trial: mean wall time of a trial's rsc-plan and rsc-validate processes in this run ("
+     << "Process seconds per trial: mean wall time of a trial's rsc-plan and rsc-validate "
+        "processes in this run ("
      << r.jobs << " at a time). A node of this kind (" << r.machine.cores
-     << " cores) running one trial per core does 3600 × cores / (s per trial) trials an hour; a 10,000-trial "
-        "sweep in array tasks then takes about 10,000 / (N × that) hours on N nodes, plus the caches, built once.\n\n";
-  md << "| scene | mode | s per trial | trials per node-hour | 10,000 trials on 1 node | on 10 nodes | on 100 nodes |\n";
+     << " cores) running one trial per core does 3600 × cores / (s per trial) trials an hour; a "
+        "10,000-trial "
+        "sweep in array tasks then takes about 10,000 / (N × that) hours on N nodes, plus the "
+        "caches, built once.\n\n";
+  md << "| scene | mode | s per trial | trials per node-hour | 10,000 trials on 1 node | on 10 "
+        "nodes | on 100 nodes |\n";
   md << "|---|---|---:|---:|---:|---:|---:|\n";
   auto duration = [](double hours) {
-    return hours >= 1 ? format("%.1f h", hours) : hours * 60 >= 1 ? format("%.1f min", hours * 60)
-                                                                  : format("%.0f s", hours * 3600);
+    return hours >= 1        ? format("%.1f h", hours)
+           : hours * 60 >= 1 ? format("%.1f min", hours * 60)
+                             : format("%.0f s", hours * 3600);
   };
   for (const auto& s : r.scenes) {
     for (const auto& m : r.modes) {
@@ -1450,15 +1546,17 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
           ++n;
         }
       if (n == 0 || sum <= 0) continue;
-      const double per_trial = sum / n, per_hour = 3600.0 * std::max(r.machine.cores, 1) / per_trial;
+      const double per_trial = sum / n,
+                   per_hour = 3600.0 * std::max(r.machine.cores, 1) / per_trial;
       md << "| " << s.name << " | " << m.name << " | " << format("%.3f", per_trial) << " | "
-         << format("%.0f", per_hour) << " | " << duration(1e4 / per_hour) << " | " << duration(1e4 / (10 * per_hour))
-         << " | " << duration(1e4 / (100 * per_hour)) << " |\n";
+         << format("%.0f", per_hour) << " | " << duration(1e4 / per_hour) << " | "
+         << duration(1e4 / (10 * per_hour)) << " | " << duration(1e4 / (100 * per_hour)) << " |\n";
     }
   }
 
   // Table I per (non-generated) scene: the paper's column beside ours.
-  const std::vector<std::string> rows = {"m_bar", "t_total", "t_rrt", "t_sv", "t_place", "t_M", "t_N", "t_grasp"};
+  const std::vector<std::string> rows = {"m_bar",   "t_total", "t_rrt", "t_sv",
+                                         "t_place", "t_M",     "t_N",   "t_grasp"};
   auto rowLabel = [](const std::string& k) { return k == "m_bar" ? std::string("m̄") : k; };
   bool any_table1 = false;
   for (const auto& s : r.scenes) {
@@ -1467,7 +1565,8 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
       md << "\n## Table I — run times of the algorithm components\n\n";
       md << "Means over solved trials, in seconds (m̄: objects moved, the goal object included). "
             "The paper's figures (Stilman et al. 2007, Table I; 100 experiments on 2007 hardware) "
-            "are in the first column; *paper / fast* is the ratio of the two modes' means in this table.\n";
+            "are in the first column; *paper / fast* is the ratio of the two modes' means in this "
+            "table.\n";
       any_table1 = true;
     }
     const auto pit = paperTable1().find(s.name);
@@ -1483,7 +1582,8 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
     for (const auto& key : rows) {
       md << "| " << rowLabel(key) << " | "
          << (pit != paperTable1().end()
-                 ? (key == "m_bar" ? format("%.1f", paperValue(pit->second, key)) : format("%.2f", paperValue(pit->second, key)))
+                 ? (key == "m_bar" ? format("%.1f", paperValue(pit->second, key))
+                                   : format("%.2f", paperValue(pit->second, key)))
                  : "–");
       auto value = [&](const CellSummary& c) -> double {
         if (c.solved == 0) return NAN;
@@ -1498,7 +1598,10 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
       if (has("paper")) {
         const double a = value(*findCell(cells, s.name, "paper"));
         const double b = value(*findCell(cells, s.name, "fast"));
-        md << " | " << (std::isfinite(a) && std::isfinite(b) && b > 0 && key != "m_bar" ? format("%.2f×", a / b) : "–");
+        md << " | "
+           << (std::isfinite(a) && std::isfinite(b) && b > 0 && key != "m_bar"
+                   ? format("%.2f×", a / b)
+                   : "–");
       }
       md << " |\n";
     }
@@ -1507,10 +1610,13 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
   // Table II.
   md << "\n## Table II — proportion of t_total per procedure\n\n";
   md << "Mean over solved trials of t_x / t_total, pooled over the scenes of this run";
-  if (std::any_of(r.scenes.begin(), r.scenes.end(), [](const SceneInfo& s) { return !s.clutter; }) &&
-      std::any_of(r.scenes.begin(), r.scenes.end(), [](const SceneInfo& s) { return s.clutter.has_value(); }))
+  if (std::any_of(r.scenes.begin(), r.scenes.end(),
+                  [](const SceneInfo& s) { return !s.clutter; }) &&
+      std::any_of(r.scenes.begin(), r.scenes.end(),
+                  [](const SceneInfo& s) { return s.clutter.has_value(); }))
     md << " (generated clutter scenes included)";
-  md << ". RRT, SV and Place are independent of M, N and Grasp (the paper groups them the same way), "
+  md << ". RRT, SV and Place are independent of M, N and Grasp (the paper groups them the same "
+        "way), "
         "so each group sums to at most 100%. The paper's row averages its three experiments.\n\n";
   md << "| | paper (2007)";
   for (const auto& m : r.modes) md << " | " << m.name;
@@ -1533,21 +1639,24 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
   }
 
   // Ablations: what each improvement buys.
-  const bool any_ablation = std::any_of(r.modes.begin(), r.modes.end(),
-                                        [](const Mode& m) { return m.name.rfind("ablate:", 0) == 0; });
+  const bool any_ablation = std::any_of(r.modes.begin(), r.modes.end(), [](const Mode& m) {
+    return m.name.rfind("ablate:", 0) == 0;
+  });
   if (any_ablation) {
     md << "\n## What each improvement buys\n\n";
-    md << "Each row switches one improvement off (everything else as in `fast`). Ratio: median (all) "
+    md << "Each row switches one improvement off (everything else as in `fast`). Ratio: median "
+          "(all) "
           "with it off over `fast`'s, same run.\n\n";
-    md << "| scene | switched off | solved | median (all) | fast median (all) | ratio |\n|---|---|---:|---:|---:|---:|\n";
+    md << "| scene | switched off | solved | median (all) | fast median (all) | ratio "
+          "|\n|---|---|---:|---:|---:|---:|\n";
     for (const auto& s : r.scenes) {
       const CellSummary* base = findCell(cells, s.name, "fast");
       for (const auto& m : r.modes) {
         if (m.name.rfind("ablate:", 0) != 0) continue;
         const CellSummary& c = *findCell(cells, s.name, m.name);
         const Ratio q = ratioOfMedians(c, *base, r.time_limit);
-        md << "| " << s.name << " | `" << m.name.substr(7) << "` | " << percent(c.success_rate) << " | "
-           << (c.median_all ? seconds(*c.median_all) : "> limit") << " | "
+        md << "| " << s.name << " | `" << m.name.substr(7) << "` | " << percent(c.success_rate)
+           << " | " << (c.median_all ? seconds(*c.median_all) : "> limit") << " | "
            << (base->median_all ? seconds(*base->median_all) : "> limit") << " | "
            << (q.value ? (q.lower_bound ? "≥ " : "") + format("%.2f×", *q.value) : "–") << " |\n";
       }
@@ -1563,7 +1672,8 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
     }
   if (!ms.empty()) {
     md << "\n## Scaling with clutter\n\n";
-    md << "Generated scenes (rsc-make-clutter): m movable objects in all (the goal and the k blockers "
+    md << "Generated scenes (rsc-make-clutter): m movable objects in all (the goal and the k "
+          "blockers "
           "included), k of them blocking (direct: in the goal's Navigate or Manipulate path; "
           "indirect: in the way of grasping a blocker). Cells: median t_total over all trials "
           "(unsolved counted as infinitely slow), in seconds, with the success rate and the mean "
@@ -1614,14 +1724,17 @@ std::string toMarkdown(const BenchResults& r, const std::string& plot_file) {
         const double n = static_cast<double>(pts.size());
         const double den = n * sxx - sx * sx;
         if (den <= 0) continue;
-        md << (first ? "" : "; ") << "k = " << k << ": t ∝ m^" << format("%.2f", (n * sxy - sx * sy) / den);
+        md << (first ? "" : "; ") << "k = " << k << ": t ∝ m^"
+           << format("%.2f", (n * sxy - sx * sy) / den);
         first = false;
       }
       md << (first ? "not enough solved cells to fit." : " (fit over the solved cells).") << "\n\n";
     }
-    md << "The paper's naive bound O(m!(pe)^m) grows by m!·(pe)^m; even with pe = 1, going from m = "
+    md << "The paper's naive bound O(m!(pe)^m) grows by m!·(pe)^m; even with pe = 1, going from m "
+          "= "
        << *ms.begin() << " to m = " << *ms.rbegin() << " multiplies it by "
-       << format("%.3g", std::exp(std::lgamma(*ms.rbegin() + 1.0) - std::lgamma(*ms.begin() + 1.0))) << ".\n";
+       << format("%.3g", std::exp(std::lgamma(*ms.rbegin() + 1.0) - std::lgamma(*ms.begin() + 1.0)))
+       << ".\n";
   }
   return md.str();
 }
@@ -1669,15 +1782,20 @@ std::string scalingSvg(const BenchResults& r) {
   if (hi <= lo) hi = lo * 10;
   const double W = 760, H = 500, left = 80, right = 220, top = 40, bottom = 60;
   const double pw = W - left - right, ph = H - top - bottom;
-  const double xm0 = std::log2(static_cast<double>(*ms.begin())), xm1 = std::log2(static_cast<double>(*ms.rbegin()));
+  const double xm0 = std::log2(static_cast<double>(*ms.begin())),
+               xm1 = std::log2(static_cast<double>(*ms.rbegin()));
   const double xspan = xm1 > xm0 ? xm1 - xm0 : 1;
   auto X = [&](double m) { return left + (std::log2(m) - xm0) / xspan * pw; };
-  auto Y = [&](double t) { return top + ph - (std::log10(t) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) * ph; };
-  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  auto Y = [&](double t) {
+    return top + ph - (std::log10(t) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) * ph;
+  };
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                          "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   const char* dashes[] = {"", "6,4", "2,3", "8,3,2,3"};
   std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 "
-      << W << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+      << "\" viewBox=\"0 0 " << W << " " << H
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<defs><clipPath id=\"plot\"><rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw
       << "\" height=\"" << ph << "\"/></clipPath></defs>\n";
@@ -1688,28 +1806,30 @@ std::string scalingSvg(const BenchResults& r) {
     const double y = Y(d);
     svg << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << left + pw << "\" y2=\"" << y
         << "\" stroke=\"#ddd\"/>\n";
-    svg << "<text x=\"" << left - 8 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << format("%g", d)
-        << "</text>\n";
+    svg << "<text x=\"" << left - 8 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">"
+        << format("%g", d) << "</text>\n";
   }
   for (int m : ms) {
     const double x = X(m);
     svg << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << top + ph
         << "\" stroke=\"#eee\"/>\n";
-    svg << "<text x=\"" << x << "\" y=\"" << top + ph + 18 << "\" text-anchor=\"middle\">" << m << "</text>\n";
+    svg << "<text x=\"" << x << "\" y=\"" << top + ph + 18 << "\" text-anchor=\"middle\">" << m
+        << "</text>\n";
   }
   svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
       << "\" fill=\"none\" stroke=\"#333\"/>\n";
   svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">"
       << "movable objects m (goal and blockers included)</text>\n";
-  svg << "<text transform=\"translate(22," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+  svg << "<text transform=\"translate(22," << top + ph / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">"
       << "median t_total [s]</text>\n";
   // The time limit: censored medians are drawn on it.
   if (r.time_limit >= lo && r.time_limit <= hi) {
     const double y = Y(r.time_limit);
     svg << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << left + pw << "\" y2=\"" << y
         << "\" stroke=\"#c33\" stroke-dasharray=\"4,3\"/>\n";
-    svg << "<text x=\"" << left + 6 << "\" y=\"" << y - 5 << "\" fill=\"#c33\">time limit " << format("%g", r.time_limit)
-        << " s</text>\n";
+    svg << "<text x=\"" << left + 6 << "\" y=\"" << y - 5 << "\" fill=\"#c33\">time limit "
+        << format("%g", r.time_limit) << " s</text>\n";
   }
   // The naive bound's shape, m!, through the first point of the first series.
   {
@@ -1748,18 +1868,21 @@ std::string scalingSvg(const BenchResults& r) {
         pen_down = false;
         continue;
       }
-      path << (pen_down ? " L" : " M") << format("%.1f", X(pts[i].m)) << "," << format("%.1f", Y(pts[i].t));
+      path << (pen_down ? " L" : " M") << format("%.1f", X(pts[i].m)) << ","
+           << format("%.1f", Y(pts[i].t));
       pen_down = true;
     }
     if (!path.str().empty())
       svg << "<path d=\"" << path.str().substr(1) << "\" fill=\"none\" stroke=\"" << color
-          << "\" stroke-width=\"2\"" << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "") << "/>\n";
+          << "\" stroke-width=\"2\""
+          << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "") << "/>\n";
     for (const auto& p : pts)
-      svg << "<circle cx=\"" << format("%.1f", X(p.m)) << "\" cy=\"" << format("%.1f", Y(p.t)) << "\" r=\"4\" fill=\""
-          << (p.censored ? "white" : color) << "\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
-    svg << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 28 << "\" y2=\"" << ly << "\" stroke=\""
-        << color << "\" stroke-width=\"2\"" << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "")
-        << "/>\n";
+      svg << "<circle cx=\"" << format("%.1f", X(p.m)) << "\" cy=\"" << format("%.1f", Y(p.t))
+          << "\" r=\"4\" fill=\"" << (p.censored ? "white" : color) << "\" stroke=\"" << color
+          << "\" stroke-width=\"1.5\"/>\n";
+    svg << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 28 << "\" y2=\"" << ly
+        << "\" stroke=\"" << color << "\" stroke-width=\"2\""
+        << (*dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "") << "/>\n";
     svg << "<text x=\"" << lx + 34 << "\" y=\"" << ly + 4 << "\">k = " << k
         << (r.modes.size() > 1 ? " (" + mode + ")" : "") << "</text>\n";
     ly += 18;
@@ -1769,7 +1892,8 @@ std::string scalingSvg(const BenchResults& r) {
   svg << "<text x=\"" << lx + 34 << "\" y=\"" << ly + 4 << "\">m! growth (the bound</text>\n";
   svg << "<text x=\"" << lx + 34 << "\" y=\"" << ly + 18 << "\">O(m!(pe)^m), pe = 1)</text>\n";
   ly += 40;
-  svg << "<circle cx=\"" << lx + 14 << "\" cy=\"" << ly << "\" r=\"4\" fill=\"white\" stroke=\"#333\"/>\n";
+  svg << "<circle cx=\"" << lx + 14 << "\" cy=\"" << ly
+      << "\" r=\"4\" fill=\"white\" stroke=\"#333\"/>\n";
   svg << "<text x=\"" << lx + 34 << "\" y=\"" << ly + 4 << "\">half or more unsolved</text>\n";
   svg << "<text x=\"" << lx + 34 << "\" y=\"" << ly + 18 << "\">(drawn at the time limit)</text>\n";
   svg << "</svg>\n";

@@ -10,7 +10,6 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
-
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -18,7 +17,6 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-
 #include <spawn.h>
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -29,18 +27,17 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "rsc/cache/artifacts.h"
-#include "rsc/proximity/collision.h"
-#include "rsc/common/error.h"
-#include "rsc/search/search.h"
-#include "rsc/preprocess/preprocess.h"
 #include "rsc/bench/bench.h"
+#include "rsc/cache/artifacts.h"
+#include "rsc/common/error.h"
+#include "rsc/preprocess/preprocess.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/search/search.h"
 
 extern char** environ;
 
@@ -55,7 +52,9 @@ using Clock = std::chrono::steady_clock;
 // rsc's wall-clock safety net, in multiples of the time limit.
 constexpr double kRscWallFactor = 10.0;
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // CPU time of the calling thread (seconds): what the planners' times are
 // measured in, so that other processes on a shared machine do not count.
@@ -67,14 +66,16 @@ double threadSeconds() {
 
 std::string scenarioName(std::string folder) {
   const std::string suffix = "_panda";
-  if (folder.size() > suffix.size() && folder.compare(folder.size() - suffix.size(), suffix.size(), suffix) == 0)
+  if (folder.size() > suffix.size() &&
+      folder.compare(folder.size() - suffix.size(), suffix.size(), suffix) == 0)
     folder.erase(folder.size() - suffix.size());
   return folder;
 }
 
 const std::vector<std::string>& vampOrder() {
-  static const std::vector<std::string> order = {"table_pick",      "table_under_pick", "box",  "bookshelf_small",
-                                                 "bookshelf_tall", "bookshelf_thin",   "cage"};
+  static const std::vector<std::string> order = {
+      "table_pick",     "table_under_pick", "box", "bookshelf_small",
+      "bookshelf_tall", "bookshelf_thin",   "cage"};
   return order;
 }
 
@@ -99,7 +100,8 @@ class Unpacked {
  public:
   explicit Unpacked(const fs::path& archive) {
     std::string templ = (fs::temp_directory_path() / "rsc-mbm-XXXXXX").string();
-    if (!mkdtemp(templ.data())) throw BenchInputError("cannot make a temporary folder to unpack " + archive.string());
+    if (!mkdtemp(templ.data()))
+      throw BenchInputError("cannot make a temporary folder to unpack " + archive.string());
     dir_ = templ;
     std::vector<std::string> args = {"tar", "-xjf", archive.string(), "-C", dir_.string()};
     std::vector<char*> argv;
@@ -111,7 +113,8 @@ class Unpacked {
     int status = 0;
     waitpid(pid, &status, 0);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw BenchInputError(archive.string() + ": tar -xjf failed (a bzip2 tar archive is expected)");
+      throw BenchInputError(archive.string() +
+                            ": tar -xjf failed (a bzip2 tar archive is expected)");
   }
   ~Unpacked() {
     std::error_code ec;
@@ -128,23 +131,27 @@ class Unpacked {
 fs::path problemRoot(const fs::path& dir, std::unique_ptr<Unpacked>& unpacked) {
   if (!fs::is_directory(dir)) throw BenchInputError(dir.string() + ": no such folder (--motion)");
   if (hasScenarioFolders(dir)) return dir;
-  if (fs::is_directory(dir / "problems") && hasScenarioFolders(dir / "problems")) return dir / "problems";
+  if (fs::is_directory(dir / "problems") && hasScenarioFolders(dir / "problems"))
+    return dir / "problems";
   if (fs::is_regular_file(dir / "problems.tar.bz2")) {
     unpacked = std::make_unique<Unpacked>(dir / "problems.tar.bz2");
     for (const fs::path& p : {unpacked->dir(), unpacked->dir() / "problems"})
       if (hasScenarioFolders(p)) return p;
-    throw BenchInputError((dir / "problems.tar.bz2").string() + ": holds no <scenario>/scene0001.yaml");
+    throw BenchInputError((dir / "problems.tar.bz2").string() +
+                          ": holds no <scenario>/scene0001.yaml");
   }
-  throw BenchInputError(dir.string() +
-                        ": no MotionBenchMaker problems (<scenario>/sceneNNNN.yaml + requestNNNN.yaml folders, "
-                        "a problems/ folder of them, or problems.tar.bz2)");
+  throw BenchInputError(
+      dir.string() +
+      ": no MotionBenchMaker problems (<scenario>/sceneNNNN.yaml + requestNNNN.yaml folders, "
+      "a problems/ folder of them, or problems.tar.bz2)");
 }
 
 }  // namespace
 
 // --- problems ----------------------------------------------------------------
 
-std::vector<MotionProblemFiles> findMotionProblems(const fs::path& dir, const std::vector<std::string>& wanted,
+std::vector<MotionProblemFiles> findMotionProblems(const fs::path& dir,
+                                                   const std::vector<std::string>& wanted,
                                                    int per_scenario) {
   std::map<std::string, fs::path> folders;
   std::error_code ec;
@@ -162,7 +169,8 @@ std::vector<MotionProblemFiles> findMotionProblems(const fs::path& dir, const st
       if (!folders.count(s)) {
         std::string found;
         for (const auto& n : names) found += (found.empty() ? "" : ", ") + n;
-        throw BenchInputError("--scenarios: no scenario '" + w + "' in " + dir.string() + " (found: " + found + ")");
+        throw BenchInputError("--scenarios: no scenario '" + w + "' in " + dir.string() +
+                              " (found: " + found + ")");
       }
       if (std::find(chosen.begin(), chosen.end(), s) == chosen.end()) chosen.push_back(s);
     }
@@ -216,9 +224,15 @@ struct FclChecker::Impl {
       for (const Shape& s : robot->link(l).collision) {
         std::shared_ptr<fcl::CollisionGeometryd> g;
         switch (s.kind) {
-          case Shape::Kind::Box: g = std::make_shared<fcl::Boxd>(s.box_size); break;
-          case Shape::Kind::Cylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, s.length); break;
-          case Shape::Kind::Sphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
+          case Shape::Kind::Box:
+            g = std::make_shared<fcl::Boxd>(s.box_size);
+            break;
+          case Shape::Kind::Cylinder:
+            g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+            break;
+          case Shape::Kind::Sphere:
+            g = std::make_shared<fcl::Sphered>(s.radius);
+            break;
           case Shape::Kind::Mesh: {
             auto& bvh = bvhs[s.mesh.get()];
             if (!bvh) {
@@ -258,9 +272,15 @@ struct FclChecker::Impl {
     for (const WorldPrimitive& w : p.primitives) {
       std::shared_ptr<fcl::CollisionGeometryd> g;
       switch (w.kind) {
-        case WorldPrimitive::Kind::Box: g = std::make_shared<fcl::Boxd>(w.box_size); break;
-        case WorldPrimitive::Kind::Cylinder: g = std::make_shared<fcl::Cylinderd>(w.radius, w.length); break;
-        case WorldPrimitive::Kind::Sphere: g = std::make_shared<fcl::Sphered>(w.radius); break;
+        case WorldPrimitive::Kind::Box:
+          g = std::make_shared<fcl::Boxd>(w.box_size);
+          break;
+        case WorldPrimitive::Kind::Cylinder:
+          g = std::make_shared<fcl::Cylinderd>(w.radius, w.length);
+          break;
+        case WorldPrimitive::Kind::Sphere:
+          g = std::make_shared<fcl::Sphered>(w.radius);
+          break;
       }
       world_objects.push_back(std::make_unique<Object>(g, w.X_WP));
       world_objects.back()->computeAABB();
@@ -334,12 +354,13 @@ bool FclChecker::valid(const Eigen::VectorXd& q) {
 Eigen::VectorXd leverWeights(const RobotModel& robot) {
   Eigen::VectorXd w = Eigen::VectorXd::Constant(robot.dof(), 1e-3);
   for (const LinkArtifacts& link : computeLinkArtifacts(robot))
-    for (int j = 0; j < robot.dof() && j < static_cast<int>(link.lever.size()); ++j) w[j] = std::max(w[j], link.lever[j]);
+    for (int j = 0; j < robot.dof() && j < static_cast<int>(link.lever.size()); ++j)
+      w[j] = std::max(w[j], link.lever[j]);
   return w;
 }
 
-long long replayPath(const std::vector<Eigen::VectorXd>& path, FclChecker& checker, const Eigen::VectorXd& w,
-                     double step) {
+long long replayPath(const std::vector<Eigen::VectorXd>& path, FclChecker& checker,
+                     const Eigen::VectorXd& w, double step) {
   long long states = 0;
   if (path.empty()) return 0;
   ++states;
@@ -356,7 +377,8 @@ long long replayPath(const std::vector<Eigen::VectorXd>& path, FclChecker& check
   return states;
 }
 
-double omplResolution(const RobotModel& robot, const MotionBenchConfig& cfg, const Eigen::VectorXd& w) {
+double omplResolution(const RobotModel& robot, const MotionBenchConfig& cfg,
+                      const Eigen::VectorXd& w) {
   if (cfg.ompl_resolution > 0) return cfg.ompl_resolution;
   // OMPL checks states at most resolution * extent apart (Euclidean); a
   // Euclidean step h moves any point at most |w|_2 h.
@@ -366,9 +388,10 @@ double omplResolution(const RobotModel& robot, const MotionBenchConfig& cfg, con
 
 namespace {
 
-PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art, const MotionBenchConfig& cfg,
-                       double& setup_seconds, std::vector<Eigen::VectorXd>& path,
-                       std::unique_ptr<SearchContext>& ctx, std::unique_ptr<Workspace>& ws) {
+PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art,
+                       const MotionBenchConfig& cfg, double& setup_seconds,
+                       std::vector<Eigen::VectorXd>& path, std::unique_ptr<SearchContext>& ctx,
+                       std::unique_ptr<Workspace>& ws) {
   PlannerOptions opt;
   opt.seed = cfg.seed;
   // rsc stops after rrt_iterations (deterministic); the wall clock is only a
@@ -404,13 +427,14 @@ PlannerRun planWithRsc(const MotionProblem& p, const SceneArtifacts& art, const 
     else if (ws->world.robotInCollision(p.goal, query, &report))
       run.failure = "goal in collision: " + ws->world.describe(report);
     else
-      run.failure = "no path within " + std::to_string(cfg.rrt_iterations) + " iterations or the time limit";
+      run.failure =
+          "no path within " + std::to_string(cfg.rrt_iterations) + " iterations or the time limit";
   }
   return run;
 }
 
-PlannerRun planWithOmpl(const MotionProblem& p, const MotionBenchConfig& cfg, double resolution, FclChecker& checker,
-                        std::vector<Eigen::VectorXd>& path) {
+PlannerRun planWithOmpl(const MotionProblem& p, const MotionBenchConfig& cfg, double resolution,
+                        FclChecker& checker, std::vector<Eigen::VectorXd>& path) {
   const RobotModel& robot = p.scene.robot_model;
   const int n = robot.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
@@ -442,8 +466,8 @@ PlannerRun planWithOmpl(const MotionProblem& p, const MotionBenchConfig& cfg, do
   PlannerRun run;
   const double t0 = threadSeconds();
   // The limit counts this thread's CPU time, as the reported times do.
-  const ob::PlannerStatus status =
-      ss.solve(ob::PlannerTerminationCondition([&] { return threadSeconds() - t0 >= cfg.time_limit; }));
+  const ob::PlannerStatus status = ss.solve(
+      ob::PlannerTerminationCondition([&] { return threadSeconds() - t0 >= cfg.time_limit; }));
   run.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (run.solved && cfg.simplify) ss.simplifySolution();
   run.seconds = threadSeconds() - t0;
@@ -457,7 +481,7 @@ PlannerRun planWithOmpl(const MotionProblem& p, const MotionBenchConfig& cfg, do
     }
     run.waypoints = static_cast<int>(path.size());
   } else {
-    run.failure = !checker.valid(p.start) ? "start in collision"
+    run.failure = !checker.valid(p.start)  ? "start in collision"
                   : !checker.valid(p.goal) ? "goal in collision"
                                            : status.asString();
   }
@@ -470,13 +494,14 @@ void replay(PlannerRun& run, const std::vector<Eigen::VectorXd>& path, FclChecke
   const long long states = replayPath(path, checker, w, cfg.validate_step);
   run.replay_states = std::llabs(states);
   run.valid = states > 0;
-  if (!run.valid) run.failure = "invalid path (collision at replayed state " + std::to_string(-states) + ")";
+  if (!run.valid)
+    run.failure = "invalid path (collision at replayed state " + std::to_string(-states) + ")";
 }
 
 }  // namespace
 
-MotionRecord runMotionProblem(const MotionProblem& p, const MotionBenchConfig& cfg, const Eigen::VectorXd& w,
-                              double resolution, CheckSample* sample) {
+MotionRecord runMotionProblem(const MotionProblem& p, const MotionBenchConfig& cfg,
+                              const Eigen::VectorXd& w, double resolution, CheckSample* sample) {
   MotionRecord rec;
   rec.statics = static_cast<int>(p.scene.statics.size());
   rec.notes = p.notes;
@@ -537,7 +562,8 @@ MotionBenchResults runMotionBench(const MotionBenchConfig& cfg) {
 
   std::unique_ptr<Unpacked> unpacked;
   const fs::path root = problemRoot(cfg.problems_dir, unpacked);
-  const std::vector<MotionProblemFiles> files = findMotionProblems(root, cfg.scenarios, cfg.problems);
+  const std::vector<MotionProblemFiles> files =
+      findMotionProblems(root, cfg.scenarios, cfg.problems);
   if (files.empty()) throw BenchInputError(root.string() + ": no problems selected");
 
   RobotModel robot;
@@ -553,26 +579,30 @@ MotionBenchResults runMotionBench(const MotionBenchConfig& cfg) {
   std::set<std::string> notes_said;
   for (std::size_t i = 0; i < files.size(); ++i) {
     const MotionProblemFiles& f = files[i];
-    if (res.scenarios.empty() || res.scenarios.back() != f.scenario) res.scenarios.push_back(f.scenario);
+    if (res.scenarios.empty() || res.scenarios.back() != f.scenario)
+      res.scenarios.push_back(f.scenario);
     MotionProblem problem;
     try {
       char name[64];
       std::snprintf(name, sizeof name, "%s/%04d", f.scenario.c_str(), f.index);
-      problem = makeMotionProblem(readPlanningScene(f.scene), readMotionPlanRequest(f.request), robot, cfg.robot_urdf,
-                                  name);
+      problem = makeMotionProblem(readPlanningScene(f.scene), readMotionPlanRequest(f.request),
+                                  robot, cfg.robot_urdf, name);
     } catch (const InputError& e) {
       throw BenchInputError(e.what());
     }
-    MotionRecord rec = runMotionProblem(problem, cfg, w, res.ompl_resolution, &res.samples[f.scenario]);
+    MotionRecord rec =
+        runMotionProblem(problem, cfg, w, res.ompl_resolution, &res.samples[f.scenario]);
     rec.scenario = f.scenario;
     rec.index = f.index;
     if (!cfg.quiet) {
       for (const auto& n : rec.notes)
-        if (notes_said.insert(n).second) std::fprintf(stderr, "rsc-bench: note: %s (and so in every such problem)\n", n.c_str());
-      std::fprintf(stderr, "[%zu/%zu] %s: rsc %s %.2f ms, %lld checks; ompl %s %.2f ms, %lld checks\n", i + 1,
-                   files.size(), problem.name.c_str(), rec.rsc.valid ? "ok" : rec.rsc.failure.c_str(),
-                   rec.rsc.seconds * 1e3, rec.rsc.checks, rec.ompl.valid ? "ok" : rec.ompl.failure.c_str(),
-                   rec.ompl.seconds * 1e3, rec.ompl.checks);
+        if (notes_said.insert(n).second)
+          std::fprintf(stderr, "rsc-bench: note: %s (and so in every such problem)\n", n.c_str());
+      std::fprintf(
+          stderr, "[%zu/%zu] %s: rsc %s %.2f ms, %lld checks; ompl %s %.2f ms, %lld checks\n",
+          i + 1, files.size(), problem.name.c_str(), rec.rsc.valid ? "ok" : rec.rsc.failure.c_str(),
+          rec.rsc.seconds * 1e3, rec.rsc.checks, rec.ompl.valid ? "ok" : rec.ompl.failure.c_str(),
+          rec.ompl.seconds * 1e3, rec.ompl.checks);
     }
     res.records.push_back(std::move(rec));
   }
@@ -640,29 +670,38 @@ std::string pct(int a, int b) { return b ? fmt("%.0f%%", 100.0 * a / b) : "–";
 std::string motionToMarkdown(const MotionBenchResults& r) {
   const MotionBenchConfig& c = r.config;
   std::ostringstream md;
-  md << "- Started " << r.started << ", " << fmt("%.0f", r.wall_seconds) << " s wall for the whole run, one thread; CPU: "
-     << r.cpu << "; 1-min load average " << fmt("%.1f", r.load_start) << " at the start, " << fmt("%.1f", r.load_end)
-     << " at the end. Times are the planning thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall time.\n";
+  md << "- Started " << r.started << ", " << fmt("%.0f", r.wall_seconds)
+     << " s wall for the whole run, one thread; CPU: " << r.cpu << "; 1-min load average "
+     << fmt("%.1f", r.load_start) << " at the start, " << fmt("%.1f", r.load_end)
+     << " at the end. Times are the planning thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall "
+        "time.\n";
   md << "- Command: `" << r.command << "`\n";
-  md << "- rsc: `Primitives::planTransit` (RSC's Navigate: multi-goal RRT-Connect over OMPL, shortcutting "
+  md << "- rsc: `Primitives::planTransit` (RSC's Navigate: multi-goal RRT-Connect over OMPL, "
+        "shortcutting "
      << (c.simplify ? "on" : "off") << ") in the planner's collision world at padding " << c.padding
      << " m, check step " << c.check_step << " m (lever-arm bound), " << c.rrt_iterations
-     << " RRT iterations, seed " << c.seed << "; boxes exact, cylinders as the circumscribed " << kCylinderSegments
-     << "-gon prism.\n";
-  md << "- OMPL baseline: `ompl::geometric::RRTConnect` through `SimpleSetup` on a `RealVectorStateSpace`, "
+     << " RRT iterations, seed " << c.seed << "; boxes exact, cylinders as the circumscribed "
+     << kCylinderSegments << "-gon prism.\n";
+  md << "- OMPL baseline: `ompl::geometric::RRTConnect` through `SimpleSetup` on a "
+        "`RealVectorStateSpace`, "
      << "default range, state validity checking resolution " << fmt("%.5f", r.ompl_resolution)
      << " of the extent (the same worst-case displacement between checks as rsc's check step)"
      << (c.simplify ? ", `simplifySolution()` included in its time" : "")
-     << "; validity by FCL (Panda collision meshes as OBBRSS BVHs, a dynamic AABB tree of the exact boxes and "
+     << "; validity by FCL (Panda collision meshes as OBBRSS BVHs, a dynamic AABB tree of the "
+        "exact boxes and "
         "cylinders, self-collision of the pairs the problem's matrix does not allow).\n";
-  md << "- Limits per problem: rsc " << c.rrt_iterations << " RRT iterations (a wall-clock safety net of "
-     << kRscWallFactor * c.time_limit << " s never fired unless a failure says so), OMPL " << c.time_limit
+  md << "- Limits per problem: rsc " << c.rrt_iterations
+     << " RRT iterations (a wall-clock safety net of " << kRscWallFactor * c.time_limit
+     << " s never fired unless a failure says so), OMPL " << c.time_limit
      << " s of CPU time. Every path of both is replayed by the FCL "
      << "checker with at most " << c.validate_step * 1e3
-     << " mm of any robot point's motion between states; an invalid path counts as unsolved. Times are over the "
-        "valid runs; checks/s is every planning check over the planning time (failures included).\n\n";
+     << " mm of any robot point's motion between states; an invalid path counts as unsolved. Times "
+        "are over the "
+        "valid runs; checks/s is every planning check over the planning time (failures "
+        "included).\n\n";
 
-  md << "| scenario | problems | rsc solved | rsc median ms | rsc p95 ms | rsc checks/s | OMPL+FCL solved | OMPL median ms "
+  md << "| scenario | problems | rsc solved | rsc median ms | rsc p95 ms | rsc checks/s | OMPL+FCL "
+        "solved | OMPL median ms "
         "| OMPL p95 ms | OMPL checks/s | OMPL time in checks | median ratio OMPL / rsc |\n";
   md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto row = [&](const std::string& name, const std::vector<const MotionRecord*>& recs) {
@@ -681,11 +720,12 @@ std::string motionToMarkdown(const MotionBenchResults& r) {
       return out;
     };
     md << "| " << name << " | " << sa.problems << " | " << solved(sa, invalid_a) << " | "
-       << (sa.time.n ? ms(sa.time.median) : "–") << " | " << (sa.time.n ? ms(sa.time.p95) : "–") << " | "
-       << rate(sa.checks_per_second) << " | " << solved(sb, invalid_b) << " | "
-       << (sb.time.n ? ms(sb.time.median) : "–") << " | " << (sb.time.n ? ms(sb.time.p95) : "–") << " | "
-       << rate(sb.checks_per_second) << " | " << (sb.check_fraction >= 0 ? fmt("%.0f%%", 100 * sb.check_fraction) : "–")
-       << " | " << (sa.time.n && sb.time.n ? fmt("%.2f×", sb.time.median / sa.time.median) : "–") << " |\n";
+       << (sa.time.n ? ms(sa.time.median) : "–") << " | " << (sa.time.n ? ms(sa.time.p95) : "–")
+       << " | " << rate(sa.checks_per_second) << " | " << solved(sb, invalid_b) << " | "
+       << (sb.time.n ? ms(sb.time.median) : "–") << " | " << (sb.time.n ? ms(sb.time.p95) : "–")
+       << " | " << rate(sb.checks_per_second) << " | "
+       << (sb.check_fraction >= 0 ? fmt("%.0f%%", 100 * sb.check_fraction) : "–") << " | "
+       << (sa.time.n && sb.time.n ? fmt("%.2f×", sb.time.median / sa.time.median) : "–") << " |\n";
   };
   std::vector<const MotionRecord*> all;
   for (const auto& s : r.scenarios) {
@@ -701,17 +741,21 @@ std::string motionToMarkdown(const MotionBenchResults& r) {
   for (const auto& [s, smp] : r.samples) any_sample |= smp.states > 0;
   if (any_sample) {
     md << "\nOne check in isolation: " << c.check_samples
-       << " states per problem drawn uniformly within the joint limits (seeded), forward kinematics included, "
+       << " states per problem drawn uniformly within the joint limits (seeded), forward "
+          "kinematics included, "
           "each checker on the same states.\n\n";
-    md << "| scenario | states | in collision (FCL) | rsc µs/check | FCL µs/check | rsc checks/s | FCL checks/s | "
+    md << "| scenario | states | in collision (FCL) | rsc µs/check | FCL µs/check | rsc checks/s | "
+          "FCL checks/s | "
           "disagreements |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
     CheckSample total;
     auto srow = [&](const std::string& name, const CheckSample& x) {
-      md << "| " << name << " | " << x.states << " | " << fmt("%.0f%%", 100.0 * x.fcl_colliding / std::max(1LL, x.states))
-         << " | " << fmt("%.2f", 1e6 * x.rsc_seconds / std::max(1LL, x.states)) << " | "
+      md << "| " << name << " | " << x.states << " | "
+         << fmt("%.0f%%", 100.0 * x.fcl_colliding / std::max(1LL, x.states)) << " | "
+         << fmt("%.2f", 1e6 * x.rsc_seconds / std::max(1LL, x.states)) << " | "
          << fmt("%.2f", 1e6 * x.fcl_seconds / std::max(1LL, x.states)) << " | "
          << rate(x.rsc_seconds > 0 ? x.states / x.rsc_seconds : 0) << " | "
-         << rate(x.fcl_seconds > 0 ? x.states / x.fcl_seconds : 0) << " | " << x.disagreements << " |\n";
+         << rate(x.fcl_seconds > 0 ? x.states / x.fcl_seconds : 0) << " | " << x.disagreements
+         << " |\n";
     };
     for (const auto& s : r.scenarios) {
       const auto it = r.samples.find(s);
@@ -736,7 +780,8 @@ std::string motionToMarkdown(const MotionBenchResults& r) {
   if (!failures.empty()) {
     md << "\nUnsolved or invalid:\n\n";
     for (std::size_t i = 0; i < failures.size() && i < 40; ++i) md << "- " << failures[i] << "\n";
-    if (failures.size() > 40) md << "- ... and " << failures.size() - 40 << " more (see the JSON)\n";
+    if (failures.size() > 40)
+      md << "- ... and " << failures.size() - 40 << " more (see the JSON)\n";
   }
   return md.str();
 }
@@ -745,9 +790,14 @@ std::string motionToJson(const MotionBenchResults& r) {
   using nlohmann::json;
   const MotionBenchConfig& c = r.config;
   auto run = [](const PlannerRun& p) {
-    return json{{"solved", p.solved},       {"valid", p.valid},         {"seconds", p.seconds},
-                {"checks", p.checks},       {"check_seconds", p.check_seconds}, {"waypoints", p.waypoints},
-                {"replay_states", p.replay_states}, {"failure", p.failure}};
+    return json{{"solved", p.solved},
+                {"valid", p.valid},
+                {"seconds", p.seconds},
+                {"checks", p.checks},
+                {"check_seconds", p.check_seconds},
+                {"waypoints", p.waypoints},
+                {"replay_states", p.replay_states},
+                {"failure", p.failure}};
   };
   json j;
   j["command"] = r.command;
@@ -756,21 +806,34 @@ std::string motionToJson(const MotionBenchResults& r) {
   j["cpu"] = r.cpu;
   j["load_start"] = r.load_start;
   j["load_end"] = r.load_end;
-  j["config"] = {{"problems_dir", c.problems_dir.string()}, {"robot_urdf", c.robot_urdf.string()},
-                 {"seed", c.seed},          {"time_limit", c.time_limit},   {"padding", c.padding},
-                 {"check_step", c.check_step}, {"rrt_iterations", c.rrt_iterations}, {"simplify", c.simplify},
-                 {"ompl_resolution", r.ompl_resolution}, {"validate_step", c.validate_step},
+  j["config"] = {{"problems_dir", c.problems_dir.string()},
+                 {"robot_urdf", c.robot_urdf.string()},
+                 {"seed", c.seed},
+                 {"time_limit", c.time_limit},
+                 {"padding", c.padding},
+                 {"check_step", c.check_step},
+                 {"rrt_iterations", c.rrt_iterations},
+                 {"simplify", c.simplify},
+                 {"ompl_resolution", r.ompl_resolution},
+                 {"validate_step", c.validate_step},
                  {"check_samples", c.check_samples}};
   j["records"] = json::array();
   for (const auto& m : r.records)
-    j["records"].push_back({{"scenario", m.scenario}, {"index", m.index}, {"statics", m.statics},
-                            {"rsc_setup_seconds", m.rsc_setup_seconds}, {"rsc", run(m.rsc)}, {"ompl", run(m.ompl)},
+    j["records"].push_back({{"scenario", m.scenario},
+                            {"index", m.index},
+                            {"statics", m.statics},
+                            {"rsc_setup_seconds", m.rsc_setup_seconds},
+                            {"rsc", run(m.rsc)},
+                            {"ompl", run(m.ompl)},
                             {"notes", m.notes}});
   j["check_samples"] = json::object();
   for (const auto& [s, x] : r.samples)
-    j["check_samples"][s] = {{"states", x.states},         {"rsc_seconds", x.rsc_seconds},
-                             {"fcl_seconds", x.fcl_seconds}, {"rsc_colliding", x.rsc_colliding},
-                             {"fcl_colliding", x.fcl_colliding}, {"disagreements", x.disagreements}};
+    j["check_samples"][s] = {{"states", x.states},
+                             {"rsc_seconds", x.rsc_seconds},
+                             {"fcl_seconds", x.fcl_seconds},
+                             {"rsc_colliding", x.rsc_colliding},
+                             {"fcl_colliding", x.fcl_colliding},
+                             {"disagreements", x.disagreements}};
   return j.dump(1) + "\n";
 }
 

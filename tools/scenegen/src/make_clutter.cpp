@@ -24,26 +24,25 @@
 // can from the middle of a crowd of k cans and boxes, grasping it from the
 // side only (tools/scenegen/src/crowd.cpp: the construction and its minimum number of
 // moves, written into the scene as x-min-moves).
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/scenegen/crowd.h"
 #include "rsc/scenegen/shapes.h"
 
@@ -55,9 +54,9 @@ namespace {
 
 using shapes::boxFromCorners;
 
-constexpr double kBox = 0.1;              // edge of every movable box (m)
-constexpr double kRestZ = 0.051;          // box centre: 1 mm above the table top
-constexpr double kGraspOffset = 0.06;     // tool frame from the box centre
+constexpr double kBox = 0.1;           // edge of every movable box (m)
+constexpr double kRestZ = 0.051;       // box centre: 1 mm above the table top
+constexpr double kGraspOffset = 0.06;  // tool frame from the box centre
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTableHalf = 1.6;
 constexpr double kClutterSpacing = 0.17;  // between box centres (a rotated box reaches 0.0707)
@@ -112,7 +111,8 @@ double startArmDistance(const std::vector<double>& start, double x, double y) {
   double px = 0, py = 0, angle = 0, d = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     angle += start[i];
-    const double qx = px + kLinkLengths[i] * std::cos(angle), qy = py + kLinkLengths[i] * std::sin(angle);
+    const double qx = px + kLinkLengths[i] * std::cos(angle),
+                 qy = py + kLinkLengths[i] * std::sin(angle);
     d = std::min(d, segmentDistance(x, y, px, py, qx, qy));
     px = qx;
     py = qy;
@@ -170,9 +170,16 @@ Layout makeLayout(int m, int k, std::uint64_t seed, const std::vector<double>& s
   for (int r = 0; r < fronts; ++r) {
     for (int l = 0; l < row_length[r]; ++l) {
       const RowElement& e = rows[r][l];
-      Box b{"indirect_" + std::to_string(r + 1) + "_" + std::to_string(l + 1), e.x, e.y, 0.0, {}, "indirect"};
-      if (l + 1 == row_length[r]) b.grasps = {kMinusX, kMinusY, kPlusX, kPlusY};
-      else b.grasps = {e.grasp};
+      Box b{"indirect_" + std::to_string(r + 1) + "_" + std::to_string(l + 1),
+            e.x,
+            e.y,
+            0.0,
+            {},
+            "indirect"};
+      if (l + 1 == row_length[r])
+        b.grasps = {kMinusX, kMinusY, kPlusX, kPlusY};
+      else
+        b.grasps = {e.grasp};
       L.boxes.push_back(b);
     }
   }
@@ -221,7 +228,8 @@ void wristAt(const Box& b, Face f, double back, double& wx, double& wy) {
 bool graspReachable(const Box& b, Face f) {
   const double l1 = kLinkLengths[0], l2 = kLinkLengths[1];
   const double outer = l1 + l2 - kReachMargin;
-  const double inner = std::sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * std::cos(kJ2Limit)) + kReachMargin;
+  const double inner =
+      std::sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * std::cos(kJ2Limit)) + kReachMargin;
   for (double back : {0.0, kApproachLength}) {
     double wx = 0, wy = 0;
     wristAt(b, f, back, wx, wy);
@@ -259,17 +267,19 @@ std::string sceneName(int m, int k) {
   return buf;
 }
 
-void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std::vector<double>& start,
-                const std::string& urdf_text, std::size_t table_triangles) {
+void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed,
+                const std::vector<double>& start, const std::string& urdf_text,
+                std::size_t table_triangles) {
   const Layout L = makeLayout(m, k, seed, start);
   checkReach(L);
   fs::create_directories(dir / "meshes");
   fs::create_directories(dir / "robot");
   // Table top at z = 0.
-  const Eigen::Vector3d table_lo(-kTableHalf, -kTableHalf, -0.05), table_hi(kTableHalf, kTableHalf, 0.0);
-  writeBinaryStl(dir / "meshes" / "table.stl", table_triangles > 12
-                                                   ? shapes::tessellatedBox(table_lo, table_hi, table_triangles)
-                                                   : boxFromCorners(table_lo, table_hi));
+  const Eigen::Vector3d table_lo(-kTableHalf, -kTableHalf, -0.05),
+      table_hi(kTableHalf, kTableHalf, 0.0);
+  writeBinaryStl(dir / "meshes" / "table.stl",
+                 table_triangles > 12 ? shapes::tessellatedBox(table_lo, table_hi, table_triangles)
+                                      : boxFromCorners(table_lo, table_hi));
   // Two cubicles open towards the base, 15 cm walls, the size of the shipped
   // Fig. 7 cubicle: the goal's along +x and the goal pose's along +y.
   TriangleMesh walls;
@@ -284,16 +294,17 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
   writeFileAtomically(dir / "robot" / "planar3.urdf", urdf_text);
 
   std::ostringstream y;
-  y << "# Generated by rsc-make-clutter (seed " << seed << "): m = " << m << " movable objects, k = " << k
-    << " blockers\n# (" << L.direct << " direct, " << L.indirect << " indirect), " << L.clutter
-    << " clutter boxes. Regenerate rather than edit.\n";
+  y << "# Generated by rsc-make-clutter (seed " << seed << "): m = " << m
+    << " movable objects, k = " << k << " blockers\n# (" << L.direct << " direct, " << L.indirect
+    << " indirect), " << L.clutter << " clutter boxes. Regenerate rather than edit.\n";
   y << "name: " << sceneName(m, k) << "\n";
-  y << "x-clutter: {m: " << m << ", k: " << k << ", direct: " << L.direct << ", indirect: " << L.indirect
-    << ", clutter: " << L.clutter << ", seed: " << seed << "}\n";
+  y << "x-clutter: {m: " << m << ", k: " << k << ", direct: " << L.direct
+    << ", indirect: " << L.indirect << ", clutter: " << L.clutter << ", seed: " << seed << "}\n";
   y << "robot:\n"
        "  urdf: robot/planar3.urdf\n"
        "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n"
-    << "  start: [" << start[0] << ", " << start[1] << ", " << start[2] << "]\n"
+    << "  start: [" << start[0] << ", " << start[1] << ", " << start[2]
+    << "]\n"
        "  end_effector: tool\n"
        "  gripper_links: [link3, tool]\n"
        "  approach: {axis: [1, 0, 0], length: 0.06, width: 0.03, height: 0.03}\n";
@@ -305,14 +316,16 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
   for (const Box& b : L.boxes) {
     y << "  - name: " << b.name << "   # " << b.role << "\n";
     y << "    mesh: meshes/box.stl\n";
-    std::snprintf(buf, sizeof buf, "    pose: {xyz: [%.4f, %.4f, %.3f], rpy: [0, 0, %.4f]}\n", b.x, b.y, kRestZ, b.yaw);
+    std::snprintf(buf, sizeof buf, "    pose: {xyz: [%.4f, %.4f, %.3f], rpy: [0, 0, %.4f]}\n", b.x,
+                  b.y, kRestZ, b.yaw);
     y << buf;
     y << "    grasps:\n";
     for (Face f : b.grasps) y << "      - " << graspYaml(f) << "\n";
   }
   y << "goal:\n"
        "  object: goal_box\n";
-  std::snprintf(buf, sizeof buf, "  pose: {xyz: [0.0000, 0.9500, %.3f], rpy: [0, 0, 1.5708]}\n", kRestZ);
+  std::snprintf(buf, sizeof buf, "  pose: {xyz: [0.0000, 0.9500, %.3f], rpy: [0, 0, 1.5708]}\n",
+                kRestZ);
   y << buf;
   writeFileAtomically(dir / "scene.yaml", y.str());
 }
@@ -322,7 +335,8 @@ void writeScene(const fs::path& dir, int m, int k, std::uint64_t seed, const std
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Writes seeded clutter scenes for rsc-bench's scaling study: one folder OUT_DIR/clutter_mMM_kK\n"
+      "Writes seeded clutter scenes for rsc-bench's scaling study: one folder "
+      "OUT_DIR/clutter_mMM_kK\n"
       "per combination of --m (movable objects, goal and blockers included) and --k (blocking\n"
       "objects: ceil(k/2) direct (at most 4), the rest indirect; k <= 10); combinations with\n"
       "k + 1 > m are skipped. The robot is the paper's three-link planar arm (Fig. 7).\n"
@@ -342,27 +356,32 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(1, 500));
-  auto* k_opt = app.add_option("--k", ks, "blocking objects per scene (comma-separated, 0..10; with --crowd: "
-                                           "crowd objects, 1..35, default 8,16,32)")
-                   ->delimiter(',')
-                   ->capture_default_str();
+  auto* k_opt = app.add_option("--k", ks,
+                               "blocking objects per scene (comma-separated, 0..10; with --crowd: "
+                               "crowd objects, 1..35, default 8,16,32)")
+                    ->delimiter(',')
+                    ->capture_default_str();
   bool crowd = false;
   std::string panda_dir = RSC_PANDA_DIR;
   app.add_flag("--crowd", crowd, "write the crowd family (the Panda on a table) instead");
-  app.add_option("--panda", panda_dir, "with --crowd: the panda_description folder to copy beside the scenes")
+  app.add_option("--panda", panda_dir,
+                 "with --crowd: the panda_description folder to copy beside the scenes")
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of the clutter positions")
       ->capture_default_str()
       ->check(rsc::cli::unsigned64());
-  app.add_option("--start", start, "start configuration of the arm (3 joint angles, comma-separated)")
+  app.add_option("--start", start,
+                 "start configuration of the arm (3 joint angles, comma-separated)")
       ->delimiter(',')
       ->expected(3)
       ->capture_default_str()
       ->check(rsc::cli::number(rsc::kAngleRange, "rad"));
-  app.add_option("--urdf", urdf, "robot URDF to copy into each scene (the planar arm)")->capture_default_str();
-  app.add_option("--table-triangles", table_triangles,
-                 "tessellate the table into about this many triangles (a large mesh for measuring what "
-                 "its size costs; 12: a plain box)")
+  app.add_option("--urdf", urdf, "robot URDF to copy into each scene (the planar arm)")
+      ->capture_default_str();
+  app.add_option(
+         "--table-triangles", table_triangles,
+         "tessellate the table into about this many triangles (a large mesh for measuring what "
+         "its size costs; 12: a plain box)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{12}, std::size_t{50000000}));
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -370,7 +389,8 @@ int main(int argc, char** argv) {
   if (crowd) {
     for (const char* planar_only : {"--m", "--start", "--urdf", "--table-triangles"}) {
       if (app.count(planar_only)) {
-        std::fprintf(stderr, "rsc-make-clutter: %s applies to the planar family, not to --crowd\n", planar_only);
+        std::fprintf(stderr, "rsc-make-clutter: %s applies to the planar family, not to --crowd\n",
+                     planar_only);
         return rsc::kExitBadInput;
       }
     }
@@ -379,7 +399,8 @@ int main(int argc, char** argv) {
   for (int k : ks) {
     const int lo = crowd ? 1 : 0, hi = crowd ? rsc::crowd::kMaxObjects : 10;
     if (k < lo || k > hi) {
-      std::fprintf(stderr, "rsc-make-clutter: --k: %d is not in %d..%d%s\n", k, lo, hi, crowd ? " (--crowd)" : "");
+      std::fprintf(stderr, "rsc-make-clutter: --k: %d is not in %d..%d%s\n", k, lo, hi,
+                   crowd ? " (--crowd)" : "");
       return rsc::kExitBadInput;
     }
   }
@@ -388,8 +409,8 @@ int main(int argc, char** argv) {
       for (int k : ks) {
         const rsc::crowd::Written w = rsc::crowd::writeCrowdScene(out_dir, k, seed, panda_dir);
         if (!quiet)
-          std::printf("%s (x-min-moves %d, %d layout draw%s)\n", w.dir.string().c_str(), w.min_moves, w.attempts,
-                      w.attempts == 1 ? "" : "s");
+          std::printf("%s (x-min-moves %d, %d layout draw%s)\n", w.dir.string().c_str(),
+                      w.min_moves, w.attempts, w.attempts == 1 ? "" : "s");
       }
       return rsc::kExitOk;
     });

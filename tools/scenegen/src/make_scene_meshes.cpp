@@ -10,6 +10,7 @@
 // approach only as far as the fingertips need to clear the object's support
 // or its other parts), tool0 +x along the jaws' closing direction, +z (the
 // approach) perpendicular to it; each approach also turned 180 deg about z.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -27,12 +28,10 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/scenegen/shapes.h"
 #include "rsc/scenegen/top_grasps.h"
 
@@ -107,8 +106,8 @@ bool triangleOverlapsBox(const Vector3d& a, const Vector3d& b, const Vector3d& c
   auto separated = [&](const Vector3d& axis) {
     if (axis.squaredNorm() < 1e-24) return false;
     const double pa = axis.dot(a), pb = axis.dot(b), pc = axis.dot(c);
-    const double r = h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) +
-                     h.z() * std::abs(axis.z());
+    const double r =
+        h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) + h.z() * std::abs(axis.z());
     return std::min({pa, pb, pc}) > r || std::max({pa, pb, pc}) < -r;
   };
   if (separated(n)) return false;
@@ -319,8 +318,10 @@ std::vector<Pose> makeGrasps(const std::string& object, const TriangleMesh& mesh
               for (double d = spec.min_backoff; d <= max_d + 1e-9 && !found; d += 0.0025) {
                 const Pose X_OG = frameFromAxes(s * c, a, p + c * shift - a * d);
                 const std::string w = gripperProblem(probe, X_OG);
-                if (w.empty()) found = X_OG;
-                else if (shift == 0.0 && d == spec.min_backoff) why = w;
+                if (w.empty())
+                  found = X_OG;
+                else if (shift == 0.0 && d == spec.min_backoff)
+                  why = w;
               }
               if (found) break;
             }
@@ -342,7 +343,8 @@ std::vector<Pose> makeGrasps(const std::string& object, const TriangleMesh& mesh
     for (const auto& l : report.lines) std::printf("%s\n", l.c_str());
   std::printf("  %s: %zu of %d candidate grasps kept\n", object.c_str(), out.size(), report.tried);
   if (out.empty())
-    throw InputError("rsc-make-scene-meshes", "no grasp of '" + object + "' clears its own geometry");
+    throw InputError("rsc-make-scene-meshes",
+                     "no grasp of '" + object + "' clears its own geometry");
   return out;
 }
 
@@ -413,7 +415,8 @@ std::string listYaml(const std::array<T, N>& v, int digits) {
   std::string s = "[";
   for (std::size_t i = 0; i < N; ++i) {
     if (i) s += ", ";
-    s += digits < 0 ? std::to_string(static_cast<int>(v[i])) : num(static_cast<double>(v[i]), digits);
+    s += digits < 0 ? std::to_string(static_cast<int>(v[i]))
+                    : num(static_cast<double>(v[i]), digits);
   }
   return s + "]";
 }
@@ -425,26 +428,26 @@ void writeScene(const fs::path& dir, const SceneSpec& spec) {
   if (!spec.robot_yaml.empty()) {
     y << spec.robot_yaml << spec.extra_yaml;
   } else {
-  y << "robot:\n";
-  y << "  urdf: ../common/puma_mobile/urdf/puma_mobile.urdf\n";
-  y << "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n";
-  y << "  start: [";
-  for (std::size_t i = 0; i < spec.start.size(); ++i) y << (i ? ", " : "") << num(spec.start[i]);
-  y << "]\n";
-  y << "  end_effector: tool0\n";
-  y << "  gripper_links: [gripper, tool0, finger_l, finger_r]\n";
-  // The corridor the gripper travels through (tool0 frame): the palm's
-  // cross-section, 13 x 5 cm, over the last 12 cm before the grasp. The
-  // planner's paths are straight in joint space, not along the approach, so
-  // the fingers may brush the object a little before they are in place: the
-  // length is also how far from the grasp that is allowed.
-  y << "  approach: {axis: [0, 0, 1], length: 0.12, width: 0.12, height: 0.04}\n";
-  y << spec.extra_yaml;
+    y << "robot:\n";
+    y << "  urdf: ../common/puma_mobile/urdf/puma_mobile.urdf\n";
+    y << "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n";
+    y << "  start: [";
+    for (std::size_t i = 0; i < spec.start.size(); ++i) y << (i ? ", " : "") << num(spec.start[i]);
+    y << "]\n";
+    y << "  end_effector: tool0\n";
+    y << "  gripper_links: [gripper, tool0, finger_l, finger_r]\n";
+    // The corridor the gripper travels through (tool0 frame): the palm's
+    // cross-section, 13 x 5 cm, over the last 12 cm before the grasp. The
+    // planner's paths are straight in joint space, not along the approach, so
+    // the fingers may brush the object a little before they are in place: the
+    // length is also how far from the grasp that is allowed.
+    y << "  approach: {axis: [0, 0, 1], length: 0.12, width: 0.12, height: 0.04}\n";
+    y << spec.extra_yaml;
   }
   y << "static:\n";
   for (const auto& s : spec.statics)
-    y << "  - {name: " << s.name << ", mesh: " << s.mesh << ", pose: " << poseYaml(spec.X_WL * s.X_WO)
-      << "}\n";
+    y << "  - {name: " << s.name << ", mesh: " << s.mesh
+      << ", pose: " << poseYaml(spec.X_WL * s.X_WO) << "}\n";
   y << "movable:\n";
   for (const auto& m : spec.movables) {
     if (!m.comment.empty()) y << "  # " << m.comment << "\n";
@@ -581,7 +584,8 @@ void toolsScene(const fs::path& scene_dir) {
 
   // Back wall, taller than the arm reaches (nothing is put on it).
   const double x_wall = x_front + depth + 0.01;
-  spec.statics.push_back({"wall", meshes.add("wall.stl", boxFromCorners({0, -1.0, 0}, {0.1, 1.0, 2.2})),
+  spec.statics.push_back({"wall",
+                          meshes.add("wall.stl", boxFromCorners({0, -1.0, 0}, {0.1, 1.0, 2.2})),
                           pose({x_wall, 0.0, 0.0})});
 
   // Goal bench along the left side, 0.65 m of aisle from the start.
@@ -611,9 +615,12 @@ void toolsScene(const fs::path& scene_dir) {
   const double gear_r = shapes::gearTipRadius(gear);
   const double x_gear = x_front + gear_r;
   const double x_fan = x_gear + gear_r + fan.base_radius + 0.015;
-  MovableItem fan_item{"fan", meshes.add("fan.stl", fan_mesh), restingOn(top, x_fan, 0.0, M_PI),
+  MovableItem fan_item{"fan",
+                       meshes.add("fan.stl", fan_mesh),
+                       restingOn(top, x_fan, 0.0, M_PI),
                        makeGrasps("fan", fan_mesh, shapes::fanGraspSites(fan), standGrasps()),
-                       std::nullopt, "blocks every grasp of the hammer"};
+                       std::nullopt,
+                       "blocks every grasp of the hammer"};
 
   // Gear flat at the front edge, under the fan's only grasps.
   const TriangleMesh gear_mesh = shapes::gear(gear);
@@ -621,8 +628,11 @@ void toolsScene(const fs::path& scene_dir) {
   gear_spec.symmetry = gear.spokes;
   std::vector<Pose> gear_grasps =
       makeGrasps("gear", gear_mesh, shapes::gearGraspSites(gear), gear_spec);
-  MovableItem gear_item{"gear", meshes.add("gear.stl", gear_mesh),
-                        restingOn(top, x_gear, 0.0, 0.0), gear_grasps, std::nullopt,
+  MovableItem gear_item{"gear",
+                        meshes.add("gear.stl", gear_mesh),
+                        restingOn(top, x_gear, 0.0, 0.0),
+                        gear_grasps,
+                        std::nullopt,
                         "blocks the fan's grasps (an indirect blocker of the hammer)"};
 
   // Hammer behind the fan, handle across the bay (along -y), claw to the back.
@@ -630,29 +640,35 @@ void toolsScene(const fs::path& scene_dir) {
   const TriangleMesh hammer_mesh = shapes::hammer(hammer);
   const double x_handle = x_fan + 0.115;
   MovableItem hammer_item{
-      "hammer", meshes.add("hammer.stl", hammer_mesh),
+      "hammer",
+      meshes.add("hammer.stl", hammer_mesh),
       restingOn(top, x_handle + 0.5 * hammer.claw_length, 0.0, -M_PI / 2),
       makeGrasps("hammer", hammer_mesh, shapes::hammerGraspSites(hammer), hammerGrasps()),
-      std::nullopt, "the goal object"};
+      std::nullopt,
+      "the goal object"};
 
   // Two tools out of the way, on the middle boards of the shelf units.
   const double board = shapes::shelfBoardHeights(shelf)[1];
   shapes::PulleyParams pulley;
   pulley.segments = kTurnedSegments;
   const TriangleMesh pulley_mesh = shapes::pulley(pulley);
-  MovableItem pulley_item{"pulley", meshes.add("pulley.stl", pulley_mesh),
-                          restingOn(board, x_front + setback + 0.12, y_shelf + 0.1, 0.0),
-                          makeGrasps("pulley", pulley_mesh, shapes::pulleyGraspSites(pulley),
-                                     hubGrasps()),
-                          std::nullopt, ""};
+  MovableItem pulley_item{
+      "pulley",
+      meshes.add("pulley.stl", pulley_mesh),
+      restingOn(board, x_front + setback + 0.12, y_shelf + 0.1, 0.0),
+      makeGrasps("pulley", pulley_mesh, shapes::pulleyGraspSites(pulley), hubGrasps()),
+      std::nullopt,
+      ""};
   shapes::DrillParams drill;
   drill.segments = kSmallTurnedSegments;
   const TriangleMesh drill_mesh = shapes::drill(drill);
-  MovableItem drill_item{"drill", meshes.add("drill.stl", drill_mesh),
-                         restingOn(board, x_front + setback + 0.12, -y_shelf - 0.1, 0.0),
-                         makeGrasps("drill", drill_mesh, shapes::drillGraspSites(drill),
-                                    standGrasps()),
-                         std::nullopt, ""};
+  MovableItem drill_item{
+      "drill",
+      meshes.add("drill.stl", drill_mesh),
+      restingOn(board, x_front + setback + 0.12, -y_shelf - 0.1, 0.0),
+      makeGrasps("drill", drill_mesh, shapes::drillGraspSites(drill), standGrasps()),
+      std::nullopt,
+      ""};
 
   spec.movables = {hammer_item, fan_item, gear_item, pulley_item, drill_item};
   spec.goal_object = "hammer";
@@ -735,14 +751,14 @@ void workshopScene(const fs::path& scene_dir) {
   // left wall at y = 2.5; the right side is open. Thin walls, so that little
   // of their unreachable tops counts as support.
   const double x_back = 1.7, y_left = 2.5, wall_h = 2.2, wall_t = 0.04;
-  spec.statics.push_back({"wall_back",
-                          meshes.add("wall_back.stl",
-                                     boxFromCorners({0, -2.3, 0}, {wall_t, y_left, wall_h})),
-                          pose({x_back, 0.0, 0.0})});
-  spec.statics.push_back({"wall_left",
-                          meshes.add("wall_left.stl",
-                                     boxFromCorners({-1.9, 0, 0}, {x_back, wall_t, wall_h})),
-                          pose({0.0, y_left, 0.0})});
+  spec.statics.push_back(
+      {"wall_back",
+       meshes.add("wall_back.stl", boxFromCorners({0, -2.3, 0}, {wall_t, y_left, wall_h})),
+       pose({x_back, 0.0, 0.0})});
+  spec.statics.push_back(
+      {"wall_left",
+       meshes.add("wall_left.stl", boxFromCorners({-1.9, 0, 0}, {x_back, wall_t, wall_h})),
+       pose({0.0, y_left, 0.0})});
 
   // Cabinet bench against the back wall, 1.4 m long (y); the base can drive
   // under its top between the legs.
@@ -790,12 +806,13 @@ void workshopScene(const fs::path& scene_dir) {
   spec.statics.push_back({"bench_left", bench_mesh, pose({x_left_bench, y_left_bench, 0.0})});
   {
     TriangleMesh vise;
-    vise.append(boxFromCorners({-0.09, -0.06, 0.0}, {0.09, 0.06, 0.03}));    // base
-    vise.append(boxFromCorners({-0.07, -0.05, 0.03}, {-0.03, 0.05, 0.13}));  // fixed jaw
-    vise.append(boxFromCorners({0.03, -0.05, 0.03}, {0.07, 0.05, 0.13}));    // moving jaw
+    vise.append(boxFromCorners({-0.09, -0.06, 0.0}, {0.09, 0.06, 0.03}));     // base
+    vise.append(boxFromCorners({-0.07, -0.05, 0.03}, {-0.03, 0.05, 0.13}));   // fixed jaw
+    vise.append(boxFromCorners({0.03, -0.05, 0.03}, {0.07, 0.05, 0.13}));     // moving jaw
     vise.append(boxFromCorners({0.07, -0.012, 0.06}, {0.16, 0.012, 0.085}));  // screw
-    spec.statics.push_back({"vise", meshes.add("vise.stl", vise),
-                            pose({x_left_bench + 0.35, y_left_bench + 0.1, bench.height}, -M_PI / 2)});
+    spec.statics.push_back(
+        {"vise", meshes.add("vise.stl", vise),
+         pose({x_left_bench + 0.35, y_left_bench + 0.1, bench.height}, -M_PI / 2)});
   }
 
   // Two shelf units against the back wall right of the cabinet bench, on
@@ -834,8 +851,8 @@ void workshopScene(const fs::path& scene_dir) {
     press.append(boxFromCorners({0.1, -0.04, 0.05}, {0.18, 0.04, 1.6}));        // column
     press.append(boxFromCorners({-0.12, -0.1, 1.3}, {0.1, 0.1, 1.55}));         // head
     press.append(boxFromCorners({-0.05, -0.012, 1.15}, {-0.026, 0.012, 1.3}));  // spindle
-    spec.statics.push_back({"drill_press", meshes.add("drill_press.stl", press),
-                            pose({-1.65, 1.4, 0.0}, M_PI)});
+    spec.statics.push_back(
+        {"drill_press", meshes.add("drill_press.stl", press), pose({-1.65, 1.4, 0.0}, M_PI)});
   }
 
   // --- the cabinet's contents and its door ------------------------------------
@@ -854,7 +871,7 @@ void workshopScene(const fs::path& scene_dir) {
     throw std::logic_error("workshop: the drill does not fit in the cabinet");
   const Pose X_WDrill =
       X_WC * restingOn(cab_floor, cab_front - drill_back - 0.5 * drill_len, 0.0, M_PI);
-  MovableItem drill_item{"drill", meshes.add("drill.stl", drill_mesh), X_WDrill, drill_grasps,
+  MovableItem drill_item{"drill",      meshes.add("drill.stl", drill_mesh), X_WDrill, drill_grasps,
                          std::nullopt, "the goal object, in the cabinet"};
 
   // The crate is tall enough to be held from the front as well as from above.
@@ -866,9 +883,10 @@ void workshopScene(const fs::path& scene_dir) {
   crate_spec.max_backoff = 0.07;
   const double x_crate = cab_front - 0.11;
   const Pose X_WCrate = X_WC * restingOn(cab_floor, x_crate, 0.0, 0.0);
-  MovableItem crate_item{"crate", meshes.add("crate.stl", crate_mesh), X_WCrate,
-                         makeGrasps("crate", crate_mesh, boxSites(crate_size), crate_spec),
-                         std::nullopt, "in front of the drill, under the pulley"};
+  MovableItem crate_item{
+      "crate",      meshes.add("crate.stl", crate_mesh),
+      X_WCrate,     makeGrasps("crate", crate_mesh, boxSites(crate_size), crate_spec),
+      std::nullopt, "in front of the drill, under the pulley"};
 
   shapes::PulleyParams pulley;
   pulley.segments = kTurnedSegments;
@@ -876,9 +894,12 @@ void workshopScene(const fs::path& scene_dir) {
   const std::vector<Pose> pulley_grasps =
       makeGrasps("pulley", pulley_mesh, shapes::pulleyGraspSites(pulley), hubGrasps());
   MovableItem pulley_item{
-      "pulley", meshes.add("pulley.stl", pulley_mesh),
-      X_WC * restingOn(cab_floor + kRestGap + crate_size.z(), x_crate, 0.0, 0.0), pulley_grasps,
-      std::nullopt, "rests on the crate"};
+      "pulley",
+      meshes.add("pulley.stl", pulley_mesh),
+      X_WC * restingOn(cab_floor + kRestGap + crate_size.z(), x_crate, 0.0, 0.0),
+      pulley_grasps,
+      std::nullopt,
+      "rests on the crate"};
 
   // The door, hinged on its -y edge: shapes::door mirrored in y. Its hinge
   // frame is turned over (z down) so that, as for shapes::doorHingeFrame, a
@@ -894,10 +915,11 @@ void workshopScene(const fs::path& scene_dir) {
   // Fingertips 2.5 cm off the door's face rather than 1.2.
   door_spec.min_backoff = 0.013;
   MovableItem door_item{
-      "door", meshes.add("door.stl", door_mesh), X_WC * shapes::cabinetDoorPose(cab),
+      "door",
+      meshes.add("door.stl", door_mesh),
+      X_WC * shapes::cabinetDoorPose(cab),
       makeGrasps("door", door_mesh, mirrorY(shapes::doorGraspSites(door)), door_spec),
-      MotionItem{X_DH, {0, 0, 0, 0, 0, 1}, {0, 0, 0, 0, 0, 0},
-                 {0, 0, 0, 0, 0, 1.6}},
+      MotionItem{X_DH, {0, 0, 0, 0, 0, 1}, {0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 1.6}},
       "the cabinet door: turns about its hinge only (frame: the hinge)"};
 
   // --- the other tools ------------------------------------------------------
@@ -961,23 +983,25 @@ void workshopScene(const fs::path& scene_dir) {
   // first. Front left bench, beside the vise.
   add("hammer", "hammer.stl", hammer_mesh,
       restingOn(top, x_left_bench - 0.1, y_left_bench + 0.12, 0.0), hammer_grasps);
-  add("mallet", "mallet.stl", mallet_mesh, restingOn(top, x_left_bench + 0.05, y_left_bench - 0.15, 0.0),
+  add("mallet", "mallet.stl", mallet_mesh,
+      restingOn(top, x_left_bench + 0.05, y_left_bench - 0.15, 0.0),
       makeGrasps("mallet", mallet_mesh, shapes::hammerGraspSites(mallet), hammerGrasps()));
   add("pinion", "pinion.stl", pinion_mesh, restingOn(top, x_left_bench - 0.4, y_left_bench + 0.1),
       makeGrasps("pinion", pinion_mesh, shapes::gearGraspSites(pinion), hubGrasps()));
   // Goal bench: the drill goes to its near end; a fan and a parts bin stand at
   // its far end.
-  add("fan", "fan.stl", fan_mesh, restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.05, M_PI / 2),
-      fan_grasps);
+  add("fan", "fan.stl", fan_mesh,
+      restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.05, M_PI / 2), fan_grasps);
   add("parts_bin", "parts_bin.stl", bin_mesh,
       restingOn(top, x_goal_bench - 0.65, y_goal_bench - 0.22, 0.0),
       makeGrasps("parts_bin", bin_mesh, boxSites(bin_size), bin_spec));
   // Shelves.
-  add("drill_spare", "drill.stl", drill_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a + 0.15, 0.0),
-      drill_grasps);
+  add("drill_spare", "drill.stl", drill_mesh,
+      restingOn(board, x_shelf - 0.05, y_shelf_a + 0.15, 0.0), drill_grasps);
   add("sheave", "sheave.stl", sheave_mesh, restingOn(board, x_shelf - 0.08, y_shelf_a - 0.05),
       makeGrasps("sheave", sheave_mesh, shapes::pulleyGraspSites(sheave), hubGrasps()));
-  add("gear", "gear.stl", gear_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a - 0.22), gear_grasps);
+  add("gear", "gear.stl", gear_mesh, restingOn(board, x_shelf - 0.05, y_shelf_a - 0.22),
+      gear_grasps);
   add("pulley_spare", "pulley.stl", pulley_mesh, restingOn(board, x_shelf - 0.08, y_shelf_b + 0.15),
       pulley_grasps);
   add("hammer_spare", "hammer.stl", hammer_mesh,
@@ -1019,7 +1043,9 @@ std::string pandaRobotYaml(double top) {
          "  srdf: ../common/panda_description/config/panda.srdf\n"
          "  gripper_state: open\n"
          "  # panda_link0 rests on the table top.\n"
-         "  base_pose: {xyz: [0, 0, " + num(top) + "], rpy: [0, 0, 0]}\n"
+         "  base_pose: {xyz: [0, 0, " +
+         num(top) +
+         "], rpy: [0, 0, 0]}\n"
          "  start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
          "  end_effector: panda_hand\n"
          "  # Grasps are given for a tool z-axis approach with the jaws along x.\n"
@@ -1037,7 +1063,6 @@ TriangleMesh pandaTable(double top) {
   table.height = top;
   return shapes::workbench(table);
 }
-
 
 // Top-down grasps of the open Panda hand (3.5 cm a finger, panda.srdf's
 // "open") of an object resting `gap` above its support, the jaws' direction
@@ -1071,16 +1096,17 @@ void pandaTableScene(const fs::path& scene_dir) {
   spec.start = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
   const double top = 0.75, gap = g_panda_table_gap;
   spec.robot_yaml = pandaRobotYaml(top);
-  spec.statics.push_back({"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
+  spec.statics.push_back(
+      {"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
 
   const double can_r = 0.029, can_h = 0.12, box_w = 0.05, box_h = 0.16, gap_side = 0.015;
   const double x_can = 0.55;
   // Backstop: 3 cm behind the can, 14 cm tall (above the can's grasps, below
   // the boxes').
   const double x_stop = x_can + can_r + 0.03;
-  spec.statics.push_back({"backstop",
-                          meshes.add("backstop.stl", boxFromCorners({0.0, -0.3, 0.0}, {0.02, 0.3, 0.14})),
-                          pose({x_stop, 0.0, top})});
+  spec.statics.push_back(
+      {"backstop", meshes.add("backstop.stl", boxFromCorners({0.0, -0.3, 0.0}, {0.02, 0.3, 0.14})),
+       pose({x_stop, 0.0, top})});
 
   // Boxes every 90 deg (at 45 deg only a corner fits between the jaws), the
   // can every 45.
@@ -1088,18 +1114,21 @@ void pandaTableScene(const fs::path& scene_dir) {
     return pandaTopGrasps(name, m, yaw_step, gap);
   };
   const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
-  const TriangleMesh box = boxFromCorners({-0.5 * box_w, -0.5 * box_w, 0.0}, {0.5 * box_w, 0.5 * box_w, box_h});
+  const TriangleMesh box =
+      boxFromCorners({-0.5 * box_w, -0.5 * box_w, 0.0}, {0.5 * box_w, 0.5 * box_w, box_h});
   const std::string can_mesh = meshes.add("can.stl", can), box_mesh = meshes.add("box.stl", box);
   const double y_box = can_r + gap_side + 0.5 * box_w, x_box = x_can - 0.03;
   const auto grasps_box = grasps("box", box, 0.5 * M_PI);
-  spec.movables.push_back({"box_left", box_mesh, pose({x_box, y_box, top + gap}), grasps_box, std::nullopt, ""});
-  spec.movables.push_back({"box_right", box_mesh, pose({x_box, -y_box, top + gap}), grasps_box, std::nullopt, ""});
-  spec.movables.push_back({"can", can_mesh, pose({x_can, 0.0, top + gap}), grasps("can", can, 0.25 * M_PI), std::nullopt, ""});
+  spec.movables.push_back(
+      {"box_left", box_mesh, pose({x_box, y_box, top + gap}), grasps_box, std::nullopt, ""});
+  spec.movables.push_back(
+      {"box_right", box_mesh, pose({x_box, -y_box, top + gap}), grasps_box, std::nullopt, ""});
+  spec.movables.push_back({"can", can_mesh, pose({x_can, 0.0, top + gap}),
+                           grasps("can", can, 0.25 * M_PI), std::nullopt, ""});
   spec.goal_object = "can";
   spec.goal = pose({0.35, -0.35, top + gap});
   writeScene(scene_dir, spec);
 }
-
 
 // ---------------------------------------------------------------------------
 // Non-monotone scenes (issue #15): goals that form a cycle, so that whichever
@@ -1191,7 +1220,8 @@ void pandaRearrangeScene(const fs::path& scene_dir) {
   spec.start = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
   const double top = 0.75;
   spec.robot_yaml = pandaRobotYaml(top);
-  spec.statics.push_back({"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
+  spec.statics.push_back(
+      {"table", meshes.add("table.stl", pandaTable(top)), pose({0.4, 0.0, 0.0})});
 
   const double can_r = 0.029, can_h = 0.12, x_row = 0.5, y_spot = 0.18;
   const Vector3d box_size(0.05, 0.05, 0.16), block_size(0.08, 0.045, 0.09);
@@ -1282,25 +1312,28 @@ void ur5ShelfScene(const fs::path& scene_dir) {
       "  group: manipulator\n"
       "  end_effector: robotiq_85_base_link\n"
       "  tool_frame: {xyz: [0, 0, 0.14], rpy: [0, 0, 0]}\n"
-      "  gripper_links: [robotiq_85_base_link, robotiq_85_left_knuckle_link, robotiq_85_left_finger_link,\n"
+      "  gripper_links: [robotiq_85_base_link, robotiq_85_left_knuckle_link, "
+      "robotiq_85_left_finger_link,\n"
       "                  robotiq_85_left_inner_knuckle_link, robotiq_85_left_finger_tip_link,\n"
       "                  robotiq_85_right_knuckle_link, robotiq_85_right_finger_link,\n"
-      "                  robotiq_85_right_inner_knuckle_link, robotiq_85_right_finger_tip_link, rsc_tool_frame]\n"
+      "                  robotiq_85_right_inner_knuckle_link, robotiq_85_right_finger_tip_link, "
+      "rsc_tool_frame]\n"
       "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n"
       "  start: [0, -1.57, 1.2, -1.2, -1.57, 0]\n"
       "  approach: {axis: [0, 0, 1], length: 0.08, width: 0.03, height: 0.03}\n";
   const double board = 0.8, clearance = 0.6, x_front = 0.42, depth = 0.35, width = 1.2;
-  spec.statics.push_back({"shelf", meshes.add("shelf.stl", shelfUnit(depth, width, board, clearance)),
+  spec.statics.push_back({"shelf",
+                          meshes.add("shelf.stl", shelfUnit(depth, width, board, clearance)),
                           pose({x_front, 0.0, 0.0})});
   const double can_r = 0.03, can_h = 0.2;
   const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
   const std::string can_mesh = meshes.add("can.stl", can);
   const std::vector<Pose> grasps = sideGrasps({0.12}, 30.0 * M_PI / 180.0, 5);
   const double x_target = x_front + 0.17, x_block = x_front + 0.06, y_block = 0.075;
-  spec.movables.push_back({"can_left", can_mesh, pose({x_block, y_block, board}), grasps, std::nullopt,
-                           "in front of the target, left"});
-  spec.movables.push_back({"can_right", can_mesh, pose({x_block, -y_block, board}), grasps, std::nullopt,
-                           "in front of the target, right"});
+  spec.movables.push_back({"can_left", can_mesh, pose({x_block, y_block, board}), grasps,
+                           std::nullopt, "in front of the target, left"});
+  spec.movables.push_back({"can_right", can_mesh, pose({x_block, -y_block, board}), grasps,
+                           std::nullopt, "in front of the target, right"});
   spec.movables.push_back({"target", can_mesh, pose({x_target, 0.0, board}), grasps, std::nullopt,
                            "the goal object, at the back of the shelf"});
   spec.goal_object = "target";
@@ -1342,28 +1375,31 @@ void pr2KitchenScene(const fs::path& scene_dir) {
       "  # approach, x the direction the jaws close along.\n"
       "  tool_frame: {xyz: [0.18, 0, 0], rpy: [1.5707963267948966, 0, 1.5707963267948966]}\n"
       "  # Torso up, the left arm folded at the robot's left side, the gripper open.\n"
-      "  joint_values: {torso_lift_joint: 0.2, l_shoulder_pan_joint: 1.5, l_elbow_flex_joint: -1.8,\n"
+      "  joint_values: {torso_lift_joint: 0.2, l_shoulder_pan_joint: 1.5, l_elbow_flex_joint: "
+      "-1.8,\n"
       "                 l_wrist_flex_joint: -0.5, r_gripper_l_finger_joint: 0.5}\n"
       "  base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\n"
       "  # Base at the origin facing the counter (+x), the right arm folded at its right side.\n"
       "  start: [0, 0, 0, -1.5, 0, 0, -1.8, 0, -0.5, 0]\n"
       "  approach: {axis: [0, 0, 1], length: 0.08, width: 0.03, height: 0.03}\n";
   const double top = 0.85, x_counter = 1.9, depth = 0.6, width = 1.6;
-  spec.statics.push_back({"counter", meshes.add("counter.stl", boxFromCorners({0.0, -0.5 * width, 0.0},
-                                                                              {depth, 0.5 * width, top})),
+  spec.statics.push_back({"counter",
+                          meshes.add("counter.stl", boxFromCorners({0.0, -0.5 * width, 0.0},
+                                                                   {depth, 0.5 * width, top})),
                           pose({x_counter, 0.0, 0.0})});
-  spec.statics.push_back({"wall", meshes.add("wall.stl", boxFromCorners({0.0, -0.5 * width, 0.0},
-                                                                        {0.05, 0.5 * width, 1.6})),
-                          pose({x_counter + depth, 0.0, 0.0})});
+  spec.statics.push_back(
+      {"wall",
+       meshes.add("wall.stl", boxFromCorners({0.0, -0.5 * width, 0.0}, {0.05, 0.5 * width, 1.6})),
+       pose({x_counter + depth, 0.0, 0.0})});
   const double can_r = 0.03, can_h = 0.14;
   const TriangleMesh can = shapes::extrude({shapes::circle(can_r, kTurnedSegments), {}}, can_h);
   const std::string can_mesh = meshes.add("can.stl", can);
   const std::vector<Pose> grasps = sideGrasps({0.06, 0.08}, 30.0 * M_PI / 180.0, 5);
   const double x_target = x_counter + 0.25, x_block = x_counter + 0.12, y_block = 0.075;
-  spec.movables.push_back({"can_left", can_mesh, pose({x_block, y_block, top}), grasps, std::nullopt,
-                           "in front of the target, left"});
-  spec.movables.push_back({"can_right", can_mesh, pose({x_block, -y_block, top}), grasps, std::nullopt,
-                           "in front of the target, right"});
+  spec.movables.push_back({"can_left", can_mesh, pose({x_block, y_block, top}), grasps,
+                           std::nullopt, "in front of the target, left"});
+  spec.movables.push_back({"can_right", can_mesh, pose({x_block, -y_block, top}), grasps,
+                           std::nullopt, "in front of the target, right"});
   spec.movables.push_back({"target", can_mesh, pose({x_target, 0.0, top}), grasps, std::nullopt,
                            "the goal object, at the back of the counter"});
   spec.goal_object = "target";
@@ -1380,20 +1416,18 @@ int main(int argc, char** argv) {
   std::string only;
   app.add_option("SCENES_DIR", scenes_dir, "the scenes/ folder")->capture_default_str();
   app.add_option("--scene", only, "only this scene");
-  app.add_flag("-v,--verbose", rsc::g_verbose, "print every candidate grasp and why it was dropped");
+  app.add_flag("-v,--verbose", rsc::g_verbose,
+               "print every candidate grasp and why it was dropped");
   app.add_option("--rest-gap", rsc::g_panda_table_gap,
-                 "panda_table: objects rest this far above the table (metres; default 0, resting exactly on it)");
+                 "panda_table: objects rest this far above the table (metres; default 0, resting "
+                 "exactly on it)");
   if (const auto code = rsc::cli::parse(app, argc, argv)) return *code;
 
   const std::map<std::string, std::function<void(const fs::path&)>> generators = {
-      {"planar_cubicle", rsc::planarCubicle},
-      {"tools", rsc::toolsScene},
-      {"workshop", rsc::workshopScene},
-      {"panda_table", rsc::pandaTableScene},
-      {"planar_swap", rsc::planarSwapScene},
-      {"panda_rearrange", rsc::pandaRearrangeScene},
-      {"ur5_shelf", rsc::ur5ShelfScene},
-      {"pr2_kitchen", rsc::pr2KitchenScene},
+      {"planar_cubicle", rsc::planarCubicle}, {"tools", rsc::toolsScene},
+      {"workshop", rsc::workshopScene},       {"panda_table", rsc::pandaTableScene},
+      {"planar_swap", rsc::planarSwapScene},  {"panda_rearrange", rsc::pandaRearrangeScene},
+      {"ur5_shelf", rsc::ur5ShelfScene},      {"pr2_kitchen", rsc::pr2KitchenScene},
   };
   if (!only.empty() && !generators.count(only)) {
     std::fprintf(stderr, "rsc-make-scene-meshes: unknown scene '%s'\n", only.c_str());

@@ -10,10 +10,10 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <cstdint>
 #include <list>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -423,10 +423,12 @@ TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi
   return m.transformed(X);
 }
 
-TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t triangles) {
+TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                            std::size_t triangles) {
   const Eigen::Vector3d size = hi - lo;
   const double area = 2.0 * (size.x() * size.y() + size.y() * size.z() + size.x() * size.z());
-  const double h = std::sqrt(2.0 * area / static_cast<double>(std::max<std::size_t>(triangles, 12)));
+  const double h =
+      std::sqrt(2.0 * area / static_cast<double>(std::max<std::size_t>(triangles, 12)));
   Eigen::Array3i n;
   for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::lround(size[a] / h)));
   TriangleMesh m;

@@ -45,7 +45,8 @@ void clip(Poly& poly, int axis, double bound, double s) {
     const Eigen::Vector3d& b = poly.p[(i + 1) % poly.n];
     const double da = s * (a[axis] - bound), db = s * (b[axis] - bound);
     if (da <= 0.0) out.p[out.n++] = a;
-    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) out.p[out.n++] = a + (da / (da - db)) * (b - a);
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
+      out.p[out.n++] = a + (da / (da - db)) * (b - a);
   }
   poly = out;
 }
@@ -58,7 +59,8 @@ struct YawFrame {
 
   YawFrame(const TriangleMesh& m, double yaw) : c(std::cos(yaw)), s(std::sin(yaw)) {
     uvz.reserve(m.vertices.size());
-    for (const auto& p : m.vertices) uvz.emplace_back(c * p.x() + s * p.y(), -s * p.x() + c * p.y(), p.z());
+    for (const auto& p : m.vertices)
+      uvz.emplace_back(c * p.x() + s * p.y(), -s * p.x() + c * p.y(), p.z());
     boxes.reserve(m.triangles.size());
     for (const auto& t : m.triangles) {
       Eigen::AlignedBox3d b(uvz[t[0]]);
@@ -75,16 +77,16 @@ struct Eval {
   double u_lo = kInf, u_hi = -kInf;  // material between the jaws
 };
 
-Eval evaluate(const TriangleMesh& m, const YawFrame& f, const JawGripper& g, const TopGraspParams& p,
-              double cu, double cv) {
+Eval evaluate(const TriangleMesh& m, const YawFrame& f, const JawGripper& g,
+              const TopGraspParams& p, double cu, double cv) {
   Eval e;
   // The object's top under the palm's footprint (grown by the clearance).
   const double pu = g.palm_half.x() + p.palm_clearance, pv = g.palm_half.y() + p.palm_clearance;
   double top = -kInf;
   for (std::size_t k = 0; k < m.triangles.size(); ++k) {
     const auto& b = f.boxes[k];
-    if (b.max().z() <= top || b.min().x() > cu + pu || b.max().x() < cu - pu || b.min().y() > cv + pv ||
-        b.max().y() < cv - pv)
+    if (b.max().z() <= top || b.min().x() > cu + pu || b.max().x() < cu - pu ||
+        b.min().y() > cv + pv || b.max().y() < cv - pv)
       continue;
     Poly poly;
     for (int i = 0; i < 3; ++i) poly.p[poly.n++] = f.uvz[m.triangles[k][i]];
@@ -95,14 +97,16 @@ Eval evaluate(const TriangleMesh& m, const YawFrame& f, const JawGripper& g, con
     for (int i = 0; i < poly.n; ++i) top = std::max(top, poly.p[i].z());
   }
   if (top == -kInf) return e;
-  e.h = std::max(top + p.palm_clearance - g.palm_offset, p.support_z + p.tip_clearance + g.finger_reach);
+  e.h = std::max(top + p.palm_clearance - g.palm_offset,
+                 p.support_z + p.tip_clearance + g.finger_reach);
   // What lies in the slab the fingers sweep: from the fingertips to the palm,
   // across the fingers' width (grown by the clearance).
   const double z_lo = e.h - g.finger_reach, z_hi = e.h + g.palm_offset;
   const double w = 0.5 * g.finger_width + p.side_clearance;
   for (std::size_t k = 0; k < m.triangles.size(); ++k) {
     const auto& b = f.boxes[k];
-    if (b.min().z() > z_hi || b.max().z() < z_lo || b.min().y() > cv + w || b.max().y() < cv - w) continue;
+    if (b.min().z() > z_hi || b.max().z() < z_lo || b.min().y() > cv + w || b.max().y() < cv - w)
+      continue;
     if (b.min().x() >= e.u_lo && b.max().x() <= e.u_hi) continue;
     Poly poly;
     for (int i = 0; i < 3; ++i) poly.p[poly.n++] = f.uvz[m.triangles[k][i]];
@@ -116,10 +120,14 @@ Eval evaluate(const TriangleMesh& m, const YawFrame& f, const JawGripper& g, con
     }
   }
   const double half = 0.5 * g.opening - p.side_clearance;
-  if (e.u_lo > e.u_hi) e.check = TopGraspCheck::NoMaterial;
-  else if (e.u_hi - e.u_lo < p.min_material) e.check = TopGraspCheck::TooLittle;
-  else if (e.u_lo < cu - half || e.u_hi > cu + half) e.check = TopGraspCheck::TooWide;
-  else e.check = TopGraspCheck::Ok;
+  if (e.u_lo > e.u_hi)
+    e.check = TopGraspCheck::NoMaterial;
+  else if (e.u_hi - e.u_lo < p.min_material)
+    e.check = TopGraspCheck::TooLittle;
+  else if (e.u_lo < cu - half || e.u_hi > cu + half)
+    e.check = TopGraspCheck::TooWide;
+  else
+    e.check = TopGraspCheck::Ok;
   return e;
 }
 
@@ -141,7 +149,8 @@ Pose topGraspAt(const TriangleMesh& mesh_O, const JawGripper& g, const TopGraspP
   return graspPose(f, cu, cv, e.h, yaw);
 }
 
-std::vector<Pose> topDownGrasps(const TriangleMesh& mesh_O, const JawGripper& g, const TopGraspParams& p) {
+std::vector<Pose> topDownGrasps(const TriangleMesh& mesh_O, const JawGripper& g,
+                                const TopGraspParams& p) {
   Eigen::Vector3d cog = p.p_Ocog;
   if (!cog.allFinite()) cog = mesh_O.centroid();
   struct Found {
@@ -158,9 +167,13 @@ std::vector<Pose> topDownGrasps(const TriangleMesh& mesh_O, const JawGripper& g,
     const double cog_u = f.c * cog.x() + f.s * cog.y(), cog_v = -f.s * cog.x() + f.c * cog.y();
     std::vector<Found> found;
     // The grid passes through the centre of gravity.
-    const auto first = [&](double lo, double c) { return c - std::floor((c - lo) / p.grid_step) * p.grid_step; };
-    for (double cv = first(bounds.min().y(), cog_v); cv <= bounds.max().y() + 1e-9; cv += p.grid_step) {
-      for (double cu = first(bounds.min().x(), cog_u); cu <= bounds.max().x() + 1e-9; cu += p.grid_step) {
+    const auto first = [&](double lo, double c) {
+      return c - std::floor((c - lo) / p.grid_step) * p.grid_step;
+    };
+    for (double cv = first(bounds.min().y(), cog_v); cv <= bounds.max().y() + 1e-9;
+         cv += p.grid_step) {
+      for (double cu = first(bounds.min().x(), cog_u); cu <= bounds.max().x() + 1e-9;
+           cu += p.grid_step) {
         Eval e = evaluate(mesh_O, f, g, p, cu, cv);
         if (e.check == TopGraspCheck::NoMaterial || e.check == TopGraspCheck::TooLittle) continue;
         // Centre the jaws on the material between them, then check again.
@@ -171,11 +184,13 @@ std::vector<Pose> topDownGrasps(const TriangleMesh& mesh_O, const JawGripper& g,
         found.push_back({graspPose(f, mid, cv, e.h, yaw), mid, cv, std::hypot(du, dv)});
       }
     }
-    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.score < b.score; });
+    std::sort(found.begin(), found.end(),
+              [](const Found& a, const Found& b) { return a.score < b.score; });
     std::vector<Found> kept;
     for (const Found& c : found) {
       bool near = false;
-      for (const Found& o : kept) near = near || std::hypot(c.cu - o.cu, c.cv - o.cv) < p.min_separation;
+      for (const Found& o : kept)
+        near = near || std::hypot(c.cu - o.cu, c.cv - o.cv) < p.min_separation;
       if (!near) kept.push_back(c);
     }
     per_yaw.push_back(std::move(kept));

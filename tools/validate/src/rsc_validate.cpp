@@ -1,10 +1,9 @@
 // rsc-validate SCENE_DIR plan.json: independent replay of a plan. Exit codes:
 // 0 valid, 2 bad input (including an invalid plan: the message names the step,
 // the point on the path and the rule), 1 internal error.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
@@ -14,8 +13,9 @@
 #include "rsc/validate/validator.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Replays a plan independently and checks every validity rule of the plan contract.\n"
-               "Exit codes: 0 valid, 2 bad input or an invalid plan, 1 internal error."};
+  CLI::App app{
+      "Replays a plan independently and checks every validity rule of the plan contract.\n"
+      "Exit codes: 0 valid, 2 bad input or an invalid plan, 1 internal error."};
   std::string scene_dir, plan_path;
   rsc::ValidateOptions opt;
   bool quiet = false;
@@ -37,12 +37,13 @@ int main(int argc, char** argv) {
     }
     if (r.valid) {
       if (!quiet)
-        std::printf("%s: valid (%zu steps, %lld states checked)\n", plan_path.c_str(), plan.steps.size(),
-                    r.states_checked);
+        std::printf("%s: valid (%zu steps, %lld states checked)\n", plan_path.c_str(),
+                    plan.steps.size(), r.states_checked);
       return rsc::kExitOk;
     }
     for (const auto& v : r.violations)
-      std::fprintf(stderr, "rsc-validate: %s: %s\n", plan_path.c_str(), rsc::describe(v, plan).c_str());
+      std::fprintf(stderr, "rsc-validate: %s: %s\n", plan_path.c_str(),
+                   rsc::describe(v, plan).c_str());
     return rsc::kExitBadInput;
   });
 }

@@ -8,10 +8,10 @@
 #include <optional>
 #include <sstream>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/common/numeric_policy.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 #include "rsc/proximity/self_collision_sampling.h"
 
 namespace rsc {
@@ -105,7 +105,10 @@ struct Touch {
 class Replay {
  public:
   Replay(const Scene& scene, const Plan& plan, const ValidateOptions& opt)
-      : scene_(scene), plan_(plan), opt_(opt), robot_(scene.robot_model),
+      : scene_(scene),
+        plan_(plan),
+        opt_(opt),
+        robot_(scene.robot_model),
         world_(scene, 0.0, false, SelfCollisionUse::kCheckNever),
         upward_(upwardTriangles(scene, opt.support_normal_tolerance_deg)),
         acm_(world_.allowed()),
@@ -145,7 +148,7 @@ class Replay {
   std::vector<UpwardTriangle> upward_;
   std::vector<Pose> X_WO_;  // current object poses
   ValidationResult result_;
-  AllowedCollisions acm_;   // the scene's entries, changed per state
+  AllowedCollisions acm_;  // the scene's entries, changed per state
   // The carried object's pose at the start and at the end of the current
   // manipulate step (lift-off and set-down).
   Pose lift_from_ = Pose::Identity(), set_down_at_ = Pose::Identity();
@@ -215,8 +218,8 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
     };
     // Anywhere else it may only touch (a planar arm slides what it carries
     // over the table it rests on), not overlap.
-    const double depth = near(lift_from_) || near(set_down_at_) ? opt_.resting_max_penetration
-                                                                : opt_.touch_depth;
+    const double depth =
+        near(lift_from_) || near(set_down_at_) ? opt_.resting_max_penetration : opt_.touch_depth;
     const BodyRef h{BodyRef::Kind::Movable, held};
     for (int st = 0; st < static_cast<int>(scene_.statics.size()); ++st)
       scope.set(h, {BodyRef::Kind::Static, st}, static_cast<float>(depth));
@@ -226,7 +229,8 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
   for (const auto& t : touch) {
     if (pos < t.from - 1e-12 || pos > t.to + 1e-12) continue;
     if (!onApproachLine(X_WE, t.X_WG)) continue;
-    scope.setLinks(gripper_, {BodyRef::Kind::Movable, t.object}, static_cast<float>(opt_.contact_depth));
+    scope.setLinks(gripper_, {BodyRef::Kind::Movable, t.object},
+                   static_cast<float>(opt_.contact_depth));
     touched.push_back(t.object);
   }
   CollisionReport report;
@@ -248,21 +252,22 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
     robot_.forwardKinematics(q, X_WL);
     for (std::size_t i = 0; i < report.pairs.size(); ++i)
       if (i < report.depths.size() && std::isnan(report.depths[i]))
-        report.depths[i] = world_.overlapDepth(report.pairs[i].first, report.pairs[i].second, X_WL,
-                                               held, X_EO);
+        report.depths[i] =
+            world_.overlapDepth(report.pairs[i].first, report.pairs[i].second, X_WL, held, X_EO);
     bool held_involved = false;
     bool gripper_touch = false;
     for (const auto& [a, b] : report.pairs) {
       held_involved |= (a.kind == BodyRef::Kind::Movable && a.index == held) ||
                        (b.kind == BodyRef::Kind::Movable && b.index == held);
-      for (int m : touched)
-        gripper_touch |= (b.kind == BodyRef::Kind::Movable && b.index == m);
+      for (int m : touched) gripper_touch |= (b.kind == BodyRef::Kind::Movable && b.index == m);
     }
     std::string why = world_.describe(report);
     if (gripper_touch) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, " (on the straight approach or retreat the gripper may touch it by at most %.1f mm)",
-                    opt_.contact_depth * 1000.0);
+      std::snprintf(
+          buf, sizeof buf,
+          " (on the straight approach or retreat the gripper may touch it by at most %.1f mm)",
+          opt_.contact_depth * 1000.0);
       why += buf;
     }
     return violation(step, segment, s, held_involved ? "held-object-collision" : "collision",
@@ -285,7 +290,8 @@ bool Replay::checkState(int step, int segment, double s, const Eigen::VectorXd& 
                                                      : std::numeric_limits<double>::quiet_NaN());
     }
     if (!kept.pairs.empty())
-      return violation(step, segment, s, "self-collision", world_.describe(kept) + " at q = " + fmtVec(q));
+      return violation(step, segment, s, "self-collision",
+                       world_.describe(kept) + " at q = " + fmtVec(q));
   }
   if (held >= 0 && scene_.movables[held].motion)
     return checkConstraint(step, segment, s, held, robot_.endEffectorPose(q) * X_EO);
@@ -300,7 +306,8 @@ bool Replay::checkPath(int step, const std::vector<Eigen::VectorXd>& path, int h
     const int n = stepsBetween(path[i], path[i + 1]);
     for (int k = (i == 0 ? 0 : 1); k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
-      if (!checkState(step, static_cast<int>(i), s, path[i] + d * s, held, X_EO, touch)) return false;
+      if (!checkState(step, static_cast<int>(i), s, path[i] + d * s, held, X_EO, touch))
+        return false;
     }
   }
   return true;
@@ -318,8 +325,8 @@ bool Replay::checkStraightParts(int step, const PlanStep& st, const std::vector<
       for (int k = 0; k < n; ++k) {
         if (i == last_wp && k > 0) break;
         const double s = i < last_wp ? static_cast<double>(k) / n : 0.0;
-        const Eigen::VectorXd q = i < last_wp ? st.path[i] + (st.path[i + 1] - st.path[i]) * s
-                                              : st.path[i];
+        const Eigen::VectorXd q =
+            i < last_wp ? st.path[i] + (st.path[i + 1] - st.path[i]) * s : st.path[i];
         double lateral = 0;
         if (onApproachLine(robot_.endEffectorPose(q), t.X_WG, &lateral)) continue;
         std::ostringstream os;
@@ -348,8 +355,9 @@ bool Replay::checkConstraint(int step, int segment, double s, int obj, const Pos
     if (v[i] < lo - opt_.constraint_tolerance || v[i] > hi + opt_.constraint_tolerance) {
       std::ostringstream os;
       os << "'" << m.name << "' leaves its motion constraint: " << kNames[i] << " = " << v[i]
-         << (c.free[i] ? " outside the limits [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"
-                       : " but that coordinate is not free");
+         << (c.free[i]
+                 ? " outside the limits [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"
+                 : " but that coordinate is not free");
       return violation(step, segment, s, "motion-constraint", os.str());
     }
   }
@@ -389,7 +397,8 @@ bool Replay::checkPlacement(int step, int obj, const Pose& X_WO) {
     if (!found)
       os << "no static upward surface lies under its centre of gravity";
     else
-      os << "its lowest point floats " << best << " m above the surface under its centre of gravity";
+      os << "its lowest point floats " << best
+         << " m above the surface under its centre of gravity";
     return violation(step, -1, 1.0, "placement", os.str());
   }
   return true;
@@ -412,7 +421,8 @@ ValidationResult Replay::run() {
     const PlanStep& st = plan_.steps[i];
     const int step = static_cast<int>(i);
     if ((st.path.front() - prev_end).cwiseAbs().maxCoeff() > opt_.continuity_tolerance) {
-      const std::string what = i == 0 ? "the robot's start configuration " : "the end of the previous step ";
+      const std::string what =
+          i == 0 ? "the robot's start configuration " : "the end of the previous step ";
       if (!violation(step, 0, 0, "gap",
                      "path starts at " + fmtVec(st.path.front()) + " but " + what + "is " +
                          fmtVec(prev_end)))
@@ -446,8 +456,8 @@ ValidationResult Replay::run() {
     const MovableObject& m = scene_.movables[obj];
     if (st.grasp < 0 || st.grasp >= static_cast<int>(m.grasps.size())) {
       if (!violation(step, -1, 0, "grasp",
-                     "grasp " + std::to_string(st.grasp) + " of '" + m.name + "' does not exist (it has " +
-                         std::to_string(m.grasps.size()) + ")"))
+                     "grasp " + std::to_string(st.grasp) + " of '" + m.name +
+                         "' does not exist (it has " + std::to_string(m.grasps.size()) + ")"))
         return result_;
       continue;
     }
@@ -503,14 +513,18 @@ ValidationResult Replay::run() {
 const std::vector<OptionSpec<ValidateOptions>>& validateOptionTable() {
   using O = ValidateOptions;
   static const std::vector<OptionSpec<O>> table = {
-      {"resolution", "--resolution", "largest joint change between checked states (rad or m)",
-       {{0.0, 1.0, "a joint step is at most 1 rad or 1 m"}, true, ""}, &O::resolution},
+      {"resolution",
+       "--resolution",
+       "largest joint change between checked states (rad or m)",
+       {{0.0, 1.0, "a joint step is at most 1 rad or 1 m"}, true, ""},
+       &O::resolution},
       {"stop_at_first", "--all", "stop at the first violation", {}, &O::stop_at_first},
   };
   return table;
 }
 
-ValidationResult validatePlan(const Scene& scene, const Plan& plan, const ValidateOptions& options) {
+ValidationResult validatePlan(const Scene& scene, const Plan& plan,
+                              const ValidateOptions& options) {
   checkOptions(options, validateOptionTable());
   requireBoundedWork(plan, options);
   Replay replay(scene, plan, options);
@@ -522,7 +536,8 @@ std::string describe(const Violation& v, const Plan& plan) {
   if (v.step >= 0 && v.step < static_cast<int>(plan.steps.size())) {
     const PlanStep& st = plan.steps[v.step];
     os << "step " << v.step << " ("
-       << (st.op == PlanStep::Op::Navigate ? std::string("navigate") : "manipulate '" + st.object + "'")
+       << (st.op == PlanStep::Op::Navigate ? std::string("navigate")
+                                           : "manipulate '" + st.object + "'")
        << ")";
     if (v.segment >= 0) os << ", segment " << v.segment << " at s=" << v.s;
     os << ": ";

@@ -3,14 +3,13 @@
 // a plan (three.js inlined; opens offline), and optionally PNG key frames at
 // the start and end of every step and a contact sheet of them.
 // Exit codes: 0 success, 2 bad input or usage, 1 internal error.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
@@ -33,7 +32,9 @@ int main(int argc, char** argv) {
   int sheet_width = 1200;
   app.add_option("SCENE_DIR", scene_dir, "scene directory (with scene.yaml)")->required();
   app.add_option("PLAN", plan_path, "plan file (rsc-plan -o)")->required();
-  app.add_option("-o,--out", out_path, "HTML file to write")->required()->check(rsc::cli::nonEmptyPath());
+  app.add_option("-o,--out", out_path, "HTML file to write")
+      ->required()
+      ->check(rsc::cli::nonEmptyPath());
   app.add_option("--frames", frames_dir, "also write PNG key frames into this folder")
       ->check(rsc::cli::nonEmptyPath());
   app.add_option("--size", size, "key frame size WxH")->capture_default_str();
@@ -92,18 +93,20 @@ int main(int argc, char** argv) {
     outputs.write(out_path, html);
     const double t_html = seconds();
     std::vector<fs::path> files;
-    if (!frames_dir.empty()) files = rsc::writePlanFrames(scene, plan, plan_path, frames_dir, frames, &outputs);
+    if (!frames_dir.empty())
+      files = rsc::writePlanFrames(scene, plan, plan_path, frames_dir, frames, &outputs);
     outputs.commit();
     // Said once everything is written.
     if (!quiet) {
-      std::printf("rsc-view: wrote %s (%.2f MB: %d steps, %.1f s of motion, %d meshes for %d bodies, "
-                  "%d waypoints) in %.2f s (%.2f s reading scene and plan, %.2f s making the page)\n",
-                  out_path.c_str(), stats.html_bytes / 1e6, static_cast<int>(plan.steps.size()),
-                  stats.duration, stats.meshes, stats.bodies, stats.waypoints, t_html, t_read,
-                  t_html - t_read);
+      std::printf(
+          "rsc-view: wrote %s (%.2f MB: %d steps, %.1f s of motion, %d meshes for %d bodies, "
+          "%d waypoints) in %.2f s (%.2f s reading scene and plan, %.2f s making the page)\n",
+          out_path.c_str(), stats.html_bytes / 1e6, static_cast<int>(plan.steps.size()),
+          stats.duration, stats.meshes, stats.bodies, stats.waypoints, t_html, t_read,
+          t_html - t_read);
       if (!frames_dir.empty()) {
-        std::printf("rsc-view: wrote %zu frames (%dx%d) to %s in %.2f s\n", files.size(), frames.width,
-                    frames.height, frames_dir.c_str(), seconds() - t_html);
+        std::printf("rsc-view: wrote %zu frames (%dx%d) to %s in %.2f s\n", files.size(),
+                    frames.width, frames.height, frames_dir.c_str(), seconds() - t_html);
       }
     }
     return rsc::kExitOk;

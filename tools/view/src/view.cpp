@@ -9,18 +9,17 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "rsc/proximity/collision.h"
 #include "rsc/common/error.h"
 #include "rsc/common/file_io.h"
-#include "rsc/surfaces/hull.h"
-#include "rsc/render/render.h"
 #include "rsc/model/scene.h"
 #include "rsc/plan/plan.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/render/render.h"
+#include "rsc/surfaces/hull.h"
 
 namespace rsc {
 namespace {
@@ -257,7 +256,8 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> featureEdges(const Tria
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
   for (const auto& [edge, faces] : faces_of_edge) {
     bool sharp = faces.size() != 2;
-    if (!sharp) sharp = m.faceNormal(faces[0]).dot(m.faceNormal(faces[1])) < std::cos(20 * M_PI / 180);
+    if (!sharp)
+      sharp = m.faceNormal(faces[0]).dot(m.faceNormal(faces[1])) < std::cos(20 * M_PI / 180);
     if (sharp) out.emplace_back(m.vertices[edge.first], m.vertices[edge.second]);
   }
   return out;
@@ -282,8 +282,9 @@ void checkPlanFitsScene(const Scene& scene, const Plan& plan, const std::string&
   if (!plan.joints.empty() && plan.joints != names) {
     std::string want;
     for (const auto& n : names) want += (want.empty() ? "" : ", ") + n;
-    throw InputError(plan_file, "joint names do not match the robot's planning joints (" + want + ")",
-                     -1, "joints");
+    throw InputError(plan_file,
+                     "joint names do not match the robot's planning joints (" + want + ")", -1,
+                     "joints");
   }
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
     const PlanStep& s = plan.steps[k];
@@ -292,17 +293,20 @@ void checkPlanFitsScene(const Scene& scene, const Plan& plan, const std::string&
     for (std::size_t w = 0; w < s.path.size(); ++w) {
       if (s.path[w].size() != robot.dof()) {
         throw InputError(plan_file,
-                         "waypoint has " + std::to_string(s.path[w].size()) + " values, the robot has " +
-                             std::to_string(robot.dof()) + " planning joints",
+                         "waypoint has " + std::to_string(s.path[w].size()) +
+                             " values, the robot has " + std::to_string(robot.dof()) +
+                             " planning joints",
                          -1, el + ".path[" + std::to_string(w) + "]");
       }
       if (!s.path[w].allFinite()) {
-        throw InputError(plan_file, "non-finite joint value", -1, el + ".path[" + std::to_string(w) + "]");
+        throw InputError(plan_file, "non-finite joint value", -1,
+                         el + ".path[" + std::to_string(w) + "]");
       }
     }
     if (s.op == PlanStep::Op::Manipulate) {
       const int m = scene.movableIndex(s.object);
-      if (m < 0) throw InputError(plan_file, "unknown object '" + s.object + "'", -1, el + ".object");
+      if (m < 0)
+        throw InputError(plan_file, "unknown object '" + s.object + "'", -1, el + ".object");
       if (s.grasp < 0 || s.grasp >= static_cast<int>(scene.movables[m].grasps.size())) {
         throw InputError(plan_file,
                          "grasp " + std::to_string(s.grasp) + " out of range (object '" + s.object +
@@ -369,9 +373,10 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
     script_path = defaultViewerScript();
     script = readText(script_path);
     if (script.empty()) {
-      throw std::runtime_error("viewer script " + script_path.string() +
-                               " is missing: run tools/scripts/install-deps.sh (installs three.js) and "
-                               "rebuild, or set RSC_VIEWER_JS");
+      throw std::runtime_error(
+          "viewer script " + script_path.string() +
+          " is missing: run tools/scripts/install-deps.sh (installs three.js) and "
+          "rebuild, or set RSC_VIEWER_JS");
     }
   }
 
@@ -392,8 +397,10 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   Json statics = Json::array();
   for (std::size_t i = 0; i < scene.statics.size(); ++i) {
     const auto& s = scene.statics[i];
-    statics.push_back({{"name", s.name}, {"mesh", meshes.add(s.mesh)},
-                       {"colour", colourToHex(pal.statics[i])}, {"pose", poseJson(s.X_WO)}});
+    statics.push_back({{"name", s.name},
+                       {"mesh", meshes.add(s.mesh)},
+                       {"colour", colourToHex(pal.statics[i])},
+                       {"pose", poseJson(s.X_WO)}});
     ++bodies;
   }
   data["statics"] = std::move(statics);
@@ -403,8 +410,10 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
     const auto& m = scene.movables[i];
     const int id = meshes.add(m.mesh);
     if (!hull_of_mesh.count(id)) hull_of_mesh[id] = hullPointsBase64(m.mesh);
-    movables.push_back({{"name", m.name}, {"mesh", id},
-                        {"colour", colourToHex(pal.movables[i])}, {"pose", poseJson(m.X_WO)},
+    movables.push_back({{"name", m.name},
+                        {"mesh", id},
+                        {"colour", colourToHex(pal.movables[i])},
+                        {"pose", poseJson(m.X_WO)},
                         {"hull", hull_of_mesh[id]}});
     ++bodies;
   }
@@ -444,17 +453,22 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
       offset = jt.mimic_offset;
     }
     const double value = q < 0 && jt.type != JointType::Fixed ? robot.fixedJointValue(jn) : 0.0;
-    Json j{{"name", jt.name}, {"type", type}, {"parent", jt.parent_link}, {"child", jt.child_link},
-           {"origin", poseJson(jt.X_PJ)}, {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
-           {"q", q}, {"value", value}};
+    Json j{{"name", jt.name},
+           {"type", type},
+           {"parent", jt.parent_link},
+           {"child", jt.child_link},
+           {"origin", poseJson(jt.X_PJ)},
+           {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
+           {"q", q},
+           {"value", value}};
     if (mult != 1.0 || offset != 0.0) {
       j["mult"] = mult;
       j["offset"] = offset;
     }
     joints.push_back(std::move(j));
   }
-  data["robot"] = {{"links", std::move(links)}, {"joints", std::move(joints)},
-                   {"root", robot.rootLink()}, {"ee", robot.endEffector()},
+  data["robot"] = {{"links", std::move(links)},          {"joints", std::move(joints)},
+                   {"root", robot.rootLink()},           {"ee", robot.endEffector()},
                    {"base", poseJson(robot.basePose())}, {"dof", robot.dof()}};
 
   // The time line: one time per waypoint; a segment lasts as long as its
@@ -504,7 +518,8 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   data["timeline"] = {{"count", times.size()}, {"t", base64(times)}, {"q", base64(qs)}};
   Json goals = Json::array();
   for (const GoalSpec& g : scene.goals)
-    if (g.object_index >= 0) goals.push_back({{"object", g.object_index}, {"pose", poseJson(g.X_WO)}});
+    if (g.object_index >= 0)
+      goals.push_back({{"object", g.object_index}, {"pose", poseJson(g.X_WO)}});
   data["goals"] = std::move(goals);
   data["meshes"] = meshes.toJson();
 
@@ -512,10 +527,13 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
   html += "<title>" + htmlEscape(scene.name) + " — rsc plan replay</title>\n";
   html += kPageStyle;
   html += "</head>\n<body>\n<pre id=\"rsc-errors\"></pre>\n<header>\n<h1 id=\"title\"></h1>\n";
-  html += "<button id=\"play\">Pause</button>\n<input id=\"time\" type=\"range\" min=\"0\" value=\"0\">\n";
-  html += "<span id=\"clock\"></span>\n<label>speed <select id=\"speed\"><option>0.25</option>"
-          "<option>0.5</option><option selected>1</option><option>2</option><option>4</option>"
-          "</select></label>\n";
+  html +=
+      "<button id=\"play\">Pause</button>\n<input id=\"time\" type=\"range\" min=\"0\" "
+      "value=\"0\">\n";
+  html +=
+      "<span id=\"clock\"></span>\n<label>speed <select id=\"speed\"><option>0.25</option>"
+      "<option>0.5</option><option selected>1</option><option>2</option><option>4</option>"
+      "</select></label>\n";
   html += "<label><input id=\"sweep\" type=\"checkbox\"> swept volume</label>\n";
   html += "<label><input id=\"placements\" type=\"checkbox\" checked> placements</label>\n";
   html += "</header>\n<main>\n<div id=\"view\"><div id=\"step-label\"></div></div>\n<aside>\n";
@@ -525,9 +543,10 @@ std::string replayHtml(const Scene& scene, const Plan& plan, const std::string& 
             "\"></span>" + htmlEscape(scene.movables[i].name) +
             (scene.goalOf(static_cast<int>(i)) >= 0 ? " (goal)" : "") + "</div>\n";
   }
-  html += "</div>\n<h2>Keys</h2>\n<div id=\"legend-keys\" style=\"padding:0 10px 10px\">space: "
-          "play/pause; arrows: previous/next step; drag: orbit; wheel: zoom. Ghosts: placements "
-          "(gold: goal poses).</div>\n";
+  html +=
+      "</div>\n<h2>Keys</h2>\n<div id=\"legend-keys\" style=\"padding:0 10px 10px\">space: "
+      "play/pause; arrows: previous/next step; drag: orbit; wheel: zoom. Ghosts: placements "
+      "(gold: goal poses).</div>\n";
   html += "</aside>\n</main>\n";
   html += std::string("<script>") + kErrorHook + "</script>\n";
   html += "<script type=\"application/json\" id=\"rsc-data\">" + escapeForScript(data.dump()) +

@@ -3,20 +3,19 @@
 // stage"): support regions, placement candidates with grasp-approach flags,
 // convex hulls of links and movable objects, lever-arm bounds. All poses are
 // in the world frame unless the name says otherwise.
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "rsc/cache/fingerprint.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/mesh/sphere_cover.h"
-#include "rsc/model/self_collision.h"
 #include "rsc/mesh/support_region.h"
+#include "rsc/model/self_collision.h"
 
 namespace rsc {
 
@@ -101,7 +100,7 @@ struct SceneArtifacts {
   // The link pairs never tested by the planner, with their reasons (link
   // indices of the scene's robot model; stored by name).
   SelfCollisionMatrix self_collision;
-  std::map<std::string, double> timings; // seconds per preprocessing stage
+  std::map<std::string, double> timings;  // seconds per preprocessing stage
 };
 
 // Hash over the files of Scene::inputFiles and every parameter: every byte

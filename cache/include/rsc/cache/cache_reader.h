@@ -4,6 +4,7 @@
 // magic, preamble length, preamble checksum, layout and format version,
 // fingerprint, file size (truncation), section-table checksum, table
 // consistency, every section's payload checksum.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -11,12 +12,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/fingerprint.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 

@@ -3,6 +3,7 @@
 // the bytes go to "<path>.tmp.<host>.<pid>.<n>", are fsync'ed, and the temp
 // file is renamed over <path> (then the directory is fsync'ed), so a crash at
 // any moment leaves either the previous cache or the new one, never a mix.
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -10,11 +11,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "rsc/cache/fingerprint.h"
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 

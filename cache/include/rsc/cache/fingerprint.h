@@ -62,7 +62,8 @@ class FingerprintBuilder {
 
 // The record name of a file: `path` relative to `base_dir` (generic '/'
 // separators), or `path` itself when it has no relative form.
-std::string fileRecordName(const std::filesystem::path& path, const std::filesystem::path& base_dir);
+std::string fileRecordName(const std::filesystem::path& path,
+                           const std::filesystem::path& base_dir);
 
 // XXH3-128 of a file's bytes, streamed (for callers that want a content hash
 // alone). Throws InputError(path, ...) if the file can't be read.

@@ -35,7 +35,8 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
 // (build it with SelfCollisionUse::kNone, or on a scene without a matrix).
 // Throws InputError naming the scene file for a negative sample count or
 // a fraction outside (0, 1].
-SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world, const PreprocessParams& params);
+SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world,
+                                         const PreprocessParams& params);
 
 // "adjacent 12, never moving 40, SRDF 2, scene 0, default 3, always 1,
 // never 310 (10000 samples)".
@@ -49,7 +50,8 @@ std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot);
 // geometry (sphere_cover.h, link frame), candidates placed by its hull in
 // `links` (computeLinkArtifacts); an empty cover for a link without geometry.
 // Not used by the planner yet.
-std::vector<SphereCover> computeLinkSpheres(const RobotModel& robot, const std::vector<LinkArtifacts>& links,
+std::vector<SphereCover> computeLinkSpheres(const RobotModel& robot,
+                                            const std::vector<LinkArtifacts>& links,
                                             const SphereCoverParams& params = {});
 
 // One mesh (link frame) containing every collision shape of `link`: meshes

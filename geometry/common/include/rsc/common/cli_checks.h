@@ -4,6 +4,7 @@
 // of their stated range, signed or overflowing seeds and empty file names.
 // CLI11 prefixes the option ("--padding: nan is not a finite number"), and
 // the programs exit 2. Header-only: only programs (which link CLI11) use it.
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -14,8 +15,6 @@
 #include <limits>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "rsc/common/error.h"
 #include "rsc/common/numeric_policy.h"
@@ -30,7 +29,8 @@ inline CLI::Validator number(const NumericRange& range, const std::string& unit 
         char* end = nullptr;
         errno = 0;
         const double v = std::strtod(begin, &end);
-        if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
+        if (text.empty() || end != begin + text.size())
+          return "expected a number, got '" + text + "'";
         return rangeProblem(v, range);
       },
       (range.hi < std::numeric_limits<double>::max()
@@ -48,7 +48,8 @@ inline CLI::Validator positive(const std::string& unit = "") {
         const char* begin = text.c_str();
         char* end = nullptr;
         const double v = std::strtod(begin, &end);
-        if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
+        if (text.empty() || end != begin + text.size())
+          return "expected a number, got '" + text + "'";
         if (!std::isfinite(v)) return text + " is not a finite number";
         if (!(v > 0.0)) return text + " is not allowed: must be > 0";
         return {};
@@ -69,14 +70,17 @@ inline CLI::Validator integer(long long lo, long long hi = std::numeric_limits<i
         const double v = std::strtod(begin, &end);
         if (text.empty() || end != begin + text.size() || !std::isfinite(v) || v != std::floor(v))
           return "expected a whole number, got '" + text + "'";
-        if (v < static_cast<double>(lo)) return text + " is not allowed: must be at least " + std::to_string(lo);
+        if (v < static_cast<double>(lo))
+          return text + " is not allowed: must be at least " + std::to_string(lo);
         if (v > static_cast<double>(hi))
-          return text + " is not allowed: must be at most " + std::to_string(hi) + (why.empty() ? "" : " (" + why + ")");
+          return text + " is not allowed: must be at most " + std::to_string(hi) +
+                 (why.empty() ? "" : " (" + why + ")");
         text = std::to_string(static_cast<long long>(v));
         return {};
       },
-      hi == std::numeric_limits<int>::max() ? ">= " + std::to_string(lo)
-                                            : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      hi == std::numeric_limits<int>::max()
+          ? ">= " + std::to_string(lo)
+          : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 // An unsigned 64-bit integer (a seed): decimal digits only, at most
@@ -99,7 +103,9 @@ inline CLI::Validator unsigned64() {
 // A file name that is not empty (-o '' would otherwise be "no output").
 inline CLI::Validator nonEmptyPath() {
   return CLI::Validator(
-      [](std::string& text) -> std::string { return text.empty() ? "empty file name" : std::string(); },
+      [](std::string& text) -> std::string {
+        return text.empty() ? "empty file name" : std::string();
+      },
       "");
 }
 

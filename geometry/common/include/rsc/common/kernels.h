@@ -5,9 +5,8 @@
 // translation r at [12 + r]. At -O2 GCC does not inline Eigen's fixed-size
 // block products, and these run millions of times per plan. Private to
 // geometry/src.
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 #include "rsc/common/pose.h"
 
@@ -19,12 +18,12 @@ inline void compose(const Pose& P, const Pose& J, Pose& C) {
   const double* p = P.data();
   const double* j = J.data();
   double* c = C.data();
-#define RSC_COMPOSE_COLUMN(col)                                                  \
-  {                                                                              \
+#define RSC_COMPOSE_COLUMN(col)                                                   \
+  {                                                                               \
     const double j0 = j[4 * (col)], j1 = j[4 * (col) + 1], j2 = j[4 * (col) + 2]; \
-    c[4 * (col) + 0] = p[0] * j0 + p[4] * j1 + p[8] * j2;                        \
-    c[4 * (col) + 1] = p[1] * j0 + p[5] * j1 + p[9] * j2;                        \
-    c[4 * (col) + 2] = p[2] * j0 + p[6] * j1 + p[10] * j2;                       \
+    c[4 * (col) + 0] = p[0] * j0 + p[4] * j1 + p[8] * j2;                         \
+    c[4 * (col) + 1] = p[1] * j0 + p[5] * j1 + p[9] * j2;                         \
+    c[4 * (col) + 2] = p[2] * j0 + p[6] * j1 + p[10] * j2;                        \
   }
   RSC_COMPOSE_COLUMN(0)
   RSC_COMPOSE_COLUMN(1)
@@ -61,7 +60,7 @@ inline void inverseCompose(const Pose& P, const Pose& J, Pose& C) {
 inline void rotateRight(Pose& C, const double* m) {
   double* c = C.data();
   const double r0[3] = {c[0], c[4], c[8]}, r1[3] = {c[1], c[5], c[9]}, r2[3] = {c[2], c[6], c[10]};
-#define RSC_ROTATE_COLUMN(col)                                              \
+#define RSC_ROTATE_COLUMN(col)                                                     \
   c[4 * (col) + 0] = r0[0] * m[col] + r0[1] * m[3 + (col)] + r0[2] * m[6 + (col)]; \
   c[4 * (col) + 1] = r1[0] * m[col] + r1[1] * m[3 + (col)] + r1[2] * m[6 + (col)]; \
   c[4 * (col) + 2] = r2[0] * m[col] + r2[1] * m[3 + (col)] + r2[2] * m[6 + (col)];

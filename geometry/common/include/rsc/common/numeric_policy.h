@@ -33,7 +33,8 @@ inline constexpr NumericRange kAngleRange{-kMaxAngle, kMaxAngle, "angles are bou
 inline constexpr NumericRange kJointValueRange{-kMaxCoordinate, kMaxCoordinate,
                                                "joint values are bounded by 1000 (m or rad)"};
 // Quaternion components (normalized after reading).
-inline constexpr NumericRange kQuaternionRange{-1e6, 1e6, "quaternion components are bounded by 1e6"};
+inline constexpr NumericRange kQuaternionRange{-1e6, 1e6,
+                                               "quaternion components are bounded by 1e6"};
 // Time limits (seconds): any finite limit is accepted; the planner treats
 // more than kMaxDuration (a year, a deadline that still fits the clock) as
 // kMaxDuration.

@@ -12,7 +12,9 @@
 namespace rsc {
 
 // Uniform in [0, 1) from the top 53 bits.
-inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+inline double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 // Uniform in [0, n) (n > 0), without modulo bias: draws below the largest
 // multiple of n are kept (Lemire's rejection threshold).

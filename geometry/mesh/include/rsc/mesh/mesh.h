@@ -1,12 +1,11 @@
 #pragma once
 // One triangle-mesh type for everything: metres, Z up, in the frame of the
 // body that owns it. Loading goes through assimp (mesh_io.cpp) and cleans.
+#include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "rsc/common/pose.h"
 
@@ -33,13 +32,13 @@ struct TriangleMesh {
 
 // What cleaning changed; everything is a count.
 struct MeshCleanReport {
-  int welded_vertices = 0;       // vertices merged into an earlier one
-  int degenerate_faces = 0;      // faces with repeated vertices or zero area, dropped
-  int duplicate_faces = 0;       // same vertex set as an earlier face, dropped
-  int unreferenced_vertices = 0; // removed after face removal
-  int flipped_faces = 0;         // faces reversed to make orientation consistent
+  int welded_vertices = 0;        // vertices merged into an earlier one
+  int degenerate_faces = 0;       // faces with repeated vertices or zero area, dropped
+  int duplicate_faces = 0;        // same vertex set as an earlier face, dropped
+  int unreferenced_vertices = 0;  // removed after face removal
+  int flipped_faces = 0;          // faces reversed to make orientation consistent
   bool anyChange() const;
-  std::string summary() const;   // "welded 12 vertices, dropped 2 degenerate faces" or "clean"
+  std::string summary() const;  // "welded 12 vertices, dropped 2 degenerate faces" or "clean"
 };
 
 struct MeshCleanOptions {
@@ -94,6 +93,6 @@ void writeBinaryStl(const std::filesystem::path& path, const TriangleMesh& mesh)
 // Closed, outward-oriented primitives centred at the origin.
 TriangleMesh makeBox(const Eigen::Vector3d& size);
 TriangleMesh makeCylinder(double radius, double length, int segments = 32);  // axis z
-TriangleMesh makeSphere(double radius, int subdivisions = 2);                 // icosphere
+TriangleMesh makeSphere(double radius, int subdivisions = 2);                // icosphere
 
 }  // namespace rsc

@@ -16,20 +16,19 @@
 // each caller brings its own generator. Random bits are turned into numbers by
 // the samplers themselves (not by std distributions, whose output differs
 // between standard libraries), so a seed gives the same samples everywhere.
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "rsc/mesh/support_region.h"
 
 namespace rsc {
 
 struct SupportSample {
-  int region = -1;                            // index into the regions given at construction
+  int region = -1;                                // index into the regions given at construction
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // on the region's plane
 };
 

@@ -13,10 +13,9 @@
 // whole piece. Nothing is claimed about the mesh's interior: for a closed
 // mesh the surface is what a collision test needs (an obstacle inside a link
 // without crossing its surface is what the exact test below it catches).
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/mesh/mesh.h"
 
@@ -25,7 +24,9 @@ namespace rsc {
 struct Sphere {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.0;
-  bool contains(const Eigen::Vector3d& p) const { return (p - center).squaredNorm() <= radius * radius; }
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p - center).squaredNorm() <= radius * radius;
+  }
 };
 
 struct SphereCoverParams {
@@ -53,7 +54,8 @@ bool insideSomeSphere(const std::vector<Sphere>& spheres, const Eigen::Vector3d&
 // Volume of the spheres' union, estimated from `samples` points uniform in
 // their common bounding box (seeded; the standard error is about
 // box_volume * sqrt(f (1 - f) / samples), f the fraction inside).
-double sphereUnionVolume(const std::vector<Sphere>& spheres, int samples = 200000, std::uint64_t seed = 1);
+double sphereUnionVolume(const std::vector<Sphere>& spheres, int samples = 200000,
+                         std::uint64_t seed = 1);
 
 // Sum of the spheres' volumes.
 double sphereVolumeSum(const std::vector<Sphere>& spheres);

@@ -3,11 +3,10 @@
 // regions in world coordinates where a movable object may be put down, and
 // the double-precision queries the run-time stages ask of them. They are
 // built offline by extractSupportRegions (rsc/surfaces/support.h, CGAL).
+#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace rsc {
 
@@ -99,8 +98,8 @@ struct Polygon2 {
 // (Exact_predicates_exact_constructions_kernel); coordinates and areas are
 // rounded to double only at the end.
 struct SupportRegion {
-  int owner = -1;    // index of the static obstacle in the input vector
-  int surface = -1;  // regions with the same surface id together form one connected surface
+  int owner = -1;       // index of the static obstacle in the input vector
+  int surface = -1;     // regions with the same surface id together form one connected surface
   double height = 0.0;  // world z of the plane at the area centroid of its faces
   // The plane z = plane.x() * x + plane.y() * y + plane.z(); exactly
   // (0, 0, height) for level faces, tilted by at most normal_tolerance_deg.

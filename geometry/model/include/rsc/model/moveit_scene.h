@@ -6,13 +6,12 @@
 // (start state, one goal of joint constraints). Read into rsc's own types: a
 // Scene whose statics are the primitives, for rsc's collision world and
 // planner, and the primitives themselves, exact, for a checker of its own.
+#include <Eigen/Core>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/common/pose.h"
 #include "rsc/model/scene.h"
@@ -63,8 +62,8 @@ MotionPlanRequestFile readMotionPlanRequest(const std::filesystem::path& file);
 
 // A joint-space planning problem on a scene of primitives.
 struct MotionProblem {
-  std::string name;  // e.g. "box/0001"
-  Scene scene;       // statics from the primitives, no movables, no goals
+  std::string name;                        // e.g. "box/0001"
+  Scene scene;                             // statics from the primitives, no movables, no goals
   std::vector<WorldPrimitive> primitives;  // the statics' exact shapes, same order
   Eigen::VectorXd start, goal;             // planning joints, in chain order
   // What was adapted, for a person to read (a joint value clamped into its
@@ -87,8 +86,9 @@ inline constexpr int kCylinderSegments = 32;
 // fingers at 0.065, beyond the URDF's 0.04; a note says so). Throws InputError
 // (naming the request) when a planning joint has no start or goal value, or a
 // start or goal lies outside the joint limits.
-MotionProblem makeMotionProblem(const PlanningSceneFile& scene, const MotionPlanRequestFile& request,
-                                const RobotModel& robot, const std::filesystem::path& robot_urdf,
+MotionProblem makeMotionProblem(const PlanningSceneFile& scene,
+                                const MotionPlanRequestFile& request, const RobotModel& robot,
+                                const std::filesystem::path& robot_urdf,
                                 const std::string& name = {});
 
 }  // namespace rsc

@@ -2,17 +2,16 @@
 // Robot model from URDF (urdfdom): links with collision geometry, joints,
 // the planning chain from the root to the end effector, forward kinematics
 // of every link and the end effector's geometric Jacobian.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 
@@ -23,11 +22,11 @@ struct Shape {
   enum class Kind { Box, Cylinder, Sphere, Mesh };
   Kind kind = Kind::Box;
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // Box: full extents
-  double radius = 0.0;                                  // Cylinder, Sphere
-  double length = 0.0;                                  // Cylinder (along z)
-  std::shared_ptr<const TriangleMesh> mesh;             // Mesh: scale already applied
-  std::string mesh_file;                                // Mesh: resolved path (for messages)
-  Pose X_LS = Pose::Identity();                         // shape frame in link frame
+  double radius = 0.0;                                 // Cylinder, Sphere
+  double length = 0.0;                                 // Cylinder (along z)
+  std::shared_ptr<const TriangleMesh> mesh;            // Mesh: scale already applied
+  std::string mesh_file;                               // Mesh: resolved path (for messages)
+  Pose X_LS = Pose::Identity();                        // shape frame in link frame
 
   // Triangle mesh of the shape in the link frame (primitives tessellated).
   TriangleMesh toMesh() const;
@@ -36,7 +35,7 @@ struct Shape {
 struct Link {
   std::string name;
   std::vector<Shape> collision;
-  int parent_joint = -1;  // -1 for the root
+  int parent_joint = -1;          // -1 for the root
   std::vector<int> child_joints;  // in URDF document order
 };
 
@@ -220,7 +219,7 @@ class RobotModel {
   int end_effector_ = 0;
   std::vector<int> planning_joints_;
   std::vector<char> planned_subset_;  // per joint, empty when every chain joint plans
-  std::vector<int> joint_to_q_;  // joint index -> index in q (planning joints only), or -1
+  std::vector<int> joint_to_q_;       // joint index -> index in q (planning joints only), or -1
   // Per joint, where forwardKinematics takes its value from: multiplier *
   // q[q] + offset when q >= 0 (a planning joint: 1, 0; a mimic of one), else
   // `value`. Recomputed by updateJointSources, never per call.
@@ -233,13 +232,13 @@ class RobotModel {
   std::vector<JointSource> joint_source_;
   std::vector<double> off_chain_value_;  // per joint: setJointValue's value or the default
   std::vector<char> moved_by_planning_;  // per link
-  std::vector<int> motion_group_;  // link -> id of its group over constant-valued joints
-  std::vector<int> rigid_group_;  // link -> id of its fixed-joint group
+  std::vector<int> motion_group_;        // link -> id of its group over constant-valued joints
+  std::vector<int> rigid_group_;         // link -> id of its fixed-joint group
   Pose X_WB_ = Pose::Identity();
-  std::vector<int> chain_joints_;       // joints root -> end effector, in order
+  std::vector<int> chain_joints_;  // joints root -> end effector, in order
   std::vector<int> visual_only_links_;
   int num_groups_ = 0;
-  std::vector<char> group_adjacent_;    // num_groups_^2, symmetric
+  std::vector<char> group_adjacent_;  // num_groups_^2, symmetric
   // Per joint, for forwardKinematics' special cases: the axis when it is +x,
   // +y or +z exactly (0, 1, 2; else -1), and whether X_PJ has no rotation.
   struct FkHint {

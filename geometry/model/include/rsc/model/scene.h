@@ -1,6 +1,7 @@
 #pragma once
 // The scene: scene.yaml (DESIGN.md "Scene directory") with its meshes and
 // robot loaded and validated. Immutable once loaded.
+#include <Eigen/Core>
 #include <array>
 #include <filesystem>
 #include <map>
@@ -9,10 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/self_collision.h"
 
@@ -45,28 +44,28 @@ struct StaticObject {
   std::filesystem::path mesh_path;  // absolute
   Pose X_WO = Pose::Identity();
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // `scale`, already applied to mesh
-  TriangleMesh mesh;                // object frame, cleaned
+  TriangleMesh mesh;                                     // object frame, cleaned
 };
 
 struct MovableObject {
   std::string name;
-  std::filesystem::path mesh_path;  // absolute
-  Pose X_WO = Pose::Identity();     // initial pose
+  std::filesystem::path mesh_path;                   // absolute
+  Pose X_WO = Pose::Identity();                      // initial pose
   Eigen::Vector3d p_OCog = Eigen::Vector3d::Zero();  // object frame
-  bool cog_given = false;           // false: volume centroid of the mesh
-  std::vector<Pose> grasps;         // X_OG: end-effector frame in the object frame
+  bool cog_given = false;                            // false: volume centroid of the mesh
+  std::vector<Pose> grasps;                          // X_OG: end-effector frame in the object frame
   std::optional<MotionConstraint> motion;
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // `scale`, already applied to mesh
-  TriangleMesh mesh;                // object frame, cleaned
+  TriangleMesh mesh;                                     // object frame, cleaned
 };
 
 // Name of the link added for RobotSpec::tool_frame.
 inline constexpr const char* kToolFrameLink = "rsc_tool_frame";
 
 struct RobotSpec {
-  std::filesystem::path urdf;       // absolute
-  Pose X_WB = Pose::Identity();     // base_pose
-  Eigen::VectorXd start;            // one value per planning joint
+  std::filesystem::path urdf;    // absolute
+  Pose X_WB = Pose::Identity();  // base_pose
+  Eigen::VectorXd start;         // one value per planning joint
   std::string end_effector;
   // Optional `tool_frame` (extension): the frame grasps and the approach are
   // given in, as a pose in the end_effector link (a tool centre point). When
@@ -118,16 +117,16 @@ struct RobotSpec {
 
 struct GoalSpec {
   std::string object;
-  int object_index = -1;            // into Scene::movables
+  int object_index = -1;  // into Scene::movables
   Pose X_WO = Pose::Identity();
 };
 
 struct Scene {
   std::string name;
-  std::filesystem::path dir;         // absolute scene directory
-  std::filesystem::path file;        // absolute path of scene.yaml
+  std::filesystem::path dir;   // absolute scene directory
+  std::filesystem::path file;  // absolute path of scene.yaml
   RobotSpec robot;
-  RobotModel robot_model;            // loaded from robot.urdf, base pose and end effector set
+  RobotModel robot_model;  // loaded from robot.urdf, base pose and end effector set
   std::vector<StaticObject> statics;
   std::vector<MovableObject> movables;
   // What must end where: `goal:` (one) or `goals:` (a list) of scene.yaml,
@@ -185,7 +184,8 @@ Scene loadScene(const std::filesystem::path& path, const SceneLoadOptions& optio
 // which preprocessing never reads). Comments, blank lines and indentation do
 // not survive the re-emission; keys, values and their order do. Throws
 // InputError naming the file when it cannot be read or is malformed YAML.
-std::string sceneTextWithout(const std::filesystem::path& file, const std::vector<std::string>& drop);
+std::string sceneTextWithout(const std::filesystem::path& file,
+                             const std::vector<std::string>& drop);
 
 // The scene file `file` with the height (the third `xyz` value of `pose`) of
 // some movables replaced: (index into `movable:`, new z) pairs. A textual

@@ -2,12 +2,11 @@
 // The self-collision matrix, computed offline as MoveIt Setup Assistant does:
 // the link pairs that never need a test, each with its reason. Light header
 // (the types); the sampler is rsc/proximity/self_collision_sampling.h.
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace rsc {
 
@@ -41,7 +40,7 @@ struct SelfCollisionPair {
 };
 
 struct SelfCollisionParams {
-  int samples = 10000;           // random configurations (0: no Always or Never pairs)
+  int samples = 10000;            // random configurations (0: no Always or Never pairs)
   double always_fraction = 0.95;  // in contact this often (or more): Always
   std::uint64_t seed = 1;
 };

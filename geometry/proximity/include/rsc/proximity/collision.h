@@ -1,15 +1,14 @@
 #pragma once
 // Collision world over FCL: robot links, static obstacles and movable objects.
 // FCL stays inside collision.cpp. Every query resets its report.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "rsc/common/pose.h"
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/model/collision_types.h"
-#include "rsc/common/pose.h"
 
 namespace rsc {
 
@@ -61,8 +60,7 @@ class CollisionWorld {
   // `use`: which pairs of the scene's self-collision matrix
   // (Scene::self_collision) are never tested; the planner skips them all, a
   // checker tests the "never" pairs (DESIGN.md "Validity").
-  explicit CollisionWorld(const Scene& scene, double padding = 0.0,
-                          bool inflate_primitives = false,
+  explicit CollisionWorld(const Scene& scene, double padding = 0.0, bool inflate_primitives = false,
                           SelfCollisionUse use = SelfCollisionUse::kSkipAll);
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;

@@ -66,7 +66,7 @@ std::vector<SanityFinding> checkSceneSanity(const CollisionWorld& world,
 // error, or with `strict` a warning ("(--strict)" said); otherwise returns the
 // warnings' texts for the program to print.
 std::vector<std::string> requireSaneScene(const CollisionWorld& world,
-                                          const std::vector<TriangleMesh>& object_hulls, bool strict,
-                                          const SanityOptions& options = {});
+                                          const std::vector<TriangleMesh>& object_hulls,
+                                          bool strict, const SanityOptions& options = {});
 
 }  // namespace rsc

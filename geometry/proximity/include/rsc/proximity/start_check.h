@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "rsc/common/pose.h"
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/model/collision_types.h"
-#include "rsc/common/pose.h"
 #include "rsc/model/self_collision.h"
 
 namespace rsc {

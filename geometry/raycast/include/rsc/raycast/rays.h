@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 

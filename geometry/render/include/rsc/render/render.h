@@ -5,17 +5,16 @@
 // top. For the plan's key frames (rsc-view --frames, like the paper's Fig. 6)
 // and the preprocessing pictures (rsc-preprocess --frames). Embree and libpng
 // stay inside render.cpp.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc {
 
@@ -58,8 +57,8 @@ struct Camera {
   Eigen::Vector3d eye = Eigen::Vector3d(3, -3, 2);
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double fov_y_deg = 40.0;     // perspective: vertical field of view
-  double ortho_height = 2.0;   // orthographic: metres the image spans vertically
+  double fov_y_deg = 40.0;    // perspective: vertical field of view
+  double ortho_height = 2.0;  // orthographic: metres the image spans vertically
   int width = 960;
   int height = 720;
 };
@@ -81,8 +80,8 @@ struct RenderItem {
   const TriangleMesh* mesh = nullptr;  // must outlive the render call
   Pose X_WM = Pose::Identity();
   Colour colour = Colour(0.7f, 0.7f, 0.7f);
-  float opacity = 1.0f;  // < 1: translucent (seen through, casts no shadow)
-  std::string label;     // placed near the top of its projected bounds when not empty
+  float opacity = 1.0f;          // < 1: translucent (seen through, casts no shadow)
+  std::string label;             // placed near the top of its projected bounds when not empty
   int label_priority = 0;        // labels of higher priority are placed first
   bool label_highlight = false;  // label on a box of the item's colour: what a picture is about
 };
@@ -127,9 +126,9 @@ struct RenderOptions {
   Eigen::Vector3d light_dir_W = Eigen::Vector3d::Zero();
   float ambient = 0.38f;
   bool shadows = true;
-  bool outlines = true;     // silhouettes between items and creases within one
-  int supersample = 2;      // rays per pixel = supersample^2 (1..4)
-  int text_scale = 2;       // pixel size of the 5x7 font's dots
+  bool outlines = true;  // silhouettes between items and creases within one
+  int supersample = 2;   // rays per pixel = supersample^2 (1..4)
+  int text_scale = 2;    // pixel size of the 5x7 font's dots
   // Caption and legend on a white band below the picture (the image grows
   // by its height) instead of over the scene's corners.
   bool text_panel = false;
@@ -230,9 +229,9 @@ struct ScenePalette {
 };
 ScenePalette scenePalette(const Scene& scene);
 // Colours of the marks in pictures and replay.
-inline const Colour kColourBlocked = Colour(0.84f, 0.15f, 0.16f);    // #d62728
-inline const Colour kColourClear = Colour(0.17f, 0.63f, 0.17f);      // #2ca02c
-inline const Colour kColourSupport = Colour(0.60f, 0.87f, 0.54f);    // #98df8a
+inline const Colour kColourBlocked = Colour(0.84f, 0.15f, 0.16f);  // #d62728
+inline const Colour kColourClear = Colour(0.17f, 0.63f, 0.17f);    // #2ca02c
+inline const Colour kColourSupport = Colour(0.60f, 0.87f, 0.54f);  // #98df8a
 
 // Per robot link, its collision shapes as one mesh in the link frame (empty
 // for a link without geometry).

@@ -3,12 +3,11 @@
 // solver with random restarts for any serial chain, and a closed-form solver for
 // planar arms (2 or 3 revolute joints about parallel axes). makeIkSolver picks
 // the closed form when it applies.
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/common/pose.h"
 #include "rsc/model/robot.h"
@@ -111,15 +110,16 @@ class AnalyticPlanarIkSolver : public IkSolver {
  private:
   AnalyticPlanarIkSolver(const RobotModel& robot, IkOptions options);
   // Every verified solution, closest to the seed first.
-  std::vector<Eigen::VectorXd> solutions(const Pose& X_WE_target, const Eigen::VectorXd& seed) const;
+  std::vector<Eigen::VectorXd> solutions(const Pose& X_WE_target,
+                                         const Eigen::VectorXd& seed) const;
 
   const RobotModel& robot_;
   IkOptions options_;
-  int n_ = 0;                                 // 2 or 3 joints
+  int n_ = 0;                                   // 2 or 3 joints
   Eigen::Vector3d origin_B_, u_B_, v_B_, n_B_;  // plane frame in the root frame
-  std::vector<Eigen::Vector2d> d_;             // in-plane links at q = 0: axis->axis, last axis->EE
-  std::vector<double> sign_;                   // +1 if the joint axis is along n, -1 if against
-  Eigen::Matrix3d R_BE0_;                      // EE orientation in the root frame at q = 0
+  std::vector<Eigen::Vector2d> d_;  // in-plane links at q = 0: axis->axis, last axis->EE
+  std::vector<double> sign_;        // +1 if the joint axis is along n, -1 if against
+  Eigen::Matrix3d R_BE0_;           // EE orientation in the root frame at q = 0
 };
 
 // The first that applies: the mobile spherical-wrist closed form, the analytic
@@ -224,15 +224,15 @@ class MobileSphericalWristIkSolver : public IkSolver {
   int num_base_ = 0;
   Eigen::VectorXd lower_, upper_;
   // Everything below in the root frame B at q = 0.
-  Eigen::MatrixXd A_B_;                 // 3 x num_base_: prismatic axes
-  bool annulus_ = false;                // A_B_ spans the plane perpendicular to joint 1
-  Eigen::MatrixXd A_uv_pinv_;           // num_base_ x 2: pseudo-inverse of A_B_ in (u, v)
-  Eigen::Vector3d o1_, z1_, u_, v_;     // joint 1 axis (point, direction); (u, v, z1) right-handed
-  double d_ = 0.0;                      // shoulder offset: wrist centre along u
-  Eigen::Vector2d off_, l2_, l3_;       // (v, z1)-plane: o1 -> j2, j2 -> j3, j3 -> wrist
-  double sign2_ = 1.0, sign3_ = 1.0;    // joint 2/3 axis along +u or -u
-  Eigen::Vector3d axis_[6];             // revolute axes
-  Eigen::Matrix3d R_BE0_;               // end-effector orientation
+  Eigen::MatrixXd A_B_;               // 3 x num_base_: prismatic axes
+  bool annulus_ = false;              // A_B_ spans the plane perpendicular to joint 1
+  Eigen::MatrixXd A_uv_pinv_;         // num_base_ x 2: pseudo-inverse of A_B_ in (u, v)
+  Eigen::Vector3d o1_, z1_, u_, v_;   // joint 1 axis (point, direction); (u, v, z1) right-handed
+  double d_ = 0.0;                    // shoulder offset: wrist centre along u
+  Eigen::Vector2d off_, l2_, l3_;     // (v, z1)-plane: o1 -> j2, j2 -> j3, j3 -> wrist
+  double sign2_ = 1.0, sign3_ = 1.0;  // joint 2/3 axis along +u or -u
+  Eigen::Vector3d axis_[6];           // revolute axes
+  Eigen::Matrix3d R_BE0_;             // end-effector orientation
   Eigen::Vector3d p_Ew_;
 };
 

@@ -15,13 +15,12 @@
 // a + (b - a) * k / n, k = 0..n, n = max(1, ceil(d(a, b) / resolution)), are all
 // valid: consecutive checked states are at most `resolution` apart, so no
 // joint moves more than resolution / w_i between checks.
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace rsc {
 

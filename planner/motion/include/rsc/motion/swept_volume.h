@@ -8,16 +8,15 @@
 // support function (in the .cpp). C_V is a stack that grows and shrinks with
 // the search, and holds a few thousand volumes at most, so a linear scan of
 // boxes beats maintaining a broadphase tree (FCL's) through every truncation.
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/robot.h"
 
 namespace rsc {
@@ -39,7 +38,7 @@ struct SweepOptions {
 struct SweptHull {
   std::vector<Eigen::Vector3d> points;
   double inflation = 0.0;
-  int link = -1;  // robot link, or -1 for the held object
+  int link = -1;            // robot link, or -1 for the held object
   Eigen::AlignedBox3d box;  // of the grown set
 
   SweptHull() = default;

@@ -4,13 +4,12 @@
 // default, and a validator that refuses what the table refuses, with the
 // table's message ("--padding: 2 is outside [0, 1] (paddings are bounded by
 // 1 m)"). Header-only: only programs (which link CLI11) use it.
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstdlib>
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "rsc/common/cli_checks.h"
 #include "rsc/plan/option_table.h"
@@ -30,7 +29,8 @@ CLI::Validator tableValidator(const OptionSpec<Options>& spec) {
                 const char* begin = text.c_str();
                 char* end = nullptr;
                 const double v = std::strtod(begin, &end);
-                if (text.empty() || end != begin + text.size()) return "expected a number, got '" + text + "'";
+                if (text.empty() || end != begin + text.size())
+                  return "expected a number, got '" + text + "'";
                 return realProblem(v, b);
               },
               realBounds(b));
@@ -76,7 +76,8 @@ std::string tableHelp(const OptionSpec<Options>& spec) {
 // Adds every row with a flag, storing into `target` (whose values are the
 // defaults shown). A flag whose default is true is one that turns it off.
 template <class Options>
-void addTableOptions(CLI::App& app, Options& target, const std::vector<OptionSpec<Options>>& table) {
+void addTableOptions(CLI::App& app, Options& target,
+                     const std::vector<OptionSpec<Options>>& table) {
   for (const OptionSpec<Options>& spec : table) {
     if (!spec.flag) continue;
     std::visit(
@@ -84,10 +85,15 @@ void addTableOptions(CLI::App& app, Options& target, const std::vector<OptionSpe
           auto& value = target.*member;
           using T = std::decay_t<decltype(value)>;
           if constexpr (std::is_same_v<T, bool>) {
-            if (value) app.add_flag("!" + std::string(spec.flag), value, "switch off: " + std::string(spec.help));
-            else app.add_flag(spec.flag, value, spec.help);
+            if (value)
+              app.add_flag("!" + std::string(spec.flag), value,
+                           "switch off: " + std::string(spec.help));
+            else
+              app.add_flag(spec.flag, value, spec.help);
           } else {
-            app.add_option(spec.flag, value, tableHelp(spec))->capture_default_str()->check(tableValidator(spec));
+            app.add_option(spec.flag, value, tableHelp(spec))
+                ->capture_default_str()
+                ->check(tableValidator(spec));
           }
         },
         spec.field);

@@ -69,11 +69,16 @@ std::string boundsOf(const OptionSpec<Options>& spec) {
   return std::visit(
       [&](auto member) -> std::string {
         using T = std::decay_t<decltype(std::declval<Options&>().*member)>;
-        if constexpr (std::is_same_v<T, double>) return realBounds(spec.bounds);
-        else if constexpr (std::is_same_v<T, int>) return integerBounds(spec.bounds);
-        else if constexpr (std::is_same_v<T, std::uint64_t>) return seedBounds();
-        else if constexpr (std::is_same_v<T, bool>) return "true or false";
-        else return choiceBounds(spec.bounds);
+        if constexpr (std::is_same_v<T, double>)
+          return realBounds(spec.bounds);
+        else if constexpr (std::is_same_v<T, int>)
+          return integerBounds(spec.bounds);
+        else if constexpr (std::is_same_v<T, std::uint64_t>)
+          return seedBounds();
+        else if constexpr (std::is_same_v<T, bool>)
+          return "true or false";
+        else
+          return choiceBounds(spec.bounds);
       },
       spec.field);
 }
@@ -92,10 +97,14 @@ std::string valueText(const OptionSpec<Options>& spec, const Options& o) {
       [&](auto member) -> std::string {
         const auto& v = o.*member;
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) return formatNumber(v);
-        else if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
-        else if constexpr (std::is_same_v<T, std::string>) return v;
-        else return std::to_string(v);
+        if constexpr (std::is_same_v<T, double>)
+          return formatNumber(v);
+        else if constexpr (std::is_same_v<T, bool>)
+          return v ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>)
+          return v;
+        else
+          return std::to_string(v);
       },
       spec.field);
 }
@@ -107,11 +116,14 @@ std::string optionProblem(const OptionSpec<Options>& spec, const Options& o) {
       [&](auto member) -> std::string {
         const auto& v = o.*member;
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) return realProblem(v, spec.bounds);
-        else if constexpr (std::is_same_v<T, int>) return integerProblem(v, spec.bounds);
+        if constexpr (std::is_same_v<T, double>)
+          return realProblem(v, spec.bounds);
+        else if constexpr (std::is_same_v<T, int>)
+          return integerProblem(v, spec.bounds);
         else if constexpr (std::is_same_v<T, std::string>) {
           return spec.bounds.choices ? choiceProblem(v, spec.bounds, spec.name) : std::string();
-        } else return std::string();
+        } else
+          return std::string();
       },
       spec.field);
 }

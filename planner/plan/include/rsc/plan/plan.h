@@ -1,13 +1,12 @@
 #pragma once
 // The plan file (DESIGN.md "Plan file"): joint-space paths of Navigate and
 // Manipulate steps in execution order, with timing statistics.
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/common/pose.h"
 
@@ -16,10 +15,10 @@ namespace rsc {
 struct PlanStep {
   enum class Op { Navigate, Manipulate };
   Op op = Op::Navigate;
-  std::string object;                 // Manipulate: the carried object
-  int grasp = -1;                     // Manipulate: index into the object's grasps
-  std::vector<Eigen::VectorXd> path;  // joint-space waypoints, linear in between
-  Pose final_pose = Pose::Identity(); // Manipulate: object pose at the end
+  std::string object;                  // Manipulate: the carried object
+  int grasp = -1;                      // Manipulate: index into the object's grasps
+  std::vector<Eigen::VectorXd> path;   // joint-space waypoints, linear in between
+  Pose final_pose = Pose::Identity();  // Manipulate: object pose at the end
   // Navigate: index of the waypoint where the straight approach to the next
   // grasp starts (it runs to the last waypoint), and of the waypoint where the
   // straight retreat from the grasp just released ends (it runs from the
@@ -51,8 +50,8 @@ struct PlanStats {
   std::uint64_t seed = 0;
   double t_total = 0, t_rrt = 0, t_sv = 0, t_place = 0, t_M = 0, t_N = 0, t_grasp = 0;
   // Counters (deterministic for a seed).
-  int rounds = 0;          // sampling rounds of the whole search (1 = first try)
-  int nodes = 0;           // RSC nodes expanded
+  int rounds = 0;  // sampling rounds of the whole search (1 = first try)
+  int nodes = 0;   // RSC nodes expanded
   int rrt_calls = 0;
   long long rrt_iterations = 0;
   long long collision_checks = 0;

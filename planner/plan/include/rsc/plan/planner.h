@@ -5,10 +5,9 @@
 // shares. The planners are rows of the registry (rsc/planner/planner_registry.h),
 // which makes them by name (rsc-plan --planner, rsc-bench modes, the Python
 // module).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/common/pose.h"
 #include "rsc/plan/plan.h"

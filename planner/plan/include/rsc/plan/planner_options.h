@@ -83,10 +83,10 @@ struct PlannerOptions {
 
 // What `PlannerOptions::progress` is told.
 struct PlannerProgress {
-  int round = 0;         // the round about to start (1 = first try)
-  int nodes = 0;         // RSC nodes expanded so far
+  int round = 0;  // the round about to start (1 = first try)
+  int nodes = 0;  // RSC nodes expanded so far
   int rrt_calls = 0;
-  double elapsed = 0;    // seconds since the search started
+  double elapsed = 0;  // seconds since the search started
   double time_limit = 0;
 };
 

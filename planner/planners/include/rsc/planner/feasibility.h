@@ -42,8 +42,8 @@ struct FeasibilityOptions {
 // Why one grasp fails, at the goal object's start pose or its goal pose.
 struct GraspFailure {
   int grasp = -1;
-  bool at_goal = false;       // false: at the start pose
-  std::string reason;         // "out of reach ...", "colliding: link 'a' vs static 'b'"
+  bool at_goal = false;  // false: at the start pose
+  std::string reason;    // "out of reach ...", "colliding: link 'a' vs static 'b'"
 };
 
 struct Feasibility {
@@ -53,12 +53,12 @@ struct Feasibility {
   // grasp ...:\n  grasp 0: start pose: out of reach (...)\n  grasp 1: goal
   // pose: colliding: link 'l3' vs static 'wall' (the best of 2 IK solutions)").
   std::string reason;
-  int feasible_grasp = -1;           // the first grasp found feasible (of the first goal)
+  int feasible_grasp = -1;             // the first grasp found feasible (of the first goal)
   std::vector<GraspFailure> failures;  // one per grasp tried, when infeasible
 };
 
-// Checks every goal of the scene (the first failing one is reported); builds its own exact collision world. `artifacts`
-// (optional) supplies the approach flags.
+// Checks every goal of the scene (the first failing one is reported); builds its own exact
+// collision world. `artifacts` (optional) supplies the approach flags.
 Feasibility checkGoalFeasibility(const Scene& scene, const FeasibilityOptions& options = {},
                                  const SceneArtifacts* artifacts = nullptr);
 
@@ -70,7 +70,8 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const FeasibilityOptions
 
 // Checks only these goals (a request's) instead of the scene's.
 Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGoal>& goals,
-                                 const FeasibilityOptions& options = {}, const SceneArtifacts* artifacts = nullptr);
+                                 const FeasibilityOptions& options = {},
+                                 const SceneArtifacts* artifacts = nullptr);
 
 // The one checked planning entry point, of rsc-plan and the Python module
 // alike: the options within their table (options.h; InputError naming the
@@ -82,11 +83,12 @@ Feasibility checkGoalFeasibility(CollisionWorld& world, const std::vector<PlanGo
 // `exact` is a world of the scene with padding 0 whose start state the
 // caller has checked (requireCollisionFreeStart; rsc-plan does it before
 // loading the cache).
-PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts, const PlannerOptions& options,
-                          const PlanRequest& request);
+PlanResult planWithChecks(CollisionWorld& exact, const SceneArtifacts& artifacts,
+                          const PlannerOptions& options, const PlanRequest& request);
 // The same for the scene's own request, with the start state checked here
 // (InputError naming the bodies).
-PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options);
+PlanResult planWithChecks(const Scene& scene, const SceneArtifacts& artifacts,
+                          const PlannerOptions& options);
 // The feasibility check that fits options.planner for that many goals.
 FeasibilityOptions feasibilityOptions(const PlannerOptions& options, std::size_t goals);
 

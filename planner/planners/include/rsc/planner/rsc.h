@@ -20,9 +20,10 @@ struct SceneArtifacts;
 // slipped through) or for an unknown planner name (listing the registry); a
 // goal pose without IK solutions is not an error but a failure result. No
 // option or feasibility checks: see planWithChecks (feasibility.h).
-PlanResult planRsc(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options);
+PlanResult planRsc(const Scene& scene, const SceneArtifacts& artifacts,
+                   const PlannerOptions& options);
 // The same for another request.
-PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts, const PlannerOptions& options,
-                       const PlanRequest& request);
+PlanResult planRequest(const Scene& scene, const SceneArtifacts& artifacts,
+                       const PlannerOptions& options, const PlanRequest& request);
 
 }  // namespace rsc

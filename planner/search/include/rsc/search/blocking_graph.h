@@ -47,7 +47,8 @@ struct RemovalSearchStats {
 // nullopt when no choice of options avoids fixed objects and cycles (two
 // objects each in the other's way: monotone removal cannot do it, one of
 // them needs a buffer and a second move).
-std::optional<RemovalPlan> planRemovals(const BlockingGraph& graph, int target, std::mt19937_64& rng,
-                                        int max_nodes = 20000, RemovalSearchStats* stats = nullptr);
+std::optional<RemovalPlan> planRemovals(const BlockingGraph& graph, int target,
+                                        std::mt19937_64& rng, int max_nodes = 20000,
+                                        RemovalSearchStats* stats = nullptr);
 
 }  // namespace rsc

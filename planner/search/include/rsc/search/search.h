@@ -16,6 +16,7 @@
 //
 // The recursion over orderings lives in rsc_rounds.cpp (planners "rsc" and
 // "rsc-buffers", planner_registry.h).
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -27,16 +28,14 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "rsc/model/allowed_collisions.h"
-#include "rsc/proximity/collision.h"
 #include "rsc/common/pose.h"
+#include "rsc/model/allowed_collisions.h"
 #include "rsc/motion/ik.h"
 #include "rsc/motion/motion_planner.h"
+#include "rsc/motion/swept_volume.h"
 #include "rsc/plan/plan.h"
 #include "rsc/plan/planner_options.h"
-#include "rsc/motion/swept_volume.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc {
 
@@ -164,8 +163,8 @@ class Workspace {
   DlsIkSolver retraction;
   std::mt19937_64 rng;
   SweepBuilder sweeper;
-  SweptVolumeSet cv;             // C_V
-  std::vector<int> query_mesh;   // per movable: its hull in cv
+  SweptVolumeSet cv;            // C_V
+  std::vector<int> query_mesh;  // per movable: its hull in cv
   // What may touch what now: the scene's entries, changed while a carry or a
   // grasp approach is checked.
   AllowedCollisions acm;
@@ -198,7 +197,7 @@ class Workspace {
 // A grasp of an object where it stands, reached from the world state's robot
 // configuration: the candidate Navigate that precedes its Manipulate.
 struct GraspPlan {
-  Config q;       // at the grasp
+  Config q;  // at the grasp
   int grasp = -1;
   // From the workspace's robot configuration (its retreat first, when it
   // has just released an object): the RRT path to the pre-grasp, then the
@@ -367,7 +366,8 @@ class Primitives {
   // Heights below liftHeights()[min_level] are not tried; *used (when
   // given) is the index of the height taken.
   std::vector<Config> liftFrom(const Config& q, int held, const Pose& X_EO,
-                               const std::vector<int>& obstacles, int min_level = 0, int* used = nullptr);
+                               const std::vector<int>& obstacles, int min_level = 0,
+                               int* used = nullptr);
   std::vector<double> liftHeights() const;
   // The spacing of checked states on padded paths (the RRTs, the arm near a
   // grasp) and on the gripper's near a grasp: checkSpacing of the padding,

@@ -20,7 +20,7 @@ namespace rsc::bench {
 
 // One planner configuration: what rsc-preprocess and rsc-plan are given.
 struct Mode {
-  std::string name;                        // "fast", "paper", "ablate:fcl-only", ...
+  std::string name;  // "fast", "paper", "ablate:fcl-only", ...
   std::string description;
   std::vector<std::string> preprocess_args;  // e.g. {"--rejection-sampler"}
   std::vector<std::string> plan_args;        // e.g. {"--fcl-only"}
@@ -30,7 +30,8 @@ struct Mode {
 // rejection-sampler (rsc-preprocess), discrete-swept-volume,
 // no-approach-prefilter, fcl-only, no-simplify (rsc-plan).
 const std::vector<std::string>& ablationFlags();
-// "fast", "paper", "ablate:FLAG" or "planner:NAME" (rsc-plan --planner NAME). Throws std::invalid_argument for an unknown name.
+// "fast", "paper", "ablate:FLAG" or "planner:NAME" (rsc-plan --planner NAME). Throws
+// std::invalid_argument for an unknown name.
 Mode modeByName(const std::string& name);
 // Expands a --mode list: "fast", "paper", "ablations" (every ablate:FLAG),
 // "all" (fast, paper, ablations); duplicates removed, order kept. When an
@@ -40,16 +41,16 @@ std::vector<Mode> expandModes(const std::vector<std::string>& names);
 // Parameters of a generated clutter scene (rsc-make-clutter writes them under
 // the scene's `x-clutter` key).
 struct ClutterInfo {
-  int m = 0;         // movable objects, goal and blockers included
-  int k = 0;         // blocking objects (direct + indirect)
+  int m = 0;  // movable objects, goal and blockers included
+  int k = 0;  // blocking objects (direct + indirect)
   int direct = 0;
   int indirect = 0;
   std::uint64_t seed = 0;
 };
 
 struct SceneInfo {
-  std::string name;            // scene.yaml `name`
-  std::filesystem::path dir;   // as given on the command line
+  std::string name;           // scene.yaml `name`
+  std::filesystem::path dir;  // as given on the command line
   int movables = 0;
   int statics = 0;
   int joints = 0;
@@ -70,10 +71,10 @@ struct SceneInfo {
 };
 
 enum class TrialStatus {
-  Solved,    // rsc-plan exit 0 and a readable plan
-  NoPlan,    // exit 3: no plan within the limits
-  Timeout,   // killed after the per-trial timeout
-  Error,     // exit 1 or 2, a signal, or an unreadable plan
+  Solved,   // rsc-plan exit 0 and a readable plan
+  NoPlan,   // exit 3: no plan within the limits
+  Timeout,  // killed after the per-trial timeout
+  Error,    // exit 1 or 2, a signal, or an unreadable plan
 };
 std::string toString(TrialStatus s);
 TrialStatus trialStatusFromString(const std::string& s);
@@ -83,12 +84,12 @@ struct TrialRecord {
   std::string mode;   // Mode::name
   std::uint64_t seed = 0;
   TrialStatus status = TrialStatus::Error;
-  int plan_exit = -1;         // exit code of rsc-plan, -1 for a signal/timeout
-  bool validated = false;     // rsc-validate exit 0 (solved trials only)
-  int validate_exit = -1;     // -1 when not run
-  double wall_plan = 0;       // seconds, rsc-plan process (load + search + write)
+  int plan_exit = -1;      // exit code of rsc-plan, -1 for a signal/timeout
+  bool validated = false;  // rsc-validate exit 0 (solved trials only)
+  int validate_exit = -1;  // -1 when not run
+  double wall_plan = 0;    // seconds, rsc-plan process (load + search + write)
   double wall_validate = 0;
-  std::string message;        // last stderr line of a failure or an invalid plan
+  std::string message;  // last stderr line of a failure or an invalid plan
   // From the plan (solved trials only): its Manipulate steps and its stats.
   int objects_moved = 0;
   PlanStats stats;
@@ -116,7 +117,7 @@ struct CellSummary {
   // planner proved the problem impossible for it, or could not progress).
   int gave_up = 0;
   double success_rate = 0;
-  std::optional<double> valid_rate;   // validated / solved; none when nothing solved
+  std::optional<double> valid_rate;  // validated / solved; none when nothing solved
   std::optional<double> objects_moved_mean;
   Distribution t_total, wall_plan;
   std::map<std::string, double> component_mean;   // over solved trials
@@ -154,9 +155,9 @@ struct BenchConfig {
   std::vector<Mode> modes;
   int trials = 10;
   int jobs = 1;
-  double time_limit = 30;     // rsc-plan --time-limit
-  double trial_timeout = 0;   // kill after this many seconds; 0: 2 * time_limit + 30
-  std::filesystem::path out_dir;   // caches, plans, logs
+  double time_limit = 30;         // rsc-plan --time-limit
+  double trial_timeout = 0;       // kill after this many seconds; 0: 2 * time_limit + 30
+  std::filesystem::path out_dir;  // caches, plans, logs
   std::filesystem::path plan_exe, preprocess_exe, validate_exe;
   std::vector<std::string> extra_plan_args;
   bool snapshot = true;  // run from a copy of each scene's input files
@@ -176,10 +177,12 @@ struct BenchConfig {
 struct TrialKey {
   std::string scene, mode;
   std::uint64_t seed = 0;
-  bool operator==(const TrialKey& o) const { return seed == o.seed && scene == o.scene && mode == o.mode; }
+  bool operator==(const TrialKey& o) const {
+    return seed == o.seed && scene == o.scene && mode == o.mode;
+  }
 };
-std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes, const std::vector<std::string>& modes,
-                                 int trials);
+std::vector<TrialKey> trialOrder(const std::vector<std::string>& scenes,
+                                 const std::vector<std::string>& modes, int trials);
 // [begin, end) of shard `index` (1-based) of `count` equal contiguous slices
 // of `total` trials; slice sizes differ by at most one.
 std::pair<std::size_t, std::size_t> shardRange(std::size_t total, int index, int count);
@@ -191,8 +194,8 @@ std::string trialName(const TrialKey& k);
 std::filesystem::path preparedFile(const std::filesystem::path& out_dir);
 
 struct BenchResults {
-  std::string command;        // how the run was invoked
-  std::string started;        // UTC, ISO 8601
+  std::string command;  // how the run was invoked
+  std::string started;  // UTC, ISO 8601
   double wall_seconds = 0;
   int trials = 0, jobs = 0;
   double time_limit = 0;
@@ -225,7 +228,8 @@ std::filesystem::path findBinary(const std::string& name, const std::filesystem:
 // The outputs. JSON keeps every trial so that results of several runs (one
 // per cluster job) can be merged and summarised again.
 std::string toJson(const BenchResults& results);
-BenchResults fromJson(const std::string& text, const std::string& source);  // throws BenchInputError
+BenchResults fromJson(const std::string& text,
+                      const std::string& source);  // throws BenchInputError
 // Concatenates runs (scenes by name, records, wall time summed); the config of
 // the first run is kept and differing trial counts are allowed.
 // When the runs are shards of one sweep (shard_count > 1, all alike), the

@@ -14,23 +14,24 @@
 namespace rsc::bench {
 
 struct SlurmOptions {
-  int tasks = 4;                   // array tasks (shards)
-  int cpus_per_task = 1;           // --cpus-per-task; each task runs that many trials at once
-  std::string partition;           // empty: the cluster's default partition
-  std::string time = "01:00:00";   // --time of each job
+  int tasks = 4;                         // array tasks (shards)
+  int cpus_per_task = 1;                 // --cpus-per-task; each task runs that many trials at once
+  std::string partition;                 // empty: the cluster's default partition
+  std::string time = "01:00:00";         // --time of each job
   std::vector<std::string> sbatch_args;  // further sbatch options (--account=..., --qos=...)
-  bool dry_run = false;            // print the scripts and the sbatch commands, submit nothing
-  bool hold = false;               // submit the array held (scontrol release JOBID starts it)
-  bool wait = false;               // wait for the merge job and exit with its exit code
+  bool dry_run = false;  // print the scripts and the sbatch commands, submit nothing
+  bool hold = false;     // submit the array held (scontrol release JOBID starts it)
+  bool wait = false;     // wait for the merge job and exit with its exit code
 };
 
 struct SlurmSweep {
-  std::filesystem::path bench_exe;  // this rsc-bench, by absolute path (nodes share the file system)
-  std::filesystem::path out_dir;    // absolute; shared by every node
+  std::filesystem::path
+      bench_exe;                  // this rsc-bench, by absolute path (nodes share the file system)
+  std::filesystem::path out_dir;  // absolute; shared by every node
   // The arguments prepare and every task share: scene folders, --mode,
   // --trials, --time-limit, --out, --bin-dir, ... (absolute paths).
   std::vector<std::string> args;
-  int trials_total = 0;             // for the summary line
+  int trials_total = 0;  // for the summary line
   SlurmOptions options;
 };
 

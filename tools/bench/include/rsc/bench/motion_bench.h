@@ -7,14 +7,13 @@
 // links' meshes and the exact primitives (an independent baseline). Every
 // path of either is replayed at a fine resolution by that FCL checker; an
 // invalid path counts as a failure.
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/model/moveit_scene.h"
 
@@ -58,7 +57,7 @@ struct PlannerRun {
   // Planning (and shortcutting), not the world's setup: CPU seconds of the
   // planning thread (a shared machine's other processes do not count).
   double seconds = 0;
-  long long checks = 0; // state validity checks while planning
+  long long checks = 0;       // state validity checks while planning
   double check_seconds = -1;  // time inside the checks (baseline); < 0: not measured
   int waypoints = 0;
   long long replay_states = 0;
@@ -70,8 +69,8 @@ struct MotionRecord {
   int index = 0;  // NNNN of sceneNNNN.yaml
   int statics = 0;
   PlannerRun rsc, ompl;
-  double rsc_setup_seconds = 0;   // SearchContext + Workspace (collision world)
-  std::vector<std::string> notes; // from makeMotionProblem
+  double rsc_setup_seconds = 0;    // SearchContext + Workspace (collision world)
+  std::vector<std::string> notes;  // from makeMotionProblem
 };
 
 // Both checkers on the same random states (uniform within the joint limits).
@@ -90,7 +89,7 @@ struct MotionBenchResults {
   double ompl_resolution = 0;  // the one used
   std::string cpu;
   double load_start = 0, load_end = 0;  // 1-min load averages
-  std::vector<std::string> scenarios;  // in run order
+  std::vector<std::string> scenarios;   // in run order
   std::vector<MotionRecord> records;
   std::map<std::string, CheckSample> samples;  // per scenario
 };
@@ -107,7 +106,8 @@ struct MotionProblemFiles {
 // problems by number. `scenarios` (names with or without "_panda") selects;
 // an unknown one throws BenchInputError naming the ones found.
 std::vector<MotionProblemFiles> findMotionProblems(const std::filesystem::path& dir,
-                                                   const std::vector<std::string>& scenarios, int per_scenario);
+                                                   const std::vector<std::string>& scenarios,
+                                                   int per_scenario);
 
 // The independent checker: FCL on the robot's collision shapes (meshes as
 // OBBRSS BVHs) against the exact primitives, plus self-collision of the
@@ -121,7 +121,10 @@ class FclChecker {
   bool valid(const Eigen::VectorXd& q);
   long long checks() const { return checks_; }
   double seconds() const { return seconds_; }
-  void resetCounters() { checks_ = 0; seconds_ = 0; }
+  void resetCounters() {
+    checks_ = 0;
+    seconds_ = 0;
+  }
   // Time every check (steady clock) into seconds().
   void setTiming(bool on) { timing_ = on; }
 
@@ -145,10 +148,12 @@ long long replayPath(const std::vector<Eigen::VectorXd>& path, FclChecker& check
 
 // The two planners on one problem (the record's rsc and ompl runs).
 MotionRecord runMotionProblem(const MotionProblem& problem, const MotionBenchConfig& config,
-                              const Eigen::VectorXd& weights, double ompl_resolution, CheckSample* sample = nullptr);
+                              const Eigen::VectorXd& weights, double ompl_resolution,
+                              CheckSample* sample = nullptr);
 
 // OMPL's resolution for the config (MotionBenchConfig::ompl_resolution).
-double omplResolution(const RobotModel& robot, const MotionBenchConfig& config, const Eigen::VectorXd& weights);
+double omplResolution(const RobotModel& robot, const MotionBenchConfig& config,
+                      const Eigen::VectorXd& weights);
 
 // The whole run; progress on stderr unless config.quiet.
 MotionBenchResults runMotionBench(const MotionBenchConfig& config);

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "rsc/proximity/collision.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
 
 namespace rsc::crowd {
 

@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc::shapes {
 
@@ -85,7 +85,8 @@ TriangleMesh boxFromCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi
 // The same box, closed and welded, with every face cut into a grid of
 // near-square cells so that it has about `triangles` triangles (at least 12):
 // a finely tessellated table for measuring what mesh size costs.
-TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::size_t triangles);
+TriangleMesh tessellatedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                            std::size_t triangles);
 
 // ---------------------------------------------------------------------------
 // Where a parallel-jaw gripper can close on a generated object (object frame).

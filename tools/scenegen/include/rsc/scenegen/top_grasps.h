@@ -13,8 +13,8 @@
 #include <limits>
 #include <vector>
 
-#include "rsc/mesh/mesh.h"
 #include "rsc/common/pose.h"
+#include "rsc/mesh/mesh.h"
 
 namespace rsc::shapes {
 
@@ -48,15 +48,15 @@ JawGripper pumaMobileGripper();
 JawGripper pandaGripper(double finger = 0.04);
 
 struct TopGraspParams {
-  double support_z = 0.0;         // object frame height of the surface it rests on
-  double side_clearance = 0.005;  // object to each finger's inner face
-  double palm_clearance = 0.005;  // object's top to the palm (within its footprint)
-  double tip_clearance = 0.015;   // fingertips above the support
-  double min_material = 0.01;     // at least this much object between the jaws (along x)
-  double grid_step = 0.01;        // candidate grasp centres over the footprint
+  double support_z = 0.0;                // object frame height of the surface it rests on
+  double side_clearance = 0.005;         // object to each finger's inner face
+  double palm_clearance = 0.005;         // object's top to the palm (within its footprint)
+  double tip_clearance = 0.015;          // fingertips above the support
+  double min_material = 0.01;            // at least this much object between the jaws (along x)
+  double grid_step = 0.01;               // candidate grasp centres over the footprint
   double yaw_step = 0.7853981633974483;  // 45 degrees; yaws from 0 up to 2 pi
   int max_grasps = 8;
-  double min_separation = 0.02;   // kept grasps of one yaw at least this far apart
+  double min_separation = 0.02;  // kept grasps of one yaw at least this far apart
   // Grasps are ranked by their horizontal distance from this point (the
   // centre of gravity, so that the carried object hangs level); NaN: the
   // mesh's centroid.
@@ -69,8 +69,8 @@ enum class TopGraspCheck { Ok, NoMaterial, TooWide, TooLittle };
 // The grasp X_OT (tool frame in O) at centre (x, y) and yaw, at the lowest
 // height that keeps the palm above the object and the fingertips above the
 // support; `check` says whether it straddles the object.
-Pose topGraspAt(const TriangleMesh& mesh_O, const JawGripper& g, const TopGraspParams& p,
-                double x, double y, double yaw, TopGraspCheck* check);
+Pose topGraspAt(const TriangleMesh& mesh_O, const JawGripper& g, const TopGraspParams& p, double x,
+                double y, double yaw, TopGraspCheck* check);
 
 // Every good top-down grasp over a grid of centres and yaws (each candidate
 // first re-centred between the jaws), best (nearest the centre of gravity)

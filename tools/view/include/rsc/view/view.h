@@ -2,11 +2,10 @@
 // Seeing a plan: a self-contained HTML replay (three.js, inlined) and PNG key
 // frames rendered on the CPU (geometry/render.h) with the same colours.
 // The app is rsc-view (tools/view/src/rsc_view.cpp).
+#include <Eigen/Core>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rsc/common/file_io.h"
 #include "rsc/common/pose.h"
@@ -50,10 +49,10 @@ struct ReplayOptions {
 
 struct ReplayStats {
   std::size_t html_bytes = 0;
-  int meshes = 0;        // distinct meshes embedded (after de-duplication)
-  int bodies = 0;        // statics + movables + robot links drawn
-  int waypoints = 0;     // joint-space waypoints on the time line
-  double duration = 0;   // seconds of motion
+  int meshes = 0;       // distinct meshes embedded (after de-duplication)
+  int bodies = 0;       // statics + movables + robot links drawn
+  int waypoints = 0;    // joint-space waypoints on the time line
+  double duration = 0;  // seconds of motion
 };
 
 // The HTML page. Throws InputError for a plan that does not fit the scene (see
