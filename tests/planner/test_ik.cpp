@@ -269,6 +269,39 @@ TEST(DlsIk, UnreachableTargetFails) {
       solver.solve(poseFromXyzRpy({3.0, 0, 0.5}, {0, 0, 0}), Eigen::VectorXd::Zero(6), rng));
 }
 
+// A descent that starts with a joint at its limit, the direct step pushing it
+// further, still converges: that joint leaves the step and the others take up
+// the motion (a straight lift from a grasp where one joint is at its stop, as
+// the PR2's are).
+TEST(DlsIk, DescentFromAJointAtItsLimitConverges) {
+  RobotModel robot = loadPlannerRobot("arm6r.urdf");
+  robot.setEndEffector("tool");
+  IkOptions options;
+  options.max_iterations = 50;
+  options.restarts = 0;
+  options.weights << 1, 1, 1, 0, 0, 0;  // position only: three joints to spare
+  const DlsIkSolver solver(robot, options);
+  const Eigen::VectorXd upper = robot.upperLimits();
+  std::mt19937 gen(5);
+  int converged = 0, trials = 0;
+  for (int t = 0; t < 40; ++t) {
+    Eigen::VectorXd q = randomConfig(robot, gen, 0.3);
+    const int j = t % 3;  // one of the first three joints at its upper limit
+    q[j] = upper[j];
+    // The target needs that joint a little beyond its limit (or the others).
+    Eigen::VectorXd beyond = q;
+    beyond[j] += 0.05;
+    const Pose X_WT = robot.endEffectorPose(beyond);
+    ++trials;
+    const auto r = solver.descend(X_WT, q);
+    if (!r) continue;
+    ++converged;
+    EXPECT_TRUE(robot.withinLimits(*r, 1e-9)) << "trial " << t;
+    EXPECT_LT((robot.endEffectorPose(*r).translation() - X_WT.translation()).norm(), 1e-4);
+  }
+  EXPECT_GE(converged, trials * 3 / 4) << converged << " of " << trials << " descents converged";
+}
+
 TEST(DlsIk, DeterministicForAGivenRngState) {
   RobotModel robot = loadPlannerRobot("arm6r.urdf");
   robot.setEndEffector("tool");

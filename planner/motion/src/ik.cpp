@@ -156,8 +156,22 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
 
     const Eigen::MatrixXd J = robot_.jacobian(q);
     for (int r = 0; r < m; ++r) Jm.row(r) = w[rows[r]] * J.row(rows[r]);
-    const Eigen::MatrixXd A = Jm * Jm.transpose() + lambda2 * Eigen::MatrixXd::Identity(m, m);
-    Eigen::VectorXd dq = Jm.transpose() * A.partialPivLu().solve(em);
+    // A joint at a limit that the step would push further is left out of the
+    // step (its column zeroed) and the step solved again, so that the other
+    // joints take up the motion instead of the clamp cancelling it.
+    Eigen::VectorXd dq;
+    for (int pass = 0; pass < 3; ++pass) {
+      const Eigen::MatrixXd A = Jm * Jm.transpose() + lambda2 * Eigen::MatrixXd::Identity(m, m);
+      dq = Jm.transpose() * A.partialPivLu().solve(em);
+      bool blocked = false;
+      for (int i = 0; i < dof; ++i) {
+        if ((q[i] <= lower_[i] && dq[i] < 0.0) || (q[i] >= upper_[i] && dq[i] > 0.0)) {
+          if (Jm.col(i).any()) blocked = true;
+          Jm.col(i).setZero();
+        }
+      }
+      if (!blocked) break;
+    }
     const double norm = dq.norm();
     if (!std::isfinite(norm)) return std::nullopt;
     if (norm > kMaxStep) dq *= kMaxStep / norm;
