@@ -50,8 +50,11 @@ endif()
 if(RSC_SANITIZE)
   # vptr is off: CGAL's arrangement iterators (Boolean_set_operations_2) trip
   # UBSan's dynamic-type check on a downcast that is valid by construction.
+  # GCC 12's -Wmaybe-uninitialized misfires on the sanitizers' instrumentation
+  # (std::pair inside CGAL's Epic_converter, with -Werror a failed build): off here
+  # only; the Release build keeps it.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
