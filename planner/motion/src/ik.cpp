@@ -150,7 +150,15 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
   Eigen::VectorXd em, em_new;
   Eigen::Matrix<double, 6, 1> e = weightedError(q, em);
   Eigen::MatrixXd Jm(m, dof);
+  // A descent that no longer halves its error every kWindow iterations is
+  // creeping (along a limit, into a local minimum): a restart does better.
+  constexpr int kWindow = 25;
+  double err_mark = em.norm();
   for (int it = 0; it < options_.max_iterations; ++it) {
+    if (it > 0 && it % kWindow == 0) {
+      if (em.norm() > 0.5 * err_mark) break;
+      err_mark = em.norm();
+    }
     const auto [ep, er] = maskedErrorNorms(e, w);
     if (ep <= options_.position_tolerance && er <= options_.orientation_tolerance) return q;
 
