@@ -463,5 +463,35 @@ TEST_F(Cli, AGoalMetAtTheStartIsAnEmptyValidPlan) {
   EXPECT_TRUE(contains(r.output, "from its goal pose (the plan has no steps")) << r.output;
 }
 
+// Eight blockers in a chain for the planar arm (rsc-make-clutter --m 16 --k 8,
+// scene seed 1). For planner seeds 12 and 15 the first place found for
+// indirect_1_1 is beside the arm's base, where it walls in direct_1, the next
+// object of the order: the lazy planner takes that move back and puts the
+// object elsewhere (without it, neither seed was solved in 30 s). An effort
+// budget (sampling rounds), not a time limit, bounds the search.
+TEST_F(Cli, DeepPlanarChainTakesBackAPlacementThatWallsInTheNextObject) {
+  const fs::path dir = scratch() / "deep_chain";
+  RunResult r =
+      run(test::program("rsc-make-clutter") + " -q " + shellQuote(dir) + " --m 16 --k 8 --seed 1",
+          scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path scene = dir / "clutter_m16_k8";
+  r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const int seed : {12, 15}) {
+    const fs::path plan = scratch() / ("deep_chain_" + std::to_string(seed) + ".json");
+    r = run(kPlan + " -q " + shellQuote(scene) + " --seed " + std::to_string(seed) +
+                " --max-rounds 20 --time-limit 300 -o " + shellQuote(plan),
+            scratch());
+    ASSERT_EQ(r.code, 0) << "seed " << seed << "\n" << r.output;
+    const json j = json::parse(readFile(plan));
+    int moves = 0;
+    for (const json& step : j.at("steps")) moves += step.at("op") == "manipulate" ? 1 : 0;
+    EXPECT_GE(moves, 9) << "seed " << seed << ": the 8 blockers and the goal box";
+    r = run(kValidate + " " + shellQuote(scene) + " " + shellQuote(plan), scratch());
+    EXPECT_EQ(r.code, 0) << "seed " << seed << "\n" << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace rsc

@@ -23,6 +23,9 @@ constexpr int kMaxRepairs = 3;
 // IK solutions kept at the target's goal pose: which one can be set down
 // from above is the transfer's to find.
 constexpr int kGoalIkSolutions = 4;
+// Moves taken back per run when an object cannot be moved after them (the
+// last placement walled it in), before the planner gives up.
+constexpr int kMaxBacktracks = 4;
 
 class RemovalPlanner {
  public:
@@ -40,10 +43,11 @@ class RemovalPlanner {
         computed_(static_cast<std::size_t>(n_), 0),
         learnt_(static_cast<std::size_t>(n_)),
         repairs_(static_cast<std::size_t>(n_), 0),
-        transit_(static_cast<std::size_t>(n_)) {}
+        transit_(static_cast<std::size_t>(n_)),
+        forbidden_(static_cast<std::size_t>(n_)) {}
 
   bool run(std::vector<PlanStep>& steps) {
-    for (int iter = 0; iter < 4 * n_ + 8; ++iter) {
+    for (int iter = 0; iter < (4 + kMaxBacktracks) * n_ + 8; ++iter) {
       if (ws_.timeUp()) return false;
       ws_.beginRound();  // each order tried counts as a round
       BlockingGraph graph = buildGraph();
@@ -140,6 +144,8 @@ class RemovalPlanner {
       for (std::size_t i = 0; i < ways.size(); ++i)
         if (static_cast<int>(i) != chosen && ways[i].blockers.empty())
           preferred.emplace_back(ways[i].grasp, ways[i].q);
+      Checkpoint undo{
+          o, static_cast<std::size_t>(before), ws_.state(), access_, computed_, learnt_, repairs_};
       const Outcome r = move(o, preferred, steps);
       if (debug)
         std::fprintf(stderr, "  %s: %s\n",
@@ -150,11 +156,15 @@ class RemovalPlanner {
                                             : "failed");
       if (r == Outcome::Done) return true;
       if (r == Outcome::Moved) {
+        done_.push_back(std::move(undo));
         moved(o);
         continue;
       }
       steps.resize(static_cast<std::size_t>(before));
-      if (r == Outcome::Failed) return false;
+      if (r == Outcome::Failed) {
+        if (done_.empty() || backtracks_ >= kMaxBacktracks || ws_.timeUp()) return false;
+        takeBack(steps);
+      }
       // Learnt: the graph is searched again.
     }
     return false;
@@ -165,6 +175,58 @@ class RemovalPlanner {
 
  private:
   enum class Outcome { Moved, Done, Learnt, Failed };
+
+  // What the planner knew before a move, to take the move back.
+  struct Checkpoint {
+    int object;
+    std::size_t steps;
+    WorldState state;
+    std::vector<std::vector<Access>> access;
+    std::vector<char> computed;
+    std::vector<std::vector<int>> learnt;
+    std::vector<int> repairs;
+  };
+
+  // The last move is taken back (its object back where it stood, what was
+  // learnt since forgotten) and the place it was put is not used again for
+  // that object: an object after it could not be moved, and a placement that
+  // walls the arm in is the likeliest cause the graph cannot see.
+  void takeBack(std::vector<PlanStep>& steps) {
+    Checkpoint c = std::move(done_.back());
+    done_.pop_back();
+    ++backtracks_;
+    forbidden_[static_cast<std::size_t>(c.object)].push_back(
+        ws_.state().X_WO[static_cast<std::size_t>(c.object)].translation());
+    steps.resize(c.steps);
+    access_ = std::move(c.access);
+    computed_ = std::move(c.computed);
+    learnt_ = std::move(c.learnt);
+    repairs_ = std::move(c.repairs);
+    ws_.setState(std::move(c.state));
+    walled_in_ = false;
+    static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
+    if (debug)
+      std::fprintf(stderr, "  took back %s\n",
+                   scene_.movables[static_cast<std::size_t>(c.object)].name.c_str());
+  }
+
+  // Placements of o not near a place it was taken back from (within the
+  // object's size), when any is left.
+  void dropForbidden(int o, std::vector<PlacementGoal>& placements) const {
+    const auto& bad = forbidden_[static_cast<std::size_t>(o)];
+    if (bad.empty()) return;
+    double size = 0.0;
+    for (const Eigen::Vector3d& v : scene_.movables[static_cast<std::size_t>(o)].mesh.vertices)
+      size = std::max(size, v.norm());
+    std::vector<PlacementGoal> keep;
+    for (const PlacementGoal& pg : placements) {
+      bool near = false;
+      for (const Eigen::Vector3d& p : bad)
+        near = near || (pg.X_WO.translation() - p).norm() < 2.0 * size;
+      if (!near) keep.push_back(pg);
+    }
+    if (!keep.empty()) placements = std::move(keep);
+  }
 
   const Pose* goalOf(int o) const { return o == target_ ? &goal_ : nullptr; }
 
@@ -335,6 +397,7 @@ class RemovalPlanner {
       counters.fail(counters.place_fail, "placement", o);
       return Outcome::Failed;
     }
+    if (!target) dropForbidden(o, placements);
     if (!target) {
       // Not where it would stand in the chosen way of an object still to
       // come (the exact test of the graph; the corridors are hulls of the
@@ -422,6 +485,11 @@ class RemovalPlanner {
   std::vector<int> repairs_;
   std::vector<std::optional<std::vector<Config>>> transit_;  // per object, once sampled
   std::optional<std::vector<Config>> carry_;  // the target's Manipulate, once sampled
+  // The moves of this run, for takeBack; per object, the places it was
+  // taken back from.
+  std::vector<Checkpoint> done_;
+  std::vector<std::vector<Eigen::Vector3d>> forbidden_;
+  int backtracks_ = 0;
   // The objects still to come after the one being moved, each with its way.
   std::vector<std::pair<int, Access>> later_;
   int carry_grasp_ = -1;
