@@ -101,7 +101,16 @@ class RemovalPlanner {
         if (!goals.empty()) {
           const auto probe =
               prim_.planTransfer(target_, way.grasp, way.q, goals, at_goal.obstacles);
-          if (probe) carry_ = probe->path;
+          if (probe) {
+            carry_ = probe->path;
+            // Kept for the target's own Manipulate at the end: the objects
+            // put down meanwhile stay off its swept volume, so it is
+            // often still valid then.
+            carry_plan_ = *probe;
+            carry_goal_ = goals[static_cast<std::size_t>(probe->placement)];
+            carry_plan_->placement = 0;
+            carry_q_ = way.q;
+          }
         }
       }
       later_.clear();
@@ -325,7 +334,12 @@ class RemovalPlanner {
     // Each RRT among the world as it is now: an earlier failure with other
     // poses proves nothing.
     ws_.grasp_failures.clear();
-    std::optional<GraspPlan> grasped = prim_.planGrasp(o, others, preferred);
+    std::optional<GraspPlan> grasped;
+    // The target by the way its Manipulate was sampled, while that is valid.
+    const bool reuse = o == target_ && carry_plan_ &&
+                       prim_.transferStillValid(o, carry_grasp_, *carry_plan_, others);
+    if (reuse) grasped = prim_.planGrasp(o, others, {{carry_grasp_, carry_q_}}, true);
+    if (!grasped) grasped = prim_.planGrasp(o, others, preferred);
     if (!grasped && debug) std::fprintf(stderr, "  grasp failed\n");
     if (!grasped) {
       // What stands in the way of a path around the moved objects alone,
@@ -386,7 +400,15 @@ class RemovalPlanner {
       request.free = false;
       request.pose_ik_solutions = kGoalIkSolutions;
     }
-    std::vector<PlacementGoal> placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    std::vector<PlacementGoal> placements;
+    std::optional<TransferPlan> transfer;
+    if (reuse && grasp == carry_grasp_ && grasped->q == carry_q_) {
+      placements.push_back(carry_goal_);
+      transfer = carry_plan_;
+      if (debug) std::fprintf(stderr, "  the sampled Manipulate still valid\n");
+    } else {
+      placements = prim_.findPlacements(o, grasp, grasped->q, request);
+    }
     if (placements.empty() && !target && ws_.cv.size() > 0) {
       // Nothing off the corridors: anywhere (the later motions are planned
       // with it where it lands).
@@ -417,8 +439,7 @@ class RemovalPlanner {
       if (!keep.empty()) placements = std::move(keep);
     }
     if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());
-    std::optional<TransferPlan> transfer =
-        prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
+    if (!transfer) transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer && !ws_.timeUp())
       transfer = prim_.planTransfer(o, grasp, grasped->q, placements, others, true);
     if (!transfer) {
@@ -493,6 +514,10 @@ class RemovalPlanner {
   // The objects still to come after the one being moved, each with its way.
   std::vector<std::pair<int, Access>> later_;
   int carry_grasp_ = -1;
+  // The target's Manipulate as sampled, from carry_q_ to carry_goal_.
+  std::optional<TransferPlan> carry_plan_;
+  PlacementGoal carry_goal_;
+  Config carry_q_;
 };
 
 }  // namespace

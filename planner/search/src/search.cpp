@@ -613,8 +613,9 @@ std::vector<Config> Primitives::retreatFrom(int object, int grasp, const Config&
   return retreat;
 }
 
-std::optional<GraspPlan> Primitives::planGrasp(
-    int oc, const std::vector<int>& fut, const std::vector<std::pair<int, Config>>& preferred) {
+std::optional<GraspPlan> Primitives::planGrasp(int oc, const std::vector<int>& fut,
+                                               const std::vector<std::pair<int, Config>>& preferred,
+                                               bool only_preferred) {
   ScopedTimer timer(ws_.stats.t_grasp);
   if (graspKnownToFail(oc, fut)) return std::nullopt;
   const MovableObject& obj = scene_.movables[oc];
@@ -657,6 +658,7 @@ std::optional<GraspPlan> Primitives::planGrasp(
     if (!approachValid(line, fut, oc, true)) continue;
     candidates.push_back({g, std::move(line)});
   }
+  if (only_preferred) clear.clear();
   for (int g : clear) {
     if (static_cast<int>(candidates.size()) >= opt_.max_grasp_goals) break;
     const Pose X_WG = X_WO * obj.grasps[g];
@@ -879,6 +881,24 @@ std::optional<TransferPlan> Primitives::planTransfer(int oc, int grasp, const Co
     }
   }
   return std::nullopt;
+}
+
+bool Primitives::transferStillValid(int oc, int grasp, const TransferPlan& t,
+                                    const std::vector<int>& fut) {
+  const MovableObject& obj = scene_.movables[oc];
+  const int n = static_cast<int>(t.path.size());
+  if (obj.motion || t.lift_to < 0 || t.down_from < t.lift_to || t.down_from >= n) return false;
+  const Pose X_EO = obj.grasps[grasp].inverse();
+  ScopedEntries carry(ws_.acm, ctx_.gripper, oc, AllowedCollisions::kIgnored);
+  const std::vector<Config> lift(t.path.begin(), t.path.begin() + t.lift_to + 1);
+  std::vector<Config> down(t.path.begin() + t.down_from, t.path.end());
+  std::reverse(down.begin(), down.end());
+  if (!liftValid(lift, oc, X_EO, fut) || !liftValid(down, oc, X_EO, fut)) return false;
+  const std::vector<Config> middle(t.path.begin() + t.lift_to, t.path.begin() + t.down_from + 1);
+  auto valid = [&](const Config& q) { return manipValid(q, oc, X_EO, fut, false); };
+  for (const Config& q : middle)
+    if (!valid(q)) return false;
+  return between(middle, ctx_.held_weights, transitStep(), valid);
 }
 
 std::optional<std::vector<Config>> Primitives::planTransit(const Config& from, const Config& to,

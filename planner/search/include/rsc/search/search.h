@@ -283,9 +283,11 @@ class Primitives {
   // prefer_free_paths. nullopt when no grasp has a valid IK goal and straight
   // approach, or no path was found within the bounded effort.
   // `preferred` (grasp, configuration at the grasp) are tried as goals
-  // before any IK solution (the blocking graph's ways).
+  // before any IK solution (the blocking graph's ways); with only_preferred,
+  // they are the only goals.
   std::optional<GraspPlan> planGrasp(int object, const std::vector<int>& obstacles,
-                                     const std::vector<std::pair<int, Config>>& preferred = {});
+                                     const std::vector<std::pair<int, Config>>& preferred = {},
+                                     bool only_preferred = false);
 
   // FindPlacements: poses where `object`, held by `grasp`, can be put down,
   // each with an IK solution near r_t: kept the padding away from C_V and
@@ -293,6 +295,13 @@ class Primitives {
   // ordering the candidates.
   std::vector<PlacementGoal> findPlacements(int object, int grasp, const Config& r_t,
                                             const PlacementRequest& request);
+
+  // Whether a lifting transfer planned earlier (the same object, grasp and
+  // start) is still valid among `fut` where they stand now: its straight lift
+  // and set-down as liftFrom checks them, the path between as the RRT's
+  // validity at its spacing. False for a slide or a constrained object.
+  bool transferStillValid(int object, int grasp, const TransferPlan& transfer,
+                          const std::vector<int>& fut);
 
   // PlanManipulation: from the grasp at r_t to one of the placements, carrying
   // the object (lifted straight off its support and set down straight when
