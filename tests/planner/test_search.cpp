@@ -177,6 +177,49 @@ TEST_F(Primitive, TransferCarriesTheObjectFromItsGraspToAPlacement) {
   EXPECT_LT((end.translation() - placements[transfer->placement].X_WO.translation()).norm(), 1e-6);
   // Nothing else stands in its way (goal_box is in the cubicle, far away).
   EXPECT_TRUE(prim_->identifyBlockers(transfer->path, front, X_EO, {}).empty());
+  // The planar arm slides it: not a transfer to keep for later.
+  EXPECT_EQ(transfer->lift_to, -1);
+  EXPECT_FALSE(prim_->transferStillValid(front, grasp->grasp, *transfer, {}));
+}
+
+// A lifting transfer kept for later (the lazy planner keeps the target's):
+// valid where it was planned, not once an object stands on its way, and
+// never for an arm that slides objects.
+TEST(TransferStillValid, HoldsUntilAnObjectStandsOnItsWay) {
+  const Scene scene = loadScene(test::scenesDir() / "panda_table");
+  PreprocessParams params;
+  params.placements_per_object = 150;
+  const SceneArtifacts artifacts = preprocessScene(scene, params);
+  PlannerOptions opt;
+  opt.seed = 5;
+  opt.time_limit = 30;
+  const SearchContext context(scene, artifacts, opt);
+  Workspace ws(context);
+  Primitives prim(ws);
+  const int box = scene.movableIndex("box_left"), can = scene.movableIndex("can");
+  const int other = scene.movableIndex("box_right");
+  const auto grasp = prim.planGrasp(box, {can, other});
+  ASSERT_TRUE(grasp.has_value());
+  PlacementRequest free;
+  free.obstacles = {can, other};
+  const auto placements = prim.findPlacements(box, grasp->grasp, grasp->q, free);
+  ASSERT_FALSE(placements.empty());
+  const auto transfer =
+      prim.planTransfer(box, grasp->grasp, grasp->q, placements, {can, other}, true);
+  ASSERT_TRUE(transfer.has_value());
+  ASSERT_GE(transfer->lift_to, 0) << "the Panda lifts";
+  EXPECT_TRUE(prim.transferStillValid(box, grasp->grasp, *transfer, {can, other}));
+  // The can where the carried box is halfway along the path.
+  const Pose X_EO = scene.movables[box].grasps[grasp->grasp].inverse();
+  const Config& mid = transfer->path[transfer->path.size() / 2];
+  ws.setObjectPose(can, scene.robot_model.endEffectorPose(mid) * X_EO);
+  EXPECT_FALSE(prim.transferStillValid(box, grasp->grasp, *transfer, {can, other}));
+  // Not among the obstacles: it does not count.
+  EXPECT_TRUE(prim.transferStillValid(box, grasp->grasp, *transfer, {other}));
+  // A path cut short at its set-down is not a transfer.
+  TransferPlan broken = *transfer;
+  broken.down_from = static_cast<int>(broken.path.size());
+  EXPECT_FALSE(prim.transferStillValid(box, grasp->grasp, broken, {other}));
 }
 
 TEST_F(Primitive, BlockingGraphNamesTheBlockerWithoutAnRrt) {
