@@ -31,6 +31,30 @@ Pose jointMotion(const Joint& joint, double v) {
   return X_PC;
 }
 
+// Joint j of `joints` for a caller that sets it or plans it on its own
+// (`caller` names it in the range error): neither fixed nor a mimic, else an
+// InputError on `source` naming the joint. For a mimic the message suggests
+// its leader when `suggest_leader`.
+const Joint& independentJoint(const std::vector<Joint>& joints, const std::filesystem::path& source,
+                              int j, const char* caller, bool suggest_leader) {
+  if (j < 0 || j >= static_cast<int>(joints.size())) {
+    throw std::out_of_range(std::string(caller) + ": joint index " + std::to_string(j) +
+                            " out of range");
+  }
+  const Joint& joint = joints[static_cast<std::size_t>(j)];
+  const auto fail = [&](const std::string& reason) {
+    throw InputError(source.string(), reason, -1, "joint '" + joint.name + "'");
+  };
+  if (joint.type == JointType::Fixed) fail("joint '" + joint.name + "' is a fixed joint");
+  if (joint.mimic_joint >= 0) {
+    const std::string& leader = joints[static_cast<std::size_t>(joint.mimic_joint)].name;
+    fail("joint '" + joint.name + "' mimics '" + leader + "' " +
+         (suggest_leader ? "and follows it; set '" + leader + "' instead"
+                         : std::string("and cannot be planned on its own")));
+  }
+  return joint;
+}
+
 }  // namespace
 
 TriangleMesh Shape::toMesh() const {
@@ -171,19 +195,10 @@ void RobotModel::updateJointSources() {
 }
 
 void RobotModel::setJointValue(int j, double value) {
-  if (j < 0 || j >= numJoints()) {
-    throw std::out_of_range("RobotModel::setJointValue: joint index " + std::to_string(j) +
-                            " out of range");
-  }
-  const Joint& joint = joints_[j];
+  const Joint& joint = independentJoint(joints_, source_, j, "RobotModel::setJointValue", true);
   const auto fail = [&](const std::string& reason) {
     throw InputError(source_.string(), reason, -1, "joint '" + joint.name + "'");
   };
-  if (joint.type == JointType::Fixed) fail("joint '" + joint.name + "' is a fixed joint");
-  if (joint.mimic_joint >= 0) {
-    fail("joint '" + joint.name + "' mimics '" + joints_[joint.mimic_joint].name +
-         "' and follows it; set '" + joints_[joint.mimic_joint].name + "' instead");
-  }
   if (joint_to_q_[j] >= 0) {
     fail("joint '" + joint.name +
          "' is a planning joint (its value comes from the configuration, robot.start)");
@@ -272,23 +287,15 @@ void RobotModel::setPlannedJoints(const std::vector<int>& joints) {
   }
   std::vector<char> subset(joints_.size(), 0);
   for (int j : joints) {
-    if (j < 0 || j >= numJoints()) {
-      throw std::out_of_range("RobotModel::setPlannedJoints: joint index " + std::to_string(j) +
-                              " out of range");
-    }
-    const Joint& joint = joints_[j];
-    const auto fail = [&](const std::string& reason) {
-      throw InputError(source_.string(), reason, -1, "joint '" + joint.name + "'");
-    };
-    if (joint.type == JointType::Fixed) fail("joint '" + joint.name + "' is a fixed joint");
-    if (joint.mimic_joint >= 0) {
-      fail("joint '" + joint.name + "' mimics '" + joints_[joint.mimic_joint].name +
-           "' and cannot be planned on its own");
-    }
+    const Joint& joint =
+        independentJoint(joints_, source_, j, "RobotModel::setPlannedJoints", false);
     if (!on_chain[j]) {
-      fail("joint '" + joint.name + "' is not between the root link '" + links_[root_].name +
-           "' and the end effector '" + links_[end_effector_].name +
-           "' (the planner needs a serial chain to the end effector)");
+      throw InputError(source_.string(),
+                       "joint '" + joint.name + "' is not between the root link '" +
+                           links_[root_].name + "' and the end effector '" +
+                           links_[end_effector_].name +
+                           "' (the planner needs a serial chain to the end effector)",
+                       -1, "joint '" + joint.name + "'");
     }
     subset[j] = 1;
   }
