@@ -139,6 +139,42 @@ Sphere boundingSphere(const std::vector<Eigen::Vector3d>& points) {
   return s;
 }
 
+// hullDistance (hull_queries.h) with each face's plane computed once: the
+// same arithmetic on the same values, so bit-identical results, without
+// recomputing every normal for each of the grid's points.
+class HullPlanes {
+ public:
+  explicit HullPlanes(const TriangleMesh& hull) {
+    for (const auto& t : hull.triangles) {
+      int apex = 0;
+      double longest = -1;
+      for (int k = 0; k < 3; ++k) {
+        const double e =
+            (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
+        if (e > longest) longest = e, apex = k;
+      }
+      const Eigen::Vector3d& a = hull.vertices[t[apex]];
+      const Eigen::Vector3d n =
+          (hull.vertices[t[(apex + 1) % 3]] - a).cross(hull.vertices[t[(apex + 2) % 3]] - a);
+      const double len = n.norm();
+      if (!(len > 0)) continue;
+      faces_.push_back({a, n, len});
+    }
+  }
+  double distance(const Eigen::Vector3d& p) const {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const Face& f : faces_) worst = std::max(worst, f.n.dot(p - f.a) / f.len);
+    return worst;
+  }
+
+ private:
+  struct Face {
+    Eigen::Vector3d a, n;
+    double len;
+  };
+  std::vector<Face> faces_;
+};
+
 }  // namespace
 
 SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
@@ -160,6 +196,7 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
   // Candidate centres: grid points inside the hull (cube centres), then
   // one per cube the surface meets; radius = depth inside the hull + margin.
   std::vector<Eigen::Vector3d> centers;
+  const HullPlanes planes(hull);
   const Eigen::Vector3d lo = bounds.min();
   const Eigen::Vector3i cells = ((bounds.max() - lo) / h).array().ceil().cast<int>().max(1);
   for (int i = 0; i < cells[0]; ++i)
@@ -167,7 +204,7 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
       for (int k = 0; k < cells[2]; ++k) {
         const Eigen::Vector3d c =
             lo + h * (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5));
-        if (hull.empty() || hullDistance(hull, c) <= 0) centers.push_back(c);
+        if (hull.empty() || planes.distance(c) <= 0) centers.push_back(c);
       }
   // Per occupied cube, the mean of its pieces' centroids (inside the cube):
   // the candidates grow with the grid, not with the triangle count.
@@ -183,7 +220,7 @@ SphereCover coverWithSpheres(const TriangleMesh& mesh, const TriangleMesh& hull,
   }
   std::vector<double> radii(centers.size());
   for (std::size_t c = 0; c < centers.size(); ++c) {
-    const double depth = hull.empty() ? 0.0 : std::max(0.0, -hullDistance(hull, centers[c]));
+    const double depth = hull.empty() ? 0.0 : std::max(0.0, -planes.distance(centers[c]));
     radii[c] = depth + params.margin;
   }
   // A piece no candidate holds gets a candidate of its own (its centroid,
