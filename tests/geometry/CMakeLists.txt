@@ -19,3 +19,4 @@ rsc_test(test_support_surfaces unit rsc::common rsc::mesh rsc::surfaces rsc::sha
 rsc_test(test_rays unit rsc::common rsc::raycast fcl)
 rsc_test(test_render unit rsc::common rsc::render)
 rsc_test(test_robot_groups unit rsc::common rsc::model rsc::motion)
+rsc_test(test_sphere_filter unit rsc::common rsc::mesh rsc::proximity)

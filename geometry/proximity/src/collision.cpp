@@ -25,6 +25,7 @@
 #include "rsc/model/scene.h"
 #include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/mpr.h"
+#include "rsc/proximity/sphere_filter.h"
 
 namespace rsc {
 namespace {
@@ -661,6 +662,80 @@ struct CollisionWorld::Impl {
     const Pose* X;
   };
 
+  // The sphere filter (sphere_filter.h), built at first use: per link its
+  // model (from the covers given by setLinkHullSpheres, else computed), per
+  // static, movable and movable probe the boxes around its pieces.
+  bool sphere_filter = true;
+  std::vector<SphereCover> given_link_spheres;
+  mutable std::vector<std::shared_ptr<const LinkSphereModel>> link_models;
+  mutable std::vector<std::unique_ptr<FilterBoxes>> static_boxes, movable_boxes, probe_boxes;
+  mutable SphereFilterScratch filter_scratch;
+  mutable long long filter_asked = 0, filter_cleared = 0;
+
+  const LinkSphereModel& linkModel(int i) const {
+    if (link_models.size() != links.size()) link_models.resize(links.size());
+    if (!link_models[i]) {
+      std::vector<TriangleMesh> shapes;
+      for (const Shape& shape : scene->robot_model.link(i).collision)
+        shapes.push_back(shape.toMesh());
+      const bool given = static_cast<std::size_t>(i) < given_link_spheres.size() &&
+                         !given_link_spheres[i].spheres.empty();
+      link_models[i] = sharedLinkSphereModel(shapes, given ? &given_link_spheres[i] : nullptr);
+    }
+    return *link_models[i];
+  }
+
+  // Boxes around what the exact test looks at: a body made of convex parts
+  // (volumes) as one box per part; any other body as clusters of its
+  // triangles (the exact test sees its surface: FCL, triangle parts, and
+  // nesting tests of its vertices).
+  static std::unique_ptr<FilterBoxes> boxesOfBody(const Body& body) {
+    if (!body.parts().empty() && !body.surfaceParts()) {
+      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
+      for (const ConvexPart& p : body.parts()) boxes.emplace_back(p.box_c, p.box_h);
+      return std::make_unique<FilterBoxes>(filterBoxesOf(boxes));
+    }
+    const Bvh& bvh = static_cast<const Bvh&>(*body.collisionGeometry());
+    std::vector<Eigen::Vector3d> vertices(bvh.vertices, bvh.vertices + bvh.num_vertices);
+    std::vector<int> triangles;
+    triangles.reserve(3 * static_cast<std::size_t>(bvh.num_tris));
+    for (int t = 0; t < bvh.num_tris; ++t)
+      for (int k = 0; k < 3; ++k) triangles.push_back(static_cast<int>(bvh.tri_indices[t][k]));
+    return std::make_unique<FilterBoxes>(
+        filterBoxesOfTriangles(vertices.data(), triangles.data(), bvh.num_tris));
+  }
+
+  const FilterBoxes& boxesOf(const Probe& b) const {
+    std::vector<std::unique_ptr<FilterBoxes>>* slot = &static_boxes;
+    std::size_t n = statics.size();
+    if (b.ref.kind == BodyRef::Kind::Movable) {
+      const bool probe = b.body == probes[b.ref.index].get();
+      slot = probe ? &probe_boxes : &movable_boxes;
+      n = movables.size();
+    }
+    if (slot->size() != n) slot->resize(n);
+    auto& boxes = (*slot)[b.ref.index];
+    if (!boxes) boxes = boxesOfBody(*b.body);
+    return *boxes;
+  }
+
+  // Before the exact test of a forbidden pair: true when `a` is a robot link,
+  // `b` a static or a movable (stored, queried or held), and the filter
+  // proves them apart by more than the pair test looks (a padded link: its
+  // hulls grown by a cube of half-size padding, inside the hulls grown by
+  // sqrt(3) padding; any other: the separation test at padding).
+  bool sphereClear(const Probe& a, const Probe& b) const {
+    if (!sphere_filter || a.ref.kind != BodyRef::Kind::RobotLink ||
+        b.ref.kind == BodyRef::Kind::RobotLink)
+      return false;
+    ++filter_asked;
+    const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
+    const bool clear =
+        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, filter_scratch);
+    filter_cleared += clear;
+    return clear;
+  }
+
   struct TreeQuery {
     const Impl* impl;
     Probe probe;
@@ -687,7 +762,8 @@ struct CollisionWorld::Impl {
   bool testPair(float v, const Probe& a, const Probe& b, Query& q) const {
     if (AllowedCollisions::ignored(v)) return false;
     if (AllowedCollisions::forbidden(v)) {
-      return pairNearAndCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
+      return aabbNear(a.body->box(), b.body->box(), padding) && !sphereClear(a, b) &&
+             pairCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
     }
     if (!aabbNear(a.body->box(), b.body->box(), padding)) return false;
     // A padded (planning) world does not look for one body wholly inside
@@ -757,6 +833,9 @@ struct CollisionWorld::Impl {
     const float v = tq->acm->get(tq->probe.ref, ref);
     if (AllowedCollisions::ignored(v)) return false;
     if (AllowedCollisions::forbidden(v)) {
+      if (tq->impl->sphereClear(tq->probe,
+                                {other, ref, nullptr, &tq->impl->scene->statics[s].X_WO}))
+        return false;
       if (!tq->impl->pairCollides(*tq->probe.body, *other)) return false;
       tq->stopped = tq->query->record(tq->probe.ref, ref);
       return tq->stopped;
@@ -998,11 +1077,28 @@ void CollisionWorld::setPadding(double padding) {
   impl_->padding = padding;
   impl_->buildLinks();
   impl_->buildProbes();
+  impl_->probe_boxes.clear();  // the probes were rebuilt (sphere filter)
   impl_->rebuildStaticTree();
   if (impl_->culled) impl_->cull();
 }
 
 void CollisionWorld::cullUnreachableStatics() { impl_->cull(); }
+
+void CollisionWorld::setSphereFilter(bool on) { impl_->sphere_filter = on; }
+
+void CollisionWorld::setLinkHullSpheres(const std::vector<SphereCover>& per_link) {
+  const int n = impl_->scene->robot_model.numLinks();
+  if (!per_link.empty() && static_cast<int>(per_link.size()) != n)
+    throw std::invalid_argument(
+        "CollisionWorld::setLinkHullSpheres: expected one cover per link (" + std::to_string(n) +
+        "), got " + std::to_string(per_link.size()));
+  impl_->given_link_spheres = per_link;
+  impl_->link_models.clear();
+}
+
+std::pair<long long, long long> CollisionWorld::sphereFilterCounts() const {
+  return {impl_->filter_asked, impl_->filter_cleared};
+}
 
 void CollisionWorld::setConvexFastPath(bool on) { impl_->convex_fast_path = on; }
 

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rsc/common/pose.h"
@@ -13,6 +14,7 @@
 namespace rsc {
 
 struct Scene;
+struct SphereCover;
 
 // What a robot-configuration query checks.
 struct RobotQuery {
@@ -98,6 +100,24 @@ class CollisionWorld {
   // measuring what it buys (FCL only).
   void setConvexFastPath(bool on);
   double padding() const;
+
+  // The two-level check (sphere_filter.h): before the exact test of a
+  // forbidden link-static, link-movable or link-held pair, the link's sphere
+  // model against boxes around the other body's pieces; the exact test runs
+  // only when the spheres cannot prove the pair apart. Same answers (and
+  // reports) either way. On by default; off: exact tests only (the
+  // cross-check compares the two).
+  void setSphereFilter(bool on);
+  // The sphere models' spheres, per link (link frame): a cover of the
+  // surface of the convex hull of each of the link's collision shapes
+  // (Shape::toMesh), e.g. read from a cache. Links with an empty cover (or
+  // all, for an empty vector) get one from coverWithSpheres at first use.
+  // Throws std::invalid_argument for a count other than one per link, or
+  // (at first use) for a cover that misses a hull vertex.
+  void setLinkHullSpheres(const std::vector<SphereCover>& per_link);
+  // Pairs put to the sphere filter and pairs it proved apart, since
+  // construction.
+  std::pair<long long, long long> sphereFilterCounts() const;
 
   void setObjectPose(int movable, const Pose& X_WO);
   const Pose& objectPose(int movable) const;

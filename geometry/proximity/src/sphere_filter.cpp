@@ -1,0 +1,305 @@
+// sphere_filter.h: the sound "certainly free" first level of a pair test.
+#include "rsc/proximity/sphere_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include "rsc/common/kernels.h"
+#include "rsc/proximity/fast_hull.h"
+
+namespace rsc {
+namespace {
+
+// Slack on "outside a plane" and "outside the ball" (metres).
+constexpr double kOutsideSlack = 1e-9;
+
+// The parameters of the covers computed here: cubes of a sixth of the
+// hull's bounding radius (1 to 5 cm), spheres reaching at most half a cube
+// beyond the hull (coverWithSpheres' margin): a few dozen spheres per hull
+// and a few milliseconds to compute, whatever its size.
+SphereCoverParams hullCoverParams(const TriangleMesh& hull) {
+  Eigen::AlignedBox3d box = hull.bounds();
+  const double radius = 0.5 * box.sizes().norm();
+  SphereCoverParams p;
+  p.voxel = std::clamp(radius / 6.0, 0.01, 0.05);
+  p.margin = 0.5 * p.voxel;
+  return p;
+}
+
+// One cover per distinct hull in the process: the planner builds several
+// worlds of one scene, and the covers do not depend on the padding.
+const SphereCover& sharedHullCover(const TriangleMesh& hull) {
+  struct Entry {
+    TriangleMesh hull;
+    std::unique_ptr<SphereCover> cover;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> entries;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const Entry& e : entries)
+    if (e.hull.vertices == hull.vertices && e.hull.triangles == hull.triangles) return *e.cover;
+  entries.push_back(
+      {hull, std::make_unique<SphereCover>(coverWithSpheres(hull, hull, hullCoverParams(hull)))});
+  return *entries.back().cover;
+}
+
+Eigen::Vector4d plane(const TriangleMesh& hull, int f) {
+  const Eigen::Vector3d n = hull.faceNormal(f);
+  return {n.x(), n.y(), n.z(), n.dot(hull.vertices[hull.triangles[f][0]])};
+}
+
+// Squared distance from p to the box (c, h).
+double boxDistance2(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  return ((p - c).cwiseAbs() - h).cwiseMax(0.0).squaredNorm();
+}
+
+// Box tree over boxes[order[begin, end)): median split of the centres along
+// the longest axis of their spread; leaves of up to 4 boxes.
+int buildNode(FilterBoxes& fb,
+              const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& boxes,
+              std::vector<int>& order, int begin, int end) {
+  const int id = static_cast<int>(fb.nodes.size());
+  fb.nodes.emplace_back();
+  Eigen::AlignedBox3d all, centres;
+  for (int i = begin; i < end; ++i) {
+    const auto& [c, h] = boxes[order[i]];
+    all.extend(c - h);
+    all.extend(c + h);
+    centres.extend(c);
+  }
+  fb.nodes[id].c = all.center();
+  fb.nodes[id].h = 0.5 * all.sizes();
+  if (end - begin <= 4) {
+    fb.nodes[id].begin = begin;
+    fb.nodes[id].end = end;
+    return id;
+  }
+  int axis = 0;
+  centres.sizes().maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                   [&](int a, int b) {
+                     const double ka = boxes[a].first[axis], kb = boxes[b].first[axis];
+                     return ka < kb || (ka == kb && a < b);
+                   });
+  const int first = buildNode(fb, boxes, order, begin, mid);
+  const int second = buildNode(fb, boxes, order, mid, end);
+  fb.nodes[id].first = first;
+  fb.nodes[id].second = second;
+  return id;
+}
+
+}  // namespace
+
+LinkSphereModel makeLinkSphereModel(const std::vector<TriangleMesh>& hulls,
+                                    const SphereCover* cover) {
+  LinkSphereModel m;
+  std::vector<Sphere> spheres;
+  std::vector<Eigen::Vector3d> points;
+  for (const TriangleMesh& hull : hulls) {
+    if (hull.empty()) continue;
+    std::vector<Eigen::Vector4d> planes;
+    for (int f = 0; f < static_cast<int>(hull.triangles.size()); ++f)
+      if (!hull.faceNormal(f).isZero()) planes.push_back(plane(hull, f));
+    m.hulls.push_back(std::move(planes));
+    for (const auto& t : hull.triangles)
+      for (int k = 0; k < 3; ++k) points.push_back(hull.vertices[t[k]]);
+    if (!cover) {
+      const SphereCover& c = sharedHullCover(hull);
+      spheres.insert(spheres.end(), c.spheres.begin(), c.spheres.end());
+    }
+  }
+  if (points.empty()) return m;
+  if (cover) {
+    spheres = cover->spheres;
+    for (const auto& p : points)
+      if (!insideSomeSphere(spheres, p))
+        throw std::invalid_argument(
+            "makeLinkSphereModel: the given spheres do not cover the link's hulls (a hull vertex "
+            "lies outside every sphere)");
+  }
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  m.center = box.center();
+  double r2 = 0.0;
+  for (const auto& p : points) r2 = std::max(r2, (p - m.center).squaredNorm());
+  m.radius = std::sqrt(r2) + kOutsideSlack;
+  const Eigen::Index n = static_cast<Eigen::Index>(spheres.size());
+  m.x.resize(n);
+  m.y.resize(n);
+  m.z.resize(n);
+  m.r.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    m.x[i] = spheres[i].center.x();
+    m.y[i] = spheres[i].center.y();
+    m.z[i] = spheres[i].center.z();
+    m.r[i] = spheres[i].radius;
+  }
+  return m;
+}
+
+std::shared_ptr<const LinkSphereModel> sharedLinkSphereModel(
+    const std::vector<TriangleMesh>& shape_meshes, const SphereCover* cover) {
+  const auto build = [&] {
+    std::vector<TriangleMesh> hulls;
+    for (const TriangleMesh& m : shape_meshes)
+      if (!m.empty()) hulls.push_back(fastConvexHull(m));
+    return std::make_shared<const LinkSphereModel>(makeLinkSphereModel(hulls, cover));
+  };
+  if (cover) return build();
+  struct Entry {
+    std::vector<TriangleMesh> meshes;
+    std::shared_ptr<const LinkSphereModel> model;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> entries;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const Entry& e : entries) {
+      if (e.meshes.size() != shape_meshes.size()) continue;
+      bool same = true;
+      for (std::size_t i = 0; i < e.meshes.size() && same; ++i)
+        same = e.meshes[i].vertices == shape_meshes[i].vertices &&
+               e.meshes[i].triangles == shape_meshes[i].triangles;
+      if (same) return e.model;
+    }
+  }
+  auto model = build();
+  std::lock_guard<std::mutex> lock(mutex);
+  entries.push_back({shape_meshes, model});
+  return model;
+}
+
+FilterBoxes filterBoxesOf(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& boxes) {
+  FilterBoxes fb;
+  if (boxes.empty()) return fb;
+  std::vector<int> order(boxes.size());
+  std::iota(order.begin(), order.end(), 0);
+  buildNode(fb, boxes, order, 0, static_cast<int>(boxes.size()));
+  const Eigen::Index n = static_cast<Eigen::Index>(boxes.size());
+  for (Eigen::ArrayXd* a : {&fb.cx, &fb.cy, &fb.cz, &fb.hx, &fb.hy, &fb.hz}) a->resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& [c, h] = boxes[order[i]];
+    fb.cx[i] = c.x();
+    fb.cy[i] = c.y();
+    fb.cz[i] = c.z();
+    fb.hx[i] = h.x();
+    fb.hy[i] = h.y();
+    fb.hz[i] = h.z();
+  }
+  return fb;
+}
+
+FilterBoxes filterBoxesOfTriangles(const Eigen::Vector3d* vertices, const int* triangles,
+                                   int num_triangles, int per_box) {
+  if (num_triangles <= 0) return {};
+  per_box = std::max(1, per_box);
+  // Triangles sorted into clusters by recursive median splits of their
+  // centroids; one box per cluster.
+  std::vector<int> order(num_triangles);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<Eigen::Vector3d> centroid(num_triangles);
+  for (int t = 0; t < num_triangles; ++t)
+    centroid[t] = (vertices[triangles[3 * t]] + vertices[triangles[3 * t + 1]] +
+                   vertices[triangles[3 * t + 2]]) /
+                  3.0;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
+  std::vector<std::pair<int, int>> todo{{0, num_triangles}};
+  while (!todo.empty()) {
+    const auto [begin, end] = todo.back();
+    todo.pop_back();
+    if (end - begin <= per_box) {
+      Eigen::AlignedBox3d b;
+      for (int i = begin; i < end; ++i)
+        for (int k = 0; k < 3; ++k) b.extend(vertices[triangles[3 * order[i] + k]]);
+      boxes.emplace_back(b.center(), 0.5 * b.sizes());
+      continue;
+    }
+    Eigen::AlignedBox3d spread;
+    for (int i = begin; i < end; ++i) spread.extend(centroid[order[i]]);
+    int axis = 0;
+    spread.sizes().maxCoeff(&axis);
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                     [&](int a, int b) {
+                       const double ka = centroid[a][axis], kb = centroid[b][axis];
+                       return ka < kb || (ka == kb && a < b);
+                     });
+    todo.emplace_back(mid, end);
+    todo.emplace_back(begin, mid);
+  }
+  return filterBoxesOf(boxes);
+}
+
+bool sphereFilterClear(const LinkSphereModel& link, const Pose& X_WL, const FilterBoxes& body,
+                       const Pose& X_WB, double reach, SphereFilterScratch& s) {
+  if (link.empty() || body.empty()) return false;  // nothing to go by: exact
+  reach += kSphereFilterMargin;
+  Pose X_BL;
+  kernels::inverseCompose(X_WB, X_WL, X_BL);
+  const Eigen::Vector3d c = kernels::apply(X_BL, link.center);
+  const double R = link.radius + reach, R2 = R * R;
+
+  // Level 1: the boxes within reach of the bounding ball (box tree).
+  s.leaves.clear();
+  s.stack.clear();
+  s.stack.push_back(0);
+  while (!s.stack.empty()) {
+    const FilterBoxes::Node& node = body.nodes[s.stack.back()];
+    s.stack.pop_back();
+    if (boxDistance2(c, node.c, node.h) > R2) continue;
+    if (node.first >= 0) {
+      s.stack.push_back(node.second);
+      s.stack.push_back(node.first);
+      continue;
+    }
+    for (int i = node.begin; i < node.end; ++i) {
+      const Eigen::Vector3d bc(body.cx[i], body.cy[i], body.cz[i]);
+      const Eigen::Vector3d bh(body.hx[i], body.hy[i], body.hz[i]);
+      if (boxDistance2(c, bc, bh) <= R2) s.leaves.push_back(i);
+    }
+  }
+  if (s.leaves.empty()) return true;
+
+  // Level 2: the spheres in the body's frame, against each remaining box.
+  const double* m = X_BL.data();  // column-major 4x4
+  s.x = m[0] * link.x + m[4] * link.y + m[8] * link.z + m[12];
+  s.y = m[1] * link.x + m[5] * link.y + m[9] * link.z + m[13];
+  s.z = m[2] * link.x + m[6] * link.y + m[10] * link.z + m[14];
+  s.rr = (link.r + reach).square();
+  const double inner2 = link.radius * link.radius;
+  for (int i : s.leaves) {
+    const double bx = body.cx[i], by = body.cy[i], bz = body.cz[i];
+    const double hx = body.hx[i], hy = body.hy[i], hz = body.hz[i];
+    // The smallest (squared distance - squared reach) over the spheres: a
+    // vectorized reduction, no branch per sphere.
+    const double closest =
+        (((s.x - bx).abs() - hx).max(0.0).square() + ((s.y - by).abs() - hy).max(0.0).square() +
+         ((s.z - bz).abs() - hz).max(0.0).square() - s.rr)
+            .minCoeff();
+    if (closest <= 0.0) return false;
+    // Containment: the box's corner farthest from the ball's centre lies
+    // outside the ball, or outside every hull.
+    const Eigen::Vector3d p(c.x() >= bx ? bx - hx : bx + hx, c.y() >= by ? by - hy : by + hy,
+                            c.z() >= bz ? bz - hz : bz + hz);
+    if ((p - c).squaredNorm() > inner2 + kOutsideSlack) continue;
+    // p in the link frame: X_LB p = R^T (p - t).
+    const Eigen::Vector3d p_L = kernels::rotateInverse(X_BL, p - X_BL.translation());
+    for (const auto& planes : link.hulls) {
+      bool outside = false;
+      for (const Eigen::Vector4d& pl : planes)
+        if (pl.head<3>().dot(p_L) > pl[3] + kOutsideSlack) {
+          outside = true;
+          break;
+        }
+      if (!outside) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace rsc
