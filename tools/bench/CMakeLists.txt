@@ -22,3 +22,12 @@ target_compile_definitions(rsc-bench PRIVATE
   RSC_PANDA_URDF="${RSC_SOURCE_DIR}/scenes/common/panda_description/urdf/panda.urdf")
 # The trials run these; build them with rsc-bench.
 add_dependencies(rsc-bench rsc-plan rsc-preprocess rsc-validate)
+
+# rsc-sphere-check (issue 26, point 3): the sphere filter against the exact
+# check on random states of scenes; the library is the ctest's too.
+add_library(rsc_sphere_check STATIC src/sphere_check.cpp)
+add_library(rsc::sphere_check ALIAS rsc_sphere_check)
+target_include_directories(rsc_sphere_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rsc_sphere_check PUBLIC rsc::model PRIVATE rsc::proximity)
+add_executable(rsc-sphere-check app/rsc_sphere_check.cpp)
+target_link_libraries(rsc-sphere-check PRIVATE rsc::sphere_check rsc::model CLI11::CLI11)
