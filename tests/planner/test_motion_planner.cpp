@@ -3,7 +3,9 @@
 // behaviour, failure reporting, iteration limits and constrained planning.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <string>
@@ -183,6 +185,47 @@ TEST(MotionPlanner, SameSeedSamePathBitwiseDifferentSeedDifferentPath) {
     EXPECT_FALSE(bitwiseEqual(a.path, c.path)) << "simplify " << simplify;
     // Both calls advanced the caller's rng identically.
     EXPECT_EQ(rng_a(), rng_b());
+  }
+}
+
+// Edge checks in batches (MotionRequest::batch_valid): the same states in the
+// same order as one by one (an edge's end, then bisection order), so the
+// same paths and check counts; several states per call, the coarsest first.
+TEST(MotionPlanner, BatchedEdgeChecksVisitTheSameStatesInTheSameOrder) {
+  const DiscWorld world = clutteredWorld();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    std::vector<Eigen::VectorXd> single, batched;
+    MotionRequest r = pointRequest(world);
+    r.is_valid = [&](const Eigen::VectorXd& q) {
+      single.push_back(q);
+      return world.free(q);
+    };
+    std::mt19937_64 rng_a(seed);
+    const MotionResult a = planMotion(r, rng_a);
+
+    MotionRequest rb = pointRequest(world);
+    rb.is_valid = [&](const Eigen::VectorXd& q) {
+      batched.push_back(q);
+      return world.free(q);
+    };
+    std::size_t calls = 0, largest = 0;
+    rb.batch_valid = [&](const Eigen::VectorXd* states, std::size_t count) {
+      ++calls;
+      largest = std::max(largest, count);
+      for (std::size_t i = 0; i < count; ++i) {
+        batched.push_back(states[i]);
+        if (!world.free(states[i])) return i;
+      }
+      return count;
+    };
+    std::mt19937_64 rng_b(seed);
+    const MotionResult b = planMotion(rb, rng_b);
+    ASSERT_TRUE(a.solved && b.solved) << a.failure << b.failure;
+    EXPECT_TRUE(bitwiseEqual(a.path, b.path)) << "seed " << seed;
+    EXPECT_EQ(a.validity_checks, b.validity_checks) << "seed " << seed;
+    EXPECT_TRUE(bitwiseEqual(single, batched)) << "seed " << seed;
+    EXPECT_GT(calls, 0u);
+    EXPECT_GT(largest, 1u);
   }
 }
 

@@ -122,6 +122,7 @@ class Problem {
         resolution_(r.resolution),
         l1_spacing_(r.l1_spacing),
         user_valid_(r.is_valid),
+        batch_valid_(r.batch_valid),
         project_(r.project),
         scratch_(dim_) {}
 
@@ -182,8 +183,51 @@ class Problem {
     return s;
   }
 
+  // States of an edge per batch_valid call: b and the coarsest states
+  // first, so that most colliding edges fail in their first call.
+  static constexpr std::size_t kEdgeBatch = 8;
+
+  // The first `count` states of batch_ through batch_valid, as valid() would
+  // check them one by one (bounds first, then the caller; counted alike).
+  bool validBatch(std::size_t count) const {
+    std::size_t in_bounds = 0;
+    for (; in_bounds < count; ++in_bounds) {
+      const double* x = batch_[in_bounds].data();
+      bool ok = true;
+      for (int i = 0; i < dim_ && ok; ++i) ok = x[i] >= lower_[i] && x[i] <= upper_[i];
+      if (!ok) break;
+    }
+    if (in_bounds == 0) return count == 0;
+    const std::size_t first_invalid = std::min(batch_valid_(batch_.data(), in_bounds), in_bounds);
+    validity_checks_ += static_cast<long long>(std::min(first_invalid + 1, in_bounds));
+    return first_invalid == in_bounds && in_bounds == count;
+  }
+
+  // motionValid's unconstrained check through batch_valid: the same states
+  // in the same order (b, then bisection order), kEdgeBatch per call.
+  bool batchedMotionValid(const double* a, const double* b) const {
+    const unsigned int n = segments(a, b);
+    if (batch_.size() < kEdgeBatch) batch_.resize(kEdgeBatch, Eigen::VectorXd(dim_));
+    std::size_t count = 0;
+    batch_[count++] = Eigen::Map<const Eigen::VectorXd>(b, dim_);
+    bool ok = true;
+    bisectionOrder(n, [&](unsigned int k) {
+      if (count == kEdgeBatch) {
+        ok = validBatch(count);
+        count = 0;
+        if (!ok) return false;
+      }
+      batch_[count].resize(dim_);
+      interpolate(a, b, static_cast<double>(k) / static_cast<double>(n), batch_[count].data());
+      ++count;
+      return true;
+    });
+    return ok && validBatch(count);
+  }
+
   // Motion a -> b with `a` assumed valid: b and every interpolated state.
   bool motionValid(const double* a, const double* b) const {
+    if (!constrained() && batch_valid_) return batchedMotionValid(a, b);
     if (!valid(b)) return false;
     const unsigned int n = segments(a, b);
     Eigen::VectorXd x(dim_);
@@ -228,7 +272,10 @@ class Problem {
   double resolution_;
   bool l1_spacing_ = false;
   const StateValidityFn& user_valid_;
+  const std::function<std::size_t(const Eigen::VectorXd*, std::size_t)>& batch_valid_;
   const std::function<bool(Eigen::VectorXd&)>& project_;
+  // The states of the batch being gathered (batchedMotionValid).
+  mutable std::vector<Eigen::VectorXd> batch_;
   mutable Eigen::VectorXd scratch_;
   mutable long long validity_checks_ = 0;
 };
@@ -694,7 +741,9 @@ MotionResult planMotion(const MotionRequest& request, std::mt19937_64& rng) {
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, problem));
-  if (problem.constrained()) {
+  // With batch_valid, RRT-Connect's edges go through Problem::motionValid
+  // too (the states and order of OMPL's DiscreteMotionValidator).
+  if (problem.constrained() || request.batch_valid) {
     si->setMotionValidator(std::make_shared<RetractionMotionValidator>(si, problem));
   } else {
     si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));

@@ -549,6 +549,12 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   req.start = start;
   req.goals = goals;
   req.is_valid = valid;
+  // Edges several states per call, coarse to fine (MotionRequest::batch_valid).
+  req.batch_valid = [&valid](const Eigen::VectorXd* states, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i)
+      if (!valid(states[i])) return i;
+    return count;
+  };
   req.lower = ctx_.lower;
   req.upper = ctx_.upper;
   req.joint_weights = held ? ctx_.held_weights : ctx_.weights;

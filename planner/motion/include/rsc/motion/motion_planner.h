@@ -33,6 +33,15 @@ struct MotionRequest {
   std::vector<Eigen::VectorXd> goals;
   // Must be deterministic and thread-compatible with how planMotion is called.
   StateValidityFn is_valid;
+  // Optional: the checks of one edge several states per call (issue 26,
+  // point 4). Gets states in the order they are to be checked (an edge's
+  // end first, then its interpolated states coarse to fine: bisection
+  // order, so that a colliding edge fails early) and returns the index of
+  // the first invalid one, count when all are valid; it must check
+  // them in that order, stop at the first invalid one, and agree with
+  // is_valid state by state. Verdicts, check counts and so plans are the
+  // same as without it. Null: edges are checked one state per call.
+  std::function<std::size_t(const Eigen::VectorXd* states, std::size_t count)> batch_valid;
   // Max step between checked states, in the weighted metric above.
   double resolution = 0.02;
   // Space checked states by the weighted L1 distance sum_i w_i |a_i - b_i|
