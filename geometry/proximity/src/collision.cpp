@@ -728,6 +728,11 @@ struct CollisionWorld::Impl {
     if (!sphere_filter || a.ref.kind != BodyRef::Kind::RobotLink ||
         b.ref.kind == BodyRef::Kind::RobotLink)
       return false;
+    // Not where the exact test is the convex fast path (MPR on padded convex
+    // parts, about as cheap as the filter): measured no gain there.
+    if (convex_fast_path && (a.body->padded() || b.body->padded()) && !a.body->parts().empty() &&
+        !b.body->parts().empty())
+      return false;
     ++filter_asked;
     const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
     const bool clear =

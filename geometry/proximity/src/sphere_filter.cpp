@@ -128,6 +128,44 @@ LinkSphereModel makeLinkSphereModel(const std::vector<TriangleMesh>& hulls,
   double r2 = 0.0;
   for (const auto& p : points) r2 = std::max(r2, (p - m.center).squaredNorm());
   m.radius = std::sqrt(r2) + kOutsideSlack;
+  // Groups: recursive median splits of the centres along their widest
+  // spread, down to kGroup spheres.
+  constexpr int kGroup = 16;
+  {
+    std::vector<std::pair<int, int>> todo{{0, static_cast<int>(spheres.size())}};
+    std::vector<std::pair<int, int>> groups;
+    while (!todo.empty()) {
+      const auto [b, e] = todo.back();
+      todo.pop_back();
+      if (e - b <= kGroup) {
+        if (e > b) groups.emplace_back(b, e);
+        continue;
+      }
+      Eigen::AlignedBox3d spread;
+      for (int i = b; i < e; ++i) spread.extend(spheres[i].center);
+      int axis = 0;
+      spread.sizes().maxCoeff(&axis);
+      const int mid = b + (e - b) / 2;
+      std::nth_element(
+          spheres.begin() + b, spheres.begin() + mid, spheres.begin() + e,
+          [axis](const Sphere& u, const Sphere& v) { return u.center[axis] < v.center[axis]; });
+      todo.emplace_back(mid, e);
+      todo.emplace_back(b, mid);
+    }
+    std::sort(groups.begin(), groups.end());
+    for (const auto& [b, e] : groups) {
+      Eigen::AlignedBox3d box;
+      for (int i = b; i < e; ++i) box.extend(spheres[i].center);
+      const Eigen::Vector3d c = box.center();
+      double r = 0.0;
+      for (int i = b; i < e; ++i)
+        r = std::max(r, (spheres[i].center - c).norm() + spheres[i].radius);
+      m.first.push_back(b);
+      m.group_center.push_back(c);
+      m.group_radius.push_back(r + kOutsideSlack);
+    }
+    m.first.push_back(static_cast<int>(spheres.size()));
+  }
   const Eigen::Index n = static_cast<Eigen::Index>(spheres.size());
   m.x.resize(n);
   m.y.resize(n);
@@ -265,23 +303,47 @@ bool sphereFilterClear(const LinkSphereModel& link, const Pose& X_WL, const Filt
   }
   if (s.leaves.empty()) return true;
 
-  // Level 2: the spheres in the body's frame, against each remaining box.
+  // Level 2: per remaining box, the groups whose balls come within reach,
+  // then their spheres, placed in the body's frame at first need (array
+  // expressions: vectorized, no branch per sphere).
   const double* m = X_BL.data();  // column-major 4x4
-  s.x = m[0] * link.x + m[4] * link.y + m[8] * link.z + m[12];
-  s.y = m[1] * link.x + m[5] * link.y + m[9] * link.z + m[13];
-  s.z = m[2] * link.x + m[6] * link.y + m[10] * link.z + m[14];
-  s.rr = (link.r + reach).square();
+  const int groups = static_cast<int>(link.group_center.size());
+  s.group_center.resize(groups);
+  for (int g = 0; g < groups; ++g) s.group_center[g] = kernels::apply(X_BL, link.group_center[g]);
+  s.placed.assign(groups, 0);
+  const Eigen::Index n = link.x.size();
+  if (s.x.size() != n) {
+    s.x.resize(n);
+    s.y.resize(n);
+    s.z.resize(n);
+    s.rr.resize(n);
+  }
   const double inner2 = link.radius * link.radius;
   for (int i : s.leaves) {
     const double bx = body.cx[i], by = body.cy[i], bz = body.cz[i];
     const double hx = body.hx[i], hy = body.hy[i], hz = body.hz[i];
-    // The smallest (squared distance - squared reach) over the spheres: a
-    // vectorized reduction, no branch per sphere.
-    const double closest =
-        (((s.x - bx).abs() - hx).max(0.0).square() + ((s.y - by).abs() - hy).max(0.0).square() +
-         ((s.z - bz).abs() - hz).max(0.0).square() - s.rr)
-            .minCoeff();
-    if (closest <= 0.0) return false;
+    const Eigen::Vector3d bc(bx, by, bz), bh(hx, hy, hz);
+    for (int g = 0; g < groups; ++g) {
+      const double gr = link.group_radius[g] + reach;
+      if (boxDistance2(s.group_center[g], bc, bh) > gr * gr) continue;
+      const Eigen::Index b = link.first[g], len = link.first[g + 1] - b;
+      if (!s.placed[g]) {
+        s.placed[g] = 1;
+        const auto lx = link.x.segment(b, len), ly = link.y.segment(b, len),
+                   lz = link.z.segment(b, len);
+        s.x.segment(b, len) = m[0] * lx + m[4] * ly + m[8] * lz + m[12];
+        s.y.segment(b, len) = m[1] * lx + m[5] * ly + m[9] * lz + m[13];
+        s.z.segment(b, len) = m[2] * lx + m[6] * ly + m[10] * lz + m[14];
+        s.rr.segment(b, len) = (link.r.segment(b, len) + reach).square();
+      }
+      // The smallest (squared distance - squared reach) over the group.
+      const double closest =
+          (((s.x.segment(b, len) - bx).abs() - hx).max(0.0).square() +
+           ((s.y.segment(b, len) - by).abs() - hy).max(0.0).square() +
+           ((s.z.segment(b, len) - bz).abs() - hz).max(0.0).square() - s.rr.segment(b, len))
+              .minCoeff();
+      if (closest <= 0.0) return false;
+    }
     // Containment: the box's corner farthest from the ball's centre lies
     // outside the ball, or outside every hull.
     const Eigen::Vector3d p(c.x() >= bx ? bx - hx : bx + hx, c.y() >= by ? by - hy : by + hy,

@@ -1,6 +1,8 @@
 // sphere_check.h: the two-level check against the plain exact one.
 #include "rsc/bench/sphere_check.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -14,7 +16,11 @@
 namespace rsc::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
@@ -122,17 +128,14 @@ SphereCheckResult crossCheckSpheres(const Scene& scene, const SphereCheckConfig&
     }
     const auto counts0 = w.world->sphereFilterCounts();
     CollisionReport exact_report, filtered_report;
+    std::vector<Eigen::VectorXd> states;
     // Both verdicts of one state; true when it collides (exactly).
     const auto check = [&](const Eigen::VectorXd& q) {
       w.world->setSphereFilter(false);
-      const auto t0 = Clock::now();
       const bool exact = w.world->robotInCollision(q, v.query, &exact_report);
       w.world->setSphereFilter(true);
-      const auto t1 = Clock::now();
       const bool filtered = w.world->robotInCollision(q, v.query, &filtered_report);
-      const auto t2 = Clock::now();
-      row.exact_seconds += std::chrono::duration<double>(t1 - t0).count();
-      row.filtered_seconds += std::chrono::duration<double>(t2 - t1).count();
+      states.push_back(q);
       ++row.states;
       row.colliding += exact;
       if (exact != filtered || exact_report.pairs != filtered_report.pairs) {
@@ -159,6 +162,15 @@ SphereCheckResult crossCheckSpheres(const Scene& scene, const SphereCheckConfig&
     const auto counts1 = w.world->sphereFilterCounts();
     row.filter_asked = counts1.first - counts0.first;
     row.filter_cleared = counts1.second - counts0.second;
+    // The cost of each: the same states again, all exact then all
+    // two-level, in thread CPU time (other processes' load does not count).
+    for (bool filter : {false, true}) {
+      w.world->setSphereFilter(filter);
+      const double t0 = threadSeconds();
+      for (const Eigen::VectorXd& q : states) w.world->robotInCollision(q, v.query);
+      (filter ? row.filtered_seconds : row.exact_seconds) = threadSeconds() - t0;
+    }
+    w.world->setSphereFilter(true);
   }
   return result;
 }

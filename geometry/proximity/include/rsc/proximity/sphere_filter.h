@@ -38,8 +38,10 @@
 //    H_k, H_k grown by r = H_k plus its surface grown by r, which 2 and 3
 //    together miss. Free.
 // Any other outcome: the exact test decides. Only pairs the query forbids
-// are filtered (an allowed contact measures depths and nesting in the
-// exact solids: always exact); link-link pairs are not filtered.
+// and whose exact test is not the convex fast path (MPR on padded convex
+// parts: no cheaper than the filter) are filtered. Allowed contacts (depths
+// and nesting measured in the exact solids) and link-link pairs are always
+// exact.
 //
 // SIMD: Eigen arrays (already a dependency, no new package): the spheres are
 // stored as structure-of-arrays and the transform into the box's frame and
@@ -60,7 +62,13 @@ namespace rsc {
 
 // A link's filter model (link frame).
 struct LinkSphereModel {
-  Eigen::ArrayXd x, y, z, r;                         // the spheres covering the hulls' surfaces
+  Eigen::ArrayXd x, y, z, r;  // the spheres covering the hulls' surfaces
+  // The spheres in groups of neighbours (spheres [first[g], first[g + 1])),
+  // each group in a ball (centre, radius) holding its spheres: a box far
+  // from a group's ball skips its spheres.
+  std::vector<int> first;
+  std::vector<Eigen::Vector3d> group_center;
+  std::vector<double> group_radius;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // the bounding ball B
   double radius = -1.0;                              // negative: no geometry
   // Per hull, its face planes (n, d), n.p <= d inside (n unit).
@@ -109,6 +117,8 @@ FilterBoxes filterBoxesOfTriangles(const Eigen::Vector3d* vertices, const int* t
 struct SphereFilterScratch {
   Eigen::ArrayXd x, y, z, rr;
   std::vector<int> stack, leaves;
+  std::vector<Eigen::Vector3d> group_center;
+  std::vector<char> placed;  // per group: its spheres are in x, y, z, rr
 };
 
 // Is the link (model at X_WL), grown by `reach`, certainly clear of every

@@ -32,8 +32,9 @@ struct SphereCheckRow {
   std::string config;  // "padding 0.01 planner, statics+movables+held", ...
   long long states = 0, colliding = 0, disagreements = 0;
   long long filter_asked = 0, filter_cleared = 0;
-  double exact_seconds = 0.0, filtered_seconds = 0.0;  // over the states
-  std::string first_disagreement;                      // the state and both reports, when any
+  // Thread CPU seconds of all the states, exact only and two-level.
+  double exact_seconds = 0.0, filtered_seconds = 0.0;
+  std::string first_disagreement;  // the state and both reports, when any
 };
 
 struct SphereCheckResult {
