@@ -5,10 +5,17 @@
 // rsc-sphere-check runs the 10^6-state version).
 #include <gtest/gtest.h>
 
+#include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rsc/bench/sphere_check.h"
+#include "rsc/mesh/sphere_cover.h"
+#include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/proximity/collision.h"
+#include "rsc/proximity/fast_hull.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -33,6 +40,54 @@ TEST_P(SphereFilterCrossCheck, AgreesWithTheExactCheck) {
   EXPECT_GT(colliding, 0);
   EXPECT_LT(colliding, r.states());
   EXPECT_GT(cleared, 0) << "the filter proved no pair apart (" << asked << " asked)";
+}
+
+// Covers handed in (as a cache would) are used, and checked: one per link,
+// each covering the link's hulls.
+TEST(SphereFilterCovers, GivenCoversAreUsedAndChecked) {
+  const Scene scene = loadScene(test::scenesDir() / "planar_cubicle");
+  const RobotModel& robot = scene.robot_model;
+  std::vector<SphereCover> covers(robot.numLinks());
+  for (int i = 0; i < robot.numLinks(); ++i)
+    for (const Shape& shape : robot.link(i).collision) {
+      const TriangleMesh hull = fastConvexHull(shape.toMesh());
+      const SphereCover c = coverWithSpheres(hull, hull);
+      covers[i].spheres.insert(covers[i].spheres.end(), c.spheres.begin(), c.spheres.end());
+    }
+  CollisionWorld world(scene, 0.0);
+  EXPECT_THROW(world.setLinkHullSpheres(std::vector<SphereCover>(robot.numLinks() + 1)),
+               std::invalid_argument);
+  world.setLinkHullSpheres(covers);
+  RobotQuery query;
+  query.self = false;
+  std::mt19937_64 rng(3);
+  const Eigen::VectorXd lo = robot.lowerLimits(), hi = robot.upperLimits();
+  Eigen::VectorXd q(lo.size());
+  for (int k = 0; k < 2000; ++k) {
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+    world.setSphereFilter(false);
+    const bool exact = world.robotInCollision(q, query);
+    world.setSphereFilter(true);
+    ASSERT_EQ(world.robotInCollision(q, query), exact) << k;
+  }
+  EXPECT_GT(world.sphereFilterCounts().second, 0);
+  // A "cover" that misses the hulls is refused when first used.
+  std::vector<SphereCover> bad(robot.numLinks());
+  for (auto& c : bad) c.spheres.push_back(Sphere{Eigen::Vector3d(100, 100, 100), 0.001});
+  CollisionWorld other(scene, 0.0);
+  other.setLinkHullSpheres(bad);
+  bool refused = false;
+  for (int k = 0; k < 200 && !refused; ++k) {
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      q[i] = lo[i] + (hi[i] - lo[i]) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+    try {
+      other.robotInCollision(q, query);
+    } catch (const std::invalid_argument&) {
+      refused = true;
+    }
+  }
+  EXPECT_TRUE(refused);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenes, SphereFilterCrossCheck,
