@@ -11,12 +11,20 @@
 namespace rsc {
 namespace {
 
-// A 20 cm cube link at the origin (link frame = world).
-LinkSphereModel cubeLink() {
+// A 20 cm cube link at the origin (link frame = world). `surface_only`:
+// spheres of 5 mm around the surface only (coverWithSpheres without a hull
+// places no centre inside), so that nothing but the containment test can
+// tell a box inside the cube from one outside.
+LinkSphereModel cubeLink(bool surface_only = false) {
   std::vector<Eigen::Vector3d> pts;
   for (int c = 0; c < 8; ++c)
     pts.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
-  return makeLinkSphereModel({fastConvexHull(pts)});
+  const TriangleMesh hull = fastConvexHull(pts);
+  if (!surface_only) return makeLinkSphereModel({hull});
+  SphereCoverParams params;
+  params.margin = 0.005;
+  const SphereCover cover = coverWithSpheres(hull, TriangleMesh(), params);
+  return makeLinkSphereModel({hull}, &cover);
 }
 
 bool clear(const LinkSphereModel& link, const Eigen::Vector3d& c, const Eigen::Vector3d& h,
@@ -49,6 +57,17 @@ TEST(SphereFilter, ClearsFarBoxesOnly) {
   X_WB.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   EXPECT_TRUE(clear(link, {1.0, 0.0, 0.0}, small, 0.0, X_WB));
   EXPECT_FALSE(clear(link, {0.05, 0.0, 0.0}, small, 0.0, X_WB));
+}
+
+TEST(SphereFilter, ContainmentNeedsAPointOutsideTheHull) {
+  const LinkSphereModel link = cubeLink(/*surface_only=*/true);
+  const Eigen::Vector3d small = Eigen::Vector3d::Constant(0.01);
+  // No sphere reaches a box at the centre: only the containment test keeps
+  // it from being "clear".
+  EXPECT_FALSE(clear(link, {0.0, 0.0, 0.0}, small, 0.0));
+  EXPECT_FALSE(clear(link, {0.05, -0.04, 0.03}, small, 0.0));
+  // Outside the cube, as far from its surface: clear.
+  EXPECT_TRUE(clear(link, {0.0, 0.0, 0.19}, small, 0.0));
 }
 
 TEST(SphereFilter, TriangleClustersCoverEveryTriangle) {
