@@ -4,7 +4,7 @@ file(GLOB RSC_PREPROCESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(rsc_preprocess STATIC ${RSC_PREPROCESS_SOURCES})
 add_library(rsc::preprocess ALIAS rsc_preprocess)
 target_include_directories(rsc_preprocess PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rsc_preprocess PUBLIC rsc::geometry rsc::cache)
+target_link_libraries(rsc_preprocess PUBLIC rsc::geometry rsc::cache PRIVATE rsc::plan)
 
 add_executable(rsc-preprocess app/rsc_preprocess.cpp)
 target_link_libraries(rsc-preprocess PRIVATE rsc::preprocess CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <optional>
+#include <set>
 #include <system_error>
+#include <tuple>
 
 #include "rsc/cache/cache_error.h"
 #include "rsc/cache/cache_reader.h"
@@ -156,7 +159,153 @@ std::vector<SphereCover> getLinkSpheres(const CacheReader& reader, std::size_t l
   return out;
 }
 
+// Section "meshes" (format 7): u64 count, then per mesh its record name,
+// the 16 bytes of its content hash, its scale (3 f64) and the mesh.
+void putMeshes(CacheWriter& w, const std::vector<CachedMesh>& meshes) {
+  w.beginSection("meshes");
+  w.putU64(meshes.size());
+  for (const CachedMesh& m : meshes) {
+    w.putString(m.file);
+    w.putBytes(m.content.bytes.data(), m.content.bytes.size());
+    w.putVector3(m.scale);
+    w.putMesh(m.mesh ? *m.mesh : TriangleMesh());
+  }
+  w.endSection();
+}
+std::vector<CachedMesh> getMeshes(const CacheReader& reader) {
+  SectionReader s = reader.section("meshes");
+  const std::uint64_t n = s.getU64();
+  if (n > s.remaining()) s.fail("mesh count larger than the section");
+  std::vector<CachedMesh> out;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    CachedMesh m;
+    m.file = s.getString();
+    s.getBytes(m.content.bytes.data(), m.content.bytes.size());
+    m.scale = s.getVector3();
+    m.mesh = std::make_shared<const TriangleMesh>(s.getMesh());
+    out.push_back(std::move(m));
+  }
+  s.expectEnd();
+  return out;
+}
+
+// Section "hulls" (format 7): u64 count, then per hull its input's point
+// count (u64), the 16 bytes of its input hash, and the hull.
+void putHulls(CacheWriter& w, const std::vector<CachedHull>& hulls) {
+  w.beginSection("hulls");
+  w.putU64(hulls.size());
+  for (const CachedHull& h : hulls) {
+    w.putU64(h.points);
+    w.putBytes(h.hash.data(), h.hash.size());
+    w.putMesh(h.hull);
+  }
+  w.endSection();
+}
+std::vector<CachedHull> getHulls(const CacheReader& reader) {
+  SectionReader s = reader.section("hulls");
+  const std::uint64_t n = s.getU64();
+  if (n > s.remaining()) s.fail("hull count larger than the section");
+  std::vector<CachedHull> out(n);
+  for (CachedHull& h : out) {
+    h.points = s.getU64();
+    s.getBytes(h.hash.data(), h.hash.size());
+    h.hull = s.getMesh();
+  }
+  s.expectEnd();
+  return out;
+}
+
+std::filesystem::path canonicalOrSelf(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+  return ec ? p : c;
+}
+
 }  // namespace
+
+std::string meshRecordName(const std::filesystem::path& path,
+                           const std::filesystem::path& scene_dir) {
+  return fileRecordName(canonicalOrSelf(path), canonicalOrSelf(scene_dir));
+}
+
+std::vector<CachedMesh> sceneMeshes(const Scene& scene) {
+  std::vector<CachedMesh> out;
+  std::set<std::tuple<std::string, double, double, double>> seen;
+  const auto add = [&](const std::filesystem::path& path, const Eigen::Vector3d& scale,
+                       std::shared_ptr<const TriangleMesh> mesh) {
+    CachedMesh m;
+    m.file = meshRecordName(path, scene.dir);
+    if (!seen.emplace(m.file, scale.x(), scale.y(), scale.z()).second) return;
+    m.content = hashFileContent(path);
+    m.scale = scale;
+    m.mesh = std::move(mesh);
+    out.push_back(std::move(m));
+  };
+  for (const StaticObject& o : scene.statics)
+    add(o.mesh_path, o.mesh_scale, std::make_shared<const TriangleMesh>(o.mesh));
+  for (const MovableObject& o : scene.movables)
+    add(o.mesh_path, o.mesh_scale, std::make_shared<const TriangleMesh>(o.mesh));
+  const RobotModel& robot = scene.robot_model;
+  for (int i = 0; i < robot.numLinks(); ++i)
+    for (const Shape& shape : robot.link(i).collision)
+      if (shape.kind == Shape::Kind::Mesh && shape.mesh)
+        add(shape.mesh_file, shape.mesh_scale, shape.mesh);
+  return out;
+}
+
+CachedMeshes::CachedMeshes(std::vector<CachedMesh> meshes, std::filesystem::path scene_dir)
+    : meshes_(std::move(meshes)), scene_dir_(std::move(scene_dir)) {}
+
+std::shared_ptr<const TriangleMesh> CachedMeshes::find(const std::filesystem::path& path,
+                                                       const MeshLoadOptions& options) const {
+  const MeshCleanOptions defaults;
+  if (meshes_.empty() || !options.clean ||
+      options.clean_options.weld_tolerance != defaults.weld_tolerance ||
+      options.clean_options.fix_orientation != defaults.fix_orientation)
+    return nullptr;
+  const std::string name = meshRecordName(path, scene_dir_);
+  for (const CachedMesh& m : meshes_) {
+    if (m.file != name || m.scale != options.scale || !m.mesh) continue;
+    // The file as it is now: an edited mesh is parsed again.
+    try {
+      if (hashFileContent(path) != m.content) return nullptr;
+    } catch (const InputError&) {
+      return nullptr;  // loadMesh reports the unreadable file
+    }
+    return m.mesh;
+  }
+  return nullptr;
+}
+
+std::filesystem::path sceneDirOf(const std::filesystem::path& scene_path) {
+  std::error_code ec;
+  std::filesystem::path file = std::filesystem::absolute(scene_path, ec);
+  if (ec) file = scene_path;
+  file = file.lexically_normal();
+  if (std::filesystem::is_directory(file, ec)) file = (file / "scene.yaml").lexically_normal();
+  return file.parent_path();
+}
+
+std::filesystem::path defaultCachePathFor(const std::filesystem::path& scene_path) {
+  return sceneDirOf(scene_path) / ".rsc-cache" / "artifacts.rsccache";
+}
+
+EarlyCache openEarlyCache(const std::filesystem::path& path,
+                          const std::filesystem::path& scene_dir) {
+  EarlyCache out;
+  try {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return out;
+    const CacheHeader header = CacheReader::peekHeader(path);
+    auto reader = std::make_shared<const CacheReader>(
+        CacheReader::open(path, kArtifactsFormatVersion, header.fingerprint));
+    out.meshes = CachedMeshes(getMeshes(*reader), scene_dir);
+    out.reader = std::move(reader);
+  } catch (const CacheError&) {
+    return EarlyCache();  // loadArtifacts reports it
+  }
+  return out;
+}
 
 Fingerprint computeFingerprint(const Scene& scene, const PreprocessParams& params) {
   FingerprintBuilder fb;
@@ -236,6 +385,8 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   }
   w.endSection();
   putLinkSpheres(w, a.link_spheres);
+  putMeshes(w, a.meshes);
+  putHulls(w, a.hulls);
 
   // By link name, so that a reader can check them against its robot.
   w.beginSection("self_collision");
@@ -263,16 +414,22 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   w.commit(path);
 }
 
-SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene) {
+SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene,
+                             const CacheReader* opened) {
   removeStaleCacheTemps(path);
-  if (!std::filesystem::exists(path))
+  if (!opened && !std::filesystem::exists(path))
     throw CacheError(CacheErrorKind::kNotFound, path.string(),
                      "no cache here: run rsc-preprocess on the scene first");
   // The fingerprint covers the parameters stored inside, so validate the
   // container against its own header first, then recompute it from the
   // current inputs and those parameters.
-  const CacheHeader header = CacheReader::peekHeader(path);
-  const CacheReader reader = CacheReader::open(path, kArtifactsFormatVersion, header.fingerprint);
+  std::optional<CacheReader> own;
+  if (!opened) {
+    const CacheHeader header = CacheReader::peekHeader(path);
+    own.emplace(CacheReader::open(path, kArtifactsFormatVersion, header.fingerprint));
+  }
+  const CacheReader& reader = opened ? *opened : *own;
+  const CacheHeader& header = reader.header();
   SceneArtifacts a;
   a.fingerprint = header.fingerprint;
   {
@@ -338,6 +495,8 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
     s.expectEnd();
   }
   a.link_spheres = getLinkSpheres(reader, a.links.size());
+  a.meshes = getMeshes(reader);
+  a.hulls = getHulls(reader);
   {
     SectionReader s = reader.section("self_collision");
     a.self_collision.samples = static_cast<int>(s.getI64());

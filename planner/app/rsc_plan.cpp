@@ -16,8 +16,10 @@
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/cache/cache_error.h"
+#include "rsc/cache/cache_reader.h"
 #include "rsc/common/cli_checks.h"
 #include "rsc/common/error.h"
+#include "rsc/mesh/mesh.h"
 #include "rsc/model/scene.h"
 #include "rsc/plan/cli_options.h"
 #include "rsc/plan/plan.h"
@@ -25,6 +27,7 @@
 #include "rsc/planner/options.h"
 #include "rsc/planner/rsc.h"
 #include "rsc/proximity/collision.h"
+#include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/scene_sanity.h"
 #include "rsc/proximity/start_check.h"
 
@@ -110,7 +113,14 @@ int main(int argc, char** argv) {
 
   return rsc::cli::run("rsc-plan", [&]() -> int {
     const auto t_load0 = std::chrono::steady_clock::now();
-    rsc::Scene scene = rsc::loadScene(scene_dir);
+    // The cache is opened first: a current one gives the scene its meshes
+    // (no mesh file is parsed, only hashed) and is read once.
+    const fs::path cache =
+        cache_path.empty() ? rsc::defaultCachePathFor(scene_dir) : fs::path(cache_path);
+    const rsc::EarlyCache early = rsc::openEarlyCache(cache, rsc::sceneDirOf(scene_dir));
+    rsc::SceneLoadOptions load_options;
+    load_options.urdf.mesh_source = &early.meshes;
+    rsc::Scene scene = rsc::loadScene(scene_dir, load_options);
     // Without a usable cache the start state is checked at once, but for the
     // robot's own link pairs, which the cache's self-collision matrix decides.
     const auto earlyStartCheck = [&] {
@@ -119,13 +129,12 @@ int main(int argc, char** argv) {
       start.self = false;
       rsc::requireCollisionFreeStart(world, start);  // InputError: exit 2 below
     };
-    const fs::path cache = cache_path.empty() ? rsc::defaultCachePath(scene) : fs::path(cache_path);
     rsc::SceneArtifacts artifacts;
     try {
       // Through loadArtifacts even when there is no cache: it also removes
       // temp files left by a preprocessor killed mid-write.
       try {
-        artifacts = rsc::loadArtifacts(cache, scene);
+        artifacts = rsc::loadArtifacts(cache, scene, early.reader.get());
       } catch (const rsc::CacheError& e) {
         if (e.kind() != rsc::CacheErrorKind::kNotFound) throw;
         throw rsc::CacheError(
@@ -145,6 +154,15 @@ int main(int argc, char** argv) {
         return rc == rsc::kExitBadInput ? rsc::kExitBadInput : rsc::kExitInternal;
       }
       artifacts = rsc::loadArtifacts(cache, scene);
+    }
+    // The run-time hulls of the worlds below, as rsc-preprocess computed
+    // them (a padding other than the default computes the missing ones).
+    {
+      std::vector<rsc::ConvexHullEntry> hulls;
+      hulls.reserve(artifacts.hulls.size());
+      for (const rsc::CachedHull& h : artifacts.hulls)
+        hulls.push_back({rsc::ConvexHullKey{h.points, h.hash}, h.hull});
+      rsc::preloadConvexHulls(hulls);
     }
     // The planner's worlds skip the matrix's pairs from now on.
     rsc::useCachedSelfCollision(scene, artifacts);
@@ -190,6 +208,10 @@ int main(int argc, char** argv) {
             st.t_rrt, st.t_sv, st.t_place, st.t_M, st.t_N, st.t_grasp, t_load);
         std::printf("  search: %d round(s), %d node(s), %d RRT call(s), %lld collision checks\n",
                     st.rounds, st.nodes, st.rrt_calls, st.collision_checks);
+        // A current cache serves every mesh and run-time hull: 0 and 0.
+        std::printf("  start-up: %llu mesh file(s) parsed, %llu run-time hull(s) computed\n",
+                    static_cast<unsigned long long>(rsc::meshFilesParsed()),
+                    static_cast<unsigned long long>(rsc::convexHullsComputed()));
         if (!out_path.empty()) std::printf("  plan written to %s\n", out_path.c_str());
       }
       return rsc::kExitOk;

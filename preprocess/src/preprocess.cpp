@@ -10,7 +10,9 @@
 #include "rsc/mesh/sampler.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
+#include "rsc/plan/planner_options.h"
 #include "rsc/proximity/collision.h"
+#include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/self_collision_sampling.h"
 #include "rsc/raycast/rays.h"
 #include "rsc/surfaces/hull.h"
@@ -121,6 +123,24 @@ std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot) {
   return out;
 }
 
+std::vector<CachedHull> runTimeHulls(const Scene& scene) {
+  const ConvexHullRecorder recorder;
+  const PlannerOptions defaults;
+  // rsc-plan's exact checker (planWithChecks, the feasibility check and the
+  // search's exact world have the same geometry), then the search's two
+  // padded worlds (search.cpp makeWorld).
+  { const CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever); }
+  for (const double padding :
+       {defaults.padding, std::min(defaults.padding, defaults.grasp_clearance)}) {
+    CollisionWorld padded(scene, padding, /*inflate_primitives=*/true);
+    padded.cullUnreachableStatics();
+  }
+  std::vector<CachedHull> out;
+  for (const ConvexHullEntry& e : recorder.entries())
+    out.push_back({e.key.points, e.key.hash, e.hull});
+  return out;
+}
+
 SceneArtifacts preprocessScene(const Scene& scene, const PreprocessParams& params,
                                const ProgressFn& progress) {
   const CollisionWorld world(scene, 0.0);
@@ -210,6 +230,15 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   say("spheres", std::to_string(scene.robot_model.numLinks()) + " links");
   a.link_spheres = computeLinkSpheres(scene.robot_model, a.links);
   a.timings["spheres"] = since(t0);
+
+  // What rsc-plan starts from: the meshes as loaded, and the run-time hulls
+  // of its collision worlds.
+  t0 = Clock::now();
+  a.meshes = sceneMeshes(scene);
+  a.hulls = runTimeHulls(scene);
+  say("start-up", std::to_string(a.meshes.size()) + " meshes, " + std::to_string(a.hulls.size()) +
+                      " run-time hulls");
+  a.timings["startup"] = since(t0);
 
   // Which objects rest on which at the start.
   std::vector<Eigen::AlignedBox3d> boxes;

@@ -81,5 +81,45 @@ TEST(FastHull, EmptyOrNonFiniteInputGivesNoHull) {
   EXPECT_TRUE(fastConvexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, NAN}}).empty());
 }
 
+// The memo (issue 26 point 6): a hull handed in under an input's key is what
+// fastConvexHull returns for that input, with no Qhull run; an input whose
+// coordinates differ in one bit has another key and is computed; a recorder
+// sees both, each once, in first-use order.
+TEST(FastHull, PreloadedHullsAreServedByTheirInputsKey) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 50; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  // A stand-in no Qhull run gives for these points: a tetrahedron far away.
+  TriangleMesh marker;
+  marker.vertices = {{10, 0, 0}, {11, 0, 0}, {10, 1, 0}, {10, 0, 1}};
+  marker.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  preloadConvexHulls({{convexHullKey(points), marker}});
+
+  const ConvexHullRecorder recorder;
+  const std::uint64_t computed = convexHullsComputed();
+  const TriangleMesh served = fastConvexHull(points);
+  EXPECT_EQ(convexHullsComputed(), computed);
+  EXPECT_EQ(served.vertices, marker.vertices);
+  EXPECT_EQ(served.triangles, marker.triangles);
+
+  std::vector<Eigen::Vector3d> other = points;
+  other[7].x() = std::nextafter(other[7].x(), 2.0);
+  EXPECT_FALSE(convexHullKey(other) == convexHullKey(points));
+  const TriangleMesh hull = fastConvexHull(other);
+  EXPECT_EQ(convexHullsComputed(), computed + 1);
+  EXPECT_TRUE(closedAndOriented(hull));
+  // Again: from the memo now.
+  EXPECT_EQ(fastConvexHull(other).vertices, hull.vertices);
+  EXPECT_EQ(convexHullsComputed(), computed + 1);
+
+  const std::vector<ConvexHullEntry> seen = recorder.entries();
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].key, convexHullKey(points));
+  EXPECT_EQ(seen[0].hull.vertices, marker.vertices);
+  EXPECT_EQ(seen[1].key, convexHullKey(other));
+  EXPECT_EQ(seen[1].hull.triangles, hull.triangles);
+}
+
 }  // namespace
 }  // namespace rsc

@@ -182,6 +182,39 @@ TEST_F(Cli, EditingTheGoalOrPlannerSettingsKeepsTheCache) {
   EXPECT_EQ(r.code, 0) << r.output;
 }
 
+// Start-up from the cache (issues 26/27 point 6): with a current cache,
+// rsc-plan takes every mesh and every run-time hull from it, parsing no mesh
+// file and running no Qhull. A mesh file whose bytes change (here only the
+// 80-byte header of a binary STL, so the geometry is the same) is no longer
+// served: the cache is reported stale as before, and after a rebuild that
+// one file is parsed while the others still come from the old cache.
+TEST_F(Cli, FreshCacheStartParsesNoMeshAndRunsNoQhull) {
+  const fs::path scene = freshCubicle("startup");
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 1", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "start-up: 0 mesh file(s) parsed, 0 run-time hull(s) computed"))
+      << r.output;
+
+  const fs::path stl = scene / "meshes" / "cubicle.stl";
+  std::string bytes = readFile(stl);
+  ASSERT_GT(bytes.size(), 84u);
+  ASSERT_NE(bytes.compare(0, 5, "solid"), 0) << "expected a binary STL";
+  bytes[0] = bytes[0] == 'X' ? 'Y' : 'X';
+  std::ofstream(stl, std::ios::binary) << bytes;
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 1 -q", scratch());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "stale cache")) << r.output;
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 1 --rebuild-cache", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "start-up: 1 mesh file(s) parsed")) << r.output;
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 1", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "start-up: 0 mesh file(s) parsed, 0 run-time hull(s) computed"))
+      << r.output;
+}
+
 TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
   const fs::path report = scratch() / "report.json";
   const RunResult r = run(

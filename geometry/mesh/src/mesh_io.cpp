@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -465,10 +466,15 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
   return e;
 }
 
+std::atomic<std::uint64_t> mesh_files_parsed{0};
+
 }  // namespace
+
+std::uint64_t meshFilesParsed() { return mesh_files_parsed.load(); }
 
 TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options,
                       MeshCleanReport* report) {
+  mesh_files_parsed.fetch_add(1);
   const std::string file = path.string();
   // Never blocks: a FIFO or a device is refused before assimp opens it.
   std::string bytes = readInputFile(path, "mesh file");

@@ -376,7 +376,8 @@ class UrdfLoader {
   UrdfLoader(const fs::path& urdf_path, const UrdfLoadOptions& options)
       : file_(urdf_path.string()),
         dir_(fs::absolute(urdf_path).parent_path()),
-        resolver_(dir_, options.package_path) {}
+        resolver_(dir_, options.package_path),
+        mesh_source_(options.mesh_source) {}
 
   [[noreturn]] void fail(const std::string& reason, int line = -1,
                          const std::string& element = {}) const {
@@ -510,7 +511,8 @@ class UrdfLoader {
     options.scale = scale;
     std::shared_ptr<const TriangleMesh> mesh;
     try {
-      mesh = std::make_shared<const TriangleMesh>(loadMesh(path, options));
+      if (mesh_source_) mesh = mesh_source_->find(path, options);
+      if (!mesh) mesh = std::make_shared<const TriangleMesh>(loadMesh(path, options));
     } catch (const std::exception& e) {
       fail("cannot load collision mesh '" + uri + "': " + e.what(), linkLine(link),
            "link '" + link + "'");
@@ -570,6 +572,7 @@ class UrdfLoader {
           checkRange(scale[k], kScaleRange, {file_, element + ": <mesh scale>", line});
         const fs::path path = resolveMesh(g.filename, link);
         s.mesh_file = path.string();
+        s.mesh_scale = scale;
         s.mesh = loadMeshShared(path, scale, g.filename, link);
         break;
       }
@@ -765,6 +768,7 @@ class UrdfLoader {
   std::string file_;
   fs::path dir_;
   PackageResolver resolver_;
+  const MeshSource* mesh_source_ = nullptr;
   DocumentIndex index_;
   std::map<std::tuple<std::string, double, double, double>, std::shared_ptr<const TriangleMesh>>
       meshes_;

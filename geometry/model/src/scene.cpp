@@ -80,8 +80,11 @@ fs::path absoluteNormal(const fs::path& p) {
 
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  explicit Reader(std::string file, const MeshSource* meshes = nullptr)
+      : file_(std::move(file)), mesh_source_(meshes) {}
   const std::string& file() const { return file_; }
+  // Asked before a mesh file is parsed (UrdfLoadOptions::mesh_source); may be null.
+  const MeshSource* meshSource() const { return mesh_source_; }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
                          const std::string& reason) const {
@@ -96,6 +99,7 @@ class Reader {
 
  private:
   std::string file_;
+  const MeshSource* mesh_source_ = nullptr;
   mutable std::map<std::pair<std::string, std::array<double, 3>>, TriangleMesh> mesh_memo_;
 };
 
@@ -288,6 +292,9 @@ TriangleMesh loadObjectMesh(const Reader& r, const YAML::Node& node, const std::
                                   std::array<double, 3>{scale.x(), scale.y(), scale.z()});
   if (const auto it = memo.find(key); it != memo.end()) return it->second;
   try {
+    if (r.meshSource())
+      if (const auto cached = r.meshSource()->find(mesh_path, options))
+        return memo.emplace(key, *cached).first->second;
     return memo.emplace(key, loadMesh(mesh_path, options)).first->second;
   } catch (const InputError& e) {
     // loadMesh names the mesh file; add where the scene asked for it.
@@ -1208,7 +1215,7 @@ Scene loadScene(const fs::path& path, const SceneLoadOptions& options) {
   scene.name =
       file.filename() == "scene.yaml" ? scene.dir.filename().string() : file.stem().string();
 
-  const Reader reader(file.string());
+  const Reader reader(file.string(), options.urdf.mesh_source);
   const std::string text = readInputFile(file, "scene file");
 
   try {

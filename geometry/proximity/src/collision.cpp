@@ -6,6 +6,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,21 @@ namespace rsc {
 namespace {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+// A mesh's BVH, whose tree is built when a query first needs it (with the
+// convex fast path most bodies never do): the model holds the mesh's
+// vertices and triangles from the start, so that FCL's local box and radius
+// (CollisionObject computes them from the vertices) and everything else
+// reading the vertices are there at once; ensureBuilt builds the tree, once
+// for every world and thread sharing the model (std::call_once). The
+// vertex array is allocated to its exact size, so building never moves it.
+struct LazyBvh {
+  Bvh model;
+  std::once_flag built;
+  void ensureBuilt() {
+    std::call_once(built, [this] { model.endModel(); });
+  }
+};
 
 // One vertex of every vertex-connected part of the mesh (union-find over its
 // triangles).
@@ -233,10 +249,16 @@ std::vector<Eigen::Vector4d> hullPlanes(const TriangleMesh& hull) {
 // that the broadphase tree itself applies the padding prefilter.
 class Body : public fcl::CollisionObjectd {
  public:
-  explicit Body(const std::shared_ptr<Bvh>& geometry, bool padded = false)
-      : fcl::CollisionObjectd(geometry),
+  explicit Body(const std::shared_ptr<LazyBvh>& geometry, bool padded = false)
+      : fcl::CollisionObjectd(std::shared_ptr<Bvh>(geometry, &geometry->model)),
         padded_(padded),
-        representatives_(partRepresentatives(*geometry)) {}
+        representatives_(partRepresentatives(geometry->model)),
+        lazy_(geometry) {}
+
+  // The BVH of the body's mesh, its tree built (LazyBvh): before any FCL
+  // narrowphase call on the body.
+  void ensureBvh() const { lazy_->ensureBuilt(); }
+  const std::shared_ptr<LazyBvh>& lazyBvh() const { return lazy_; }
 
   // The geometry already includes the world's padding: a boolean overlap
   // test (plus the nesting test below) is all a pair with this body needs.
@@ -301,6 +323,7 @@ class Body : public fcl::CollisionObjectd {
   std::vector<ConvexPart> parts_;
   bool surface_ = false;
   std::shared_ptr<const ConvexPart> bound_;
+  std::shared_ptr<LazyBvh> lazy_;
 };
 
 // A superset of the shape grown by `padding` in every direction: the convex
@@ -388,25 +411,44 @@ std::vector<ConvexPart> convexParts(const TriangleMesh& mesh) {
   return parts;
 }
 
+// Read-only convex pieces, shared by the copies of a solid (every world of
+// the process with the same mesh: a 40,000-triangle link is as many pieces).
+class SharedParts {
+ public:
+  SharedParts() = default;
+  explicit SharedParts(std::vector<ConvexPart> parts)
+      : parts_(std::make_shared<const std::vector<ConvexPart>>(std::move(parts))) {}
+  bool empty() const { return size() == 0; }
+  std::size_t size() const { return parts_ ? parts_->size() : 0; }
+  const ConvexPart* begin() const { return parts_ ? parts_->data() : nullptr; }
+  const ConvexPart* end() const { return begin() + size(); }
+
+ private:
+  std::shared_ptr<const std::vector<ConvexPart>> parts_;
+};
+
 // A body as pieces whose overlap depth can be measured: convex solids, or the
 // triangles of a closed non-convex surface (then `mesh`, body frame, decides
 // whether a point lies inside it).
 struct Solid {
-  std::vector<ConvexPart> parts;
+  SharedParts parts;
   bool surface = false;
   const TriangleMesh* mesh = nullptr;
   ConvexPart box;  // box_c, box_h: around every part (body frame)
 };
 
-Solid makeSolid(const TriangleMesh& mesh) {
+// `mesh` must outlive the solid (sharedSolid keeps it).
+Solid buildSolid(const TriangleMesh& mesh) {
   Solid s;
-  s.parts = convexParts(mesh);
-  if (s.parts.empty()) {
+  std::vector<ConvexPart> parts = convexParts(mesh);
+  if (parts.empty()) {
     s.surface = true;
     s.mesh = &mesh;
+    parts.reserve(mesh.triangles.size());
     for (const auto& t : mesh.triangles)
-      s.parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+      parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
   }
+  s.parts = SharedParts(std::move(parts));
   Eigen::AlignedBox3d box;
   for (const ConvexPart& p : s.parts) {
     box.extend(p.box_c - p.box_h);
@@ -500,86 +542,86 @@ bool aabbNear(const fcl::AABBd& a, const fcl::AABBd& b, double gap) {
 }
 
 std::uint64_t meshHash(const TriangleMesh& mesh) {
-  // FNV-1a over the raw coordinates and indices: equal meshes hash equal.
-  std::uint64_t h = 1469598103934665603ull;
-  auto feed = [&h](const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= p[i];
-      h *= 1099511628211ull;
-    }
-  };
-  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
-  feed(&nv, sizeof nv);
-  feed(&nt, sizeof nt);
-  for (const auto& v : mesh.vertices) feed(v.data(), 3 * sizeof(double));
-  for (const auto& t : mesh.triangles) feed(t.data(), 3 * sizeof(int));
-  return h;
+  // XXH3 over the counts, raw coordinates and indices: equal meshes hash
+  // equal (both arrays are contiguous, without padding).
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  static_assert(sizeof(std::array<int, 3>) == 3 * sizeof(int));
+  const std::uint64_t counts[2] = {mesh.vertices.size(), mesh.triangles.size()};
+  std::uint64_t h = XXH3_64bits(counts, sizeof counts);
+  h = XXH3_64bits_withSeed(mesh.vertices.data(), mesh.vertices.size() * sizeof(Eigen::Vector3d), h);
+  return XXH3_64bits_withSeed(mesh.triangles.data(),
+                              mesh.triangles.size() * sizeof(std::array<int, 3>), h);
 }
 
 bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
   return a.vertices == b.vertices && a.triangles == b.triangles;
 }
 
-std::shared_ptr<Bvh> buildBvh(const TriangleMesh& mesh) {
+// The solid of a mesh (buildSolid), made once per distinct mesh and kept for
+// the life of the process like the BVHs; the copy handed out shares its
+// pieces and points into the kept mesh. While hulls are recorded
+// (ConvexHullRecorder) every solid is built afresh, so that its hulls are.
+Solid makeSolid(const TriangleMesh& mesh) {
+  struct Entry {
+    std::uint64_t hash;
+    std::unique_ptr<const TriangleMesh> mesh;
+    Solid solid;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> entries;
+  const std::uint64_t h = meshHash(mesh);
+  if (!convexHullRecording()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& e : entries)
+      if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.solid;
+  }
+  auto kept = std::make_unique<const TriangleMesh>(mesh);
+  Solid solid = buildSolid(*kept);
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& e : entries)
+    if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.solid;
+  entries.push_back({h, std::move(kept), solid});
+  return solid;
+}
+
+// The model of a mesh, its tree not built yet (LazyBvh).
+std::shared_ptr<LazyBvh> makeLazyBvh(const TriangleMesh& mesh) {
   std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  auto bvh = std::make_shared<Bvh>();
-  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  bvh->addSubModel(vertices, triangles);
-  bvh->endModel();
-  bvh->computeLocalAABB();
+  auto bvh = std::make_shared<LazyBvh>();
+  bvh->model.beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->model.addSubModel(vertices, triangles);
+  bvh->model.computeLocalAABB();
   return bvh;
 }
 
-// The BVH of a mesh shared by every world alive in the process (a planner
-// builds several of one scene: padded, near a grasp, exact): built once
-// while some world holds it. BVHs are read-only once built.
-std::shared_ptr<Bvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
+// The BVH of a mesh shared by every world of the process (a planner builds
+// several of one scene: padded, near a grasp, exact, and one after another):
+// made once per distinct mesh and kept for the life of the process, so that
+// no tree is ever built twice. BVHs are read-only once built.
+std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
   struct Entry {
     std::uint64_t hash;
     TriangleMesh mesh;
-    std::weak_ptr<Bvh> bvh;
+    std::shared_ptr<LazyBvh> bvh;
   };
   static std::mutex mutex;
   static std::vector<Entry> entries;
   std::lock_guard<std::mutex> lock(mutex);
-  entries.erase(std::remove_if(entries.begin(), entries.end(),
-                               [](const Entry& e) { return e.bvh.expired(); }),
-                entries.end());
   for (const auto& e : entries)
-    if (e.hash == h && sameMesh(e.mesh, mesh))
-      if (auto bvh = e.bvh.lock()) return bvh;
-  std::shared_ptr<Bvh> bvh = buildBvh(mesh);
+    if (e.hash == h && sameMesh(e.mesh, mesh)) return e.bvh;
+  std::shared_ptr<LazyBvh> bvh = makeLazyBvh(mesh);
   entries.push_back({h, mesh, bvh});
   return bvh;
 }
 
 // One BVH per distinct mesh (identical link meshes, movables loaded from the
-// same file): the BVH is the bulk of the memory.
+// same file, every world of the process): the BVH is the bulk of the memory.
 class BvhCache {
  public:
-  std::shared_ptr<Bvh> get(const TriangleMesh& mesh) {
-    const std::uint64_t h = meshHash(mesh);
-    for (const auto& e : entries_) {
-      if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.bvh;
-    }
-    auto owned = std::make_unique<TriangleMesh>(mesh);
-    entries_.push_back({h, owned.get(), sharedBvh(mesh, h)});
-    owned_.push_back(std::move(owned));
-    return entries_.back().bvh;
-  }
-
- private:
-  struct Entry {
-    std::uint64_t hash;
-    const TriangleMesh* mesh;
-    std::shared_ptr<Bvh> bvh;
-  };
-  std::vector<Entry> entries_;
-  std::vector<std::unique_ptr<TriangleMesh>> owned_;
+  std::shared_ptr<LazyBvh> get(const TriangleMesh& mesh) { return sharedBvh(mesh, meshHash(mesh)); }
 };
 
 void checkMovable(const Scene& scene, int movable, const char* what) {
@@ -716,6 +758,8 @@ struct CollisionWorld::Impl {
     }
     // A padded convex body clear of the other's hull is clear of it.
     if (convex_fast_path && (separatedFromBound(a, b) || separatedFromBound(b, a))) return false;
+    a.ensureBvh();
+    b.ensureBvh();
     collision_result.clear();
     fcl::collide(&a, &b, collision_request, collision_result);
     if (collision_result.isCollision()) return true;
@@ -891,8 +935,7 @@ struct CollisionWorld::Impl {
         probes[i]->setHulls({hullPlanes(padded)});
         probes[i]->setParts({makePart(padded)});
       } else {
-        probes[i] = std::make_unique<Body>(std::const_pointer_cast<Bvh>(
-            std::static_pointer_cast<const Bvh>(movables[i]->collisionGeometry())));
+        probes[i] = std::make_unique<Body>(movables[i]->lazyBvh());
         probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
         probes[i]->setBound(movables[i]->bound());
       }

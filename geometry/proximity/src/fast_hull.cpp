@@ -1,10 +1,15 @@
 // fastConvexHull (rsc/proximity/fast_hull.h) over Qhull's reentrant library.
 #include "rsc/proximity/fast_hull.h"
 
+#include <xxhash.h>
+
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <set>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -71,13 +76,8 @@ bool qhullRun(const std::vector<Eigen::Vector3d>& points, TriangleMesh& out) {
   return true;
 }
 
-}  // namespace
-
-TriangleMesh fastConvexHull(const std::vector<Eigen::Vector3d>& points) {
+TriangleMesh qhullHull(const std::vector<Eigen::Vector3d>& points) {
   TriangleMesh hull;
-  if (points.empty()) return hull;
-  for (const auto& p : points)
-    if (!p.allFinite()) return hull;
   if (points.size() >= 4 && qhullRun(points, hull)) return hull;
   // Flat: the set grown by a tiny cube at every point is a proper solid.
   std::vector<Eigen::Vector3d> grown;
@@ -89,6 +89,98 @@ TriangleMesh fastConvexHull(const std::vector<Eigen::Vector3d>& points) {
   qhullRun(grown, hull);
   return hull;
 }
+
+// The process's hulls by input, and the recorder's list (see fast_hull.h).
+struct HullMemo {
+  std::mutex mutex;
+  std::map<ConvexHullKey, std::shared_ptr<const TriangleMesh>> hulls;
+  bool recording = false;
+  std::set<ConvexHullKey> recorded_keys;
+  std::vector<ConvexHullEntry> recorded;
+  std::atomic<std::uint64_t> computed{0};
+
+  void record(const ConvexHullKey& key, const TriangleMesh& hull) {
+    if (recording && recorded_keys.insert(key).second) recorded.push_back({key, hull});
+  }
+};
+
+HullMemo& memo() {
+  static HullMemo m;
+  return m;
+}
+
+}  // namespace
+
+ConvexHullKey convexHullKey(const std::vector<Eigen::Vector3d>& points) {
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  ConvexHullKey key;
+  key.points = points.size();
+  const XXH128_hash_t h = XXH3_128bits(points.data(), points.size() * sizeof(Eigen::Vector3d));
+  XXH128_canonical_t c;
+  XXH128_canonicalFromHash(&c, h);
+  std::copy(std::begin(c.digest), std::end(c.digest), key.hash.begin());
+  return key;
+}
+
+TriangleMesh fastConvexHull(const std::vector<Eigen::Vector3d>& points) {
+  if (points.empty()) return {};
+  for (const auto& p : points)
+    if (!p.allFinite()) return {};
+  const ConvexHullKey key = convexHullKey(points);
+  HullMemo& m = memo();
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    if (const auto it = m.hulls.find(key); it != m.hulls.end()) {
+      m.record(key, *it->second);
+      return *it->second;
+    }
+  }
+  // Outside the lock: threads hull different shapes at once (two that hull
+  // the same input get the same hull, and the first one is kept).
+  m.computed.fetch_add(1);
+  auto hull = std::make_shared<const TriangleMesh>(qhullHull(points));
+  std::lock_guard<std::mutex> lock(m.mutex);
+  const auto it = m.hulls.emplace(key, hull).first;
+  m.record(key, *it->second);
+  return *it->second;
+}
+
+void preloadConvexHulls(const std::vector<ConvexHullEntry>& entries) {
+  HullMemo& m = memo();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  for (const ConvexHullEntry& e : entries)
+    m.hulls.emplace(e.key, std::make_shared<const TriangleMesh>(e.hull));
+}
+
+ConvexHullRecorder::ConvexHullRecorder() {
+  HullMemo& m = memo();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  m.recording = true;
+  m.recorded_keys.clear();
+  m.recorded.clear();
+}
+
+ConvexHullRecorder::~ConvexHullRecorder() {
+  HullMemo& m = memo();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  m.recording = false;
+  m.recorded_keys.clear();
+  m.recorded.clear();
+}
+
+std::vector<ConvexHullEntry> ConvexHullRecorder::entries() const {
+  HullMemo& m = memo();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  return m.recorded;
+}
+
+bool convexHullRecording() {
+  HullMemo& m = memo();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  return m.recording;
+}
+
+std::uint64_t convexHullsComputed() { return memo().computed.load(); }
 
 TriangleMesh fastConvexHull(const TriangleMesh& mesh) {
   std::vector<bool> used(mesh.vertices.size(), false);

@@ -4,9 +4,11 @@
 // convex hulls of links and movable objects, lever-arm bounds. All poses are
 // in the world frame unless the name says otherwise.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,13 +22,16 @@
 namespace rsc {
 
 struct Scene;
+class CacheReader;
 
 // Bumped whenever the layout of the artefact sections, or what they mean,
 // changes (3: placements keep the object's resting gap at the start, zero
 // included, and may rest up to 2 mm into their support; 4: the params
 // section holds support.max_triangles; 5: the link_spheres section; 6: the
-// self_collision section, the self-collision matrix, and its two parameters).
-inline constexpr std::uint32_t kArtifactsFormatVersion = 6;
+// self_collision section, the self-collision matrix, and its two parameters;
+// 7: the meshes and hulls sections, what rsc-plan starts from without
+// parsing a mesh or running Qhull).
+inline constexpr std::uint32_t kArtifactsFormatVersion = 7;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {
@@ -88,6 +93,26 @@ struct LinkArtifacts {
   std::vector<double> lever;
 };
 
+// Section "meshes": a mesh file of the scene (a static's, a movable's, a
+// robot link's collision mesh) as loadScene made it: scaled and cleaned with
+// the default MeshLoadOptions. rsc-plan takes it instead of parsing the file
+// when the file's bytes still hash to `content` (CachedMeshes).
+struct CachedMesh {
+  std::string file;     // meshRecordName(path, scene directory)
+  Fingerprint content;  // hashFileContent of the file
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  std::shared_ptr<const TriangleMesh> mesh;
+};
+
+// Section "hulls": a run-time convex hull (rsc/proximity fast_hull.h, whose
+// ConvexHullEntry this mirrors: the cache links no Qhull) by the key of its
+// input, the point count and the XXH3-128 hash of their coordinates.
+struct CachedHull {
+  std::uint64_t points = 0;
+  std::array<std::uint8_t, 16> hash{};
+  TriangleMesh hull;
+};
+
 struct SceneArtifacts {
   Fingerprint fingerprint;
   PreprocessParams params;
@@ -100,8 +125,60 @@ struct SceneArtifacts {
   // The link pairs never tested by the planner, with their reasons (link
   // indices of the scene's robot model; stored by name).
   SelfCollisionMatrix self_collision;
+  // Every distinct mesh file (and scale) of the scene (sceneMeshes).
+  std::vector<CachedMesh> meshes;
+  // The hulls the collision worlds of a default rsc-plan run compute
+  // (recorded by rsc-preprocess; rsc-plan preloads them).
+  std::vector<CachedHull> hulls;
   std::map<std::string, double> timings;  // seconds per preprocessing stage
 };
+
+// The name a mesh file has in the "meshes" section: its path relative to
+// the scene directory, both with symlinks resolved (fileRecordName), so that
+// moving the whole scene keeps the entries.
+std::string meshRecordName(const std::filesystem::path& path,
+                           const std::filesystem::path& scene_dir);
+
+// Every distinct (file, scale) of the scene's statics, movables and robot
+// collision meshes with the mesh the scene holds for it and the file's
+// content hash. Throws InputError when a file cannot be read.
+std::vector<CachedMesh> sceneMeshes(const Scene& scene);
+
+// The "meshes" section as a MeshSource for loadScene: a mesh is handed out
+// when name, scale and default clean options match and the file's bytes hash
+// to the stored content hash (so an edited mesh file is parsed again, and the
+// cache is reported stale by loadArtifacts as before).
+class CachedMeshes : public MeshSource {
+ public:
+  CachedMeshes() = default;
+  CachedMeshes(std::vector<CachedMesh> meshes, std::filesystem::path scene_dir);
+  std::shared_ptr<const TriangleMesh> find(const std::filesystem::path& path,
+                                           const MeshLoadOptions& options) const override;
+  std::size_t size() const { return meshes_.size(); }
+
+ private:
+  std::vector<CachedMesh> meshes_;
+  std::filesystem::path scene_dir_;
+};
+
+// The scene directory a scene path names (a directory, or a YAML file's
+// folder), as loadScene makes Scene::dir.
+std::filesystem::path sceneDirOf(const std::filesystem::path& scene_path);
+
+// defaultCachePath of the scene at `scene_path`, before it is loaded.
+std::filesystem::path defaultCachePathFor(const std::filesystem::path& scene_path);
+
+// What rsc-plan reads from a cache before it loads the scene: the container
+// validated (magic, version, checksums; not the fingerprint, which needs the
+// scene) and its meshes. Never throws: a cache that cannot be opened gives
+// an empty result (no reader, no meshes), and loadArtifacts then reports the
+// problem as it always did.
+struct EarlyCache {
+  std::shared_ptr<const CacheReader> reader;
+  CachedMeshes meshes;
+};
+EarlyCache openEarlyCache(const std::filesystem::path& path,
+                          const std::filesystem::path& scene_dir);
 
 // Hash over the files of Scene::inputFiles and every parameter: every byte
 // of each mesh, URDF and SRDF; of scene.yaml, its YAML content
@@ -121,7 +198,10 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& arti
 // version, truncation, corruption and a stale fingerprint (recomputed from the
 // current inputs and the parameters stored in the cache) each throw CacheError
 // with their own kind and message.
-SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene);
+// With `opened` (openEarlyCache's reader of the same file), the file is not
+// read again.
+SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& scene,
+                             const CacheReader* opened = nullptr);
 
 // The SelfCollisionParams of `params`.
 SelfCollisionParams selfCollisionParams(const PreprocessParams& params);

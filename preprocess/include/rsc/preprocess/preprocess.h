@@ -42,6 +42,13 @@ SelfCollisionMatrix computeSelfCollision(const CollisionWorld& world,
 // never 310 (10000 samples)".
 std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix);
 
+// The run-time hulls (rsc/proximity fast_hull.h) that the collision worlds
+// of a default rsc-plan run compute on the scene: its exact checker's and
+// the search's two padded worlds (the default padding and grasp clearance).
+// rsc-plan preloads them from the cache; with other paddings it computes the
+// missing ones itself.
+std::vector<CachedHull> runTimeHulls(const Scene& scene);
+
 // Per robot link: hull of its collision geometry and lever-arm bounds about
 // every planning joint (see LinkArtifacts).
 std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot);

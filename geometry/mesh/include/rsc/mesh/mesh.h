@@ -3,7 +3,9 @@
 // body that owns it. Loading goes through assimp (mesh_io.cpp) and cleans.
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,23 @@ struct MeshLoadOptions {
 // Throws InputError naming the file for an unreadable file or unusable mesh.
 TriangleMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {},
                       MeshCleanReport* report = nullptr);
+
+// How many mesh files loadMesh has parsed in this process so far (every call
+// that reaches the parser counts, failed ones included): lets a test show
+// that a scene came from a cache of meshes without parsing any.
+std::uint64_t meshFilesParsed();
+
+// What loadScene and RobotModel::loadUrdf ask for a mesh before they parse
+// the file with loadMesh: the (scaled, cleaned) mesh loadMesh(path, options)
+// would return, or null when the source does not have it (then the file is
+// parsed). A cache of meshes parsed before implements it (rsc/cache
+// artifacts.h, CachedMeshes).
+class MeshSource {
+ public:
+  virtual ~MeshSource() = default;
+  virtual std::shared_ptr<const TriangleMesh> find(const std::filesystem::path& path,
+                                                   const MeshLoadOptions& options) const = 0;
+};
 
 // Writers for generated geometry (tools/ and tests). Atomic: temp file + rename.
 void writeObj(const std::filesystem::path& path, const TriangleMesh& mesh);

@@ -27,6 +27,8 @@ struct Shape {
   std::shared_ptr<const TriangleMesh> mesh;            // Mesh: scale already applied
   std::string mesh_file;                               // Mesh: resolved path (for messages)
   Pose X_LS = Pose::Identity();                        // shape frame in link frame
+  // Mesh: the URDF's scale (already applied to `mesh`).
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
 
   // Triangle mesh of the shape in the link frame (primitives tessellated).
   TriangleMesh toMesh() const;
@@ -72,6 +74,9 @@ struct UrdfLoadOptions {
   // Hidden folders are skipped; the first match in sorted breadth-first order
   // wins; results are cached for the duration of one loadUrdf call.
   std::vector<std::filesystem::path> package_path;
+  // Asked for every collision mesh before it is parsed (a cache of meshes);
+  // null: every mesh file is parsed. Not owned; must outlive the call.
+  const MeshSource* mesh_source = nullptr;
 };
 
 // Resolves a resource URI the way loadUrdf resolves collision mesh names:

@@ -162,6 +162,7 @@ struct Scene {
 };
 
 struct SceneLoadOptions {
+  // urdf.mesh_source serves the statics' and movables' meshes too.
   UrdfLoadOptions urdf;
 };
 
