@@ -568,7 +568,7 @@ Solid makeSolid(const TriangleMesh& mesh) {
     Solid solid;
   };
   static std::mutex mutex;
-  static std::vector<Entry> entries;
+  static auto& entries = *new std::vector<Entry>;  // never destroyed: nothing to do at exit
   const std::uint64_t h = meshHash(mesh);
   if (!convexHullRecording()) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -608,7 +608,7 @@ std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
     std::shared_ptr<LazyBvh> bvh;
   };
   static std::mutex mutex;
-  static std::vector<Entry> entries;
+  static auto& entries = *new std::vector<Entry>;  // never destroyed: nothing to do at exit
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& e : entries)
     if (e.hash == h && sameMesh(e.mesh, mesh)) return e.bvh;

@@ -105,7 +105,7 @@ struct HullMemo {
 };
 
 HullMemo& memo() {
-  static HullMemo m;
+  static HullMemo& m = *new HullMemo;  // never destroyed: nothing to do at exit
   return m;
 }
 
