@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -281,6 +282,59 @@ TEST_F(RobotGroups, PlanarVirtualJointBecomesThreeBoundedBaseJoints) {
   const Scene fixed_base = load("  group: arm\n  start: [0, 0, 0]\n");
   EXPECT_EQ(fixed_base.robot_model.link(fixed_base.robot_model.rootLink()).name, "base_footprint");
   EXPECT_TRUE(fixed_base.robot.base_joints.empty());
+}
+
+// robot.base_weight: the base's factor in the planner's metric, read with a
+// mobile base only; with it the IK's descent moves the base less than the arm.
+TEST_F(RobotGroups, BaseWeightMakesTheIkDescentMoveTheBaseLess) {
+  const std::string base =
+      "  group: [base, arm]\n"
+      "  base_bounds: {x: [-1, 2], y: [-1, 1], theta: [-3, 3]}\n"
+      "  start: [0, 0, 0, 0, 1.0, -1.5]\n";
+  EXPECT_DOUBLE_EQ(load(base).robot.base_weight, 3.0);  // the default
+  // A tool frame 10 cm out of the hand: the arm alone (shoulder, elbow,
+  // wrist) moves it in three directions.
+  const Scene s = load(base + "  base_weight: 10\n  tool_frame: {xyz: [0.1, 0, 0]}\n");
+  EXPECT_DOUBLE_EQ(s.robot.base_weight, 10.0);
+  expectError(base + "  base_weight: 0\n", "8: robot.base_weight: ", "outside [0.001, 1000]");
+  expectError(base + "  base_weight: heavy\n", "8: robot.base_weight: ", "expected a number");
+  expectError("  group: arm\n  base_weight: 2\n  start: [0, 0, 0]\n",
+              "6: robot.base_weight: ", "needs robot.base_bounds");
+
+  const RobotModel& m = s.robot_model;
+  IkOptions light;
+  light.weights << 1, 1, 1, 0, 0, 0;
+  light.restarts = 0;
+  IkOptions heavy = light;
+  heavy.joint_weights = Eigen::VectorXd::Ones(m.dof());
+  heavy.joint_weights.head(3).setConstant(100.0);
+  const DlsIkSolver light_ik(m, light), heavy_ik(m, heavy);
+  const Eigen::VectorXd seed = s.robot.start;
+  const Eigen::Vector3d p0 = m.endEffectorPose(seed).translation();
+  double light_base = 0.0, heavy_base = 0.0;
+  int solved = 0;
+  // Targets 8 cm from the tool frame: the arm alone reaches them within its
+  // limits.
+  for (int k = 0; k < 8; ++k) {
+    Pose target = Pose::Identity();
+    const double a = k * M_PI / 4;
+    target.translation() = p0 + 0.08 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.3).normalized();
+    const auto ql = light_ik.descend(target, seed);
+    const auto qh = heavy_ik.descend(target, seed);
+    if (!ql || !qh) continue;
+    ++solved;
+    EXPECT_LT((m.endEffectorPose(*qh).translation() - target.translation()).norm(), 1e-4);
+    light_base += (ql->head(2) - seed.head(2)).norm() + std::abs((*ql)[2] - seed[2]);
+    heavy_base += (qh->head(2) - seed.head(2)).norm() + std::abs((*qh)[2] - seed[2]);
+  }
+  EXPECT_GE(solved, 6);
+  EXPECT_LT(heavy_base, 0.2 * light_base) << heavy_base << " vs " << light_base;
+  // A weight per planning joint, each finite and positive.
+  IkOptions bad = light;
+  bad.joint_weights = Eigen::VectorXd::Ones(2);
+  EXPECT_THROW(DlsIkSolver(m, bad), std::invalid_argument);
+  bad.joint_weights = Eigen::VectorXd::Zero(m.dof());
+  EXPECT_THROW(DlsIkSolver(m, bad), std::invalid_argument);
 }
 
 TEST_F(RobotGroups, BaseBoundsErrors) {

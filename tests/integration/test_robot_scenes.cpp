@@ -20,6 +20,7 @@
 #include "rsc/planner/rsc.h"
 #include "rsc/preprocess/preprocess.h"
 #include "rsc/proximity/collision.h"
+#include "rsc/search/search.h"
 #include "rsc/validate/validator.h"
 #include "test_support.h"
 
@@ -169,6 +170,43 @@ TEST_F(Pr2Kitchen, EveryPlanDrivesTheBaseMovesABlockerAndValidates) {
     const int left = manipulateStep(plan, "can_left"), right = manipulateStep(plan, "can_right");
     EXPECT_TRUE(left >= 0 || right >= 0) << "seed " << seed << ": no blocker moved";
   }
+}
+
+// robot.base_weight: the base's joints weigh base_weight times their lever
+// arms in the path metric (a metre driven moves every point a metre, a
+// radian turned moves the farthest point by its radius), while the checks
+// keep the lever arms' spacing; a heavier base drives less.
+TEST_F(Pr2Kitchen, AHeavyBaseDrivesLessInTheSameValidPlans) {
+  Scene& s = p_->scene;
+  ASSERT_DOUBLE_EQ(s.robot.base_weight, 3.0);  // the default
+  {
+    const SearchContext ctx(s, p_->artifacts, PlannerOptions{});
+    EXPECT_DOUBLE_EQ(ctx.weights[0], 1.0);  // a translation moves every point that far
+    EXPECT_DOUBLE_EQ(ctx.weights[1], 1.0);
+    EXPECT_GT(ctx.weights[2], 0.8);  // the arm's reach about the base's axis
+    EXPECT_TRUE(ctx.metric_weights.head(3).isApprox(3.0 * ctx.weights.head(3)));
+    EXPECT_TRUE(ctx.metric_weights.tail(7) == ctx.weights.tail(7));
+    EXPECT_TRUE(ctx.held_metric_weights.head(3).isApprox(3.0 * ctx.held_weights.head(3)));
+  }
+  const auto baseTravel = [](const Plan& plan) {
+    double d = 0.0;
+    for (const auto& step : plan.steps)
+      for (std::size_t i = 1; i < step.path.size(); ++i)
+        d += std::hypot(step.path[i][0] - step.path[i - 1][0],
+                        step.path[i][1] - step.path[i - 1][1]);
+    return d;
+  };
+  double light = 0.0, heavy = 0.0;
+  for (double weight : {1.0, 3.0}) {
+    s.robot.base_weight = weight;
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const Plan plan = planSeed(*p_, seed);
+      expectValid(s, plan, seed);
+      (weight == 1.0 ? light : heavy) += baseTravel(plan);
+    }
+  }
+  s.robot.base_weight = 3.0;
+  EXPECT_LT(heavy, 0.75 * light) << heavy << " m against " << light << " m";
 }
 
 class Ur5Shelf : public ::testing::Test {

@@ -436,6 +436,55 @@ TEST(MotionPlanner, ConstrainedToCircleByRetraction) {
   }
 }
 
+// A joint that is heavy in the metric (joint_weights: a mobile base) costs
+// more: of two goals, the direct try takes the one reached by the lighter
+// joint, and an RRT path is shortcut towards moving it less. Checked states
+// stay spaced by spacing_weights: a joint made light in the metric is not
+// checked more coarsely, so a thin wall across it is still seen.
+TEST(MotionPlanner, JointWeightsAreTheCostSpacingWeightsTheChecks) {
+  // Binary fractions, so that the segment counts are exact.
+  DiscWorld empty;
+  MotionRequest r = pointRequest(empty);
+  r.start = v2(0.125, 0.125);
+  // x ("the base") 0.375 away, y ("the arm") 0.625 away.
+  r.goals = {v2(0.5, 0.125), v2(0.125, 0.75)};
+  r.l1_spacing = true;
+  r.resolution = 0.0625;
+  std::mt19937_64 rng(1);
+  r.joint_weights = v2(1, 1);
+  EXPECT_EQ(planMotion(r, rng).goal_index, 0);
+  // Base weight 2: the x goal is 0.75 away in the metric, the y goal 0.625.
+  r.joint_weights = v2(2, 1);
+  r.spacing_weights = v2(1, 1);
+  const MotionResult heavy = planMotion(r, rng);
+  ASSERT_TRUE(heavy.solved);
+  EXPECT_EQ(heavy.goal_index, 1);
+  EXPECT_EQ(heavy.iterations, 0);
+  // Spaced by the spacing weights: 10 segments of 0.0625 (the start, both
+  // goals, then the goal again and 9 states in between, and the start once
+  // more when the path is completed), not 20 as the metric would space them.
+  EXPECT_EQ(heavy.validity_checks, 1 + 2 + 1 + 9 + 1);
+
+  // A wall across x from 0.45 to 0.55: with x light in the metric (0.01)
+  // it is still checked every 0.0625 of its spacing weight.
+  MotionRequest w = pointRequest(empty);
+  w.start = v2(0.125, 0.5);
+  w.goals = {v2(0.875, 0.5)};
+  w.is_valid = [](const Eigen::VectorXd& q) { return !(q[0] > 0.45 && q[0] < 0.55); };
+  w.l1_spacing = true;
+  w.resolution = 0.0625;
+  w.max_iterations = 200;
+  w.joint_weights = v2(0.01, 1);
+  std::mt19937_64 rng2(1);
+  // Without spacing weights the metric spaces the checks: 0.75 of x is
+  // 0.0075 < resolution, one segment, and the wall is jumped.
+  EXPECT_TRUE(planMotion(w, rng2).solved);
+  w.spacing_weights = v2(1, 1);
+  const MotionResult blocked = planMotion(w, rng2);
+  EXPECT_FALSE(blocked.solved);
+  EXPECT_NE(blocked.failure.find("iteration limit"), std::string::npos) << blocked.failure;
+}
+
 TEST(MotionPlanner, MalformedRequestsThrow) {
   const DiscWorld world = clutteredWorld();
   std::mt19937_64 rng(1);
@@ -457,6 +506,16 @@ TEST(MotionPlanner, MalformedRequestsThrow) {
   {
     MotionRequest r = pointRequest(world);
     r.is_valid = nullptr;
+    EXPECT_THROW(planMotion(r, rng), std::invalid_argument);
+  }
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    MotionRequest r = pointRequest(world);
+    r.spacing_weights = v2(1, bad);
+    EXPECT_THROW(planMotion(r, rng), std::invalid_argument) << bad;
+  }
+  {
+    MotionRequest r = pointRequest(world);
+    r.spacing_weights = Eigen::VectorXd::Ones(3);
     EXPECT_THROW(planMotion(r, rng), std::invalid_argument);
   }
 }

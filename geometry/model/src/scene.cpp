@@ -373,13 +373,22 @@ std::vector<int> parseBase(const Reader& r, const MapView& map, const SrdfModel*
   RobotModel& model = scene.robot_model;
   const std::optional<YAML::Node> bounds_node = map.find("base_bounds");
   const std::optional<YAML::Node> joint_node = map.find("base_joint");
+  const std::optional<YAML::Node> weight_node = map.find("base_weight");
   if (!bounds_node) {
-    if (joint_node) {
-      r.fail(*joint_node, map.child("base_joint"),
-             "needs robot.base_bounds ({x: [lo, hi], y: [lo, hi], theta: [lo, hi]}): the base "
-             "moves within them");
+    for (const auto& [node, key] :
+         {std::make_pair(joint_node, "base_joint"), std::make_pair(weight_node, "base_weight")}) {
+      if (node) {
+        r.fail(*node, map.child(key),
+               "needs robot.base_bounds ({x: [lo, hi], y: [lo, hi], theta: [lo, hi]}): the base "
+               "moves within them");
+      }
     }
     return {};
+  }
+  if (weight_node) {
+    static constexpr NumericRange kBaseWeightRange{
+        1e-3, 1e3, "the base weight is a factor in [0.001, 1000] on the base joints' metric"};
+    spec.base_weight = parsePositive(r, *weight_node, map.child("base_weight"), kBaseWeightRange);
   }
   const std::string bounds_path = map.child("base_bounds");
   const MapView bounds(r, *bounds_node, bounds_path, {"x", "y", "theta"});
@@ -679,7 +688,7 @@ void parseRobot(const Reader& r, const fs::path& dir, const YAML::Node& node,
   const MapView map(r, node, "robot",
                     {"urdf", "base_pose", "start", "end_effector", "tool_frame", "gripper_links",
                      "disable_collisions", "approach", "srdf", "gripper_state", "joint_values",
-                     "group", "hold_states", "base_bounds", "base_joint"});
+                     "group", "hold_states", "base_bounds", "base_joint", "base_weight"});
   RobotSpec& spec = scene.robot;
 
   const YAML::Node urdf_node = map.require("urdf");

@@ -103,6 +103,11 @@ DlsIkSolver::DlsIkSolver(const RobotModel& robot, IkOptions options)
   if ((options_.weights.array() < 0.0).any() || options_.weights.isZero()) {
     throw std::invalid_argument("DlsIkSolver: task weights must be >= 0 and not all zero");
   }
+  const Eigen::VectorXd& jw = options_.joint_weights;
+  if (jw.size() != 0 && (jw.size() != robot_.dof() || !jw.allFinite() || (jw.array() <= 0.0).any()))
+    throw std::invalid_argument(
+        "DlsIkSolver: joint weights must be one finite value > 0 per "
+        "planning joint");
 }
 
 Eigen::VectorXd DlsIkSolver::randomConfiguration(std::mt19937_64& rng) const {
@@ -156,6 +161,9 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
 
     const Eigen::MatrixXd J = robot_.jacobian(q);
     for (int r = 0; r < m; ++r) Jm.row(r) = w[rows[r]] * J.row(rows[r]);
+    // Joint weights W: the step in y = W dq, dq = W^-1 y (the least-norm y).
+    const bool joint_weighted = options_.joint_weights.size() == dof;
+    if (joint_weighted) Jm = Jm * options_.joint_weights.cwiseInverse().asDiagonal();
     // A joint at a limit that the step would push further is left out of the
     // step (its column zeroed) and the step solved again, so that the other
     // joints take up the motion instead of the clamp cancelling it.
@@ -163,6 +171,7 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
     for (int pass = 0; pass < 3; ++pass) {
       const Eigen::MatrixXd A = Jm * Jm.transpose() + lambda2 * Eigen::MatrixXd::Identity(m, m);
       dq = Jm.transpose() * A.partialPivLu().solve(em);
+      if (joint_weighted) dq = dq.cwiseQuotient(options_.joint_weights);
       bool blocked = false;
       for (int i = 0; i < dof; ++i) {
         if ((q[i] <= lower_[i] && dq[i] < 0.0) || (q[i] >= upper_[i] && dq[i] > 0.0)) {

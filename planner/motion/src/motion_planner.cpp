@@ -119,6 +119,7 @@ class Problem {
         lower_(r.lower),
         upper_(r.upper),
         weights_(r.joint_weights ? *r.joint_weights : Eigen::VectorXd::Ones(dim_)),
+        spacing_(r.spacing_weights ? *r.spacing_weights : weights_),
         resolution_(r.resolution),
         l1_spacing_(r.l1_spacing),
         user_valid_(r.is_valid),
@@ -173,13 +174,17 @@ class Problem {
     return out;
   }
 
+  // In the spacing metric (spacing_weights, else the distance's weights).
   unsigned int segments(const double* a, const double* b) const {
-    return segmentCount(l1_spacing_ ? l1Distance(a, b) : distance(a, b), resolution_);
+    return segmentCount(l1_spacing_ ? l1Distance(a, b) : spacingDistance(a, b), resolution_);
   }
   double l1Distance(const double* a, const double* b) const {
     double s = 0.0;
-    for (int i = 0; i < dim_; ++i) s += std::abs(a[i] - b[i]) * weights_[i];
+    for (int i = 0; i < dim_; ++i) s += std::abs(a[i] - b[i]) * spacing_[i];
     return s;
+  }
+  double spacingDistance(const double* a, const double* b) const {
+    return weightedDistance(a, b, spacing_.data(), dim_);
   }
 
   // Motion a -> b with `a` assumed valid: b and every interpolated state.
@@ -204,7 +209,8 @@ class Problem {
       } else {
         x = Eigen::Map<const Eigen::VectorXd>(b, dim_);
       }
-      if (!(distance(prev, x) <= kMaxRetractionGap * resolution_)) return false;
+      if (!(spacingDistance(prev.data(), x.data()) <= kMaxRetractionGap * resolution_))
+        return false;
       prev = x;
     }
     return true;
@@ -224,7 +230,7 @@ class Problem {
 
  private:
   int dim_;
-  Eigen::VectorXd lower_, upper_, weights_;
+  Eigen::VectorXd lower_, upper_, weights_, spacing_;
   double resolution_;
   bool l1_spacing_ = false;
   const StateValidityFn& user_valid_;
@@ -543,11 +549,13 @@ void validateRequest(const MotionRequest& r) {
   }
   if (!(r.resolution > 0.0) || !std::isfinite(r.resolution)) fail("resolution must be > 0");
   if (r.max_iterations < 0) fail("max_iterations must be >= 0");
-  if (r.joint_weights) {
-    if (r.joint_weights->size() != n) fail("joint_weights has the wrong size");
+  for (const auto* weights : {&r.joint_weights, &r.spacing_weights}) {
+    if (!*weights) continue;
+    const char* what = weights == &r.joint_weights ? "joint_weights" : "spacing_weights";
+    if ((*weights)->size() != n) fail(std::string(what) + " has the wrong size");
     for (long i = 0; i < n; ++i) {
-      const double w = (*r.joint_weights)[i];
-      if (!(w > 0.0) || !std::isfinite(w)) fail("joint weights must be finite and > 0");
+      const double w = (**weights)[i];
+      if (!(w > 0.0) || !std::isfinite(w)) fail(std::string(what) + " must be finite and > 0");
     }
   }
 }

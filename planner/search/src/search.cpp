@@ -67,9 +67,20 @@ CollisionWorld makeWorld(const Scene& scene, const PlannerOptions& options, doub
   return world;
 }
 
-IkOptions searchIkOptions() {
+// A heavy mobile base (robot.base_weight above 1) moves less than the arm
+// in the descent from the seed.
+IkOptions searchIkOptions(const SearchContext& context) {
   IkOptions o;
   o.restarts = 8;
+  const RobotSpec& spec = context.scene.robot;
+  if (spec.base_weight != 1.0 && !spec.base_joints.empty()) {
+    o.joint_weights = Config::Ones(context.robot.dof());
+    const std::vector<std::string> names = context.robot.planningJointNames();
+    for (const std::string& b : spec.base_joints) {
+      const auto it = std::find(names.begin(), names.end(), b);
+      if (it != names.end()) o.joint_weights[it - names.begin()] = spec.base_weight;
+    }
+  }
   return o;
 }
 
@@ -116,6 +127,16 @@ SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifa
     for (const auto& g : scene.movables[i].grasps)
       held_weights = held_weights.cwiseMax(
           heldObjectLever(robot, artifacts.objects[i].hull.transformed(g.inverse())));
+  metric_weights = weights;
+  held_metric_weights = held_weights;
+  const std::vector<std::string> names = robot.planningJointNames();
+  for (const std::string& b : scene.robot.base_joints) {
+    const auto it = std::find(names.begin(), names.end(), b);
+    if (it == names.end()) continue;
+    const auto j = static_cast<Eigen::Index>(it - names.begin());
+    metric_weights[j] *= scene.robot.base_weight;
+    held_metric_weights[j] *= scene.robot.base_weight;
+  }
   // Clear of the padded check by kLiftMargin whether the object rests a
   // placement gap above its support or exactly on it (zero gap).
   held_lift = options.padding + kLiftMargin;
@@ -140,7 +161,7 @@ Workspace::Workspace(const SearchContext& context)
     : world(makeWorld(context.scene, context.options, context.options.padding)),
       near_world(makeWorld(context.scene, context.options,
                            std::min(context.options.padding, context.options.grasp_clearance))),
-      ik(makeIkSolver(context.robot, searchIkOptions())),
+      ik(makeIkSolver(context.robot, searchIkOptions(context))),
       retraction(context.robot, retractionIkOptions()),
       rng(context.options.seed),
       sweeper(context.robot, context.artifacts.links,
@@ -551,9 +572,12 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   req.is_valid = valid;
   req.lower = ctx_.lower;
   req.upper = ctx_.upper;
-  req.joint_weights = held ? ctx_.held_weights : ctx_.weights;
-  // Lever-arm weights: the weighted L1 length of a segment bounds how far any
-  // robot (or held-object) point moves along it.
+  // The path metric (a heavy base costs more) for distances and shortcuts;
+  // the lever-arm weights for the spacing of checks: the weighted L1 length
+  // of a segment bounds how far any robot (or held-object) point moves along
+  // it, whatever the base weight.
+  req.joint_weights = held ? ctx_.held_metric_weights : ctx_.metric_weights;
+  req.spacing_weights = held ? ctx_.held_weights : ctx_.weights;
   req.resolution = transitStep();
   req.l1_spacing = true;
   req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;

@@ -106,6 +106,17 @@ struct RobotSpec {
   // `base_bounds` {x: [lo, hi], y: [lo, hi], theta: [lo, hi]} (theta
   // defaults to [-pi, pi]). Empty when the base does not move.
   std::vector<std::string> base_joints;
+  // Optional `base_weight` (with a mobile base): the base joints' factor in
+  // the planner's path metric (RRT distances, extension range, shortcut
+  // lengths, the IK step), on top of the lever-arm weights that make a joint
+  // unit cost the displacement it causes (1 m per metre of base travel, the
+  // farthest point's radius per radian of base turn). Above 1 the planner
+  // prefers moving the arm to driving the base; the default 3 makes a metre
+  // driven cost what three metres of arm motion do (the PR2 in
+  // scenes/pr2_kitchen drives about half as far as with 1, in the same time).
+  // The spacing of collision checks never depends on it.
+  double base_weight = kDefaultBaseWeight;
+  static constexpr double kDefaultBaseWeight = 3.0;
   // Grasp approach (extension): the end effector moves along +approach_axis
   // (end-effector frame) over approach_length to reach a grasp; the gripper's
   // cross-section across that axis is approach_width x approach_height.

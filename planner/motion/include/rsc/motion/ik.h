@@ -29,6 +29,12 @@ struct IkOptions {
   // component: it is neither solved for nor checked (a planar arm in the xy
   // plane uses {1, 1, 0, 0, 0, 1}). Non-zero values scale the DLS step only.
   Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();
+  // Per planning joint, the cost of moving it in the damped-least-squares
+  // step (which minimises sum_i (w_i dq_i)^2 among the steps that reduce the
+  // error): a joint weighted 10 moves about a tenth as far as one weighted 1
+  // would. Empty: all ones. Used to make a heavy mobile base move less than
+  // the arm on the way from the seed.
+  Eigen::VectorXd joint_weights;
   // solveAll: solutions closer than this (max joint difference, radians or
   // metres) to an earlier one are duplicates.
   double distinct_tolerance = 1e-3;

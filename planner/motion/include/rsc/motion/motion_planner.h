@@ -14,7 +14,10 @@
 // (all ones by default). A motion a -> b is valid when the states
 // a + (b - a) * k / n, k = 0..n, n = max(1, ceil(d(a, b) / resolution)), are all
 // valid: consecutive checked states are at most `resolution` apart, so no
-// joint moves more than resolution / w_i between checks.
+// joint moves more than resolution / w_i between checks. With spacing_weights
+// the checked states are spaced in their metric instead, while distances, the
+// RRT range and shortcutting keep joint_weights: a cost (a heavy mobile base)
+// separate from the displacement bound the spacing must keep.
 #include <Eigen/Core>
 #include <functional>
 #include <optional>
@@ -51,6 +54,9 @@ struct MotionRequest {
   Eigen::VectorXd lower, upper;
   // Per-joint metric weights (> 0); all ones when absent.
   std::optional<Eigen::VectorXd> joint_weights;
+  // Per-joint weights (> 0) of the metric that spaces checked states (and
+  // bounds a retraction's gap); joint_weights when absent.
+  std::optional<Eigen::VectorXd> spacing_weights;
   // RRT extension length in the weighted metric; <= 0: OMPL's default (0.2 of
   // the space's diagonal).
   double range = 0.0;

@@ -61,6 +61,10 @@ class SearchContext {
   // held object in any grasp (held_weights) moves per unit of that joint:
   // the weighted L1 metric bounds displacement.
   Config weights, held_weights;
+  // The path metric (RRT distances, range and shortcuts; the IK step):
+  // weights and held_weights with a mobile base's joints scaled by
+  // robot.base_weight. Checked states stay spaced by weights/held_weights.
+  Config metric_weights, held_metric_weights;
   std::vector<int> gripper;  // robot.gripper_links
   // Per link: 1 for a gripper link (hand_mask), 1 for every other (arm_mask),
   // for RobotQuery::links.
