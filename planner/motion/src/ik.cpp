@@ -94,6 +94,14 @@ bool poseWithinTolerance(const Pose& X_WE, const Pose& X_WT, const IkOptions& op
   return p <= options.position_tolerance && r <= options.orientation_tolerance;
 }
 
+std::optional<Eigen::VectorXd> IkSolver::firstAccepted(
+    const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+    const std::function<bool(const Eigen::VectorXd&)>& accept) const {
+  for (Eigen::VectorXd& q : solveAll(X_WE_target, seed, rng, max_solutions))
+    if (accept(q)) return std::move(q);
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------
 // Damped least squares
 
@@ -242,17 +250,31 @@ std::vector<Eigen::VectorXd> DlsIkSolver::solveAll(const Pose& X_WE_target,
                                                    const Eigen::VectorXd& seed,
                                                    std::mt19937_64& rng, int max_solutions) const {
   std::vector<Eigen::VectorXd> found;
-  if (max_solutions <= 0) return found;
-  auto consider = [&](const std::optional<Eigen::VectorXd>& q) {
-    if (!q) return;
-    Eigen::VectorXd v = nearSeed(robot_, *q, seed);
-    if (isDistinct(v, found, options_.distinct_tolerance)) found.push_back(std::move(v));
-  };
-  consider(descend(X_WE_target, seed));
-  for (int r = 0; r < options_.restarts && static_cast<int>(found.size()) < max_solutions; ++r) {
-    consider(descend(X_WE_target, randomConfiguration(rng)));
-  }
+  firstAccepted(X_WE_target, seed, rng, max_solutions, [&](const Eigen::VectorXd& q) {
+    found.push_back(q);
+    return false;
+  });
   return found;
+}
+
+std::optional<Eigen::VectorXd> DlsIkSolver::firstAccepted(
+    const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+    const std::function<bool(const Eigen::VectorXd&)>& accept) const {
+  std::vector<Eigen::VectorXd> found;
+  if (max_solutions <= 0) return std::nullopt;
+  // Each new distinct solution goes to `accept` as soon as it is found.
+  auto consider = [&](const std::optional<Eigen::VectorXd>& q) {
+    if (!q) return false;
+    Eigen::VectorXd v = nearSeed(robot_, *q, seed);
+    if (!isDistinct(v, found, options_.distinct_tolerance)) return false;
+    found.push_back(std::move(v));
+    return accept(found.back());
+  };
+  if (consider(descend(X_WE_target, seed))) return found.back();
+  for (int r = 0; r < options_.restarts && static_cast<int>(found.size()) < max_solutions; ++r) {
+    if (consider(descend(X_WE_target, randomConfiguration(rng)))) return found.back();
+  }
+  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------

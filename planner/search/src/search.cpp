@@ -782,20 +782,27 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     // which one can be set down from above is then the transfer's to find.
     const bool keep_all = candidate < 0 && request.pose_ik_solutions > 0;
     const int n_ik = keep_all ? request.pose_ik_solutions : opt_.ik_solutions;
-    for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) {
+    const auto take = [&](const Config& q) {
       std::vector<Config> retreat;
       if (request.with_retreat) {
         // The release ends with the straight retreat (the approach backwards).
-        if (!graspEndsValid(q, X_WG, fut, oc)) continue;
+        if (!graspEndsValid(q, X_WG, fut, oc)) return false;
         retreat = straightApproach(q, X_WG);
         std::reverse(retreat.begin(), retreat.end());
-        if (!approachValid(retreat, fut, oc, false)) continue;
+        if (!approachValid(retreat, fut, oc, false)) return false;
       } else {
         ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
-        if (!nearValid(q, withObject(fut, oc))) continue;
+        if (!nearValid(q, withObject(fut, oc))) return false;
       }
       out.push_back({q, X_WO, candidate, std::move(retreat)});
-      if (!keep_all) break;
+      return true;
+    };
+    if (keep_all) {
+      for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) take(q);
+    } else {
+      // One placement configuration: IK solutions are found (and checked)
+      // one at a time until one passes.
+      ws_.ik->firstAccepted(X_WG, r_t, ws_.rng, n_ik, take);
     }
     ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
@@ -1074,27 +1081,32 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
         // The goal side: a grasp there with a valid set-down, and what stands
         // in the goal pose or in the arm's way there.
         const Pose X_WGg = *goal * obj.grasps[g];
-        bool found = false;
-        for (const Config& qg : ws_.ik->solveAll(X_WGg, q, ws_.rng, opt_.ik_solutions)) {
-          {
-            ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
-            if (!nearValid(qg, self)) continue;
-          }
-          std::vector<Config> down;
-          if (!obj.motion) {
-            const std::vector<double> heights = liftHeights();
-            down = verticalLift(qg, heights[0]);
-          }
-          a.q_goal = qg;
-          const std::vector<Config> at{qg};
-          for (int b : identifyBlockers(
-                   down.empty() ? at : down, oc, X_EO, {},
-                   {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}, screen))
-            if (!contains(a.blockers, b)) a.blockers.push_back(b);
-          a.goal_down = std::move(down);
-          found = true;
-          break;
-        }
+        // The first IK solution there that passes (found one at a time).
+        const bool found =
+            ws_.ik
+                ->firstAccepted(
+                    X_WGg, q, ws_.rng, opt_.ik_solutions,
+                    [&](const Config& qg) {
+                      {
+                        ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
+                        if (!nearValid(qg, self)) return false;
+                      }
+                      std::vector<Config> down;
+                      if (!obj.motion) {
+                        const std::vector<double> heights = liftHeights();
+                        down = verticalLift(qg, heights[0]);
+                      }
+                      a.q_goal = qg;
+                      const std::vector<Config> at{qg};
+                      for (int b : identifyBlockers(
+                               down.empty() ? at : down, oc, X_EO, {},
+                               {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}},
+                               screen))
+                        if (!contains(a.blockers, b)) a.blockers.push_back(b);
+                      a.goal_down = std::move(down);
+                      return true;
+                    })
+                .has_value();
         if (!found) continue;
         ObjectQuery oq;
         oq.statics = false;

@@ -4,6 +4,7 @@
 // planar arms (2 or 3 revolute joints about parallel axes). makeIkSolver picks
 // the closed form when it applies.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -67,6 +68,15 @@ class IkSolver {
                                                 const Eigen::VectorXd& seed, std::mt19937_64& rng,
                                                 int max_solutions) const = 0;
 
+  // The first of solveAll's solutions, in its order, that `accept` takes
+  // (nullopt when it takes none). A solver that finds its solutions one at a
+  // time (damped least squares) stops at the accepted one, so the solutions
+  // after it cost nothing: for callers that use one solution and look at the
+  // next only when the first fails their checks.
+  virtual std::optional<Eigen::VectorXd> firstAccepted(
+      const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+      const std::function<bool(const Eigen::VectorXd&)>& accept) const;
+
   virtual const char* name() const = 0;
 };
 
@@ -82,6 +92,9 @@ class DlsIkSolver : public IkSolver {
                                        std::mt19937_64& rng) const override;
   std::vector<Eigen::VectorXd> solveAll(const Pose& X_WE_target, const Eigen::VectorXd& seed,
                                         std::mt19937_64& rng, int max_solutions) const override;
+  std::optional<Eigen::VectorXd> firstAccepted(
+      const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+      const std::function<bool(const Eigen::VectorXd&)>& accept) const override;
   const char* name() const override { return "dls"; }
 
   // One DLS descent from q0 (no restarts); the result if it converged.
