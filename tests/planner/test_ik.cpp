@@ -343,6 +343,48 @@ TEST(DlsIk, SolveAllReturnsDistinctSolutions) {
   }
 }
 
+// firstAccepted visits solveAll's solutions in its order and stops at the
+// one the caller takes: the restarts for later solutions are never run
+// (the rng is not drawn for them).
+TEST(DlsIk, FirstAcceptedStopsAtTheAcceptedSolutionInSolveAllsOrder) {
+  RobotModel robot = loadPlannerRobot("arm6r.urdf");
+  robot.setEndEffector("tool");
+  const DlsIkSolver solver(robot);
+  const Eigen::VectorXd q_true = (Eigen::VectorXd(6) << 0.3, 0.5, 0.9, -0.4, 0.7, 0.2).finished();
+  const Pose X_WT = robot.endEffectorPose(q_true);
+  std::mt19937_64 rng_all(8);
+  const auto all = solver.solveAll(X_WT, q_true, rng_all, 3);
+  ASSERT_GE(all.size(), 2u);
+  // Rejecting everything visits exactly solveAll's solutions, and draws as much.
+  std::mt19937_64 rng(8);
+  std::vector<Eigen::VectorXd> seen;
+  EXPECT_FALSE(solver
+                   .firstAccepted(X_WT, q_true, rng, 3,
+                                  [&](const Eigen::VectorXd& q) {
+                                    seen.push_back(q);
+                                    return false;
+                                  })
+                   .has_value());
+  ASSERT_EQ(seen.size(), all.size());
+  for (size_t i = 0; i < all.size(); ++i) EXPECT_TRUE(seen[i] == all[i]) << i;
+  EXPECT_EQ(rng(), rng_all());
+  // Taking the first (the seed's own descent) draws nothing from the rng.
+  std::mt19937_64 rng_first(8), fresh(8);
+  const auto first =
+      solver.firstAccepted(X_WT, q_true, rng_first, 3, [](const Eigen::VectorXd&) { return true; });
+  ASSERT_TRUE(first.has_value());
+  EXPECT_TRUE(*first == all[0]);
+  EXPECT_EQ(rng_first(), fresh());
+  // Taking the second stops there.
+  std::mt19937_64 rng_second(8);
+  int calls = 0;
+  const auto second = solver.firstAccepted(X_WT, q_true, rng_second, 3,
+                                           [&](const Eigen::VectorXd&) { return ++calls == 2; });
+  ASSERT_TRUE(second.has_value());
+  EXPECT_TRUE(*second == all[1]);
+  EXPECT_EQ(calls, 2);
+}
+
 TEST(DlsIk, MaskedPlanarTaskMatchesClosedForm) {
   // DLS with the planar task mask (x, y, yaw) on the planar arm reaches the
   // same poses the closed form does.
