@@ -113,7 +113,7 @@ struct RobotSpec {
   // farthest point's radius per radian of base turn). Above 1 the planner
   // prefers moving the arm to driving the base; the default 3 makes a metre
   // driven cost what three metres of arm motion do (the PR2 in
-  // scenes/pr2_kitchen drives about half as far as with 1, in the same time).
+  // scenes/pr2_kitchen drives a quarter less than with 1, in the same time).
   // The spacing of collision checks never depends on it.
   double base_weight = kDefaultBaseWeight;
   static constexpr double kDefaultBaseWeight = 3.0;
