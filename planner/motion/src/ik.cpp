@@ -94,6 +94,14 @@ bool poseWithinTolerance(const Pose& X_WE, const Pose& X_WT, const IkOptions& op
   return p <= options.position_tolerance && r <= options.orientation_tolerance;
 }
 
+std::optional<Eigen::VectorXd> IkSolver::firstAccepted(
+    const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+    const std::function<bool(const Eigen::VectorXd&)>& accept) const {
+  for (Eigen::VectorXd& q : solveAll(X_WE_target, seed, rng, max_solutions))
+    if (accept(q)) return std::move(q);
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------
 // Damped least squares
 
@@ -103,6 +111,11 @@ DlsIkSolver::DlsIkSolver(const RobotModel& robot, IkOptions options)
   if ((options_.weights.array() < 0.0).any() || options_.weights.isZero()) {
     throw std::invalid_argument("DlsIkSolver: task weights must be >= 0 and not all zero");
   }
+  const Eigen::VectorXd& jw = options_.joint_weights;
+  if (jw.size() != 0 && (jw.size() != robot_.dof() || !jw.allFinite() || (jw.array() <= 0.0).any()))
+    throw std::invalid_argument(
+        "DlsIkSolver: joint weights must be one finite value > 0 per "
+        "planning joint");
 }
 
 Eigen::VectorXd DlsIkSolver::randomConfiguration(std::mt19937_64& rng) const {
@@ -164,6 +177,9 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
 
     const Eigen::MatrixXd J = robot_.jacobian(q);
     for (int r = 0; r < m; ++r) Jm.row(r) = w[rows[r]] * J.row(rows[r]);
+    // Joint weights W: the step in y = W dq, dq = W^-1 y (the least-norm y).
+    const bool joint_weighted = options_.joint_weights.size() == dof;
+    if (joint_weighted) Jm = Jm * options_.joint_weights.cwiseInverse().asDiagonal();
     // A joint at a limit that the step would push further is left out of the
     // step (its column zeroed) and the step solved again, so that the other
     // joints take up the motion instead of the clamp cancelling it.
@@ -171,6 +187,7 @@ std::optional<Eigen::VectorXd> DlsIkSolver::descend(const Pose& X_WE_target,
     for (int pass = 0; pass < 3; ++pass) {
       const Eigen::MatrixXd A = Jm * Jm.transpose() + lambda2 * Eigen::MatrixXd::Identity(m, m);
       dq = Jm.transpose() * A.partialPivLu().solve(em);
+      if (joint_weighted) dq = dq.cwiseQuotient(options_.joint_weights);
       bool blocked = false;
       for (int i = 0; i < dof; ++i) {
         if ((q[i] <= lower_[i] && dq[i] < 0.0) || (q[i] >= upper_[i] && dq[i] > 0.0)) {
@@ -241,17 +258,31 @@ std::vector<Eigen::VectorXd> DlsIkSolver::solveAll(const Pose& X_WE_target,
                                                    const Eigen::VectorXd& seed,
                                                    std::mt19937_64& rng, int max_solutions) const {
   std::vector<Eigen::VectorXd> found;
-  if (max_solutions <= 0) return found;
-  auto consider = [&](const std::optional<Eigen::VectorXd>& q) {
-    if (!q) return;
-    Eigen::VectorXd v = nearSeed(robot_, *q, seed);
-    if (isDistinct(v, found, options_.distinct_tolerance)) found.push_back(std::move(v));
-  };
-  consider(descend(X_WE_target, seed));
-  for (int r = 0; r < options_.restarts && static_cast<int>(found.size()) < max_solutions; ++r) {
-    consider(descend(X_WE_target, randomConfiguration(rng)));
-  }
+  firstAccepted(X_WE_target, seed, rng, max_solutions, [&](const Eigen::VectorXd& q) {
+    found.push_back(q);
+    return false;
+  });
   return found;
+}
+
+std::optional<Eigen::VectorXd> DlsIkSolver::firstAccepted(
+    const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+    const std::function<bool(const Eigen::VectorXd&)>& accept) const {
+  std::vector<Eigen::VectorXd> found;
+  if (max_solutions <= 0) return std::nullopt;
+  // Each new distinct solution goes to `accept` as soon as it is found.
+  auto consider = [&](const std::optional<Eigen::VectorXd>& q) {
+    if (!q) return false;
+    Eigen::VectorXd v = nearSeed(robot_, *q, seed);
+    if (!isDistinct(v, found, options_.distinct_tolerance)) return false;
+    found.push_back(std::move(v));
+    return accept(found.back());
+  };
+  if (consider(descend(X_WE_target, seed))) return found.back();
+  for (int r = 0; r < options_.restarts && static_cast<int>(found.size()) < max_solutions; ++r) {
+    if (consider(descend(X_WE_target, randomConfiguration(rng)))) return found.back();
+  }
+  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------

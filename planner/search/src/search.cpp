@@ -67,9 +67,20 @@ CollisionWorld makeWorld(const Scene& scene, const PlannerOptions& options, doub
   return world;
 }
 
-IkOptions searchIkOptions() {
+// A heavy mobile base (robot.base_weight above 1) moves less than the arm
+// in the descent from the seed.
+IkOptions searchIkOptions(const SearchContext& context) {
   IkOptions o;
   o.restarts = 8;
+  const RobotSpec& spec = context.scene.robot;
+  if (spec.base_weight != 1.0 && !spec.base_joints.empty()) {
+    o.joint_weights = Config::Ones(context.robot.dof());
+    const std::vector<std::string> names = context.robot.planningJointNames();
+    for (const std::string& b : spec.base_joints) {
+      const auto it = std::find(names.begin(), names.end(), b);
+      if (it != names.end()) o.joint_weights[it - names.begin()] = spec.base_weight;
+    }
+  }
   return o;
 }
 
@@ -116,6 +127,16 @@ SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifa
     for (const auto& g : scene.movables[i].grasps)
       held_weights = held_weights.cwiseMax(
           heldObjectLever(robot, artifacts.objects[i].hull.transformed(g.inverse())));
+  metric_weights = weights;
+  held_metric_weights = held_weights;
+  const std::vector<std::string> names = robot.planningJointNames();
+  for (const std::string& b : scene.robot.base_joints) {
+    const auto it = std::find(names.begin(), names.end(), b);
+    if (it == names.end()) continue;
+    const auto j = static_cast<Eigen::Index>(it - names.begin());
+    metric_weights[j] *= scene.robot.base_weight;
+    held_metric_weights[j] *= scene.robot.base_weight;
+  }
   // Clear of the padded check by kLiftMargin whether the object rests a
   // placement gap above its support or exactly on it (zero gap).
   held_lift = options.padding + kLiftMargin;
@@ -140,7 +161,7 @@ Workspace::Workspace(const SearchContext& context)
     : world(makeWorld(context.scene, context.options, context.options.padding)),
       near_world(makeWorld(context.scene, context.options,
                            std::min(context.options.padding, context.options.grasp_clearance))),
-      ik(makeIkSolver(context.robot, searchIkOptions())),
+      ik(makeIkSolver(context.robot, searchIkOptions(context))),
       retraction(context.robot, retractionIkOptions()),
       rng(context.options.seed),
       sweeper(context.robot, context.artifacts.links,
@@ -557,9 +578,12 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   };
   req.lower = ctx_.lower;
   req.upper = ctx_.upper;
-  req.joint_weights = held ? ctx_.held_weights : ctx_.weights;
-  // Lever-arm weights: the weighted L1 length of a segment bounds how far any
-  // robot (or held-object) point moves along it.
+  // The path metric (a heavy base costs more) for distances and shortcuts;
+  // the lever-arm weights for the spacing of checks: the weighted L1 length
+  // of a segment bounds how far any robot (or held-object) point moves along
+  // it, whatever the base weight.
+  req.joint_weights = held ? ctx_.held_metric_weights : ctx_.metric_weights;
+  req.spacing_weights = held ? ctx_.held_weights : ctx_.weights;
   req.resolution = transitStep();
   req.l1_spacing = true;
   req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;
@@ -766,20 +790,27 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     // which one can be set down from above is then the transfer's to find.
     const bool keep_all = candidate < 0 && request.pose_ik_solutions > 0;
     const int n_ik = keep_all ? request.pose_ik_solutions : opt_.ik_solutions;
-    for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) {
+    const auto take = [&](const Config& q) {
       std::vector<Config> retreat;
       if (request.with_retreat) {
         // The release ends with the straight retreat (the approach backwards).
-        if (!graspEndsValid(q, X_WG, fut, oc)) continue;
+        if (!graspEndsValid(q, X_WG, fut, oc)) return false;
         retreat = straightApproach(q, X_WG);
         std::reverse(retreat.begin(), retreat.end());
-        if (!approachValid(retreat, fut, oc, false)) continue;
+        if (!approachValid(retreat, fut, oc, false)) return false;
       } else {
         ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
-        if (!nearValid(q, withObject(fut, oc))) continue;
+        if (!nearValid(q, withObject(fut, oc))) return false;
       }
       out.push_back({q, X_WO, candidate, std::move(retreat)});
-      if (!keep_all) break;
+      return true;
+    };
+    if (keep_all) {
+      for (const Config& q : ws_.ik->solveAll(X_WG, r_t, ws_.rng, n_ik)) take(q);
+    } else {
+      // One placement configuration: IK solutions are found (and checked)
+      // one at a time until one passes.
+      ws_.ik->firstAccepted(X_WG, r_t, ws_.rng, n_ik, take);
     }
     ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
@@ -1076,27 +1107,32 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
         // The goal side: a grasp there with a valid set-down, and what stands
         // in the goal pose or in the arm's way there.
         const Pose X_WGg = *goal * obj.grasps[g];
-        bool found = false;
-        for (const Config& qg : ws_.ik->solveAll(X_WGg, q, ws_.rng, opt_.ik_solutions)) {
-          {
-            ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
-            if (!nearValid(qg, self)) continue;
-          }
-          std::vector<Config> down;
-          if (!obj.motion) {
-            const std::vector<double> heights = liftHeights();
-            down = verticalLift(qg, heights[0]);
-          }
-          a.q_goal = qg;
-          const std::vector<Config> at{qg};
-          for (int b : identifyBlockers(
-                   down.empty() ? at : down, oc, X_EO, {},
-                   {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}}, screen))
-            if (!contains(a.blockers, b)) a.blockers.push_back(b);
-          a.goal_down = std::move(down);
-          found = true;
-          break;
-        }
+        // The first IK solution there that passes (found one at a time).
+        const bool found =
+            ws_.ik
+                ->firstAccepted(
+                    X_WGg, q, ws_.rng, opt_.ik_solutions,
+                    [&](const Config& qg) {
+                      {
+                        ScopedEntries touch(ws_.acm, ctx_.gripper, oc, 0.0f);
+                        if (!nearValid(qg, self)) return false;
+                      }
+                      std::vector<Config> down;
+                      if (!obj.motion) {
+                        const std::vector<double> heights = liftHeights();
+                        down = verticalLift(qg, heights[0]);
+                      }
+                      a.q_goal = qg;
+                      const std::vector<Config> at{qg};
+                      for (int b : identifyBlockers(
+                               down.empty() ? at : down, oc, X_EO, {},
+                               {{0, static_cast<int>(std::max<std::size_t>(1, down.size())) - 1}},
+                               screen))
+                        if (!contains(a.blockers, b)) a.blockers.push_back(b);
+                      a.goal_down = std::move(down);
+                      return true;
+                    })
+                .has_value();
         if (!found) continue;
         ObjectQuery oq;
         oq.statics = false;

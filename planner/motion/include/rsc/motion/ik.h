@@ -4,6 +4,7 @@
 // planar arms (2 or 3 revolute joints about parallel axes). makeIkSolver picks
 // the closed form when it applies.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -29,6 +30,12 @@ struct IkOptions {
   // component: it is neither solved for nor checked (a planar arm in the xy
   // plane uses {1, 1, 0, 0, 0, 1}). Non-zero values scale the DLS step only.
   Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();
+  // Per planning joint, the cost of moving it in the damped-least-squares
+  // step (which minimises sum_i (w_i dq_i)^2 among the steps that reduce the
+  // error): a joint weighted 10 moves about a tenth as far as one weighted 1
+  // would. Empty: all ones. Used to make a heavy mobile base move less than
+  // the arm on the way from the seed.
+  Eigen::VectorXd joint_weights;
   // solveAll: solutions closer than this (max joint difference, radians or
   // metres) to an earlier one are duplicates.
   double distinct_tolerance = 1e-3;
@@ -61,6 +68,15 @@ class IkSolver {
                                                 const Eigen::VectorXd& seed, std::mt19937_64& rng,
                                                 int max_solutions) const = 0;
 
+  // The first of solveAll's solutions, in its order, that `accept` takes
+  // (nullopt when it takes none). A solver that finds its solutions one at a
+  // time (damped least squares) stops at the accepted one, so the solutions
+  // after it cost nothing: for callers that use one solution and look at the
+  // next only when the first fails their checks.
+  virtual std::optional<Eigen::VectorXd> firstAccepted(
+      const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+      const std::function<bool(const Eigen::VectorXd&)>& accept) const;
+
   virtual const char* name() const = 0;
 };
 
@@ -76,6 +92,9 @@ class DlsIkSolver : public IkSolver {
                                        std::mt19937_64& rng) const override;
   std::vector<Eigen::VectorXd> solveAll(const Pose& X_WE_target, const Eigen::VectorXd& seed,
                                         std::mt19937_64& rng, int max_solutions) const override;
+  std::optional<Eigen::VectorXd> firstAccepted(
+      const Pose& X_WE_target, const Eigen::VectorXd& seed, std::mt19937_64& rng, int max_solutions,
+      const std::function<bool(const Eigen::VectorXd&)>& accept) const override;
   const char* name() const override { return "dls"; }
 
   // One DLS descent from q0 (no restarts); the result if it converged.
