@@ -10,25 +10,26 @@
 
 namespace rsc {
 
+bool hullFacePlane(const TriangleMesh& hull, std::size_t face, HullFacePlane& out) {
+  const auto& t = hull.triangles[face];
+  int apex = 0;
+  double longest = -1;
+  for (int k = 0; k < 3; ++k) {
+    const double e = (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
+    if (e > longest) longest = e, apex = k;
+  }
+  out.a = hull.vertices[t[apex]];
+  out.n =
+      (hull.vertices[t[(apex + 1) % 3]] - out.a).cross(hull.vertices[t[(apex + 2) % 3]] - out.a);
+  out.len = out.n.norm();
+  return out.len > 0;
+}
+
 double hullDistance(const TriangleMesh& hull, const Eigen::Vector3d& p) {
   double worst = -std::numeric_limits<double>::infinity();
-  for (const auto& t : hull.triangles) {
-    // The cross product of the two shorter edges is the most accurate normal.
-    int apex = 0;
-    double longest = -1;
-    for (int k = 0; k < 3; ++k) {
-      const double e =
-          (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
-      if (e > longest) longest = e, apex = k;
-    }
-    const Eigen::Vector3d& a = hull.vertices[t[apex]];
-    const Eigen::Vector3d n =
-        (hull.vertices[t[(apex + 1) % 3]] - a).cross(hull.vertices[t[(apex + 2) % 3]] - a);
-    const double len = n.norm();
-    // A sliver face carries no plane; its neighbours bound the hull there.
-    if (!(len > 0)) continue;
-    worst = std::max(worst, n.dot(p - a) / len);
-  }
+  HullFacePlane f;
+  for (std::size_t i = 0; i < hull.triangles.size(); ++i)
+    if (hullFacePlane(hull, i, f)) worst = std::max(worst, f.n.dot(p - f.a) / f.len);
   return worst;
 }
 

@@ -145,34 +145,18 @@ Sphere boundingSphere(const std::vector<Eigen::Vector3d>& points) {
 class HullPlanes {
  public:
   explicit HullPlanes(const TriangleMesh& hull) {
-    for (const auto& t : hull.triangles) {
-      int apex = 0;
-      double longest = -1;
-      for (int k = 0; k < 3; ++k) {
-        const double e =
-            (hull.vertices[t[(k + 1) % 3]] - hull.vertices[t[(k + 2) % 3]]).squaredNorm();
-        if (e > longest) longest = e, apex = k;
-      }
-      const Eigen::Vector3d& a = hull.vertices[t[apex]];
-      const Eigen::Vector3d n =
-          (hull.vertices[t[(apex + 1) % 3]] - a).cross(hull.vertices[t[(apex + 2) % 3]] - a);
-      const double len = n.norm();
-      if (!(len > 0)) continue;
-      faces_.push_back({a, n, len});
-    }
+    HullFacePlane f;
+    for (std::size_t i = 0; i < hull.triangles.size(); ++i)
+      if (hullFacePlane(hull, i, f)) faces_.push_back(f);
   }
   double distance(const Eigen::Vector3d& p) const {
     double worst = -std::numeric_limits<double>::infinity();
-    for (const Face& f : faces_) worst = std::max(worst, f.n.dot(p - f.a) / f.len);
+    for (const HullFacePlane& f : faces_) worst = std::max(worst, f.n.dot(p - f.a) / f.len);
     return worst;
   }
 
  private:
-  struct Face {
-    Eigen::Vector3d a, n;
-    double len;
-  };
-  std::vector<Face> faces_;
+  std::vector<HullFacePlane> faces_;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 // with CGAL offline): containment, distance and lever arms, in double, for the
 // run-time stages that must not link CGAL.
 #include <Eigen/Core>
+#include <cstddef>
 
 #include "rsc/mesh/mesh.h"
 
@@ -12,6 +13,16 @@ namespace rsc {
 // within `tol` (metres) outside every face plane. Floating point; exact
 // predicates are for tests that need them.
 bool hullContains(const TriangleMesh& hull, const Eigen::Vector3d& p, double tol = 0);
+
+// The plane of face `face` of a convex mesh: a vertex a, the outward normal n
+// (unnormalised: the cross product of the two shorter edges, the most
+// accurate) and its length; false for a sliver face, whose neighbours bound
+// the hull there. hullDistance is the largest n.dot(p - a) / len.
+struct HullFacePlane {
+  Eigen::Vector3d a, n;
+  double len = 0;
+};
+bool hullFacePlane(const TriangleMesh& hull, std::size_t face, HullFacePlane& out);
 
 // The largest signed distance of p from a face plane of the closed,
 // outward-oriented convex mesh `hull`: positive outside (a lower bound of the
