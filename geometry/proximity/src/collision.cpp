@@ -618,12 +618,10 @@ std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
   return bvh;
 }
 
-// One BVH per distinct mesh (identical link meshes, movables loaded from the
-// same file, every world of the process): the BVH is the bulk of the memory.
-class BvhCache {
- public:
-  std::shared_ptr<LazyBvh> get(const TriangleMesh& mesh) { return sharedBvh(mesh, meshHash(mesh)); }
-};
+// The process's BVH of a mesh (sharedBvh): one per distinct mesh (identical
+// link meshes, movables loaded from the same file, every world of the
+// process), the BVH being the bulk of the memory.
+std::shared_ptr<LazyBvh> bvhOf(const TriangleMesh& mesh) { return sharedBvh(mesh, meshHash(mesh)); }
 
 void checkMovable(const Scene& scene, int movable, const char* what) {
   if (movable < 0 || movable >= static_cast<int>(scene.movables.size())) {
@@ -870,10 +868,6 @@ struct CollisionWorld::Impl {
     return false;
   }
 
-  bool pairNearAndCollides(const Body& a, const Body& b) const {
-    return aabbNear(a.box(), b.box(), padding) && pairCollides(a, b);
-  }
-
   static bool treeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
     auto* tq = static_cast<TreeQuery*>(data);
     const Body* other = static_cast<const Body*>((o1 == tq->probe.body) ? o2 : o1);
@@ -908,7 +902,6 @@ struct CollisionWorld::Impl {
   // of primitives only are built padded (see paddedShape).
   void buildLinks() {
     const RobotModel& robot = scene->robot_model;
-    BvhCache cache;
     links.clear();
     links.resize(robot.numLinks());
     self_links.clear();
@@ -937,7 +930,7 @@ struct CollisionWorld::Impl {
         }
       }
       if (mesh.empty()) continue;
-      links[i] = std::make_unique<Body>(cache.get(mesh), primitives);
+      links[i] = std::make_unique<Body>(bvhOf(mesh), primitives);
       if (primitives) {
         links[i]->setHulls(std::move(hulls));
         links[i]->setParts(std::move(parts));
@@ -957,7 +950,7 @@ struct CollisionWorld::Impl {
           half_parts.push_back(makePart(hull));
           half_mesh.append(hull);
         }
-        self_links[i] = std::make_unique<Body>(cache.get(half_mesh), true);
+        self_links[i] = std::make_unique<Body>(bvhOf(half_mesh), true);
         self_links[i]->setHulls(std::move(half_hulls));
         self_links[i]->setParts(std::move(half_parts));
       }
@@ -1005,7 +998,6 @@ struct CollisionWorld::Impl {
   // primitives a convex object is inflated there too (boolean checks, no
   // distances); the copy at its stored pose stays exact.
   void buildProbes() {
-    BvhCache cache;
     for (std::size_t i = 0; i < movables.size(); ++i) {
       probes[i].reset();
       if (!movables[i]) continue;
@@ -1015,7 +1007,7 @@ struct CollisionWorld::Impl {
       const TriangleMesh hull = may_be_convex ? fastConvexHull(mesh) : TriangleMesh();
       if (!hull.empty() && isConvex(mesh, hull)) {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
-        probes[i] = std::make_unique<Body>(cache.get(padded), /*padded=*/true);
+        probes[i] = std::make_unique<Body>(bvhOf(padded), /*padded=*/true);
         probes[i]->setHulls({hullPlanes(padded)});
         probes[i]->setParts({makePart(padded)});
       } else {
@@ -1055,7 +1047,6 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   w.collision_request = fcl::CollisionRequestd(1, false);
   w.distance_request = fcl::DistanceRequestd(false, false);
 
-  BvhCache cache;
   const RobotModel& robot = scene.robot_model;
 
   w.buildLinks();
@@ -1063,7 +1054,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   w.statics.resize(scene.statics.size());
   for (std::size_t i = 0; i < scene.statics.size(); ++i) {
     if (scene.statics[i].mesh.empty()) continue;
-    w.statics[i] = std::make_unique<Body>(cache.get(scene.statics[i].mesh));
+    w.statics[i] = std::make_unique<Body>(bvhOf(scene.statics[i].mesh));
     if (inflate_primitives) setBodyParts(*w.statics[i], scene.statics[i].mesh);
     w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
@@ -1075,7 +1066,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (std::size_t i = 0; i < scene.movables.size(); ++i) {
     w.poses[i] = scene.movables[i].X_WO;
     if (scene.movables[i].mesh.empty()) continue;
-    auto bvh = cache.get(scene.movables[i].mesh);
+    auto bvh = bvhOf(scene.movables[i].mesh);
     w.movables[i] = std::make_unique<Body>(bvh);
     if (inflate_primitives) setBodyParts(*w.movables[i], scene.movables[i].mesh);
     w.movables[i]->setPose(w.poses[i]);

@@ -67,6 +67,17 @@ CollisionWorld makeWorld(const Scene& scene, const PlannerOptions& options, doub
   return world;
 }
 
+// The planning-joint indices of the mobile base's joints (robot.base_joints).
+std::vector<Eigen::Index> baseJointIndices(const Scene& scene, const RobotModel& robot) {
+  std::vector<Eigen::Index> out;
+  const std::vector<std::string> names = robot.planningJointNames();
+  for (const std::string& b : scene.robot.base_joints) {
+    const auto it = std::find(names.begin(), names.end(), b);
+    if (it != names.end()) out.push_back(static_cast<Eigen::Index>(it - names.begin()));
+  }
+  return out;
+}
+
 // A heavy mobile base (robot.base_weight above 1) moves less than the arm
 // in the descent from the seed.
 IkOptions searchIkOptions(const SearchContext& context) {
@@ -75,11 +86,8 @@ IkOptions searchIkOptions(const SearchContext& context) {
   const RobotSpec& spec = context.scene.robot;
   if (spec.base_weight != 1.0 && !spec.base_joints.empty()) {
     o.joint_weights = Config::Ones(context.robot.dof());
-    const std::vector<std::string> names = context.robot.planningJointNames();
-    for (const std::string& b : spec.base_joints) {
-      const auto it = std::find(names.begin(), names.end(), b);
-      if (it != names.end()) o.joint_weights[it - names.begin()] = spec.base_weight;
-    }
+    for (const Eigen::Index j : baseJointIndices(context.scene, context.robot))
+      o.joint_weights[j] = spec.base_weight;
   }
   return o;
 }
@@ -129,11 +137,7 @@ SearchContext::SearchContext(const Scene& scene_in, const SceneArtifacts& artifa
           heldObjectLever(robot, artifacts.objects[i].hull.transformed(g.inverse())));
   metric_weights = weights;
   held_metric_weights = held_weights;
-  const std::vector<std::string> names = robot.planningJointNames();
-  for (const std::string& b : scene.robot.base_joints) {
-    const auto it = std::find(names.begin(), names.end(), b);
-    if (it == names.end()) continue;
-    const auto j = static_cast<Eigen::Index>(it - names.begin());
+  for (const Eigen::Index j : baseJointIndices(scene, robot)) {
     metric_weights[j] *= scene.robot.base_weight;
     held_metric_weights[j] *= scene.robot.base_weight;
   }
