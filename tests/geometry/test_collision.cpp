@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -44,9 +45,14 @@ struct Tri {
 struct RefBody {
   std::vector<Tri> tris;
   Eigen::AlignedBox3d box;
+  // The mesh's vertex-connected parts, and whether every one is convex (its
+  // volume is its CGAL hull's): then the world tests the body by its volume,
+  // so that another body inside it collides (collision.h).
+  std::vector<RefBody> components;
+  bool volume = false;
 };
 
-RefBody worldBody(const TriangleMesh& mesh, const Pose& X_WB) {
+RefBody trianglesOf(const TriangleMesh& mesh, const Pose& X_WB) {
   RefBody body;
   body.tris.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) {
@@ -57,6 +63,46 @@ RefBody worldBody(const TriangleMesh& mesh, const Pose& X_WB) {
     }
     body.box.extend(tri.box);
     body.tris.push_back(tri);
+  }
+  return body;
+}
+
+RefBody worldBody(const TriangleMesh& mesh, const Pose& X_WB) {
+  RefBody body = trianglesOf(mesh, X_WB);
+  // Components by a flood over shared vertices.
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<std::vector<int>> faces_of(nv);
+  for (int f = 0; f < static_cast<int>(mesh.triangles.size()); ++f)
+    for (int k = 0; k < 3; ++k) faces_of[mesh.triangles[f][k]].push_back(f);
+  std::vector<int> component(mesh.triangles.size(), -1);
+  body.volume = !mesh.triangles.empty();
+  for (int seed = 0; seed < static_cast<int>(mesh.triangles.size()); ++seed) {
+    if (component[seed] >= 0) continue;
+    TriangleMesh part;
+    std::vector<int> stack{seed}, remap(nv, -1);
+    component[seed] = seed;
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      std::array<int, 3> tri{};
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[f][k];
+        if (remap[v] < 0) {
+          remap[v] = static_cast<int>(part.vertices.size());
+          part.vertices.push_back(mesh.vertices[v]);
+        }
+        tri[k] = remap[v];
+        for (int g : faces_of[v])
+          if (component[g] < 0) {
+            component[g] = seed;
+            stack.push_back(g);
+          }
+      }
+      part.triangles.push_back(tri);
+    }
+    const double v = part.signedVolume(), h = convexHull(part).signedVolume();
+    body.volume = body.volume && v > 0.0 && std::abs(h - v) <= 1e-9 * h;
+    body.components.push_back(trianglesOf(part, X_WB));
   }
   return body;
 }
@@ -177,10 +223,23 @@ double triangleDistance(const Tri& s, const Tri& t) {
 struct PairEval {
   bool robust_hit = false;  // surfaces certainly cross
   double distance = 0.0;    // minimum distance, capped at the query's cap
+  bool nested = false;      // a part of one inside a part of the other, a volume body
 };
+
+bool insideClosed(const Vector3d& p, const RefBody& body);
+
+// A part of `inner` inside a part of `outer` (one vertex decides when the
+// surfaces do not meet).
+bool componentInside(const RefBody& inner, const RefBody& outer) {
+  for (const RefBody& x : inner.components)
+    for (const RefBody& y : outer.components)
+      if (!x.tris.empty() && !y.tris.empty() && insideClosed(x.tris[0].v[0], y)) return true;
+  return false;
+}
 
 PairEval evaluatePair(const RefBody& a, const RefBody& b, double cap) {
   PairEval out;
+  out.nested = (b.volume && componentInside(a, b)) || (a.volume && componentInside(b, a));
   out.distance = cap;
   if (boxDistance(a.box, b.box) >= cap) return out;
   for (const Tri& s : a.tris) {
@@ -223,11 +282,13 @@ bool nestedIn(const std::vector<RefBody>& a, const std::vector<RefBody>& b) {
 
 enum class Expect { Free, Hit, Ambiguous };
 
-// Padding 0: the surfaces intersect. Padding p > 0: closer than p.
+// Padding 0: the surfaces intersect, or one body lies in a convex part of
+// the other (collision.h). Padding p > 0: closer than p.
 Expect classify(const PairEval& e, double padding) {
   if (padding <= 0.0) {
     if (e.robust_hit) return Expect::Hit;
-    return e.distance > kBand ? Expect::Free : Expect::Ambiguous;
+    if (e.distance <= kBand) return Expect::Ambiguous;
+    return e.nested ? Expect::Hit : Expect::Free;
   }
   if (e.robust_hit || e.distance < padding - kBand) return Expect::Hit;
   return e.distance > padding + kBand ? Expect::Free : Expect::Ambiguous;

@@ -723,4 +723,24 @@ TriangleMesh makeSphere(double radius, int subdivisions) {
   return m;
 }
 
+std::vector<Eigen::Vector3d> clipPolygonToAxisPlane(const std::vector<Eigen::Vector3d>& poly,
+                                                    int axis, double bound, bool keep_below) {
+  std::vector<Eigen::Vector3d> out;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % n];
+    const double da = keep_below ? bound - a[axis] : a[axis] - bound;
+    const double db = keep_below ? bound - b[axis] : b[axis] - bound;
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) {
+      const double t = da / (da - db);
+      Eigen::Vector3d p = a + t * (b - a);
+      p[axis] = bound;  // exactly on the plane
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
 }  // namespace rsc

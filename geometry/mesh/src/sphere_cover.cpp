@@ -26,28 +26,6 @@ struct Piece {
   double radius = 0.0;
 };
 
-// The part of the polygon with x[axis] <= bound (keep_below) or >= bound
-// (Sutherland-Hodgman, one plane).
-std::vector<Eigen::Vector3d> clipPlane(const std::vector<Eigen::Vector3d>& poly, int axis,
-                                       double bound, bool keep_below) {
-  std::vector<Eigen::Vector3d> out;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& a = poly[i];
-    const Eigen::Vector3d& b = poly[(i + 1) % n];
-    const double da = keep_below ? bound - a[axis] : a[axis] - bound;
-    const double db = keep_below ? bound - b[axis] : b[axis] - bound;
-    if (da >= 0) out.push_back(a);
-    if ((da >= 0) != (db >= 0)) {
-      const double t = da / (da - db);
-      Eigen::Vector3d p = a + t * (b - a);
-      p[axis] = bound;  // exactly on the plane
-      out.push_back(p);
-    }
-  }
-  return out;
-}
-
 Piece makePiece(std::vector<Eigen::Vector3d> vertices) {
   Piece p;
   for (const auto& v : vertices) p.centroid += v;
@@ -86,8 +64,8 @@ std::vector<Piece> surfacePieces(const TriangleMesh& mesh, const Eigen::Vector3d
           const Eigen::Vector3d c0 = origin + h * Eigen::Vector3d(i, j, k);
           std::vector<Eigen::Vector3d> poly = tri;
           for (int axis = 0; axis < 3 && !poly.empty(); ++axis) {
-            poly = clipPlane(poly, axis, c0[axis], false);
-            if (!poly.empty()) poly = clipPlane(poly, axis, c0[axis] + h, true);
+            poly = clipPolygonToAxisPlane(poly, axis, c0[axis], false);
+            if (!poly.empty()) poly = clipPolygonToAxisPlane(poly, axis, c0[axis] + h, true);
           }
           if (!poly.empty()) {
             pieces.push_back(makePiece(std::move(poly)));

@@ -27,6 +27,7 @@
 #include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/mpr.h"
 #include "rsc/proximity/sphere_filter.h"
+#include "rsc/proximity/surface_cover.h"
 
 namespace rsc {
 namespace {
@@ -211,9 +212,12 @@ struct BoxIn {
   Eigen::Vector3d c, h;
   BoxIn(const ConvexPart& a, const Pose& X_BA)
       : c(kernels::apply(X_BA, a.box_c)), h(kernels::rotateAbs(X_BA, a.box_h)) {}
-  bool overlaps(const ConvexPart& b) const {
-    return ((c - b.box_c).cwiseAbs() - h - b.box_h).maxCoeff() <= 0.0;
+  BoxIn(const Eigen::Vector3d& box_c, const Eigen::Vector3d& box_h, const Pose& X_BA)
+      : c(kernels::apply(X_BA, box_c)), h(kernels::rotateAbs(X_BA, box_h)) {}
+  bool overlaps(const Eigen::Vector3d& box_c, const Eigen::Vector3d& box_h) const {
+    return ((c - box_c).cwiseAbs() - h - box_h).maxCoeff() <= 0.0;
   }
+  bool overlaps(const ConvexPart& b) const { return overlaps(b.box_c, b.box_h); }
 };
 
 // Does some part of `a` (at X_A) meet one of the `nb` parts at `b` (at X_B)?
@@ -233,6 +237,147 @@ bool somePartsMeet(const std::vector<ConvexPart>& a, const Pose& X_A, const Conv
 // The vertex-connected parts of a mesh, if every part is convex (a closed
 // mesh with its hull's volume); empty otherwise.
 std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
+// A box tree over a mesh's triangles (body frame), for tests against a few
+// convex volumes: every node holds the box around its triangles; a leaf
+// (count > 0) holds triangles [first, first + count), an inner node its
+// children at first and first + 1. Triangle i (tree order) has corners
+// corners[3i .. 3i + 2] and box (box_c[i], box_h[i]).
+struct TriangleTree {
+  struct Node {
+    Eigen::Vector3d c, h;
+    int first = 0, count = 0;
+  };
+  std::vector<Node> nodes;
+  std::vector<Eigen::Vector3d> corners, box_c, box_h;
+  int size() const { return static_cast<int>(box_c.size()); }
+  const Eigen::Vector3d* triangle(int i) const { return &corners[3 * static_cast<std::size_t>(i)]; }
+};
+
+constexpr int kTreeLeafTriangles = 4;
+
+TriangleTree buildTriangleTree(const TriangleMesh& mesh) {
+  TriangleTree tree;
+  const int n = static_cast<int>(mesh.triangles.size());
+  if (n == 0) return tree;
+  std::vector<Eigen::Vector3d> lo(n), hi(n), centroids(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3d &p = mesh.vertices[t[0]], &q = mesh.vertices[t[1]],
+                          &r = mesh.vertices[t[2]];
+    lo[i] = p.cwiseMin(q).cwiseMin(r);
+    hi[i] = p.cwiseMax(q).cwiseMax(r);
+    centroids[i] = (p + q + r) / 3.0;
+  }
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  struct Task {
+    int node, begin, end;
+  };
+  tree.nodes.reserve(2 * static_cast<std::size_t>(n) / kTreeLeafTriangles + 2);
+  tree.nodes.emplace_back();
+  std::vector<Task> tasks{{0, 0, n}};
+  while (!tasks.empty()) {
+    const Task task = tasks.back();
+    tasks.pop_back();
+    Eigen::AlignedBox3d box, spread;
+    for (int i = task.begin; i < task.end; ++i) {
+      box.extend(lo[order[i]]);
+      box.extend(hi[order[i]]);
+      spread.extend(centroids[order[i]]);
+    }
+    tree.nodes[task.node].c = box.center();
+    tree.nodes[task.node].h = 0.5 * box.sizes();
+    const int count = task.end - task.begin;
+    int axis = 0;
+    spread.sizes().maxCoeff(&axis);
+    if (count <= kTreeLeafTriangles || spread.sizes()[axis] <= 0.0) {
+      tree.nodes[task.node].first = task.begin;
+      tree.nodes[task.node].count = count;
+      continue;
+    }
+    const int mid = task.begin + count / 2;
+    std::nth_element(order.begin() + task.begin, order.begin() + mid, order.begin() + task.end,
+                     [&](int x, int y) { return centroids[x][axis] < centroids[y][axis]; });
+    const int child = static_cast<int>(tree.nodes.size());
+    tree.nodes[task.node].first = child;
+    tree.nodes.emplace_back();
+    tree.nodes.emplace_back();
+    tasks.push_back({child + 1, mid, task.end});
+    tasks.push_back({child, task.begin, mid});
+  }
+  tree.corners.reserve(3 * static_cast<std::size_t>(n));
+  tree.box_c.reserve(n);
+  tree.box_h.reserve(n);
+  for (int i : order) {
+    for (int k = 0; k < 3; ++k) tree.corners.push_back(mesh.vertices[mesh.triangles[i][k]]);
+    tree.box_c.push_back(0.5 * (lo[i] + hi[i]));
+    tree.box_h.push_back(0.5 * (hi[i] - lo[i]));
+  }
+  return tree;
+}
+
+// A triangle (three corners) at a pose, for mpr.h.
+struct PlacedTriangle {
+  const Eigen::Vector3d* v;
+  const Pose* X;
+};
+
+void triangleSupport(const void* obj, const double dir[3], double out[3]) {
+  const auto* t = static_cast<const PlacedTriangle*>(obj);
+  const Eigen::Vector3d d = kernels::rotateInverse(*t->X, Eigen::Vector3d(dir[0], dir[1], dir[2]));
+  const double d0 = t->v[0].dot(d), d1 = t->v[1].dot(d), d2 = t->v[2].dot(d);
+  const int k = d0 >= d1 ? (d0 >= d2 ? 0 : 2) : (d1 >= d2 ? 1 : 2);
+  const Eigen::Vector3d s = kernels::apply(*t->X, t->v[k]);
+  out[0] = s.x();
+  out[1] = s.y();
+  out[2] = s.z();
+}
+
+void triangleCenter(const void* obj, double out[3]) {
+  const auto* t = static_cast<const PlacedTriangle*>(obj);
+  const Eigen::Vector3d c = kernels::apply(*t->X, (t->v[0] + t->v[1] + t->v[2]) / 3.0);
+  out[0] = c.x();
+  out[1] = c.y();
+  out[2] = c.z();
+}
+
+// Calls visit(i) for every triangle i of the tree whose box overlaps `box`
+// (the tree's frame) until it returns true; true when it did.
+template <class Visit>
+bool visitTriangles(const TriangleTree& tree, const BoxIn& box, Visit&& visit) {
+  if (tree.nodes.empty()) return false;
+  // Median splits halve every range: depth at most 31, and a depth-first
+  // walk holds at most depth + 1 nodes.
+  int stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const TriangleTree::Node& node = tree.nodes[stack[--top]];
+    if (!box.overlaps(node.c, node.h)) continue;
+    if (node.count > 0) {
+      for (int i = node.first, end = node.first + node.count; i < end; ++i)
+        if (box.overlaps(tree.box_c[i], tree.box_h[i]) && visit(i)) return true;
+      continue;
+    }
+    stack[top++] = node.first + 1;
+    stack[top++] = node.first;
+  }
+  return false;
+}
+
+// Does a triangle of the tree (at X_M) meet the convex volume `part` (at
+// X_P)? The part's box is carried into the mesh's frame once; box tests down
+// the tree, MPR at the leaves (a triangle inside the volume meets it).
+bool treeMeetsPart(const TriangleTree& tree, const Pose& X_M, const ConvexPart& part,
+                   const Pose& X_P) {
+  Pose X_MP;
+  kernels::inverseCompose(X_M, X_P, X_MP);
+  const PlacedPart pp{&part, &X_P};
+  return visitTriangles(tree, BoxIn(part, X_MP), [&](int i) {
+    const PlacedTriangle pt{tree.triangle(i), &X_M};
+    return mpr::intersect({&pt, triangleSupport, triangleCenter}, {&pp, partSupport, partCenter});
+  });
+}
 
 // Face planes (n, d), n.p <= d inside, of a closed convex mesh.
 std::vector<Eigen::Vector4d> hullPlanes(const TriangleMesh& hull) {
@@ -278,14 +423,34 @@ class Body : public fcl::CollisionObjectd {
   void setParts(std::vector<ConvexPart> parts, bool surface = false) {
     parts_ = std::move(parts);
     surface_ = surface;
+    if (!surface_) addCover({std::make_shared<const std::vector<ConvexPart>>(parts_), 0.0});
   }
   const std::vector<ConvexPart>& parts() const { return parts_; }
   bool surfaceParts() const { return surface_; }
 
-  // For a body without parts: its convex hull (body frame), a cheap first
-  // test before the BVH traversal. Null when not set.
-  void setBound(std::shared_ptr<const ConvexPart> bound) { bound_ = std::move(bound); }
-  const std::shared_ptr<const ConvexPart>& bound() const { return bound_; }
+  // Convex pieces (body frame) whose union holds the body's surface, grown
+  // by `margin` beyond it (a body made of convex volumes: those, margin 0).
+  // Two bodies whose covers do not meet have surfaces that do not cross;
+  // with margins adding up to d, they are d apart (coversApart). A body
+  // holds at most one cover per margin, the tightest first.
+  struct Cover {
+    std::shared_ptr<const std::vector<ConvexPart>> pieces;
+    double margin = 0.0;
+  };
+  void addCover(Cover cover) {
+    if (!cover.pieces || cover.pieces->empty()) return;
+    covers_.push_back(std::move(cover));
+    std::stable_sort(covers_.begin(), covers_.end(),
+                     [](const Cover& x, const Cover& y) { return x.margin < y.margin; });
+  }
+  const std::vector<Cover>& covers() const { return covers_; }
+
+  // For a mesh that is not made of convex volumes: a box tree over its
+  // triangles, for the test against convex volumes (meshMeetsVolumes).
+  void setTriangleTree(std::shared_ptr<const TriangleTree> tree) { tree_ = std::move(tree); }
+  const TriangleTree* triangleTree() const { return tree_.get(); }
+  // Made of convex volumes (not the triangles of a surface).
+  bool volumes() const { return !parts_.empty() && !surface_; }
 
   // Is p_B (body frame) inside one of the convex parts?
   bool insideHull(const Eigen::Vector3d& p_B) const {
@@ -323,7 +488,8 @@ class Body : public fcl::CollisionObjectd {
   std::vector<std::vector<Eigen::Vector4d>> hulls_;
   std::vector<ConvexPart> parts_;
   bool surface_ = false;
-  std::shared_ptr<const ConvexPart> bound_;
+  std::vector<Cover> covers_;
+  std::shared_ptr<const TriangleTree> tree_;
   std::shared_ptr<LazyBvh> lazy_;
 };
 
@@ -419,6 +585,8 @@ class SharedParts {
   SharedParts() = default;
   explicit SharedParts(std::vector<ConvexPart> parts)
       : parts_(std::make_shared<const std::vector<ConvexPart>>(std::move(parts))) {}
+  explicit SharedParts(std::shared_ptr<const std::vector<ConvexPart>> parts)
+      : parts_(std::move(parts)) {}
   bool empty() const { return size() == 0; }
   std::size_t size() const { return parts_ ? parts_->size() : 0; }
   const ConvexPart* begin() const { return parts_ ? parts_->data() : nullptr; }
@@ -435,8 +603,13 @@ struct Solid {
   SharedParts parts;
   bool surface = false;
   const TriangleMesh* mesh = nullptr;
+  // For a surface: the box tree its parts (the triangles) are kept in.
+  std::shared_ptr<const TriangleTree> tree;
   ConvexPart box;  // box_c, box_h: around every part (body frame)
 };
+
+// The box tree of a mesh's triangles, one per distinct mesh (perMesh).
+std::shared_ptr<const TriangleTree> sharedTriangleTree(const TriangleMesh& mesh);
 
 // `mesh` must outlive the solid (sharedSolid keeps it).
 Solid buildSolid(const TriangleMesh& mesh) {
@@ -445,9 +618,12 @@ Solid buildSolid(const TriangleMesh& mesh) {
   if (parts.empty()) {
     s.surface = true;
     s.mesh = &mesh;
-    parts.reserve(mesh.triangles.size());
-    for (const auto& t : mesh.triangles)
-      parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
+    s.tree = sharedTriangleTree(mesh);
+    if (!s.tree->nodes.empty()) {
+      s.box.box_c = s.tree->nodes[0].c;
+      s.box.box_h = s.tree->nodes[0].h;
+    }
+    return s;
   }
   s.parts = SharedParts(std::move(parts));
   Eigen::AlignedBox3d box;
@@ -490,13 +666,49 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
                      bool nesting = true) {
   Pose X_BA;
   kernels::inverseCompose(X_B, X_A, X_BA);
-  if (a.parts.empty() || b.parts.empty() || !BoxIn(a.box, X_BA).overlaps(b.box)) return 0.0;
+  const auto empty = [](const Solid& x) { return x.tree ? x.tree->size() == 0 : x.parts.empty(); };
+  if (empty(a) || empty(b) || !BoxIn(a.box, X_BA).overlaps(b.box)) return 0.0;
   double depth = 0.0;
-  for (const ConvexPart& pa : a.parts) {
-    const BoxIn box(pa, X_BA);
-    if (!box.overlaps(b.box)) continue;
-    for (const ConvexPart& pb : b.parts)
-      if (box.overlaps(pb)) depth = std::max(depth, partsPenetration(pa, X_A, pb, X_B));
+  if (!a.tree && !b.tree) {
+    for (const ConvexPart& pa : a.parts) {
+      const BoxIn box(pa, X_BA);
+      if (!box.overlaps(b.box)) continue;
+      for (const ConvexPart& pb : b.parts)
+        if (box.overlaps(pb)) depth = std::max(depth, partsPenetration(pa, X_A, pb, X_B));
+    }
+  } else {
+    // A surface's triangles through its box tree (the larger one's, when
+    // both are surfaces), against each piece of the other carried into its
+    // frame.
+    const auto pieces = [](const Solid& x) {
+      return x.tree ? x.tree->size() : static_cast<int>(x.parts.size());
+    };
+    const bool tree_a = a.tree && (!b.tree || pieces(a) >= pieces(b));
+    const Solid& t = tree_a ? a : b;
+    const Solid& o = tree_a ? b : a;
+    const Pose& X_T = tree_a ? X_A : X_B;
+    const Pose& X_O = tree_a ? X_B : X_A;
+    Pose X_TO;
+    kernels::inverseCompose(X_T, X_O, X_TO);
+    const auto against = [&](const BoxIn& box, const mpr::Shape& other) {
+      visitTriangles(*t.tree, box, [&](int i) {
+        const PlacedTriangle pt{t.tree->triangle(i), &X_T};
+        depth = std::max(depth, mpr::penetration({&pt, triangleSupport, triangleCenter}, other));
+        return false;
+      });
+    };
+    if (o.tree) {
+      for (int j = 0; j < o.tree->size(); ++j) {
+        const PlacedTriangle po{o.tree->triangle(j), &X_O};
+        against(BoxIn(o.tree->box_c[j], o.tree->box_h[j], X_TO),
+                {&po, triangleSupport, triangleCenter});
+      }
+    } else {
+      for (const ConvexPart& part : o.parts) {
+        const PlacedPart po{&part, &X_O};
+        against(BoxIn(part, X_TO), {&po, partSupport, partCenter});
+      }
+    }
   }
   if (depth > 0.0 || !nesting) return depth;
   // Nesting: a piece of one inside the other's closed surface (and so
@@ -504,11 +716,20 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
   const auto nested = [](const Solid& in, const Pose& X_I, const Solid& out, const Pose& X_O) {
     if (!out.surface || !out.mesh) return false;
     const Pose X_OI = X_O.inverse() * X_I;
-    for (const ConvexPart& p : in.parts) {
-      const Eigen::Vector3d c = X_OI * p.center;
-      if (((c - out.box.box_c).cwiseAbs() - out.box.box_h).maxCoeff() > 0.0) continue;
-      if (insideMesh(*out.mesh, c)) return true;
+    const auto inside = [&](const Eigen::Vector3d& p_I) {
+      const Eigen::Vector3d c = X_OI * p_I;
+      return ((c - out.box.box_c).cwiseAbs() - out.box.box_h).maxCoeff() <= 0.0 &&
+             insideMesh(*out.mesh, c);
+    };
+    if (in.tree) {
+      for (int i = 0; i < in.tree->size(); ++i) {
+        const Eigen::Vector3d* v = in.tree->triangle(i);
+        if (inside((v[0] + v[1] + v[2]) / 3.0)) return true;
+      }
+      return false;
     }
+    for (const ConvexPart& p : in.parts)
+      if (inside(p.center)) return true;
     return false;
   };
   if (nested(a, X_A, b, X_B) || nested(b, X_B, a, X_A))
@@ -526,10 +747,7 @@ void setBodyParts(Body& body, const TriangleMesh& mesh) {
     body.setParts(std::move(parts));
     return;
   }
-  if (mesh.triangles.size() > kMaxSurfaceParts) {
-    body.setBound(std::make_shared<const ConvexPart>(makePart(fastConvexHull(mesh))));
-    return;
-  }
+  if (mesh.triangles.size() > kMaxSurfaceParts) return;  // covered only (sharedCover)
   for (const auto& t : mesh.triangles)
     parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
   body.setParts(std::move(parts), /*surface=*/true);
@@ -622,6 +840,69 @@ std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
 // link meshes, movables loaded from the same file, every world of the
 // process), the BVH being the bulk of the memory.
 std::shared_ptr<LazyBvh> bvhOf(const TriangleMesh& mesh) { return sharedBvh(mesh, meshHash(mesh)); }
+
+// One T per distinct mesh, make(mesh), kept for the life of the process like
+// the BVHs and shared by every world; made afresh while hulls are recorded
+// (ConvexHullRecorder) when `uses_hulls`, so that its hulls are.
+template <class T>
+std::shared_ptr<const T> perMesh(const TriangleMesh& mesh, T (*make)(const TriangleMesh&),
+                                 bool uses_hulls) {
+  struct Entry {
+    std::uint64_t hash;
+    TriangleMesh mesh;
+    std::shared_ptr<const T> value;
+  };
+  static std::mutex mutex;
+  static auto& entries = *new std::vector<Entry>;  // never destroyed: nothing to do at exit
+  const std::uint64_t h = meshHash(mesh);
+  const auto find = [&]() -> std::shared_ptr<const T> {
+    for (const auto& e : entries)
+      if (e.hash == h && sameMesh(e.mesh, mesh)) return e.value;
+    return nullptr;
+  };
+  if (!uses_hulls || !convexHullRecording()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto found = find()) return found;
+  }
+  auto value = std::make_shared<const T>(make(mesh));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto found = find()) return found;
+  entries.push_back({h, mesh, value});
+  return value;
+}
+
+// A cover of a mesh's surface (Body::Cover): its convex parts when it is a
+// union of them, else convexSurfaceCover's pieces.
+// A finely tessellated mesh (a scan: the Robotiq hand's 40,000 triangles)
+// gets its one hull: cutting it up would cost more at every start than its
+// pieces save (its triangles' box tree is what tests it against volumes).
+constexpr std::size_t kMaxCoverTriangles = 5000;
+
+std::vector<ConvexPart> coverOf(const TriangleMesh& mesh) {
+  std::vector<ConvexPart> pieces = convexParts(mesh);
+  if (!pieces.empty()) return pieces;
+  if (mesh.triangles.size() > kMaxCoverTriangles) return {makePart(fastConvexHull(mesh))};
+  for (const TriangleMesh& hull : convexSurfaceCover(mesh)) pieces.push_back(makePart(hull));
+  return pieces;
+}
+
+std::shared_ptr<const std::vector<ConvexPart>> sharedCover(const TriangleMesh& mesh) {
+  return perMesh(mesh, &coverOf, /*uses_hulls=*/true);
+}
+
+std::shared_ptr<const TriangleTree> sharedTriangleTree(const TriangleMesh& mesh) {
+  return perMesh(mesh, &buildTriangleTree, /*uses_hulls=*/false);
+}
+
+// The pieces each grown by `margin` (paddedPoints: a superset of the piece
+// grown by a ball of that radius).
+std::shared_ptr<const std::vector<ConvexPart>> grownCover(const std::vector<ConvexPart>& pieces,
+                                                          double margin) {
+  std::vector<ConvexPart> grown;
+  grown.reserve(pieces.size());
+  for (const ConvexPart& p : pieces) grown.push_back(makePart(paddedPoints(p.vertices, margin)));
+  return std::make_shared<const std::vector<ConvexPart>>(std::move(grown));
+}
 
 void checkMovable(const Scene& scene, int movable, const char* what) {
   if (movable < 0 || movable >= static_cast<int>(scene.movables.size())) {
@@ -770,8 +1051,8 @@ struct CollisionWorld::Impl {
       return false;
     // Not where the exact test is the convex fast path (MPR on padded convex
     // parts, about as cheap as the filter): measured no gain there.
-    if (convex_fast_path && (a.body->padded() || b.body->padded()) && !a.body->parts().empty() &&
-        !b.body->parts().empty())
+    if (convex_fast_path && (padding <= 0.0 || a.body->padded() || b.body->padded()) &&
+        !a.body->parts().empty() && !b.body->parts().empty())
       return false;
     ++filter_asked;
     const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
@@ -823,9 +1104,10 @@ struct CollisionWorld::Impl {
   // Boolean overlap first; with padding, a separation distance that FCL prunes
   // at `padding` (its result starts there), never a penetration depth.
   bool pairCollides(const Body& a, const Body& b) const {
-    // A padded pair is a boolean volume test; for convex parts, MPR decides
-    // it exactly (nesting included) without the BVH traversal.
-    if (convex_fast_path && (a.padded() || b.padded()) && !a.parts().empty() &&
+    // A boolean test (no padding, or one side padded) of convex parts is a
+    // volume test: MPR decides it (a part inside another meets it) without
+    // the BVH traversal.
+    if (convex_fast_path && (padding <= 0.0 || a.padded() || b.padded()) && !a.parts().empty() &&
         !b.parts().empty()) {
       if (somePartsMeet(a.parts(), a.getTransform(), b.parts().data(), b.parts().size(),
                         b.getTransform()))
@@ -835,8 +1117,19 @@ struct CollisionWorld::Impl {
       if (a.surfaceParts() || b.surfaceParts()) return nestedInHull(a, b) || nestedInHull(b, a);
       return false;
     }
-    // A padded convex body clear of the other's hull is clear of it.
-    if (convex_fast_path && (separatedFromBound(a, b) || separatedFromBound(b, a))) return false;
+    // Covers clear of each other: no crossing, and (covers grown by the
+    // padding) no distance below it. A padded body's cover is its volume,
+    // so a body it swallows meets it.
+    if (convex_fast_path && coversApart(a, b, a.padded() || b.padded() ? 0.0 : padding))
+      return false;
+    // A boolean test (no padding, or one side padded) of a mesh against
+    // convex volumes: its triangles against them. A mesh that meets a volume
+    // without crossing its surface lies inside it: a collision too (FCL's
+    // surface test below misses it where nestedInHull does not look).
+    if (convex_fast_path && (padding <= 0.0 || a.padded() || b.padded())) {
+      if (a.triangleTree() && b.volumes()) return meshMeetsVolumes(a, b);
+      if (b.triangleTree() && a.volumes()) return meshMeetsVolumes(b, a);
+    }
     a.ensureBvh();
     b.ensureBvh();
     collision_result.clear();
@@ -853,10 +1146,22 @@ struct CollisionWorld::Impl {
     return dist.min_distance < padding;
   }
 
-  // `a` padded and made of convex parts, none of which meets b's hull.
-  static bool separatedFromBound(const Body& a, const Body& b) {
-    if (!a.padded() || a.parts().empty() || a.surfaceParts() || !b.bound()) return false;
-    return !somePartsMeet(a.parts(), a.getTransform(), b.bound().get(), 1, b.getTransform());
+  static bool meshMeetsVolumes(const Body& mesh, const Body& solid) {
+    for (const ConvexPart& part : solid.parts())
+      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, solid.getTransform()))
+        return true;
+    return false;
+  }
+
+  // No piece of a cover of `a` meets one of a cover of `b`, the covers'
+  // margins adding up to at least `gap` (the tightest such pair of covers).
+  static bool coversApart(const Body& a, const Body& b, double gap) {
+    for (const Body::Cover& ca : a.covers())
+      for (const Body::Cover& cb : b.covers())
+        if (ca.margin + cb.margin >= gap)
+          return !somePartsMeet(*ca.pieces, a.getTransform(), cb.pieces->data(), cb.pieces->size(),
+                                b.getTransform());
+    return false;
   }
 
   static bool nestedInHull(const Body& hull, const Body& other) {
@@ -934,8 +1239,14 @@ struct CollisionWorld::Impl {
       if (primitives) {
         links[i]->setHulls(std::move(hulls));
         links[i]->setParts(std::move(parts));
-      } else if (inflate_primitives) {
+      } else {
         setBodyParts(*links[i], mesh);
+        if (!links[i]->volumes()) links[i]->setTriangleTree(sharedTriangleTree(mesh));
+        if (links[i]->covers().empty()) {
+          const auto cover = sharedCover(mesh);
+          links[i]->addCover({cover, 0.0});
+          if (padding > 0.0) links[i]->addCover({grownCover(*cover, padding), padding});
+        }
       }
       links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
       link_bodies.push_back(i);
@@ -1002,8 +1313,9 @@ struct CollisionWorld::Impl {
       probes[i].reset();
       if (!movables[i]) continue;
       const TriangleMesh& mesh = scene->movables[i].mesh;
-      // A body with a hull bound is known to be non-convex (setBodyParts).
-      const bool may_be_convex = inflate_primitives && padding > 0.0 && !movables[i]->bound();
+      // A body without parts is known to be non-convex (setBodyParts).
+      const bool may_be_convex =
+          inflate_primitives && padding > 0.0 && !movables[i]->parts().empty();
       const TriangleMesh hull = may_be_convex ? fastConvexHull(mesh) : TriangleMesh();
       if (!hull.empty() && isConvex(mesh, hull)) {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
@@ -1013,7 +1325,10 @@ struct CollisionWorld::Impl {
       } else {
         probes[i] = std::make_unique<Body>(movables[i]->lazyBvh());
         probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
-        probes[i]->setBound(movables[i]->bound());
+        if (probes[i]->covers().empty())
+          for (const Body::Cover& c : movables[i]->covers()) probes[i]->addCover(c);
+        if (!probes[i]->volumes())
+          probes[i]->setTriangleTree(sharedTriangleTree(scene->movables[i].mesh));
       }
     }
   }
@@ -1055,7 +1370,11 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (std::size_t i = 0; i < scene.statics.size(); ++i) {
     if (scene.statics[i].mesh.empty()) continue;
     w.statics[i] = std::make_unique<Body>(bvhOf(scene.statics[i].mesh));
-    if (inflate_primitives) setBodyParts(*w.statics[i], scene.statics[i].mesh);
+    setBodyParts(*w.statics[i], scene.statics[i].mesh);
+    if (w.statics[i]->covers().empty())
+      w.statics[i]->addCover({sharedCover(scene.statics[i].mesh), 0.0});
+    if (!w.statics[i]->volumes())
+      w.statics[i]->setTriangleTree(sharedTriangleTree(scene.statics[i].mesh));
     w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
   w.rebuildStaticTree();
@@ -1068,7 +1387,11 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
     if (scene.movables[i].mesh.empty()) continue;
     auto bvh = bvhOf(scene.movables[i].mesh);
     w.movables[i] = std::make_unique<Body>(bvh);
-    if (inflate_primitives) setBodyParts(*w.movables[i], scene.movables[i].mesh);
+    setBodyParts(*w.movables[i], scene.movables[i].mesh);
+    if (w.movables[i]->covers().empty())
+      w.movables[i]->addCover({sharedCover(scene.movables[i].mesh), 0.0});
+    if (!w.movables[i]->volumes())
+      w.movables[i]->setTriangleTree(sharedTriangleTree(scene.movables[i].mesh));
     w.movables[i]->setPose(w.poses[i]);
   }
   w.buildProbes();

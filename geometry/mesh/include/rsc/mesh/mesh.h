@@ -109,6 +109,12 @@ class MeshSource {
 void writeObj(const std::filesystem::path& path, const TriangleMesh& mesh);
 void writeBinaryStl(const std::filesystem::path& path, const TriangleMesh& mesh);
 
+// The part of a convex polygon (its vertices in order) with x[axis] <= bound
+// (keep_below) or >= bound: Sutherland-Hodgman against one plane; points
+// made on the plane lie exactly on it. Empty when nothing is left.
+std::vector<Eigen::Vector3d> clipPolygonToAxisPlane(const std::vector<Eigen::Vector3d>& poly,
+                                                    int axis, double bound, bool keep_below);
+
 // Closed, outward-oriented primitives centred at the origin.
 TriangleMesh makeBox(const Eigen::Vector3d& size);
 TriangleMesh makeCylinder(double radius, double length, int segments = 32);  // axis z

@@ -53,6 +53,12 @@ class CollisionWorld {
  public:
   // Builds collision geometry for every robot link, static and movable of the
   // scene (which must outlive the world). Movables start at their initial poses.
+  // What collides: a body made of convex parts (a mesh whose vertex-connected
+  // parts are convex: boxes, cylinders, most objects) by its volume, so that
+  // a body inside it collides (MPR on the parts; another mesh by its
+  // triangles against them, down a box tree); two bodies neither of which is
+  // made of convex parts, by their surfaces (FCL's BVH test). Pieces covering
+  // each body's surface (surface_cover.h) prove most far pairs apart first.
   // `padding` (metres): bodies closer than this count as colliding, by a
   // separation distance. With `inflate_primitives`, robot links made of
   // primitives are instead padded by inflating them (the hull of each shape
@@ -93,11 +99,11 @@ class CollisionWorld {
   // call this.
   void cullUnreachableStatics();
 
-  // With inflated primitives, bodies that are unions of convex parts (or
-  // small meshes, as triangles) are tested against padded bodies with MPR
-  // instead of FCL's BVH traversal: the same answers for surfaces, and a
-  // body nested in another counts as colliding. On by default; off for
-  // measuring what it buys (FCL only).
+  // The tests above on convex parts, triangle trees and covers (MPR) instead
+  // of FCL's BVH traversal: the same answers for surfaces, and a body nested
+  // in a convex one counts as colliding. On by default; off: FCL only (its
+  // surface test, plus the nesting test of padded hulls), for measuring what
+  // the fast paths buy and for cross-checks.
   void setConvexFastPath(bool on);
   double padding() const;
 
