@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -1046,6 +1047,128 @@ TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
   std::printf("  seed %u: %d pairs within padding, %d more reported by the inflated links\n", seed,
               must_pairs, extra_pairs);
   EXPECT_GT(must_pairs, 100);
+}
+
+// ---------------------------------------------------------------------------
+// Object poses for one query (RobotQuery / ObjectQuery::object_poses) and the
+// scoped override (ScopedObjectPose): no query writes the world's poses.
+
+bool sameReport(const CollisionReport& a, const CollisionReport& b) {
+  if (a.pairs != b.pairs || a.depths.size() != b.depths.size()) return false;
+  for (std::size_t i = 0; i < a.depths.size(); ++i)
+    if (!(a.depths[i] == b.depths[i]) && !(std::isnan(a.depths[i]) && std::isnan(b.depths[i])))
+      return false;
+  return true;
+}
+
+TEST(CollisionObjectPoses, OverridesAnswerAsSetObjectPose) {
+  const Scene& s = testScene();
+  const RobotModel& robot = s.robot_model;
+  const Eigen::VectorXd lo = robot.lowerLimits(), hi = robot.upperLimits();
+  const int n = static_cast<int>(s.movables.size());
+  ASSERT_GE(n, 2);
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto randomPose = [&] {
+    return poseFromXyzRpy({-0.6 + 1.2 * unit(rng), -0.6 + 1.2 * unit(rng), 0.6 * unit(rng)},
+                          {3.0 * unit(rng), 3.0 * unit(rng), 3.0 * unit(rng)});
+  };
+  for (const double padding : {0.0, 0.01}) {
+    CollisionWorld overridden(s, padding, padding > 0.0), moved(s, padding, padding > 0.0);
+    const std::vector<Pose> stored = {overridden.objectPose(0), overridden.objectPose(1)};
+    int robot_hits = 0, object_hits = 0;
+    for (int k = 0; k < 3000; ++k) {
+      Eigen::VectorXd q(robot.dof());
+      for (int j = 0; j < robot.dof(); ++j) q[j] = lo[j] + (hi[j] - lo[j]) * unit(rng);
+      // Object 1 (and sometimes 0) elsewhere; an entry listed twice counts
+      // by its last pose.
+      const Pose X1 = randomPose(), X0 = randomPose();
+      RobotQuery rq;
+      rq.movables = {0, 1};
+      rq.all_contacts = true;
+      rq.object_poses = {{1, randomPose()}, {1, X1}};
+      moved.setObjectPose(1, X1);
+      if (k % 2) {
+        rq.object_poses.emplace_back(0, X0);
+        moved.setObjectPose(0, X0);
+      }
+      if (k % 3 == 0) {  // a held object ignores its entry, as its stored pose
+        rq.held = 0;
+        rq.X_EO = poseFromXyzRpy({0.075, 0, 0}, {0, 0, 0});
+      }
+      CollisionReport a, b;
+      const bool hit = overridden.robotInCollision(q, rq, &a);
+      RobotQuery plain = rq;
+      plain.object_poses.clear();
+      EXPECT_EQ(hit, moved.robotInCollision(q, plain, &b)) << "case " << k;
+      EXPECT_TRUE(sameReport(a, b))
+          << "case " << k << ": " << overridden.describe(a) << " vs " << moved.describe(b);
+      robot_hits += hit;
+
+      ObjectQuery oq;
+      oq.movables = {1};
+      oq.all_contacts = true;
+      oq.object_poses = rq.object_poses;
+      const Pose X_block = randomPose();
+      const bool ohit = overridden.objectInCollision(0, X_block, oq, &a);
+      ObjectQuery oplain = oq;
+      oplain.object_poses.clear();
+      EXPECT_EQ(ohit, moved.objectInCollision(0, X_block, oplain, &b)) << "case " << k;
+      EXPECT_TRUE(sameReport(a, b)) << "case " << k;
+      object_hits += ohit;
+      moved.resetObjectPoses();
+      // The overriding world's stored poses never moved.
+      ASSERT_TRUE(overridden.objectPose(0).isApprox(stored[0], 0.0));
+      ASSERT_TRUE(overridden.objectPose(1).isApprox(stored[1], 0.0));
+      if (::testing::Test::HasFailure()) return;
+    }
+    // Both answers occur.
+    EXPECT_GT(robot_hits, 100);
+    EXPECT_LT(robot_hits, 2900);
+    EXPECT_GT(object_hits, 30);
+    EXPECT_LT(object_hits, 2970);
+  }
+  CollisionWorld world(s);
+  RobotQuery bad;
+  bad.object_poses = {{n, Pose::Identity()}};
+  EXPECT_THROW(world.robotInCollision(Eigen::VectorXd::Zero(robot.dof()), bad), std::out_of_range);
+  ObjectQuery obad;
+  obad.object_poses = {{-1, Pose::Identity()}};
+  EXPECT_THROW(world.objectInCollision(0, Pose::Identity(), obad), std::out_of_range);
+}
+
+TEST(CollisionObjectPoses, ScopedOverrideRestoresOnException) {
+  const Scene& s = testScene();
+  CollisionWorld world(s);
+  const Pose before = world.objectPose(1);
+  const Pose there = poseFromXyzRpy({0.3, -0.2, 0.4}, {0.1, 0.2, 0.3});
+  ObjectQuery oq;
+  oq.movables = {1};
+  // The block put where the wedge would be: a collision only while the
+  // wedge is there.
+  const Pose X_block = there;
+  ASSERT_FALSE(world.objectInCollision(0, X_block, oq)) << "fixture changed";
+  try {
+    const ScopedObjectPose at(world, 1, there);
+    EXPECT_TRUE(world.objectPose(1).isApprox(there, 0.0));
+    EXPECT_TRUE(world.objectInCollision(0, X_block, oq));
+    throw std::runtime_error("leaves the scope");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(world.objectPose(1).isApprox(before, 0.0));
+  EXPECT_FALSE(world.objectInCollision(0, X_block, oq));
+  {
+    // Nested guards restore in turn.
+    const ScopedObjectPose outer(world, 1, there);
+    {
+      const ScopedObjectPose inner(world, 1, Pose::Identity());
+      EXPECT_TRUE(world.objectPose(1).isApprox(Pose::Identity(), 0.0));
+    }
+    EXPECT_TRUE(world.objectPose(1).isApprox(there, 0.0));
+  }
+  EXPECT_TRUE(world.objectPose(1).isApprox(before, 0.0));
+  EXPECT_THROW(ScopedObjectPose(world, 5, there), std::out_of_range);
+  EXPECT_TRUE(world.objectPose(1).isApprox(before, 0.0));
 }
 
 }  // namespace

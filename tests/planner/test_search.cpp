@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 
 #include "rsc/cache/artifacts.h"
 #include "rsc/model/allowed_collisions.h"
@@ -220,6 +221,25 @@ TEST(TransferStillValid, HoldsUntilAnObjectStandsOnItsWay) {
   TransferPlan broken = *transfer;
   broken.down_from = static_cast<int>(broken.path.size());
   EXPECT_FALSE(prim.transferStillValid(box, grasp->grasp, broken, {other}));
+}
+
+TEST_F(Primitive, ScopedObjectPoseRestoresEveryWorldOnException) {
+  const int front = index("front");
+  CollisionWorld& exact = ws_->exactWorld();
+  const Pose before = ws_->world.objectPose(front);
+  const Pose there = before * poseFromXyzRpy({0.1, 0.0, 0.0}, {0.0, 0.0, 0.5});
+  const auto allAt = [&](const Pose& X) {
+    return ws_->world.objectPose(front).isApprox(X, 0.0) &&
+           ws_->near_world.objectPose(front).isApprox(X, 0.0) &&
+           exact.objectPose(front).isApprox(X, 0.0);
+  };
+  try {
+    const Workspace::ScopedObjectPose at(*ws_, front, there);
+    EXPECT_TRUE(allAt(there));
+    throw std::runtime_error("leaves the scope");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(allAt(before));
 }
 
 TEST_F(Primitive, BlockingGraphNamesTheBlockerWithoutAnRrt) {

@@ -9,6 +9,7 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -631,7 +632,56 @@ void checkMovable(const Scene& scene, int movable, const char* what) {
   }
 }
 
+// Per index, a value made at its first use, once even when several queries
+// ask for it at the same time (double-checked: a made value costs one
+// acquire load). reset() drops them all; not while queries run.
+template <class T>
+class LazySlots {
+ public:
+  void reset(std::size_t n) {
+    values_.clear();
+    values_.resize(n);
+    slots_ = std::make_unique<std::atomic<const T*>[]>(n);
+    for (std::size_t i = 0; i < n; ++i) slots_[i].store(nullptr, std::memory_order_relaxed);
+  }
+  // `make()` returns a std::shared_ptr<const T> (or what converts to one).
+  template <class Make>
+  const T& get(std::size_t i, Make&& make) const {
+    const T* p = slots_[i].load(std::memory_order_acquire);
+    if (p) return *p;
+    std::lock_guard<std::mutex> lock(mutex_);
+    p = slots_[i].load(std::memory_order_relaxed);
+    if (!p) {
+      values_[i] = make();
+      p = values_[i].get();
+      slots_[i].store(p, std::memory_order_release);
+    }
+    return *p;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::vector<std::shared_ptr<const T>> values_;  // under mutex_
+  std::unique_ptr<std::atomic<const T*>[]> slots_;
+};
+
 }  // namespace
+
+// What a query writes, so that the world itself is never written by one:
+// copies of the bodies a query places (links, their half-padded copies for
+// self pairs, movables at overridden poses, probes), FK poses, the sphere
+// filter's buffers and counts. Each query leases one scratch for itself
+// (acquire): the primary one when it is free (one atomic exchange), else
+// one from a pool that grows to the number of concurrent queries.
+struct CollisionWorld::Scratch {
+  std::uint64_t generation = 0;  // of the bodies copied (Impl::generation)
+  std::vector<std::unique_ptr<Body>> links, self_links, movables, probes;
+  std::vector<const Pose*> object_pose;  // per movable: the query's pose, null: stored
+  std::vector<Pose> X_WL;
+  SphereFilterScratch filter;
+  // Written by the leaseholder only, read by sphereFilterCounts.
+  std::atomic<long long> filter_asked{0}, filter_cleared{0};
+};
 
 struct CollisionWorld::Impl {
   const Scene* scene = nullptr;
@@ -661,27 +711,109 @@ struct CollisionWorld::Impl {
   std::vector<TriangleMesh> link_meshes;  // what link_solids point into
   // Statics' solids are built when a contact with one is first measured
   // (large meshes; most scenes never allow one).
-  mutable std::vector<std::unique_ptr<Solid>> static_solids;
+  LazySlots<Solid> static_solids;
   const Solid& staticSolid(int s) const {
-    if (!static_solids[s])
-      static_solids[s] = std::make_unique<Solid>(makeSolid(scene->statics[s].mesh));
-    return *static_solids[s];
+    return static_solids.get(
+        s, [&] { return std::make_shared<const Solid>(makeSolid(scene->statics[s].mesh)); });
   }
 
   fcl::CollisionRequestd collision_request;  // boolean: one contact, no contact data
   fcl::DistanceRequestd distance_request;    // no nearest points, unsigned
 
-  // Scratch reused so that a query does not allocate: FK poses, and a
-  // collision result cleared before every pair (FCL's CollisionResult
-  // accumulates contacts across calls, fcl issue 576; clear() keeps capacity).
-  mutable std::vector<Pose> X_WL;
-  mutable fcl::CollisionResultd collision_result;
+  // A collision result cleared before every pair (FCL's CollisionResult
+  // accumulates contacts across calls, fcl issue 576; clear() keeps
+  // capacity), one per thread so that a query does not allocate.
+  static inline thread_local fcl::CollisionResultd collision_result;
+
+  using Scratch = CollisionWorld::Scratch;
+  // Bumped whenever bodies are rebuilt (setPadding): older copies are stale.
+  std::uint64_t generation = 1;
+  std::unique_ptr<Scratch> primary = std::make_unique<Scratch>();
+  mutable std::atomic<bool> primary_busy{false};
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<Scratch>> pool;  // under pool_mutex
+  mutable std::vector<Scratch*> pool_free;             // under pool_mutex
+
+  static void copyBodies(const std::vector<std::unique_ptr<Body>>& from,
+                         std::vector<std::unique_ptr<Body>>& to) {
+    to.clear();
+    to.reserve(from.size());
+    for (const auto& b : from) to.push_back(b ? std::make_unique<Body>(*b) : nullptr);
+  }
+
+  // A scratch for one query, its body copies current; give it back with
+  // release().
+  Scratch& acquire() const {
+    Scratch* s = nullptr;
+    if (!primary_busy.exchange(true, std::memory_order_acquire)) {
+      s = primary.get();
+    } else {
+      std::lock_guard<std::mutex> lock(pool_mutex);
+      if (pool_free.empty()) {
+        pool.push_back(std::make_unique<Scratch>());
+        s = pool.back().get();
+      } else {
+        s = pool_free.back();
+        pool_free.pop_back();
+      }
+    }
+    if (s->generation != generation) {
+      copyBodies(links, s->links);
+      copyBodies(self_links, s->self_links);
+      copyBodies(movables, s->movables);
+      copyBodies(probes, s->probes);
+      s->object_pose.assign(movables.size(), nullptr);
+      s->X_WL.reserve(scene->robot_model.numLinks());
+      s->generation = generation;
+    }
+    return *s;
+  }
+  void release(Scratch& s) const {
+    if (&s == primary.get()) {
+      primary_busy.store(false, std::memory_order_release);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    pool_free.push_back(&s);
+  }
+  // A leased scratch for the life of the lease (exceptions included), with
+  // the query's object poses in place (RobotQuery::object_poses).
+  class Lease {
+   public:
+    Lease(const Impl& w, const ObjectPoses& poses) : w_(w), s_(w.acquire()), poses_(poses) {
+      for (const auto& [m, X_WO] : poses_) {
+        s_.object_pose[m] = &X_WO;
+        if (s_.movables[m]) s_.movables[m]->setPose(X_WO);
+      }
+    }
+    ~Lease() {
+      for (const auto& mp : poses_) s_.object_pose[mp.first] = nullptr;
+      w_.release(s_);
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Scratch& scratch() const { return s_; }
+
+   private:
+    const Impl& w_;
+    Scratch& s_;
+    const ObjectPoses& poses_;
+  };
+
+  // Movable m in a query: its body and pose, stored or the query's.
+  const Body* movableBody(const Scratch& s, int m) const {
+    return s.object_pose[m] ? s.movables[m].get() : movables[m].get();
+  }
+  const Pose* movablePose(const Scratch& s, int m) const {
+    return s.object_pose[m] ? s.object_pose[m] : &poses[m];
+  }
 
   // State of one query.
   struct Query {
     CollisionReport* report = nullptr;
     bool all_contacts = false;
     bool hit = false;
+    Scratch* scratch = nullptr;
     // Records a colliding pair; true when the query can stop.
     bool record(const BodyRef& a, const BodyRef& b,
                 double depth = std::numeric_limits<double>::quiet_NaN()) {
@@ -707,22 +839,20 @@ struct CollisionWorld::Impl {
   // static, movable and movable probe the boxes around its pieces.
   bool sphere_filter = true;
   std::vector<SphereCover> given_link_spheres;
-  mutable std::vector<std::shared_ptr<const LinkSphereModel>> link_models;
-  mutable std::vector<std::unique_ptr<FilterBoxes>> static_boxes, movable_boxes, probe_boxes;
-  mutable SphereFilterScratch filter_scratch;
-  mutable long long filter_asked = 0, filter_cleared = 0;
+  // Sized in the constructor (probe_boxes again by setPadding, link_models
+  // by setLinkHullSpheres).
+  LazySlots<LinkSphereModel> link_models;
+  LazySlots<FilterBoxes> static_boxes, movable_boxes, probe_boxes;
 
   const LinkSphereModel& linkModel(int i) const {
-    if (link_models.size() != links.size()) link_models.resize(links.size());
-    if (!link_models[i]) {
+    return link_models.get(i, [&] {
       std::vector<TriangleMesh> shapes;
       for (const Shape& shape : scene->robot_model.link(i).collision)
         shapes.push_back(shape.toMesh());
       const bool given = static_cast<std::size_t>(i) < given_link_spheres.size() &&
                          !given_link_spheres[i].spheres.empty();
-      link_models[i] = sharedLinkSphereModel(shapes, given ? &given_link_spheres[i] : nullptr);
-    }
-    return *link_models[i];
+      return sharedLinkSphereModel(shapes, given ? &given_link_spheres[i] : nullptr);
+    });
   }
 
   // Boxes around what the exact test looks at: a body made of convex parts
@@ -746,17 +876,13 @@ struct CollisionWorld::Impl {
   }
 
   const FilterBoxes& boxesOf(const Probe& b) const {
-    std::vector<std::unique_ptr<FilterBoxes>>* slot = &static_boxes;
-    std::size_t n = statics.size();
+    const LazySlots<FilterBoxes>* slots = &static_boxes;
     if (b.ref.kind == BodyRef::Kind::Movable) {
-      const bool probe = b.body == probes[b.ref.index].get();
-      slot = probe ? &probe_boxes : &movable_boxes;
-      n = movables.size();
+      // A probe differs from the movable's own body only when it is
+      // padded (buildProbes); movables never are.
+      slots = b.body->padded() ? &probe_boxes : &movable_boxes;
     }
-    if (slot->size() != n) slot->resize(n);
-    auto& boxes = (*slot)[b.ref.index];
-    if (!boxes) boxes = boxesOfBody(*b.body);
-    return *boxes;
+    return slots->get(b.ref.index, [&] { return boxesOfBody(*b.body); });
   }
 
   // Before the exact test of a forbidden pair: true when `a` is a robot link,
@@ -764,7 +890,7 @@ struct CollisionWorld::Impl {
   // proves them apart by more than the pair test looks (a padded link: its
   // hulls grown by a cube of half-size padding, inside the hulls grown by
   // sqrt(3) padding; any other: the separation test at padding).
-  bool sphereClear(const Probe& a, const Probe& b) const {
+  bool sphereClear(const Probe& a, const Probe& b, Scratch& s) const {
     if (!sphere_filter || a.ref.kind != BodyRef::Kind::RobotLink ||
         b.ref.kind == BodyRef::Kind::RobotLink)
       return false;
@@ -773,11 +899,14 @@ struct CollisionWorld::Impl {
     if (convex_fast_path && (a.body->padded() || b.body->padded()) && !a.body->parts().empty() &&
         !b.body->parts().empty())
       return false;
-    ++filter_asked;
+    // Only the leaseholder writes these: no read-modify-write needed.
+    s.filter_asked.store(s.filter_asked.load(std::memory_order_relaxed) + 1,
+                         std::memory_order_relaxed);
     const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
     const bool clear =
-        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, filter_scratch);
-    filter_cleared += clear;
+        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, s.filter);
+    s.filter_cleared.store(s.filter_cleared.load(std::memory_order_relaxed) + clear,
+                           std::memory_order_relaxed);
     return clear;
   }
 
@@ -807,7 +936,7 @@ struct CollisionWorld::Impl {
   bool testPair(float v, const Probe& a, const Probe& b, Query& q) const {
     if (AllowedCollisions::ignored(v)) return false;
     if (AllowedCollisions::forbidden(v)) {
-      return aabbNear(a.body->box(), b.body->box(), padding) && !sphereClear(a, b) &&
+      return aabbNear(a.body->box(), b.body->box(), padding) && !sphereClear(a, b, *q.scratch) &&
              pairCollides(*a.body, *b.body) && q.record(a.ref, b.ref);
     }
     if (!aabbNear(a.body->box(), b.body->box(), padding)) return false;
@@ -876,8 +1005,8 @@ struct CollisionWorld::Impl {
     const float v = tq->acm->get(tq->probe.ref, ref);
     if (AllowedCollisions::ignored(v)) return false;
     if (AllowedCollisions::forbidden(v)) {
-      if (tq->impl->sphereClear(tq->probe,
-                                {other, ref, nullptr, &tq->impl->scene->statics[s].X_WO}))
+      if (tq->impl->sphereClear(tq->probe, {other, ref, nullptr, &tq->impl->scene->statics[s].X_WO},
+                                *tq->query->scratch))
         return false;
       if (!tq->impl->pairCollides(*tq->probe.body, *other)) return false;
       tq->stopped = tq->query->record(tq->probe.ref, ref);
@@ -1096,8 +1225,11 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   }
   w.movable_solids.reserve(scene.movables.size());
   for (const auto& m : scene.movables) w.movable_solids.push_back(makeSolid(m.mesh));
-  w.static_solids.resize(scene.statics.size());
-  w.X_WL.reserve(robot.numLinks());
+  w.static_solids.reset(scene.statics.size());
+  w.link_models.reset(w.links.size());
+  w.static_boxes.reset(w.statics.size());
+  w.movable_boxes.reset(w.movables.size());
+  w.probe_boxes.reset(w.probes.size());
 }
 
 CollisionWorld::~CollisionWorld() = default;
@@ -1116,7 +1248,8 @@ void CollisionWorld::setPadding(double padding) {
   impl_->padding = padding;
   impl_->buildLinks();
   impl_->buildProbes();
-  impl_->probe_boxes.clear();  // the probes were rebuilt (sphere filter)
+  impl_->probe_boxes.reset(impl_->probes.size());  // the probes were rebuilt (sphere filter)
+  ++impl_->generation;                             // and the links: scratch copies are stale
   impl_->rebuildStaticTree();
   if (impl_->culled) impl_->cull();
 }
@@ -1132,11 +1265,20 @@ void CollisionWorld::setLinkHullSpheres(const std::vector<SphereCover>& per_link
         "CollisionWorld::setLinkHullSpheres: expected one cover per link (" + std::to_string(n) +
         "), got " + std::to_string(per_link.size()));
   impl_->given_link_spheres = per_link;
-  impl_->link_models.clear();
+  impl_->link_models.reset(impl_->links.size());
 }
 
 std::pair<long long, long long> CollisionWorld::sphereFilterCounts() const {
-  return {impl_->filter_asked, impl_->filter_cleared};
+  const Impl& w = *impl_;
+  std::pair<long long, long long> n{0, 0};
+  const auto add = [&n](const Impl::Scratch& s) {
+    n.first += s.filter_asked.load(std::memory_order_relaxed);
+    n.second += s.filter_cleared.load(std::memory_order_relaxed);
+  };
+  add(*w.primary);
+  std::lock_guard<std::mutex> lock(w.pool_mutex);
+  for (const auto& s : w.pool) add(*s);
+  return n;
 }
 
 void CollisionWorld::setConvexFastPath(bool on) { impl_->convex_fast_path = on; }
@@ -1160,14 +1302,32 @@ void CollisionWorld::resetObjectPoses() {
   }
 }
 
+namespace {
+
+void checkObjectPoses(const Scene& scene, const ObjectPoses& poses, const char* what) {
+  for (const auto& mp : poses) checkMovable(scene, mp.first, what);
+}
+
+}  // namespace
+
 bool CollisionWorld::robotInCollision(const Eigen::VectorXd& q, const RobotQuery& query,
                                       CollisionReport* report) const {
-  impl_->scene->robot_model.forwardKinematics(q, impl_->X_WL);
-  return robotInCollision(impl_->X_WL, query, report);
+  checkObjectPoses(*impl_->scene, query.object_poses, "robotInCollision (object_poses)");
+  const Impl::Lease lease(*impl_, query.object_poses);
+  Impl::Scratch& s = lease.scratch();
+  impl_->scene->robot_model.forwardKinematics(q, s.X_WL);
+  return robotInCollision(s, s.X_WL, query, report);
 }
 
 bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const RobotQuery& query,
                                       CollisionReport* report) const {
+  checkObjectPoses(*impl_->scene, query.object_poses, "robotInCollision (object_poses)");
+  const Impl::Lease lease(*impl_, query.object_poses);
+  return robotInCollision(lease.scratch(), X_WL, query, report);
+}
+
+bool CollisionWorld::robotInCollision(Impl::Scratch& s, const std::vector<Pose>& X_WL,
+                                      const RobotQuery& query, CollisionReport* report) const {
   const Impl& w = *impl_;
   if (report) report->clear();
   const int num_movables = static_cast<int>(w.movables.size());
@@ -1187,19 +1347,21 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   };
   fcl::AABBd robot_box;  // starts empty (the links tested against movables)
   for (int i : w.link_bodies) {
-    Body& link = *w.links[i];
+    Body& link = *s.links[i];
     link.setPose(X_WL[i]);
     if (!masked(i)) robot_box += link.box();
   }
 
-  Impl::Query state{report, query.all_contacts};
+  Impl::Query state{report, query.all_contacts, false, &s};
   const auto linkProbe = [&](int i) {
     return Impl::Probe{
-        w.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
+        s.links[i].get(), {BodyRef::Kind::RobotLink, i}, &w.link_solids[i], &X_WL[i]};
   };
   const auto movableProbe = [&](int m) {
-    return Impl::Probe{
-        w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m], &w.poses[m]};
+    return Impl::Probe{w.movableBody(s, m),
+                       {BodyRef::Kind::Movable, m},
+                       &w.movable_solids[m],
+                       w.movablePose(s, m)};
   };
 
   if (query.statics) {
@@ -1212,7 +1374,7 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   for (int m : query.movables) {
     // The held object's stored pose is meaningless while it is carried.
     if (m == query.held || !w.movables[m]) continue;
-    if (!aabbNear(robot_box, w.movables[m]->box(), w.padding)) continue;
+    if (!aabbNear(robot_box, w.movableBody(s, m)->box(), w.padding)) continue;
     const Impl::Probe obj = movableProbe(m);
     for (int i : w.link_bodies) {
       if (masked(i)) continue;
@@ -1224,19 +1386,19 @@ bool CollisionWorld::robotInCollision(const std::vector<Pose>& X_WL, const Robot
   if (query.self) {
     for (const auto& [a, b] : w.self_pairs) {
       Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
-      if (w.self_links[a] && w.self_links[b]) {
-        w.self_links[a]->setPose(X_WL[a]);
-        w.self_links[b]->setPose(X_WL[b]);
-        pa.body = w.self_links[a].get();
-        pb.body = w.self_links[b].get();
+      if (s.self_links[a] && s.self_links[b]) {
+        s.self_links[a]->setPose(X_WL[a]);
+        s.self_links[b]->setPose(X_WL[b]);
+        pa.body = s.self_links[a].get();
+        pb.body = s.self_links[b].get();
       }
       if (w.testPair(acm.get(pa.ref, pb.ref), pa, pb, state)) return true;
     }
   }
 
-  if (query.held >= 0 && w.probes[query.held]) {
+  if (query.held >= 0 && s.probes[query.held]) {
     const int h = query.held;
-    Body& held = *w.probes[h];
+    Body& held = *s.probes[h];
     const Pose X_WH = X_WL[w.scene->robot_model.endEffector()] * query.X_EO;
     held.setPose(X_WH);
     const Impl::Probe hp{&held, {BodyRef::Kind::Movable, h}, &w.movable_solids[h], &X_WH};
@@ -1261,19 +1423,24 @@ bool CollisionWorld::objectInCollision(int movable, const Pose& X_WO, const Obje
   if (report) report->clear();
   checkMovable(*w.scene, movable, "objectInCollision");
   for (int m : query.movables) checkMovable(*w.scene, m, "objectInCollision");
+  checkObjectPoses(*w.scene, query.object_poses, "objectInCollision (object_poses)");
   if (!w.probes[movable]) return false;
   const AllowedCollisions& acm = query.allowed ? *query.allowed : w.acm;
 
-  Body& probe = *w.probes[movable];
+  const Impl::Lease lease(w, query.object_poses);
+  Impl::Scratch& s = lease.scratch();
+  Body& probe = *s.probes[movable];
   probe.setPose(X_WO);
   const Impl::Probe self{
       &probe, {BodyRef::Kind::Movable, movable}, &w.movable_solids[movable], &X_WO};
-  Impl::Query state{report, query.all_contacts};
+  Impl::Query state{report, query.all_contacts, false, &s};
   if (query.statics && w.againstStatics(self, acm, state)) return true;
   for (int m : query.movables) {
     if (m == movable || !w.movables[m]) continue;
-    const Impl::Probe obj{
-        w.movables[m].get(), {BodyRef::Kind::Movable, m}, &w.movable_solids[m], &w.poses[m]};
+    const Impl::Probe obj{w.movableBody(s, m),
+                          {BodyRef::Kind::Movable, m},
+                          &w.movable_solids[m],
+                          w.movablePose(s, m)};
     if (w.testPair(acm.get(self.ref, obj.ref), self, obj, state)) return true;
   }
   return state.hit;

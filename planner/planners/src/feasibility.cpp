@@ -151,7 +151,7 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
       return "no IK solution within the joint limits (gripper at " + vec3(p) +
              " m: out of reach in this orientation, or beyond the joint limits)";
     }
-    world.setObjectPose(goal, X_WO);
+    rq.object_poses = {{goal, X_WO}};  // the goal object there, for these queries only
     best.clear();
     bool found = false;
     for (const Eigen::VectorXd& q : solutions) {
@@ -161,7 +161,6 @@ Feasibility checkOne(CollisionWorld& world, const GoalSpec& spec, const Feasibil
       }
       if (best.pairs.empty() || report.pairs.size() < best.pairs.size()) best = report;
     }
-    world.setObjectPose(goal, obj.X_WO);
     if (found) return {};
     char n[32];
     std::snprintf(n, sizeof n, "%zu", solutions.size());

@@ -131,10 +131,10 @@ bool RscSearch::node(int oc, const std::vector<int>& past, const std::vector<int
   std::vector<Config> nav_path;
   int nav_retreat_to = -1, nav_approach_from = -1;
   if (next_approach) {
-    ws_.setObjectPose(oc, placed.X_WO);
-    const auto transit =
-        prim_.planTransit(placed.retreat.back(), next_approach->front(), obstacles2);
-    ws_.setObjectPose(oc, state.X_WO[oc]);
+    const auto transit = [&] {
+      const Workspace::ScopedObjectPose at(ws_, oc, placed.X_WO);
+      return prim_.planTransit(placed.retreat.back(), next_approach->front(), obstacles2);
+    }();
     if (!transit) {
       counters.fail(counters.nav_fail, "navigate", oc);
       if (placed.candidate >= 0) ++ws_.penalty[oc][placed.candidate];
@@ -258,10 +258,12 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
     for (int b = a + 1; b < n; ++b)
       acm.set({BodyRef::Kind::Movable, a}, {BodyRef::Kind::Movable, b},
               static_cast<float>(AllowedCollisions::kContactDepth));
-  const auto overlaps = [&](int object, const Pose& X_WO, int other) {
+  // `other` at X_WO_other (for this query only).
+  const auto overlaps = [&](int object, const Pose& X_WO, int other, const Pose& X_WO_other) {
     ObjectQuery oq;
     oq.statics = false;
     oq.movables = {other};
+    oq.object_poses = {{other, X_WO_other}};
     oq.allowed = &acm;
     return world.objectInCollision(object, X_WO, oq);
   };
@@ -269,9 +271,7 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
       const PlanGoal &ga = request.goals[a], &gb = request.goals[b];
-      world.setObjectPose(gb.object, gb.X_WO);
-      const bool hit = overlaps(ga.object, ga.X_WO, gb.object);
-      world.setObjectPose(gb.object, state.X_WO[gb.object]);
+      const bool hit = overlaps(ga.object, ga.X_WO, gb.object, gb.X_WO);
       if (hit)
         return {"the goal poses of " + name(ga.object) + " and " + name(gb.object) + " overlap",
                 true};
@@ -283,7 +283,7 @@ Obstruction monotoneObstruction(Workspace& ws, const PlanRequest& request) {
     if (atPose(state.X_WO[goal.object], goal.X_WO)) continue;
     for (int h = 0; h < k; ++h) {
       const int other = request.goals[h].object;
-      if (h == g || !overlaps(goal.object, goal.X_WO, other)) continue;
+      if (h == g || !overlaps(goal.object, goal.X_WO, other, world.objectPose(other))) continue;
       if (atPose(state.X_WO[other], request.goals[h].X_WO))
         return {name(other) + ", already at its goal, stands in the goal pose of " +
                 name(goal.object) + ": one of them must move twice"};

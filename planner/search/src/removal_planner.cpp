@@ -426,7 +426,7 @@ class RemovalPlanner {
       // paths only), unless every placement would.
       std::vector<PlacementGoal> keep;
       for (const PlacementGoal& pg : placements) {
-        ws_.setObjectPose(o, pg.X_WO);
+        const Workspace::ScopedObjectPose at(ws_, o, pg.X_WO);
         bool blocks = false;
         for (const auto& [p, way] : later_)
           if (p != o && prim_.accessBlockedBy(way, p, o, goalOf(p))) {
@@ -435,7 +435,6 @@ class RemovalPlanner {
           }
         if (!blocks) keep.push_back(pg);
       }
-      ws_.setObjectPose(o, ws_.state().X_WO[static_cast<std::size_t>(o)]);
       if (!keep.empty()) placements = std::move(keep);
     }
     if (debug) std::fprintf(stderr, "  %zu placement(s)\n", placements.size());

@@ -789,7 +789,7 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
     // Put down among its neighbours with the grasp clearance.
     if (ws_.near_world.objectInCollision(oc, X_WO, oq)) return;
     const Pose X_WG = X_WO * obj.grasps[grasp];
-    ws_.setObjectPose(oc, X_WO);
+    const Workspace::ScopedObjectPose placed(ws_, oc, X_WO);
     // A given pose (a goal) may keep several IK solutions (pose_ik_solutions):
     // which one can be set down from above is then the transfer's to find.
     const bool keep_all = candidate < 0 && request.pose_ik_solutions > 0;
@@ -816,7 +816,6 @@ std::vector<PlacementGoal> Primitives::findPlacements(int oc, int grasp, const C
       // one at a time until one passes.
       ws_.ik->firstAccepted(X_WG, r_t, ws_.rng, n_ik, take);
     }
-    ws_.setObjectPose(oc, ws_.state().X_WO[oc]);
   };
 
   for (const Pose& X_WO : request.poses) tryPose(X_WO, -1, given);

@@ -695,7 +695,7 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan,
   // Blockers per Manipulate step, found once: the paths of its Navigate
   // approach and of the move itself against earlier-moved objects' poses
   // before their moves.
-  CollisionWorld world(scene, kBlockerPadding);
+  const CollisionWorld world(scene, kBlockerPadding);
   // Bounding boxes (as 8-corner meshes) of the link and object meshes, for a
   // quick test before the exact one.
   auto boxMesh = [](const TriangleMesh& mesh) {
@@ -751,7 +751,6 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan,
       const int b = scene.movableIndex(sj.object);
       if (b == m || std::find(found.first.begin(), found.first.end(), b) != found.first.end())
         continue;
-      world.setObjectPose(b, X_at[j][b]);
       Eigen::AlignedBox3d b_box;
       extendBox(b_box, object_box[b], X_at[j][b]);
       b_box.min().array() -= 2 * kBlockerPadding;
@@ -760,6 +759,7 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan,
       query.statics = false;
       query.self = false;
       query.movables = {b};
+      query.object_poses = {{b, X_at[j][b]}};  // where step j finds it
       bool hit = false;
       for (const Leg& leg : legs) {
         query.held = leg.carrying ? m : -1;
@@ -773,7 +773,6 @@ std::vector<StepFocus> stepFoci(const Scene& scene, const Plan& plan,
         }
         if (hit) break;
       }
-      world.resetObjectPoses();
       if (hit) {
         found.first.push_back(b);
         found.second.push_back(j);

@@ -1,6 +1,9 @@
 #pragma once
 // Collision world over FCL: robot links, static obstacles and movable objects.
-// FCL stays inside collision.cpp. Every query resets its report.
+// FCL stays inside collision.cpp. Every query resets its report. Queries
+// (the const methods) write nothing another query reads: one world may be
+// queried from several threads at once, as long as no thread calls a
+// non-const method (setObjectPose, setPadding, ...) meanwhile.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -16,12 +19,21 @@ namespace rsc {
 struct Scene;
 struct SphereCover;
 
+// A movable object at another pose than its stored one, for one query:
+// (index into Scene::movables, X_WO).
+using ObjectPoses = std::vector<std::pair<int, Pose>>;
+
 // What a robot-configuration query checks.
 struct RobotQuery {
   bool statics = true;
   bool self = true;
   // Movable objects to check at their current poses (indices into Scene::movables).
   std::vector<int> movables;
+  // Poses used instead of the stored ones (CollisionWorld::objectPose) for
+  // this query only: the same answers as setObjectPose before the query and
+  // a restore after, without writing the world. An object listed twice takes
+  // its last entry; the held object's entry is ignored (as its stored pose).
+  ObjectPoses object_poses;
   // A held object (index into Scene::movables, -1 for none) carried rigidly at
   // X_EO (object in end-effector frame). It is checked against statics, the
   // listed movables and the robot links, each pair as `allowed` says (a carry
@@ -45,6 +57,7 @@ struct RobotQuery {
 struct ObjectQuery {
   bool statics = true;
   std::vector<int> movables;  // the object itself is always skipped
+  ObjectPoses object_poses;   // as in RobotQuery (the object's own: ignored)
   bool all_contacts = false;
   const AllowedCollisions* allowed = nullptr;  // as in RobotQuery
 };
@@ -116,9 +129,12 @@ class CollisionWorld {
   // (at first use) for a cover that misses a hull vertex.
   void setLinkHullSpheres(const std::vector<SphereCover>& per_link);
   // Pairs put to the sphere filter and pairs it proved apart, since
-  // construction.
+  // construction (by every thread).
   std::pair<long long, long long> sphereFilterCounts() const;
 
+  // The stored poses of movables, used by queries that do not override them
+  // (RobotQuery::object_poses). For a pose that holds only for a while, see
+  // ScopedObjectPose.
   void setObjectPose(int movable, const Pose& X_WO);
   const Pose& objectPose(int movable) const;
   void resetObjectPoses();  // back to the scene's initial poses
@@ -144,7 +160,29 @@ class CollisionWorld {
 
  private:
   struct Impl;
+  struct Scratch;  // what one query writes (collision.cpp)
+  bool robotInCollision(Scratch& scratch, const std::vector<Pose>& X_WL, const RobotQuery& query,
+                        CollisionReport* report) const;
   std::unique_ptr<Impl> impl_;
+};
+
+// Sets a movable's stored pose in a world for the guard's life and restores
+// the pose it had when the guard goes, also when an exception leaves the
+// scope. Not copyable; the world must outlive the guard.
+class ScopedObjectPose {
+ public:
+  ScopedObjectPose(CollisionWorld& world, int movable, const Pose& X_WO)
+      : world_(world), movable_(movable), saved_(world.objectPose(movable)) {
+    world_.setObjectPose(movable_, X_WO);
+  }
+  ~ScopedObjectPose() { world_.setObjectPose(movable_, saved_); }
+  ScopedObjectPose(const ScopedObjectPose&) = delete;
+  ScopedObjectPose& operator=(const ScopedObjectPose&) = delete;
+
+ private:
+  CollisionWorld& world_;
+  int movable_;
+  Pose saved_;
 };
 
 }  // namespace rsc
