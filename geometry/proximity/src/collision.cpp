@@ -648,9 +648,14 @@ class LazySlots {
   template <class Make>
   const T& get(std::size_t i, Make&& make) const {
     const T* p = slots_[i].load(std::memory_order_acquire);
-    if (p) return *p;
+    return p ? *p : made(i, make);
+  }
+
+ private:
+  template <class Make>
+  [[gnu::noinline]] const T& made(std::size_t i, Make& make) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    p = slots_[i].load(std::memory_order_relaxed);
+    const T* p = slots_[i].load(std::memory_order_relaxed);
     if (!p) {
       values_[i] = make();
       p = values_[i].get();
@@ -659,7 +664,6 @@ class LazySlots {
     return *p;
   }
 
- private:
   mutable std::mutex mutex_;
   mutable std::vector<std::shared_ptr<const T>> values_;  // under mutex_
   std::unique_ptr<std::atomic<const T*>[]> slots_;
@@ -744,35 +748,37 @@ struct CollisionWorld::Impl {
   // A scratch for one query, its body copies current; give it back with
   // release().
   Scratch& acquire() const {
-    Scratch* s = nullptr;
-    if (!primary_busy.exchange(true, std::memory_order_acquire)) {
-      s = primary.get();
-    } else {
-      std::lock_guard<std::mutex> lock(pool_mutex);
-      if (pool_free.empty()) {
-        pool.push_back(std::make_unique<Scratch>());
-        s = pool.back().get();
-      } else {
-        s = pool_free.back();
-        pool_free.pop_back();
-      }
-    }
-    if (s->generation != generation) {
-      copyBodies(links, s->links);
-      copyBodies(self_links, s->self_links);
-      copyBodies(movables, s->movables);
-      copyBodies(probes, s->probes);
-      s->object_pose.assign(movables.size(), nullptr);
-      s->X_WL.reserve(scene->robot_model.numLinks());
-      s->generation = generation;
-    }
+    Scratch* s =
+        !primary_busy.exchange(true, std::memory_order_acquire) ? primary.get() : fromPool();
+    if (s->generation != generation) refresh(*s);
     return *s;
   }
-  void release(Scratch& s) const {
-    if (&s == primary.get()) {
-      primary_busy.store(false, std::memory_order_release);
-      return;
+  [[gnu::noinline]] Scratch* fromPool() const {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    if (pool_free.empty()) {
+      pool.push_back(std::make_unique<Scratch>());
+      return pool.back().get();
     }
+    Scratch* s = pool_free.back();
+    pool_free.pop_back();
+    return s;
+  }
+  [[gnu::noinline]] void refresh(Scratch& s) const {
+    copyBodies(links, s.links);
+    copyBodies(self_links, s.self_links);
+    copyBodies(movables, s.movables);
+    copyBodies(probes, s.probes);
+    s.object_pose.assign(movables.size(), nullptr);
+    s.X_WL.reserve(scene->robot_model.numLinks());
+    s.generation = generation;
+  }
+  void release(Scratch& s) const {
+    if (&s == primary.get())
+      primary_busy.store(false, std::memory_order_release);
+    else
+      toPool(s);
+  }
+  [[gnu::noinline]] void toPool(Scratch& s) const {
     std::lock_guard<std::mutex> lock(pool_mutex);
     pool_free.push_back(&s);
   }
