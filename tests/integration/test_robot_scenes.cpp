@@ -238,5 +238,25 @@ TEST_F(Ur5Shelf, PlansMoveABlockerThenTheTargetAndValidate) {
   }
 }
 
+// The narrow way into the shelf: RRT-Connect's extensions of the default
+// rrt_range (0.6) pass where OMPL's default (a fifth of the joint space's
+// diagonal, 1.9 here) rarely does, so the removals' RRTs rarely fail and
+// the plans need few calls (seeds 1-4: 22 in all; 45 at 5b90fee, with
+// OMPL's range). A budget of calls, not of time.
+TEST_F(Ur5Shelf, TheShelfIsPlannedWithinAnRrtCallBudget) {
+  int calls = 0;
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    PlannerOptions options;
+    options.seed = seed;
+    options.time_limit = 60.0;
+    const PlanResult result = planRsc(p_->scene, p_->artifacts, options);
+    ASSERT_EQ(result.status, PlanStatus::Solved) << "seed " << seed << ": " << result.message;
+    expectValid(p_->scene, result.plan, seed);
+    EXPECT_LE(result.plan.stats.rrt_calls, 10) << "seed " << seed;
+    calls += result.plan.stats.rrt_calls;
+  }
+  EXPECT_LE(calls, 30);
+}
+
 }  // namespace
 }  // namespace rsc

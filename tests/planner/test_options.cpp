@@ -71,6 +71,8 @@ TEST(Options, OutOfBoundsValuesAreRefusedNamingTheOptionAndTheBound) {
       {[](PlannerOptions& o) { o.rrt_iterations = 0; }, "rrt_iterations", "[1, 1e+09]"},
       {[](PlannerOptions& o) { o.planner = "bogus"; }, "planner", "rsc-buffers"},
       {[](PlannerOptions& o) { o.check_step = 0; }, "check_step", "(0, 1]"},
+      {[](PlannerOptions& o) { o.rrt_range = -0.1; }, "rrt_range", "[0, 100]"},
+      {[](PlannerOptions& o) { o.rrt_range = std::nan(""); }, "rrt_range", "[0, 100]"},
       {[](PlannerOptions& o) { o.ik_solutions = -1; }, "ik_solutions", "[1, 1000]"},
   };
   for (const Case& c : cases) {

@@ -90,6 +90,12 @@ const std::vector<OptionSpec<PlannerOptions>>& planOptionTable() {
        "largest displacement between two collision checks along a path",
        {{0.0, 1.0, "a check step is at most 1 m"}, true, "m"},
        &O::check_step},
+      {"rrt_range",
+       nullptr,
+       "RRT-Connect extension length in the lever-weighted joint metric (0: OMPL's default, a "
+       "fifth of the joint space's diagonal)",
+       {{0.0, 100.0, "an RRT range is at most 100 m"}, false, "m"},
+       &O::rrt_range},
       {"max_grasp_goals", nullptr, "grasp goal-set size", {kGoalCountRange}, &O::max_grasp_goals},
       {"max_placement_goals",
        nullptr,

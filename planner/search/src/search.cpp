@@ -592,6 +592,7 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   req.l1_spacing = true;
   req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;
   req.simplify = opt_.simplify;
+  req.range = opt_.rrt_range;
   req.time_limit = std::max(0.05, ws_.remaining());
   const auto t0 = Clock::now();
   MotionResult r = planMotion(req, ws_.rng);

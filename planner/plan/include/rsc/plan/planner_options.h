@@ -29,6 +29,13 @@ struct PlannerOptions {
   double check_step = 0.02;
   // Bounded effort per RRT call (iterations), then backtrack.
   int rrt_iterations = 1000;
+  // RRT-Connect's extension length in the path metric (the lever-arm
+  // weighted joint distance, about metres of robot motion); 0: OMPL's
+  // default, a fifth of the joint space's diagonal (1.9 for a 6-DOF arm
+  // with +-pi joints, 9 times this), whose long edges rarely pass in a
+  // narrow way such as a shelf: ur5_shelf needs a third of the RRT calls
+  // and collision checks with 0.6.
+  double rrt_range = 0.6;
   // Goal-set sizes for the multi-goal plans.
   int max_grasp_goals = 8;
   int max_placement_goals = 6;
