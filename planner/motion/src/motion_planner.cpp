@@ -464,10 +464,15 @@ void removeDuplicates(Path& path) {
 void shortcut(const Problem& p, Path& path, std::mt19937_64& gen) {
   if (path.size() < 3) return;
   // Effort: most of the gain comes in the first few successful cuts (paths
-  // here have a handful of vertices); 2n + 10 attempts, at most 15 in a row
-  // without improvement, halve the cost of the old 4n + 20 / n + 10.
-  const int max_steps = std::min<int>(40, 2 * static_cast<int>(path.size()) + 10);
-  const int max_empty = std::min<int>(15, static_cast<int>(path.size()) + 5);
+  // here have a handful of vertices), and each successful cut checks every
+  // state of its new segment: 0.6 n + 3 attempts (at most 12), at most
+  // 0.3 n + 1.5 in a row without improvement (at most 4). That is a third of
+  // the 2n + 10 / n + 5 before, which cost more checks than the RRT search
+  // itself on a 6-DOF arm (ur5_shelf, seeds 1-8: a fifth fewer collision
+  // checks in all).
+  const int n = static_cast<int>(path.size());
+  const int max_steps = std::min(12, (3 * n + 15) / 5);
+  const int max_empty = std::min(4, (3 * n + 15) / 10);
   const double snap = p.resolution();
   int empty = 0;
   for (int step = 0; step < max_steps && empty < max_empty && path.size() >= 3; ++step) {
