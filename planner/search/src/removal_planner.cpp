@@ -241,9 +241,11 @@ class RemovalPlanner {
 
   const std::vector<Access>& access(int o) {
     if (!computed_[static_cast<std::size_t>(o)]) {
-      // IK is sampled: no way at all is tried twice more before it counts.
+      // IK is sampled: no way at all is tried twice more, with more IK
+      // solutions each time (the first one is the same every time), before
+      // it counts.
       for (int k = 0; k < 3 && access_[static_cast<std::size_t>(o)].empty() && !ws_.timeUp(); ++k)
-        access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o));
+        access_[static_cast<std::size_t>(o)] = prim_.accessOptions(o, goalOf(o), k);
       computed_[static_cast<std::size_t>(o)] = 1;
     }
     return access_[static_cast<std::size_t>(o)];

@@ -1050,7 +1050,7 @@ void Primitives::addSweptVolumes(int object, int grasp, const std::vector<Config
 
 // --- The blocking graph's geometry ---------------------------------------
 
-std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
+std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal, int attempt) {
   ScopedTimer timer(ws_.stats.t_grasp);
   const MovableObject& obj = scene_.movables[oc];
   const ObjectArtifacts& oa = ctx_.artifacts.objects[oc];
@@ -1074,8 +1074,9 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
     const Pose X_EO = obj.grasps[g].inverse();
     static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
     // One IK solution per grasp for a blocker (its way is rarely the only
-    // one), all of them for the target.
-    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, goal ? opt_.ik_solutions : 1);
+    // one), all of them for the target; more on a later attempt.
+    const int n_ik = (goal ? opt_.ik_solutions : 1) + std::max(0, attempt) * opt_.ik_solutions;
+    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, n_ik);
     if (debug) std::fprintf(stderr, "access %s g%d: %zu IK\n", obj.name.c_str(), g, sols.size());
     for (const Config& q : sols) {
       if (ws_.timeUp()) return out;

@@ -271,8 +271,11 @@ class Primitives {
   // straight approach (the pre-grasp padded, the rest near the grasp) and
   // its lift carrying the object, and what rests on the object; with `goal`
   // also the arm and the object at the goal pose. Only ways valid among the
-  // statics are kept.
-  std::vector<Access> accessOptions(int object, const Pose* goal);
+  // statics are kept. A later `attempt` (after one found no way) tries
+  // attempt * ik_solutions more IK solutions per grasp: the first descends
+  // from the robot's configuration, the same every time, the others from
+  // random restarts.
+  std::vector<Access> accessOptions(int object, const Pose* goal, int attempt = 0);
   // Whether movable `other` (where it stands now) is in the way of `a`, a
   // way to take `object` (goal: as for accessOptions).
   bool accessBlockedBy(const Access& a, int object, int other, const Pose* goal);
