@@ -592,6 +592,7 @@ MotionResult Primitives::plan(const Config& start, const std::vector<Config>& go
   req.l1_spacing = true;
   req.max_iterations = max_iterations > 0 ? max_iterations : opt_.rrt_iterations;
   req.simplify = opt_.simplify;
+  req.range = opt_.rrt_range;
   req.time_limit = std::max(0.05, ws_.remaining());
   const auto t0 = Clock::now();
   MotionResult r = planMotion(req, ws_.rng);
@@ -1048,7 +1049,7 @@ void Primitives::addSweptVolumes(int object, int grasp, const std::vector<Config
 
 // --- The blocking graph's geometry ---------------------------------------
 
-std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
+std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal, int attempt) {
   ScopedTimer timer(ws_.stats.t_grasp);
   const MovableObject& obj = scene_.movables[oc];
   const ObjectArtifacts& oa = ctx_.artifacts.objects[oc];
@@ -1072,8 +1073,9 @@ std::vector<Access> Primitives::accessOptions(int oc, const Pose* goal) {
     const Pose X_EO = obj.grasps[g].inverse();
     static const bool debug = std::getenv("RSC_DEBUG_GRAPH") != nullptr;
     // One IK solution per grasp for a blocker (its way is rarely the only
-    // one), all of them for the target.
-    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, goal ? opt_.ik_solutions : 1);
+    // one), all of them for the target; more on a later attempt.
+    const int n_ik = (goal ? opt_.ik_solutions : 1) + std::max(0, attempt) * opt_.ik_solutions;
+    const auto sols = ws_.ik->solveAll(X_WG, state.q, ws_.rng, n_ik);
     if (debug) std::fprintf(stderr, "access %s g%d: %zu IK\n", obj.name.c_str(), g, sols.size());
     for (const Config& q : sols) {
       if (ws_.timeUp()) return out;
