@@ -447,7 +447,7 @@ class Body : public fcl::CollisionObjectd {
   const std::vector<Cover>& covers() const { return covers_; }
 
   // For a mesh that is not made of convex volumes: a box tree over its
-  // triangles, for the test against convex volumes (meshMeetsVolumes).
+  // triangles, for the test against another body's parts (meshMeetsParts).
   void setTriangleTree(std::shared_ptr<const TriangleTree> tree) { tree_ = std::move(tree); }
   const TriangleTree* triangleTree() const { return tree_.get(); }
   // Made of convex volumes (not the triangles of a surface).
@@ -499,7 +499,9 @@ class Body : public fcl::CollisionObjectd {
 // `padding` (contains the Minkowski sum of the convex shape with a ball).
 TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding);
 TriangleMesh paddedShape(const Shape& shape, double padding) {
-  return paddedPoints(shape.toMesh().vertices, padding);
+  // The hull's vertices grown are the shape's grown, fewer (a scanned mesh
+  // of 40,000 vertices has a hull of a few hundred).
+  return paddedPoints(fastConvexHull(shape.toMesh()).vertices, padding);
 }
 
 // The same for a convex mesh given by its vertices.
@@ -1263,13 +1265,17 @@ struct CollisionWorld::Impl {
     // so a body it swallows meets it.
     if (convex_fast_path && coversApart(a, b, a.padded() || b.padded() ? 0.0 : padding))
       return false;
-    // A boolean test of a mesh against convex volumes: its triangles against
-    // them. A mesh that meets a volume without crossing its surface lies
-    // inside it: a collision too (FCL's surface test below misses it where
-    // nestedInHull does not look).
+    // A boolean test of a mesh against the parts of another body: its
+    // triangles (down their box tree) against them. Against convex volumes,
+    // a mesh that meets one without crossing its surface lies inside it: a
+    // collision too (FCL's surface test below misses it where nestedInHull
+    // does not look); against a small mesh's triangles, the surfaces cross,
+    // as in FCL's test.
     if (convex_fast_path && boolean) {
-      if (a.triangleTree() && b.volumes()) return meshMeetsVolumes(a, b);
-      if (b.triangleTree() && a.volumes()) return meshMeetsVolumes(b, a);
+      const bool a_tree = a.triangleTree() && !b.parts().empty();
+      const bool b_tree = b.triangleTree() && !a.parts().empty();
+      if (a_tree && (!b_tree || b.parts().size() <= a.parts().size())) return meshMeetsParts(a, b);
+      if (b_tree) return meshMeetsParts(b, a);
     }
     a.ensureBvh();
     b.ensureBvh();
@@ -1287,9 +1293,9 @@ struct CollisionWorld::Impl {
     return dist.min_distance < padding;
   }
 
-  static bool meshMeetsVolumes(const Body& mesh, const Body& solid) {
-    for (const ConvexPart& part : solid.parts())
-      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, solid.getTransform()))
+  static bool meshMeetsParts(const Body& mesh, const Body& other) {
+    for (const ConvexPart& part : other.parts())
+      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, other.getTransform()))
         return true;
     return false;
   }
