@@ -56,10 +56,23 @@ TEST(StartCheck, MountedBaseRestingOnItsTableIsReportedNotRejected) {
   const CollisionWorld world(scene, 0.0);
   EXPECT_TRUE(checkStartState(world).empty())
       << describeStartContacts(world, checkStartState(world));
-  const auto fixed = fixedLinkContacts(world);
-  ASSERT_EQ(fixed.size(), 1u) << describeStartContacts(world, fixed);
-  EXPECT_EQ(describeStartContacts(world, fixed),
-            "link 'base_link' vs static 'table' (overlap 0.0 mm)");
+  // Touching at zero gap may count either way (the base's cylinder and the
+  // table are convex volumes, tested by MPR); named, it is named so.
+  const auto touching = fixedLinkContacts(world);
+  if (!touching.empty()) {
+    EXPECT_EQ(describeStartContacts(world, touching),
+              "link 'base_link' vs static 'table' (overlap 0.0 mm)");
+  }
+  // The table raised 1 mm into the base: reported with its depth.
+  Scene sunk = scene;
+  const int table = sunk.staticIndex("table");
+  ASSERT_GE(table, 0);
+  sunk.statics[table].X_WO.translation().z() += 0.001;
+  const CollisionWorld sunk_world(sunk, 0.0);
+  const auto fixed = fixedLinkContacts(sunk_world);
+  ASSERT_EQ(fixed.size(), 1u) << describeStartContacts(sunk_world, fixed);
+  EXPECT_EQ(describeStartContacts(sunk_world, fixed),
+            "link 'base_link' vs static 'table' (overlap 1.0 mm)");
   // Nothing to say for the unmounted arm of `direct`.
   const Scene free_base = loadScene(direct());
   EXPECT_TRUE(fixedLinkContacts(CollisionWorld(free_base, 0.0)).empty());
