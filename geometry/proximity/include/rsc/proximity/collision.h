@@ -176,21 +176,25 @@ class CollisionWorld {
 
 // Sets a movable's stored pose in a world for the guard's life and restores
 // the pose it had when the guard goes, also when an exception leaves the
-// scope. Not copyable; the world must outlive the guard.
-class ScopedObjectPose {
+// scope. Not copyable; the world must outlive the guard. `World`: anything
+// with objectPose(movable) and setObjectPose(movable, X_WO) (a
+// CollisionWorld; the planner's Workspace, which sets all of its worlds).
+template <class World>
+class BasicScopedObjectPose {
  public:
-  ScopedObjectPose(CollisionWorld& world, int movable, const Pose& X_WO)
+  BasicScopedObjectPose(World& world, int movable, const Pose& X_WO)
       : world_(world), movable_(movable), saved_(world.objectPose(movable)) {
     world_.setObjectPose(movable_, X_WO);
   }
-  ~ScopedObjectPose() { world_.setObjectPose(movable_, saved_); }
-  ScopedObjectPose(const ScopedObjectPose&) = delete;
-  ScopedObjectPose& operator=(const ScopedObjectPose&) = delete;
+  ~BasicScopedObjectPose() { world_.setObjectPose(movable_, saved_); }
+  BasicScopedObjectPose(const BasicScopedObjectPose&) = delete;
+  BasicScopedObjectPose& operator=(const BasicScopedObjectPose&) = delete;
 
  private:
-  CollisionWorld& world_;
+  World& world_;
   int movable_;
   Pose saved_;
 };
+using ScopedObjectPose = BasicScopedObjectPose<CollisionWorld>;
 
 }  // namespace rsc

@@ -163,23 +163,10 @@ class Workspace {
   CollisionWorld near_world;
   // Both worlds (and the exact one) get the object there.
   void setObjectPose(int object, const Pose& X_WO);
+  const Pose& objectPose(int object) const { return world.objectPose(object); }
   // setObjectPose for the guard's life: then the object is back where the
   // padded world had it, also when an exception leaves the scope.
-  class ScopedObjectPose {
-   public:
-    ScopedObjectPose(Workspace& ws, int object, const Pose& X_WO)
-        : ws_(ws), object_(object), saved_(ws.world.objectPose(object)) {
-      ws_.setObjectPose(object_, X_WO);
-    }
-    ~ScopedObjectPose() { ws_.setObjectPose(object_, saved_); }
-    ScopedObjectPose(const ScopedObjectPose&) = delete;
-    ScopedObjectPose& operator=(const ScopedObjectPose&) = delete;
-
-   private:
-    Workspace& ws_;
-    int object_;
-    Pose saved_;
-  };
+  using ScopedObjectPose = BasicScopedObjectPose<Workspace>;
   std::unique_ptr<IkSolver> ik;
   DlsIkSolver retraction;
   std::mt19937_64 rng;
