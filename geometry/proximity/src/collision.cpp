@@ -256,6 +256,10 @@ struct TriangleTree {
 
 constexpr int kTreeLeafTriangles = 4;
 
+// Meshes up to this size are tested against convex volumes down their box
+// tree (pairCollides); larger ones by FCL's BVH test.
+constexpr int kMaxTreeTriangles = 5000;
+
 TriangleTree buildTriangleTree(const TriangleMesh& mesh) {
   TriangleTree tree;
   const int n = static_cast<int>(mesh.triangles.size());
@@ -447,7 +451,7 @@ class Body : public fcl::CollisionObjectd {
   const std::vector<Cover>& covers() const { return covers_; }
 
   // For a mesh that is not made of convex volumes: a box tree over its
-  // triangles, for the test against another body's parts (meshMeetsParts).
+  // triangles, for the test against convex volumes (meshMeetsVolumes).
   void setTriangleTree(std::shared_ptr<const TriangleTree> tree) { tree_ = std::move(tree); }
   const TriangleTree* triangleTree() const { return tree_.get(); }
   // Made of convex volumes (not the triangles of a surface).
@@ -1265,17 +1269,16 @@ struct CollisionWorld::Impl {
     // so a body it swallows meets it.
     if (convex_fast_path && coversApart(a, b, a.padded() || b.padded() ? 0.0 : padding))
       return false;
-    // A boolean test of a mesh against the parts of another body: its
-    // triangles (down their box tree) against them. Against convex volumes,
-    // a mesh that meets one without crossing its surface lies inside it: a
-    // collision too (FCL's surface test below misses it where nestedInHull
-    // does not look); against a small mesh's triangles, the surfaces cross,
-    // as in FCL's test.
+    // A boolean test of a mesh against convex volumes: its triangles (down
+    // their box tree) against them. A mesh that meets a volume without
+    // crossing its surface lies inside it: a collision too (FCL's surface
+    // test below misses it where nestedInHull does not look). Only for
+    // meshes of up to kMaxTreeTriangles: a volume's box over a dense mesh
+    // (a 40,000-triangle hand beside a can) would hand MPR thousands of
+    // triangles, where FCL's BVH test prunes them.
     if (convex_fast_path && boolean) {
-      const bool a_tree = a.triangleTree() && !b.parts().empty();
-      const bool b_tree = b.triangleTree() && !a.parts().empty();
-      if (a_tree && (!b_tree || b.parts().size() <= a.parts().size())) return meshMeetsParts(a, b);
-      if (b_tree) return meshMeetsParts(b, a);
+      if (smallTree(a) && b.volumes()) return meshMeetsVolumes(a, b);
+      if (smallTree(b) && a.volumes()) return meshMeetsVolumes(b, a);
     }
     a.ensureBvh();
     b.ensureBvh();
@@ -1293,9 +1296,13 @@ struct CollisionWorld::Impl {
     return dist.min_distance < padding;
   }
 
-  static bool meshMeetsParts(const Body& mesh, const Body& other) {
-    for (const ConvexPart& part : other.parts())
-      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, other.getTransform()))
+  static bool smallTree(const Body& b) {
+    return b.triangleTree() && b.triangleTree()->size() <= kMaxTreeTriangles;
+  }
+
+  static bool meshMeetsVolumes(const Body& mesh, const Body& solid) {
+    for (const ConvexPart& part : solid.parts())
+      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, solid.getTransform()))
         return true;
     return false;
   }
