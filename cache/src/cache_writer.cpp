@@ -320,6 +320,12 @@ void CacheWriter::commit(const std::filesystem::path& path) const {
   const int fd = tmp.fd;
   tmp.fd = -1;
   if (::close(fd) != 0) ioError(path, "close failed", errno);
+  // Never a file over a device, a FIFO or a socket (/dev/null as root).
+  struct stat target;
+  if (::stat(path.c_str(), &target) == 0 && !S_ISREG(target.st_mode) && !S_ISDIR(target.st_mode))
+    throw CacheError(CacheErrorKind::kIo, path.string(),
+                     "cannot write cache: not a regular file (a device, a FIFO or a socket is "
+                     "never replaced by one)");
   if (::rename(tmp.path.c_str(), path.c_str()) != 0) ioError(path, "rename failed", errno);
   tmp.keep = true;
 

@@ -219,6 +219,41 @@ TEST_F(Hostile, Item03_FifoAsCacheOrPlanIsRefusedWithoutBlocking) {
   EXPECT_EQ(listing(dir), std::vector<std::string>{"fifo"});
 }
 
+// Outputs that are not regular files are never renamed over: /dev/null (a
+// character device) is written in place, as a shell redirection would; a
+// FIFO is refused. (As root, a rename over /dev/null had put a plain file
+// there, and every later "> /dev/null" of the machine wrote into it.)
+TEST_F(Hostile, OutputToDevNullLeavesTheDeviceAndAFifoIsRefused) {
+  const auto isDevice = [](const char* p) {
+    struct stat st;
+    return ::stat(p, &st) == 0 && S_ISCHR(st.st_mode);
+  };
+  ASSERT_TRUE(isDevice("/dev/null"));
+  writeFileAtomically("/dev/null", "{}\n");
+  EXPECT_TRUE(isDevice("/dev/null"));
+  {
+    OutputFiles out;
+    out.write("/dev/null", "plan");
+    out.commit();
+  }
+  EXPECT_TRUE(isDevice("/dev/null"));
+  EXPECT_EQ(outputFileProblem("/dev/null"), "");
+  RunResult r = run(kPlan + " " + shellQuote(scene()) + " -q -o /dev/null");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(isDevice("/dev/null"));
+
+  const fs::path dir = scratch("fifo_out");
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0) << std::strerror(errno);
+  EXPECT_THROW_MSG(writeFileAtomically(fifo, "x"), InputError, "is a FIFO, not a regular file");
+  OutputFiles out;
+  EXPECT_THROW_MSG(out.write(fifo, "x"), InputError, "is a FIFO, not a regular file");
+  struct stat st;
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"fifo"});
+}
+
 // --- 5: the validator's work is counted before it is done ---------------------
 
 TEST(HostileUnits, Item05_CheckedStepCount) {

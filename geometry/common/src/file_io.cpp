@@ -129,12 +129,42 @@ std::filesystem::path temporaryFor(const std::filesystem::path& path) {
   return path.string() + ".tmp." + std::to_string(::getpid());
 }
 
+// An output that exists and is not a regular file (nor a link to one):
+// nothing to rename over. A character device (/dev/null, a terminal) is
+// written in place, as a shell redirection would; a FIFO, a socket or a
+// block device is refused (InputError naming the path). False when `path`
+// is a regular file or does not exist: then it is written atomically.
+bool specialOutput(const std::filesystem::path& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode) || S_ISDIR(st.st_mode))
+    return false;  // a directory: the rename fails and says so
+  if (!S_ISCHR(st.st_mode)) throw InputError(path.string(), "output " + kindProblem(st.st_mode));
+  return true;
+}
+
+void writeInPlace(const std::filesystem::path& path, const std::string& bytes) {
+  Fd out;
+  out.fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (out.fd < 0)
+    throw InputError(path.string(), std::string("cannot be opened: ") + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(out.fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path.string(), std::string("write failed: ") + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 }  // namespace
 
 // Writes `bytes` to a temp file beside `path`, then renames it into place, so a
 // reader never sees a half-written file.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& bytes) {
   if (path.empty()) throw InputError("", "empty output file name");
+  if (specialOutput(path)) return writeInPlace(path, bytes);
   const std::filesystem::path tmp = temporaryFor(path);
   writeTemporary(tmp, path, bytes);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -153,7 +183,9 @@ std::string outputFileProblem(const std::filesystem::path& path) {
   std::filesystem::path parent = path.parent_path();
   if (std::filesystem::exists(st)) {
     if (std::filesystem::is_directory(st)) return "is a directory, not a file";
-    if (!std::filesystem::is_regular_file(st) && !std::filesystem::is_symlink(st))
+    // A character device (/dev/null) is written in place.
+    if (!std::filesystem::is_regular_file(st) && !std::filesystem::is_symlink(st) &&
+        !std::filesystem::is_character_file(st))
       return regularFileProblem(path);
   } else {
     // The nearest folder that exists, where the missing ones would be made.
@@ -201,6 +233,10 @@ void OutputFiles::createDirectories(const std::filesystem::path& dir, const std:
 
 void OutputFiles::write(const std::filesystem::path& path, const std::string& bytes) {
   if (path.empty()) throw InputError("", "empty output file name");
+  if (specialOutput(path)) {
+    in_place_.emplace_back(path, bytes);  // written at commit()
+    return;
+  }
   const std::filesystem::path tmp = temporaryFor(path);
   writeTemporary(tmp, path, bytes);
   for (const auto& [t, p] : staged_)
@@ -223,6 +259,9 @@ void OutputFiles::commit() {
   }
   staged_.clear();
   dirs_.clear();
+  std::vector<std::pair<std::filesystem::path, std::string>> in_place;
+  in_place.swap(in_place_);
+  for (const auto& [path, bytes] : in_place) writeInPlace(path, bytes);
 }
 
 std::string markupEscape(const std::string& text) {

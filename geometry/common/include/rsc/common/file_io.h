@@ -69,6 +69,8 @@ class OutputFiles {
 
  private:
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, place
+  // Character devices (/dev/null), written in place at commit().
+  std::vector<std::pair<std::filesystem::path, std::string>> in_place_;
   std::vector<std::filesystem::path> dirs_;
 };
 
