@@ -45,6 +45,8 @@ using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 struct LazyBvh {
   Bvh model;
   std::once_flag built;
+  // One vertex of every vertex-connected part of the mesh (nestedInHull).
+  std::vector<Eigen::Vector3d> representatives;
   void ensureBuilt() {
     std::call_once(built, [this] { model.endModel(); });
   }
@@ -403,20 +405,18 @@ class Body : public fcl::CollisionObjectd {
   explicit Body(const std::shared_ptr<LazyBvh>& geometry, bool padded = false)
       : fcl::CollisionObjectd(std::shared_ptr<Bvh>(geometry, &geometry->model)),
         padded_(padded),
-        representatives_(partRepresentatives(geometry->model)),
         lazy_(geometry) {}
 
   // The BVH of the body's mesh, its tree built (LazyBvh): before any FCL
   // narrowphase call on the body.
   void ensureBvh() const { lazy_->ensureBuilt(); }
-  const std::shared_ptr<LazyBvh>& lazyBvh() const { return lazy_; }
 
   // The geometry already includes the world's padding: a boolean overlap
   // test (plus the nesting test below) is all a pair with this body needs.
   bool padded() const { return padded_; }
 
   // One vertex (body frame) of every connected part of the mesh.
-  const std::vector<Eigen::Vector3d>& representatives() const { return representatives_; }
+  const std::vector<Eigen::Vector3d>& representatives() const { return lazy_->representatives; }
 
   // For a padded body: the face planes of each of its convex parts.
   void setHulls(std::vector<std::vector<Eigen::Vector4d>> hulls) { hulls_ = std::move(hulls); }
@@ -489,7 +489,6 @@ class Body : public fcl::CollisionObjectd {
 
  private:
   bool padded_ = false;
-  std::vector<Eigen::Vector3d> representatives_;
   std::vector<std::vector<Eigen::Vector4d>> hulls_;
   std::vector<ConvexPart> parts_;
   bool surface_ = false;
@@ -748,13 +747,21 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
 // tested triangle by triangle (box prefilter, MPR); above, FCL's BVH pays off.
 constexpr std::size_t kMaxSurfaceParts = 256;
 
+std::shared_ptr<const std::vector<ConvexPart>> sharedCover(const TriangleMesh& mesh);
+
+// A body of a mesh as every world tests it: its convex parts (or, for a
+// small mesh that is not made of them, its triangles as parts); a cover of
+// its surface (its parts when they are volumes); and, when it is not made
+// of convex volumes, the box tree of its triangles.
 void setBodyParts(Body& body, const TriangleMesh& mesh) {
   std::vector<ConvexPart> parts = convexParts(mesh);
   if (!parts.empty()) {
-    body.setParts(std::move(parts));
+    body.setParts(std::move(parts));  // its own cover
     return;
   }
-  if (mesh.triangles.size() > kMaxSurfaceParts) return;  // covered only (sharedCover)
+  body.addCover({sharedCover(mesh), 0.0});
+  body.setTriangleTree(sharedTriangleTree(mesh));
+  if (mesh.triangles.size() > kMaxSurfaceParts) return;
   for (const auto& t : mesh.triangles)
     parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
   body.setParts(std::move(parts), /*surface=*/true);
@@ -820,6 +827,7 @@ std::shared_ptr<LazyBvh> makeLazyBvh(const TriangleMesh& mesh) {
   bvh->model.beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
   bvh->model.addSubModel(vertices, triangles);
   bvh->model.computeLocalAABB();
+  bvh->representatives = partRepresentatives(bvh->model);
   return bvh;
 }
 
@@ -1395,12 +1403,9 @@ struct CollisionWorld::Impl {
         links[i]->setParts(std::move(parts));
       } else {
         setBodyParts(*links[i], mesh);
-        if (!links[i]->volumes()) links[i]->setTriangleTree(sharedTriangleTree(mesh));
-        if (links[i]->covers().empty()) {
-          const auto cover = sharedCover(mesh);
-          links[i]->addCover({cover, 0.0});
-          if (padding > 0.0) links[i]->addCover({grownCover(*cover, padding), padding});
-        }
+        // For distance tests at the padding (no side padded): the cover grown.
+        if (padding > 0.0 && !links[i]->volumes())
+          links[i]->addCover({grownCover(*links[i]->covers().front().pieces, padding), padding});
       }
       links[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
       link_bodies.push_back(i);
@@ -1477,12 +1482,7 @@ struct CollisionWorld::Impl {
         probes[i]->setHulls({hullPlanes(padded)});
         probes[i]->setParts({makePart(padded)});
       } else {
-        probes[i] = std::make_unique<Body>(movables[i]->lazyBvh());
-        probes[i]->setParts(movables[i]->parts(), movables[i]->surfaceParts());
-        if (probes[i]->covers().empty())
-          for (const Body::Cover& c : movables[i]->covers()) probes[i]->addCover(c);
-        if (!probes[i]->volumes())
-          probes[i]->setTriangleTree(sharedTriangleTree(scene->movables[i].mesh));
+        probes[i] = std::make_unique<Body>(*movables[i]);  // its geometry, posed per query
       }
     }
   }
@@ -1525,10 +1525,6 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
     if (scene.statics[i].mesh.empty()) continue;
     w.statics[i] = std::make_unique<Body>(bvhOf(scene.statics[i].mesh));
     setBodyParts(*w.statics[i], scene.statics[i].mesh);
-    if (w.statics[i]->covers().empty())
-      w.statics[i]->addCover({sharedCover(scene.statics[i].mesh), 0.0});
-    if (!w.statics[i]->volumes())
-      w.statics[i]->setTriangleTree(sharedTriangleTree(scene.statics[i].mesh));
     w.statics[i]->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
   w.rebuildStaticTree();
@@ -1542,10 +1538,6 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
     auto bvh = bvhOf(scene.movables[i].mesh);
     w.movables[i] = std::make_unique<Body>(bvh);
     setBodyParts(*w.movables[i], scene.movables[i].mesh);
-    if (w.movables[i]->covers().empty())
-      w.movables[i]->addCover({sharedCover(scene.movables[i].mesh), 0.0});
-    if (!w.movables[i]->volumes())
-      w.movables[i]->setTriangleTree(sharedTriangleTree(scene.movables[i].mesh));
     w.movables[i]->setPose(w.poses[i]);
   }
   w.buildProbes();
