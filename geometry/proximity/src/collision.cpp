@@ -29,6 +29,7 @@
 #include "rsc/proximity/mpr.h"
 #include "rsc/proximity/sphere_filter.h"
 #include "rsc/proximity/surface_cover.h"
+#include "rsc/proximity/triangle_tree.h"
 
 namespace rsc {
 namespace {
@@ -47,6 +48,8 @@ struct LazyBvh {
   std::once_flag built;
   // One vertex of every vertex-connected part of the mesh (nestedInHull).
   std::vector<Eigen::Vector3d> representatives;
+  // The box tree of the same triangles (surfacesCross), shared per mesh.
+  std::shared_ptr<const TriangleTree> tree;
   void ensureBuilt() {
     std::call_once(built, [this] { model.endModel(); });
   }
@@ -240,88 +243,10 @@ bool somePartsMeet(const std::vector<ConvexPart>& a, const Pose& X_A, const Conv
 // The vertex-connected parts of a mesh, if every part is convex (a closed
 // mesh with its hull's volume); empty otherwise.
 std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
-// A box tree over a mesh's triangles (body frame), for tests against a few
-// convex volumes: every node holds the box around its triangles; a leaf
-// (count > 0) holds triangles [first, first + count), an inner node its
-// children at first and first + 1. Triangle i (tree order) has corners
-// corners[3i .. 3i + 2] and box (box_c[i], box_h[i]).
-struct TriangleTree {
-  struct Node {
-    Eigen::Vector3d c, h;
-    int first = 0, count = 0;
-  };
-  std::vector<Node> nodes;
-  std::vector<Eigen::Vector3d> corners, box_c, box_h;
-  int size() const { return static_cast<int>(box_c.size()); }
-  const Eigen::Vector3d* triangle(int i) const { return &corners[3 * static_cast<std::size_t>(i)]; }
-};
-
-constexpr int kTreeLeafTriangles = 4;
 
 // Meshes up to this size are tested against convex volumes down their box
 // tree (pairCollides); larger ones by FCL's BVH test.
 constexpr int kMaxTreeTriangles = 5000;
-
-TriangleTree buildTriangleTree(const TriangleMesh& mesh) {
-  TriangleTree tree;
-  const int n = static_cast<int>(mesh.triangles.size());
-  if (n == 0) return tree;
-  std::vector<Eigen::Vector3d> lo(n), hi(n), centroids(n);
-  for (int i = 0; i < n; ++i) {
-    const auto& t = mesh.triangles[i];
-    const Eigen::Vector3d &p = mesh.vertices[t[0]], &q = mesh.vertices[t[1]],
-                          &r = mesh.vertices[t[2]];
-    lo[i] = p.cwiseMin(q).cwiseMin(r);
-    hi[i] = p.cwiseMax(q).cwiseMax(r);
-    centroids[i] = (p + q + r) / 3.0;
-  }
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) order[i] = i;
-  struct Task {
-    int node, begin, end;
-  };
-  tree.nodes.reserve(2 * static_cast<std::size_t>(n) / kTreeLeafTriangles + 2);
-  tree.nodes.emplace_back();
-  std::vector<Task> tasks{{0, 0, n}};
-  while (!tasks.empty()) {
-    const Task task = tasks.back();
-    tasks.pop_back();
-    Eigen::AlignedBox3d box, spread;
-    for (int i = task.begin; i < task.end; ++i) {
-      box.extend(lo[order[i]]);
-      box.extend(hi[order[i]]);
-      spread.extend(centroids[order[i]]);
-    }
-    tree.nodes[task.node].c = box.center();
-    tree.nodes[task.node].h = 0.5 * box.sizes();
-    const int count = task.end - task.begin;
-    int axis = 0;
-    spread.sizes().maxCoeff(&axis);
-    if (count <= kTreeLeafTriangles || spread.sizes()[axis] <= 0.0) {
-      tree.nodes[task.node].first = task.begin;
-      tree.nodes[task.node].count = count;
-      continue;
-    }
-    const int mid = task.begin + count / 2;
-    std::nth_element(order.begin() + task.begin, order.begin() + mid, order.begin() + task.end,
-                     [&](int x, int y) { return centroids[x][axis] < centroids[y][axis]; });
-    const int child = static_cast<int>(tree.nodes.size());
-    tree.nodes[task.node].first = child;
-    tree.nodes.emplace_back();
-    tree.nodes.emplace_back();
-    tasks.push_back({child + 1, mid, task.end});
-    tasks.push_back({child, task.begin, mid});
-  }
-  tree.corners.reserve(3 * static_cast<std::size_t>(n));
-  tree.box_c.reserve(n);
-  tree.box_h.reserve(n);
-  for (int i : order) {
-    for (int k = 0; k < 3; ++k) tree.corners.push_back(mesh.vertices[mesh.triangles[i][k]]);
-    tree.box_c.push_back(0.5 * (lo[i] + hi[i]));
-    tree.box_h.push_back(0.5 * (hi[i] - lo[i]));
-  }
-  return tree;
-}
 
 // A triangle (three corners) at a pose, for mpr.h.
 struct PlacedTriangle {
@@ -405,6 +330,7 @@ class Body : public fcl::CollisionObjectd {
   explicit Body(const std::shared_ptr<LazyBvh>& geometry, bool padded = false)
       : fcl::CollisionObjectd(std::shared_ptr<Bvh>(geometry, &geometry->model)),
         padded_(padded),
+        tree_(geometry->tree),
         lazy_(geometry) {}
 
   // The BVH of the body's mesh, its tree built (LazyBvh): before any FCL
@@ -450,9 +376,9 @@ class Body : public fcl::CollisionObjectd {
   }
   const std::vector<Cover>& covers() const { return covers_; }
 
-  // For a mesh that is not made of convex volumes: a box tree over its
-  // triangles, for the test against convex volumes (meshMeetsVolumes).
-  void setTriangleTree(std::shared_ptr<const TriangleTree> tree) { tree_ = std::move(tree); }
+  // The box tree over the triangles of its mesh (for a padded body: of its
+  // grown hulls), for the tests of surfaces (surfacesCross) and against
+  // convex volumes (meshMeetsVolumes).
   const TriangleTree* triangleTree() const { return tree_.get(); }
   // Made of convex volumes (not the triangles of a surface).
   bool volumes() const { return !parts_.empty() && !surface_; }
@@ -760,7 +686,6 @@ void setBodyParts(Body& body, const TriangleMesh& mesh) {
     return;
   }
   body.addCover({sharedCover(mesh), 0.0});
-  body.setTriangleTree(sharedTriangleTree(mesh));
   if (mesh.triangles.size() > kMaxSurfaceParts) return;
   for (const auto& t : mesh.triangles)
     parts.push_back(makePart({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}));
@@ -828,6 +753,7 @@ std::shared_ptr<LazyBvh> makeLazyBvh(const TriangleMesh& mesh) {
   bvh->model.addSubModel(vertices, triangles);
   bvh->model.computeLocalAABB();
   bvh->representatives = partRepresentatives(bvh->model);
+  bvh->tree = sharedTriangleTree(mesh);
   return bvh;
 }
 
@@ -1288,20 +1214,38 @@ struct CollisionWorld::Impl {
       if (smallTree(a) && b.volumes()) return meshMeetsVolumes(a, b);
       if (smallTree(b) && a.volumes()) return meshMeetsVolumes(b, a);
     }
-    a.ensureBvh();
-    b.ensureBvh();
-    collision_result.clear();
-    fcl::collide(&a, &b, collision_request, collision_result);
-    if (collision_result.isCollision()) return true;
+    if (surfacesCross(a, b)) return true;
+    // Without a crossing, a body made of convex volumes meets the other only
+    // by holding a connected part of it whole (nestedInHull for a padded one).
+    if (convex_fast_path && boolean &&
+        ((!b.padded() && b.volumes() && holdsAPart(b, a)) ||
+         (!a.padded() && a.volumes() && holdsAPart(a, b))))
+      return true;
     // An inflated convex part can swallow the other body whole: volumes
     // overlap, surfaces do not cross. With no crossing, every connected part
     // of the other body is entirely inside or outside each hull, so one vertex
     // per part decides.
     if (a.padded() || b.padded()) return nestedInHull(a, b) || nestedInHull(b, a);
     if (padding <= 0.0) return false;
+    a.ensureBvh();
+    b.ensureBvh();
     fcl::DistanceResultd dist(padding);
     fcl::distance(&a, &b, distance_request, dist);
     return dist.min_distance < padding;
+  }
+
+  // Does a triangle of one body cross one of the other? Down both triangle
+  // trees where both have one (no BVH to build: FCL's for a 40,000-triangle
+  // hand takes 150 ms), else FCL's BVH test.
+  bool surfacesCross(const Body& a, const Body& b) const {
+    if (convex_fast_path && a.triangleTree() && b.triangleTree())
+      return treesIntersect(*a.triangleTree(), a.getTransform(), *b.triangleTree(),
+                            b.getTransform());
+    a.ensureBvh();
+    b.ensureBvh();
+    collision_result.clear();
+    fcl::collide(&a, &b, collision_request, collision_result);
+    return collision_result.isCollision();
   }
 
   static bool smallTree(const Body& b) {
@@ -1323,6 +1267,19 @@ struct CollisionWorld::Impl {
         if (ca.margin + cb.margin >= gap)
           return !somePartsMeet(*ca.pieces, a.getTransform(), cb.pieces->data(), cb.pieces->size(),
                                 b.getTransform());
+    return false;
+  }
+
+  // Does one of the convex volumes of `solid` hold a vertex of one of the
+  // connected parts of `other` (MPR of the point against each part)?
+  static bool holdsAPart(const Body& solid, const Body& other) {
+    for (const Eigen::Vector3d& p_O : other.representatives()) {
+      const Eigen::Vector3d p_W = other.getTransform() * p_O;
+      const ConvexPart point = makePart({p_W});
+      const Pose identity = Pose::Identity();
+      for (const ConvexPart& part : solid.parts())
+        if (partsMpr(part, solid.getTransform(), point, identity)) return true;
+    }
     return false;
   }
 
