@@ -215,6 +215,37 @@ std::vector<CachedHull> getHulls(const CacheReader& reader) {
   return out;
 }
 
+// Section "triangle_trees" (format 8): u64 count, then per tree its mesh's
+// hash, vertex and triangle counts (u64 each), its order and its topology.
+void putTrees(CacheWriter& w, const std::vector<CachedTriangleTree>& trees) {
+  w.beginSection("triangle_trees");
+  w.putU64(trees.size());
+  for (const CachedTriangleTree& t : trees) {
+    w.putU64(t.mesh_hash);
+    w.putU64(t.vertices);
+    w.putU64(t.triangles);
+    w.putI32Vector(t.order);
+    w.putI32Vector(t.topology);
+  }
+  w.endSection();
+}
+std::vector<CachedTriangleTree> getTrees(const CacheReader& reader) {
+  SectionReader s = reader.section("triangle_trees");
+  const std::uint64_t n = s.getU64();
+  if (n > s.remaining()) s.fail("tree count larger than the section");
+  std::vector<CachedTriangleTree> out(n);
+  for (CachedTriangleTree& t : out) {
+    t.mesh_hash = s.getU64();
+    t.vertices = s.getU64();
+    t.triangles = s.getU64();
+    t.order = s.getI32Vector();
+    t.topology = s.getI32Vector();
+    if (t.order.size() != t.triangles) s.fail("tree order of another length than its triangles");
+  }
+  s.expectEnd();
+  return out;
+}
+
 std::filesystem::path canonicalOrSelf(const std::filesystem::path& p) {
   std::error_code ec;
   std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
@@ -387,6 +418,7 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   putLinkSpheres(w, a.link_spheres);
   putMeshes(w, a.meshes);
   putHulls(w, a.hulls);
+  putTrees(w, a.trees);
 
   // By link name, so that a reader can check them against its robot.
   w.beginSection("self_collision");
@@ -497,6 +529,7 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
   a.link_spheres = getLinkSpheres(reader, a.links.size());
   a.meshes = getMeshes(reader);
   a.hulls = getHulls(reader);
+  a.trees = getTrees(reader);
   {
     SectionReader s = reader.section("self_collision");
     a.self_collision.samples = static_cast<int>(s.getI64());

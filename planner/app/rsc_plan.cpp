@@ -163,6 +163,13 @@ int main(int argc, char** argv) {
       for (const rsc::CachedHull& h : artifacts.hulls)
         hulls.push_back({rsc::ConvexHullKey{h.points, h.hash}, h.hull});
       rsc::preloadConvexHulls(hulls);
+      // And the large meshes' triangle trees, rebuilt from their layouts.
+      std::vector<rsc::TriangleTreeEntry> trees;
+      trees.reserve(artifacts.trees.size());
+      for (rsc::CachedTriangleTree& t : artifacts.trees)
+        trees.push_back(
+            {t.mesh_hash, t.vertices, t.triangles, {std::move(t.order), std::move(t.topology)}});
+      rsc::preloadTriangleTrees(std::move(trees));
     }
     // The planner's worlds skip the matrix's pairs from now on.
     rsc::useCachedSelfCollision(scene, artifacts);
@@ -208,10 +215,14 @@ int main(int argc, char** argv) {
             st.t_rrt, st.t_sv, st.t_place, st.t_M, st.t_N, st.t_grasp, t_load);
         std::printf("  search: %d round(s), %d node(s), %d RRT call(s), %lld collision checks\n",
                     st.rounds, st.nodes, st.rrt_calls, st.collision_checks);
-        // A current cache serves every mesh and run-time hull: 0 and 0.
-        std::printf("  start-up: %llu mesh file(s) parsed, %llu run-time hull(s) computed\n",
-                    static_cast<unsigned long long>(rsc::meshFilesParsed()),
-                    static_cast<unsigned long long>(rsc::convexHullsComputed()));
+        // A current cache serves every mesh, run-time hull and large
+        // triangle tree: 0, 0 and 0.
+        std::printf(
+            "  start-up: %llu mesh file(s) parsed, %llu run-time hull(s) computed, %llu large "
+            "triangle tree(s) built\n",
+            static_cast<unsigned long long>(rsc::meshFilesParsed()),
+            static_cast<unsigned long long>(rsc::convexHullsComputed()),
+            static_cast<unsigned long long>(rsc::triangleTreesBuilt()));
         if (!out_path.empty()) std::printf("  plan written to %s\n", out_path.c_str());
       }
       return rsc::kExitOk;

@@ -123,17 +123,30 @@ std::vector<LinkArtifacts> computeLinkArtifacts(const RobotModel& robot) {
   return out;
 }
 
-std::vector<CachedHull> runTimeHulls(const Scene& scene) {
+std::vector<CachedHull> runTimeHulls(const Scene& scene, std::vector<CachedTriangleTree>* trees) {
   const ConvexHullRecorder recorder;
   const PlannerOptions defaults;
+  const auto addTrees = [trees](const CollisionWorld& world) {
+    if (!trees) return;
+    for (TriangleTreeEntry& e : world.triangleTreeLayouts()) {
+      const auto same = [&e](const CachedTriangleTree& t) { return t.mesh_hash == e.mesh_hash; };
+      if (std::none_of(trees->begin(), trees->end(), same))
+        trees->push_back({e.mesh_hash, e.vertices, e.triangles, std::move(e.layout.order),
+                          std::move(e.layout.topology)});
+    }
+  };
   // rsc-plan's exact checker (planWithChecks, the feasibility check and the
   // search's exact world have the same geometry), then the search's two
   // padded worlds (search.cpp makeWorld).
-  { const CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever); }
+  {
+    const CollisionWorld exact(scene, 0.0, false, SelfCollisionUse::kCheckNever);
+    addTrees(exact);
+  }
   for (const double padding :
        {defaults.padding, std::min(defaults.padding, defaults.grasp_clearance)}) {
     CollisionWorld padded(scene, padding, /*inflate_primitives=*/true);
     padded.cullUnreachableStatics();
+    addTrees(padded);
   }
   std::vector<CachedHull> out;
   for (const ConvexHullEntry& e : recorder.entries())
@@ -235,9 +248,9 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   // of its collision worlds.
   t0 = Clock::now();
   a.meshes = sceneMeshes(scene);
-  a.hulls = runTimeHulls(scene);
+  a.hulls = runTimeHulls(scene, &a.trees);
   say("start-up", std::to_string(a.meshes.size()) + " meshes, " + std::to_string(a.hulls.size()) +
-                      " run-time hulls");
+                      " run-time hulls, " + std::to_string(a.trees.size()) + " triangle trees");
   a.timings["startup"] = since(t0);
 
   // Which objects rest on which at the start.

@@ -1036,6 +1036,34 @@ namespace {
 // than the padding is still found (conservative), and nothing is reported
 // beyond sqrt(3) * padding per inflated body (the cube's corners). A convex
 // movable is inflated the same way where it is carried.
+// The same on a robot whose collision meshes sit at origins of their own
+// (the Panda's URDF): a padded world (links grown as hulls of their shapes
+// where they are posed in the link) finds every collision of the exact one.
+TEST(CollisionRandom, InflatedMeshLinksAtShapeOriginsHoldTheExactLinks) {
+  const Scene s = loadScene(test::scenesDir() / "panda_table");
+  // Only the links with such a shape are tested.
+  std::vector<char> offset(s.robot_model.numLinks(), 0);
+  for (int i = 0; i < s.robot_model.numLinks(); ++i)
+    for (const Shape& shape : s.robot_model.link(i).collision)
+      offset[i] |= shape.kind == Shape::Kind::Mesh && !shape.X_LS.isApprox(Pose::Identity());
+  ASSERT_NE(std::count(offset.begin(), offset.end(), 1), 0)
+      << "the test needs a mesh shape at an origin of its own";
+  const CollisionWorld exact(s, 0.0), padded(s, 0.01, /*inflate_primitives=*/true);
+  std::mt19937 rng(21);
+  RobotQuery query;
+  query.self = false;
+  query.links = &offset;
+  for (int m = 0; m < static_cast<int>(s.movables.size()); ++m) query.movables.push_back(m);
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::VectorXd q = randomQ(rng, s.robot_model);
+    if (!exact.robotInCollision(q, query)) continue;
+    ++hits;
+    ASSERT_TRUE(padded.robotInCollision(q, query)) << "case " << i << " " << qCode(q);
+  }
+  EXPECT_GT(hits, 50);
+}
+
 TEST(CollisionRandom, InflatedPrimitiveLinksAreConservative) {
   const double p = 0.02;
   const Scene& s = testScene();

@@ -9,6 +9,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -229,6 +230,63 @@ TEST(TreesIntersect, AgreesWithFclOnTheScannedHand) {
   }
   EXPECT_GT(hits, 50);
   EXPECT_GT(misses, 50);
+}
+
+// A layout (what the cache stores) rebuilds the tree bit for bit; one that
+// does not fit its mesh is refused.
+TEST(TriangleTree, LayoutRebuildsTheTreeBitForBitAndBadLayoutsAreRefused) {
+  const TriangleMesh hand = loadMesh(test::scenesDir() / "ur5_shelf" / "robot" / "meshes" /
+                                     "robotiq" / "robotiq_85_base_link_fine.STL");
+  const TriangleTree built = buildTriangleTree(hand);
+  const TriangleTreeLayout layout = layoutOf(built);
+  EXPECT_EQ(layout.order.size(), hand.triangles.size());
+  EXPECT_EQ(layout.topology.size(), 2 * built.nodes.size());
+  TriangleTree rebuilt;
+  ASSERT_TRUE(treeFromLayout(hand, layout, rebuilt));
+  ASSERT_EQ(rebuilt.nodes.size(), built.nodes.size());
+  for (std::size_t k = 0; k < built.nodes.size(); ++k) {
+    ASSERT_EQ(rebuilt.nodes[k].c, built.nodes[k].c) << k;
+    ASSERT_EQ(rebuilt.nodes[k].h, built.nodes[k].h) << k;
+    ASSERT_EQ(rebuilt.nodes[k].first, built.nodes[k].first) << k;
+    ASSERT_EQ(rebuilt.nodes[k].count, built.nodes[k].count) << k;
+  }
+  EXPECT_EQ(rebuilt.corners, built.corners);
+  EXPECT_EQ(rebuilt.box_c, built.box_c);
+  EXPECT_EQ(rebuilt.box_h, built.box_h);
+  EXPECT_EQ(rebuilt.source, built.source);
+
+  const auto refused = [&](const TriangleTreeLayout& bad) {
+    TriangleTree out;
+    out.nodes.resize(1);
+    const bool ok = treeFromLayout(hand, bad, out);
+    return !ok && out.nodes.size() == 1;  // and `out` untouched
+  };
+  TriangleTreeLayout bad = layout;
+  bad.order[10] = bad.order[11];  // not a permutation
+  EXPECT_TRUE(refused(bad));
+  bad = layout;
+  bad.order.pop_back();  // another length
+  EXPECT_TRUE(refused(bad));
+  bad = layout;
+  bad.topology.pop_back();  // half a node
+  EXPECT_TRUE(refused(bad));
+  bad = layout;
+  for (std::size_t k = 0; k < bad.topology.size(); k += 2)
+    if (bad.topology[k + 1] > 1) {
+      bad.topology[k + 1] -= 1;  // a leaf that drops a triangle: never tested
+      break;
+    }
+  EXPECT_TRUE(refused(bad));
+  bad = layout;
+  bad.topology[0] = 0;  // the root its own child
+  EXPECT_TRUE(refused(bad));
+  // Another mesh of the same size (the triangles reversed) is not refused
+  // by the structure, and the tree is that mesh's.
+  TriangleMesh other = hand;
+  std::reverse(other.triangles.begin(), other.triangles.end());
+  TriangleTree for_other;
+  ASSERT_TRUE(treeFromLayout(other, layout, for_other));
+  EXPECT_EQ(for_other.size(), built.size());
 }
 
 TEST(TriangleTree, WellFormedRejectsBrokenStructure) {

@@ -215,6 +215,23 @@ TEST_F(Cli, FreshCacheStartParsesNoMeshAndRunsNoQhull) {
       << r.output;
 }
 
+// A scene with large meshes (the UR5's scanned hand): with a fresh cache no
+// triangle tree is partitioned at start; every one is rebuilt from its
+// cached layout.
+TEST_F(Cli, FreshCacheStartBuildsNoLargeTriangleTree) {
+  const fs::path scene = scratch() / "ur5_shelf";
+  fs::copy(test::scenesDir() / "ur5_shelf", scene, fs::copy_options::recursive);
+  fs::remove_all(scene / ".rsc-cache");
+  RunResult r = run(kPreprocess + " -q " + shellQuote(scene), scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run(kPlan + " " + shellQuote(scene) + " --seed 1", scratch());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "start-up: 0 mesh file(s) parsed, 0 run-time hull(s) computed, 0 large "
+                       "triangle tree(s) built"))
+      << r.output;
+}
+
 TEST_F(Cli, PreprocessReportListsRegionsObjectsAndTimings) {
   const fs::path report = scratch() / "report.json";
   const RunResult r = run(

@@ -2,6 +2,7 @@
 // planning as a library call with cancel and progress hooks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -16,6 +17,7 @@
 #include "rsc/pipeline/pipeline.h"
 #include "rsc/planner/feasibility.h"
 #include "rsc/planner/rsc.h"
+#include "rsc/proximity/collision.h"
 #include "test_support.h"
 
 namespace rsc {
@@ -183,6 +185,35 @@ TEST(StartupCache, SceneLoadsFromTheCacheWithNoMeshParsedAndTheSameMeshes) {
   // Without a source every mesh file is parsed (the counter counts).
   const Scene again = loadScene(scene_dir);
   EXPECT_GE(meshFilesParsed(), parsed_before + files.size());
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// The triangle trees of a scene's large meshes (the UR5's 40,000-triangle
+// hand) are in the cache and load back as saved.
+TEST(StartupCache, LargeMeshTreesAreCachedAndLoadBack) {
+  const fs::path dir = test::tempDir("startup_trees");
+  const Scene scene = loadScene(test::scenesDir() / "ur5_shelf");
+  const fs::path cache = dir / "a.rsccache";
+  const ArtifactsLoad built = loadOrBuildArtifacts(scene, {}, cache, CachePolicy::kRebuild);
+  const auto& trees = built.artifacts.trees;
+  ASSERT_FALSE(trees.empty());
+  std::size_t largest = 0;
+  for (const CachedTriangleTree& t : trees) {
+    EXPECT_GE(t.triangles, kCachedTreeMinTriangles);
+    EXPECT_EQ(t.order.size(), t.triangles);
+    EXPECT_FALSE(t.topology.empty());
+    largest = std::max<std::size_t>(largest, t.triangles);
+  }
+  EXPECT_GE(largest, 40000u);  // the hand's base link
+  const SceneArtifacts loaded = loadArtifacts(cache, scene);
+  ASSERT_EQ(loaded.trees.size(), trees.size());
+  for (std::size_t i = 0; i < trees.size(); ++i) {
+    EXPECT_EQ(loaded.trees[i].mesh_hash, trees[i].mesh_hash);
+    EXPECT_EQ(loaded.trees[i].vertices, trees[i].vertices);
+    EXPECT_EQ(loaded.trees[i].triangles, trees[i].triangles);
+    EXPECT_EQ(loaded.trees[i].order, trees[i].order);
+    EXPECT_EQ(loaded.trees[i].topology, trees[i].topology);
+  }
   if (!HasFailure()) fs::remove_all(dir);
 }
 

@@ -36,6 +36,9 @@ namespace {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
+// The box tree of a mesh's triangles, one per distinct mesh (perMesh).
+std::shared_ptr<const TriangleTree> sharedTriangleTree(const TriangleMesh& mesh);
+
 // A mesh's BVH, whose tree is built when a query first needs it (with the
 // convex fast path most bodies never do): the model holds the mesh's
 // vertices and triangles from the start, so that FCL's local box and radius
@@ -48,10 +51,18 @@ struct LazyBvh {
   std::once_flag built;
   // One vertex of every vertex-connected part of the mesh (nestedInHull).
   std::vector<Eigen::Vector3d> representatives;
-  // The box tree of the same triangles (surfacesCross), shared per mesh.
-  std::shared_ptr<const TriangleTree> tree;
+  // The mesh, and its box tree (surfacesCross, meshMeetsVolumes) built at
+  // first use like the BVH: a padded world's grown hulls of a scanned hand
+  // have 13,000 triangles, and most worlds never test them by their surface.
+  TriangleMesh mesh;
+  std::once_flag tree_built;
+  std::shared_ptr<const TriangleTree> tree_;
   void ensureBuilt() {
     std::call_once(built, [this] { model.endModel(); });
+  }
+  const TriangleTree& tree() {
+    std::call_once(tree_built, [this] { tree_ = sharedTriangleTree(mesh); });
+    return *tree_;
   }
 };
 
@@ -243,6 +254,8 @@ bool somePartsMeet(const std::vector<ConvexPart>& a, const Pose& X_A, const Conv
 // The vertex-connected parts of a mesh, if every part is convex (a closed
 // mesh with its hull's volume); empty otherwise.
 std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
+// The same, one per distinct mesh (perMesh): every world and body of it.
+std::shared_ptr<const std::vector<ConvexPart>> sharedConvexParts(const TriangleMesh& mesh);
 
 // Meshes up to this size are tested against convex volumes down their box
 // tree (pairCollides); larger ones by FCL's BVH test.
@@ -330,7 +343,6 @@ class Body : public fcl::CollisionObjectd {
   explicit Body(const std::shared_ptr<LazyBvh>& geometry, bool padded = false)
       : fcl::CollisionObjectd(std::shared_ptr<Bvh>(geometry, &geometry->model)),
         padded_(padded),
-        tree_(geometry->tree),
         lazy_(geometry) {}
 
   // The BVH of the body's mesh, its tree built (LazyBvh): before any FCL
@@ -379,7 +391,10 @@ class Body : public fcl::CollisionObjectd {
   // The box tree over the triangles of its mesh (for a padded body: of its
   // grown hulls), for the tests of surfaces (surfacesCross) and against
   // convex volumes (meshMeetsVolumes).
-  const TriangleTree* triangleTree() const { return tree_.get(); }
+  const TriangleTree& triangleTree() const { return lazy_->tree(); }
+  // The shared model of its mesh (mesh, BVH, tree).
+  LazyBvh& model() const { return *lazy_; }
+  int triangleCount() const { return lazy_->model.num_tris; }
   // Made of convex volumes (not the triangles of a surface).
   bool volumes() const { return !parts_.empty() && !surface_; }
 
@@ -419,7 +434,6 @@ class Body : public fcl::CollisionObjectd {
   std::vector<ConvexPart> parts_;
   bool surface_ = false;
   std::vector<Cover> covers_;
-  std::shared_ptr<const TriangleTree> tree_;
   std::shared_ptr<LazyBvh> lazy_;
 };
 
@@ -427,10 +441,12 @@ class Body : public fcl::CollisionObjectd {
 // hull of its vertices each offset by the 8 corners of a cube of half-size
 // `padding` (contains the Minkowski sum of the convex shape with a ball).
 TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding);
+// The convex hull of a mesh, one per distinct mesh (perMesh).
+std::shared_ptr<const TriangleMesh> sharedHull(const TriangleMesh& mesh);
 TriangleMesh paddedShape(const Shape& shape, double padding) {
   // The hull's vertices grown are the shape's grown, fewer (a scanned mesh
   // of 40,000 vertices has a hull of a few hundred).
-  return paddedPoints(fastConvexHull(shape.toMesh()).vertices, padding);
+  return paddedPoints(sharedHull(shape.toMesh())->vertices, padding);
 }
 
 // The same for a convex mesh given by its vertices.
@@ -450,7 +466,7 @@ bool nearlyConvex(const Shape& shape, bool gripper_link) {
   if (!shape.mesh || shape.mesh->empty()) return false;
   const double v = shape.mesh->signedVolume();
   if (!(v > 0.0)) return false;
-  const TriangleMesh hull = fastConvexHull(*shape.mesh);
+  const TriangleMesh& hull = *sharedHull(*shape.mesh);
   // A finely tessellated mesh (a scanned part: the Robotiq hand's base and
   // force sensor have 40,000 triangles each, its fingers 1,200 to 2,400)
   // costs far more in padded distance queries than its hull's extra volume
@@ -535,25 +551,30 @@ struct Solid {
   SharedParts parts;
   bool surface = false;
   const TriangleMesh* mesh = nullptr;
-  // For a surface: the box tree its parts (the triangles) are kept in.
-  std::shared_ptr<const TriangleTree> tree;
+  // For a surface: the mesh's BVH model, whose box tree (built at first use)
+  // holds its parts, the triangles.
+  std::shared_ptr<LazyBvh> lazy;
+  const TriangleTree* tree() const { return lazy ? &lazy->tree() : nullptr; }
+  int triangleCount() const { return lazy ? lazy->model.num_tris : 0; }
   ConvexPart box;  // box_c, box_h: around every part (body frame)
 };
 
-// The box tree of a mesh's triangles, one per distinct mesh (perMesh).
-std::shared_ptr<const TriangleTree> sharedTriangleTree(const TriangleMesh& mesh);
+std::shared_ptr<LazyBvh> bvhOf(const TriangleMesh& mesh);
 
 // `mesh` must outlive the solid (sharedSolid keeps it).
 Solid buildSolid(const TriangleMesh& mesh) {
   Solid s;
-  std::vector<ConvexPart> parts = convexParts(mesh);
-  if (parts.empty()) {
+  std::shared_ptr<const std::vector<ConvexPart>> parts = sharedConvexParts(mesh);
+  if (parts->empty()) {
     s.surface = true;
     s.mesh = &mesh;
-    s.tree = sharedTriangleTree(mesh);
-    if (!s.tree->nodes.empty()) {
-      s.box.box_c = s.tree->nodes[0].c;
-      s.box.box_h = s.tree->nodes[0].h;
+    s.lazy = bvhOf(mesh);
+    Eigen::AlignedBox3d box;
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[t[k]]);
+    if (!box.isEmpty()) {
+      s.box.box_c = box.center();
+      s.box.box_h = 0.5 * box.sizes();
     }
     return s;
   }
@@ -598,10 +619,12 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
                      bool nesting = true) {
   Pose X_BA;
   kernels::inverseCompose(X_B, X_A, X_BA);
-  const auto empty = [](const Solid& x) { return x.tree ? x.tree->size() == 0 : x.parts.empty(); };
+  const auto empty = [](const Solid& x) {
+    return x.lazy ? x.triangleCount() == 0 : x.parts.empty();
+  };
   if (empty(a) || empty(b) || !BoxIn(a.box, X_BA).overlaps(b.box)) return 0.0;
   double depth = 0.0;
-  if (!a.tree && !b.tree) {
+  if (!a.lazy && !b.lazy) {
     for (const ConvexPart& pa : a.parts) {
       const BoxIn box(pa, X_BA);
       if (!box.overlaps(b.box)) continue;
@@ -613,9 +636,9 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
     // both are surfaces), against each piece of the other carried into its
     // frame.
     const auto pieces = [](const Solid& x) {
-      return x.tree ? x.tree->size() : static_cast<int>(x.parts.size());
+      return x.lazy ? x.triangleCount() : static_cast<int>(x.parts.size());
     };
-    const bool tree_a = a.tree && (!b.tree || pieces(a) >= pieces(b));
+    const bool tree_a = a.lazy && (!b.lazy || pieces(a) >= pieces(b));
     const Solid& t = tree_a ? a : b;
     const Solid& o = tree_a ? b : a;
     const Pose& X_T = tree_a ? X_A : X_B;
@@ -623,16 +646,16 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
     Pose X_TO;
     kernels::inverseCompose(X_T, X_O, X_TO);
     const auto against = [&](const BoxIn& box, const mpr::Shape& other) {
-      visitTriangles(*t.tree, box, [&](int i) {
-        const PlacedTriangle pt{t.tree->triangle(i), &X_T};
+      visitTriangles(*t.tree(), box, [&](int i) {
+        const PlacedTriangle pt{t.tree()->triangle(i), &X_T};
         depth = std::max(depth, mpr::penetration({&pt, triangleSupport, triangleCenter}, other));
         return false;
       });
     };
-    if (o.tree) {
-      for (int j = 0; j < o.tree->size(); ++j) {
-        const PlacedTriangle po{o.tree->triangle(j), &X_O};
-        against(BoxIn(o.tree->box_c[j], o.tree->box_h[j], X_TO),
+    if (const TriangleTree* o_tree = o.tree()) {
+      for (int j = 0; j < o_tree->size(); ++j) {
+        const PlacedTriangle po{o_tree->triangle(j), &X_O};
+        against(BoxIn(o_tree->box_c[j], o_tree->box_h[j], X_TO),
                 {&po, triangleSupport, triangleCenter});
       }
     } else {
@@ -653,9 +676,9 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
       return ((c - out.box.box_c).cwiseAbs() - out.box.box_h).maxCoeff() <= 0.0 &&
              insideMesh(*out.mesh, c);
     };
-    if (in.tree) {
-      for (int i = 0; i < in.tree->size(); ++i) {
-        const Eigen::Vector3d* v = in.tree->triangle(i);
+    if (const TriangleTree* in_tree = in.tree()) {
+      for (int i = 0; i < in_tree->size(); ++i) {
+        const Eigen::Vector3d* v = in_tree->triangle(i);
         if (inside((v[0] + v[1] + v[2]) / 3.0)) return true;
       }
       return false;
@@ -680,7 +703,7 @@ std::shared_ptr<const std::vector<ConvexPart>> sharedCover(const TriangleMesh& m
 // its surface (its parts when they are volumes); and, when it is not made
 // of convex volumes, the box tree of its triangles.
 void setBodyParts(Body& body, const TriangleMesh& mesh) {
-  std::vector<ConvexPart> parts = convexParts(mesh);
+  std::vector<ConvexPart> parts = *sharedConvexParts(mesh);
   if (!parts.empty()) {
     body.setParts(std::move(parts));  // its own cover
     return;
@@ -753,7 +776,7 @@ std::shared_ptr<LazyBvh> makeLazyBvh(const TriangleMesh& mesh) {
   bvh->model.addSubModel(vertices, triangles);
   bvh->model.computeLocalAABB();
   bvh->representatives = partRepresentatives(bvh->model);
-  bvh->tree = sharedTriangleTree(mesh);
+  bvh->mesh = mesh;
   return bvh;
 }
 
@@ -764,16 +787,15 @@ std::shared_ptr<LazyBvh> makeLazyBvh(const TriangleMesh& mesh) {
 std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
   struct Entry {
     std::uint64_t hash;
-    TriangleMesh mesh;
-    std::shared_ptr<LazyBvh> bvh;
+    std::shared_ptr<LazyBvh> bvh;  // holds the mesh
   };
   static std::mutex mutex;
   static auto& entries = *new std::vector<Entry>;  // never destroyed: nothing to do at exit
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& e : entries)
-    if (e.hash == h && sameMesh(e.mesh, mesh)) return e.bvh;
+    if (e.hash == h && sameMesh(e.bvh->mesh, mesh)) return e.bvh;
   std::shared_ptr<LazyBvh> bvh = makeLazyBvh(mesh);
-  entries.push_back({h, mesh, bvh});
+  entries.push_back({h, bvh});
   return bvh;
 }
 
@@ -782,12 +804,11 @@ std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
 // process), the BVH being the bulk of the memory.
 std::shared_ptr<LazyBvh> bvhOf(const TriangleMesh& mesh) { return sharedBvh(mesh, meshHash(mesh)); }
 
-// One T per distinct mesh, make(mesh), kept for the life of the process like
+// One T per distinct mesh and maker, make(mesh), kept for the life of the process like
 // the BVHs and shared by every world; made afresh while hulls are recorded
 // (ConvexHullRecorder) when `uses_hulls`, so that its hulls are.
-template <class T>
-std::shared_ptr<const T> perMesh(const TriangleMesh& mesh, T (*make)(const TriangleMesh&),
-                                 bool uses_hulls) {
+template <class T, T (*make)(const TriangleMesh&)>
+std::shared_ptr<const T> perMesh(const TriangleMesh& mesh, bool uses_hulls) {
   struct Entry {
     std::uint64_t hash;
     TriangleMesh mesh;
@@ -820,7 +841,7 @@ std::shared_ptr<const T> perMesh(const TriangleMesh& mesh, T (*make)(const Trian
 constexpr std::size_t kMaxCoverTriangles = 5000;
 
 std::vector<ConvexPart> coverOf(const TriangleMesh& mesh) {
-  std::vector<ConvexPart> pieces = convexParts(mesh);
+  std::vector<ConvexPart> pieces = *sharedConvexParts(mesh);
   if (!pieces.empty()) return pieces;
   if (mesh.triangles.size() > kMaxCoverTriangles) return {makePart(fastConvexHull(mesh))};
   for (const TriangleMesh& hull : convexSurfaceCover(mesh)) pieces.push_back(makePart(hull));
@@ -828,11 +849,56 @@ std::vector<ConvexPart> coverOf(const TriangleMesh& mesh) {
 }
 
 std::shared_ptr<const std::vector<ConvexPart>> sharedCover(const TriangleMesh& mesh) {
-  return perMesh(mesh, &coverOf, /*uses_hulls=*/true);
+  return perMesh<std::vector<ConvexPart>, &coverOf>(mesh, /*uses_hulls=*/true);
+}
+
+TriangleMesh hullOf(const TriangleMesh& mesh) { return fastConvexHull(mesh); }
+
+std::shared_ptr<const TriangleMesh> sharedHull(const TriangleMesh& mesh) {
+  return perMesh<TriangleMesh, &hullOf>(mesh, /*uses_hulls=*/true);
+}
+
+std::shared_ptr<const std::vector<ConvexPart>> sharedConvexParts(const TriangleMesh& mesh) {
+  return perMesh<std::vector<ConvexPart>, &convexParts>(mesh, /*uses_hulls=*/true);
+}
+
+// Tree layouts registered by preloadTriangleTrees.
+struct TreeRegistry {
+  std::mutex mutex;
+  std::vector<TriangleTreeEntry> entries;
+  std::atomic<std::uint64_t> built{0};
+};
+TreeRegistry& treeRegistry() {
+  static auto& r = *new TreeRegistry;  // never destroyed: nothing to do at exit
+  return r;
+}
+
+// A mesh's tree: rebuilt from a registered layout when there is one that
+// fits, else partitioned (buildTriangleTree).
+TriangleTree treeOf(const TriangleMesh& mesh) {
+  if (mesh.triangles.size() < kCachedTreeMinTriangles) return buildTriangleTree(mesh);
+  const std::uint64_t h = meshHash(mesh);
+  TreeRegistry& r = treeRegistry();
+  TriangleTreeLayout layout;
+  bool found = false;
+  {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    for (const TriangleTreeEntry& e : r.entries)
+      if (e.mesh_hash == h && e.vertices == mesh.vertices.size() &&
+          e.triangles == mesh.triangles.size()) {
+        layout = e.layout;
+        found = true;
+        break;
+      }
+  }
+  TriangleTree tree;
+  if (found && treeFromLayout(mesh, layout, tree)) return tree;
+  r.built.fetch_add(1, std::memory_order_relaxed);
+  return buildTriangleTree(mesh);
 }
 
 std::shared_ptr<const TriangleTree> sharedTriangleTree(const TriangleMesh& mesh) {
-  return perMesh(mesh, &buildTriangleTree, /*uses_hulls=*/false);
+  return perMesh<TriangleTree, &treeOf>(mesh, /*uses_hulls=*/false);
 }
 
 // The pieces each grown by `margin` (paddedPoints: a superset of the piece
@@ -1238,9 +1304,8 @@ struct CollisionWorld::Impl {
   // trees where both have one (no BVH to build: FCL's for a 40,000-triangle
   // hand takes 150 ms), else FCL's BVH test.
   bool surfacesCross(const Body& a, const Body& b) const {
-    if (convex_fast_path && a.triangleTree() && b.triangleTree())
-      return treesIntersect(*a.triangleTree(), a.getTransform(), *b.triangleTree(),
-                            b.getTransform());
+    if (convex_fast_path)
+      return treesIntersect(a.triangleTree(), a.getTransform(), b.triangleTree(), b.getTransform());
     a.ensureBvh();
     b.ensureBvh();
     collision_result.clear();
@@ -1248,13 +1313,11 @@ struct CollisionWorld::Impl {
     return collision_result.isCollision();
   }
 
-  static bool smallTree(const Body& b) {
-    return b.triangleTree() && b.triangleTree()->size() <= kMaxTreeTriangles;
-  }
+  static bool smallTree(const Body& b) { return b.triangleCount() <= kMaxTreeTriangles; }
 
   static bool meshMeetsVolumes(const Body& mesh, const Body& solid) {
     for (const ConvexPart& part : solid.parts())
-      if (treeMeetsPart(*mesh.triangleTree(), mesh.getTransform(), part, solid.getTransform()))
+      if (treeMeetsPart(mesh.triangleTree(), mesh.getTransform(), part, solid.getTransform()))
         return true;
     return false;
   }
@@ -1552,6 +1615,33 @@ void CollisionWorld::setPadding(double padding) {
 }
 
 void CollisionWorld::cullUnreachableStatics() { impl_->cull(); }
+
+std::vector<TriangleTreeEntry> CollisionWorld::triangleTreeLayouts(
+    std::size_t min_triangles) const {
+  std::vector<TriangleTreeEntry> out;
+  std::vector<const LazyBvh*> done;
+  for (const auto* bodies :
+       {&impl_->links, &impl_->self_links, &impl_->statics, &impl_->movables, &impl_->probes})
+    for (const auto& b : *bodies) {
+      if (!b) continue;
+      LazyBvh& m = b->model();
+      if (m.mesh.triangles.size() < min_triangles ||
+          std::find(done.begin(), done.end(), &m) != done.end())
+        continue;
+      done.push_back(&m);
+      out.push_back(
+          {meshHash(m.mesh), m.mesh.vertices.size(), m.mesh.triangles.size(), layoutOf(m.tree())});
+    }
+  return out;
+}
+
+void preloadTriangleTrees(std::vector<TriangleTreeEntry> entries) {
+  TreeRegistry& r = treeRegistry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.entries = std::move(entries);
+}
+
+std::uint64_t triangleTreesBuilt() { return treeRegistry().built.load(std::memory_order_relaxed); }
 
 void CollisionWorld::setSphereFilter(bool on) { impl_->sphere_filter = on; }
 

@@ -194,7 +194,94 @@ TriangleTree buildTriangleTree(const TriangleMesh& mesh) {
     tree.box_c.push_back(0.5 * (lo[i] + hi[i]));
     tree.box_h.push_back(0.5 * (hi[i] - lo[i]));
   }
+  tree.source = std::move(order);
   return tree;
+}
+
+TriangleTreeLayout layoutOf(const TriangleTree& tree) {
+  TriangleTreeLayout layout;
+  layout.order.assign(tree.source.begin(), tree.source.end());
+  layout.topology.reserve(2 * tree.nodes.size());
+  for (const TriangleTree::Node& node : tree.nodes) {
+    layout.topology.push_back(node.first);
+    layout.topology.push_back(node.count);
+  }
+  return layout;
+}
+
+bool treeFromLayout(const TriangleMesh& mesh, const TriangleTreeLayout& layout, TriangleTree& out) {
+  const std::size_t n = mesh.triangles.size();
+  if (layout.order.size() != n || layout.topology.size() % 2 != 0) return false;
+  if ((n == 0) != layout.topology.empty()) return false;
+  TriangleTree tree;
+  // A permutation of the mesh's triangles.
+  std::vector<char> seen(n, 0);
+  tree.source.reserve(n);
+  for (const std::int32_t t : layout.order) {
+    if (t < 0 || static_cast<std::size_t>(t) >= n || seen[t]) return false;
+    seen[t] = 1;
+    tree.source.push_back(t);
+  }
+  // Exact corner boxes (min and max round nothing), so that every box below
+  // is bit for bit buildTriangleTree's.
+  std::vector<V3> lo(n), hi(n);
+  tree.corners.reserve(3 * n);
+  tree.box_c.reserve(n);
+  tree.box_h.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& tri = mesh.triangles[tree.source[i]];
+    for (int k = 0; k < 3; ++k) {
+      if (tri[k] < 0 || static_cast<std::size_t>(tri[k]) >= mesh.vertices.size()) return false;
+      tree.corners.push_back(mesh.vertices[tri[k]]);
+    }
+    const V3 &p = mesh.vertices[tri[0]], &q = mesh.vertices[tri[1]], &r = mesh.vertices[tri[2]];
+    lo[i] = p.cwiseMin(q).cwiseMin(r);
+    hi[i] = p.cwiseMax(q).cwiseMax(r);
+    tree.box_c.push_back(0.5 * (lo[i] + hi[i]));
+    tree.box_h.push_back(0.5 * (hi[i] - lo[i]));
+  }
+  const std::size_t m = layout.topology.size() / 2;
+  tree.nodes.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    tree.nodes[k].first = layout.topology[2 * k];
+    tree.nodes[k].count = layout.topology[2 * k + 1];
+  }
+  // Structure first (children after parents, ranges in bounds, depth), with
+  // zero boxes; then every position in exactly one leaf reached from the root.
+  if (!tree.wellFormed()) return false;
+  std::vector<int> held(n, 0);
+  std::vector<int> todo{0};
+  while (!todo.empty()) {
+    const TriangleTree::Node& node = tree.nodes[static_cast<std::size_t>(todo.back())];
+    todo.pop_back();
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i)
+        if (held[i]++) return false;
+      continue;
+    }
+    todo.push_back(node.first);
+    todo.push_back(node.first + 1);
+  }
+  if (std::find(held.begin(), held.end(), 0) != held.end()) return false;
+  // Boxes bottom-up (children come after their parent), as exact unions.
+  std::vector<Eigen::AlignedBox3d> boxes(m);
+  for (std::size_t k = m; k-- > 0;) {
+    TriangleTree::Node& node = tree.nodes[k];
+    Eigen::AlignedBox3d& box = boxes[k];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        box.extend(lo[i]);
+        box.extend(hi[i]);
+      }
+    } else {
+      box.extend(boxes[node.first]);
+      box.extend(boxes[node.first + 1]);
+    }
+    node.c = box.center();
+    node.h = 0.5 * box.sizes();
+  }
+  out = std::move(tree);
+  return true;
 }
 
 bool trianglesIntersect(const V3* p, const V3* q) {

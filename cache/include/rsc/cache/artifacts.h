@@ -30,8 +30,8 @@ class CacheReader;
 // section holds support.max_triangles; 5: the link_spheres section; 6: the
 // self_collision section, the self-collision matrix, and its two parameters;
 // 7: the meshes and hulls sections, what rsc-plan starts from without
-// parsing a mesh or running Qhull).
-inline constexpr std::uint32_t kArtifactsFormatVersion = 7;
+// parsing a mesh or running Qhull; 8: the triangle_trees section).
+inline constexpr std::uint32_t kArtifactsFormatVersion = 8;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
 struct PreprocessParams {
@@ -113,6 +113,14 @@ struct CachedHull {
   TriangleMesh hull;
 };
 
+// Section "triangle_trees": the layout of a large mesh's triangle tree
+// (rsc/proximity collision.h TriangleTreeEntry, which this mirrors) by the
+// key of its mesh, the mesh's XXH3-64 hash and its counts.
+struct CachedTriangleTree {
+  std::uint64_t mesh_hash = 0, vertices = 0, triangles = 0;
+  std::vector<std::int32_t> order, topology;
+};
+
 struct SceneArtifacts {
   Fingerprint fingerprint;
   PreprocessParams params;
@@ -130,6 +138,9 @@ struct SceneArtifacts {
   // The hulls the collision worlds of a default rsc-plan run compute
   // (recorded by rsc-preprocess; rsc-plan preloads them).
   std::vector<CachedHull> hulls;
+  // The triangle trees of the large meshes of the same worlds (rsc-plan
+  // preloads them: no tree of a 40,000-triangle hand is partitioned at start).
+  std::vector<CachedTriangleTree> trees;
   std::map<std::string, double> timings;  // seconds per preprocessing stage
 };
 

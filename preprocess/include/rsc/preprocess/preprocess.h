@@ -47,7 +47,10 @@ std::string describeSelfCollisionCounts(const SelfCollisionMatrix& matrix);
 // the search's two padded worlds (the default padding and grasp clearance).
 // rsc-plan preloads them from the cache; with other paddings it computes the
 // missing ones itself.
-std::vector<CachedHull> runTimeHulls(const Scene& scene);
+// With `trees`, also the layouts of those worlds' triangle trees of at least
+// kCachedTreeMinTriangles triangles (CollisionWorld::triangleTreeLayouts).
+std::vector<CachedHull> runTimeHulls(const Scene& scene,
+                                     std::vector<CachedTriangleTree>* trees = nullptr);
 
 // Per robot link: hull of its collision geometry and lever-arm bounds about
 // every planning joint (see LinkArtifacts).

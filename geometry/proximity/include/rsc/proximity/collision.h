@@ -5,6 +5,8 @@
 // queried from several threads at once, as long as no thread calls a
 // non-const method (setObjectPose, setPadding, ...) meanwhile.
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -13,11 +15,34 @@
 #include "rsc/common/pose.h"
 #include "rsc/model/allowed_collisions.h"
 #include "rsc/model/collision_types.h"
+#include "rsc/proximity/triangle_tree.h"
 
 namespace rsc {
 
 struct Scene;
 struct SphereCover;
+
+// The triangle tree (triangle_tree.h) of one mesh by the mesh's key: its
+// XXH3-64 hash over the coordinates and indices, and its counts.
+struct TriangleTreeEntry {
+  std::uint64_t mesh_hash = 0;
+  std::uint64_t vertices = 0, triangles = 0;
+  TriangleTreeLayout layout;
+};
+
+// Meshes of at least this many triangles have their trees cached
+// (CollisionWorld::triangleTreeLayouts); smaller ones build in well under a
+// millisecond.
+inline constexpr std::size_t kCachedTreeMinTriangles = 2000;
+
+// Registers tree layouts (e.g. from a cache) for the process: a tree asked
+// for a mesh with a registered key is rebuilt from its layout
+// (treeFromLayout) instead of partitioned again. An entry that does not fit
+// its mesh is ignored (the tree is built). Call before building worlds.
+void preloadTriangleTrees(std::vector<TriangleTreeEntry> entries);
+// How many trees of at least kCachedTreeMinTriangles triangles this process
+// has partitioned (not rebuilt from a registered layout).
+std::uint64_t triangleTreesBuilt();
 
 // A movable object at another pose than its stored one, for one query:
 // (index into Scene::movables, X_WO).
@@ -136,6 +161,11 @@ class CollisionWorld {
   // Throws std::invalid_argument for a count other than one per link, or
   // (at first use) for a cover that misses a hull vertex.
   void setLinkHullSpheres(const std::vector<SphereCover>& per_link);
+  // The trees of every body's mesh (links, statics, movables, padded ones
+  // included) with at least min_triangles triangles, each mesh once, built
+  // where they were not yet: what rsc-preprocess caches for rsc-plan.
+  std::vector<TriangleTreeEntry> triangleTreeLayouts(
+      std::size_t min_triangles = kCachedTreeMinTriangles) const;
   // Pairs put to the sphere filter and pairs it proved apart, since
   // construction (by every thread).
   std::pair<long long, long long> sphereFilterCounts() const;

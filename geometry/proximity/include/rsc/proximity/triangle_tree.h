@@ -5,6 +5,7 @@
 // building FCL's OBBRSS hierarchy (150 ms for a 40,000-triangle scanned hand,
 // at every start). The tree is plain arrays, so that a cache can store it.
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "rsc/common/pose.h"
@@ -24,6 +25,7 @@ struct TriangleTree {
   };
   std::vector<Node> nodes;
   std::vector<Eigen::Vector3d> corners, box_c, box_h;
+  std::vector<int> source;  // per triangle of the tree: its index in the mesh
 
   int size() const { return static_cast<int>(box_c.size()); }
   const Eigen::Vector3d* triangle(int i) const { return &corners[3 * static_cast<std::size_t>(i)]; }
@@ -39,6 +41,22 @@ constexpr int kTreeLeafTriangles = 4;
 // Median splits across the longest side of the centroids' box: depth at
 // most 31 for any mesh that fits an int.
 TriangleTree buildTriangleTree(const TriangleMesh& mesh);
+
+// A tree's shape without its geometry: per tree position the mesh triangle
+// there, and per node (first, count). 4 bytes a triangle and 8 a node, what a
+// cache stores so that a start rebuilds the tree from the mesh in one pass
+// (treeFromLayout) instead of partitioning it again.
+struct TriangleTreeLayout {
+  std::vector<std::int32_t> order;     // tree position -> mesh triangle
+  std::vector<std::int32_t> topology;  // node k: first at 2k, count at 2k + 1
+};
+TriangleTreeLayout layoutOf(const TriangleTree& tree);
+
+// The tree of `mesh` with `layout`: false (and `out` untouched) unless the
+// layout fits the mesh: a permutation of its triangles, a well-formed node
+// structure whose leaves hold every position exactly once. Node boxes are
+// recomputed bottom-up, so that the tree is buildTriangleTree's exactly.
+bool treeFromLayout(const TriangleMesh& mesh, const TriangleTreeLayout& layout, TriangleTree& out);
 
 // Do the triangles (three corners each, one frame) share a point? Exact up
 // to rounding for triangles in general position; coplanar ones are tested in
