@@ -56,7 +56,14 @@ TEST(RobotScenes, RobotFilesAreTheUpstreamOnes) {
   EXPECT_GE(expectSameFiles(fixtures / "robots/vamp_ur5", scenes / "ur5_shelf/robot"), 15);
   // No file the stop hook would refuse.
   for (const char* s : {"pr2_kitchen", "ur5_shelf"}) {
-    for (const auto& e : fs::recursive_directory_iterator(scenes / s)) {
+    for (auto it = fs::recursive_directory_iterator(scenes / s);
+         it != fs::recursive_directory_iterator(); ++it) {
+      const auto& e = *it;
+      // A cache rsc-preprocess wrote into the scene is not a shipped file.
+      if (e.is_directory() && e.path().filename() == ".rsc-cache") {
+        it.disable_recursion_pending();
+        continue;
+      }
       if (e.is_regular_file()) {
         EXPECT_LE(fs::file_size(e.path()), 3u << 20) << e.path();
       }
