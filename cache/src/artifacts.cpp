@@ -246,6 +246,35 @@ std::vector<CachedTriangleTree> getTrees(const CacheReader& reader) {
   return out;
 }
 
+// Section "hull_covers" (format 8): u64 count, then per entry the hull, its
+// cover's bounding sphere, u64 n and n spheres.
+void putHullCovers(CacheWriter& w, const std::vector<CachedHullCover>& covers) {
+  w.beginSection("hull_covers");
+  w.putU64(covers.size());
+  for (const CachedHullCover& c : covers) {
+    w.putMesh(c.hull);
+    putSphere(w, c.cover.bounding);
+    w.putU64(c.cover.spheres.size());
+    for (const Sphere& sp : c.cover.spheres) putSphere(w, sp);
+  }
+  w.endSection();
+}
+std::vector<CachedHullCover> getHullCovers(const CacheReader& reader) {
+  SectionReader s = reader.section("hull_covers");
+  const std::uint64_t n = s.getU64();
+  if (n > s.remaining()) s.fail("cover count larger than the section");
+  std::vector<CachedHullCover> out(n);
+  for (CachedHullCover& c : out) {
+    c.hull = s.getMesh();
+    c.cover.bounding = getSphere(s);
+    const std::uint64_t k = s.getU64();
+    if (k > s.remaining() / 32) s.fail("sphere count larger than the section");
+    for (std::uint64_t i = 0; i < k; ++i) c.cover.spheres.push_back(getSphere(s));
+  }
+  s.expectEnd();
+  return out;
+}
+
 std::filesystem::path canonicalOrSelf(const std::filesystem::path& p) {
   std::error_code ec;
   std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
@@ -419,6 +448,7 @@ void saveArtifacts(const std::filesystem::path& path, const SceneArtifacts& a) {
   putMeshes(w, a.meshes);
   putHulls(w, a.hulls);
   putTrees(w, a.trees);
+  putHullCovers(w, a.hull_covers);
 
   // By link name, so that a reader can check them against its robot.
   w.beginSection("self_collision");
@@ -530,6 +560,7 @@ SceneArtifacts loadArtifacts(const std::filesystem::path& path, const Scene& sce
   a.meshes = getMeshes(reader);
   a.hulls = getHulls(reader);
   a.trees = getTrees(reader);
+  a.hull_covers = getHullCovers(reader);
   {
     SectionReader s = reader.section("self_collision");
     a.self_collision.samples = static_cast<int>(s.getI64());

@@ -29,6 +29,7 @@
 #include "rsc/proximity/collision.h"
 #include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/scene_sanity.h"
+#include "rsc/proximity/sphere_filter.h"
 #include "rsc/proximity/start_check.h"
 
 namespace fs = std::filesystem;
@@ -170,6 +171,12 @@ int main(int argc, char** argv) {
         trees.push_back(
             {t.mesh_hash, t.vertices, t.triangles, {std::move(t.order), std::move(t.topology)}});
       rsc::preloadTriangleTrees(std::move(trees));
+      // And the sphere filter's covers of the link hulls.
+      std::vector<rsc::HullCover> covers;
+      covers.reserve(artifacts.hull_covers.size());
+      for (rsc::CachedHullCover& c : artifacts.hull_covers)
+        covers.push_back({std::move(c.hull), std::move(c.cover)});
+      rsc::preloadHullCovers(std::move(covers));
     }
     // The planner's worlds skip the matrix's pairs from now on.
     rsc::useCachedSelfCollision(scene, artifacts);

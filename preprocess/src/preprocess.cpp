@@ -14,6 +14,7 @@
 #include "rsc/proximity/collision.h"
 #include "rsc/proximity/fast_hull.h"
 #include "rsc/proximity/self_collision_sampling.h"
+#include "rsc/proximity/sphere_filter.h"
 #include "rsc/raycast/rays.h"
 #include "rsc/surfaces/hull.h"
 #include "rsc/surfaces/support.h"
@@ -249,8 +250,11 @@ SceneArtifacts preprocessScene(const CollisionWorld& world, const PreprocessPara
   t0 = Clock::now();
   a.meshes = sceneMeshes(scene);
   a.hulls = runTimeHulls(scene, &a.trees);
+  for (HullCover& c : linkHullCovers(scene.robot_model))
+    a.hull_covers.push_back({std::move(c.hull), std::move(c.cover)});
   say("start-up", std::to_string(a.meshes.size()) + " meshes, " + std::to_string(a.hulls.size()) +
-                      " run-time hulls, " + std::to_string(a.trees.size()) + " triangle trees");
+                      " run-time hulls, " + std::to_string(a.trees.size()) + " triangle trees, " +
+                      std::to_string(a.hull_covers.size()) + " sphere covers");
   a.timings["startup"] = since(t0);
 
   // Which objects rest on which at the start.

@@ -21,9 +21,9 @@ namespace fs = std::filesystem;
 // The sections saveArtifacts writes, in order; the fuzzed ones carry what the
 // planner reads, the others must stay as written (the fingerprint covers the
 // parameters).
-const char* const kSections[] = {"params",         "regions", "objects", "links",
-                                 "link_spheres",   "meshes",  "hulls",   "triangle_trees",
-                                 "self_collision", "timings"};
+const char* const kSections[] = {"params",       "regions",        "objects", "links",
+                                 "link_spheres", "meshes",         "hulls",   "triangle_trees",
+                                 "hull_covers",  "self_collision", "timings"};
 bool fuzzed(const std::string& name) {
   return name == "regions" || name == "objects" || name == "links" || name == "link_spheres";
 }

@@ -99,3 +99,27 @@ TEST(SphereFilter, TriangleClustersCoverEveryTriangle) {
 
 }  // namespace
 }  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// The covers rsc-preprocess caches are the ones the filter computes, and a
+// cover that misses its hull's vertices is not taken.
+TEST(SphereFilter, PreloadedHullCoversAreCheckedBeforeUse) {
+  const TriangleMesh hull = fastConvexHull(makeBox(Eigen::Vector3d(0.3, 0.2, 0.1)));
+  const SphereCover good = hullSurfaceCover(hull);
+  ASSERT_FALSE(good.spheres.empty());
+  for (const Eigen::Vector3d& v : hull.vertices) EXPECT_TRUE(insideSomeSphere(good.spheres, v));
+  SphereCover bad;
+  bad.spheres.push_back({Eigen::Vector3d(100, 100, 100), 0.01});
+  const TriangleMesh other = fastConvexHull(makeBox(Eigen::Vector3d(0.31, 0.2, 0.1)));
+  EXPECT_EQ(preloadHullCovers({{other, bad}}), 0u);
+  EXPECT_EQ(preloadHullCovers({{hull, good}}), 1u);
+  EXPECT_EQ(preloadHullCovers({{hull, good}}), 0u);  // already there
+  // A model built without a cover has the preloaded spheres.
+  const LinkSphereModel m = makeLinkSphereModel({hull});
+  ASSERT_EQ(static_cast<std::size_t>(m.x.size()), good.spheres.size());
+}
+
+}  // namespace
+}  // namespace rsc

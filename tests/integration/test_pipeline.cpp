@@ -189,7 +189,8 @@ TEST(StartupCache, SceneLoadsFromTheCacheWithNoMeshParsedAndTheSameMeshes) {
 }
 
 // The triangle trees of a scene's large meshes (the UR5's 40,000-triangle
-// hand) are in the cache and load back as saved.
+// hand) and the sphere covers of its link hulls are in the cache and load
+// back as saved.
 TEST(StartupCache, LargeMeshTreesAreCachedAndLoadBack) {
   const fs::path dir = test::tempDir("startup_trees");
   const Scene scene = loadScene(test::scenesDir() / "ur5_shelf");
@@ -213,6 +214,18 @@ TEST(StartupCache, LargeMeshTreesAreCachedAndLoadBack) {
     EXPECT_EQ(loaded.trees[i].triangles, trees[i].triangles);
     EXPECT_EQ(loaded.trees[i].order, trees[i].order);
     EXPECT_EQ(loaded.trees[i].topology, trees[i].topology);
+  }
+  // And the sphere filter's covers of the link hulls.
+  const auto& covers = built.artifacts.hull_covers;
+  ASSERT_FALSE(covers.empty());
+  ASSERT_EQ(loaded.hull_covers.size(), covers.size());
+  for (std::size_t i = 0; i < covers.size(); ++i) {
+    EXPECT_EQ(loaded.hull_covers[i].hull.vertices, covers[i].hull.vertices);
+    ASSERT_EQ(loaded.hull_covers[i].cover.spheres.size(), covers[i].cover.spheres.size());
+    for (std::size_t k = 0; k < covers[i].cover.spheres.size(); ++k) {
+      EXPECT_EQ(loaded.hull_covers[i].cover.spheres[k].center, covers[i].cover.spheres[k].center);
+      EXPECT_EQ(loaded.hull_covers[i].cover.spheres[k].radius, covers[i].cover.spheres[k].radius);
+    }
   }
   if (!HasFailure()) fs::remove_all(dir);
 }

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "rsc/common/kernels.h"
+#include "rsc/model/robot.h"
 #include "rsc/proximity/fast_hull.h"
 
 namespace rsc {
@@ -31,20 +32,28 @@ SphereCoverParams hullCoverParams(const TriangleMesh& hull) {
 }
 
 // One cover per distinct hull in the process: the planner builds several
-// worlds of one scene, and the covers do not depend on the padding.
-const SphereCover& sharedHullCover(const TriangleMesh& hull) {
+// worlds of one scene, and the covers do not depend on the padding. Covers
+// preloaded (preloadHullCovers) are entries from the start.
+struct HullCovers {
   struct Entry {
     TriangleMesh hull;
     std::unique_ptr<SphereCover> cover;
   };
-  static std::mutex mutex;
-  static std::vector<Entry> entries;
-  std::lock_guard<std::mutex> lock(mutex);
-  for (const Entry& e : entries)
+  std::mutex mutex;
+  std::vector<Entry> entries;
+};
+HullCovers& hullCovers() {
+  static auto& covers = *new HullCovers;  // never destroyed: nothing to do at exit
+  return covers;
+}
+
+const SphereCover& sharedHullCover(const TriangleMesh& hull) {
+  HullCovers& c = hullCovers();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  for (const auto& e : c.entries)
     if (e.hull.vertices == hull.vertices && e.hull.triangles == hull.triangles) return *e.cover;
-  entries.push_back(
-      {hull, std::make_unique<SphereCover>(coverWithSpheres(hull, hull, hullCoverParams(hull)))});
-  return *entries.back().cover;
+  c.entries.push_back({hull, std::make_unique<SphereCover>(hullSurfaceCover(hull))});
+  return *c.entries.back().cover;
 }
 
 Eigen::Vector4d plane(const TriangleMesh& hull, int f) {
@@ -94,6 +103,48 @@ int buildNode(FilterBoxes& fb,
 }
 
 }  // namespace
+
+SphereCover hullSurfaceCover(const TriangleMesh& hull) {
+  return coverWithSpheres(hull, hull, hullCoverParams(hull));
+}
+
+std::vector<HullCover> linkHullCovers(const RobotModel& robot) {
+  std::vector<HullCover> out;
+  for (int i = 0; i < robot.numLinks(); ++i)
+    for (const Shape& shape : robot.link(i).collision) {
+      const TriangleMesh mesh = shape.toMesh();
+      if (mesh.empty()) continue;
+      TriangleMesh hull = fastConvexHull(mesh);
+      const auto same = [&hull](const HullCover& c) {
+        return c.hull.vertices == hull.vertices && c.hull.triangles == hull.triangles;
+      };
+      if (hull.empty() || std::any_of(out.begin(), out.end(), same)) continue;
+      SphereCover cover = hullSurfaceCover(hull);
+      out.push_back({std::move(hull), std::move(cover)});
+    }
+  return out;
+}
+
+std::size_t preloadHullCovers(std::vector<HullCover> covers) {
+  HullCovers& c = hullCovers();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  std::size_t taken = 0;
+  for (HullCover& h : covers) {
+    // A cover that visibly is not one (a hull vertex outside every sphere)
+    // is left out: that hull's cover is computed at first use.
+    const bool covers_vertices = std::all_of(
+        h.hull.vertices.begin(), h.hull.vertices.end(),
+        [&h](const Eigen::Vector3d& p) { return insideSomeSphere(h.cover.spheres, p); });
+    if (h.hull.empty() || !covers_vertices) continue;
+    const auto same = [&h](const HullCovers::Entry& e) {
+      return e.hull.vertices == h.hull.vertices && e.hull.triangles == h.hull.triangles;
+    };
+    if (std::any_of(c.entries.begin(), c.entries.end(), same)) continue;
+    c.entries.push_back({std::move(h.hull), std::make_unique<SphereCover>(std::move(h.cover))});
+    ++taken;
+  }
+  return taken;
+}
 
 LinkSphereModel makeLinkSphereModel(const std::vector<TriangleMesh>& hulls,
                                     const SphereCover* cover) {

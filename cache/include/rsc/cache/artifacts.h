@@ -30,7 +30,8 @@ class CacheReader;
 // section holds support.max_triangles; 5: the link_spheres section; 6: the
 // self_collision section, the self-collision matrix, and its two parameters;
 // 7: the meshes and hulls sections, what rsc-plan starts from without
-// parsing a mesh or running Qhull; 8: the triangle_trees section).
+// parsing a mesh or running Qhull; 8: the triangle_trees and hull_covers
+// sections).
 inline constexpr std::uint32_t kArtifactsFormatVersion = 8;
 
 // Every parameter of the offline stage; all of them enter the fingerprint.
@@ -121,6 +122,14 @@ struct CachedTriangleTree {
   std::vector<std::int32_t> order, topology;
 };
 
+// Section "hull_covers": a hull of a robot link's collision shape and the
+// sphere filter's cover of its surface (rsc/proximity sphere_filter.h
+// HullCover, which this mirrors).
+struct CachedHullCover {
+  TriangleMesh hull;
+  SphereCover cover;
+};
+
 struct SceneArtifacts {
   Fingerprint fingerprint;
   PreprocessParams params;
@@ -141,6 +150,9 @@ struct SceneArtifacts {
   // The triangle trees of the large meshes of the same worlds (rsc-plan
   // preloads them: no tree of a 40,000-triangle hand is partitioned at start).
   std::vector<CachedTriangleTree> trees;
+  // The sphere filter's covers of the link shapes' hulls (rsc-plan preloads
+  // them: no sphere cover is computed at start).
+  std::vector<CachedHullCover> hull_covers;
   std::map<std::string, double> timings;  // seconds per preprocessing stage
 };
 

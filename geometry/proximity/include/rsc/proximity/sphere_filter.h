@@ -51,6 +51,7 @@
 // wider lanes would buy little next to the forward kinematics and the
 // exact tests that remain.
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -59,6 +60,8 @@
 #include "rsc/mesh/sphere_cover.h"
 
 namespace rsc {
+
+class RobotModel;
 
 // A link's filter model (link frame).
 struct LinkSphereModel {
@@ -83,6 +86,24 @@ struct LinkSphereModel {
 // cover is visibly not a cover (a hull vertex outside every sphere).
 LinkSphereModel makeLinkSphereModel(const std::vector<TriangleMesh>& hulls,
                                     const SphereCover* cover = nullptr);
+
+// The cover of a hull's surface the filter computes when none is given
+// (coverWithSpheres, cubes of a sixth of the hull's radius).
+SphereCover hullSurfaceCover(const TriangleMesh& hull);
+
+// A hull (closed, outward) and its hullSurfaceCover.
+struct HullCover {
+  TriangleMesh hull;
+  SphereCover cover;
+};
+// Every distinct hull of a robot's collision shapes (fastConvexHull of
+// Shape::toMesh, link frame) with its cover: what rsc-preprocess caches.
+std::vector<HullCover> linkHullCovers(const RobotModel& robot);
+// Registers covers (e.g. from a cache) for the process, so that models built
+// later without a given cover take them instead of computing them. A cover
+// that misses one of its hull's vertices is left out. Returns how many were
+// taken.
+std::size_t preloadHullCovers(std::vector<HullCover> covers);
 
 // The model of a link from its shapes' meshes (link frame): their hulls
 // (fastConvexHull) and `cover` or computed covers. Without a cover, shared
