@@ -978,6 +978,8 @@ struct CollisionWorld::Scratch {
   std::vector<const Pose*> object_pose;  // per movable: the query's pose, null: stored
   std::vector<Pose> X_WL;
   SphereFilterScratch filter;
+  std::vector<unsigned char> near;    // per candidate static of a link: boxes near
+  std::vector<Eigen::Vector3d> ball;  // per link: its bounding ball's centre (world)
   // Written by the leaseholder only, read by sphereFilterCounts.
   std::atomic<long long> filter_asked{0}, filter_cleared{0};
 };
@@ -1001,6 +1003,14 @@ struct CollisionWorld::Impl {
   // After cullUnreachableStatics(): per link, the statics it can reach.
   bool culled = false;
   std::vector<std::vector<int>> link_statics;
+  // The world boxes of link_statics[i] (padded, as in the static tree), in
+  // arrays, so that one pass over them finds the statics whose boxes a
+  // link's box comes near (what testPair's box test would find pair by pair).
+  // Stored as lo[k] and hi[k] + padding: the very doubles aabbNear compares.
+  struct StaticBoxes {
+    std::vector<double> lo[3], hi_padded[3];
+  };
+  std::vector<StaticBoxes> link_static_boxes;
 
   std::vector<std::pair<int, int>> self_pairs;  // link pairs the scene does not ignore
   AllowedCollisions acm;                        // the scene's standing entries
@@ -1450,13 +1460,55 @@ struct CollisionWorld::Impl {
           link_statics[i].push_back(static_cast<int>(s));
       }
     }
+    link_static_boxes.assign(robot.numLinks(), {});
+    for (int i : link_bodies) {
+      StaticBoxes& sb = link_static_boxes[i];
+      for (int s : link_statics[i]) {
+        const fcl::AABBd& b = statics[s]->getAABB();
+        for (int k = 0; k < 3; ++k) {
+          sb.lo[k].push_back(b.min_[k]);
+          sb.hi_padded[k].push_back(b.max_[k] + padding);
+        }
+      }
+    }
     culled = true;
   }
 
   // Link i vs the statics it can reach; true when the query can stop.
   bool linkAgainstStatics(const Probe& link, const AllowedCollisions& acm, Query& q) const {
     if (!culled) return againstStatics(link, acm, q);
-    for (int s : link_statics[link.ref.index]) {
+    const int i = link.ref.index;
+    const std::vector<int>& candidates = link_statics[i];
+    const int n = static_cast<int>(candidates.size());
+    // Boxes first, in one pass (aabbNear for every candidate: a pair whose
+    // boxes are apart is no collision and no contact, whatever its entry).
+    const StaticBoxes& sb = link_static_boxes[i];
+    const fcl::AABBd& box = link.body->box();
+    std::vector<unsigned char>& near = q.scratch->near;
+    near.resize(static_cast<std::size_t>(n));
+    {
+      // Locals and restrict pointers: a branch-free loop with no reloads.
+      unsigned char* __restrict out = near.data();
+      const double *__restrict lo0 = sb.lo[0].data(), *__restrict lo1 = sb.lo[1].data(),
+                               *__restrict lo2 = sb.lo[2].data();
+      const double *__restrict hi0 = sb.hi_padded[0].data(),
+                               *__restrict hi1 = sb.hi_padded[1].data(),
+                               *__restrict hi2 = sb.hi_padded[2].data();
+      const double min0 = box.min_[0], min1 = box.min_[1], min2 = box.min_[2];
+      const double max0 = box.max_[0] + padding, max1 = box.max_[1] + padding,
+                   max2 = box.max_[2] + padding;
+      unsigned char any = 0;
+      for (int j = 0; j < n; ++j) {
+        const unsigned char v = (min0 <= hi0[j]) & (lo0[j] <= max0) & (min1 <= hi1[j]) &
+                                (lo1[j] <= max1) & (min2 <= hi2[j]) & (lo2[j] <= max2);
+        out[j] = v;
+        any |= v;
+      }
+      if (!any) return false;
+    }
+    for (int j = 0; j < n; ++j) {
+      if (!near[j]) continue;
+      const int s = candidates[j];
       const BodyRef ref{BodyRef::Kind::Static, s};
       const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
       if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
@@ -1724,7 +1776,23 @@ bool CollisionWorld::robotInCollision(Impl::Scratch& s, const std::vector<Pose>&
   }
 
   if (query.self) {
+    // The links' bounding balls (sphere_filter.h) first: two balls apart by
+    // more than the pair test looks (the sum of what padding adds to either
+    // side, or the separation tested) hold hulls, and so links, that neither
+    // collide nor touch.
+    const bool balls = w.sphere_filter && !w.self_pairs.empty();
+    if (balls) {
+      s.ball.resize(X_WL.size());
+      for (int i : w.link_bodies) s.ball[i] = kernels::apply(X_WL[i], w.linkModel(i).center);
+    }
     for (const auto& [a, b] : w.self_pairs) {
+      if (balls) {
+        const LinkSphereModel &ma = w.linkModel(a), &mb = w.linkModel(b);
+        const bool padded = s.links[a]->padded() || s.links[b]->padded();
+        const double reach = padded ? std::sqrt(3.0) * w.padding : w.padding;
+        const double r = ma.radius + mb.radius + reach + kSphereFilterMargin;
+        if (!ma.empty() && !mb.empty() && (s.ball[a] - s.ball[b]).squaredNorm() > r * r) continue;
+      }
       Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
       if (s.self_links[a] && s.self_links[b]) {
         s.self_links[a]->setPose(X_WL[a]);
