@@ -1154,6 +1154,31 @@ struct CollisionWorld::Impl {
   // by setLinkHullSpheres).
   LazySlots<LinkSphereModel> link_models;
   LazySlots<FilterBoxes> static_boxes, movable_boxes, probe_boxes;
+  // Per link: the convex hull of its collision geometry as one part, for
+  // hullsApart (built at first use; sized in the constructor).
+  LazySlots<std::vector<ConvexPart>> link_hulls;
+  const std::vector<ConvexPart>& linkHull(int i) const {
+    return link_hulls.get(i, [&] {
+      auto hull = std::make_shared<std::vector<ConvexPart>>();
+      if (!link_meshes[i].empty()) hull->push_back(makePart(fastConvexHull(link_meshes[i])));
+      return std::shared_ptr<const std::vector<ConvexPart>>(std::move(hull));
+    });
+  }
+  // In a world without padding: link i's hull (at X_WL) misses every part of
+  // `other` (convex volumes at X_WO; both exact, MPR), so that the link,
+  // which lies in its hull, neither meets nor touches the other body. One
+  // MPR test where the exact pair test may make one per cover piece or per
+  // triangle of the link. False when it cannot tell (padding, a padded
+  // body, a body that is not made of convex volumes).
+  bool hullsApart(int i, const Pose& X_WL, const Body& link, const Body& other,
+                  const Pose& X_WO) const {
+    if (padding > 0.0 || link.padded() || other.padded() || other.parts().empty() ||
+        other.surfaceParts())
+      return false;
+    const std::vector<ConvexPart>& hull = linkHull(i);
+    return !hull.empty() &&
+           !somePartsMeet(hull, X_WL, other.parts().data(), other.parts().size(), X_WO);
+  }
 
   const LinkSphereModel& linkModel(int i) const {
     return link_models.get(i, [&] {
@@ -1215,7 +1240,8 @@ struct CollisionWorld::Impl {
                          std::memory_order_relaxed);
     const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
     const bool clear =
-        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, s.filter);
+        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, s.filter) ||
+        hullsApart(a.ref.index, *a.X, *a.body, *b.body, *b.X);
     s.filter_cleared.store(s.filter_cleared.load(std::memory_order_relaxed) + clear,
                            std::memory_order_relaxed);
     return clear;
@@ -1480,6 +1506,14 @@ struct CollisionWorld::Impl {
     const int i = link.ref.index;
     const std::vector<int>& candidates = link_statics[i];
     const int n = static_cast<int>(candidates.size());
+    if (!sphere_filter) {  // the plain pair loop (the cross-check's reference)
+      for (int s : candidates) {
+        const BodyRef ref{BodyRef::Kind::Static, s};
+        const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
+        if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
+      }
+      return false;
+    }
     // Boxes first, in one pass (aabbNear for every candidate: a pair whose
     // boxes are apart is no collision and no contact, whatever its entry).
     const StaticBoxes& sb = link_static_boxes[i];
@@ -1619,6 +1653,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (const auto& m : scene.movables) w.movable_solids.push_back(makeSolid(m.mesh));
   w.static_solids.reset(scene.statics.size());
   w.link_models.reset(w.links.size());
+  w.link_hulls.reset(w.links.size());
   w.static_boxes.reset(w.statics.size());
   w.movable_boxes.reset(w.movables.size());
   w.probe_boxes.reset(w.probes.size());
