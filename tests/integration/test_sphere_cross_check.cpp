@@ -5,13 +5,17 @@
 // rsc-sphere-check runs the 10^6-state version).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "rsc/bench/motion_bench.h"
 #include "rsc/bench/sphere_check.h"
 #include "rsc/mesh/sphere_cover.h"
+#include "rsc/model/moveit_scene.h"
 #include "rsc/model/robot.h"
 #include "rsc/model/scene.h"
 #include "rsc/proximity/collision.h"
@@ -88,6 +92,47 @@ TEST(SphereFilterCovers, GivenCoversAreUsedAndChecked) {
     }
   }
   EXPECT_TRUE(refused);
+}
+
+// The MotionBenchMaker Panda problems (rsc-bench --motion; boxes and
+// cylinders around a Panda with mesh links, self pairs from the problem's
+// matrix): the first three problems of each of the 7 scenarios, 10,000 states
+// each, in every configuration. Skipped without the fixtures.
+TEST(SphereFilterCrossCheck, AgreesOnTheMotionBenchMakerProblems) {
+  RSC_REQUIRE_FIXTURES(fixtures);
+  namespace fs = std::filesystem;
+  const fs::path archive = fixtures / "benchmarks/motion_bench_maker_panda/problems.tar.bz2";
+  if (!fs::exists(archive)) GTEST_SKIP() << archive << " is absent; skipping";
+  const fs::path dir = test::tempDir("mbm_cross_check");
+  ASSERT_EQ(std::system(("tar -xjf '" + archive.string() + "' -C '" + dir.string() + "'").c_str()),
+            0);
+  const fs::path urdf = test::scenesDir() / "common/panda_description/urdf/panda.urdf";
+  RobotModel robot = RobotModel::loadUrdf(urdf);
+  robot.setEndEffector("panda_hand");
+  const auto files = bench::findMotionProblems(dir / "problems", {}, 3);
+  ASSERT_EQ(files.size(), 21u);
+  long long states = 0, colliding = 0, cleared = 0, self_states = 0;
+  for (const auto& f : files) {
+    const MotionProblem p = makeMotionProblem(readPlanningScene(f.scene),
+                                              readMotionPlanRequest(f.request), robot, urdf);
+    bench::SphereCheckConfig config;
+    config.states = 10000;
+    const bench::SphereCheckResult r = bench::crossCheckSpheres(p.scene, config);
+    for (const auto& row : r.rows) {
+      EXPECT_EQ(row.disagreements, 0)
+          << f.scenario << "/" << f.index << ", " << row.config << ": " << row.first_disagreement;
+      states += row.states;
+      colliding += row.colliding;
+      cleared += row.filter_cleared;
+      if (row.config.find("self") != std::string::npos) self_states += row.states;
+    }
+  }
+  fs::remove_all(dir);
+  EXPECT_GE(states, 21 * 10000);
+  EXPECT_GT(self_states, 0);
+  EXPECT_GT(colliding, 0);
+  EXPECT_LT(colliding, states);
+  EXPECT_GT(cleared, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenes, SphereFilterCrossCheck,

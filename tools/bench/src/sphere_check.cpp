@@ -80,6 +80,12 @@ SphereCheckResult crossCheckSpheres(const Scene& scene, const SphereCheckConfig&
     Variant v{"statics", {}};
     v.query.self = false;
     variants.push_back(v);
+    variants.push_back({"statics+self", {}});
+    // Self pairs alone: the bisections then end at the robot's own
+    // collisions, where the self pairs' margins matter.
+    Variant self{"self", {}};
+    self.query.statics = false;
+    variants.push_back(self);
   }
   if (num_movables > 0) {
     Variant v{"statics+movables", {}};

@@ -9,9 +9,11 @@
 // of the configurations in turn: the planner's worlds (primitives inflated,
 // unreachable statics culled) at padding 0.01, at the grasp clearance 0.002
 // and at 0, the validator's exact world (0, no inflation); against statics
-// alone, statics and every movable, and those plus a held object (movable 0
-// at its first grasp, the gripper ignoring it as in a carry). Self pairs are
-// left out (the filter does not touch them).
+// alone, statics and the robot's self pairs, the self pairs alone, statics
+// and every movable, and
+// those plus a held object (movable 0 at its first grasp, the gripper
+// ignoring it as in a carry). "Filter off" is the plain exact check: every
+// pair by itself, as before the two-level check existed.
 #include <cstdint>
 #include <string>
 #include <vector>
