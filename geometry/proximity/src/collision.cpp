@@ -1154,19 +1154,39 @@ struct CollisionWorld::Impl {
   // by setLinkHullSpheres).
   LazySlots<LinkSphereModel> link_models;
   LazySlots<FilterBoxes> static_boxes, movable_boxes, probe_boxes;
-  // Per link: the convex hull of its collision geometry as one part, for
-  // hullsApart (built at first use; sized in the constructor).
+  // Per link: the convex hulls of its collision shapes (its sphere model's)
+  // as parts, for hullsApart, and a ball around its geometry (link frame),
+  // for self pairs; at first use, sized in the constructor.
   LazySlots<std::vector<ConvexPart>> link_hulls;
   const std::vector<ConvexPart>& linkHull(int i) const {
     return link_hulls.get(i, [&] {
-      auto hull = std::make_shared<std::vector<ConvexPart>>();
-      if (!link_meshes[i].empty()) hull->push_back(makePart(fastConvexHull(link_meshes[i])));
-      return std::shared_ptr<const std::vector<ConvexPart>>(std::move(hull));
+      auto parts = std::make_shared<std::vector<ConvexPart>>();
+      for (const TriangleMesh& hull : linkModel(i).hull_meshes) parts->push_back(makePart(hull));
+      return std::shared_ptr<const std::vector<ConvexPart>>(std::move(parts));
     });
   }
-  // In a world without padding: link i's hull (at X_WL) misses every part of
+  struct Ball {
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double radius = -1.0;  // negative: no geometry
+  };
+  LazySlots<Ball> link_balls;
+  const Ball& linkBall(int i) const {
+    return link_balls.get(i, [&] {
+      auto ball = std::make_shared<Ball>();
+      const std::vector<Eigen::Vector3d>& v = link_meshes[i].vertices;
+      if (v.empty()) return std::shared_ptr<const Ball>(std::move(ball));
+      Eigen::AlignedBox3d box;
+      for (const auto& p : v) box.extend(p);
+      ball->center = box.center();
+      double r2 = 0.0;
+      for (const auto& p : v) r2 = std::max(r2, (p - ball->center).squaredNorm());
+      ball->radius = std::sqrt(r2) + 1e-9;
+      return std::shared_ptr<const Ball>(std::move(ball));
+    });
+  }
+  // In a world without padding: link i's hulls (at X_WL) miss every part of
   // `other` (convex volumes at X_WO; both exact, MPR), so that the link,
-  // which lies in its hull, neither meets nor touches the other body. One
+  // which lies in their union, neither meets nor touches the other body. One
   // MPR test where the exact pair test may make one per cover piece or per
   // triangle of the link. False when it cannot tell (padding, a padded
   // body, a body that is not made of convex volumes).
@@ -1654,6 +1674,7 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   w.static_solids.reset(scene.statics.size());
   w.link_models.reset(w.links.size());
   w.link_hulls.reset(w.links.size());
+  w.link_balls.reset(w.links.size());
   w.static_boxes.reset(w.statics.size());
   w.movable_boxes.reset(w.movables.size());
   w.probe_boxes.reset(w.probes.size());
@@ -1811,22 +1832,21 @@ bool CollisionWorld::robotInCollision(Impl::Scratch& s, const std::vector<Pose>&
   }
 
   if (query.self) {
-    // The links' bounding balls (sphere_filter.h) first: two balls apart by
-    // more than the pair test looks (the sum of what padding adds to either
-    // side, or the separation tested) hold hulls, and so links, that neither
-    // collide nor touch.
+    // The links' balls first (Impl::linkBall): two balls apart by more than
+    // the pair test looks (the sum of what padding adds to either side, or
+    // the separation tested) hold links that neither collide nor touch.
     const bool balls = w.sphere_filter && !w.self_pairs.empty();
     if (balls) {
       s.ball.resize(X_WL.size());
-      for (int i : w.link_bodies) s.ball[i] = kernels::apply(X_WL[i], w.linkModel(i).center);
+      for (int i : w.link_bodies) s.ball[i] = kernels::apply(X_WL[i], w.linkBall(i).center);
     }
     for (const auto& [a, b] : w.self_pairs) {
       if (balls) {
-        const LinkSphereModel &ma = w.linkModel(a), &mb = w.linkModel(b);
+        const double ra = w.linkBall(a).radius, rb = w.linkBall(b).radius;
         const bool padded = s.links[a]->padded() || s.links[b]->padded();
         const double reach = padded ? std::sqrt(3.0) * w.padding : w.padding;
-        const double r = ma.radius + mb.radius + reach + kSphereFilterMargin;
-        if (!ma.empty() && !mb.empty() && (s.ball[a] - s.ball[b]).squaredNorm() > r * r) continue;
+        const double r = ra + rb + reach + kSphereFilterMargin;
+        if (ra >= 0.0 && rb >= 0.0 && (s.ball[a] - s.ball[b]).squaredNorm() > r * r) continue;
       }
       Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
       if (s.self_links[a] && s.self_links[b]) {

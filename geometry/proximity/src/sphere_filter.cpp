@@ -106,6 +106,7 @@ LinkSphereModel makeLinkSphereModel(const std::vector<TriangleMesh>& hulls,
     for (int f = 0; f < static_cast<int>(hull.triangles.size()); ++f)
       if (!hull.faceNormal(f).isZero()) planes.push_back(plane(hull, f));
     m.hulls.push_back(std::move(planes));
+    m.hull_meshes.push_back(hull);
     for (const auto& t : hull.triangles)
       for (int k = 0; k < 3; ++k) points.push_back(hull.vertices[t[k]]);
     if (!cover) {

@@ -71,8 +71,11 @@ struct LinkSphereModel {
   std::vector<double> group_radius;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // the bounding ball B
   double radius = -1.0;                              // negative: no geometry
-  // Per hull, its face planes (n, d), n.p <= d inside (n unit).
+  // Per hull, its face planes (n, d), n.p <= d inside (n unit), and the
+  // hull itself (for an exact test of the hulls where the spheres cannot
+  // tell).
   std::vector<std::vector<Eigen::Vector4d>> hulls;
+  std::vector<TriangleMesh> hull_meshes;
   bool empty() const { return radius < 0.0; }
 };
 
