@@ -1187,13 +1187,13 @@ struct CollisionWorld::Impl {
   // In a world without padding: link i's hulls (at X_WL) miss every part of
   // `other` (convex volumes at X_WO; both exact, MPR), so that the link,
   // which lies in their union, neither meets nor touches the other body. One
-  // MPR test where the exact pair test may make one per cover piece or per
+  // MPR test where the exact pair test makes one per cover piece or per
   // triangle of the link. False when it cannot tell (padding, a padded
-  // body, a body that is not made of convex volumes).
+  // body, another body not made of convex volumes) or when the exact test
+  // is that one test already (a link made of convex volumes).
   bool hullsApart(int i, const Pose& X_WL, const Body& link, const Body& other,
                   const Pose& X_WO) const {
-    if (padding > 0.0 || link.padded() || other.padded() || other.parts().empty() ||
-        other.surfaceParts())
+    if (padding > 0.0 || link.padded() || other.padded() || !other.volumes() || link.volumes())
       return false;
     const std::vector<ConvexPart>& hull = linkHull(i);
     return !hull.empty() &&
