@@ -125,9 +125,10 @@ class CollisionWorld {
   // The two-level check (sphere_filter.h): before the exact test of a
   // forbidden link-static, link-movable or link-held pair, the link's sphere
   // model against boxes around the other body's pieces; the exact test runs
-  // only when the spheres cannot prove the pair apart. Same answers (and
-  // reports) either way. On by default; off: exact tests only (the
-  // cross-check compares the two).
+  // only when the spheres cannot prove the pair apart; self pairs by the
+  // links' bounding balls first. Same answers (and reports) either way. On
+  // by default; off: exact tests only, pair by pair (the cross-check
+  // compares the two).
   void setSphereFilter(bool on);
   // The sphere models' spheres, per link (link frame): a cover of the
   // surface of the convex hull of each of the link's collision shapes
