@@ -970,6 +970,8 @@ struct CollisionWorld::Scratch {
   std::vector<const Pose*> object_pose;  // per movable: the query's pose, null: stored
   std::vector<Pose> X_WL;
   SphereFilterScratch filter;
+  std::vector<unsigned char> near;    // per candidate static of a link: boxes near
+  std::vector<Eigen::Vector3d> ball;  // per link: its bounding ball's centre (world)
   // Written by the leaseholder only, read by sphereFilterCounts.
   std::atomic<long long> filter_asked{0}, filter_cleared{0};
 };
@@ -993,6 +995,14 @@ struct CollisionWorld::Impl {
   // After cullUnreachableStatics(): per link, the statics it can reach.
   bool culled = false;
   std::vector<std::vector<int>> link_statics;
+  // The world boxes of link_statics[i] (padded, as in the static tree), in
+  // arrays, so that one pass over them finds the statics whose boxes a
+  // link's box comes near (what testPair's box test would find pair by pair).
+  // Stored as lo[k] and hi[k] + padding: the very doubles aabbNear compares.
+  struct StaticBoxes {
+    std::vector<double> lo[3], hi_padded[3];
+  };
+  std::vector<StaticBoxes> link_static_boxes;
 
   std::vector<std::pair<int, int>> self_pairs;  // link pairs the scene does not ignore
   AllowedCollisions acm;                        // the scene's standing entries
@@ -1136,6 +1146,51 @@ struct CollisionWorld::Impl {
   // by setLinkHullSpheres).
   LazySlots<LinkSphereModel> link_models;
   LazySlots<FilterBoxes> static_boxes, movable_boxes, probe_boxes;
+  // Per link: the convex hulls of its collision shapes (its sphere model's)
+  // as parts, for hullsApart, and a ball around its geometry (link frame),
+  // for self pairs; at first use, sized in the constructor.
+  LazySlots<std::vector<ConvexPart>> link_hulls;
+  const std::vector<ConvexPart>& linkHull(int i) const {
+    return link_hulls.get(i, [&] {
+      auto parts = std::make_shared<std::vector<ConvexPart>>();
+      for (const TriangleMesh& hull : linkModel(i).hull_meshes) parts->push_back(makePart(hull));
+      return std::shared_ptr<const std::vector<ConvexPart>>(std::move(parts));
+    });
+  }
+  struct Ball {
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double radius = -1.0;  // negative: no geometry
+  };
+  LazySlots<Ball> link_balls;
+  const Ball& linkBall(int i) const {
+    return link_balls.get(i, [&] {
+      auto ball = std::make_shared<Ball>();
+      const std::vector<Eigen::Vector3d>& v = link_meshes[i].vertices;
+      if (v.empty()) return std::shared_ptr<const Ball>(std::move(ball));
+      Eigen::AlignedBox3d box;
+      for (const auto& p : v) box.extend(p);
+      ball->center = box.center();
+      double r2 = 0.0;
+      for (const auto& p : v) r2 = std::max(r2, (p - ball->center).squaredNorm());
+      ball->radius = std::sqrt(r2) + 1e-9;
+      return std::shared_ptr<const Ball>(std::move(ball));
+    });
+  }
+  // In a world without padding: link i's hulls (at X_WL) miss every part of
+  // `other` (convex volumes at X_WO; both exact, MPR), so that the link,
+  // which lies in their union, neither meets nor touches the other body. One
+  // MPR test where the exact pair test makes one per cover piece or per
+  // triangle of the link. False when it cannot tell (padding, a padded
+  // body, another body not made of convex volumes) or when the exact test
+  // is that one test already (a link made of convex volumes).
+  bool hullsApart(int i, const Pose& X_WL, const Body& link, const Body& other,
+                  const Pose& X_WO) const {
+    if (padding > 0.0 || link.padded() || other.padded() || !other.volumes() || link.volumes())
+      return false;
+    const std::vector<ConvexPart>& hull = linkHull(i);
+    return !hull.empty() &&
+           !somePartsMeet(hull, X_WL, other.parts().data(), other.parts().size(), X_WO);
+  }
 
   const LinkSphereModel& linkModel(int i) const {
     return link_models.get(i, [&] {
@@ -1197,7 +1252,8 @@ struct CollisionWorld::Impl {
                          std::memory_order_relaxed);
     const double reach = a.body->padded() ? std::sqrt(3.0) * padding : padding;
     const bool clear =
-        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, s.filter);
+        sphereFilterClear(linkModel(a.ref.index), *a.X, boxesOf(b), *b.X, reach, s.filter) ||
+        hullsApart(a.ref.index, *a.X, *a.body, *b.body, *b.X);
     s.filter_cleared.store(s.filter_cleared.load(std::memory_order_relaxed) + clear,
                            std::memory_order_relaxed);
     return clear;
@@ -1470,13 +1526,63 @@ struct CollisionWorld::Impl {
           link_statics[i].push_back(static_cast<int>(s));
       }
     }
+    link_static_boxes.assign(robot.numLinks(), {});
+    for (int i : link_bodies) {
+      StaticBoxes& sb = link_static_boxes[i];
+      for (int s : link_statics[i]) {
+        const fcl::AABBd& b = statics[s]->getAABB();
+        for (int k = 0; k < 3; ++k) {
+          sb.lo[k].push_back(b.min_[k]);
+          sb.hi_padded[k].push_back(b.max_[k] + padding);
+        }
+      }
+    }
     culled = true;
   }
 
   // Link i vs the statics it can reach; true when the query can stop.
   bool linkAgainstStatics(const Probe& link, const AllowedCollisions& acm, Query& q) const {
     if (!culled) return againstStatics(link, acm, q);
-    for (int s : link_statics[link.ref.index]) {
+    const int i = link.ref.index;
+    const std::vector<int>& candidates = link_statics[i];
+    const int n = static_cast<int>(candidates.size());
+    if (!sphere_filter) {  // the plain pair loop (the cross-check's reference)
+      for (int s : candidates) {
+        const BodyRef ref{BodyRef::Kind::Static, s};
+        const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
+        if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
+      }
+      return false;
+    }
+    // Boxes first, in one pass (aabbNear for every candidate: a pair whose
+    // boxes are apart is no collision and no contact, whatever its entry).
+    const StaticBoxes& sb = link_static_boxes[i];
+    const fcl::AABBd& box = link.body->box();
+    std::vector<unsigned char>& near = q.scratch->near;
+    near.resize(static_cast<std::size_t>(n));
+    {
+      // Locals and restrict pointers: a branch-free loop with no reloads.
+      unsigned char* __restrict out = near.data();
+      const double *__restrict lo0 = sb.lo[0].data(), *__restrict lo1 = sb.lo[1].data(),
+                               *__restrict lo2 = sb.lo[2].data();
+      const double *__restrict hi0 = sb.hi_padded[0].data(),
+                               *__restrict hi1 = sb.hi_padded[1].data(),
+                               *__restrict hi2 = sb.hi_padded[2].data();
+      const double min0 = box.min_[0], min1 = box.min_[1], min2 = box.min_[2];
+      const double max0 = box.max_[0] + padding, max1 = box.max_[1] + padding,
+                   max2 = box.max_[2] + padding;
+      unsigned char any = 0;
+      for (int j = 0; j < n; ++j) {
+        const unsigned char v = (min0 <= hi0[j]) & (lo0[j] <= max0) & (min1 <= hi1[j]) &
+                                (lo1[j] <= max1) & (min2 <= hi2[j]) & (lo2[j] <= max2);
+        out[j] = v;
+        any |= v;
+      }
+      if (!any) return false;
+    }
+    for (int j = 0; j < n; ++j) {
+      if (!near[j]) continue;
+      const int s = candidates[j];
       const BodyRef ref{BodyRef::Kind::Static, s};
       const Probe sp{statics[s].get(), ref, &staticSolid(s), &scene->statics[s].X_WO};
       if (testPair(acm.get(link.ref, ref), link, sp, q)) return true;
@@ -1587,6 +1693,8 @@ CollisionWorld::CollisionWorld(const Scene& scene, double padding, bool inflate_
   for (const auto& m : scene.movables) w.movable_solids.push_back(makeSolid(m.mesh));
   w.static_solids.reset(scene.statics.size());
   w.link_models.reset(w.links.size());
+  w.link_hulls.reset(w.links.size());
+  w.link_balls.reset(w.links.size());
   w.static_boxes.reset(w.statics.size());
   w.movable_boxes.reset(w.movables.size());
   w.probe_boxes.reset(w.probes.size());
@@ -1771,7 +1879,22 @@ bool CollisionWorld::robotInCollision(Impl::Scratch& s, const std::vector<Pose>&
   }
 
   if (query.self) {
+    // The links' balls first (Impl::linkBall): two balls apart by more than
+    // the pair test looks (the sum of what padding adds to either side, or
+    // the separation tested) hold links that neither collide nor touch.
+    const bool balls = w.sphere_filter && !w.self_pairs.empty();
+    if (balls) {
+      s.ball.resize(X_WL.size());
+      for (int i : w.link_bodies) s.ball[i] = kernels::apply(X_WL[i], w.linkBall(i).center);
+    }
     for (const auto& [a, b] : w.self_pairs) {
+      if (balls) {
+        const double ra = w.linkBall(a).radius, rb = w.linkBall(b).radius;
+        const bool padded = s.links[a]->padded() || s.links[b]->padded();
+        const double reach = padded ? std::sqrt(3.0) * w.padding : w.padding;
+        const double r = ra + rb + reach + kSphereFilterMargin;
+        if (ra >= 0.0 && rb >= 0.0 && (s.ball[a] - s.ball[b]).squaredNorm() > r * r) continue;
+      }
       Impl::Probe pa = linkProbe(a), pb = linkProbe(b);
       if (s.self_links[a] && s.self_links[b]) {
         s.self_links[a]->setPose(X_WL[a]);
