@@ -101,6 +101,12 @@ struct ConvexPart {
   // neighbours[first[i]] .. neighbours[first[i + 1] - 1]), for parts with
   // enough vertices that the support function climbs it instead of scanning.
   std::vector<int> first, neighbours;
+  // The part is the hull of `vertices` grown by the cube [-grow, grow]^3
+  // (part frame). Its support is a vertex's plus grow * sign(d) per axis:
+  // the Minkowski sum of a polytope and a cube, which paddedPoints builds
+  // explicitly as the hull of every vertex shifted to every corner, with
+  // eight times the vertices for the support to climb.
+  double grow = 0.0;
 };
 
 // From this many vertices on, the support function climbs the edge graph: on
@@ -146,6 +152,14 @@ ConvexPart makePart(std::vector<Eigen::Vector3d> vertices,
 }
 
 ConvexPart makePart(const TriangleMesh& hull) { return makePart(hull.vertices, &hull.triangles); }
+
+// The part grown by the cube of half-size `grow` (ConvexPart::grow): the
+// same solid as makePart(paddedPoints(part.vertices, grow)).
+ConvexPart grownPart(ConvexPart part, double grow) {
+  part.grow += grow;
+  part.box_h.array() += grow;
+  return part;
+}
 
 // A convex part at a pose, for the support-function interface of mpr.h: the
 // support point is found in the part frame (direction rotated in). `start`
@@ -194,7 +208,10 @@ void partSupport(const void* obj, const double dir[3], double out[3]) {
   const Eigen::Vector3d d_W(dir[0], dir[1], dir[2]);
   const Eigen::Vector3d d = kernels::rotateInverse(*p->X, d_W);
   p->start = supportVertex(*p->part, d, p->start);
-  const Eigen::Vector3d s = kernels::apply(*p->X, p->part->vertices[p->start]);
+  Eigen::Vector3d v = p->part->vertices[p->start];
+  if (const double g = p->part->grow; g > 0.0)
+    v += Eigen::Vector3d(d.x() >= 0.0 ? g : -g, d.y() >= 0.0 ? g : -g, d.z() >= 0.0 ? g : -g);
+  const Eigen::Vector3d s = kernels::apply(*p->X, v);
   out[0] = s.x();
   out[1] = s.y();
   out[2] = s.z();
@@ -235,6 +252,23 @@ struct BoxIn {
     return ((c - box_c).cwiseAbs() - h - box_h).maxCoeff() <= 0.0;
   }
   bool overlaps(const ConvexPart& b) const { return overlaps(b.box_c, b.box_h); }
+};
+
+// The same box kept oriented: a box of the other frame is tested on the
+// other frame's three axes and on the box's own (six of the fifteen
+// separating axes), which prunes what lies near the corners of BoxIn's
+// axis-aligned box around a rotated part.
+struct OrientedBoxIn {
+  BoxIn aligned;
+  Eigen::Matrix3d R, absR;  // the box's axes in the other frame
+  Eigen::Vector3d h;        // its own half-sizes
+  OrientedBoxIn(const ConvexPart& a, const Pose& X_BA)
+      : aligned(a, X_BA), R(X_BA.linear()), absR(R.cwiseAbs().array() + 1e-12), h(a.box_h) {}
+  bool overlaps(const Eigen::Vector3d& box_c, const Eigen::Vector3d& box_h) const {
+    if (!aligned.overlaps(box_c, box_h)) return false;
+    const Eigen::Vector3d d = R.transpose() * (box_c - aligned.c);
+    return (d.cwiseAbs() - h - absR.transpose() * box_h).maxCoeff() <= 0.0;
+  }
 };
 
 // Does some part of `a` (at X_A) meet one of the `nb` parts at `b` (at X_B)?
@@ -288,8 +322,8 @@ void triangleCenter(const void* obj, double out[3]) {
 
 // Calls visit(i) for every triangle i of the tree whose box overlaps `box`
 // (the tree's frame) until it returns true; true when it did.
-template <class Visit>
-bool visitTriangles(const TriangleTree& tree, const BoxIn& box, Visit&& visit) {
+template <class Box, class Visit>
+bool visitTriangles(const TriangleTree& tree, const Box& box, Visit&& visit) {
   if (tree.nodes.empty()) return false;
   // Median splits halve every range: depth at most 31, and a depth-first
   // walk holds at most depth + 1 nodes.
@@ -318,7 +352,7 @@ bool treeMeetsPart(const TriangleTree& tree, const Pose& X_M, const ConvexPart& 
   Pose X_MP;
   kernels::inverseCompose(X_M, X_P, X_MP);
   const PlacedPart pp{&part, &X_P};
-  return visitTriangles(tree, BoxIn(part, X_MP), [&](int i) {
+  return visitTriangles(tree, OrientedBoxIn(part, X_MP), [&](int i) {
     const PlacedTriangle pt{tree.triangle(i), &X_M};
     return mpr::intersect({&pt, triangleSupport, triangleCenter}, {&pp, partSupport, partCenter});
   });
@@ -907,7 +941,7 @@ std::shared_ptr<const std::vector<ConvexPart>> grownCover(const std::vector<Conv
                                                           double margin) {
   std::vector<ConvexPart> grown;
   grown.reserve(pieces.size());
-  for (const ConvexPart& p : pieces) grown.push_back(makePart(paddedPoints(p.vertices, margin)));
+  for (const ConvexPart& p : pieces) grown.push_back(grownPart(p, margin));
   return std::make_shared<const std::vector<ConvexPart>>(std::move(grown));
 }
 
@@ -1466,7 +1500,7 @@ struct CollisionWorld::Impl {
         if (primitives) {
           const TriangleMesh hull = paddedShape(shape, padding);
           hulls.push_back(hullPlanes(hull));
-          parts.push_back(makePart(hull));
+          parts.push_back(grownPart(makePart(*sharedHull(shape.toMesh())), padding));
           mesh.append(hull);
         } else {
           mesh.append(shape.toMesh());
@@ -1493,7 +1527,7 @@ struct CollisionWorld::Impl {
         for (const Shape& shape : link.collision) {
           const TriangleMesh hull = paddedShape(shape, 0.5 * padding);
           half_hulls.push_back(hullPlanes(hull));
-          half_parts.push_back(makePart(hull));
+          half_parts.push_back(grownPart(makePart(*sharedHull(shape.toMesh())), 0.5 * padding));
           half_mesh.append(hull);
         }
         self_links[i] = std::make_unique<Body>(bvhOf(half_mesh), true);
@@ -1606,7 +1640,7 @@ struct CollisionWorld::Impl {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
         probes[i] = std::make_unique<Body>(bvhOf(padded), /*padded=*/true);
         probes[i]->setHulls({hullPlanes(padded)});
-        probes[i]->setParts({makePart(padded)});
+        probes[i]->setParts({grownPart(makePart(hull), padding)});
       } else {
         probes[i] = std::make_unique<Body>(*movables[i]);  // its geometry, posed per query
       }
