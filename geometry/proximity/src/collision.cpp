@@ -291,8 +291,9 @@ std::vector<ConvexPart> convexParts(const TriangleMesh& mesh);
 // The same, one per distinct mesh (perMesh): every world and body of it.
 std::shared_ptr<const std::vector<ConvexPart>> sharedConvexParts(const TriangleMesh& mesh);
 
-// Meshes up to this size are tested against convex volumes down their box
-// tree (pairCollides); larger ones by FCL's BVH test.
+// Meshes up to this size are tested against convex volumes triangle by
+// triangle down their box tree (meshMeetsVolumes); larger ones by their
+// surfaces (surfacesCross) and whether a volume holds a part of them whole.
 constexpr int kMaxTreeTriangles = 5000;
 
 // A triangle (three corners) at a pose, for mpr.h.
@@ -325,8 +326,8 @@ void triangleCenter(const void* obj, double out[3]) {
 template <class Box, class Visit>
 bool visitTriangles(const TriangleTree& tree, const Box& box, Visit&& visit) {
   if (tree.nodes.empty()) return false;
-  // Median splits halve every range: depth at most 31, and a depth-first
-  // walk holds at most depth + 1 nodes.
+  // Trees are at most 48 deep (TriangleTree::wellFormed; median splits
+  // give 31), and a depth-first walk holds at most depth + 1 nodes.
   int stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -477,11 +478,6 @@ class Body : public fcl::CollisionObjectd {
 TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding);
 // The convex hull of a mesh, one per distinct mesh (perMesh).
 std::shared_ptr<const TriangleMesh> sharedHull(const TriangleMesh& mesh);
-TriangleMesh paddedShape(const Shape& shape, double padding) {
-  // The hull's vertices grown are the shape's grown, fewer (a scanned mesh
-  // of 40,000 vertices has a hull of a few hundred).
-  return paddedPoints(sharedHull(shape.toMesh())->vertices, padding);
-}
 
 // The same for a convex mesh given by its vertices.
 TriangleMesh paddedPoints(const std::vector<Eigen::Vector3d>& vertices, double padding) {
@@ -727,7 +723,7 @@ double solidsOverlap(const Solid& a, const Pose& X_A, const Solid& b, const Pose
 }
 
 // Up to this many triangles, a mesh that is not a union of convex parts is
-// tested triangle by triangle (box prefilter, MPR); above, FCL's BVH pays off.
+// tested triangle by triangle (box prefilter, MPR); above, down its tree.
 constexpr std::size_t kMaxSurfaceParts = 256;
 
 std::shared_ptr<const std::vector<ConvexPart>> sharedCover(const TriangleMesh& mesh);
@@ -768,10 +764,6 @@ std::uint64_t meshHash(const TriangleMesh& mesh) {
                               mesh.triangles.size() * sizeof(std::array<int, 3>), h);
 }
 
-bool sameMesh(const TriangleMesh& a, const TriangleMesh& b) {
-  return a.vertices == b.vertices && a.triangles == b.triangles;
-}
-
 // The solid of a mesh (buildSolid), made once per distinct mesh and kept for
 // the life of the process like the BVHs; the copy handed out shares its
 // pieces and points into the kept mesh. While hulls are recorded
@@ -788,13 +780,13 @@ Solid makeSolid(const TriangleMesh& mesh) {
   if (!convexHullRecording()) {
     std::lock_guard<std::mutex> lock(mutex);
     for (const auto& e : entries)
-      if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.solid;
+      if (e.hash == h && *e.mesh == mesh) return e.solid;
   }
   auto kept = std::make_unique<const TriangleMesh>(mesh);
   Solid solid = buildSolid(*kept);
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& e : entries)
-    if (e.hash == h && sameMesh(*e.mesh, mesh)) return e.solid;
+    if (e.hash == h && *e.mesh == mesh) return e.solid;
   entries.push_back({h, std::move(kept), solid});
   return solid;
 }
@@ -827,7 +819,7 @@ std::shared_ptr<LazyBvh> sharedBvh(const TriangleMesh& mesh, std::uint64_t h) {
   static auto& entries = *new std::vector<Entry>;  // never destroyed: nothing to do at exit
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& e : entries)
-    if (e.hash == h && sameMesh(e.bvh->mesh, mesh)) return e.bvh;
+    if (e.hash == h && e.bvh->mesh == mesh) return e.bvh;
   std::shared_ptr<LazyBvh> bvh = makeLazyBvh(mesh);
   entries.push_back({h, bvh});
   return bvh;
@@ -853,7 +845,7 @@ std::shared_ptr<const T> perMesh(const TriangleMesh& mesh, bool uses_hulls) {
   const std::uint64_t h = meshHash(mesh);
   const auto find = [&]() -> std::shared_ptr<const T> {
     for (const auto& e : entries)
-      if (e.hash == h && sameMesh(e.mesh, mesh)) return e.value;
+      if (e.hash == h && e.mesh == mesh) return e.value;
     return nullptr;
   };
   if (!uses_hulls || !convexHullRecording()) {
@@ -899,7 +891,7 @@ std::shared_ptr<const std::vector<ConvexPart>> sharedConvexParts(const TriangleM
 // Tree layouts registered by preloadTriangleTrees.
 struct TreeRegistry {
   std::mutex mutex;
-  std::vector<TriangleTreeEntry> entries;
+  std::vector<std::shared_ptr<const TriangleTreeEntry>> entries;
   std::atomic<std::uint64_t> built{0};
 };
 TreeRegistry& treeRegistry() {
@@ -913,20 +905,18 @@ TriangleTree treeOf(const TriangleMesh& mesh) {
   if (mesh.triangles.size() < kCachedTreeMinTriangles) return buildTriangleTree(mesh);
   const std::uint64_t h = meshHash(mesh);
   TreeRegistry& r = treeRegistry();
-  TriangleTreeLayout layout;
-  bool found = false;
+  std::shared_ptr<const TriangleTreeEntry> entry;
   {
     std::lock_guard<std::mutex> lock(r.mutex);
-    for (const TriangleTreeEntry& e : r.entries)
-      if (e.mesh_hash == h && e.vertices == mesh.vertices.size() &&
-          e.triangles == mesh.triangles.size()) {
-        layout = e.layout;
-        found = true;
+    for (const auto& e : r.entries)
+      if (e->mesh_hash == h && e->vertices == mesh.vertices.size() &&
+          e->triangles == mesh.triangles.size()) {
+        entry = e;
         break;
       }
   }
   TriangleTree tree;
-  if (found && treeFromLayout(mesh, layout, tree)) return tree;
+  if (entry && treeFromLayout(mesh, entry->layout, tree)) return tree;
   r.built.fetch_add(1, std::memory_order_relaxed);
   return buildTriangleTree(mesh);
 }
@@ -1361,11 +1351,10 @@ struct CollisionWorld::Impl {
       return false;
     // A boolean test of a mesh against convex volumes: its triangles (down
     // their box tree) against them. A mesh that meets a volume without
-    // crossing its surface lies inside it: a collision too (FCL's surface
-    // test below misses it where nestedInHull does not look). Only for
-    // meshes of up to kMaxTreeTriangles: a volume's box over a dense mesh
-    // (a 40,000-triangle hand beside a can) would hand MPR thousands of
-    // triangles, where FCL's BVH test prunes them.
+    // crossing its surface lies inside it: a collision too. Only for meshes
+    // of up to kMaxTreeTriangles: a volume's box over a dense mesh (a
+    // 40,000-triangle hand beside a can) would hand MPR thousands of
+    // triangles; those go by their surfaces and holdsAPart below.
     if (convex_fast_path && boolean) {
       if (smallTree(a) && b.volumes()) return meshMeetsVolumes(a, b);
       if (smallTree(b) && a.volumes()) return meshMeetsVolumes(b, a);
@@ -1391,8 +1380,8 @@ struct CollisionWorld::Impl {
   }
 
   // Does a triangle of one body cross one of the other? Down both triangle
-  // trees where both have one (no BVH to build: FCL's for a 40,000-triangle
-  // hand takes 150 ms), else FCL's BVH test.
+  // trees (no BVH to build: FCL's for a 40,000-triangle hand takes 150 ms);
+  // FCL's BVH test without the convex fast path (--fcl-only).
   bool surfacesCross(const Body& a, const Body& b) const {
     if (convex_fast_path)
       return treesIntersect(a.triangleTree(), a.getTransform(), b.triangleTree(), b.getTransform());
@@ -1496,11 +1485,15 @@ struct CollisionWorld::Impl {
       TriangleMesh mesh;
       std::vector<std::vector<Eigen::Vector4d>> hulls;
       std::vector<ConvexPart> parts;
+      // Per shape its hull (padded: its vertices grown are the shape's grown,
+      // fewer; a scanned mesh of 40,000 vertices has a hull of a few hundred).
+      std::vector<std::shared_ptr<const TriangleMesh>> shape_hulls;
       for (const Shape& shape : link.collision) {
         if (primitives) {
-          const TriangleMesh hull = paddedShape(shape, padding);
+          shape_hulls.push_back(sharedHull(shape.toMesh()));
+          const TriangleMesh hull = paddedPoints(shape_hulls.back()->vertices, padding);
           hulls.push_back(hullPlanes(hull));
-          parts.push_back(grownPart(makePart(*sharedHull(shape.toMesh())), padding));
+          parts.push_back(grownPart(makePart(*shape_hulls.back()), padding));
           mesh.append(hull);
         } else {
           mesh.append(shape.toMesh());
@@ -1524,10 +1517,10 @@ struct CollisionWorld::Impl {
         TriangleMesh half_mesh;
         std::vector<std::vector<Eigen::Vector4d>> half_hulls;
         std::vector<ConvexPart> half_parts;
-        for (const Shape& shape : link.collision) {
-          const TriangleMesh hull = paddedShape(shape, 0.5 * padding);
+        for (const auto& shape_hull : shape_hulls) {
+          const TriangleMesh hull = paddedPoints(shape_hull->vertices, 0.5 * padding);
           half_hulls.push_back(hullPlanes(hull));
-          half_parts.push_back(grownPart(makePart(*sharedHull(shape.toMesh())), 0.5 * padding));
+          half_parts.push_back(grownPart(makePart(*shape_hull), 0.5 * padding));
           half_mesh.append(hull);
         }
         self_links[i] = std::make_unique<Body>(bvhOf(half_mesh), true);
@@ -1635,7 +1628,7 @@ struct CollisionWorld::Impl {
       // A body without parts is known to be non-convex (setBodyParts).
       const bool may_be_convex =
           inflate_primitives && padding > 0.0 && !movables[i]->parts().empty();
-      const TriangleMesh hull = may_be_convex ? fastConvexHull(mesh) : TriangleMesh();
+      const TriangleMesh hull = may_be_convex ? *sharedHull(mesh) : TriangleMesh();
       if (!hull.empty() && isConvex(mesh, hull)) {
         const TriangleMesh padded = paddedPoints(hull.vertices, padding);
         probes[i] = std::make_unique<Body>(bvhOf(padded), /*padded=*/true);
@@ -1779,8 +1772,12 @@ std::vector<TriangleTreeEntry> CollisionWorld::triangleTreeLayouts(
 
 void preloadTriangleTrees(std::vector<TriangleTreeEntry> entries) {
   TreeRegistry& r = treeRegistry();
+  std::vector<std::shared_ptr<const TriangleTreeEntry>> shared;
+  shared.reserve(entries.size());
+  for (TriangleTreeEntry& e : entries)
+    shared.push_back(std::make_shared<const TriangleTreeEntry>(std::move(e)));
   std::lock_guard<std::mutex> lock(r.mutex);
-  r.entries = std::move(entries);
+  r.entries = std::move(shared);
 }
 
 std::uint64_t triangleTreesBuilt() { return treeRegistry().built.load(std::memory_order_relaxed); }

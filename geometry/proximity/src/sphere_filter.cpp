@@ -51,7 +51,7 @@ const SphereCover& sharedHullCover(const TriangleMesh& hull) {
   HullCovers& c = hullCovers();
   std::lock_guard<std::mutex> lock(c.mutex);
   for (const auto& e : c.entries)
-    if (e.hull.vertices == hull.vertices && e.hull.triangles == hull.triangles) return *e.cover;
+    if (e.hull == hull) return *e.cover;
   c.entries.push_back({hull, std::make_unique<SphereCover>(hullSurfaceCover(hull))});
   return *c.entries.back().cover;
 }
@@ -115,9 +115,7 @@ std::vector<HullCover> linkHullCovers(const RobotModel& robot) {
       const TriangleMesh mesh = shape.toMesh();
       if (mesh.empty()) continue;
       TriangleMesh hull = fastConvexHull(mesh);
-      const auto same = [&hull](const HullCover& c) {
-        return c.hull.vertices == hull.vertices && c.hull.triangles == hull.triangles;
-      };
+      const auto same = [&hull](const HullCover& c) { return c.hull == hull; };
       if (hull.empty() || std::any_of(out.begin(), out.end(), same)) continue;
       SphereCover cover = hullSurfaceCover(hull);
       out.push_back({std::move(hull), std::move(cover)});
@@ -136,9 +134,7 @@ std::size_t preloadHullCovers(std::vector<HullCover> covers) {
         h.hull.vertices.begin(), h.hull.vertices.end(),
         [&h](const Eigen::Vector3d& p) { return insideSomeSphere(h.cover.spheres, p); });
     if (h.hull.empty() || !covers_vertices) continue;
-    const auto same = [&h](const HullCovers::Entry& e) {
-      return e.hull.vertices == h.hull.vertices && e.hull.triangles == h.hull.triangles;
-    };
+    const auto same = [&h](const HullCovers::Entry& e) { return e.hull == h.hull; };
     if (std::any_of(c.entries.begin(), c.entries.end(), same)) continue;
     c.entries.push_back({std::move(h.hull), std::make_unique<SphereCover>(std::move(h.cover))});
     ++taken;
@@ -249,14 +245,8 @@ std::shared_ptr<const LinkSphereModel> sharedLinkSphereModel(
   static std::vector<Entry> entries;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    for (const Entry& e : entries) {
-      if (e.meshes.size() != shape_meshes.size()) continue;
-      bool same = true;
-      for (std::size_t i = 0; i < e.meshes.size() && same; ++i)
-        same = e.meshes[i].vertices == shape_meshes[i].vertices &&
-               e.meshes[i].triangles == shape_meshes[i].triangles;
-      if (same) return e.model;
-    }
+    for (const Entry& e : entries)
+      if (e.meshes == shape_meshes) return e.model;
   }
   auto model = build();
   std::lock_guard<std::mutex> lock(mutex);

@@ -18,6 +18,11 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 
   bool empty() const { return triangles.empty(); }
+  // The same vertices and triangles, to the bit.
+  bool operator==(const TriangleMesh& o) const {
+    return vertices == o.vertices && triangles == o.triangles;
+  }
+  bool operator!=(const TriangleMesh& o) const { return !(*this == o); }
   double surfaceArea() const;
   // Signed volume (positive for a closed, outward-oriented mesh).
   double signedVolume() const;
